@@ -1,0 +1,100 @@
+"""The named energy conventions and the force transmitted to the housing, in CasADi SX.
+
+All amplitudes are zero-peak. With ``X_h`` the amplitude of harmonic ``h`` (coefficient of
+``cos(h Omega t)``) and ``x_s = K^-1 F_g`` the static sag:
+
+``paper`` (FINDINGS.md section 5: reproduces the published KE, PE within 0.3 %)
+    ``x = x_s + X_1`` (static sag plus the first-harmonic amplitude, added in phase, first
+    harmonic only whatever ``harmonics`` says), ``KE = Omega^2/2 x^T M x``,
+    ``PE = 1/2 x^T K x``. Physically this "kinetic energy" is mostly the Omega^2-weighted static
+    sag: it is not an energy of motion.
+``cycle_mean``
+    Time averages over one cycle of the dynamic response only (sag excluded), summed over
+    harmonics: ``KE = sum_h (h Omega)^2/4 X_h^T M X_h``, ``PE = sum_h 1/4 X_h^T K X_h``.
+``transmitted``
+    Force and moment the springs transmit to the housing (about the CoM), per harmonic the
+    amplitude ``K X_h``; ``force_N`` and ``moment_Nm`` are the Euclidean norms of its force and
+    moment parts, summed over harmonics (an upper bound of the peak).
+
+Examples
+--------
+>>> from pathlib import Path
+>>> from casadi_model.config import load_pump
+>>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+>>> e = energies(pump)
+>>> round(e["paper_kinetic_J"], 3), round(e["paper_potential_J"], 4)  # paper: 1.051, 0.0496
+(1.051, 0.0496)
+"""
+
+from __future__ import annotations
+
+import functools
+
+import casadi as ca
+import numpy as np
+
+from .assembly import PumpModel, model_for, parameter_vector, pump_model
+
+ENERGY_OUTPUTS = (
+    "paper_kinetic_J", "paper_potential_J", "paper_total_J",
+    "cycle_mean_kinetic_J", "cycle_mean_potential_J", "cycle_mean_total_J",
+    "transmitted_force_N", "transmitted_moment_Nm",
+)
+CONVENTIONS = ("paper", "cycle_mean")
+
+
+def paper_energy_expr(model: PumpModel):
+    """``(KE, PE)`` of the ``paper`` convention as SX expressions of ``model.p``."""
+    x = model.x_static + model.X_1
+    ke = model.speed**2 / 2 * ca.dot(x, model.M @ x)
+    pe = 0.5 * ca.dot(x, model.K @ x)
+    return ke, pe
+
+
+def cycle_mean_energy_expr(model: PumpModel):
+    """``(KE, PE)`` of the ``cycle_mean`` convention as SX expressions of ``model.p``."""
+    ke = 0
+    pe = 0
+    for j, h in enumerate(model.harmonics):
+        X = model.X_h[:, j]
+        ke += (h * model.speed) ** 2 / 4 * ca.dot(X, model.M @ X)
+        pe += 0.25 * ca.dot(X, model.K @ X)
+    return ke, pe
+
+
+def transmitted_expr(model: PumpModel):
+    """``(T, force, moment)``: T = K X_h (6 x H) and the summed force and moment norms."""
+    T = model.K @ model.X_h
+    force = 0
+    moment = 0
+    for j in range(len(model.harmonics)):
+        force += ca.norm_2(T[0:3, j])
+        moment += ca.norm_2(T[3:6, j])
+    return T, force, moment
+
+
+@functools.lru_cache(maxsize=64)
+def energy_function(n_springs: int, harmonics: tuple[int, ...] = (1,)) -> ca.Function:
+    """``p -> (paper KE, PE, total, cycle-mean KE, PE, total, force, moment)`` as one Function."""
+    model = pump_model(n_springs, harmonics)
+    pk, pp = paper_energy_expr(model)
+    ck, cp = cycle_mean_energy_expr(model)
+    _, force, moment = transmitted_expr(model)
+    outs = [pk, pp, pk + pp, ck, cp, ck + cp, force, moment]
+    return ca.Function("energies", [model.p], outs, ["p"], list(ENERGY_OUTPUTS))
+
+
+def energies(pump, harmonics=None) -> dict[str, float]:
+    """All energy measures of a pump at its running speed (J, N, N m).
+
+    Parameters
+    ----------
+    pump : Pump
+    harmonics : sequence of int, optional
+        Override of the pump's ``excitation.harmonics`` (the ``paper`` convention always uses
+        the first harmonic only).
+    """
+    model = model_for(pump, harmonics)
+    f = energy_function(model.n_springs, model.harmonics)
+    values = f(parameter_vector(pump))
+    return {name: float(np.asarray(v).item()) for name, v in zip(ENERGY_OUTPUTS, values)}

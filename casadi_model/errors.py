@@ -1,0 +1,65 @@
+"""The package's exception types, one per kind of failure.
+
+The command line turns each into one line on stderr and an exit status:
+:class:`StudyError` and :class:`ModelError` exit 2 (the input is wrong),
+:class:`SolverError` exits 3 (the input was fine, the numerical solve failed).
+"""
+
+from __future__ import annotations
+
+
+class CasadiModelError(Exception):
+    """Base class of every error this package raises on purpose."""
+
+    exit_status = 2
+
+
+class StudyError(CasadiModelError):
+    """A study or pump file is malformed: names the file, the key and what was expected.
+
+    Examples
+    --------
+    >>> str(StudyError("studies/a.yaml", "mass.m", "a number > 0", -1.0))
+    'studies/a.yaml: mass.m: expected a number > 0, got -1.0'
+    """
+
+    def __init__(self, file, key, expected, got=None, *, message=None):
+        self.file = str(file) if file is not None else "<input>"
+        self.key = key
+        self.expected = expected
+        self.got = got
+        if message is None:
+            message = f"expected {expected}, got {_describe(got)}"
+        self.reason = message
+        super().__init__(f"{self.file}: {key}: {message}")
+
+
+class ModelError(CasadiModelError):
+    """The pump is not physical (mass matrix not positive definite, pump not held in all DOF,
+    speed exactly at an undamped resonance, ...)."""
+
+
+class SolverError(CasadiModelError):
+    """IPOPT (or another solver) did not converge; carries its return status and log."""
+
+    exit_status = 3
+
+    def __init__(self, message, *, status=None, log=None):
+        self.status = status
+        self.log = log
+        super().__init__(message)
+
+
+def _describe(value) -> str:
+    """Short, readable rendering of an offending value for an error message."""
+    if value is None:
+        return "nothing"
+    if isinstance(value, str):
+        return repr(value) if len(value) < 60 else repr(value[:57] + "...")
+    if isinstance(value, bool):
+        return f"boolean {value}"
+    if isinstance(value, dict):
+        return "a mapping"
+    if isinstance(value, list):
+        return f"a list of {len(value)}"
+    return repr(value)

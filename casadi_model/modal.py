@@ -1,0 +1,218 @@
+"""Modal analysis: natural frequencies, mode shapes in two normalisations, kinetic-energy
+distribution, MAC, and the mapping of our modes onto the paper's f1..f6 order.
+
+* Mass-normalised shapes ``Phi`` solve ``K phi = omega^2 M phi`` with ``Phi^T M Phi = I``
+  (scipy's symmetric-definite generalised eigensolver on M and K evaluated from the model).
+* The paper's normalisation (Eqs. 15-16, FINDINGS.md section 4): unit 2-norm eigenvectors of
+  ``inv(M) K``, i.e. each column of ``Phi`` scaled to unit Euclidean length.
+* Kinetic-energy distribution of mode j over DOF i: ``phi_ij (M phi_j)_i / (phi_j^T M phi_j)``
+  in %, each row summing to 100 (entries can be slightly negative where products of inertia
+  couple DOF).
+* MAC between shapes a and b: ``|a^T W b|^2 / ((a^T W a)(b^T W b))``. Mode tracking uses the
+  mass-weighted MAC (``W = M``): the plain MAC (``W = I``) adds metres to radians and is
+  dominated by the rotations (about 5 rad per m^-1 here), so it cannot tell the x-theta_y modes
+  apart across Table 2's conditions; the mass-weighted one can (MAC > 0.94 for f1..f4).
+* Paper order: f1..f3 are the x-z-theta_y modes, f4..f6 the y-theta_x-theta_z modes; at the
+  baseline, within each block, the assignment to the printed frequencies is the one nearest in
+  frequency; for another pump, modes are tracked to the baseline's by MAC.
+
+Examples
+--------
+>>> import numpy as np
+>>> res = modal_analysis(np.diag([4.0, 1.0]), np.eye(2))
+>>> res.omega_rad_s.round(6).tolist()
+[1.0, 2.0]
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+import scipy.linalg
+
+from .assembly import DOF
+
+BLOCK_XZTHY = (0, 2, 4)
+BLOCK_YTHXTHZ = (1, 3, 5)
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Natural frequencies and mode shapes of one pump.
+
+    Attributes
+    ----------
+    omega_rad_s : (n,) ascending natural frequencies (rad/s)
+    shapes : (6, n) mass-normalised mode shapes, column j for mode j (Phi^T M Phi = I)
+    paper_shapes : (6, n) unit 2-norm shapes (the paper's Eqs. 15-16 normalisation)
+    energy_share_pct : (n, 6) kinetic-energy share of each DOF in each mode (rows sum to 100)
+    mass_matrix : (6, 6) the M the modes are normalised with (used for mass-weighted MAC)
+    """
+
+    omega_rad_s: np.ndarray
+    shapes: np.ndarray
+    paper_shapes: np.ndarray
+    energy_share_pct: np.ndarray
+    mass_matrix: np.ndarray
+
+    @property
+    def f_Hz(self) -> np.ndarray:
+        return self.omega_rad_s / (2 * np.pi)
+
+    @property
+    def dominant_dof(self) -> list[str]:
+        """Label of the DOF with the largest kinetic-energy share, per mode."""
+        return [DOF[i] for i in np.argmax(self.energy_share_pct, axis=1)]
+
+    def block_of(self, mode: int) -> str:
+        """``"xz_thy"`` or ``"y_thx_thz"``: the decoupled block a mode lives in."""
+        share = self.energy_share_pct[mode]
+        return "xz_thy" if share[list(BLOCK_XZTHY)].sum() >= 50.0 else "y_thx_thz"
+
+    def to_frame(self) -> pd.DataFrame:
+        """One row per mode: ``mode, omega_rad_s, f_Hz, dominant_dof``, shapes, shares."""
+        rows = {
+            "mode": np.arange(1, self.omega_rad_s.size + 1),
+            "omega_rad_s": self.omega_rad_s,
+            "f_Hz": self.f_Hz,
+            "dominant_dof": self.dominant_dof,
+        }
+        for i, d in enumerate(DOF):
+            rows[f"phi_{d}"] = self.shapes[i]
+        for i, d in enumerate(DOF):
+            rows[f"ke_share_{d}_pct"] = self.energy_share_pct[:, i]
+        return pd.DataFrame(rows)
+
+
+def modal_analysis(K, M) -> ModalResult:
+    """Natural frequencies and modes of ``M x'' + K x = 0``.
+
+    Parameters
+    ----------
+    K, M : (n, n) array_like
+        Symmetric stiffness (positive semi-definite) and mass (positive definite) matrices.
+
+    Returns
+    -------
+    ModalResult
+
+    Examples
+    --------
+    >>> r = modal_analysis([[2.0, -1.0], [-1.0, 2.0]], [[1.0, 0.0], [0.0, 1.0]])
+    >>> r.omega_rad_s.round(6).tolist(), r.energy_share_pct.sum(axis=1).round(9).tolist()
+    ([1.0, 1.732051], [100.0, 100.0])
+    """
+    K = np.asarray(K, dtype=float)
+    M = np.asarray(M, dtype=float)
+    lam, phi = scipy.linalg.eigh(0.5 * (K + K.T), 0.5 * (M + M.T))
+    lam = np.where(np.abs(lam) < 1e-12 * max(1.0, np.abs(lam).max()), 0.0, lam)
+    omega = np.sqrt(np.clip(lam, 0.0, None))
+    # deterministic sign: largest-magnitude entry of each shape positive
+    signs = np.sign(phi[np.argmax(np.abs(phi), axis=0), np.arange(phi.shape[1])])
+    phi = phi * np.where(signs == 0, 1.0, signs)
+    paper = phi / np.linalg.norm(phi, axis=0)
+    mphi = M @ phi
+    share = (phi * mphi).T / np.einsum("ij,ij->j", phi, mphi)[:, None] * 100.0
+    return ModalResult(omega, phi, paper, share, M)
+
+
+def mac(a, b, weight=None) -> np.ndarray:
+    """Modal Assurance Criterion matrix between the columns of ``a`` and of ``b``.
+
+    Parameters
+    ----------
+    a, b : (n, ka), (n, kb) array_like
+        Mode shapes as columns.
+    weight : (n, n) array_like, optional
+        Weighting matrix (the mass matrix for the mass-weighted MAC); identity if omitted.
+
+    Examples
+    --------
+    >>> mac(np.eye(2), np.array([[1.0, 1.0], [0.0, 1.0]])).round(3).tolist()
+    [[1.0, 0.5], [0.0, 0.5]]
+    """
+    a = np.asarray(a, dtype=float)
+    b = np.asarray(b, dtype=float)
+    w = np.eye(a.shape[0]) if weight is None else np.asarray(weight, dtype=float)
+    num = np.abs(a.T @ w @ b) ** 2
+    den = np.outer(np.einsum("ij,ij->j", a, w @ a), np.einsum("ij,ij->j", b, w @ b))
+    return num / den
+
+
+def _best_assignment(score: np.ndarray) -> tuple[int, ...]:
+    """Permutation ``perm`` maximising ``sum score[i, perm[i]]`` (brute force, n <= 6)."""
+    n = score.shape[0]
+    best, best_perm = -np.inf, None
+    for perm in itertools.permutations(range(score.shape[1]), n):
+        total = score[np.arange(n), perm].sum()
+        if total > best + 1e-12:
+            best, best_perm = total, perm
+    return tuple(best_perm)
+
+
+def paper_order_baseline(result: ModalResult, paper_rad_s) -> list[int]:
+    """Our mode index for each of the paper's f1..f6 at the baseline.
+
+    f1..f3 are matched among our x-z-theta_y modes, f4..f6 among our y-theta_x-theta_z modes,
+    each by the assignment of least total frequency distance.
+
+    Parameters
+    ----------
+    result : ModalResult
+    paper_rad_s : sequence of 6 floats
+        The paper's f1..f6 (rad/s).
+    """
+    paper = np.asarray(paper_rad_s, dtype=float)
+    order = [None] * 6
+    for labels, block in (((0, 1, 2), "xz_thy"), ((3, 4, 5), "y_thx_thz")):
+        ours = [j for j in range(result.omega_rad_s.size) if result.block_of(j) == block]
+        if len(ours) != 3:
+            raise ValueError(f"expected 3 modes in block {block}, found {len(ours)}")
+        score = -np.abs(paper[list(labels)][:, None] - result.omega_rad_s[ours][None, :])
+        perm = _best_assignment(score)
+        for lab, k in zip(labels, perm):
+            order[lab] = ours[k]
+    return order
+
+
+def track_modes(reference: ModalResult, other: ModalResult) -> tuple[list[int], np.ndarray]:
+    """For each reference mode, the mode of ``other`` with the same shape (mass-weighted MAC
+    assignment, weighted with the reference's mass matrix).
+
+    Returns
+    -------
+    order : list of int
+        ``order[i]`` is the index in ``other`` of reference mode ``i``.
+    mac_values : numpy.ndarray
+        MAC of each matched pair.
+    """
+    score = mac(reference.shapes, other.shapes, reference.mass_matrix)
+    perm = _best_assignment(score)
+    return list(perm), score[np.arange(score.shape[0]), perm]
+
+
+def paper_order(result: ModalResult, baseline: ModalResult, baseline_order) -> tuple[list[int], np.ndarray]:
+    """Map a (possibly modified) pump's modes onto the paper's f1..f6 via MAC to the baseline.
+
+    Parameters
+    ----------
+    result : ModalResult
+        Modes of the pump to label.
+    baseline : ModalResult
+        Modes of the baseline pump.
+    baseline_order : sequence of int
+        :func:`paper_order_baseline` of the baseline.
+
+    Returns
+    -------
+    order : list of int
+        Index in ``result`` of the paper's f1..f6.
+    mac_values : numpy.ndarray
+        MAC between each labelled mode and its baseline counterpart.
+    """
+    tracked, values = track_modes(baseline, result)
+    order = [tracked[j] for j in baseline_order]
+    return order, values[list(baseline_order)]

@@ -1,0 +1,189 @@
+"""Result containers, paper-comparison rows, and atomic writing of results folders.
+
+A study runner returns a :class:`StudyResult` (numbers only, no I/O); ``save(dir)`` writes it.
+The CLI writes into a temporary sibling folder and swaps it in only once complete
+(:func:`atomic_directory`), so an interrupted or failed run leaves the earlier result intact.
+
+CSV files: units live in column names, no comment lines, floats with 10 significant digits.
+
+Examples
+--------
+>>> from casadi_model.paper import published
+>>> row = comparison_row("f1 (rad/s)", published("table2.baseline.f1"), 148.4373)
+>>> row["status"], round(row["tolerance"], 7)
+('pass', 3.37e-05)
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+import pandas as pd
+
+from .paper import Published
+
+COMPARISON_COLUMNS = ["quantity", "paper", "ours", "rel_error", "tolerance", "status", "note"]
+FLOAT_FORMAT = "%.10g"
+
+
+def comparison_row(quantity: str, paper: Published | float, ours: float, *,
+                   tolerance: float | None = None, note: str = "", miss_note: str = "",
+                   absolute: bool = False) -> dict:
+    """One ``quantity, paper, ours, rel_error, tolerance, status, note`` row.
+
+    Parameters
+    ----------
+    quantity : str
+        What is compared (with its unit).
+    paper : Published or float
+        The printed value (its half-unit sets the default tolerance).
+    ours : float
+        Our computed value.
+    tolerance : float, optional
+        Relative tolerance; default half a unit of the paper's last printed digit, relative.
+    note : str
+        Always shown.
+    miss_note : str
+        Shown (instead of ``note`` when that is empty) when the row misses: why it misses.
+    absolute : bool
+        Compare absolute differences (used when the printed value is 0); ``rel_error`` and
+        ``tolerance`` are then absolute, which the note says.
+    """
+    value = paper.value if isinstance(paper, Published) else float(paper)
+    ours = float(ours)
+    if value == 0.0:
+        absolute = True
+    if absolute:
+        err = abs(ours - value)
+        tol = tolerance if tolerance is not None else (
+            paper.half_unit if isinstance(paper, Published) else 0.0)
+    else:
+        err = abs(ours - value) / abs(value)
+        tol = tolerance if tolerance is not None else (
+            paper.rel_half_unit if isinstance(paper, Published) else 0.0)
+    ok = err <= tol * (1 + 1e-9)
+    text = note
+    if absolute:
+        text = ("absolute error (paper value 0). " + text).strip()
+    if not ok and miss_note:
+        text = (text + " " + miss_note).strip()
+    return {"quantity": quantity, "paper": value, "ours": ours, "rel_error": err,
+            "tolerance": tol, "status": "pass" if ok else "miss", "note": text}
+
+
+def comparison_frame(rows: list[dict]) -> pd.DataFrame:
+    """Comparison rows as a frame with the standard columns."""
+    return pd.DataFrame(rows, columns=COMPARISON_COLUMNS)
+
+
+def to_jsonable(value):
+    """Convert numpy scalars/arrays (recursively) to JSON-ready Python objects."""
+    if isinstance(value, dict):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return to_jsonable(value.tolist())
+    if isinstance(value, (np.floating,)):
+        value = float(value)
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.bool_,)):
+        return bool(value)
+    if isinstance(value, float) and not math.isfinite(value):
+        return None if math.isnan(value) else ("inf" if value > 0 else "-inf")
+    return value
+
+
+def write_json(path: Path, data) -> None:
+    """Write JSON deterministically (indent 2, insertion order, trailing newline)."""
+    Path(path).write_text(json.dumps(to_jsonable(data), indent=2) + "\n", encoding="utf-8")
+
+
+def write_csv(path: Path, frame: pd.DataFrame) -> None:
+    """Write a CSV with 10 significant digits and ``\\n`` line ends, no index."""
+    frame.to_csv(path, index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
+
+
+@dataclass
+class StudyResult:
+    """What a study produced: a summary, tables, figures and text files (no I/O until saved).
+
+    Attributes
+    ----------
+    summary : dict
+        Written as ``summary.json``.
+    tables : dict of str to pandas.DataFrame
+        Each written as ``<name>.csv``.
+    figures : dict of str to callable
+        ``name -> function(path)`` that draws and saves the figure ``<name>.png``.
+    texts : dict of str to str
+        Each written verbatim as a file of that name (``notes.md``, ``ipopt.log``, ...).
+    exit_status : int
+        0 on success; 3 when a solve failed but the folder is still worth writing.
+    """
+
+    summary: dict
+    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+    figures: dict[str, Callable[[Path], None]] = field(default_factory=dict)
+    texts: dict[str, str] = field(default_factory=dict)
+    exit_status: int = 0
+
+    def to_frame(self, name: str | None = None) -> pd.DataFrame:
+        """The named table (the first one if no name is given)."""
+        if name is None:
+            name = next(iter(self.tables))
+        return self.tables[name]
+
+    def save(self, directory) -> None:
+        """Write every part into ``directory`` (which must exist)."""
+        directory = Path(directory)
+        write_json(directory / "summary.json", self.summary)
+        for name, frame in self.tables.items():
+            write_csv(directory / f"{name}.csv", frame)
+        for name, text in self.texts.items():
+            (directory / name).write_text(text, encoding="utf-8")
+        for name, draw in self.figures.items():
+            draw(directory / f"{name}.png")
+
+
+@contextlib.contextmanager
+def atomic_directory(target):
+    """Yield a fresh temporary folder beside ``target``; on success it replaces ``target``.
+
+    On any exception (or a kill) the temporary folder is removed or left as ``.tmp-*`` beside
+    it, and ``target`` keeps its earlier contents.
+    """
+    target = Path(target)
+    parent = target.parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{target.name}-", dir=parent))
+    except OSError as exc:
+        from .errors import StudyError
+
+        raise StudyError(target, "--out", "a writable output folder", None,
+                         message=f"cannot write the output folder: {exc.strerror or exc}") from None
+    try:
+        yield tmp
+        old = None
+        if target.exists():
+            old = parent / f".old-{target.name}-{os.getpid()}"
+            if old.exists():
+                shutil.rmtree(old)
+            os.replace(target, old)
+        os.replace(tmp, target)
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
+    except BaseException:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
