@@ -77,3 +77,9 @@ def plot_natural_frequencies(omega_rad_s, labels, paper_rad_s, path, title="") -
     ax.set_title(title)
     ax.legend(loc="upper left")
     save_figure(fig, path)
+
+
+# ---------------------------------------------------------------- responses (Figs. 5-12)
+
+
+# ---------------------------------------------------------------- optimisation (Figs. 13-14)

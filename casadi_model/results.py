@@ -6,6 +6,12 @@ The CLI writes into a temporary sibling folder and swaps it in only once complet
 
 CSV files: units live in column names, no comment lines, floats with 10 significant digits.
 
+Paper comparisons (``paper_comparison.csv``) have the columns
+``quantity, paper, ours, rel_error, tolerance, status, note``. By convention ``quantity``
+starts with the key of the published number in :data:`casadi_model.paper.PUBLISHED`
+followed by ``": "`` and a description with units, so the report can check that every
+published number has its row.
+
 Examples
 --------
 >>> from casadi_model.paper import published

@@ -47,8 +47,8 @@ def eq15_16_rows(modal: ModalResult, order) -> list[dict]:
         sign = np.sign(paper_thy) * np.sign(vec[4]) or 1.0
         for key, dof in ((f"eq15.x.f{n + 1}", 0), (f"eq16.thy.f{n + 1}", 4)):
             rows.append(comparison_row(
-                f"{'Eq. 15 x' if dof == 0 else 'Eq. 16 theta_y'} coefficient of y{n + 1} "
-                f"(unit 2-norm shape of f{n + 1})",
+                f"{key}: {'Eq. 15 x' if dof == 0 else 'Eq. 16 theta_y'} coefficient of "
+                f"y{n + 1} (unit 2-norm shape of f{n + 1})",
                 published(key), sign * vec[dof],
                 note="unit 2-norm eigenvector of inv(M)K, sign fixed to the paper's",
                 miss_note=EQ_MISS if n == 2 else "",
@@ -67,7 +67,7 @@ def k_rows(K: np.ndarray) -> list[dict]:
             if pub.value == 0.0 and not note:
                 note = "structural zero of Eq. 8 for this layout"
             rows.append(comparison_row(
-                f"{key} (SI)", pub, K[i, j], note=note,
+                f"{key}: stiffness entry (N/m, N/rad, N m/rad)", pub, K[i, j] + 0.0, note=note,
                 miss_note="the printed K is not exactly consistent with one layout: the "
                 "least-squares layout balances all entries and the 18 frequencies "
                 "(FINDINGS.md s.3-4)"))
@@ -81,7 +81,7 @@ def m_rows(M: np.ndarray) -> list[dict]:
         for j in range(i, 6):
             key = f"M[{DOF_LABELS[i]},{DOF_LABELS[j]}]"
             rows.append(comparison_row(
-                f"{key} (kg m^2)", PUBLISHED[key], M[i, j],
+                f"{key}: inertia entry (kg m^2)", PUBLISHED[key], M[i, j] + 0.0,
                 miss_note="printed 0.10618 is a typo for 0.010618: the printed value breaks "
                 "the triangle inequality of principal moments and gives y-block frequencies "
                 "that match nothing in Table 2 (FINDINGS.md s.2, printed_ixx_check.csv)"
@@ -94,7 +94,8 @@ def frequency_rows(modal: ModalResult, order) -> list[dict]:
     rows = []
     for n, j in enumerate(order):
         rows.append(comparison_row(
-            f"baseline f{n + 1} (rad/s), our mode {j + 1} ({modal.dominant_dof[j]})",
+            f"table2.baseline.f{n + 1}: baseline f{n + 1} (rad/s), our mode {j + 1} "
+            f"({modal.dominant_dof[j]})",
             published(f"table2.baseline.f{n + 1}"), modal.omega_rad_s[j],
             note="matched within its block by nearest frequency"))
     return rows
