@@ -98,3 +98,56 @@ def energies(pump, harmonics=None) -> dict[str, float]:
     f = energy_function(model.n_springs, model.harmonics)
     values = f(parameter_vector(pump))
     return {name: float(np.asarray(v).item()) for name, v in zip(ENERGY_OUTPUTS, values)}
+
+
+# ------------------------------------------------------------- damped (complex) amplitudes
+
+
+def complex_energy_exprs(model: PumpModel, C, X_re, X_im, X1_re):
+    """The :data:`ENERGY_OUTPUTS` for complex amplitudes ``X = X_re + i X_im`` (SX).
+
+    Used with modal damping (``C`` the 6x6 damping matrix); with ``C = 0`` and ``X_im = 0``
+    every output equals :func:`energy_function`'s. All amplitudes are zero-peak, ``X_h`` the
+    complex amplitude of harmonic ``h`` (``x(t) = Re(X_h exp(i h Omega t))``).
+
+    * ``paper``: ``x = x_s + Re X_1``, the displacement at top dead centre (t = 0) of the
+      first harmonic, which is ``x_s + X_1`` when undamped; then as :func:`paper_energy_expr`.
+    * ``cycle_mean``: ``KE = sum_h (h Omega)^2/4 (X_re^T M X_re + X_im^T M X_im)``,
+      ``PE = sum_h 1/4 (X_re^T K X_re + X_im^T K X_im)``.
+    * transmitted: per harmonic ``T_h = (K + i h Omega C) X_h`` (springs and dampers), force and
+      moment amplitudes ``sqrt(|Re T|^2 + |Im T|^2)`` of the force and moment parts, summed
+      over harmonics.
+
+    Parameters
+    ----------
+    model : PumpModel
+    C : casadi.SX
+        6x6 damping matrix (N s/m ...), a symbol or an expression.
+    X_re, X_im : casadi.SX
+        6 x H real and imaginary parts of the amplitudes of ``model.harmonics``.
+    X1_re : casadi.SX
+        Real part of the first-harmonic amplitude (6).
+
+    Returns
+    -------
+    list of casadi.SX
+        In the order of :data:`ENERGY_OUTPUTS`.
+    """
+    w = model.speed
+    M, K = model.M, model.K
+    x = model.x_static + X1_re
+    pk = w**2 / 2 * ca.dot(x, M @ x)
+    pp = 0.5 * ca.dot(x, K @ x)
+    ck = 0
+    cp = 0
+    force = 0
+    moment = 0
+    for j, h in enumerate(model.harmonics):
+        xr, xi = X_re[:, j], X_im[:, j]
+        ck += (h * w) ** 2 / 4 * (ca.dot(xr, M @ xr) + ca.dot(xi, M @ xi))
+        cp += 0.25 * (ca.dot(xr, K @ xr) + ca.dot(xi, K @ xi))
+        t_re = K @ xr - h * w * (C @ xi)
+        t_im = K @ xi + h * w * (C @ xr)
+        force += ca.norm_2(ca.vertcat(t_re[0:3], t_im[0:3]))
+        moment += ca.norm_2(ca.vertcat(t_re[3:6], t_im[3:6]))
+    return [pk, pp, pk + pp, ck, cp, ck + cp, force, moment]
