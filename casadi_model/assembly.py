@@ -106,7 +106,7 @@ def mass_matrix_expr(mass):
 def mass_matrix_numeric(mass: MassProperties) -> np.ndarray:
     """Eq. 7 as a numpy array (evaluated from :func:`mass_matrix_expr`).
 
-    >>> mass_matrix_numeric(MassProperties(6.159, 0.010618, 0.025819, 0.02388, 0, 0.005343, 0))[3, 5]
+    >>> float(mass_matrix_numeric(MassProperties(6.159, 0.010618, 0.025819, 0.02388, 0, 0.005343, 0))[3, 5])
     -0.005343
     """
     return np.asarray(ca.evalf(mass_matrix_expr(ca.DM(mass.as_tuple()))))

@@ -434,7 +434,8 @@ def _mass_properties(raw: dict, file, key: str) -> MassProperties:
     principal = np.sort(eig)
     if principal[0] + principal[1] < principal[2] * (1 - 1e-9):
         raise StudyError(file, where, "principal moments obeying the triangle inequality", None,
-                         message="expected a physical inertia tensor (principal moments obeying "
+                         message="expected a physical inertia tensor (principal moments obeying the "
+                         "triangle inequality "
                          "I1 + I2 >= I3), got principal moments "
                          f"{', '.join(f'{v:.6g}' for v in principal)} kg m^2")
     return props

@@ -178,7 +178,7 @@ def _plot_crank(frame: pd.DataFrame, crank, path) -> None:
     ax.set_xlim(3.5, 7.0)
     ax.set_xlabel("crank radius R (mm)")
     ax.set_title("Crank radius consistent with each published energy")
-    ax.legend(loc="lower right")
+    ax.legend(loc="upper left")
     save_figure(fig, path)
 
 
