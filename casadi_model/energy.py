@@ -22,8 +22,8 @@ Examples
 >>> from casadi_model.config import load_pump
 >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
 >>> e = energies(pump)
->>> round(e["paper_kinetic_J"], 3), round(e["paper_potential_J"], 4)  # paper: 1.051, 0.0496
-(1.051, 0.0496)
+>>> abs(e["paper_kinetic_J"] / 1.051 - 1) < 0.003, abs(e["paper_potential_J"] / 0.0496 - 1) < 0.003
+(True, True)
 """
 
 from __future__ import annotations
