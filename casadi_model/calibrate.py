@@ -216,7 +216,9 @@ def fit_layout(pump: Pump, corners, centre, starts: dict[str, dict]) -> LayoutFi
     pump : Pump
         Masses and rigidities are read from it; positions and Ixx are ignored.
     corners : sequence of 4 int
-        Indices of springs 1-4; ``centre`` the index of the shockloop.
+        Indices of springs 1-4.
+    centre : int
+        Index of the shockloop.
     starts : dict
         Name -> ``{a, h, c, p, q, Ixx}`` starting values (m, kg m^2).
     """

@@ -33,10 +33,16 @@ def _parser() -> argparse.ArgumentParser:
     schema = sub.add_parser("schema", help="print the JSON Schema of study (or pump) files")
     schema.add_argument("--pump", action="store_true", help="the pump-file schema instead")
     schema.add_argument("--out", type=Path, default=None, help="write to a file")
+    report = sub.add_parser("report", help="build results/report.md and results/metadata.json")
+    report.add_argument("--results", type=Path, default=Path("results"),
+                        help="results folder to read and write (default results/)")
+    report.add_argument("--studies", type=Path, default=None,
+                        help="study files folder (default <results>/../studies)")
     return ap
 
 
 def cmd_run(study_path: Path, out: Path | None) -> int:
+    """Run one study into ``out`` (default ``results/<stem>``) atomically; its exit status."""
     from .config import load_study
     from .results import atomic_directory
     from .studies import run_study
@@ -56,6 +62,7 @@ def cmd_run(study_path: Path, out: Path | None) -> int:
 
 
 def cmd_check(paths) -> int:
+    """Validate study files (and the pumps they name) without running them."""
     from .config import load_study
 
     for path in paths:
@@ -65,6 +72,7 @@ def cmd_check(paths) -> int:
 
 
 def cmd_schema(pump: bool, out: Path | None) -> int:
+    """Print (or write) the JSON Schema of study files, or of pump files."""
     from .schema import pump_file_schema, study_file_schema
 
     text = json.dumps(pump_file_schema() if pump else study_file_schema(), indent=2) + "\n"
@@ -83,6 +91,12 @@ def main(argv=None) -> int:
             return cmd_run(args.study, args.out)
         if args.command == "check":
             return cmd_check(args.studies)
+        if args.command == "report":
+            from .report import write_report
+
+            for path in write_report(args.results, args.studies):
+                print(f"wrote {path}")
+            return 0
         return cmd_schema(args.pump, args.out)
     except CasadiModelError as exc:
         print(f"casadi-model: {exc}", file=sys.stderr)
