@@ -54,6 +54,10 @@ def _p(text, where, description=""):
     return Published(text, where, description)
 
 
+# Table 1 inputs, as printed (converted to SI where the table uses mm and N/mm^2).
+TABLE1_SPRING = {"wire_diameter": 1.2e-3, "mean_radius": 7.0e-3, "E": 206842e6, "G": 79290e6}
+TABLE1_RECIPROCATING_PARTS = {"piston": 0.089, "wrist_pin": 0.005, "connecting_rod": 0.013779}
+
 # The printed K (upper triangle, row-major, DOF x, y, z, theta_x, theta_y, theta_z).
 K_PRINTED = (
     ("97690", "0", "0", "0", "-3274.7", "0"),
@@ -86,7 +90,7 @@ PUBLISHED.update({
     "table1.reciprocating_mass": _p("0.10779", "Table 1", "m_r (kg); its parts sum to 0.107779"),
     "table1.wire_second_moment_mm4": _p("0.101788", "Table 1", "I of the wire (mm^4)"),
     "rigidity.kxx": _p("19538", "Table 2 text", "per-spring shear rigidity (N/m)"),
-    "rigidity.kyy": _p("19538", "Table 2 text", "printed 19358 in the text: a typo"),
+    "rigidity.kyy": _p("19358", "Table 2 text", "per-spring shear rigidity (N/m), as printed"),
     "rigidity.kzz": _p("7490", "Table 2 text", "per-spring compressive rigidity (N/m)"),
     "rigidity.ktheta": _p("1.1551", "Table 2 text", "flexural rigidity (N m/rad), given data"),
 })

@@ -26,8 +26,10 @@ def eq8_as_printed(kxx, kyy, kzz, ktx, kty, ktz, rx, ry, rz):
 
 def test_table1_geometry_gives_the_papers_rounded_rigidities():
     kxx, kyy, kzz, *_ = helical_spring_rigidities(**TABLE1)
-    for ours, key in ((kxx, "rigidity.kxx"), (kyy, "rigidity.kyy"), (kzz, "rigidity.kzz")):
+    for ours, key in ((kxx, "rigidity.kxx"), (kzz, "rigidity.kzz")):
         assert abs(ours - PUBLISHED[key].value) <= PUBLISHED[key].half_unit
+    # the text prints Kyy = 19358, a transposition of 19538 (Kxx = Kyy for a helical spring)
+    assert kyy == kxx and PUBLISHED["rigidity.kyy"].text == "19358"
 
 
 def test_wire_second_moment_matches_table1():
@@ -67,3 +69,16 @@ def test_spring_block_matches_eq8_as_printed(seed):
 def test_spring_at_the_centre_of_mass_adds_only_its_diagonal():
     k = np.asarray(ca.evalf(spring_stiffness_block([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.0, 0.0, 0.0])))
     np.testing.assert_array_equal(k, np.diag([1.0, 2.0, 3.0, 4.0, 5.0, 6.0]))
+
+
+def test_table1_study_compares_every_table1_number():
+    from casadi_model.config import load_study
+    from casadi_model.studies import run_study
+    from tests.conftest import study_path
+
+    comp = run_study(load_study(study_path("table1"))).tables["paper_comparison"]
+    status = dict(zip(comp.quantity.str.split(":").str[0], comp.status))
+    assert status == {"rigidity.kxx": "pass", "rigidity.kyy": "miss", "rigidity.kzz": "pass",
+                      "rigidity.ktheta": "miss", "table1.wire_second_moment_mm4": "pass",
+                      "table1.reciprocating_mass": "miss"}
+    assert comp.note[comp.status == "miss"].str.len().min() > 40  # every miss explained

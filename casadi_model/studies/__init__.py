@@ -26,6 +26,7 @@ KINDS = {
     "sweep": "casadi_model.studies.sweep",
     "parametric": "casadi_model.studies.parametric",
     "optimise": "casadi_model.studies.optimise",
+    "springs": "casadi_model.studies.springs",
 }
 
 

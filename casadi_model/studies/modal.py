@@ -50,7 +50,7 @@ def eq15_16_rows(modal: ModalResult, order) -> list[dict]:
                 f"{key}: {'Eq. 15 x' if dof == 0 else 'Eq. 16 theta_y'} coefficient of "
                 f"y{n + 1} (unit 2-norm shape of f{n + 1})",
                 published(key), sign * vec[dof],
-                note="unit 2-norm eigenvector of inv(M)K, sign fixed to the paper's",
+                note="unit 2-norm eigenvector of inv(M)K, sign fixed to the paper's.",
                 miss_note=EQ_MISS if n == 2 else "",
             ))
     return rows
@@ -75,13 +75,15 @@ def k_rows(K: np.ndarray) -> list[dict]:
 
 
 def m_rows(M: np.ndarray) -> list[dict]:
-    """Comparison rows of the printed M (the Ixx typo shows as a miss)."""
+    """Comparison rows of every upper-triangle entry of the printed M (the Ixx typo shows as a
+    miss)."""
     rows = []
-    for i in range(3, 6):
+    for i in range(6):
         for j in range(i, 6):
             key = f"M[{DOF_LABELS[i]},{DOF_LABELS[j]}]"
             rows.append(comparison_row(
-                f"{key}: inertia entry (kg m^2)", PUBLISHED[key], M[i, j] + 0.0,
+                f"{key}: mass-inertia entry ({'kg' if j < 3 else 'kg m^2'})", PUBLISHED[key],
+                M[i, j] + 0.0,
                 miss_note="printed 0.10618 is a typo for 0.010618: the printed value breaks "
                 "the triangle inequality of principal moments and gives y-block frequencies "
                 "that match nothing in Table 2 (FINDINGS.md s.2, printed_ixx_check.csv)"

@@ -1,0 +1,114 @@
+"""``kind: springs`` -- spring rigidities from helical geometry (Table 1), and the pump's own.
+
+For a designer: the six rigidities a helical spring of the given geometry contributes, beside
+the rigidities the pump file uses for each spring. With ``reproduces`` set, the derived values
+are compared with the paper's (Table 1 and the Table 2 text), and the reciprocating mass with
+the sum of its printed parts.
+
+Study keys
+----------
+helical : mapping
+    ``{wire_diameter, mean_radius, active_coils, E, G, ktx, kty, ktz}`` (m, Pa, N m/rad).
+reciprocating_parts : mapping of str to float, optional
+    Masses (kg) of the parts that reciprocate (piston, wrist pin, rod share), summed and
+    compared with the pump's ``excitation.reciprocating_mass``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+from ..config import HELICAL_SCHEMA, Study, _num
+from ..paper import PUBLISHED
+from ..results import StudyResult, comparison_frame, comparison_row
+from ..springs import helical_spring_rigidities, wire_second_moment
+
+SETTINGS = {
+    "helical": HELICAL_SCHEMA,
+    "reciprocating_parts": {"type": "object", "x-expected": "a mapping of part name to mass (kg)",
+                            "additionalProperties": _num("a mass >= 0 in kg", minimum=0)},
+}
+REQUIRED = ["helical"]
+
+
+def geometry_table(helical: dict) -> pd.DataFrame:
+    """One row per rigidity derived from the geometry, with its formula.
+
+    Parameters
+    ----------
+    helical : dict
+        Geometry in SI units (see the module docstring).
+
+    Examples
+    --------
+    >>> t = geometry_table({"wire_diameter": 1.2e-3, "mean_radius": 7e-3, "active_coils": 1,
+    ...                     "E": 2.06842e11, "G": 7.929e10, "ktx": 1.1551, "kty": 1.1551, "ktz": 0})
+    >>> t.set_index("rigidity").loc["kzz", "value"].round(1)
+    np.float64(7489.8)
+    """
+    values = helical_spring_rigidities(**helical)
+    formulas = ["E d^4 / (64 r^3 n)", "E d^4 / (64 r^3 n)", "G d^4 / (64 r^3 n)",
+                "given", "given", "given"]
+    units = ["N/m"] * 3 + ["N m/rad"] * 3
+    return pd.DataFrame({"rigidity": ["kxx", "kyy", "kzz", "ktx", "kty", "ktz"],
+                         "value": values, "unit": units, "formula": formulas})
+
+
+def _comparison(helical: dict, parts: dict | None, pump) -> list[dict]:
+    kxx, kyy, kzz, *_ = helical_spring_rigidities(**helical)
+    d, r, G = helical["wire_diameter"], helical["mean_radius"], helical["G"]
+    rows = [
+        comparison_row("rigidity.kxx: shear rigidity E d^4/(64 r^3 n) from Table 1 (N/m)",
+                       PUBLISHED["rigidity.kxx"], kxx, note="equivalent-rod rigidity, n = 1"),
+        comparison_row("rigidity.kyy: shear rigidity E d^4/(64 r^3 n) from Table 1 (N/m)",
+                       PUBLISHED["rigidity.kyy"], kyy,
+                       miss_note="the text prints 19358, a transposition of 19538: Kxx = Kyy "
+                       "for a helical spring, the Table 2 baseline and the printed K use 19538 "
+                       "(FINDINGS.md s.1)"),
+        comparison_row("rigidity.kzz: compressive rigidity G d^4/(64 r^3 n) from Table 1 (N/m)",
+                       PUBLISHED["rigidity.kzz"], kzz, note="n = 1"),
+        comparison_row("rigidity.ktheta: flexural rigidity, nearest closed form G I / r (N m/rad)",
+                       PUBLISHED["rigidity.ktheta"], G * wire_second_moment(d) / r,
+                       miss_note="no closed form from Table 1 gives 1.1551 exactly; G I / r is "
+                       "the nearest (-0.19 %). The pump files use 1.1551 as given data "
+                       "(FINDINGS.md s.1)"),
+        comparison_row("table1.wire_second_moment_mm4: pi d^4 / 64 (mm^4)",
+                       PUBLISHED["table1.wire_second_moment_mm4"], wire_second_moment(d) * 1e12),
+    ]
+    if parts:
+        total = math.fsum(parts.values())
+        rows.append(comparison_row(
+            "table1.reciprocating_mass: sum of the printed reciprocating parts (kg)",
+            PUBLISHED["table1.reciprocating_mass"], total,
+            note=f"the pump uses the printed {pump.excitation.reciprocating_mass:g} kg.",
+            miss_note="Table 1 prints 0.10779 but its parts sum to 0.107779: a dropped digit; "
+            "the 1e-4 relative difference scales every shaking force alike and is absorbed by "
+            "the calibrated crank radius"))
+    return rows
+
+
+def run(study: Study) -> StudyResult:
+    """Rigidities from the study's geometry, the pump's per-spring rigidities, comparisons."""
+    helical = {k: float(v) for k, v in study.settings["helical"].items()}
+    parts = study.settings.get("reciprocating_parts")
+    derived = geometry_table(helical)
+    pump_rig = pd.DataFrame([{"spring": s.name, "group": s.group or "",
+                              **{k: getattr(s.rigidity, k) for k in derived.rigidity},
+                              "source": "helical geometry" if s.helical else "given"}
+                             for s in study.pump.springs])
+    summary = {"study": study.name, "kind": study.kind, "title": study.title,
+               "reproduces": study.reproduces,
+               "derived_rigidity": dict(zip(derived.rigidity, derived.value)),
+               "wire_second_moment_m4": wire_second_moment(helical["wire_diameter"])}
+    tables = {"derived_rigidities": derived, "pump_rigidities": pump_rig}
+    if parts:
+        summary["reciprocating_parts_sum_kg"] = math.fsum(float(v) for v in parts.values())
+    if study.reproduces:
+        comp = comparison_frame(_comparison(helical, parts, study.pump))
+        tables["paper_comparison"] = comp
+        summary["paper_comparison"] = {"rows": len(comp),
+                                       "pass": int((comp.status == "pass").sum()),
+                                       "miss": int((comp.status == "miss").sum())}
+    return StudyResult(summary=summary, tables=tables)
