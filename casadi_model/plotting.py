@@ -64,6 +64,8 @@ def plot_natural_frequencies(omega_rad_s, labels, paper_rad_s, path, title="") -
         Published values in the same order (None: not marked).
     path : path-like
         Output PNG.
+    title : str
+        Axes title.
     """
     fig, ax = new_figure()
     pos = np.arange(len(omega_rad_s))
@@ -81,5 +83,239 @@ def plot_natural_frequencies(omega_rad_s, labels, paper_rad_s, path, title="") -
 
 # ---------------------------------------------------------------- responses (Figs. 5-12)
 
+LINESTYLES = ("-", "--", ":", "-.")
+
+
+def plot_time_history(t_s, values, labels, ylabel, path, title="", references=()) -> None:
+    """Time history of three DOF (solid, dashed, dotted, as in the paper's Figs. 5-6).
+
+    Parameters
+    ----------
+    t_s : (n,) array_like
+        Times (s).
+    values : (n, 3) array_like
+        The three DOF, in the unit of ``ylabel``.
+    labels : sequence of 3 str
+        Legend labels.
+    ylabel : str
+        Axis label with unit.
+    path : path-like
+        Output PNG.
+    title : str
+    references : sequence of (value, label)
+        Horizontal reference lines (e.g. twice the static sag).
+    """
+    fig, ax = new_figure()
+    values = np.asarray(values)
+    for k, label in enumerate(labels):
+        ax.plot(t_s, values[:, k], LINESTYLES[k], lw=0.9, label=label)
+    for value, label in references:
+        ax.axhline(value, color="grey", lw=0.7, ls="-.", label=label)
+    ax.set_xlabel("time t (s)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(loc="best")
+    save_figure(fig, path)
+
+
+def plot_sweep(curves, ylabel, path, title="", natural=(), paper_points=(), running_speed=None,
+               note="") -> None:
+    """Response against speed on a log amplitude axis, natural frequencies marked.
+
+    Parameters
+    ----------
+    curves : sequence of (omega_rad_s, values, label, linestyle)
+        Non-finite and non-positive values are left out (``inf`` marks undamped resonances).
+    ylabel : str
+        Axis label with unit.
+    path : path-like
+        Output PNG.
+    title : str
+    natural : sequence of (omega_rad_s, label, driven[, color])
+        Vertical lines at natural frequencies (dotted when the force does not drive the mode;
+        an empty label draws the line only).
+    paper_points : sequence of (omega_rad_s, value, label)
+        Published values, marked with :data:`PAPER_STYLE`.
+    running_speed : float, optional
+        Marked with a vertical dash-dot line (rad/s).
+    note : str
+        Small text in the lower right corner (e.g. "undamped: peaks unbounded").
+    """
+    fig, ax = new_figure()
+    for k, (omega, values, label, style) in enumerate(curves):
+        omega = np.asarray(omega)
+        values = np.asarray(values, dtype=float)
+        ok = np.isfinite(values) & (values > 0)
+        ax.plot(omega[ok], values[ok], style, lw=0.9, label=label, color=f"C{k}")
+    for omega, label, driven, *color in natural:
+        ax.axvline(omega, color=color[0] if color else "grey", lw=0.6,
+                   ls="-" if driven else ":", alpha=0.8)
+        if label:
+            ax.annotate(label, (omega, 1.0), xycoords=("data", "axes fraction"), rotation=90,
+                        ha="right", va="top", fontsize=6, color="dimgrey")
+    for omega, value, label in paper_points:
+        ax.plot([omega], [value], label=label, **PAPER_STYLE)
+    if running_speed is not None:
+        ax.axvline(running_speed, color="black", lw=0.8, ls="-.",
+                   label=f"running speed {running_speed:g} rad/s")
+    ax.set_yscale("log")
+    ax.set_xlabel("crank speed $\\Omega$ (rad/s)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    if note:
+        ax.text(0.99, 0.01, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=6,
+                color="dimgrey")
+    ax.legend(loc="upper right", fontsize=7)
+    save_figure(fig, path)
+
+
+def plot_energy_ranking(variants, measures, path, title="", paper=None) -> None:
+    """Grouped bars: each measure per variant as a ratio to the baseline variant (log axis).
+
+    Parameters
+    ----------
+    variants : sequence of str
+        Variant names (bar groups), one of them ``"baseline"`` (the reference; else the first).
+    measures : dict of str to sequence of float
+        Label -> value per variant (any unit: each is divided by its baseline value).
+    path : path-like
+        Output PNG.
+    title : str
+    paper : sequence of float or None, optional
+        The paper's total energy per variant (None entries skipped), marked as ratios over
+        the first measure's bars.
+    """
+    fig, ax = new_figure()
+    ref = list(variants).index("baseline") if "baseline" in variants else 0
+    pos = np.arange(len(variants))
+    width = 0.8 / max(len(measures), 1)
+    for k, (label, values) in enumerate(measures.items()):
+        values = np.asarray(values, dtype=float)
+        ratio = values / values[ref]
+        x = pos - 0.4 + width * (k + 0.5)
+        ax.bar(x, ratio, width, label=label, color=f"C{k}", alpha=0.85)
+        for xi, r in zip(x, ratio):
+            ax.annotate(f"{r:.3g}", (xi, r), ha="center", va="bottom", fontsize=6)
+    if paper is not None and paper[ref]:
+        first_bar = -0.4 + width * 0.5  # over the first measure (the paper convention)
+        pts = [(i + first_bar, v / paper[ref]) for i, v in enumerate(paper) if v is not None]
+        ax.plot([i for i, _ in pts], [r for _, r in pts], label="paper KE + PE (Table 2)",
+                **PAPER_STYLE)
+    ax.set_yscale("log")
+    ax.set_xticks(pos, variants)
+    ax.set_ylabel(f"ratio to {variants[ref]} (-)")
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize=7)
+    save_figure(fig, path)
+
 
 # ---------------------------------------------------------------- optimisation (Figs. 13-14)
+
+
+def plot_objective_curves(panels, ylabel, path, title="") -> None:
+    """Objective against one design variable per panel, optimum and paper values marked.
+
+    Parameters
+    ----------
+    panels : list of dict
+        Each with ``x``, ``y`` (arrays), ``xlabel``; optional ``optimum`` ``(x, y)``,
+        ``paper`` ``(x, y)`` (``y`` may be None: a vertical line at ``x``) and ``paper_label``,
+        ``feasible`` (bool array: infeasible points drawn grey), ``twin`` ``(y2, label)`` a
+        second curve on a right axis, ``limit`` ``(value, label)`` a horizontal line on it,
+        ``delta`` (True: also print ``y - optimum`` at both ends). The objective axis is
+        logarithmic when the curve spans more than a factor 50.
+    ylabel : str
+        Label (with unit) of the objective axis.
+    path : path-like
+        Output PNG.
+    title : str
+        Figure title.
+    """
+    fig, axes = new_figure(1, len(panels), squeeze=False,
+                           figsize=(7.0 if len(panels) == 1 else 10.0, 4.2))
+    for ax, pan in zip(axes[0], panels):
+        x, y = np.asarray(pan["x"], float), np.asarray(pan["y"], float)
+        feas = np.asarray(pan.get("feasible", np.ones(x.size, bool)), bool)
+        ax.plot(x, np.where(feas, y, np.nan), color="tab:blue", label="this model")
+        if not feas.all():
+            ax.plot(x, np.where(feas, np.nan, y), color="0.6", linestyle=":",
+                    label="infeasible (constraint violated)")
+        if pan.get("optimum") is not None:
+            ox, oy = pan["optimum"]
+            ax.plot([ox], [oy], "o", color="tab:red", label=f"IPOPT optimum ({ox:.6g}, {oy:.5g})")
+        if pan.get("paper") is not None:
+            px, py = pan["paper"]
+            lab = pan.get("paper_label", "paper")
+            if py is None:
+                ax.axvline(px, color="black", linestyle="--", linewidth=0.8, label=lab)
+            else:
+                ax.plot([px], [py], label=lab, **PAPER_STYLE)
+        if pan.get("delta") and pan.get("optimum") is not None:
+            oy = pan["optimum"][1]
+            for xe, ye, ha in ((x[0], y[0], "left"), (x[-1], y[-1], "right")):
+                ax.annotate(f"E - E* = {ye - oy:.2e}", (xe, ye), ha=ha, va="bottom", fontsize=7)
+        ax.set_xlabel(pan["xlabel"])
+        ax.set_ylabel(ylabel)
+        if np.all(y > 0) and y.max() / y.min() > 50:
+            ax.set_yscale("log")
+        if pan.get("twin") is not None:
+            y2, lab2 = pan["twin"]
+            ax2 = ax.twinx()
+            ax2.plot(x, y2, color="tab:green", linestyle="-.", label=lab2)
+            if pan.get("limit") is not None:
+                ax2.axhline(pan["limit"][0], color="tab:green", linestyle=":", linewidth=1,
+                            label=pan["limit"][1])
+            ax2.set_ylabel(lab2, color="tab:green")
+            ax2.legend(loc="center right")
+            ax2.grid(False)
+        ax.legend(loc="best")
+    fig.suptitle(title)
+    save_figure(fig, path)
+
+
+def plot_alternatives(labels, series, path, ylabel, title="") -> None:
+    """Grouped bars: for each objective (``labels``), one bar per design in ``series``.
+
+    Parameters
+    ----------
+    labels : sequence of str
+        One group per objective.
+    series : dict of str to sequence of float
+        Design name -> value per objective (normalised, e.g. by the baseline's).
+    path : path-like
+        Output PNG.
+    ylabel : str
+        Axis label (with unit or "relative to baseline").
+    title : str
+        Axes title.
+    """
+    fig, ax = new_figure(figsize=(9.0, 4.6))
+    pos = np.arange(len(labels))
+    width = 0.8 / max(1, len(series))
+    for k, (name, vals) in enumerate(series.items()):
+        bars = ax.bar(pos + (k - (len(series) - 1) / 2) * width, vals, width, label=name)
+        for b, v in zip(bars, vals):
+            ax.annotate(f"{v:.3g}", (b.get_x() + b.get_width() / 2, v), ha="center",
+                        va="bottom", fontsize=6)
+    ax.axhline(1.0, color="black", linewidth=0.6)
+    ax.set_xticks(pos, labels, rotation=15, ha="right", fontsize=7)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    save_figure(fig, path)
+
+
+def plot_sensitivity(names, elasticity, path, title="") -> None:
+    """Horizontal bars of the elasticity ``(theta / E*) dE*/dtheta`` per pump datum."""
+    fig, ax = new_figure(figsize=(7.0, 4.6))
+    pos = np.arange(len(names))
+    vals = np.asarray(elasticity, float)
+    ax.barh(pos, vals, color=np.where(vals >= 0, "tab:red", "tab:blue"))
+    for y, v in zip(pos, vals):
+        ax.annotate(f"{v:+.3f}", (v, y), va="center", ha="left" if v >= 0 else "right",
+                    fontsize=7)
+    ax.set_yticks(pos, names, fontsize=7)
+    ax.axvline(0.0, color="black", linewidth=0.6)
+    ax.set_xlabel("elasticity of the optimum (% change of E* per +1 % of the datum)")
+    ax.set_title(title)
+    save_figure(fig, path)

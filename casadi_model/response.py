@@ -1,0 +1,268 @@
+"""Steady-state response at one speed: static sag, harmonic amplitudes, time reconstruction,
+energies and the force transmitted to the housing.
+
+Equations (SI units; amplitudes are **zero-peak**):
+
+* static gravity sag ``x_s = K^-1 F_g``;
+* harmonic ``h`` of the piston force ``F_h cos(h Omega t)`` (crank at top dead centre at t = 0)
+  drives the amplitude ``X_h = (K - (h Omega)^2 M + i h Omega C)^-1 F_h``; undamped (``C = 0``)
+  ``X_h`` is real, the signed coefficient of ``cos(h Omega t)``; damped, it is complex and is
+  reported as magnitude ``|X_h|`` and phase ``arg X_h`` (``x = |X| cos(h Omega t + phase)``);
+* ``x(t) = x_s + sum_h Re(X_h exp(i h Omega t))``;
+* ``C`` is modal damping with one ratio ``zeta`` for every mode:
+  ``C = M Phi diag(2 zeta omega_j) Phi^T M`` (``Phi`` mass-normalised), default ``zeta = 0`` as in
+  the paper.
+
+All of it is one CasADi Function of ``(p, C)`` (:func:`response_function`), built from the
+:class:`~casadi_model.assembly.PumpModel` expressions; the complex solve is the real 12x12 system
+``[[A, -h Omega C], [h Omega C, A]] [X_re; X_im] = [F_h; 0]`` with ``A = K - (h Omega)^2 M``.
+
+Examples
+--------
+>>> from pathlib import Path
+>>> from casadi_model.config import load_pump
+>>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+>>> r = steady_state(pump)
+>>> round(float(r.static[2]) * 1e3, 4)  # z sag (mm)
+-1.6144
+>>> abs(r.energy["paper_kinetic_J"] / 1.051 - 1) < 0.003  # paper: 1.051 J
+True
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+
+from .assembly import DOF, DOF_UNITS, N_HEAD, model_for, parameter_vector, pump_model
+from .config import Pump
+from .energy import ENERGY_OUTPUTS, complex_energy_exprs
+from .errors import ModelError
+from .modal import ModalResult, modal_analysis
+from .springs import spring_stiffness_block
+
+RESONANCE_REL = 1e-9
+RESPONSE_OUTPUTS = ("x_static", "X_re", "X_im", "F_h", "T_re", "T_im", "S_re", "S_im",
+                    *ENERGY_OUTPUTS)
+DOF_COLUMNS = tuple(f"{d}_{u}" for d, u in zip(DOF, DOF_UNITS))
+
+
+def complex_amplitude_expr(K, M, C, w, F):
+    """``(X_re, X_im)`` of ``(K - w^2 M + i w C) X = F`` as SX (real 12x12 solve)."""
+    A = K - w**2 * M
+    big = ca.vertcat(ca.horzcat(A, -w * C), ca.horzcat(w * C, A))
+    sol = ca.solve(big, ca.vertcat(F, ca.SX.zeros(6, 1)))
+    return sol[0:6], sol[6:12]
+
+
+@functools.lru_cache(maxsize=64)
+def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,)) -> ca.Function:
+    """``(p, C) -> (x_static, X_re, X_im, F_h, T_re, T_im, <ENERGY_OUTPUTS>)``.
+
+    ``X_*`` and ``T_*`` (transmitted ``(K + i h Omega C) X_h``) are 6 x H, column j for
+    ``harmonics[j]``; ``S_*`` (3 n_springs x H) stack the force each spring transmits,
+    ``(K_i X_h)[0:3]`` with ``K_i`` the spring's Eq. 8 block (springs only, no damper share);
+    the energy outputs follow :func:`casadi_model.energy.complex_energy_exprs`.
+    """
+    model = pump_model(n_springs, tuple(harmonics))
+    C = ca.SX.sym("C", 6, 6)
+    w = model.speed
+    res, ims, t_res, t_ims = [], [], [], []
+    for j, h in enumerate(model.harmonics):
+        xr, xi = complex_amplitude_expr(model.K, model.M, C, h * w, model.F_h[:, j])
+        res.append(xr)
+        ims.append(xi)
+        t_res.append(model.K @ xr - h * w * (C @ xi))
+        t_ims.append(model.K @ xi + h * w * (C @ xr))
+    X_re, X_im = ca.horzcat(*res), ca.horzcat(*ims)
+    if 1 in model.harmonics:
+        x1_re = X_re[:, model.harmonics.index(1)]
+    else:
+        x1_re = complex_amplitude_expr(model.K, model.M, C, w, model.F_1)[0]
+    energy = complex_energy_exprs(model, C, X_re, X_im, x1_re)
+    blocks = [spring_stiffness_block(model.p[N_HEAD + 9 * i: N_HEAD + 9 * (i + 1)])[0:3, :]
+              for i in range(n_springs)]
+    S_re = ca.vertcat(*[b @ X_re for b in blocks])
+    S_im = ca.vertcat(*[b @ X_im for b in blocks])
+    outs = [model.x_static, X_re, X_im, model.F_h, ca.horzcat(*t_res), ca.horzcat(*t_ims),
+            S_re, S_im, *energy]
+    return ca.Function("response", [model.p, C], outs, ["p", "C"], list(RESPONSE_OUTPUTS))
+
+
+def modal_damping_matrix(modal: ModalResult, damping_ratio: float) -> np.ndarray:
+    """``C = M Phi diag(2 zeta omega_j) Phi^T M`` for one modal damping ratio ``zeta``.
+
+    Examples
+    --------
+    >>> m = modal_analysis(np.diag([4.0, 9.0]), np.eye(2))
+    >>> modal_damping_matrix(m, 0.1).round(6).tolist()  # 2 zeta omega on the diagonal
+    [[0.4, 0.0], [0.0, 0.6]]
+    """
+    M, phi = modal.mass_matrix, modal.shapes
+    return M @ phi @ np.diag(2.0 * damping_ratio * modal.omega_rad_s) @ phi.T @ M
+
+
+def modal_of(pump: Pump) -> ModalResult:
+    """Modes of a pump from M and K evaluated through the model's CasADi Functions."""
+    model = model_for(pump)
+    p = parameter_vector(pump)
+    return modal_analysis(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
+
+
+def resonances_at(modal: ModalResult, speed: float, harmonics, rel: float = RESONANCE_REL):
+    """``(mode, h)`` pairs with ``|h speed - omega_mode| <= rel * omega_mode`` (mode from 0).
+
+    Examples
+    --------
+    >>> m = modal_analysis(np.diag([4.0, 9.0]), np.eye(2))
+    >>> resonances_at(m, 1.5, (1, 2)), resonances_at(m, 1.6, (1, 2))
+    ([(1, 2)], [])
+    """
+    out = []
+    for h in harmonics:
+        for j, wn in enumerate(modal.omega_rad_s):
+            if wn > 0 and abs(h * speed - wn) <= rel * wn:
+                out.append((j, h))
+    return out
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """Steady-state response of one pump at one speed (SI units, zero-peak amplitudes).
+
+    Attributes
+    ----------
+    speed_rad_s : float
+    harmonics : tuple of int
+    damping_ratio : float
+    static : (6,) static sag ``K^-1 F_g`` (m, rad)
+    amplitude : (6, H) complex amplitudes, column j for ``harmonics[j]`` (real when undamped)
+    force : (6, H) harmonic force amplitudes (N, N m)
+    transmitted : (6, H) complex force/moment amplitudes transmitted to the housing (N, N m)
+    spring_forces : (n_springs, 3, H) complex force amplitude each spring transmits (N)
+    spring_names : tuple of str
+    energy : dict of the :data:`~casadi_model.energy.ENERGY_OUTPUTS` (J, N, N m)
+    """
+
+    speed_rad_s: float
+    harmonics: tuple[int, ...]
+    damping_ratio: float
+    static: np.ndarray
+    amplitude: np.ndarray
+    force: np.ndarray
+    transmitted: np.ndarray
+    spring_forces: np.ndarray
+    spring_names: tuple[str, ...] = ()
+    energy: dict = field(default_factory=dict)
+
+    @property
+    def magnitude(self) -> np.ndarray:
+        """``|X_h|`` (6, H)."""
+        return np.abs(self.amplitude)
+
+    @property
+    def transmitted_force_N(self) -> np.ndarray:
+        """Amplitude of the transmitted force per harmonic, ``sqrt(sum |T_i|^2)`` (H,)."""
+        return np.sqrt((np.abs(self.transmitted[0:3]) ** 2).sum(axis=0))
+
+    @property
+    def transmitted_moment_Nm(self) -> np.ndarray:
+        """Amplitude of the transmitted moment about the CoM per harmonic (H,)."""
+        return np.sqrt((np.abs(self.transmitted[3:6]) ** 2).sum(axis=0))
+
+    def spring_force_frame(self) -> pd.DataFrame:
+        """One row per spring and harmonic: ``spring, harmonic, fx_amp_N, fy_amp_N, fz_amp_N,
+        force_amp_N`` (zero-peak magnitudes; ``force_amp_N`` of the 3-vector)."""
+        rows = []
+        for i, name in enumerate(self.spring_names):
+            for j, h in enumerate(self.harmonics):
+                f = self.spring_forces[i, :, j]
+                rows.append({"spring": name, "harmonic": h, "fx_amp_N": abs(f[0]),
+                             "fy_amp_N": abs(f[1]), "fz_amp_N": abs(f[2]),
+                             "force_amp_N": float(np.sqrt((np.abs(f) ** 2).sum()))})
+        return pd.DataFrame(rows)
+
+    @property
+    def phase_rad(self) -> np.ndarray:
+        """``arg X_h`` (6, H), radians; 0 or pi when undamped."""
+        return np.angle(self.amplitude)
+
+    def displacement(self, t) -> np.ndarray:
+        """``x(t) = x_s + sum_h Re(X_h exp(i h Omega t))`` as an (n, 6) array.
+
+        Examples
+        --------
+        >>> r = SteadyState(2.0, (1,), 0.0, np.zeros(6), np.ones((6, 1)) + 0j,
+        ...                 np.zeros((6, 1)), np.zeros((6, 1)), np.zeros((0, 3, 1)))
+        >>> r.displacement([0.0, np.pi / 2])[:, 0].round(12).tolist()
+        [1.0, -1.0]
+        """
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        x = np.tile(self.static, (t.size, 1))
+        for j, h in enumerate(self.harmonics):
+            x += np.real(np.exp(1j * h * self.speed_rad_s * t)[:, None] * self.amplitude[:, j])
+        return x
+
+    def to_frame(self) -> pd.DataFrame:
+        """Rows ``harmonic`` 0 (static sag) and each harmonic's amplitude, DOF columns with
+        units (``x_m`` ... ``thz_rad``); damped, the amplitude rows hold magnitudes and
+        ``*_phase_rad`` columns the phases."""
+        rows = [{"harmonic": 0, **dict(zip(DOF_COLUMNS, self.static + 0.0))}]  # no -0
+        damped = self.damping_ratio > 0
+        for j, h in enumerate(self.harmonics):
+            amp = (self.magnitude[:, j] if damped else self.amplitude[:, j].real) + 0.0
+            row = {"harmonic": h, **dict(zip(DOF_COLUMNS, amp))}
+            if damped:
+                row.update({f"{d}_phase_rad": v for d, v in zip(DOF, self.phase_rad[:, j])})
+            rows.append(row)
+        frame = pd.DataFrame(rows)
+        return frame.fillna(0.0) if damped else frame
+
+
+def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 0.0,
+                 source: str = "<pump>") -> SteadyState:
+    """Steady-state response of ``pump`` at ``speed`` (its ``excitation.speed`` by default).
+
+    Parameters
+    ----------
+    pump : Pump
+    speed : float, optional
+        Crank speed Omega (rad/s).
+    damping_ratio : float
+        Modal damping ratio of every mode (0: undamped, as in the paper).
+    source : str
+        Named in error messages (the study file).
+
+    Raises
+    ------
+    ModelError
+        Undamped, when ``h * speed`` is within 1e-9 (relative) of a natural frequency.
+    """
+    if speed is not None:
+        pump = pump.with_excitation(speed=float(speed))
+    speed = pump.excitation.speed
+    harmonics = tuple(pump.excitation.harmonics)
+    modal = modal_of(pump)
+    if damping_ratio == 0.0:
+        hits = resonances_at(modal, speed, harmonics)
+        if hits:
+            j, h = hits[0]
+            raise ModelError(
+                f"{source}: speed: {speed:g} rad/s puts harmonic {h} within "
+                f"{RESONANCE_REL:g} (relative) of natural frequency mode {j + 1} "
+                f"({modal.omega_rad_s[j]:.6f} rad/s, {modal.dominant_dof[j]}-dominant): the "
+                "undamped response is unbounded; choose another speed or set damping_ratio > 0")
+    C = modal_damping_matrix(modal, damping_ratio)
+    f = response_function(len(pump.springs), harmonics)
+    out = dict(zip(RESPONSE_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
+    return SteadyState(
+        speed_rad_s=float(speed), harmonics=harmonics, damping_ratio=float(damping_ratio),
+        static=out["x_static"].ravel(), amplitude=out["X_re"] + 1j * out["X_im"],
+        force=out["F_h"], transmitted=out["T_re"] + 1j * out["T_im"],
+        spring_forces=(out["S_re"] + 1j * out["S_im"]).reshape(len(pump.springs), 3, -1),
+        spring_names=tuple(s.name for s in pump.springs),
+        energy={k: float(out[k].item()) for k in ENERGY_OUTPUTS})

@@ -1,0 +1,83 @@
+"""``kind: response`` -- the steady-state response of one pump at one speed.
+
+Study keys: ``speed`` (rad/s; default the pump's ``excitation.speed``) and ``damping_ratio``
+(modal, every mode; default 0 as in the paper). Undamped, a speed whose harmonic lies within
+1e-9 (relative) of a natural frequency is refused (exit 2, naming the mode).
+
+Outputs (SI units, amplitudes zero-peak):
+
+* ``summary.json``: ``speed_rad_s``, ``static_displacement`` (6), ``amplitude`` (one 6-vector
+  per harmonic, in the order of ``harmonics``: signed coefficients of ``cos(h Omega t)``
+  undamped, magnitudes damped, with ``phase_rad`` beside them), ``energy: {paper: {kinetic_J,
+  potential_J, total_J}, cycle_mean: {...}}`` and ``transmitted: {force_N, moment_Nm}``
+  (amplitudes per harmonic; plus ``per_spring_force_N``);
+* ``response.csv`` (:meth:`~casadi_model.response.SteadyState.to_frame`),
+  ``spring_forces.csv``; with ``reproduces``, ``paper_comparison.csv`` of the baseline KE and
+  PE (tolerance 0.3 %, FINDINGS.md s.5).
+"""
+
+from __future__ import annotations
+
+from ..config import Study, _num
+from ..paper import published
+from ..response import steady_state
+from ..results import StudyResult, comparison_frame, comparison_row
+
+DAMPING_SCHEMA = _num("a modal damping ratio 0 <= zeta < 1", minimum=0, exclusiveMaximum=1)
+SETTINGS = {
+    "speed": _num("a crank speed in rad/s, 0 <= speed <= 1e5", minimum=0, maximum=1e5),
+    "damping_ratio": DAMPING_SCHEMA,
+}
+REQUIRED: list = []
+ENERGY_TOLERANCE = 0.003
+PAPER_ENERGY_NOTE = ("paper convention x = K^-1 F_g + (K - Omega^2 M)^-1 F_1 (FINDINGS.md s.5); "
+                     "tolerance 0.3 % (printed digits read as truncated)")
+
+
+def energy_summary(energy: dict) -> dict:
+    """``{paper: {kinetic_J, potential_J, total_J}, cycle_mean: {...}}`` from energy outputs."""
+    return {conv: {f"{part}_J": energy[f"{conv}_{part}_J"]
+                   for part in ("kinetic", "potential", "total")}
+            for conv in ("paper", "cycle_mean")}
+
+
+def paper_energy_rows(energy: dict, condition: str = "baseline") -> list[dict]:
+    """Comparison rows of Table 2's KE and PE of one condition (paper convention)."""
+    return [
+        comparison_row(f"table2.{condition}.KE: kinetic energy, paper convention (J)",
+                       published(f"table2.{condition}.KE"), energy["paper_kinetic_J"],
+                       tolerance=ENERGY_TOLERANCE, note=PAPER_ENERGY_NOTE),
+        comparison_row(f"table2.{condition}.PE: elastic potential energy, paper convention (J)",
+                       published(f"table2.{condition}.PE"), energy["paper_potential_J"],
+                       tolerance=ENERGY_TOLERANCE, note=PAPER_ENERGY_NOTE),
+    ]
+
+
+def run(study: Study) -> StudyResult:
+    """Steady state of the study's pump at its speed."""
+    zeta = float(study.settings.get("damping_ratio", 0.0))
+    r = steady_state(study.pump, study.settings.get("speed"), zeta, source=study.source)
+    damped = zeta > 0
+    amplitude = (r.magnitude if damped else r.amplitude.real).T + 0.0
+    summary = {
+        "study": study.name, "kind": study.kind, "title": study.title,
+        "reproduces": study.reproduces,
+        "speed_rad_s": r.speed_rad_s, "damping_ratio": zeta, "harmonics": list(r.harmonics),
+        "static_displacement": r.static + 0.0, "amplitude": amplitude,
+    }
+    if damped:
+        summary["phase_rad"] = r.phase_rad.T
+    summary["energy"] = energy_summary(r.energy)
+    summary["transmitted"] = {
+        "force_N": r.transmitted_force_N, "moment_Nm": r.transmitted_moment_Nm,
+        "per_spring_force_N": {name: r.spring_force_frame().query("spring == @name")
+                               ["force_amp_N"].to_numpy() for name in r.spring_names},
+    }
+    tables = {"response": r.to_frame(), "spring_forces": r.spring_force_frame()}
+    if study.reproduces:
+        comp = comparison_frame(paper_energy_rows(r.energy))
+        tables["paper_comparison"] = comp
+        summary["paper_comparison"] = {"rows": len(comp),
+                                       "pass": int((comp.status == "pass").sum()),
+                                       "miss": int((comp.status == "miss").sum())}
+    return StudyResult(summary=summary, tables=tables)

@@ -1,0 +1,167 @@
+"""Time histories from rest: a CasADi integrator (CVODES) and the exact modal solution.
+
+The pump starts at rest at the origin (the unloaded position, x(0) = 0, x'(0) = 0) and at
+t = 0 gravity and the piston force of the pump's harmonics are switched on (crank at top dead
+centre at t = 0):
+
+``M x'' + K x = F_g + sum_h F_h cos(h Omega t)``   (undamped, as in the paper).
+
+* :func:`integrate` solves it with CasADi's CVODES integrator on the model's SX expressions
+  (state ``[x, x']``, the ODE ``x'' = M^-1 (F(t) - K x)``).
+* :func:`exact_response` is the closed-form modal superposition: with mass-normalised shapes
+  ``Phi`` and ``g = Phi^T F``, each modal coordinate is
+  ``q_j = g_g,j / w_j^2 (1 - cos w_j t)
+  + sum_h g_h,j (cos h Omega t - cos w_j t) / (w_j^2 - (h Omega)^2)``
+  (at exact resonance the limit ``g_h,j t sin(w_j t) / (2 w_j)``).
+
+So z oscillates between 0 and twice the static sag, and the free vibration started by the
+step never decays (no damping): the motion is steady state plus free vibration at the natural
+frequencies. Displacements in m, rotations in rad.
+
+Examples
+--------
+>>> from pathlib import Path
+>>> from casadi_model.config import load_pump
+>>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+>>> th = time_history(pump, t_end_s=0.05, samples=51)
+>>> th.max_error_relative()["translations"] < 1e-8
+True
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+
+from .assembly import DOF, model_for, parameter_vector
+from .config import Pump
+from .modal import ModalResult
+from .response import DOF_COLUMNS, modal_of
+
+TIME_COLUMNS = ("t_s", *DOF_COLUMNS)
+GROUPS = {"translations": (0, 1, 2), "rotations": (3, 4, 5)}
+
+
+def integrator_for(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e-15):
+    """A CasADi CVODES integrator of ``M x'' + K x = F(t)`` over ``t_grid`` (parameter ``p``)."""
+    model = model_for(pump)
+    x = ca.SX.sym("x", 6)
+    v = ca.SX.sym("v", 6)
+    t = ca.SX.sym("t")
+    force = model.F_g
+    for j, h in enumerate(model.harmonics):
+        force = force + model.F_h[:, j] * ca.cos(h * model.speed * t)
+    acc = ca.solve(model.M, force - model.K @ x)
+    dae = {"x": ca.vertcat(x, v), "p": model.p, "t": t, "ode": ca.vertcat(v, acc)}
+    grid = [float(s) for s in np.asarray(t_grid, dtype=float)]
+    opts = {"reltol": reltol, "abstol": abstol, "max_num_steps": 10_000_000}
+    return ca.integrator("pump_from_rest", "cvodes", dae, grid[0], grid[1:], opts)
+
+
+def integrate(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e-15) -> np.ndarray:
+    """Displacements (n, 6) at ``t_grid`` (starting at 0) from CVODES, pump at rest at t = 0."""
+    t_grid = np.asarray(t_grid, dtype=float)
+    f = integrator_for(pump, t_grid, reltol, abstol)
+    xf = np.asarray(f(x0=np.zeros(12), p=parameter_vector(pump))["xf"])
+    return np.vstack([np.zeros((1, 6)), xf[:6].T])
+
+
+def exact_response(pump: Pump, t) -> np.ndarray:
+    """The closed-form modal solution (n, 6) at times ``t`` (see module docstring)."""
+    t = np.asarray(t, dtype=float)
+    model = model_for(pump)
+    p = parameter_vector(pump)
+    modal = modal_of(pump)
+    phi, w = modal.shapes, modal.omega_rad_s
+    speed = pump.excitation.speed
+    g_g = phi.T @ model.evaluate("gravity_force", p).ravel()
+    F_h = model.evaluate("harmonic_force", p)
+    q = (g_g / w**2)[None, :] * (1 - np.cos(np.outer(t, w)))
+    for j, h in enumerate(model.harmonics):
+        g_h = phi.T @ F_h[:, j]
+        wh = h * speed
+        for k in range(w.size):
+            if g_h[k] == 0.0:
+                continue
+            if abs(w[k] - wh) <= 1e-9 * w[k]:
+                q[:, k] += g_h[k] * t * np.sin(w[k] * t) / (2 * w[k])
+            else:
+                q[:, k] += g_h[k] * (np.cos(wh * t) - np.cos(w[k] * t)) / (w[k] ** 2 - wh**2)
+    return q @ phi.T
+
+
+@dataclass(frozen=True)
+class TimeHistory:
+    """A time history from rest: integrator and exact solution at the same times.
+
+    Attributes
+    ----------
+    t_s : (n,) times (s)
+    x : (n, 6) CVODES solution (m, rad)
+    exact : (n, 6) exact modal solution (m, rad)
+    speed_rad_s : float
+    static : (6,) static sag ``K^-1 F_g``
+    modal : ModalResult of the pump
+    gravity_force : (6,) F_g (N)
+    """
+
+    t_s: np.ndarray
+    x: np.ndarray
+    exact: np.ndarray
+    speed_rad_s: float
+    static: np.ndarray
+    modal: ModalResult
+    gravity_force: np.ndarray
+
+    def to_frame(self) -> pd.DataFrame:
+        """Columns ``t_s, x_m, y_m, z_m, thx_rad, thy_rad, thz_rad`` (the integrator's)."""
+        return pd.DataFrame(np.column_stack([self.t_s, self.x]), columns=list(TIME_COLUMNS))
+
+    def max_error_relative(self) -> dict[str, float]:
+        """Max |integrator - exact| over the window, relative to each DOF group's peak."""
+        out = {}
+        for name, idx in GROUPS.items():
+            peak = np.abs(self.exact[:, idx]).max()
+            err = np.abs(self.x[:, idx] - self.exact[:, idx]).max()
+            out[name] = float(err / peak) if peak > 0 else float(err)
+        return out
+
+    def peak(self) -> dict[str, float]:
+        """Max |value| of each DOF over the window."""
+        return {d: float(np.abs(self.x[:, i]).max()) for i, d in enumerate(DOF)}
+
+    def dominant_frequency_rad_s(self, dof: int, pad: int = 16) -> float:
+        """Angular frequency of the largest spectral peak of one DOF (mean removed, Hann
+        window, zero-padded FFT), rad/s."""
+        y = self.x[:, dof] - self.x[:, dof].mean()
+        n = y.size
+        spec = np.abs(np.fft.rfft(y * np.hanning(n), pad * n))
+        freqs = np.fft.rfftfreq(pad * n, self.t_s[1] - self.t_s[0]) * 2 * np.pi
+        return float(freqs[int(np.argmax(spec))])
+
+
+def time_history(pump: Pump, t_end_s: float, samples: int, reltol: float = 1e-12,
+                 abstol: float = 1e-15) -> TimeHistory:
+    """Integrate from rest over ``[0, t_end_s]`` at ``samples`` equally spaced times and
+    evaluate the exact solution at the same times.
+
+    Parameters
+    ----------
+    pump : Pump
+    t_end_s : float
+        End of the window (s).
+    samples : int
+        Number of output times, including t = 0.
+    reltol, abstol : float
+        CVODES tolerances.
+    """
+    t = np.linspace(0.0, t_end_s, samples)
+    model = model_for(pump)
+    p = parameter_vector(pump)
+    return TimeHistory(t, integrate(pump, t, reltol, abstol), exact_response(pump, t),
+                       float(pump.excitation.speed),
+                       model.evaluate("static_displacement", p).ravel(), modal_of(pump),
+                       model.evaluate("gravity_force", p).ravel())
