@@ -1,0 +1,27 @@
+kind: optimise
+title: "Beyond the paper: optimisation of the position under physical objectives"
+description: >
+  Does the paper's recommendation (move the shockloop to rx5 ~ 4 mm) survive a physical objective? The reference solve is
+  the paper's own (paper energy convention at 361 rad/s); the same variables and bounds are
+  then optimised for the cycle-mean energy of the dynamic response and for the force
+  transmitted to the housing, at 361 rad/s and over the operating band 2800-3600 rpm
+  (293.2-377.0 rad/s, 21 speeds; worst case by an epigraph variable, and band mean). Each
+  alternative is verified by its own grid (41 per axis), 4 multistarts and scipy SLSQP.
+pump: pumps/opt_position.yaml
+objective: paper_total_J
+variables:
+  - {target: shockloop, parameter: rx, lower: -0.01, upper: 0.01}
+  - {target: shockloop, parameter: ry, lower: -0.01, upper: 0.01}
+verification: {grid_per_axis: 41, multistart: 4, scipy: true}
+curves:
+  - {variable: shockloop.rx, points: 201}
+compare:
+  - {name: "cycle-mean energy at 361 rad/s", objective: cycle_mean_total_J, speed: 361.0}
+  - {name: "transmitted force at 361 rad/s", objective: transmitted_force_N, speed: 361.0}
+  - {name: "cycle-mean energy, band worst", objective: cycle_mean_total_J, speeds: {start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 21}, measure: worst}
+  - {name: "cycle-mean energy, band mean", objective: cycle_mean_total_J, speeds: {start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 21}, measure: mean}
+  - {name: "transmitted force, band worst", objective: transmitted_force_N, speeds: {start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 21}, measure: worst}
+  - {name: "transmitted force, band mean", objective: transmitted_force_N, speeds: {start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 21}, measure: mean}
+paper_design:
+  - {variable: shockloop.rx, value: 0.00413}
+  - {variable: shockloop.ry, value: 0.0}

@@ -1,0 +1,247 @@
+"""Tests of the optimisation NLP, its proofs and the ``optimise`` study kind.
+
+Literature checks: the paper's two optimisations (paper.md, optimisation section; expected
+optima in FINDINGS.md s.6). The other tests check the machinery against independent
+evaluations (grid, energies(), eigen-analysis, finite-difference re-solves).
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from casadi_model.cli import main
+from casadi_model.config import load_pump, load_study, read_yaml
+from casadi_model.energy import energies
+from casadi_model.errors import StudyError
+from casadi_model.modal import modal_analysis
+from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
+from casadi_model.optimise import (Objective, ResonanceConstraint, SagConstraint, Variable,
+                                   build_problem, grid_check, kkt_residual, optimise)
+from casadi_model.studies import run_study
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDIES = ROOT / "studies"
+PUMPS = STUDIES / "pumps"
+BAND = {"start_rad_s": 293.2153, "stop_rad_s": 376.9911, "count": 41}
+
+
+@pytest.fixture(scope="module")
+def baseline():
+    return load_pump(PUMPS / "baseline.yaml")
+
+
+@pytest.fixture(scope="module")
+def stiffness_result():
+    return run_study(load_study(STUDIES / "opt_stiffness.yaml"))
+
+
+@pytest.fixture(scope="module")
+def position_result():
+    return run_study(load_study(STUDIES / "opt_position.yaml"))
+
+
+def write_study(tmp_path, body: str, name="s.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(f"kind: optimise\ntitle: t\npump: {PUMPS / 'baseline.yaml'}\n" + body,
+                    encoding="utf-8")
+    return path
+
+
+# ---------------------------------------------------------------------------- pump files
+
+
+def test_opt_position_pump_tracks_baseline():
+    """opt_position.yaml is baseline.yaml except kzz = 18700 on all five springs."""
+    base = read_yaml(PUMPS / "baseline.yaml")
+    opt = read_yaml(PUMPS / "opt_position.yaml")
+    assert [s["rigidity"]["kzz"] for s in opt["springs"]] == [18700] * 5
+    opt = copy.deepcopy(opt)
+    for s_opt, s_base in zip(opt["springs"], base["springs"]):
+        s_opt["rigidity"]["kzz"] = s_base["rigidity"]["kzz"]
+    opt["provenance"].pop("optimisation")
+    assert opt == base
+
+
+# ---------------------------------------------------------------------------- the paper
+
+
+def test_opt_stiffness_reproduces_paper(stiffness_result):
+    s = stiffness_result.summary
+    opt = s["optimum"]
+    assert opt["success"] and stiffness_result.exit_status == 0
+    assert opt["variables"]["suspension.kzz"] == pytest.approx(18700, rel=1e-8)
+    assert abs(opt["objective"] - 0.245) / 0.245 <= 0.005
+    assert {"variable": "suspension.kzz", "bound": "upper"} in [
+        {k: a[k] for k in ("variable", "bound")} for a in opt["active_bounds"]]
+    assert set(opt["no_effect"]) == {"suspension.kyy", "suspension.ktx"}
+    # reported at the pump's value, not wherever IPOPT would leave them
+    assert opt["variables"]["suspension.kyy"] == 19538 and opt["variables"]["suspension.ktx"] == 1.1551
+    assert opt["kkt_residual"] < 1e-8
+    v = s["verification"]
+    assert v["grid"]["ipopt_not_worse"] and v["scipy"]["agree"]
+    comp = stiffness_result.tables["paper_comparison"]
+    assert set(comp.status) == {"pass"}
+    assert comp.quantity.str.startswith("opt1.").all()
+
+
+def test_opt_position_reproduces_paper(position_result):
+    opt = position_result.summary["optimum"]
+    assert abs(opt["objective"] - 0.1934) / 0.1934 <= 0.001
+    assert 0.0040 < opt["variables"]["shockloop.rx"] < 0.0045
+    assert abs(opt["variables"]["shockloop.ry"]) < 1e-6
+    assert opt["kkt_residual"] < 1e-8
+    ry = position_result.tables["fig14_shockloop_ry"]
+    rise = ry["objective_J"].iloc[-1] - opt["objective"]
+    assert rise == pytest.approx(9e-4, rel=0.2)  # FINDINGS.md s.6: not "no dependence"
+    comp = position_result.tables["paper_comparison"]
+    assert list(comp.quantity.str.split(":").str[0]) == ["opt2.energy_J", "opt2.rx5_m"]
+
+
+def test_sensitivity_matches_resolves(position_result):
+    sens = position_result.summary["sensitivity"]
+    assert sens["fd_resolve_max_rel_diff"] < 1e-5
+    assert sens["lam_p_agreement_rel"] < 1e-6
+    assert sens["elasticity"]["mass.m"] > 1.0  # heavier pump: more sag, more "energy"
+
+
+# ---------------------------------------------------------------------------- proofs
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_random_pumps_ipopt_not_worse_than_grid(baseline, seed):
+    rng = np.random.default_rng(seed)
+    pump = baseline.with_rigidity("shockloop", {"kzz": float(rng.uniform(5000, 20000))})
+    pump = pump.with_excitation(speed=float(rng.uniform(250, 450)))
+    quantity = ["paper_total_J", "cycle_mean_total_J", "transmitted_force_N"][seed]
+    lo = float(rng.uniform(3000, 8000))
+    variables = [Variable("suspension", "kzz", lo, lo + float(rng.uniform(5000, 20000))),
+                 Variable("shockloop", "rx", -float(rng.uniform(0.005, 0.02)),
+                          float(rng.uniform(0.005, 0.02)))]
+    prob = build_problem(pump, variables, Objective(quantity))
+    try:
+        res = optimise(prob, grid_per_axis=0, starts=4, with_scipy=False)
+        assert res.success
+        grid = grid_check(prob, [0, 1], res.solution.z, 81)
+        assert res.solution.objective <= grid.best_objective + 1e-9 * abs(grid.best_objective)
+        best = min(s.objective for s in res.starts if s.success)
+        assert res.solution.objective <= best * (1 + 1e-8)
+    finally:
+        prob.close()
+
+
+def test_sqpmethod_agrees_with_ipopt(baseline):
+    variables = [Variable("suspension", p, lo, hi) for p, lo, hi in
+                 (("kxx", 10000, 50000), ("kzz", 3700, 18700), ("kty", 0.5, 5.0))]
+    out = {}
+    for method in ("ipopt", "sqpmethod"):
+        prob = build_problem(pump=baseline, variables=variables,
+                             objective=Objective("paper_total_J"), method=method)
+        try:
+            out[method] = prob.solve()
+        finally:
+            prob.close()
+    assert out["sqpmethod"].success
+    assert out["sqpmethod"].objective == pytest.approx(out["ipopt"].objective, rel=1e-9)
+    assert np.allclose(out["sqpmethod"].z, out["ipopt"].z, atol=1e-6)
+
+
+def test_kkt_residual_flags_a_non_optimum(baseline):
+    prob = build_problem(baseline, [Variable("shockloop", "rx", -0.01, 0.01)],
+                         Objective("paper_total_J"))
+    try:
+        sol = prob.solve()
+        assert kkt_residual(prob, sol.w)["stationarity"] < 1e-8
+        assert kkt_residual(prob, np.array([0.5]))["stationarity"] > 1e-3
+    finally:
+        prob.close()
+
+
+def test_band_objectives_match_independent_evaluation(baseline):
+    speeds = tuple(np.linspace(300.0, 370.0, 7))
+    z = np.array([0.3])
+    v = Variable("suspension", "kzz", 3700, 18700)
+    pump = baseline.with_rigidity("suspension", {"kzz": float(v.value(z[0]))})
+    direct = [energies(pump.with_excitation(speed=s))["transmitted_force_N"] for s in speeds]
+    for measure, expected in (("worst", max(direct)), ("mean", np.mean(direct))):
+        prob = build_problem(baseline, [v], Objective("transmitted_force_N", speeds, measure))
+        try:
+            assert prob.evaluate(z[:, None])[0] == pytest.approx(expected, rel=1e-12)
+        finally:
+            prob.close()
+
+
+def test_resonance_constraint_holds_by_eigenanalysis(baseline):
+    limit = 200.0
+    variables = [Variable("suspension", "kzz", 3700, 200000)]
+    prob = build_problem(baseline, variables, Objective("paper_total_J"),
+                         resonance=ResonanceConstraint(limit, "below"))
+    try:
+        res = optimise(prob, grid_per_axis=201, starts=0, with_scipy=True)
+        assert res.success
+        pump = baseline.with_rigidity("suspension", {"kzz": float(res.solution.values[0])})
+        omega = modal_analysis(stiffness_matrix_numeric(pump), mass_matrix_of(pump)).omega_rad_s
+        assert omega.max() < limit
+        assert omega.max() > limit * 0.999  # active: the objective wants to stiffen further
+        assert res.grid.gap(res.solution.objective) <= 1e-9
+        assert res.scipy.objective == pytest.approx(res.solution.objective, rel=1e-6)
+    finally:
+        prob.close()
+
+
+def test_sag_constraint_active(baseline):
+    prob = build_problem(baseline, [Variable("suspension", "kzz", 3700, 18700)],
+                         Objective("transmitted_force_N"), sag=SagConstraint(0.002))
+    try:
+        res = optimise(prob, grid_per_axis=0, starts=0, with_scipy=False)
+        pump = baseline.with_rigidity("suspension", {"kzz": float(res.solution.values[0])})
+        K = stiffness_matrix_numeric(pump)
+        F_g = np.array([0, 0, -baseline.mass.m * baseline.gravity, 0, 0, 0])
+        sag = -np.linalg.solve(K, F_g)[2]  # numpy solve, independent of the NLP
+        assert sag == pytest.approx(0.002, rel=1e-6)
+    finally:
+        prob.close()
+
+
+# ---------------------------------------------------------------------------- the study kind
+
+
+def test_failed_solve_exits_3_without_optimum(tmp_path):
+    path = write_study(tmp_path, "objective: paper_total_J\nsolver: {max_iter: 1}\n"
+                       "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
+                       "upper: 18700}\n")
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 3
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["success"] is False
+    assert summary["optimum"]["status"] == "Maximum_Iterations_Exceeded"
+    assert "variables" not in summary["optimum"] and "objective" not in summary["optimum"]
+    assert "iter" in (out / "ipopt.log").read_text()
+
+
+@pytest.mark.parametrize("body, key", [
+    ("variables:\n  - {target: suspension, parameter: kzz, lower: 5, upper: 1}\n",
+     "variables[0].lower"),
+    ("variables:\n  - {target: nowhere, parameter: kzz, lower: 1, upper: 5}\n",
+     "variables[0].target"),
+    ("variables:\n  - {target: suspension, parameter: kzz, lower: 1, upper: 5}\n"
+     "curves:\n  - {variable: shockloop.rx}\n", "curves[0].variable"),
+    ("variables:\n  - {target: suspension, parameter: kzz, lower: 1, upper: 5}\n"
+     "measure: worst\n", "measure"),
+])
+def test_bad_settings_name_the_key(tmp_path, body, key):
+    path = write_study(tmp_path, "objective: paper_total_J\n" + body)
+    with pytest.raises(StudyError) as exc:
+        run_study(load_study(path))
+    assert exc.value.key == key
+
+
+def test_every_opt_study_validates():
+    files = sorted(STUDIES.glob("opt_*.yaml"))
+    assert len(files) >= 6
+    for f in files:
+        assert load_study(f).kind == "optimise"
