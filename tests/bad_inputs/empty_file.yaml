@@ -1,0 +1,3 @@
+# an empty file (parses to nothing)
+# expect: StudyError: (document)
+# schema: invalid

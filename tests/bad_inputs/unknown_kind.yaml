@@ -1,0 +1,6 @@
+# kind that does not exist
+# expect: StudyError: kind
+# schema: invalid
+kind: modall
+title: Unknown kind
+pump: ../../studies/pumps/baseline.yaml

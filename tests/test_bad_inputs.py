@@ -1,0 +1,336 @@
+"""Bad input, faults, and nothing lost.
+
+Every file in ``tests/bad_inputs/`` is a broken study whose header says what must happen::
+
+    # <what is wrong>
+    # expect: <ErrorType>: <key path>
+    # schema: invalid | valid | unparsable      (used by test_schema.py)
+    # requires-kind: <kind>                     (optional: skipped, with the reason, until it lands)
+
+Each case is run as ``python -m casadi_model run FILE --out DIR/out`` with an earlier results
+folder already in ``DIR/out``; it must exit 2 with exactly one line on stderr,
+``casadi-model: FILE: KEY: ...``, no traceback, and ``DIR/out`` byte-for-byte as it was. The same
+file loaded and run in-process must raise exactly ``ErrorType`` for ``KEY``.
+
+Beyond the corpus: an output folder that cannot be written, YAML 1.2 numbers that must load as
+numbers, an IPOPT iteration limit (exit 3, ``success: false`` and IPOPT's log kept), a run killed
+with SIGKILL part-way (early and during its save) that must leave the earlier results intact, and
+``casadi-model check`` rejecting what ``run`` rejects (known gaps marked strict xfail).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+from casadi_model import errors
+from casadi_model.config import load_study
+from casadi_model.studies import known_kinds, run_study
+
+ROOT = Path(__file__).resolve().parents[1]
+CORPUS = Path(__file__).resolve().parent / "bad_inputs"
+BASELINE_STUDY = ROOT / "studies" / "baseline_modal.yaml"
+HEADER = re.compile(r"^#\s*([\w-]+):\s*(.*?)\s*$")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One corpus file and what its header expects."""
+
+    path: Path
+    what: str
+    error: str
+    key: str
+    schema: str
+    kind: str | None
+
+    @property
+    def name(self) -> str:
+        return self.path.stem
+
+    @property
+    def cli_path(self) -> str:
+        """The path as given on the command line (relative to the project root)."""
+        return str(self.path.relative_to(ROOT))
+
+
+def parse_case(path: Path) -> Case:
+    """Read the ``# expect:`` / ``# schema:`` / ``# requires-kind:`` header of a corpus file."""
+    lines = path.read_text(encoding="utf-8").splitlines()
+    fields = {}
+    for line in lines[1:6]:
+        m = HEADER.match(line)
+        if m:
+            fields[m.group(1)] = m.group(2)
+    error, _, key = fields["expect"].partition(": ")
+    return Case(path=path, what=lines[0].lstrip("# "), error=error, key=key,
+                schema=fields["schema"], kind=fields.get("requires-kind"))
+
+
+CASES = [parse_case(p) for p in sorted(CORPUS.glob("*.yaml"))]
+CASE_IDS = [c.name for c in CASES]
+
+
+def cli(*args, timeout: float = 300) -> subprocess.CompletedProcess:
+    """Run ``python -m casadi_model ARGS`` from the project root (quiet, no progress bar)."""
+    env = {**os.environ, "CASADI_MODEL_QUIET": "1"}
+    return subprocess.run([sys.executable, "-m", "casadi_model", *map(str, args)], cwd=ROOT,
+                          capture_output=True, text=True, timeout=timeout, env=env)
+
+
+def snapshot(folder: Path) -> dict[str, bytes]:
+    """Every file under ``folder`` with its bytes (hidden entries included)."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
+            if p.is_file()}
+
+
+def seed_earlier_results(out: Path) -> dict[str, bytes]:
+    """An earlier results folder at ``out`` (what a failed run must not touch)."""
+    out.mkdir(parents=True)
+    (out / "summary.json").write_text('{"study": "earlier", "value": 1.0}\n')
+    (out / "table.csv").write_text("a_m,b_m\n1,2\n")
+    (out / "notes.md").write_text("earlier run\n")
+    return snapshot(out)
+
+
+def skip_unless_kind(case: Case) -> None:
+    """Skip, saying why, a case whose study kind has not landed yet."""
+    if case.kind and case.kind not in known_kinds():
+        pytest.skip(f"{case.name}: needs study kind {case.kind!r}, not available yet "
+                    f"(casadi_model/studies/{case.kind}.py has not landed)")
+
+
+@pytest.fixture(scope="module")
+def cli_runs(tmp_path_factory):
+    """Run every corpus case through the CLI once, concurrently, each over an earlier result."""
+    runnable = [c for c in CASES if not c.kind or c.kind in known_kinds()]
+    bases = {c.name: tmp_path_factory.mktemp(c.name) for c in runnable}  # in this thread
+
+    def one(case: Case):
+        base = bases[case.name]
+        before = seed_earlier_results(base / "out")
+        proc = cli("run", case.cli_path, "--out", base / "out")
+        return case.name, (proc, base, before)
+
+    with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 2)) as pool:
+        return dict(pool.map(one, runnable))
+
+
+def test_corpus_is_large_and_well_formed():
+    assert len(CASES) >= 25, f"only {len(CASES)} bad-input cases"
+    for case in CASES:
+        assert case.error in ("StudyError", "ModelError"), case
+        assert case.key, case
+        assert case.schema in ("invalid", "valid", "unparsable"), case
+        assert case.path.stat().st_size < 2000, f"{case.name} is not small"
+
+
+def test_corpus_covers_the_required_categories():
+    """The issue's list of broken inputs, each with at least one corpus file."""
+    names = set(CASE_IDS)
+    required = {
+        "YAML syntax error": {"yaml_syntax_error", "yaml_tab_indent"},
+        "unknown key": {"unknown_top_key", "unknown_spring_key"},
+        "missing key": {"missing_title", "missing_kind", "missing_rigidity_key"},
+        "wrong type": {"title_wrong_type", "pump_wrong_type"},
+        "string where a number belongs": {"mass_string"},
+        "NaN and inf": {"mass_nan", "stiffness_inf", "product_of_inertia_inf"},
+        "negative or zero mass, stiffness, inertia": {"negative_mass", "zero_mass",
+                                                      "negative_stiffness", "zero_inertia"},
+        "non-positive-definite inertia": {"inertia_not_positive_definite"},
+        "springs that leave K singular": {"singular_stiffness"},
+        "lower bound above upper bound": {"optimise_lower_above_upper"},
+        "speed exactly at resonance, zero damping": {"resonance_zero_damping"},
+        "study file not a mapping": {"not_a_mapping_list", "not_a_mapping_scalar"},
+        "pump path that does not exist": {"pump_path_missing"},
+        "duplicate keys": {"duplicate_key"},
+        "YAML 1.1 numbers and booleans": {"yaml11_boolean_yes", "yaml11_sexagesimal",
+                                          "yaml11_underscore_int"},
+    }
+    missing = {what: sorted(files - names) for what, files in required.items() if files - names}
+    assert not missing, f"corpus lacks: {missing}"
+
+
+@pytest.mark.parametrize("case", CASES, ids=CASE_IDS)
+def test_cli_rejects_with_one_line_and_exit_2(case, cli_runs):
+    skip_unless_kind(case)
+    proc, base, before = cli_runs[case.name]
+    assert "Traceback" not in proc.stderr, proc.stderr
+    assert proc.returncode == 2, (proc.returncode, proc.stderr)
+    lines = [line for line in proc.stderr.splitlines() if line.strip()]
+    assert len(lines) == 1, f"expected one line on stderr, got:\n{proc.stderr}"
+    prefix = f"casadi-model: {case.cli_path}: {case.key}: "
+    assert lines[0].startswith(prefix), f"expected {prefix!r}..., got {lines[0]!r}"
+    assert len(lines[0]) > len(prefix) + 10, "the message says nothing after the key"
+    assert "wrote" not in proc.stdout
+
+
+@pytest.mark.parametrize("case", CASES, ids=CASE_IDS)
+def test_earlier_results_untouched(case, cli_runs):
+    skip_unless_kind(case)
+    proc, base, before = cli_runs[case.name]
+    assert snapshot(base / "out") == before
+    assert sorted(p.name for p in base.iterdir()) == ["out"], "a failed run left files behind"
+
+
+@pytest.mark.parametrize("case", CASES, ids=CASE_IDS)
+def test_in_process_error_type_and_key(case):
+    skip_unless_kind(case)
+    expected = getattr(errors, case.error)
+    with pytest.raises(errors.CasadiModelError) as info:
+        run_study(load_study(case.path))
+    exc = info.value
+    assert type(exc) is expected, f"{type(exc).__name__}: {exc}"
+    if isinstance(exc, errors.StudyError):
+        assert exc.key == case.key, str(exc)
+        assert Path(exc.file).resolve() == case.path.resolve(), str(exc)
+    assert str(exc).startswith(f"{case.path}: {case.key}: ") or str(exc).startswith(
+        f"{case.cli_path}: {case.key}: "), str(exc)
+
+
+def test_output_folder_below_a_file_cannot_be_written(tmp_path):
+    blocker = tmp_path / "not_a_folder"
+    blocker.write_text("a file, not a folder\n")
+    out = blocker / "out"
+    proc = cli("run", BASELINE_STUDY.relative_to(ROOT), "--out", out)
+    assert proc.returncode == 2, proc.stderr
+    assert "Traceback" not in proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"casadi-model: {out}: --out: "), proc.stderr
+    assert "cannot write" in lines[0]
+    assert blocker.read_text() == "a file, not a folder\n"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="running as root: permission bits do not stop "
+                    "root, so a read-only folder cannot be unwritable here (the case of a file "
+                    "in the way, above, covers the error path)")
+def test_read_only_output_parent(tmp_path):
+    parent = tmp_path / "read_only"
+    parent.mkdir()
+    parent.chmod(0o555)
+    try:
+        proc = cli("run", BASELINE_STUDY.relative_to(ROOT), "--out", parent / "out")
+    finally:
+        parent.chmod(0o755)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_yaml12_numbers_load_as_numbers(tmp_path):
+    """``1e4`` and ``7.49e3`` are numbers in YAML 1.2 (PyYAML's YAML 1.1 reads them as strings);
+    ``010`` is ten, not octal eight."""
+    text = (CORPUS / "negative_mass.yaml").read_text().replace("m: -6.159", "m: 1e0")
+    text = text.replace("kxx: 10000", "kxx: 1e4").replace("kzz: 10000", "kzz: 7.49e3")
+    text = text.replace("gravity: 9.81", "gravity: 010")
+    path = tmp_path / "yaml12_numbers.yaml"
+    path.write_text(text)
+    pump = load_study(path).pump
+    assert pump.mass.m == 1.0
+    assert pump.springs[0].rigidity.kxx == 10000.0
+    assert pump.springs[0].rigidity.kzz == 7490.0
+    assert pump.gravity == 10.0
+    proc = cli("check", path)
+    assert proc.returncode == 0, proc.stderr
+
+
+def _wait_for(predicate, timeout: float, step: float = 0.001) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(step)
+    return False
+
+
+def test_killed_run_leaves_earlier_results_intact(tmp_path):
+    """SIGKILL a run mid-computation and again while it writes its scratch folder."""
+    out = tmp_path / "out"
+    study = BASELINE_STUDY.relative_to(ROOT)
+    durations = []
+    for _ in range(2):  # the second, warm run sets the timing of the mid-run kill
+        start = time.monotonic()
+        first = cli("run", study, "--out", out)
+        durations.append(time.monotonic() - start)
+        assert first.returncode == 0, first.stderr
+    full = min(durations)
+    before = snapshot(out)
+    assert "summary.json" in before
+
+    env = {**os.environ, "CASADI_MODEL_QUIET": "1"}
+    cmd = [sys.executable, "-m", "casadi_model", "run", str(study), "--out", str(out)]
+    scratch = lambda: any(p.name.startswith(".tmp-") for p in tmp_path.iterdir())  # noqa: E731
+    # 1: early in the run; 2: as soon as the scratch folder exists (during the save).
+    for when in ("mid-run", "during save"):
+        proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.DEVNULL)
+        if when == "mid-run":
+            time.sleep(0.4 * full)
+        else:
+            assert _wait_for(scratch, timeout=10 * full + 30), "the run never started saving"
+        os.kill(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=60)
+        assert proc.returncode == -signal.SIGKILL, f"{when}: the run ended before the kill"
+        assert snapshot(out) == before, f"killed {when}: the earlier results changed"
+    # and a complete rerun still works after the kills
+    again = cli("run", study, "--out", out)
+    assert again.returncode == 0, again.stderr
+    assert snapshot(out).keys() == before.keys()
+
+
+#: Corpus files that ``casadi-model run`` rejects but ``casadi-model check`` still passes: the
+#: kinds check these only inside ``run`` (optimise variable bounds and targets, parametric
+#: variant targets, the resonance check of ``response``). A validation gap reported to the lead;
+#: strict, so the mark must go once ``check`` catches them.
+CHECK_MISSES = {"optimise_lower_above_upper", "optimise_unknown_target",
+                "parametric_unknown_target", "parametric_variant_frees_the_pump",
+                "resonance_zero_damping"}
+
+
+@pytest.mark.parametrize("case", [
+    pytest.param(c, marks=pytest.mark.xfail(
+        strict=True, reason="validation gap: `check` does not run this kind's run-time checks"))
+    if c.name in CHECK_MISSES else c for c in CASES], ids=CASE_IDS)
+def test_check_rejects_what_run_rejects(case, capsys):
+    skip_unless_kind(case)
+    from casadi_model.cli import main
+
+    status = main(["check", str(case.path)])
+    err = capsys.readouterr().err
+    assert status == 2, f"`casadi-model check` accepted a file that `run` rejects ({err!r})"
+    assert f": {case.key}: " in err
+
+
+def test_ipopt_iteration_limit_is_a_clear_failure(tmp_path):
+    """An IPOPT failure exits 3 with one line, and writes its folder with ``success: false``,
+    the status and IPOPT's log, never an optimum."""
+    if "optimise" not in known_kinds():
+        pytest.skip("needs study kind 'optimise', not available yet")
+    study = tmp_path / "iteration_limit.yaml"
+    study.write_text(
+        "kind: optimise\ntitle: Iteration limit\n"
+        f"pump: {ROOT / 'studies' / 'pumps' / 'baseline.yaml'}\n"
+        "objective: paper_total_J\nvariables:\n"
+        "  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700}\n"
+        "  - {target: suspension, parameter: kxx, lower: 10000, upper: 50000}\n"
+        "solver: {max_iter: 1}\n")
+    out = tmp_path / "out"
+    proc = cli("run", study, "--out", out)
+    assert proc.returncode == 3, proc.stderr
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
+    assert "solver failed (Maximum_Iterations_Exceeded)" in lines[0]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["optimum"]["success"] is False
+    assert summary["optimum"]["status"] == "Maximum_Iterations_Exceeded"
+    assert "variables" not in summary["optimum"] and "objective" not in summary["optimum"]
+    assert "Maximum Number of Iterations Exceeded" in (out / "ipopt.log").read_text()
