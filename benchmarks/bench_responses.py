@@ -48,6 +48,26 @@ def study_time(name: str) -> float:
         return time.perf_counter() - t
 
 
+def run() -> list[dict]:
+    """Sweep-throughput rows ``{benchmark, value, unit, note}`` for ``benchmarks/run_all.py``.
+
+    (Study run times are timed by ``run_all.py`` itself for every study.)
+    """
+    pump = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
+    two = pump.with_excitation(harmonics=(1, 2))
+    return [
+        {"benchmark": "sweep_throughput.modal_h1", "unit": "speeds/s",
+         "value": throughput(lambda w: modal_sweep(pump, w), 1_000_000),
+         "note": "modal superposition, 1e6 speeds, harmonics [1], best of 3"},
+        {"benchmark": "sweep_throughput.modal_h12", "unit": "speeds/s",
+         "value": throughput(lambda w: modal_sweep(two, w), 1_000_000),
+         "note": "modal superposition, 1e6 speeds, harmonics [1, 2], best of 3"},
+        {"benchmark": "sweep_throughput.casadi_map_h1", "unit": "speeds/s",
+         "value": throughput(lambda w: casadi_sweep(pump, w), 100_000, repeat=1),
+         "note": "mapped CasADi Function (cross-check path), 1e5 speeds, harmonics [1]"},
+    ]
+
+
 def main() -> None:
     pump = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
     two = pump.with_excitation(harmonics=(1, 2))

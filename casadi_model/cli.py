@@ -64,9 +64,11 @@ def cmd_run(study_path: Path, out: Path | None) -> int:
 def cmd_check(paths) -> int:
     """Validate study files (and the pumps they name) without running them."""
     from .config import load_study
+    from .studies import check_study
 
     for path in paths:
         study = load_study(path)
+        check_study(study)
         print(f"{path}: ok (kind {study.kind}, {len(study.pump.springs)} springs)")
     return 0
 

@@ -291,9 +291,7 @@ def test_killed_run_leaves_earlier_results_intact(tmp_path):
 #: kinds check these only inside ``run`` (optimise variable bounds and targets, parametric
 #: variant targets, the resonance check of ``response``). A validation gap reported to the lead;
 #: strict, so the mark must go once ``check`` catches them.
-CHECK_MISSES = {"optimise_lower_above_upper", "optimise_unknown_target",
-                "parametric_unknown_target", "parametric_variant_frees_the_pump",
-                "resonance_zero_damping"}
+CHECK_MISSES: set = set()  # every run-time check also runs in `casadi-model check`
 
 
 @pytest.mark.parametrize("case", [

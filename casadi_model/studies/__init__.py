@@ -5,7 +5,9 @@ Each runner module defines
 * ``SETTINGS``: the JSON-Schema ``properties`` of the keys its study files may set (beyond
   ``kind``, ``title``, ``reproduces``, ``description``, ``pump``);
 * ``REQUIRED``: which of them are required;
-* ``run(study) -> StudyResult``: pure (no file I/O).
+* ``run(study) -> StudyResult``: pure (no file I/O);
+* optionally ``check(study)``: the run-time checks of ``run`` (targets, bounds, resonance)
+  without running, used by ``casadi-model check``.
 
 Examples
 --------
@@ -53,6 +55,16 @@ def kind_schema(kind: str) -> tuple[dict, list]:
     """``(properties, required)`` of a kind's own study keys."""
     module = runner(kind)
     return dict(module.SETTINGS), list(module.REQUIRED)
+
+
+def check_study(study) -> None:
+    """The run-time checks of a study's kind (targets, bounds, resonance, ...) without running.
+
+    Each runner may define ``check(study)``, raising the same errors ``run`` would.
+    """
+    check = getattr(runner(study.kind), "check", None)
+    if check is not None:
+        check(study)
 
 
 def run_study(study):

@@ -361,6 +361,13 @@ def sensitivity_check(prob, sol, table: pd.DataFrame, fixed: dict, unit: str) ->
 # ---------------------------------------------------------------------------- the runner
 
 
+def check(study: Study) -> None:
+    """Run-time checks without solving: variables (targets, bounds), objective, constraints."""
+    variables_from(study)
+    objective_from(study.settings, study.source, "")
+    constraints_from(study)
+
+
 def run(study: Study) -> StudyResult:
     """Optimise, verify and tabulate one ``optimise`` study."""
     s = study.settings
@@ -403,8 +410,8 @@ def _run(study, prob, variables, objective, res_c, sag_c, ver_cfg) -> StudyResul
     notes = [f"# {study.title}\n", f"{study.description or ''}\n",
              f"Objective: {objective.describe()} ({UNITS[unit]}); baseline value "
              f"{baseline_value:.6g}, optimum {sol.objective:.6g} after {sol.iterations} "
-             f"{'IPOPT' if prob.method == 'ipopt' else prob.method} iterations ({sol.status}, {1e3 * sol.solve_time_s:.1f} ms; build "
-             f"{1e3 * prob.build_time_s:.1f} ms).\n",
+             f"{'IPOPT' if prob.method == 'ipopt' else prob.method} iterations ({sol.status}; "
+             "wall times in summary.json, `optimum.solve_time_s` and `build_time_s`).\n",
              verification_text(res)]
 
     if res_c is not None or sag_c is not None:

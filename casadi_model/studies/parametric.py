@@ -34,6 +34,7 @@ from ..response import modal_of
 from ..results import StudyResult, comparison_frame, comparison_row
 from .response import paper_energy_rows
 from .sweep import variant_pumps
+from .sweep import check  # noqa: F401  (same run-time checks: the variants)
 
 SETTINGS = {"variants": VARIANTS_SCHEMA}
 REQUIRED = ["variants"]

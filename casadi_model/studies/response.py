@@ -53,6 +53,12 @@ def paper_energy_rows(energy: dict, condition: str = "baseline") -> list[dict]:
     ]
 
 
+def check(study: Study) -> None:
+    """Run-time checks without writing: the speed is not an undamped resonance."""
+    steady_state(study.pump, study.settings.get("speed"),
+                 float(study.settings.get("damping_ratio", 0.0)), source=study.source)
+
+
 def run(study: Study) -> StudyResult:
     """Steady state of the study's pump at its speed."""
     zeta = float(study.settings.get("damping_ratio", 0.0))

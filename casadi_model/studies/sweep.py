@@ -91,6 +91,11 @@ def variant_pumps(study: Study) -> list[tuple[str, object]]:
             for i, v in enumerate(variants)]
 
 
+def check(study: Study) -> None:
+    """Run-time checks without running: every variant applies and holds the pump."""
+    variant_pumps(study)
+
+
 def sweep_variant(name: str, pump, speeds: dict, refinement: dict, zeta: float):
     """``(SweepResult, uniform grid)`` of one variant: uniform grid plus refinement."""
     base = np.linspace(speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"])
