@@ -606,8 +606,8 @@ def build_report(results_dir, studies_dir=None) -> str:
         "*absolute*. The default tolerance is half a unit of the paper's last printed digit.",
         "## Overview\n\n" + render_overview(folders, by_key),
         "## What is not reproduced, and why\n\n" + render_misses(by_key)
-        + "\n\nNumbers listed as *not yet reproduced* below have no study row yet (their "
-          "studies have not landed).",
+        + ("\n\nNumbers listed as *not yet reproduced* below have no study row yet (their "
+           "studies have not landed)." if any(key not in by_key for key in PUBLISHED) else ""),
         "## Every published number\n\n" + render_published(by_key),
         "## Other comparisons (checks that are not printed numbers)\n\n" + render_other(other),
         "## Figures 5-14\n\n" + render_figures(folders),
