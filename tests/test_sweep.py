@@ -4,7 +4,6 @@ grid refinement, and the sweep studies' outputs."""
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 
 import numpy as np
@@ -82,20 +81,19 @@ def test_speed_grid_range_and_uniqueness():
     assert centre.sum() == 3
 
 
-def test_million_speeds_in_seconds(pump):
+def test_million_speeds_sweep_is_complete(pump):
+    # throughput is measured by benchmarks/bench_responses.py, not asserted here
     w = np.linspace(0.0, 471.24, 1_000_000)
-    t = time.perf_counter()
     s = modal_sweep(pump, w)
-    assert time.perf_counter() - t < 30.0  # generous for a loaded 2-core CI; ~2 s here
-    assert s.to_frame().shape == (1_000_000, len(SWEEP_COLUMNS))
+    frame = s.to_frame()
+    assert frame.shape == (1_000_000, len(SWEEP_COLUMNS))
+    assert np.isfinite(frame.x_amp_m[frame.resonance == 0]).all()
 
 
 @pytest.mark.parametrize("name", ["sweep_baseline", "sweep_conditions"])
 def test_sweep_studies(tmp_path, name):
     out = tmp_path / name
-    t = time.perf_counter()
     assert main(["run", str(ROOT / "studies" / f"{name}.yaml"), "--out", str(out)]) == 0
-    assert time.perf_counter() - t < 15.0
     frame = pd.read_csv(out / "sweep.csv")
     assert list(frame.columns) == list(SWEEP_COLUMNS)
     assert set(frame.resonance.unique()) == {0, 1}
