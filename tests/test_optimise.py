@@ -223,6 +223,21 @@ def test_failed_solve_exits_3_without_optimum(tmp_path):
     assert "iter" in (out / "ipopt.log").read_text()
 
 
+def test_infeasible_constraint_exits_3_with_log(tmp_path):
+    # a 0.1 mm sag limit cannot be met with Kzz <= 18700 N/m on springs 1-4 (sag >= 0.9 mm)
+    path = write_study(tmp_path, "objective: paper_total_J\nconstraints: {max_sag_m: 1.0e-4}\n"
+                       "verification: {grid_per_axis: 3, multistart: 1, scipy: false}\n"
+                       "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
+                       "upper: 18700}\n")
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out)]) == 3
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["success"] is False and summary["optimum"]["success"] is False
+    assert "Infeasible" in summary["optimum"]["status"]
+    assert "objective" not in summary["optimum"]
+    assert "EXIT" in (out / "ipopt.log").read_text()
+
+
 @pytest.mark.parametrize("body, key", [
     ("variables:\n  - {target: suspension, parameter: kzz, lower: 5, upper: 1}\n",
      "variables[0].lower"),
