@@ -122,6 +122,42 @@ def printed_ixx_check(pump, M: np.ndarray, K: np.ndarray, order) -> pd.DataFrame
     return pd.DataFrame(rows)
 
 
+def modal_notes(study: Study, modal: ModalResult, order, comp: pd.DataFrame) -> str:
+    """``notes.md``: what the paper says about the modes and whether ours agrees, with numbers."""
+    freqs = modal.omega_rad_s[order]
+    dom = [modal.dominant_dof[j] for j in order]
+    blocks = [modal.block_of(j) for j in order]
+    k_rows_ = comp[comp.quantity.str.startswith("K[")]
+    f_rows = comp[comp.quantity.str.startswith("table2.baseline.f")]
+    eq_rows = comp[comp.quantity.str.startswith("eq1")]
+    lines = [
+        f"# {study.title}: notes", "",
+        "## frequencies.png -- natural frequencies in the paper's f1..f6 order",
+        "- Paper text: six resonance frequencies; the main one 148.44 rad/s (1417 rpm); only "
+        "the first three (148.44, 70.14, 78.07 rad/s) matter for x and theta_y, the other three "
+        "\"can be neglected because the system response in these frequencies is negligible\".",
+        "- Ours: " + ", ".join(f"f{n + 1} = {w:.4f} rad/s ({d})" for n, (w, d) in
+                               enumerate(zip(freqs, dom))) + ".",
+        f"- Baseline frequencies: {int((f_rows.status == 'pass').sum())} of {len(f_rows)} within "
+        f"half a unit of the printed digit (largest difference "
+        f"{(f_rows.ours - f_rows.paper).abs().max():.4f} rad/s). Agree.",
+        f"- f1..f3 live in the x-z-theta_y block ({', '.join(blocks[:3])}), f4..f6 in the "
+        f"y-theta_x-theta_z block ({', '.join(blocks[3:])}). The piston force acts along x with "
+        "a moment about y, so it has no component on the second block, which is decoupled from "
+        "the first (Ixy = Iyz = 0, layout symmetric in y): f4..f6 are not excited at all, not "
+        "merely weakly. Agree, for a stronger reason than the paper gives.",
+        f"- Printed K: {int((k_rows_.status == 'pass').sum())} of {len(k_rows_)} entries within "
+        "their printed digits with the calibrated layout (studies/calibrate.yaml).",
+        f"- Eqs. 15-16: {int((eq_rows.status == 'pass').sum())} of {len(eq_rows)} coefficients "
+        "within printed digits; the third pair misses by about 2e-4 relative, an internal "
+        "inconsistency of the printed K (FINDINGS.md s.4).",
+        "- The printed Ixx = 0.10618 kg m^2 would give the y-block frequencies in "
+        "printed_ixx_check.csv, which match nothing in Table 2; 0.010618 reproduces them.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
 def run(study: Study) -> StudyResult:
     """Modal analysis of the study's pump."""
     pump = study.pump
@@ -154,6 +190,9 @@ def run(study: Study) -> StudyResult:
         summary["paper_comparison"] = {
             "rows": len(comp), "pass": int((comp.status == "pass").sum()),
             "miss": int((comp.status == "miss").sum())}
+    texts = {}
+    if study.reproduces and order is not None:
+        texts["notes.md"] = modal_notes(study, modal, order, comp)
     figures = {}
     if order is not None:
         labels = paper_mode_labels(modal, order)
@@ -161,4 +200,4 @@ def run(study: Study) -> StudyResult:
         paper = PAPER_BASELINE if study.reproduces else None
         figures["frequencies"] = lambda path: plot_natural_frequencies(
             freqs, labels, paper, path, title=f"{study.title}: natural frequencies")
-    return StudyResult(summary=summary, tables=tables, figures=figures)
+    return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)

@@ -371,14 +371,19 @@ def _ranking_verdict(pumps, sweeps, zeta, probes) -> str:
         vals = np.array([at_speeds(byname[n][0], probes, zeta, n)[f"{conv}_total_J"]
                          for n in order])
         falls = np.all(np.diff(vals, axis=0) < 0, axis=0)
-        down = ", ".join(f"{w:.2f}" for w, f in zip(probes, falls) if f) or "none"
-        up = ", ".join(f"{w:.2f}" for w, f in zip(probes, falls) if not f) or "none"
-        verdicts.append(f"{conv} total falls from condition 1 to condition 2 at {down} rad/s, "
-                        f"does not at {up} rad/s")
-    return ("- Verdict: agree for the paper convention far from resonance; the physical measure "
-            "reverses it above the first resonance -- " + "; ".join(verdicts) + ". Above "
-            "resonance the response is mass-controlled and the stiffer pump has its first "
-            "resonance closer to the running speed.")
+        down = [f"{w:.2f}" for w, f in zip(probes, falls) if f]
+        up = [f"{w:.2f}" for w, f in zip(probes, falls) if not f]
+        parts = []
+        if down:
+            parts.append(f"falls from condition 1 to condition 2 at {', '.join(down)} rad/s")
+        if up:
+            parts.append(f"does not fall at {', '.join(up)} rad/s")
+        verdicts.append(f"{conv} total " + ", ".join(parts))
+    return ("- Verdict at the sampled speeds " + ", ".join(f"{w:.2f}" for w in probes)
+            + " rad/s (a sample, not a proof over the range): " + "; ".join(verdicts)
+            + ". Agree for the paper convention; the physical measure reverses the ranking at "
+            "the running speed: above its first resonance the response is mass-controlled and "
+            "the stiffer pump has its first resonance closer to the running speed.")
 
 
 def notes(study: Study, pumps, sweeps, summaries, zeta) -> str:

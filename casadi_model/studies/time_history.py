@@ -108,20 +108,27 @@ def notes(study: Study, s: dict) -> str:
         f"- z: between {zmin * 1e3:.4f} and {zmax * 1e3:.4f} mm; twice the static sag is "
         f"{s['twice_static_sag_m'] * 1e3:.4f} mm (ratio {ratio:.5f}). Agree: the gravity step "
         "makes z swing between 0 and twice the sag (the small excess comes from the coupling "
-        "of z with x and theta_y in the x-z-theta_y block).",
+        "of z with x and theta_y in the x-z-theta_y block). The paper's \"amplitude equal to "
+        "twice the static displacement\" is this peak-to-peak swing; in the zero-peak "
+        "convention of this package it is an amplitude of one sag about the static position.",
         f"- x: the {s['speed_rad_s']:g} rad/s steady-state component has amplitude "
         f"{abs(amp[0]) * 1e3:.4f} mm, but from rest and undamped the step also starts free "
         "vibration at the driven natural frequencies that never decays (free-vibration peak "
         f"{s['free_vibration_peak']['x_m'] * 1e3:.4f} mm); "
         f"peak |x| = {pk['x'] * 1e3:.4f} mm and the dominant spectral frequency of x is "
-        f"{dom['x']:.1f} rad/s. "
+        f"{dom['x']:.1f} rad/s (spectral resolution 2 pi / T = "
+        f"{2 * np.pi / s['window']['t_end_s']:.1f} rad/s over this window, too coarse to tell "
+        "the driven modes apart). "
         + (f"Agree: x moves at {w:g} rad/s." if x_at_speed else
            f"Partly agree: the {w:g} rad/s component is there but the free vibration dominates; "
            "the paper's curve may have omitted the transient."),
         f"- Largest movement: peak |z| = {pk['z'] * 1e3:.4f} mm against peak |x| = "
-        f"{pk['x'] * 1e3:.4f} mm. Disagree with \"the most important movement is in x\": the z "
-        "sag dominates (the paper's own optimisation section says the highest displacement is "
-        "in z; FINDINGS.md s.6).", "",
+        f"{pk['x'] * 1e3:.4f} mm, but the z excursion is the static sag plus the free vibration "
+        "the gravity step starts. At the running speed the steady vibration is x: "
+        f"{abs(amp[0]) * 1e3:.4f} mm against z {abs(amp[2]) * 1e3:.2e} mm (first harmonic, "
+        "zero-peak). Agree with \"the most important movement is in x\" for the vibration at "
+        "running speed; disagree for the total motion from rest (the paper's optimisation "
+        "section itself says the highest displacement is in z; FINDINGS.md s.6).", "",
         "## rotations.png -- counterpart of the paper's Fig. 6",
         f"- Paper caption: \"{FIG6[0]}\"", f"- Paper text: {FIG6[1]}",
         f"- Peaks: theta_x {pk['thx']:.1e}, theta_y {pk['thy']:.4e}, theta_z {pk['thz']:.1e} rad. "
