@@ -8,7 +8,10 @@ Formulation (all in :func:`build_problem`)
 ------------------------------------------
 * **Variables**: a :class:`Variable` sets one spring parameter (``kxx .. rz``) of every spring of
   a ``target`` (a spring name or group). The NLP works in scaled variables ``z`` in [0, 1]:
-  ``value = lower + z (upper - lower)``.
+  ``value = lower + z (upper - lower)``. A rigidity variable may carry ``tie``: other rigidities
+  of the same springs set to ``factor x value`` (e.g. a helical spring's ``Kxx = Kyy = (E/G)
+  Kzz``); in the map ``p = keep * p_pump + S (lower + z span)`` a tie is one more row of the
+  selection matrix ``S`` holding the factor, and the tied entries are no longer the pump's.
 * **Objective**: one output of the energy Function (``paper_total_J``, ``cycle_mean_total_J``,
   ``transmitted_force_N``, ...) at one speed, or over a band of speeds (the speed entry of ``p``
   replaced column by column, evaluated with ``Function.map``): ``measure: mean`` averages,
@@ -68,7 +71,7 @@ import scipy.optimize
 from scipy.stats import qmc
 
 from .assembly import HEAD_PARAMETERS, model_for, parameter_layout, parameter_vector
-from .config import Pump
+from .config import RIGIDITY_KEYS, Pump
 from .energy import ENERGY_OUTPUTS, energy_function
 
 ACTIVE_TOL = 1e-6
@@ -115,14 +118,35 @@ class Variable:
 
     Examples
     --------
+    ``tie``: ``((parameter, factor), ...)``, rigidities of the same springs set to
+    ``factor x value`` (only for a rigidity variable; factors > 0).
+
     >>> Variable("shockloop", "rx", -0.01, 0.01).name
     'shockloop.rx'
+    >>> Variable("suspension", "kzz", 3700, 18700, tie=(("kxx", 2.6087),)).describe_tie()
+    'kxx = 2.6087 x kzz'
     """
 
     target: str
     parameter: str
     lower: float
     upper: float
+    tie: tuple = ()
+
+    def __post_init__(self):
+        keys = [t[0] for t in self.tie]
+        if self.tie and self.parameter not in RIGIDITY_KEYS:
+            raise ValueError(f"tie on {self.parameter!r}: only a rigidity variable can be tied")
+        for par, factor in self.tie:
+            if par not in RIGIDITY_KEYS or par == self.parameter or keys.count(par) > 1:
+                raise ValueError(f"tie {par!r}: a rigidity key other than {self.parameter!r}, "
+                                 "each at most once")
+            if not float(factor) > 0:
+                raise ValueError(f"tie {par!r}: factor {factor!r} must be > 0")
+
+    def describe_tie(self) -> str:
+        """``"kxx = 2.6 x kzz, kyy = ..."`` (empty without a tie)."""
+        return ", ".join(f"{par} = {float(f):g} x {self.parameter}" for par, f in self.tie)
 
     @property
     def name(self) -> str:
@@ -200,12 +224,21 @@ class SagConstraint:
 
 
 def _selection(pump: Pump, variables) -> np.ndarray:
-    """(n_p, n_var) 0/1 matrix: column j marks the entries of ``p`` variable j sets."""
+    """(n_p, n_var) matrix: column j holds 1 at the entries of ``p`` variable j sets and the
+    tie factor at the entries it ties (``p_entry = factor x value``).
+
+    Raises ValueError when two variables (or a variable and a tie) set the same entry.
+    """
     layout = parameter_layout(pump)
     S = np.zeros((layout.size, len(variables)))
     for j, v in enumerate(variables):
         for i in pump.select(v.target):
-            S[layout.spring_index(i, v.parameter), j] = 1.0
+            for par, factor in ((v.parameter, 1.0),) + tuple(v.tie):
+                k = layout.spring_index(i, par)
+                if np.any(S[k] != 0):
+                    raise ValueError(f"two variables set {par} of spring {i + 1} "
+                                     f"({v.name})")
+                S[k, j] = float(factor)
     return S
 
 
@@ -272,9 +305,8 @@ class Problem:
         n, n_p = len(self.variables), layout.size
         self.n = n
         S = _selection(pump, self.variables)
-        if np.any(S.sum(axis=1) > 1):
-            raise ValueError("two variables set the same entry of p")
-        keep = 1.0 - S.sum(axis=1)
+        self.selection = S
+        keep = 1.0 - np.any(S != 0, axis=1)
         lo = np.array([v.lower for v in self.variables])
         span = np.array([v.upper - v.lower for v in self.variables])
         speeds = tuple(float(s) for s in objective.speeds) or (pump.excitation.speed,)
@@ -571,9 +603,9 @@ def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
         viol = max(viol, lo - g[k], g[k] - hi, 0.0)
         if lo == hi:
             cols.append(J[k]); lb.append(-np.inf); ub.append(np.inf)
-        elif hi - g[k] <= tol * max(1.0, abs(hi)):
+        elif np.isfinite(hi) and hi - g[k] <= tol * max(1.0, abs(hi)):
             cols.append(J[k]); lb.append(0.0); ub.append(np.inf); active.append(("g_upper", k))
-        elif g[k] - lo <= tol * max(1.0, abs(lo)):
+        elif np.isfinite(lo) and g[k] - lo <= tol * max(1.0, abs(lo)):  # -inf: never active
             cols.append(-J[k]); lb.append(0.0); ub.append(np.inf); active.append(("g_lower", k))
     if cols:
         A = np.array(cols).T
@@ -815,6 +847,34 @@ def sensitivity(prob: Problem, sol: Solution, unit: str) -> Sensitivity:
     return Sensitivity(frame=frame, lam_p_agreement=agree)
 
 
+def objective_at(pump: Pump, objective: Objective, changes=()) -> float:
+    """The objective (its unit; worst or mean over its band) of ``pump`` with ``changes``.
+
+    ``changes``: ``[(target, parameter, value)]`` set on every spring of ``target`` in the
+    parameter vector, nothing else moved (one-at-a-time "levers"). Evaluated with the same
+    :func:`quantity_function` the NLP is built from.
+
+    >>> from pathlib import Path
+    >>> from casadi_model.config import load_pump
+    >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+    >>> round(objective_at(pump, Objective("paper_total_J"), [("suspension", "kzz", 18700)]), 5)
+    0.24536
+    """
+    model = model_for(pump)
+    layout = parameter_layout(pump)
+    p = parameter_vector(pump).copy()
+    for target, parameter, value in changes:
+        for i in pump.select(target):
+            p[layout.spring_index(i, parameter)] = float(value)
+    s_idx = layout.index("excitation.speed")
+    speeds = tuple(float(x) for x in objective.speeds) or (float(p[s_idx]),)
+    P = np.repeat(p[:, None], len(speeds), axis=1)
+    P[s_idx] = speeds
+    fq = quantity_function(model.n_springs, model.harmonics, objective.quantity)
+    vals = np.asarray(fq.map(len(speeds))(P)).ravel()
+    return float(vals.max() if objective.epigraph else vals.mean())
+
+
 def curve(prob: Problem, z_opt, j: int, points: int) -> pd.DataFrame:
     """Objective against variable ``j`` over its box, the others at ``z_opt``."""
     Z = np.repeat(np.asarray(z_opt, float)[:, None], points, axis=1)
@@ -962,6 +1022,6 @@ __all__ = [
     "IPOPT_OPTIONS", "SQP_OPTIONS", "GridCheck", "Objective", "OptimisationResult", "Problem",
     "ResonanceConstraint", "SagConstraint", "ScipyCheck", "Sensitivity", "Solution", "Variable",
     "build_problem", "curve", "feasible_mask", "grid_check", "kkt_residual", "multistart",
-    "no_effect_variables", "optimise", "quantity_function", "resonance_check", "scipy_check",
+    "no_effect_variables", "objective_at", "optimise", "quantity_function", "resonance_check", "scipy_check",
     "sensitivity",
 ]

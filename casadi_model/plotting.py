@@ -153,8 +153,9 @@ def plot_sweep(curves, ylabel, path, title="", natural=(), paper_points=(), runn
         if label:
             ax.annotate(label, (omega, 1.0), xycoords=("data", "axes fraction"), rotation=90,
                         ha="right", va="top", fontsize=6, color="dimgrey")
-    for omega, value, label in paper_points:
-        ax.plot([omega], [value], label=label, **PAPER_STYLE)
+    for k, (omega, value, label) in enumerate(paper_points):
+        marker = ("x", "+", "*", "1", "D")[k % 5]
+        ax.plot([omega], [value], label=label, **{**PAPER_STYLE, "marker": marker})
     if running_speed is not None:
         ax.axvline(running_speed, color="black", lw=0.8, ls="-.",
                    label=f"running speed {running_speed:g} rad/s")
@@ -193,23 +194,34 @@ def plot_energy_ranking(variants, measures, path, title="", paper=None) -> None:
         values = np.asarray(values, dtype=float)
         ratio = values / values[ref]
         x = pos - 0.4 + width * (k + 0.5)
-        ax.bar(x, ratio, width, label=label, color=f"C{k}", alpha=0.85)
+        # bars grow from the reference (ratio 1) up or down: on a log axis that is the honest
+        # baseline, where a bar from the axis floor would have an arbitrary length
+        ax.bar(x, ratio - 1.0, width, bottom=1.0, label=label, color=f"C{k}", alpha=0.85)
         for xi, r in zip(x, ratio):
-            ax.annotate(f"{r:.3g}", (xi, r), ha="center", va="bottom", fontsize=6)
+            ax.annotate(f"{r:.3g}", (xi, r), ha="center", va="bottom" if r >= 1 else "top",
+                        fontsize=6)
     if paper is not None and paper[ref]:
         first_bar = -0.4 + width * 0.5  # over the first measure (the paper convention)
         pts = [(i + first_bar, v / paper[ref]) for i, v in enumerate(paper) if v is not None]
         ax.plot([i for i, _ in pts], [r for _, r in pts], label="paper KE + PE (Table 2)",
                 **PAPER_STYLE)
     ax.set_yscale("log")
+    ax.axhline(1.0, color="black", lw=0.8)
     ax.set_xticks(pos, variants)
-    ax.set_ylabel(f"ratio to {variants[ref]} (-)")
+    ax.set_ylabel(f"ratio to {variants[ref]} (-), log scale")
     ax.set_title(title)
     ax.legend(loc="best", fontsize=7)
     save_figure(fig, path)
 
 
 # ---------------------------------------------------------------- optimisation (Figs. 13-14)
+
+
+def _wrapped(title: str, width: int) -> str:
+    """Each line of ``title`` wrapped at ``width`` characters (titles must not be clipped)."""
+    import textwrap
+
+    return "\n".join(textwrap.fill(line, width, break_on_hyphens=False) for line in str(title).splitlines())
 
 
 def plot_objective_curves(panels, ylabel, path, title="") -> None:
@@ -269,7 +281,7 @@ def plot_objective_curves(panels, ylabel, path, title="") -> None:
             ax2.legend(loc="center right")
             ax2.grid(False)
         ax.legend(loc="best")
-    fig.suptitle(title)
+    fig.suptitle(_wrapped(title, 70 if len(panels) == 1 else 100), fontsize=10)
     save_figure(fig, path)
 
 
@@ -300,22 +312,30 @@ def plot_alternatives(labels, series, path, ylabel, title="") -> None:
     ax.axhline(1.0, color="black", linewidth=0.6)
     ax.set_xticks(pos, labels, rotation=15, ha="right", fontsize=7)
     ax.set_ylabel(ylabel)
-    ax.set_title(title)
+    ax.set_title(_wrapped(title, 80), fontsize=10)
     ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
     save_figure(fig, path)
 
 
 def plot_sensitivity(names, elasticity, path, title="") -> None:
-    """Horizontal bars of the elasticity ``(theta / E*) dE*/dtheta`` per pump datum."""
-    fig, ax = new_figure(figsize=(7.0, 4.6))
+    """Horizontal bars of the elasticity ``(theta / E*) dE*/dtheta`` of the optimal objective.
+
+    The x range leaves room on both sides for the value labels (none overlaps a tick label)
+    and the title is set once, at a size that fits the figure width.
+    """
+    fig, ax = new_figure(figsize=(7.5, 4.8))
     pos = np.arange(len(names))
     vals = np.asarray(elasticity, float)
     ax.barh(pos, vals, color=np.where(vals >= 0, "tab:red", "tab:blue"))
+    lo, hi = min(0.0, float(vals.min(initial=0.0))), max(0.0, float(vals.max(initial=0.0)))
+    span = (hi - lo) or 1.0
+    ax.set_xlim(lo - 0.22 * span, hi + 0.22 * span)
     for y, v in zip(pos, vals):
-        ax.annotate(f"{v:+.3f}", (v, y), va="center", ha="left" if v >= 0 else "right",
-                    fontsize=7)
+        ax.annotate(f"{v:+.3f}", (v, y), xytext=(3 if v >= 0 else -3, 0),
+                    textcoords="offset points", va="center",
+                    ha="left" if v >= 0 else "right", fontsize=7)
     ax.set_yticks(pos, names, fontsize=7)
     ax.axvline(0.0, color="black", linewidth=0.6)
-    ax.set_xlabel("elasticity of the optimum (% change of E* per +1 % of the datum)")
-    ax.set_title(title)
+    ax.set_xlabel("elasticity of the optimal objective E* (% change per +1 % of the datum)")
+    ax.set_title(_wrapped(title, 80), fontsize=9)
     save_figure(fig, path)

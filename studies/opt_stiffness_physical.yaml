@@ -27,3 +27,11 @@ compare:
   - {name: "transmitted force, band mean", objective: transmitted_force_N, speeds: {start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 21}, measure: mean}
 paper_design:
   - {variable: suspension.kzz, value: 18700}
+levers:
+  - {target: suspension, parameter: kxx, value: 10000}
+  - {target: suspension, parameter: kyy, value: 10000}
+  - {target: suspension, parameter: kzz, value: 3700}
+  - {target: suspension, parameter: kzz, value: 18700}
+  - {target: suspension, parameter: ktx, value: 0.5}
+  - {target: suspension, parameter: kty, value: 0.5}
+  - {target: suspension, parameter: kty, value: 5.0}

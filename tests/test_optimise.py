@@ -85,8 +85,20 @@ def test_opt_stiffness_reproduces_paper(stiffness_result):
     v = s["verification"]
     assert v["grid"]["ipopt_not_worse"] and v["scipy"]["agree"]
     comp = stiffness_result.tables["paper_comparison"]
-    assert set(comp.status) == {"pass"}
-    assert comp.quantity.str.startswith("opt1.").all()
+    assert list(comp.quantity.str.split(": ").str[0]) == ["opt1.energy_J", "opt1.true_minimum_J",
+                                                          "opt1.kzz"]
+    at_paper, true_opt, kzz = (comp.iloc[i] for i in range(3))
+    # the paper's design (Kzz 18700, others at the pump): inside the truncated [0.245, 0.246)
+    assert 0.245 <= at_paper.ours < 0.246 and at_paper.status == "pass"
+    base = load_pump(PUMPS / "baseline.yaml")
+    assert at_paper.ours == pytest.approx(
+        energies(base.with_rigidity("suspension", {"kzz": 18700.0}))["paper_total_J"],
+        rel=1e-12)
+    # the true optimum of the box lies below: what the paper missed
+    assert true_opt.ours == pytest.approx(opt["objective"], rel=1e-12)
+    assert true_opt.ours < 0.245 and true_opt.status == "miss"
+    assert "what the paper missed" in true_opt.note
+    assert kzz.status == "pass"
 
 
 def test_opt_position_reproduces_paper(position_result):
@@ -205,6 +217,100 @@ def test_sag_constraint_active(baseline):
         assert sag == pytest.approx(0.002, rel=1e-6)
     finally:
         prob.close()
+
+
+def test_tie_sets_the_tied_entries_of_p(baseline):
+    from casadi_model.assembly import parameter_layout
+
+    v = Variable("suspension", "kzz", 3700, 18700, tie=(("kxx", 2.6087), ("kyy", 2.6087)))
+    prob = build_problem(baseline, [v, Variable("suspension", "kty", 0.5, 5.0)],
+                         Objective("paper_total_J"))
+    try:
+        layout = parameter_layout(baseline)
+        p = prob.full_parameters([0.3, 0.7])
+        kzz = 3700 + 0.3 * 15000
+        for i in baseline.select("suspension"):
+            assert p[layout.spring_index(i, "kzz")] == pytest.approx(kzz, rel=1e-14)
+            assert p[layout.spring_index(i, "kxx")] == pytest.approx(2.6087 * kzz, rel=1e-14)
+            assert p[layout.spring_index(i, "kyy")] == pytest.approx(2.6087 * kzz, rel=1e-14)
+            assert p[layout.spring_index(i, "kty")] == pytest.approx(0.5 + 0.7 * 4.5)
+            assert p[layout.spring_index(i, "ktx")] == prob.p0[layout.spring_index(i, "ktx")]
+        (i5,) = baseline.select("shockloop")
+        for k in ("kxx", "kyy", "kzz"):  # the shockloop keeps the pump's values
+            assert p[layout.spring_index(i5, k)] == prob.p0[layout.spring_index(i5, k)]
+        # the NLP objective at that point equals the energy of an explicitly modified pump
+        pump = baseline.with_rigidity("suspension", {"kzz": kzz, "kxx": 2.6087 * kzz,
+                                                      "kyy": 2.6087 * kzz,
+                                                      "kty": 0.5 + 0.7 * 4.5})
+        assert float(prob.evaluate(np.array([[0.3], [0.7]]))[0]) == pytest.approx(
+            energies(pump)["paper_total_J"], rel=1e-10)
+    finally:
+        prob.close()
+
+
+def test_tie_validation_in_the_dataclass():
+    with pytest.raises(ValueError, match="kzz"):
+        Variable("suspension", "kzz", 1, 2, tie=(("kzz", 2.0),))
+    with pytest.raises(ValueError, match="factor"):
+        Variable("suspension", "kzz", 1, 2, tie=(("kxx", 0.0),))
+    with pytest.raises(ValueError, match="rigidity variable"):
+        Variable("shockloop", "rx", -0.01, 0.01, tie=(("kxx", 2.0),))
+
+
+@pytest.mark.parametrize("body, key", [
+    ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
+     "tie: {kzz: 2.6}}\n", "variables[0].tie.kzz"),
+    ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
+     "tie: {rx: 2.6}}\n", "variables[0].tie.rx"),
+    ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
+     "tie: {kxx: -1.0}}\n", "variables[0].tie.kxx"),
+    ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
+     "tie: {kxx: 2.6}}\n  - {target: suspension, parameter: kxx, lower: 1e4, upper: 5e4}\n",
+     "variables[0].tie.kxx"),
+    ("variables:\n  - {target: shockloop, parameter: rx, lower: -0.01, upper: 0.01, "
+     "tie: {kxx: 2.6}}\n", "variables[0].tie"),
+])
+def test_bad_tie_names_the_key(tmp_path, body, key):
+    path = write_study(tmp_path, "objective: paper_total_J\n" + body)
+    with pytest.raises(StudyError) as exc:
+        run_study(load_study(path))
+    assert exc.value.key == key
+
+
+def test_sag_study_tied_springs_limit_active():
+    """opt_sag: helical springs tied (Kxx = Kyy = (E/G) Kzz), the 2 mm sag limit binds."""
+    r = run_study(load_study(STUDIES / "opt_sag.yaml"))
+    s = r.summary
+    assert r.exit_status == 0 and s["optimum"]["success"]
+    c = s["constraints"]
+    assert c["sag_m"] == pytest.approx(0.002, rel=1e-8)  # active
+    act = s["verification"]["kkt"]["active_set"]
+    assert "g_upper:21" in act  # the sag row (after the 21 band rows) is active
+    assert not any(a.startswith("g_lower") for a in act)  # -inf lower bounds never active
+    # a meaningful price: relaxing the limit 1 % lowers the force by more than 0.5 %
+    change = c["price"]["sag_limit_relaxed_1pct"]["change"]
+    assert change < -0.005 * s["optimum"]["objective"]
+    # envelope derivative x 1 % of the limit agrees with the re-solve to first order
+    assert c["sag_limit_derivative_per_m"] * 0.01 * c["max_sag_m"] == pytest.approx(change,
+                                                                                     rel=0.05)
+    kzz = s["optimum"]["variables"]["suspension.kzz"]
+    assert s["tied"]["suspension.kxx"] == pytest.approx(2.6087 * kzz, rel=1e-12)
+    # independent check of the sag: numpy solve on the explicitly modified pump
+    base = load_pump(PUMPS / "baseline.yaml")
+    pump = base.with_rigidity("suspension", {"kzz": kzz, "kxx": 2.6087 * kzz,
+                                             "kyy": 2.6087 * kzz,
+                                             "kty": s["optimum"]["variables"]["suspension.kty"]})
+    K = stiffness_matrix_numeric(pump)
+    F_g = np.array([0, 0, -base.mass.m * base.gravity, 0, 0, 0])
+    assert -np.linalg.solve(K, F_g)[2] == pytest.approx(0.002, rel=1e-6)
+    assert s["optimum"]["objective"] < s["baseline_objective"]
+    v = s["verification"]
+    assert v["scipy"]["agree"] and v["grid"]["ipopt_not_worse"]
+    assert v["multistart"]["ipopt_minus_best"] <= 1e-9 * s["optimum"]["objective"]
+    lev = r.tables["levers"].set_index("change")
+    col = "study objective / baseline"
+    assert lev.loc["Kxx of springs 1-4 19538 -> 10000", col] < 0.6  # the lever
+    assert lev.loc["Kzz of springs 1-4 7490 -> 3700", col] > 0.99  # not a lever
 
 
 # ---------------------------------------------------------------------------- the study kind

@@ -9,8 +9,11 @@ Study keys
     One speed (rad/s; default the pump's ``excitation.speed``) or a band
     ``{start_rad_s, stop_rad_s, count}`` with ``measure: worst | mean``.
 ``variables``
-    ``[{target, parameter, lower, upper}]``: ``parameter`` (``kxx .. rz``) of every spring of
-    ``target`` (a spring name or group).
+    ``[{target, parameter, lower, upper, tie}]``: ``parameter`` (``kxx .. rz``) of every spring
+    of ``target`` (a spring name or group). Optional ``tie: {key: factor}`` on a rigidity
+    variable sets the rigidity ``key`` of the same springs to ``factor x value`` (a helical
+    spring: ``{kxx: E/G, kyy: E/G}`` on ``kzz``); a tied key must be another rigidity, not
+    also a free variable of those springs, with a factor > 0.
 ``constraints``
     ``resonance: {band_rad_s: [lo, hi], margin, side: below | above}`` (every natural frequency
     below ``lo / (1 + margin)`` or above ``hi (1 + margin)``) and ``max_sag_m``.
@@ -26,8 +29,12 @@ Study keys
     ``[{variable, value}]``: the design the paper recommends (other variables at the pump's
     values), judged under every ``compare`` objective (default: the IPOPT optimum of
     ``objective``).
+``levers``
+    ``[{target, parameter, value}]``: one-at-a-time changes of the pump (nothing re-optimised,
+    no ties applied), each judged under the study's objective and every ``compare`` objective
+    (``levers.csv``): which rigidity actually moves the objective.
 ``sensitivity``
-    true: derivatives of the optimum with respect to the mass, inertia and excitation data.
+    true: derivatives of the optimal objective with respect to the mass, inertia and excitation data.
 ``paper``
     ``opt1`` or ``opt2``: which published optimisation ``paper_comparison.csv`` compares with.
 ``solver``
@@ -49,10 +56,10 @@ import time
 import numpy as np
 import pandas as pd
 
-from ..config import SPEEDS_SCHEMA, SPRING_PARAMETERS, Study, _num, _obj
+from ..config import RIGIDITY_KEYS, SPEEDS_SCHEMA, SPRING_PARAMETERS, Study, _num, _obj
 from ..energy import ENERGY_OUTPUTS
 from ..errors import StudyError
-from ..optimise import (Objective, OptimisationResult, ResonanceConstraint,
+from ..optimise import (ACTIVE_TOL, Objective, OptimisationResult, ResonanceConstraint, objective_at,
                         SagConstraint, Variable, build_problem, curve, no_effect_variables,
                         optimise,
                         resonance_check, sensitivity)
@@ -67,7 +74,9 @@ SPEED_SCHEMA = _num("a speed in rad/s > 0", exclusiveMinimum=0, maximum=1e5)
 VARIABLE_SCHEMA = _obj(
     {"target": {"type": "string", "minLength": 1},
      "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
-     "lower": _num(), "upper": _num()},
+     "lower": _num(), "upper": _num(),
+     "tie": {"type": "object", "minProperties": 1, "additionalProperties": {"type": "number"},
+             "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}"}},
     ("target", "parameter", "lower", "upper"))
 SETTINGS = {
     "objective": OBJECTIVE_SCHEMA,
@@ -100,6 +109,11 @@ SETTINGS = {
         {"variable": {"type": "string", "minLength": 1}, "value": _num()},
         ("variable", "value")),
         "x-expected": "a list of {variable, value}: the paper's recommended design"},
+    "levers": {"type": "array", "minItems": 1, "items": _obj(
+        {"target": {"type": "string", "minLength": 1},
+         "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
+         "value": _num()}, ("target", "parameter", "value")),
+        "x-expected": "a list of {target, parameter, value}: one-at-a-time pump changes"},
     "sensitivity": {"type": "boolean"},
     "paper": {"type": "string", "enum": ["opt1", "opt2"]},
     "solver": _obj({"method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
@@ -157,7 +171,7 @@ def objective_from(spec: dict, file, key: str) -> Objective:
 
 def variables_from(study: Study) -> list[Variable]:
     """Validated design variables (cross-field checks the schema cannot express)."""
-    out, seen = [], set()
+    out, seen, ties = [], set(), []
     for k, raw in enumerate(study.settings["variables"]):
         key = f"variables[{k}]"
         try:
@@ -180,7 +194,28 @@ def variables_from(study: Study) -> list[Variable]:
                 raise StudyError(study.source, key, "a parameter of a spring not already set "
                                  "by another variable", raw["target"])
             seen.add((i, raw["parameter"]))
-        out.append(Variable(raw["target"], raw["parameter"], lo, hi))
+        tie = raw.get("tie", {})
+        if tie and raw["parameter"] not in RIGIDITY_KEYS:
+            raise StudyError(study.source, key + ".tie", "a tie only on a rigidity variable "
+                             "(" + ", ".join(RIGIDITY_KEYS) + ")", raw["parameter"])
+        for par, factor in tie.items():
+            tkey = f"{key}.tie.{par}"
+            if par not in RIGIDITY_KEYS or par == raw["parameter"]:
+                raise StudyError(study.source, tkey, "a rigidity key other than the "
+                                 f"variable's own {raw['parameter']!r} (one of " +
+                                 ", ".join(k for k in RIGIDITY_KEYS if k != raw["parameter"])
+                                 + ")", par)
+            if not float(factor) > 0:
+                raise StudyError(study.source, tkey, "a tie factor > 0", factor)
+            ties.append((tkey, par, springs))
+        out.append(Variable(raw["target"], raw["parameter"], lo, hi,
+                            tuple((par, float(f)) for par, f in tie.items())))
+    for tkey, par, springs in ties:  # after all variables: order in the file does not matter
+        for i in springs:
+            if (i, par) in seen:
+                raise StudyError(study.source, tkey, "a rigidity not also set by a free "
+                                 "variable (or another tie) of the same springs", par)
+            seen.add((i, par))
     return out
 
 
@@ -202,6 +237,141 @@ def constraints_from(study: Study):
     return res, sag
 
 
+def levers_from(study: Study) -> list[tuple]:
+    """``[(target, parameter, value)]`` of ``levers`` (targets checked)."""
+    out = []
+    for k, raw in enumerate(study.settings.get("levers", [])):
+        try:
+            study.pump.select(raw["target"])
+        except KeyError:
+            raise StudyError(study.source, f"levers[{k}].target", "one of " +
+                             ", ".join(study.pump.targets()), raw["target"]) from None
+        if raw["parameter"] in RIGIDITY_KEYS and raw["value"] < 0:
+            raise StudyError(study.source, f"levers[{k}].value", "a rigidity >= 0",
+                             raw["value"])
+        out.append((raw["target"], raw["parameter"], float(raw["value"])))
+    return out
+
+
+def lever_frame(study, prob, objective, levers) -> pd.DataFrame:
+    """One row per lever (and the baseline): each objective's value and ratio to baseline."""
+    objs = [("study objective", objective)] + [
+        (c["name"], objective_from(c, study.source, f"compare[{k}]."))
+        for k, c in enumerate(study.settings.get("compare", []))]
+    rows = []
+    layout = prob.layout
+    for change in [None] + list(levers):
+        if change is None:
+            row = {"change": "baseline pump", "target": "", "parameter": "",
+                   "pump_value": np.nan, "value": np.nan}
+        else:
+            t, par, val = change
+            i = prob.pump.select(t)[0]
+            row = {"change": f"{PARAM_SYMBOLS.get(par, par)} of {spring_list(prob.pump.select(t))}"
+                   f" {prob.p0[layout.spring_index(i, par)]:g} -> {val:g}",
+                   "target": t, "parameter": par,
+                   "pump_value": prob.p0[layout.spring_index(i, par)], "value": val}
+        for name, obj in objs:
+            row[f"{name} [{UNITS[objective_unit(obj.quantity)]}]"] = objective_at(
+                prob.pump, obj, [] if change is None else [change])
+        rows.append(row)
+    frame = pd.DataFrame(rows)
+    for name, obj in objs:
+        col = f"{name} [{UNITS[objective_unit(obj.quantity)]}]"
+        frame[f"{name} / baseline"] = frame[col] / frame[col].iloc[0]
+    return frame
+
+
+def levers_text(frame: pd.DataFrame) -> str:
+    """Notes paragraph: per objective, the value after each one-at-a-time change."""
+    lines = ["## One-at-a-time levers (levers.csv)\n",
+             "Each row changes one rigidity of the pump, nothing else (no re-optimisation, no "
+             "ties); values through the same objective Functions as the NLP.\n"]
+    names = [c[: -len(" / baseline")] for c in frame.columns if c.endswith(" / baseline")]
+    for name in names:
+        vcol = next(c for c in frame.columns if c.startswith(name + " [") and
+                    not c.endswith("/ baseline"))
+        unit = vcol[len(name) + 2: -1]
+        ratio = frame[f"{name} / baseline"].to_numpy()
+        k = 1 + int(np.argmin(ratio[1:])) if len(ratio) > 1 else 0
+        by_par = {}
+        for i in range(1, len(frame)):
+            par = frame["parameter"].iloc[i]
+            d = 100 * (ratio[i] - 1)
+            by_par[par] = d if abs(d) > abs(by_par.get(par, 0.0)) else by_par.get(par, 0.0)
+        lines.append(f"- {name}: baseline {frame[vcol].iloc[0]:.5g} {unit}; " + "; ".join(
+            f"{frame['change'].iloc[i]}: {frame[vcol].iloc[i]:.5g} {unit} "
+            f"({100 * (ratio[i] - 1):+.2f} %)" for i in range(1, len(frame))) +
+            (f". Largest single lever: {frame['change'].iloc[k]}." if k else ".") +
+            " Largest change by rigidity: " + ", ".join(
+                f"{PARAM_SYMBOLS.get(p_, p_)} {d:+.2f} %" for p_, d in
+                sorted(by_par.items(), key=lambda kv: -abs(kv[1]))) + ".")
+    return "\n".join(lines) + "\n"
+
+
+def tie_text(study, prob, res) -> str:
+    """Notes paragraph on tied rigidities: the tie, the implied values at the optimum."""
+    from ..paper import TABLE1_SPRING
+
+    e_over_g = TABLE1_SPRING["E"] / TABLE1_SPRING["G"]
+    lines = ["## Tied rigidities\n"]
+    for v, x in zip(prob.variables, res.solution.values):
+        for par, f in v.tie:
+            lines.append(f"- {PARAM_SYMBOLS.get(par, par)} = {f:g} x "
+                         f"{PARAM_SYMBOLS.get(v.parameter, v.parameter)} on "
+                         f"{spring_list(prob.pump.select(v.target))} (E/G of the Table 1 steel "
+                         f"= {e_over_g:.5f}; factor / (E/G) - 1 = {f / e_over_g - 1:+.1e}): at "
+                         f"the optimum {PARAM_SYMBOLS.get(v.parameter, v.parameter)} = {x:.6g}, "
+                         f"so {PARAM_SYMBOLS.get(par, par)} = {f * x:.6g}.")
+    return "\n".join(lines) + "\n"
+
+
+def tied_values(prob, sol) -> dict:
+    """``{"<target>.<key>": value}`` of every tied rigidity at the optimum."""
+    return {f"{v.target}.{par}": float(f * x) for v, x in zip(prob.variables, sol.values)
+            for par, f in v.tie}
+
+
+def conclusion_text(prob, sol, baseline_value, check, sag_c, unit, levers) -> str:
+    """Design conclusion of a study with tied rigidities and a sag limit, all numbers computed."""
+    tied = tied_values(prob, sol)
+    if sag_c is None or not tied:
+        return ""
+    u = UNITS[unit]
+    j = next(j for j, v in enumerate(prob.variables) if v.tie)
+    v = prob.variables[j]
+    active = check["sag_m"] >= sag_c.max_sag_m * (1 - ACTIVE_TOL)
+    ties = ", ".join(f"{PARAM_SYMBOLS.get(k.split('.')[-1])} = {x:.6g}"
+                     for k, x in tied.items())
+    price = check.get("price", {}).get("sag_limit_relaxed_1pct", {})
+    lines = ["## Design conclusion\n",
+             f"- Helical springs ({v.describe_tie()} on {spring_list(prob.pump.select(v.target))}):"
+             f" optimum {PARAM_SYMBOLS.get(v.parameter)} = {sol.values[j]:.6g} N/m, so {ties} "
+             f"N/m; static sag {1e3 * check['sag_m']:.4f} mm, the limit "
+             f"{1e3 * sag_c.max_sag_m:g} mm {'ACTIVE' if active else 'not active'}; objective "
+             f"{sol.objective:.5g} {u} against {baseline_value:.5g} {u} for the baseline "
+             f"springs with the tie ({100 * (sol.objective / baseline_value - 1):+.1f} %).",
+             f"- Price of the sag limit: {1e-3 * check['sag_limit_derivative_per_m']:+.4g} {u} "
+             "per extra mm of sag allowed (envelope derivative, IPOPT's multiplier)"
+             + (f"; a re-solve with the limit relaxed 1 % changes the optimum by "
+                f"{price['change']:+.4g} {u}" if price.get("change") is not None else "") + "."]
+    if levers is not None:
+        col = next(c for c in levers.columns if c.startswith("study objective ["))
+        rows = {(r["parameter"], r["value"]): r[col] for _, r in levers.iterrows()
+                if r["parameter"]}
+        kxx = [(val, f) for (par, val), f in rows.items() if par == "kxx"]
+        kzz = [(val, f) for (par, val), f in rows.items() if par == "kzz"]
+        if kxx and kzz:
+            (vx, fx), (vz, fz) = min(kxx, key=lambda t: t[1]), min(kzz, key=lambda t: t[1])
+            lines.append(
+                f"- The lever is the piston-axis rigidity Kxx, not Kzz: on the untied pump "
+                f"Kxx = {vx:g} N/m alone gives {fx:.4g} {u}, Kzz = {vz:g} N/m alone only "
+                f"{fz:.4g} {u} (baseline {levers[col].iloc[0]:.4g} {u}). A real helical spring "
+                f"cannot soften Kxx alone: the tie makes the softer Kxx cost sag, and the sag "
+                f"limit stops it at Kxx = {min(tied.values()):.6g} N/m.")
+    return "\n".join(lines) + "\n"
+
+
 def _variable_index(study: Study, variables, name: str, key: str) -> int:
     names = [v.name for v in variables]
     if name not in names:
@@ -221,6 +391,7 @@ def variables_frame(res: OptimisationResult) -> pd.DataFrame:
         rows.append({"variable": v.name, "lower": v.lower, "upper": v.upper,
                      "pump_value": prob.pump_values()[j], "optimum": sol.values[j],
                      "optimum_scaled": sol.z[j], "active_bound": act.get(v.name, ""),
+                     "tie": v.describe_tie(),
                      "no_effect": int(j in res.no_effect)})
     return pd.DataFrame(rows)
 
@@ -366,6 +537,7 @@ def check(study: Study) -> None:
     variables_from(study)
     objective_from(study.settings, study.source, "")
     constraints_from(study)
+    levers_from(study)
 
 
 def run(study: Study) -> StudyResult:
@@ -414,11 +586,19 @@ def _run(study, prob, variables, objective, res_c, sag_c, ver_cfg) -> StudyResul
              "wall times in summary.json, `optimum.solve_time_s` and `build_time_s`).\n",
              verification_text(res)]
 
+    if any(v.tie for v in variables):
+        summary["tied"] = tied_values(prob, sol)
+        notes.append(tie_text(study, prob, res))
+
     if res_c is not None or sag_c is not None:
         check = resonance_check(prob, sol.z)
         if sag_c is not None:
             check["sag_m"] = float(prob.sag_function(sol.z, prob._q()))
             check["max_sag_m"] = sag_c.max_sag_m
+            k = prob.g_kinds.index("sag")
+            # g = sag / sag_max <= 1: dF*/d(sag_max) = -lam_g f_scale / sag_max (envelope)
+            check["sag_limit_derivative_per_m"] = float(-sol.lam_g[k] * prob.f_scale
+                                                        / sag_c.max_sag_m)
         check["price"] = constraint_prices(study, variables, objective, res_c, sag_c,
                                            sol.objective)
         summary["constraints"] = check
@@ -483,6 +663,17 @@ def _run(study, prob, variables, objective, res_c, sag_c, ver_cfg) -> StudyResul
         figures["alternatives"] = _alternatives_figure(study, alt)
         notes.append(alternatives_text(alt, variables, summary["paper_design"]))
 
+    levers = levers_from(study)
+    if levers:
+        lev = lever_frame(study, prob, objective, levers)
+        tables["levers"] = lev
+        summary["levers"] = lev.to_dict(orient="records")
+        notes.append(levers_text(lev))
+
+    if sag_c is not None and any(v.tie for v in variables):
+        notes.append(conclusion_text(prob, sol, baseline_value, summary["constraints"], sag_c,
+                                     unit, tables.get("levers")))
+
     if s.get("sensitivity"):
         sens = sensitivity(prob, sol, unit)
         table = sensitivity_check(prob, sol, sens.to_frame(), res.fixed, unit)
@@ -500,8 +691,10 @@ def _run(study, prob, variables, objective, res_c, sag_c, ver_cfg) -> StudyResul
         shown = table[table["value"] != 0]
         figures["sensitivity"] = lambda path, t=shown: plot_sensitivity(
             list(t["parameter"]), list(t["elasticity"]), path,
-            title=f"{study.title}\nsensitivity of the optimum to the pump data")
-        notes.append(sensitivity_text(table, sol.objective, unit, rel))
+            title=f"{study.title}\n{objective.describe()}; design re-optimised (envelope "
+            "theorem)")
+        notes.append(sensitivity_text(table, sol.objective, unit, rel, objective.quantity,
+                                        model_harmonics(prob)))
 
     summary["run_time_s"] = time.perf_counter() - t0 + prob.build_time_s
     texts["notes.md"] = "\n".join(notes)
@@ -516,9 +709,33 @@ def _param_unit(parameter: str) -> str:
             "ktz": "Nm_rad"}.get(parameter, "m")
 
 
-def _param_label(v: Variable) -> str:
+PARAM_SYMBOLS = {"kxx": "Kxx", "kyy": "Kyy", "kzz": "Kzz", "ktx": "Ktheta_x",
+                 "kty": "Ktheta_y", "ktz": "Ktheta_z", "rx": "rx", "ry": "ry", "rz": "rz"}
+
+
+def spring_list(indices) -> str:
+    """``"spring 5"``, ``"springs 1-4"`` or ``"springs 1, 3"`` from 0-based spring indices.
+
+    >>> spring_list([0, 1, 2, 3]), spring_list([4]), spring_list([0, 2])
+    ('springs 1-4', 'spring 5', 'springs 1, 3')
+    """
+    n = sorted(i + 1 for i in indices)
+    if len(n) == 1:
+        return f"spring {n[0]}"
+    if n == list(range(n[0], n[-1] + 1)):
+        return f"springs {n[0]}-{n[-1]}"
+    return "springs " + ", ".join(str(i) for i in n)
+
+
+def _param_label(v: Variable, pump=None) -> str:
+    """Axis label, e.g. ``"Kzz per spring, springs 1-4 (N/m)"``."""
     unit = {"N_m": "N/m", "Nm_rad": "N m/rad", "m": "m"}[_param_unit(v.parameter)]
-    return f"{v.parameter} of {v.target} ({unit})"
+    where = spring_list(pump.select(v.target)) if pump is not None else v.target
+    sym = PARAM_SYMBOLS.get(v.parameter, v.parameter)
+    if v.parameter in RIGIDITY_KEYS:
+        tie = f" (tied: {v.describe_tie()})" if v.tie else ""
+        return f"{sym} per spring, {where}{tie} ({unit})"
+    return f"{sym} of {where} ({unit})"
 
 
 def _curve_extras(prob, frame: pd.DataFrame, j: int, z_opt) -> pd.DataFrame:
@@ -548,7 +765,7 @@ def _curve_figure(study, prob, res, j, frame, col, unit, res_c, sag_c):
     v = prob.variables[j]
     sol = res.solution
     ycol = f"objective_{unit}"
-    panel = {"x": frame[col].to_numpy(), "y": frame[ycol].to_numpy(), "xlabel": _param_label(v),
+    panel = {"x": frame[col].to_numpy(), "y": frame[ycol].to_numpy(), "xlabel": _param_label(v, prob.pump),
              "optimum": (sol.values[j], sol.objective),
              "feasible": frame["feasible"].to_numpy().astype(bool),
              "delta": v.parameter in ("rx", "ry", "rz")}
@@ -588,26 +805,79 @@ def _alternatives_figure(study, alt: pd.DataFrame):
 # ---------------------------------------------------------------------------- paper and notes
 
 
+def _opt1_rows(prob, res, names):
+    """Optimisation 1: the paper's 0.245 J against the objective AT THE PAPER'S DESIGN.
+
+    The published energies are truncated (FINDINGS.md s.5; the calibration study): 0.245 means
+    [0.245, 0.246). The paper's design is Kzz = 18700 N/m on the target springs, every other
+    variable at the pump's value ("does not depend on the other rigidities": its fmincon never
+    moved them); it is evaluated through the same objective Function as the NLP. The true
+    optimum of the box is a second, clearly labelled row.
+    """
+    sol = res.solution
+    pub_e, pub_k = published("opt1.energy_J"), published("opt1.kzz")
+    lo_e, hi_e = pub_e.value, pub_e.value + pub_e.unit_in_last_place
+    interval = f"[{lo_e:g}, {hi_e:g})"
+    j = names.index("suspension.kzz") if "suspension.kzz" in names else None
+    rows = []
+    z_paper = prob.z0.copy()
+    if j is not None:
+        z_paper[j] = prob.variables[j].scaled(pub_k.value)
+    e_paper = float(prob.evaluate(z_paper[:, None])[0])
+    design = ", ".join(f"{v.name} = {x:.6g}" for v, x in zip(prob.variables,
+                                                               prob.values(z_paper)))
+
+    def truncated_row(quantity, ours, note):
+        row = comparison_row(quantity, pub_e, ours, tolerance=pub_e.unit_in_last_place
+                             / pub_e.value, note=note)
+        row["status"] = "pass" if lo_e <= ours < hi_e else "miss"
+        return row
+
+    rows.append(truncated_row(
+        "opt1.energy_J: total energy at the paper's design (J)", e_paper,
+        f"paper convention (FINDINGS.md s.5) at 361 rad/s, evaluated through the NLP objective "
+        f"Function at the paper's design ({design}: Kzz = {pub_k.value:g} N/m, every other "
+        f"rigidity at the baseline pump's value); the paper's energies are truncated "
+        f"(FINDINGS.md s.5, calibration study), so 0.245 reads as the interval {interval} J: "
+        f"pass = ours inside it (tolerance column: one unit of the last printed digit, "
+        f"relative)"))
+    act = res.active_bounds()
+    act_txt = ", ".join(f"{a['variable']} at its {a['bound']} bound" for a in act)
+    opt_txt = ", ".join(f"{v.name} = {x:.6g}" for v, x in zip(prob.variables, sol.values))
+    rows.append(truncated_row(
+        "opt1.true_minimum_J: true minimum of the rigidity box against the printed 0.245 J, "
+        "beyond the paper (J)", sol.objective,
+        f"what the paper missed: the IPOPT optimum of all {len(names)} rigidities ({opt_txt}; "
+        f"active bounds: {act_txt}) is {sol.objective - e_paper:+.3e} J "
+        f"({100 * (sol.objective / e_paper - 1):+.2f} %) from the paper's design and "
+        f"{100 * (sol.objective / pub_e.value - 1):+.2f} % from the printed value, outside "
+        f"{interval} J: the paper's fmincon left the other rigidities at the pump's values"))
+    if j is not None:
+        rows.append(comparison_row("opt1.kzz: optimal Kzz of springs 1-4 (N/m)",
+                                   pub_k, sol.values[j],
+                                   note=f"at the upper bound {prob.variables[j].upper:g} N/m"))
+    text = ("## Paper comparison\n\n" + "\n".join(
+        f"- {r['quantity']}: paper {r['paper']:g}, ours {r['ours']:.6g} "
+        f"(rel. error {r['rel_error']:.2e}: {r['status']})" for r in rows) +
+        f"\n\nThe paper's energies are truncated (FINDINGS.md s.5), so its 0.245 J means "
+        f"{interval} J. At the paper's design ({design}) the objective is {e_paper:.5f} J, "
+        f"inside that interval. The true minimum of the box is {sol.objective:.5f} J "
+        f"({100 * (sol.objective / e_paper - 1):+.2f} % from the paper's design, "
+        f"{100 * (sol.objective / pub_e.value - 1):+.2f} % from the printed 0.245 J), with "
+        f"{act_txt}: what the paper missed, outside the "
+        f"interval, so the paper's \"does not depend on the variation of the rigidity in the "
+        f"other directions\" is fmincon never moving Kxx and Ktheta_y, not a flat objective. "
+        "The `optimum` block of summary.json is this true optimum.\n")
+    return rows, text
+
+
 def paper_rows(study, prob, res, which: str):
     """Comparison rows with the published optimum, and a notes paragraph."""
     sol = res.solution
     names = [v.name for v in prob.variables]
     rows = []
     if which == "opt1":
-        rows.append(comparison_row("opt1.energy_J: minimum total energy (J)",
-                                   published("opt1.energy_J"), sol.objective, tolerance=0.005,
-                                   note="paper convention (FINDINGS.md s.5) at 361 rad/s; the "
-                                   "paper's value reads as truncated (FINDINGS.md s.5)"))
-        j = names.index("suspension.kzz") if "suspension.kzz" in names else None
-        if j is not None:
-            rows.append(comparison_row("opt1.kzz: optimal Kzz of springs 1-4 (N/m)",
-                                       published("opt1.kzz"), sol.values[j],
-                                       note="at the upper bound 18700 N/m"))
-        text = "## Paper comparison\n\n" + "\n".join(
-            f"- {r['quantity']}: paper {r['paper']:g}, ours {r['ours']:.6g} "
-            f"(rel. error {r['rel_error']:.2e}, tolerance {r['tolerance']:g}: {r['status']})"
-            for r in rows) + "\n"
-        return rows, text
+        return _opt1_rows(prob, res, names)
     jx = names.index("shockloop.rx")
     rows.append(comparison_row("opt2.energy_J: minimum total energy (J)",
                                published("opt2.energy_J"), sol.objective, tolerance=0.001,
@@ -687,8 +957,12 @@ def constraint_text(check: dict, res_c, sag_c) -> str:
                      f"{check['closest_rad_s']:.3f} rad/s: "
                      f"{'satisfied' if check['satisfied'] else 'VIOLATED'}.")
     if sag_c is not None:
+        active = check["sag_m"] >= sag_c.max_sag_m * (1 - ACTIVE_TOL)
         lines.append(f"- Static z sag {1e3 * check['sag_m']:.4f} mm (limit "
-                     f"{1e3 * sag_c.max_sag_m:g} mm).")
+                     f"{1e3 * sag_c.max_sag_m:g} mm): "
+                     f"{'ACTIVE' if active else 'inactive'}; envelope derivative of the optimum "
+                     f"with respect to the limit {1e-3 * check['sag_limit_derivative_per_m']:+.4g}"
+                     " per mm of extra sag allowed.")
     for name, p in check.get("price", {}).items():
         if p["change"] is not None:
             lines.append(f"- Price of the constraint: with the {name.replace('_', ' ')} the "
@@ -709,15 +983,35 @@ def curve_text(study, res, j, frame, col, unit, name) -> str:
                    "variation with K_zz.")
         claim = ("minimum 0.245 J at the upper bound Kzz = 18700 N/m; no dependence on the "
                  "other rigidities; \"a quasi linear variation with K_zz\".")
+        prob = res.problem
         lin = np.polyfit(x, y, 1)
         r2_lin = 1 - np.sum((y - np.polyval(lin, x)) ** 2) / np.sum((y - y.mean()) ** 2)
-        kz = 4 * x + 7490.0
+        mine = prob.pump.select(v.target)
+        n_t = len(mine)
+        k_rest = sum(prob.p0[prob.layout.spring_index(i, "kzz")]
+                     for i in range(len(prob.pump.springs)) if i not in mine)
+        kz = n_t * x + k_rest
         c = np.linalg.lstsq(np.vstack([1 / kz**2, np.ones_like(kz)]).T, y, rcond=None)[0]
         r2_inv = 1 - np.sum((y - np.vstack([1 / kz**2, np.ones_like(kz)]).T @ c) ** 2) / np.sum(
             (y - y.mean()) ** 2)
-        extra = (f" Along the curve E falls from {y[0]:.4f} J at {x[0]:g} N/m to {y[-1]:.4f} J at "
+        z_pd = prob.z0.copy()
+        z_pd[j] = v.scaled(published("opt1.kzz").value)
+        e_pd = float(prob.evaluate(z_pd[:, None])[0])
+        pub = published("opt1.energy_J")
+        others = [a for a in res.active_bounds() if a["variable"] != v.name]
+        extra = (f" Along the curve (other rigidities at the optimum: "
+                 + ", ".join(f"{a['variable']} at its {a['bound']} bound" for a in others)
+                 + f") E falls from {y[0]:.4f} J at {x[0]:g} N/m to {y[-1]:.5f} J at "
                  f"{x[-1]:g} N/m: not quasi-linear (straight-line R^2 = {r2_lin:.3f}) but close "
-                 f"to a + b / Kz_total^2 (R^2 = {r2_inv:.5f}, Kz_total = 4 Kzz + 7490 N/m).")
+                 f"to a + b / Kz_total^2 (R^2 = {r2_inv:.5f}, Kz_total = {n_t} Kzz + "
+                 f"{k_rest:g} N/m). The paper's design (Kzz = {published('opt1.kzz').value:g} "
+                 f"N/m, every other rigidity at the baseline pump's value) gives {e_pd:.5f} J, "
+                 f"inside the truncated reading [{pub.value:g}, "
+                 f"{pub.value + pub.unit_in_last_place:g}) J of the paper's 0.245 J; our "
+                 f"optimum {sol.objective:.5f} J ({100 * (sol.objective / e_pd - 1):+.2f} %) is "
+                 "outside it. So the paper's \"no dependence on the other rigidities\" is its "
+                 "fmincon never moving them: E does depend on Kxx and Ktheta_y, weakly, and the "
+                 "box's true minimum has Kxx at its lower and Ktheta_y at its upper bound.")
     elif paper == "opt2" and v.parameter in ("rx", "ry"):
         caption = ("Figure 14 - Total energy (sum of kinetic and elastic potential energies) "
                    "variation with r_x for the fifth spring." if v.parameter == "rx" else
@@ -771,17 +1065,42 @@ def alternatives_text(alt: pd.DataFrame, variables, paper_design: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def sensitivity_text(table, objective, unit, rel) -> str:
+def sensitivity_text(table, objective, unit, rel, quantity="", harmonics=()) -> str:
     """Notes paragraph of the sensitivity figure: elasticities sorted by size."""
     t = table[table["value"] != 0].copy()
     t = t.reindex(t["elasticity"].abs().sort_values(ascending=False).index)
-    lines = ["## Figure sensitivity.png: sensitivity of the optimum to the pump data",
+    zero = [r["parameter"] for _, r in t.iterrows()
+            if abs(r["elasticity"]) < 5e-4 and r["parameter"] in STRUCTURAL_ZEROS]
+    lines = ["## Figure sensitivity.png: sensitivity of the optimal objective to the pump data",
              "- Paper's caption: none (beyond the paper).",
              "- Paper's claim: none.",
              f"- Ours: E* = {objective:.6g} {UNITS[unit]}; elasticities (percent change of E* per "
              "+1 % of the datum, design variables re-optimised, by the envelope theorem): " +
              "; ".join(f"{r['parameter']} {r['elasticity']:+.3f}" for _, r in t.iterrows()) +
              f". Checked against finite-difference re-solves: max relative difference "
-             f"{rel.max() if rel.size else float('nan'):.1e}."]
+             f"{rel.max() if rel.size else float('nan'):.1e}.",
+             "- What this is: dE*/dtheta, the sensitivity of the optimal objective value; it "
+             "is not the shift of the optimal design variables (which the envelope theorem "
+             "does not give; the finite-difference re-solves in sensitivity.csv check "
+             "dE*/dtheta only)."]
+    notes = []
+    if "excitation.rod_length" in zero and tuple(harmonics) == (1,):
+        notes.append("excitation.rod_length: the excitation is the first harmonic only "
+                     "(F1 = m_r R Omega^2), in which the rod length does not appear")
+    if "gravity" in zero and not quantity.startswith("paper_"):
+        notes.append("gravity: the objective is dynamic only (the static sag under gravity "
+                     "does not enter it), so g cannot change it")
+    if notes:
+        lines.append("- Zero by construction, not by physics: " + "; ".join(notes) + ".")
     return "\n".join(lines) + "\n"
+
+
+STRUCTURAL_ZEROS = ("excitation.rod_length", "gravity")
+
+
+def model_harmonics(prob) -> tuple:
+    """The excitation harmonics of the problem's model."""
+    from ..assembly import model_for
+
+    return tuple(model_for(prob.pump).harmonics)
 
