@@ -1,4 +1,4 @@
-"""Command line: ``casadi-model run|check|schema``.
+"""Command line of casadi-model: run, check, schema and report.
 
 Exit status: 0 success; 2 bad input (study/pump file, non-physical pump, unwritable output);
 3 a solver failed (its results folder is still written, with ``success: false`` and the log).
