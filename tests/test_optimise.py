@@ -257,7 +257,7 @@ def test_tie_validation_in_the_dataclass():
         Variable("shockloop", "rx", -0.01, 0.01, tie=(("kxx", 2.0),))
 
 
-@pytest.mark.parametrize("body, key", [
+BAD_TIES = [
     ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
      "tie: {kzz: 2.6}}\n", "variables[0].tie.kzz"),
     ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
@@ -269,12 +269,7 @@ def test_tie_validation_in_the_dataclass():
      "variables[0].tie.kxx"),
     ("variables:\n  - {target: shockloop, parameter: rx, lower: -0.01, upper: 0.01, "
      "tie: {kxx: 2.6}}\n", "variables[0].tie"),
-])
-def test_bad_tie_names_the_key(tmp_path, body, key):
-    path = write_study(tmp_path, "objective: paper_total_J\n" + body)
-    with pytest.raises(StudyError) as exc:
-        run_study(load_study(path))
-    assert exc.value.key == key
+]
 
 
 def test_sag_study_tied_springs_limit_active():
@@ -353,8 +348,9 @@ def test_infeasible_constraint_exits_3_with_log(tmp_path):
      "curves:\n  - {variable: shockloop.rx}\n", "curves[0].variable"),
     ("variables:\n  - {target: suspension, parameter: kzz, lower: 1, upper: 5}\n"
      "measure: worst\n", "measure"),
-])
+] + BAD_TIES)
 def test_bad_settings_name_the_key(tmp_path, body, key):
+    # covers the tie errors too (BAD_TIES)
     path = write_study(tmp_path, "objective: paper_total_J\n" + body)
     with pytest.raises(StudyError) as exc:
         run_study(load_study(path))
