@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 import scipy.optimize
 
-from casadi_model.config import load_pump
+from casadi_model.loader import load_pump
 from casadi_model.optimise import Objective, Variable, build_problem
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from casadi_model.config import load_pump
+from casadi_model.loader import load_pump
 from casadi_model.sweep import casadi_sweep, modal_sweep
 
 ROOT = Path(__file__).parents[1]

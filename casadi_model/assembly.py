@@ -20,7 +20,7 @@ Optimisation and calibration only choose which entries of ``p`` are free.
 
 Examples
 --------
->>> from casadi_model.config import load_pump
+>>> from casadi_model.loader import load_pump
 >>> from pathlib import Path
 >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
 >>> K = stiffness_matrix_numeric(pump)
@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .config import INERTIA_KEYS, SPRING_PARAMETERS, MassProperties, Pump
+from .pump import INERTIA_KEYS, MassProperties, Pump, SPRING_PARAMETERS
 from .crank import harmonic_force_amplitudes, shaking_force_direction
 from .springs import spring_stiffness_block
 

@@ -41,7 +41,7 @@ import numpy as np
 import pandas as pd
 
 from .assembly import N_HEAD, mass_matrix_expr, parameter_vector, pump_model
-from .config import Pump
+from .pump import Pump
 from .energy import paper_energy_expr
 from .errors import SolverError
 from .paper import CONDITION_RIGIDITY, CONDITIONS, DOF_LABELS, PUBLISHED, TABLE2

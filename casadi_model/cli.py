@@ -43,7 +43,7 @@ def _parser() -> argparse.ArgumentParser:
 
 def cmd_run(study_path: Path, out: Path | None) -> int:
     """Run one study into ``out`` (default ``results/<stem>``) atomically; its exit status."""
-    from .config import load_study
+    from .loader import load_study
     from .results import atomic_directory
     from .studies import run_study
 
@@ -63,7 +63,7 @@ def cmd_run(study_path: Path, out: Path | None) -> int:
 
 def cmd_check(paths) -> int:
     """Validate study files (and the pumps they name) without running them."""
-    from .config import load_study
+    from .loader import load_study
     from .studies import check_study
 
     for path in paths:
@@ -75,7 +75,8 @@ def cmd_check(paths) -> int:
 
 def cmd_schema(pump: bool, out: Path | None) -> int:
     """Print (or write) the JSON Schema of study files, or of pump files."""
-    from .schema import pump_file_schema, study_file_schema
+    from .schema import pump_file_schema
+    from .studies import study_file_schema
 
     text = json.dumps(pump_file_schema() if pump else study_file_schema(), indent=2) + "\n"
     if out is None:

@@ -19,7 +19,7 @@ All amplitudes are zero-peak. With ``X_h`` the amplitude of harmonic ``h`` (coef
 Examples
 --------
 >>> from pathlib import Path
->>> from casadi_model.config import load_pump
+>>> from casadi_model.loader import load_pump
 >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
 >>> e = energies(pump)
 >>> abs(e["paper_kinetic_J"] / 1.051 - 1) < 0.003, abs(e["paper_potential_J"] / 0.0496 - 1) < 0.003

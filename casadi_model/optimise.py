@@ -47,7 +47,7 @@ Proof, not trust (:func:`verify`)
 Examples
 --------
 >>> from pathlib import Path
->>> from casadi_model.config import load_pump
+>>> from casadi_model.loader import load_pump
 >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
 >>> v = Variable("suspension", "kzz", 3700.0, 18700.0)
 >>> prob = build_problem(pump, [v], Objective("paper_total_J"))
@@ -71,7 +71,7 @@ import scipy.optimize
 from scipy.stats import qmc
 
 from .assembly import HEAD_PARAMETERS, model_for, parameter_layout, parameter_vector
-from .config import RIGIDITY_KEYS, Pump
+from .pump import Pump, RIGIDITY_KEYS
 from .energy import ENERGY_OUTPUTS, energy_function
 
 ACTIVE_TOL = 1e-6
@@ -445,7 +445,7 @@ class Problem:
 
         >>> import numpy as np
         >>> from pathlib import Path
-        >>> from casadi_model.config import load_pump
+        >>> from casadi_model.loader import load_pump
         >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
         >>> prob = build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
         ...                      Objective("paper_total_J"))
@@ -634,7 +634,7 @@ def no_effect_variables(prob: Problem, samples: int = 33, rtol: float = 1e-12) -
     counts as zero below ``rtol`` times the objective scale.
 
     >>> from pathlib import Path
-    >>> from casadi_model.config import load_pump
+    >>> from casadi_model.loader import load_pump
     >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
     >>> vs = [Variable("suspension", k, 0.5, 5.0) for k in ("ktx", "kty")]
     >>> no_effect_variables(build_problem(pump, vs, Objective("paper_total_J")))
@@ -855,7 +855,7 @@ def objective_at(pump: Pump, objective: Objective, changes=()) -> float:
     :func:`quantity_function` the NLP is built from.
 
     >>> from pathlib import Path
-    >>> from casadi_model.config import load_pump
+    >>> from casadi_model.loader import load_pump
     >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
     >>> round(objective_at(pump, Objective("paper_total_J"), [("suspension", "kzz", 18700)]), 5)
     0.24536

@@ -20,7 +20,7 @@ All of it is one CasADi Function of ``(p, C)`` (:func:`response_function`), buil
 Examples
 --------
 >>> from pathlib import Path
->>> from casadi_model.config import load_pump
+>>> from casadi_model.loader import load_pump
 >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
 >>> r = steady_state(pump)
 >>> round(float(r.static[2]) * 1e3, 4)  # z sag (mm)
@@ -39,7 +39,7 @@ import numpy as np
 import pandas as pd
 
 from .assembly import DOF, DOF_UNITS, N_HEAD, model_for, parameter_vector, pump_model
-from .config import Pump
+from .pump import Pump
 from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
 from .modal import ModalResult, modal_analysis

@@ -1,51 +1,148 @@
-"""JSON Schema export of the study and pump file formats (``casadi-model schema``).
+"""The JSON Schema of pump and study files: its pieces (used by every runner's settings) and
+the exported documents (``casadi-model schema``).
 
-The schema is the one :mod:`casadi_model.validation` checks files against, so an editor
-that completes and checks keys from it agrees with ``casadi-model check``.
+The schema is the one files are validated against, so an editor that completes and checks
+keys from it agrees with ``casadi-model check``. Each number carries ``x-expected``, the
+wording of the one-line error message.
 
 Examples
 --------
->>> s = study_file_schema()
->>> s["$schema"], sorted(s["properties"]["kind"]["enum"])[:2]
-('https://json-schema.org/draft/2020-12/schema', ['calibrate', 'modal'])
+>>> s = pump_file_schema()
+>>> s["$schema"], s["required"][:2]
+('https://json-schema.org/draft/2020-12/schema', ['mass', 'gravity'])
 """
 
 from __future__ import annotations
 
 import copy
 
-from .config import COMMON_STUDY_PROPERTIES, PUMP_SCHEMA
+from .pump import INERTIA_KEYS, RIGIDITY_KEYS
 
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
+
+
+def number_schema(expected=None, **bounds):
+    """JSON Schema of a number with bounds; ``expected`` is the wording of error messages."""
+    s = {"type": "number", **bounds}
+    if expected:
+        s["x-expected"] = expected
+    return s
+
+
+def object_schema(properties, required=(), **extra):
+    """JSON Schema of a mapping with exactly these ``properties`` (unknown keys refused)."""
+    return {"type": "object", "additionalProperties": False, "properties": properties,
+            "required": list(required), **extra}
+
+
+FINITE = number_schema()
+NONNEG = number_schema(minimum=0)
+POSITIVE = number_schema(exclusiveMinimum=0)
+LENGTH_M = number_schema("a length in metres with |value| < 1 (SI: metres, not mm)",
+                minimum=-1, maximum=1)
+STIFFNESS = number_schema("a stiffness >= 0 in N/m or N m/rad", minimum=0, maximum=1e9)
+MODULUS_PA = number_schema("a modulus in Pa between 1e8 and 1e13 (SI: Pa, not N/mm^2)",
+                  minimum=1e8, maximum=1e13)
+
+RIGIDITY_SCHEMA = object_schema({k: STIFFNESS for k in RIGIDITY_KEYS}, RIGIDITY_KEYS)
+HELICAL_SCHEMA = object_schema(
+    {
+        "wire_diameter": number_schema("a wire diameter in metres, 0 < d < 0.1", exclusiveMinimum=0,
+                              maximum=0.1),
+        "mean_radius": number_schema("a mean coil radius in metres, 0 < r < 0.5", exclusiveMinimum=0,
+                            maximum=0.5),
+        "active_coils": number_schema("a number of active coils > 0", exclusiveMinimum=0),
+        "E": MODULUS_PA,
+        "G": MODULUS_PA,
+        "ktx": STIFFNESS,
+        "kty": STIFFNESS,
+        "ktz": STIFFNESS,
+    },
+    ("wire_diameter", "mean_radius", "active_coils", "E", "G", "ktx", "kty", "ktz"),
+)
+SPRING_SCHEMA = object_schema(
+    {
+        "name": {"type": "string", "minLength": 1},
+        "group": {"type": "string", "minLength": 1},
+        "position": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3,
+                     "x-expected": "a list of 3 coordinates [x, y, z] in metres"},
+        "rigidity": RIGIDITY_SCHEMA,
+        "helical": HELICAL_SCHEMA,
+        "note": {"type": "string"},
+    },
+    ("name", "position"),
+    oneOf=[{"required": ["rigidity"]}, {"required": ["helical"]}],
+)
+INERTIA_SCHEMA = object_schema(
+    {"Ixx": POSITIVE, "Iyy": POSITIVE, "Izz": POSITIVE, "Ixy": FINITE, "Ixz": FINITE,
+     "Iyz": FINITE},
+    INERTIA_KEYS,
+)
+MASS_SCHEMA = object_schema(
+    {
+        "m": number_schema("a mass > 0 in kg", exclusiveMinimum=0),
+        "inertia": INERTIA_SCHEMA,
+        "matrix": {"type": "array", "minItems": 6, "maxItems": 6, "x-expected": "a 6x6 matrix",
+                   "items": {"type": "array", "minItems": 6, "maxItems": 6, "items": FINITE,
+                             "x-expected": "a row of 6 numbers"}},
+    },
+    oneOf=[{"required": ["m", "inertia"]}, {"required": ["matrix"]}],
+)
+HARMONICS_SCHEMA = {"type": "array", "items": {"type": "integer", "enum": [1, 2]},
+                    "minItems": 1, "maxItems": 2, "uniqueItems": True,
+                    "x-expected": "a list of harmonics drawn from [1, 2]"}
+EXCITATION_SCHEMA = object_schema(
+    {
+        "speed": number_schema("a crank speed in rad/s, 0 <= speed <= 1e5", minimum=0, maximum=1e5),
+        "reciprocating_mass": number_schema("a mass >= 0 in kg", minimum=0),
+        "crank_radius": number_schema("a crank radius in metres, 0 < R < 1", exclusiveMinimum=0,
+                             exclusiveMaximum=1),
+        "rod_length": number_schema("a rod length in metres, 0 < L < 10", exclusiveMinimum=0,
+                           exclusiveMaximum=10),
+        "cylinder_offset": LENGTH_M,
+        "harmonics": HARMONICS_SCHEMA,
+    },
+    ("speed", "reciprocating_mass", "crank_radius", "rod_length", "cylinder_offset", "harmonics"),
+)
+PUMP_SCHEMA = object_schema(
+    {
+        "mass": MASS_SCHEMA,
+        "gravity": number_schema("a gravitational acceleration >= 0 in m/s^2", minimum=0, maximum=1e3),
+        "springs": {"type": "array", "items": SPRING_SCHEMA, "minItems": 1,
+                    "x-expected": "a list of springs"},
+        "excitation": EXCITATION_SCHEMA,
+        "provenance": {"type": "object", "additionalProperties": {"type": "string"},
+                       "x-expected": "a mapping of key to text"},
+    },
+    ("mass", "gravity", "springs", "excitation"),
+)
+VARIANT_SCHEMA = object_schema(
+    {
+        "name": {"type": "string", "minLength": 1},
+        "target": {"type": "string", "minLength": 1},
+        "rigidity": object_schema({k: STIFFNESS for k in RIGIDITY_KEYS}),
+        "position": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3},
+    },
+    ("name",),
+)
+VARIANTS_SCHEMA = {"type": "array", "items": VARIANT_SCHEMA, "minItems": 1,
+                   "x-expected": "a list of variants {name, target, rigidity}"}
+SPEEDS_SCHEMA = object_schema(
+    {"start_rad_s": NONNEG, "stop_rad_s": POSITIVE,
+     "count": {"type": "integer", "minimum": 1, "maximum": 10_000_000}},
+    ("start_rad_s", "stop_rad_s", "count"),
+)
+COMMON_STUDY_PROPERTIES = {
+    "kind": {"type": "string"},
+    "title": {"type": "string", "minLength": 1},
+    "reproduces": {"type": "string"},
+    "description": {"type": "string"},
+    "pump": {"type": ["string", "object"], "x-expected": "a pump file path or a pump mapping"},
+}
+
+
 
 
 def pump_file_schema() -> dict:
     """JSON Schema of a pump file."""
     return {"$schema": DIALECT, "title": "casadi-model pump file", **copy.deepcopy(PUMP_SCHEMA)}
-
-
-def study_file_schema() -> dict:
-    """JSON Schema of a study file: common keys plus, per ``kind``, that kind's keys."""
-    from .studies import kind_schema, known_kinds
-
-    common = copy.deepcopy(COMMON_STUDY_PROPERTIES)
-    common["pump"] = {"oneOf": [{"type": "string"}, copy.deepcopy(PUMP_SCHEMA)],
-                      "description": "pump file path (relative to the study) or inline pump"}
-    kinds = known_kinds()
-    branches = []
-    for kind in kinds:
-        props, required = kind_schema(kind)
-        branches.append({
-            "if": {"properties": {"kind": {"const": kind}}},
-            "then": {"properties": {**{k: {} for k in common}, **copy.deepcopy(props)},
-                     "required": ["kind", "title", "pump", *required],
-                     "additionalProperties": False},
-        })
-    return {
-        "$schema": DIALECT,
-        "title": "casadi-model study file",
-        "type": "object",
-        "properties": {**common, "kind": {"type": "string", "enum": kinds}},
-        "required": ["kind", "title", "pump"],
-        "allOf": branches,
-    }

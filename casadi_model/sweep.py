@@ -40,7 +40,7 @@ import numpy as np
 import pandas as pd
 
 from .assembly import model_for, parameter_vector, pump_model
-from .config import Pump
+from .pump import Pump
 from .energy import ENERGY_OUTPUTS
 from .modal import ModalResult
 from .progress import progress

@@ -21,7 +21,7 @@ frequencies. Displacements in m, rotations in rad.
 Examples
 --------
 >>> from pathlib import Path
->>> from casadi_model.config import load_pump
+>>> from casadi_model.loader import load_pump
 >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
 >>> th = time_history(pump, t_end_s=0.05, samples=51)
 >>> th.max_error_relative()["translations"] < 1e-8
@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 
 from .assembly import DOF, model_for, parameter_vector
-from .config import Pump
+from .pump import Pump
 from .modal import ModalResult
 from .response import DOF_COLUMNS, modal_of
 

@@ -17,6 +17,6 @@ def study_path(name: str) -> Path:
 
 @pytest.fixture(scope="session")
 def baseline_pump():
-    from casadi_model.config import load_pump
+    from casadi_model.loader import load_pump
 
     return load_pump(study_path("pumps/baseline"))

@@ -6,7 +6,7 @@ import pytest
 
 from casadi_model.assembly import (PumpModel, mass_matrix_of, parameter_layout, parameter_vector,
                                    pump_model, stiffness_matrix_numeric)
-from casadi_model.config import Excitation, MassProperties, Pump, Rigidity, Spring
+from casadi_model.pump import Excitation, MassProperties, Pump, Rigidity, Spring
 from casadi_model.paper import K_PRINTED, PUBLISHED
 from tests.test_springs import eq8_as_printed
 

@@ -34,7 +34,7 @@ from pathlib import Path
 import pytest
 
 from casadi_model import errors
-from casadi_model.config import load_study
+from casadi_model.loader import load_study
 from casadi_model.studies import known_kinds, run_study
 
 ROOT = Path(__file__).resolve().parents[1]

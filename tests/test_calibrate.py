@@ -8,7 +8,7 @@ import pytest
 
 from casadi_model.calibrate import (algebraic_roots_from_printed_k, block_frequencies,
                                     corner_positions, symmetric_eigenvalues_3x3)
-from casadi_model.config import load_study
+from casadi_model.loader import load_study
 from casadi_model.studies import run_study
 from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
 from casadi_model.modal import modal_analysis

@@ -6,7 +6,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from casadi_model.config import apply_variant, load_pump, load_study, pump_from_mapping, pump_to_mapping
+from casadi_model.checks import apply_variant
+
+from casadi_model.loader import load_pump, load_study, pump_from_mapping
+
+from casadi_model.pump import pump_to_mapping
 from casadi_model.errors import StudyError
 from casadi_model.yaml12 import load_yaml_text
 from tests.conftest import STUDIES, study_path
@@ -31,7 +35,7 @@ def test_duplicate_keys_are_refused(tmp_path):
 
 
 def _baseline_mapping():
-    from casadi_model.config import read_yaml
+    from casadi_model.loader import read_yaml
 
     return read_yaml(study_path("pumps/baseline"))
 

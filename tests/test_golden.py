@@ -30,7 +30,7 @@ import pandas as pd
 import pytest
 
 from casadi_model import golden
-from casadi_model.config import load_study
+from casadi_model.loader import load_study
 from casadi_model.report import GENERATED
 from casadi_model.studies import run_study
 

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from casadi_model.cli import main
-from casadi_model.config import load_pump, load_study, read_yaml
+from casadi_model.loader import load_pump, load_study, read_yaml
 from casadi_model.energy import energies
 from casadi_model.errors import StudyError
 from casadi_model.modal import modal_analysis

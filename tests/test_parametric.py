@@ -8,7 +8,8 @@ import pandas as pd
 import pytest
 
 from casadi_model.cli import main
-from casadi_model.config import apply_variant, load_study
+from casadi_model.checks import apply_variant
+from casadi_model.loader import load_study
 from casadi_model.paper import CONDITION_RIGIDITY, PUBLISHED
 from casadi_model.studies import run_study
 

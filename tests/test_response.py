@@ -11,7 +11,7 @@ import pytest
 
 from casadi_model.assembly import model_for, parameter_vector
 from casadi_model.cli import main
-from casadi_model.config import load_pump, load_study
+from casadi_model.loader import load_pump, load_study
 from casadi_model.energy import ENERGY_OUTPUTS, energies
 from casadi_model.errors import ModelError
 from casadi_model.response import modal_damping_matrix, modal_of, steady_state

@@ -102,7 +102,7 @@ def test_corpus_against_schema(path, study_validator):
 
 
 def test_unparsable_corpus_files_do_not_parse():
-    from casadi_model.config import read_yaml
+    from casadi_model.loader import read_yaml
     from casadi_model.errors import StudyError
 
     marked = [p for p in sorted(CORPUS.glob("*.yaml")) if schema_mark(p) == "unparsable"]

@@ -72,7 +72,7 @@ def test_spring_at_the_centre_of_mass_adds_only_its_diagonal():
 
 
 def test_table1_study_compares_every_table1_number():
-    from casadi_model.config import load_study
+    from casadi_model.loader import load_study
     from casadi_model.studies import run_study
     from tests.conftest import study_path
 

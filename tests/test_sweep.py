@@ -11,7 +11,7 @@ import pandas as pd
 import pytest
 
 from casadi_model.cli import main
-from casadi_model.config import load_pump
+from casadi_model.loader import load_pump
 from casadi_model.energy import energies
 from casadi_model.response import modal_of, steady_state
 from casadi_model.sweep import (NUMERIC_COLUMNS, SWEEP_COLUMNS, casadi_sweep,

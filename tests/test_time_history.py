@@ -12,7 +12,7 @@ import pytest
 
 from casadi_model.assembly import model_for, parameter_vector
 from casadi_model.cli import main
-from casadi_model.config import load_pump
+from casadi_model.loader import load_pump
 from casadi_model.time_history import TIME_COLUMNS, exact_response, integrate, time_history
 
 ROOT = Path(__file__).parents[1]

@@ -1,4 +1,4 @@
-"""Study runners: one module per study ``kind``, each a short function config -> Result.
+"""Study runners: one module per study ``kind``; this module is their registry.
 
 Each runner module defines
 
@@ -9,16 +9,23 @@ Each runner module defines
 * optionally ``check(study)``: the run-time checks of ``run`` (targets, bounds, resonance)
   without running, used by ``casadi-model check``.
 
+Runner modules are imported on first use, so a command imports only the kinds it runs.
+
 Examples
 --------
 >>> known_kinds()[:2]
 ['calibrate', 'modal']
+>>> s = study_file_schema()
+>>> s["$schema"], sorted(s["properties"]["kind"]["enum"])[:2]
+('https://json-schema.org/draft/2020-12/schema', ['calibrate', 'modal'])
 """
 
 from __future__ import annotations
 
+import copy
 import importlib
-import importlib.util
+
+from ..schema import COMMON_STUDY_PROPERTIES, DIALECT, PUMP_SCHEMA
 
 KINDS = {
     "calibrate": "casadi_model.studies.calibrate",
@@ -32,23 +39,14 @@ KINDS = {
 }
 
 
-def available_kinds() -> dict[str, str]:
-    """Kinds whose runner module is importable (modules land one study kind at a time)."""
-    out = {}
-    for kind, module in KINDS.items():
-        if importlib.util.find_spec(module) is not None:
-            out[kind] = module
-    return out
-
-
 def known_kinds() -> list[str]:
-    """Names of the study kinds that can run, sorted."""
-    return sorted(available_kinds())
+    """Names of the study kinds, sorted."""
+    return sorted(KINDS)
 
 
 def runner(kind: str):
-    """The runner module of a kind."""
-    return importlib.import_module(available_kinds()[kind])
+    """The runner module of a kind (imported on first use)."""
+    return importlib.import_module(KINDS[kind])
 
 
 def kind_schema(kind: str) -> tuple[dict, list]:
@@ -68,5 +66,30 @@ def check_study(study) -> None:
 
 
 def run_study(study):
-    """Run a validated :class:`~casadi_model.config.Study` and return its StudyResult."""
+    """Run a validated :class:`~casadi_model.pump.Study` and return its StudyResult."""
     return runner(study.kind).run(study)
+
+
+def study_file_schema() -> dict:
+    """JSON Schema of a study file: common keys plus, per ``kind``, that kind's keys."""
+    common = copy.deepcopy(COMMON_STUDY_PROPERTIES)
+    common["pump"] = {"oneOf": [{"type": "string"}, copy.deepcopy(PUMP_SCHEMA)],
+                      "description": "pump file path (relative to the study) or inline pump"}
+    kinds = known_kinds()
+    branches = []
+    for kind in kinds:
+        props, required = kind_schema(kind)
+        branches.append({
+            "if": {"properties": {"kind": {"const": kind}}},
+            "then": {"properties": {**{k: {} for k in common}, **copy.deepcopy(props)},
+                     "required": ["kind", "title", "pump", *required],
+                     "additionalProperties": False},
+        })
+    return {
+        "$schema": DIALECT,
+        "title": "casadi-model study file",
+        "type": "object",
+        "properties": {**common, "kind": {"type": "string", "enum": kinds}},
+        "required": ["kind", "title", "pump"],
+        "allOf": branches,
+    }

@@ -25,7 +25,8 @@ import pandas as pd
 from ..assembly import mass_matrix_of, stiffness_matrix_numeric
 from ..calibrate import (LAYOUT_NAMES, algebraic_roots_from_printed_k, apply_layout,
                          calibrate_crank_radius, fit_layout)
-from ..config import Study, _num
+from ..pump import Study
+from ..schema import number_schema
 from ..energy import energies
 from ..errors import StudyError
 from ..modal import modal_analysis, paper_order_baseline
@@ -38,7 +39,7 @@ SETTINGS = {
     "corners": {"type": "string", "minLength": 1},
     "centre": {"type": "string", "minLength": 1},
     "ixx_starts": {"type": "array", "minItems": 1, "maxItems": 6,
-                   "items": _num("an inertia > 0 in kg m^2", exclusiveMinimum=0, maximum=10)},
+                   "items": number_schema("an inertia > 0 in kg m^2", exclusiveMinimum=0, maximum=10)},
 }
 REQUIRED: list = []
 

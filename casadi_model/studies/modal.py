@@ -14,7 +14,7 @@ import numpy as np
 import pandas as pd
 
 from ..assembly import DOF, mass_matrix_of, stiffness_matrix_numeric
-from ..config import Study
+from ..pump import Study
 from ..modal import ModalResult, modal_analysis, paper_order_baseline
 from ..paper import DOF_LABELS, PUBLISHED, TABLE2, published
 from ..plotting import plot_natural_frequencies

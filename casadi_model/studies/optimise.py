@@ -56,7 +56,9 @@ import time
 import numpy as np
 import pandas as pd
 
-from ..config import RIGIDITY_KEYS, SPEEDS_SCHEMA, SPRING_PARAMETERS, Study, _num, _obj
+from ..pump import RIGIDITY_KEYS, SPRING_PARAMETERS, Study
+
+from ..schema import SPEEDS_SCHEMA, number_schema, object_schema
 from ..energy import ENERGY_OUTPUTS
 from ..errors import StudyError
 from ..optimise import (ACTIVE_TOL, Objective, OptimisationResult, ResonanceConstraint, objective_at,
@@ -70,11 +72,11 @@ from ..results import StudyResult, comparison_frame, comparison_row
 OBJECTIVE_SCHEMA = {"type": "string", "enum": list(ENERGY_OUTPUTS),
                     "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS)}
 MEASURE_SCHEMA = {"type": "string", "enum": ["worst", "mean"]}
-SPEED_SCHEMA = _num("a speed in rad/s > 0", exclusiveMinimum=0, maximum=1e5)
-VARIABLE_SCHEMA = _obj(
+SPEED_SCHEMA = number_schema("a speed in rad/s > 0", exclusiveMinimum=0, maximum=1e5)
+VARIABLE_SCHEMA = object_schema(
     {"target": {"type": "string", "minLength": 1},
      "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
-     "lower": _num(), "upper": _num(),
+     "lower": number_schema(), "upper": number_schema(),
      "tie": {"type": "object", "minProperties": 1, "additionalProperties": {"type": "number"},
              "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}"}},
     ("target", "parameter", "lower", "upper"))
@@ -85,40 +87,40 @@ SETTINGS = {
     "measure": MEASURE_SCHEMA,
     "variables": {"type": "array", "items": VARIABLE_SCHEMA, "minItems": 1, "maxItems": 20,
                   "x-expected": "a list of {target, parameter, lower, upper}"},
-    "constraints": _obj({
-        "resonance": _obj({
-            "band_rad_s": {"type": "array", "items": _num(minimum=0), "minItems": 2,
+    "constraints": object_schema({
+        "resonance": object_schema({
+            "band_rad_s": {"type": "array", "items": number_schema(minimum=0), "minItems": 2,
                            "maxItems": 2, "x-expected": "[lower, upper] in rad/s"},
-            "margin": _num("a relative margin >= 0", minimum=0, maximum=10),
+            "margin": number_schema("a relative margin >= 0", minimum=0, maximum=10),
             "side": {"type": "string", "enum": ["below", "above"]}},
             ("band_rad_s", "side")),
-        "max_sag_m": _num("a sag limit in metres > 0", exclusiveMinimum=0, maximum=1),
+        "max_sag_m": number_schema("a sag limit in metres > 0", exclusiveMinimum=0, maximum=1),
     }),
-    "verification": _obj({
+    "verification": object_schema({
         "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
         "multistart": {"type": "integer", "minimum": 0, "maximum": 256},
         "scipy": {"type": "boolean"}}),
-    "curves": {"type": "array", "minItems": 1, "items": _obj(
+    "curves": {"type": "array", "minItems": 1, "items": object_schema(
         {"variable": {"type": "string", "minLength": 1},
          "points": {"type": "integer", "minimum": 3, "maximum": 100000}}, ("variable",))},
-    "compare": {"type": "array", "minItems": 1, "items": _obj(
+    "compare": {"type": "array", "minItems": 1, "items": object_schema(
         {"name": {"type": "string", "minLength": 1}, "objective": OBJECTIVE_SCHEMA,
          "speed": SPEED_SCHEMA, "speeds": SPEEDS_SCHEMA, "measure": MEASURE_SCHEMA},
         ("name", "objective"))},
-    "paper_design": {"type": "array", "minItems": 1, "items": _obj(
-        {"variable": {"type": "string", "minLength": 1}, "value": _num()},
+    "paper_design": {"type": "array", "minItems": 1, "items": object_schema(
+        {"variable": {"type": "string", "minLength": 1}, "value": number_schema()},
         ("variable", "value")),
         "x-expected": "a list of {variable, value}: the paper's recommended design"},
-    "levers": {"type": "array", "minItems": 1, "items": _obj(
+    "levers": {"type": "array", "minItems": 1, "items": object_schema(
         {"target": {"type": "string", "minLength": 1},
          "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
-         "value": _num()}, ("target", "parameter", "value")),
+         "value": number_schema()}, ("target", "parameter", "value")),
         "x-expected": "a list of {target, parameter, value}: one-at-a-time pump changes"},
     "sensitivity": {"type": "boolean"},
     "paper": {"type": "string", "enum": ["opt1", "opt2"]},
-    "solver": _obj({"method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
+    "solver": object_schema({"method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
                     "max_iter": {"type": "integer", "minimum": 0, "maximum": 100000},
-                    "tol": _num(exclusiveMinimum=0, maximum=1)}),
+                    "tol": number_schema(exclusiveMinimum=0, maximum=1)}),
 }
 REQUIRED = ["objective", "variables"]
 

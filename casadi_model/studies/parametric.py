@@ -25,7 +25,9 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..config import VARIANTS_SCHEMA, Study
+from ..schema import VARIANTS_SCHEMA
+
+from ..pump import Study
 from ..energy import ENERGY_OUTPUTS, energies
 from ..modal import ModalResult, mac, paper_order, paper_order_baseline
 from ..paper import TABLE2, published

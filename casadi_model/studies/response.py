@@ -18,14 +18,16 @@ Outputs (SI units, amplitudes zero-peak):
 
 from __future__ import annotations
 
-from ..config import Study, _num
+from ..pump import Study
+
+from ..schema import number_schema
 from ..paper import published
 from ..response import steady_state
 from ..results import StudyResult, comparison_frame, comparison_row
 
-DAMPING_SCHEMA = _num("a modal damping ratio 0 <= zeta < 1", minimum=0, exclusiveMaximum=1)
+DAMPING_SCHEMA = number_schema("a modal damping ratio 0 <= zeta < 1", minimum=0, exclusiveMaximum=1)
 SETTINGS = {
-    "speed": _num("a crank speed in rad/s, 0 <= speed <= 1e5", minimum=0, maximum=1e5),
+    "speed": number_schema("a crank speed in rad/s, 0 <= speed <= 1e5", minimum=0, maximum=1e5),
     "damping_ratio": DAMPING_SCHEMA,
 }
 REQUIRED: list = []

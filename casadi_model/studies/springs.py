@@ -20,7 +20,9 @@ import math
 
 import pandas as pd
 
-from ..config import HELICAL_SCHEMA, Study, _num
+from ..schema import HELICAL_SCHEMA, number_schema
+
+from ..pump import Study
 from ..paper import PUBLISHED
 from ..results import StudyResult, comparison_frame, comparison_row
 from ..springs import helical_spring_rigidities, wire_second_moment
@@ -28,7 +30,7 @@ from ..springs import helical_spring_rigidities, wire_second_moment
 SETTINGS = {
     "helical": HELICAL_SCHEMA,
     "reciprocating_parts": {"type": "object", "x-expected": "a mapping of part name to mass (kg)",
-                            "additionalProperties": _num("a mass >= 0 in kg", minimum=0)},
+                            "additionalProperties": number_schema("a mass >= 0 in kg", minimum=0)},
 }
 REQUIRED = ["helical"]
 

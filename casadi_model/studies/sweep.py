@@ -26,7 +26,11 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from ..config import SPEEDS_SCHEMA, VARIANTS_SCHEMA, Study, _num, _obj, apply_variant
+from ..schema import SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
+
+from ..pump import Study
+
+from ..checks import apply_variant
 from ..paper import TABLE2
 from ..plotting import plot_sweep
 from ..results import StudyResult
@@ -37,17 +41,17 @@ from .response import DAMPING_SCHEMA
 FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean",
            "transmitted_force")
 PAPER_FIGURE_NAMES = ("Fig. 7", "Fig. 8", "Fig. 9", "Fig. 10", "Fig. 11", "Fig. 12", "none")
-REFINEMENT_SCHEMA = _obj({
+REFINEMENT_SCHEMA = object_schema({
     "points_per_side": {"type": "integer", "minimum": 0, "maximum": 1000},
-    "closest_rel": _num("a relative distance 0 < d <= 0.1", exclusiveMinimum=0, maximum=0.1),
-    "farthest_rel": _num("a relative distance 0 < d <= 0.5", exclusiveMinimum=0, maximum=0.5),
+    "closest_rel": number_schema("a relative distance 0 < d <= 0.1", exclusiveMinimum=0, maximum=0.1),
+    "farthest_rel": number_schema("a relative distance 0 < d <= 0.5", exclusiveMinimum=0, maximum=0.5),
 })
 SETTINGS = {
     "speeds": SPEEDS_SCHEMA,
     "variants": VARIANTS_SCHEMA,
     "damping_ratio": DAMPING_SCHEMA,
     "refinement": REFINEMENT_SCHEMA,
-    "paper_figures": _obj({k: {"type": "string", "enum": list(PAPER_FIGURE_NAMES)}
+    "paper_figures": object_schema({k: {"type": "string", "enum": list(PAPER_FIGURE_NAMES)}
                            for k in FIGURES}),
 }
 REQUIRED = ["speeds"]

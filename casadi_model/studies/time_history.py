@@ -15,7 +15,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..config import Study, _num, _obj
+from ..pump import Study
+
+from ..schema import number_schema, object_schema
 from ..plotting import plot_time_history
 from ..response import steady_state
 from ..results import StudyResult
@@ -23,15 +25,15 @@ from ..sweep import driven_modes
 from ..time_history import TimeHistory, time_history
 
 SETTINGS = {
-    "window": _obj({
-        "t_end_s": _num("a window length in s, 0 < t_end <= 100", exclusiveMinimum=0,
+    "window": object_schema({
+        "t_end_s": number_schema("a window length in s, 0 < t_end <= 100", exclusiveMinimum=0,
                         maximum=100),
         "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
     }, ("t_end_s", "samples")),
-    "tolerances": _obj({
-        "reltol": _num("a relative tolerance 0 < tol < 1e-3", exclusiveMinimum=0,
+    "tolerances": object_schema({
+        "reltol": number_schema("a relative tolerance 0 < tol < 1e-3", exclusiveMinimum=0,
                        exclusiveMaximum=1e-3),
-        "abstol": _num("an absolute tolerance 0 < tol < 1e-3", exclusiveMinimum=0,
+        "abstol": number_schema("an absolute tolerance 0 < tol < 1e-3", exclusiveMinimum=0,
                        exclusiveMaximum=1e-3),
     }),
 }

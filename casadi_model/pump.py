@@ -1,0 +1,199 @@
+"""Data classes of a pump and a study, and the names of their parameters (a leaf module).
+
+Units are SI everywhere: metres, kilograms, seconds, radians, newtons, pascals
+(stiffness N/m, rotational stiffness N m/rad, inertia kg m^2, speed rad/s).
+
+Nothing here imports the package's physics: the loader (:mod:`casadi_model.loader`) builds
+these objects from files and checks them with the model.
+
+Examples
+--------
+>>> r = Rigidity(19538, 19538, 7490, 1.1551, 1.1551, 0)
+>>> s = Spring("spring1", (0.03, 0.032, -0.052), r, group="suspension")
+>>> s.parameters()[2], s.parameters()[-1]
+(7490, -0.052)
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+RIGIDITY_KEYS = ("kxx", "kyy", "kzz", "ktx", "kty", "ktz")
+POSITION_KEYS = ("rx", "ry", "rz")
+SPRING_PARAMETERS = RIGIDITY_KEYS + POSITION_KEYS
+INERTIA_KEYS = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
+
+
+@dataclass(frozen=True)
+class Rigidity:
+    """The six rigidities of one spring: translational (N/m) and rotational (N m/rad)."""
+
+    kxx: float
+    kyy: float
+    kzz: float
+    ktx: float
+    kty: float
+    ktz: float
+
+    def as_tuple(self) -> tuple[float, ...]:
+        return tuple(getattr(self, k) for k in RIGIDITY_KEYS)
+
+
+@dataclass(frozen=True)
+class Spring:
+    """One spring: a name, an optional group label, its position from the CoM (m), rigidities."""
+
+    name: str
+    position: tuple[float, float, float]
+    rigidity: Rigidity
+    group: str | None = None
+    helical: dict | None = None  # geometry it was computed from, when given that way
+
+    def parameters(self) -> tuple[float, ...]:
+        """(kxx, kyy, kzz, ktx, kty, ktz, rx, ry, rz) in SI units."""
+        return self.rigidity.as_tuple() + tuple(self.position)
+
+
+@dataclass(frozen=True)
+class MassProperties:
+    """Mass (kg) and inertia tensor about the CoM (kg m^2); products of inertia as in Eq. 7."""
+
+    m: float
+    Ixx: float
+    Iyy: float
+    Izz: float
+    Ixy: float = 0.0
+    Ixz: float = 0.0
+    Iyz: float = 0.0
+
+    def as_tuple(self) -> tuple[float, ...]:
+        return (self.m,) + tuple(getattr(self, k) for k in INERTIA_KEYS)
+
+
+@dataclass(frozen=True)
+class Excitation:
+    """Slider-crank excitation: speed (rad/s), reciprocating mass (kg), crank radius, rod
+    length and cylinder-axis offset from the CoM (m), and the harmonics that enter."""
+
+    speed: float
+    reciprocating_mass: float
+    crank_radius: float
+    rod_length: float
+    cylinder_offset: float
+    harmonics: tuple[int, ...] = (1,)
+
+
+@dataclass(frozen=True)
+class Pump:
+    """Everything the model needs about one pump."""
+
+    mass: MassProperties
+    gravity: float
+    springs: tuple[Spring, ...]
+    excitation: Excitation
+    provenance: dict = field(default_factory=dict, compare=False)
+    source: str = field(default="<inline>", compare=False)
+
+    # -- selection -------------------------------------------------------------------------
+    def select(self, target: str) -> tuple[int, ...]:
+        """Indices of the springs whose ``name`` or ``group`` is ``target``.
+
+        Raises
+        ------
+        KeyError
+            When no spring matches.
+        """
+        idx = tuple(i for i, s in enumerate(self.springs) if target in (s.name, s.group))
+        if not idx:
+            raise KeyError(target)
+        return idx
+
+    def targets(self) -> list[str]:
+        """Every name and group a study may target."""
+        out = [s.name for s in self.springs]
+        out += sorted({s.group for s in self.springs if s.group and s.group not in out})
+        return out
+
+    # -- modification ----------------------------------------------------------------------
+    def with_rigidity(self, target: str, overrides: dict) -> "Pump":
+        """A copy with some rigidities of the targeted springs replaced."""
+        idx = set(self.select(target))
+        springs = tuple(
+            replace(s, rigidity=replace(s.rigidity, **overrides), helical=None) if i in idx else s
+            for i, s in enumerate(self.springs)
+        )
+        return replace(self, springs=springs)
+
+    def with_position(self, target: str, position) -> "Pump":
+        """A copy with the targeted springs moved to ``position`` (m)."""
+        idx = set(self.select(target))
+        springs = tuple(replace(s, position=tuple(float(v) for v in position)) if i in idx else s
+                        for i, s in enumerate(self.springs))
+        return replace(self, springs=springs)
+
+    def with_spring_parameter(self, target: str, parameter: str, value: float) -> "Pump":
+        """A copy with one of ``kxx..ktz, rx, ry, rz`` set on every targeted spring."""
+        if parameter in RIGIDITY_KEYS:
+            return self.with_rigidity(target, {parameter: float(value)})
+        axis = POSITION_KEYS.index(parameter)
+        idx = set(self.select(target))
+        springs = []
+        for i, s in enumerate(self.springs):
+            if i in idx:
+                pos = list(s.position)
+                pos[axis] = float(value)
+                s = replace(s, position=tuple(pos))
+            springs.append(s)
+        return replace(self, springs=tuple(springs))
+
+    def with_excitation(self, **changes) -> "Pump":
+        """A copy with excitation fields replaced (``speed``, ``harmonics``, ...)."""
+        if "harmonics" in changes:
+            changes["harmonics"] = tuple(changes["harmonics"])
+        return replace(self, excitation=replace(self.excitation, **changes))
+
+
+@dataclass(frozen=True)
+class Study:
+    """A validated study: its kind, title, pump and kind-specific settings."""
+
+    kind: str
+    title: str
+    pump: Pump
+    settings: dict
+    source: str
+    reproduces: str | None = None
+    description: str | None = None
+    pump_source: str | None = None
+
+    @property
+    def name(self) -> str:
+        """The study's name: its file stem (``studies/table2.yaml`` -> ``table2``)."""
+        return Path(self.source).stem
+
+
+
+def pump_to_mapping(pump: Pump) -> dict:
+    """The pump as a plain mapping in the pump-file format (for summaries and round trips)."""
+    return {
+        "mass": {"m": pump.mass.m, "inertia": {k: getattr(pump.mass, k) for k in INERTIA_KEYS}},
+        "gravity": pump.gravity,
+        "springs": [
+            {"name": s.name, **({"group": s.group} if s.group else {}),
+             "position": list(s.position), "rigidity": dataclasses.asdict(s.rigidity)}
+            for s in pump.springs
+        ],
+        "excitation": {**dataclasses.asdict(pump.excitation),
+                       "harmonics": list(pump.excitation.harmonics)},
+    }
+
+
+def is_finite_number(value) -> bool:
+    """True for a finite int/float that is not a bool."""
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value))
+
+
