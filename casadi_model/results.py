@@ -30,7 +30,7 @@ import shutil
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Iterator
 
 import numpy as np
 import pandas as pd
@@ -121,6 +121,60 @@ def write_csv(path: Path, frame: pd.DataFrame) -> None:
 
 
 @dataclass
+class ChunkedTable:
+    """A table too large to hold at once: produced chunk by chunk and written as it comes.
+
+    Batch kinds (sweeps of millions of speeds, tolerance samples) put one of these in
+    :attr:`StudyResult.tables` instead of a DataFrame, so that memory stays bounded by a chunk.
+
+    Attributes
+    ----------
+    chunks : callable
+        ``chunks() -> iterator of pandas.DataFrame``, every chunk with the same columns, in row
+        order; it may be called more than once (each call recomputes or rereads).
+    fmt : {"csv", "parquet"}
+        The file format :meth:`StudyResult.save` writes (``<name>.csv`` or ``<name>.parquet``).
+
+    Examples
+    --------
+    >>> t = ChunkedTable(lambda: (pd.DataFrame({"a": [i, i + 1]}) for i in (0, 2)))
+    >>> t.to_frame().a.tolist()
+    [0, 1, 2, 3]
+    """
+
+    chunks: Callable[[], Iterator[pd.DataFrame]]
+    fmt: str = "csv"
+
+    def to_frame(self) -> pd.DataFrame:
+        """All chunks in one DataFrame (for tables that fit in memory)."""
+        return pd.concat(list(self.chunks()), ignore_index=True)
+
+
+def write_chunked(path: Path, table: ChunkedTable) -> None:
+    """Write a :class:`ChunkedTable` chunk by chunk (CSV as :func:`write_csv`, or Parquet)."""
+    path = Path(path)
+    if table.fmt == "parquet":
+        import pyarrow as pa
+        import pyarrow.parquet as pq
+
+        writer = None
+        try:
+            for chunk in table.chunks():
+                batch = pa.Table.from_pandas(chunk, preserve_index=False)
+                if writer is None:
+                    writer = pq.ParquetWriter(path, batch.schema)
+                writer.write_table(batch)
+        finally:
+            if writer is not None:
+                writer.close()
+        return
+    with open(path, "w", encoding="utf-8", newline="") as handle:
+        for i, chunk in enumerate(table.chunks()):
+            chunk.to_csv(handle, index=False, header=(i == 0), float_format=FLOAT_FORMAT,
+                         lineterminator="\n")
+
+
+@dataclass
 class StudyResult:
     """What a study produced: a summary, tables, figures and text files (no I/O until saved).
 
@@ -128,8 +182,8 @@ class StudyResult:
     ----------
     summary : dict
         Written as ``summary.json``.
-    tables : dict of str to pandas.DataFrame
-        Each written as ``<name>.csv``.
+    tables : dict of str to pandas.DataFrame or ChunkedTable
+        Each written as ``<name>.csv`` (a :class:`ChunkedTable` as ``<name>.<fmt>``, streamed).
     figures : dict of str to callable
         ``name -> function(path)`` that draws and saves the figure ``<name>.png``.
     texts : dict of str to str
@@ -139,7 +193,7 @@ class StudyResult:
     """
 
     summary: dict
-    tables: dict[str, pd.DataFrame] = field(default_factory=dict)
+    tables: dict[str, "pd.DataFrame | ChunkedTable"] = field(default_factory=dict)
     figures: dict[str, Callable[[Path], None]] = field(default_factory=dict)
     texts: dict[str, str] = field(default_factory=dict)
     exit_status: int = 0
@@ -148,14 +202,18 @@ class StudyResult:
         """The named table (the first one if no name is given)."""
         if name is None:
             name = next(iter(self.tables))
-        return self.tables[name]
+        table = self.tables[name]
+        return table.to_frame() if isinstance(table, ChunkedTable) else table
 
     def save(self, directory) -> None:
         """Write every part into ``directory`` (which must exist)."""
         directory = Path(directory)
         write_json(directory / "summary.json", self.summary)
         for name, frame in self.tables.items():
-            write_csv(directory / f"{name}.csv", frame)
+            if isinstance(frame, ChunkedTable):
+                write_chunked(directory / f"{name}.{frame.fmt}", frame)
+            else:
+                write_csv(directory / f"{name}.csv", frame)
         for name, text in self.texts.items():
             (directory / name).write_text(text, encoding="utf-8")
         for name, draw in self.figures.items():
