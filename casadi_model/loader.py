@@ -21,15 +21,13 @@ from __future__ import annotations
 import copy
 from pathlib import Path
 
-import yaml
-
 from .checks import check_held, mass_properties_from_mapping
 from .errors import StudyError
 from .pump import RIGIDITY_KEYS, Excitation, Pump, Rigidity, Spring, Study
 from .schema import COMMON_STUDY_PROPERTIES, PUMP_SCHEMA, object_schema
 from .springs import helical_spring_rigidities
 from .validation import validate
-from .yaml12 import DuplicateKeyError, load_yaml_text
+from .yaml12 import DuplicateKeyError, YAMLError, load_yaml_text
 
 
 def read_yaml(path) -> object:
@@ -47,7 +45,7 @@ def read_yaml(path) -> object:
         return load_yaml_text(text)
     except DuplicateKeyError as exc:
         raise StudyError(path, "(document)", "unique keys", None, message=str(exc)) from None
-    except yaml.YAMLError as exc:
+    except YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]

@@ -1,15 +1,13 @@
-"""Validation of parsed study files against a JSON-Schema subset, with one-line messages.
+"""Validation of parsed study files by ``jsonschema`` (Draft 2020-12), with one-line messages.
 
-The schema is plain JSON Schema (draft 2020-12) so that ``casadi-model schema`` can export it
-for editors; this walker implements the subset the study format uses and reports the
-*first* problem as ``FILE: a.b[i].c: expected X, got Y``. Unknown keys are reported
-before missing ones, so a misspelt key is named as such rather than as a missing one.
+The schema is the one ``casadi-model schema`` exports. Of all the problems ``jsonschema``
+finds, the one reported is the first in document order, a node's own problems before its
+children's, and at one node an unknown key before a missing one (so a misspelt key is named
+as such), then a missing key, then ``oneOf``, then type and bounds. The message is
+``FILE: a.b[i].c: expected X, got Y``, where X is the schema's ``x-expected`` wording if given.
 
-Supported keywords: ``type`` (one or a list), ``properties``, ``required``,
-``additionalProperties: false``, ``items``, ``minItems``, ``maxItems``, ``uniqueItems``,
-``minimum``, ``exclusiveMinimum``, ``maximum``, ``exclusiveMaximum``, ``enum``,
-``oneOf`` of ``required``-only alternatives, ``minLength``, and the annotation
-``x-expected`` (the wording used in messages).
+Numbers are finite reals (JSON has no NaN or infinity), integers are ``int`` (``1.0`` is
+not a count) and booleans are neither.
 
 Examples
 --------
@@ -25,6 +23,8 @@ from __future__ import annotations
 
 import math
 
+import jsonschema
+
 from .errors import StudyError
 
 _TYPE_WORDS = {
@@ -36,24 +36,22 @@ _TYPE_WORDS = {
     "boolean": "true or false",
     "null": "nothing",
 }
+#: Order of the problems found at one node: unknown keys, missing keys, oneOf, type, the rest.
+_RANK = {"additionalProperties": 0, "required": 1, "oneOf": 2, "type": 3, "enum": 4}
 
 
-def _is_type(value, name: str) -> bool:
-    if name == "object":
-        return isinstance(value, dict)
-    if name == "array":
-        return isinstance(value, list)
-    if name == "number":
-        return isinstance(value, (int, float)) and not isinstance(value, bool)
-    if name == "integer":
-        return isinstance(value, int) and not isinstance(value, bool)
-    if name == "string":
-        return isinstance(value, str)
-    if name == "boolean":
-        return isinstance(value, bool)
-    if name == "null":
-        return value is None
-    raise ValueError(f"unsupported schema type {name!r}")
+def _is_number(checker, value) -> bool:
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value))
+
+
+def _is_integer(checker, value) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+_TYPES = jsonschema.Draft202012Validator.TYPE_CHECKER.redefine_many(
+    {"number": _is_number, "integer": _is_integer})
+Validator = jsonschema.validators.extend(jsonschema.Draft202012Validator, type_checker=_TYPES)
 
 
 def _join(path: str, key) -> str:
@@ -77,13 +75,23 @@ def _number_words(schema: dict) -> str:
 
 
 def expected_words(schema: dict) -> str:
-    """The human wording of what ``schema`` accepts (used in error messages)."""
+    """The human wording of what ``schema`` accepts (used in error messages).
+
+    Examples
+    --------
+    >>> expected_words({"type": "number", "minimum": 0})
+    'a number >= 0'
+    >>> expected_words({"type": "number", "x-expected": "a mass > 0 in kg"})
+    'a mass > 0 in kg'
+    """
     if "x-expected" in schema:
         return schema["x-expected"]
     if "enum" in schema:
         return "one of " + ", ".join(repr(v) for v in schema["enum"])
     types = schema.get("type")
     if isinstance(types, list):
+        if "number" in types or "integer" in types:
+            return _number_words({**schema, "type": "number"})
         return " or ".join(_TYPE_WORDS[t] for t in types)
     if types in ("number", "integer"):
         return _number_words(schema)
@@ -92,91 +100,107 @@ def expected_words(schema: dict) -> str:
     return _TYPE_WORDS.get(types, "a valid value")
 
 
+def _position(container, key) -> int:
+    """Index of ``key`` in document order inside ``container``."""
+    if isinstance(container, dict):
+        return list(container).index(key) if key in container else len(container)
+    return key
+
+
+def _unknown_keys(error) -> list:
+    known = error.schema.get("properties", {})
+    return [k for k in error.instance if k not in known]
+
+
+def _missing_key(error):
+    return next(k for k in error.validator_value if k not in error.instance)
+
+
+def _order(value, error) -> tuple:
+    """Sort key: document order of the path, then the problem's rank at its node."""
+    steps, node = [], value
+    for key in error.path:
+        steps.append((0, _position(node, key)))
+        node = node[key]
+    sub = 0
+    if error.validator == "required":
+        sub = list(error.validator_value).index(_missing_key(error))
+    elif error.validator == "additionalProperties":
+        sub = _position(error.instance, _unknown_keys(error)[0])
+    return (*steps, (-1, _RANK.get(error.validator, 5), sub))
+
+
+def _array_words(schema: dict) -> str:
+    n_min, n_max = schema.get("minItems"), schema.get("maxItems")
+    if n_min == n_max:
+        return f"a list of {n_min}"
+    if n_max is None:
+        return f"a list of at least {n_min}"
+    if n_min is None:
+        return f"a list of at most {n_max}"
+    return f"a list of {n_min} to {n_max}"
+
+
+def _study_error(error, file, path: str) -> StudyError:
+    """The one-line :class:`StudyError` of one ``jsonschema`` error."""
+    where = path
+    for key in error.path:
+        where = _join(where, key)
+    where = where or "(document)"
+    kind, schema, value = error.validator, error.schema, error.instance
+    if kind == "additionalProperties" and schema.get("additionalProperties") is False:
+        key = _unknown_keys(error)[0]
+        allowed = ", ".join(sorted(schema.get("properties", {}))) or "no keys"
+        return StudyError(file, _join(path if where == "(document)" else where, key),
+                          f"a known key ({allowed})", key,
+                          message=f"unknown key; expected one of: {allowed}")
+    if kind == "required":
+        key = _missing_key(error)
+        words = expected_words(schema.get("properties", {}).get(key, {}))
+        return StudyError(file, _join(path if where == "(document)" else where, key),
+                          "this key", None, message=f"missing key; expected {words}")
+    if kind == "oneOf":
+        alternatives = [alt.get("required", []) for alt in error.validator_value]
+        words = " or ".join("{" + ", ".join(alt) + "}" for alt in alternatives)
+        present = sorted(k for alt in alternatives for k in alt if k in value)
+        return StudyError(file, where, f"exactly one of {words}", None,
+                          message=f"expected exactly one of {words}, got "
+                          + (", ".join(present) if present else "none of them"))
+    if kind in ("minItems", "maxItems"):
+        return StudyError(file, where, _array_words(schema), value)
+    if kind == "uniqueItems":
+        return StudyError(file, where, "a list without repeated entries", value)
+    if kind == "minLength":
+        return StudyError(file, where, "a non-empty string", value)
+    words = expected_words(schema)
+    if isinstance(value, float) and not math.isfinite(value):
+        words = "a finite " + words.removeprefix("a ")
+    return StudyError(file, where, words, value)
+
+
 def validate(value, schema: dict, file, path: str = "") -> None:
-    """Check ``value`` against ``schema``; raise :class:`StudyError` at the first problem.
+    """Check ``value`` against ``schema``; raise :class:`StudyError` for the first problem.
 
     Parameters
     ----------
     value : object
         Parsed YAML.
     schema : dict
-        JSON-Schema subset (see module docstring).
+        JSON Schema (Draft 2020-12), with ``x-expected`` wordings.
     file : str or path-like
         File named in the message.
     path : str
         Dotted key path of ``value`` inside the file ("" for the document).
+
+    Examples
+    --------
+    >>> validate({"kxx": "abc"}, {"type": "object", "additionalProperties": {"type": "number"}},
+    ...          "s.yaml", "tie")
+    Traceback (most recent call last):
+    ...
+    casadi_model.errors.StudyError: s.yaml: tie.kxx: expected a number, got 'abc'
     """
-    where = path or "(document)"
-    types = schema.get("type")
-    if types is not None:
-        names = types if isinstance(types, list) else [types]
-        if not any(_is_type(value, t) for t in names):
-            raise StudyError(file, where, expected_words(schema), value)
-    if "enum" in schema and value not in schema["enum"]:
-        raise StudyError(file, where, expected_words(schema), value)
-    if _is_type(value, "number"):
-        _check_number(value, schema, file, where)
-    elif isinstance(value, str):
-        if len(value) < schema.get("minLength", 0):
-            raise StudyError(file, where, "a non-empty string", value)
-    elif isinstance(value, list):
-        _check_array(value, schema, file, path)
-    elif isinstance(value, dict):
-        _check_object(value, schema, file, path)
-
-
-def _check_number(value, schema, file, where):
-    if isinstance(value, float) and not math.isfinite(value):
-        raise StudyError(file, where, "a finite " + expected_words(schema).removeprefix("a "), value)
-    bad = (
-        ("exclusiveMinimum" in schema and not value > schema["exclusiveMinimum"])
-        or ("minimum" in schema and not value >= schema["minimum"])
-        or ("exclusiveMaximum" in schema and not value < schema["exclusiveMaximum"])
-        or ("maximum" in schema and not value <= schema["maximum"])
-    )
-    if bad:
-        raise StudyError(file, where, expected_words(schema), value)
-
-
-def _check_array(value, schema, file, path):
-    where = path or "(document)"
-    n_min, n_max = schema.get("minItems"), schema.get("maxItems")
-    if (n_min is not None and len(value) < n_min) or (n_max is not None and len(value) > n_max):
-        if n_min == n_max:
-            need = f"a list of {n_min}"
-        elif n_max is None:
-            need = f"a list of at least {n_min}"
-        else:
-            need = f"a list of {n_min} to {n_max}"
-        raise StudyError(file, where, need, value)
-    if schema.get("uniqueItems") and len({repr(v) for v in value}) != len(value):
-        raise StudyError(file, where, "a list without repeated entries", value)
-    if "items" in schema:
-        for i, item in enumerate(value):
-            validate(item, schema["items"], file, _join(path, i))
-
-
-def _check_object(value, schema, file, path):
-    props = schema.get("properties", {})
-    if schema.get("additionalProperties") is False:
-        for key in value:
-            if key not in props:
-                allowed = ", ".join(sorted(props)) or "no keys"
-                raise StudyError(file, _join(path, key), f"a known key ({allowed})", key,
-                                 message=f"unknown key; expected one of: {allowed}")
-    for key in schema.get("required", []):
-        if key not in value:
-            raise StudyError(file, _join(path, key), "this key", None,
-                             message=f"missing key; expected {expected_words(props.get(key, {}))}")
-    if "oneOf" in schema:
-        alternatives = [alt.get("required", []) for alt in schema["oneOf"]]
-        matches = [alt for alt in alternatives if all(k in value for k in alt)]
-        if len(matches) != 1:
-            words = " or ".join("{" + ", ".join(alt) + "}" for alt in alternatives)
-            present = sorted(k for alt in alternatives for k in alt if k in value)
-            raise StudyError(file, path or "(document)", f"exactly one of {words}",
-                             None, message=f"expected exactly one of {words}, got "
-                             + (", ".join(present) if present else "none of them"))
-    for key, item in value.items():
-        if key in props:
-            validate(item, props[key], file, _join(path, key))
+    problems = list(Validator(schema).iter_errors(value))
+    if problems:
+        first = min(problems, key=lambda e: _order(value, e))
+        raise _study_error(first, file, path)

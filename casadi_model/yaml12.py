@@ -1,96 +1,74 @@
-"""A YAML 1.2 (core schema) loader on top of PyYAML.
+"""YAML 1.2 (core schema) by ``ruamel.yaml``'s safe loader, with the house's stricter rules.
 
-PyYAML implements YAML 1.1, where ``1e5`` is a *string*, ``010`` is octal, ``yes`` is a
-boolean and a repeated key silently wins. Study files are written by people who expect
-YAML 1.2, so this loader resolves plain scalars by the YAML 1.2 core schema and refuses
-duplicate keys.
+ruamel.yaml reads YAML 1.2: ``1e5`` is a number, ``010`` is ten, ``yes`` and ``6:01`` are
+strings. Where it is more lenient than the 1.2 core schema, this module narrows it: a digit
+separator (``10_000``) or a binary literal (``0b11``) stays a string, a date stays a string
+(the core schema has no timestamps), and a repeated key is refused.
 
 Examples
 --------
->>> load_yaml_text("a: 1e5\\nb: 206842.0e6\\nc: yes\\nd: 010\\ne: .inf")
-{'a': 100000.0, 'b': 206842000000.0, 'c': 'yes', 'd': 10, 'e': inf}
+>>> load_yaml_text("a: 1e5\\nb: 206842.0e6\\nc: yes\\nd: 010\\ne: .inf\\nf: 10_000")
+{'a': 100000.0, 'b': 206842000000.0, 'c': 'yes', 'd': 10, 'e': inf, 'f': '10_000'}
 """
 
 from __future__ import annotations
 
-import re
+from ruamel.yaml import YAML
+from ruamel.yaml.constructor import SafeConstructor
+from ruamel.yaml.error import YAMLError
 
-import yaml
-
-_BOOL = "tag:yaml.org,2002:bool"
-_INT = "tag:yaml.org,2002:int"
-_FLOAT = "tag:yaml.org,2002:float"
-_NULL = "tag:yaml.org,2002:null"
-
-_INT_RE = re.compile(r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$")
-_FLOAT_RE = re.compile(
-    r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?"
-    r"|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$"
-)
-_BOOL_RE = re.compile(r"^(?:true|True|TRUE|false|False|FALSE)$")
-_NULL_RE = re.compile(r"^(?:~|null|Null|NULL|)$")
+__all__ = ["DuplicateKeyError", "YAMLError", "load_yaml_text"]
 
 
-class DuplicateKeyError(yaml.YAMLError):
+class DuplicateKeyError(YAMLError):
     """A mapping repeats a key."""
 
 
-class Yaml12Loader(yaml.SafeLoader):
-    """SafeLoader with YAML 1.2 core-schema scalars and no duplicate keys."""
+class _CoreConstructor(SafeConstructor):
+    """ruamel's safe constructor narrowed to the YAML 1.2 core schema; no duplicate keys."""
+
+    def construct_mapping(self, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=True)
+            try:
+                duplicate = key in seen
+            except TypeError:  # unhashable key; ruamel complains itself
+                duplicate = False
+            if duplicate:
+                raise DuplicateKeyError(
+                    f"duplicate key {key!r} (line {key_node.start_mark.line + 1})")
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
 
 
-Yaml12Loader.yaml_implicit_resolvers = {
-    first: [(tag, rx) for tag, rx in resolvers if tag not in (_BOOL, _INT, _FLOAT, _NULL)]
-    for first, resolvers in yaml.SafeLoader.yaml_implicit_resolvers.items()
-}
-Yaml12Loader.add_implicit_resolver(_BOOL, _BOOL_RE, list("tTfF"))
-Yaml12Loader.add_implicit_resolver(_INT, _INT_RE, list("-+0123456789"))
-Yaml12Loader.add_implicit_resolver(_FLOAT, _FLOAT_RE, list("-+.0123456789"))
-Yaml12Loader.add_implicit_resolver(_NULL, _NULL_RE, ["~", "n", "N", ""])
+def _number_or_text(construct):
+    def constructor(self, node):
+        text = self.construct_scalar(node)
+        if "_" in text or text.lstrip("+-").lower().startswith("0b"):
+            return text  # 10_000, 0b11: not numbers in the core schema
+        return construct(self, node)
+
+    return constructor
 
 
-def _construct_int(loader, node):
-    text = loader.construct_scalar(node)
-    if text.startswith("0o"):
-        return int(text[2:], 8)
-    if text.startswith("0x"):
-        return int(text[2:], 16)
-    return int(text, 10)
+_CoreConstructor.add_constructor("tag:yaml.org,2002:int",
+                                 _number_or_text(SafeConstructor.construct_yaml_int))
+_CoreConstructor.add_constructor("tag:yaml.org,2002:float",
+                                 _number_or_text(SafeConstructor.construct_yaml_float))
+for _tag in ("tag:yaml.org,2002:timestamp", "tag:yaml.org,2002:value"):
+    _CoreConstructor.add_constructor(_tag, SafeConstructor.construct_yaml_str)
 
 
-def _construct_float(loader, node):
-    text = loader.construct_scalar(node).lower()
-    if text.endswith(".inf"):
-        return float("-inf") if text.startswith("-") else float("inf")
-    if text == ".nan":
-        return float("nan")
-    return float(text)
-
-
-def _construct_mapping(loader, node, deep=False):
-    loader.flatten_mapping(node)
-    seen = set()
-    for key_node, _ in node.value:
-        key = loader.construct_object(key_node, deep=deep)
-        try:
-            duplicate = key in seen
-        except TypeError:  # unhashable key; let PyYAML complain
-            duplicate = False
-        if duplicate:
-            raise DuplicateKeyError(
-                f"duplicate key {key!r} (line {key_node.start_mark.line + 1})"
-            )
-        seen.add(key)
-    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
-
-
-Yaml12Loader.add_constructor(_INT, _construct_int)
-Yaml12Loader.add_constructor(_FLOAT, _construct_float)
-Yaml12Loader.add_constructor("tag:yaml.org,2002:map", _construct_mapping)
+def _parser() -> YAML:
+    yaml = YAML(typ="safe", pure=True)
+    yaml.version = (1, 2)
+    yaml.Constructor = _CoreConstructor
+    return yaml
 
 
 def load_yaml_text(text: str):
-    """Parse YAML text with YAML 1.2 core-schema scalars.
+    """Parse YAML text by the YAML 1.2 core schema, refusing duplicate keys.
 
     Parameters
     ----------
@@ -100,6 +78,18 @@ def load_yaml_text(text: str):
     Returns
     -------
     object
-        The parsed document (mappings, lists, str, int, float, bool, None).
+        The parsed document (dicts, lists, str, int, float, bool, None).
+
+    Raises
+    ------
+    DuplicateKeyError
+        A mapping repeats a key.
+    ruamel.yaml.error.YAMLError
+        Any other syntax error (with ``problem`` and ``problem_mark``).
+
+    Examples
+    --------
+    >>> load_yaml_text("kzz: 18.7 N/mm\\nspeed: 1:30")
+    {'kzz': '18.7 N/mm', 'speed': '1:30'}
     """
-    return yaml.load(text, Loader=Yaml12Loader)  # noqa: S506 - SafeLoader subclass
+    return _parser().load(text)

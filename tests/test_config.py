@@ -114,10 +114,10 @@ def test_study_with_inline_pump_and_relative_path(tmp_path):
     study = load_study(study_path("baseline_modal"))
     assert study.kind == "modal" and study.name == "baseline_modal"
     assert Path(study.pump_source) == (STUDIES / "pumps" / "baseline.yaml").resolve()
-    import yaml
+    import json
 
     inline = tmp_path / "inline.yaml"
-    inline.write_text(yaml.safe_dump({"kind": "modal", "title": "t", "pump": _baseline_mapping()}))
+    inline.write_text(json.dumps({"kind": "modal", "title": "t", "pump": _baseline_mapping()}))
     assert load_study(inline).pump == study.pump
 
 
