@@ -26,6 +26,7 @@ from .errors import StudyError
 from .pump import RIGIDITY_KEYS, Excitation, Pump, Rigidity, Spring, Study
 from .schema import COMMON_STUDY_PROPERTIES, PUMP_SCHEMA, object_schema
 from .springs import helical_spring_rigidities
+from .units import to_si
 from .validation import validate
 from .yaml12 import DuplicateKeyError, YAMLError, load_yaml_text
 
@@ -71,6 +72,7 @@ def load_pump(path) -> Pump:
 
 def pump_from_mapping(data, file, key_prefix: str = "") -> Pump:
     """Validate a parsed pump mapping and build a :class:`Pump` (see :func:`load_pump`)."""
+    data = to_si(data, PUMP_SCHEMA, file, key_prefix)
     validate(data, PUMP_SCHEMA, file, key_prefix)
     pre = f"{key_prefix}." if key_prefix else ""
     mass = mass_properties_from_mapping(data["mass"], file, pre + "mass")
@@ -138,6 +140,7 @@ def load_study(path) -> Study:
     settings_props, settings_required = kind_schema(kind)
     schema = object_schema({**COMMON_STUDY_PROPERTIES, **settings_props},
                   ["kind", "title", "pump", *settings_required])
+    data = to_si(data, schema, path)
     validate(data, schema, path)
     pump_raw = data["pump"]
     if isinstance(pump_raw, str):

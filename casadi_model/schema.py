@@ -16,17 +16,67 @@ from __future__ import annotations
 
 import copy
 
-from .pump import INERTIA_KEYS, RIGIDITY_KEYS
+from .pump import INERTIA_KEYS, POSITION_KEYS, RIGIDITY_KEYS
+from .units import PLAIN, QUANTITY_PATTERN, UNIT_WORDS
 
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
+TRANSLATIONAL_KEYS = ("kxx", "kyy", "kzz")
+#: The SI unit of each spring parameter an optimisation variable, lever or design point names.
+PARAMETER_UNITS = {**{k: "N/m" if k in TRANSLATIONAL_KEYS else "N*m/rad" for k in RIGIDITY_KEYS},
+                   **{k: "m" for k in POSITION_KEYS}}
 
 
-def number_schema(expected=None, **bounds):
-    """JSON Schema of a number with bounds; ``expected`` is the wording of error messages."""
-    s = {"type": "number", **bounds}
+def number_schema(expected=None, unit=None, **bounds):
+    """JSON Schema of a number with bounds, in the SI ``unit`` given.
+
+    Parameters
+    ----------
+    expected : str, optional
+        The wording of error messages (``x-expected``).
+    unit : str
+        The SI unit (``x-unit``): a key of :data:`casadi_model.units.UNIT_WORDS` (``"N/m"``,
+        ``"N*m/rad"``, ``"m"``, ``"kg"``, ``"kg*m^2"``, ``"rad/s"``, ``"Pa"``, ``"m/s^2"``,
+        ``"s"``, ``"N"``, ``"rad"``), whose keys also take a string ``"NUMBER UNIT"``
+        (converted on load), or ``"1"`` (dimensionless) / ``"SI"`` (mixed SI), plain numbers only.
+    **bounds
+        ``minimum``, ``exclusiveMinimum``, ``maximum``, ``exclusiveMaximum`` (in SI).
+
+    Examples
+    --------
+    >>> number_schema("a stiffness in N/m", unit="N/m", minimum=0)["type"]
+    ['number', 'string']
+    >>> number_schema(unit="1")["type"]
+    'number'
+    """
+    if unit is None or (unit not in PLAIN and unit not in UNIT_WORDS):
+        raise ValueError(f"number_schema needs unit= one of {', '.join([*UNIT_WORDS, *PLAIN])}")
+    s = {"type": "number", **bounds, "x-unit": unit}
+    if unit not in PLAIN:
+        s.update(type=["number", "string"], pattern=QUANTITY_PATTERN)
     if expected:
         s["x-expected"] = expected
     return s
+
+
+def unit_from_schema(key: str, expected=None, **bounds):
+    """JSON Schema of a number whose unit is that of the spring parameter its sibling ``key``
+    names (``kxx..kzz`` N/m, ``ktx..ktz`` N m/rad, ``rx..rz`` m; ``suspension.kzz`` names kzz).
+
+    Examples
+    --------
+    >>> unit_from_schema("parameter")["x-unit-from"]["units"]["kzz"]
+    'N/m'
+    """
+    s = {"type": ["number", "string"], "pattern": QUANTITY_PATTERN, **bounds,
+         "x-unit-from": {"key": key, "units": dict(PARAMETER_UNITS)}}
+    if expected:
+        s["x-expected"] = expected
+    return s
+
+
+def integer_schema(**bounds):
+    """JSON Schema of a count (dimensionless integer)."""
+    return {"type": "integer", **bounds, "x-unit": "1"}
 
 
 def object_schema(properties, required=(), **extra):
@@ -35,28 +85,34 @@ def object_schema(properties, required=(), **extra):
             "required": list(required), **extra}
 
 
-FINITE = number_schema()
-NONNEG = number_schema(minimum=0)
-POSITIVE = number_schema(exclusiveMinimum=0)
-LENGTH_M = number_schema("a length in metres with |value| < 1 (SI: metres, not mm)",
-                minimum=-1, maximum=1)
-STIFFNESS = number_schema("a stiffness >= 0 in N/m or N m/rad", minimum=0, maximum=1e9)
-MODULUS_PA = number_schema("a modulus in Pa between 1e8 and 1e13 (SI: Pa, not N/mm^2)",
-                  minimum=1e8, maximum=1e13)
+LENGTH_M = number_schema("a length in metres with |value| < 1 (a plain number is metres: "
+                         "write mm with its unit, e.g. '30.2 mm')", "m", minimum=-1, maximum=1)
+STIFFNESS = number_schema("a stiffness >= 0 in N/m (e.g. 18700 or '18.7 N/mm')", "N/m",
+                          minimum=0, maximum=1e9)
+ROTATIONAL_STIFFNESS = number_schema("a rotational stiffness >= 0 in N m/rad", "N*m/rad",
+                                     minimum=0, maximum=1e9)
+MODULUS_PA = number_schema("a modulus in Pa between 1e8 and 1e13 (a plain number is Pa: "
+                           "write e.g. '206.8 GPa')", "Pa", minimum=1e8, maximum=1e13)
+INERTIA = number_schema("a moment of inertia > 0 in kg m^2", "kg*m^2", exclusiveMinimum=0)
+PRODUCT_OF_INERTIA = number_schema("a product of inertia in kg m^2", "kg*m^2")
+SPEED_RAD_S = number_schema("a crank speed in rad/s, 0 <= speed <= 1e5", "rad/s", minimum=0,
+                            maximum=1e5)
+RIGIDITY_PROPERTIES = {k: STIFFNESS if k in TRANSLATIONAL_KEYS else ROTATIONAL_STIFFNESS
+                       for k in RIGIDITY_KEYS}
 
-RIGIDITY_SCHEMA = object_schema({k: STIFFNESS for k in RIGIDITY_KEYS}, RIGIDITY_KEYS)
+RIGIDITY_SCHEMA = object_schema(RIGIDITY_PROPERTIES, RIGIDITY_KEYS)
 HELICAL_SCHEMA = object_schema(
     {
-        "wire_diameter": number_schema("a wire diameter in metres, 0 < d < 0.1", exclusiveMinimum=0,
-                              maximum=0.1),
-        "mean_radius": number_schema("a mean coil radius in metres, 0 < r < 0.5", exclusiveMinimum=0,
-                            maximum=0.5),
-        "active_coils": number_schema("a number of active coils > 0", exclusiveMinimum=0),
+        "wire_diameter": number_schema("a wire diameter in metres, 0 < d < 0.1", "m",
+                                       exclusiveMinimum=0, maximum=0.1),
+        "mean_radius": number_schema("a mean coil radius in metres, 0 < r < 0.5", "m",
+                                     exclusiveMinimum=0, maximum=0.5),
+        "active_coils": number_schema("a number of active coils > 0", "1", exclusiveMinimum=0),
         "E": MODULUS_PA,
         "G": MODULUS_PA,
-        "ktx": STIFFNESS,
-        "kty": STIFFNESS,
-        "ktz": STIFFNESS,
+        "ktx": ROTATIONAL_STIFFNESS,
+        "kty": ROTATIONAL_STIFFNESS,
+        "ktz": ROTATIONAL_STIFFNESS,
     },
     ("wire_diameter", "mean_radius", "active_coils", "E", "G", "ktx", "kty", "ktz"),
 )
@@ -74,31 +130,32 @@ SPRING_SCHEMA = object_schema(
     oneOf=[{"required": ["rigidity"]}, {"required": ["helical"]}],
 )
 INERTIA_SCHEMA = object_schema(
-    {"Ixx": POSITIVE, "Iyy": POSITIVE, "Izz": POSITIVE, "Ixy": FINITE, "Ixz": FINITE,
-     "Iyz": FINITE},
+    {"Ixx": INERTIA, "Iyy": INERTIA, "Izz": INERTIA, "Ixy": PRODUCT_OF_INERTIA,
+     "Ixz": PRODUCT_OF_INERTIA, "Iyz": PRODUCT_OF_INERTIA},
     INERTIA_KEYS,
 )
 MASS_SCHEMA = object_schema(
     {
-        "m": number_schema("a mass > 0 in kg", exclusiveMinimum=0),
+        "m": number_schema("a mass > 0 in kg", "kg", exclusiveMinimum=0),
         "inertia": INERTIA_SCHEMA,
         "matrix": {"type": "array", "minItems": 6, "maxItems": 6, "x-expected": "a 6x6 matrix",
-                   "items": {"type": "array", "minItems": 6, "maxItems": 6, "items": FINITE,
+                   "items": {"type": "array", "minItems": 6, "maxItems": 6,
+                             "items": number_schema("a number in SI units (kg, kg m^2)", "SI"),
                              "x-expected": "a row of 6 numbers"}},
     },
     oneOf=[{"required": ["m", "inertia"]}, {"required": ["matrix"]}],
 )
-HARMONICS_SCHEMA = {"type": "array", "items": {"type": "integer", "enum": [1, 2]},
+HARMONICS_SCHEMA = {"type": "array", "items": integer_schema(enum=[1, 2]),
                     "minItems": 1, "maxItems": 2, "uniqueItems": True,
                     "x-expected": "a list of harmonics drawn from [1, 2]"}
 EXCITATION_SCHEMA = object_schema(
     {
-        "speed": number_schema("a crank speed in rad/s, 0 <= speed <= 1e5", minimum=0, maximum=1e5),
-        "reciprocating_mass": number_schema("a mass >= 0 in kg", minimum=0),
-        "crank_radius": number_schema("a crank radius in metres, 0 < R < 1", exclusiveMinimum=0,
-                             exclusiveMaximum=1),
-        "rod_length": number_schema("a rod length in metres, 0 < L < 10", exclusiveMinimum=0,
-                           exclusiveMaximum=10),
+        "speed": SPEED_RAD_S,
+        "reciprocating_mass": number_schema("a mass >= 0 in kg", "kg", minimum=0),
+        "crank_radius": number_schema("a crank radius in metres, 0 < R < 1", "m",
+                                      exclusiveMinimum=0, exclusiveMaximum=1),
+        "rod_length": number_schema("a rod length in metres, 0 < L < 10", "m",
+                                    exclusiveMinimum=0, exclusiveMaximum=10),
         "cylinder_offset": LENGTH_M,
         "harmonics": HARMONICS_SCHEMA,
     },
@@ -107,7 +164,8 @@ EXCITATION_SCHEMA = object_schema(
 PUMP_SCHEMA = object_schema(
     {
         "mass": MASS_SCHEMA,
-        "gravity": number_schema("a gravitational acceleration >= 0 in m/s^2", minimum=0, maximum=1e3),
+        "gravity": number_schema("a gravitational acceleration >= 0 in m/s^2", "m/s^2", minimum=0,
+                                 maximum=1e3),
         "springs": {"type": "array", "items": SPRING_SCHEMA, "minItems": 1,
                     "x-expected": "a list of springs"},
         "excitation": EXCITATION_SCHEMA,
@@ -120,7 +178,7 @@ VARIANT_SCHEMA = object_schema(
     {
         "name": {"type": "string", "minLength": 1},
         "target": {"type": "string", "minLength": 1},
-        "rigidity": object_schema({k: STIFFNESS for k in RIGIDITY_KEYS}),
+        "rigidity": object_schema(RIGIDITY_PROPERTIES),
         "position": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3},
     },
     ("name",),
@@ -128,9 +186,11 @@ VARIANT_SCHEMA = object_schema(
 VARIANTS_SCHEMA = {"type": "array", "items": VARIANT_SCHEMA, "minItems": 1,
                    "x-expected": "a list of variants {name, target, rigidity}"}
 SPEEDS_SCHEMA = object_schema(
-    {"start_rad_s": NONNEG, "stop_rad_s": POSITIVE,
-     "count": {"type": "integer", "minimum": 1, "maximum": 10_000_000}},
+    {"start_rad_s": number_schema("a speed >= 0 in rad/s", "rad/s", minimum=0),
+     "stop_rad_s": number_schema("a speed > 0 in rad/s", "rad/s", exclusiveMinimum=0),
+     "count": integer_schema(minimum=1, maximum=10_000_000)},
     ("start_rad_s", "stop_rad_s", "count"),
+    **{"x-check": "speed-range"},  # stop > start, or count 1 and stop == start (validation.py)
 )
 COMMON_STUDY_PROPERTIES = {
     "kind": {"type": "string"},

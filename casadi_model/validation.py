@@ -204,3 +204,46 @@ def validate(value, schema: dict, file, path: str = "") -> None:
     if problems:
         first = min(problems, key=lambda e: _order(value, e))
         raise _study_error(first, file, path)
+    check_rules(value, schema, file, path)
+
+
+def _speed_range(value: dict, file, where: str) -> None:
+    """A speed grid: ``stop_rad_s > start_rad_s``, or one speed (``count: 1``, start == stop)."""
+    start, stop, count = value["start_rad_s"], value["stop_rad_s"], value["count"]
+    if count == 1 and stop != start:
+        raise StudyError(file, _join(where, "count"), f"a count >= 2 for speeds from {start:g} "
+                         f"to {stop:g} rad/s (count 1 needs stop_rad_s equal to start_rad_s)",
+                         count)
+    if count > 1 and not stop > start:
+        raise StudyError(file, _join(where, "stop_rad_s"),
+                         f"a speed > start_rad_s ({start:g} rad/s)", stop)
+
+
+#: Rules JSON Schema cannot express, named by a schema node's ``x-check``.
+RULES = {"speed-range": _speed_range}
+
+
+def check_rules(value, schema: dict, file, path: str = "") -> None:
+    """Apply the ``x-check`` rules of ``schema`` to a ``value`` that is valid against it.
+
+    Examples
+    --------
+    >>> from casadi_model.schema import SPEEDS_SCHEMA
+    >>> check_rules({"speeds": {"start_rad_s": 400.0, "stop_rad_s": 100.0, "count": 5}},
+    ...             {"properties": {"speeds": SPEEDS_SCHEMA}}, "s.yaml")
+    Traceback (most recent call last):
+    ...
+    casadi_model.errors.StudyError: s.yaml: speeds.stop_rad_s: expected a speed > start_rad_s (400 rad/s), got 100.0
+    """
+    if "x-check" in schema:
+        RULES[schema["x-check"]](value, file, path)
+    if isinstance(value, dict):
+        props = schema.get("properties", {})
+        extra = schema.get("additionalProperties")
+        for key, item in value.items():
+            sub = props.get(key, extra if isinstance(extra, dict) else None)
+            if sub is not None:
+                check_rules(item, sub, file, _join(path, key))
+    elif isinstance(value, list) and isinstance(schema.get("items"), dict):
+        for i, item in enumerate(value):
+            check_rules(item, schema["items"], file, _join(path, i))

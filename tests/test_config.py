@@ -42,7 +42,9 @@ def _baseline_mapping():
 
 @pytest.mark.parametrize("edit, key, words", [
     (lambda d: d["mass"].__setitem__("m", -1.0), "mass.m", "expected a mass > 0 in kg, got -1.0"),
-    (lambda d: d["mass"].__setitem__("m", "6.159 kg"), "mass.m", "got '6.159 kg'"),
+    (lambda d: d["mass"].__setitem__("m", "6.159 N"), "mass.m",
+     "expected a mass (kg), got '6.159 N' (a force)"),
+    (lambda d: d["mass"].__setitem__("m", "six kg"), "mass.m", "got 'six kg'"),
     (lambda d: d["mass"]["inertia"].__setitem__("Ixx", 0.10618), "mass.inertia",
      "triangle"),
     (lambda d: d["mass"]["inertia"].__setitem__("Ixz", 0.05), "mass.inertia", "positive definite"),
@@ -54,7 +56,7 @@ def _baseline_mapping():
     (lambda d: d["springs"][2].__setitem__("position", [0.0, 0.0]), "springs[2].position",
      "list of 3"),
     (lambda d: d["springs"][2].__setitem__("position", [30.0, 32.0, -52.0]),
-     "springs[2].position[0]", "not mm"),
+     "springs[2].position[0]", "a plain number is metres"),
     (lambda d: d["springs"][3].__setitem__("name", "spring1"), "springs[3].name", "unique"),
     (lambda d: d["excitation"].__setitem__("speed", float("nan")), "excitation.speed", "finite"),
     (lambda d: d["excitation"].__setitem__("harmonics", [3]), "excitation.harmonics[0]",

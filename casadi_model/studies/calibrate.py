@@ -39,7 +39,8 @@ SETTINGS = {
     "corners": {"type": "string", "minLength": 1},
     "centre": {"type": "string", "minLength": 1},
     "ixx_starts": {"type": "array", "minItems": 1, "maxItems": 6,
-                   "items": number_schema("an inertia > 0 in kg m^2", exclusiveMinimum=0, maximum=10)},
+                   "items": number_schema("an inertia > 0 in kg m^2", "kg*m^2",
+                                                exclusiveMinimum=0, maximum=10)},
 }
 REQUIRED: list = []
 

@@ -58,7 +58,7 @@ import pandas as pd
 
 from ..pump import RIGIDITY_KEYS, SPRING_PARAMETERS, Study
 
-from ..schema import SPEEDS_SCHEMA, number_schema, object_schema
+from ..schema import SPEEDS_SCHEMA, number_schema, object_schema, unit_from_schema
 from ..energy import ENERGY_OUTPUTS
 from ..errors import StudyError
 from ..optimise import (ACTIVE_TOL, Objective, OptimisationResult, ResonanceConstraint, objective_at,
@@ -72,12 +72,12 @@ from ..results import StudyResult, comparison_frame, comparison_row
 OBJECTIVE_SCHEMA = {"type": "string", "enum": list(ENERGY_OUTPUTS),
                     "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS)}
 MEASURE_SCHEMA = {"type": "string", "enum": ["worst", "mean"]}
-SPEED_SCHEMA = number_schema("a speed in rad/s > 0", exclusiveMinimum=0, maximum=1e5)
+SPEED_SCHEMA = number_schema("a speed in rad/s > 0", "rad/s", exclusiveMinimum=0, maximum=1e5)
 VARIABLE_SCHEMA = object_schema(
     {"target": {"type": "string", "minLength": 1},
      "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
-     "lower": number_schema(), "upper": number_schema(),
-     "tie": {"type": "object", "minProperties": 1, "additionalProperties": {"type": "number"},
+     "lower": unit_from_schema("parameter"), "upper": unit_from_schema("parameter"),
+     "tie": {"type": "object", "minProperties": 1, "additionalProperties": number_schema("a factor > 0", "1"),
              "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}"}},
     ("target", "parameter", "lower", "upper"))
 SETTINGS = {
@@ -89,12 +89,12 @@ SETTINGS = {
                   "x-expected": "a list of {target, parameter, lower, upper}"},
     "constraints": object_schema({
         "resonance": object_schema({
-            "band_rad_s": {"type": "array", "items": number_schema(minimum=0), "minItems": 2,
-                           "maxItems": 2, "x-expected": "[lower, upper] in rad/s"},
-            "margin": number_schema("a relative margin >= 0", minimum=0, maximum=10),
+            "band_rad_s": {"type": "array", "items": number_schema(unit="rad/s", minimum=0),
+                           "minItems": 2, "maxItems": 2, "x-expected": "[lower, upper] in rad/s"},
+            "margin": number_schema("a relative margin >= 0", "1", minimum=0, maximum=10),
             "side": {"type": "string", "enum": ["below", "above"]}},
             ("band_rad_s", "side")),
-        "max_sag_m": number_schema("a sag limit in metres > 0", exclusiveMinimum=0, maximum=1),
+        "max_sag_m": number_schema("a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1),
     }),
     "verification": object_schema({
         "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
@@ -108,19 +108,19 @@ SETTINGS = {
          "speed": SPEED_SCHEMA, "speeds": SPEEDS_SCHEMA, "measure": MEASURE_SCHEMA},
         ("name", "objective"))},
     "paper_design": {"type": "array", "minItems": 1, "items": object_schema(
-        {"variable": {"type": "string", "minLength": 1}, "value": number_schema()},
+        {"variable": {"type": "string", "minLength": 1}, "value": unit_from_schema("variable")},
         ("variable", "value")),
         "x-expected": "a list of {variable, value}: the paper's recommended design"},
     "levers": {"type": "array", "minItems": 1, "items": object_schema(
         {"target": {"type": "string", "minLength": 1},
          "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
-         "value": number_schema()}, ("target", "parameter", "value")),
+         "value": unit_from_schema("parameter")}, ("target", "parameter", "value")),
         "x-expected": "a list of {target, parameter, value}: one-at-a-time pump changes"},
     "sensitivity": {"type": "boolean"},
     "paper": {"type": "string", "enum": ["opt1", "opt2"]},
     "solver": object_schema({"method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
                     "max_iter": {"type": "integer", "minimum": 0, "maximum": 100000},
-                    "tol": number_schema(exclusiveMinimum=0, maximum=1)}),
+                    "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1)}),
 }
 REQUIRED = ["objective", "variables"]
 

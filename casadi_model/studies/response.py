@@ -20,14 +20,15 @@ from __future__ import annotations
 
 from ..pump import Study
 
-from ..schema import number_schema
+from ..schema import SPEED_RAD_S, number_schema
 from ..paper import published
 from ..response import steady_state
 from ..results import StudyResult, comparison_frame, comparison_row
 
-DAMPING_SCHEMA = number_schema("a modal damping ratio 0 <= zeta < 1", minimum=0, exclusiveMaximum=1)
+DAMPING_SCHEMA = number_schema("a modal damping ratio 0 <= zeta < 1", "1", minimum=0,
+                               exclusiveMaximum=1)
 SETTINGS = {
-    "speed": number_schema("a crank speed in rad/s, 0 <= speed <= 1e5", minimum=0, maximum=1e5),
+    "speed": SPEED_RAD_S,
     "damping_ratio": DAMPING_SCHEMA,
 }
 REQUIRED: list = []

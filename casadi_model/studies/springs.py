@@ -30,7 +30,7 @@ from ..springs import helical_spring_rigidities, wire_second_moment
 SETTINGS = {
     "helical": HELICAL_SCHEMA,
     "reciprocating_parts": {"type": "object", "x-expected": "a mapping of part name to mass (kg)",
-                            "additionalProperties": number_schema("a mass >= 0 in kg", minimum=0)},
+                            "additionalProperties": number_schema("a mass >= 0 in kg", "kg", minimum=0)},
 }
 REQUIRED = ["helical"]
 

@@ -43,8 +43,10 @@ FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean",
 PAPER_FIGURE_NAMES = ("Fig. 7", "Fig. 8", "Fig. 9", "Fig. 10", "Fig. 11", "Fig. 12", "none")
 REFINEMENT_SCHEMA = object_schema({
     "points_per_side": {"type": "integer", "minimum": 0, "maximum": 1000},
-    "closest_rel": number_schema("a relative distance 0 < d <= 0.1", exclusiveMinimum=0, maximum=0.1),
-    "farthest_rel": number_schema("a relative distance 0 < d <= 0.5", exclusiveMinimum=0, maximum=0.5),
+    "closest_rel": number_schema("a relative distance 0 < d <= 0.1", "1", exclusiveMinimum=0,
+                                 maximum=0.1),
+    "farthest_rel": number_schema("a relative distance 0 < d <= 0.5", "1", exclusiveMinimum=0,
+                                  maximum=0.5),
 })
 SETTINGS = {
     "speeds": SPEEDS_SCHEMA,

@@ -26,14 +26,14 @@ from ..time_history import TimeHistory, time_history
 
 SETTINGS = {
     "window": object_schema({
-        "t_end_s": number_schema("a window length in s, 0 < t_end <= 100", exclusiveMinimum=0,
+        "t_end_s": number_schema("a window length in s, 0 < t_end <= 100", "s", exclusiveMinimum=0,
                         maximum=100),
         "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
     }, ("t_end_s", "samples")),
     "tolerances": object_schema({
-        "reltol": number_schema("a relative tolerance 0 < tol < 1e-3", exclusiveMinimum=0,
+        "reltol": number_schema("a relative tolerance 0 < tol < 1e-3", "1", exclusiveMinimum=0,
                        exclusiveMaximum=1e-3),
-        "abstol": number_schema("an absolute tolerance 0 < tol < 1e-3", exclusiveMinimum=0,
+        "abstol": number_schema("an absolute tolerance 0 < tol < 1e-3", "SI", exclusiveMinimum=0,
                        exclusiveMaximum=1e-3),
     }),
 }

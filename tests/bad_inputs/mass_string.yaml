@@ -1,10 +1,10 @@
-# a string where a number belongs
+# a string where a number belongs (not a quantity: "6.159 kg" would be one)
 # expect: StudyError: pump.mass.m
 # schema: invalid
 kind: modal
 title: Bad input case
 pump:
-  mass: {m: "6.159 kg", inertia: {Ixx: 0.01, Iyy: 0.01, Izz: 0.01, Ixy: 0.0, Ixz: 0.0, Iyz: 0.0}}
+  mass: {m: "heavy", inertia: {Ixx: 0.01, Iyy: 0.01, Izz: 0.01, Ixy: 0.0, Ixz: 0.0, Iyz: 0.0}}
   gravity: 9.81
   springs:
     - {name: s1, position: [0.0, 0.0, 0.0], rigidity: {kxx: 10000, kyy: 10000, kzz: 10000, ktx: 1.0, kty: 1.0, ktz: 1.0}}
