@@ -18,7 +18,7 @@ import numpy as np
 
 from .assembly import mass_matrix_numeric, stiffness_matrix_numeric
 from .errors import StudyError
-from .pump import INERTIA_KEYS, MassProperties, Pump
+from .pump import INERTIA_KEYS, MassProperties, Pump, register_check
 
 
 def mass_properties_from_mapping(raw: dict, file, key: str) -> MassProperties:
@@ -96,20 +96,18 @@ def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
                              "the change to", None, message="missing key; expected a spring "
                              "name or group to apply rigidity/position to")
         return pump
-    target = variant["target"]
-    try:
-        pump.select(target)
-    except KeyError:
-        raise StudyError(file, key + ".target", "one of " + ", ".join(pump.targets()),
-                         target) from None
-    if "rigidity" in variant:
-        pump = pump.with_rigidity(target, {k: float(v) for k, v in variant["rigidity"].items()})
-    if "position" in variant:
-        pump = pump.with_position(target, variant["position"])
+    return pump.with_changes(variant["target"], variant.get("rigidity"), variant.get("position"),
+                             file=file, key=key)
+
+
+def _check_changed_pump_held(pump: Pump, file, key: str) -> None:
+    """The check :meth:`Pump.with_changes` runs: the changed pump is held in all six DOF."""
     try:
         check_held(pump, file, key)
     except StudyError as exc:
         raise StudyError(file, key, "", None, message=exc.reason) from None
-    return pump
+
+
+register_check(_check_changed_pump_held)
 
 

@@ -21,6 +21,9 @@ import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from .errors import ModelError, StudyError
+from .units import is_quantity_text, quantity_to_si
+
 RIGIDITY_KEYS = ("kxx", "kyy", "kzz", "ktx", "kty", "ktz")
 POSITION_KEYS = ("rx", "ry", "rz")
 SPRING_PARAMETERS = RIGIDITY_KEYS + POSITION_KEYS
@@ -149,6 +152,68 @@ class Pump:
             springs.append(s)
         return replace(self, springs=tuple(springs))
 
+    def with_changes(self, target: str, rigidity: dict | None = None, position=None, *,
+                     file="with_changes", key: str = "") -> "Pump":
+        """A new pump with the targeted springs changed, as a study's ``variants`` change it.
+
+        The changes are validated here (``target`` a spring name or group, rigidity keys
+        among ``kxx..ktz``, finite values: stiffnesses >= 0, a position of three coordinates
+        with |x| < 1 m), and the new pump must still be held in all six DOF. That last check
+        needs the model, which this leaf module must not import (the package has no import
+        cycle, counting imports inside functions): :mod:`casadi_model.checks` registers it
+        with :func:`register_check` when imported, which loading any pump does
+        (:mod:`casadi_model.loader` imports it). Without a registered check this method refuses
+        rather than return an unchecked pump.
+
+        Parameters
+        ----------
+        target : str
+            A spring name or group (``pump.targets()``).
+        rigidity : dict, optional
+            ``{key: value}`` with keys ``kxx..ktz``: SI numbers (N/m, N m/rad), or strings
+            with a unit (``"12 N/mm"``).
+        position : sequence of 3, optional
+            New ``[x, y, z]`` of every targeted spring: metres, or strings with a unit.
+        file, key : optional
+            Where the change comes from, named in error messages (a study file and its
+            ``variants[i]``).
+
+        Returns
+        -------
+        Pump
+
+        Raises
+        ------
+        StudyError
+            An unknown target or rigidity key, a bad value, or a pump no longer held in all
+            six DOF.
+
+        Examples
+        --------
+        >>> from casadi_model.loader import load_pump
+        >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+        >>> soft = pump.with_changes(target="suspension", rigidity={"kzz": 12000})
+        >>> [s.rigidity.kzz for s in soft.springs]
+        [12000.0, 12000.0, 12000.0, 12000.0, 7490.0]
+        >>> pump.with_changes(target="shockloop", position=["4 mm", 0, "42.3 mm"]).springs[4].position
+        (0.004, 0.0, 0.0423)
+        """
+        where = f"{key}." if key else ""
+        if target not in self.targets():
+            raise StudyError(file, where + "target", "one of " + ", ".join(self.targets()),
+                             target)
+        pump = self
+        if rigidity is not None:
+            pump = pump.with_rigidity(target, _checked_rigidity(rigidity, file, where))
+        if position is not None:
+            pump = pump.with_position(target, _checked_position(position, file, where))
+        if not _HELD_CHECKS:
+            raise ModelError("Pump.with_changes: no physical check registered; import "
+                             "casadi_model.checks (or load pumps with casadi_model.loader)")
+        for check in _HELD_CHECKS:
+            check(pump, file, key or "springs")
+        return pump
+
     def with_excitation(self, **changes) -> "Pump":
         """A copy with excitation fields replaced (``speed``, ``harmonics``, ...)."""
         if "harmonics" in changes:
@@ -174,6 +239,61 @@ class Study:
         """The study's name: its file stem (``studies/table2.yaml`` -> ``table2``)."""
         return Path(self.source).stem
 
+
+
+#: Checks every :meth:`Pump.with_changes` result must pass, ``check(pump, file, key)``.
+_HELD_CHECKS: list = []
+
+
+def register_check(check) -> None:
+    """Register a physical check run on every :meth:`Pump.with_changes` result.
+
+    :mod:`casadi_model.checks` registers that the pump is held in all six DOF; this module
+    cannot import that check itself (it needs the model, and pump.py is a leaf).
+    """
+    if check not in _HELD_CHECKS:
+        _HELD_CHECKS.append(check)
+
+
+def _value(raw, unit: str, file, key: str, words: str) -> float:
+    """An SI number from a number or a quantity string, refused unless finite."""
+    if is_quantity_text(raw):
+        try:
+            return quantity_to_si(raw, unit)
+        except ValueError as exc:
+            raise StudyError(file, key, "", raw, message=str(exc)) from None
+    if not is_finite_number(raw):
+        raise StudyError(file, key, words, raw)
+    return float(raw)
+
+
+def _checked_rigidity(rigidity: dict, file, where: str) -> dict:
+    if not isinstance(rigidity, dict):
+        raise StudyError(file, where + "rigidity", "a mapping of rigidity key to value", rigidity)
+    out = {}
+    for k, raw in rigidity.items():
+        if k not in RIGIDITY_KEYS:
+            allowed = ", ".join(sorted(RIGIDITY_KEYS))
+            raise StudyError(file, f"{where}rigidity.{k}", allowed, k,
+                             message=f"unknown key; expected one of: {allowed}")
+        unit = "N/m" if k in RIGIDITY_KEYS[:3] else "N*m/rad"
+        out[k] = _value(raw, unit, file, f"{where}rigidity.{k}", f"a stiffness >= 0 in {unit}")
+        if not 0 <= out[k] <= 1e9:
+            raise StudyError(file, f"{where}rigidity.{k}", f"a stiffness >= 0 in {unit}", raw)
+    return out
+
+
+def _checked_position(position, file, where: str) -> tuple:
+    if isinstance(position, (str, bytes)) or not hasattr(position, "__len__") or len(position) != 3:
+        raise StudyError(file, where + "position", "a list of 3 coordinates [x, y, z] in metres",
+                         position if isinstance(position, (str, list)) else None)
+    out = []
+    for i, raw in enumerate(position):
+        value = _value(raw, "m", file, f"{where}position[{i}]", "a length in metres, |x| < 1")
+        if not -1 <= value <= 1:
+            raise StudyError(file, f"{where}position[{i}]", "a length in metres, |x| < 1", raw)
+        out.append(value)
+    return tuple(out)
 
 
 def pump_to_mapping(pump: Pump) -> dict:

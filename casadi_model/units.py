@@ -112,8 +112,6 @@ def quantity_to_si(text: str, unit: str) -> float:
     >>> quantity_to_si("206.8 GPa", "Pa"), quantity_to_si("1.2 mm", "m")
     (206800000000.0, 0.0012)
     """
-    import pint
-
     words, names = UNIT_WORDS[unit]
     match = _NUMBER.match(text)
     if not match or not match.group(2):
@@ -121,7 +119,7 @@ def quantity_to_si(text: str, unit: str) -> float:
     ureg = registry()
     try:
         given = ureg.parse_units(match.group(2))
-    except (pint.errors.PintError, AttributeError, TypeError, ValueError, SyntaxError):
+    except Exception:  # noqa: BLE001 - pint's parser fails in many ways (PintError, AssertionError, TokenError)
         raise QuantityError(f"expected {words} ({names}) as a number or 'NUMBER UNIT', got "
                             f"{text!r} (unknown unit {match.group(2)!r})") from None
     target = ureg.parse_units(unit)

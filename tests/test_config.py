@@ -7,11 +7,9 @@ import numpy as np
 import pytest
 
 from casadi_model.checks import apply_variant
-
-from casadi_model.loader import load_pump, load_study, pump_from_mapping
-
-from casadi_model.pump import pump_to_mapping
 from casadi_model.errors import StudyError
+from casadi_model.loader import load_pump, load_study, pump_from_mapping
+from casadi_model.pump import pump_to_mapping
 from casadi_model.yaml12 import load_yaml_text
 from tests.conftest import STUDIES, study_path
 
