@@ -119,7 +119,8 @@ def quantity_to_si(text: str, unit: str) -> float:
     ureg = registry()
     try:
         given = ureg.parse_units(match.group(2))
-    except Exception:  # noqa: BLE001 - pint's parser fails in many ways (PintError, AssertionError, TokenError)
+    # pint's parser fails in many ways (PintError, AssertionError, TokenError): all malformed
+    except Exception:  # noqa: BLE001
         raise QuantityError(f"expected {words} ({names}) as a number or 'NUMBER UNIT', got "
                             f"{text!r} (unknown unit {match.group(2)!r})") from None
     target = ureg.parse_units(unit)

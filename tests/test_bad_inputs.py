@@ -156,6 +156,12 @@ def test_corpus_covers_the_required_categories():
         "duplicate keys": {"duplicate_key"},
         "YAML 1.1 numbers and booleans": {"yaml11_boolean_yes", "yaml11_sexagesimal",
                                           "yaml11_underscore_int"},
+        "speed grid stop below start": {"sweep_stop_below_start"},
+        "one-point sweep over a range": {"sweep_one_point_range"},
+        "tie factor that is not a number": {"optimise_tie_not_a_number"},
+        "quantity of the wrong dimension": {"quantity_wrong_dimension", "quantity_speed_in_hz"},
+        "malformed quantity": {"quantity_unknown_unit"},
+        "unit on a dimensionless key": {"quantity_on_dimensionless_key"},
     }
     missing = {what: sorted(files - names) for what, files in required.items() if files - names}
     assert not missing, f"corpus lacks: {missing}"
@@ -196,6 +202,36 @@ def test_in_process_error_type_and_key(case):
         assert Path(exc.file).resolve() == case.path.resolve(), str(exc)
     assert str(exc).startswith(f"{case.path}: {case.key}: ") or str(exc).startswith(
         f"{case.cli_path}: {case.key}: "), str(exc)
+
+
+#: The exact message (after ``FILE: KEY: ``) of the cases added with the units and jsonschema
+#: validation (issue 8).
+EXACT_MESSAGES = {
+    "sweep_stop_below_start": "expected a speed > start_rad_s (400 rad/s), got 100.0",
+    "sweep_one_point_range": "expected a count >= 2 for speeds from 100 to 400 rad/s (count 1 "
+                             "needs stop_rad_s equal to start_rad_s), got 1",
+    "optimise_tie_not_a_number": "expected a factor > 0, got 'abc'",
+    "quantity_wrong_dimension": "expected a stiffness (N/m), got '18.7 N' (a force)",
+    "quantity_speed_in_hz": "expected an angular speed (rad/s, rpm), got '57.5 Hz' (a "
+                            "frequency: cycles or radians per second? write rpm or rad/s)",
+    "quantity_unknown_unit": "expected a stiffness (N/m) as a number or 'NUMBER UNIT', got "
+                             "'18.7 Nmm' (unknown unit 'Nmm')",
+    "quantity_on_dimensionless_key": "expected a plain number without a unit (a number of "
+                                     "active coils > 0), got '3 mm'",
+    "mass_string": "expected a mass > 0 in kg, got 'heavy'",
+    "yaml11_underscore_int": "expected a stiffness >= 0 in N/m (e.g. 18700 or '18.7 N/mm'), "
+                             "got '10_000'",
+    "yaml11_sexagesimal": "expected a crank speed in rad/s, 0 <= speed <= 1e5, got '6:01'",
+    "yaml11_boolean_yes": "expected a gravitational acceleration >= 0 in m/s^2, got 'yes'",
+}
+
+
+@pytest.mark.parametrize("name", sorted(EXACT_MESSAGES))
+def test_exact_messages(name, cli_runs):
+    case = next(c for c in CASES if c.name == name)
+    skip_unless_kind(case)
+    proc = cli_runs[name][0]
+    assert proc.stderr.strip() == f"casadi-model: {case.cli_path}: {case.key}: {EXACT_MESSAGES[name]}"
 
 
 def test_output_folder_below_a_file_cannot_be_written(tmp_path):

@@ -25,6 +25,19 @@ def test_yaml12_numbers_and_booleans():
     assert doc["m"] == "1_000"
 
 
+@pytest.mark.parametrize("text", ["1:30", "6:01", "12:30:00", "10_000", "1_0.5", "0b11",
+                                  "2020-01-01", "on", "off", "y", "n", "="])
+def test_yaml11_forms_stay_strings(text):
+    assert load_yaml_text(f"a: {text}") == {"a": text}
+
+
+def test_duplicate_keys_are_refused_at_any_depth():
+    from casadi_model.yaml12 import DuplicateKeyError
+
+    with pytest.raises(DuplicateKeyError, match=r"duplicate key 'kzz' \(line 2\)"):
+        load_yaml_text("springs:\n  - {kzz: 1, kzz: 2}\n")
+
+
 def test_duplicate_keys_are_refused(tmp_path):
     f = tmp_path / "dup.yaml"
     f.write_text("kind: modal\nkind: modal\n")
@@ -149,6 +162,83 @@ def test_variants_change_only_their_target(baseline_pump):
         apply_variant(baseline_pump, {"name": "x", "target": "suspension",
                                       "rigidity": {"kxx": 0.0, "kyy": 0.0, "ktx": 0.0, "kty": 0.0}},
                       "s.yaml", "variants[3]")
+
+
+def test_first_error_is_the_first_in_document_order():
+    data = _baseline_mapping()
+    data["gravity"] = -1.0
+    data["springs"][0]["rigidity"]["kzz"] = "soft"
+    data["mass"]["m"] = 0.0
+    with pytest.raises(StudyError, match=r"^pump\.yaml: mass\.m: expected a mass > 0 in kg"):
+        pump_from_mapping(data, "pump.yaml")
+
+
+def test_missing_keys_in_their_required_order():
+    data = _baseline_mapping()
+    for k in ("rod_length", "speed"):
+        data["excitation"].pop(k)
+    with pytest.raises(StudyError, match=r"excitation\.speed: missing key; expected a crank"):
+        pump_from_mapping(data, "pump.yaml")
+
+
+@pytest.mark.parametrize("value", [1.0, True, "3"])
+def test_integers_are_ints(value):
+    data = _baseline_mapping()
+    data["excitation"]["harmonics"] = [value]
+    with pytest.raises(StudyError, match=r"excitation\.harmonics\[0\]: expected "):
+        pump_from_mapping(data, "pump.yaml")
+
+
+def test_tie_of_text_is_a_one_line_error(tmp_path):
+    from casadi_model.cli import main
+
+    f = tmp_path / "tie.yaml"
+    f.write_text(study_path("opt_sag").read_text().replace("kxx: 2.6087", "kxx: abc")
+                 .replace("pumps/baseline.yaml", str(study_path("pumps/baseline"))))
+    with pytest.raises(StudyError, match=r"variables\[0\]\.tie\.kxx: expected a factor > 0, "
+                       r"got 'abc'"):
+        load_study(f)
+    assert main(["check", str(f)]) == 2
+
+
+def test_with_changes_is_apply_variant(baseline_pump):
+    for variant in ({"name": "c1", "target": "suspension", "rigidity": {"kzz": 3700.0}},
+                    {"name": "p", "target": "shockloop", "position": [0.004, 0.0, 0.0423]},
+                    {"name": "b", "target": "spring2", "rigidity": {"kxx": 12000, "ktz": 0.5},
+                     "position": [0.03, -0.03, -0.05]}):
+        via_study = apply_variant(baseline_pump, variant, "s.yaml", "variants[0]")
+        direct = baseline_pump.with_changes(target=variant["target"],
+                                            rigidity=variant.get("rigidity"),
+                                            position=variant.get("position"))
+        assert direct == via_study
+        assert direct != baseline_pump
+
+
+def test_with_changes_examples_of_the_issue(baseline_pump):
+    soft = baseline_pump.with_changes(target="suspension", rigidity={"kzz": 12000})
+    assert [s.rigidity.kzz for s in soft.springs] == [12000.0] * 4 + [7490.0]
+    moved = baseline_pump.with_changes(target="shockloop", position=[0.004, 0.0, 0.0423])
+    assert moved.springs[4].position == (0.004, 0.0, 0.0423)
+    assert moved.springs[:4] == baseline_pump.springs[:4]
+    in_units = baseline_pump.with_changes(target="suspension", rigidity={"kzz": "12 N/mm"})
+    assert in_units == soft
+
+
+@pytest.mark.parametrize("changes, match", [
+    ({"target": "nope", "rigidity": {"kzz": 1.0}}, r"^with_changes: target: expected one of "
+     r"spring1, .*suspension, got 'nope'$"),
+    ({"target": "suspension", "rigidity": {"kqq": 1.0}}, r"rigidity\.kqq: unknown key"),
+    ({"target": "suspension", "rigidity": {"kzz": -1.0}}, r"rigidity\.kzz: expected a stiffness"),
+    ({"target": "suspension", "rigidity": {"kzz": float("nan")}}, r"rigidity\.kzz: expected"),
+    ({"target": "suspension", "rigidity": {"kzz": "12 N"}}, r"expected a stiffness \(N/m\)"),
+    ({"target": "shockloop", "position": [0.004, 0.0]}, r"position: expected a list of 3"),
+    ({"target": "shockloop", "position": [4.0, 0.0, 0.0423]}, r"position\[0\]: expected a len"),
+    ({"target": "suspension", "rigidity": {"kxx": 0.0, "kyy": 0.0, "ktx": 0.0, "kty": 0.0}},
+     r"^with_changes: springs: expected springs that hold the pump in all six DOF"),
+])
+def test_with_changes_refuses(baseline_pump, changes, match):
+    with pytest.raises(StudyError, match=match):
+        baseline_pump.with_changes(**changes)
 
 
 def test_every_shipped_study_and_pump_file_validates():

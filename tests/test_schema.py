@@ -110,3 +110,29 @@ def test_unparsable_corpus_files_do_not_parse():
     for path in marked:
         with pytest.raises(StudyError):
             read_yaml(path)
+
+
+def test_schema_accepts_quantities_with_units(pump_validator, study_validator):
+    """Editors must not flag ``18.7 N/mm``: the exported schema takes the string form."""
+    pump = load(ROOT / "studies" / "pumps" / "baseline.yaml")
+    pump["springs"][0]["rigidity"]["kzz"] = "18.7 N/mm"
+    pump["springs"][0]["position"] = ["30.2 mm", "32.0 mm", "-52.5 mm"]
+    pump["excitation"]["speed"] = "3450 rpm"
+    assert errors_of(pump_validator, pump) == []
+    study = load(ROOT / "studies" / "opt_sag.yaml")
+    study["variables"][0].update(lower="3.7 N/mm", upper="18.7 N/mm")
+    assert errors_of(study_validator, study) == []
+    for not_a_quantity in ("10_000", "6:01", "abc", "18.7"):
+        pump["springs"][0]["rigidity"]["kzz"] = not_a_quantity
+        assert errors_of(pump_validator, pump), not_a_quantity
+
+
+def test_loader_validates_against_the_exported_schema():
+    """The loader's schema of a kind is the exported one's branch for that kind."""
+    from casadi_model.studies import kind_schema, known_kinds, study_file_schema
+
+    exported = study_file_schema()
+    for kind, branch in zip(known_kinds(), exported["allOf"]):
+        assert branch["if"]["properties"]["kind"]["const"] == kind
+        props, required = kind_schema(kind)
+        assert {k: v for k, v in branch["then"]["properties"].items() if k in props} == props
