@@ -38,7 +38,7 @@ def number_schema(expected=None, unit=None, **bounds):
         ``"N*m/rad"``, ``"m"``, ``"kg"``, ``"kg*m^2"``, ``"rad/s"``, ``"Pa"``, ``"m/s^2"``,
         ``"s"``, ``"N"``, ``"rad"``), whose keys also take a string ``"NUMBER UNIT"``
         (converted on load), or ``"1"`` (dimensionless) / ``"SI"`` (mixed SI), plain numbers only.
-    **bounds
+    bounds : float, keyword arguments
         ``minimum``, ``exclusiveMinimum``, ``maximum``, ``exclusiveMaximum`` (in SI).
 
     Examples
