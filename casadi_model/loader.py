@@ -149,10 +149,7 @@ def load_study(path) -> Study:
             raise StudyError(path, "pump", "an existing pump file", pump_raw,
                              message=f"pump file not found: {pump_raw!r} "
                              f"(resolved to {pump_path})")
-        try:
-            pump = load_pump(pump_path)
-        except StudyError:
-            raise
+        pump = load_pump(pump_path)
         pump_source = str(pump_path)
     else:
         pump = pump_from_mapping(pump_raw, path, "pump")

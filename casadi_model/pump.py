@@ -153,7 +153,7 @@ class Pump:
         return replace(self, springs=tuple(springs))
 
     def with_changes(self, target: str, rigidity: dict | None = None, position=None, *,
-                     file="with_changes", key: str = "") -> "Pump":
+                     file="with_changes", key: str = "") -> Pump:
         """A new pump with the targeted springs changed, as a study's ``variants`` change it.
 
         The changes are validated here (``target`` a spring name or group, rigidity keys

@@ -225,8 +225,8 @@ def test_with_changes_examples_of_the_issue(baseline_pump):
 
 
 @pytest.mark.parametrize("changes, match", [
-    ({"target": "nope", "rigidity": {"kzz": 1.0}}, r"^with_changes: target: expected one of "
-     r"spring1, .*suspension, got 'nope'$"),
+    ({"target": "nope", "rigidity": {"kzz": 1.0}},
+     r"^with_changes: target: expected one of spring1, .*suspension, got 'nope'$"),
     ({"target": "suspension", "rigidity": {"kqq": 1.0}}, r"rigidity\.kqq: unknown key"),
     ({"target": "suspension", "rigidity": {"kzz": -1.0}}, r"rigidity\.kzz: expected a stiffness"),
     ({"target": "suspension", "rigidity": {"kzz": float("nan")}}, r"rigidity\.kzz: expected"),
