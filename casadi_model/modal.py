@@ -216,3 +216,46 @@ def paper_order(result: ModalResult, baseline: ModalResult, baseline_order) -> t
     tracked, values = track_modes(baseline, result)
     order = [tracked[j] for j in baseline_order]
     return order, values[list(baseline_order)]
+
+
+RPM_PER_RAD_S = 60.0 / (2.0 * np.pi)
+
+
+def rpm_of(omega_rad_s):
+    """A speed or frequency in rpm (revolutions per minute) from rad/s: ``omega * 60 / (2 pi)``.
+
+    The one conversion the package uses (tables' ``_rpm`` columns, the rpm axes of figures).
+
+    Parameters
+    ----------
+    omega_rad_s : float or array_like
+        Angular speed (rad/s).
+
+    Examples
+    --------
+    >>> round(float(rpm_of(148.44)), 2)
+    1417.49
+    """
+    return np.asarray(omega_rad_s, dtype=float) * RPM_PER_RAD_S
+
+
+def rad_s_of(rpm):
+    """The inverse of :func:`rpm_of`: rad/s from rpm.
+
+    Examples
+    --------
+    >>> round(float(rad_s_of(rpm_of(361.0))), 9)
+    361.0
+    """
+    return np.asarray(rpm, dtype=float) / RPM_PER_RAD_S
+
+
+def mode_labels(modal: ModalResult) -> list[str]:
+    """``"mode 1 (z)"``-style labels, by ascending frequency and dominant DOF.
+
+    Examples
+    --------
+    >>> mode_labels(modal_analysis(np.diag([4.0, 1.0, 9.0, 16.0, 25.0, 36.0]), np.eye(6)))[:2]
+    ['mode 1 (y)', 'mode 2 (x)']
+    """
+    return [f"mode {j + 1} ({d})" for j, d in enumerate(modal.dominant_dof)]

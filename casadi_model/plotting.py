@@ -1,10 +1,23 @@
 """Figures for engineers: labelled axes with units, legends, the paper's values marked.
 
-All figures go through :func:`save_figure`, which fixes the metadata (no date, no software
-version string, fixed SVG hash salt) so that a rerun writes byte-identical files and leaves
-``git status`` clean. Matplotlib runs on the non-interactive Agg backend.
+Every ``plot_*`` function takes data (arrays, frames), never a study, and returns a
+:class:`matplotlib.figure.Figure`: it draws into ``ax`` (and ``ax.figure``) when one is given,
+else into a new figure made by :func:`new_figure`. Nothing is written; :func:`save_figure` saves
+a figure with fixed metadata (no date, no software version string, fixed SVG hash salt) so that
+a rerun writes byte-identical files and leaves ``git status`` clean.
 
-One function per figure type; each takes data (arrays, frames) and a path, never a study.
+Importing this module selects no matplotlib backend (a notebook keeps its inline figures):
+figures are plain :class:`~matplotlib.figure.Figure` objects, not registered with pyplot, and
+the command line selects Agg.
+
+Speed axes carry a secondary axis in rpm (:func:`add_rpm_axis`, the conversion of
+:func:`casadi_model.modal.rpm_of`).
+
+Examples
+--------
+>>> fig = plot_time_history([0.0, 1.0], [[0, 0, 0], [1, 2, 3]], ("x", "y", "z"), "x (mm)")
+>>> fig.axes[0].get_xlabel()
+'time t (s)'
 """
 
 from __future__ import annotations
@@ -12,10 +25,10 @@ from __future__ import annotations
 from pathlib import Path
 
 import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+from .modal import rad_s_of, rpm_of
 
 STYLE = {
     "figure.figsize": (7.0, 4.2),
@@ -33,52 +46,114 @@ PAPER_STYLE = {"color": "black", "marker": "x", "linestyle": "none", "markersize
 
 
 def new_figure(nrows: int = 1, ncols: int = 1, **kwargs):
-    """A figure and axes created under the package style."""
-    with plt.rc_context(STYLE):
-        fig, axes = plt.subplots(nrows, ncols, **kwargs)
+    """A figure and axes created under the package style (a pyplot-free ``Figure``).
+
+    Parameters
+    ----------
+    nrows, ncols : int
+        Grid of axes.
+    **kwargs
+        ``figsize`` goes to the figure, the rest to :meth:`Figure.subplots` (``squeeze``...).
+
+    Examples
+    --------
+    >>> fig, ax = new_figure()
+    >>> tuple(fig.get_size_inches())
+    (7.0, 4.2)
+    """
+    fig_kw = {k: kwargs.pop(k) for k in ("figsize",) if k in kwargs}
+    with matplotlib.rc_context(STYLE):
+        fig = Figure(**fig_kw)
+        axes = fig.subplots(nrows, ncols, **kwargs)
     return fig, axes
 
 
+def figure_and_axes(ax=None):
+    """``(figure, axes)``: ``ax`` and its figure when given, else a new one (:func:`new_figure`)."""
+    if ax is not None:
+        return ax.figure, ax
+    return new_figure()
+
+
 def save_figure(fig, path) -> None:
-    """Save deterministically (PNG or SVG by suffix) and close the figure."""
+    """Save deterministically (PNG or SVG by suffix); a pyplot figure is closed afterwards.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+    path : path-like
+        ``.svg`` writes SVG, anything else PNG.
+    """
     path = Path(path)
-    with plt.rc_context(STYLE):
+    with matplotlib.rc_context(STYLE):
         fig.tight_layout()
         if path.suffix == ".svg":
             fig.savefig(path, metadata={"Date": None, "Creator": None})
         else:
             fig.savefig(path, metadata={"Software": None})
-    plt.close(fig)
+    if getattr(fig.canvas, "manager", None) is not None:
+        import matplotlib.pyplot as plt
+
+        plt.close(fig)
 
 
-def plot_natural_frequencies(omega_rad_s, labels, paper_rad_s, path, title="") -> None:
-    """Bar chart of natural frequencies in the paper's f1..f6 order, paper values marked.
+def add_rpm_axis(ax, which: str = "x"):
+    """A secondary axis in rpm beside a speed axis in rad/s (top for ``x``, right for ``y``).
+
+    Examples
+    --------
+    >>> fig, ax = new_figure()
+    >>> add_rpm_axis(ax).get_xlabel()
+    'crank speed (rpm)'
+    """
+    functions = (rpm_of, rad_s_of)
+    if which == "x":
+        sec = ax.secondary_xaxis("top", functions=functions)
+        sec.set_xlabel("crank speed (rpm)")
+    else:
+        sec = ax.secondary_yaxis("right", functions=functions)
+        sec.set_ylabel("natural frequency (rpm)")
+    return sec
+
+
+def plot_natural_frequencies(omega_rad_s, labels, paper_rad_s=None, title="", *, ax=None,
+                             paper_label="paper (Table 2)") -> Figure:
+    """Bar chart of natural frequencies, published values marked, rpm on the right axis.
 
     Parameters
     ----------
     omega_rad_s : sequence of float
-        Our frequencies (rad/s), in the paper's order.
+        Our frequencies (rad/s), in the order of ``labels``.
     labels : sequence of str
-        Bar labels (``"f1 (x)"`` ...).
+        Bar labels (``"mode 1 (z)"``, or ``"f1 (x)"`` in the paper's order).
     paper_rad_s : sequence of float or None
         Published values in the same order (None: not marked).
-    path : path-like
-        Output PNG.
     title : str
         Axes title.
+    ax : matplotlib.axes.Axes, optional
+        Draw here (default: a new figure).
+    paper_label : str
+        Legend entry of the published values.
+
+    Examples
+    --------
+    >>> fig = plot_natural_frequencies([1.0, 2.0], ["mode 1 (x)", "mode 2 (z)"])
+    >>> [t.get_text() for t in fig.axes[0].get_xticklabels()]
+    ['mode 1 (x)', 'mode 2 (z)']
     """
-    fig, ax = new_figure()
+    fig, ax = figure_and_axes(ax)
     pos = np.arange(len(omega_rad_s))
     ax.bar(pos, omega_rad_s, color="tab:blue", alpha=0.8, label="this model")
     if paper_rad_s is not None:
-        ax.plot(pos, paper_rad_s, label="paper (Table 2)", **PAPER_STYLE)
+        ax.plot(pos, paper_rad_s, label=paper_label, **PAPER_STYLE)
     for x, w in zip(pos, omega_rad_s):
         ax.annotate(f"{w:.2f}", (x, w), ha="center", va="bottom", fontsize=7)
     ax.set_xticks(pos, labels)
     ax.set_ylabel("natural frequency $\\omega$ (rad/s)")
+    add_rpm_axis(ax, "y")
     ax.set_title(title)
     ax.legend(loc="upper left")
-    save_figure(fig, path)
+    return fig
 
 
 # ---------------------------------------------------------------- responses (Figs. 5-12)
@@ -86,7 +161,7 @@ def plot_natural_frequencies(omega_rad_s, labels, paper_rad_s, path, title="") -
 LINESTYLES = ("-", "--", ":", "-.")
 
 
-def plot_time_history(t_s, values, labels, ylabel, path, title="", references=()) -> None:
+def plot_time_history(t_s, values, labels, ylabel, title="", references=(), *, ax=None) -> Figure:
     """Time history of three DOF (solid, dashed, dotted, as in the paper's Figs. 5-6).
 
     Parameters
@@ -99,13 +174,13 @@ def plot_time_history(t_s, values, labels, ylabel, path, title="", references=()
         Legend labels.
     ylabel : str
         Axis label with unit.
-    path : path-like
-        Output PNG.
     title : str
     references : sequence of (value, label)
         Horizontal reference lines (e.g. twice the static sag).
+    ax : matplotlib.axes.Axes, optional
+        Draw here (default: a new figure).
     """
-    fig, ax = new_figure()
+    fig, ax = figure_and_axes(ax)
     values = np.asarray(values)
     for k, label in enumerate(labels):
         ax.plot(t_s, values[:, k], LINESTYLES[k], lw=0.9, label=label)
@@ -115,12 +190,12 @@ def plot_time_history(t_s, values, labels, ylabel, path, title="", references=()
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     ax.legend(loc="best")
-    save_figure(fig, path)
+    return fig
 
 
-def plot_sweep(curves, ylabel, path, title="", natural=(), paper_points=(), running_speed=None,
-               note="") -> None:
-    """Response against speed on a log amplitude axis, natural frequencies marked.
+def plot_sweep(curves, ylabel, title="", natural=(), paper_points=(), running_speed=None,
+               note="", *, ax=None) -> Figure:
+    """Response against speed on a log amplitude axis, natural frequencies marked, rpm on top.
 
     Parameters
     ----------
@@ -128,8 +203,6 @@ def plot_sweep(curves, ylabel, path, title="", natural=(), paper_points=(), runn
         Non-finite and non-positive values are left out (``inf`` marks undamped resonances).
     ylabel : str
         Axis label with unit.
-    path : path-like
-        Output PNG.
     title : str
     natural : sequence of (omega_rad_s, label, driven[, color])
         Vertical lines at natural frequencies (dotted when the force does not drive the mode;
@@ -140,8 +213,10 @@ def plot_sweep(curves, ylabel, path, title="", natural=(), paper_points=(), runn
         Marked with a vertical dash-dot line (rad/s).
     note : str
         Small text in the lower right corner (e.g. "undamped: peaks unbounded").
+    ax : matplotlib.axes.Axes, optional
+        Draw here (default: a new figure).
     """
-    fig, ax = new_figure()
+    fig, ax = figure_and_axes(ax)
     for k, (omega, values, label, style) in enumerate(curves):
         omega = np.asarray(omega)
         values = np.asarray(values, dtype=float)
@@ -158,19 +233,22 @@ def plot_sweep(curves, ylabel, path, title="", natural=(), paper_points=(), runn
         ax.plot([omega], [value], label=label, **{**PAPER_STYLE, "marker": marker})
     if running_speed is not None:
         ax.axvline(running_speed, color="black", lw=0.8, ls="-.",
-                   label=f"running speed {running_speed:g} rad/s")
+                   label=f"running speed {running_speed:g} rad/s "
+                         f"({float(rpm_of(running_speed)):.0f} rpm)")
     ax.set_yscale("log")
     ax.set_xlabel("crank speed $\\Omega$ (rad/s)")
+    add_rpm_axis(ax, "x")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     if note:
         ax.text(0.99, 0.01, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=6,
                 color="dimgrey")
     ax.legend(loc="upper right", fontsize=7)
-    save_figure(fig, path)
+    return fig
 
 
-def plot_energy_ranking(variants, measures, path, title="", paper=None) -> None:
+def plot_energy_ranking(variants, measures, title="", paper=None, *, ax=None,
+                        paper_label="paper KE + PE (Table 2)") -> Figure:
     """Grouped bars: each measure per variant as a ratio to the baseline variant (log axis).
 
     Parameters
@@ -179,14 +257,16 @@ def plot_energy_ranking(variants, measures, path, title="", paper=None) -> None:
         Variant names (bar groups), one of them ``"baseline"`` (the reference; else the first).
     measures : dict of str to sequence of float
         Label -> value per variant (any unit: each is divided by its baseline value).
-    path : path-like
-        Output PNG.
     title : str
     paper : sequence of float or None, optional
-        The paper's total energy per variant (None entries skipped), marked as ratios over
+        Published total energy per variant (None entries skipped), marked as ratios over
         the first measure's bars.
+    ax : matplotlib.axes.Axes, optional
+        Draw here (default: a new figure).
+    paper_label : str
+        Legend entry of the published values.
     """
-    fig, ax = new_figure()
+    fig, ax = figure_and_axes(ax)
     ref = list(variants).index("baseline") if "baseline" in variants else 0
     pos = np.arange(len(variants))
     width = 0.8 / max(len(measures), 1)
@@ -203,15 +283,73 @@ def plot_energy_ranking(variants, measures, path, title="", paper=None) -> None:
     if paper is not None and paper[ref]:
         first_bar = -0.4 + width * 0.5  # over the first measure (the paper convention)
         pts = [(i + first_bar, v / paper[ref]) for i, v in enumerate(paper) if v is not None]
-        ax.plot([i for i, _ in pts], [r for _, r in pts], label="paper KE + PE (Table 2)",
-                **PAPER_STYLE)
+        ax.plot([i for i, _ in pts], [r for _, r in pts], label=paper_label, **PAPER_STYLE)
     ax.set_yscale("log")
     ax.axhline(1.0, color="black", lw=0.8)
     ax.set_xticks(pos, variants)
     ax.set_ylabel(f"ratio to {variants[ref]} (-), log scale")
     ax.set_title(title)
     ax.legend(loc="best", fontsize=7)
-    save_figure(fig, path)
+    return fig
+
+
+# ---------------------------------------------------------------- calibration
+
+
+def plot_fit_residuals(frame, *, ax=None) -> Figure:
+    """Bars of each fitted published number's residual, in half units of its printed digit.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        Columns ``quantity`` and ``residual_in_half_units``.
+    ax : matplotlib.axes.Axes, optional
+        Draw here (default: a new 8 x 4.2 inch figure).
+    """
+    fig, ax = (ax.figure, ax) if ax is not None else new_figure(figsize=(8.0, 4.2))
+    pos = np.arange(len(frame))
+    ax.bar(pos, frame.residual_in_half_units, color="tab:blue")
+    ax.axhline(1.0, color="k", lw=0.8, ls="--", label="+-1 half unit of the printed digit")
+    ax.axhline(-1.0, color="k", lw=0.8, ls="--")
+    ax.set_xticks(pos, frame.quantity, rotation=90, fontsize=6)
+    ax.set_ylabel("residual (half units of the last printed digit)")
+    ax.set_title("Layout and Ixx fit: residual of every fitted published number")
+    ax.legend(loc="upper right")
+    return fig
+
+
+def plot_crank_intervals(frame, reading, interval_m, radius_m, *, ax=None) -> Figure:
+    """The crank-radius interval each published energy allows, under both readings.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        ``quantity`` and ``{truncated,rounded}_R_{low,high}_m`` per published energy.
+    reading : str
+        The reading kept (``"none"``: no common interval drawn).
+    interval_m : (float, float)
+        The common interval (m).
+    radius_m : float
+        The radius chosen (m).
+    ax : matplotlib.axes.Axes, optional
+        Draw here (default: a new figure).
+    """
+    fig, ax = figure_and_axes(ax)
+    for k, rec in enumerate(frame.itertuples()):
+        ax.plot([rec.truncated_R_low_m * 1e3, rec.truncated_R_high_m * 1e3], [k + 0.1] * 2,
+                color="tab:blue", lw=3, label="truncated reading" if k == 0 else None)
+        ax.plot([rec.rounded_R_low_m * 1e3, rec.rounded_R_high_m * 1e3], [k - 0.1] * 2,
+                color="tab:orange", lw=3, label="rounded reading" if k == 0 else None)
+    if reading != "none":
+        ax.axvspan(interval_m[0] * 1e3, interval_m[1] * 1e3, color="tab:green",
+                   alpha=0.2, label=f"common interval ({reading})")
+        ax.axvline(radius_m * 1e3, color="tab:green", lw=1, label="R chosen")
+    ax.set_yticks(range(len(frame)), frame.quantity)
+    ax.set_xlim(3.5, 7.0)
+    ax.set_xlabel("crank radius R (mm)")
+    ax.set_title("Crank radius consistent with each published energy")
+    ax.legend(loc="upper left")
+    return fig
 
 
 # ---------------------------------------------------------------- optimisation (Figs. 13-14)

@@ -146,3 +146,6 @@ COMMON_STUDY_PROPERTIES = {
 def pump_file_schema() -> dict:
     """JSON Schema of a pump file."""
     return {"$schema": DIALECT, "title": "casadi-model pump file", **copy.deepcopy(PUMP_SCHEMA)}
+
+
+DAMPING_SCHEMA = number_schema("a modal damping ratio 0 <= zeta < 1", minimum=0, exclusiveMaximum=1)

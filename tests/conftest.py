@@ -4,7 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import matplotlib
 import pytest
+
+matplotlib.use("Agg")  # the package selects no backend; the CLI and the tests choose Agg
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"

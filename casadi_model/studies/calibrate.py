@@ -29,11 +29,12 @@ from ..pump import Study
 from ..schema import number_schema
 from ..energy import energies
 from ..errors import StudyError
+from ..comparisons import eq15_16_rows
 from ..modal import modal_analysis, paper_order_baseline
-from ..paper import CONDITION_RIGIDITY, CONDITIONS, PUBLISHED
-from ..plotting import new_figure, save_figure
+from ..paper import BASELINE_RAD_S, CONDITION_RIGIDITY, CONDITIONS, PUBLISHED
+from ..notes import calibrate as calibrate_notes
+from ..plotting import plot_crank_intervals, plot_fit_residuals
 from ..results import StudyResult, comparison_frame, comparison_row
-from .modal import PAPER_BASELINE, eq15_16_rows
 
 SETTINGS = {
     "corners": {"type": "string", "minLength": 1},
@@ -83,7 +84,7 @@ def _comparison(fit, fitted_pump, crank) -> pd.DataFrame:
                       "consistent with one layout (FINDINGS.md s.4)"))
     K = stiffness_matrix_numeric(fitted_pump)
     modal = modal_analysis(K, mass_matrix_of(fitted_pump))
-    order = paper_order_baseline(modal, PAPER_BASELINE)
+    order = paper_order_baseline(modal, BASELINE_RAD_S)
     rows += [dict(r, note="check, not fitted; " + r["note"]) for r in eq15_16_rows(modal, order)]
     for cond in CONDITIONS:
         pump_c = fitted_pump.with_excitation(crank_radius=crank.crank_radius_m)
@@ -99,88 +100,6 @@ def _comparison(fit, fitted_pump, crank) -> pd.DataFrame:
                 note=f"R fitted to these six values; truncated-reading interval "
                      f"[{lo:g}, {hi:g}) {'contains' if lo <= e[key] < hi else 'misses'} ours"))
     return comparison_frame(rows)
-
-
-def _notes(fit, crank, roots, kept_h) -> str:
-    se = fit.std_errors
-    v = fit.values
-    return f"""# Calibration of the undisclosed inputs
-
-## Spring layout and Ixx (stage 1)
-Springs 1-4 at (c +- p, +- q, a), shockloop at (c, 0, h), metres from the CoM, z up; fitted by
-IPOPT (exact derivatives, closed-form block eigenvalues) to the 8 layout-dependent entries of
-the printed K and the 18 Table 2 frequencies, each residual divided by half a unit of its
-last printed digit.
-
-| parameter | value | 1-sigma from rounding |
-|---|---|---|
-""" + "\n".join(f"| {k} | {v[k]:.7g} | {se[k]:.2g} |" for k in LAYOUT_NAMES) + f"""
-
-* Objective (sum of squared half-unit residuals): {fit.objective:.4g} over
-  {len(fit.residuals)} residuals; the largest is
-  {fit.residuals.residual_in_half_units.abs().max():.3f} half-units: every fitted number is
-  reproduced within its printed digits.
-* Two algebraic roots of the printed K: shockloop at h = {roots[0]['h']:+.5f} m (above the CoM)
-  and h = {roots[1]['h']:+.5f} m (below). Both fit the baseline K, but only the first fits the
-  condition frequencies (best objective from the second root: {kept_h['other']:.4g}, i.e.
-  residuals of up to thousands of half-units): we keep h = {v['h_m']:+.5f} m.
-* Ixx: starting from the printed 0.10618 and from 0.010618 both end at {v['Ixx']:.6f} kg m^2:
-  the printed value is a decimal slip (see printed_ixx_check.csv in baseline_modal).
-* Identifiable: the layout enters Eq. 8 only through the first and second moments of springs
-  1-4 and the shockloop's coordinates; the data pin a, h, c, p, q to about a micrometre
-  (column above, from the Jacobian of the scaled residuals and uniform rounding errors).
-  Not identifiable: the individual corner positions beyond the centroid and second moments
-  (any four points with the same moments give identical K: a 3-parameter family; the
-  rectangle is the natural choice), the corner assignment, and anything the printed numbers
-  do not depend on. Singular values of the scaled Jacobian:
-  {', '.join(f'{s:.3g}' for s in fit.singular_values)}.
-
-## Crank radius (stage 2)
-Each published paper-convention energy is an exact quadratic in R on the fitted layout.
-* Rounded reading (value +- half a unit): {'consistent' if crank.consistent['rounded'] else
-  'inconsistent (the six intervals do not intersect)'}.
-* Truncated reading (value to value + one unit): {'consistent, R in [' + format(crank.interval_m[0] * 1e3, '.4f') + ', ' + format(crank.interval_m[1] * 1e3, '.4f') + '] mm' if crank.consistent['truncated'] else 'inconsistent'}.
-* Reading kept: **{crank.reading}**; R = {crank.crank_radius_m * 1e3:.4f} mm (midpoint),
-  F1 = m_r R Omega^2 = {crank.F1_N:.3f} N.
-* Point estimate from the published values taken as exact (weighted least squares, which
-  assumes rounding): {crank.least_squares_m * 1e3:.4f} mm.
-* The rod length L is not identifiable from these numbers (the paper's energies use the first
-  harmonic only); L = 4 R is an assumption.
-* About 99.6 % of the baseline "kinetic energy" is the Omega^2-weighted static sag, which does
-  not depend on R at all (column E_static_only_J of crank_intervals.csv).
-"""
-
-
-def _plot_residuals(frame: pd.DataFrame, path) -> None:
-    fig, ax = new_figure(figsize=(8.0, 4.2))
-    pos = np.arange(len(frame))
-    ax.bar(pos, frame.residual_in_half_units, color="tab:blue")
-    ax.axhline(1.0, color="k", lw=0.8, ls="--", label="+-1 half unit of the printed digit")
-    ax.axhline(-1.0, color="k", lw=0.8, ls="--")
-    ax.set_xticks(pos, frame.quantity, rotation=90, fontsize=6)
-    ax.set_ylabel("residual (half units of the last printed digit)")
-    ax.set_title("Layout and Ixx fit: residual of every fitted published number")
-    ax.legend(loc="upper right")
-    save_figure(fig, path)
-
-
-def _plot_crank(frame: pd.DataFrame, crank, path) -> None:
-    fig, ax = new_figure()
-    for k, rec in enumerate(frame.itertuples()):
-        ax.plot([rec.truncated_R_low_m * 1e3, rec.truncated_R_high_m * 1e3], [k + 0.1] * 2,
-                color="tab:blue", lw=3, label="truncated reading" if k == 0 else None)
-        ax.plot([rec.rounded_R_low_m * 1e3, rec.rounded_R_high_m * 1e3], [k - 0.1] * 2,
-                color="tab:orange", lw=3, label="rounded reading" if k == 0 else None)
-    if crank.reading != "none":
-        ax.axvspan(crank.interval_m[0] * 1e3, crank.interval_m[1] * 1e3, color="tab:green",
-                   alpha=0.2, label=f"common interval ({crank.reading})")
-        ax.axvline(crank.crank_radius_m * 1e3, color="tab:green", lw=1, label="R chosen")
-    ax.set_yticks(range(len(frame)), frame.quantity)
-    ax.set_xlim(3.5, 7.0)
-    ax.set_xlabel("crank radius R (mm)")
-    ax.set_title("Crank radius consistent with each published energy")
-    ax.legend(loc="upper left")
-    save_figure(fig, path)
 
 
 def run(study: Study) -> StudyResult:
@@ -227,7 +146,8 @@ def run(study: Study) -> StudyResult:
                                  for s in fit.starts])
     tables = {"residuals": fit.residuals, "paper_comparison": comp, "starts": starts_frame,
               "crank_intervals": crank.intervals}
-    figures = {"residuals": lambda path: _plot_residuals(fit.residuals, path),
-               "crank_radius": lambda path: _plot_crank(crank.intervals, crank, path)}
-    texts = {"notes.md": _notes(fit, crank, roots, {"other": other})}
+    figures = {"residuals": lambda ax=None: plot_fit_residuals(fit.residuals, ax=ax),
+               "crank_radius": lambda ax=None: plot_crank_intervals(
+                   crank.intervals, crank.reading, crank.interval_m, crank.crank_radius_m, ax=ax)}
+    texts = {"notes.md": calibrate_notes.render(fit, crank, roots, {"other": other})}
     return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)

@@ -14,46 +14,27 @@ import numpy as np
 import pandas as pd
 
 from ..assembly import DOF, mass_matrix_of, stiffness_matrix_numeric
-from ..pump import Study
-from ..modal import ModalResult, modal_analysis, paper_order_baseline
-from ..paper import DOF_LABELS, PUBLISHED, TABLE2, published
+from ..comparisons import eq15_16_rows
+from ..modal import ModalResult, mode_labels, modal_analysis, paper_order_baseline, rpm_of
+from ..notes import modal as modal_notes
+from ..paper import BASELINE_RAD_S, DOF_LABELS, PUBLISHED, published
 from ..plotting import plot_natural_frequencies
+from ..pump import Study
 from ..results import StudyResult, comparison_frame, comparison_row
 
 SETTINGS: dict = {}
 REQUIRED: list = []
 
-PAPER_BASELINE = [float(TABLE2["baseline"][f"f{i}"]) for i in range(1, 7)]
+PAPER_BASELINE = list(BASELINE_RAD_S)
 K_NOTES = {
     "K[x,thz]": "structural zero of the layout (sum of ry over springs is 0)",
 }
-EQ_MISS = ("The third pair (x 0.043779, theta_y 0.80413) cannot be matched together with the "
-           "printed K: K[z,thy] and K[y,thz] imply slightly different shockloop x positions "
-           "(FINDINGS.md s.4); a 2e-4 relative inconsistency of the printed matrix.")
 
 
 def paper_mode_labels(modal: ModalResult, order) -> list[str]:
     """``"f1 (x)"``-style labels for the modes in paper order."""
     dom = modal.dominant_dof
     return [f"f{i + 1} ({dom[j]})" for i, j in enumerate(order)]
-
-
-def eq15_16_rows(modal: ModalResult, order) -> list[dict]:
-    """Comparison rows of the six coefficients of Eqs. 15-16 (overall sign fixed to the paper's)."""
-    rows = []
-    for n in range(3):
-        vec = modal.paper_shapes[:, order[n]]
-        paper_thy = published(f"eq16.thy.f{n + 1}").value
-        sign = np.sign(paper_thy) * np.sign(vec[4]) or 1.0
-        for key, dof in ((f"eq15.x.f{n + 1}", 0), (f"eq16.thy.f{n + 1}", 4)):
-            rows.append(comparison_row(
-                f"{key}: {'Eq. 15 x' if dof == 0 else 'Eq. 16 theta_y'} coefficient of "
-                f"y{n + 1} (unit 2-norm shape of f{n + 1})",
-                published(key), sign * vec[dof],
-                note="unit 2-norm eigenvector of inv(M)K, sign fixed to the paper's.",
-                miss_note=EQ_MISS if n == 2 else "",
-            ))
-    return rows
 
 
 def k_rows(K: np.ndarray) -> list[dict]:
@@ -122,44 +103,44 @@ def printed_ixx_check(pump, M: np.ndarray, K: np.ndarray, order) -> pd.DataFrame
     return pd.DataFrame(rows)
 
 
-def modal_notes(study: Study, modal: ModalResult, order, comp: pd.DataFrame) -> str:
-    """``notes.md``: what the paper says about the modes and whether ours agrees, with numbers."""
-    freqs = modal.omega_rad_s[order]
-    dom = [modal.dominant_dof[j] for j in order]
-    blocks = [modal.block_of(j) for j in order]
-    k_rows_ = comp[comp.quantity.str.startswith("K[")]
-    f_rows = comp[comp.quantity.str.startswith("table2.baseline.f")]
-    eq_rows = comp[comp.quantity.str.startswith("eq1")]
-    lines = [
-        f"# {study.title}: notes", "",
-        "## frequencies.png -- natural frequencies in the paper's f1..f6 order",
-        "- Paper text: six resonance frequencies; the main one 148.44 rad/s (1417 rpm); only "
-        "the first three (148.44, 70.14, 78.07 rad/s) matter for x and theta_y, the other three "
-        "\"can be neglected because the system response in these frequencies is negligible\".",
-        "- Ours: " + ", ".join(f"f{n + 1} = {w:.4f} rad/s ({d})" for n, (w, d) in
-                               enumerate(zip(freqs, dom))) + ".",
-        f"- Baseline frequencies: {int((f_rows.status == 'pass').sum())} of {len(f_rows)} within "
-        f"half a unit of the printed digit (largest difference "
-        f"{(f_rows.ours - f_rows.paper).abs().max():.4f} rad/s). Agree.",
-        f"- f1..f3 live in the x-z-theta_y block ({', '.join(blocks[:3])}), f4..f6 in the "
-        f"y-theta_x-theta_z block ({', '.join(blocks[3:])}). The piston force acts along x with "
-        "a moment about y, so it has no component on the second block, which is decoupled from "
-        "the first (Ixy = Iyz = 0, layout symmetric in y): f4..f6 are not excited at all, not "
-        "merely weakly. Agree, for a stronger reason than the paper gives.",
-        f"- Printed K: {int((k_rows_.status == 'pass').sum())} of {len(k_rows_)} entries within "
-        "their printed digits with the calibrated layout (studies/calibrate.yaml).",
-        f"- Eqs. 15-16: {int((eq_rows.status == 'pass').sum())} of {len(eq_rows)} coefficients "
-        "within printed digits; the third pair misses by about 2e-4 relative, an internal "
-        "inconsistency of the printed K (FINDINGS.md s.4).",
-        "- The printed Ixx = 0.10618 kg m^2 would give the y-block frequencies in "
-        "printed_ixx_check.csv, which match nothing in Table 2; 0.010618 reproduces them.",
-        "",
-    ]
-    return "\n".join(lines)
+def modes_frame(modal: ModalResult) -> pd.DataFrame:
+    """``modes.csv``: :meth:`ModalResult.to_frame` with ``omega_rpm`` beside ``omega_rad_s``."""
+    frame = modal.to_frame()
+    frame.insert(frame.columns.get_loc("omega_rad_s") + 1, "omega_rpm",
+                 rpm_of(frame.omega_rad_s.to_numpy()))
+    return frame
+
+
+def frequency_figure(title: str, freqs, labels, paper=None):
+    """``make(ax=None) -> Figure`` of the natural-frequency bar chart."""
+    def make(ax=None):
+        return plot_natural_frequencies(freqs, labels, paper, title=title, ax=ax)
+    return make
+
+
+def paper_parts(pump, modal: ModalResult, K, M, order) -> tuple[dict, dict]:
+    """``(tables, summary entries)`` of the comparison with the paper."""
+    rows = k_rows(K) + frequency_rows(modal, order) + eq15_16_rows(modal, order) + m_rows(M)
+    comp = comparison_frame(rows)
+    tables = {"paper_comparison": comp, "printed_ixx_check": printed_ixx_check(pump, M, K, order)}
+    summary = {
+        "paper_order": {f"f{n + 1}": {"mode": j + 1, "omega_rad_s": modal.omega_rad_s[j]}
+                        for n, j in enumerate(order)},
+        "paper_comparison": {"rows": len(comp), "pass": int((comp.status == "pass").sum()),
+                             "miss": int((comp.status == "miss").sum())}}
+    return tables, summary
+
+
+def paper_order_or_none(modal: ModalResult):
+    """The paper's f1..f6 order of our modes, or None for a pump without its block structure."""
+    try:
+        return paper_order_baseline(modal, PAPER_BASELINE)
+    except ValueError:
+        return None
 
 
 def run(study: Study) -> StudyResult:
-    """Modal analysis of the study's pump."""
+    """Modal analysis of the study's pump; with ``reproduces``, the comparison with the paper."""
     pump = study.pump
     K = stiffness_matrix_numeric(pump)
     M = mass_matrix_of(pump)
@@ -173,31 +154,20 @@ def run(study: Study) -> StudyResult:
         "mass_matrix": M, "stiffness_matrix": K,
         "dof": list(DOF),
     }
-    tables = {"modes": modal.to_frame()}
-    order = None
-    try:
-        order = paper_order_baseline(modal, PAPER_BASELINE)
-    except ValueError:
-        pass  # a pump without the paper's block structure has no f1..f6 labels
-    if order is not None:
-        summary["paper_order"] = {f"f{n + 1}": {"mode": j + 1, "omega_rad_s": modal.omega_rad_s[j]}
-                                  for n, j in enumerate(order)}
-    if study.reproduces and order is not None:
-        rows = k_rows(K) + frequency_rows(modal, order) + eq15_16_rows(modal, order) + m_rows(M)
-        comp = comparison_frame(rows)
-        tables["paper_comparison"] = comp
-        tables["printed_ixx_check"] = printed_ixx_check(pump, M, K, order)
-        summary["paper_comparison"] = {
-            "rows": len(comp), "pass": int((comp.status == "pass").sum()),
-            "miss": int((comp.status == "miss").sum())}
-    texts = {}
-    if study.reproduces and order is not None:
-        texts["notes.md"] = modal_notes(study, modal, order, comp)
-    figures = {}
-    if order is not None:
-        labels = paper_mode_labels(modal, order)
-        freqs = modal.omega_rad_s[order]
-        paper = PAPER_BASELINE if study.reproduces else None
-        figures["frequencies"] = lambda path: plot_natural_frequencies(
-            freqs, labels, paper, path, title=f"{study.title}: natural frequencies")
+    tables = {"modes": modes_frame(modal)}
+    title = f"{study.title}: natural frequencies"
+    order = paper_order_or_none(modal) if study.reproduces else None
+    if order is None:
+        figures = {"frequencies": frequency_figure(title, modal.omega_rad_s, mode_labels(modal))}
+        texts = {"notes.md": modal_notes.render_own(study.title, modal.omega_rad_s,
+                                                    modal.dominant_dof)}
+        return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
+    paper_tables, paper_summary = paper_parts(pump, modal, K, M, order)
+    tables.update(paper_tables)
+    summary.update(paper_summary)
+    texts = {"notes.md": modal_notes.render_paper(
+        study.title, modal.omega_rad_s[order], [modal.dominant_dof[j] for j in order],
+        [modal.block_of(j) for j in order], tables["paper_comparison"])}
+    figures = {"frequencies": frequency_figure(title, modal.omega_rad_s[order],
+                                               paper_mode_labels(modal, order), PAPER_BASELINE)}
     return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)

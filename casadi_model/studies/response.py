@@ -20,20 +20,16 @@ from __future__ import annotations
 
 from ..pump import Study
 
-from ..schema import number_schema
-from ..paper import published
+from ..comparisons import paper_energy_rows
+from ..schema import DAMPING_SCHEMA, number_schema
 from ..response import steady_state
-from ..results import StudyResult, comparison_frame, comparison_row
+from ..results import StudyResult, comparison_frame
 
-DAMPING_SCHEMA = number_schema("a modal damping ratio 0 <= zeta < 1", minimum=0, exclusiveMaximum=1)
 SETTINGS = {
     "speed": number_schema("a crank speed in rad/s, 0 <= speed <= 1e5", minimum=0, maximum=1e5),
     "damping_ratio": DAMPING_SCHEMA,
 }
 REQUIRED: list = []
-ENERGY_TOLERANCE = 0.003
-PAPER_ENERGY_NOTE = ("paper convention x = K^-1 F_g + (K - Omega^2 M)^-1 F_1 (FINDINGS.md s.5); "
-                     "tolerance 0.3 % (printed digits read as truncated)")
 
 
 def energy_summary(energy: dict) -> dict:
@@ -41,18 +37,6 @@ def energy_summary(energy: dict) -> dict:
     return {conv: {f"{part}_J": energy[f"{conv}_{part}_J"]
                    for part in ("kinetic", "potential", "total")}
             for conv in ("paper", "cycle_mean")}
-
-
-def paper_energy_rows(energy: dict, condition: str = "baseline") -> list[dict]:
-    """Comparison rows of Table 2's KE and PE of one condition (paper convention)."""
-    return [
-        comparison_row(f"table2.{condition}.KE: kinetic energy, paper convention (J)",
-                       published(f"table2.{condition}.KE"), energy["paper_kinetic_J"],
-                       tolerance=ENERGY_TOLERANCE, note=PAPER_ENERGY_NOTE),
-        comparison_row(f"table2.{condition}.PE: elastic potential energy, paper convention (J)",
-                       published(f"table2.{condition}.PE"), energy["paper_potential_J"],
-                       tolerance=ENERGY_TOLERANCE, note=PAPER_ENERGY_NOTE),
-    ]
 
 
 def check(study: Study) -> None:
