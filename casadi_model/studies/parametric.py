@@ -28,20 +28,25 @@ import pandas as pd
 from ..schema import VARIANTS_SCHEMA
 
 from ..pump import Study
+from ..comparisons import paper_energy_rows
 from ..energy import ENERGY_OUTPUTS, energies
-from ..modal import ModalResult, mac, paper_order, paper_order_baseline
-from ..paper import TABLE2, published
+from ..modal import ModalResult, mac, paper_order, paper_order_baseline, rpm_of
+from ..notes import parametric as parametric_notes
+from ..paper import BASELINE_RAD_S, TABLE2, published
 from ..plotting import plot_energy_ranking
 from ..response import modal_of
 from ..results import StudyResult, comparison_frame, comparison_row
-from .response import paper_energy_rows
-from .sweep import variant_pumps
-from .sweep import check  # noqa: F401  (same run-time checks: the variants)
+from ..sweep import variant_pumps
 
 SETTINGS = {"variants": VARIANTS_SCHEMA}
 REQUIRED = ["variants"]
-PAPER_BASELINE = [float(TABLE2["baseline"][f"f{i}"]) for i in range(1, 7)]
+PAPER_BASELINE = list(BASELINE_RAD_S)
 BLOCKS = ((0, 1, 2), (3, 4, 5))
+
+
+def check(study: Study) -> None:
+    """Run-time checks without running: every variant applies and holds the pump."""
+    variant_pumps(study)
 
 
 def reference_index(study: Study) -> int:
@@ -88,117 +93,87 @@ def frequency_rows(name: str, modal: ModalResult, order, mac_values, reference: 
     return rows
 
 
-def variant_row(name: str, energy: dict, modal: ModalResult, order, mac_values) -> dict:
-    """One row of ``variants.csv``."""
+def variant_row(name: str, energy: dict, modal: ModalResult, order, mac_values,
+                label: str = "f{n}") -> dict:
+    """One row of ``variants.csv`` (``label`` names the modes: ``f{n}`` in the paper's order,
+    ``mode{n}`` for the reference's ascending modes); ``_rpm`` beside each ``_rad_s``."""
     row = {"variant": name, **{k: energy[k] for k in ENERGY_OUTPUTS}}
     for n, j in enumerate(order):
-        row[f"f{n + 1}_rad_s"] = modal.omega_rad_s[j]
-        row[f"f{n + 1}_dominant_dof"] = modal.dominant_dof[j]
-        row[f"f{n + 1}_mac"] = mac_values[n]
+        key = label.format(n=n + 1)
+        row[f"{key}_rad_s"] = modal.omega_rad_s[j]
+        row[f"{key}_rpm"] = float(rpm_of(modal.omega_rad_s[j]))
+        row[f"{key}_dominant_dof"] = modal.dominant_dof[j]
+        row[f"{key}_mac"] = mac_values[n]
     return row
+
+
+def energy_figure(frame: pd.DataFrame, title: str, reproduces: bool):
+    """``make(ax=None)`` of the energy-ranking bars (Table 2's energies marked when the study
+    reproduces the paper)."""
+    sag_label = "paper KE + PE" if reproduces else "KE + PE incl. static sag (x_s + X_1)"
+    measures = {sag_label: frame.paper_total_J, "cycle-mean KE + PE": frame.cycle_mean_total_J,
+                "transmitted force": frame.transmitted_force_N}
+    published_total = ([float(TABLE2[v]["KE"]) + float(TABLE2[v]["PE"]) if v in TABLE2 else None
+                        for v in frame.variant] if reproduces else None)
+
+    def make(ax=None):
+        return plot_energy_ranking(list(frame.variant), measures, title, paper=published_total,
+                                   ax=ax)
+    return make
+
+
+def max_abs_frequency_error(comp: pd.DataFrame) -> float:
+    """Largest |ours - paper| over the frequency rows of a comparison (rad/s; nan if none)."""
+    freq = comp[comp.quantity.str.contains(r"\.f\d:", regex=True)]
+    return float(np.max(np.abs(freq.ours - freq.paper))) if len(freq) else float("nan")
+
+
+def label_modes(study: Study, pumps):
+    """``(reference modes, reference order, label)``: the paper's f1..f6 when the study
+    reproduces the paper, else the reference's modes in ascending order."""
+    ref = modal_of(pumps[reference_index(study)][1])
+    if study.reproduces:
+        return ref, paper_order_baseline(ref, PAPER_BASELINE), "f{n}"
+    return ref, list(range(ref.omega_rad_s.size)), "mode{n}"
 
 
 def run(study: Study) -> StudyResult:
     """Energies and labelled frequencies of every variant, against Table 2 where named so."""
     pumps = variant_pumps(study)
-    ref = modal_of(pumps[reference_index(study)][1])
-    ref_order = paper_order_baseline(ref, PAPER_BASELINE)
+    ref, ref_order, label = label_modes(study, pumps)
     rows, table, per_variant = [], [], {}
     for name, pump in pumps:
         energy = energies(pump)
         modal = modal_of(pump)
         order, mac_values = paper_order(modal, ref, ref_order)
-        table.append(variant_row(name, energy, modal, order, mac_values))
+        table.append(variant_row(name, energy, modal, order, mac_values, label))
         per_variant[name] = {
             "energy": {k: energy[k] for k in ENERGY_OUTPUTS},
-            "frequencies_rad_s": {f"f{n + 1}": modal.omega_rad_s[j] for n, j in enumerate(order)},
-            "mac": {f"f{n + 1}": mac_values[n] for n in range(6)},
+            "frequencies_rad_s": {label.format(n=n + 1): modal.omega_rad_s[j]
+                                  for n, j in enumerate(order)},
+            "mac": {label.format(n=n + 1): mac_values[n] for n in range(len(order))},
         }
-        if name in TABLE2:
+        if study.reproduces and name in TABLE2:
             rows += paper_energy_rows(energy, name)
             rows += frequency_rows(name, modal, order, mac_values, ref, ref_order)
-    comp = comparison_frame(rows)
     frame = pd.DataFrame(table)
+    speed = study.pump.excitation.speed
     summary = {
         "study": study.name, "kind": study.kind, "title": study.title,
-        "reproduces": study.reproduces, "speed_rad_s": study.pump.excitation.speed,
+        "reproduces": study.reproduces, "speed_rad_s": speed,
         "variants": per_variant,
-        "paper_comparison": {"rows": len(comp), "pass": int((comp.status == "pass").sum()),
-                             "miss": int((comp.status == "miss").sum())},
     }
-    tables = {"paper_comparison": comp, "variants": frame}
-    figures = {"energy_ranking": lambda path: plot_energy_ranking(
-        list(frame.variant), {
-            "paper KE + PE": frame.paper_total_J, "cycle-mean KE + PE": frame.cycle_mean_total_J,
-            "transmitted force": frame.transmitted_force_N},
-        path, f"{study.title}: energy measures at {study.pump.excitation.speed:g} rad/s",
-        paper=[float(TABLE2[v]["KE"]) + float(TABLE2[v]["PE"]) if v in TABLE2 else None
-               for v in frame.variant])}
-    texts = {"notes.md": notes(study, frame, comp)}
-    return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
-
-
-def notes(study: Study, frame: pd.DataFrame, comp: pd.DataFrame) -> str:
-    """``notes.md``: the Table 2 comparison and what the physical measures say."""
-    speed = study.pump.excitation.speed
-    f = frame.set_index("variant")
-    lines = [f"# {study.title}: notes", "",
-             f"Study `studies/{study.name}.yaml`; all measures at the running speed "
-             f"{speed:g} rad/s, "
-             "amplitudes zero-peak, undamped. Conditions change springs 1-4 only (FINDINGS.md "
-             "s.4).", "",
-             "## paper_comparison.csv -- Table 2", "",
-             "- Paper: \"Table 2: Results from computational simulation of spring stiffness "
-             "variation\"; text: \"An increase in the spring stiffness leads to an increase of "
-             "the resonance frequency and to a decrease of the overall kinetic and potential "
-             "energies.\"",
-             f"- Ours: {int((comp.status == 'pass').sum())} of {len(comp)} rows pass "
-             f"(KE/PE at 0.3 %, frequencies at half a unit of the printed digit); largest "
-             f"frequency error {_max_abs_freq_error(comp):.4f} rad/s."]
-    swapped = comp[comp.note.str.contains("swapped")]
-    for _, r in swapped.iterrows():
-        lines.append(f"- {r.quantity.split(':')[0]}: {r.note}.")
-    swapped_keys = {q.split(":")[0] for q in swapped.quantity}
-    weak = [(v, n) for v in f.index for n in range(1, 7) if f.loc[v, f"f{n}_mac"] < 0.9
-            and f"table2.{v}.f{n}" not in swapped_keys]
-    for v, n in weak:
-        lines.append(f"- {v} f{n}: shape tracking agrees with the paper's label, but with MAC "
-                     f"only {f.loc[v, f'f{n}_mac']:.2f}: the y-theta_x-theta_z shapes change a "
-                     "lot with the stiffness, so this label rests on weak shape similarity.")
-    if len(swapped):
-        lines.append("- `variants.csv` lists f1..f6 by shape tracking (MAC columns beside "
-                     "them), so its f5/f6 of a swapped condition are the paper's f6/f5.")
-    lines += ["", "## energy_ranking.png -- no paper figure (Table 2's energy rows as ratios)",
-              "", "- Each measure divided by its baseline value (log axis); paper's KE + PE "
-              "marked x."]
-    order = [v for v in ("condition1", "baseline", "condition2") if v in f.index]
-    if len(order) == 3:
-        trends = {}
-        for col, label in (("paper_total_J", "paper KE + PE"),
-                           ("cycle_mean_total_J", "cycle-mean KE + PE"),
-                           ("transmitted_force_N", "transmitted force (N)")):
-            vals = [f.loc[v, col] for v in order]
-            trends[col] = ("falls" if vals[0] > vals[1] > vals[2] else
-                           "rises" if vals[0] < vals[1] < vals[2] else "is not monotonic")
-            lines.append(f"- {label}: " + " -> ".join(f"{x:.4g}" for x in vals)
-                         + f" (condition 1 -> baseline -> condition 2): {trends[col]} with "
-                         "stiffness.")
-        if trends["paper_total_J"] == "falls" and trends["cycle_mean_total_J"] == "rises":
-            lines.append(
-                "- Verdict: the paper's ranking (energy falls as the springs stiffen) holds for "
-                "its own convention only, whose KE is the Omega^2-weighted static sag "
-                "(FINDINGS.md s.5). The physical cycle-mean energy of the vibration "
-                + ("and the force transmitted to the housing rise "
-                   if trends["transmitted_force_N"] == "rises" else "rises ")
-                + f"with stiffness at {speed:g} rad/s: above resonance the motion is "
-                "mass-controlled and the stiffer suspension has its first resonance nearer the "
-                "running speed. The conclusion reverses under the physical measures.")
-        else:
-            lines.append(f"- Verdict: paper convention {trends['paper_total_J']}, cycle-mean "
-                         f"{trends['cycle_mean_total_J']} with stiffness at {speed:g} rad/s.")
-    return "\n".join(lines) + "\n"
-
-
-def _max_abs_freq_error(comp: pd.DataFrame) -> float:
-    freq = comp[comp.quantity.str.contains(r"\.f\d:", regex=True)]
-    return float(np.max(np.abs(freq.ours - freq.paper))) if len(freq) else float("nan")
+    tables = {"variants": frame}
+    title = f"{study.title}: energy measures at {speed:g} rad/s ({float(rpm_of(speed)):.0f} rpm)"
+    figures = {"energy_ranking": energy_figure(frame, title, bool(study.reproduces))}
+    if not study.reproduces:
+        notes = parametric_notes.render_own(study.title, speed, frame, len(ref_order))
+        return StudyResult(summary=summary, tables=tables, figures=figures,
+                           texts={"notes.md": notes})
+    comp = comparison_frame(rows)
+    summary["paper_comparison"] = {"rows": len(comp), "pass": int((comp.status == "pass").sum()),
+                                   "miss": int((comp.status == "miss").sum())}
+    tables = {"paper_comparison": comp, **tables}
+    notes = parametric_notes.render_paper(study.title, study.name, speed, frame, comp,
+                                          max_abs_frequency_error(comp))
+    return StudyResult(summary=summary, tables=tables, figures=figures, texts={"notes.md": notes})

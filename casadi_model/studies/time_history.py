@@ -18,6 +18,7 @@ import numpy as np
 from ..pump import Study
 
 from ..schema import number_schema, object_schema
+from ..notes import time_history as th_notes
 from ..plotting import plot_time_history
 from ..response import steady_state
 from ..results import StudyResult
@@ -39,16 +40,6 @@ SETTINGS = {
 }
 REQUIRED = ["window"]
 AGREEMENT = 1e-8
-
-FIG5 = ("Displacement in x, y and z (solid, dashed and dotted lines) as a function of time",
-        "No movement in y; x excited at the frequency of 361 rad/s; z moves due to gravity with "
-        "amplitude equal to twice the static displacement; the most important movement is in "
-        "x.")
-FIG6 = ("Rotations theta_x, theta_y and theta_z (solid, dashed and dotted lines) as a function "
-        "of time",
-        "The main rotation is about y, at the excitation frequency, small because b = 0.01741 m "
-        "is small; no theta_x, theta_z by symmetry.")
-
 
 def free_vibration_peak(th: TimeHistory, steady, dof: int) -> float:
     """Peak of the exact response minus the steady state ``x_s + X_1 cos(Omega t)``."""
@@ -85,68 +76,24 @@ def summarise(th: TimeHistory, steady, window: dict, tol: dict) -> dict:
     }
 
 
-def notes(study: Study, s: dict) -> str:
-    """``notes.md`` for Figs. 5-6, with the computed checks."""
-    pk, dom, amp = s["peak"], s["dominant_frequency_rad_s"], s["steady_amplitude_h1"]
-    w = s["speed_rad_s"]
-    zmin, zmax = s["z_range_m"]
-    ratio = zmin / s["twice_static_sag_m"]
-    x_at_speed = abs(dom["x"] - s["speed_rad_s"]) < 0.02 * s["speed_rad_s"]
-    thy_main = pk["thy"] > max(pk["thx"], pk["thz"])
-    return "\n".join([
-        f"# {study.title}: notes", "",
-        f"Study `studies/{study.name}.yaml`. Undamped response from rest (x = 0, x' = 0 at "
-        "t = 0, the "
-        "unloaded position) to the gravity step plus the piston force, crank at top dead "
-        f"centre at t = 0, over {s['window']['t_end_s']:g} s ({s['window']['samples']} samples). "
-        "CVODES (CasADi integrator) against the exact modal solution: largest error "
-        f"{s['max_error_relative']['translations']:.1e} of the translation peak and "
-        f"{s['max_error_relative']['rotations']:.1e} of the rotation peak "
-        f"({'within' if s['agrees_with_exact'] else 'NOT within'} {AGREEMENT:g}).", "",
-        "## displacements.png -- counterpart of the paper's Fig. 5",
-        f"- Paper caption: \"{FIG5[0]}\"", f"- Paper text: {FIG5[1]}",
-        f"- y: peak |y| = {pk['y']:.1e} m. Agree: the y-theta_x-theta_z block is not excited "
-        "(exactly zero).",
-        f"- z: between {zmin * 1e3:.4f} and {zmax * 1e3:.4f} mm; twice the static sag is "
-        f"{s['twice_static_sag_m'] * 1e3:.4f} mm (ratio {ratio:.5f}). Agree: the gravity step "
-        "makes z swing between 0 and twice the sag (the small excess comes from the coupling "
-        "of z with x and theta_y in the x-z-theta_y block). The paper's \"amplitude equal to "
-        "twice the static displacement\" is this peak-to-peak swing; in the zero-peak "
-        "convention of this package it is an amplitude of one sag about the static position.",
-        f"- x: the {s['speed_rad_s']:g} rad/s steady-state component has amplitude "
-        f"{abs(amp[0]) * 1e3:.4f} mm, but from rest and undamped the step also starts free "
-        "vibration at the driven natural frequencies that never decays (free-vibration peak "
-        f"{s['free_vibration_peak']['x_m'] * 1e3:.4f} mm); "
-        f"peak |x| = {pk['x'] * 1e3:.4f} mm and the dominant spectral frequency of x is "
-        f"{dom['x']:.1f} rad/s (spectral resolution 2 pi / T = "
-        f"{2 * np.pi / s['window']['t_end_s']:.1f} rad/s over this window, too coarse to tell "
-        "the driven modes apart). "
-        + (f"Agree: x moves at {w:g} rad/s." if x_at_speed else
-           f"Partly agree: the {w:g} rad/s component is there but the free vibration dominates; "
-           "the paper's curve may have omitted the transient."),
-        f"- Largest movement: peak |z| = {pk['z'] * 1e3:.4f} mm against peak |x| = "
-        f"{pk['x'] * 1e3:.4f} mm, but the z excursion is the static sag plus the free vibration "
-        "the gravity step starts. At the running speed the steady vibration is x: "
-        f"{abs(amp[0]) * 1e3:.4f} mm against z {abs(amp[2]) * 1e3:.2e} mm (first harmonic, "
-        "zero-peak). Agree with \"the most important movement is in x\" for the vibration at "
-        "running speed; disagree for the total motion from rest (the paper's optimisation "
-        "section itself says the highest displacement is in z; FINDINGS.md s.6).", "",
-        "## rotations.png -- counterpart of the paper's Fig. 6",
-        f"- Paper caption: \"{FIG6[0]}\"", f"- Paper text: {FIG6[1]}",
-        f"- Peaks: theta_x {pk['thx']:.1e}, theta_y {pk['thy']:.4e}, theta_z {pk['thz']:.1e} rad. "
-        + ("Agree: theta_y is the only rotation." if thy_main else "Disagree: theta_y is not "
-           "the main rotation."),
-        f"- theta_y: the {w:g} rad/s component is {abs(amp[4]) * 1e3:.4f} mrad; the static "
-        f"theta_y sag is {s['static_displacement'][4] * 1e3:.4f} mrad (the suspension is not "
-        "symmetric about the CoM in x, so gravity tilts the pump), and the gravity step starts "
-        "free theta_y vibration at the modes the step drives ("
-        + ", ".join(f"{w:.2f}" for w in s["driven_natural_frequencies_rad_s"])
-        + f" rad/s; free-vibration peak "
-        f"{s['free_vibration_peak']['thy_rad'] * 1e3:.4f} mrad, dominant frequency "
-        f"{dom['thy']:.1f} rad/s). Disagree with \"at the excitation frequency\" for a start "
-        f"from rest; agree that the {w:g} rad/s rotation is small.",
-        "",
-    ])
+def time_history_figures(th: TimeHistory, title: str, reproduces: bool) -> dict:
+    """``name -> make(ax=None)`` of the displacement and rotation figures (Figs. 5-6 when the
+    study reproduces the paper)."""
+    sag = 2 * th.static[2]
+    fig5, fig6 = (" (Fig. 5)", " (Fig. 6)") if reproduces else ("", "")
+
+    def displacements(ax=None):
+        return plot_time_history(
+            th.t_s, th.x[:, 0:3] * 1e3, ("x", "y", "z"), "displacement (mm)",
+            f"{title}: displacements{fig5}",
+            references=((sag * 1e3, "twice the static z sag"),), ax=ax)
+
+    def rotations(ax=None):
+        return plot_time_history(
+            th.t_s, th.x[:, 3:6] * 1e3, ("$\\theta_x$", "$\\theta_y$", "$\\theta_z$"),
+            "rotation (mrad)", f"{title}: rotations{fig6}", ax=ax)
+
+    return {"displacements": displacements, "rotations": rotations}
 
 
 def run(study: Study) -> StudyResult:
@@ -158,15 +105,8 @@ def run(study: Study) -> StudyResult:
     steady = steady_state(study.pump, source=study.source)
     summary = {"study": study.name, "kind": study.kind, "title": study.title,
                "reproduces": study.reproduces, **summarise(th, steady, window, tol)}
-    sag = 2 * th.static[2]
-    figures = {
-        "displacements": lambda path: plot_time_history(
-            th.t_s, th.x[:, 0:3] * 1e3, ("x", "y", "z"), "displacement (mm)", path,
-            f"{study.title}: displacements (Fig. 5)",
-            references=((sag * 1e3, "twice the static z sag"),)),
-        "rotations": lambda path: plot_time_history(
-            th.t_s, th.x[:, 3:6] * 1e3, ("$\\theta_x$", "$\\theta_y$", "$\\theta_z$"),
-            "rotation (mrad)", path, f"{study.title}: rotations (Fig. 6)"),
-    }
+    figures = time_history_figures(th, study.title, bool(study.reproduces))
+    notes = (th_notes.render_paper(study.title, study.name, summary) if study.reproduces
+             else th_notes.render_own(study.title, summary))
     return StudyResult(summary=summary, tables={"time_history": th.to_frame()},
-                       figures=figures, texts={"notes.md": notes(study, summary)})
+                       figures=figures, texts={"notes.md": notes})
