@@ -23,20 +23,22 @@ at the running speed, and the cross-check of the modal evaluation against the Ca
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
 
-from ..schema import SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
-
 from ..pump import Study
-
-from ..checks import apply_variant
+from ..schema import SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
+from ..modal import rpm_of
+from ..notes.sweep import SweepNotes, VariantFacts
+from ..notes.sweep import render as render_notes
 from ..paper import TABLE2
 from ..plotting import plot_sweep
 from ..results import StudyResult
+from ..schema import DAMPING_SCHEMA
 from ..sweep import (SweepResult, casadi_sweep, max_relative_difference, modal_sweep,
-                     resonance_speeds, speed_grid)
-from .response import DAMPING_SCHEMA
+                     resonance_speeds, speed_grid, variant_pumps)
 
 FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean",
            "transmitted_force")
@@ -57,42 +59,7 @@ SETTINGS = {
 REQUIRED = ["speeds"]
 DETUNING = 1e-3  # relative distance at which resonance peaks are compared (grid-independent)
 
-# What the paper says about each figure (paper.md), quoted.
-PAPER_TEXT = {
-    "Fig. 7": ("Displacement in the x direction as a function of frequency.",
-               "Only the first three resonance frequencies dominate the movement (148.44, 70.14 "
-               "and 78.07 rad/s); the 148.44 rad/s (1417 rpm) peak is higher than the 70.14 and "
-               "78.07 rad/s peaks; the three other resonances can be neglected."),
-    "Fig. 8": ("Rotation around the y axis (theta_y) as a function of frequency.",
-               "Only the first three resonances dominate (148.44, 70.14 and 78.07 rad/s), "
-               "the 148.44 rad/s peak highest; the three others are negligible."),
-    "Fig. 9": ("Kinetic, potential and the sum of kinetic and elastic potential energies as a "
-               "function of frequency (solid, dashed and dotted lines).",
-               "The highest variation of these energies is at the first resonance frequency "
-               "(148.44 rad/s); smaller variations at 70.14 and 78.07 rad/s."),
-    "Fig. 10": ("Displacement in the x direction as function of frequency for condition 1 "
-                "(solid line) and 2 (dotted line).",
-                "Higher resonance frequencies for condition 2."),
-    "Fig. 11": ("Rotation around the y axis (theta_y) as function of frequency for condition 1 "
-                "(solid line) and 2 (dotted line).",
-                "The resonance frequencies increased for condition 2, caused by the stiffness "
-                "increase."),
-    "Fig. 12": ("Sum of the kinetic and the elastic potential energies as a function of "
-                "frequency: condition 1 (solid line); baseline (dashed line); condition 2 "
-                "(dotted line).",
-                "Resonances move to the right with increasing spring rigidity; far from the "
-                "resonance frequencies the total energy decreases with increasing rigidity; "
-                "close to resonance the peaks are very sensitive and depend on the numerical "
-                "refinement frequency."),
-}
 STYLES = ("-", ":", "--", "-.")
-
-
-def variant_pumps(study: Study) -> list[tuple[str, object]]:
-    """``(name, pump)`` for each variant of the study (default: the pump as ``pump``)."""
-    variants = study.settings.get("variants", [{"name": "pump"}])
-    return [(v["name"], apply_variant(study.pump, v, study.source, f"variants[{i}]"))
-            for i, v in enumerate(variants)]
 
 
 def check(study: Study) -> None:
@@ -128,11 +95,12 @@ def at_speeds(pump, speeds, zeta: float, name: str) -> SweepResult:
 
 
 def natural_frame(sweeps: list[SweepResult]) -> pd.DataFrame:
-    """``variant, mode, omega_rad_s, dominant_dof, driven`` for every variant."""
+    """``variant, mode, omega_rad_s, omega_rpm, dominant_dof, driven`` for every variant."""
     rows = []
     for s in sweeps:
         for j, w in enumerate(s.modal.omega_rad_s):
             rows.append({"variant": s.variant, "mode": j + 1, "omega_rad_s": w,
+                         "omega_rpm": float(rpm_of(w)),
                          "dominant_dof": s.modal.dominant_dof[j], "driven": int(s.driven[j])})
     return pd.DataFrame(rows)
 
@@ -148,64 +116,76 @@ def _natural_marks(sweeps):
             for j, w in enumerate(s.modal.omega_rad_s) if s.driven[j]]
 
 
-def figure_functions(sweeps, running_speed, zeta, title) -> dict:
-    """``name -> draw(path)`` for the five sweep figures."""
+def sweep_curves(sweeps, column: str, label_fmt: str = "{v}") -> list:
+    """``(omega, values, label, style)`` of one column for every variant."""
+    return [(s.omega_rad_s, s[column], label_fmt.format(v=s.variant), STYLES[k % 4])
+            for k, s in enumerate(sweeps)]
+
+
+def energy_curves(sweeps, conv: str) -> list:
+    """One variant: kinetic, potential and total; several: each variant's total."""
+    if len(sweeps) == 1:
+        s = sweeps[0]
+        return [(s.omega_rad_s, s[f"{conv}_{part}_J"], f"{part}", STYLES[k])
+                for k, part in enumerate(("kinetic", "potential", "total"))]
+    return sweep_curves(sweeps, f"{conv}_total_J", "{v}: total")
+
+
+def published_points(sweeps, running_speed: float) -> list:
+    """Table 2's KE, PE (one variant) and KE + PE at the running speed, per Table 2 variant."""
+    pts = []
+    for s in sweeps:
+        if s.variant in TABLE2:
+            ke, pe = (float(TABLE2[s.variant][k]) for k in ("KE", "PE"))
+            if len(sweeps) == 1:
+                pts += [(running_speed, ke, f"paper KE ({s.variant})"),
+                        (running_speed, pe, f"paper PE ({s.variant})")]
+            pts.append((running_speed, ke + pe, f"paper KE + PE ({s.variant})"))
+    return pts
+
+
+def figure_specs(sweeps, running_speed: float, title: str, reproduces: bool) -> dict:
+    """``name -> (curves, ylabel, title, paper points)`` of the five sweep figures."""
+    sag_label = "paper convention" if reproduces else "static-sag convention"
+    points = published_points(sweeps, running_speed) if reproduces else []
+    return {
+        "x_amplitude": (sweep_curves(sweeps, "x_amp_m"),
+                        "x amplitude, 1st harmonic, zero-peak (m)", f"{title}: x displacement",
+                        []),
+        "thy_amplitude": (sweep_curves(sweeps, "thy_amp_rad"),
+                          "$\\theta_y$ amplitude, 1st harmonic, zero-peak (rad)",
+                          f"{title}: rotation about y", []),
+        "energy_paper": (energy_curves(sweeps, "paper"),
+                         f"{sag_label}: $x = x_s + X_1$, KE = $\\Omega^2/2\\, x^T M x$ (J)",
+                         f"{title}: energies ({'paper' if reproduces else 'incl. static sag'})",
+                         points),
+        "energy_cycle_mean": (energy_curves(sweeps, "cycle_mean"),
+                              "cycle-mean energy of the dynamic response (J)",
+                              f"{title}: energies (cycle_mean)", []),
+        "transmitted_force": (sweep_curves(sweeps, "transmitted_force_N", "{v}: force"),
+                              "force amplitude transmitted to the housing (N)",
+                              f"{title}: transmitted force", []),
+    }
+
+
+def figure_functions(sweeps, running_speed, zeta, title, reproduces: bool = True) -> dict:
+    """``name -> make(ax=None) -> Figure`` for the five sweep figures."""
     note = ("undamped: resonance peaks are unbounded (drawn up to 1e-6 relative distance)"
             if zeta == 0 else f"modal damping ratio {zeta:g}")
     if len(sweeps) > 1:
         note = "vertical lines: driven natural frequencies, variant colour; " + note
     marks = _natural_marks(sweeps)
-    single = len(sweeps) == 1
+    specs = figure_specs(sweeps, running_speed, title, reproduces)
 
-    def curves(column, label_fmt="{v}"):
-        return [(s.omega_rad_s, s[column], label_fmt.format(v=s.variant), STYLES[k % 4])
-                for k, s in enumerate(sweeps)]
+    def maker(name):
+        curves, ylabel, fig_title, points = specs[name]
 
-    def energy_curves(conv):
-        if single:
-            s = sweeps[0]
-            return [(s.omega_rad_s, s[f"{conv}_{part}_J"], f"{part}", STYLES[k])
-                    for k, part in enumerate(("kinetic", "potential", "total"))]
-        return curves(f"{conv}_total_J", "{v}: total")
+        def make(ax=None):
+            return plot_sweep(curves, ylabel, fig_title, marks, points, running_speed, note,
+                              ax=ax)
+        return make
 
-    def paper_points(conv):
-        if conv != "paper":
-            return []
-        pts = []
-        for s in sweeps:
-            if s.variant in TABLE2:
-                ke, pe = (float(TABLE2[s.variant][k]) for k in ("KE", "PE"))
-                if single:
-                    pts += [(running_speed, ke, f"paper KE ({s.variant})"),
-                            (running_speed, pe, f"paper PE ({s.variant})")]
-                pts.append((running_speed, ke + pe, f"paper KE + PE ({s.variant})"))
-        return pts
-
-    def draw(kind):
-        def _draw(path):
-            if kind == "x_amplitude":
-                plot_sweep(curves("x_amp_m"), "x amplitude, 1st harmonic, zero-peak (m)", path,
-                           f"{title}: x displacement", marks, running_speed=running_speed,
-                           note=note)
-            elif kind == "thy_amplitude":
-                plot_sweep(curves("thy_amp_rad"), "$\\theta_y$ amplitude, 1st harmonic, "
-                           "zero-peak (rad)", path, f"{title}: rotation about y", marks,
-                           running_speed=running_speed, note=note)
-            elif kind.startswith("energy_"):
-                conv = kind[len("energy_"):]
-                label = ("paper convention: $x = x_s + X_1$, KE = $\\Omega^2/2\\, x^T M x$ (J)"
-                         if conv == "paper" else
-                         "cycle-mean energy of the dynamic response (J)")
-                plot_sweep(energy_curves(conv), label, path, f"{title}: energies ({conv})",
-                           marks, paper_points(conv), running_speed, note)
-            else:
-                plot_sweep(curves("transmitted_force_N", "{v}: force"),
-                           "force amplitude transmitted to the housing (N)", path,
-                           f"{title}: transmitted force", marks, running_speed=running_speed,
-                           note=note)
-        return _draw
-
-    return {k: draw(k) for k in FIGURES}
+    return {k: maker(k) for k in FIGURES}
 
 
 def variant_summary(pump, sweep: SweepResult, base, zeta, running_speed) -> dict:
@@ -251,185 +231,70 @@ def run(study: Study) -> StudyResult:
     }
     tables = {"sweep": pd.concat([s.to_frame() for s in sweeps], ignore_index=True),
               "natural_frequencies": natural_frame(sweeps)}
-    figures = figure_functions(sweeps, running_speed, zeta, study.title)
-    texts = {"notes.md": notes(study, pumps, sweeps, summaries, zeta)}
+    figures = figure_functions(sweeps, running_speed, zeta, study.title,
+                               bool(study.reproduces))
+    texts = {"notes.md": render_notes(notes_numbers(study, pumps, sweeps, summaries, zeta))}
     return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
 
 
-# ---------------------------------------------------------------- notes.md
+# ---------------------------------------------------------------- the numbers notes.md cites
+
+PEAK_COLUMNS = ("x_amp_m", "thy_amp_rad", "paper_total_J", "cycle_mean_total_J")
+TOTAL_COLUMNS = ("paper_total_J", "cycle_mean_total_J")
 
 
-def _fmt(v: float) -> str:
-    return "inf" if not np.isfinite(v) else f"{v:.4g}"
-
-
-def _peaks_at_detuning(pump, sweep: SweepResult, zeta: float, column: str):
-    """``[(resonance speed, value at speed * (1 + DETUNING))]`` for each driven resonance."""
+def peaks_at_detuning(pump, sweep: SweepResult, zeta: float) -> dict:
+    """``column -> [(resonance speed, value at speed * (1 + DETUNING))]`` per driven mode."""
     res = [r for r, _, _ in resonance_speeds(sweep.modal, sweep.driven, (1,))]
-    vals = at_speeds(pump, [r * (1 + DETUNING) for r in res], zeta, sweep.variant)[column]
-    return list(zip(res, vals))
+    if not res:
+        return {c: [] for c in PEAK_COLUMNS}
+    vals = at_speeds(pump, [r * (1 + DETUNING) for r in res], zeta, sweep.variant)
+    return {c: [(w, float(v)) for w, v in zip(res, vals[c])] for c in PEAK_COLUMNS}
 
 
-def _amplitude_notes(pumps, sweeps, zeta, column, unit, paper_fig) -> list[str]:
-    out = []
-    for (name, pump), s in zip(pumps, sweeps):
-        driven = [f"{w:.2f} ({s.modal.dominant_dof[j]})" for j, w in
-                  enumerate(s.modal.omega_rad_s) if s.driven[j]]
-        idle = [f"{w:.2f} ({s.modal.dominant_dof[j]})" for j, w in
-                enumerate(s.modal.omega_rad_s) if not s.driven[j]]
-        peaks = _peaks_at_detuning(pump, s, zeta, column)
-        top = max(peaks, key=lambda p: p[1])
-        out.append(f"- {name}: the piston force drives the modes at {', '.join(driven)} rad/s; "
-                   f"it does not drive {', '.join(idle) or 'none'} (modal participation exactly "
-                   "zero: the y-theta_x-theta_z block is decoupled from the x-z-theta_y "
-                   "block, FINDINGS.md s.4), so those three give no peak at all. At the same "
-                   f"relative detuning {DETUNING:g} above each resonance the amplitude is "
-                   + ", ".join(f"{_fmt(v)} {unit} at {w:.2f} rad/s" for w, v in peaks)
-                   + f"; the highest is at {top[0]:.2f} rad/s.")
-    if paper_fig in ("Fig. 7", "Fig. 8"):
-        s = sweeps[0]
-        top = max(_peaks_at_detuning(pumps[0][1], s, zeta, column), key=lambda p: p[1])[0]
-        out.append(f"- Verdict: {'agree' if abs(top - 148.44) < 0.01 else 'disagree'} -- three "
-                   "driven resonances, the one near 148.44 rad/s "
-                   f"{'the highest' if abs(top - 148.44) < 0.01 else 'not the highest'} at "
-                   "equal detuning. Undamped peaks are unbounded, so peak heights are compared "
-                   "at equal relative detuning, not as grid maxima.")
-    elif paper_fig in ("Fig. 10", "Fig. 11"):
-        out += _shift_verdict(sweeps)
-    return out
-
-
-def _shift_verdict(sweeps) -> list[str]:
-    names = [s.variant for s in sweeps]
-    if not {"condition1", "condition2"} <= set(names):
-        return []
-    c1, c2 = (sweeps[names.index(n)] for n in ("condition1", "condition2"))
-    w1 = np.sort(c1.modal.omega_rad_s[c1.driven])
-    w2 = np.sort(c2.modal.omega_rad_s[c2.driven])
-    up = bool(np.all(w2 > w1))
-    return [f"- Verdict: {'agree' if up else 'disagree'} -- driven resonances "
-            f"{', '.join(f'{w:.2f}' for w in w1)} rad/s (condition 1) move to "
-            f"{', '.join(f'{w:.2f}' for w in w2)} rad/s (condition 2)."]
-
-
-def _energy_notes(pumps, sweeps, summaries, zeta, conv, paper_fig, running_speed) -> list[str]:
-    out = []
-    col = f"{conv}_total_J"
-    for (name, pump), s in zip(pumps, sweeps):
-        peaks = _peaks_at_detuning(pump, s, zeta, col)
-        top = max(peaks, key=lambda p: p[1])
-        out.append(f"- {name}: total energy at detuning {DETUNING:g} above each driven "
-                   "resonance " + ", ".join(f"{_fmt(v)} J at {w:.2f} rad/s" for w, v in peaks)
-                   + f" (largest at {top[0]:.2f} rad/s).")
-        if conv == "paper":
-            model_run = at_speeds(pump, [running_speed], zeta, name)
-            sag_only = at_speeds(pump.with_excitation(reciprocating_mass=0.0), [running_speed],
-                                 zeta, name)  # no piston force: the static sag alone
-            out.append(f"  At the running speed {running_speed:g} rad/s: KE "
-                       f"{_fmt(model_run['paper_kinetic_J'][0])} J, PE "
-                       f"{_fmt(model_run['paper_potential_J'][0])} J"
-                       + (f" (paper: {TABLE2[name]['KE']} / {TABLE2[name]['PE']} J, marked x)"
-                          if name in TABLE2 else "")
-                       + f"; the static sag alone gives KE {_fmt(sag_only['paper_kinetic_J'][0])}"
-                       " J of it.")
-    probes = [30.0, running_speed, sweeps[0].omega_rad_s[-1]]
-    if len(sweeps) > 1:
-        table = {s.variant: at_speeds(p, probes, zeta, s.variant)[col]
-                 for (_, p), s in zip(pumps, sweeps)}
-        for k, w in enumerate(probes):
-            out.append(f"- Off resonance at {w:.2f} rad/s, {conv} total: "
-                       + ", ".join(f"{v} {_fmt(table[v][k])} J" for v in table) + ".")
-    out.append("- Grid dependence: undamped peaks are unbounded; the largest total on the "
-               "uniform grid alone is " + ", ".join(
-                   f"{s.variant} {_fmt(summaries[s.variant]['max_on_uniform_grid'][col])} J"
-                   for s in sweeps)
-               + ", on the refined grid " + ", ".join(
-                   f"{s.variant} {_fmt(_refined_max(s, col))} J" for s in sweeps)
-               + " (closest refinement point 1e-6 relative): any finite peak value is a "
-               "property of the grid, which is what the paper saw. We flag the resonances "
-               "(`resonance = 1`, values `inf`) instead.")
-    if paper_fig == "Fig. 9":
-        top = max(_peaks_at_detuning(pumps[0][1], sweeps[0], zeta, col), key=lambda p: p[1])
-        out.append(f"- Verdict: {'agree' if abs(top[0] - 148.44) < 0.01 else 'disagree'} -- "
-                   "the largest energy variation is at the resonance near 148.44 rad/s. Under "
-                   "the paper convention the off-resonance level is the Omega^2-weighted static "
-                   "sag (FINDINGS.md s.5), not an energy of motion.")
-    elif paper_fig == "Fig. 12":
-        out += _shift_verdict(sweeps)
-        names = [s.variant for s in sweeps]
-        if {"condition1", "baseline", "condition2"} <= set(names):
-            out.append(_ranking_verdict(pumps, sweeps, zeta, probes))
-    return out
-
-
-def _refined_max(s: SweepResult, col: str) -> float:
+def refined_max(s: SweepResult, col: str) -> float:
+    """Largest finite value of a column on the refined grid."""
     v = s[col]
     return float(np.max(v[np.isfinite(v)]))
 
 
-def _ranking_verdict(pumps, sweeps, zeta, probes) -> str:
-    order = ("condition1", "baseline", "condition2")
-    byname = {s.variant: (p, s) for (_, p), s in zip(pumps, sweeps)}
-    verdicts = []
-    for conv in ("paper", "cycle_mean"):
-        vals = np.array([at_speeds(byname[n][0], probes, zeta, n)[f"{conv}_total_J"]
-                         for n in order])
-        falls = np.all(np.diff(vals, axis=0) < 0, axis=0)
-        down = [f"{w:.2f}" for w, f in zip(probes, falls) if f]
-        up = [f"{w:.2f}" for w, f in zip(probes, falls) if not f]
-        parts = []
-        if down:
-            parts.append(f"falls from condition 1 to condition 2 at {', '.join(down)} rad/s")
-        if up:
-            parts.append(f"does not fall at {', '.join(up)} rad/s")
-        verdicts.append(f"{conv} total " + ", ".join(parts))
-    return ("- Verdict at the sampled speeds " + ", ".join(f"{w:.2f}" for w in probes)
-            + " rad/s (a sample, not a proof over the range): " + "; ".join(verdicts)
-            + ". Agree for the paper convention; the physical measure reverses the ranking at "
-            "the running speed: above its first resonance the response is mass-controlled and "
-            "the stiffer pump has its first resonance closer to the running speed.")
+def variant_facts(pump, sweep: SweepResult, zeta: float, running_speed: float,
+                  probes) -> VariantFacts:
+    """The numbers notes.md says about one variant (model evaluations at a few speeds)."""
+    run = at_speeds(pump, [running_speed], zeta, sweep.variant)
+    sag_only = at_speeds(pump.with_excitation(reciprocating_mass=0.0), [running_speed], zeta,
+                         sweep.variant)  # no piston force: the static sag alone
+    at_probes = at_speeds(pump, probes, zeta, sweep.variant)
+    return VariantFacts(
+        modes=[(float(w), sweep.modal.dominant_dof[j], bool(sweep.driven[j]))
+               for j, w in enumerate(sweep.modal.omega_rad_s)],
+        peaks=peaks_at_detuning(pump, sweep, zeta),
+        running={k: float(run[k][0]) for k in ("paper_kinetic_J", "paper_potential_J")},
+        sag_only_kinetic_J=float(sag_only["paper_kinetic_J"][0]),
+        probes={c: [float(v) for v in at_probes[c]] for c in TOTAL_COLUMNS},
+        refined_max={c: refined_max(sweep, c) for c in TOTAL_COLUMNS})
 
 
-def notes(study: Study, pumps, sweeps, summaries, zeta) -> str:
-    """``notes.md``: per figure, the paper's caption and claim, ours with numbers, verdict."""
-    figs = study.settings.get("paper_figures", {})
+def study_file(study: Study) -> str:
+    """The study file as notes.md names it: ``studies/<name>.yaml`` for the shipped
+    reproductions, else the path it was loaded from (relative to the working folder if inside)."""
+    if study.reproduces:
+        return f"studies/{study.name}.yaml"
+    path = Path(study.source).resolve()
+    try:
+        return path.relative_to(Path.cwd()).as_posix()
+    except ValueError:
+        return path.as_posix()
+
+
+def notes_numbers(study: Study, pumps, sweeps, summaries, zeta) -> SweepNotes:
+    """Everything notes.md cites, computed (no text)."""
     running_speed = study.pump.excitation.speed
-    lines = [f"# {study.title}: notes", "",
-             f"Study `studies/{study.name}.yaml`; amplitudes are first-harmonic, zero-peak "
-             "(m, rad); "
-             f"{'undamped as in the paper' if zeta == 0 else f'modal damping ratio {zeta:g}'}. "
-             "Grid: uniform "
-             f"{study.settings['speeds']['count']} speeds plus refinement on both sides of every "
-             "driven resonance down to 1e-6 relative distance (rows per variant: "
-             + ", ".join(f"{n} {v['rows']}" for n, v in summaries.items()) + "). Evaluation "
-             "by modal superposition of the CasADi model; its largest relative difference from "
-             "the mapped CasADi response Function on the uniform grid is "
-             + ", ".join(f"{n} {v['crosscheck_casadi_max_rel_diff']:.1e}"
-                         for n, v in summaries.items()) + ".", ""]
-    for fig in FIGURES:
-        pf = figs.get(fig, "none")
-        # heading and bullets form one paragraph (the report quotes paragraphs by figure)
-        lines.append(f"## {fig}.png" + (f" -- counterpart of the paper's {pf}"
-                                         if pf in PAPER_TEXT else " -- no paper counterpart"))
-        if pf in PAPER_TEXT:
-            caption, claim = PAPER_TEXT[pf]
-            lines += [f"- Paper caption: \"{caption}\"", f"- Paper text: {claim}"]
-        if fig == "x_amplitude":
-            lines += _amplitude_notes(pumps, sweeps, zeta, "x_amp_m", "m", pf)
-        elif fig == "thy_amplitude":
-            lines += _amplitude_notes(pumps, sweeps, zeta, "thy_amp_rad", "rad", pf)
-        elif fig == "energy_paper":
-            lines += _energy_notes(pumps, sweeps, summaries, zeta, "paper", pf, running_speed)
-        elif fig == "energy_cycle_mean":
-            lines.append("- The physical measure: time-averaged kinetic and elastic energy of "
-                         "the dynamic response (static sag excluded), FINDINGS.md s.5.")
-            lines += _energy_notes(pumps, sweeps, summaries, zeta, "cycle_mean", pf,
-                                   running_speed)
-        else:
-            lines.append("- Amplitude of the force the springs transmit to the housing (the "
-                         "noise path of the paper's introduction), at the running speed: "
-                         + ", ".join(f"{n} {_fmt(v['at_running_speed']['transmitted_force_N'])}"
-                                     f" N / {_fmt(v['at_running_speed']['transmitted_moment_Nm'])}"
-                                     " N m" for n, v in summaries.items()) + ".")
-        lines.append("")
-    return "\n".join(lines)
+    probes = [30.0, running_speed, float(sweeps[0].omega_rad_s[-1])]
+    facts = {s.variant: variant_facts(p, s, zeta, running_speed, probes)
+             for (_, p), s in zip(pumps, sweeps)}
+    return SweepNotes(
+        title=study.title, study_file=study_file(study), reproduces=bool(study.reproduces),
+        zeta=zeta, count=study.settings["speeds"]["count"], running_speed=running_speed,
+        detuning=DETUNING, probes=probes, summaries=summaries, facts=facts,
+        paper_figures=study.settings.get("paper_figures", {}))
