@@ -12,7 +12,10 @@ from pathlib import Path
 
 import pytest
 
+from matplotlib.figure import Figure
+
 from casadi_model.loader import load_study
+from casadi_model.plotting import new_figure, save_figure
 from casadi_model.studies import run_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -28,12 +31,12 @@ def drawn(tmp_path_factory):
         if not path.is_file():
             pytest.fail(f"studies/{study_name}.yaml is missing: the figure test needs it")
         result = run_study(load_study(path))
-        assert fig in result.figures, f"{study_name} no longer draws {fig!r}"
+        assert fig in result.figure_names, f"{study_name} no longer draws {fig!r}"
         folder = tmp_path_factory.mktemp(study_name)
         for suffix in (".png", ".svg"):
             paths = [folder / f"{fig}_{k}{suffix}" for k in (1, 2)]
             for p in paths:
-                result.figures[fig](p)
+                save_figure(result.figure(fig), p)
             out[(study_name, fig, suffix)] = paths
     return out
 
@@ -59,3 +62,42 @@ def test_png_equals_the_committed_one(drawn, study_name, fig):
         pytest.skip(f"results/{study_name}/{fig}.png is not committed yet")
     assert drawn[(study_name, fig, ".png")][0].read_bytes() == committed.read_bytes(), (
         f"results/{study_name}/{fig}.png differs from a fresh drawing (run `make golden`?)")
+
+
+def test_figure_is_built_in_memory_and_into_given_axes(tmp_path):
+    """``StudyResult.figure`` returns a Figure and writes nothing; with ``ax`` it draws there."""
+    result = run_study(load_study(ROOT / "studies" / "baseline_modal.yaml"))
+    fig = result.figure("frequencies")
+    assert isinstance(fig, Figure)
+    assert fig.axes[0].get_title().endswith("natural frequencies")
+    host, axes = new_figure(1, 2)
+    drawn = result.figure("frequencies", ax=axes[1])
+    assert drawn is host
+    assert len(axes[1].patches) == 6 and len(axes[0].patches) == 0
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_importing_the_package_selects_no_backend():
+    """A fresh interpreter importing every plotting module keeps the default backend choice."""
+    import subprocess
+    import sys
+
+    code = ("import matplotlib, sys; import casadi_model.plotting, casadi_model.results; "
+            "import casadi_model.studies.sweep; "
+            "sys.exit(0 if 'matplotlib.pyplot' not in sys.modules else 1)")
+    env = {k: v for k, v in __import__("os").environ.items() if k != "MPLBACKEND"}
+    assert subprocess.run([sys.executable, "-c", code], env=env).returncode == 0
+
+
+def test_speed_figures_have_an_rpm_axis():
+    """Every sweep figure carries a secondary x axis in rpm (rad/s * 60 / (2 pi))."""
+    import numpy as np
+
+    from casadi_model.plotting import plot_sweep
+
+    fig = plot_sweep([(np.array([10.0, 100.0]), np.array([1.0, 2.0]), "a", "-")], "y (m)")
+    labels = [a.get_xlabel() for a in fig.axes[0].child_axes]
+    assert labels == ["crank speed (rpm)"]
+    sec = fig.axes[0].child_axes[0]
+    forward = sec._functions[0]
+    assert np.isclose(forward(np.array([2 * np.pi]))[0], 60.0)
