@@ -58,8 +58,8 @@ def new_figure(nrows: int = 1, ncols: int = 1, **kwargs):
     Examples
     --------
     >>> fig, ax = new_figure()
-    >>> tuple(fig.get_size_inches())
-    (7.0, 4.2)
+    >>> fig.get_size_inches().tolist()
+    [7.0, 4.2]
     """
     fig_kw = {k: kwargs.pop(k) for k in ("figsize",) if k in kwargs}
     with matplotlib.rc_context(STYLE):

@@ -18,7 +18,7 @@ def test_run_writes_the_modal_outputs(tmp_path, capsys):
     assert summary["natural_frequencies_rad_s"] == sorted(summary["natural_frequencies_rad_s"])
     assert len(summary["stiffness_matrix"]) == 6 and len(summary["mass_matrix"][0]) == 6
     header = (out / "modes.csv").read_text().splitlines()[0].split(",")
-    assert header[:4] == ["mode", "omega_rad_s", "f_Hz", "dominant_dof"]
+    assert header[:5] == ["mode", "omega_rad_s", "omega_rpm", "f_Hz", "dominant_dof"]
     comp = (out / "paper_comparison.csv").read_text().splitlines()[0]
     assert comp == "quantity,paper,ours,rel_error,tolerance,status,note"
     assert (out / "frequencies.png").stat().st_size > 1000

@@ -164,3 +164,25 @@ def test_own_notes_cite_the_computed_numbers(own_results):
 
 def test_rpm_helpers_agree():
     assert rpm(2 * np.pi) == "60 rpm"
+
+
+def test_paper_has_one_caption_and_claim_per_figure():
+    from casadi_model.paper import PAPER_FIGURES
+
+    assert [f"Fig. {n}" for n in range(5, 15)] == [k for k in PAPER_FIGURES if k.startswith("Fig.")]
+    assert all(f.caption and f.claim for f in PAPER_FIGURES.values())
+
+
+@pytest.mark.parametrize("kind", ["modal", "sweep", "time_history", "parametric", "response",
+                                  "calibrate", "springs"])
+def test_runner_imports_no_runner_and_no_private_name(kind):
+    """Shared helpers live in core modules: a runner imports neither another runner nor a
+    ``_private`` name of any module."""
+    import ast
+    from pathlib import Path
+
+    source = Path(__file__).parents[1] / "casadi_model" / "studies" / f"{kind}.py"
+    for node in ast.walk(ast.parse(source.read_text())):
+        if isinstance(node, ast.ImportFrom):
+            assert not (node.level == 1), f"{kind} imports the runner .{node.module}"
+            assert not any(a.name.startswith("_") for a in node.names), (kind, node.module)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -80,8 +81,11 @@ def test_bare_variant_is_the_pump_and_bad_target_fails(tmp_path, capsys):
                      "rigidity: {kzz: 18700}}]\n")
     assert main(["run", str(study), "--out", str(tmp_path / "o")]) == 0
     v = pd.read_csv(tmp_path / "o" / "variants.csv").set_index("variant")
-    assert v.loc["mine", "f1_mac"] == pytest.approx(1.0)
-    assert (pd.read_csv(tmp_path / "o" / "paper_comparison.csv").shape[0]) == 0
+    # without reproduces: the reference's modes by number (ascending), no paper comparison
+    assert [v.loc["mine", f"mode{n}_mac"] for n in range(1, 7)] == pytest.approx([1.0] * 6)
+    assert v.loc["mine", [f"mode{n}_rad_s" for n in range(1, 7)]].is_monotonic_increasing
+    assert v.loc["mine", "mode1_rpm"] == pytest.approx(v.loc["mine", "mode1_rad_s"] * 30 / np.pi)
+    assert not (tmp_path / "o" / "paper_comparison.csv").exists()
     study.write_text(f"kind: parametric\ntitle: t\npump: {PUMP}\n"
                      "variants: [{name: a, rigidity: {kzz: 1}}]\n")
     assert main(["run", str(study), "--out", str(tmp_path / "o2")]) == 2

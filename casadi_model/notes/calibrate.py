@@ -22,7 +22,10 @@ def render(fit, crank, roots, kept_h) -> str:
     """
     se = fit.std_errors
     v = fit.values
-    return f"""# Calibration of the undisclosed inputs
+    truncated = (f"consistent, R in [{crank.interval_m[0] * 1e3:.4f}, "
+                 f"{crank.interval_m[1] * 1e3:.4f}] mm" if crank.consistent["truncated"]
+                 else "inconsistent")
+    return """# Calibration of the undisclosed inputs
 
 ## Spring layout and Ixx (stage 1)
 Springs 1-4 at (c +- p, +- q, a), shockloop at (c, 0, h), metres from the CoM, z up; fitted by
@@ -57,7 +60,7 @@ last printed digit.
 Each published paper-convention energy is an exact quadratic in R on the fitted layout.
 * Rounded reading (value +- half a unit): {'consistent' if crank.consistent['rounded'] else
   'inconsistent (the six intervals do not intersect)'}.
-* Truncated reading (value to value + one unit): {'consistent, R in [' + format(crank.interval_m[0] * 1e3, '.4f') + ', ' + format(crank.interval_m[1] * 1e3, '.4f') + '] mm' if crank.consistent['truncated'] else 'inconsistent'}.
+* Truncated reading (value to value + one unit): {truncated}.
 * Reading kept: **{crank.reading}**; R = {crank.crank_radius_m * 1e3:.4f} mm (midpoint),
   F1 = m_r R Omega^2 = {crank.F1_N:.3f} N.
 * Point estimate from the published values taken as exact (weighted least squares, which

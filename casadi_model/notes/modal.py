@@ -3,7 +3,7 @@ study reproduces the paper.
 
 Examples
 --------
->>> print(render_own("My pump", [10.0, 20.0], ["z", "x"]).splitlines()[3])
+>>> print(render_own("My pump", [10.0, 20.0], ["z", "x"]).splitlines()[4])
 - mode 1 (z): 10.0000 rad/s (95 rpm, 1.5915 Hz).
 """
 

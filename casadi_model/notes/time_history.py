@@ -81,7 +81,8 @@ def render_paper(title: str, name: str, s: dict) -> str:
         "CVODES (CasADi integrator) against the exact modal solution: largest error "
         f"{s['max_error_relative']['translations']:.1e} of the translation peak and "
         f"{s['max_error_relative']['rotations']:.1e} of the rotation peak "
-        f"({'within' if s['agrees_with_exact'] else 'NOT within'} {s['agreement_tolerance']:g}).", "",
+        f"({'within' if s['agrees_with_exact'] else 'NOT within'} "
+        f"{s['agreement_tolerance']:g}).", "",
         "## displacements.png -- counterpart of the paper's Fig. 5",
         f"- Paper caption: \"{fig5.caption}\"", f"- Paper text: {fig5.claim}",
         f"- y: peak |y| = {pk['y']:.1e} m. Agree: the y-theta_x-theta_z block is not excited "

@@ -19,7 +19,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import numpy as np
 import pandas as pd
 
 from ..assembly import mass_matrix_of, stiffness_matrix_numeric

@@ -4,8 +4,11 @@ with the paper's printed K, baseline frequencies and Eqs. 15-16.
 Study keys: none beyond the common ones.
 
 Outputs: ``summary.json`` (``natural_frequencies_rad_s``, ``f_Hz``, ``mass_matrix``,
-``stiffness_matrix``, ``paper_order``), ``modes.csv``, ``paper_comparison.csv`` (when
-``reproduces`` is set), ``printed_ixx_check.csv`` and ``frequencies.png``.
+``stiffness_matrix``; with ``reproduces``, ``paper_order`` and the comparison counts),
+``modes.csv`` (``omega_rpm`` beside ``omega_rad_s``), ``frequencies.png`` and ``notes.md``.
+With ``reproduces`` the bars are in the paper's f1..f6 order with Table 2 marked, and
+``paper_comparison.csv`` and ``printed_ixx_check.csv`` are written; without it the bars are the
+modes by number, ascending, labelled with their dominant DOF (``mode 1 (z)``).
 """
 
 from __future__ import annotations

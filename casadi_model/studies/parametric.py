@@ -15,9 +15,10 @@ misses a printed frequency and the other mode of the same block hits it, the row
 that mode and its note says the paper's labels are swapped relative to mode shape (MAC values
 given).
 
-Outputs: ``paper_comparison.csv``, ``variants.csv`` (one row per variant: every energy
-measure, f1..f6 in the paper's order and their MAC), ``energy_ranking.png``, ``notes.md``,
-``summary.json``.
+Outputs: ``paper_comparison.csv`` (with ``reproduces``), ``variants.csv`` (one row per
+variant: every energy measure, f1..f6 in the paper's order -- ``mode1..mode6``, the reference's
+modes in ascending order, without ``reproduces`` -- each with ``_rad_s``, ``_rpm``,
+``_dominant_dof`` and ``_mac``), ``energy_ranking.png``, ``notes.md``, ``summary.json``.
 """
 
 from __future__ import annotations

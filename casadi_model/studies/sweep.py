@@ -16,7 +16,9 @@ Study keys:
 Outputs: ``sweep.csv`` (columns :data:`~casadi_model.sweep.SWEEP_COLUMNS`; amplitudes
 zero-peak, ``inf`` at undamped resonances, ``resonance`` 0/1), the figures ``x_amplitude``,
 ``thy_amplitude``, ``energy_paper``, ``energy_cycle_mean``, ``transmitted_force`` (PNG, log
-amplitude axes, natural frequencies marked), ``natural_frequencies.csv``, ``notes.md`` and
+amplitude axes, natural frequencies marked, rpm on the top axis), ``natural_frequencies.csv``
+(``omega_rpm`` beside ``omega_rad_s``), ``notes.md`` (the paper's captions, claims and verdicts
+only with ``reproduces``) and
 ``summary.json`` (per variant: natural frequencies, driven modes, resonance speeds, the values
 at the running speed, and the cross-check of the modal evaluation against the CasADi Function).
 """
