@@ -25,7 +25,7 @@ STAMP := $(VENV)/.installed
 
 # Sources a study result depends on (the report and golden-record code do not change results).
 SOURCES := $(filter-out casadi_model/report.py casadi_model/golden.py,\
-             $(wildcard casadi_model/*.py casadi_model/studies/*.py))
+             $(wildcard casadi_model/*.py casadi_model/studies/*.py casadi_model/notes/*.py))
 PUMPS := $(wildcard studies/pumps/*.yaml)
 STUDIES := $(basename $(notdir $(wildcard studies/*.yaml)))
 SUMMARIES := $(addprefix results/,$(addsuffix /summary.json,$(STUDIES)))
