@@ -52,7 +52,7 @@ def new_figure(nrows: int = 1, ncols: int = 1, **kwargs):
     ----------
     nrows, ncols : int
         Grid of axes.
-    **kwargs
+    kwargs : dict
         ``figsize`` goes to the figure, the rest to :meth:`Figure.subplots` (``squeeze``...).
 
     Examples
