@@ -129,7 +129,7 @@ def bench_case(name, pump, variables, objective):
         t_fd, r_fd = _median_time(lambda: scipy.optimize.minimize(
             lambda z: fz(z) / prob.f_scale, prob.z0, method="SLSQP", bounds=bounds,
             options=opts))
-        q = prob._q()
+        q = prob.q()
         t_ex, r_ex = _median_time(lambda: scipy.optimize.minimize(
             lambda z: float(prob.objective_function(z, q)) / prob.f_scale, prob.z0,
             jac=lambda z: np.asarray(prob.grad_z_function(z, q)).ravel() / prob.f_scale,

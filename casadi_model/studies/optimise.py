@@ -595,7 +595,7 @@ def _run(study, prob, variables, objective, res_c, sag_c, ver_cfg) -> StudyResul
     if res_c is not None or sag_c is not None:
         check = resonance_check(prob, sol.z)
         if sag_c is not None:
-            check["sag_m"] = float(prob.sag_function(sol.z, prob._q()))
+            check["sag_m"] = float(prob.sag_function(sol.z, prob.q()))
             check["max_sag_m"] = sag_c.max_sag_m
             k = prob.g_kinds.index("sag")
             # g = sag / sag_max <= 1: dF*/d(sag_max) = -lam_g f_scale / sag_max (envelope)
@@ -754,12 +754,12 @@ def _curve_extras(prob, frame: pd.DataFrame, j: int, z_opt) -> pd.DataFrame:
     if prob.resonance is not None:
         w = []
         for k in range(zs.shape[1]):
-            K, M = (np.asarray(x) for x in prob.km_function(zs[:, k], prob._q()))
+            K, M = (np.asarray(x) for x in prob.km_function(zs[:, k], prob.q()))
             om = modal_analysis(K, M).omega_rad_s
             w.append(om.max() if prob.resonance.side == "below" else om.min())
         out["critical_natural_frequency_rad_s"] = w
     if prob.sag is not None:
-        out["sag_m"] = np.asarray(prob.sag_function.map(zs.shape[1])(zs, prob._q())).ravel()
+        out["sag_m"] = np.asarray(prob.sag_function.map(zs.shape[1])(zs, prob.q())).ravel()
     return pd.DataFrame(out)
 
 

@@ -1,0 +1,108 @@
+"""Solver options of the optimisation NLP, as a pure function of what the problem needs.
+
+IPOPT (the solver of every study), set deliberately:
+
+* **tolerances**: ``tol = 1e-10`` on the scaled problem (the objective is divided by its value
+  at the starting pump, the variables live in [0, 1], so 1e-10 is relative), with the
+  constraint violation, complementarity and dual infeasibility tolerances as tight
+  (``acceptable_tol = 1e-8`` only when IPOPT cannot reach those);
+* **bound handling**: bounds honoured exactly (``bound_relax_factor = 0``,
+  ``honor_original_bounds = yes``): a variable at its bound is *at* it, so the active bounds
+  and their multipliers read off exactly; fixed variables (``no_effect``) are removed
+  (``fixed_variable_treatment = make_parameter``);
+* **scaling**: our own (``nlp_scaling_method = none``), ``mu_strategy = adaptive``,
+  ``max_iter = 500``;
+* **print level**: nothing on the terminal (``print_level = 0``, ``sb = yes`` hides the banner),
+  the full iteration log (``file_print_level = 5``) to the problem's log file, which the study
+  writes as ``ipopt.log``.
+
+A band of more than :data:`EXPAND_MAX_SPEEDS` speeds keeps the mapped MX graph (no SX expansion)
+and uses a limited-memory Hessian, which ``benchmarks/bench_optimise.py`` shows is faster.
+CasADi's ``sqpmethod`` (:data:`SQP_OPTIONS`) is the lighter solver for tiny problems.
+"""
+
+from __future__ import annotations
+
+EXPAND_MAX_SPEEDS = 64
+IPOPT_OPTIONS = {
+    "ipopt.tol": 1e-10,
+    "ipopt.acceptable_tol": 1e-8,
+    "ipopt.constr_viol_tol": 1e-10,
+    "ipopt.compl_inf_tol": 1e-12,
+    "ipopt.dual_inf_tol": 1e-10,
+    "ipopt.bound_relax_factor": 0.0,
+    "ipopt.honor_original_bounds": "yes",
+    "ipopt.nlp_scaling_method": "none",
+    "ipopt.fixed_variable_treatment": "make_parameter",
+    "ipopt.mu_strategy": "adaptive",
+    "ipopt.max_iter": 500,
+    "ipopt.print_level": 0,
+    "ipopt.file_print_level": 5,
+    "ipopt.sb": "yes",
+    "print_time": False,
+}
+
+SQP_OPTIONS = {  # the lighter solver for tiny problems (benchmarks/bench_optimise.py)
+    "qpsol": "qrqp",
+    "qpsol_options": {"print_iter": False, "print_header": False, "print_info": False,
+                      "error_on_fail": False},
+    "convexify_strategy": "eigen-clip",
+    "tol_pr": 1e-10,
+    "tol_du": 1e-10,
+    "max_iter": 500,
+    "print_time": False,
+    "print_iteration": False,
+    "print_header": False,
+    "print_status": False,
+}
+
+METHODS = ("ipopt", "sqpmethod")
+
+
+def solver_options(method: str, overrides: dict | None, log_path: str, n_speeds: int) -> dict:
+    """The ``nlpsol`` options of ``method`` with the study's ``overrides``.
+
+    Parameters
+    ----------
+    method : {"ipopt", "sqpmethod"}
+    overrides : dict or None
+        Solver options without the ``ipopt.`` prefix (``{"max_iter": 1}``); for ``sqpmethod``
+        ``tol`` sets both ``tol_pr`` and ``tol_du``.
+    log_path : str
+        File IPOPT writes its iteration log to.
+    n_speeds : int
+        Speeds of the objective's band (decides SX expansion and the Hessian).
+
+    Returns
+    -------
+    dict
+
+    Examples
+    --------
+    >>> opts = solver_options("ipopt", {"max_iter": 3}, "/tmp/x.log", 1)
+    >>> opts["ipopt.max_iter"], opts["ipopt.tol"], opts["expand"]
+    (3, 1e-10, True)
+    >>> solver_options("ipopt", None, "/tmp/x.log", 300)["ipopt.hessian_approximation"]
+    'limited-memory'
+    >>> solver_options("sqpmethod", {"tol": 1e-8}, "", 1)["tol_du"]
+    1e-08
+    """
+    if method not in METHODS:
+        raise ValueError(f"method {method!r} is not ipopt or sqpmethod")
+    overrides = dict(overrides or {})
+    if method == "ipopt":
+        opts = dict(IPOPT_OPTIONS)
+        opts.update({f"ipopt.{k}": v for k, v in overrides.items()})
+        opts["ipopt.output_file"] = log_path
+        if n_speeds > EXPAND_MAX_SPEEDS and "hessian_approximation" not in overrides:
+            # many speeds: the exact Hessian of the mapped band costs more than it saves
+            # (benchmarks/bench_optimise.py: 300 speeds 0.23 s exact vs 0.05 s L-BFGS)
+            opts["ipopt.hessian_approximation"] = "limited-memory"
+    else:
+        opts = dict(SQP_OPTIONS)
+        if "tol" in overrides:
+            tol = overrides.pop("tol")
+            opts.update({"tol_pr": tol, "tol_du": tol})
+        opts.update(overrides)
+    opts["expand"] = n_speeds <= EXPAND_MAX_SPEEDS
+    return opts

@@ -1,0 +1,317 @@
+"""The NLP builder: a :class:`Problem` over scaled design variables, one method per part.
+
+The NLP is built from the same CasADi SX Functions as every other analysis (the energy
+Function of :mod:`casadi_model.energy` over the parameter vector ``p`` of
+:mod:`casadi_model.assembly`); optimisation only chooses which entries of ``p`` are free.
+Parts: the design map (:mod:`.design`), the objective and its band (:mod:`.objectives`), the
+epigraph of a ``worst`` band, the resonance and sag constraints (:mod:`.constraints`), and the
+solver options (:mod:`.options`). The NLP parameter is ``q = [p, f_scale]``: the full numeric
+parameter vector (its design entries are overwritten by the variables) and the objective
+scale.
+
+Examples
+--------
+>>> from pathlib import Path
+>>> from casadi_model.loader import load_pump
+>>> from casadi_model.optimise import Objective, Variable
+>>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
+>>> prob = build_problem(pump, [Variable("suspension", "kzz", 3700.0, 18700.0)],
+...                      Objective("paper_total_J"))
+>>> sol = prob.solve()
+>>> sol.success, round(sol.values[0]), round(sol.objective, 4)
+(True, 18700, 0.2454)
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+import time
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..assembly import model_for, parameter_layout, parameter_vector
+from .constraints import (
+    Block,
+    resonance_block,
+    resonance_matrix,
+    resonance_start,
+    sag_block,
+)
+from .design import design_map, pump_values, selection_matrix
+from .objectives import band_measure, band_parameters, band_values, quantity_function
+from .options import METHODS, solver_options
+
+
+@dataclass
+class Solution:
+    """One IPOPT solve, in physical and scaled variables.
+
+    Attributes
+    ----------
+    z : scaled design variables; values : physical values
+    objective : the objective in its unit (J, N, N m; the worst or mean over a band)
+    status, success, iterations, solve_time_s : IPOPT's return status and the wall time of the call
+    w, lam_w, lam_g, lam_p : the full NLP vector and IPOPT's multipliers
+    log : IPOPT's output of this solve
+    """
+
+    z: np.ndarray
+    values: np.ndarray
+    objective: float
+    status: str
+    success: bool
+    iterations: int
+    solve_time_s: float
+    w: np.ndarray
+    lam_w: np.ndarray
+    lam_g: np.ndarray
+    lam_p: np.ndarray
+    log: str = ""
+
+
+class Problem:
+    """A built NLP over scaled design variables, reusable for any pump with the same springs.
+
+    Use :func:`build_problem`.
+    """
+
+    def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
+                 method="ipopt"):
+        t0 = time.perf_counter()
+        if method not in METHODS:
+            raise ValueError(f"method {method!r} is not ipopt or sqpmethod")
+        self.pump, self.variables, self.objective = pump, tuple(variables), objective
+        self.resonance, self.sag, self.method = resonance, sag, method
+        self.layout = parameter_layout(pump)
+        self.model = model_for(pump)
+        self.n_springs = self.model.n_springs
+        self.n = len(self.variables)
+        self.selection = selection_matrix(pump, self.variables)
+        self.speeds = np.asarray(tuple(float(s) for s in objective.speeds)
+                                 or (pump.excitation.speed,))
+        self.speed_index = self.layout.index("excitation.speed")
+        self.quantity_function = quantity_function(self.model.n_springs, self.model.harmonics,
+                                                   objective.quantity)
+        z = ca.MX.sym("z", self.n)
+        q = ca.MX.sym("q", self.layout.size + 1)
+        p_full = self._design_part(z, q)
+        vals, measure = self._objective_part(z, q, p_full)
+        blocks = [self._epigraph_part(vals)] if objective.epigraph else []
+        blocks += self._constraint_parts(z, q, p_full)
+        f_obj = blocks[0].w[0] if objective.epigraph else measure
+        self._assemble(z, q, f_obj, measure, blocks, ipopt)
+        self.p0 = parameter_vector(pump)
+        self.z0 = np.clip([v.scaled(x) for v, x in zip(self.variables, self.pump_values())],
+                          0.0, 1.0)
+        self.f_scale = abs(float(self.objective_function(self.z0, self.q(1.0)))) or 1.0
+        self.build_time_s = time.perf_counter() - t0
+
+    # -- the parts of the NLP ------------------------------------------------------------------
+    def _design_part(self, z, q):
+        """``p_full(z, q)``: the design map on the numeric ``p`` held in ``q``."""
+        p_full = design_map(self.selection, self.variables, z, q[: self.layout.size])
+        self.p_full_function = ca.Function("p_full", [z, q], [p_full])
+        return p_full
+
+    def _objective_part(self, z, q, p_full):
+        """The band values (scaled by ``f_scale = q[-1]``) and their measure."""
+        f_scale = q[self.layout.size]
+        p_band = (band_parameters(p_full, self.speeds, self.speed_index)
+                  if self.objective.speeds else p_full)
+        vals = band_values(self.quantity_function, p_band, len(self.speeds)) / f_scale
+        measure = band_measure(vals, self.objective)
+        self.objective_function = ca.Function("objective", [z, q], [measure * f_scale])
+        self.band_function = ca.Function("band", [z, q], [vals * f_scale])
+        self.band_jac_function = ca.Function("band_jac", [z, q],
+                                             [ca.jacobian(vals.T * f_scale, z)])
+        self.grad_z_function = ca.Function("grad_z", [z, q],
+                                           [ca.gradient(measure * f_scale, z)])
+        return vals, measure
+
+    def _epigraph_part(self, vals) -> Block:
+        """``worst``: minimise ``t`` with ``f_k(z) <= t`` at every speed of the band."""
+        t = ca.MX.sym("t")
+        n_s = len(self.speeds)
+        return Block(w=[t], lbw=[-np.inf], ubw=[np.inf], g=[(vals - t).T],
+                     lbg=[-np.inf] * n_s, ubg=[0.0] * n_s,
+                     kinds=[f"band[{k}]" for k in range(n_s)])
+
+    def _constraint_parts(self, z, q, p_full) -> list[Block]:
+        """The resonance and sag blocks (and the Functions the verification evaluates)."""
+        fns = self.model.functions
+        K = ca.MX(fns["stiffness_matrix"](p_full))
+        M = ca.MX(fns["mass_matrix"](p_full))
+        self.km_function = ca.Function("KM", [z, q], [K, M])
+        blocks = []
+        if self.resonance is not None:
+            A = resonance_matrix(K, M, self.resonance)
+            self.resonance_matrix = ca.Function("A_res", [z, q], [A])
+            blocks.append(resonance_block(A, self.resonance))
+        if self.sag is not None:
+            sag_m = -fns["static_displacement"](p_full)[2]
+            self.sag_function = ca.Function("sag", [z, q], [sag_m])
+            self.sag_jac_function = ca.Function("sag_jac", [z, q], [ca.jacobian(sag_m, z)])
+            blocks.append(sag_block(sag_m, self.sag))
+        return blocks
+
+    def _assemble(self, z, q, f_obj, measure, blocks, ipopt) -> None:
+        """Stack the blocks into ``w``, ``g`` and their bounds; the Functions; the solver."""
+        w_parts = [z] + [x for b in blocks for x in b.w]
+        g_parts = [x for b in blocks for x in b.g]
+        self.lbw = np.array([0.0] * self.n + [x for b in blocks for x in b.lbw])
+        self.ubw = np.array([1.0] * self.n + [x for b in blocks for x in b.ubw])
+        self.lbg = np.array([x for b in blocks for x in b.lbg])
+        self.ubg = np.array([x for b in blocks for x in b.ubg])
+        self.g_kinds = [k for b in blocks for k in b.kinds]
+        self.n_w = sum(x.numel() for x in w_parts)
+        w = ca.vertcat(*w_parts)
+        g = ca.vertcat(*g_parts) if g_parts else ca.MX(0, 1)
+        self.nlp_functions = {
+            "f": ca.Function("f", [w, q], [f_obj]),
+            "g": ca.Function("g", [w, q], [g]),
+            "grad_f": ca.Function("grad_f", [w, q], [ca.gradient(f_obj, w)]),
+            "jac_g": ca.Function("jac_g", [w, q], [ca.jacobian(g, w)]),
+        }
+        lam_g = ca.MX.sym("lam_g", g.numel())
+        lag = f_obj + (ca.dot(lam_g, g) if g.numel() else 0)
+        self.sensitivity_function = ca.Function("dL_dq", [w, q, lam_g], [ca.gradient(lag, q)])
+        with tempfile.NamedTemporaryFile(prefix="ipopt-", suffix=".log", delete=False) as fh:
+            self.log_path = fh.name
+        opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds))
+        self.solver = ca.nlpsol("solver", self.method, {"x": w, "p": q, "f": f_obj, "g": g},
+                                opts)
+
+    # -- helpers -----------------------------------------------------------------------------
+    def q(self, f_scale=None, p=None) -> np.ndarray:
+        """The NLP parameter ``[p, f_scale]`` (default: the pump's ``p`` and the problem's scale)."""
+        p = self.p0 if p is None else np.asarray(p, dtype=float)
+        return np.append(p, self.f_scale if f_scale is None else f_scale)
+
+    def pump_values(self) -> np.ndarray:
+        """The pump's own value of each variable (first spring of its target)."""
+        return pump_values(self.pump, self.variables, self.p0)
+
+    def values(self, z) -> np.ndarray:
+        """Physical values of scaled variables."""
+        return np.array([v.value(x) for v, x in zip(self.variables, np.asarray(z).ravel())])
+
+    def evaluate(self, Z, p=None) -> np.ndarray:
+        """Objective (in its unit) at the columns of ``Z`` (n x N scaled points).
+
+        >>> import numpy as np
+        >>> from pathlib import Path
+        >>> from casadi_model.loader import load_pump
+        >>> from casadi_model.optimise import Objective, Variable
+        >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
+        >>> prob = build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
+        ...                      Objective("paper_total_J"))
+        >>> prob.evaluate(prob.z0[:, None]).round(4).tolist()  # the baseline
+        [1.1011]
+        """
+        Z = np.atleast_2d(np.asarray(Z, dtype=float))
+        f = self.objective_function.map(Z.shape[1])
+        return np.asarray(f(Z, self.q(p=p))).ravel()
+
+    def full_parameters(self, z, p=None) -> np.ndarray:
+        """The parameter vector ``p`` with the design entries set from ``z``."""
+        return np.asarray(self.p_full_function(np.asarray(z, float), self.q(p=p))).ravel()
+
+    def initial_w(self, z0, p=None) -> np.ndarray:
+        """A starting NLP vector: ``z0``, a feasible epigraph value and Cholesky factor."""
+        q = self.q(p=p)
+        parts = [np.asarray(z0, dtype=float).ravel()]
+        if self.objective.epigraph:
+            parts.append([float(np.max(np.asarray(self.band_function(z0, q)))) / self.f_scale])
+        if self.resonance is not None:
+            parts += resonance_start(np.asarray(self.resonance_matrix(z0, q)),
+                                     self.resonance.eps)
+        return np.concatenate([np.ravel(x) for x in parts])
+
+    def solve(self, z0=None, p=None, fixed=None) -> Solution:
+        """Solve from ``z0`` (default: the pump's values) with IPOPT.
+
+        ``fixed`` maps variable index -> scaled value held fixed (used for ``no_effect``).
+        """
+        z0 = self.z0 if z0 is None else np.asarray(z0, dtype=float)
+        lbw, ubw = self.lbw.copy(), self.ubw.copy()
+        for j, zj in (fixed or {}).items():
+            lbw[j] = ubw[j] = zj
+            z0 = z0.copy()
+            z0[j] = zj
+        w0 = self.initial_w(z0, p)
+        before = os.path.getsize(self.log_path) if os.path.exists(self.log_path) else 0
+        t0 = time.perf_counter()
+        res = self.solver(x0=w0, p=self.q(p=p), lbx=lbw, ubx=ubw, lbg=self.lbg, ubg=self.ubg)
+        elapsed = time.perf_counter() - t0
+        stats = self.solver.stats()
+        log = self._log_since(before, stats, elapsed)
+        w = np.asarray(res["x"]).ravel()
+        z = np.clip(w[: self.n], 0.0, 1.0)
+        return Solution(
+            z=z, values=self.values(z), objective=float(self.evaluate(z[:, None], p)[0]),
+            status=stats["return_status"], success=bool(stats["success"]),
+            iterations=int(stats["iter_count"]), solve_time_s=elapsed, w=w,
+            lam_w=np.asarray(res["lam_x"]).ravel(), lam_g=np.asarray(res["lam_g"]).ravel(),
+            lam_p=np.asarray(res["lam_p"]).ravel(), log=log)
+
+    def _log_since(self, before: int, stats: dict, elapsed: float) -> str:
+        """IPOPT's log written since byte ``before`` (a short account for ``sqpmethod``)."""
+        with open(self.log_path, encoding="utf-8", errors="replace") as fh:
+            fh.seek(before)
+            log = fh.read()
+        if self.method == "sqpmethod":
+            log = (f"CasADi sqpmethod (qpsol qrqp, exact Hessian, eigen-clip convexification)\n"
+                   f"return status: {stats['return_status']}\niterations: "
+                   f"{stats['iter_count']}\nwall time of the call: {elapsed:.6f} s\n")
+        return log
+
+    def close(self):
+        """Remove the temporary IPOPT log file."""
+        if not hasattr(self, "log_path"):
+            return
+        try:
+            os.unlink(self.log_path)
+        except OSError:
+            pass
+
+    def __del__(self):  # pragma: no cover - best effort cleanup
+        self.close()
+
+
+def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=None,
+                  method="ipopt") -> Problem:
+    """Build the NLP (see :mod:`casadi_model.optimise.problem`) for a pump.
+
+    Parameters
+    ----------
+    pump : Pump
+    variables : sequence of Variable
+    objective : Objective
+    resonance : ResonanceConstraint, optional
+    sag : SagConstraint, optional
+    ipopt : dict, optional
+        Extra solver options (for IPOPT without the ``ipopt.`` prefix), e.g.
+        ``{"max_iter": 1}``.
+    method : {"ipopt", "sqpmethod"}
+        IPOPT (default: robust, logged) or CasADi's ``sqpmethod`` with the ``qrqp`` active-set
+        QP solver (:data:`casadi_model.optimise.options.SQP_OPTIONS`), the lighter solver for
+        tiny problems.
+
+    Returns
+    -------
+    Problem
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from casadi_model.loader import load_pump
+    >>> from casadi_model.optimise import Objective, Variable
+    >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
+    >>> build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
+    ...               Objective("paper_total_J")).n_w
+    1
+    """
+    return Problem(pump, variables, objective, resonance, sag, ipopt, method)
