@@ -136,3 +136,89 @@ def published(key: str) -> Published:
         return PUBLISHED[key]
     except KeyError:
         raise KeyError(f"{key!r} is not a published number") from None
+
+
+# Table 2 baseline frequencies f1..f6 in the paper's order (rad/s).
+BASELINE_RAD_S = tuple(float(TABLE2["baseline"][f"f{i}"]) for i in range(1, 7))
+
+
+@dataclass(frozen=True)
+class PaperFigure:
+    """A figure (or table) of the paper: its caption as printed and what the text claims of it."""
+
+    caption: str
+    claim: str
+
+
+# The one copy of the paper's captions and claims (paper.md), Figs. 5-14 and Table 2.
+PAPER_FIGURES: dict[str, PaperFigure] = {
+    "Fig. 5": PaperFigure(
+        "Displacement in x, y and z (solid, dashed and dotted lines) as a function of time",
+        "No movement in y; x excited at the frequency of 361 rad/s; z moves due to gravity with "
+        "amplitude equal to twice the static displacement; the most important movement is in "
+        "x."),
+    "Fig. 6": PaperFigure(
+        "Rotations theta_x, theta_y and theta_z (solid, dashed and dotted lines) as a function "
+        "of time",
+        "The main rotation is about y, at the excitation frequency, small because b = 0.01741 m "
+        "is small; no theta_x, theta_z by symmetry."),
+    "Fig. 7": PaperFigure(
+        "Displacement in the x direction as a function of frequency.",
+        "Only the first three resonance frequencies dominate the movement (148.44, 70.14 "
+        "and 78.07 rad/s); the 148.44 rad/s (1417 rpm) peak is higher than the 70.14 and "
+        "78.07 rad/s peaks; the three other resonances can be neglected."),
+    "Fig. 8": PaperFigure(
+        "Rotation around the y axis (theta_y) as a function of frequency.",
+        "Only the first three resonances dominate (148.44, 70.14 and 78.07 rad/s), "
+        "the 148.44 rad/s peak highest; the three others are negligible."),
+    "Fig. 9": PaperFigure(
+        "Kinetic, potential and the sum of kinetic and elastic potential energies as a "
+        "function of frequency (solid, dashed and dotted lines).",
+        "The highest variation of these energies is at the first resonance frequency "
+        "(148.44 rad/s); smaller variations at 70.14 and 78.07 rad/s."),
+    "Fig. 10": PaperFigure(
+        "Displacement in the x direction as function of frequency for condition 1 "
+        "(solid line) and 2 (dotted line).",
+        "Higher resonance frequencies for condition 2."),
+    "Fig. 11": PaperFigure(
+        "Rotation around the y axis (theta_y) as function of frequency for condition 1 "
+        "(solid line) and 2 (dotted line).",
+        "The resonance frequencies increased for condition 2, caused by the stiffness "
+        "increase."),
+    "Fig. 12": PaperFigure(
+        "Sum of the kinetic and the elastic potential energies as a function of "
+        "frequency: condition 1 (solid line); baseline (dashed line); condition 2 "
+        "(dotted line).",
+        "Resonances move to the right with increasing spring rigidity; far from the "
+        "resonance frequencies the total energy decreases with increasing rigidity; "
+        "close to resonance the peaks are very sensitive and depend on the numerical "
+        "refinement frequency."),
+    "Fig. 13": PaperFigure(
+        "Total energy (sum of kinetic and elastic potential energies) variation with K_zz.",
+        "minimum 0.245 J at the upper bound Kzz = 18700 N/m; no dependence on the "
+        "other rigidities; \"a quasi linear variation with K_zz\"."),
+    "Fig. 14": PaperFigure(
+        "Total energy (sum of kinetic and elastic potential energies) variation with r_x for "
+        "the fifth spring.",
+        "minimum 0.1934 J at rx5 = 0.00413 m; \"It was not found any variation of the total "
+        "energy with the spring position in the y direction\"."),
+    "Table 2": PaperFigure(
+        "Table 2: Results from computational simulation of spring stiffness variation",
+        "An increase in the spring stiffness leads to an increase of the resonance frequency "
+        "and to a decrease of the overall kinetic and potential energies."),
+}
+
+
+def paper_figure(key: str) -> PaperFigure:
+    """The caption and claim of a paper figure (``"Fig. 7"``, ``"Table 2"``).
+
+    Examples
+    --------
+    >>> paper_figure("Fig. 13").caption[:12]
+    'Total energy'
+    """
+    try:
+        return PAPER_FIGURES[key]
+    except KeyError:
+        raise KeyError(f"{key!r} is not a figure of the paper; known: "
+                       + ", ".join(PAPER_FIGURES)) from None
