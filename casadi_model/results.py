@@ -30,12 +30,15 @@ import shutil
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterator
+from typing import TYPE_CHECKING, Callable, Iterator
 
 import numpy as np
 import pandas as pd
 
 from .paper import Published
+
+if TYPE_CHECKING:  # pragma: no cover
+    from matplotlib.figure import Figure
 
 COMPARISON_COLUMNS = ["quantity", "paper", "ours", "rel_error", "tolerance", "status", "note"]
 FLOAT_FORMAT = "%.10g"
@@ -185,7 +188,8 @@ class StudyResult:
     tables : dict of str to pandas.DataFrame or ChunkedTable
         Each written as ``<name>.csv`` (a :class:`ChunkedTable` as ``<name>.<fmt>``, streamed).
     figures : dict of str to callable
-        ``name -> function(path)`` that draws and saves the figure ``<name>.png``.
+        ``name -> make(ax=None) -> matplotlib.figure.Figure``: draws the figure in memory (into
+        ``ax`` when given); :meth:`save` writes each as ``<name>.png``.
     texts : dict of str to str
         Each written verbatim as a file of that name (``notes.md``, ``ipopt.log``, ...).
     exit_status : int
@@ -194,7 +198,7 @@ class StudyResult:
 
     summary: dict
     tables: dict[str, "pd.DataFrame | ChunkedTable"] = field(default_factory=dict)
-    figures: dict[str, Callable[[Path], None]] = field(default_factory=dict)
+    figures: dict[str, Callable[..., "Figure"]] = field(default_factory=dict)
     texts: dict[str, str] = field(default_factory=dict)
     exit_status: int = 0
 
@@ -204,6 +208,31 @@ class StudyResult:
             name = next(iter(self.tables))
         table = self.tables[name]
         return table.to_frame() if isinstance(table, ChunkedTable) else table
+
+    @property
+    def figure_names(self) -> list[str]:
+        """Names of the figures this result draws (``<name>.png`` once saved)."""
+        return list(self.figures)
+
+    def figure(self, name: str, ax=None) -> "Figure":
+        """The named figure, built in memory (no file written); drawn into ``ax`` when given.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`figure_names`.
+        ax : matplotlib.axes.Axes, optional
+            Axes to draw into (e.g. one panel of a figure comparing two designs).
+
+        Examples
+        --------
+        >>> from casadi_model.optimise.figures import plot_sensitivity
+        >>> r = StudyResult({}, figures={"t": lambda ax=None: plot_sensitivity(
+        ...     ["mass.m"], [0.5], ax=ax)})
+        >>> r.figure_names, type(r.figure("t")).__name__
+        (['t'], 'Figure')
+        """
+        return self.figures[name](ax=ax)
 
     def save(self, directory) -> None:
         """Write every part into ``directory`` (which must exist)."""
@@ -216,8 +245,22 @@ class StudyResult:
                 write_csv(directory / f"{name}.csv", frame)
         for name, text in self.texts.items():
             (directory / name).write_text(text, encoding="utf-8")
-        for name, draw in self.figures.items():
-            draw(directory / f"{name}.png")
+        from .plotting import save_figure
+
+        for name in self.figures:
+            if _draws_to_a_path(self.figures[name]):  # transitional: see _draws_to_a_path
+                self.figures[name](directory / f"{name}.png")
+                continue
+            save_figure(self.figure(name), directory / f"{name}.png")
+
+
+def _draws_to_a_path(make) -> bool:
+    """Transitional (branch ``optimise`` only): a runner not yet on the figure contract still
+    registers ``draw(path)`` callables, which save themselves. Branch ``present`` converts every
+    runner; its ``results.py`` replaces this."""
+    import inspect
+
+    return "ax" not in inspect.signature(make).parameters
 
 
 @contextlib.contextmanager

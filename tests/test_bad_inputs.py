@@ -150,6 +150,7 @@ def test_corpus_covers_the_required_categories():
         "non-positive-definite inertia": {"inertia_not_positive_definite"},
         "springs that leave K singular": {"singular_stiffness"},
         "lower bound above upper bound": {"optimise_lower_above_upper"},
+        "constraint the bounds cannot meet": {"optimise_sag_infeasible"},
         "speed exactly at resonance, zero damping": {"resonance_zero_damping"},
         "study file not a mapping": {"not_a_mapping_list", "not_a_mapping_scalar"},
         "pump path that does not exist": {"pump_path_missing"},

@@ -324,13 +324,51 @@ def test_failed_solve_exits_3_without_optimum(tmp_path):
     assert "iter" in (out / "ipopt.log").read_text()
 
 
-def test_infeasible_constraint_exits_3_with_log(tmp_path):
-    # a 0.1 mm sag limit cannot be met with Kzz <= 18700 N/m on springs 1-4 (sag >= 0.9 mm)
+def test_sag_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, capsys, baseline):
+    """The bounds decide it: exit 2 before solving, naming the sag at the stiffest bound."""
     path = write_study(tmp_path, "objective: paper_total_J\nconstraints: {max_sag_m: 1.0e-4}\n"
+                       "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
+                       "upper: 18700}\n")
+    out = tmp_path / "out"
+    for command in (["run", str(path), "--out", str(out)], ["check", str(path)]):
+        assert main(command) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and "Traceback" not in err
+        assert ": constraints.max_sag_m: sag at the stiffest bound (suspension.kzz = 18700) is" in err
+        assert "above the 0.1 mm limit" in err
+        # the quoted sag, independently: numpy solve on the stiffest pump of the box
+        stiff = baseline.with_rigidity("suspension", {"kzz": 18700.0})
+        F_g = np.array([0, 0, -baseline.mass.m * baseline.gravity, 0, 0, 0])
+        sag_mm = -1e3 * np.linalg.solve(stiffness_matrix_numeric(stiff), F_g)[2]
+        assert f"is {sag_mm:.3g} mm" in err
+    assert not out.exists()
+
+
+def test_resonance_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, capsys, baseline):
+    """Every frequency below 150 rad/s is out of reach: the theta_x mode stays above 190 rad/s
+    at the softest Kzz; the message quotes the best highest frequency (the softest corner)."""
+    path = write_study(tmp_path, "objective: paper_total_J\n"
+                       "constraints: {resonance: {band_rad_s: [150, 400], side: below}}\n"
+                       "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
+                       "upper: 18700}\n")
+    assert main(["check", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    soft = baseline.with_rigidity("suspension", {"kzz": 3700.0})
+    highest = modal_analysis(stiffness_matrix_numeric(soft), mass_matrix_of(soft)).omega_rad_s.max()
+    assert ": constraints.resonance: the highest natural frequency is at best " in err
+    assert f"{highest:.4g} rad/s (suspension.kzz = 3700), above the 150 rad/s limit" in err
+
+
+def test_constraints_infeasible_together_exit_3_with_log(tmp_path):
+    # each limit alone is met somewhere in the box (sag <= 1 mm needs Kzz >= 13233 N/m, every
+    # frequency below 200 rad/s needs a soft Kzz), together they are not: IPOPT decides
+    path = write_study(tmp_path, "objective: paper_total_J\nconstraints: {max_sag_m: 1.0e-3, "
+                       "resonance: {band_rad_s: [200, 400], side: below}}\n"
                        "verification: {grid_per_axis: 3, multistart: 1, scipy: false}\n"
                        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
                        "upper: 18700}\n")
     out = tmp_path / "out"
+    assert main(["check", str(path)]) == 0
     assert main(["run", str(path), "--out", str(out)]) == 3
     summary = json.loads((out / "summary.json").read_text())
     assert summary["success"] is False and summary["optimum"]["success"] is False
@@ -362,3 +400,63 @@ def test_every_opt_study_validates():
     assert len(files) >= 6
     for f in files:
         assert load_study(f).kind == "optimise"
+
+
+# ---------------------------------------------------------------------------- an own pump
+
+PAPER_PHRASES = ("paper's", "findings", "springs 1-4", "table 1", "fmincon", "figure 13",
+                 "fig. 13", "fig. 14", "0.245 j", "0.1934", "rx5")
+
+
+def random_pump_yaml(seed: int) -> str:
+    """A pump of three springs with random data, in the study file's own YAML."""
+    rng = np.random.default_rng(seed)
+    springs = []
+    for k in range(3):
+        x, y = 0.05 * np.cos(2 * np.pi * k / 3), 0.05 * np.sin(2 * np.pi * k / 3)
+        r = {"kxx": rng.uniform(8e3, 3e4), "kyy": rng.uniform(8e3, 3e4),
+             "kzz": rng.uniform(4e3, 1.2e4), "ktx": rng.uniform(0.5, 3),
+             "kty": rng.uniform(0.5, 3), "ktz": rng.uniform(0.5, 3)}
+        springs.append(f"    - {{name: m{k}, group: mounts, position: [{x:.5f}, {y:.5f}, "
+                       f"{rng.uniform(-0.06, -0.03):.5f}], rigidity: {{"
+                       + ", ".join(f"{key}: {val:.6g}" for key, val in r.items()) + "}}")
+    return ("pump:\n"
+            f"  mass: {{m: {rng.uniform(3, 9):.4f}, inertia: {{Ixx: 0.012, Iyy: 0.02, "
+            "Izz: 0.018, Ixy: 0.0, Ixz: 0.001, Iyz: 0.0}}\n  gravity: 9.81\n  springs:\n"
+            + "\n".join(springs) + "\n"
+            f"  excitation: {{speed: {rng.uniform(250, 400):.2f}, reciprocating_mass: 0.08, "
+            "crank_radius: 0.006, rod_length: 0.024, cylinder_offset: 0.01, harmonics: [1]}\n")
+
+
+def test_own_pump_study_carries_no_paper_text(tmp_path):
+    """Notes, tables and figures of an optimise study of one's own pump (no ``reproduces:``,
+    no ``paper:``) speak of that pump: no caption or claim of the paper, no FINDINGS, no
+    Table 1 steel, no springs 1-4."""
+    body = ("kind: optimise\ntitle: My own pump\n" + random_pump_yaml(7) +
+            "objective: transmitted_force_N\n"
+            "variables:\n"
+            "  - {target: mounts, parameter: kzz, lower: 3000, upper: 20000, tie: {kxx: 2.6}}\n"
+            "  - {target: mounts, parameter: kty, lower: 0.5, upper: 5.0}\n"
+            "constraints: {max_sag_m: 0.05}\n"
+            "verification: {grid_per_axis: 5, multistart: 2, scipy: true}\n"
+            "curves:\n  - {variable: mounts.kzz, points: 21}\n"
+            "compare:\n  - {name: cycle-mean energy, objective: cycle_mean_total_J}\n"
+            "levers:\n  - {target: mounts, parameter: kxx, value: 9000}\n"
+            "  - {target: mounts, parameter: kzz, value: 3000}\n"
+            "sensitivity: true\n")
+    path = tmp_path / "own.yaml"
+    path.write_text(body, encoding="utf-8")
+    result = run_study(load_study(path))
+    assert result.exit_status == 0 and result.summary["success"]
+    import matplotlib.text
+
+    texts = [result.texts["notes.md"]]
+    texts += [t.to_csv() for t in result.tables.values()]
+    for name in result.figure_names:
+        fig = result.figure(name)
+        texts += [t.get_text() for t in fig.findobj(matplotlib.text.Text)]
+    found = {p for p in PAPER_PHRASES for t in texts if p in t.lower()}
+    assert not found, f"paper-specific text in an own pump's study: {sorted(found)}"
+    notes = result.texts["notes.md"]
+    assert "the factor is E/G of the spring's material: 2.6" in notes
+    assert "springs 1-3" in notes  # the study's own springs, by number

@@ -99,7 +99,9 @@ def sag_best_case(pump, variables, sag: SagConstraint) -> BestCase:
                 jac=lambda x: np.asarray(sag_fn(x)[1]).ravel())
     best = float(sag_fn(z)[0])
     violated = best > sag.max_sag_m * (1 + 1e-9)
-    message = (f"sag at the stiffest bound ({_at(variables, z)}) is {1e3 * best:.3g} mm, "
+    where = ("at the stiffest bound" if all(v.parameter in RIGIDITY_KEYS for v in variables)
+             else "at its smallest within the bounds")
+    message = (f"sag {where} ({_at(variables, z)}) is {1e3 * best:.3g} mm, "
                f"above the {1e3 * sag.max_sag_m:g} mm limit: no design within the variable "
                "bounds meets it")
     return BestCase("sag", "constraints.max_sag_m", message, violated)

@@ -1,0 +1,229 @@
+"""An ``optimise`` study's settings read into the optimisation's own objects.
+
+The schema (``SETTINGS``) lives with the runner, :mod:`casadi_model.studies.optimise`; this
+module does the cross-field checks the schema cannot express and builds :class:`Variable`,
+:class:`Objective`, the constraints, the levers and the solver options from a study. Every
+check raises :class:`~casadi_model.errors.StudyError` naming the key.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import StudyError
+from ..pump import RIGIDITY_KEYS, SPRING_PARAMETERS, Study
+from .constraints import ResonanceConstraint, SagConstraint
+from .design import Variable
+from .feasibility import bound_infeasibility
+from .objectives import Objective
+
+VERIFICATION_DEFAULTS = {"grid_per_axis": 21, "multistart": 8, "scipy": True}
+
+
+def objective_unit(quantity: str) -> str:
+    """``"J"``, ``"N"`` or ``"Nm"`` from an ENERGY_OUTPUTS name.
+
+    >>> objective_unit("transmitted_moment_Nm"), objective_unit("paper_total_J")
+    ('Nm', 'J')
+    """
+    return quantity.rsplit("_", 1)[1]
+
+
+def objective_from(spec: dict, file, key: str) -> Objective:
+    """An :class:`Objective` from ``objective``/``speed``/``speeds``/``measure`` keys.
+
+    Parameters
+    ----------
+    spec : dict
+        The study settings (or one ``compare`` entry).
+    file : path-like
+        The study file (for the error message).
+    key : str
+        Prefix of the keys in the message (``""`` or ``"compare[0]."``).
+
+    Examples
+    --------
+    >>> objective_from({"objective": "paper_total_J", "speed": 300.0}, "s.yaml", "").describe()
+    'paper_total_J at 300 rad/s'
+    """
+    if "speed" in spec and "speeds" in spec:
+        raise StudyError(file, f"{key}speeds", "either speed or speeds, not both", spec["speeds"])
+    if "measure" in spec and "speeds" not in spec:
+        raise StudyError(file, f"{key}measure", "measure only together with a speeds band",
+                         spec["measure"])
+    speeds = ()
+    if "speed" in spec:
+        speeds = (float(spec["speed"]),)
+    elif "speeds" in spec:
+        band = spec["speeds"]
+        if not band["stop_rad_s"] > band["start_rad_s"]:
+            raise StudyError(file, f"{key}speeds.stop_rad_s",
+                             f"a stop above start_rad_s ({band['start_rad_s']:g})",
+                             band["stop_rad_s"])
+        speeds = tuple(np.linspace(band["start_rad_s"], band["stop_rad_s"], band["count"]))
+    return Objective(spec["objective"], speeds, spec.get("measure", "mean"))
+
+
+def compare_objectives(study: Study) -> list[tuple[str, Objective]]:
+    """``[(name, Objective)]`` of the study's ``compare`` entries."""
+    return [(c["name"], objective_from(c, study.source, f"compare[{k}]."))
+            for k, c in enumerate(study.settings.get("compare", []))]
+
+
+def _check_bounds(study: Study, raw: dict, key: str) -> tuple[float, float]:
+    """The bounds of one variable, checked (lower < upper, rigidity >= 0, positions in m)."""
+    lo, hi = float(raw["lower"]), float(raw["upper"])
+    if not lo < hi:
+        raise StudyError(study.source, key + ".lower", f"a lower bound below upper ({hi:g})", lo)
+    if raw["parameter"] in SPRING_PARAMETERS[:6] and lo < 0:
+        raise StudyError(study.source, key + ".lower", "a rigidity bound >= 0", lo)
+    if raw["parameter"] in SPRING_PARAMETERS[6:] and (lo < -1 or hi > 1):
+        raise StudyError(study.source, key, "position bounds within +-1 m (SI: metres)",
+                         [lo, hi])
+    return lo, hi
+
+
+def _springs_of(study: Study, target: str, key: str) -> list[int]:
+    try:
+        return study.pump.select(target)
+    except KeyError:
+        raise StudyError(study.source, key, "one of " + ", ".join(study.pump.targets()),
+                         target) from None
+
+
+def _tie_of(study: Study, raw: dict, key: str) -> dict:
+    """The variable's ``tie`` checked: only on a rigidity, other rigidity keys, factors > 0."""
+    tie = raw.get("tie", {})
+    if tie and raw["parameter"] not in RIGIDITY_KEYS:
+        raise StudyError(study.source, key + ".tie", "a tie only on a rigidity variable "
+                         "(" + ", ".join(RIGIDITY_KEYS) + ")", raw["parameter"])
+    for par, factor in tie.items():
+        tkey = f"{key}.tie.{par}"
+        if par not in RIGIDITY_KEYS or par == raw["parameter"]:
+            raise StudyError(study.source, tkey, "a rigidity key other than the "
+                             f"variable's own {raw['parameter']!r} (one of " +
+                             ", ".join(k for k in RIGIDITY_KEYS if k != raw["parameter"])
+                             + ")", par)
+        if not float(factor) > 0:
+            raise StudyError(study.source, tkey, "a tie factor > 0", factor)
+    return tie
+
+
+def variables_from(study: Study) -> list[Variable]:
+    """Validated design variables (cross-field checks the schema cannot express)."""
+    out, seen, ties = [], set(), []
+    for k, raw in enumerate(study.settings["variables"]):
+        key = f"variables[{k}]"
+        springs = _springs_of(study, raw["target"], key + ".target")
+        lo, hi = _check_bounds(study, raw, key)
+        for i in springs:
+            if (i, raw["parameter"]) in seen:
+                raise StudyError(study.source, key, "a parameter of a spring not already set "
+                                 "by another variable", raw["target"])
+            seen.add((i, raw["parameter"]))
+        tie = _tie_of(study, raw, key)
+        ties += [(f"{key}.tie.{par}", par, springs) for par in tie]
+        out.append(Variable(raw["target"], raw["parameter"], lo, hi,
+                            tuple((par, float(f)) for par, f in tie.items())))
+    for tkey, par, springs in ties:  # after all variables: order in the file does not matter
+        for i in springs:
+            if (i, par) in seen:
+                raise StudyError(study.source, tkey, "a rigidity not also set by a free "
+                                 "variable (or another tie) of the same springs", par)
+            seen.add((i, par))
+    return out
+
+
+def constraints_from(study: Study):
+    """``(ResonanceConstraint | None, SagConstraint | None)`` from ``constraints``."""
+    raw = study.settings.get("constraints", {})
+    res = sag = None
+    if "resonance" in raw:
+        r = raw["resonance"]
+        lo, hi = (float(v) for v in r["band_rad_s"])
+        if not lo < hi:
+            raise StudyError(study.source, "constraints.resonance.band_rad_s",
+                             "[lower, upper] with lower < upper", r["band_rad_s"])
+        margin = float(r.get("margin", 0.0))
+        edge = lo / (1 + margin) if r["side"] == "below" else hi * (1 + margin)
+        res = ResonanceConstraint(edge, r["side"])
+    if "max_sag_m" in raw:
+        sag = SagConstraint(float(raw["max_sag_m"]))
+    return res, sag
+
+
+def levers_from(study: Study) -> list[tuple]:
+    """``[(target, parameter, value)]`` of ``levers`` (targets checked)."""
+    out = []
+    for k, raw in enumerate(study.settings.get("levers", [])):
+        _springs_of(study, raw["target"], f"levers[{k}].target")
+        if raw["parameter"] in RIGIDITY_KEYS and raw["value"] < 0:
+            raise StudyError(study.source, f"levers[{k}].value", "a rigidity >= 0",
+                             raw["value"])
+        out.append((raw["target"], raw["parameter"], float(raw["value"])))
+    return out
+
+
+def variable_index(study: Study, variables, name: str, key: str) -> int:
+    """Index of the variable called ``name`` (``"<target>.<parameter>"``), checked."""
+    names = [v.name for v in variables]
+    if name not in names:
+        raise StudyError(study.source, key, "one of the variables " + ", ".join(names), name)
+    return names.index(name)
+
+
+def solver_from(study: Study) -> tuple[str, dict]:
+    """``(method, options)`` of ``solver`` (``method`` default ``ipopt``)."""
+    opts = dict(study.settings.get("solver", {}))
+    return opts.pop("method", "ipopt"), opts
+
+
+def check_references(study: Study, variables) -> None:
+    """``curves[k].variable`` and ``paper_design[k]`` name variables; design values in bounds."""
+    for k, c in enumerate(study.settings.get("curves", [])):
+        variable_index(study, variables, c["variable"], f"curves[{k}].variable")
+    for k, item in enumerate(study.settings.get("paper_design", [])):
+        v = variables[variable_index(study, variables, item["variable"],
+                                     f"paper_design[{k}].variable")]
+        if not v.lower <= item["value"] <= v.upper:
+            raise StudyError(study.source, f"paper_design[{k}].value",
+                             f"a value within the bounds [{v.lower:g}, {v.upper:g}]",
+                             item["value"])
+
+
+def check_feasible_box(study: Study, variables, resonance, sag) -> None:
+    """Raise a one-line StudyError when the bounds alone make a constraint unmeetable."""
+    for case in bound_infeasibility(study.pump, variables, resonance, sag):
+        raise StudyError(study.source, case.key, "", message=case.message)
+
+
+@dataclass(frozen=True)
+class OptimiseSettings:
+    """Everything a run needs, read and checked from the study."""
+
+    variables: list
+    objective: Objective
+    resonance: ResonanceConstraint | None
+    sag: SagConstraint | None
+    levers: list
+    verification: dict
+    method: str
+    solver: dict
+
+
+def settings_from(study: Study) -> OptimiseSettings:
+    """Read and check every setting (the run-time checks of ``casadi-model check`` too),
+    including whether the bounds let each constraint be met."""
+    variables = variables_from(study)
+    objective = objective_from(study.settings, study.source, "")
+    res_c, sag_c = constraints_from(study)
+    levers = levers_from(study)
+    compare_objectives(study)
+    check_references(study, variables)
+    check_feasible_box(study, variables, res_c, sag_c)
+    method, solver = solver_from(study)
+    return OptimiseSettings(variables, objective, res_c, sag_c, levers,
+                            {**VERIFICATION_DEFAULTS, **study.settings.get("verification", {})},
+                            method, solver)

@@ -1,0 +1,16 @@
+# optimisation whose sag limit no design within the bounds can meet (sag >= 0.981 mm at the stiffest bound)
+# expect: StudyError: constraints.max_sag_m
+# schema: valid
+# requires-kind: optimise
+kind: optimise
+title: Sag limit beyond the bounds
+objective: paper_total_J
+variables:
+  - {target: s1, parameter: kzz, lower: 1000, upper: 10000}
+constraints: {max_sag_m: 0.0005}
+pump:
+  mass: {m: 1.0, inertia: {Ixx: 0.01, Iyy: 0.01, Izz: 0.01, Ixy: 0.0, Ixz: 0.0, Iyz: 0.0}}
+  gravity: 9.81
+  springs:
+    - {name: s1, position: [0.0, 0.0, 0.0], rigidity: {kxx: 10000, kyy: 10000, kzz: 10000, ktx: 1.0, kty: 1.0, ktz: 1.0}}
+  excitation: {speed: 361.0, reciprocating_mass: 0.1, crank_radius: 0.005, rod_length: 0.02, cylinder_offset: 0.0, harmonics: [1]}
