@@ -460,3 +460,27 @@ def test_own_pump_study_carries_no_paper_text(tmp_path):
     notes = result.texts["notes.md"]
     assert "the factor is E/G of the spring's material: 2.6" in notes
     assert "springs 1-3" in notes  # the study's own springs, by number
+
+
+# ---------------------------------------------------------------------------- figure contract
+
+
+def test_figures_are_built_in_memory_and_draw_into_a_given_axes(stiffness_result, tmp_path):
+    """``make(ax=None) -> Figure``: a new figure, or the given axes' figure; nothing written."""
+    from matplotlib.figure import Figure
+
+    from casadi_model import plotting
+    from casadi_model.plotting import new_figure
+
+    r = stiffness_result
+    assert r.figure_names == ["fig13_suspension_kzz", "sensitivity"]
+    for name in r.figure_names:
+        fig = r.figure(name)
+        assert isinstance(fig, Figure) and fig.axes
+        host, ax = new_figure()
+        assert r.figure(name, ax=ax) is host
+        assert ax.get_xlabel()  # drawn into the given axes, labelled
+    assert not any(tmp_path.iterdir())
+    # the optimisation's plot functions live with the optimisation, not in plotting.py
+    for gone in ("plot_objective_curves", "plot_alternatives", "plot_sensitivity"):
+        assert not hasattr(plotting, gone)
