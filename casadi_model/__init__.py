@@ -1,13 +1,83 @@
 """casadi_model: 6-DOF dynamics of a hermetic compressor pump on helical springs.
 
 Physics is written once, in CasADi SX (:mod:`casadi_model.assembly`), and evaluated
-numerically through the same Functions; studies are YAML files run by ``casadi-model run``.
+numerically through the same Functions; studies are YAML files run by ``casadi-model run``
+or, from Python, by :func:`run`.
+
+The public names are loaded on first use (PEP 562), so ``import casadi_model`` imports
+neither casadi nor scipy nor matplotlib, and never selects a matplotlib backend.
 
 Examples
 --------
->>> import casadi_model
->>> casadi_model.__version__
+>>> import casadi_model as cm
+>>> cm.__version__
 '0.1.0'
+>>> pump = cm.load_pump("studies/pumps/baseline.yaml")
+>>> round(float(cm.modal_analysis(pump).omega_rad_s[0]), 2)
+70.14
 """
 
+from __future__ import annotations
+
+import importlib
+import sys
+import types
+
 __version__ = "0.1.0"
+
+#: public name -> module that defines it (imported on first attribute access)
+_EXPORTS = {
+    "load_study": "casadi_model.loader",
+    "load_pump": "casadi_model.loader",
+    "run": "casadi_model.api",
+    "modal_analysis": "casadi_model.api",
+    "steady_state": "casadi_model.api",
+    "sweep": "casadi_model.api",
+    "SweepSet": "casadi_model.api",
+    "StudyResult": "casadi_model.results",
+    "ChunkedTable": "casadi_model.results",
+    "Pump": "casadi_model.pump",
+    "Spring": "casadi_model.pump",
+    "Rigidity": "casadi_model.pump",
+    "MassProperties": "casadi_model.pump",
+    "Excitation": "casadi_model.pump",
+    "Study": "casadi_model.pump",
+    "ModalResult": "casadi_model.modal",
+    "SteadyState": "casadi_model.response",
+    "SweepResult": "casadi_model.sweep",
+    "CasadiModelError": "casadi_model.errors",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name: str):
+    """Load a public name from its module on first use (PEP 562)."""
+    module = _EXPORTS.get(name)
+    if module is None:
+        raise AttributeError(f"module 'casadi_model' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))
+
+
+class _Package(types.ModuleType):
+    """The package module: an exported function keeps its name when a submodule shares it.
+
+    ``casadi_model.sweep`` is both the function :func:`casadi_model.api.sweep` and the module
+    :mod:`casadi_model.sweep`; importing the submodule would rebind the package attribute to
+    the module, so that binding is skipped (``from casadi_model.sweep import ...`` and
+    ``importlib.import_module("casadi_model.sweep")`` still give the module).
+    """
+
+    def __setattr__(self, name, value):
+        if name in _EXPORTS and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package

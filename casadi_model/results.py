@@ -115,6 +115,84 @@ def write_json(path: Path, data) -> None:
     Path(path).write_text(json.dumps(to_jsonable(data), indent=2) + "\n", encoding="utf-8")
 
 
+def user_mode(kind: str = "file") -> int:
+    """Permission bits a new file (``0o666``) or folder (``0o777``) gets under the umask.
+
+    Parameters
+    ----------
+    kind : {"file", "folder"}
+
+    Examples
+    --------
+    >>> old = os.umask(0o022)
+    >>> oct(user_mode("file")), oct(user_mode("folder"))
+    ('0o644', '0o755')
+    >>> _ = os.umask(old)
+    """
+    mask = os.umask(0)
+    os.umask(mask)
+    return (0o777 if kind == "folder" else 0o666) & ~mask
+
+
+def atomic_write_text(path, text: str) -> bool:
+    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, then
+    :func:`os.replace`. An unchanged file is only touched (its mtime), not rewritten.
+
+    The file takes the user's umask (not the ``0600`` of :func:`tempfile.mkstemp`).
+
+    Parameters
+    ----------
+    path : path-like
+        The file to write (its folder must exist).
+    text : str
+        The content (written as UTF-8 with ``\\n`` line ends).
+
+    Returns
+    -------
+    bool
+        True if the file was (re)written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     first = atomic_write_text(Path(d) / "a.txt", "x")
+    ...     again = atomic_write_text(Path(d) / "a.txt", "x")
+    >>> first, again
+    (True, False)
+    """
+    path = Path(path)
+    if path.is_file() and path.read_text(encoding="utf-8") == text:
+        os.utime(path)  # rebuilt: up to date for make, content (and git) untouched
+        return False
+    fd, tmp = tempfile.mkstemp(prefix=f".tmp-{path.name}-", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+        os.chmod(tmp, user_mode("file"))
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return True
+
+
+def read_csv(path) -> pd.DataFrame:
+    """Read a CSV written by :func:`write_csv` (only empty cells are missing values).
+
+    Parameters
+    ----------
+    path : path-like
+
+    Examples
+    --------
+    >>> import io
+    >>> read_csv(io.StringIO("a,b\\nNA,\\n")).iloc[0].tolist()
+    ['NA', nan]
+    """
+    return pd.read_csv(path, keep_default_na=False, na_values=[""])
+
+
 def write_csv(path: Path, frame: pd.DataFrame) -> None:
     """Write a CSV with 10 significant digits and ``\\n`` line ends, no index."""
     frame.to_csv(path, index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
@@ -197,6 +275,7 @@ class StudyResult:
     figures: dict[str, Callable[[Path], None]] = field(default_factory=dict)
     texts: dict[str, str] = field(default_factory=dict)
     exit_status: int = 0
+    figure_files: tuple[str, ...] = ()
 
     def to_frame(self, name: str | None = None) -> pd.DataFrame:
         """The named table (the first one if no name is given)."""
@@ -204,6 +283,69 @@ class StudyResult:
             name = next(iter(self.tables))
         table = self.tables[name]
         return table.to_frame() if isinstance(table, ChunkedTable) else table
+
+    def to_pandas(self, name: str) -> pd.DataFrame:
+        """The table ``name`` as a DataFrame (a :class:`ChunkedTable` concatenated).
+
+        Parameters
+        ----------
+        name : str
+            A key of :attr:`tables` (the file stem: ``"modes"`` for ``modes.csv``).
+
+        Examples
+        --------
+        >>> r = StudyResult({"kind": "demo"}, tables={"t": pd.DataFrame({"a": [1, 2]})})
+        >>> r.to_pandas("t").a.tolist()
+        [1, 2]
+        """
+        if name not in self.tables:
+            raise KeyError(f"{name!r}: no such table; tables are {sorted(self.tables)}")
+        return self.to_frame(name)
+
+    @classmethod
+    def load(cls, directory) -> "StudyResult":
+        """Read a results folder back: ``summary.json``, every table, every text file.
+
+        Tables are the ``*.csv`` (and ``*.parquet``) files, by file stem; every other file
+        except figures (``notes.md``, ``ipopt.log``, ...) goes into :attr:`texts`. Figures
+        cannot be rebuilt from their PNGs: :attr:`figures` is empty and :attr:`figure_files`
+        names the PNGs present. ``exit_status`` is 3 when the summary says ``success: false``.
+
+        Parameters
+        ----------
+        directory : path-like
+            A folder written by :meth:`save` (``results/<study>/``).
+
+        Returns
+        -------
+        StudyResult
+
+        Examples
+        --------
+        >>> r = StudyResult.load("results/baseline_modal")
+        >>> r.summary["kind"], "modes" in r.tables, "notes.md" in r.texts
+        ('modal', True, True)
+        >>> r.figure_files
+        ('frequencies.png',)
+        """
+        directory = Path(directory)
+        summary_path = directory / "summary.json"
+        if not summary_path.is_file():
+            raise FileNotFoundError(f"{directory}: not a results folder (no summary.json)")
+        summary = json.loads(summary_path.read_text(encoding="utf-8"))
+        tables, texts, pngs = {}, {}, []
+        for path in sorted(p for p in directory.iterdir()
+                           if p.is_file() and not p.name.startswith(".")):
+            if path.suffix == ".csv":
+                tables[path.stem] = read_csv(path)
+            elif path.suffix == ".parquet":
+                tables[path.stem] = pd.read_parquet(path)
+            elif path.suffix == ".png":
+                pngs.append(path.name)
+            elif path.name != "summary.json":
+                texts[path.name] = path.read_text(encoding="utf-8", errors="replace")
+        failed = isinstance(summary, dict) and summary.get("success") is False
+        return cls(summary, tables, {}, texts, 3 if failed else 0, tuple(pngs))
 
     def save(self, directory) -> None:
         """Write every part into ``directory`` (which must exist)."""
@@ -232,6 +374,7 @@ def atomic_directory(target):
     try:
         parent.mkdir(parents=True, exist_ok=True)
         tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{target.name}-", dir=parent))
+        os.chmod(tmp, user_mode("folder"))  # mkdtemp makes 0700; results take the umask
     except OSError as exc:
         from .errors import StudyError
 
