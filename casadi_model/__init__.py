@@ -48,7 +48,27 @@ _EXPORTS = {
     "CasadiModelError": "casadi_model.errors",
 }
 
-__all__ = sorted(_EXPORTS)
+__all__ = [
+    "CasadiModelError",
+    "ChunkedTable",
+    "Excitation",
+    "MassProperties",
+    "ModalResult",
+    "Pump",
+    "Rigidity",
+    "Spring",
+    "SteadyState",
+    "Study",
+    "StudyResult",
+    "SweepResult",
+    "SweepSet",
+    "load_pump",
+    "load_study",
+    "modal_analysis",
+    "run",
+    "steady_state",
+    "sweep",
+]
 
 
 def __getattr__(name: str):

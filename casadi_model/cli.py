@@ -1,8 +1,9 @@
-"""Command line of casadi-model: run, check, schema and report.
+"""Command line of casadi-model: run, check, schema, report, golden and deps.
 
 Exit status: 0 success; 2 bad input (study/pump file, non-physical pump, unwritable output);
-3 a solver failed (its results folder is still written, with ``success: false`` and the log).
-Errors are one line on stderr, never a traceback.
+3 a solver failed (the failed run is written to ``<out>.failed/``, the earlier results in
+``<out>`` are kept). ``run`` with several studies runs them all, one line each, and exits
+with the largest status of any. Errors are one line on stderr, never a traceback.
 
 Examples
 --------
@@ -15,19 +16,24 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import sys
+import traceback
 from pathlib import Path
 
-from .errors import CasadiModelError
+from .errors import CasadiModelError, StudyError
 
 
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="casadi-model", description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
-    run = sub.add_parser("run", help="run a study into its results folder")
-    run.add_argument("study", type=Path)
+    run = sub.add_parser("run", help="run studies, each into its results folder")
+    run.add_argument("studies", type=Path, nargs="+", metavar="study")
     run.add_argument("--out", type=Path, default=None,
-                     help="output folder (default results/<study file stem>/)")
+                     help="output folder, with one study only (default results/<study stem>/)")
+    run.add_argument("--adopt", action="store_true",
+                     help="keep every earlier results file that agrees with the new one within "
+                          "the golden tolerances (what make uses; see casadi_model.golden)")
     check = sub.add_parser("check", help="validate study files without running them")
     check.add_argument("studies", type=Path, nargs="+")
     schema = sub.add_parser("schema", help="print the JSON Schema of study (or pump) files")
@@ -38,27 +44,114 @@ def _parser() -> argparse.ArgumentParser:
                         help="results folder to read and write (default results/)")
     report.add_argument("--studies", type=Path, default=None,
                         help="study files folder (default <results>/../studies)")
+    report.add_argument("--studies-for", metavar="ARTEFACT", default=None,
+                        help="only print the studies whose reproduces: names figN / tableN "
+                             "(exit 1 if none)")
+    golden = sub.add_parser("golden", help="compare with or adopt into the golden record")
+    gsub = golden.add_subparsers(dest="golden_command", required=True)
+    adopt = gsub.add_parser("adopt", help="replace TARGET by NEW, keeping files that agree")
+    adopt.add_argument("new", type=Path)
+    adopt.add_argument("target", type=Path)
+    adopt.add_argument("--force", action="store_true", help="take every file from NEW")
+    compare = gsub.add_parser("compare", help="list the differences of NEW against RECORD")
+    compare.add_argument("new", type=Path)
+    compare.add_argument("record", type=Path)
+    deps = sub.add_parser("deps", help="print make rules: each study's results on its pump file")
+    deps.add_argument("studies", type=Path, nargs="+")
+    deps.add_argument("--results", type=Path, default=Path("results"))
     return ap
 
 
-def cmd_run(study_path: Path, out: Path | None) -> int:
-    """Run one study into ``out`` (default ``results/<stem>``) atomically; its exit status."""
+def failed_folder(out: Path) -> Path:
+    """Where a failed run of ``out`` goes: ``<out>.failed`` beside it.
+
+    Examples
+    --------
+    >>> failed_folder(Path("results/opt_sag")).as_posix()
+    'results/opt_sag.failed'
+    """
+    return out.with_name(out.name + ".failed")
+
+
+def save_result(result, out: Path, adopt: bool = False) -> Path:
+    """Write a StudyResult atomically; a failed one (exit 3) to ``<out>.failed`` instead.
+
+    A successful run removes a stale ``<out>.failed``. With ``adopt`` the files that agree
+    with the earlier ``out`` within the golden tolerances are kept as they were.
+
+    Parameters
+    ----------
+    result : StudyResult
+    out : Path
+        The results folder.
+    adopt : bool
+        Keep agreeing files (:func:`casadi_model.golden.adopt`).
+
+    Returns
+    -------
+    Path
+        The folder written.
+    """
+    from .results import atomic_directory, scratch_directory
+
+    target = failed_folder(out) if result.exit_status else out
+    if adopt and not result.exit_status:
+        from .golden import adopt as adopt_folder
+
+        scratch = scratch_directory(out, "run")
+        try:
+            result.save(scratch)
+            adopt_folder(scratch, out)
+        finally:
+            shutil.rmtree(scratch, ignore_errors=True)
+    else:
+        with atomic_directory(target) as tmp:
+            result.save(tmp)
+    if not result.exit_status and failed_folder(out).is_dir():
+        shutil.rmtree(failed_folder(out))
+    return target
+
+
+def run_one(study_path: Path, out: Path | None, adopt: bool = False) -> int:
+    """Run one study into ``out`` (default ``results/<stem>``); print one line; its status."""
     from .loader import load_study
-    from .results import atomic_directory
     from .studies import run_study
 
     study = load_study(study_path)
     out = out if out is not None else Path("results") / study.name
     result = run_study(study)
-    with atomic_directory(out) as tmp:
-        result.save(tmp)
+    written = save_result(result, out, adopt)
     if result.exit_status:
         status = result.summary.get("optimum", {}).get("status", "failed")
-        print(f"{study_path}: solver failed ({status}); results and log in {out}",
+        kept = f"; earlier results in {out} kept" if out.is_dir() else ""
+        print(f"{study_path}: solver failed ({status}); failed run and log in {written}{kept}",
               file=sys.stderr)
     else:
         print(f"{study_path}: wrote {out}")
     return result.exit_status
+
+
+def cmd_run(paths: list[Path], out: Path | None, adopt: bool = False) -> int:
+    """Run every study (a failure in one does not stop the others); the largest status."""
+    if out is not None and len(paths) > 1:
+        raise StudyError(None, "--out", "one study with --out", None,
+                         message=f"--out takes one study, got {len(paths)}: each of several "
+                         "studies goes to results/<study stem>/")
+    worst = 0
+    for path in paths:
+        try:
+            status = run_one(path, out, adopt)
+        except CasadiModelError as exc:
+            print(f"casadi-model: {exc}", file=sys.stderr)
+            status = exc.exit_status
+        except Exception:
+            if len(paths) == 1:
+                raise
+            traceback.print_exc()
+            print(f"casadi-model: {path}: internal error (traceback above)", file=sys.stderr)
+            status = 1
+        worst = max(worst, status)
+    return worst
 
 
 def cmd_check(paths) -> int:
@@ -75,6 +168,7 @@ def cmd_check(paths) -> int:
 
 def cmd_schema(pump: bool, out: Path | None) -> int:
     """Print (or write) the JSON Schema of study files, or of pump files."""
+    from .results import atomic_write_text
     from .schema import pump_file_schema
     from .studies import study_file_schema
 
@@ -82,25 +176,92 @@ def cmd_schema(pump: bool, out: Path | None) -> int:
     if out is None:
         sys.stdout.write(text)
     else:
-        out.write_text(text, encoding="utf-8")
+        atomic_write_text(out, text)
     return 0
+
+
+def cmd_report(results: Path, studies: Path | None, artefact: str | None) -> int:
+    """Write the report and metadata, or (``--studies-for``) name the studies of an artefact."""
+    from .report import studies_for, write_report
+
+    if artefact is not None:
+        names = studies_for(artefact, studies if studies is not None else Path("studies"))
+        print(" ".join(names))
+        return 0 if names else 1
+    for path in write_report(results, studies):
+        print(f"wrote {path}")
+    return 0
+
+
+def cmd_golden(args) -> int:
+    """``golden adopt NEW TARGET [--force]`` or ``golden compare NEW RECORD``."""
+    from .golden import adopt, compare_folders
+
+    if args.golden_command == "adopt":
+        changed = adopt(args.new, args.target, args.force)
+        what = ", ".join(changed) if changed else "nothing (agrees with the record)"
+        print(f"{args.target}: updated {what}")
+        return 0
+    diffs = [d for ds in compare_folders(args.new, args.record).values() for d in ds]
+    for d in diffs:
+        print(d)
+    return 1 if diffs else 0
+
+
+def pump_file_of(study_path: Path) -> Path | None:
+    """The pump file a study file names in ``pump:`` (None for an inline pump or bad file).
+
+    Parameters
+    ----------
+    study_path : Path
+
+    Examples
+    --------
+    >>> pump_file_of(Path("studies/baseline_modal.yaml")).as_posix()
+    'studies/pumps/baseline.yaml'
+    """
+    from .loader import read_yaml
+
+    try:
+        data = read_yaml(study_path)
+    except StudyError:
+        return None
+    pump = data.get("pump") if isinstance(data, dict) else None
+    if not isinstance(pump, str):
+        return None
+    return Path(study_path).parent / pump
+
+
+def cmd_deps(paths, results: Path) -> int:
+    """Print one make rule per study: ``results/<stem>/summary.json: <its pump file>``."""
+    for path in paths:
+        pump = pump_file_of(path)
+        if pump is not None:
+            target = (results / path.stem / "summary.json").as_posix()
+            print(f"{target}: {pump.as_posix()}")
+    return 0
+
+
+def dispatch(args) -> int:
+    """Run the parsed command."""
+    if args.command == "run":
+        return cmd_run(args.studies, args.out, args.adopt)
+    if args.command == "check":
+        return cmd_check(args.studies)
+    if args.command == "report":
+        return cmd_report(args.results, args.studies, args.studies_for)
+    if args.command == "golden":
+        return cmd_golden(args)
+    if args.command == "deps":
+        return cmd_deps(args.studies, args.results)
+    return cmd_schema(args.pump, args.out)
 
 
 def main(argv=None) -> int:
     """Entry point of the ``casadi-model`` console script."""
     args = _parser().parse_args(argv)
     try:
-        if args.command == "run":
-            return cmd_run(args.study, args.out)
-        if args.command == "check":
-            return cmd_check(args.studies)
-        if args.command == "report":
-            from .report import write_report
-
-            for path in write_report(args.results, args.studies):
-                print(f"wrote {path}")
-            return 0
-        return cmd_schema(args.pump, args.out)
+        return dispatch(args)
     except CasadiModelError as exc:
         print(f"casadi-model: {exc}", file=sys.stderr)
         return exc.exit_status

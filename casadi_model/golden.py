@@ -20,7 +20,8 @@ computations and :data:`LOOSE_RTOL` (1e-4) for studies whose numbers come out of
 (:data:`RESIDUAL_KEY`), which are round-off sized by construction, are compared with the
 absolute tolerance :data:`RESIDUAL_ATOL`.
 
-``make reproduce`` runs each study into a scratch folder and then calls :func:`adopt`: files
+``make reproduce`` (``casadi-model run --adopt``) writes each study into a scratch folder and
+then calls :func:`adopt` (also ``casadi-model golden adopt NEW TARGET``): files
 that agree with the record are kept as they are, so a rerun with no code change leaves
 ``git status`` clean even though timing fields change; ``make golden`` adopts everything.
 
@@ -35,19 +36,18 @@ Examples
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
 import os
 import re
 import shutil
-import sys
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+
+from .results import scratch_directory
 
 TIGHT_RTOL = 1e-7
 LOOSE_RTOL = 1e-4
@@ -355,7 +355,7 @@ def adopt(new: Path, target: Path, force: bool = False) -> list[str]:
         shutil.rmtree(new)
         (target / "summary.json").touch()  # up to date for make
         return []
-    merged = Path(tempfile.mkdtemp(prefix=f".tmp-{target.name}-merge-", dir=target.parent))
+    merged = scratch_directory(target, "merge")
     try:
         for name in list_files(new):
             src = new / name if name in changed or not target.is_dir() else target / name
@@ -373,29 +373,3 @@ def adopt(new: Path, target: Path, force: bool = False) -> list[str]:
     shutil.rmtree(new, ignore_errors=True)
     return changed
 
-
-def main(argv=None) -> int:
-    """``python -m casadi_model.golden adopt NEW TARGET [--force]`` (used by the Makefile)."""
-    ap = argparse.ArgumentParser(prog="python -m casadi_model.golden")
-    sub = ap.add_subparsers(dest="command", required=True)
-    ad = sub.add_parser("adopt", help="replace TARGET by NEW, keeping files that agree")
-    ad.add_argument("new", type=Path)
-    ad.add_argument("target", type=Path)
-    ad.add_argument("--force", action="store_true", help="take every file from NEW")
-    cmp_ = sub.add_parser("compare", help="list the differences of NEW against RECORD")
-    cmp_.add_argument("new", type=Path)
-    cmp_.add_argument("record", type=Path)
-    args = ap.parse_args(argv)
-    if args.command == "adopt":
-        changed = adopt(args.new, args.target, args.force)
-        what = ", ".join(changed) if changed else "nothing (agrees with the record)"
-        print(f"{args.target}: updated {what}")
-        return 0
-    diffs = [d for ds in compare_folders(args.new, args.record).values() for d in ds]
-    for d in diffs:
-        print(d)
-    return 1 if diffs else 0
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

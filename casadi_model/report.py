@@ -30,7 +30,6 @@ Examples
 
 from __future__ import annotations
 
-import argparse
 import datetime as _dt
 import hashlib
 import importlib.metadata
@@ -41,14 +40,14 @@ import os
 import platform
 import re
 import subprocess
-import sys
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
 
+from .conclusions import render_conclusions
 from .paper import PUBLISHED
+from .results import StudyResult, atomic_write_text
 from .yaml12 import load_yaml_text
 
 #: files at the top of results/ that the report writes or that are not results
@@ -211,17 +210,43 @@ def quote(text: str) -> str:
 
 @dataclass
 class StudyFolder:
-    """What the report needs from one ``results/<study>/`` folder."""
+    """One ``results/<study>/`` folder as the report sees it: the :class:`StudyResult` read
+    back by :meth:`StudyResult.load`, plus what the study file says where the summary does not
+    (``reproduces:``, ``description:``, ``paper_figures:``).
+
+    Attributes
+    ----------
+    name : str
+    path : Path
+    result : StudyResult
+    reproduces, description : str or None
+    paper_figures : dict
+    """
 
     name: str
     path: Path
-    summary: dict
-    reproduces: str | None
-    description: str | None
-    notes: str | None
-    comparison: pd.DataFrame | None
-    images: list[str] = field(default_factory=list)
+    result: StudyResult
+    reproduces: str | None = None
+    description: str | None = None
     paper_figures: dict = field(default_factory=dict)
+
+    @property
+    def summary(self) -> dict:
+        return self.result.summary if isinstance(self.result.summary, dict) else {}
+
+    @property
+    def notes(self) -> str | None:
+        return self.result.texts.get("notes.md")
+
+    @property
+    def comparison(self) -> pd.DataFrame | None:
+        """``paper_comparison.csv`` (empty cells as empty strings), or None."""
+        table = self.result.tables.get("paper_comparison")
+        return None if table is None else table.astype(object).where(table.notna(), "")
+
+    @property
+    def images(self) -> list[str]:
+        return list(self.result.figure_files)
 
     @property
     def kind(self) -> str:
@@ -255,27 +280,23 @@ def _study_file_fields(studies_dir: Path | None, name: str) -> dict:
 
 
 def load_folder(path: Path, studies_dir: Path | None = None) -> StudyFolder:
-    """Read one results folder (summary, paper comparison, notes, figure names)."""
+    """One results folder through :meth:`StudyResult.load`, with its study file's fields."""
     path = Path(path)
-    summary = _read_json(path / "summary.json")
+    result = StudyResult.load(path)
+    summary = result.summary if isinstance(result.summary, dict) else {}
     spec = _study_file_fields(studies_dir, path.name)
-    comparison = None
-    if (path / "paper_comparison.csv").is_file():
-        comparison = pd.read_csv(path / "paper_comparison.csv", keep_default_na=False)
-    notes = (path / "notes.md").read_text(encoding="utf-8") if (path / "notes.md").is_file() else None
     reproduces = summary.get("reproduces") if "reproduces" in summary else spec.get("reproduces")
     figure_map = summary.get("paper_figures") or spec.get("paper_figures") or {}
-    return StudyFolder(
-        name=path.name, path=path, summary=summary, reproduces=reproduces,
-        description=summary.get("description") or spec.get("description"), notes=notes,
-        comparison=comparison, images=sorted(p.name for p in path.glob("*.png")),
-        paper_figures=figure_map if isinstance(figure_map, dict) else {})
+    return StudyFolder(name=path.name, path=path, result=result, reproduces=reproduces,
+                       description=summary.get("description") or spec.get("description"),
+                       paper_figures=figure_map if isinstance(figure_map, dict) else {})
 
 
 def load_folders(results_dir: Path, studies_dir: Path | None = None) -> list[StudyFolder]:
-    """Every study folder of ``results_dir`` (hidden scratch folders skipped), sorted."""
+    """Every results folder of ``results_dir`` (scratch ``.*`` and ``*.failed`` skipped)."""
     return [load_folder(p, studies_dir) for p in sorted(Path(results_dir).iterdir())
-            if p.is_dir() and not p.name.startswith(".")]
+            if p.is_dir() and not p.name.startswith(".") and not p.name.endswith(".failed")
+            and (p / "summary.json").is_file()]
 
 
 # ---------------------------------------------------------------------------- gathering
@@ -356,31 +377,59 @@ def notes_for_figure(folder: StudyFolder, number: int) -> str | None:
 # ---------------------------------------------------------------------------- rendering
 
 
-def render_row(key: str, study: str | None, row: dict | None) -> str:
-    """One line of the published-numbers table."""
+def markdown_table(rows: list[dict], columns: list[str]) -> str:
+    """Rows of cell texts as a Markdown pipe table (:meth:`pandas.DataFrame.to_markdown`).
+
+    Parameters
+    ----------
+    rows : list of dict
+        Cell texts by column, already formatted and made table-safe (:func:`md_cell`); they
+        are not re-parsed as numbers.
+    columns : list of str
+        Column headers, in order.
+
+    Examples
+    --------
+    >>> print(markdown_table([{"a": "1.50", "b": md_cell("x|y")}], ["a", "b"]))
+    | a    | b    |
+    |:-----|:-----|
+    | 1.50 | x\\|y |
+    """
+    frame = pd.DataFrame(rows, columns=columns).fillna("").astype(str)
+    return frame.to_markdown(index=False, disable_numparse=True)
+
+
+PUBLISHED_COLUMNS = ["key", "quantity", "paper", "ours", "rel. error", "tolerance", "status",
+                     "study", "note"]
+
+
+def published_cells(key: str, study: str | None, row: dict | None) -> dict:
+    """The cells of one published-numbers row (``not yet reproduced`` without a row)."""
     pub = PUBLISHED[key]
     if row is None:
-        return (f"| `{key}` | {md_cell(pub.description)} | {pub.text} | - | - | - | "
-                f"not yet reproduced | - | no study's paper_comparison.csv has this key yet |")
-    return (f"| `{key}` | {md_cell(pub.description)} | {pub.text} | {fmt_number(row.get('ours'))} "
-            f"| {fmt_number(row.get('rel_error'), 3)} | {fmt_number(row.get('tolerance'), 3)} "
-            f"| {md_cell(row.get('status', ''))} | {study} | {md_cell(row.get('note', ''))} |")
+        return {"key": f"`{key}`", "quantity": md_cell(pub.description), "paper": pub.text,
+                "ours": "-", "rel. error": "-", "tolerance": "-", "status": "not yet reproduced",
+                "study": "-", "note": "no study's paper_comparison.csv has this key yet"}
+    return {"key": f"`{key}`", "quantity": md_cell(pub.description), "paper": pub.text,
+            "ours": fmt_number(row.get("ours")), "rel. error": fmt_number(row.get("rel_error"), 3),
+            "tolerance": fmt_number(row.get("tolerance"), 3),
+            "status": md_cell(row.get("status", "")), "study": str(study),
+            "note": md_cell(row.get("note", ""))}
 
 
 def render_published(by_key: dict) -> str:
     """The paper | ours | rel. error | tolerance | status | note tables, by section."""
-    head = ("| key | quantity | paper | ours | rel. error | tolerance | status | study | note |\n"
-            "|---|---|---|---|---|---|---|---|---|")
     parts = []
     for i, (title, _) in enumerate(SECTIONS):
         keys = [k for k in PUBLISHED if section_of(k) == i]
-        lines = []
+        rows = []
         for key in keys:
-            rows = by_key.get(key, [])
-            lines += [render_row(key, s, r) for s, r in rows] or [render_row(key, None, None)]
+            found = by_key.get(key, [])
+            rows += [published_cells(key, s, r) for s, r in found] or [
+                published_cells(key, None, None)]
         done = sum(1 for k in keys if by_key.get(k))
         parts.append(f"### {title}\n\n{done} of {len(keys)} numbers have a comparison row.\n\n"
-                     + head + "\n" + "\n".join(lines))
+                     + markdown_table(rows, PUBLISHED_COLUMNS))
     return "\n\n".join(parts)
 
 
@@ -388,14 +437,13 @@ def render_other(other: list) -> str:
     """Comparison rows that do not name a published key (checks beyond the printed numbers)."""
     if not other:
         return "None."
-    lines = ["| study | quantity | paper | ours | rel. error | tolerance | status | note |",
-             "|---|---|---|---|---|---|---|---|"]
-    for study, r in other:
-        lines.append(f"| {study} | {md_cell(r.get('quantity'))} | {fmt_number(r.get('paper'))} | "
-                     f"{fmt_number(r.get('ours'))} | {fmt_number(r.get('rel_error'), 3)} | "
-                     f"{fmt_number(r.get('tolerance'), 3)} | {md_cell(r.get('status'))} | "
-                     f"{md_cell(r.get('note'))} |")
-    return "\n".join(lines)
+    rows = [{"study": study, "quantity": md_cell(r.get("quantity")),
+             "paper": fmt_number(r.get("paper")), "ours": fmt_number(r.get("ours")),
+             "rel. error": fmt_number(r.get("rel_error"), 3),
+             "tolerance": fmt_number(r.get("tolerance"), 3), "status": md_cell(r.get("status")),
+             "note": md_cell(r.get("note"))} for study, r in other]
+    return markdown_table(rows, ["study", "quantity", "paper", "ours", "rel. error", "tolerance",
+                                 "status", "note"])
 
 
 def render_overview(folders: list[StudyFolder], by_key: dict) -> str:
@@ -419,16 +467,19 @@ def render_overview(folders: list[StudyFolder], by_key: dict) -> str:
     if unexplained:
         lines.append("- Misses without an explanation (a defect of the study that wrote them): "
                      + "; ".join(f"{s}: {md_cell(r.get('quantity'))}" for s, r in unexplained))
-    index = ["| study | kind | title | reproduces | comparison rows (pass / miss) |",
-             "|---|---|---|---|---|"]
+    index = []
     for f in folders:
         comp = "-"
         if f.comparison is not None:
             st = f.comparison["status"].astype(str)
             comp = f"{len(st)} ({int((st == 'pass').sum())} / {int((st == 'miss').sum())})"
-        index.append(f"| [{f.name}]({f.name}/) | {f.kind} | {md_cell(f.title)} | "
-                     f"{md_cell(f.reproduces or '- (beyond the paper)')} | {comp} |")
-    return "\n".join(lines) + "\n\n" + "\n".join(index)
+        index.append({"study": f"[{f.name}]({f.name}/)", "kind": f.kind,
+                      "title": md_cell(f.title),
+                      "reproduces": md_cell(f.reproduces or "- (beyond the paper)"),
+                      "comparison rows (pass / miss)": comp})
+    table = markdown_table(index, ["study", "kind", "title", "reproduces",
+                                   "comparison rows (pass / miss)"])
+    return "\n".join(lines) + "\n\n" + table
 
 
 def render_misses(by_key: dict) -> str:
@@ -482,14 +533,14 @@ def render_inputs(folders: list[StudyFolder], pump_file: Path | None) -> str:
     else:
         s = cal.summary
         err = s.get("layout_std_error", {})
-        rows = ["| input | value | 1-sigma | meaning |", "|---|---|---|---|"]
+        rows = []
         meaning = {"a_m": "height of springs 1-4 (m, z up from the CoM)",
                    "h_m": "height of the shockloop (m)", "c_m": "x offset of the pattern (m)",
                    "p_m": "half side of the spring rectangle in x (m)",
                    "q_m": "half side of the spring rectangle in y (m)"}
         for k, v in s.get("layout", {}).items():
-            rows.append(f"| {k} | {fmt_number(v)} | {fmt_number(err.get(k), 2)} | "
-                        f"{meaning.get(k, '')} |")
+            rows.append({"input": k, "value": fmt_number(v), "1-sigma": fmt_number(err.get(k), 2),
+                         "meaning": meaning.get(k, "")})
         extra = (("Ixx", "Ixx (kg m^2): printed 0.10618 is a typo"),
                  ("crank_radius_m", "crank radius R (m)"),
                  ("F1_N", "first-harmonic piston force m_r R Omega^2 (N)"),
@@ -500,9 +551,11 @@ def render_inputs(folders: list[StudyFolder], pump_file: Path | None) -> str:
                 v = s[k]
                 shown = (", ".join(fmt_number(x) for x in v) if isinstance(v, list)
                          else fmt_number(v))
-                rows.append(f"| {k} | {shown} | {fmt_number(err.get(k), 2)} | {what} |")
+                rows.append({"input": k, "value": shown, "1-sigma": fmt_number(err.get(k), 2),
+                             "meaning": what})
         parts.append(f"From [`{cal.name}/summary.json`]({cal.name}/summary.json) "
-                     f"({md_cell(cal.title)}):\n\n" + "\n".join(rows))
+                     f"({md_cell(cal.title)}):\n\n"
+                     + markdown_table(rows, ["input", "value", "1-sigma", "meaning"]))
         if cal.notes:
             parts.append("Its notes:\n\n" + quote(cal.notes))
     if pump_file is not None and pump_file.is_file():
@@ -601,12 +654,16 @@ def build_report(results_dir, studies_dir=None) -> str:
     sections = [
         "# Reproduction report: dynamics of a single-cylinder hermetic reciprocating compressor",
         "Generated by `casadi-model report` from the results folders beside this file; do not "
-        "edit by hand (`make reproduce` rebuilds it). Every row below comes from a study's "
+        "edit by hand (`make reproduce` rebuilds it). It opens with what the studies conclude "
+        "for a designer (every number from a results folder, each with its study link), then "
+        "compares the paper with ours. Every comparison row comes from a study's "
         "`paper_comparison.csv`; `rel. error` and `tolerance` are relative unless the note says "
         "*absolute*. The default tolerance is half a unit of the paper's last printed digit. "
         "Citations \"FINDINGS.md s.N\" refer to section N of "
         "[docs/FINDINGS.md](../docs/FINDINGS.md), the lab notebook on what the paper does not "
         "say; every inferred value is re-derived by a study here.",
+        "## Design conclusions\n\n" + (render_conclusions({f.name: f.result for f in folders})
+                                        or "No optimisation results yet."),
         "## Overview\n\n" + render_overview(folders, by_key),
         "## What is not reproduced, and why\n\n" + render_misses(by_key)
         + ("\n\nNumbers listed as *not yet reproduced* below have no study row yet (their "
@@ -759,29 +816,6 @@ def build_metadata(results_dir, root=None, previous: dict | None = None,
 # ---------------------------------------------------------------------------- writing
 
 
-def write_text_atomic(path: Path, text: str) -> bool:
-    """Write ``text`` via a temporary file and :func:`os.replace`; only touch it if unchanged.
-
-    Returns
-    -------
-    bool
-        True if the file was (re)written.
-    """
-    path = Path(path)
-    if path.is_file() and path.read_text(encoding="utf-8") == text:
-        os.utime(path)  # rebuilt: up to date for make, content (and git) untouched
-        return False
-    fd, tmp = tempfile.mkstemp(prefix=f".tmp-{path.name}-", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return True
-
-
 def committed_metadata(meta_path: Path) -> dict | None:
     """``metadata.json`` as committed at git HEAD (after ``make clean-results``), if any."""
     meta_path = Path(meta_path).resolve()
@@ -809,11 +843,11 @@ def write_report(results_dir="results", studies_dir=None) -> list[Path]:
     results_dir = Path(results_dir)
     results_dir.mkdir(parents=True, exist_ok=True)
     report = results_dir / "report.md"
-    write_text_atomic(report, build_report(results_dir, studies_dir))
+    atomic_write_text(report, build_report(results_dir, studies_dir))
     meta_path = results_dir / "metadata.json"
     previous = _read_json(meta_path) if meta_path.is_file() else committed_metadata(meta_path)
     meta = build_metadata(results_dir, previous=previous)
-    write_text_atomic(meta_path, json.dumps(meta, indent=2) + "\n")
+    atomic_write_text(meta_path, json.dumps(meta, indent=2) + "\n")
     return [report, meta_path]
 
 
@@ -841,26 +875,3 @@ def studies_for(artefact: str, studies_dir) -> list[str]:
             out.append(path.stem)
     return out
 
-
-def main(argv=None) -> int:
-    """``python -m casadi_model.report [build | studies-for ARTEFACT]`` (Makefile helper)."""
-    ap = argparse.ArgumentParser(prog="python -m casadi_model.report")
-    sub = ap.add_subparsers(dest="command", required=True)
-    b = sub.add_parser("build", help="write results/report.md and results/metadata.json")
-    b.add_argument("--results", type=Path, default=Path("results"))
-    b.add_argument("--studies", type=Path, default=None)
-    f = sub.add_parser("studies-for", help="studies whose reproduces: names figN / tableN")
-    f.add_argument("artefact")
-    f.add_argument("--studies", type=Path, default=Path("studies"))
-    args = ap.parse_args(argv)
-    if args.command == "build":
-        for path in write_report(args.results, args.studies):
-            print(f"wrote {path}")
-        return 0
-    names = studies_for(args.artefact, args.studies)
-    print(" ".join(names))
-    return 0 if names else 1
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -28,9 +28,9 @@ import math
 import os
 import shutil
 import tempfile
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable, Iterator
 
 import numpy as np
 import pandas as pd
@@ -187,8 +187,9 @@ def read_csv(path) -> pd.DataFrame:
     Examples
     --------
     >>> import io
-    >>> read_csv(io.StringIO("a,b\\nNA,\\n")).iloc[0].tolist()
-    ['NA', nan]
+    >>> row = read_csv(io.StringIO("a,b\\nNA,\\n")).iloc[0]
+    >>> row["a"], bool(pd.isna(row["b"]))
+    ('NA', True)
     """
     return pd.read_csv(path, keep_default_na=False, na_values=[""])
 
@@ -271,7 +272,7 @@ class StudyResult:
     """
 
     summary: dict
-    tables: dict[str, "pd.DataFrame | ChunkedTable"] = field(default_factory=dict)
+    tables: dict[str, pd.DataFrame | ChunkedTable] = field(default_factory=dict)
     figures: dict[str, Callable[[Path], None]] = field(default_factory=dict)
     texts: dict[str, str] = field(default_factory=dict)
     exit_status: int = 0
@@ -303,7 +304,7 @@ class StudyResult:
         return self.to_frame(name)
 
     @classmethod
-    def load(cls, directory) -> "StudyResult":
+    def load(cls, directory) -> StudyResult:
         """Read a results folder back: ``summary.json``, every table, every text file.
 
         Tables are the ``*.csv`` (and ``*.parquet``) files, by file stem; every other file
@@ -362,6 +363,43 @@ class StudyResult:
             draw(directory / f"{name}.png")
 
 
+def scratch_directory(target, purpose: str = "tmp") -> Path:
+    """A new empty folder beside ``target`` (``.tmp-<name>-<purpose>-*``), with the umask's
+    permissions (:func:`tempfile.mkdtemp` alone gives ``0700``).
+
+    Parameters
+    ----------
+    target : path-like
+        The folder it will replace (its parent is created if missing).
+    purpose : str
+        Part of the name (``run``, ``merge``).
+
+    Raises
+    ------
+    StudyError
+        When the parent cannot be written.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     s = scratch_directory(Path(d) / "study", "run")
+    ...     s.name.startswith(".tmp-study-run-"), s.stat().st_mode & 0o777 == user_mode("folder")
+    (True, True)
+    """
+    target = Path(target)
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{target.name}-{purpose}-", dir=target.parent))
+    except OSError as exc:
+        from .errors import StudyError
+
+        raise StudyError(target, "--out", "a writable output folder", None,
+                         message=f"cannot write the output folder: {exc.strerror or exc}") from None
+    os.chmod(tmp, user_mode("folder"))
+    return tmp
+
+
 @contextlib.contextmanager
 def atomic_directory(target):
     """Yield a fresh temporary folder beside ``target``; on success it replaces ``target``.
@@ -371,15 +409,7 @@ def atomic_directory(target):
     """
     target = Path(target)
     parent = target.parent
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{target.name}-", dir=parent))
-        os.chmod(tmp, user_mode("folder"))  # mkdtemp makes 0700; results take the umask
-    except OSError as exc:
-        from .errors import StudyError
-
-        raise StudyError(target, "--out", "a writable output folder", None,
-                         message=f"cannot write the output folder: {exc.strerror or exc}") from None
+    tmp = scratch_directory(target)
     try:
         yield tmp
         old = None

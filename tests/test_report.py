@@ -24,7 +24,7 @@ from casadi_model.paper import PUBLISHED
 
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "results"
-ROW = re.compile(r"^\| `([^`]+)` \| (.*)$")
+ROW = re.compile(r"^\| `([^`]+)` +\| (.*)$")
 
 
 def table_rows(text: str) -> dict[str, list[list[str]]]:

@@ -1,0 +1,278 @@
+"""The design conclusions that open ``results/report.md``, rendered from results folders.
+
+Every sentence is written from numbers the optimise studies saved (``summary.json``,
+``levers.csv``, ``alternatives.csv``, ``variables.csv``); nothing here evaluates the model.
+Each part is rendered only when its study's folder is present:
+
+* the lever: which spring rigidity moves each objective (``opt_stiffness_physical/levers.csv``);
+* the recommended design under each physical objective and how the paper's design fares
+  (``opt_stiffness_physical/alternatives.csv``);
+* the limits: the static sag of real helical springs (``opt_sag``) and the resonance band
+  (``opt_resonance``);
+* the shockloop position (``opt_position_physical``) and the sensitivity to the pump data
+  (``opt_sensitivity``).
+
+Examples
+--------
+>>> render_conclusions({})
+''
+"""
+
+from __future__ import annotations
+
+import math
+
+import pandas as pd
+
+BANDS = {"transmitted force, band worst", "transmitted force, band mean"}
+
+
+def _num(value, digits: int = 5) -> str:
+    """A number in a sentence (``-`` when missing).
+
+    Examples
+    --------
+    >>> _num(14829.1209), _num(None), _num(0.000271)
+    ('14829', '-', '0.000271')
+    """
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        return "-"
+    return "-" if math.isnan(v) else f"{v:.{digits}g}"
+
+
+def _pct(ratio) -> str:
+    """A ratio to 1 as a signed percentage (``0.505 -> '-49.5 %'``).
+
+    Examples
+    --------
+    >>> _pct(0.5051994928), _pct(1.0)
+    ('-49.5 %', '+0.0 %')
+    """
+    return f"{(float(ratio) - 1.0) * 100:+.1f} %"
+
+
+def _link(name: str) -> str:
+    return f"[`{name}`]({name}/)"
+
+
+def lever_table(levers: pd.DataFrame) -> pd.DataFrame:
+    """Per objective: the baseline value and the one-at-a-time change that moves it most.
+
+    Parameters
+    ----------
+    levers : pandas.DataFrame
+        A ``levers.csv``: a ``change`` column, then ``<objective> [unit]`` value columns and
+        ``<objective> / baseline`` ratio columns; the first row is the baseline pump.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``objective, baseline, largest lever, value, change``.
+
+    Examples
+    --------
+    >>> t = pd.DataFrame({"change": ["baseline pump", "Kxx 2 -> 1", "Kzz 3 -> 1"],
+    ...                   "F [N]": [10.0, 5.0, 9.9], "F / baseline": [1.0, 0.5, 0.99]})
+    >>> lever_table(t).values.tolist()
+    [['F', '10 N', 'Kxx 2 -> 1', '5 N', '-50.0 %']]
+    """
+    rows = []
+    for col in [c for c in levers.columns if c.endswith(" / baseline")]:
+        name = col[: -len(" / baseline")]
+        value_col = next((c for c in levers.columns if c.startswith(name + " [")), None)
+        if value_col is None:
+            continue
+        unit = value_col[len(name) + 2:-1]
+        changes = levers.iloc[1:]
+        best = changes.loc[(changes[col] - 1.0).abs().idxmax()]
+        rows.append({"objective": name, "baseline": f"{_num(levers[value_col].iloc[0])} {unit}",
+                     "largest lever": best["change"], "value": f"{_num(best[value_col])} {unit}",
+                     "change": _pct(best[col])})
+    return pd.DataFrame(rows, columns=["objective", "baseline", "largest lever", "value",
+                                       "change"])
+
+
+def design_table(alternatives: pd.DataFrame) -> pd.DataFrame:
+    """Per objective: its optimum, the design variables there, and the paper's design.
+
+    Parameters
+    ----------
+    alternatives : pandas.DataFrame
+        An ``alternatives.csv`` (columns ``name, unit, baseline, optimum, opt:<variable>...,
+        paper_design, paper_design_over_optimum, optimum_over_baseline, verdict``).
+
+    Returns
+    -------
+    pandas.DataFrame
+
+    Examples
+    --------
+    >>> a = pd.DataFrame({"name": ["F"], "unit": ["N"], "baseline": [10.0], "optimum": [5.0],
+    ...                   "opt:s.kxx": [1e4], "paper_design": [10.1],
+    ...                   "paper_design_over_optimum": [2.02], "optimum_over_baseline": [0.5],
+    ...                   "verdict": ["fails"]})
+    >>> design_table(a).iloc[0].tolist()
+    ['F', '5 N (-50.0 %)', 's.kxx = 10000', '10.1 N (2.02 x optimum)', 'fails']
+    """
+    variables = [c for c in alternatives.columns if c.startswith("opt:")]
+    rows = []
+    for _, r in alternatives.iterrows():
+        design = ", ".join(f"{c[4:]} = {_num(r[c], 6)}" for c in variables)
+        rows.append({"objective": r["name"],
+                     "optimum (vs baseline)": f"{_num(r['optimum'])} {r['unit']} "
+                                              f"({_pct(r['optimum_over_baseline'])})",
+                     "recommended design": design,
+                     "paper's design": f"{_num(r['paper_design'])} {r['unit']} "
+                                       f"({_num(r['paper_design_over_optimum'], 4)} x optimum)",
+                     "verdict": r["verdict"]})
+    return pd.DataFrame(rows)
+
+
+def markdown(frame: pd.DataFrame) -> str:
+    """A DataFrame as a Markdown (pipe) table, cells as given (no number re-parsing).
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+
+    Examples
+    --------
+    >>> print(markdown(pd.DataFrame({"a": ["1.50"], "b": ["x | y"]})))
+    | a    | b      |
+    |:-----|:-------|
+    | 1.50 | x \\| y |
+    """
+    cells = frame.astype(str).apply(lambda col: col.str.replace("|", "\\|", regex=False))
+    return cells.to_markdown(index=False, disable_numparse=True)
+
+
+def lever_part(levers: pd.DataFrame | None) -> str:
+    """The lever paragraph and table (empty without ``opt_stiffness_physical/levers.csv``)."""
+    if levers is None or levers.empty:
+        return ""
+    table = lever_table(levers)
+    physical = table[~table["objective"].str.startswith("study objective")]
+    kxx = physical["largest lever"].str.startswith("Kxx")
+    paper = table[table["objective"].str.startswith("study objective")]
+    text = [f"**The lever is the piston-axis rigidity Kxx of the suspension springs** for "
+            f"{int(kxx.sum())} of {len(physical)} physical objectives (one rigidity changed at a "
+            f"time, {_link('opt_stiffness_physical')}, `levers.csv`)."]
+    if not paper.empty:
+        p = paper.iloc[0]
+        text.append(f"The paper's energy convention (the study objective) is moved most by "
+                    f"{p['largest lever']} ({p['change']}).")
+    return " ".join(text) + "\n\n" + markdown(table)
+
+
+def designs_part(alternatives: pd.DataFrame | None) -> str:
+    """The recommended design under each objective (``opt_stiffness_physical``)."""
+    if alternatives is None or alternatives.empty:
+        return ""
+    verdicts = alternatives["verdict"].astype(str)
+    physical = alternatives[~verdicts.str.startswith("reference")]
+    fails = int((physical["verdict"].astype(str) == "fails").sum())
+    bounds = [set(str(b).split("; ")) for b in physical.get("active_bounds", []) if str(b)]
+    common = sorted(set.intersection(*bounds)) if bounds else []
+    shared = ""
+    if common and len(bounds) == len(physical):
+        at = ", ".join(b.replace("=", " at its ") + " bound" for b in common)
+        shared = f"; every physical objective puts {at}"
+    return (f"**Recommended designs** (same variables and bounds as the paper's optimisation 1, "
+            f"{_link('opt_stiffness_physical')}, `alternatives.csv`): the paper's design "
+            f"fails {fails} of {len(physical)} physical objectives{shared}.\n\n"
+            + markdown(design_table(alternatives)))
+
+
+def sag_part(summary: dict | None) -> str:
+    """The sag limit on real helical springs (``opt_sag``)."""
+    opt = (summary or {}).get("optimum") or {}
+    cons = (summary or {}).get("constraints") or {}
+    tied = (summary or {}).get("tied") or {}
+    if not opt.get("success") or "sag_m" not in cons:
+        return ""
+    kzz = opt.get("variables", {}).get("suspension.kzz")
+    kxx = tied.get("suspension.kxx")
+    price = cons.get("price", {}).get("sag_limit_relaxed_1pct", {})
+    unit = summary.get("objective_unit", "")
+    gain = opt["objective"] / summary["baseline_objective"]
+    return (f"**Limit: static sag** ({_link('opt_sag')}). A helical spring ties Kxx = Kyy to Kzz "
+            f"(E/G), so softening Kxx lets the pump sag: under a {_num(cons['max_sag_m'] * 1e3)} mm "
+            f"sag limit the objective ({summary.get('objective')}) is {_num(opt['objective'])} {unit} "
+            f"({_pct(gain)} against the baseline {_num(summary['baseline_objective'])} {unit}) at "
+            f"Kzz = {_num(kzz)} N/m, Kxx = {_num(kxx)} N/m, with the sag at "
+            f"{_num(cons['sag_m'] * 1e3)} mm (the limit is active). Each extra mm of sag allowed "
+            f"is worth {_num(cons.get('sag_limit_derivative_per_m', math.nan) * 1e-3, 4)} {unit}; "
+            f"a 1 % looser limit gives {_num(price.get('optimum'))} {unit}.")
+
+
+def resonance_part(summary: dict | None) -> str:
+    """The resonance limit on stiffening (``opt_resonance``)."""
+    opt = (summary or {}).get("optimum") or {}
+    cons = (summary or {}).get("constraints") or {}
+    if not opt.get("success") or "limit_rad_s" not in cons:
+        return ""
+    kzz = opt.get("variables", {}).get("suspension.kzz")
+    unit = summary.get("objective_unit", "")
+    price = cons.get("price", {}).get("resonance_limit_relaxed_1pct", {})
+    return (f"**Limit: resonance** ({_link('opt_resonance')}). Stiffening for "
+            f"{summary.get('objective')} goes up to Kzz = {_num(kzz)} N/m ({_num(opt['objective'])} {unit} against "
+            f"{_num(summary['baseline_objective'])} {unit} for the baseline) before a natural "
+            f"frequency reaches the operating band: the highest mode is "
+            f"{_num(cons['closest_rad_s'], 6)} rad/s, the limit {_num(cons['limit_rad_s'], 6)} "
+            f"rad/s ({cons.get('side', 'below')} the band with its margin); a 1 % looser limit "
+            f"gives {_num(price.get('optimum'))} {unit}.")
+
+
+def position_part(summary: dict | None) -> str:
+    """Whether the shockloop position matters (``opt_position_physical``)."""
+    alts = (summary or {}).get("alternatives") or []
+    if not alts:
+        return ""
+    best = min(float(a["optimum_over_baseline"]) for a in alts)
+    irrelevant = sum(1 for a in alts if "irrelevant" in str(a.get("verdict")))
+    return (f"**The shockloop position is not a lever** ({_link('opt_position_physical')}): "
+            f"moving it within the paper's box improves no objective by more than "
+            f"{_pct(best)[1:]} ({irrelevant} of {len(alts)} objectives `irrelevant`).")
+
+
+def sensitivity_part(summary: dict | None) -> str:
+    """The data that move the optimum most (``opt_sensitivity``)."""
+    el = ((summary or {}).get("sensitivity") or {}).get("elasticity") or {}
+    if not el:
+        return ""
+    top = sorted(el.items(), key=lambda kv: -abs(kv[1]))[:3]
+    named = ", ".join(f"{k} {v:+.3f}" for k, v in top)
+    return (f"**What the optimum depends on** ({_link('opt_sensitivity')}): elasticities of the "
+            f"optimum of {summary.get('objective')} (percent per +1 % of the datum): {named}.")
+
+
+def render_conclusions(parts: dict) -> str:
+    """The design-conclusions section from the studies' saved numbers.
+
+    Parameters
+    ----------
+    parts : dict
+        ``study name -> StudyResult`` (read back by :meth:`StudyResult.load`); studies
+        missing from it are left out of the text.
+
+    Returns
+    -------
+    str
+        Markdown (empty when none of the optimise studies is present).
+    """
+    def table(study, name):
+        result = parts.get(study)
+        return None if result is None else result.tables.get(name)
+
+    def summary(study):
+        result = parts.get(study)
+        return None if result is None else result.summary
+
+    blocks = [lever_part(table("opt_stiffness_physical", "levers")),
+              designs_part(table("opt_stiffness_physical", "alternatives")),
+              sag_part(summary("opt_sag")), resonance_part(summary("opt_resonance")),
+              position_part(summary("opt_position_physical")),
+              sensitivity_part(summary("opt_sensitivity"))]
+    return "\n\n".join(b for b in blocks if b)
