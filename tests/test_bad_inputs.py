@@ -327,6 +327,7 @@ def test_ipopt_iteration_limit_is_a_clear_failure(tmp_path):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and "Traceback" not in proc.stderr, proc.stderr
     assert "solver failed (Maximum_Iterations_Exceeded)" in lines[0]
+    out = tmp_path / "out.failed"  # a failed run goes beside the results folder, not over it
     summary = json.loads((out / "summary.json").read_text())
     assert summary["optimum"]["success"] is False
     assert summary["optimum"]["status"] == "Maximum_Iterations_Exceeded"

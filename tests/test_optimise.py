@@ -317,6 +317,7 @@ def test_failed_solve_exits_3_without_optimum(tmp_path):
                        "upper: 18700}\n")
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 3
+    out = tmp_path / "out.failed"  # a failed run goes beside the results folder, not over it
     summary = json.loads((out / "summary.json").read_text())
     assert summary["success"] is False
     assert summary["optimum"]["status"] == "Maximum_Iterations_Exceeded"
@@ -332,6 +333,7 @@ def test_infeasible_constraint_exits_3_with_log(tmp_path):
                        "upper: 18700}\n")
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 3
+    out = tmp_path / "out.failed"  # a failed run goes beside the results folder, not over it
     summary = json.loads((out / "summary.json").read_text())
     assert summary["success"] is False and summary["optimum"]["success"] is False
     assert "Infeasible" in summary["optimum"]["status"]
