@@ -27,8 +27,8 @@ __version__ = "0.1.0"
 
 #: public name -> module that defines it (imported on first attribute access)
 _EXPORTS = {
-    "load_study": "casadi_model.loader",
-    "load_pump": "casadi_model.loader",
+    "load_study": "casadi_model.api",
+    "load_pump": "casadi_model.api",
     "run": "casadi_model.api",
     "modal_analysis": "casadi_model.api",
     "steady_state": "casadi_model.api",

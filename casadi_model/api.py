@@ -22,6 +22,65 @@ import pandas as pd
 from .pump import Pump, Study
 
 
+def load_pump(path) -> Pump:
+    """Read and validate a pump file (YAML; SI units, or quantities with units where allowed).
+
+    Parameters
+    ----------
+    path : str or path-like
+        The pump file (``studies/pumps/baseline.yaml`` is the paper's pump).
+
+    Returns
+    -------
+    Pump
+
+    Raises
+    ------
+    CasadiModelError
+        A one-line ``FILE: key.path: expected X, got Y`` on a bad file or a pump that is not
+        physical (not held in all six DOF, ...).
+
+    Examples
+    --------
+    >>> import casadi_model as cm
+    >>> pump = cm.load_pump("studies/pumps/baseline.yaml")
+    >>> len(pump.springs), pump.mass.m
+    (5, 6.159)
+    """
+    from .loader import load_pump as _load_pump
+
+    return _load_pump(path)
+
+
+def load_study(path) -> Study:
+    """Read and validate a study file and the pump it names.
+
+    Parameters
+    ----------
+    path : str or path-like
+        The study file (``studies/*.yaml``).
+
+    Returns
+    -------
+    Study
+
+    Raises
+    ------
+    CasadiModelError
+        A one-line error naming the file and key on a bad file.
+
+    Examples
+    --------
+    >>> import casadi_model as cm
+    >>> study = cm.load_study("studies/sweep_baseline.yaml")
+    >>> study.kind, study.settings["speeds"]["count"]
+    ('sweep', 2001)
+    """
+    from .loader import load_study as _load_study
+
+    return _load_study(path)
+
+
 def run(study):
     """Run a study (a :class:`~casadi_model.pump.Study` or the path of a study file).
 
@@ -45,7 +104,6 @@ def run(study):
     >>> result.to_pandas("modes")["omega_rad_s"].round(2).tolist()[:3]
     [70.14, 75.97, 78.07]
     """
-    from .loader import load_study
     from .studies import run_study
 
     if not isinstance(study, Study):

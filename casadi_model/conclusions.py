@@ -154,11 +154,15 @@ def lever_part(levers: pd.DataFrame | None) -> str:
         return ""
     table = lever_table(levers)
     physical = table[~table["objective"].str.startswith("study objective")]
-    kxx = physical["largest lever"].str.startswith("Kxx")
     paper = table[table["objective"].str.startswith("study objective")]
-    text = [f"**The lever is the piston-axis rigidity Kxx of the suspension springs** for "
-            f"{int(kxx.sum())} of {len(physical)} physical objectives (one rigidity changed at a "
-            f"time, {_link('opt_stiffness_physical')}, `levers.csv`)."]
+    if physical.empty:
+        return markdown(table)
+    rigidity = physical["largest lever"].str.split().str[0]
+    lever = rigidity.mode().iloc[0]
+    what = " (the rigidity along the piston axis x)" if lever == "Kxx" else ""
+    text = [(f"**The lever is {lever}{what}**: it is the largest one-at-a-time change for "
+             f"{int((rigidity == lever).sum())} of {len(physical)} physical objectives "
+             f"({_link('opt_stiffness_physical')}, `levers.csv`).")]
     if not paper.empty:
         p = paper.iloc[0]
         text.append(f"The paper's energy convention (the study objective) is moved most by "

@@ -9,7 +9,20 @@ from __future__ import annotations
 
 
 class CasadiModelError(Exception):
-    """Base class of every error this package raises on purpose."""
+    """Base class of every error this package raises on purpose.
+
+    Parameters
+    ----------
+    message : str
+        One line: file, key and what was expected.
+
+    Examples
+    --------
+    >>> str(CasadiModelError("studies/a.yaml: speed: expected a number, got 'fast'"))
+    "studies/a.yaml: speed: expected a number, got 'fast'"
+    >>> CasadiModelError("x").exit_status
+    2
+    """
 
     exit_status = 2
 

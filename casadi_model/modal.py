@@ -50,6 +50,12 @@ class ModalResult:
     paper_shapes : (6, n) unit 2-norm shapes (the paper's Eqs. 15-16 normalisation)
     energy_share_pct : (n, 6) kinetic-energy share of each DOF in each mode (rows sum to 100)
     mass_matrix : (6, 6) the M the modes are normalised with (used for mass-weighted MAC)
+
+    Examples
+    --------
+    >>> r = modal_analysis(np.diag([4.0, 9.0]), np.eye(2))
+    >>> r.omega_rad_s.tolist(), r.shapes.shape
+    ([2.0, 3.0], (2, 2))
     """
 
     omega_rad_s: np.ndarray

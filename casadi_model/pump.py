@@ -29,7 +29,20 @@ INERTIA_KEYS = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 @dataclass(frozen=True)
 class Rigidity:
-    """The six rigidities of one spring: translational (N/m) and rotational (N m/rad)."""
+    """The six rigidities of one spring: translational (N/m) and rotational (N m/rad).
+
+    Attributes
+    ----------
+    kxx, kyy, kzz : float
+        Translational rigidities along x, y, z (N/m).
+    ktx, kty, ktz : float
+        Rotational rigidities about x, y, z (N m/rad).
+
+    Examples
+    --------
+    >>> Rigidity(19538, 19538, 7490, 1.1551, 1.1551, 0).as_tuple()[2]
+    7490
+    """
 
     kxx: float
     kyy: float
@@ -44,7 +57,25 @@ class Rigidity:
 
 @dataclass(frozen=True)
 class Spring:
-    """One spring: a name, an optional group label, its position from the CoM (m), rigidities."""
+    """One spring: a name, an optional group label, its position from the CoM (m), rigidities.
+
+    Attributes
+    ----------
+    name : str
+    position : tuple of 3 float
+        (rx, ry, rz) from the centre of mass (m).
+    rigidity : Rigidity
+    group : str, optional
+        A label several springs share (``suspension``); a study may target it.
+    helical : dict, optional
+        The helical geometry the rigidities were computed from, when given that way.
+
+    Examples
+    --------
+    >>> s = Spring("spring5", (0.004, 0.0, 0.0423), Rigidity(1, 1, 1, 0, 0, 0))
+    >>> s.parameters()[-3:]
+    (0.004, 0.0, 0.0423)
+    """
 
     name: str
     position: tuple[float, float, float]
@@ -59,7 +90,20 @@ class Spring:
 
 @dataclass(frozen=True)
 class MassProperties:
-    """Mass (kg) and inertia tensor about the CoM (kg m^2); products of inertia as in Eq. 7."""
+    """Mass (kg) and inertia tensor about the CoM (kg m^2); products of inertia as in Eq. 7.
+
+    Attributes
+    ----------
+    m : float
+        Mass (kg).
+    Ixx, Iyy, Izz, Ixy, Ixz, Iyz : float
+        Moments and products of inertia about the CoM (kg m^2).
+
+    Examples
+    --------
+    >>> MassProperties(6.159, 0.0106, 0.0258, 0.0239).as_tuple()[:2]
+    (6.159, 0.0106)
+    """
 
     m: float
     Ixx: float
@@ -76,7 +120,24 @@ class MassProperties:
 @dataclass(frozen=True)
 class Excitation:
     """Slider-crank excitation: speed (rad/s), reciprocating mass (kg), crank radius, rod
-    length and cylinder-axis offset from the CoM (m), and the harmonics that enter."""
+    length and cylinder-axis offset from the CoM (m), and the harmonics that enter.
+
+    Attributes
+    ----------
+    speed : float
+        Crank speed Omega (rad/s).
+    reciprocating_mass : float
+        Piston and rod share (kg).
+    crank_radius, rod_length, cylinder_offset : float
+        Slider-crank geometry (m).
+    harmonics : tuple of int
+        Harmonics of the crank speed in the force (``(1,)``: the first only).
+
+    Examples
+    --------
+    >>> Excitation(361.0, 0.05, 0.0055, 0.03, 0.0174).harmonics
+    (1,)
+    """
 
     speed: float
     reciprocating_mass: float
@@ -88,7 +149,28 @@ class Excitation:
 
 @dataclass(frozen=True)
 class Pump:
-    """Everything the model needs about one pump."""
+    """Everything the model needs about one pump (build it with :func:`load_pump`).
+
+    Attributes
+    ----------
+    mass : MassProperties
+    gravity : float
+        Gravitational acceleration (m/s^2).
+    springs : tuple of Spring
+    excitation : Excitation
+    provenance : dict
+        Where the numbers come from (not compared).
+    source : str
+        The file it was read from.
+
+    Examples
+    --------
+    >>> from casadi_model.loader import load_pump
+    >>> pump = load_pump("studies/pumps/baseline.yaml")
+    >>> stiff = pump.with_rigidity("suspension", {"kzz": 12000.0})
+    >>> pump.targets()[-2:], stiff.springs[0].rigidity.kzz
+    (['shockloop', 'suspension'], 12000.0)
+    """
 
     mass: MassProperties
     gravity: float
@@ -158,7 +240,27 @@ class Pump:
 
 @dataclass(frozen=True)
 class Study:
-    """A validated study: its kind, title, pump and kind-specific settings."""
+    """A validated study: its kind, title, pump and kind-specific settings.
+
+    Attributes
+    ----------
+    kind : str
+        The study kind (``modal``, ``sweep``, ``optimise``, ...).
+    title : str
+    pump : Pump
+    settings : dict
+        The kind's own keys, validated.
+    source : str
+        The study file.
+    reproduces, description, pump_source : str, optional
+
+    Examples
+    --------
+    >>> from casadi_model.loader import load_study
+    >>> s = load_study("studies/baseline_modal.yaml")
+    >>> s.kind, s.name
+    ('modal', 'baseline_modal')
+    """
 
     kind: str
     title: str

@@ -146,6 +146,13 @@ class SteadyState:
     spring_forces : (n_springs, 3, H) complex force amplitude each spring transmits (N)
     spring_names : tuple of str
     energy : dict of the :data:`~casadi_model.energy.ENERGY_OUTPUTS` (J, N, N m)
+
+    Examples
+    --------
+    >>> r = SteadyState(2.0, (1,), 0.0, np.zeros(6), np.ones((6, 1)) + 0j,
+    ...                 np.zeros((6, 1)), np.zeros((6, 1)), np.zeros((0, 3, 1)))
+    >>> r.to_frame()["harmonic"].tolist(), float(r.magnitude[0, 0])
+    ([0, 1], 1.0)
     """
 
     speed_rad_s: float

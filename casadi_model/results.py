@@ -269,6 +269,14 @@ class StudyResult:
         Each written verbatim as a file of that name (``notes.md``, ``ipopt.log``, ...).
     exit_status : int
         0 on success; 3 when a solve failed but the folder is still worth writing.
+    figure_files : tuple of str
+        Set by :meth:`load`: the PNGs of the folder read back (figures cannot be rebuilt).
+
+    Examples
+    --------
+    >>> r = StudyResult({"kind": "demo", "x_m": 0.5}, tables={"t": pd.DataFrame({"a": [1]})})
+    >>> r.to_pandas("t").a.tolist(), r.summary["x_m"]
+    ([1], 0.5)
     """
 
     summary: dict

@@ -130,6 +130,13 @@ class SweepResult:
     modal : ModalResult of the variant
     driven : (6,) bool, modes the force drives
     damping_ratio : float
+
+    Examples
+    --------
+    >>> from casadi_model.loader import load_pump
+    >>> s = modal_sweep(load_pump("studies/pumps/baseline.yaml"), [100.0, 200.0], 0.02, "base")
+    >>> s.to_frame()[["variant", "omega_rad_s"]].values.tolist()
+    [['base', 100.0], ['base', 200.0]]
     """
 
     variant: str

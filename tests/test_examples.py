@@ -36,7 +36,8 @@ def test_example_runs(path, tmp_path):
     out = tmp_path / ("out.png" if kind == "figure" else "out")
     env = dict(os.environ, MPLBACKEND="Agg")
     proc = subprocess.run([sys.executable, str(path), *([str(out)] if kind else [])],
-                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
+                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600,
+                          check=False)
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip()
     if kind == "figure":

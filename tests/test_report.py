@@ -181,3 +181,33 @@ def test_studies_for_make_targets():
         assert 7 in report.parse_figures(re.search(r"^reproduces:(.*)$", text, re.M).group(1))
     with pytest.raises(ValueError):
         report.studies_for("figure", ROOT / "studies")
+
+
+def test_report_opens_with_the_design_conclusions(committed_report):
+    """After one paragraph, the design conclusions, each part with its study link."""
+    sections = committed_report.split("\n## ")
+    assert sections[1].startswith("Design conclusions")
+    head = sections[1]
+    for study in ("opt_stiffness_physical", "opt_sag", "opt_resonance", "opt_position_physical",
+                  "opt_sensitivity"):
+        assert f"]({study}/)" in head, study
+    assert "**The lever is Kxx" in head and "sag" in head and "resonance" in head
+
+
+def test_conclusions_are_rendered_from_the_saved_numbers():
+    """Change a number in a folder read back: the sentence changes with it (no model call)."""
+    from casadi_model.conclusions import render_conclusions
+    from casadi_model.results import StudyResult
+
+    sag = StudyResult.load(RESULTS / "opt_sag")
+    text = render_conclusions({"opt_sag": sag})
+    assert f"{sag.summary['constraints']['max_sag_m'] * 1e3:.5g} mm sag limit" in text
+    sag.summary["constraints"]["max_sag_m"] = 0.0031
+    assert "3.1 mm sag limit" in render_conclusions({"opt_sag": sag})
+    levers = StudyResult.load(RESULTS / "opt_stiffness_physical")
+    table = levers.tables["levers"]
+    swapped = table.copy()
+    swapped["change"] = swapped["change"].str.replace("Kxx", "Kq", regex=False)
+    levers.tables["levers"] = swapped
+    assert "**The lever is Kq**" in render_conclusions({"opt_stiffness_physical": levers})
+    assert render_conclusions({}) == ""
