@@ -34,9 +34,17 @@ SOURCES := $(filter-out $(REPORT_SOURCES) casadi_model/golden.py,\
 PUMPS := $(wildcard studies/pumps/*.yaml)
 QUEUE := results/.tmp-queue
 DEPS := $(VENV)/study-deps.mk
-# Run the queued studies in one process (nothing when the queue is empty).
-RUN_QUEUE = if [ -s $(QUEUE) ]; then studies="$$(sort -u $(QUEUE) | sed 's|.*|studies/&.yaml|')"; \
-  rm -f $(QUEUE); $(CLI) run $(if $(GOLDEN),,--adopt) $$studies; fi
+# Run the queued studies (nothing when the queue is empty): one `casadi-model run` process, or
+# with `make -jN` N processes, the studies dealt out round-robin; the status is the largest.
+JOBS = $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),1)
+RUN_QUEUE = if [ -s $(QUEUE) ]; then sort -u $(QUEUE) | sed 's|.*|studies/&.yaml|' > $(QUEUE).run; \
+  rm -f $(QUEUE); pids=; worst=0; \
+  for i in $$(seq 1 $(JOBS)); do \
+    studies="$$(awk -v n=$(JOBS) -v i=$$i '(NR - 1) % n == i - 1' $(QUEUE).run)"; \
+    if [ -n "$$studies" ]; then $(CLI) run $(if $(GOLDEN),,--adopt) $$studies & pids="$$pids $$!"; fi; \
+  done; \
+  for p in $$pids; do wait $$p; s=$$?; [ $$s -gt $$worst ] && worst=$$s; done; \
+  rm -f $(QUEUE).run; exit $$worst; fi
 STUDIES := $(basename $(notdir $(wildcard studies/*.yaml)))
 SUMMARIES := $(addprefix results/,$(addsuffix /summary.json,$(STUDIES)))
 REPORT := results/report.md results/metadata.json
