@@ -2,7 +2,7 @@
 # On a fresh machine `make reproduce` and `make test` are all the set-up there is: each creates
 # .venv with python3 -m venv if missing and installs the project into it.
 #
-#   make reproduce      every study (one folder per studies/*.yaml) + results/report.md, metadata.json
+#   make reproduce      every out-of-date study (one folder per studies/*.yaml) + results/report.md, metadata.json
 #   make <study>        one study, e.g. `make baseline_modal` (also fig7, table2: see below)
 #   make fig7 table2    the studies whose `reproduces:` names that paper artefact
 #   make report         results/report.md and results/metadata.json from results/ only
@@ -58,7 +58,16 @@ $(STAMP): pyproject.toml requirements.lock
 	$(PY) -m pip install --quiet --disable-pip-version-check -c requirements.lock -e '.[test]'
 	@touch $@
 
-reproduce: $(REPORT)
+# Three steps, so that the report sees the studies' new summary.json files: queue the studies
+# that are out of date, run the queue, then the report (rebuilt if any summary is newer).
+reproduce: $(STAMP)
+	@$(MAKE) --no-print-directory queue-studies
+	@$(RUN_QUEUE)
+	@$(MAKE) --no-print-directory -s results/report.md
+
+.PHONY: queue-studies
+queue-studies: $(SUMMARIES)
+	@:
 
 # One target per study: results/<study>/summary.json from studies/<study>.yaml and its own pump
 # file (from $(DEPS)). An out-of-date one is queued; the queue runs as one `casadi-model run`, each
