@@ -38,7 +38,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import re
 import shutil
 from dataclasses import dataclass
@@ -47,7 +46,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from .results import scratch_directory
+from .results import atomic_directory
 
 TIGHT_RTOL = 1e-7
 LOOSE_RTOL = 1e-4
@@ -327,7 +326,8 @@ def compare_folders(new: Path, old: Path, rtol: float | None = None) -> dict[str
 def adopt(new: Path, target: Path, force: bool = False) -> list[str]:
     """Make ``target`` the regenerated results, keeping each file that agrees with the record.
 
-    The merged folder is assembled beside ``target`` and swapped in with :func:`os.replace`,
+    The merged folder is assembled beside ``target`` and swapped in by
+    :func:`~casadi_model.results.atomic_directory`,
     so an interruption leaves the earlier ``target`` intact. ``new`` is removed.
 
     Parameters
@@ -355,20 +355,12 @@ def adopt(new: Path, target: Path, force: bool = False) -> list[str]:
         shutil.rmtree(new)
         (target / "summary.json").touch()  # up to date for make
         return []
-    merged = scratch_directory(target, "merge")
-    try:
+    had_target = target.is_dir()
+    with atomic_directory(target) as merged:
         for name in list_files(new):
-            src = new / name if name in changed or not target.is_dir() else target / name
+            src = new / name if name in changed or not had_target else target / name
             (merged / name).parent.mkdir(parents=True, exist_ok=True)
             shutil.copy2(src, merged / name)
-        old = target.parent / f".old-{target.name}-{os.getpid()}"
-        if target.exists():
-            os.replace(target, old)
-        os.replace(merged, target)
-        shutil.rmtree(old, ignore_errors=True)
-    except BaseException:
-        shutil.rmtree(merged, ignore_errors=True)
-        raise
     (target / "summary.json").touch()
     shutil.rmtree(new, ignore_errors=True)
     return changed
