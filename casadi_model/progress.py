@@ -1,4 +1,8 @@
-"""A minimal progress bar: drawn on a terminal, silent in CI or when stderr is not a TTY.
+"""Progress bars by ``tqdm``: drawn on a terminal, silent in CI or when stderr is not a TTY.
+
+Every loop a user waits for (sweep chunks, grids, multistarts, calibration starts, tolerance
+chunks, long integrations) goes through :func:`progress`. Set ``CASADI_MODEL_QUIET=1`` to
+silence the bars on a terminal too.
 
 Examples
 --------
@@ -13,34 +17,43 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 
 
 def enabled() -> bool:
-    """True when a bar should be drawn (stderr is a terminal and CI is not set)."""
+    """True when a bar should be drawn (stderr is a terminal, and neither ``CI`` nor
+    ``CASADI_MODEL_QUIET`` is set).
+
+    Examples
+    --------
+    >>> isinstance(enabled(), bool)
+    True
+    """
     return sys.stderr.isatty() and not os.environ.get("CI") and not os.environ.get(
         "CASADI_MODEL_QUIET")
 
 
-def progress(iterable, label: str, total: int | None = None, every_s: float = 0.1):
-    """Yield from ``iterable``, drawing ``label [#####.....] k/n`` on stderr when enabled."""
+def progress(iterable, label: str, total: int | None = None):
+    """Yield from ``iterable`` with a tqdm bar labelled ``label`` on stderr when
+    :func:`enabled`; otherwise just yield (tqdm is not even imported).
+
+    Parameters
+    ----------
+    iterable : iterable
+        What to loop over.
+    label : str
+        The bar's description.
+    total : int, optional
+        Number of items when ``iterable`` has no ``len``.
+
+    Examples
+    --------
+    >>> list(progress(iter("ab"), "letters", total=2))
+    ['a', 'b']
+    """
     if not enabled():
         yield from iterable
         return
-    if total is None:
-        try:
-            total = len(iterable)
-        except TypeError:
-            total = 0
-    last = 0.0
-    width = 30
-    for k, item in enumerate(iterable, 1):
-        now = time.monotonic()
-        if now - last >= every_s or k == total:
-            frac = k / total if total else 0.0
-            bar = "#" * int(width * frac) + "." * (width - int(width * frac))
-            sys.stderr.write(f"\r{label} [{bar}] {k}/{total or '?'}")
-            sys.stderr.flush()
-            last = now
-        yield item
-    sys.stderr.write("\n")
+    from tqdm import tqdm
+
+    yield from tqdm(iterable, desc=label, total=total, file=sys.stderr, leave=False,
+                    dynamic_ncols=True, mininterval=0.1)

@@ -61,11 +61,14 @@ def test_schema_is_valid_json_schema(capsys):
 
 # ---------------------------------------------------------------- batches, failed runs, umask
 
+# Each limit alone is met somewhere in the box, together they are not: IPOPT decides (exit 3).
+# (A limit the bounds alone rule out is refused before solving, exit 2: tests/test_optimise.py.)
 INFEASIBLE = ("kind: optimise\ntitle: t\npump: {pump}\nobjective: paper_total_J\n"
-              "constraints: {{max_sag_m: 1.0e-4}}\n"
+              "constraints: {{max_sag_m: 1.0e-3, resonance: {{band_rad_s: [200, 400], "
+              "side: below}}}}\n"
               "verification: {{grid_per_axis: 3, multistart: 1, scipy: false}}\n"
               "variables:\n  - {{target: suspension, parameter: kzz, lower: 3700, upper: 18700}}\n")
-FEASIBLE = INFEASIBLE.replace("1.0e-4", "5.0e-3")
+FEASIBLE = INFEASIBLE.replace("max_sag_m: 1.0e-3", "max_sag_m: 5.0e-3")
 
 
 def _optimise_study(tmp_path, text: str) -> Path:
