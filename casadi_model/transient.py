@@ -56,6 +56,7 @@ Examples
 from __future__ import annotations
 
 import functools
+import re
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -401,9 +402,13 @@ def _integrate_chunks(tm: TransientModel, t: np.ndarray, z0, params, tol, label)
 
 
 def _first_line(exc: Exception) -> str:
-    lines = [ln.strip() for ln in str(exc).splitlines() if ln.strip()]
-    msg = [ln for ln in lines if "CV_" in ln or "cvodes" in ln.lower()]
-    return (msg or lines or ["integration failed"])[-1]
+    """The integrator's status and explanation from a CasADi error, on one line."""
+    text = str(exc)
+    status = re.search(r'returned "(\w+)"', text)
+    detail = [ln.strip() for ln in text.splitlines()
+              if ln.strip() and ".cpp" not in ln and "Consult" not in ln]
+    parts = ([status.group(1)] if status else []) + detail[-1:]
+    return ": ".join(parts) or "integration failed"
 
 
 def transient(pump: Pump, profile: SpeedProfile, samples: int, damping_ratio: float = 0.0,

@@ -32,6 +32,7 @@ KINDS = {
     "modal": "casadi_model.studies.modal",
     "response": "casadi_model.studies.response",
     "time_history": "casadi_model.studies.time_history",
+    "transient": "casadi_model.studies.transient",
     "sweep": "casadi_model.studies.sweep",
     "parametric": "casadi_model.studies.parametric",
     "optimise": "casadi_model.studies.optimise",

@@ -1,0 +1,203 @@
+"""``kind: transient`` -- a start and a stop: the pump driven through a speed profile, its
+resonance crossings and the clearance to the shell.
+
+Study keys: ``profile: [{t_s, speed_rad_s}, ...]`` (required; piecewise-linear crank speed,
+times increasing, speeds >= 0, at least two knots; the crank at top dead centre at the first
+knot), ``samples`` (required; equally spaced output times, >= 2), ``damping_ratio`` (modal,
+default 0 as in the paper), ``force: exact | harmonics`` (default ``exact``), ``initial:
+static | unloaded`` (default ``static``), ``tolerances: {reltol, abstol}`` (CVODES, default
+1e-12 / 1e-15 as ``time_history``) and ``clearance: [{name, point_m, direction, gap_m}, ...]``
+(``direction`` a 3-vector, normalised, or ``radial_xy`` / ``radial``; the gaps are
+assumptions a user sets).
+
+Outputs: ``transient.csv`` (``t_s, speed_rad_s``, the six DOF from the unloaded position, one
+``<point>_excursion_m`` per clearance point from its static position, ``transmitted_force_N``
+the norm of the dynamic spring + damper force on the shell), ``summary.json`` (per point
+``max_excursion_m``, ``time_of_max_s``, ``margin_m``; the peak transmitted force and its time;
+``crossings``; the energy balance of the integration), ``excursion_time.png`` and
+``excursion_speed.png`` (the run-up diagram).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import StudyError
+from ..plotting import new_figure, save_figure
+from ..pump import Study
+from ..results import StudyResult
+from ..schema import number_schema, object_schema
+from ..transient import (
+    FORCE_MODELS,
+    INITIAL_STATES,
+    RADIAL,
+    ClearancePoint,
+    SpeedProfile,
+    Transient,
+    transient,
+)
+
+TOLERANCES = {"reltol": 1e-12, "abstol": 1e-15}
+SETTINGS = {
+    "profile": {"type": "array", "minItems": 2, "x-expected": "a list of at least two knots",
+                "items": object_schema({
+                    "t_s": number_schema("a time in s, 0 <= t <= 1000", minimum=0, maximum=1000),
+                    "speed_rad_s": number_schema("a crank speed in rad/s, 0 <= speed <= 10000",
+                                                 minimum=0, maximum=10_000),
+                }, ("t_s", "speed_rad_s"))},
+    "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
+    "damping_ratio": number_schema("a modal damping ratio 0 <= zeta < 1", minimum=0,
+                                   exclusiveMaximum=1),
+    "force": {"type": "string", "enum": list(FORCE_MODELS)},
+    "initial": {"type": "string", "enum": list(INITIAL_STATES)},
+    "tolerances": object_schema({
+        "reltol": number_schema("a relative tolerance 0 < tol < 1e-3", exclusiveMinimum=0,
+                                exclusiveMaximum=1e-3),
+        "abstol": number_schema("an absolute tolerance 0 < tol < 1e-3", exclusiveMinimum=0,
+                                exclusiveMaximum=1e-3),
+    }),
+    "clearance": {"type": "array", "items": object_schema({
+        "name": {"type": "string", "minLength": 1},
+        "point_m": {"type": "array", "minItems": 3, "maxItems": 3,
+                    "items": number_schema("a length in metres with |value| < 1", minimum=-1,
+                                           maximum=1)},
+        "direction": {"type": ["array", "string"], "minItems": 3, "maxItems": 3,
+                      "items": number_schema(),
+                      "x-expected": "a 3-vector or 'radial_xy' or 'radial'"},
+        "gap_m": number_schema("a gap in metres, 0 < gap < 1", exclusiveMinimum=0, maximum=1),
+    }, ("name", "point_m", "direction", "gap_m"))},
+}
+REQUIRED = ["profile", "samples"]
+
+
+def profile_of(study: Study) -> SpeedProfile:
+    """The study's :class:`SpeedProfile`; times must increase strictly."""
+    knots = study.settings["profile"]
+    for i in range(1, len(knots)):
+        if not knots[i]["t_s"] > knots[i - 1]["t_s"]:
+            raise StudyError(study.source, f"profile[{i}].t_s",
+                             f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
+                             knots[i]["t_s"])
+    return SpeedProfile(tuple(float(k["t_s"]) for k in knots),
+                        tuple(float(k["speed_rad_s"]) for k in knots))
+
+
+def clearance_of(study: Study) -> tuple[ClearancePoint, ...]:
+    """The study's clearance points; directions non-zero, names unique."""
+    out, seen = [], set()
+    for i, c in enumerate(study.settings.get("clearance", [])):
+        d = c["direction"]
+        if isinstance(d, str):
+            if d not in RADIAL:
+                raise StudyError(study.source, f"clearance[{i}].direction",
+                                 "a 3-vector or 'radial_xy' or 'radial'", d)
+        elif not np.linalg.norm(np.asarray(d, dtype=float)) > 0:
+            raise StudyError(study.source, f"clearance[{i}].direction", "a non-zero 3-vector",
+                             d)
+        if c["name"] in seen:
+            raise StudyError(study.source, f"clearance[{i}].name", "a name not used before",
+                             c["name"])
+        seen.add(c["name"])
+        out.append(ClearancePoint(c["name"], tuple(float(v) for v in c["point_m"]),
+                                  d if isinstance(d, str) else tuple(float(v) for v in d),
+                                  float(c["gap_m"])))
+    return tuple(out)
+
+
+def check(study: Study) -> None:
+    """Run-time checks without running: times increase, directions non-zero, names unique."""
+    profile_of(study)
+    clearance_of(study)
+
+
+def summarise(tr: Transient, settings: dict) -> dict:
+    """The summary entries of a transient."""
+    k = int(np.argmax(tr.transmitted_N))
+    residual = np.abs(tr.energy_residual_J()).max()
+    scale = max(np.abs(tr.work_J).max(), tr.mechanical_energy_J().max())
+    return {
+        "settings": settings,
+        "static_displacement": tr.static + 0.0,
+        "clearance": tr.clearance_summary(),
+        "knocks": any(c["knocks"] for c in tr.clearance_summary().values()),
+        "transmitted_force": {"peak_N": float(tr.transmitted_N[k]), "time_s": float(tr.t_s[k]),
+                              "speed_rad_s": float(tr.speed_rad_s[k])},
+        "crossings": tr.crossings,
+        "energy_balance": {"max_residual_J": float(residual), "scale_J": float(scale),
+                           "relative": float(residual / scale)},
+    }
+
+
+def _mark_crossings(ax, crossings, key: str) -> None:
+    for i, c in enumerate(crossings):
+        ax.axvline(c[key], color="0.6", linestyle=":", linewidth=0.8,
+                   label="$h\\Omega = \\omega_j$ (driven mode)" if i == 0 else None)
+        ax.annotate(f"m{c['mode']} h{c['harmonic']}", (c[key], 1.0),
+                    xycoords=("data", "axes fraction"), rotation=90, fontsize=6,
+                    va="top", ha="right", color="0.4")
+
+
+def _leave_room(ax, tr: Transient) -> None:
+    top = max([pt.gap_m for pt in tr.points] + [float(np.nanmax(tr.excursion, initial=0))])
+    ax.set_ylim(top=1.3 * top * 1e3)
+
+
+def excursion_time_figure(tr: Transient, title: str, ax=None):
+    """Excursion of each clearance point against time, gaps dashed, crossings dotted."""
+    fig, ax = new_figure() if ax is None else (ax.figure, ax)
+    for i, pt in enumerate(tr.points):
+        (line,) = ax.plot(tr.t_s, tr.excursion[:, i] * 1e3, linewidth=0.6, label=pt.name)
+        ax.axhline(pt.gap_m * 1e3, color=line.get_color(), linestyle="--",
+                   label=f"{pt.name} gap")
+    _mark_crossings(ax, tr.crossings, "t_s")
+    _leave_room(ax, tr)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("excursion from static position (mm)")
+    ax.set_title(title)
+    ax.legend(loc="center right")
+    return fig
+
+
+def excursion_speed_figure(tr: Transient, title: str, ax=None):
+    """Run-up diagram: excursion against crank speed, run-up solid, coast-down dashed."""
+    fig, ax = new_figure() if ax is None else (ax.figure, ax)
+    dw = np.gradient(tr.speed_rad_s, tr.t_s)
+    for i, pt in enumerate(tr.points):
+        up = np.where(dw > 0, tr.excursion[:, i], np.nan) * 1e3
+        down = np.where(dw < 0, tr.excursion[:, i], np.nan) * 1e3
+        (line,) = ax.plot(tr.speed_rad_s, up, linewidth=0.6, label=f"{pt.name} run-up")
+        ax.plot(tr.speed_rad_s, down, linewidth=0.6, linestyle="--", color=line.get_color(),
+                label=f"{pt.name} coast-down")
+        ax.axhline(pt.gap_m * 1e3, color=line.get_color(), linestyle="-.", linewidth=0.8,
+                   label=f"{pt.name} gap")
+    unique = {(c["mode"], c["harmonic"]): c for c in tr.crossings}
+    _mark_crossings(ax, list(unique.values()), "speed_rad_s")
+    _leave_room(ax, tr)
+    ax.set_xlabel("crank speed (rad/s)")
+    ax.set_ylabel("excursion from static position (mm)")
+    ax.set_title(title)
+    ax.legend(loc="upper right")
+    return fig
+
+
+def run(study: Study) -> StudyResult:
+    """Integrate the study's pump through its profile."""
+    profile, points = profile_of(study), clearance_of(study)
+    s = study.settings
+    tol = {**TOLERANCES, **s.get("tolerances", {})}
+    settings = {"profile": s["profile"], "samples": s["samples"],
+                "damping_ratio": s.get("damping_ratio", 0.0), "force": s.get("force", "exact"),
+                "initial": s.get("initial", "static"),
+                "integrator": {"method": "cvodes", **tol}}
+    tr = transient(study.pump, profile, s["samples"], settings["damping_ratio"],
+                   settings["force"], settings["initial"], points, tol["reltol"], tol["abstol"],
+                   label=study.name)
+    summary = {"study": study.name, "kind": study.kind, "title": study.title,
+               "reproduces": study.reproduces, **summarise(tr, settings)}
+    figures = {
+        "excursion_time": lambda path: save_figure(
+            excursion_time_figure(tr, f"{study.name}: clearance excursions against time"), path),
+        "excursion_speed": lambda path: save_figure(
+            excursion_speed_figure(tr, f"{study.name}: run-up diagram (excursion against speed)"), path),
+    }
+    return StudyResult(summary=summary, tables={"transient": tr.to_frame()}, figures=figures)
