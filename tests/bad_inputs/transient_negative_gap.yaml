@@ -1,0 +1,12 @@
+# a negative clearance gap
+# expect: StudyError: clearance[0].gap_m
+# schema: invalid
+kind: transient
+title: Bad input case
+pump: ../../studies/pumps/baseline.yaml
+profile:
+  - {t_s: 0.0, speed_rad_s: 0.0}
+  - {t_s: 0.3, speed_rad_s: 361.0}
+samples: 100
+clearance:
+  - {name: top, point_m: [0.0, 0.0, 0.09], direction: radial_xy, gap_m: -0.006}
