@@ -77,6 +77,10 @@ INITIAL_STATES = ("static", "unloaded")
 RADIAL = ("radial_xy", "radial")
 EXACT_HARMONICS = (1, 2)
 CHUNKS = 50
+# The ODE is not stiff (natural frequencies <= 200 rad/s, excitation 2 x 361 rad/s): Adams with
+# functional iteration is about 3x faster than CVODES's default BDF at the same tolerances
+# (benchmarks/bench_transient.py).
+CVODES_OPTIONS = {"linear_multistep_method": "adams", "nonlinear_solver_iteration": "functional"}
 _M_R, _R, _L, _B = (HEAD_PARAMETERS.index(f"excitation.{k}") for k in (
     "reciprocating_mass", "crank_radius", "rod_length", "cylinder_offset"))
 
@@ -230,16 +234,18 @@ def transient_model_for(pump: Pump, profile: SpeedProfile, force: str = "exact")
 
 
 def integrator_for(tm: TransientModel, tau_grid, reltol: float = 1e-12,
-                   abstol: float = 1e-15) -> ca.Function:
+                   abstol: float = 1e-15, options: dict | None = None) -> ca.Function:
     """CVODES integrator of the transient over ``tau_grid`` (starting at 0), time
     ``t = t_offset + tau``; parameter :meth:`TransientModel.parameter_symbol`; quadratures
-    ``[work, dissipated]`` (J) from the start of the call."""
+    ``[work, dissipated]`` (J) from the start of the call; ``options`` CVODES options over
+    :data:`CVODES_OPTIONS` (Adams, functional iteration)."""
     tau = ca.SX.sym("tau")
     t = tm.t_offset + tau
     dae = {"x": tm.z, "t": tau, "p": tm.parameter_symbol(),
            "ode": ca.substitute(tm.rhs, tm.t, t), "quad": ca.substitute(tm.quad, tm.t, t)}
     grid = [float(s) for s in np.asarray(tau_grid, dtype=float)]
-    opts = {"reltol": reltol, "abstol": abstol, "max_num_steps": 10_000_000}
+    opts = {"reltol": reltol, "abstol": abstol, "max_num_steps": 10_000_000,
+            **CVODES_OPTIONS, **(options or {})}
     return ca.integrator("pump_transient", "cvodes", dae, grid[0], grid[1:], opts)
 
 
