@@ -331,6 +331,7 @@ class Transient:
     work_J, dissipated_J : (n,) cumulative work of gravity + piston force and dissipation
     points : the clearance points; crossings : list of dicts (see :func:`crossings`)
     M, K : (6, 6) matrices (for energies)
+    alpha_rad_s2 : (n,) angular acceleration of the crank
     """
 
     t_s: np.ndarray
@@ -346,6 +347,12 @@ class Transient:
     crossings: list = field(default_factory=list)
     M: np.ndarray | None = None
     K: np.ndarray | None = None
+    alpha_rad_s2: np.ndarray | None = None
+
+    def phase(self, k: int) -> str:
+        """``run_up``, ``at_speed`` or ``coast_down`` at output sample ``k``."""
+        a = 0.0 if self.alpha_rad_s2 is None else self.alpha_rad_s2[k]
+        return "run_up" if a > 0 else "coast_down" if a < 0 else "at_speed"
 
     def to_frame(self) -> pd.DataFrame:
         """``t_s, speed_rad_s``, the DOF columns, one excursion per point, transmitted force."""
@@ -368,13 +375,14 @@ class Transient:
 
     def clearance_summary(self) -> dict:
         """Per point: ``max_excursion_m``, ``time_of_max_s``, ``speed_at_max_rad_s``,
-        ``gap_m``, ``margin_m`` (gap - max) and ``knocks`` (margin < 0)."""
+        ``phase_at_max``, ``gap_m``, ``margin_m`` (gap - max) and ``knocks`` (margin < 0)."""
         out = {}
         for i, pt in enumerate(self.points):
             k = int(np.argmax(self.excursion[:, i]))
             peak = float(self.excursion[k, i])
             out[pt.name] = {"max_excursion_m": peak, "time_of_max_s": float(self.t_s[k]),
                             "speed_at_max_rad_s": float(self.speed_rad_s[k]),
+                            "phase_at_max": self.phase(k),
                             "gap_m": pt.gap_m, "margin_m": pt.gap_m - peak,
                             "knocks": bool(peak > pt.gap_m)}
         return out
@@ -460,4 +468,5 @@ def transient(pump: Pump, profile: SpeedProfile, samples: int, damping_ratio: fl
     cross = crossings(profile, modal, driven_modes(modal, direction), harmonics)
     return Transient(t, profile.speed(t), Z[:, :6], Z[:, 6:], static, exc,
                      np.asarray(f_N).ravel(), Q[:, 0], Q[:, 1], points, cross,
-                     modal.mass_matrix, model.evaluate("stiffness_matrix", p))
+                     modal.mass_matrix, model.evaluate("stiffness_matrix", p),
+                     profile.acceleration(t))

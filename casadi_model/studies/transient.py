@@ -15,7 +15,8 @@ Outputs: ``transient.csv`` (``t_s, speed_rad_s``, the six DOF from the unloaded 
 the norm of the dynamic spring + damper force on the shell), ``summary.json`` (per point
 ``max_excursion_m``, ``time_of_max_s``, ``margin_m``; the peak transmitted force and its time;
 ``crossings``; the energy balance of the integration), ``excursion_time.png`` and
-``excursion_speed.png`` (the run-up diagram).
+``excursion_speed.png`` (the run-up diagram) and ``notes.md``
+(:mod:`casadi_model.notes.transient`).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import StudyError
+from ..notes.transient import notes
 from ..plotting import new_figure, save_figure
 from ..pump import Study
 from ..results import StudyResult
@@ -121,7 +123,7 @@ def summarise(tr: Transient, settings: dict) -> dict:
         "clearance": tr.clearance_summary(),
         "knocks": any(c["knocks"] for c in tr.clearance_summary().values()),
         "transmitted_force": {"peak_N": float(tr.transmitted_N[k]), "time_s": float(tr.t_s[k]),
-                              "speed_rad_s": float(tr.speed_rad_s[k])},
+                              "speed_rad_s": float(tr.speed_rad_s[k]), "phase": tr.phase(k)},
         "crossings": tr.crossings,
         "energy_balance": {"max_residual_J": float(residual), "scale_J": float(scale),
                            "relative": float(residual / scale)},
@@ -200,4 +202,5 @@ def run(study: Study) -> StudyResult:
         "excursion_speed": lambda path: save_figure(
             excursion_speed_figure(tr, f"{study.name}: run-up diagram (excursion against speed)"), path),
     }
-    return StudyResult(summary=summary, tables={"transient": tr.to_frame()}, figures=figures)
+    return StudyResult(summary=summary, tables={"transient": tr.to_frame()}, figures=figures,
+                       texts={"notes.md": notes(study.name, study.title, summary)})
