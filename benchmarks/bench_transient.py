@@ -12,6 +12,8 @@ coast-down in 1.5 s; about 170 crank cycles at 57 Hz) in <= 1 s of integration. 
   functional iteration, the package's default; BDF with Newton, CVODES's default, for comparison), exact force, undamped and 2 %;
 * ``transient.one_call_3s``: the same as one CVODES call over the whole grid (no segments,
   so no progress bar), to show what the segments cost;
+* ``transient.angle_state_3s``: the crank angle as a 13th state (``theta' = Omega(t)``)
+  instead of its closed form, one CVODES call (Adams), to compare with ``one_call_3s``;
 * ``transient.build``: building the integrators of one run (SX graph -> CVODES);
 * ``transient.end_to_end_3s``: :func:`casadi_model.transient.transient` as the study calls it
   (integrators, integration, clearance and transmitted force, crossings).
@@ -22,6 +24,7 @@ from __future__ import annotations
 import time
 from pathlib import Path
 
+import casadi as ca
 import numpy as np
 
 from casadi_model.assembly import parameter_vector
@@ -29,10 +32,13 @@ from casadi_model.loader import load_pump
 from casadi_model.response import modal_damping_matrix, modal_of
 from casadi_model.transient import (
     CHUNKS,
+    CVODES_OPTIONS,
     ClearancePoint,
     SpeedProfile,
+    equations_of_motion,
     initial_state,
     integrator_for,
+    profile_exprs,
     transient,
     transient_model_for,
 )
@@ -91,6 +97,18 @@ def segmented(tm, params, z0, t, options):
     return run
 
 
+def angle_state_integrator(tm, t):
+    """One CVODES call with the crank angle as a state (the alternative to its closed form)."""
+    theta = ca.SX.sym("theta")
+    _, omega, alpha = profile_exprs(tm.t, tm.t_k, tm.w_k)
+    rhs, _ = equations_of_motion(tm.model, tm.z, theta, omega, alpha, tm.C, tm.force)
+    dae = {"x": ca.vertcat(tm.z, theta), "t": tm.t, "p": tm.parameter_symbol(),
+           "ode": ca.vertcat(rhs, omega)}
+    opts = {"reltol": 1e-12, "abstol": 1e-15, "max_num_steps": 10_000_000, **CVODES_OPTIONS}
+    return ca.integrator("angle_state", "cvodes", dae, float(t[0]), [float(v) for v in t[1:]],
+                         opts)
+
+
 def run() -> list[dict]:
     """The benchmark rows (``benchmark, value, unit, note``)."""
     pump = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
@@ -108,6 +126,11 @@ def run() -> list[dict]:
         rows.append({"benchmark": f"transient.one_call_3s.zeta{zeta:g}",
                      "value": best_of(lambda f=one, z=z0, q=p_one: f(x0=z, p=q)),
                      "unit": "s", "note": "CVODES adams, one call over the whole grid"})
+        ang = angle_state_integrator(tm, t)
+        z_ang = np.concatenate([z0, [0.0]])
+        rows.append({"benchmark": f"transient.angle_state_3s.zeta{zeta:g}",
+                     "value": best_of(lambda f=ang, z=z_ang, q=p_one: f(x0=z, p=q)),
+                     "unit": "s", "note": "crank angle as a state, one CVODES call (adams)"})
     tm, params, z0, t = setup(pump, 0.0)
     rows.append({"benchmark": "transient.build",
                  "value": best_of(lambda: segmented(tm, params, z0, t, {})), "unit": "s",

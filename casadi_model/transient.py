@@ -178,6 +178,20 @@ def force_harmonics(pump: Pump, force: str) -> tuple[int, ...]:
     return EXACT_HARMONICS if force == "exact" else tuple(pump.excitation.harmonics)
 
 
+def equations_of_motion(model, z, theta, omega, alpha, C, force: str = "exact"):
+    """``(dz/dt, [work rate, dissipation rate])`` as SX, at crank angle, speed, acceleration.
+
+    ``z = [x, x']``; ``M x'' = F_g + F_p(theta, Omega, alpha) - K x - C x'``. Any of
+    ``theta, omega, alpha`` may be expressions of time (:func:`profile_exprs`) or states /
+    decision variables of a collocation.
+    """
+    x, v = z[:6], z[6:]
+    applied = model.F_g + piston_force_expr(model, theta, omega, alpha, force)
+    damper = C @ v
+    rhs = ca.vertcat(v, ca.solve(model.M, applied - model.K @ x - damper))
+    return rhs, ca.vertcat(ca.dot(applied, v), ca.dot(v, damper))
+
+
 class TransientModel:
     """SX equations of motion of a pump driven through a profile of ``n_knots`` knots.
 
@@ -198,10 +212,9 @@ class TransientModel:
         self.p = model.p
         x, v = self.z[:6], self.z[6:]
         theta, omega, alpha = profile_exprs(self.t, self.t_k, self.w_k)
-        applied = model.F_g + piston_force_expr(model, theta, omega, alpha, force)
+        self.rhs, self.quad = equations_of_motion(model, self.z, theta, omega, alpha, self.C,
+                                                  force)
         damper = self.C @ v
-        self.rhs = ca.vertcat(v, ca.solve(model.M, applied - model.K @ x - damper))
-        self.quad = ca.vertcat(ca.dot(applied, v), ca.dot(v, damper))
         f = (model.K @ (x - model.x_static) + damper)[0:3]
         args, names = [self.z, self.t, self.p, self.t_k, self.w_k, self.C], \
             ["z", "t", "p", "t_k", "Omega_k", "C"]
