@@ -12,7 +12,20 @@ in this order (SI units):
 ``excitation.rod_length``                L (m)
 ``excitation.cylinder_offset``           b (m)
 ``<spring>.kxx`` ... ``<spring>.rz``     nine entries per spring, in file order
+``<spring>.tilt_rad`` ... ``.ctz``       the tail: ten entries per spring, in file order:
+                                         orientation ``tilt_rad, azimuth_rad, roll_rad``
+                                         (:mod:`casadi_model.springs`), ``loss_factor``
+                                         (hysteretic eta) and viscous ``cxx .. ctz``
+                                         (N s/m, N m s/rad, in the spring's own axes)
+``excitation.slider_crank``              1: the slider-crank force acts, 0: it is off
+``loads[j].force_x_N`` ... ``.phase_rad``  ten entries per extra harmonic load
+                                         (:mod:`casadi_model.loads`)
 =====================================  ==========================================
+
+The first ``N_HEAD + 9 n`` entries are today's layout (``ParameterLayout.spring_index``);
+the tail follows them, so code that indexes ``p`` by name or by ``N_HEAD + 9 i`` is unchanged.
+All tail entries at their defaults (angles, damping and loads zero, slider-crank on) give the
+same numbers as the model before the tail existed.
 
 :class:`PumpModel` builds every quantity once, as CasADi SX expressions of ``p``, and wraps them
 in ``casadi.Function`` objects; numeric values always come from evaluating those Functions.
@@ -36,9 +49,11 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .pump import INERTIA_KEYS, MassProperties, Pump, SPRING_PARAMETERS
+from .pump import (INERTIA_KEYS, LOAD_PARAMETERS, MassProperties, Pump, SPRING_PARAMETERS,
+                   SPRING_TAIL_PARAMETERS)
 from .crank import harmonic_force_amplitudes, shaking_force_direction
-from .springs import spring_stiffness_block
+from .loads import harmonic_load_exprs
+from .springs import oriented_diagonal, spring_stiffness_block, transfer_block
 
 DOF = ("x", "y", "z", "thx", "thy", "thz")
 DOF_UNITS = ("m", "m", "m", "rad", "rad", "rad")
@@ -48,22 +63,52 @@ HEAD_PARAMETERS = (
     "excitation.cylinder_offset",
 )
 N_HEAD = len(HEAD_PARAMETERS)
+N_TAIL = len(SPRING_TAIL_PARAMETERS)
+N_LOAD = len(LOAD_PARAMETERS)
+
+
+def parameter_size(n_springs: int, n_loads: int = 0) -> int:
+    """Length of ``p``: head, 9 per spring, the tail (10 per spring), slider-crank, loads."""
+    return N_HEAD + (9 + N_TAIL) * n_springs + 1 + N_LOAD * n_loads
+
+
+def tail_start(n_springs: int) -> int:
+    """Index of the first tail entry (the first spring's ``tilt_rad``)."""
+    return N_HEAD + 9 * n_springs
 
 
 @dataclass(frozen=True)
 class ParameterLayout:
-    """Names of the entries of ``p`` for a pump with the given spring names."""
+    """Names of the entries of ``p`` for a pump with the given spring names and loads."""
 
     spring_names: tuple[str, ...]
+    n_loads: int = 0
 
     @property
     def names(self) -> tuple[str, ...]:
-        return HEAD_PARAMETERS + tuple(
-            f"{s}.{k}" for s in self.spring_names for k in SPRING_PARAMETERS)
+        return (HEAD_PARAMETERS
+                + tuple(f"{s}.{k}" for s in self.spring_names for k in SPRING_PARAMETERS)
+                + tuple(f"{s}.{k}" for s in self.spring_names for k in SPRING_TAIL_PARAMETERS)
+                + ("excitation.slider_crank",)
+                + tuple(f"loads[{j}].{k}" for j in range(self.n_loads) for k in LOAD_PARAMETERS))
 
     @property
     def size(self) -> int:
-        return N_HEAD + 9 * len(self.spring_names)
+        return parameter_size(len(self.spring_names), self.n_loads)
+
+    def tail_index(self, spring: int, parameter: str) -> int:
+        """Index of a tail entry (``tilt_rad`` .. ``ctz``) of the spring at position ``spring``.
+
+        >>> ParameterLayout(("a", "b")).tail_index(1, "roll_rad") == N_HEAD + 18 + 10 + 2
+        True
+        """
+        return (tail_start(len(self.spring_names)) + N_TAIL * spring
+                + SPRING_TAIL_PARAMETERS.index(parameter))
+
+    def load_index(self, load: int, parameter: str) -> int:
+        """Index of entry ``parameter`` (``force_x_N`` .. ``phase_rad``) of load ``load``."""
+        return (tail_start(len(self.spring_names)) + N_TAIL * len(self.spring_names) + 1
+                + N_LOAD * load + LOAD_PARAMETERS.index(parameter))
 
     def index(self, name: str) -> int:
         """Index of a named entry (``"spring1.kzz"``, ``"excitation.speed"``, ...)."""
@@ -79,7 +124,7 @@ class ParameterLayout:
 
 def parameter_layout(pump: Pump) -> ParameterLayout:
     """The :class:`ParameterLayout` of a pump."""
-    return ParameterLayout(tuple(s.name for s in pump.springs))
+    return ParameterLayout(tuple(s.name for s in pump.springs), len(pump.excitation.loads))
 
 
 def parameter_vector(pump: Pump) -> np.ndarray:
@@ -88,7 +133,10 @@ def parameter_vector(pump: Pump) -> np.ndarray:
     head = [*pump.mass.as_tuple(), pump.gravity, e.speed, e.reciprocating_mass,
             e.crank_radius, e.rod_length, e.cylinder_offset]
     springs = [v for s in pump.springs for v in s.parameters()]
-    return np.asarray(head + springs, dtype=float)
+    tails = [v for s in pump.springs for v in s.tail_parameters()]
+    loads = [v for ld in e.loads for v in ld.parameters()]
+    return np.asarray(head + springs + tails + [1.0 if e.slider_crank else 0.0] + loads,
+                      dtype=float)
 
 
 def mass_matrix_expr(mass):
@@ -118,41 +166,51 @@ class PumpModel:
     Attributes (all CasADi SX expressions of the symbol ``p``)
     ----------------------------------------------------------
     p : the parameter vector (see :class:`ParameterLayout`)
-    M, K : 6x6 mass (Eq. 7) and stiffness (Eq. 8 summed over springs) matrices
+    M, K : 6x6 mass (Eq. 7) and stiffness (Eq. 8 summed over springs) matrices; each spring's
+        block ``T^T (R k6 R^T) T`` is inclined by its three tail angles
+    spring_blocks : list of the springs' 6x6 stiffness blocks (``K`` is their sum)
+    H : 6x6 hysteretic damping ``sum_i eta_i K_i`` (complex stiffness ``K + i H``)
+    C_springs : 6x6 viscous damping of the springs, ``sum_i T_i^T (R_i c_i R_i^T) T_i``
     F_g : gravity force ``[0, 0, -m g, 0, 0, 0]`` (N)
-    F_h : 6 x H matrix, column j the force of harmonic ``harmonics[j]`` (zero-peak, N / N m)
+    F_h : 6 x H matrix, column j the real part (the ``cos(h Omega t)`` coefficient) of the force
+        of harmonic ``harmonics[j]`` (zero-peak, N / N m): the slider-crank force (scaled by
+        ``excitation.slider_crank``) plus the extra loads of that harmonic
+    F_h_im : 6 x H imaginary parts (the extra loads' phases; zero without loads)
     x_static : static sag ``K^-1 F_g`` (m, rad)
-    X_h : 6 x H steady-state amplitudes ``(K - (h Omega)^2 M)^-1 F_h``: signed coefficients of
-        ``cos(h Omega t)`` (zero-peak), crank at TDC at t = 0.
-    F_1, X_1 : the first-harmonic force and amplitude, always built (the paper's energy uses
-        the first harmonic whatever ``harmonics`` says); ``X_h`` reuses them when 1 is listed.
+    X_h, X_h_im : 6 x H steady-state amplitudes ``(K - (h Omega)^2 M)^-1 (F_h + i F_h_im)``,
+        real and imaginary parts (undamped); without phased loads ``X_h_im = 0`` and ``X_h`` is
+        the signed coefficient of ``cos(h Omega t)`` (zero-peak), crank at TDC at t = 0.
+    F_1, X_1 : the first-harmonic force and amplitude (real parts), always built (the paper's
+        energy uses the first harmonic whatever ``harmonics`` says); ``X_h`` reuses them when 1
+        is listed. ``F_1_im`` is its imaginary part.
 
     Use :func:`pump_model` to get a cached instance.
     """
 
-    def __init__(self, n_springs: int, harmonics: tuple[int, ...] = (1,)):
+    def __init__(self, n_springs: int, harmonics: tuple[int, ...] = (1,),
+                 load_harmonics: tuple[int, ...] = ()):
         self.n_springs = n_springs
         self.harmonics = tuple(harmonics)
-        p = ca.SX.sym("p", N_HEAD + 9 * n_springs)
+        self.load_harmonics = tuple(load_harmonics)
+        p = ca.SX.sym("p", parameter_size(n_springs, len(self.load_harmonics)))
         self.p = p
         m, g, speed = p[0], p[7], p[8]
-        m_r, radius, rod, offset = p[9], p[10], p[11], p[12]
         self.speed = speed
         self.M = mass_matrix_expr(p[0:7])
-        K = ca.SX.zeros(6, 6)
-        for i in range(n_springs):
-            K += spring_stiffness_block(p[N_HEAD + 9 * i: N_HEAD + 9 * (i + 1)])
-        self.K = K
+        self._build_springs()
         self.F_g = ca.vertcat(0, 0, -m * g, 0, 0, 0)
-        amplitudes = harmonic_force_amplitudes(m_r, radius, rod, speed)
-        direction = shaking_force_direction(offset)
-        self.F_h = ca.horzcat(*[amplitudes[h - 1] * direction for h in self.harmonics])
+        self._build_forces()
+        K = self.K
         self.x_static = ca.solve(K, self.F_g)
-        self.F_1 = amplitudes[0] * direction
-        self.X_1 = ca.solve(K - speed**2 * self.M, self.F_1)
+        A1 = K - speed**2 * self.M
+        self.X_1 = ca.solve(A1, self.F_1)
         self.X_h = ca.horzcat(*[
             self.X_1 if h == 1 else ca.solve(K - (h * speed) ** 2 * self.M, self.F_h[:, j])
             for j, h in enumerate(self.harmonics)
+        ])
+        self.X_h_im = ca.horzcat(*[
+            ca.solve(K - (h * speed) ** 2 * self.M, self.F_h_im[:, j]) if self.load_harmonics
+            else ca.SX.zeros(6, 1) for j, h in enumerate(self.harmonics)
         ])
         self.functions = {
             "mass_matrix": ca.Function("mass_matrix", [p], [self.M], ["p"], ["M"]),
@@ -163,7 +221,55 @@ class PumpModel:
                                                ["p"], ["x_static"]),
             "harmonic_amplitudes": ca.Function("harmonic_amplitudes", [p], [self.X_h],
                                                ["p"], ["X_h"]),
+            "harmonic_force_complex": ca.Function(
+                "harmonic_force_complex", [p], [self.F_h, self.F_h_im], ["p"],
+                ["F_re", "F_im"]),
+            "damping_matrices": ca.Function("damping_matrices", [p], [self.H, self.C_springs],
+                                            ["p"], ["H", "C"]),
         }
+
+    def spring_parameters(self, i: int):
+        """``(p9, angles, loss_factor, viscous)`` of spring ``i``: SX slices of ``p``."""
+        p, n = self.p, self.n_springs
+        tail = tail_start(n) + N_TAIL * i
+        return (p[N_HEAD + 9 * i: N_HEAD + 9 * (i + 1)], p[tail: tail + 3], p[tail + 3],
+                p[tail + 4: tail + 10])
+
+    def _build_springs(self):
+        self.spring_blocks, self.damper_blocks = [], []
+        K, H, C = ca.SX.zeros(6, 6), ca.SX.zeros(6, 6), ca.SX.zeros(6, 6)
+        for i in range(self.n_springs):
+            p9, angles, eta, c = self.spring_parameters(i)
+            block = spring_stiffness_block(p9, angles)
+            damper = transfer_block(oriented_diagonal(c[0:3], angles),
+                                    oriented_diagonal(c[3:6], angles), p9[6:9])
+            self.spring_blocks.append(block)
+            self.damper_blocks.append(damper)
+            K, H, C = K + block, H + eta * block, C + damper
+        self.K, self.H, self.C_springs = K, H, C
+
+    def load_parameters(self, j: int):
+        """The ten SX entries of extra load ``j``."""
+        start = tail_start(self.n_springs) + N_TAIL * self.n_springs + 1 + N_LOAD * j
+        return self.p[start: start + N_LOAD]
+
+    def _build_forces(self):
+        p = self.p
+        m_r, radius, rod, offset = p[9], p[10], p[11], p[12]
+        crank_on = p[tail_start(self.n_springs) + N_TAIL * self.n_springs]
+        amplitudes = harmonic_force_amplitudes(m_r, radius, rod, self.speed)
+        direction = shaking_force_direction(offset)
+        loads = [self.load_parameters(j) for j in range(len(self.load_harmonics))]
+
+        def force(h):
+            crank = crank_on * amplitudes[h - 1] * direction if h <= len(amplitudes) else 0
+            re, im = harmonic_load_exprs(loads, self.load_harmonics, h)
+            return crank + re, im
+
+        pairs = [force(h) for h in self.harmonics]
+        self.F_h = ca.horzcat(*[f for f, _ in pairs])
+        self.F_h_im = ca.horzcat(*[f for _, f in pairs])
+        self.F_1, self.F_1_im = pairs[self.harmonics.index(1)] if 1 in self.harmonics else force(1)
 
     def function(self, name: str) -> ca.Function:
         """One of the model's CasADi Functions by name."""
@@ -175,14 +281,18 @@ class PumpModel:
 
 
 @functools.lru_cache(maxsize=64)
-def pump_model(n_springs: int, harmonics: tuple[int, ...] = (1,)) -> PumpModel:
+def pump_model(n_springs: int, harmonics: tuple[int, ...] = (1,),
+               load_harmonics: tuple[int, ...] = ()) -> PumpModel:
     """A cached :class:`PumpModel` (building one takes milliseconds; reuse is free)."""
-    return PumpModel(n_springs, tuple(harmonics))
+    return PumpModel(n_springs, tuple(harmonics), tuple(load_harmonics))
 
 
 def model_for(pump: Pump, harmonics=None) -> PumpModel:
-    """The cached model for a pump (its own harmonics unless ``harmonics`` is given)."""
-    return pump_model(len(pump.springs), tuple(harmonics or pump.excitation.harmonics))
+    """The cached model for a pump (its own harmonics, and those of its extra loads, unless
+    ``harmonics`` is given)."""
+    e = pump.excitation
+    return pump_model(len(pump.springs), tuple(harmonics or e.solved_harmonics),
+                      e.load_harmonics)
 
 
 def stiffness_matrix_numeric(pump: Pump) -> np.ndarray:

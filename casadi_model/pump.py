@@ -24,6 +24,12 @@ from pathlib import Path
 RIGIDITY_KEYS = ("kxx", "kyy", "kzz", "ktx", "kty", "ktz")
 POSITION_KEYS = ("rx", "ry", "rz")
 SPRING_PARAMETERS = RIGIDITY_KEYS + POSITION_KEYS
+ORIENTATION_KEYS = ("tilt_rad", "azimuth_rad", "roll_rad")
+VISCOUS_KEYS = ("cxx", "cyy", "czz", "ctx", "cty", "ctz")
+# per spring, in the tail of p after every spring's SPRING_PARAMETERS (see assembly.py)
+SPRING_TAIL_PARAMETERS = ORIENTATION_KEYS + ("loss_factor",) + VISCOUS_KEYS
+LOAD_PARAMETERS = ("force_x_N", "force_y_N", "force_z_N", "moment_x_Nm", "moment_y_Nm",
+                   "moment_z_Nm", "point_x_m", "point_y_m", "point_z_m", "phase_rad")
 INERTIA_KEYS = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
@@ -51,10 +57,35 @@ class Spring:
     rigidity: Rigidity
     group: str | None = None
     helical: dict | None = None  # geometry it was computed from, when given that way
+    orientation: tuple[float, float, float] = (0.0, 0.0, 0.0)  # (tilt, azimuth, roll), rad
+    loss_factor: float = 0.0  # hysteretic damping eta: complex stiffness (1 + i eta) k
+    viscous: tuple[float, ...] = (0.0,) * 6  # (cxx .. ctz) in the spring's own axes, N s/m
 
     def parameters(self) -> tuple[float, ...]:
         """(kxx, kyy, kzz, ktx, kty, ktz, rx, ry, rz) in SI units."""
         return self.rigidity.as_tuple() + tuple(self.position)
+
+    def tail_parameters(self) -> tuple[float, ...]:
+        """(tilt, azimuth, roll, loss_factor, cxx .. ctz): :data:`SPRING_TAIL_PARAMETERS`."""
+        return (tuple(float(v) for v in self.orientation) + (float(self.loss_factor),)
+                + tuple(float(v) for v in self.viscous))
+
+
+@dataclass(frozen=True)
+class HarmonicLoad:
+    """An extra harmonic load ``Re((F, M) exp(i (h Omega t + phase)))`` on the pump: a force
+    (N) at ``point_m`` (from the CoM, m) and a moment (N m), at harmonic ``h`` of the speed."""
+
+    harmonic: int
+    force_N: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    moment_Nm: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    point_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    phase_rad: float = 0.0
+
+    def parameters(self) -> tuple[float, ...]:
+        """The :data:`LOAD_PARAMETERS` in SI units."""
+        return tuple(float(v) for v in (*self.force_N, *self.moment_Nm, *self.point_m,
+                                        self.phase_rad))
 
 
 @dataclass(frozen=True)
@@ -84,6 +115,20 @@ class Excitation:
     rod_length: float
     cylinder_offset: float
     harmonics: tuple[int, ...] = (1,)
+    loads: tuple[HarmonicLoad, ...] = ()
+    slider_crank: bool = True
+
+    @property
+    def load_harmonics(self) -> tuple[int, ...]:
+        """The harmonic of each extra load, in order (a structural key of the model)."""
+        return tuple(int(ld.harmonic) for ld in self.loads)
+
+    @property
+    def solved_harmonics(self) -> tuple[int, ...]:
+        """``harmonics``, then every other load harmonic in increasing order (what a response
+        solves for; ``harmonics`` itself when there are no loads)."""
+        extra = sorted(set(self.load_harmonics) - set(self.harmonics))
+        return tuple(self.harmonics) + tuple(extra)
 
 
 @dataclass(frozen=True)
@@ -183,12 +228,45 @@ def pump_to_mapping(pump: Pump) -> dict:
         "gravity": pump.gravity,
         "springs": [
             {"name": s.name, **({"group": s.group} if s.group else {}),
-             "position": list(s.position), "rigidity": dataclasses.asdict(s.rigidity)}
+             "position": list(s.position), "rigidity": dataclasses.asdict(s.rigidity),
+             **_spring_extras(s)}
             for s in pump.springs
         ],
-        "excitation": {**dataclasses.asdict(pump.excitation),
-                       "harmonics": list(pump.excitation.harmonics)},
+        "excitation": _excitation_mapping(pump.excitation),
     }
+
+
+def _spring_extras(spring: Spring) -> dict:
+    """The orientation and damping keys of a spring, only where they differ from the default."""
+    out = {}
+    tilt, azimuth, roll = spring.orientation
+    if any(spring.orientation):
+        out["axis"] = [math.sin(tilt) * math.cos(azimuth), math.sin(tilt) * math.sin(azimuth),
+                       math.cos(tilt)]
+        if roll:
+            out["roll_rad"] = roll
+    damping = {}
+    if spring.loss_factor:
+        damping["loss_factor"] = spring.loss_factor
+    if any(spring.viscous):
+        damping["c"] = list(spring.viscous)
+    if damping:
+        out["damping"] = damping
+    return out
+
+
+def _excitation_mapping(excitation: Excitation) -> dict:
+    """The excitation in the pump-file format; ``loads`` and ``slider_crank`` only when set."""
+    out = {k: v for k, v in dataclasses.asdict(excitation).items()
+           if k not in ("loads", "slider_crank")}
+    out["harmonics"] = list(excitation.harmonics)
+    if excitation.loads:
+        out["loads"] = [{"harmonic": ld.harmonic, "force_N": list(ld.force_N),
+                         "moment_Nm": list(ld.moment_Nm), "point_m": list(ld.point_m),
+                         "phase_rad": ld.phase_rad} for ld in excitation.loads]
+    if not excitation.slider_crank:
+        out["slider_crank"] = False
+    return out
 
 
 def is_finite_number(value) -> bool:

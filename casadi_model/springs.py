@@ -1,27 +1,48 @@
-"""Spring rigidities from helical geometry, and the Eq. 8 stiffness block of one spring.
+"""The Eq. 8 stiffness block of one spring, with its orientation (CasADi SX).
 
 Sources
 -------
-* Rigidities: FINDINGS.md section 1. With wire diameter ``d``, mean coil radius ``r``,
-  ``n`` active coils, Young's modulus ``E`` and shear modulus ``G`` (the equivalent-rod,
-  Haringx-type rigidities per unit length that reproduce the paper with ``n = 1``):
-
-  - compressive (axial, z): ``kzz = G d^4 / (64 r^3 n)``
-  - shear (lateral, x and y): ``kxx = kyy = E d^4 / (64 r^3 n) = E I / (pi r^3 n)``
-    with ``I = pi d^4 / 64`` the wire's second moment of area.
-
-  The flexural and torsional rigidities (``ktx``, ``kty``, ``ktz``, N m/rad) have no closed
-  form in the paper and are given directly (the paper's 1.1551 N m/rad; ``G I / r`` = 1.15297
-  is the nearest closed form, -0.19 %).
 * Eq. 8 of the paper: the 6x6 stiffness of one spring of diagonal rigidities at position
   ``r = (rx, ry, rz)`` from the centre of mass, ``K = [[k, -k S(r)], [S(r) k, kt - S(r) k S(r)]]``
-  with ``S(r)`` the cross-product matrix (``S(r) v = r x v``).
+  with ``S(r)`` the cross-product matrix (``S(r) v = r x v``). It is ``T^T k6 T`` with
+  ``k6 = diag(k, kt)`` and ``T = [[I, -S(r)], [0, I]]`` the rigid-body transfer from the
+  centre of mass to the spring point (``u_spring = u + theta x r``).
+* An inclined spring (issue 11, section 1): its rigidities are diagonal in its own axes, whose
+  directions in pump coordinates are the columns of a rotation ``R3``; the block is
+  ``T^T (R k6 R^T) T`` with ``R = diag(R3, R3)`` (a standard change of basis of a stiffness
+  tensor, e.g. Harris' Shock and Vibration Handbook, ch. 3, "Vibration of a resiliently
+  supported rigid body").
+
+Orientation angles
+------------------
+Three angles per spring enter ``p`` (``tilt_rad``, ``azimuth_rad``, ``roll_rad``):
+
+* the spring's own z axis (the ``kzz`` direction) is
+  ``a = (sin(tilt) cos(azimuth), sin(tilt) sin(azimuth), cos(tilt))``: ``tilt`` from pump z,
+  ``azimuth`` from pump x towards pump y;
+* its own x axis before roll is pump x projected onto the plane normal to ``a``,
+  ``x0 = (e_x - a_x a) / |e_x - a_x a|`` (pump y projected, ``x0 = e_y - a_y a`` normalised,
+  where ``a`` is parallel to pump x); own ``y0 = a x x0``;
+* ``roll`` turns ``x0, y0`` about ``a`` by the right-hand rule:
+  ``x = cos(roll) x0 + sin(roll) y0``, ``y = -sin(roll) x0 + cos(roll) y0``.
+
+This is the ``axis: [ax, ay, az]`` + ``roll_rad`` construction of a pump file, so a file's
+axis maps to ``tilt = atan2(hypot(ax, ay), az)``, ``azimuth = atan2(ay, ax)``.
+All angles zero give ``R3 = I`` exactly and the block of Eq. 8 unchanged.
+
+Worked example: ``axis: [0, -0.2588, 0.9659]`` (a spring leaning 15 degrees towards -y) is
+``tilt = 15 deg``, ``azimuth = -90 deg``; its own x stays pump x (pump x is already normal to
+the axis), its own y is ``a x e_x = (0, 0.9659, 0.2588)``.
 
 Examples
 --------
->>> kxx, kyy, kzz, *_ = helical_spring_rigidities(1.2e-3, 7.0e-3, 1, 2.06842e11, 7.929e10)
->>> round(kxx, 1), round(kzz, 1)
-(19538.4, 7489.8)
+>>> import numpy as np
+>>> R = np.asarray(ca.evalf(rotation_from_angles(np.pi / 2, 0.0, 0.0)))  # axis = pump x
+>>> R.round(12).tolist()  # columns: own x = pump y, own y = pump z, own z = pump x
+[[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]]
+>>> R = np.asarray(ca.evalf(rotation_from_angles(np.radians(15), -np.pi / 2, 0.0)))
+>>> R[:, 0].round(4).tolist(), R[:, 1].round(4).tolist()
+([1.0, 0.0, 0.0], [0.0, 0.9659, 0.2588])
 """
 
 from __future__ import annotations
@@ -29,47 +50,12 @@ from __future__ import annotations
 import math
 
 import casadi as ca
+import numpy as np
 
+from .helical import helical_spring_rigidities, wire_second_moment  # noqa: F401  (re-export)
 
-def wire_second_moment(wire_diameter: float) -> float:
-    """Second moment of area of a round wire, ``I = pi d^4 / 64`` (m^4).
-
-    >>> round(wire_second_moment(1.2e-3) * 1e12, 6)  # mm^4, Table 1 gives 0.101788
-    0.101788
-    """
-    return math.pi * wire_diameter**4 / 64.0
-
-
-def helical_spring_rigidities(wire_diameter, mean_radius, active_coils, E, G,
-                              ktx=0.0, kty=0.0, ktz=0.0):
-    """The six rigidities of a helical spring from its geometry.
-
-    Parameters
-    ----------
-    wire_diameter : float
-        Wire diameter ``d`` (m).
-    mean_radius : float
-        Mean coil radius ``r`` (m).
-    active_coils : float
-        Number of active coils ``n``.
-    E, G : float
-        Young's and shear moduli of the wire (Pa).
-    ktx, kty, ktz : float
-        Flexural and torsional rigidities, given directly (N m/rad).
-
-    Returns
-    -------
-    tuple of float
-        ``(kxx, kyy, kzz, ktx, kty, ktz)``: N/m for the first three, N m/rad for the rest.
-
-    Examples
-    --------
-    >>> [round(v, 1) for v in helical_spring_rigidities(1.2e-3, 7e-3, 1, 2.06842e11, 7.929e10)[:3]]
-    [19538.4, 19538.4, 7489.8]
-    """
-    base = wire_diameter**4 / (64.0 * mean_radius**3 * active_coils)
-    shear = E * base
-    return (shear, shear, G * base, float(ktx), float(kty), float(ktz))
+ORIENTATION_PARAMETERS = ("tilt_rad", "azimuth_rad", "roll_rad")
+PARALLEL_TOL = 1e-12  # 1 - a_x^2 below this: the axis is parallel to pump x
 
 
 def cross_matrix(r):
@@ -82,30 +68,127 @@ def cross_matrix(r):
     )
 
 
-def spring_stiffness_block(params):
-    """Eq. 8: the 6x6 stiffness matrix of one spring, in CasADi SX.
+def axis_from_angles(tilt, azimuth):
+    """The spring's own z axis ``(sin t cos az, sin t sin az, cos t)`` (SX 3-vector)."""
+    return ca.vertcat(ca.sin(tilt) * ca.cos(azimuth), ca.sin(tilt) * ca.sin(azimuth),
+                      ca.cos(tilt))
+
+
+def rotation_from_angles(tilt, azimuth, roll):
+    """``R3(tilt, azimuth, roll)``: columns the spring's own x, y, z axes in pump coordinates.
 
     Parameters
     ----------
-    params : casadi.SX or sequence
-        ``(kxx, kyy, kzz, ktx, kty, ktz, rx, ry, rz)``.
+    tilt, azimuth, roll : float or casadi.SX
+        Angles (rad), defined in the module docstring.
 
     Returns
     -------
     casadi.SX
-        6x6 symmetric matrix, DOF order ``(x, y, z, theta_x, theta_y, theta_z)``.
+        3x3 rotation (det +1).
 
     Examples
     --------
-    >>> import numpy as np
+    >>> np.asarray(ca.evalf(rotation_from_angles(0, 0, 0))).tolist()
+    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    """
+    a = axis_from_angles(tilt, azimuth)
+    ex = ca.vertcat(1, 0, 0) - a[0] * a
+    ey = ca.vertcat(0, 1, 0) - a[1] * a
+    parallel = 1 - a[0] ** 2 < PARALLEL_TOL
+    x_base = ca.if_else(parallel, ey / ca.norm_2(ey), ex / ca.sqrt(1 - a[0] ** 2))
+    y_base = ca.cross(a, x_base)
+    x = ca.cos(roll) * x_base + ca.sin(roll) * y_base
+    y = -ca.sin(roll) * x_base + ca.cos(roll) * y_base
+    return ca.horzcat(x, y, a)
+
+
+def angles_from_axis(axis, roll: float = 0.0) -> tuple[float, float, float]:
+    """``(tilt, azimuth, roll)`` of a file's ``axis: [ax, ay, az]`` (any length > 0).
+
+    >>> [round(v, 6) for v in angles_from_axis([1.0, 0.0, 0.0])]
+    [1.570796, 0.0, 0.0]
+    """
+    ax, ay, az = (float(v) for v in axis)
+    return math.atan2(math.hypot(ax, ay), az), math.atan2(ay, ax), float(roll)
+
+
+def angles_from_rotation(rotation) -> tuple[float, float, float]:
+    """``(tilt, azimuth, roll)`` reproducing an orthonormal ``rotation`` (columns x, y, z).
+
+    >>> R = np.asarray(ca.evalf(rotation_from_angles(0.3, -1.2, 0.7)))
+    >>> [round(v, 12) for v in angles_from_rotation(R)]
+    [0.3, -1.2, 0.7]
+    """
+    R = np.asarray(rotation, dtype=float)
+    tilt, azimuth, _ = angles_from_axis(R[:, 2])
+    base = np.asarray(ca.evalf(rotation_from_angles(tilt, azimuth, 0.0)))
+    roll = math.atan2(float(R[:, 0] @ base[:, 1]), float(R[:, 0] @ base[:, 0]))
+    return tilt, azimuth, roll
+
+
+def orthonormalised(rotation, tol: float = 1e-6) -> np.ndarray | None:
+    """The nearest rotation (polar factor) to ``rotation`` when it is orthonormal within
+    ``tol`` with det +1, else ``None``.
+
+    >>> orthonormalised([[1, 0, 0], [0, 1, 0], [0, 0, 1 + 1e-8]]).round(12).tolist()[2]
+    [0.0, 0.0, 1.0]
+    >>> orthonormalised([[1, 0, 0], [0, 1, 0], [0, 0, -1]]) is None
+    True
+    """
+    R = np.asarray(rotation, dtype=float)
+    if R.shape != (3, 3) or not np.all(np.isfinite(R)):
+        return None
+    if np.abs(R.T @ R - np.eye(3)).max() > tol or np.linalg.det(R) <= 0:
+        return None
+    u, _, vt = np.linalg.svd(R)
+    return u @ vt
+
+
+def spring_stiffness_block(params, angles=None):
+    """Eq. 8: the 6x6 stiffness matrix of one spring, in CasADi SX, optionally inclined.
+
+    Parameters
+    ----------
+    params : casadi.SX or sequence
+        ``(kxx, kyy, kzz, ktx, kty, ktz, rx, ry, rz)``: rigidities in the spring's own axes.
+    angles : casadi.SX or sequence, optional
+        ``(tilt, azimuth, roll)`` (rad, see the module docstring); ``None``: the spring's axes
+        are the pump's (today's Eq. 8).
+
+    Returns
+    -------
+    casadi.SX
+        6x6 symmetric matrix ``T^T (R k6 R^T) T``, DOF order ``(x, y, z, theta_x, theta_y,
+        theta_z)``.
+
+    Examples
+    --------
     >>> k = ca.evalf(spring_stiffness_block([1.0, 2.0, 3.0, 0, 0, 0, 0.1, 0.2, 0.3]))
     >>> float(k[0, 4]), float(k[1, 3]), float(k[3, 3])  # rz Kxx, -rz Kyy, ry^2 Kzz + rz^2 Kyy
     (0.3, -0.6, 0.3)
+    >>> k = ca.evalf(spring_stiffness_block([1.0, 1.0, 3.0, 0, 0, 0, 0, 0, 0], [np.pi / 2, 0, 0]))
+    >>> float(k[0, 0]), float(k[2, 2])  # axis along pump x: kxx and kzz swap
+    (3.0, 1.0)
     """
     p = ca.SX(ca.vcat([params[i] for i in range(9)])) if not isinstance(params, ca.SX) else params
-    k = ca.diag(p[0:3])
-    kt = ca.diag(p[3:6])
-    s = cross_matrix(p[6:9])
+    return transfer_block(oriented_diagonal(p[0:3], angles), oriented_diagonal(p[3:6], angles),
+                          p[6:9])
+
+
+def oriented_diagonal(diagonal, angles=None):
+    """``R3 diag(k) R3^T`` (SX 3x3); ``diag(k)`` itself when ``angles`` is ``None``."""
+    k = ca.diag(ca.vcat([diagonal[i] for i in range(3)]))
+    if angles is None:
+        return k
+    R = rotation_from_angles(angles[0], angles[1], angles[2])
+    return R @ k @ R.T
+
+
+def transfer_block(k, kt, r):
+    """``T^T diag(k, kt) T`` for 3x3 ``k`` (translation) and ``kt`` (rotation) at point ``r``:
+    ``[[k, -k S], [S k, kt - S k S]]`` (``S = S(r)``; for symmetric ``k``, ``S^T = -S``)."""
+    s = cross_matrix(r)
     top = ca.horzcat(k, -k @ s)
     bottom = ca.horzcat(s @ k, kt - s @ k @ s)
     return ca.vertcat(top, bottom)

@@ -75,7 +75,7 @@ def test_single_axial_spring_off_axis_leaves_free_directions():
 def test_parameter_layout_names_and_vector_agree(baseline_pump):
     layout = parameter_layout(baseline_pump)
     p = parameter_vector(baseline_pump)
-    assert layout.size == p.size == 13 + 9 * 5
+    assert layout.size == p.size == len(layout.names) == 13 + 9 * 5 + 10 * 5 + 1  # + tail
     assert p[layout.index("shockloop.kzz")] == 7490.0
     assert p[layout.index("excitation.speed")] == 361.0
     assert layout.spring_index(4, "rz") == layout.index("shockloop.rz")
