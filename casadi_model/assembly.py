@@ -54,6 +54,8 @@ from .pump import (INERTIA_KEYS, LOAD_PARAMETERS, MassProperties, Pump, SPRING_P
 from .crank import harmonic_force_amplitudes, shaking_force_direction
 from .loads import harmonic_load_exprs
 from .springs import oriented_diagonal, spring_stiffness_block, transfer_block
+from .springs import axis_from_angles
+
 
 DOF = ("x", "y", "z", "thx", "thy", "thz")
 DOF_UNITS = ("m", "m", "m", "rad", "rad", "rad")
@@ -177,6 +179,8 @@ class PumpModel:
         ``excitation.slider_crank``) plus the extra loads of that harmonic
     F_h_im : 6 x H imaginary parts (the extra loads' phases; zero without loads)
     x_static : static sag ``K^-1 F_g`` (m, rad)
+    static_axial_loads : n-vector, each spring's compressive load along its own z axis in the
+        static sag, ``P_i = -a_i . (K_i x_static)[0:3]`` (N; the axis from seat to pump)
     X_h, X_h_im : 6 x H steady-state amplitudes ``(K - (h Omega)^2 M)^-1 (F_h + i F_h_im)``,
         real and imaginary parts (undamped); without phased loads ``X_h_im = 0`` and ``X_h`` is
         the signed coefficient of ``cos(h Omega t)`` (zero-peak), crank at TDC at t = 0.
@@ -202,6 +206,9 @@ class PumpModel:
         self._build_forces()
         K = self.K
         self.x_static = ca.solve(K, self.F_g)
+        self.static_axial_loads = ca.vertcat(*[
+            -ca.dot(axis_from_angles(*ca.vertsplit(self.spring_parameters(i)[1])[0:2]),
+                    (self.spring_blocks[i] @ self.x_static)[0:3]) for i in range(n_springs)])
         A1 = K - speed**2 * self.M
         self.X_1 = ca.solve(A1, self.F_1)
         self.X_h = ca.horzcat(*[
@@ -226,6 +233,8 @@ class PumpModel:
                 ["F_re", "F_im"]),
             "damping_matrices": ca.Function("damping_matrices", [p], [self.H, self.C_springs],
                                             ["p"], ["H", "C"]),
+            "static_axial_loads": ca.Function("static_axial_loads", [p],
+                                              [self.static_axial_loads], ["p"], ["P"]),
         }
 
     def spring_parameters(self, i: int):
@@ -308,3 +317,9 @@ def mass_matrix_of(pump: Pump) -> np.ndarray:
 def gravity_force_numeric(pump: Pump) -> np.ndarray:
     """F_g of a pump (N), from the model's ``gravity_force`` Function."""
     return model_for(pump).evaluate("gravity_force", parameter_vector(pump)).ravel()
+
+
+def static_axial_loads(pump: Pump) -> np.ndarray:
+    """Each spring's compressive axial load in the static sag (N), from the model's
+    ``static_axial_loads`` Function (see :class:`PumpModel`)."""
+    return model_for(pump).evaluate("static_axial_loads", parameter_vector(pump)).ravel()

@@ -19,15 +19,19 @@ Examples
 from __future__ import annotations
 
 import copy
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import yaml
 
+from .assembly import static_axial_loads
 from .checks import check_held, mass_properties_from_mapping
 from .errors import StudyError
-from .pump import RIGIDITY_KEYS, Excitation, Pump, Rigidity, Spring, Study
+from .helical import column_rigidities, helical_spring_rigidities
+from .pump import RIGIDITY_KEYS, Excitation, HarmonicLoad, Pump, Rigidity, Spring, Study
 from .schema import COMMON_STUDY_PROPERTIES, PUMP_SCHEMA, object_schema
-from .springs import helical_spring_rigidities
+from .springs import angles_from_axis, angles_from_rotation, orthonormalised
 from .validation import validate
 from .yaml12 import DuplicateKeyError, load_yaml_text
 
@@ -87,11 +91,12 @@ def pump_from_mapping(data, file, key_prefix: str = "") -> Pump:
             rigidity = Rigidity(**{k: float(raw["rigidity"][k]) for k in RIGIDITY_KEYS})
             helical = None
         else:
-            helical = {k: float(v) for k, v in raw["helical"].items()}
-            rigidity = Rigidity(*helical_spring_rigidities(**helical))
+            helical = helical_from_mapping(raw["helical"], file, key + ".helical")
+            rigidity = helical_rigidity(helical)
         springs.append(Spring(name=raw["name"], group=raw.get("group"),
                               position=tuple(float(v) for v in raw["position"]),
-                              rigidity=rigidity, helical=helical))
+                              rigidity=rigidity, helical=helical,
+                              **spring_mount_from_mapping(raw, file, key)))
     for s in springs:
         if s.group is not None and s.group in names and s.group != s.name:
             raise StudyError(file, f"{pre}springs.{s.name}.group",
@@ -101,6 +106,7 @@ def pump_from_mapping(data, file, key_prefix: str = "") -> Pump:
         speed=float(exc["speed"]), reciprocating_mass=float(exc["reciprocating_mass"]),
         crank_radius=float(exc["crank_radius"]), rod_length=float(exc["rod_length"]),
         cylinder_offset=float(exc["cylinder_offset"]), harmonics=tuple(exc["harmonics"]),
+        **excitation_loads_from_mapping(exc, file, f"{pre}excitation"),
     )
     if excitation.rod_length <= excitation.crank_radius:
         raise StudyError(file, f"{pre}excitation.rod_length",
@@ -109,6 +115,7 @@ def pump_from_mapping(data, file, key_prefix: str = "") -> Pump:
     pump = Pump(mass=mass, gravity=float(data["gravity"]), springs=tuple(springs),
                 excitation=excitation, provenance=dict(data.get("provenance", {})),
                 source=str(file))
+    pump = resolve_column_springs(pump, file, pre + "springs")
     check_held(pump, file, pre + "springs")
     return pump
 
@@ -162,3 +169,136 @@ def load_study(path) -> Study:
                  pump_source=pump_source)
 
 
+
+
+# ------------------------------------------------ issue 11: orientation, helical, damping, loads
+
+
+def spring_mount_from_mapping(raw: dict, file, key: str) -> dict:
+    """``Spring`` keyword arguments from a spring's ``axis`` / ``roll_rad`` / ``rotation`` and
+    ``damping`` keys (schema-validated): ``orientation`` (tilt, azimuth, roll), ``loss_factor``
+    and ``viscous``. Refuses a zero axis, a non-orthonormal rotation and the forbidden pairs."""
+    if "axis" in raw and "rotation" in raw:
+        raise StudyError(file, key + ".rotation", "either axis or rotation, not both", None,
+                         message="expected either axis (with roll_rad) or rotation, not both")
+    if "rotation" in raw and "roll_rad" in raw:
+        raise StudyError(file, key + ".roll_rad", "no roll_rad with rotation", None,
+                         message="expected no roll_rad with rotation (the rotation fixes the roll)")
+    out = {}
+    if "axis" in raw:
+        axis = np.asarray(raw["axis"], dtype=float)
+        if not np.linalg.norm(axis) > 1e-12:
+            raise StudyError(file, key + ".axis", "a non-zero axis direction", raw["axis"])
+        out["orientation"] = angles_from_axis(axis, float(raw.get("roll_rad", 0.0)))
+    elif "roll_rad" in raw:
+        out["orientation"] = (0.0, 0.0, float(raw["roll_rad"]))
+    elif "rotation" in raw:
+        rotation = orthonormalised(raw["rotation"])
+        if rotation is None:
+            raise StudyError(file, key + ".rotation", "an orthonormal 3x3 rotation (within "
+                             "1e-6) with determinant +1", None, message="expected an "
+                             "orthonormal 3x3 rotation (columns the spring's x, y, z axes, "
+                             "within 1e-6) with determinant +1")
+        out["orientation"] = angles_from_rotation(rotation)
+    damping = raw.get("damping", {})
+    if "loss_factor" in damping:
+        out["loss_factor"] = float(damping["loss_factor"])
+    if "c" in damping:
+        out["viscous"] = tuple(float(v) for v in damping["c"])
+    return out
+
+
+def helical_from_mapping(raw: dict, file, key: str) -> dict:
+    """A spring's ``helical`` mapping made flat and checked: ``E, G`` (top level or in
+    ``material``), ``density`` and ``tensile_strength`` when given, ``model`` (default
+    ``paper``, which needs ``ktx, kty, ktz``), ``end`` (default ``fixed``), and the spring index
+    ``C = 2 r / d`` within 1..30."""
+    out = {k: v for k, v in raw.items() if k != "material"}
+    material = raw.get("material", {})
+    for name in ("E", "G"):
+        if name in raw and name in material:
+            raise StudyError(file, f"{key}.material.{name}", f"{name} given once", None,
+                             message=f"expected {name} either in helical or in its material, "
+                             "not both")
+        if name not in raw and name not in material:
+            raise StudyError(file, f"{key}.{name}", "this key", None, message="missing key; "
+                             f"expected {name} (Pa) in helical or in helical.material")
+    out.update(material)
+    out.setdefault("model", "paper")
+    out.setdefault("end", "fixed")
+    if out["model"] == "paper":
+        for name in ("ktx", "kty", "ktz"):
+            if name not in out:
+                raise StudyError(file, f"{key}.{name}", "this key", None, message="missing "
+                                 "key; expected a stiffness >= 0 in N m/rad (model: paper)")
+    elif "free_length" not in out and "installed_length" not in out:
+        raise StudyError(file, key + ".free_length", "this key", None, message="missing key; "
+                         "expected a free length in metres (model: column)")
+    index = 2 * float(out["mean_radius"]) / float(out["wire_diameter"])
+    if not 1 <= index <= 30:
+        raise StudyError(file, key + ".mean_radius", "a spring index 2 r / d within 1..30",
+                         None, message=f"expected a spring index C = 2 r / d within 1..30, got "
+                         f"{index:.4g} (mean_radius {out['mean_radius']!r} m, wire_diameter "
+                         f"{out['wire_diameter']!r} m)")
+    if ("installed_length" in out and "free_length" in out
+            and out["installed_length"] > out["free_length"]):
+        raise StudyError(file, key + ".installed_length", "an installed length <= "
+                         f"free_length ({out['free_length']:g} m)", out["installed_length"])
+    return {k: (v if isinstance(v, str) else float(v)) for k, v in out.items()}
+
+
+def helical_rigidity(helical: dict) -> Rigidity:
+    """The paper-rule rigidities of a flat ``helical`` mapping; ``model: column`` springs start
+    from them and are resolved by :func:`resolve_column_springs`."""
+    ktx = [helical.get(k, 0.0) for k in ("ktx", "kty", "ktz")]
+    return Rigidity(*helical_spring_rigidities(
+        helical["wire_diameter"], helical["mean_radius"], helical["active_coils"],
+        helical["E"], helical["G"], *ktx))
+
+
+def resolve_column_springs(pump: Pump, file, key: str) -> Pump:
+    """Rigidities of the ``model: column`` springs at their installed height and axial load.
+
+    With ``installed_length`` given, the axial load is ``kzz (free_length - installed_length)``;
+    without it, the load is the spring's share of the weight from the static solve of the pump
+    (its axis pointing from the seat to the pump), and ``installed_length = free_length -
+    load / kzz``. The static solve uses the paper-rule lateral rigidities; the axial shares
+    depend on the lateral rigidities only weakly, and ``kzz`` is the same in both models.
+    """
+    column = [i for i, s in enumerate(pump.springs)
+              if s.helical is not None and s.helical.get("model") == "column"]
+    if not column:
+        return pump
+    loads = static_axial_loads(pump)
+    springs = list(pump.springs)
+    for i in column:
+        s, h = springs[i], dict(springs[i].helical)
+        if "installed_length" in h:
+            load = s.rigidity.kzz * (h.get("free_length", h["installed_length"])
+                                     - h["installed_length"])
+        else:
+            load = float(loads[i])
+            h["installed_length"] = h["free_length"] - load / s.rigidity.kzz
+        if load < 0 or h["installed_length"] <= 0:
+            raise StudyError(file, f"{key}[{i}].helical", "a compressed spring of positive "
+                             "height", None, message=f"expected a compressed spring of "
+                             f"positive height, got axial load {load:.4g} N at height "
+                             f"{h['installed_length']:.4g} m (does its axis point from its seat "
+                             "to the pump, and is free_length long enough?)")
+        h["axial_load_N"] = load
+        k = column_rigidities(h["wire_diameter"], h["mean_radius"], h["active_coils"],
+                              h["installed_length"], load, h["E"], h["G"], h["end"])
+        springs[i] = replace(s, rigidity=Rigidity(*(float(v) for v in k)), helical=h)
+    return replace(pump, springs=tuple(springs))
+
+
+def excitation_loads_from_mapping(raw: dict, file, key: str) -> dict:
+    """``Excitation`` keyword arguments from ``loads`` and ``slider_crank`` (schema-checked)."""
+    loads = tuple(
+        HarmonicLoad(harmonic=int(ld["harmonic"]),
+                     force_N=tuple(float(v) for v in ld.get("force_N", (0, 0, 0))),
+                     moment_Nm=tuple(float(v) for v in ld.get("moment_Nm", (0, 0, 0))),
+                     point_m=tuple(float(v) for v in ld.get("point_m", (0, 0, 0))),
+                     phase_rad=float(ld.get("phase_rad", 0.0)))
+        for ld in raw.get("loads", ()))
+    return {"loads": loads, "slider_crank": bool(raw.get("slider_crank", True))}

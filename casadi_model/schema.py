@@ -57,9 +57,39 @@ HELICAL_SCHEMA = object_schema(
         "ktx": STIFFNESS,
         "kty": STIFFNESS,
         "ktz": STIFFNESS,
+        **{  # issue 11: geometry of a real coil (E, G, ktx..ktz checked by the loader)
+            "free_length": number_schema("a free length in metres, 0 < L0 < 2",
+                                         exclusiveMinimum=0, maximum=2),
+            "installed_length": number_schema("an installed length in metres, 0 < l < 2",
+                                              exclusiveMinimum=0, maximum=2),
+            "total_coils": number_schema("a number of total coils > 0", exclusiveMinimum=0),
+            "end": {"type": "string", "enum": ["fixed", "hinged"]},
+            "model": {"type": "string", "enum": ["paper", "column"]},
+            "allowable_stress": number_schema("a stress > 0 in Pa", exclusiveMinimum=0),
+            "material": object_schema({
+                "E": MODULUS_PA, "G": MODULUS_PA,
+                "density": number_schema("a density > 0 in kg/m^3", exclusiveMinimum=0),
+                "tensile_strength": number_schema("a tensile strength > 0 in Pa",
+                                                  exclusiveMinimum=0),
+            }, ("E", "G")),
+        },
     },
-    ("wire_diameter", "mean_radius", "active_coils", "E", "G", "ktx", "kty", "ktz"),
+    ("wire_diameter", "mean_radius", "active_coils"),
 )
+VECTOR3 = {"type": "array", "items": FINITE, "minItems": 3, "maxItems": 3,
+           "x-expected": "a list of 3 numbers"}
+MOUNT_PROPERTIES = {  # issue 11: orientation and per-spring damping of a spring
+    "axis": {**VECTOR3, "x-expected": "a list of 3 numbers [ax, ay, az] (the spring's own z)"},
+    "roll_rad": FINITE,
+    "rotation": {"type": "array", "items": VECTOR3, "minItems": 3, "maxItems": 3,
+                 "x-expected": "a 3x3 rotation (rows of 3 numbers)"},
+    "damping": object_schema({
+        "loss_factor": number_schema("a loss factor >= 0 and <= 2", minimum=0, maximum=2),
+        "c": {"type": "array", "items": NONNEG, "minItems": 6, "maxItems": 6,
+              "x-expected": "a list of 6 damping coefficients >= 0 [cxx, cyy, czz, ctx, cty, "
+                            "ctz]"},
+    }),
+}
 SPRING_SCHEMA = object_schema(
     {
         "name": {"type": "string", "minLength": 1},
@@ -69,6 +99,7 @@ SPRING_SCHEMA = object_schema(
         "rigidity": RIGIDITY_SCHEMA,
         "helical": HELICAL_SCHEMA,
         "note": {"type": "string"},
+        **MOUNT_PROPERTIES,
     },
     ("name", "position"),
     oneOf=[{"required": ["rigidity"]}, {"required": ["helical"]}],
@@ -91,6 +122,22 @@ MASS_SCHEMA = object_schema(
 HARMONICS_SCHEMA = {"type": "array", "items": {"type": "integer", "enum": [1, 2]},
                     "minItems": 1, "maxItems": 2, "uniqueItems": True,
                     "x-expected": "a list of harmonics drawn from [1, 2]"}
+LOAD_SCHEMA = object_schema(  # issue 11: an extra harmonic load
+    {
+        "harmonic": {"type": "integer", "minimum": 1, "maximum": 50},
+        "force_N": {**VECTOR3, "x-expected": "a list of 3 force components in N"},
+        "moment_Nm": {**VECTOR3, "x-expected": "a list of 3 moment components in N m"},
+        "point_m": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3,
+                    "x-expected": "a list of 3 coordinates [x, y, z] in metres"},
+        "phase_rad": FINITE,
+        "note": {"type": "string"},
+    },
+    ("harmonic",),
+)
+LOAD_PROPERTIES = {
+    "loads": {"type": "array", "items": LOAD_SCHEMA, "x-expected": "a list of loads"},
+    "slider_crank": {"type": "boolean"},
+}
 EXCITATION_SCHEMA = object_schema(
     {
         "speed": number_schema("a crank speed in rad/s, 0 <= speed <= 1e5", minimum=0, maximum=1e5),
@@ -101,6 +148,7 @@ EXCITATION_SCHEMA = object_schema(
                            exclusiveMaximum=10),
         "cylinder_offset": LENGTH_M,
         "harmonics": HARMONICS_SCHEMA,
+        **LOAD_PROPERTIES,
     },
     ("speed", "reciprocating_mass", "crank_radius", "rod_length", "cylinder_offset", "harmonics"),
 )
