@@ -49,13 +49,22 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .pump import (INERTIA_KEYS, LOAD_PARAMETERS, MassProperties, Pump, SPRING_PARAMETERS,
-                   SPRING_TAIL_PARAMETERS)
 from .crank import harmonic_force_amplitudes, shaking_force_direction
 from .loads import harmonic_load_exprs
-from .springs import oriented_diagonal, spring_stiffness_block, transfer_block
-from .springs import axis_from_angles
-
+from .pump import (
+    INERTIA_KEYS,
+    LOAD_PARAMETERS,
+    SPRING_PARAMETERS,
+    SPRING_TAIL_PARAMETERS,
+    MassProperties,
+    Pump,
+)
+from .springs import (
+    axis_from_angles,
+    oriented_diagonal,
+    spring_stiffness_block,
+    transfer_block,
+)
 
 DOF = ("x", "y", "z", "thx", "thy", "thz")
 DOF_UNITS = ("m", "m", "m", "rad", "rad", "rad")

@@ -15,10 +15,10 @@ from casadi_model.loader import pump_from_mapping
 from casadi_model.pump import pump_to_mapping
 
 E, G = 206842e6, 79290e6
-TABLE1 = dict(wire_diameter=1.2e-3, mean_radius=7.0e-3, active_coils=1, E=E, G=G)
+TABLE1 = {"wire_diameter": 1.2e-3, "mean_radius": 7.0e-3, "active_coils": 1, "E": E, "G": G}
 # a steel spring for hand calculations: d = 2 mm, D = 16 mm (C = 8), 10 active coils
-HAND = dict(wire_diameter=2e-3, mean_radius=8e-3, active_coils=10, free_length=0.06,
-            installed_length=0.05, E=206e9, G=79.3e9, density=7850.0, tensile_strength=1.8e9)
+HAND = {"wire_diameter": 2e-3, "mean_radius": 8e-3, "active_coils": 10, "free_length": 0.06,
+            "installed_length": 0.05, "E": 206e9, "G": 79.3e9, "density": 7850.0, "tensile_strength": 1.8e9}
 
 
 def column(l, P=0.0, end="fixed", geom=TABLE1, n=None):
@@ -82,7 +82,7 @@ def haringx_compliance_by_shooting(alpha, beta, l, P, end):
     Q = 1.0
 
     def end_state(y_l, M0):
-        rhs = lambda x, s: [s[1] + (Q + P * s[1]) / beta,  # noqa: E731
+        rhs = lambda x, s: [s[1] + (Q + P * s[1]) / beta,
                             (M0 + Q * (l - x) + P * (y_l - s[0])) / alpha]
         sol = solve_ivp(rhs, (0, l), [0.0, 0.0], rtol=1e-12, atol=1e-16)
         return sol.y[:, -1]

@@ -5,7 +5,12 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from casadi_model.assembly import mass_matrix_of, model_for, parameter_vector, stiffness_matrix_numeric
+from casadi_model.assembly import (
+    mass_matrix_of,
+    model_for,
+    parameter_vector,
+    stiffness_matrix_numeric,
+)
 from casadi_model.errors import StudyError
 from casadi_model.loader import pump_from_mapping
 from casadi_model.pump import HarmonicLoad, pump_to_mapping

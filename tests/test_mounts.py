@@ -8,15 +8,24 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from casadi_model.assembly import (mass_matrix_of, model_for, parameter_layout, parameter_vector,
-                                   stiffness_matrix_numeric)
+from casadi_model.assembly import (
+    mass_matrix_of,
+    model_for,
+    parameter_layout,
+    parameter_vector,
+    stiffness_matrix_numeric,
+)
 from casadi_model.errors import StudyError
 from casadi_model.loader import pump_from_mapping
 from casadi_model.modal import modal_analysis
 from casadi_model.pump import MassProperties, pump_to_mapping
 from casadi_model.response import spring_damped_steady_state, steady_state
-from casadi_model.springs import (angles_from_axis, angles_from_rotation, rotation_from_angles,
-                                  spring_stiffness_block)
+from casadi_model.springs import (
+    angles_from_axis,
+    angles_from_rotation,
+    rotation_from_angles,
+    spring_stiffness_block,
+)
 
 
 # ----------------------------------------------------------------- independent numpy oracle
@@ -83,8 +92,8 @@ def test_axis_along_pump_x_swaps_kxx_and_kzz(baseline_pump):
     tilted = pump_from_mapping(data, "x.yaml")
     # own z = pump x, own x = pump y, own y = pump z: the same as an upright spring of
     # rigidities (kzz, kxx, kyy, ktz, ktx, kty)
-    swapped = baseline_pump.with_rigidity("suspension", dict(kxx=7490, kzz=19538, ktx=0, ktz=1.1551))
-    swapped = swapped.with_rigidity("shockloop", dict(kxx=7490, kzz=19538, ktx=0, ktz=1.1551))
+    swapped = baseline_pump.with_rigidity("suspension", {"kxx": 7490, "kzz": 19538, "ktx": 0, "ktz": 1.1551})
+    swapped = swapped.with_rigidity("shockloop", {"kxx": 7490, "kzz": 19538, "ktx": 0, "ktz": 1.1551})
     np.testing.assert_allclose(stiffness_matrix_numeric(tilted), stiffness_matrix_numeric(swapped),
                                rtol=1e-12, atol=1e-9)
     k = np.asarray(ca.evalf(spring_stiffness_block([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0, 0, 0],

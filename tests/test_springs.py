@@ -82,3 +82,23 @@ def test_table1_study_compares_every_table1_number():
                       "rigidity.ktheta": "miss", "table1.wire_second_moment_mm4": "pass",
                       "table1.reciprocating_mass": "miss"}
     assert comp.note[comp.status == "miss"].str.len().min() > 40  # every miss explained
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_zero_orientation_angles_reproduce_eq8_as_printed_exactly(seed):
+    rng = np.random.default_rng(50 + seed)
+    params = np.concatenate([rng.uniform(0, 5e4, 3), rng.uniform(0, 5, 3), rng.uniform(-0.1, 0.1, 3)])
+    ours = np.asarray(ca.evalf(spring_stiffness_block(list(params), [0.0, 0.0, 0.0])))
+    plain = np.asarray(ca.evalf(spring_stiffness_block(list(params))))
+    np.testing.assert_array_equal(ours, plain)
+    np.testing.assert_allclose(ours, eq8_as_printed(*params), rtol=1e-13, atol=1e-10)
+
+
+def test_axis_along_pump_y_is_eq8_with_permuted_rigidities():
+    # axis = pump y: own x = pump x, own y = z x x = -pump z, own z = pump y
+    from casadi_model.springs import angles_from_axis
+
+    params = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.02, -0.03, 0.05]
+    k = np.asarray(ca.evalf(spring_stiffness_block(params, angles_from_axis([0, 1, 0]))))
+    np.testing.assert_allclose(k, eq8_as_printed(1.0, 3.0, 2.0, 4.0, 6.0, 5.0, *params[6:]),
+                               atol=1e-14)
