@@ -177,8 +177,13 @@ class PumpModel:
     Attributes (all CasADi SX expressions of the symbol ``p``)
     ----------------------------------------------------------
     p : the parameter vector (see :class:`ParameterLayout`)
-    M, K : 6x6 mass (Eq. 7) and stiffness (Eq. 8 summed over springs) matrices; each spring's
-        block ``T^T (R k6 R^T) T`` is inclined by its three tail angles
+    M, K : 6x6 mass (Eq. 7) and stiffness (Eq. 8 summed over springs) matrices; the block
+        of each spring listed in ``inclined`` is ``T^T (R k6 R^T) T`` with ``R`` from its three
+        tail angles (symbolic, so they can be optimised); every other spring keeps today's
+        sparse Eq. 8 block (the same numbers, operation for operation, as before the tail),
+        multiplied by a guard that is 1 when its ``tilt_rad`` and ``roll_rad`` are 0 and NaN
+        otherwise, so an inclined spring evaluated on a model built upright is never silently
+        wrong. :func:`model_for` lists a pump's inclined springs itself.
     spring_blocks : list of the springs' 6x6 stiffness blocks (``K`` is their sum)
     H : 6x6 hysteretic damping ``sum_i eta_i K_i`` (complex stiffness ``K + i H``)
     C_springs : 6x6 viscous damping of the springs, ``sum_i T_i^T (R_i c_i R_i^T) T_i``
@@ -201,10 +206,11 @@ class PumpModel:
     """
 
     def __init__(self, n_springs: int, harmonics: tuple[int, ...] = (1,),
-                 load_harmonics: tuple[int, ...] = ()):
+                 load_harmonics: tuple[int, ...] = (), inclined: tuple[int, ...] = ()):
         self.n_springs = n_springs
         self.harmonics = tuple(harmonics)
         self.load_harmonics = tuple(load_harmonics)
+        self.inclined = tuple(sorted(inclined))
         p = ca.SX.sym("p", parameter_size(n_springs, len(self.load_harmonics)))
         self.p = p
         m, g, speed = p[0], p[7], p[8]
@@ -216,7 +222,7 @@ class PumpModel:
         K = self.K
         self.x_static = ca.solve(K, self.F_g)
         self.static_axial_loads = ca.vertcat(*[
-            -ca.dot(axis_from_angles(*ca.vertsplit(self.spring_parameters(i)[1])[0:2]),
+            -ca.dot(self.spring_axis(i),
                     (self.spring_blocks[i] @ self.x_static)[0:3]) for i in range(n_springs)])
         A1 = K - speed**2 * self.M
         self.X_1 = ca.solve(A1, self.F_1)
@@ -258,13 +264,25 @@ class PumpModel:
         K, H, C = ca.SX.zeros(6, 6), ca.SX.zeros(6, 6), ca.SX.zeros(6, 6)
         for i in range(self.n_springs):
             p9, angles, eta, c = self.spring_parameters(i)
-            block = spring_stiffness_block(p9, angles)
-            damper = transfer_block(oriented_diagonal(c[0:3], angles),
-                                    oriented_diagonal(c[3:6], angles), p9[6:9])
+            if i in self.inclined:
+                block = spring_stiffness_block(p9, angles)
+                damper = transfer_block(oriented_diagonal(c[0:3], angles),
+                                        oriented_diagonal(c[3:6], angles), p9[6:9])
+            else:  # today's sparse Eq. 8 block, NaN if the angles say it is inclined
+                guard = upright_guard(angles)
+                block = spring_stiffness_block(p9) * guard
+                damper = transfer_block(ca.diag(c[0:3]), ca.diag(c[3:6]), p9[6:9]) * guard
             self.spring_blocks.append(block)
             self.damper_blocks.append(damper)
             K, H, C = K + block, H + eta * block, C + damper
         self.K, self.H, self.C_springs = K, H, C
+
+    def spring_axis(self, i: int):
+        """The own z axis of spring ``i`` in pump coordinates (SX 3-vector)."""
+        angles = self.spring_parameters(i)[1]
+        if i in self.inclined:
+            return axis_from_angles(angles[0], angles[1])
+        return ca.vertcat(0, 0, 1)
 
     def load_parameters(self, j: int):
         """The ten SX entries of extra load ``j``."""
@@ -282,6 +300,8 @@ class PumpModel:
         def force(h):
             crank = crank_on * amplitudes[h - 1] * direction if h <= len(amplitudes) else 0
             re, im = harmonic_load_exprs(loads, self.load_harmonics, h)
+            if not loads:  # today's force exactly (no added zeros)
+                return (crank if h <= len(amplitudes) else ca.SX(6, 1)), im
             return crank + re, im
 
         pairs = [force(h) for h in self.harmonics]
@@ -300,17 +320,34 @@ class PumpModel:
 
 @functools.lru_cache(maxsize=64)
 def pump_model(n_springs: int, harmonics: tuple[int, ...] = (1,),
-               load_harmonics: tuple[int, ...] = ()) -> PumpModel:
+               load_harmonics: tuple[int, ...] = (),
+               inclined: tuple[int, ...] = ()) -> PumpModel:
     """A cached :class:`PumpModel` (building one takes milliseconds; reuse is free)."""
-    return PumpModel(n_springs, tuple(harmonics), tuple(load_harmonics))
+    return PumpModel(n_springs, tuple(harmonics), tuple(load_harmonics), tuple(inclined))
+
+
+def upright_guard(angles):
+    """1 when ``tilt`` and ``roll`` are 0 (``R3 = I`` whatever the azimuth), else NaN (SX)."""
+    return ca.if_else(ca.logic_and(angles[0] == 0, angles[2] == 0), 1, float("nan"))
+
+
+def inclined_springs(pump: Pump) -> tuple[int, ...]:
+    """Indices of the springs whose axes are not the pump's (``tilt`` or ``roll`` not 0)."""
+    return tuple(i for i, s in enumerate(pump.springs)
+                 if s.orientation[0] != 0 or s.orientation[2] != 0)
+
+
+def model_key(pump: Pump, harmonics=None) -> tuple:
+    """``(n_springs, harmonics, load_harmonics, inclined)``: the structure of a pump's model
+    (:func:`pump_model` arguments); its own harmonics and its loads' unless ``harmonics``."""
+    e = pump.excitation
+    return (len(pump.springs), tuple(harmonics or e.solved_harmonics), e.load_harmonics,
+            inclined_springs(pump))
 
 
 def model_for(pump: Pump, harmonics=None) -> PumpModel:
-    """The cached model for a pump (its own harmonics, and those of its extra loads, unless
-    ``harmonics`` is given)."""
-    e = pump.excitation
-    return pump_model(len(pump.springs), tuple(harmonics or e.solved_harmonics),
-                      e.load_harmonics)
+    """The cached model for a pump (:func:`model_key`)."""
+    return pump_model(*model_key(pump, harmonics))
 
 
 def stiffness_matrix_numeric(pump: Pump) -> np.ndarray:

@@ -38,12 +38,12 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from .assembly import DOF, DOF_UNITS, N_HEAD, model_for, parameter_vector, pump_model
+from .assembly import (DOF, DOF_UNITS, inclined_springs, model_for, model_key, parameter_vector,
+                       pump_model)
 from .pump import Pump
 from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
 from .modal import ModalResult, modal_analysis
-from .springs import spring_stiffness_block
 
 RESONANCE_REL = 1e-9
 RESPONSE_OUTPUTS = ("x_static", "X_re", "X_im", "F_h", "T_re", "T_im", "S_re", "S_im",
@@ -60,15 +60,17 @@ def complex_amplitude_expr(K, M, C, w, F):
 
 
 @functools.lru_cache(maxsize=64)
-def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,)) -> ca.Function:
+def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
+                      inclined: tuple[int, ...] = ()) -> ca.Function:
     """``(p, C) -> (x_static, X_re, X_im, F_h, T_re, T_im, <ENERGY_OUTPUTS>)``.
 
     ``X_*`` and ``T_*`` (transmitted ``(K + i h Omega C) X_h``) are 6 x H, column j for
     ``harmonics[j]``; ``S_*`` (3 n_springs x H) stack the force each spring transmits,
     ``(K_i X_h)[0:3]`` with ``K_i`` the spring's Eq. 8 block (springs only, no damper share);
-    the energy outputs follow :func:`casadi_model.energy.complex_energy_exprs`.
+    the energy outputs follow :func:`casadi_model.energy.complex_energy_exprs`. ``inclined``
+    lists the springs whose axes are not the pump's (see :func:`~casadi_model.assembly.model_key`).
     """
-    model = pump_model(n_springs, tuple(harmonics))
+    model = pump_model(n_springs, tuple(harmonics), (), tuple(inclined))
     C = ca.SX.sym("C", 6, 6)
     w = model.speed
     res, ims, t_res, t_ims = [], [], [], []
@@ -84,8 +86,7 @@ def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,)) -> ca.F
     else:
         x1_re = complex_amplitude_expr(model.K, model.M, C, w, model.F_1)[0]
     energy = complex_energy_exprs(model, C, X_re, X_im, x1_re)
-    blocks = [spring_stiffness_block(model.p[N_HEAD + 9 * i: N_HEAD + 9 * (i + 1)])[0:3, :]
-              for i in range(n_springs)]
+    blocks = [model.spring_blocks[i][0:3, :] for i in range(n_springs)]
     S_re = ca.vertcat(*[b @ X_re for b in blocks])
     S_im = ca.vertcat(*[b @ X_im for b in blocks])
     outs = [model.x_static, X_re, X_im, model.F_h, ca.horzcat(*t_res), ca.horzcat(*t_ims),
@@ -232,6 +233,9 @@ def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 
                  source: str = "<pump>") -> SteadyState:
     """Steady-state response of ``pump`` at ``speed`` (its ``excitation.speed`` by default).
 
+    A pump with extra loads or per-spring damping is solved by
+    :func:`spring_damped_steady_state` (the non-proportionally damped complex system).
+
     Parameters
     ----------
     pump : Pump
@@ -247,6 +251,8 @@ def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 
     ModelError
         Undamped, when ``h * speed`` is within 1e-9 (relative) of a natural frequency.
     """
+    if pump.excitation.loads or has_spring_damping(pump):
+        return spring_damped_steady_state(pump, speed, damping_ratio, source)
     if speed is not None:
         pump = pump.with_excitation(speed=float(speed))
     speed = pump.excitation.speed
@@ -262,7 +268,7 @@ def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 
                 f"({modal.omega_rad_s[j]:.6f} rad/s, {modal.dominant_dof[j]}-dominant): the "
                 "undamped response is unbounded; choose another speed or set damping_ratio > 0")
     C = modal_damping_matrix(modal, damping_ratio)
-    f = response_function(len(pump.springs), harmonics)
+    f = response_function(len(pump.springs), harmonics, inclined_springs(pump))
     out = dict(zip(RESPONSE_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
     return SteadyState(
         speed_rad_s=float(speed), harmonics=harmonics, damping_ratio=float(damping_ratio),
@@ -301,7 +307,8 @@ def _spring_forces_expr(model, i, w, xr, xi):
 
 @functools.lru_cache(maxsize=64)
 def spring_damped_response_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
-                                    load_harmonics: tuple[int, ...] = ()) -> ca.Function:
+                                    load_harmonics: tuple[int, ...] = (),
+                                    inclined: tuple[int, ...] = ()) -> ca.Function:
     """``(p, C) -> SPRING_DAMPED_OUTPUTS``: the steady state with per-spring damping.
 
     Solves ``(K - (h Omega)^2 M + i (H + h Omega (C_springs + C))) X_h = F_h + i F_h_im`` for
@@ -316,7 +323,7 @@ def spring_damped_response_function(n_springs: int, harmonics: tuple[int, ...] =
     the work of the force per cycle, ``pi (F_im . X_re - F_re . X_im)`` (equal in steady state);
     the energy outputs with the transmitted force and moment of ``T``.
     """
-    model = pump_model(n_springs, tuple(harmonics), tuple(load_harmonics))
+    model = pump_model(n_springs, tuple(harmonics), tuple(load_harmonics), tuple(inclined))
     C = ca.SX.sym("C", 6, 6)
     w = model.speed
     cols = {k: [] for k in ("xr", "xi", "tr", "ti", "sr", "si", "wd", "wi")}
@@ -402,7 +409,7 @@ def spring_damped_steady_state(pump: Pump, speed: float | None = None,
     if speed is not None:
         pump = pump.with_excitation(speed=float(speed))
     e = pump.excitation
-    harmonics = e.solved_harmonics
+    harmonics = model_key(pump)[1]
     modal = modal_of(pump)
     if damping_ratio == 0.0 and not has_spring_damping(pump):
         hits = resonances_at(modal, e.speed, harmonics)
@@ -413,7 +420,7 @@ def spring_damped_steady_state(pump: Pump, speed: float | None = None,
                 f"mode {j + 1} ({modal.omega_rad_s[j]:.6f} rad/s) with no damping: the response "
                 "is unbounded; give the springs damping or set damping_ratio > 0")
     C = modal_damping_matrix(modal, damping_ratio)
-    f = spring_damped_response_function(len(pump.springs), harmonics, e.load_harmonics)
+    f = spring_damped_response_function(*model_key(pump))
     out = dict(zip(SPRING_DAMPED_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
     return SpringDampedSteadyState(
         speed_rad_s=float(e.speed), harmonics=harmonics, damping_ratio=float(damping_ratio),

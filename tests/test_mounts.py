@@ -287,3 +287,28 @@ def test_modal_damping_in_the_new_solve_equals_todays_modal_solve(baseline_pump)
     np.testing.assert_allclose(a.transmitted, b.transmitted, rtol=1e-10)
     for k in b.energy:
         assert a.energy[k] == pytest.approx(b.energy[k], rel=1e-10)
+
+
+def test_an_inclined_pump_on_an_upright_model_gives_nan_not_a_wrong_number(baseline_pump):
+    from casadi_model.assembly import pump_model
+
+    pump = inclined(baseline_pump, [(0.2, 0.0, 0.0)] + [(0.0, 0.0, 0.0)] * 4)
+    upright = pump_model(5, (1,))
+    K = upright.evaluate("stiffness_matrix", parameter_vector(pump))
+    assert np.isnan(K).any()
+    assert np.isfinite(model_for(pump).evaluate("stiffness_matrix", parameter_vector(pump))).all()
+    # azimuth alone (tilt 0) is no rotation: the upright model stays valid
+    turned = inclined(baseline_pump, [(0.0, 1.3, 0.0)] * 5)
+    np.testing.assert_array_equal(upright.evaluate("stiffness_matrix", parameter_vector(turned)),
+                                  stiffness_matrix_numeric(baseline_pump))
+
+
+def test_steady_state_of_an_inclined_pump_agrees_with_the_direct_complex_solve(baseline_pump):
+    rng = np.random.default_rng(7)
+    pump = inclined(baseline_pump, [angles_from_axis(random_axis(rng), 0.3) for _ in range(5)])
+    a = steady_state(pump)
+    b = spring_damped_steady_state(pump)
+    np.testing.assert_allclose(a.amplitude, b.amplitude, rtol=1e-10)
+    np.testing.assert_allclose(a.spring_forces, b.spring_forces, rtol=1e-9, atol=1e-12)
+    X, _ = np_damped_solve(pump, pump.excitation.speed, [0.0] * 5, [(0,) * 6] * 5)
+    np.testing.assert_allclose(a.amplitude[:, 0], X, rtol=1e-10)
