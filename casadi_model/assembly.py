@@ -180,10 +180,10 @@ class PumpModel:
     M, K : 6x6 mass (Eq. 7) and stiffness (Eq. 8 summed over springs) matrices; the block
         of each spring listed in ``inclined`` is ``T^T (R k6 R^T) T`` with ``R`` from its three
         tail angles (symbolic, so they can be optimised); every other spring keeps today's
-        sparse Eq. 8 block (the same numbers, operation for operation, as before the tail),
-        multiplied by a guard that is 1 when its ``tilt_rad`` and ``roll_rad`` are 0 and NaN
-        otherwise, so an inclined spring evaluated on a model built upright is never silently
-        wrong. :func:`model_for` lists a pump's inclined springs itself.
+        sparse Eq. 8 block, operation for operation (its angles in ``p`` are then not read:
+        a model for an inclined pump must list its inclined springs, as :func:`model_for`
+        and :func:`model_key` do; a dense symbolic block would change the order of the
+        symbolic solves and move the golden record by round-off)
     spring_blocks : list of the springs' 6x6 stiffness blocks (``K`` is their sum)
     H : 6x6 hysteretic damping ``sum_i eta_i K_i`` (complex stiffness ``K + i H``)
     C_springs : 6x6 viscous damping of the springs, ``sum_i T_i^T (R_i c_i R_i^T) T_i``
@@ -268,10 +268,9 @@ class PumpModel:
                 block = spring_stiffness_block(p9, angles)
                 damper = transfer_block(oriented_diagonal(c[0:3], angles),
                                         oriented_diagonal(c[3:6], angles), p9[6:9])
-            else:  # today's sparse Eq. 8 block, NaN if the angles say it is inclined
-                guard = upright_guard(angles)
-                block = spring_stiffness_block(p9) * guard
-                damper = transfer_block(ca.diag(c[0:3]), ca.diag(c[3:6]), p9[6:9]) * guard
+            else:  # today's sparse Eq. 8 block, operation for operation
+                block = spring_stiffness_block(p9)
+                damper = transfer_block(ca.diag(c[0:3]), ca.diag(c[3:6]), p9[6:9])
             self.spring_blocks.append(block)
             self.damper_blocks.append(damper)
             K, H, C = K + block, H + eta * block, C + damper
@@ -324,11 +323,6 @@ def pump_model(n_springs: int, harmonics: tuple[int, ...] = (1,),
                inclined: tuple[int, ...] = ()) -> PumpModel:
     """A cached :class:`PumpModel` (building one takes milliseconds; reuse is free)."""
     return PumpModel(n_springs, tuple(harmonics), tuple(load_harmonics), tuple(inclined))
-
-
-def upright_guard(angles):
-    """1 when ``tilt`` and ``roll`` are 0 (``R3 = I`` whatever the azimuth), else NaN (SX)."""
-    return ca.if_else(ca.logic_and(angles[0] == 0, angles[2] == 0), 1, float("nan"))
 
 
 def inclined_springs(pump: Pump) -> tuple[int, ...]:

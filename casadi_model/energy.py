@@ -74,9 +74,11 @@ def transmitted_expr(model: PumpModel):
 
 
 @functools.lru_cache(maxsize=64)
-def energy_function(n_springs: int, harmonics: tuple[int, ...] = (1,)) -> ca.Function:
-    """``p -> (paper KE, PE, total, cycle-mean KE, PE, total, force, moment)`` as one Function."""
-    model = pump_model(n_springs, harmonics)
+def energy_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
+                    inclined: tuple[int, ...] = ()) -> ca.Function:
+    """``p -> (paper KE, PE, total, cycle-mean KE, PE, total, force, moment)`` as one Function
+    (``inclined``: the springs whose axes are not the pump's, as in ``model_key``)."""
+    model = pump_model(n_springs, harmonics, (), inclined)
     pk, pp = paper_energy_expr(model)
     ck, cp = cycle_mean_energy_expr(model)
     _, force, moment = transmitted_expr(model)
@@ -95,7 +97,7 @@ def energies(pump, harmonics=None) -> dict[str, float]:
         the first harmonic only).
     """
     model = model_for(pump, harmonics)
-    f = energy_function(model.n_springs, model.harmonics)
+    f = energy_function(model.n_springs, model.harmonics, model.inclined)
     values = f(parameter_vector(pump))
     return {name: float(np.asarray(v).item()) for name, v in zip(ENERGY_OUTPUTS, values)}
 

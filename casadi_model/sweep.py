@@ -39,7 +39,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from .assembly import model_for, parameter_vector, pump_model
+from .assembly import inclined_springs, model_for, parameter_vector, pump_model
 from .pump import Pump
 from .energy import ENERGY_OUTPUTS
 from .modal import ModalResult
@@ -300,7 +300,7 @@ def casadi_sweep(pump: Pump, speeds, damping_ratio: float = 0.0) -> dict[str, np
     C = modal_damping_matrix(modal_of(pump), damping_ratio)
     p = np.tile(parameter_vector(pump)[:, None], (1, w.size))
     p[8, :] = w
-    f = response_function(len(pump.springs), harmonics)
+    f = response_function(len(pump.springs), harmonics, inclined_springs(pump))
     out = dict(zip(f.name_out(), (np.asarray(v) for v in f.map(w.size)(p, C))))
     H = len(harmonics)
     if 1 in harmonics:

@@ -289,18 +289,19 @@ def test_modal_damping_in_the_new_solve_equals_todays_modal_solve(baseline_pump)
         assert a.energy[k] == pytest.approx(b.energy[k], rel=1e-10)
 
 
-def test_an_inclined_pump_on_an_upright_model_gives_nan_not_a_wrong_number(baseline_pump):
-    from casadi_model.assembly import pump_model
+def test_model_for_lists_the_inclined_springs(baseline_pump):
+    from casadi_model.assembly import model_key
 
-    pump = inclined(baseline_pump, [(0.2, 0.0, 0.0)] + [(0.0, 0.0, 0.0)] * 4)
-    upright = pump_model(5, (1,))
-    K = upright.evaluate("stiffness_matrix", parameter_vector(pump))
-    assert np.isnan(K).any()
-    assert np.isfinite(model_for(pump).evaluate("stiffness_matrix", parameter_vector(pump))).all()
-    # azimuth alone (tilt 0) is no rotation: the upright model stays valid
+    pump = inclined(baseline_pump, [(0.2, 0.0, 0.0), (0.0, 1.3, 0.0), (0.0, 0.0, 0.1),
+                                    (0.0, 0.0, 0.0), (1.0, 2.0, 3.0)])
+    assert model_key(pump) == (5, (1,), (), (0, 2, 4))
+    assert model_for(pump).inclined == (0, 2, 4)
+    # azimuth alone (tilt 0) is no rotation: the upright block is exact
     turned = inclined(baseline_pump, [(0.0, 1.3, 0.0)] * 5)
-    np.testing.assert_array_equal(upright.evaluate("stiffness_matrix", parameter_vector(turned)),
+    np.testing.assert_array_equal(stiffness_matrix_numeric(turned),
                                   stiffness_matrix_numeric(baseline_pump))
+    R = np.asarray(ca.evalf(rotation_from_angles(0.0, 1.3, 0.0)))
+    np.testing.assert_allclose(R, np.eye(3), atol=1e-16)
 
 
 def test_steady_state_of_an_inclined_pump_agrees_with_the_direct_complex_solve(baseline_pump):
@@ -312,3 +313,20 @@ def test_steady_state_of_an_inclined_pump_agrees_with_the_direct_complex_solve(b
     np.testing.assert_allclose(a.spring_forces, b.spring_forces, rtol=1e-9, atol=1e-12)
     X, _ = np_damped_solve(pump, pump.excitation.speed, [0.0] * 5, [(0,) * 6] * 5)
     np.testing.assert_allclose(a.amplitude[:, 0], X, rtol=1e-10)
+
+
+def test_energies_and_casadi_sweep_of_an_inclined_pump_use_its_inclined_stiffness(baseline_pump):
+    from casadi_model.energy import energies
+    from casadi_model.sweep import casadi_sweep, modal_sweep
+
+    rng = np.random.default_rng(11)
+    pump = inclined(baseline_pump, [angles_from_axis(random_axis(rng), 0.0) for _ in range(5)])
+    e = energies(pump)
+    r = steady_state(pump)
+    for k in ("paper_total_J", "cycle_mean_total_J", "transmitted_force_N"):
+        assert e[k] == pytest.approx(r.energy[k], rel=1e-10)
+    assert e["paper_total_J"] != pytest.approx(energies(baseline_pump)["paper_total_J"], rel=1e-3)
+    speeds = [250.0, 361.0, 420.0]
+    direct, modal = casadi_sweep(pump, speeds), modal_sweep(pump, speeds)
+    np.testing.assert_allclose(direct["transmitted_force_N"], modal.values["transmitted_force_N"],
+                               rtol=1e-8)
