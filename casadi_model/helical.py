@@ -10,12 +10,13 @@ diameter ``D = 2 r``), ``n`` active coils, installed (loaded) height ``l``, axia
 Models of the six rigidities (own axes: z the coil axis)
 --------------------------------------------------------
 * axial, both models: ``kzz = G d^4 / (8 D^3 n) = G d^4 / (64 r^3 n)`` (Wahl, *Mechanical
-  Springs*, 2nd ed. 1963, ch. 3; EN 13906-1:2013 eq. for the spring rate ``R``).
+  Springs*, 2nd ed. 1963; EN 13906-1:2013, the spring rate ``R``).
 * ``model: paper`` (FINDINGS.md section 1, reproduces the paper with ``n = 1``):
   ``kxx = kyy = E d^4 / (64 r^3 n) = E I / (pi r^3 n)``; ``ktx, kty, ktz`` given.
 * ``model: column``: the spring as an equivalent column of its installed height ``l``
   (Haringx, "On highly compressible helical springs and rubber rods, and their application
-  for vibration-free mountings", Philips Res. Rep. 3-4, 1948-1949; Wahl ch. 17):
+  for vibration-free mountings", Philips Res. Rep. 3-4, 1948-1949; Wahl, the chapter on
+  buckling and lateral loading of compression springs):
 
   - shear rigidity of the column (force per shear strain) ``beta = E I l / (pi n r^3)``,
   - bending rigidity (moment per curvature)
@@ -40,25 +41,27 @@ Models of the six rigidities (own axes: z the coil axis)
     ``0`` for a hinged pump end (a hinge carries no moment). The axial load's effect on tilt is
     left out, as the model has no geometric stiffness.
   - torsion about its axis: the wire is then in pure bending along its length ``pi D n``,
-    ``ktz = E I / (pi D n) = E d^4 / (64 D n)`` N m/rad (Wahl ch. 18, helical torsion springs;
-    SAE HS-795 gives ``E d^4 / (10.8 D n)`` per turn including an empirical friction
-    allowance, i.e. 6 % softer than this theoretical value).
+    ``ktz = E I / (pi D n) = E d^4 / (64 D n)`` N m/rad (the helical torsion-spring rate,
+    Wahl; design handbooks use ``E d^4 / (10.8 D n)`` per turn, an empirical allowance for
+    friction 6 % softer than this theoretical value).
 
 Design checks (:func:`design_checks`)
 -------------------------------------
 * spring index ``C = D / d`` (EN 13906-1 recommends 4 <= C <= 20; 4..12 is the usual
   manufacturing range, the default bounds here);
-* Wahl factor ``K_w = (4C - 1)/(4C - 4) + 0.615/C`` (Wahl ch. 2) and the corrected shear stress
+* Wahl factor ``K_w = (4C - 1)/(4C - 4) + 0.615/C`` (Wahl) and the corrected shear stress
   ``tau = K_w 8 F D / (pi d^3)``;
-* static allowable ``0.45 Rm`` (Shigley's *Mechanical Engineering Design*, 9th ed., Table 10-6:
-  music wire and cold-drawn carbon steel, set not removed);
+* static allowable ``0.45 Rm`` (Shigley's *Mechanical Engineering Design*, ch. 10, the table of
+  maximum allowable torsional stresses in static service: music wire and cold-drawn carbon
+  steel, set not removed);
 * Goodman fatigue factor ``n_f = 1 / (tau_a / S_se + tau_m / S_su)`` with ``S_su = 0.67 Rm``
-  (Shigley eq. 10-30), ``S_se = S_sa / (1 - S_sm / S_su)`` from Zimmerli's unpeened endurance
-  data ``S_sa = 241 MPa``, ``S_sm = 379 MPa`` (Zimmerli 1957; Shigley eq. 10-28 and Sec. 10-9);
+  (Shigley ch. 10), ``S_se = S_sa / (1 - S_sm / S_su)`` from Zimmerli's unpeened endurance
+  data ``S_sa = 241 MPa``, ``S_sm = 379 MPa`` (Zimmerli 1957, as quoted in Shigley ch. 10);
 * first surge frequency, both ends fixed against plates,
   ``f_s = (d / (2 pi n D^2)) sqrt(G / (2 rho))`` Hz, which is ``(1/2) sqrt(kzz / m_active)``
-  (Shigley eq. 10-25; Wahl ch. 25);
-* buckling (EN 13906-1:2013, eq. 31, from Haringx's theory): critical deflection
+  (Shigley ch. 10, critical frequency of helical springs; Wahl, spring surge);
+* buckling (EN 13906-1:2013, buckling of compression springs, from Haringx's theory):
+  critical deflection
   ``s_k = L0 / (2 (1 - G/E)) [1 - sqrt(1 - (1 - G/E)/(1/2 + G/E) (pi D / (nu L0))^2)]``
   with the seating coefficient ``nu = 0.5`` (both ends fixed) or ``1`` (both hinged); a
   negative root means the spring cannot buckle;
@@ -229,7 +232,7 @@ def spring_index(wire_diameter, mean_radius):
 
 
 def wahl_factor(index):
-    """``K_w = (4C - 1)/(4C - 4) + 0.615 / C`` (Wahl ch. 2).
+    """``K_w = (4C - 1)/(4C - 4) + 0.615 / C`` (Wahl, Mechanical Springs).
 
     >>> [round(float(wahl_factor(c)), 4) for c in (4, 8, 10)]
     [1.4038, 1.184, 1.1448]

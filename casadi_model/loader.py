@@ -256,40 +256,53 @@ def helical_rigidity(helical: dict) -> Rigidity:
         helical["E"], helical["G"], *ktx))
 
 
-def resolve_column_springs(pump: Pump, file, key: str) -> Pump:
+def resolve_column_springs(pump: Pump, file, key: str, iterations: int = 50) -> Pump:
     """Rigidities of the ``model: column`` springs at their installed height and axial load.
 
     With ``installed_length`` given, the axial load is ``kzz (free_length - installed_length)``;
-    without it, the load is the spring's share of the weight from the static solve of the pump
+    without it, the load is the spring's share of the weight in the static sag of the pump
     (its axis pointing from the seat to the pump), and ``installed_length = free_length -
-    load / kzz``. The static solve uses the paper-rule lateral rigidities; the axial shares
-    depend on the lateral rigidities only weakly, and ``kzz`` is the same in both models.
+    load / kzz``. The shares depend (weakly) on the column rigidities themselves, so the two
+    are iterated to a fixed point (relative change below 1e-13; ``kzz`` is the same in both
+    models, so this converges in a few steps).
     """
     column = [i for i, s in enumerate(pump.springs)
               if s.helical is not None and s.helical.get("model") == "column"]
-    if not column:
-        return pump
-    loads = static_axial_loads(pump)
-    springs = list(pump.springs)
-    for i in column:
-        s, h = springs[i], dict(springs[i].helical)
-        if "installed_length" in h:
-            load = s.rigidity.kzz * (h.get("free_length", h["installed_length"])
-                                     - h["installed_length"])
-        else:
-            load = float(loads[i])
-            h["installed_length"] = h["free_length"] - load / s.rigidity.kzz
-        if load < 0 or h["installed_length"] <= 0:
-            raise StudyError(file, f"{key}[{i}].helical", "a compressed spring of positive "
-                             "height", None, message=f"expected a compressed spring of "
-                             f"positive height, got axial load {load:.4g} N at height "
-                             f"{h['installed_length']:.4g} m (does its axis point from its seat "
-                             "to the pump, and is free_length long enough?)")
-        h["axial_load_N"] = load
-        k = column_rigidities(h["wire_diameter"], h["mean_radius"], h["active_coils"],
-                              h["installed_length"], load, h["E"], h["G"], h["end"])
-        springs[i] = replace(s, rigidity=Rigidity(*(float(v) for v in k)), helical=h)
-    return replace(pump, springs=tuple(springs))
+    previous = None
+    for _ in range(iterations if column else 0):
+        loads = static_axial_loads(pump)
+        pump = replace(pump, springs=tuple(
+            column_spring(s, float(loads[i]), file, f"{key}[{i}].helical") if i in column else s
+            for i, s in enumerate(pump.springs)))
+        if previous is not None and np.allclose(loads, previous, rtol=1e-13, atol=0):
+            break
+        previous = loads
+    return pump
+
+
+def column_spring(spring: Spring, static_load: float, file, key: str) -> Spring:
+    """A ``model: column`` spring with its rigidities at its installed height and axial load
+    (``installed_length`` given: ``load = kzz (free_length - installed_length)``; else the
+    ``static_load`` and ``installed_length = free_length - static_load / kzz``)."""
+    h = dict(spring.helical)
+    if "installed_length" in h and "axial_load_N" not in h:  # first pass: given in the file
+        h["installed_length_given"] = True
+    if h.get("installed_length_given"):
+        load = spring.rigidity.kzz * (h.get("free_length", h["installed_length"])
+                                      - h["installed_length"])
+    else:
+        load = static_load
+        h["installed_length"] = h["free_length"] - load / spring.rigidity.kzz
+    if load < 0 or h["installed_length"] <= 0:
+        raise StudyError(file, key, "a compressed spring of positive height", None,
+                         message=f"expected a compressed spring of positive height, got axial "
+                         f"load {load:.4g} N at height {h['installed_length']:.4g} m (does its "
+                         "axis point from its seat to the pump, and is free_length long "
+                         "enough?)")
+    h["axial_load_N"] = load
+    k = column_rigidities(h["wire_diameter"], h["mean_radius"], h["active_coils"],
+                          h["installed_length"], load, h["E"], h["G"], h["end"])
+    return replace(spring, rigidity=Rigidity(*(float(v) for v in k)), helical=h)
 
 
 def excitation_loads_from_mapping(raw: dict, file, key: str) -> dict:

@@ -430,3 +430,55 @@ def spring_damped_steady_state(pump: Pump, speed: float | None = None,
         spring_names=tuple(s.name for s in pump.springs),
         energy={k: float(out[k].item()) for k in ENERGY_OUTPUTS},
         dissipated_J=out["dissipated_J"].ravel(), input_work_J=out["input_work_J"].ravel())
+
+
+DESIGN_GEOMETRY_KEYS = ("wire_diameter", "mean_radius", "active_coils", "free_length", "E", "G",
+                        "density", "tensile_strength")
+
+
+def helical_design_frame(pump: Pump, response: SteadyState) -> pd.DataFrame:
+    """Design checks (:func:`casadi_model.helical.design_checks`) of every helical spring that
+    gives ``free_length``, ``density`` and ``tensile_strength``, one row per spring.
+
+    The static load is the axial load its column rigidities were computed with
+    (``helical.axial_load_N``), else its compressive axial load in the static sag
+    (``static_axial_loads``); the dynamic amplitude is the sum over harmonics of the zero-peak
+    axial force amplitude ``|a . S_h|`` (springs' own axis ``a``, an upper bound of the peak);
+    ``surge_ratio_h<h>`` is the surge frequency over ``h Omega / 2 pi``. The installed length
+    is the file's, else ``free_length - P / kzz``.
+
+    Parameters
+    ----------
+    pump : Pump
+    response : SteadyState
+        The pump's steady state (gives the spring forces, speed and harmonics).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``spring``, ``axial_load_N``, ``load_amplitude_N``, the
+        :data:`~casadi_model.helical.DESIGN_CHECKS` columns and the surge ratios.
+    """
+    from .assembly import static_axial_loads
+    from .helical import design_checks, surge_ratios
+    from .springs import axis_from_angles
+
+    loads = static_axial_loads(pump)
+    rows = []
+    for i, s in enumerate(pump.springs):
+        h = s.helical or {}
+        if not all(k in h for k in DESIGN_GEOMETRY_KEYS):
+            continue
+        axis = np.asarray(ca.evalf(axis_from_angles(s.orientation[0], s.orientation[1]))).ravel()
+        amplitude = float(np.abs(axis @ response.spring_forces[i]).sum())
+        load = float(h.get("axial_load_N", loads[i]))
+        geometry = {**h, "installed_length": h.get(
+            "installed_length", h["free_length"] - load / s.rigidity.kzz)}
+        checks = design_checks(geometry, load, amplitude)
+        row = {"spring": s.name, "axial_load_N": load, "load_amplitude_N": amplitude,
+               **{k: float(v) for k, v in checks.items()}}
+        ratios = surge_ratios(checks["surge_frequency_Hz"], response.speed_rad_s,
+                              response.harmonics)
+        row.update({f"surge_ratio_h{hh}": float(r) for hh, r in zip(response.harmonics, ratios)})
+        rows.append(row)
+    return pd.DataFrame(rows)

@@ -210,6 +210,11 @@ def test_column_springs_in_a_pump_file_get_their_installed_state(baseline_pump):
     assert s.helical["installed_length"] == pytest.approx(0.03 - P / s.rigidity.kzz)
     expected = column(s.helical["installed_length"], P)
     np.testing.assert_allclose(s.rigidity.as_tuple(), expected, rtol=1e-14)
+    # the load is the static share of the pump with these very rigidities (a fixed point)
+    from casadi_model.assembly import static_axial_loads
+
+    assert static_axial_loads(pump)[0] == pytest.approx(P, rel=1e-12)
+    assert sum(static_axial_loads(pump)[:4]) < baseline_pump.mass.m * 9.81
     assert s.rigidity.kzz == pytest.approx(7489.8, abs=0.05)
 
 
@@ -240,3 +245,31 @@ def test_bad_helical_keys_are_one_line_errors(baseline_pump, helical, key, words
         pump_from_mapping(data, "pump.yaml")
     msg = str(err.value)
     assert msg.startswith(f"pump.yaml: {key}: ") and words in msg and "\n" not in msg
+
+
+def test_helical_design_frame_of_a_column_pump(baseline_pump):
+    from casadi_model.response import helical_design_frame, steady_state
+
+    data = helical_pump(baseline_pump, model="column", free_length=0.03,
+                        material={"E": E, "G": G, "density": 7850, "tensile_strength": 1.8e9})
+    pump = pump_from_mapping(data, "p.yaml")
+    r = steady_state(pump)
+    frame = helical_design_frame(pump, r)
+    assert list(frame.spring) == ["spring1", "spring2", "spring3", "spring4"]
+    row = frame.iloc[0]
+    s = pump.springs[0]
+    assert row.axial_load_N == s.helical["axial_load_N"]
+    assert row.load_amplitude_N == pytest.approx(abs(r.spring_forces[0, 2, 0]), rel=1e-12)
+    by_hand = float(hx.shear_stress(row.axial_load_N + row.load_amplitude_N, 1.2e-3, 7e-3))
+    assert row.max_stress_Pa == pytest.approx(by_hand, rel=1e-12)
+    assert row.surge_ratio_h1 == pytest.approx(row.surge_frequency_Hz / (361.0 / (2 * math.pi)))
+    assert row.solid_clearance_m == pytest.approx(s.helical["installed_length"] - 3 * 1.2e-3)
+
+
+def test_given_installed_length_sets_the_preload(baseline_pump):
+    data = helical_pump(baseline_pump, model="column", free_length=0.03, installed_length=0.025,
+                        E=E, G=G)
+    s = pump_from_mapping(data, "p.yaml").springs[0]
+    assert s.helical["axial_load_N"] == pytest.approx(s.rigidity.kzz * 0.005)
+    np.testing.assert_allclose(s.rigidity.as_tuple(), column(0.025, s.rigidity.kzz * 0.005),
+                               rtol=1e-14)
