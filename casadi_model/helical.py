@@ -226,6 +226,34 @@ def column_rigidities(wire_diameter, mean_radius, active_coils, installed_length
     return (lateral, lateral, axial, tilt, tilt, torsion)
 
 
+def rigidities_from_geometry(geometry, axial_load=None):
+    """The six rigidities ``(kxx, kyy, kzz, ktx, kty, ktz)`` of a ``helical`` mapping by its
+    ``model`` (numbers or SX entries; what a design map puts into ``p``).
+
+    Parameters
+    ----------
+    geometry : mapping
+        ``wire_diameter, mean_radius, active_coils, E, G`` and ``model`` (default ``paper``:
+        ``ktx, kty, ktz`` given, default 0) or ``column`` (``installed_length``, ``end``).
+    axial_load : float or casadi.SX, optional
+        Compressive axial load (N) for ``model: column``; default the mapping's
+        ``axial_load_N`` (0 when absent).
+
+    Examples
+    --------
+    >>> g = dict(wire_diameter=1.2e-3, mean_radius=7e-3, active_coils=1, E=2.06842e11, G=7.929e10)
+    >>> [round(float(v), 1) for v in rigidities_from_geometry(g)[:3]]
+    [19538.4, 19538.4, 7489.8]
+    """
+    g = geometry
+    d, r, n, E, G = (g[k] for k in ("wire_diameter", "mean_radius", "active_coils", "E", "G"))
+    if g.get("model", "paper") == "paper":
+        return (*paper_rigidities(d, r, n, E, G), g.get("ktx", 0.0), g.get("kty", 0.0),
+                g.get("ktz", 0.0))
+    load = g.get("axial_load_N", 0.0) if axial_load is None else axial_load
+    return column_rigidities(d, r, n, g["installed_length"], load, E, G, g.get("end", "fixed"))
+
+
 def spring_index(wire_diameter, mean_radius):
     """``C = D / d = 2 r / d``."""
     return 2 * mean_radius / wire_diameter

@@ -38,12 +38,19 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from .assembly import (DOF, DOF_UNITS, inclined_springs, model_for, model_key, parameter_vector,
-                       pump_model)
-from .pump import Pump
+from .assembly import (
+    DOF,
+    DOF_UNITS,
+    inclined_springs,
+    model_for,
+    model_key,
+    parameter_vector,
+    pump_model,
+)
 from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
 from .modal import ModalResult, modal_analysis
+from .pump import Pump
 
 RESONANCE_REL = 1e-9
 RESPONSE_OUTPUTS = ("x_static", "X_re", "X_im", "F_h", "T_re", "T_im", "S_re", "S_im",

@@ -273,3 +273,15 @@ def test_given_installed_length_sets_the_preload(baseline_pump):
     assert s.helical["axial_load_N"] == pytest.approx(s.rigidity.kzz * 0.005)
     np.testing.assert_allclose(s.rigidity.as_tuple(), column(0.025, s.rigidity.kzz * 0.005),
                                rtol=1e-14)
+
+
+def test_rigidities_from_geometry_dispatch_on_the_model():
+    g = {**TABLE1, "ktx": 1.1551, "kty": 1.1551, "ktz": 0.0}
+    assert tuple(float(v) for v in hx.rigidities_from_geometry(g)) == pytest.approx(
+        hx.helical_spring_rigidities(**g))
+    c = {**TABLE1, "model": "column", "installed_length": 0.02, "end": "hinged"}
+    np.testing.assert_allclose([float(v) for v in hx.rigidities_from_geometry(c, 3.0)],
+                               column(0.02, 3.0, "hinged"), rtol=1e-15)
+    x = ca.SX.sym("d")
+    k = ca.vertcat(*hx.rigidities_from_geometry({**c, "wire_diameter": x}, 3.0))
+    assert float(ca.Function("k", [x], [k])(1.2e-3)[0]) == pytest.approx(column(0.02, 3.0, "hinged")[0])
