@@ -38,12 +38,19 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from .assembly import DOF, DOF_UNITS, N_HEAD, model_for, parameter_vector, pump_model
-from .pump import Pump
+from .assembly import (
+    DOF,
+    DOF_UNITS,
+    inclined_springs,
+    model_for,
+    model_key,
+    parameter_vector,
+    pump_model,
+)
 from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
 from .modal import ModalResult, modal_analysis
-from .springs import spring_stiffness_block
+from .pump import Pump
 
 RESONANCE_REL = 1e-9
 RESPONSE_OUTPUTS = ("x_static", "X_re", "X_im", "F_h", "T_re", "T_im", "S_re", "S_im",
@@ -60,15 +67,17 @@ def complex_amplitude_expr(K, M, C, w, F):
 
 
 @functools.lru_cache(maxsize=64)
-def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,)) -> ca.Function:
+def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
+                      inclined: tuple[int, ...] = ()) -> ca.Function:
     """``(p, C) -> (x_static, X_re, X_im, F_h, T_re, T_im, <ENERGY_OUTPUTS>)``.
 
     ``X_*`` and ``T_*`` (transmitted ``(K + i h Omega C) X_h``) are 6 x H, column j for
     ``harmonics[j]``; ``S_*`` (3 n_springs x H) stack the force each spring transmits,
     ``(K_i X_h)[0:3]`` with ``K_i`` the spring's Eq. 8 block (springs only, no damper share);
-    the energy outputs follow :func:`casadi_model.energy.complex_energy_exprs`.
+    the energy outputs follow :func:`casadi_model.energy.complex_energy_exprs`. ``inclined``
+    lists the springs whose axes are not the pump's (see :func:`~casadi_model.assembly.model_key`).
     """
-    model = pump_model(n_springs, tuple(harmonics))
+    model = pump_model(n_springs, tuple(harmonics), (), tuple(inclined))
     C = ca.SX.sym("C", 6, 6)
     w = model.speed
     res, ims, t_res, t_ims = [], [], [], []
@@ -84,8 +93,7 @@ def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,)) -> ca.F
     else:
         x1_re = complex_amplitude_expr(model.K, model.M, C, w, model.F_1)[0]
     energy = complex_energy_exprs(model, C, X_re, X_im, x1_re)
-    blocks = [spring_stiffness_block(model.p[N_HEAD + 9 * i: N_HEAD + 9 * (i + 1)])[0:3, :]
-              for i in range(n_springs)]
+    blocks = [model.spring_blocks[i][0:3, :] for i in range(n_springs)]
     S_re = ca.vertcat(*[b @ X_re for b in blocks])
     S_im = ca.vertcat(*[b @ X_im for b in blocks])
     outs = [model.x_static, X_re, X_im, model.F_h, ca.horzcat(*t_res), ca.horzcat(*t_ims),
@@ -194,6 +202,11 @@ class SteadyState:
         return pd.DataFrame(rows)
 
     @property
+    def is_damped(self) -> bool:
+        """True when the amplitudes are complex (modal damping here)."""
+        return self.damping_ratio > 0
+
+    @property
     def phase_rad(self) -> np.ndarray:
         """``arg X_h`` (6, H), radians; 0 or pi when undamped."""
         return np.angle(self.amplitude)
@@ -219,7 +232,7 @@ class SteadyState:
         units (``x_m`` ... ``thz_rad``); damped, the amplitude rows hold magnitudes and
         ``*_phase_rad`` columns the phases."""
         rows = [{"harmonic": 0, **dict(zip(DOF_COLUMNS, self.static + 0.0))}]  # no -0
-        damped = self.damping_ratio > 0
+        damped = self.is_damped
         for j, h in enumerate(self.harmonics):
             amp = (self.magnitude[:, j] if damped else self.amplitude[:, j].real) + 0.0
             row = {"harmonic": h, **dict(zip(DOF_COLUMNS, amp))}
@@ -233,6 +246,9 @@ class SteadyState:
 def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 0.0,
                  source: str = "<pump>") -> SteadyState:
     """Steady-state response of ``pump`` at ``speed`` (its ``excitation.speed`` by default).
+
+    A pump with extra loads or per-spring damping is solved by
+    :func:`spring_damped_steady_state` (the non-proportionally damped complex system).
 
     Parameters
     ----------
@@ -249,6 +265,8 @@ def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 
     ModelError
         Undamped, when ``h * speed`` is within 1e-9 (relative) of a natural frequency.
     """
+    if pump.excitation.loads or has_spring_damping(pump):
+        return spring_damped_steady_state(pump, speed, damping_ratio, source)
     if speed is not None:
         pump = pump.with_excitation(speed=float(speed))
     speed = pump.excitation.speed
@@ -264,7 +282,7 @@ def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 
                 f"({modal.omega_rad_s[j]:.6f} rad/s, {modal.dominant_dof[j]}-dominant): the "
                 "undamped response is unbounded; choose another speed or set damping_ratio > 0")
     C = modal_damping_matrix(modal, damping_ratio)
-    f = response_function(len(pump.springs), harmonics)
+    f = response_function(len(pump.springs), harmonics, inclined_springs(pump))
     out = dict(zip(RESPONSE_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
     return SteadyState(
         speed_rad_s=float(speed), harmonics=harmonics, damping_ratio=float(damping_ratio),
@@ -273,3 +291,208 @@ def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 
         spring_forces=(out["S_re"] + 1j * out["S_im"]).reshape(len(pump.springs), 3, -1),
         spring_names=tuple(s.name for s in pump.springs),
         energy={k: float(out[k].item()) for k in ENERGY_OUTPUTS})
+
+
+# ------------------------------------------ per-spring damping: the non-proportional system
+
+SPRING_DAMPED_OUTPUTS = ("x_static", "X_re", "X_im", "F_re", "F_im", "T_re", "T_im", "S_re",
+                         "S_im", "dissipated_J", "input_work_J", *ENERGY_OUTPUTS)
+
+
+def complex_system_solve_expr(K, M, B, w, F_re, F_im):
+    """``(X_re, X_im)`` of ``(K - w^2 M + i B) X = F_re + i F_im`` as SX (real 12x12 solve).
+
+    ``B`` collects every damping term at this frequency: hysteretic ``H`` (complex stiffness
+    ``K + i H``) plus ``w C`` (viscous). It need not be proportional to ``K`` or ``M``.
+    """
+    A = K - w**2 * M
+    big = ca.vertcat(ca.horzcat(A, -B), ca.horzcat(B, A))
+    sol = ca.solve(big, ca.vertcat(F_re, F_im))
+    return sol[0:6], sol[6:12]
+
+
+def _spring_forces_expr(model, i, w, xr, xi):
+    """``(re, im)`` of spring ``i``'s force ``((1 + i eta_i) K_i + i w C_i) X`` (3-vectors)."""
+    _, _, eta, _ = model.spring_parameters(i)
+    k = model.spring_blocks[i][0:3, :]
+    b = eta * k + w * model.damper_blocks[i][0:3, :]
+    return k @ xr - b @ xi, k @ xi + b @ xr
+
+
+@functools.lru_cache(maxsize=64)
+def spring_damped_response_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
+                                    load_harmonics: tuple[int, ...] = (),
+                                    inclined: tuple[int, ...] = ()) -> ca.Function:
+    """``(p, C) -> SPRING_DAMPED_OUTPUTS``: the steady state with per-spring damping.
+
+    Solves ``(K - (h Omega)^2 M + i (H + h Omega (C_springs + C))) X_h = F_h + i F_h_im`` for
+    each harmonic, with ``H = sum eta_i K_i`` (hysteretic loss factors) and ``C_springs`` the
+    springs' viscous dampers (both from ``p``, see :class:`~casadi_model.assembly.PumpModel`),
+    ``C`` an extra viscous matrix (e.g. :func:`modal_damping_matrix`, or zeros).
+
+    Outputs beside :func:`response_function`'s: ``F_re, F_im`` (6 x H) the complex forces;
+    ``T_*`` the force transmitted through springs and dampers, ``(K + i B_h) X_h``; ``S_*``
+    (3 n x H) each spring's force including its damper; ``dissipated_J`` (1 x H) the energy the
+    damping dissipates per cycle of each harmonic, ``pi X^H B_h X``; ``input_work_J`` (1 x H)
+    the work of the force per cycle, ``pi (F_im . X_re - F_re . X_im)`` (equal in steady state);
+    the energy outputs with the transmitted force and moment of ``T``.
+    """
+    model = pump_model(n_springs, tuple(harmonics), tuple(load_harmonics), tuple(inclined))
+    C = ca.SX.sym("C", 6, 6)
+    w = model.speed
+    cols = {k: [] for k in ("xr", "xi", "tr", "ti", "sr", "si", "wd", "wi")}
+    force = moment = 0
+    for j, h in enumerate(model.harmonics):
+        B = model.H + h * w * (model.C_springs + C)
+        fr, fi = model.F_h[:, j], model.F_h_im[:, j]
+        xr, xi = complex_system_solve_expr(model.K, model.M, B, h * w, fr, fi)
+        tr, ti = model.K @ xr - B @ xi, model.K @ xi + B @ xr
+        springs = [_spring_forces_expr(model, i, h * w, xr, xi) for i in range(n_springs)]
+        for key, val in (("xr", xr), ("xi", xi), ("tr", tr), ("ti", ti),
+                         ("sr", ca.vertcat(*[s[0] for s in springs])),
+                         ("si", ca.vertcat(*[s[1] for s in springs])),
+                         ("wd", ca.pi * (ca.dot(xr, B @ xr) + ca.dot(xi, B @ xi))),
+                         ("wi", ca.pi * (ca.dot(fi, xr) - ca.dot(fr, xi)))):
+            cols[key].append(val)
+        force += ca.norm_2(ca.vertcat(tr[0:3], ti[0:3]))
+        moment += ca.norm_2(ca.vertcat(tr[3:6], ti[3:6]))
+    X_re, X_im = ca.horzcat(*cols["xr"]), ca.horzcat(*cols["xi"])
+    if 1 in model.harmonics:
+        x1_re = X_re[:, model.harmonics.index(1)]
+    else:
+        B1 = model.H + w * (model.C_springs + C)
+        x1_re = complex_system_solve_expr(model.K, model.M, B1, w, model.F_1, model.F_1_im)[0]
+    energy = complex_energy_exprs(model, model.C_springs + C, X_re, X_im, x1_re)[:-2]
+    outs = [model.x_static, X_re, X_im, model.F_h, model.F_h_im,
+            *(ca.horzcat(*cols[k]) for k in ("tr", "ti", "sr", "si", "wd", "wi")),
+            *energy, force, moment]
+    return ca.Function("spring_damped_response", [model.p, C], outs, ["p", "C"],
+                       list(SPRING_DAMPED_OUTPUTS))
+
+
+@dataclass(frozen=True)
+class SpringDampedSteadyState(SteadyState):
+    """A :class:`SteadyState` of the non-proportionally damped system (per-spring damping),
+    with the energy dissipated and the work of the force per cycle of each harmonic (J)."""
+
+    dissipated_J: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    input_work_J: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+    @property
+    def is_damped(self) -> bool:
+        return True
+
+
+def has_spring_damping(pump: Pump) -> bool:
+    """True when some spring has a loss factor or a viscous coefficient."""
+    return any(s.loss_factor or any(s.viscous) for s in pump.springs)
+
+
+def spring_damped_steady_state(pump: Pump, speed: float | None = None,
+                               damping_ratio: float = 0.0,
+                               source: str = "<pump>") -> SpringDampedSteadyState:
+    """Steady state with each spring's own damping (``loss_factor``, viscous ``c``), extra
+    loads and their phases, and optionally modal ``damping_ratio`` on top.
+
+    Parameters
+    ----------
+    pump : Pump
+    speed : float, optional
+        Crank speed Omega (rad/s); the pump's ``excitation.speed`` by default.
+    damping_ratio : float
+        Modal damping ratio added to the springs' damping (0: none).
+    source : str
+        Named in error messages (the study file).
+
+    Raises
+    ------
+    ModelError
+        Without any damping, when a harmonic is within 1e-9 of a natural frequency.
+
+    Examples
+    --------
+    >>> from dataclasses import replace
+    >>> from pathlib import Path
+    >>> from casadi_model.loader import load_pump
+    >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+    >>> pump = replace(pump, springs=tuple(replace(s, loss_factor=0.05) for s in pump.springs))
+    >>> r = spring_damped_steady_state(pump)
+    >>> bool(abs(r.dissipated_J[0] / r.input_work_J[0] - 1) < 1e-9)
+    True
+    """
+    if speed is not None:
+        pump = pump.with_excitation(speed=float(speed))
+    e = pump.excitation
+    harmonics = model_key(pump)[1]
+    modal = modal_of(pump)
+    if damping_ratio == 0.0 and not has_spring_damping(pump):
+        hits = resonances_at(modal, e.speed, harmonics)
+        if hits:
+            j, h = hits[0]
+            raise ModelError(
+                f"{source}: speed: {e.speed:g} rad/s puts harmonic {h} at natural frequency "
+                f"mode {j + 1} ({modal.omega_rad_s[j]:.6f} rad/s) with no damping: the response "
+                "is unbounded; give the springs damping or set damping_ratio > 0")
+    C = modal_damping_matrix(modal, damping_ratio)
+    f = spring_damped_response_function(*model_key(pump))
+    out = dict(zip(SPRING_DAMPED_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
+    return SpringDampedSteadyState(
+        speed_rad_s=float(e.speed), harmonics=harmonics, damping_ratio=float(damping_ratio),
+        static=out["x_static"].ravel(), amplitude=out["X_re"] + 1j * out["X_im"],
+        force=out["F_re"] + 1j * out["F_im"], transmitted=out["T_re"] + 1j * out["T_im"],
+        spring_forces=(out["S_re"] + 1j * out["S_im"]).reshape(len(pump.springs), 3, -1),
+        spring_names=tuple(s.name for s in pump.springs),
+        energy={k: float(out[k].item()) for k in ENERGY_OUTPUTS},
+        dissipated_J=out["dissipated_J"].ravel(), input_work_J=out["input_work_J"].ravel())
+
+
+DESIGN_GEOMETRY_KEYS = ("wire_diameter", "mean_radius", "active_coils", "free_length", "E", "G",
+                        "density", "tensile_strength")
+
+
+def helical_design_frame(pump: Pump, response: SteadyState) -> pd.DataFrame:
+    """Design checks (:func:`casadi_model.helical.design_checks`) of every helical spring that
+    gives ``free_length``, ``density`` and ``tensile_strength``, one row per spring.
+
+    The static load is the axial load its column rigidities were computed with
+    (``helical.axial_load_N``), else its compressive axial load in the static sag
+    (``static_axial_loads``); the dynamic amplitude is the sum over harmonics of the zero-peak
+    axial force amplitude ``|a . S_h|`` (springs' own axis ``a``, an upper bound of the peak);
+    ``surge_ratio_h<h>`` is the surge frequency over ``h Omega / 2 pi``. The installed length
+    is the file's, else ``free_length - P / kzz``.
+
+    Parameters
+    ----------
+    pump : Pump
+    response : SteadyState
+        The pump's steady state (gives the spring forces, speed and harmonics).
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``spring``, ``axial_load_N``, ``load_amplitude_N``, the
+        :data:`~casadi_model.helical.DESIGN_CHECKS` columns and the surge ratios.
+    """
+    from .assembly import static_axial_loads
+    from .helical import design_checks, surge_ratios
+    from .springs import axis_from_angles
+
+    loads = static_axial_loads(pump)
+    rows = []
+    for i, s in enumerate(pump.springs):
+        h = s.helical or {}
+        if not all(k in h for k in DESIGN_GEOMETRY_KEYS):
+            continue
+        axis = np.asarray(ca.evalf(axis_from_angles(s.orientation[0], s.orientation[1]))).ravel()
+        amplitude = float(np.abs(axis @ response.spring_forces[i]).sum())
+        load = float(h.get("axial_load_N", loads[i]))
+        geometry = {**h, "installed_length": h.get(
+            "installed_length", h["free_length"] - load / s.rigidity.kzz)}
+        checks = design_checks(geometry, load, amplitude)
+        row = {"spring": s.name, "axial_load_N": load, "load_amplitude_N": amplitude,
+               **{k: float(v) for k, v in checks.items()}}
+        ratios = surge_ratios(checks["surge_frequency_Hz"], response.speed_rad_s,
+                              response.harmonics)
+        row.update({f"surge_ratio_h{hh}": float(r) for hh, r in zip(response.harmonics, ratios)})
+        rows.append(row)
+    return pd.DataFrame(rows)

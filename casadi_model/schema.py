@@ -113,9 +113,40 @@ HELICAL_SCHEMA = object_schema(
         "ktx": ROTATIONAL_STIFFNESS,
         "kty": ROTATIONAL_STIFFNESS,
         "ktz": ROTATIONAL_STIFFNESS,
+        # issue 11: geometry of a real coil (E, G, ktx..ktz checked by the loader)
+        "free_length": number_schema("a free length in metres, 0 < L0 < 2", "m",
+                                     exclusiveMinimum=0, maximum=2),
+        "installed_length": number_schema("an installed length in metres, 0 < l < 2", "m",
+                                          exclusiveMinimum=0, maximum=2),
+        "total_coils": number_schema("a number of total coils > 0", "1", exclusiveMinimum=0),
+        "end": {"type": "string", "enum": ["fixed", "hinged"]},
+        "model": {"type": "string", "enum": ["paper", "column"]},
+        "allowable_stress": number_schema("a stress > 0 in Pa", "Pa", exclusiveMinimum=0),
+        "material": object_schema({
+            "E": MODULUS_PA, "G": MODULUS_PA,
+            "density": number_schema("a density > 0 in kg/m^3", "kg/m^3", exclusiveMinimum=0),
+            "tensile_strength": number_schema("a tensile strength > 0 in Pa", "Pa",
+                                              exclusiveMinimum=0),
+        }, ("E", "G")),
     },
-    ("wire_diameter", "mean_radius", "active_coils", "E", "G", "ktx", "kty", "ktz"),
+    ("wire_diameter", "mean_radius", "active_coils"),
 )
+FINITE = number_schema(unit="1")
+ANGLE_RAD = number_schema("an angle in rad", "rad")
+VECTOR3 = {"type": "array", "items": FINITE, "minItems": 3, "maxItems": 3,
+           "x-expected": "a list of 3 numbers"}
+MOUNT_PROPERTIES = {  # issue 11: orientation and per-spring damping of a spring
+    "axis": {**VECTOR3, "x-expected": "a list of 3 numbers [ax, ay, az] (the spring's own z)"},
+    "roll_rad": ANGLE_RAD,
+    "rotation": {"type": "array", "items": VECTOR3, "minItems": 3, "maxItems": 3,
+                 "x-expected": "a 3x3 rotation (rows of 3 numbers)"},
+    "damping": object_schema({
+        "loss_factor": number_schema("a loss factor >= 0 and <= 2", "1", minimum=0, maximum=2),
+        "c": {"type": "array", "items": number_schema("a damping coefficient >= 0 (N s/m, N m s/rad)", "SI", minimum=0), "minItems": 6, "maxItems": 6,
+              "x-expected": "a list of 6 damping coefficients >= 0 [cxx, cyy, czz, ctx, cty, "
+                            "ctz]"},
+    }),
+}
 SPRING_SCHEMA = object_schema(
     {
         "name": {"type": "string", "minLength": 1},
@@ -125,6 +156,7 @@ SPRING_SCHEMA = object_schema(
         "rigidity": RIGIDITY_SCHEMA,
         "helical": HELICAL_SCHEMA,
         "note": {"type": "string"},
+        **MOUNT_PROPERTIES,
     },
     ("name", "position"),
     oneOf=[{"required": ["rigidity"]}, {"required": ["helical"]}],
@@ -148,6 +180,24 @@ MASS_SCHEMA = object_schema(
 HARMONICS_SCHEMA = {"type": "array", "items": integer_schema(enum=[1, 2]),
                     "minItems": 1, "maxItems": 2, "uniqueItems": True,
                     "x-expected": "a list of harmonics drawn from [1, 2]"}
+LOAD_SCHEMA = object_schema(  # issue 11: an extra harmonic load
+    {
+        "harmonic": integer_schema(minimum=1, maximum=50),
+        "force_N": {**VECTOR3, "items": number_schema("a force in N", "N"),
+                    "x-expected": "a list of 3 force components in N"},
+        "moment_Nm": {**VECTOR3, "items": number_schema("a moment in N m", "N*m"),
+                      "x-expected": "a list of 3 moment components in N m"},
+        "point_m": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3,
+                    "x-expected": "a list of 3 coordinates [x, y, z] in metres"},
+        "phase_rad": ANGLE_RAD,
+        "note": {"type": "string"},
+    },
+    ("harmonic",),
+)
+LOAD_PROPERTIES = {
+    "loads": {"type": "array", "items": LOAD_SCHEMA, "x-expected": "a list of loads"},
+    "slider_crank": {"type": "boolean"},
+}
 EXCITATION_SCHEMA = object_schema(
     {
         "speed": SPEED_RAD_S,
@@ -158,6 +208,7 @@ EXCITATION_SCHEMA = object_schema(
                                     exclusiveMinimum=0, exclusiveMaximum=10),
         "cylinder_offset": LENGTH_M,
         "harmonics": HARMONICS_SCHEMA,
+        **LOAD_PROPERTIES,
     },
     ("speed", "reciprocating_mass", "crank_radius", "rod_length", "cylinder_offset", "harmonics"),
 )
