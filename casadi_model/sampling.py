@@ -1,0 +1,312 @@
+"""Manufacturing scatter: from a study's ``scatter`` list to distributions and samples.
+
+A scatter entry varies one parameter of the pump's parameter vector ``p`` (see
+:mod:`casadi_model.assembly`) and nothing else::
+
+    {target: suspension, parameter: kzz, distribution: normal, relative_sd: 0.05}
+    {parameter: mass.Iyy, distribution: normal, relative_sd: 0.03}
+
+* ``distribution``: ``normal`` (truncated at zero for values that must stay positive: the
+  diagonal rigidities, the mass, the principal moments, gravity and the excitation's speed,
+  masses and lengths), ``uniform`` or ``lognormal`` (median the nominal value);
+* width: ``relative_sd`` / ``sd`` (normal, lognormal; the lognormal's log-sd is the relative sd)
+  or ``relative_half_width`` / ``half_width`` (uniform); absolute widths in SI units;
+* ``per_spring`` (default true): each spring of the target scatters independently (one
+  dimension per spring); false moves them together (one dimension, the same quantile for each).
+
+Sampling works in the unit hypercube, one dimension per independent factor, mapped to the
+parameters through each distribution's quantile function. Samplers (:func:`unit_samples`):
+``sobol`` (one scrambled Sobol sequence, fast-forwarded to a chunk's first row, so a row does
+not depend on how the samples are cut into chunks), ``lhs`` and ``random`` (each chunk its own
+stream ``SeedSequence(seed, spawn_key=(chunk,))``, the chunk's child of ``SeedSequence(seed)``).
+:func:`saltelli_unit_samples` is SALib's Saltelli design for Sobol indices.
+
+Examples
+--------
+>>> from pathlib import Path
+>>> from casadi_model.loader import load_pump
+>>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+>>> spec = scatter_spec(pump, [{"target": "shockloop", "parameter": "kzz",
+...                             "distribution": "uniform", "relative_half_width": 0.1}])
+>>> spec.columns, spec.factors
+(('shockloop.kzz',), ('shockloop.kzz',))
+>>> p = spec.apply(parameter_vector(pump), np.array([[0.0], [0.5], [1.0]]))
+>>> p[:, spec.indices[0]].round(1).tolist()
+[6741.0, 7490.0, 8239.0]
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import special, stats
+from scipy.stats import qmc
+
+from .assembly import parameter_layout, parameter_vector
+from .errors import StudyError
+from .pump import RIGIDITY_KEYS
+
+DISTRIBUTIONS = ("normal", "uniform", "lognormal")
+SAMPLERS = ("sobol", "lhs", "random")
+SD_KEYS = ("relative_sd", "sd")
+HALF_WIDTH_KEYS = ("relative_half_width", "half_width")
+WIDTH_KEYS = SD_KEYS + HALF_WIDTH_KEYS
+#: parameters that must stay positive (a normal is truncated at zero for them)
+POSITIVE = ("mass.m", "mass.Ixx", "mass.Iyy", "mass.Izz", "gravity", "excitation.speed",
+            "excitation.reciprocating_mass", "excitation.crank_radius", "excitation.rod_length",
+            "kxx", "kyy", "kzz")
+#: the smallest quantile used, so that the quantile functions stay finite at u = 0 or 1
+U_EPS = 1e-12
+
+
+@dataclass(frozen=True)
+class Marginal:
+    """The distribution of one entry of ``p``.
+
+    Attributes
+    ----------
+    column : str
+        Its name in the parameter layout (``spring1.kzz``, ``mass.m``).
+    index : int
+        Its index in ``p``.
+    nominal : float
+    distribution : str
+        One of :data:`DISTRIBUTIONS`.
+    width : float
+        Absolute standard deviation (normal), log-sd (lognormal) or half-width (uniform).
+    positive : bool
+        Truncate the normal at zero.
+    """
+
+    column: str
+    index: int
+    nominal: float
+    distribution: str
+    width: float
+    positive: bool
+
+    def quantile(self, u: np.ndarray) -> np.ndarray:
+        """The value at probability ``u`` (array in [0, 1])."""
+        u = np.clip(np.asarray(u, dtype=float), U_EPS, 1 - U_EPS)
+        if self.width == 0.0:
+            return np.full(u.shape, self.nominal)
+        if self.distribution == "uniform":
+            return self.nominal + self.width * (2 * u - 1)
+        if self.distribution == "lognormal":
+            return self.nominal * np.exp(self.width * special.ndtri(u))
+        if self.positive and self.nominal > 0:
+            a = -self.nominal / self.width
+            return self.nominal + self.width * stats.truncnorm.ppf(u, a, np.inf)
+        return self.nominal + self.width * special.ndtri(u)
+
+
+@dataclass(frozen=True)
+class ScatterSpec:
+    """The independent factors of a scatter list and the entries of ``p`` each one moves.
+
+    Attributes
+    ----------
+    factors : tuple of str
+        One name per independent dimension (``spring1.kzz``, or ``suspension.kzz`` when the
+        springs of a target move together).
+    marginals : tuple of Marginal
+        One per scattered entry of ``p``, in column order.
+    factor_of : tuple of int
+        For each marginal, the factor (dimension) that drives it.
+    """
+
+    factors: tuple[str, ...]
+    marginals: tuple[Marginal, ...]
+    factor_of: tuple[int, ...]
+
+    @property
+    def dimension(self) -> int:
+        return len(self.factors)
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        return tuple(m.column for m in self.marginals)
+
+    @property
+    def indices(self) -> tuple[int, ...]:
+        return tuple(m.index for m in self.marginals)
+
+    def values(self, u: np.ndarray) -> np.ndarray:
+        """The scattered inputs (n, len(columns)) for unit samples ``u`` (n, dimension)."""
+        u = np.atleast_2d(np.asarray(u, dtype=float))
+        out = np.empty((u.shape[0], len(self.marginals)))
+        for k, (m, f) in enumerate(zip(self.marginals, self.factor_of)):
+            out[:, k] = m.quantile(u[:, f])
+        return out
+
+    def apply(self, nominal_p: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """Parameter vectors (n, len(p)): the nominal ``p`` with the scattered entries set."""
+        values = self.values(u)
+        p = np.repeat(np.asarray(nominal_p, dtype=float)[None, :], values.shape[0], axis=0)
+        p[:, list(self.indices)] = values
+        return p
+
+    def problem(self) -> dict:
+        """The SALib problem of the factors (unit bounds; :meth:`values` maps them)."""
+        return {"num_vars": self.dimension, "names": list(self.factors),
+                "bounds": [[0.0, 1.0]] * self.dimension}
+
+
+def _width(entry: dict, nominal: float, file, key: str) -> float:
+    """The absolute width of an entry (sd, log-sd or half-width)."""
+    dist = entry.get("distribution")
+    if dist not in DISTRIBUTIONS:
+        raise StudyError(file, key + ".distribution", "one of " + ", ".join(DISTRIBUTIONS), dist)
+    allowed = HALF_WIDTH_KEYS if dist == "uniform" else SD_KEYS
+    given = [k for k in WIDTH_KEYS if k in entry]
+    if len(given) != 1 or given[0] not in allowed:
+        raise StudyError(file, key, f"exactly one of {' or '.join(allowed)} for a {dist} "
+                         "distribution", ", ".join(given) or None)
+    width = entry[given[0]]
+    if not isinstance(width, (int, float)) or isinstance(width, bool) or not np.isfinite(width) \
+            or width < 0:
+        raise StudyError(file, f"{key}.{given[0]}", "a width >= 0", width)
+    if dist == "lognormal":
+        if nominal <= 0:
+            raise StudyError(file, key + ".distribution", "normal or uniform for a parameter "
+                             f"whose nominal value is {nominal} (lognormal needs > 0)", dist)
+        return float(width) if given[0].startswith("relative") else float(width) / nominal
+    return float(width) * abs(nominal) if given[0].startswith("relative") else float(width)
+
+
+def _entry_columns(pump, entry: dict, file, key: str) -> list[list[str]]:
+    """The parameter names an entry scatters, grouped by factor."""
+    names = parameter_layout(pump).names
+    parameter = entry.get("parameter")
+    if "target" in entry:
+        try:
+            springs = pump.select(entry["target"])
+        except KeyError:
+            raise StudyError(file, key + ".target", "one of " + ", ".join(pump.targets()),
+                             entry["target"]) from None
+        cols = [f"{pump.springs[i].name}.{parameter}" for i in springs]
+        if any(c not in names for c in cols):
+            raise StudyError(file, key + ".parameter", "a spring parameter (" +
+                             ", ".join(RIGIDITY_KEYS) + ", rx, ry, rz)", parameter)
+        return [[c] for c in cols] if entry.get("per_spring", True) else [cols]
+    if parameter not in names:
+        raise StudyError(file, key + ".parameter", "an entry of the parameter vector (mass.m, "
+                         "mass.Iyy, excitation.speed, spring1.kzz, ...) or a target with a spring "
+                         "parameter", parameter)
+    return [[parameter]]
+
+
+def scatter_spec(pump, scatter: list[dict], file=None, key: str = "scatter") -> ScatterSpec:
+    """Validate a ``scatter`` list against a pump and build its :class:`ScatterSpec`.
+
+    Raises
+    ------
+    StudyError
+        Unknown distribution or parameter, negative or missing width, a target naming no
+        spring, a parameter scattered twice.
+    """
+    layout = parameter_layout(pump)
+    p0 = parameter_vector(pump)
+    factors, marginals, factor_of = [], [], []
+    for i, entry in enumerate(scatter):
+        k = f"{key}[{i}]"
+        groups = _entry_columns(pump, entry, file, k)
+        for cols in groups:
+            factor = cols[0] if len(cols) == 1 else f"{entry['target']}.{entry['parameter']}"
+            factors.append(factor)
+            for col in cols:
+                if col in (m.column for m in marginals):
+                    raise StudyError(file, k, "each parameter scattered once", col)
+                idx = layout.index(col)
+                nominal = float(p0[idx])
+                marginals.append(Marginal(
+                    col, idx, nominal, entry["distribution"] if "distribution" in entry else None,
+                    _width(entry, nominal, file, k),
+                    col in POSITIVE or col.rsplit(".", 1)[-1] in POSITIVE))
+                factor_of.append(len(factors) - 1)
+    if not factors:
+        raise StudyError(file, key, "at least one scatter entry", scatter)
+    return ScatterSpec(tuple(factors), tuple(marginals), tuple(factor_of))
+
+
+def chunk_seed(seed: int, chunk: int) -> np.random.SeedSequence:
+    """The random stream of chunk ``chunk``: ``SeedSequence(seed).spawn(n)[chunk]``.
+
+    >>> a = chunk_seed(7, 3).generate_state(2)
+    >>> b = np.random.SeedSequence(7).spawn(4)[3].generate_state(2)
+    >>> bool((a == b).all())
+    True
+    """
+    return np.random.SeedSequence(seed, spawn_key=(chunk,))
+
+
+def unit_samples(sampler: str, dimension: int, seed: int, chunk: int, start: int,
+                 count: int) -> np.ndarray:
+    """Unit-hypercube samples ``start .. start+count-1`` of the study (rows of chunk ``chunk``).
+
+    Parameters
+    ----------
+    sampler : {"sobol", "lhs", "random"}
+    dimension : int
+    seed : int
+    chunk : int
+        The chunk's index (the stream of ``lhs`` and ``random``).
+    start, count : int
+        First row and number of rows (``sobol`` fast-forwards its one sequence to ``start``).
+
+    Examples
+    --------
+    >>> whole = unit_samples("sobol", 3, 1, 0, 0, 8)
+    >>> part = unit_samples("sobol", 3, 1, 1, 4, 4)
+    >>> bool((whole[4:] == part).all())
+    True
+    """
+    if sampler == "sobol":
+        engine = qmc.Sobol(dimension, scramble=True,
+                           seed=np.random.default_rng(np.random.SeedSequence(seed)))
+        if start:
+            engine.fast_forward(start)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # balance warning for n != 2^k
+            return engine.random(count)
+    rng = np.random.default_rng(chunk_seed(seed, chunk))
+    if sampler == "lhs":
+        return qmc.LatinHypercube(dimension, seed=rng).random(count)
+    if sampler == "random":
+        return rng.random((count, dimension))
+    raise ValueError(f"unknown sampler {sampler!r}")
+
+
+def saltelli_rows(dimension: int, seed: int, base_start: int, base_count: int) -> np.ndarray:
+    """Rows of SALib's Saltelli design (second order) for base points ``base_start ..``.
+
+    Base point ``i`` gives the ``2 D + 2`` rows ``A_i, AB_i^(1..D), BA_i^(1..D), B_i`` exactly as
+    ``SALib.sample.sobol.sample(problem, N, calc_second_order=True, seed=seed)`` orders them
+    (unit bounds), computed from the one scrambled Sobol sequence of dimension ``2 D``
+    fast-forwarded to ``base_start``: a chunk of base points needs no other chunk.
+
+    Examples
+    --------
+    >>> from SALib.sample import sobol
+    >>> problem = {"num_vars": 2, "names": ["a", "b"], "bounds": [[0, 1], [0, 1]]}
+    >>> whole = sobol.sample(problem, 8, seed=3)
+    >>> bool((saltelli_rows(2, 3, 4, 4) == whole[4 * 6:]).all())
+    True
+    """
+    engine = qmc.Sobol(2 * dimension, scramble=True, seed=seed)
+    if base_start:
+        engine.fast_forward(base_start)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)
+        base = engine.random(base_count)
+    a, b = base[:, :dimension], base[:, dimension:]
+    d = dimension
+    rows = np.empty((base_count, 2 * d + 2, d))
+    rows[:, 0] = a
+    eye = np.eye(d, dtype=bool)
+    rows[:, 1:d + 1] = np.where(eye[None], b[:, None, :], a[:, None, :])
+    rows[:, d + 1:2 * d + 1] = np.where(eye[None], a[:, None, :], b[:, None, :])
+    rows[:, 2 * d + 1] = b
+    return rows.reshape(-1, d)

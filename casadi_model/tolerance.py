@@ -1,0 +1,290 @@
+"""Evaluation of a chunk of scattered pumps: batched modal analysis and responses.
+
+The physics comes from the model's CasADi Functions, mapped over the chunk's parameter
+columns: M(p), K(p), the static sag ``K^-1 F_g`` and the two energies at the pump's speed
+(:func:`point_function`, built from :mod:`casadi_model.assembly` and
+:func:`casadi_model.energy.energy_function`), and the force vectors at the band's speeds
+(:func:`casadi_model.sweep.force_of_speed`). numpy post-processes the batch:
+
+* generalised eigen-analysis ``K phi = omega^2 M phi`` through the Cholesky factor of M and
+  ``numpy.linalg.eigh`` over the (n, 6, 6) stack; mass-normalised shapes ``phi = L^-T y``;
+* modes tracked to the nominal pump's (ascending) modes by the mass-weighted MAC (weighted with
+  the nominal M, as :func:`casadi_model.modal.track_modes`): the best assignment, exact (the row
+  maxima when they form a permutation, else every permutation);
+* the undamped force transmitted to the housing, ``|K X_h|`` of its force part summed over
+  harmonics (as ``transmitted_force_N`` of :mod:`casadi_model.energy`), by modal superposition
+  ``X_h = phi (omega^2 - (h Omega)^2)^-1 phi^T F_h`` at each speed of the band;
+* resonance risk: a driven mode (modal participation of the unit-speed forces above
+  :data:`casadi_model.sweep.DRIVEN_REL` of the largest, as :func:`casadi_model.sweep.driven_modes`)
+  with ``|omega_j - h Omega| <= margin h Omega`` for some Omega in the band and harmonic h.
+
+A sample with a mass matrix that is not positive definite, principal moments that break the
+triangle inequality, or a stiffness matrix that is not positive definite is unphysical: its
+outputs are NaN and ``physical`` is false; it is kept and counted.
+
+:func:`evaluate_parameters` is the reusable core (a robust objective can call it on its own
+sample set); :func:`evaluate_chunk` adds the chunk's sampling (:class:`TolerancePlan`).
+"""
+
+from __future__ import annotations
+
+import functools
+import itertools
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+import pandas as pd
+
+from .assembly import pump_model
+from .energy import ENERGY_OUTPUTS, energy_function
+from .sampling import ScatterSpec, saltelli_rows, unit_samples
+from .sweep import DRIVEN_REL, force_of_speed
+
+OMEGA_COLUMNS = tuple(f"omega{k}_rad_s" for k in range(1, 7))
+OUTPUT_COLUMNS = OMEGA_COLUMNS + ("sag_m", "transmitted_force_worst_N",
+                                  "transmitted_force_mean_N", "paper_total_J",
+                                  "cycle_mean_total_J")
+FLAG_COLUMNS = ("resonance_risk", "physical")
+#: entries of p that change the force vectors at a given speed (m_r, R, L, b)
+EXCITATION_SLICE = slice(9, 13)
+PERMUTATIONS = np.array(list(itertools.permutations(range(6))))
+
+
+@functools.lru_cache(maxsize=16)
+def point_function(n_springs: int, harmonics: tuple[int, ...]) -> ca.Function:
+    """``p -> (M, K, x_static, paper_total_J, cycle_mean_total_J)`` composed of the model's
+    Functions (no new physics: a composition of ``mass_matrix``, ``stiffness_matrix``,
+    ``static_displacement`` and ``energies``)."""
+    model = pump_model(n_springs, harmonics)
+    p = model.p
+    energies = dict(zip(ENERGY_OUTPUTS, energy_function(n_springs, harmonics)(p)))
+    outs = [model.function("mass_matrix")(p), model.function("stiffness_matrix")(p),
+            model.function("static_displacement")(p), energies["paper_total_J"],
+            energies["cycle_mean_total_J"]]
+    return ca.Function("tolerance_point", [p], outs, ["p"],
+                       ["M", "K", "x_static", "paper_total_J", "cycle_mean_total_J"])
+
+
+@functools.lru_cache(maxsize=16)
+def _mapped(function: ca.Function, n: int) -> ca.Function:
+    return function.map(n)
+
+
+def _stack(matrix: np.ndarray, n: int, rows: int) -> np.ndarray:
+    """A mapped output ``rows x (cols n)`` as an (n, rows, cols) stack."""
+    return np.asarray(matrix).reshape(rows, n, -1).transpose(1, 0, 2)
+
+
+def point_values(n_springs: int, harmonics, P: np.ndarray) -> dict[str, np.ndarray]:
+    """:func:`point_function` mapped over the rows of ``P`` (n, len(p))."""
+    n = P.shape[0]
+    out = _mapped(point_function(n_springs, tuple(harmonics)), n)(P.T)
+    return {"M": _stack(out[0], n, 6), "K": _stack(out[1], n, 6),
+            "x_static": np.asarray(out[2]).T,
+            "paper_total_J": np.asarray(out[3]).ravel(),
+            "cycle_mean_total_J": np.asarray(out[4]).ravel()}
+
+
+def band_forces(n_springs: int, harmonics, P: np.ndarray, speeds: np.ndarray):
+    """Force vectors at each speed: ``(F_1, F_h)`` of shapes (m, S, 6) and (m, S, 6, H).
+
+    ``m`` is 1 when no row of ``P`` changes the excitation (m_r, R, L, b) from the first row
+    (the forces at a speed are then the same for every row), else ``n``.
+    """
+    speeds = np.asarray(speeds, dtype=float)
+    shared = bool((P[:, EXCITATION_SLICE] == P[:1, EXCITATION_SLICE]).all())
+    rows = P[:1] if shared else P
+    m, s, h = rows.shape[0], speeds.size, len(harmonics)
+    f = _mapped(force_of_speed(n_springs, tuple(harmonics)), m * s)
+    f1, fh = f(np.repeat(rows, s, axis=0).T, np.tile(speeds, m)[None, :])
+    f1 = np.asarray(f1).T.reshape(m, s, 6)
+    fh = np.asarray(fh).reshape(6, m * s, h).transpose(1, 0, 2).reshape(m, s, 6, h)
+    return f1, fh
+
+
+def physical_mask(M: np.ndarray, K: np.ndarray) -> np.ndarray:
+    """Bool (n,): M and K positive definite and the principal moments a triangle.
+
+    >>> physical_mask(np.eye(6)[None], -np.eye(6)[None]).tolist()
+    [False]
+    """
+    lam_m = np.linalg.eigvalsh(M)
+    lam_i = np.linalg.eigvalsh(M[:, 3:, 3:])
+    lam_k = np.linalg.eigvalsh(K)
+    tol = 1e-12 * np.abs(lam_k).max(axis=1)
+    triangle = lam_i[:, 2] <= (lam_i[:, 0] + lam_i[:, 1]) * (1 + 1e-12)
+    return (lam_m[:, 0] > 0) & triangle & (lam_k[:, 0] > tol) & np.isfinite(lam_k).all(axis=1)
+
+
+def batched_modes(M: np.ndarray, K: np.ndarray):
+    """``(omega (n, 6) ascending, phi (n, 6, 6) mass-normalised columns)`` of each pair.
+
+    Examples
+    --------
+    >>> w, phi = batched_modes(np.eye(6)[None], np.diag([1.0, 4, 9, 16, 25, 36])[None])
+    >>> w.round(12).tolist()
+    [[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]]
+    """
+    L = np.linalg.cholesky(M)
+    Linv = np.linalg.inv(L)
+    A = Linv @ K @ np.swapaxes(Linv, 1, 2)
+    lam, Y = np.linalg.eigh(0.5 * (A + np.swapaxes(A, 1, 2)))
+    return np.sqrt(np.clip(lam, 0.0, None)), np.swapaxes(Linv, 1, 2) @ Y
+
+
+def track_to_reference(phi: np.ndarray, reference_shapes: np.ndarray,
+                       reference_mass: np.ndarray) -> np.ndarray:
+    """``order`` (n, 6): ``order[s, k]`` is sample s's mode matching reference mode k.
+
+    The assignment maximising the summed mass-weighted MAC (weighted with ``reference_mass``).
+    """
+    wa = reference_shapes.T @ reference_mass  # (6, 6)
+    num = (wa[None] @ phi) ** 2
+    den = np.einsum("ij,ij->j", reference_shapes, reference_mass @ reference_shapes)[None, :, None] \
+        * np.einsum("nij,nij->nj", phi, reference_mass[None] @ phi)[:, None, :]
+    score = num / den
+    order = score.argmax(axis=2)
+    clash = ~(np.sort(order, axis=1) == np.arange(6)).all(axis=1)
+    if clash.any():
+        s = score[clash]
+        totals = s[:, np.arange(6)[None, :], PERMUTATIONS].sum(axis=2)  # (k, 720)
+        order[clash] = PERMUTATIONS[totals.argmax(axis=1)]
+    return order
+
+
+def transmitted_over_band(phi, omega, K, forces_h, speeds, harmonics) -> np.ndarray:
+    """Transmitted force amplitude (n, S): ``sum_h |(K X_h)[0:3]|`` by modal superposition.
+
+    ``forces_h`` is (m, S, 6, H) with m 1 (shared) or n.
+    """
+    B = np.swapaxes(phi, 1, 2) @ K[:, :, 0:3]  # (n, 6, 3): phi^T K restricted to force rows
+    total = np.zeros((phi.shape[0], speeds.size))
+    for j, h in enumerate(harmonics):
+        gamma = forces_h[:, :, :, j] @ phi  # (n, S, 6) modal forces
+        with np.errstate(divide="ignore", invalid="ignore"):
+            q = gamma / (omega[:, None, :] ** 2 - (h * speeds)[None, :, None] ** 2)
+        total += np.linalg.norm(q @ B, axis=2)
+    return total
+
+
+def driven_mask(phi: np.ndarray, unit_forces: np.ndarray) -> np.ndarray:
+    """Bool (n, 6): modes with participation above DRIVEN_REL of the largest (per sample)."""
+    gamma = np.abs(np.swapaxes(phi, 1, 2) @ unit_forces)  # (n, 6, c)
+    return (gamma > DRIVEN_REL * gamma.max(axis=(1, 2), keepdims=True)).any(axis=2)
+
+
+def risk_mask(omega, driven, band, harmonics, margin) -> np.ndarray:
+    """Bool (n,): a driven mode within ``margin`` of ``h Omega`` for Omega in [lo, hi]."""
+    lo, hi = band
+    hit = np.zeros(omega.shape, dtype=bool)
+    for h in harmonics:
+        hit |= (omega >= h * lo * (1 - margin)) & (omega <= h * hi * (1 + margin))
+    return (hit & driven).any(axis=1)
+
+
+@dataclass(frozen=True)
+class Reference:
+    """What the batch needs of the nominal pump: layout, harmonics, modes and band."""
+
+    n_springs: int
+    harmonics: tuple[int, ...]
+    nominal_p: np.ndarray
+    shapes: np.ndarray
+    mass_matrix: np.ndarray
+    speeds: np.ndarray
+    margin: float
+
+
+def evaluate_parameters(ref: Reference, P: np.ndarray) -> dict[str, np.ndarray]:
+    """Every output column (:data:`OUTPUT_COLUMNS`, :data:`FLAG_COLUMNS`) for rows of ``P``."""
+    pv = point_values(ref.n_springs, ref.harmonics, P)
+    M, K = pv["M"], pv["K"]
+    ok = physical_mask(M, K)
+    nominal = point_values(ref.n_springs, ref.harmonics, ref.nominal_p[None])
+    M = np.where(ok[:, None, None], M, nominal["M"])
+    K = np.where(ok[:, None, None], K, nominal["K"])
+    omega, phi = batched_modes(M, K)
+    order = track_to_reference(phi, ref.shapes, ref.mass_matrix)
+    omega = np.take_along_axis(omega, order, axis=1)
+    phi = np.take_along_axis(phi, order[:, None, :], axis=2)
+    _, fh = band_forces(ref.n_springs, ref.harmonics, P, ref.speeds)
+    force = transmitted_over_band(phi, omega, K, fh, ref.speeds, ref.harmonics)
+    f1u, fhu = band_forces(ref.n_springs, ref.harmonics, P, np.ones(1))
+    unit = np.concatenate([f1u[:, 0, :, None], fhu[:, 0]], axis=2)
+    driven = driven_mask(phi, unit)
+    out = {c: omega[:, k] for k, c in enumerate(OMEGA_COLUMNS)}
+    out["sag_m"] = -pv["x_static"][:, 2]
+    out["transmitted_force_worst_N"] = force.max(axis=1)
+    out["transmitted_force_mean_N"] = force.mean(axis=1)
+    out["paper_total_J"] = pv["paper_total_J"]
+    out["cycle_mean_total_J"] = pv["cycle_mean_total_J"]
+    for c in OUTPUT_COLUMNS:
+        out[c] = np.where(ok, out[c], np.nan)
+    band = (float(ref.speeds.min()), float(ref.speeds.max()))
+    out["resonance_risk"] = risk_mask(omega, driven, band, ref.harmonics, ref.margin) & ok
+    out["physical"] = ok
+    return out
+
+
+@dataclass(frozen=True)
+class TolerancePlan:
+    """A tolerance study cut into chunks: everything a worker needs to evaluate chunk ``i``.
+
+    Attributes
+    ----------
+    reference : Reference
+    spec : ScatterSpec
+    sampler : str
+    seed : int
+    evaluations : int
+        Rows in total (``samples``, or ``samples (2 D + 2)`` with Saltelli's design).
+    chunk_rows : int
+        Rows per chunk (the last may be shorter); with Saltelli's design a multiple of 2 D + 2.
+    saltelli : bool
+    """
+
+    reference: Reference
+    spec: ScatterSpec
+    sampler: str
+    seed: int
+    evaluations: int
+    chunk_rows: int
+    saltelli: bool = False
+
+    @property
+    def chunks(self) -> int:
+        return -(-self.evaluations // self.chunk_rows)
+
+    def rows(self, chunk: int) -> tuple[int, int]:
+        """``(start, stop)`` of chunk ``chunk``."""
+        start = chunk * self.chunk_rows
+        return start, min(start + self.chunk_rows, self.evaluations)
+
+    def unit(self, chunk: int) -> np.ndarray:
+        """The chunk's unit-cube samples (rows, D)."""
+        start, stop = self.rows(chunk)
+        d = self.spec.dimension
+        if self.saltelli:
+            per = 2 * d + 2
+            return saltelli_rows(d, self.seed, start // per, (stop - start) // per)
+        return unit_samples(self.sampler, d, self.seed, chunk, start, stop - start)
+
+
+def chunk_frame(plan: TolerancePlan, chunk: int, P: np.ndarray, inputs: np.ndarray):
+    """The ``samples`` table rows of a chunk from its parameter rows and scattered inputs."""
+    start, stop = plan.rows(chunk)
+    data = {"sample": np.arange(start, stop, dtype=np.int64)}
+    data.update({c: inputs[:, k] for k, c in enumerate(plan.spec.columns)})
+    data.update(evaluate_parameters(plan.reference, P))
+    return pd.DataFrame(data)
+
+
+def evaluate_chunk(plan: TolerancePlan, chunk: int) -> pd.DataFrame:
+    """Sample and evaluate chunk ``chunk`` of ``plan`` (a pure function of its arguments)."""
+    u = plan.unit(chunk)
+    inputs = plan.spec.values(u)
+    P = np.repeat(plan.reference.nominal_p[None, :], u.shape[0], axis=0)
+    P[:, list(plan.spec.indices)] = inputs
+    return chunk_frame(plan, chunk, P, inputs)
+
