@@ -31,6 +31,7 @@ from __future__ import annotations
 import functools
 import itertools
 from dataclasses import dataclass
+from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -66,9 +67,11 @@ def point_function(n_springs: int, harmonics: tuple[int, ...]) -> ca.Function:
                        ["M", "K", "x_static", "paper_total_J", "cycle_mean_total_J"])
 
 
-@functools.lru_cache(maxsize=16)
-def _mapped(function: ca.Function, n: int) -> ca.Function:
-    return function.map(n)
+@functools.lru_cache(maxsize=32)
+def _mapped(kind: str, n_springs: int, harmonics: tuple[int, ...], n: int) -> ca.Function:
+    """The ``point`` (:func:`point_function`) or ``forces`` Function mapped over ``n`` columns."""
+    base = point_function if kind == "point" else force_of_speed
+    return base(n_springs, harmonics).map(n)
 
 
 def _stack(matrix: np.ndarray, n: int, rows: int) -> np.ndarray:
@@ -79,7 +82,7 @@ def _stack(matrix: np.ndarray, n: int, rows: int) -> np.ndarray:
 def point_values(n_springs: int, harmonics, P: np.ndarray) -> dict[str, np.ndarray]:
     """:func:`point_function` mapped over the rows of ``P`` (n, len(p))."""
     n = P.shape[0]
-    out = _mapped(point_function(n_springs, tuple(harmonics)), n)(P.T)
+    out = _mapped("point", n_springs, tuple(harmonics), n)(P.T)
     return {"M": _stack(out[0], n, 6), "K": _stack(out[1], n, 6),
             "x_static": np.asarray(out[2]).T,
             "paper_total_J": np.asarray(out[3]).ravel(),
@@ -96,7 +99,7 @@ def band_forces(n_springs: int, harmonics, P: np.ndarray, speeds: np.ndarray):
     shared = bool((P[:, EXCITATION_SLICE] == P[:1, EXCITATION_SLICE]).all())
     rows = P[:1] if shared else P
     m, s, h = rows.shape[0], speeds.size, len(harmonics)
-    f = _mapped(force_of_speed(n_springs, tuple(harmonics)), m * s)
+    f = _mapped("forces", n_springs, tuple(harmonics), m * s)
     f1, fh = f(np.repeat(rows, s, axis=0).T, np.tile(speeds, m)[None, :])
     f1 = np.asarray(f1).T.reshape(m, s, 6)
     fh = np.asarray(fh).reshape(6, m * s, h).transpose(1, 0, 2).reshape(m, s, 6, h)
@@ -288,3 +291,85 @@ def evaluate_chunk(plan: TolerancePlan, chunk: int) -> pd.DataFrame:
     P[:, list(plan.spec.indices)] = inputs
     return chunk_frame(plan, chunk, P, inputs)
 
+
+
+#: the normal quantile of a two-sided 95 % interval
+Z95 = 1.959963984540054
+PERCENTILES = (1, 5, 50, 95, 99)
+
+
+def column_statistics(values: np.ndarray) -> dict | None:
+    """``{mean, sd, p01, p05, p50, p95, p99, min, max}`` over the non-NaN values (None if none).
+
+    Percentiles are numpy's default (linear); ``sd`` is the sample standard deviation.
+
+    >>> column_statistics(np.array([1.0, 2.0, 3.0, np.nan]))["p50"]
+    2.0
+    """
+    v = np.asarray(values, dtype=float)
+    v = v[~np.isnan(v)]
+    if v.size == 0:
+        return None
+    q = np.percentile(v, PERCENTILES)
+    out = {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if v.size > 1 else 0.0}
+    out.update({f"p{p:02d}": float(x) for p, x in zip(PERCENTILES, q)})
+    out.update({"min": float(v.min()), "max": float(v.max())})
+    return out
+
+
+def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float, float]:
+    """Wilson score interval of a binomial proportion.
+
+    >>> [round(x, 4) for x in wilson_interval(5, 100)]
+    [0.0215, 0.1118]
+    """
+    if trials == 0:
+        return (float("nan"), float("nan"))
+    p = successes / trials
+    denom = 1 + z**2 / trials
+    centre = (p + z**2 / (2 * trials)) / denom
+    half = z * np.sqrt(p * (1 - p) / trials + z**2 / (4 * trials**2)) / denom
+    return (float(max(0.0, centre - half)), float(min(1.0, centre + half)))
+
+
+def sobol_of(problem: dict, Y: np.ndarray, seed: int) -> dict | None:
+    """First-order and total Sobol indices (95 % CI) of one output, per factor (SALib).
+
+    ``Y`` holds the outputs of the second-order Saltelli design (``2 D + 2`` rows per base
+    point: A, AB_1..D, BA_1..D, B). First-order and total indices use A, AB and B only, so the
+    BA rows are dropped and SALib analyses the ``D + 2`` layout (second-order indices, the
+    costly part of SALib's bootstrap, are not reported). None when an evaluation is NaN (an
+    unphysical sample) or the output does not vary.
+    """
+    from SALib.analyze import sobol as salib_sobol
+
+    Y = np.asarray(Y, dtype=float)
+    if not np.isfinite(Y).all() or np.ptp(Y) == 0.0:
+        return None
+    d = problem["num_vars"]
+    rows = Y.reshape(-1, 2 * d + 2)
+    first_layout = np.concatenate([rows[:, :d + 1], rows[:, -1:]], axis=1).ravel()
+    r = salib_sobol.analyze(problem, first_layout, calc_second_order=False, conf_level=0.95,
+                            num_resamples=100, seed=seed)
+    return {name: {"S1": float(r["S1"][k]), "S1_conf": float(r["S1_conf"][k]),
+                   "ST": float(r["ST"][k]), "ST_conf": float(r["ST_conf"][k])}
+            for k, name in enumerate(problem["names"])}
+
+
+def summarise(read_column: Callable[[str], np.ndarray], plan: TolerancePlan) -> dict:
+    """``unphysical``, ``statistics``, ``resonance_risk`` (and ``sobol``) of a samples table.
+
+    ``read_column(name)`` returns one column of the table (all rows, sample order).
+    """
+    physical = read_column("physical").astype(bool)
+    risk = read_column("resonance_risk").astype(bool)
+    n_ok = int(physical.sum())
+    k = int((risk & physical).sum())
+    out = {"unphysical": int(physical.size - n_ok),
+           "statistics": {c: column_statistics(read_column(c)) for c in OUTPUT_COLUMNS},
+           "resonance_risk": {"count": k, "fraction": k / n_ok if n_ok else float("nan"),
+                              "ci95": list(wilson_interval(k, n_ok))}}
+    if plan.saltelli:
+        problem = plan.spec.problem()
+        out["sobol"] = {c: sobol_of(problem, read_column(c), plan.seed) for c in OUTPUT_COLUMNS}
+    return out

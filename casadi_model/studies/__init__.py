@@ -36,6 +36,7 @@ KINDS = {
     "parametric": "casadi_model.studies.parametric",
     "optimise": "casadi_model.studies.optimise",
     "springs": "casadi_model.studies.springs",
+    "tolerance": "casadi_model.studies.tolerance",
 }
 
 

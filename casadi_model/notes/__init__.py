@@ -1,0 +1,1 @@
+"""Renderers of notes.md, one module per study kind."""

@@ -1,0 +1,68 @@
+"""``notes.md`` of a tolerance study: the spread of each output and which tolerance drives it."""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: outputs the notes discuss, with a readable name and a display scale and unit
+NOTE_OUTPUTS = {
+    **{f"omega{k}_rad_s": (f"omega{k}", 1.0, "rad/s") for k in range(1, 7)},
+    "sag_m": ("static sag", 1e3, "mm"),
+    "transmitted_force_worst_N": ("worst transmitted force", 1.0, "N"),
+    "transmitted_force_mean_N": ("band-mean transmitted force", 1.0, "N"),
+    "paper_total_J": ("paper-convention energy", 1.0, "J"),
+    "cycle_mean_total_J": ("cycle-mean energy", 1e3, "mJ"),
+}
+
+
+def ranking(indices: dict | None, top: int = 3) -> list[tuple[str, float]]:
+    """The ``top`` factors by total Sobol index, largest first.
+
+    >>> ranking({"a": {"ST": 0.1}, "b": {"ST": 0.7}}, top=1)
+    [('b', 0.7)]
+    """
+    if not indices:
+        return []
+    return sorted(((k, v["ST"]) for k, v in indices.items()), key=lambda kv: -kv[1])[:top]
+
+
+def spread_line(column: str, stats: dict | None, sobol: dict | None) -> str:
+    """One bullet: p05-p95 spread of an output and its leading tolerances."""
+    name, scale, unit = NOTE_OUTPUTS[column]
+    if stats is None:
+        return f"- {name}: no physical sample."
+    line = (f"- {name}: mean {stats['mean'] * scale:.4g} {unit}, p05-p95 "
+            f"{stats['p05'] * scale:.4g}-{stats['p95'] * scale:.4g} {unit} "
+            f"(sd {stats['sd'] / abs(stats['mean']) if stats['mean'] else np.nan:.2%} of the mean)")
+    lead = ranking(sobol)
+    if lead:
+        line += "; driven by " + ", ".join(f"{k} (ST {v:.2f})" for k, v in lead)
+    return line + "."
+
+
+def tolerance_notes(study, plan, summary: dict) -> str:
+    """The notes: risk, spreads and (with Sobol indices) the ranking of tolerances."""
+    risk = summary["resonance_risk"]
+    lo, hi = (float(plan.reference.speeds.min()), float(plan.reference.speeds.max()))
+    sobol = summary.get("sobol") or {}
+    lines = [
+        f"# {study.title}: notes", "",
+        f"- {summary['evaluations']} evaluations ({summary['sampler']} sampling, seed "
+        f"{summary['seed']}) of {len(plan.spec.factors)} independent tolerances; "
+        f"{summary['unphysical']} unphysical samples (counted, outputs NaN).",
+        f"- Resonance risk (a driven mode within {plan.reference.margin:.0%} of h Omega, Omega in "
+        f"{lo:.1f}-{hi:.1f} rad/s, h in {list(plan.reference.harmonics)}): "
+        f"{risk['fraction']:.4%} of the physical samples, 95 % Wilson interval "
+        f"[{risk['ci95'][0]:.4%}, {risk['ci95'][1]:.4%}].",
+        "",
+        "## Spread of each output (samples.parquet, frequencies.png, force_cdf.png)",
+        *(spread_line(c, summary["statistics"].get(c), sobol.get(c)) for c in NOTE_OUTPUTS),
+        "",
+    ]
+    if not sobol:
+        lines += ["Which tolerance drives which spread needs the Sobol indices "
+                  "(`sobol_indices: true`); this study did not compute them.", ""]
+    else:
+        lines += ["Total Sobol indices (ST) include interactions; their 95 % confidence "
+                  "intervals are in summary.json (sobol.png shows the force and sag).", ""]
+    return "\n".join(lines)
