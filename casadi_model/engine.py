@@ -36,7 +36,7 @@ from .progress import enabled
 #: rows per chunk unless the study's ``execution.chunk_size`` says otherwise
 DEFAULT_CHUNK_ROWS = 16384
 #: seconds to wait for a Dask scheduler before the address counts as unreachable
-CONNECT_TIMEOUT_S = 5
+CONNECT_TIMEOUT_S = 3
 
 
 @dataclass(frozen=True)

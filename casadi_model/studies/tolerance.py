@@ -120,8 +120,9 @@ def plan_of(study: Study, execution: Execution | None = None) -> TolerancePlan:
 
 
 def check(study: Study) -> None:
-    """Validate the scatter against the pump, the band and the Sobol settings."""
+    """Validate the scatter against the pump, the band, the Sobol settings and the scheduler."""
     plan_of(study)
+    check_reachable(execution_from(study.settings), study.source)
 
 
 @dataclass
