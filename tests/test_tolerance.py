@@ -221,7 +221,9 @@ def test_wilson_interval_contains_the_fraction_and_shrinks_as_one_over_sqrt_n():
 
 
 @pytest.mark.parametrize("settings, key", [
-    ({"speed": 300.0}, "speeds"),  # both speed and speeds
+    ({"speed": 300.0, "speeds": {"start_rad_s": 1.0, "stop_rad_s": 2.0, "count": 2}},
+     "speeds"),  # both speed and speeds
+    ({"speeds": {"start_rad_s": 3.0, "stop_rad_s": 2.0, "count": 2}}, "speeds.stop_rad_s"),
     ({"samples": 24, "sobol_indices": True}, "samples"),  # not a power of two
     ({"scatter": [{"parameter": "mass.q", "distribution": "normal", "sd": 1.0}]},
      "scatter[0].parameter"),
