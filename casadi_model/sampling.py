@@ -41,7 +41,7 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import special, stats
+from scipy import special
 from scipy.stats import qmc
 
 from .assembly import parameter_layout, parameter_vector
@@ -96,9 +96,9 @@ class Marginal:
             return self.nominal + self.width * (2 * u - 1)
         if self.distribution == "lognormal":
             return self.nominal * np.exp(self.width * special.ndtri(u))
-        if self.positive and self.nominal > 0:
-            a = -self.nominal / self.width
-            return self.nominal + self.width * stats.truncnorm.ppf(u, a, np.inf)
+        if self.positive and self.nominal > 0:  # normal truncated below at zero
+            lower = special.ndtr(-self.nominal / self.width)
+            return self.nominal + self.width * special.ndtri(lower + u * (1 - lower))
         return self.nominal + self.width * special.ndtri(u)
 
 

@@ -63,6 +63,7 @@ def point_function(n_springs: int, harmonics: tuple[int, ...]) -> ca.Function:
     outs = [model.function("mass_matrix")(p), model.function("stiffness_matrix")(p),
             model.function("static_displacement")(p), energies["paper_total_J"],
             energies["cycle_mean_total_J"]]
+    outs = [ca.densify(o) for o in outs]  # dense, so the zero-copy buffers are plain arrays
     return ca.Function("tolerance_point", [p], outs, ["p"],
                        ["M", "K", "x_static", "paper_total_J", "cycle_mean_total_J"])
 
@@ -74,19 +75,25 @@ def _mapped(kind: str, n_springs: int, harmonics: tuple[int, ...], n: int) -> ca
     return base(n_springs, harmonics).map(n)
 
 
-def _stack(matrix: np.ndarray, n: int, rows: int) -> np.ndarray:
-    """A mapped output ``rows x (cols n)`` as an (n, rows, cols) stack."""
-    return np.asarray(matrix).reshape(rows, n, -1).transpose(1, 0, 2)
-
-
 def point_values(n_springs: int, harmonics, P: np.ndarray) -> dict[str, np.ndarray]:
-    """:func:`point_function` mapped over the rows of ``P`` (n, len(p))."""
+    """:func:`point_function` mapped over the rows of ``P`` (n, len(p)).
+
+    Evaluated through CasADi's zero-copy buffer interface: a C-order (n, k) array is CasADi's
+    column-major k x n, so arguments and results need no conversion.
+    """
     n = P.shape[0]
-    out = _mapped("point", n_springs, tuple(harmonics), n)(P.T)
-    return {"M": _stack(out[0], n, 6), "K": _stack(out[1], n, 6),
-            "x_static": np.asarray(out[2]).T,
-            "paper_total_J": np.asarray(out[3]).ravel(),
-            "cycle_mean_total_J": np.asarray(out[4]).ravel()}
+    buf, evaluate = _mapped("point", n_springs, tuple(harmonics), n).buffer()
+    arg = np.ascontiguousarray(P, dtype=float)
+    out = {"M": np.empty((n, 6, 6)), "K": np.empty((n, 6, 6)), "x_static": np.empty((n, 6)),
+           "paper_total_J": np.empty(n), "cycle_mean_total_J": np.empty(n)}
+    buf.set_arg(0, memoryview(arg))
+    for i, value in enumerate(out.values()):
+        buf.set_res(i, memoryview(value))
+    evaluate()
+    # column-major 6 x 6n: sample k's column j is row j of out[k]; M and K are symmetric anyway
+    out["M"] = np.swapaxes(out["M"], 1, 2)
+    out["K"] = np.swapaxes(out["K"], 1, 2)
+    return out
 
 
 def band_forces(n_springs: int, harmonics, P: np.ndarray, speeds: np.ndarray):
@@ -106,34 +113,40 @@ def band_forces(n_springs: int, harmonics, P: np.ndarray, speeds: np.ndarray):
     return f1, fh
 
 
-def physical_mask(M: np.ndarray, K: np.ndarray) -> np.ndarray:
-    """Bool (n,): M and K positive definite and the principal moments a triangle.
+def mass_physical(M: np.ndarray) -> np.ndarray:
+    """Bool (n,): mass > 0, inertia tensor positive definite, principal moments a triangle.
 
-    >>> physical_mask(np.eye(6)[None], -np.eye(6)[None]).tolist()
-    [False]
+    >>> M = np.eye(6)[None].repeat(2, axis=0)
+    >>> M[1, 3, 3] = 3.0  # Ixx > Iyy + Izz
+    >>> mass_physical(M).tolist()
+    [True, False]
     """
-    lam_m = np.linalg.eigvalsh(M)
     lam_i = np.linalg.eigvalsh(M[:, 3:, 3:])
-    lam_k = np.linalg.eigvalsh(K)
-    tol = 1e-12 * np.abs(lam_k).max(axis=1)
     triangle = lam_i[:, 2] <= (lam_i[:, 0] + lam_i[:, 1]) * (1 + 1e-12)
-    return (lam_m[:, 0] > 0) & triangle & (lam_k[:, 0] > tol) & np.isfinite(lam_k).all(axis=1)
+    return (M[:, 0, 0] > 0) & (lam_i[:, 0] > 0) & triangle
+
+
+def stiffness_held(lam: np.ndarray) -> np.ndarray:
+    """Bool (n,): every generalised eigenvalue ``omega^2`` of (K, M) positive and finite (K
+    positive definite, given M positive definite)."""
+    finite = np.isfinite(lam).all(axis=1)
+    return finite & (lam[:, 0] > 1e-12 * np.abs(lam).max(axis=1))
 
 
 def batched_modes(M: np.ndarray, K: np.ndarray):
-    """``(omega (n, 6) ascending, phi (n, 6, 6) mass-normalised columns)`` of each pair.
+    """``(omega^2 (n, 6) ascending, phi (n, 6, 6) mass-normalised columns)`` of each pair.
 
     Examples
     --------
-    >>> w, phi = batched_modes(np.eye(6)[None], np.diag([1.0, 4, 9, 16, 25, 36])[None])
-    >>> w.round(12).tolist()
+    >>> lam, phi = batched_modes(np.eye(6)[None], np.diag([1.0, 4, 9, 16, 25, 36])[None])
+    >>> np.sqrt(lam).round(12).tolist()
     [[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]]
     """
     L = np.linalg.cholesky(M)
     Linv = np.linalg.inv(L)
     A = Linv @ K @ np.swapaxes(Linv, 1, 2)
     lam, Y = np.linalg.eigh(0.5 * (A + np.swapaxes(A, 1, 2)))
-    return np.sqrt(np.clip(lam, 0.0, None)), np.swapaxes(Linv, 1, 2) @ Y
+    return lam, np.swapaxes(Linv, 1, 2) @ Y
 
 
 def track_to_reference(phi: np.ndarray, reference_shapes: np.ndarray,
@@ -199,20 +212,25 @@ class Reference:
     margin: float
 
 
+def _band_force(ref: Reference, P, phi, omega, K) -> np.ndarray:
+    _, fh = band_forces(ref.n_springs, ref.harmonics, P, ref.speeds)
+    return transmitted_over_band(phi, omega, K, fh, ref.speeds, ref.harmonics)
+
+
 def evaluate_parameters(ref: Reference, P: np.ndarray) -> dict[str, np.ndarray]:
     """Every output column (:data:`OUTPUT_COLUMNS`, :data:`FLAG_COLUMNS`) for rows of ``P``."""
     pv = point_values(ref.n_springs, ref.harmonics, P)
     M, K = pv["M"], pv["K"]
-    ok = physical_mask(M, K)
-    nominal = point_values(ref.n_springs, ref.harmonics, ref.nominal_p[None])
-    M = np.where(ok[:, None, None], M, nominal["M"])
-    K = np.where(ok[:, None, None], K, nominal["K"])
-    omega, phi = batched_modes(M, K)
+    ok = mass_physical(M)
+    M = np.where(ok[:, None, None], M, np.eye(6))  # NaN outputs below; keeps Cholesky defined
+    lam, phi = batched_modes(M, K)
+    ok &= stiffness_held(lam)
+    omega = np.sqrt(np.clip(lam, 0.0, None))
     order = track_to_reference(phi, ref.shapes, ref.mass_matrix)
     omega = np.take_along_axis(omega, order, axis=1)
     phi = np.take_along_axis(phi, order[:, None, :], axis=2)
-    _, fh = band_forces(ref.n_springs, ref.harmonics, P, ref.speeds)
-    force = transmitted_over_band(phi, omega, K, fh, ref.speeds, ref.harmonics)
+    with np.errstate(all="ignore"):  # unphysical rows may overflow; they are NaN below
+        force = _band_force(ref, P, phi, omega, K)
     f1u, fhu = band_forces(ref.n_springs, ref.harmonics, P, np.ones(1))
     unit = np.concatenate([f1u[:, 0, :, None], fhu[:, 0]], axis=2)
     driven = driven_mask(phi, unit)
