@@ -180,6 +180,8 @@ def frequency_histograms(read, plan: TolerancePlan, title: str):
                           label=f"{h} x band +- margin" if k == 0 else None)
             pad = 0.05 * (span[1] - span[0] or 1.0)
             a.set_xlim(span[0] - pad, span[1] + pad)
+            a.text(0.02, 0.97, _band_distance(span, plan), transform=a.transAxes, va="top",
+                   fontsize="small")
             a.set_xlabel(f"omega{k + 1} (rad/s)")
             a.set_ylabel("samples")
         axes[0].legend(loc="upper right", fontsize="small")
@@ -187,6 +189,18 @@ def frequency_histograms(read, plan: TolerancePlan, title: str):
                      f"margin {m:.0%})")
         return fig
     return make
+
+
+def _band_distance(span, plan: TolerancePlan) -> str:
+    """Where the nearest harmonic of the band (with its margin) lies relative to ``span``."""
+    lo, hi = float(plan.reference.speeds.min()), float(plan.reference.speeds.max())
+    m = plan.reference.margin
+    edges = [(h * lo * (1 - m), h * hi * (1 + m), h) for h in plan.reference.harmonics]
+    if any(a <= span[1] and b >= span[0] for a, b, _ in edges):
+        return "band +- margin overlaps"
+    gaps = [(a - span[1], f"{h} x band +- margin from {a:.1f} rad/s") if a > span[1] else
+            (span[0] - b, f"{h} x band +- margin up to {b:.1f} rad/s") for a, b, h in edges]
+    return min(gaps)[1]
 
 
 def force_cdf(read, title: str):
