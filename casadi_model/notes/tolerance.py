@@ -26,8 +26,27 @@ def ranking(indices: dict | None, top: int = 3) -> list[tuple[str, float]]:
     return sorted(((k, v["ST"]) for k, v in indices.items()), key=lambda kv: -kv[1])[:top]
 
 
+def grouped(indices: dict | None, groups: dict[str, str]) -> dict | None:
+    """Indices summed over the springs of a group: ``spring1.kxx`` .. ``spring4.kxx`` ->
+    ``suspension.kxx`` (``groups`` maps spring name to group; other factors unchanged).
+
+    >>> grouped({"s1.kxx": {"ST": 0.2}, "s2.kxx": {"ST": 0.3}, "mass.m": {"ST": 0.1}},
+    ...         {"s1": "corner", "s2": "corner"})
+    {'corner.kxx': {'ST': 0.5}, 'mass.m': {'ST': 0.1}}
+    """
+    if not indices:
+        return indices
+    out: dict = {}
+    for name, v in indices.items():
+        head, _, parameter = name.partition(".")
+        key = f"{groups[head]}.{parameter}" if head in groups else name
+        out.setdefault(key, {"ST": 0.0})["ST"] += v["ST"]
+    return out
+
+
 def spread_line(column: str, stats: dict | None, sobol: dict | None) -> str:
-    """One bullet: p05-p95 spread of an output and its leading tolerances."""
+    """One bullet: p05-p95 spread of an output and its leading tolerances (``sobol`` summed
+    per spring group, :func:`grouped`)."""
     name, scale, unit = NOTE_OUTPUTS[column]
     if stats is None:
         return f"- {name}: no physical sample."
@@ -36,7 +55,7 @@ def spread_line(column: str, stats: dict | None, sobol: dict | None) -> str:
             f"(sd {stats['sd'] / abs(stats['mean']) if stats['mean'] else np.nan:.2%} of the mean)")
     lead = ranking(sobol)
     if lead:
-        line += "; driven by " + ", ".join(f"{k} (ST {v:.2f})" for k, v in lead)
+        line += "; driven by " + ", ".join(f"{k} (total index {v:.2f})" for k, v in lead)
     return line + "."
 
 
@@ -45,6 +64,7 @@ def tolerance_notes(study, plan, summary: dict) -> str:
     risk = summary["resonance_risk"]
     lo, hi = (float(plan.reference.speeds.min()), float(plan.reference.speeds.max()))
     sobol = summary.get("sobol") or {}
+    groups = {sp.name: sp.group or sp.name for sp in study.pump.springs}
     lines = [
         f"# {study.title}: notes", "",
         f"- {summary['evaluations']} evaluations ({summary['sampler']} sampling, seed "
@@ -56,13 +76,16 @@ def tolerance_notes(study, plan, summary: dict) -> str:
         f"[{risk['ci95'][0]:.4%}, {risk['ci95'][1]:.4%}].",
         "",
         "## Spread of each output (samples.parquet, frequencies.png, force_cdf.png)",
-        *(spread_line(c, summary["statistics"].get(c), sobol.get(c)) for c in NOTE_OUTPUTS),
+        *(spread_line(c, summary["statistics"].get(c), grouped(sobol.get(c), groups))
+          for c in NOTE_OUTPUTS),
         "",
     ]
     if not sobol:
         lines += ["Which tolerance drives which spread needs the Sobol indices "
                   "(`sobol_indices: true`); this study did not compute them.", ""]
     else:
-        lines += ["Total Sobol indices (ST) include interactions; their 95 % confidence "
-                  "intervals are in summary.json (sobol.png shows the force and sag).", ""]
+        lines += ["Total Sobol indices (ST, interactions included) are summed over the springs "
+                  "of a group (suspension.kxx: the four corner springs' kxx, each scattered on "
+                  "its own); per-factor indices with 95 % confidence intervals are in "
+                  "summary.json, sobol.png shows the force and the sag.", ""]
     return "\n".join(lines)
