@@ -25,10 +25,10 @@ from __future__ import annotations
 
 import collections
 import multiprocessing
+from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
-from typing import Callable, Iterator
 
 from .errors import ModelError, StudyError
 from .progress import enabled

@@ -222,7 +222,7 @@ def scatter_spec(pump, scatter: list[dict], file=None, key: str = "scatter") -> 
                 idx = layout.index(col)
                 nominal = float(p0[idx])
                 marginals.append(Marginal(
-                    col, idx, nominal, entry["distribution"] if "distribution" in entry else None,
+                    col, idx, nominal, entry.get("distribution"),
                     _width(entry, nominal, file, k),
                     col in POSITIVE or col.rsplit(".", 1)[-1] in POSITIVE))
                 factor_of.append(len(factors) - 1)

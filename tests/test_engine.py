@@ -15,7 +15,6 @@ from casadi_model.loader import load_study
 from casadi_model.studies import run_study
 from casadi_model.studies.tolerance import plan_of
 from casadi_model.tolerance import evaluate_chunk
-
 from tests.conftest import study_path
 
 SCATTER = [
@@ -116,9 +115,8 @@ def test_a_failing_save_leaves_the_earlier_folder(tmp_path, monkeypatch):
         return real(ref, P)
 
     monkeypatch.setattr(tolerance, "evaluate_parameters", interrupted)
-    with pytest.raises(KeyboardInterrupt):
-        with atomic_directory(target) as tmp:
-            run_study(study).save(tmp)
+    with pytest.raises(KeyboardInterrupt), atomic_directory(target) as tmp:
+        run_study(study).save(tmp)
     assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".tmp")) == []
     assert [p.name for p in target.iterdir()] == ["summary.json"]
 

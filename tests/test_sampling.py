@@ -8,8 +8,14 @@ from scipy import stats
 
 from casadi_model.assembly import parameter_vector
 from casadi_model.errors import StudyError
-from casadi_model.sampling import (Marginal, ScatterSpec, chunk_seed, saltelli_rows,
-                                   scatter_spec, unit_samples)
+from casadi_model.sampling import (
+    Marginal,
+    ScatterSpec,
+    chunk_seed,
+    saltelli_rows,
+    scatter_spec,
+    unit_samples,
+)
 from casadi_model.tolerance import sobol_of
 
 

@@ -4,6 +4,7 @@ own Functions, zero scatter against the nominal pump, unphysical samples, the wr
 from __future__ import annotations
 
 import json
+
 import numpy as np
 import pandas as pd
 import pyarrow.parquet as pq
@@ -18,9 +19,14 @@ from casadi_model.response import steady_state
 from casadi_model.studies import run_study
 from casadi_model.studies.tolerance import plan_of
 from casadi_model.sweep import driven_modes, force_of_speed
-from casadi_model.tolerance import (FLAG_COLUMNS, OMEGA_COLUMNS, OUTPUT_COLUMNS,
-                                    evaluate_chunk, track_to_reference, wilson_interval)
-
+from casadi_model.tolerance import (
+    FLAG_COLUMNS,
+    OMEGA_COLUMNS,
+    OUTPUT_COLUMNS,
+    evaluate_chunk,
+    track_to_reference,
+    wilson_interval,
+)
 from tests.conftest import study_path
 
 SCATTER = [

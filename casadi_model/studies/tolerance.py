@@ -20,9 +20,9 @@ written, column by column from the file, so memory stays bounded by a chunk plus
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -36,8 +36,14 @@ from ..pump import Study
 from ..results import ChunkedTable, StudyResult, write_chunked, write_json
 from ..sampling import DISTRIBUTIONS, SAMPLERS, WIDTH_KEYS, scatter_spec
 from ..schema import SPEEDS_SCHEMA, number_schema, object_schema
-from ..tolerance import (OMEGA_COLUMNS, OUTPUT_COLUMNS, Reference, TolerancePlan,
-                         evaluate_chunk, summarise)
+from ..tolerance import (
+    OMEGA_COLUMNS,
+    OUTPUT_COLUMNS,
+    Reference,
+    TolerancePlan,
+    evaluate_chunk,
+    summarise,
+)
 
 SCATTER_ENTRY = object_schema(
     {
@@ -273,9 +279,8 @@ def run(study: Study) -> StudyResult:
     check_reachable(execution, study.source)
 
     def chunks():
-        for frame in map_chunks(evaluate_chunk, plan, plan.chunks, execution,
-                                label=f"{study.name} chunks", source=study.source):
-            yield frame
+        return map_chunks(evaluate_chunk, plan, plan.chunks, execution,
+                          label=f"{study.name} chunks", source=study.source)
 
     header = {
         "study": study.name, "kind": study.kind, "title": study.title,
