@@ -221,7 +221,8 @@ def force_cdf(read, title: str):
             ax.axvline(np.quantile(v, p), color="0.5", ls=":", lw=0.8)
         ax.set_xlabel("worst transmitted force over the band (N)")
         ax.set_ylabel("cumulative probability")
-        ax.set_title(f"{title}: worst transmitted force (dotted: p05, p50, p95)")
+        ax.set_title(f"{title}:\nworst transmitted force over the band (dotted: p05, p50, p95)",
+                     fontsize="medium")
         ax.legend()
         return fig
     return make
