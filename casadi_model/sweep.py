@@ -40,17 +40,17 @@ import numpy as np
 import pandas as pd
 
 from .assembly import model_for, parameter_vector, pump_model
-from .pump import Pump
 from .energy import ENERGY_OUTPUTS
 from .modal import ModalResult
 from .progress import progress
+from .pump import Pump
 from .response import RESONANCE_REL, modal_damping_matrix, modal_of, response_function
 
 SWEEP_COLUMNS = ("variant", "omega_rad_s", "x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS,
                  "resonance")
 NUMERIC_COLUMNS = ("x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS)
 DRIVEN_REL = 1e-9
-CHUNK = 250_000
+CHUNK = 8192  # speeds per block: the block's arrays stay in cache (fastest here)
 
 
 def speed_grid(start: float, stop: float, count: int, centres, points_per_side: int = 30,
@@ -157,33 +157,169 @@ class SweepResult:
         return self.omega_rad_s[1:-1][inner]
 
 
-def _modal_chunk(w, F1, Fh, harmonics, phi, omega, keep, zeta, M, K, C, x_s):
-    """All :data:`NUMERIC_COLUMNS` for speeds ``w`` (n,), forces (6, n) and (6, H, n)."""
-    def amplitude(F, h):
-        gamma = (phi.T @ F) * keep[:, None]
-        den = omega[:, None] ** 2 - (h * w[None, :]) ** 2  # real when undamped: half the work
-        if zeta:
-            den = den + 2j * zeta * omega[:, None] * h * w[None, :]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            q = np.where(gamma != 0, gamma / den, 0.0)
-            return phi @ q
+@dataclass(frozen=True)
+class ModalConstants:
+    """The speed-independent constants of one pump's modal sweep (see :func:`modal_constants`).
 
-    X1 = amplitude(F1, 1)
-    out = {"x_amp_m": np.abs(X1[0]), "thy_amp_rad": np.abs(X1[4])}
-    x = x_s[:, None] + X1.real
-    out["paper_kinetic_J"] = w**2 / 2 * _quadratic(M, x)
-    out["paper_potential_J"] = 0.5 * _quadratic(K, x)
+    Attributes
+    ----------
+    harmonics : tuple of int
+    zeta : float
+        Modal damping ratio.
+    omega : (6,) natural frequencies (rad/s)
+    modes : tuple of (k,) int arrays, per harmonic (first entry: the first harmonic ``F_1``,
+        then one per entry of ``harmonics``): the driven modes with a non-zero modal force
+    force_0, force_2 : tuple of (k,) arrays, per harmonic: modal forces
+        ``phi_j^T F = force_0 + Omega^2 force_2`` (``None`` when the force is not of that
+        form: then it is evaluated by the mapped CasADi Function, :attr:`forces`)
+    shapes_dofs : (2, 6) rows x and theta_y of ``Phi``
+    k_shapes, c_shapes : (6, 6) ``K Phi`` and ``C Phi`` (transmitted force and moment)
+    static : (6,) modal coordinates of the static displacement, ``Phi^T M x_s``
+    forces : casadi.Function ``Omega -> (F_1, F_h)`` of this pump
+    phi : (6, 6) mass-normalised shapes
+    driven : (6,) bool
+    """
+
+    harmonics: tuple
+    zeta: float
+    omega: np.ndarray
+    modes: tuple
+    force_0: tuple
+    force_2: tuple
+    shapes_dofs: np.ndarray
+    k_shapes: np.ndarray
+    c_shapes: np.ndarray
+    static: np.ndarray
+    forces: ca.Function
+    phi: np.ndarray
+    driven: np.ndarray
+
+
+def _quadratic_in_speed(forces: ca.Function, n_harmonics: int):
+    """``(F_0, F_2)`` with ``F(Omega) = F_0 + Omega^2 F_2`` for every force vector (6, 1 + H),
+    checked against the Function at spread speeds (1e-12 of the largest entry); ``None`` when
+    the model's force is not of that form."""
+    def both(w):
+        f1, fh = forces(w)
+        return np.hstack([np.asarray(f1), np.asarray(fh).reshape(6, n_harmonics)])
+
+    f0 = both(0.0)
+    f2 = both(1.0) - f0
+    for w in (0.37, 7.3, 148.4, 471.24, 2.0e3):
+        f = both(w)
+        scale = max(float(np.abs(f).max()), 1e-300)
+        if np.abs(f0 + w**2 * f2 - f).max() > 1e-12 * scale:
+            return None
+    return f0, f2
+
+
+def modal_constants(pump: Pump, damping_ratio: float = 0.0) -> ModalConstants:
+    """M, K, x_s, the forces (CasADi Functions) and the modes, reduced to what a sweep needs.
+
+    Examples
+    --------
+    >>> from casadi_model.loader import load_pump
+    >>> c = modal_constants(load_pump("studies/pumps/baseline.yaml"))
+    >>> [m.tolist() for m in c.modes], c.force_2 is not None
+    ([[0, 2, 4], [0, 2, 4]], True)
+    """
+    harmonics = tuple(pump.excitation.harmonics)
+    model = model_for(pump)
+    p = parameter_vector(pump)
+    M = model.evaluate("mass_matrix", p)
+    K = model.evaluate("stiffness_matrix", p)
+    x_s = model.evaluate("static_displacement", p).ravel()
+    modal = modal_of(pump)
+    phi = modal.shapes
+    C = modal_damping_matrix(modal, damping_ratio)
+    # the model's forces with this pump's numbers folded in: a Function of Omega alone
+    w_sym = ca.SX.sym("Omega")
+    forces = ca.Function("forces_of_speed", [w_sym],
+                         force_of_speed(len(pump.springs), harmonics)(ca.DM(p), w_sym))
+    f1_unit, fh_unit = (np.asarray(v) for v in forces(1.0))
+    driven = driven_modes(modal, np.hstack([f1_unit, fh_unit]))
+    basis = _quadratic_in_speed(forces, len(harmonics))
+    columns = 1 + len(harmonics)
+    if basis is not None:
+        g0, g2 = phi.T @ basis[0], phi.T @ basis[1]
+        modes = tuple(np.flatnonzero(driven & ((g0[:, k] != 0) | (g2[:, k] != 0)))
+                      for k in range(columns))
+        force_0 = tuple(g0[m, k] for k, m in enumerate(modes))
+        force_2 = tuple(g2[m, k] for k, m in enumerate(modes))
+    else:
+        modes = tuple(np.flatnonzero(driven) for _ in range(columns))
+        force_0 = force_2 = None
+    return ModalConstants(harmonics, float(damping_ratio), modal.omega_rad_s, modes, force_0,
+                          force_2, phi[[0, 4], :], K @ phi, C @ phi, phi.T @ M @ x_s, forces,
+                          phi, driven)
+
+
+def _modal_forces(c: ModalConstants, w: np.ndarray, w2: np.ndarray) -> list:
+    """Modal forces ``(k, n)`` per harmonic column at speeds ``w``."""
+    if c.force_2 is not None:
+        return [b[:, None] * w2[None, :] if not a.any() else
+                a[:, None] + b[:, None] * w2[None, :] for a, b in zip(c.force_0, c.force_2)]
+    F1, Fh = _mapped_forces(c.forces, w, len(c.harmonics))
+    g = [c.phi.T @ F1] + [c.phi.T @ Fh[:, j, :] for j in range(len(c.harmonics))]
+    return [gk[m] for gk, m in zip(g, c.modes)]
+
+
+def _modal_response(c: ModalConstants, g, modes, w, w2, h):
+    """Modal coordinates ``q = g / (omega^2 - (h w)^2 + 2 i zeta omega h w)``, (k, n)."""
+    om = c.omega[modes]
+    den = (om**2)[:, None] - (h * h) * w2[None, :]
+    if c.zeta:
+        den = den + (2j * c.zeta * h) * om[:, None] * w[None, :]
+    return g / den
+
+
+def _norm3(rows: np.ndarray) -> np.ndarray:
+    """``sqrt(sum |rows|^2)`` over the first axis (3, n)."""
+    if np.iscomplexobj(rows):
+        rows = rows.real**2 + rows.imag**2
+    else:
+        rows = rows * rows
+    return np.sqrt(rows[0] + rows[1] + rows[2])
+
+
+def _abs2(q: np.ndarray) -> np.ndarray:
+    return q.real**2 + q.imag**2 if np.iscomplexobj(q) else q * q
+
+
+def _modal_chunk(c: ModalConstants, w: np.ndarray) -> dict:
+    """All :data:`NUMERIC_COLUMNS` at speeds ``w`` (n,) from the modal constants: amplitudes
+    and transmitted force as small outer products of the modal coordinates, energies as
+    diagonal quadratic forms in modal coordinates (``Phi^T M Phi = I``,
+    ``Phi^T K Phi = diag(omega^2)``)."""
+    w2 = w * w
+    g = _modal_forces(c, w, w2)
+    om2 = c.omega**2
+    m1 = c.modes[0]
+    q1 = _modal_response(c, g[0], m1, w, w2, 1)
+    X = c.shapes_dofs[:, m1] @ q1
+    out = {"x_amp_m": np.abs(X[0]), "thy_amp_rad": np.abs(X[1])}
+    # x_s + Re X_1 in modal coordinates: the static part of the undriven modes is a constant
+    rest = np.ones(c.omega.size, dtype=bool)
+    rest[m1] = False
+    u = q1.real + c.static[m1][:, None]
+    u *= u
+    out["paper_kinetic_J"] = (0.5 * w2) * (u.sum(axis=0) + c.static[rest] @ c.static[rest])
+    out["paper_potential_J"] = 0.5 * (om2[m1] @ u + om2[rest] @ c.static[rest] ** 2)
     ck = np.zeros_like(w)
     cp = np.zeros_like(w)
     force = np.zeros_like(w)
     moment = np.zeros_like(w)
-    for j, h in enumerate(harmonics):
-        X = X1 if h == 1 else amplitude(Fh[:, j, :], h)
-        ck += (h * w) ** 2 / 4 * _quadratic(M, X)
-        cp += 0.25 * _quadratic(K, X)
-        T = K @ X + 1j * h * w[None, :] * (C @ X) if zeta else K @ X
-        force += np.sqrt((np.abs(T[0:3]) ** 2).sum(axis=0))
-        moment += np.sqrt((np.abs(T[3:6]) ** 2).sum(axis=0))
+    for j, h in enumerate(c.harmonics):
+        modes = m1 if h == 1 else c.modes[j + 1]
+        q = q1 if h == 1 else _modal_response(c, g[j + 1], modes, w, w2, h)
+        qq = _abs2(q)
+        ck += (0.25 * h * h) * w2 * qq.sum(axis=0)
+        cp += 0.25 * (om2[modes] @ qq)
+        T = c.k_shapes[:, modes] @ q
+        if c.zeta:
+            T = T + (1j * h) * w[None, :] * (c.c_shapes[:, modes] @ q)
+        force += _norm3(T[0:3])
+        moment += _norm3(T[3:6])
     out["paper_total_J"] = out["paper_kinetic_J"] + out["paper_potential_J"]
     out.update({"cycle_mean_kinetic_J": ck, "cycle_mean_potential_J": cp,
                 "cycle_mean_total_J": ck + cp, "transmitted_force_N": force,
@@ -220,20 +356,66 @@ def _mapped_forces(forces: ca.Function, w: np.ndarray, n_harmonics: int,
     return f1.T, fh.reshape(n, n_harmonics, 6).transpose(2, 1, 0)
 
 
-def _quadratic(A: np.ndarray, X: np.ndarray) -> np.ndarray:
-    """``Re(X^H A X)`` column by column, for real symmetric A (6, 6) and X (6, n)."""
-    if np.iscomplexobj(X):
-        return np.real(np.sum(X.conj() * (A @ X), axis=0))
-    return np.sum(X * (A @ X), axis=0)
-
-
 def _resonant(w, omega, driven, harmonics):
-    """Bool (n,): ``h w`` within :data:`RESONANCE_REL` of a driven frequency, any ``h``."""
+    """Bool (n,): ``h w`` within :data:`RESONANCE_REL` of a driven frequency, any ``h``
+    (candidates found by bisection among the sorted resonance speeds, then tested exactly)."""
     hit = np.zeros(w.shape, dtype=bool)
-    for h in harmonics:
-        for wn in omega[driven]:
-            hit |= np.abs(h * w - wn) <= RESONANCE_REL * wn
+    pairs = [(h, wn) for h in harmonics for wn in omega[driven]]
+    if not pairs or not w.size:
+        return hit
+    centres = np.sort([wn / h for h, wn in pairs])
+    k = np.clip(np.searchsorted(centres, w), 1, centres.size) - 1
+    near = np.minimum(np.abs(w - centres[k]),
+                      np.abs(w - centres[np.minimum(k + 1, centres.size - 1)]))
+    cand = np.flatnonzero(near <= 4 * RESONANCE_REL * centres[-1])
+    for h, wn in pairs:
+        hit[cand] |= np.abs(h * w[cand] - wn) <= RESONANCE_REL * wn
     return hit
+
+
+def _chunk_values(c: ModalConstants, w: np.ndarray):
+    """``(values, resonance)`` of one chunk of speeds, ``inf`` at undamped resonances."""
+    with np.errstate(divide="ignore", invalid="ignore"):  # 0/0, inf*0 at resonances: set below
+        values = _modal_chunk(c, w)
+    res1 = _resonant(w, c.omega, c.driven, (1,))
+    resh = res1 if c.harmonics == (1,) else _resonant(w, c.omega, c.driven, c.harmonics)
+    if c.zeta == 0.0:
+        for k in NUMERIC_COLUMNS:
+            hit = res1 if (k.startswith("paper") or k.endswith(("amp_m", "amp_rad"))) else resh
+            values[k][hit] = np.inf
+    return values, res1 | resh
+
+
+def sweep_chunks(pump: Pump, speed_chunks, damping_ratio: float = 0.0,
+                 variant: str = "pump"):
+    """Stream a sweep: one :class:`SweepResult` per chunk of speeds (memory bounded by a chunk).
+
+    Parameters
+    ----------
+    pump : Pump
+    speed_chunks : iterable of array_like
+        Chunks of crank speeds (rad/s), e.g. from :func:`speed_grid_chunks`.
+    damping_ratio : float
+    variant : str
+
+    Yields
+    ------
+    SweepResult
+        The rows of one chunk.
+
+    Examples
+    --------
+    >>> from casadi_model.loader import load_pump
+    >>> pump = load_pump("studies/pumps/baseline.yaml")
+    >>> [s.omega_rad_s.size for s in sweep_chunks(pump, [[1.0, 2.0], [3.0]])]
+    [2, 1]
+    """
+    c = modal_constants(pump, damping_ratio)
+    modal = modal_of(pump)
+    for w in speed_chunks:
+        w = np.asarray(w, dtype=float).ravel()
+        values, resonance = _chunk_values(c, w)
+        yield SweepResult(variant, w, values, resonance, modal, c.driven, float(damping_ratio))
 
 
 def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "pump",
@@ -250,46 +432,24 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     variant : str
         Label of the rows.
     chunk : int
-        Speeds evaluated per vectorised block (memory bound).
+        Speeds evaluated per vectorised block (cache sized; memory bound).
 
     Returns
     -------
     SweepResult
     """
     w_all = np.asarray(speeds, dtype=float).ravel()
-    harmonics = tuple(pump.excitation.harmonics)
-    model = model_for(pump)
-    p = parameter_vector(pump)
-    M = model.evaluate("mass_matrix", p)
-    K = model.evaluate("stiffness_matrix", p)
-    x_s = model.evaluate("static_displacement", p).ravel()
-    modal = modal_of(pump)
-    C = modal_damping_matrix(modal, damping_ratio)
-    # the model's forces with this pump's numbers folded in: a Function of Omega alone
-    w_sym = ca.SX.sym("Omega")
-    forces = ca.Function("forces_of_speed", [w_sym],
-                         force_of_speed(len(pump.springs), harmonics)(ca.DM(p), w_sym))
-    f1_unit, fh_unit = (np.asarray(v) for v in forces(1.0))
-    driven = driven_modes(modal, np.hstack([f1_unit, fh_unit]))
-    keep = driven.astype(float)
+    c = modal_constants(pump, damping_ratio)
     values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
+    resonance = np.empty(w_all.shape, dtype=bool)
     starts = range(0, w_all.size, chunk)
     for s in progress(starts, f"sweep {variant}", total=len(starts)):
-        w = w_all[s:s + chunk]
-        F1, Fh = _mapped_forces(forces, w, len(harmonics))
-        with np.errstate(invalid="ignore"):  # inf * 0 at undamped resonances: set below
-            out = _modal_chunk(w, F1, Fh, harmonics, modal.shapes, modal.omega_rad_s, keep,
-                               damping_ratio, M, K, C, x_s)
+        out, res = _chunk_values(c, w_all[s:s + chunk])
         for k in NUMERIC_COLUMNS:
             values[k][s:s + chunk] = out[k]
-    res1 = _resonant(w_all, modal.omega_rad_s, driven, (1,))
-    resh = _resonant(w_all, modal.omega_rad_s, driven, harmonics)
-    if damping_ratio == 0.0:
-        for k in NUMERIC_COLUMNS:
-            hit = res1 if (k.startswith("paper") or k.endswith("amp_m") or
-                           k.endswith("amp_rad")) else resh
-            values[k][hit] = np.inf
-    return SweepResult(variant, w_all, values, res1 | resh, modal, driven, float(damping_ratio))
+        resonance[s:s + chunk] = res
+    return SweepResult(variant, w_all, values, resonance, modal_of(pump), c.driven,
+                       float(damping_ratio))
 
 
 def casadi_sweep(pump: Pump, speeds, damping_ratio: float = 0.0) -> dict[str, np.ndarray]:
