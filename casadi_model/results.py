@@ -116,8 +116,11 @@ def write_json(path: Path, data) -> None:
 
 
 def write_csv(path: Path, frame: pd.DataFrame) -> None:
-    """Write a CSV with 10 significant digits and ``\\n`` line ends, no index."""
-    frame.to_csv(path, index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
+    """Write a CSV with 10 significant digits and ``\\n`` line ends, no index (the text of
+    ``frame.to_csv(index=False, float_format="%.10g")``, by :mod:`casadi_model.tabular`)."""
+    from .tabular import write_csv as fast_csv
+
+    fast_csv(path, frame)
 
 
 @dataclass
@@ -168,10 +171,11 @@ def write_chunked(path: Path, table: ChunkedTable) -> None:
             if writer is not None:
                 writer.close()
         return
-    with open(path, "w", encoding="utf-8", newline="") as handle:
+    from .tabular import write_csv as fast_csv
+
+    with open(path, "wb") as handle:
         for i, chunk in enumerate(table.chunks()):
-            chunk.to_csv(handle, index=False, header=(i == 0), float_format=FLOAT_FORMAT,
-                         lineterminator="\n")
+            fast_csv(handle, chunk, header=(i == 0))
 
 
 @dataclass
