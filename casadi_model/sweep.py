@@ -489,3 +489,179 @@ def max_relative_difference(a: dict, b: dict, columns=NUMERIC_COLUMNS) -> float:
         if ok.any():
             worst = max(worst, float(np.max(np.abs(x[ok] - y[ok]) / np.abs(y[ok]))))
     return worst
+
+
+def _uniform(start: float, stop: float, count: int, i0: int, i1: int) -> np.ndarray:
+    """Entries ``i0:i1`` of ``numpy.linspace(start, stop, count)``, bit for bit."""
+    if count == 1:
+        return np.full(i1 - i0, float(start))
+    step = (stop - start) / (count - 1)
+    y = np.arange(i0, i1, dtype=float)
+    y = y * step if step != 0 else y / (count - 1) * (stop - start)
+    y += start
+    if i1 == count and i1 > i0:
+        y[-1] = stop
+    return y
+
+
+def refinement_points(start, stop, centres, points_per_side=30, closest_rel=1e-6,
+                      farthest_rel=1e-2) -> np.ndarray:
+    """The refinement speeds of :func:`speed_grid` (centres included), sorted, in range."""
+    centres = np.asarray([c for c in centres if start <= c <= stop], dtype=float)
+    parts = [centres]
+    if points_per_side > 0 and centres.size:
+        d = np.geomspace(farthest_rel, closest_rel, points_per_side)
+        parts += [np.outer(centres, 1 - d).ravel(), np.outer(centres, 1 + d).ravel()]
+    r = np.concatenate(parts)
+    return np.unique(r[(r >= start) & (r <= stop)])
+
+
+def speed_grid_chunks(start: float, stop: float, count: int, centres, points_per_side=30,
+                      closest_rel=1e-6, farthest_rel=1e-2, chunk: int = 65_536):
+    """:func:`speed_grid` in chunks of about ``chunk`` uniform speeds, in bounded memory.
+
+    Yields
+    ------
+    speeds, is_centre, is_uniform : numpy.ndarray
+        Consecutive pieces of ``speed_grid(...)``'s speeds and centre flags, and whether each
+        speed is a point of the uniform grid.
+
+    Examples
+    --------
+    >>> parts = list(speed_grid_chunks(0.0, 10.0, 11, [5.0], points_per_side=2, chunk=4))
+    >>> whole, centre = speed_grid(0.0, 10.0, 11, [5.0], points_per_side=2)
+    >>> bool(np.array_equal(np.concatenate([p[0] for p in parts]), whole))
+    True
+    """
+    centres_in = np.asarray([c for c in centres if start <= c <= stop], dtype=float)
+    extra = refinement_points(start, stop, centres, points_per_side, closest_rel, farthest_rel)
+    for i0 in range(0, count, chunk):
+        i1 = min(count, i0 + chunk)
+        u = _uniform(start, stop, count, i0, i1)
+        lo = -np.inf if i0 == 0 else u[0]
+        hi = np.inf if i1 == count else _uniform(start, stop, count, i1, i1 + 1)[0]
+        r = extra[(extra >= lo) & (extra < hi)]
+        w = np.unique(np.concatenate([u, r]))
+        w = w[(w >= start) & (w <= stop)]
+        yield w, np.isin(w, centres_in), np.isin(w, u)
+
+
+@dataclass(frozen=True)
+class StreamedSweep:
+    """One variant's sweep computed chunk by chunk: totals, and the rows to draw.
+
+    Attributes
+    ----------
+    decimated : SweepResult
+        The rows :mod:`casadi_model.decimate` keeps (every row up to its ``LIMIT``): every
+        bin's min and max of every column, the global peaks exactly.
+    rows, resonance_rows : int
+        Of the whole sweep.
+    max_on_uniform_grid : dict
+        Column -> largest finite value on the uniform grid points.
+    frames : callable
+        ``frames() -> iterator of DataFrame``: the sweep table again, chunk by chunk.
+    """
+
+    decimated: SweepResult
+    rows: int
+    resonance_rows: int
+    max_on_uniform_grid: dict
+    frames: object
+
+
+def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement: dict,
+                   damping_ratio: float = 0.0, variant: str = "pump",
+                   chunk: int = 65_536) -> StreamedSweep:
+    """Sweep the uniform grid plus refinement around every driven resonance
+    (:func:`speed_grid_chunks`), chunk by chunk: memory is bounded by a chunk and the
+    decimated rows, whatever ``count``.
+
+    Examples
+    --------
+    >>> from casadi_model.loader import load_pump
+    >>> s = streamed_sweep(load_pump("studies/pumps/baseline.yaml"), 0.0, 471.24, 2001, {})
+    >>> s.rows, s.resonance_rows, s.decimated.omega_rad_s.size
+    (2184, 3, 2184)
+    """
+    from .decimate import Decimator
+
+    c = modal_constants(pump, damping_ratio)
+    modal = modal_of(pump)
+    centres = [s for s, _, _ in resonance_speeds(modal, c.driven, pump.excitation.harmonics)]
+    ref = (refinement.get("points_per_side", 30), refinement.get("closest_rel", 1e-6),
+           refinement.get("farthest_rel", 1e-2))
+
+    def pieces():
+        for w, _, uniform in speed_grid_chunks(start, stop, count, centres, *ref, chunk=chunk):
+            values, resonance = _chunk_values(c, w)
+            yield SweepResult(variant, w, values, resonance, modal, c.driven,
+                              float(damping_ratio)), uniform
+
+    decimator = Decimator(start, stop, NUMERIC_COLUMNS)
+    rows = resonance_rows = 0
+    top = dict.fromkeys(NUMERIC_COLUMNS, -np.inf)
+    for part, uniform in pieces():
+        rows += part.omega_rad_s.size
+        resonance_rows += int(part.resonance.sum())
+        for k in NUMERIC_COLUMNS:
+            v = part.values[k][uniform]
+            v = v[np.isfinite(v)]
+            if v.size:
+                top[k] = max(top[k], float(v.max()))
+        decimator.add(part.omega_rad_s, {**part.values, "resonance": part.resonance})
+    x, cols = decimator.result()
+    resonance = cols.pop("resonance").astype(bool)
+    decimated = SweepResult(variant, x, cols, resonance, modal, c.driven, float(damping_ratio))
+    return StreamedSweep(decimated, rows, resonance_rows, top,
+                         lambda: (part.to_frame() for part, _ in pieces()))
+
+
+def crosscheck_sample(start: float, stop: float, count: int, centres, refinement: dict,
+                      spread: int = 2001) -> tuple[np.ndarray, np.ndarray]:
+    """Speeds that prove the modal path: ``(spread speeds, resonance neighbourhoods)``.
+
+    The spread speeds are ``spread`` points of the uniform grid, evenly spaced in index (the
+    whole uniform grid when it has at most ``spread`` points); the neighbourhoods are every
+    refinement speed around every resonance (the resonance itself excluded: ``inf`` there).
+
+    Examples
+    --------
+    >>> a, b = crosscheck_sample(0.0, 10.0, 1_000_001, [5.0], {"points_per_side": 3})
+    >>> a.size, b.size, bool(5.0 in b)
+    (2001, 6, False)
+    """
+    idx = np.unique(np.linspace(0, count - 1, min(count, spread)).round().astype(np.int64))
+    uniform = _uniform_at(start, stop, count, idx)
+    near = refinement_points(start, stop, centres, refinement.get("points_per_side", 30),
+                             refinement.get("closest_rel", 1e-6),
+                             refinement.get("farthest_rel", 1e-2))
+    near = near[~np.isin(near, centres)]
+    return uniform, near
+
+
+def _uniform_at(start, stop, count, idx) -> np.ndarray:
+    """``numpy.linspace(start, stop, count)[idx]`` without the whole grid."""
+    if count == 1:
+        return np.full(idx.size, float(start))
+    step = (stop - start) / (count - 1)
+    y = idx.astype(float)
+    y = y * step if step != 0 else y / (count - 1) * (stop - start)
+    y = y + start
+    y[idx == count - 1] = stop
+    return y
+
+
+def worst_relative_difference(a: dict, b: dict, speeds, columns=NUMERIC_COLUMNS):
+    """``(max |a - b| / |b|, speed, column)`` over finite non-zero entries (``(0, nan, "")``
+    when none)."""
+    worst, where, column = 0.0, float("nan"), ""
+    for k in columns:
+        x, y = np.asarray(a[k]), np.asarray(b[k])
+        ok = np.flatnonzero(np.isfinite(x) & np.isfinite(y) & (y != 0))
+        if ok.size:
+            r = np.abs(x[ok] - y[ok]) / np.abs(y[ok])
+            i = int(np.argmax(r))
+            if r[i] > worst:
+                worst, where, column = float(r[i]), float(np.asarray(speeds)[ok[i]]), k
+    return worst, where, column
