@@ -33,9 +33,9 @@ from ..pump import Study
 from ..checks import apply_variant
 from ..paper import TABLE2
 from ..plotting import plot_sweep
-from ..results import StudyResult
-from ..sweep import (SweepResult, casadi_sweep, max_relative_difference, modal_sweep,
-                     resonance_speeds, speed_grid)
+from ..results import ChunkedTable, StudyResult
+from ..sweep import (SweepResult, casadi_sweep, crosscheck_sample, max_relative_difference,
+                     modal_sweep, resonance_speeds, streamed_sweep, worst_relative_difference)
 from .response import DAMPING_SCHEMA
 
 FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean",
@@ -53,6 +53,7 @@ SETTINGS = {
     "refinement": REFINEMENT_SCHEMA,
     "paper_figures": object_schema({k: {"type": "string", "enum": list(PAPER_FIGURE_NAMES)}
                            for k in FIGURES}),
+    "output": object_schema({"format": {"type": "string", "enum": ["csv", "parquet"]}}),
 }
 REQUIRED = ["speeds"]
 DETUNING = 1e-3  # relative distance at which resonance peaks are compared (grid-independent)
@@ -101,25 +102,30 @@ def check(study: Study) -> None:
 
 
 def sweep_variant(name: str, pump, speeds: dict, refinement: dict, zeta: float):
-    """``(SweepResult, uniform grid)`` of one variant: uniform grid plus refinement."""
-    base = np.linspace(speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"])
-    first = modal_sweep(pump, base[:1], zeta, name)
-    centres = [s for s, _, _ in resonance_speeds(first.modal, first.driven,
+    """The :class:`~casadi_model.sweep.StreamedSweep` of one variant: uniform grid plus
+    refinement, streamed (totals, decimated rows for the figures, the table's chunks)."""
+    return streamed_sweep(pump, speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"],
+                          refinement, zeta, name)
+
+
+def crosscheck(pump, sweep: SweepResult, speeds: dict, refinement: dict, zeta: float) -> dict:
+    """Modal superposition vs the mapped CasADi Function on a sample that proves it
+    (:func:`~casadi_model.sweep.crosscheck_sample`): up to 2001 spread speeds of the uniform
+    grid (all of it up to 2001 points) and every resonance neighbourhood."""
+    centres = [s for s, _, _ in resonance_speeds(sweep.modal, sweep.driven,
                                                  pump.excitation.harmonics)]
-    grid, _ = speed_grid(speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"], centres,
-                         refinement.get("points_per_side", 30),
-                         refinement.get("closest_rel", 1e-6),
-                         refinement.get("farthest_rel", 1e-2))
-    return modal_sweep(pump, grid, zeta, name), base
-
-
-def crosscheck(pump, sweep: SweepResult, base: np.ndarray, zeta: float) -> float:
-    """Max relative difference, modal superposition vs the mapped CasADi Function, over the
-    uniform grid without resonance points."""
-    keep = np.isin(sweep.omega_rad_s, base) & ~sweep.resonance
-    w = sweep.omega_rad_s[keep]
-    return max_relative_difference({k: v[keep] for k, v in sweep.values.items()},
-                                   casadi_sweep(pump, w, zeta))
+    spread, near = crosscheck_sample(speeds["start_rad_s"], speeds["stop_rad_s"],
+                                     speeds["count"], centres, refinement)
+    spread = spread[~np.isin(spread, centres)]
+    w = np.concatenate([spread, near])
+    ours, ref = modal_sweep(pump, w, zeta).values, casadi_sweep(pump, w, zeta)
+    worst, at, column = worst_relative_difference(ours, ref, w)
+    n = spread.size
+    return {"uniform": max_relative_difference({k: v[:n] for k, v in ours.items()},
+                                               {k: v[:n] for k, v in ref.items()}),
+            "sample": {"spread_speeds": int(n), "resonance_neighbourhood_speeds":
+                       int(near.size), "max_rel_diff": worst, "worst_speed_rad_s": at,
+                       "worst_column": column}}
 
 
 def at_speeds(pump, speeds, zeta: float, name: str) -> SweepResult:
@@ -208,22 +214,23 @@ def figure_functions(sweeps, running_speed, zeta, title) -> dict:
     return {k: draw(k) for k in FIGURES}
 
 
-def variant_summary(pump, sweep: SweepResult, base, zeta, running_speed) -> dict:
-    """Summary entries of one variant."""
+def variant_summary(pump, stream, speeds, refinement, zeta, running_speed) -> dict:
+    """Summary entries of one variant (``stream``: its StreamedSweep)."""
+    sweep = stream.decimated
     run = at_speeds(pump, [running_speed], zeta, sweep.variant)
+    check = crosscheck(pump, sweep, speeds, refinement, zeta)
     return {
         "natural_frequencies_rad_s": sweep.modal.omega_rad_s,
         "dominant_dof": sweep.modal.dominant_dof,
         "driven_modes": [int(j + 1) for j in np.flatnonzero(sweep.driven)],
         "resonance_speeds_rad_s": [s for s, _, _ in resonance_speeds(
             sweep.modal, sweep.driven, pump.excitation.harmonics)],
-        "rows": int(sweep.omega_rad_s.size),
-        "resonance_rows": int(sweep.resonance.sum()),
+        "rows": stream.rows,
+        "resonance_rows": stream.resonance_rows,
         "at_running_speed": {k: float(v[0]) for k, v in run.values.items()},
-        "max_on_uniform_grid": {k: float(np.max(v[np.isin(sweep.omega_rad_s, base)
-                                                   & np.isfinite(v)]))
-                                for k, v in sweep.values.items()},
-        "crosscheck_casadi_max_rel_diff": crosscheck(pump, sweep, base, zeta),
+        "max_on_uniform_grid": stream.max_on_uniform_grid,
+        "crosscheck_casadi_max_rel_diff": check["uniform"],
+        "crosscheck_sample": check["sample"],
     }
 
 
@@ -234,11 +241,13 @@ def run(study: Study) -> StudyResult:
     refinement = study.settings.get("refinement", {})
     running_speed = study.pump.excitation.speed
     pumps = variant_pumps(study)
-    sweeps, summaries = [], {}
+    sweeps, summaries, streams = [], {}, []
     for name, pump in pumps:
-        sweep, base = sweep_variant(name, pump, speeds, refinement, zeta)
-        sweeps.append(sweep)
-        summaries[name] = variant_summary(pump, sweep, base, zeta, running_speed)
+        stream = sweep_variant(name, pump, speeds, refinement, zeta)
+        streams.append(stream)
+        sweeps.append(stream.decimated)  # every row up to 50,000; else each bin's extremes
+        summaries[name] = variant_summary(pump, stream, speeds, refinement, zeta,
+                                          running_speed)
     summary = {
         "study": study.name, "kind": study.kind, "title": study.title,
         "reproduces": study.reproduces, "speeds": speeds, "damping_ratio": zeta,
@@ -249,7 +258,8 @@ def run(study: Study) -> StudyResult:
         "running_speed_rad_s": running_speed,
         "variants": summaries,
     }
-    tables = {"sweep": pd.concat([s.to_frame() for s in sweeps], ignore_index=True),
+    fmt = study.settings.get("output", {}).get("format", "csv")
+    tables = {"sweep": ChunkedTable(lambda: (f for s in streams for f in s.frames()), fmt),
               "natural_frequencies": natural_frame(sweeps)}
     figures = figure_functions(sweeps, running_speed, zeta, study.title)
     texts = {"notes.md": notes(study, pumps, sweeps, summaries, zeta)}
