@@ -10,9 +10,10 @@ How a float is formatted: its decimal exponent ``X`` and ten-digit mantissa ``m`
 scaling by a power of ten in float64 and rounding; where that rounding is within 1e-4 of a tie
 (about one value in ten thousand) or the value is beyond 1e290 or below 1e-290, the mantissa
 and exponent are taken from Python's correctly rounded ``"%.9e"`` instead, so the text is
-always the correctly rounded one. Every value's characters go into fixed slots (sign, the
-``0.000`` of small numbers, ten digits each followed by a possible decimal point, the exponent);
-a mask says which slots are used, and the row text is the masked matrix read in row order.
+always the correctly rounded one. The ten digits go into a byte matrix with the decimal point
+(or the ``0.000`` of small numbers) placed by layout group, trailing zeros are stripped by
+``numpy.strings``, the exponent and sign added; each column is a NUL-padded byte matrix, the
+columns and separators are stacked side by side and the NUL bytes dropped.
 
 Tables whose text needs quoting (a comma, quote or line break in a string or a column name) or
 whose columns are of another type are written by pandas itself.
@@ -39,7 +40,7 @@ DIGITS = 10
 TIE_WINDOW = 1e-4  # distance from a rounding tie below which Python rounds instead
 _EXTREME = (1e-290, 1e290)
 ROWS = 8192  # rows formatted at once: the slot matrices stay in cache
-_SPECIAL = "\",\n\r"
+_SPECIAL = "\",\n\r\x00"
 
 
 _POW10 = np.array([float(f"1e{k}") for k in range(-350, 351)])  # 10^k, k = -350..350
@@ -82,16 +83,18 @@ def _mantissa_exponent(a: np.ndarray):
     return m, e
 
 
-def float_slots(x) -> tuple[list, list]:
-    """``(chars, keep)``: lists of (n,) slots; the ``%.10g`` text of value ``i`` of ``x`` is
-    the ``chars[s][i]`` with ``keep[s][i]``, in slot order (NaN: empty). Only the slots some
-    value uses are built.
+_EXP_TEXT = np.array([b""] + [f"e{k:+03d}".encode() for k in range(-400, 401)])  # e-05
+
+
+def float_text(x) -> np.ndarray:
+    """The ``%.10g`` text of each value of ``x`` as a NUL-padded byte matrix (n, width)
+    (NaN: empty).
 
     Examples
     --------
-    >>> c, k = float_slots([0.0001, 123.5, -2.5e-7, float("inf"), -0.0, 1e100])
-    >>> [as_text(c, k, i) for i in range(6)]
-    ['0.0001', '123.5', '-2.5e-07', 'inf', '-0', '1e+100']
+    >>> t = float_text([0.0001, 123.5, -2.5e-7, float("inf"), -0.0, 1e100, 1000.0, 0.5])
+    >>> [as_text(row) for row in t]
+    ['0.0001', '123.5', '-2.5e-07', 'inf', '-0', '1e+100', '1000', '0.5']
     """
     x = np.asarray(x, dtype=float).ravel()
     n = x.size
@@ -108,124 +111,100 @@ def float_slots(x) -> tuple[list, list]:
     digits = np.empty((n, DIGITS), dtype=np.uint8)
     digits[:, :5] = np.take(_DIGITS5, hi, axis=0)
     digits[:, 5:] = np.take(_DIGITS5, lo, axis=0)
-    digits = digits.T.copy()  # digit k of every value: one contiguous row
-    nd = DIGITS - np.where(lo == 0, 5 + np.take(_TRAILING5, hi), np.take(_TRAILING5, lo))
     fixed = (X >= -4) & (X < DIGITS)
-    small = fixed & (X < 0)
-    big = fixed & (X >= 0)
-    sci = ~fixed
-    if not everything:
-        small &= regular
-        sci &= regular
-        big &= regular
-    shown = np.where(big, np.maximum(nd, X + 1), nd)
-    point = np.where(big, X, 0)
-    point = np.where(~small & (nd > point + 1), point, -1)
-    if not everything:
-        shown[~regular] = 0
-        point[~regular] = -1
-    chars, keep = [], []
-
-    def slot(c, k):
-        chars.append(np.broadcast_to(np.asarray(c, dtype=np.uint8), (n,)))
-        keep.append(np.broadcast_to(np.asarray(k, dtype=bool), (n,)))
-
-    sign = np.signbit(x) & ~np.isnan(x)
-    if sign.any():
-        slot(ord("-"), sign)
-    if small.any():
-        zeros = np.where(small, -X - 1, 0)
-        slot(ord("0"), small)
-        slot(ord("."), small)
-        for k in range(3):
-            if (zeros > k).any():
-                slot(ord("0"), zeros > k)
-    points = set(np.unique(point[point >= 0]).tolist())
-    for k in range(int(shown.max()) if n else 0):
-        slot(digits[k], True if everything and k == 0 else shown > k)
-        if k in points:
-            slot(ord("."), point == k)
+    # layout key: k >= 0 -> point after digit k (fixed) ; 10 -> scientific ; -z -> "0." z zeros
+    key = np.where(fixed, X, DIGITS)
+    mant = np.zeros((n, 16), dtype=np.uint8)
+    groups = np.unique(key)
+    for g in groups.tolist():
+        rows = slice(None) if groups.size == 1 else np.flatnonzero(key == g)
+        d = digits[rows]
+        sub = np.zeros((d.shape[0], 16), dtype=np.uint8)
+        if g < 0:  # 0.000ddd
+            z = -g - 1
+            sub[:, 0], sub[:, 1] = ord("0"), ord(".")
+            sub[:, 2:2 + z] = ord("0")
+            sub[:, 2 + z:12 + z] = d
+        else:
+            p = 0 if g == DIGITS else g
+            sub[:, :p + 1] = d[:, :p + 1]
+            sub[:, p + 1] = ord(".")
+            sub[:, p + 2:DIGITS + 1] = d[:, p + 1:]
+        mant[rows] = sub
+    text = np.strings.rstrip(np.strings.rstrip(mant.view("S16").ravel(), b"0"), b".")
+    sci = ~fixed & regular
     if sci.any():
-        expo = np.abs(X)
-        slot(ord("e"), sci)
-        slot(np.where(X < 0, ord("-"), ord("+")), sci)
-        e3 = np.take(_EXP3, np.minimum(expo, 399), axis=0).T
-        if (sci & (expo >= 100)).any():
-            slot(e3[0], sci & (expo >= 100))
-        slot(e3[1], sci)
-        slot(e3[2], sci)
-    if not everything:  # zeros, infinities: "0" / "inf" in slots of their own
-        zero = (a == 0)
-        inf = np.isinf(x)
-        if zero.any():
-            slot(ord("0"), zero)
-        if inf.any():
-            for ch in b"inf":
-                slot(ch, inf)
-    return chars, keep
+        text = np.strings.add(text, _EXP_TEXT[np.where(sci, X + 401, 0)])
+    sign = np.signbit(x) & ~np.isnan(x)
+    if not everything:
+        text = np.where(regular, text, np.where(np.isinf(x), b"inf", np.where(a == 0, b"0",
+                                                                              b"")))
+    if sign.any():
+        text = np.strings.add(np.where(sign, b"-", b""), text)
+    return _matrix(text)
 
 
-def as_text(chars: list, keep: list, i: int) -> str:
-    """The text of row ``i`` of slots ``(chars, keep)``."""
-    return bytes(int(c[i]) for c, k in zip(chars, keep) if k[i]).decode()
+def _matrix(text: np.ndarray) -> np.ndarray:
+    """A bytes array (n,) as its NUL-padded (n, width) uint8 matrix."""
+    text = np.ascontiguousarray(text)
+    width = max(text.dtype.itemsize, 1)
+    if text.dtype.itemsize == 0:
+        return np.zeros((text.size, 1), dtype=np.uint8)
+    return text.view(np.uint8).reshape(text.size, width)
 
 
-def int_slots(x) -> tuple[list, list]:
-    """``(chars, keep)`` of integers in decimal (as ``str(int)``).
+def as_text(row: np.ndarray) -> str:
+    """The text of one row of a NUL-padded byte matrix."""
+    return bytes(row).replace(b"\x00", b"").decode()
+
+
+def int_text(x) -> np.ndarray:
+    """Integers in decimal (as ``str(int)``), a NUL-padded byte matrix (n, width).
 
     Examples
     --------
-    >>> c, k = int_slots([0, -12, 305])
-    >>> [as_text(c, k, i) for i in range(3)]
+    >>> [as_text(row) for row in int_text([0, -12, 305])]
     ['0', '-12', '305']
     """
-    x = np.asarray(x, dtype=np.int64)
+    x = np.asarray(x, dtype=np.int64).ravel()
     a = np.abs(x)
     width = max(1, len(str(int(a.max())))) if x.size else 1
-    chars = np.zeros((x.size, width + 1), dtype=np.uint8)
-    keep = np.zeros(chars.shape, dtype=bool)
-    chars[:, 0] = ord("-")
-    keep[:, 0] = x < 0
+    chars = np.zeros((width + 1, x.size), dtype=np.uint8)
+    chars[0] = np.where(x < 0, ord("-"), 0)
     rest = a.copy()
     for i in range(width, 0, -1):
-        chars[:, i] = 48 + rest % 10
-        keep[:, i] = (rest > 0) | (i == width)
+        chars[i] = np.where((rest > 0) | (i == width), 48 + rest % 10, 0)
         rest //= 10
-    return list(chars.T), list(keep.T)
+    return np.ascontiguousarray(chars.T)
 
 
-def text_slots(values) -> tuple[list, list] | None:
-    """``(chars, keep)`` of strings (``None`` when one is not a string or needs quoting)."""
+def str_text(values) -> np.ndarray | None:
+    """Strings as a NUL-padded byte matrix (``None`` when one is not a string or needs
+    quoting)."""
     codes, uniques = pd.factorize(np.asarray(values, dtype=object), use_na_sentinel=False)
     texts = list(uniques)
     if not all(isinstance(t, str) for t in texts) or any(
             c in t for t in texts for c in _SPECIAL):
         return None
-    encoded = [t.encode("utf-8") for t in texts]
-    width = max([len(t) for t in encoded] + [1])
-    table = np.zeros((len(encoded) or 1, width), dtype=np.uint8)
-    lengths = np.zeros(len(encoded) or 1, dtype=np.int64)
-    for i, t in enumerate(encoded):
-        table[i, :len(t)] = np.frombuffer(t, dtype=np.uint8)
-        lengths[i] = len(t)
-    chars = [np.take(table[:, k], codes) for k in range(width)]
-    keep = [np.take(lengths > k, codes) for k in range(width)]
-    return chars, keep
+    table = np.array([t.encode("utf-8") for t in texts] or [b""])
+    return _matrix(table[codes])
 
 
-def column_slots(series: pd.Series):
-    """The slots of one column, or ``None`` when pandas must write it."""
-    if not isinstance(series.dtype, np.dtype):  # extension types (nullable, categorical)
+def column_text(series: pd.Series) -> np.ndarray | None:
+    """The text matrix of one column, or ``None`` when pandas must write it."""
+    if isinstance(series.dtype, pd.StringDtype):
+        return str_text(series.to_numpy(dtype=object))
+    if not isinstance(series.dtype, np.dtype):  # other extension types (nullable, categorical)
         return None
     kind = series.dtype.kind
     if kind == "f":
-        return float_slots(series.to_numpy())
+        return float_text(series.to_numpy())
     if kind in "iu":
-        return int_slots(series.to_numpy())
+        return int_text(series.to_numpy())
     if kind == "b":
-        return text_slots(np.where(series.to_numpy(), "True", "False"))
+        return _matrix(np.where(series.to_numpy(), b"True", b"False"))
     if kind == "O":
-        return text_slots(series.to_numpy(dtype=object))
+        return str_text(series.to_numpy(dtype=object))
     return None
 
 
@@ -243,20 +222,21 @@ def csv_bytes(frame: pd.DataFrame, header: bool = True) -> bytes:
         return _pandas_text(frame, header)
     parts = []
     for name in frame.columns:
-        slots = column_slots(frame[name])
-        if slots is None:
+        text = column_text(frame[name])
+        if text is None:
             return _pandas_text(frame, header)
-        parts.append(slots)
+        parts.append(text)
     head = (",".join(names) + "\n").encode("utf-8") if header else b""
     n = len(frame)
     if not parts or n == 0:
         return head if parts else _pandas_text(frame, header)
-    always = np.broadcast_to(True, (n,))
-    chars, keep = [], []
-    for k, (c, m) in enumerate(parts):
-        chars += c + [np.broadcast_to(np.uint8(ord("," if k < len(parts) - 1 else "\n")), (n,))]
-        keep += m + [always]
-    return head + np.stack(chars, axis=1)[np.stack(keep, axis=1)].tobytes()
+    sep = np.full((n, 1), ord(","), dtype=np.uint8)
+    end = np.full((n, 1), ord("\n"), dtype=np.uint8)
+    pieces = []
+    for k, text in enumerate(parts):
+        pieces += [text, sep if k < len(parts) - 1 else end]
+    table = np.hstack(pieces)
+    return head + table[table != 0].tobytes()
 
 
 def write_csv(target, frame: pd.DataFrame, header: bool = True, rows: int = ROWS,
