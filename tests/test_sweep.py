@@ -158,3 +158,153 @@ def test_unknown_paper_figure_is_rejected(tmp_path, capsys):
                      "paper_figures: {x_amplitude: Fig. 99}\n")
     assert main(["check", str(study)]) == 2
     assert "paper_figures.x_amplitude" in capsys.readouterr().err
+
+
+# ------------------------------------------------- the fast modal kernel and the streamed sweep
+
+
+def _direct_modal(pump, w, zeta):
+    """Independent post-processing: full complex modal superposition with the forces of the
+    CasADi Function at every speed and full 6x6 quadratic forms (the previous kernel)."""
+    from casadi_model.assembly import model_for, parameter_vector
+    from casadi_model.response import modal_damping_matrix
+    from casadi_model.sweep import force_of_speed
+
+    model, p = model_for(pump), parameter_vector(pump)
+    M, K = model.evaluate("mass_matrix", p), model.evaluate("stiffness_matrix", p)
+    x_s = model.evaluate("static_displacement", p).ravel()
+    modal = modal_of(pump)
+    phi, om = modal.shapes, modal.omega_rad_s
+    C = modal_damping_matrix(modal, zeta)
+    harmonics = tuple(pump.excitation.harmonics)
+    f = force_of_speed(len(pump.springs), harmonics)
+    out = {k: np.empty(w.size) for k in NUMERIC_COLUMNS}
+    for i, wi in enumerate(w):
+        F1, Fh = (np.asarray(v) for v in f(p, wi))
+        Fh = Fh.reshape(6, len(harmonics))
+
+        def solve(F, h, wi=wi):
+            g = phi.T @ F.ravel()
+            g[np.abs(g) <= 1e-9 * np.abs(g).max()] = 0.0  # undriven modes, as the model
+            return phi @ (g / (om**2 - (h * wi) ** 2 + 2j * zeta * om * h * wi))
+
+        X1 = solve(F1, 1)
+        x = x_s + X1.real
+        vals = {"x_amp_m": abs(X1[0]), "thy_amp_rad": abs(X1[4]),
+                "paper_kinetic_J": wi**2 / 2 * x @ M @ x, "paper_potential_J": x @ K @ x / 2}
+        ck = cp = fo = mo = 0.0
+        for j, h in enumerate(harmonics):
+            X = solve(Fh[:, j], h)
+            ck += (h * wi) ** 2 / 4 * np.real(X.conj() @ M @ X)
+            cp += np.real(X.conj() @ K @ X) / 4
+            T = K @ X + 1j * h * wi * (C @ X)
+            fo += np.linalg.norm(T[:3])
+            mo += np.linalg.norm(T[3:])
+        vals.update({"paper_total_J": vals["paper_kinetic_J"] + vals["paper_potential_J"],
+                     "cycle_mean_kinetic_J": ck, "cycle_mean_potential_J": cp,
+                     "cycle_mean_total_J": ck + cp, "transmitted_force_N": fo,
+                     "transmitted_moment_Nm": mo})
+        for k in NUMERIC_COLUMNS:
+            out[k][i] = vals[k]
+    return out
+
+
+def _sample_near_resonances(pu, rng, closest=1e-6):
+    s0 = modal_sweep(pu, [1.0])
+    centres = [c for c, _, _ in resonance_speeds(s0.modal, s0.driven,
+                                                 pu.excitation.harmonics)]
+    d = 10.0 ** rng.uniform(np.log10(closest), -2, (len(centres), 8))
+    near = (np.array(centres)[:, None] * (1 + rng.choice([-1, 1], d.shape) * d)).ravel()
+    return np.sort(np.concatenate([rng.uniform(0.0, 471.24, 300), near]))
+
+
+@pytest.mark.parametrize("harmonics,zeta", [((1,), 0.0), ((1, 2), 0.0), ((1, 2), 0.03)])
+def test_fast_kernel_equals_the_direct_modal_solution(pump, harmonics, zeta):
+    rng = np.random.default_rng(21)
+    pu = pump.with_excitation(harmonics=harmonics)
+    w = _sample_near_resonances(pu, rng)  # down to 1e-6 from every resonance
+    fast = modal_sweep(pu, w, zeta).values
+    assert max_relative_difference(fast, _direct_modal(pu, w, zeta)) < 1e-11
+
+
+@pytest.mark.parametrize("harmonics,zeta", [((1,), 0.0), ((1, 2), 0.0), ((1, 2), 0.03)])
+def test_fast_kernel_equals_the_mapped_casadi_function(pump, harmonics, zeta):
+    rng = np.random.default_rng(22)
+    pu = pump.with_excitation(harmonics=harmonics)
+    w = _sample_near_resonances(pu, rng, closest=1e-4)
+    spread = rng.uniform(0.0, 471.24, 1000)
+    # near a resonance the eigen-solution's round-off (~1e-13 of omega^2) is divided by the
+    # detuning: ~1e-7 at 1e-6 (what the summary's sample cross-check reports), ~1e-9 at 1e-4
+    assert max_relative_difference(modal_sweep(pu, w, zeta).values,
+                                   casadi_sweep(pu, w, zeta)) < 1e-8
+    assert max_relative_difference(modal_sweep(pu, spread, zeta).values,
+                                   casadi_sweep(pu, spread, zeta)) < 1e-9
+
+
+def test_speed_grid_chunks_equal_speed_grid():
+    from casadi_model.sweep import speed_grid_chunks
+
+    for start, stop, count, chunk in [(0.0, 471.24, 2001, 300), (0.0, 471.24, 2001, 5000),
+                                      (3.0, 10.0, 1, 4), (0.0, 1.0, 77, 7),
+                                      (0.0, 471.24, 100_003, 65_536)]:
+        centres = [70.138, 148.437, 5.0, 0.5]
+        whole, centre = speed_grid(start, stop, count, centres, 5)
+        parts = list(speed_grid_chunks(start, stop, count, centres, 5, chunk=chunk))
+        np.testing.assert_array_equal(np.concatenate([p[0] for p in parts]), whole)
+        np.testing.assert_array_equal(np.concatenate([p[1] for p in parts]), centre)
+        np.testing.assert_array_equal(np.concatenate([p[2] for p in parts]),
+                                      np.isin(whole, np.linspace(start, stop, count)))
+
+
+def test_streamed_sweep_equals_the_whole_sweep(pump):
+    from casadi_model.sweep import streamed_sweep
+
+    s0 = modal_sweep(pump, [1.0])
+    centres = [c for c, _, _ in resonance_speeds(s0.modal, s0.driven, (1,))]
+    grid, _ = speed_grid(0.0, 471.24, 120_001, centres)
+    whole = modal_sweep(pump, grid, variant="b")
+    stream = streamed_sweep(pump, 0.0, 471.24, 120_001, {}, variant="b", chunk=50_000)
+    pd.testing.assert_frame_equal(pd.concat(list(stream.frames()), ignore_index=True),
+                                  whole.to_frame())
+    assert stream.rows == grid.size and stream.resonance_rows == 3
+    base = np.isin(grid, np.linspace(0.0, 471.24, 120_001))
+    for k in NUMERIC_COLUMNS:
+        v = whole[k][base]
+        assert stream.max_on_uniform_grid[k] == np.max(v[np.isfinite(v)])
+        d = stream.decimated[k]  # decimated rows keep the global extremes exactly
+        assert d.size < grid.size / 10
+        assert np.max(d[np.isfinite(d)]) == np.max(whole[k][np.isfinite(whole[k])])
+        assert np.nanmin(d) == np.nanmin(whole[k])
+    assert stream.decimated.omega_rad_s[-1] == grid[-1]
+    assert stream.decimated.resonance.sum() == 3
+
+
+def test_sample_crosscheck_finds_the_known_worst_error(pump):
+    from casadi_model.studies.sweep import crosscheck
+
+    speeds = {"start_rad_s": 0.0, "stop_rad_s": 471.24, "count": 20_001}
+    s0 = modal_sweep(pump, [1.0])
+    centres = [c for c, _, _ in resonance_speeds(s0.modal, s0.driven, (1,))]
+    grid, centre = speed_grid(0.0, 471.24, 20_001, centres)
+    w = grid[~centre]
+    full = max_relative_difference(modal_sweep(pump, w).values, casadi_sweep(pump, w))
+    check = crosscheck(pump, s0, speeds, {}, 0.0)["sample"]
+    assert check["spread_speeds"] == 2001 and check["resonance_neighbourhood_speeds"] == 180
+    assert check["max_rel_diff"] == full  # the worst speed of the whole grid is in the sample
+    assert min(abs(check["worst_speed_rad_s"] / c - 1) for c in centres) == pytest.approx(
+        1e-6, rel=1e-3)
+
+
+def test_parquet_output(tmp_path):
+    for fmt in ("csv", "parquet"):
+        study = tmp_path / f"{fmt}.yaml"
+        study.write_text(f"kind: sweep\ntitle: t\npump: {PUMP}\n"
+                         "speeds: {start_rad_s: 0, stop_rad_s: 471.24, count: 3001}\n"
+                         f"output: {{format: {fmt}}}\n")
+        assert main(["run", str(study), "--out", str(tmp_path / fmt)]) == 0
+    csv = pd.read_csv(tmp_path / "csv" / "sweep.csv")
+    pq = pd.read_parquet(tmp_path / "parquet" / "sweep.parquet")
+    assert not (tmp_path / "parquet" / "sweep.csv").exists()
+    assert list(pq.columns) == list(SWEEP_COLUMNS) and len(pq) == len(csv)
+    for col in NUMERIC_COLUMNS:
+        np.testing.assert_allclose(csv[col], pq[col], rtol=5e-10)
