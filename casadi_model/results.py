@@ -164,8 +164,10 @@ def write_chunked(path: Path, table: ChunkedTable) -> None:
         try:
             for chunk in table.chunks():
                 batch = pa.Table.from_pandas(chunk, preserve_index=False)
-                if writer is None:
-                    writer = pq.ParquetWriter(path, batch.schema)
+                if writer is None:  # dictionary-encode text columns only (floats: plain)
+                    text = [f.name for f in batch.schema if pa.types.is_string(f.type)
+                            or pa.types.is_large_string(f.type)]
+                    writer = pq.ParquetWriter(path, batch.schema, use_dictionary=text)
                 writer.write_table(batch)
         finally:
             if writer is not None:
