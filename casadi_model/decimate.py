@@ -33,9 +33,11 @@ LIMIT = 50_000  # streams up to this many rows are drawn as they are
 
 
 def _first_in_segment(hit: np.ndarray, segment: np.ndarray) -> np.ndarray:
-    """Row index of the first ``hit`` in each segment that has one."""
+    """Row index of the first ``hit`` in each segment that has one (``segment`` ascending)."""
     rows = np.flatnonzero(hit)
-    _, first = np.unique(segment[rows], return_index=True)
+    seg = segment[rows]
+    first = np.ones(rows.size, dtype=bool)
+    first[1:] = seg[1:] != seg[:-1]
     return rows[first]
 
 
@@ -50,8 +52,9 @@ def extreme_rows(x, columns: dict, start: float, stop: float, bins: int = BINS) 
     width = (stop - start) / bins if stop > start else 1.0
     b = np.clip(np.floor((x - start) / width), 0, bins - 1).astype(np.int64)
     starts = np.concatenate([[0], np.flatnonzero(np.diff(b)) + 1])
-    segment = np.repeat(np.arange(starts.size), np.diff(np.append(starts, n)))
-    keep = [starts, np.append(starts[1:], n) - 1]
+    counts = np.diff(np.append(starts, n))
+    segment = np.repeat(np.arange(starts.size), counts)
+    keep = [starts, starts + counts - 1]
     for v in columns.values():
         v = np.asarray(v, dtype=float)
         finite = np.isfinite(v)
@@ -59,11 +62,11 @@ def extreme_rows(x, columns: dict, start: float, stop: float, bins: int = BINS) 
                                               np.where(finite, v, np.inf)]
         for k, u in enumerate(variants):
             if k != 1:
-                keep.append(_first_in_segment(u == np.fmin.reduceat(u, starts)[segment],
-                                              segment))
+                low = np.repeat(np.fmin.reduceat(u, starts), counts)
+                keep.append(_first_in_segment(u == low, segment))
             if k != 2:
-                keep.append(_first_in_segment(u == np.fmax.reduceat(u, starts)[segment],
-                                              segment))
+                high = np.repeat(np.fmax.reduceat(u, starts), counts)
+                keep.append(_first_in_segment(u == high, segment))
     return np.unique(np.concatenate(keep))
 
 

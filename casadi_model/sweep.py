@@ -386,6 +386,20 @@ def _chunk_values(c: ModalConstants, w: np.ndarray):
     return values, res1 | resh
 
 
+def _blocked_values(c: ModalConstants, w: np.ndarray, block: int = CHUNK):
+    """:func:`_chunk_values` over ``w`` in cache-sized blocks."""
+    if w.size <= block:
+        return _chunk_values(c, w)
+    values = {k: np.empty_like(w) for k in NUMERIC_COLUMNS}
+    resonance = np.empty(w.shape, dtype=bool)
+    for s in range(0, w.size, block):
+        out, res = _chunk_values(c, w[s:s + block])
+        for k in NUMERIC_COLUMNS:
+            values[k][s:s + block] = out[k]
+        resonance[s:s + block] = res
+    return values, resonance
+
+
 def sweep_chunks(pump: Pump, speed_chunks, damping_ratio: float = 0.0,
                  variant: str = "pump"):
     """Stream a sweep: one :class:`SweepResult` per chunk of speeds (memory bounded by a chunk).
@@ -414,7 +428,7 @@ def sweep_chunks(pump: Pump, speed_chunks, damping_ratio: float = 0.0,
     modal = modal_of(pump)
     for w in speed_chunks:
         w = np.asarray(w, dtype=float).ravel()
-        values, resonance = _chunk_values(c, w)
+        values, resonance = _blocked_values(c, w)
         yield SweepResult(variant, w, values, resonance, modal, c.driven, float(damping_ratio))
 
 
@@ -442,12 +456,13 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     c = modal_constants(pump, damping_ratio)
     values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     resonance = np.empty(w_all.shape, dtype=bool)
-    starts = range(0, w_all.size, chunk)
+    starts = range(0, w_all.size, max(chunk, 16 * CHUNK))
     for s in progress(starts, f"sweep {variant}", total=len(starts)):
-        out, res = _chunk_values(c, w_all[s:s + chunk])
+        e = s + max(chunk, 16 * CHUNK)
+        out, res = _blocked_values(c, w_all[s:e], chunk)
         for k in NUMERIC_COLUMNS:
-            values[k][s:s + chunk] = out[k]
-        resonance[s:s + chunk] = res
+            values[k][s:e] = out[k]
+        resonance[s:e] = res
     return SweepResult(variant, w_all, values, resonance, modal_of(pump), c.driven,
                        float(damping_ratio))
 
@@ -594,7 +609,7 @@ def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement
 
     def pieces():
         for w, _, uniform in speed_grid_chunks(start, stop, count, centres, *ref, chunk=chunk):
-            values, resonance = _chunk_values(c, w)
+            values, resonance = _blocked_values(c, w)
             yield SweepResult(variant, w, values, resonance, modal, c.driven,
                               float(damping_ratio)), uniform
 
