@@ -15,7 +15,19 @@ which is exactly ``(K - (h Omega)^2 M + i h Omega C)^-1 F_h`` for modal damping 
 (:func:`~casadi_model.response.modal_damping_matrix`). Modes the force does not drive
 (``|phi_j^T F| <= 1e-9 max_k |phi_k^T F|``, the y-theta_x-theta_z block here) contribute exactly
 zero and are dropped, so their frequencies are not singular. :func:`casadi_sweep` evaluates the
-CasADi response Function mapped over the speeds; tests and the sweep study cross-check the two.
+CasADi response Function mapped over the speeds; tests and the sweep study cross-check the two
+(the study on a sample: spread speeds and every resonance neighbourhood).
+
+The kernel works on constants computed once per pump (:func:`modal_constants`): the modal
+forces ``phi_j^T F_h(Omega) = a_j + Omega^2 b_j`` (the crank force scales with ``Omega^2``; the
+form is checked against the CasADi Function at spread speeds, and the forces are mapped through
+it at every speed when it does not hold), the rows ``x``, ``theta_y`` of ``Phi`` and ``K Phi``,
+``C Phi`` for the transmitted force and moment, and the static displacement in modal
+coordinates ``s = Phi^T M x_s``. Per speed only the driven modal coordinates ``q_j`` are
+formed; with ``Phi^T M Phi = I`` and ``Phi^T K Phi = diag(omega_j^2)`` the energies are
+diagonal quadratic forms (``x^T M x = sum (s_j + Re q_j)^2``, ``X^H K X = sum omega_j^2
+|q_j|^2``). Speeds go through in cache-sized blocks (:data:`CHUNK`); :func:`streamed_sweep`
+streams a whole study grid (:func:`speed_grid_chunks`) in bounded memory.
 
 A speed where ``h Omega`` is within 1e-9 (relative) of a driven natural frequency is a
 *resonance*: undamped, its amplitudes and energies are unbounded and reported as ``inf``
