@@ -115,7 +115,7 @@ def float_text(x) -> np.ndarray:
     # layout key: k >= 0 -> point after digit k (fixed) ; 10 -> scientific ; -z -> "0." z zeros
     key = np.where(fixed, X, DIGITS)
     mant = np.zeros((n, 16), dtype=np.uint8)
-    groups = np.unique(key)
+    groups = np.flatnonzero(np.bincount(key + 4, minlength=DIGITS + 5)) - 4
     for g in groups.tolist():
         rows = slice(None) if groups.size == 1 else np.flatnonzero(key == g)
         d = digits[rows]
