@@ -190,6 +190,7 @@ class ModalConstants:
     forces : casadi.Function ``Omega -> (F_1, F_h)`` of this pump
     phi : (6, 6) mass-normalised shapes
     driven : (6,) bool
+    modal : ModalResult
     """
 
     harmonics: tuple
@@ -205,6 +206,7 @@ class ModalConstants:
     forces: ca.Function
     phi: np.ndarray
     driven: np.ndarray
+    modal: ModalResult
 
 
 def _quadratic_in_speed(forces: ca.Function, n_harmonics: int):
@@ -263,7 +265,7 @@ def modal_constants(pump: Pump, damping_ratio: float = 0.0) -> ModalConstants:
         force_0 = force_2 = None
     return ModalConstants(harmonics, float(damping_ratio), modal.omega_rad_s, modes, force_0,
                           force_2, phi[[0, 4], :], K @ phi, C @ phi, phi.T @ M @ x_s, forces,
-                          phi, driven)
+                          phi, driven, modal)
 
 
 def _modal_forces(c: ModalConstants, w: np.ndarray, w2: np.ndarray) -> list:
@@ -391,19 +393,22 @@ def _chunk_values(c: ModalConstants, w: np.ndarray):
         values = _modal_chunk(c, w)
     res1 = _resonant(w, c.omega, c.driven, (1,))
     resh = res1 if c.harmonics == (1,) else _resonant(w, c.omega, c.driven, c.harmonics)
-    if c.zeta == 0.0:
+    if c.zeta == 0.0 and resh.any():
         for k in NUMERIC_COLUMNS:
             hit = res1 if (k.startswith("paper") or k.endswith(("amp_m", "amp_rad"))) else resh
             values[k][hit] = np.inf
     return values, res1 | resh
 
 
-def _blocked_values(c: ModalConstants, w: np.ndarray, block: int = CHUNK):
-    """:func:`_chunk_values` over ``w`` in cache-sized blocks."""
-    if w.size <= block:
+def _blocked_values(c: ModalConstants, w: np.ndarray, block: int = CHUNK, values=None,
+                    resonance=None):
+    """:func:`_chunk_values` over ``w`` in cache-sized blocks (into ``values``, a dict of
+    arrays like ``w``, and ``resonance`` when given)."""
+    if w.size <= block and values is None:
         return _chunk_values(c, w)
-    values = {k: np.empty_like(w) for k in NUMERIC_COLUMNS}
-    resonance = np.empty(w.shape, dtype=bool)
+    if values is None:
+        values = {k: np.empty_like(w) for k in NUMERIC_COLUMNS}
+        resonance = np.empty(w.shape, dtype=bool)
     for s in range(0, w.size, block):
         out, res = _chunk_values(c, w[s:s + block])
         for k in NUMERIC_COLUMNS:
@@ -437,7 +442,7 @@ def sweep_chunks(pump: Pump, speed_chunks, damping_ratio: float = 0.0,
     [2, 1]
     """
     c = modal_constants(pump, damping_ratio)
-    modal = modal_of(pump)
+    modal = c.modal
     for w in speed_chunks:
         w = np.asarray(w, dtype=float).ravel()
         values, resonance = _blocked_values(c, w)
@@ -468,14 +473,13 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     c = modal_constants(pump, damping_ratio)
     values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     resonance = np.empty(w_all.shape, dtype=bool)
-    starts = range(0, w_all.size, max(chunk, 16 * CHUNK))
+    step = max(chunk, 32 * CHUNK)
+    starts = range(0, w_all.size, step)
     for s in progress(starts, f"sweep {variant}", total=len(starts)):
-        e = s + max(chunk, 16 * CHUNK)
-        out, res = _blocked_values(c, w_all[s:e], chunk)
-        for k in NUMERIC_COLUMNS:
-            values[k][s:e] = out[k]
-        resonance[s:e] = res
-    return SweepResult(variant, w_all, values, resonance, modal_of(pump), c.driven,
+        e = s + step
+        _blocked_values(c, w_all[s:e], chunk, {k: v[s:e] for k, v in values.items()},
+                        resonance[s:e])
+    return SweepResult(variant, w_all, values, resonance, c.modal, c.driven,
                        float(damping_ratio))
 
 
@@ -614,7 +618,7 @@ def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement
     from .decimate import Decimator
 
     c = modal_constants(pump, damping_ratio)
-    modal = modal_of(pump)
+    modal = c.modal
     centres = [s for s, _, _ in resonance_speeds(modal, c.driven, pump.excitation.harmonics)]
     ref = (refinement.get("points_per_side", 30), refinement.get("closest_rel", 1e-6),
            refinement.get("farthest_rel", 1e-2))
