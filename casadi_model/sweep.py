@@ -300,29 +300,36 @@ def _abs2(q: np.ndarray) -> np.ndarray:
     return q.real**2 + q.imag**2 if np.iscomplexobj(q) else q * q
 
 
-def _modal_chunk(c: ModalConstants, w: np.ndarray) -> dict:
+def _modal_chunk(c: ModalConstants, w: np.ndarray, out: dict | None = None) -> dict:
     """All :data:`NUMERIC_COLUMNS` at speeds ``w`` (n,) from the modal constants: amplitudes
     and transmitted force as small outer products of the modal coordinates, energies as
     diagonal quadratic forms in modal coordinates (``Phi^T M Phi = I``,
-    ``Phi^T K Phi = diag(omega^2)``)."""
+    ``Phi^T K Phi = diag(omega^2)``). Written into ``out`` (column -> (n,) array) if given."""
+    if out is None:
+        out = {k: np.empty_like(w) for k in NUMERIC_COLUMNS}
     w2 = w * w
     g = _modal_forces(c, w, w2)
     om2 = c.omega**2
     m1 = c.modes[0]
     q1 = _modal_response(c, g[0], m1, w, w2, 1)
     X = c.shapes_dofs[:, m1] @ q1
-    out = {"x_amp_m": np.abs(X[0]), "thy_amp_rad": np.abs(X[1])}
+    np.abs(X[0], out=out["x_amp_m"])
+    np.abs(X[1], out=out["thy_amp_rad"])
     # x_s + Re X_1 in modal coordinates: the static part of the undriven modes is a constant
     rest = np.ones(c.omega.size, dtype=bool)
     rest[m1] = False
     u = q1.real + c.static[m1][:, None]
     u *= u
-    out["paper_kinetic_J"] = (0.5 * w2) * (u.sum(axis=0) + c.static[rest] @ c.static[rest])
-    out["paper_potential_J"] = 0.5 * (om2[m1] @ u + om2[rest] @ c.static[rest] ** 2)
-    ck = np.zeros_like(w)
-    cp = np.zeros_like(w)
-    force = np.zeros_like(w)
-    moment = np.zeros_like(w)
+    kin, pot = out["paper_kinetic_J"], out["paper_potential_J"]
+    np.add(u.sum(axis=0), c.static[rest] @ c.static[rest], out=kin)
+    kin *= 0.5 * w2
+    np.add(om2[m1] @ u, om2[rest] @ c.static[rest] ** 2, out=pot)
+    pot *= 0.5
+    np.add(kin, pot, out=out["paper_total_J"])
+    ck, cp = out["cycle_mean_kinetic_J"], out["cycle_mean_potential_J"]
+    force, moment = out["transmitted_force_N"], out["transmitted_moment_Nm"]
+    for a in (ck, cp, force, moment):
+        a.fill(0.0)
     for j, h in enumerate(c.harmonics):
         modes = m1 if h == 1 else c.modes[j + 1]
         q = q1 if h == 1 else _modal_response(c, g[j + 1], modes, w, w2, h)
@@ -334,10 +341,7 @@ def _modal_chunk(c: ModalConstants, w: np.ndarray) -> dict:
             T = T + (1j * h) * w[None, :] * (c.c_shapes[:, modes] @ q)
         force += _norm3(T[0:3])
         moment += _norm3(T[3:6])
-    out["paper_total_J"] = out["paper_kinetic_J"] + out["paper_potential_J"]
-    out.update({"cycle_mean_kinetic_J": ck, "cycle_mean_potential_J": cp,
-                "cycle_mean_total_J": ck + cp, "transmitted_force_N": force,
-                "transmitted_moment_Nm": moment})
+    np.add(ck, cp, out=out["cycle_mean_total_J"])
     return out
 
 
@@ -372,25 +376,24 @@ def _mapped_forces(forces: ca.Function, w: np.ndarray, n_harmonics: int,
 
 def _resonant(w, omega, driven, harmonics):
     """Bool (n,): ``h w`` within :data:`RESONANCE_REL` of a driven frequency, any ``h``
-    (candidates found by bisection among the sorted resonance speeds, then tested exactly)."""
+    (tested only for the resonances within the block's range of speeds)."""
     hit = np.zeros(w.shape, dtype=bool)
-    pairs = [(h, wn) for h in harmonics for wn in omega[driven]]
-    if not pairs or not w.size:
+    if not w.size:
         return hit
-    centres = np.sort([wn / h for h, wn in pairs])
-    k = np.clip(np.searchsorted(centres, w), 1, centres.size) - 1
-    near = np.minimum(np.abs(w - centres[k]),
-                      np.abs(w - centres[np.minimum(k + 1, centres.size - 1)]))
-    cand = np.flatnonzero(near <= 4 * RESONANCE_REL * centres[-1])
-    for h, wn in pairs:
-        hit[cand] |= np.abs(h * w[cand] - wn) <= RESONANCE_REL * wn
+    lo, hi = float(w.min()), float(w.max())
+    for h in harmonics:
+        for wn in omega[driven]:
+            if (wn - RESONANCE_REL * wn) / h <= hi * (1 + 1e-12) and \
+                    (wn + RESONANCE_REL * wn) / h >= lo * (1 - 1e-12):
+                hit |= np.abs(h * w - wn) <= RESONANCE_REL * wn
     return hit
 
 
-def _chunk_values(c: ModalConstants, w: np.ndarray):
-    """``(values, resonance)`` of one chunk of speeds, ``inf`` at undamped resonances."""
+def _chunk_values(c: ModalConstants, w: np.ndarray, out: dict | None = None):
+    """``(values, resonance)`` of one chunk of speeds, ``inf`` at undamped resonances
+    (``values`` written into ``out`` if given)."""
     with np.errstate(divide="ignore", invalid="ignore"):  # 0/0, inf*0 at resonances: set below
-        values = _modal_chunk(c, w)
+        values = _modal_chunk(c, w, out)
     res1 = _resonant(w, c.omega, c.driven, (1,))
     resh = res1 if c.harmonics == (1,) else _resonant(w, c.omega, c.driven, c.harmonics)
     if c.zeta == 0.0 and resh.any():
@@ -410,10 +413,8 @@ def _blocked_values(c: ModalConstants, w: np.ndarray, block: int = CHUNK, values
         values = {k: np.empty_like(w) for k in NUMERIC_COLUMNS}
         resonance = np.empty(w.shape, dtype=bool)
     for s in range(0, w.size, block):
-        out, res = _chunk_values(c, w[s:s + block])
-        for k in NUMERIC_COLUMNS:
-            values[k][s:s + block] = out[k]
-        resonance[s:s + block] = res
+        _, resonance[s:s + block] = _chunk_values(
+            c, w[s:s + block], {k: v[s:s + block] for k, v in values.items()})
     return values, resonance
 
 
