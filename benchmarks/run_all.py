@@ -9,7 +9,12 @@ Rows ``benchmark, value, unit, note``:
 * ``cli_run.<study>``: wall time of ``casadi-model run`` of each ``studies/*.yaml`` in a fresh
   process (imports included) into a scratch folder;
 * the rows of ``benchmarks/bench_responses.py`` and ``benchmarks/bench_optimise.py`` when
-  present, each providing ``run() -> list[dict]`` with the same keys.
+  present, each providing ``run() -> list[dict]`` with the same keys. The sweep rows
+  (``sweep_kernel.*``, ``csv_writer.*``, ``sweep_figure.*``, ``sweep_study_*``) put each
+  figure beside its reference measured in the same run (``*.ref_*``: numpy batched solve,
+  previous modal superposition, mapped CasADi Function, ``DataFrame.to_csv``, raw figure) and
+  name the goal in the note; ``sweep_study_*.peak_rss`` is the peak memory of a 1e6- and a
+  1e7-speed sweep study.
 
 Timings are machine dependent and are not part of the golden record (``results/benchmarks.csv``
 is excluded from the results digest in ``metadata.json``). The file is written atomically.
