@@ -199,8 +199,11 @@ def read_csv(path) -> pd.DataFrame:
 
 
 def write_csv(path: Path, frame: pd.DataFrame) -> None:
-    """Write a CSV with 10 significant digits and ``\\n`` line ends, no index."""
-    frame.to_csv(path, index=False, float_format=FLOAT_FORMAT, lineterminator="\n")
+    """Write a CSV with 10 significant digits and ``\\n`` line ends, no index (the text of
+    ``frame.to_csv(index=False, float_format="%.10g")``, by :mod:`casadi_model.tabular`)."""
+    from .tabular import write_csv as fast_csv
+
+    fast_csv(path, frame)
 
 
 @dataclass
@@ -244,17 +247,20 @@ def write_chunked(path: Path, table: ChunkedTable) -> None:
         try:
             for chunk in table.chunks():
                 batch = pa.Table.from_pandas(chunk, preserve_index=False)
-                if writer is None:
-                    writer = pq.ParquetWriter(path, batch.schema)
+                if writer is None:  # dictionary-encode text columns only (floats: plain)
+                    text = [f.name for f in batch.schema if pa.types.is_string(f.type)
+                            or pa.types.is_large_string(f.type)]
+                    writer = pq.ParquetWriter(path, batch.schema, use_dictionary=text)
                 writer.write_table(batch)
         finally:
             if writer is not None:
                 writer.close()
         return
-    with open(path, "w", encoding="utf-8", newline="") as handle:
+    from .tabular import write_csv as fast_csv
+
+    with open(path, "wb") as handle:
         for i, chunk in enumerate(table.chunks()):
-            chunk.to_csv(handle, index=False, header=(i == 0), float_format=FLOAT_FORMAT,
-                         lineterminator="\n")
+            fast_csv(handle, chunk, header=(i == 0))
 
 
 @dataclass

@@ -240,9 +240,8 @@ def test_wilson_interval_contains_the_fraction_and_shrinks_as_one_over_sqrt_n():
                                          "relative_sd": 0.1}]}, "scatter[1]"),
 ])
 def test_bad_settings_are_one_line_study_errors(tmp_path, settings, key):
-    study = write_study(tmp_path, **settings)
-    with pytest.raises(StudyError) as info:
-        run_study(study)
+    with pytest.raises(StudyError) as info:  # on load (schema rules) or on run (plan rules)
+        run_study(write_study(tmp_path, **settings))
     assert info.value.key == key
     assert "\n" not in str(info.value)
 
