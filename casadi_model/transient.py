@@ -370,7 +370,8 @@ class Transient:
     def to_frame(self) -> pd.DataFrame:
         """``t_s, speed_rad_s``, the DOF columns, one excursion per point, transmitted force."""
         cols = {"t_s": self.t_s, "speed_rad_s": self.speed_rad_s}
-        cols.update({c: self.x[:, i] for i, c in enumerate(DOF_COLUMNS)})
+        # + 0.0 turns -0.0 into 0.0: a "-0" cell would not survive a CSV round trip unchanged
+        cols.update({c: self.x[:, i] + 0.0 for i, c in enumerate(DOF_COLUMNS)})
         cols.update({p.column: self.excursion[:, i] for i, p in enumerate(self.points)})
         cols["transmitted_force_N"] = self.transmitted_N
         return pd.DataFrame(cols)
