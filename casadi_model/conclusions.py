@@ -252,6 +252,56 @@ def sensitivity_part(summary: dict | None) -> str:
             f"optimum of {summary.get('objective')} (percent per +1 % of the datum): {named}.")
 
 
+def start_stop_part(undamped: dict | None, damped: dict | None) -> str:
+    """Whether the pump knocks against the shell on starting and stopping (``start_stop``,
+    ``start_stop_damped``)."""
+    cases = [(name, s) for name, s in (("start_stop", undamped), ("start_stop_damped", damped))
+             if s and s.get("clearance")]
+    if not cases:
+        return ""
+    sentences = []
+    for name, s in cases:
+        zeta = float((s.get("settings") or {}).get("damping_ratio", 0.0))
+        points = s["clearance"]
+        tightest = min(points, key=lambda k: points[k]["margin_m"])
+        q = points[tightest]
+        verdict = "knocks" if s.get("knocks") else "clears every gap"
+        sentences.append(
+            f"{_link(name)} ({'undamped' if zeta == 0 else f'{zeta * 100:g} % damping'}) "
+            f"{verdict}: the tightest point, {tightest}, swings {_num(q['max_excursion_m'] * 1e3, 3)}"
+            f" mm against its {_num(q['gap_m'] * 1e3, 3)} mm gap (margin "
+            f"{_num(q['margin_m'] * 1e3, 3)} mm, at {_num(q['time_of_max_s'], 3)} s, "
+            f"{_num(q['speed_at_max_rad_s'], 4)} rad/s, {q.get('phase_at_max', '')}), and the "
+            f"peak transmitted force is {_num(s['transmitted_force']['peak_N'], 4)} N")
+    crossings = len(cases[0][1].get("crossings") or [])
+    return ("**Start and stop** (the gaps are assumptions, study keys): running up through the "
+            f"suspension resonances and coasting down ({crossings} resonance crossings), "
+            + "; ".join(sentences) + ".")
+
+
+def tolerance_part(summary: dict | None) -> str:
+    """Production scatter (``tolerance_baseline``): resonance risk, force spread, Sobol lead."""
+    s = summary or {}
+    stats = (s.get("statistics") or {}).get("transmitted_force_worst_N")
+    risk = s.get("resonance_risk")
+    if not stats or not risk:
+        return ""
+    band = s.get("band_rad_s", [math.nan, math.nan])
+    by_entry = (s.get("sobol_by_entry") or {}).get("transmitted_force_worst_N") or {}
+    lead = ", ".join(f"{k} (total index {v['ST']:.2f})" for k, v in list(by_entry.items())[:3])
+    low, high = risk["ci95"]
+    text = (f"**Production scatter** ({_link('tolerance_baseline')}, {s.get('evaluations')} "
+            f"sampled pumps, {s.get('unphysical', 0)} unphysical): the risk that a driven mode "
+            f"falls within {_num(s.get('margin', math.nan) * 100, 3)} % of a harmonic of the "
+            f"{_num(band[0], 4)}-{_num(band[1], 4)} rad/s band is {_num(risk['fraction'] * 100, 3)} % "
+            f"(95 % interval {_num(low * 100, 3)}-{_num(high * 100, 3)} %); the band-worst "
+            f"transmitted force spreads {_num(stats['p05'], 4)}-{_num(stats['p95'], 4)} N "
+            f"(p05-p95, mean {_num(stats['mean'], 4)} N)")
+    if lead:
+        text += f", driven by {lead}"
+    return text + "."
+
+
 def render_conclusions(parts: dict) -> str:
     """The design-conclusions section from the studies' saved numbers.
 
@@ -278,5 +328,7 @@ def render_conclusions(parts: dict) -> str:
               designs_part(table("opt_stiffness_physical", "alternatives")),
               sag_part(summary("opt_sag")), resonance_part(summary("opt_resonance")),
               position_part(summary("opt_position_physical")),
-              sensitivity_part(summary("opt_sensitivity"))]
+              sensitivity_part(summary("opt_sensitivity")),
+              start_stop_part(summary("start_stop"), summary("start_stop_damped")),
+              tolerance_part(summary("tolerance_baseline"))]
     return "\n\n".join(b for b in blocks if b)

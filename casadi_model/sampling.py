@@ -115,11 +115,14 @@ class ScatterSpec:
         One per scattered entry of ``p``, in column order.
     factor_of : tuple of int
         For each marginal, the factor (dimension) that drives it.
+    entries : tuple of str
+        For each factor, the scatter entry it comes from (``suspension.kxx``, ``mass.m``).
     """
 
     factors: tuple[str, ...]
     marginals: tuple[Marginal, ...]
     factor_of: tuple[int, ...]
+    entries: tuple[str, ...] = ()
 
     @property
     def dimension(self) -> int:
@@ -209,13 +212,15 @@ def scatter_spec(pump, scatter: list[dict], file=None, key: str = "scatter") -> 
     """
     layout = parameter_layout(pump)
     p0 = parameter_vector(pump)
-    factors, marginals, factor_of = [], [], []
+    factors, marginals, factor_of, entries = [], [], [], []
     for i, entry in enumerate(scatter):
         k = f"{key}[{i}]"
         groups = _entry_columns(pump, entry, file, k)
         for cols in groups:
             factor = cols[0] if len(cols) == 1 else f"{entry['target']}.{entry['parameter']}"
             factors.append(factor)
+            entries.append(f"{entry['target']}.{entry['parameter']}" if entry.get("target")
+                           else entry["parameter"])
             for col in cols:
                 if col in (m.column for m in marginals):
                     raise StudyError(file, k, "each parameter scattered once", col)
@@ -228,7 +233,7 @@ def scatter_spec(pump, scatter: list[dict], file=None, key: str = "scatter") -> 
                 factor_of.append(len(factors) - 1)
     if not factors:
         raise StudyError(file, key, "at least one scatter entry", scatter)
-    return ScatterSpec(tuple(factors), tuple(marginals), tuple(factor_of))
+    return ScatterSpec(tuple(factors), tuple(marginals), tuple(factor_of), tuple(entries))
 
 
 def chunk_seed(seed: int, chunk: int) -> np.random.SeedSequence:

@@ -392,4 +392,30 @@ def summarise(read_column: Callable[[str], np.ndarray], plan: TolerancePlan) -> 
     if plan.saltelli:
         problem = plan.spec.problem()
         out["sobol"] = {c: sobol_of(problem, read_column(c), plan.seed) for c in OUTPUT_COLUMNS}
+        out["sobol_by_entry"] = {c: indices_by_entry(v, plan.spec) for c, v in out["sobol"].items()
+                                 if v is not None}
     return out
+
+
+def indices_by_entry(indices: dict, spec) -> dict:
+    """Sobol indices of one output summed over the factors of each scatter entry (the four
+    springs of ``suspension.kxx`` scattered independently, say): ``entry -> {S1, ST}``, largest
+    ST first. For independent factors the summed S1 is a lower bound of the entry's own
+    first-order index and the summed ST an upper bound of its total index.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> spec = SimpleNamespace(factors=("a1", "a2", "b"), entries=("a", "a", "b"))
+    >>> indices_by_entry({"a1": {"S1": 0.2, "ST": 0.3}, "a2": {"S1": 0.1, "ST": 0.2},
+    ...                   "b": {"S1": 0.4, "ST": 0.45}}, spec)["a"]
+    {'S1': 0.30000000000000004, 'ST': 0.5}
+    """
+    entries = spec.entries or spec.factors
+    out: dict = {}
+    for factor, entry in zip(spec.factors, entries):
+        if factor in indices:
+            acc = out.setdefault(entry, {"S1": 0.0, "ST": 0.0})
+            acc["S1"] += float(indices[factor]["S1"])
+            acc["ST"] += float(indices[factor]["ST"])
+    return dict(sorted(out.items(), key=lambda kv: -kv[1]["ST"]))

@@ -289,6 +289,7 @@ def run(study: Study) -> StudyResult:
         "sampler": "saltelli" if plan.saltelli else plan.sampler, "seed": plan.seed,
         "samples": int(study.settings["samples"]), "evaluations": plan.evaluations,
         "chunk_rows": plan.chunk_rows, "factors": list(plan.spec.factors),
+        "factor_entries": list(plan.spec.entries),
         "scattered_inputs": list(plan.spec.columns),
         "band_rad_s": [float(plan.reference.speeds.min()), float(plan.reference.speeds.max())],
         "band_speeds": int(plan.reference.speeds.size), "margin": plan.reference.margin,
