@@ -276,7 +276,15 @@ def dispatch(args) -> int:
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``casadi-model`` console script."""
+    """Entry point of the ``casadi-model`` console script.
+
+    The command line is the one place that chooses a matplotlib backend: the non-interactive
+    Agg (figures go to files), set through ``MPLBACKEND`` before matplotlib is imported, unless
+    the user set one. The package itself never selects a backend.
+    """
+    import os
+
+    os.environ.setdefault("MPLBACKEND", "Agg")
     args = _parser().parse_args(argv)
     try:
         return dispatch(args)
