@@ -32,6 +32,13 @@ from .settings import (
     objective_unit,
     variable_index,
 )
+from .transient_constraint import (
+    DENSE_FACTOR,
+    TIGHTEN_ROUNDS,
+    dense_transient,
+    point_report,
+    tightened_bounds,
+)
 from .verify import ACTIVE_TOL, curve, no_effect_variables, resonance_check
 
 PAPER_FIGURES = {"opt1": {"kzz": 13}, "opt2": {"rx": 14, "ry": 14}}  # curve file names figNN_
@@ -61,6 +68,28 @@ class SensitivityResult:
 
 
 @dataclass
+class ClearanceResult:
+    """The clearance during start and stop at the optimum, verified by re-simulation.
+
+    ``points``: per point the dense (CVODES) and the NLP's sampled maximum, margin, active
+    samples and multipliers; ``reference``: the same re-simulation of the optimum without the
+    transient constraint (``reference_values``, ``reference_objective``); ``rounds``: bound
+    tightenings after a dense peak exceeded a gap; ``discretisation_error_m``: the largest
+    difference of the NLP's excursions from CVODES at the NLP's samples.
+    """
+
+    points: dict
+    reference: dict
+    reference_values: dict
+    reference_objective: float | None
+    rounds: int
+    discretisation_error_m: float
+    holds: bool
+    settings: dict
+    verify_time_s: float
+
+
+@dataclass
 class OptimiseRun:
     """Everything an optimise study computed (numbers only)."""
 
@@ -81,6 +110,7 @@ class OptimiseRun:
     sensitivity: SensitivityResult | None = None
     tied: dict = field(default_factory=dict)
     run_time_s: float = 0.0
+    clearance: ClearanceResult | None = None
 
     @property
     def about_paper(self) -> bool:
@@ -164,7 +194,8 @@ def lever_summary(frame: pd.DataFrame) -> dict:
 # ---------------------------------------------------------------------------- constraints
 
 
-def constraint_prices(settings: OptimiseSettings, study, optimum: float) -> dict:
+def constraint_prices(settings: OptimiseSettings, study, optimum: float,
+                      z_start=None) -> dict:
     """Change of the optimum when each constraint limit is relaxed by 1 % (re-solved).
 
     Resonance ``below``: limit frequency raised 1 % (``above``: lowered 1 %); sag: limit
@@ -181,10 +212,10 @@ def constraint_prices(settings: OptimiseSettings, study, optimum: float) -> dict
     out = {}
     for name, r, sg in cases:
         prob = build_problem(study.pump, settings.variables, settings.objective, r, sg,
-                             settings.solver, settings.method)
+                             settings.solver, settings.method, settings.transient)
         try:
             none = no_effect_variables(prob)
-            sol = prob.solve(fixed={j: float(prob.z0[j]) for j in none})
+            sol = prob.solve(z0=z_start, fixed={j: float(prob.z0[j]) for j in none})
             out[name] = {"optimum": sol.objective if sol.success else None,
                          "change": sol.objective - optimum if sol.success else None,
                          "status": sol.status}
@@ -205,7 +236,8 @@ def constraint_check(run: OptimiseRun) -> dict:
         check["sag_limit_derivative_per_m"] = float(-sol.lam_g[k] * prob.f_scale
                                                     / sag_c.max_sag_m)
         check["sag_active"] = bool(check["sag_m"] >= sag_c.max_sag_m * (1 - ACTIVE_TOL))
-    check["price"] = constraint_prices(run.settings, run.study, sol.objective)
+    check["price"] = constraint_prices(run.settings, run.study, sol.objective,
+                                       sol.z if run.settings.transient is not None else None)
     return check
 
 
@@ -435,15 +467,88 @@ def sensitivity_result(run: OptimiseRun) -> SensitivityResult:
 # ---------------------------------------------------------------------------- the run
 
 
+def _clearance_rows(prob: Problem) -> slice:
+    ks = [k for k, kind in enumerate(prob.g_kinds) if kind.startswith("clearance:")]
+    return slice(ks[0], ks[-1] + 1)
+
+
+def clearance_solve(study: Study, settings: OptimiseSettings, prob: Problem):
+    """``(result, reference result)``: the optimum without the transient constraint first (the
+    reference and the start), then with it; after each solve the optimum is re-simulated
+    densely and a point whose dense peak exceeds its gap has its bound tightened and the NLP
+    re-solved (at most :data:`TIGHTEN_ROUNDS` times)."""
+    ver = settings.verification
+    ref = build_problem(study.pump, settings.variables, settings.objective,
+                        settings.resonance, settings.sag, settings.solver, settings.method)
+    try:
+        ref_res = optimise(ref, 0, 0, False)
+    finally:
+        ref.close()
+    rows, z_pump, rounds = _clearance_rows(prob), prob.z0, 0
+    prob.z0 = ref_res.solution.z if ref_res.success else z_pump
+    try:
+        while True:
+            res = optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
+                           with_scipy=ver["scipy"])
+            if not res.success or rounds >= TIGHTEN_ROUNDS:
+                return res, ref_res, rounds
+            tr = dense_transient(study.pump, prob.variables, res.solution.values,
+                                 settings.transient)
+            ub, changed = tightened_bounds(settings.transient, prob.ubg[rows],
+                                           tr.excursion.max(axis=0))
+            if not changed:
+                return res, ref_res, rounds
+            prob.ubg[rows], prob.z0, rounds = ub, res.solution.z, rounds + 1
+    finally:
+        prob.z0 = z_pump
+
+
+def clearance_check(run: OptimiseRun, ref_res, rounds: int) -> ClearanceResult:
+    """Re-simulate the optimum and the reference design densely (CVODES, tight tolerances)."""
+    t0 = time.perf_counter()
+    prob, sol, tc = run.problem, run.result.solution, run.settings.transient
+    rows = _clearance_rows(prob)
+    tr = dense_transient(run.study.pump, prob.variables, sol.values, tc)
+    g = np.asarray(prob.clearance_function(sol.z, prob.q())).ravel()
+    points = point_report(tc, tr, g, prob.ubg[rows], sol.lam_g[rows], prob.f_scale,
+                          UNITS[run.unit])
+    disc = prob.discrete_transient.excursions(prob.full_parameters(sol.z))
+    error = float(np.abs(disc - tr.excursion[tc_dense_slice(tc)]).max())
+    ref = ref_values = ref_obj = None
+    if ref_res.success:
+        ref_values = dict(zip([v.name for v in prob.variables],
+                              ref_res.solution.values.tolist()))
+        ref = dense_transient(run.study.pump, prob.variables, ref_res.solution.values,
+                              tc).clearance_summary()
+        ref_obj = ref_res.solution.objective
+    settings = {"profile": {"t_s": list(tc.profile.t_s),
+                            "speed_rad_s": list(tc.profile.speed_rad_s)},
+                "damping_ratio": tc.damping_ratio, "force": tc.force, "steps": tc.steps,
+                "step_s": tc.step_s, "dense_samples": int(tr.t_s.size)}
+    return ClearanceResult(points, ref or {}, ref_values or {}, ref_obj, rounds, error,
+                           not any(p["knocks"] for p in points.values()), settings,
+                           time.perf_counter() - t0)
+
+
+def tc_dense_slice(tc) -> slice:
+    """The dense samples at the constraint's samples ``t_1 .. t_N``."""
+    return slice(DENSE_FACTOR, None, DENSE_FACTOR)
+
+
 def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> OptimiseRun:
     """Solve ``prob``, verify, and compute every table the study asks for (numbers only)."""
     t0 = time.perf_counter()
     ver = settings.verification
-    res = optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
-                   with_scipy=ver["scipy"])
+    if settings.transient is not None:
+        res, ref_res, rounds = clearance_solve(study, settings, prob)
+    else:
+        res = optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
+                       with_scipy=ver["scipy"])
     run = OptimiseRun(study, settings, prob, res, objective_unit(settings.objective.quantity))
     if not res.success:
         return run
+    if settings.transient is not None:
+        run.clearance = clearance_check(run, ref_res, rounds)
     s, sol = study.settings, res.solution
     run.baseline_value = float(prob.evaluate(prob.z0[:, None])[0])
     run.tied = tied_values(prob, sol)
@@ -497,8 +602,22 @@ def summary_of(run: OptimiseRun) -> dict:
             if sens.fd_rel_diff.size else None,
             "elasticity": dict(zip(sens.table["parameter"], sens.table["elasticity"])),
         }
+    if run.clearance is not None:
+        summary["transient"] = clearance_summary(run.clearance)
     summary["run_time_s"] = run.run_time_s
     return summary
+
+
+def clearance_summary(c: ClearanceResult) -> dict:
+    """The ``transient`` block of ``summary.json``."""
+    return {"settings": c.settings, "holds": c.holds, "points": c.points,
+            "tightening_rounds": c.rounds, "discretisation_error_m": c.discretisation_error_m,
+            "verify_time_s": c.verify_time_s,
+            "without_transient_constraint": {"variables": c.reference_values,
+                                             "objective": c.reference_objective,
+                                             "clearance": c.reference,
+                                             "knocks": any(p["knocks"]
+                                                           for p in c.reference.values())}}
 
 
 def tables_of(run: OptimiseRun) -> dict:

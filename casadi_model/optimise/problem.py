@@ -43,6 +43,7 @@ from .constraints import (
 from .design import design_map, pump_values, selection_matrix
 from .objectives import band_measure, band_parameters, band_values, quantity_function
 from .options import METHODS, solver_options
+from .transient_constraint import DiscreteTransient, transient_block
 
 
 @dataclass
@@ -79,12 +80,13 @@ class Problem:
     """
 
     def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                 method="ipopt"):
+                 method="ipopt", transient=None):
         t0 = time.perf_counter()
         if method not in METHODS:
             raise ValueError(f"method {method!r} is not ipopt or sqpmethod")
         self.pump, self.variables, self.objective = pump, tuple(variables), objective
         self.resonance, self.sag, self.method = resonance, sag, method
+        self.transient = transient  # a TransientConstraint (clearance during start and stop)
         self.layout = parameter_layout(pump)
         self.model = model_for(pump)
         self.n_springs = self.model.n_springs
@@ -155,6 +157,11 @@ class Problem:
             self.sag_function = ca.Function("sag", [z, q], [sag_m])
             self.sag_jac_function = ca.Function("sag_jac", [z, q], [ca.jacobian(sag_m, z)])
             blocks.append(sag_block(sag_m, self.sag))
+        if self.transient is not None:
+            self.discrete_transient = DiscreteTransient(self.pump, self.transient)
+            block, rows = transient_block(self.discrete_transient, p_full)
+            self.clearance_function = ca.Function("clearance", [z, q], [rows])
+            blocks.append(block)
         return blocks
 
     def _assemble(self, z, q, f_obj, measure, blocks, ipopt) -> None:
@@ -181,6 +188,8 @@ class Problem:
         with tempfile.NamedTemporaryFile(prefix="ipopt-", suffix=".log", delete=False) as fh:
             self.log_path = fh.name
         opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds))
+        if self.transient is not None:  # keep the mapaccum'ed trajectory as MX (no unrolling)
+            opts["expand"] = False
         self.solver = ca.nlpsol("solver", self.method, {"x": w, "p": q, "f": f_obj, "g": g},
                                 opts)
 
@@ -282,7 +291,7 @@ class Problem:
 
 
 def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                  method="ipopt") -> Problem:
+                  method="ipopt", transient=None) -> Problem:
     """Build the NLP (see :mod:`casadi_model.optimise.problem`) for a pump.
 
     Parameters
@@ -299,6 +308,8 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
         IPOPT (default: robust, logged) or CasADi's ``sqpmethod`` with the ``qrqp`` active-set
         QP solver (:data:`casadi_model.optimise.options.SQP_OPTIONS`), the lighter solver for
         tiny problems.
+    transient : TransientConstraint, optional
+        The clearance during a start and stop (:mod:`.transient_constraint`).
 
     Returns
     -------
@@ -314,4 +325,4 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
     ...               Objective("paper_total_J")).n_w
     1
     """
-    return Problem(pump, variables, objective, resonance, sag, ipopt, method)
+    return Problem(pump, variables, objective, resonance, sag, ipopt, method, transient)

@@ -18,6 +18,7 @@ from .constraints import ResonanceConstraint, SagConstraint
 from .design import Variable
 from .feasibility import bound_infeasibility
 from .objectives import Objective
+from .transient_constraint import ClearancePoint, SpeedProfile, TransientConstraint
 
 VERIFICATION_DEFAULTS = {"grid_per_axis": 21, "multistart": 8, "scipy": True}
 
@@ -154,6 +155,48 @@ def constraints_from(study: Study):
     return res, sag
 
 
+def _profile_from(study: Study, knots, key: str) -> SpeedProfile:
+    """A :class:`SpeedProfile` from ``[{t_s, speed_rad_s}]``; times must increase strictly."""
+    for i in range(1, len(knots)):
+        if not knots[i]["t_s"] > knots[i - 1]["t_s"]:
+            raise StudyError(study.source, f"{key}[{i}].t_s",
+                             f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
+                             knots[i]["t_s"])
+    return SpeedProfile(tuple(float(k["t_s"]) for k in knots),
+                        tuple(float(k["speed_rad_s"]) for k in knots))
+
+
+def _clearance_from(study: Study, raw, key: str) -> tuple:
+    """Clearance points: directions a non-zero 3-vector or radial, names unique."""
+    out, seen = [], set()
+    for i, c in enumerate(raw):
+        d, k = c["direction"], f"{key}[{i}]"
+        if isinstance(d, str) and d not in ("radial_xy", "radial"):
+            raise StudyError(study.source, k + ".direction",
+                             "a 3-vector or 'radial_xy' or 'radial'", d)
+        if not isinstance(d, str) and not np.linalg.norm(np.asarray(d, dtype=float)) > 0:
+            raise StudyError(study.source, k + ".direction", "a non-zero 3-vector", d)
+        if c["name"] in seen:
+            raise StudyError(study.source, k + ".name", "a name not used before", c["name"])
+        seen.add(c["name"])
+        out.append(ClearancePoint(c["name"], tuple(float(v) for v in c["point_m"]),
+                                  d if isinstance(d, str) else tuple(float(v) for v in d),
+                                  float(c["gap_m"])))
+    return tuple(out)
+
+
+def transient_from(study: Study) -> TransientConstraint | None:
+    """The ``constraints.transient`` clearance during a start and stop, checked."""
+    raw = study.settings.get("constraints", {}).get("transient")
+    if raw is None:
+        return None
+    key = "constraints.transient"
+    profile = _profile_from(study, raw["profile"], key + ".profile")
+    points = _clearance_from(study, raw["clearance"], key + ".clearance")
+    return TransientConstraint(profile, points, float(raw.get("damping_ratio", 0.0)),
+                               int(raw.get("samples", 0)), raw.get("force", "exact"))
+
+
 def levers_from(study: Study) -> list[tuple]:
     """``[(target, parameter, value)]`` of ``levers`` (targets checked)."""
     out = []
@@ -211,6 +254,7 @@ class OptimiseSettings:
     verification: dict
     method: str
     solver: dict
+    transient: TransientConstraint | None = None
 
 
 def settings_from(study: Study) -> OptimiseSettings:
@@ -224,6 +268,24 @@ def settings_from(study: Study) -> OptimiseSettings:
     check_references(study, variables)
     check_feasible_box(study, variables, res_c, sag_c)
     method, solver = solver_from(study)
-    return OptimiseSettings(variables, objective, res_c, sag_c, levers,
-                            {**VERIFICATION_DEFAULTS, **study.settings.get("verification", {})},
-                            method, solver)
+    transient = transient_from(study)
+    if transient is not None and "hessian_approximation" not in solver:
+        # the rows of the sampled excursion oscillate with the design (phase); a quasi-Newton
+        # Hessian of the Lagrangian is faster and steadier than the exact one (module notes)
+        solver = {**solver, "hessian_approximation": "limited-memory"}
+    verification = {**VERIFICATION_DEFAULTS, **study.settings.get("verification", {})}
+    if transient is not None:
+        check_transient_verification(study, verification)
+    return OptimiseSettings(variables, objective, res_c, sag_c, levers, verification,
+                            method, solver, transient)
+
+
+def check_transient_verification(study: Study, verification: dict) -> None:
+    """With ``constraints.transient`` the grid, multistart and scipy checks must be off: they
+    do not know the clearance constraint (the optimum is verified by re-simulation)."""
+    for key, off in (("grid_per_axis", 0), ("multistart", 0), ("scipy", False)):
+        if verification[key] != off:
+            raise StudyError(study.source, f"verification.{key}",
+                             f"{str(off).lower()} with constraints.transient (the grid, multistart"
+                             " and scipy checks do not know the clearance; the optimum is "
+                             "verified by re-simulation)", verification[key])

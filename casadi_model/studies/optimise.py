@@ -68,6 +68,7 @@ from ..optimise.computation import OptimiseRun, compute, summary_of, tables_of
 from ..optimise.figures import figures_of
 from ..optimise.settings import settings_from
 from ..results import StudyResult
+from .transient import SETTINGS as TRANSIENT_KEYS
 
 OBJECTIVE_SCHEMA = {"type": "string", "enum": list(ENERGY_OUTPUTS),
                     "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS)}
@@ -95,6 +96,11 @@ SETTINGS = {
             "side": {"type": "string", "enum": ["below", "above"]}},
             ("band_rad_s", "side")),
         "max_sag_m": number_schema("a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1),
+        "transient": object_schema({  # the clearance during a start and stop
+            **{k: TRANSIENT_KEYS[k] for k in ("profile", "damping_ratio", "force")},
+            "clearance": {**TRANSIENT_KEYS["clearance"], "minItems": 1},
+            "samples": {"type": "integer", "minimum": 3, "maximum": 200_001}},
+            ("profile", "clearance")),
     }),
     "verification": object_schema({
         "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
@@ -135,7 +141,7 @@ def run(study: Study) -> StudyResult:
     """Optimise, verify and tabulate one ``optimise`` study."""
     st = settings_from(study)
     prob = build_problem(study.pump, st.variables, st.objective, st.resonance, st.sag,
-                         st.solver, st.method)
+                         st.solver, st.method, st.transient)
     try:
         return result_of(compute(study, st, prob))
     finally:
