@@ -5,11 +5,10 @@ description: >
   speeds; helical springs 1-4 with Kxx = Kyy = (E/G) Kzz tied; Kzz, Ktheta_x, Ktheta_y free;
   static sag at most 2.0 mm), and the pump must not knock against the shell during a start and
   a stop: run up from rest (in its static equilibrium) to 361 rad/s in 0.3 s, held for 0.5 s
-  (shorter than studies/start_stop.yaml's 1 s, to keep the NLP small; with damping the
-  run-up's free vibration has decayed by then), coasting down to rest in 1.5 s; exact
+  (shorter than studies/start_stop.yaml's 1 s, to keep the NLP small), coasting down to rest in 1.5 s; exact
   slider-crank force, 2 % modal damping (the undamped model's free vibration never decays, so
-  its peaks depend on the phase of the run-up's vibration when the coast-down starts, which
-  makes the maximum ragged in the design). Every sample of the excursion every 0.5 ms stays
+  its peaks depend on the phase of the run-up's vibration when the coast-down starts, and so
+  on the length of the hold). Every sample of the excursion every 0.5 ms stays
   within its gap inside the NLP; the optimum is re-simulated with CVODES. The gaps are
   assumptions (the paper gives none): chosen so that the opt_sag design would knock at the
   crankcase side; set them for your shell.

@@ -322,6 +322,64 @@ def sensitivity_text(run) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _point_line(name: str, p: dict) -> str:
+    return (f"{name} {1e3 * p['max_excursion_m']:.4f} mm at t = {p['time_of_max_s']:.4f} s "
+            f"({p['phase_at_max'].replace('_', '-')}, {p['speed_at_max_rad_s']:.1f} rad/s), gap "
+            f"{1e3 * p['gap_m']:g} mm, margin {1e6 * p['margin_m']:+.2f} um"
+            + (" KNOCKS" if p["knocks"] else ""))
+
+
+def clearance_text(run) -> str:
+    """Notes paragraph of ``constraints.transient``: the verified clearance at the optimum, the
+    active samples and their multipliers, and the design without the constraint."""
+    c, sol, u = run.clearance, run.result.solution, UNITS[run.unit]
+    s = c.settings
+    prof = ", ".join(f"{w:g} rad/s at {t:g} s" for t, w in zip(s["profile"]["t_s"],
+                                                                s["profile"]["speed_rad_s"]))
+    damping = (f"{100 * s['damping_ratio']:g} % modal damping" if s["damping_ratio"]
+               else "undamped (the paper's model)")
+    lines = ["## Clearance during start and stop (constraints.transient)\n",
+             f"- Profile (piecewise linear): {prof}; {s['force']} force, {damping}. Inside the "
+             f"NLP every output sample of every point's excursion stays within its gap: "
+             f"{s['steps']} steps of {1e3 * s['step_s']:g} ms, each exact for the linear "
+             "equations of motion (matrix exponential of the state matrix, crank force cubic "
+             "on the step), differentiable in the rigidities. The gaps are assumptions.",
+             f"- Verified by re-simulating the optimum with CVODES (tolerances 1e-12 / 1e-15, "
+             f"{s['dense_samples']} samples): " + "; ".join(
+                 _point_line(n, p) for n, p in c.points.items()) + ". "
+             + ("The clearance holds at every dense sample." if c.holds
+                else "The clearance is VIOLATED between samples.")
+             + f" The NLP's excursions differ from CVODES by at most "
+             f"{c.discretisation_error_m:.1e} m at its samples"
+             + (f"; a peak between two samples exceeded a gap, so its bound was tightened and "
+                f"the NLP re-solved ({c.rounds} time{'s' if c.rounds > 1 else ''})"
+                if c.rounds else "") + "."]
+    active = [(n, p) for n, p in c.points.items() if p["active"]]
+    if active:
+        lines.append("- Active: " + "; ".join(
+            f"{n} at t = " + ", ".join(f"{a['t_s']:.4f} s (multiplier "
+                                       f"{a[f'multiplier_{u}']:.3g} {u})"
+                                       for a in p["active_samples"])
+            + f", dF*/d gap = {1e-3 * p[f'gap_derivative_{u}_per_m']:+.4g} {u} per mm"
+            for n, p in active) + ".")
+    else:
+        lines.append("- No clearance sample is active at the optimum.")
+    if c.reference_values:
+        ref_vals = ", ".join(f"{k} = {v:.6g}" for k, v in c.reference_values.items())
+        knocks = any(p["knocks"] for p in c.reference.values())
+        lines.append(
+            f"- Without the transient constraint (the same objective, variables and other "
+            f"constraints: {ref_vals}, objective {c.reference_objective:.6g} {u}) the pump "
+            + ("WOULD KNOCK" if knocks else "would not knock") + ": " + "; ".join(
+                _point_line(n, p) for n, p in c.reference.items())
+            + f". The clearance costs {sol.objective - c.reference_objective:+.4g} {u} "
+            f"({100 * (sol.objective / c.reference_objective - 1):+.3f} %): " + ", ".join(
+                f"{k} {c.reference_values[k]:.6g} -> {v:.6g}"
+                for k, v in zip(c.reference_values, sol.values)
+                if abs(v - c.reference_values[k]) > 1e-6 * max(abs(v), 1.0)) + ".")
+    return "\n".join(lines) + "\n"
+
+
 def render(run) -> str:
     """The whole ``notes.md`` of a successful run."""
     study, res, sol, prob = run.study, run.result, run.result.solution, run.problem
@@ -346,6 +404,8 @@ def render(run) -> str:
         notes.append(levers_text(run.levers, run.lever_summary))
     if run.settings.sag is not None and run.tied:
         notes.append(conclusion_text(run))
+    if run.clearance is not None:
+        notes.append(clearance_text(run))
     if run.sensitivity is not None:
         notes.append(sensitivity_text(run))
     return "\n".join(notes)
