@@ -301,9 +301,6 @@ def pump_at(pump, variables, values):
     return pump
 
 
-__all__ = ["ClearancePoint", "DiscreteTransient", "SpeedProfile", "TransientConstraint",
-           "measure_function", "modal_damping_expr", "newton_schulz_sqrtm", "pump_at",
-           "taylor_expm", "transient_block"]
 
 
 DENSE_FACTOR = 4
@@ -363,3 +360,8 @@ def point_report(tc: TransientConstraint, tr, rows, ubg_rows, lam_rows, f_scale:
             f"gap_derivative_{unit}_per_m": float(-lam.sum() * c / pt.gap_m),
         }
     return out
+
+
+__all__ = ["ClearancePoint", "DiscreteTransient", "SpeedProfile", "TransientConstraint",
+           "dense_transient", "measure_function", "modal_damping_expr", "newton_schulz_sqrtm",
+           "point_report", "pump_at", "taylor_expm", "tightened_bounds", "transient_block"]
