@@ -16,7 +16,11 @@ coast-down in 1.5 s; about 170 crank cycles at 57 Hz) in <= 1 s of integration. 
   instead of its closed form, one CVODES call (Adams), to compare with ``one_call_3s``;
 * ``transient.build``: building the integrators of one run (SX graph -> CVODES);
 * ``transient.end_to_end_3s``: :func:`casadi_model.transient.transient` as the study calls it
-  (integrators, integration, clearance and transmitted force, crossings).
+  (integrators, integration, clearance and transmitted force, crossings);
+* ``transient.optimise_clearance``: ``studies/opt_clearance.yaml`` end to end as the CLI runs
+  it (settings, the NLP with the clearance during start and stop, the reference solve, the
+  dense CVODES re-simulation and bound tightening, the sag price re-solve, tables and notes);
+  goal (issue 12) <= 30 s on 2 cores. One run (not best of three).
 """
 
 from __future__ import annotations
@@ -139,7 +143,22 @@ def run() -> list[dict]:
                  "value": best_of(lambda: transient(pump, PROFILE, SAMPLES, 0.02,
                                                     clearance=POINTS)),
                  "unit": "s", "note": "transient(): integrators, integration, post-processing"})
+    rows.append(optimise_clearance_row())
     return rows
+
+
+def optimise_clearance_row() -> dict:
+    """``studies/opt_clearance.yaml`` end to end (one run, verification included)."""
+    from casadi_model.loader import load_study
+    from casadi_model.studies import run_study
+
+    t = time.perf_counter()
+    result = run_study(load_study(ROOT / "studies" / "opt_clearance.yaml"))
+    elapsed = time.perf_counter() - t
+    holds = result.summary.get("transient", {}).get("holds")
+    return {"benchmark": "transient.optimise_clearance", "value": elapsed, "unit": "s",
+            "note": f"opt_clearance end to end (exit {result.exit_status}, clearance holds: "
+                    f"{holds}); goal <= 30 s on 2 cores"}
 
 
 if __name__ == "__main__":

@@ -131,13 +131,13 @@ def _study(tmp_path, **transient_changes):
 
 
 def test_optimum_satisfies_the_dense_re_simulated_clearance(tmp_path):
-    result = run_study(_study(tmp_path))
+    result = run_study(_study(tmp_path, samples=1001))
     assert result.exit_status == 0
     s = result.summary
     block = s["transient"]
     assert block["holds"]
     values = [s["optimum"]["variables"][v.name] for v in VARIABLES]
-    tc = TransientConstraint(FAST, TEST_POINTS, 0.02)
+    tc = TransientConstraint(FAST, TEST_POINTS, 0.02, 1001)
     tr = dense_transient(PUMP, VARIABLES, values, tc)  # independent of the run's own check
     for i, pt in enumerate(TEST_POINTS):
         assert tr.excursion[:, i].max() <= pt.gap_m
@@ -157,7 +157,7 @@ def test_optimum_satisfies_the_dense_re_simulated_clearance(tmp_path):
 def test_infeasible_gap_exits_3_with_the_ipopt_log(tmp_path):
     points = [{"name": "crankcase_side", "point_m": [0.08, 0.0, 0.0], "direction": [1, 0, 0],
                "gap_m": 1e-5}]
-    result = run_study(_study(tmp_path, clearance=points))
+    result = run_study(_study(tmp_path, clearance=points, samples=401))
     assert result.exit_status == 3
     assert result.summary["success"] is False
     assert "EXIT:" in result.texts["ipopt.log"]

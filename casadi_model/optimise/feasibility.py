@@ -11,6 +11,14 @@ Each constraint's best case over the box, evaluated through the model's own Func
 
 When even the best case violates a constraint, the bounds decide it: no design in the box is
 feasible, and :func:`bound_infeasibility` says which constraint, its best value and the limit.
+
+The clearance during start and stop (``constraints.transient``) is not checked here: its best
+case over the box has no known corner. The excursions are not monotone in the rigidities (a
+softer suspension crosses its resonances at a lower speed, where the crank force is smaller, so
+the peaks *grow* with stiffness on the baseline pump; and they ripple by about 1 % with the
+phase of the run-up's vibration), so no corner evaluation proves infeasibility. An unmeetable
+gap is left to IPOPT: the run exits 3 with its log (``Infeasible_Problem_Detected`` or
+"converged to a point of local infeasibility").
 """
 
 from __future__ import annotations

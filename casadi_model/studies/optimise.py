@@ -16,7 +16,13 @@ Study keys
     also a free variable of those springs, with a factor > 0.
 ``constraints``
     ``resonance: {band_rad_s: [lo, hi], margin, side: below | above}`` (every natural frequency
-    below ``lo / (1 + margin)`` or above ``hi (1 + margin)``) and ``max_sag_m``.
+    below ``lo / (1 + margin)`` or above ``hi (1 + margin)``), ``max_sag_m`` and
+    ``transient: {profile, clearance, damping_ratio, samples, force}``: the clearance during a
+    start and stop (keys as in ``kind: transient``; ``samples`` of the exact discretisation,
+    default a 0.5 ms step), every output sample of every point's excursion within its gap
+    inside the NLP (:mod:`casadi_model.optimise.transient_constraint`), the optimum
+    re-simulated with CVODES (``summary.json`` ``transient``); needs ``verification`` off
+    (grid 0, multistart 0, scipy false: those checks do not know the clearance).
 ``verification``
     ``{grid_per_axis, multistart, scipy}`` (defaults 21, 8, true).
 ``curves``
