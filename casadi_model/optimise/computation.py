@@ -87,6 +87,10 @@ class ClearanceResult:
     holds: bool
     settings: dict
     verify_time_s: float
+    t_s: np.ndarray | None = None
+    excursion: np.ndarray | None = None
+    reference_excursion: np.ndarray | None = None
+    gaps_m: tuple = ()
 
 
 @dataclass
@@ -514,12 +518,12 @@ def clearance_check(run: OptimiseRun, ref_res, rounds: int) -> ClearanceResult:
                           UNITS[run.unit])
     disc = prob.discrete_transient.excursions(prob.full_parameters(sol.z))
     error = float(np.abs(disc - tr.excursion[tc_dense_slice(tc)]).max())
-    ref = ref_values = ref_obj = None
+    ref = ref_values = ref_obj = ref_exc = None
     if ref_res.success:
         ref_values = dict(zip([v.name for v in prob.variables],
                               ref_res.solution.values.tolist()))
-        ref = dense_transient(run.study.pump, prob.variables, ref_res.solution.values,
-                              tc).clearance_summary()
+        ref_tr = dense_transient(run.study.pump, prob.variables, ref_res.solution.values, tc)
+        ref, ref_exc = ref_tr.clearance_summary(), ref_tr.excursion
         ref_obj = ref_res.solution.objective
     settings = {"profile": {"t_s": list(tc.profile.t_s),
                             "speed_rad_s": list(tc.profile.speed_rad_s)},
@@ -527,7 +531,8 @@ def clearance_check(run: OptimiseRun, ref_res, rounds: int) -> ClearanceResult:
                 "step_s": tc.step_s, "dense_samples": int(tr.t_s.size)}
     return ClearanceResult(points, ref or {}, ref_values or {}, ref_obj, rounds, error,
                            not any(p["knocks"] for p in points.values()), settings,
-                           time.perf_counter() - t0)
+                           time.perf_counter() - t0, tr.t_s, tr.excursion, ref_exc,
+                           tuple(pt.gap_m for pt in tc.points))
 
 
 def tc_dense_slice(tc) -> slice:

@@ -276,4 +276,26 @@ def figures_of(run) -> dict:
                       "(envelope theorem)")
         out["sensitivity"] = lambda ax=None: plot_sensitivity(
             list(shown["parameter"]), list(shown["elasticity"]), title=sens_title, ax=ax)
+    if getattr(run, "clearance", None) is not None:
+        out["clearance_time"] = lambda ax=None: plot_clearance(run.clearance, title, ax=ax)
     return out
+
+
+def plot_clearance(c, title: str, ax=None):
+    """Excursion of each clearance point against time (dense CVODES re-simulation): the
+    optimum solid, the optimum without the transient constraint dashed, the gaps dotted."""
+    fig, ax = new_figure() if ax is None else (ax.figure, ax)
+    for i, name in enumerate(c.points):
+        line, = ax.plot(c.t_s, 1e3 * c.excursion[:, i], linewidth=0.7,
+                        label=f"{name}: optimum with the clearance constraint")
+        if c.reference_excursion is not None:
+            ax.plot(c.t_s, 1e3 * c.reference_excursion[:, i], linewidth=0.5, linestyle="--",
+                    color=line.get_color(), alpha=0.7,
+                    label=f"{name}: optimum without it")
+        ax.axhline(1e3 * c.gaps_m[i], color=line.get_color(), linestyle=":", linewidth=1.0,
+                   label=f"{name} gap {1e3 * c.gaps_m[i]:g} mm")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("excursion from the static position [mm]")
+    ax.set_title("\n".join(textwrap.wrap(title, 80)), fontsize=8)
+    ax.legend(fontsize=6, loc="upper left")
+    return fig
