@@ -35,7 +35,7 @@ Examples
 >>> tc = TransientConstraint(SpeedProfile((0.0, 0.1), (0.0, 50.0)),
 ...                          (ClearancePoint("top", (0.0, 0.0, 0.09), "radial_xy", 0.001),))
 >>> tc.steps, tc.step_s
-(400, 0.00025)
+(200, 0.0005)
 """
 
 from __future__ import annotations
