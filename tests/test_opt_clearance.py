@@ -80,6 +80,15 @@ def test_discretised_excursions_equal_the_cvodes_transient(zeta):
     assert err < 1e-9  # metres
 
 
+def test_harmonics_force_and_radial_point_equal_the_cvodes_transient():
+    points = (ClearancePoint("motor_top", (0.0, 0.0, 0.09), "radial", 3e-4),)
+    tc = TransientConstraint(SHORT, points, 0.02, force="harmonics")
+    E = DiscreteTransient(PUMP, tc).excursions(parameter_vector(PUMP))
+    tr = transient(PUMP, SHORT, tc.steps + 1, damping_ratio=0.02, force="harmonics",
+                   clearance=points, label=None)
+    assert np.abs(E - tr.excursion[1:]).max() < 1e-9
+
+
 def _problem(points=POINTS, profile=SHORT, zeta=0.02):
     tc = TransientConstraint(profile, points, zeta)
     return build_problem(PUMP, VARIABLES, BAND, sag=SagConstraint(0.002),
