@@ -37,6 +37,7 @@ KINDS = {
     "parametric": "casadi_model.studies.parametric",
     "optimise": "casadi_model.studies.optimise",
     "springs": "casadi_model.studies.springs",
+    "spring_design": "casadi_model.studies.spring_design",
 }
 
 

@@ -1,0 +1,363 @@
+"""Helical springs designed by their geometry: the design map and the design-check constraints.
+
+The variables are a spring's wire diameter ``d``, mean coil radius ``r`` and active coil count
+``n`` (continuous), scaled to ``z`` in [0, 1] like :class:`~casadi_model.optimise.design.Variable`.
+Each helical spring's six rigidities follow its geometry through
+:func:`casadi_model.helical.rigidities_from_geometry` (SX, both models): no ``tie`` to write and
+no rigidity left behind. For ``model: column`` the axial load and installed height enter too:
+with ``installed_length`` given, ``P = kzz (L0 - l)``; else ``l = L0 - P / kzz`` with ``P`` the
+spring's static axial load, computed in the NLP by one fixed-point step (the pump's own loads give
+the rigidities, those the static sag, whose spring loads give the rigidities again); the solution
+is then checked by the loader's full fixed point (:func:`fixed_point_residual`).
+
+The design checks of :func:`casadi_model.helical.design_checks` become constraints ``g <= 1``
+(each a ratio, so a multiplier is "newtons of objective per unit of that ratio"):
+
+* ``index``: ``C_min <= C = 2 r / d <= C_max``;
+* ``stress``: ``tau(F_m + F_a) / tau_allow <= 1`` at every speed of the band (``F_a`` the axial
+  load amplitude of the spring at that speed, summed over harmonics);
+* ``fatigue``: ``tau_a / S_se + tau_m / S_su <= 1 / n_f`` (Goodman, ``n_f`` given, default 1);
+* ``surge_margin``: ``(1 + margin) h_max Omega_max / (2 pi f_s) <= 1`` (the first surge frequency
+  above the highest excitation harmonic by the margin);
+* ``buckling``: ``(L0 - l) / s_k <= 1`` with ``s_k`` of EN 13906-1 where the square root is
+  clamped at 1e-12, which keeps its derivative finite (``arg <= 0``: no buckling, ``s_k = L0 / (2 (1 - G/E))``, beyond any deflection a
+  compression spring can take, so the constraint is continuous and inactive there);
+* ``solid``: ``n_t d / l <= 1`` (solid height below the installed height).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from ..assembly import parameter_layout, parameter_vector, pump_model
+from ..helical import (
+    STATIC_ALLOWABLE_FRACTION,
+    ULTIMATE_SHEAR_FRACTION,
+    ZIMMERLI_AMPLITUDE_PA,
+    ZIMMERLI_MEAN_PA,
+    rigidities_from_geometry,
+    shear_stress,
+    spring_index,
+    surge_frequency,
+)
+from ..pump import RIGIDITY_KEYS, Pump
+
+GEOMETRY_PARAMETERS = ("wire_diameter", "mean_radius", "active_coils")
+CHECKS = ("index", "stress", "fatigue", "surge_margin", "buckling", "solid")
+
+
+@dataclass(frozen=True)
+class GeometryVariable:
+    """``parameter`` (``wire_diameter | mean_radius | active_coils``) of every spring of
+    ``target`` in ``[lower, upper]`` (m, m, 1).
+
+    Examples
+    --------
+    >>> GeometryVariable("suspension", "active_coils", 3, 12).value(0.5)
+    7.5
+    """
+
+    target: str
+    parameter: str
+    lower: float
+    upper: float
+
+    def __post_init__(self):
+        if self.parameter not in GEOMETRY_PARAMETERS:
+            raise ValueError(f"{self.parameter!r} is not one of {GEOMETRY_PARAMETERS}")
+        if not self.lower < self.upper:
+            raise ValueError(f"{self.name}: lower {self.lower} must be < upper {self.upper}")
+
+    @property
+    def name(self) -> str:
+        return f"{self.target}.{self.parameter}"
+
+    def value(self, z):
+        return self.lower + z * (self.upper - self.lower)
+
+    def scaled(self, value):
+        return (value - self.lower) / (self.upper - self.lower)
+
+
+@dataclass(frozen=True)
+class DesignLimits:
+    """Which design checks constrain the design (``None``/``False``: not a constraint).
+
+    Examples
+    --------
+    >>> DesignLimits(index=(4.0, 12.0), surge_margin=0.1).active()
+    ['index', 'stress', 'fatigue', 'surge_margin', 'buckling', 'solid']
+    """
+
+    index: tuple | None = (4.0, 12.0)
+    stress: bool = True
+    fatigue: bool = True
+    fatigue_factor: float = 1.0
+    surge_margin: float | None = None
+    buckling: bool = True
+    solid: bool = True
+
+    def active(self) -> list[str]:
+        return [c for c in CHECKS if getattr(self, c) not in (None, False)]
+
+
+def designed_springs(pump: Pump, variables) -> list[int]:
+    """Indices of the springs some variable sets, in file order (each must be helical)."""
+    out = sorted({i for v in variables for i in pump.select(v.target)})
+    for i in out:
+        if pump.springs[i].helical is None:
+            raise ValueError(f"spring {pump.springs[i].name} has no helical geometry")
+    return out
+
+
+def spring_geometry(pump: Pump, variables, z, i: int) -> dict:
+    """The helical mapping of spring ``i`` with its variable entries as expressions of ``z``."""
+    g = dict(pump.springs[i].helical)
+    for j, v in enumerate(variables):
+        if i in pump.select(v.target):
+            g[v.parameter] = v.value(z[j])
+    return g
+
+
+def with_height(g: dict, load) -> tuple[dict, object]:
+    """``(geometry with installed_length, axial load)`` of a column spring under ``load``
+    (a given installed length fixes the load instead, ``P = kzz (L0 - l)``)."""
+    kzz = g["G"] * g["wire_diameter"] ** 4 / (64 * g["mean_radius"] ** 3 * g["active_coils"])
+    if g.get("installed_length_given"):
+        return g, kzz * (g.get("free_length", g["installed_length"]) - g["installed_length"])
+    return {**g, "installed_length": g["free_length"] - load / kzz}, load
+
+
+def _rigidity_entries(pump, variables, z, P, loads):
+    """``p`` with the rigidities of the designed springs from their geometry at ``loads``."""
+    layout = parameter_layout(pump)
+    entries = [P[k] for k in range(layout.size)]
+    for i in designed_springs(pump, variables):
+        g = spring_geometry(pump, variables, z, i)
+        if g.get("model", "paper") == "column":
+            g, load = with_height(g, loads[i])
+            k6 = rigidities_from_geometry(g, load)
+        else:
+            k6 = rigidities_from_geometry(g)
+        for key, value in zip(RIGIDITY_KEYS, k6):
+            entries[layout.spring_index(i, key)] = value
+    return ca.vertcat(*entries)
+
+
+def geometry_map(pump: Pump, variables, z, P):
+    """``p(z)``: the pump's parameter vector ``P`` with the designed springs' rigidities from
+    their geometry (SX), the column springs' axial loads by one fixed-point step.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from casadi_model.loader import load_pump
+    >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline_column.yaml")
+    >>> v = [GeometryVariable("suspension", "wire_diameter", 1.5e-3, 2.5e-3)]
+    >>> z0 = v[0].scaled(pump.springs[0].helical["wire_diameter"])
+    >>> p = np.asarray(ca.evalf(geometry_map(pump, v, ca.DM([z0]), ca.DM(parameter_vector(pump)))))
+    >>> bool(abs(p[14, 0] - pump.springs[0].rigidity.kxx) < 1e-6 * pump.springs[0].rigidity.kxx)
+    True
+    """
+    model = model_of(pump)
+    start = [s.helical.get("axial_load_N", 0.0) if s.helical else 0.0 for s in pump.springs]
+    p1 = _rigidity_entries(pump, variables, z, P, start)
+    loads = model.functions["static_axial_loads"](p1)
+    return _rigidity_entries(pump, variables, z, P, [loads[i] for i in range(len(start))])
+
+
+def model_of(pump: Pump):
+    """The model the spring design uses (the pump's harmonics and inclined springs)."""
+    from ..assembly import model_key
+
+    return pump_model(*model_key(pump))
+
+
+def axial_amplitudes_expr(model):
+    """``(n_springs, H)``: each spring's axial load amplitude per harmonic (N), smooth abs."""
+    rows = []
+    for i in range(model.n_springs):
+        a = model.spring_axis(i)
+        row = [(ca.dot(a, (model.spring_blocks[i] @ model.X_h[:, j])[0:3])) for j in
+               range(len(model.harmonics))]
+        rows.append(ca.horzcat(*[ca.sqrt(x**2 + 1e-12) for x in row]))
+    return ca.vertcat(*rows)
+
+
+def goodman_inverse(tau_a, tau_m, tensile_strength):
+    """``tau_a / S_se + tau_m / S_su`` (the reciprocal Goodman factor; Shigley ch. 10)."""
+    s_su = ULTIMATE_SHEAR_FRACTION * tensile_strength
+    s_se = ZIMMERLI_AMPLITUDE_PA / (1 - ZIMMERLI_MEAN_PA / s_su)
+    return tau_a / s_se + tau_m / s_su
+
+
+def clamped_buckling_deflection(free_length, mean_radius, E, G, end="fixed"):
+    """EN 13906-1 ``s_k`` with the root clamped at 0 (continuous; see module docstring).
+
+    >>> round(float(clamped_buckling_deflection(0.035, 0.007, 206e9, 79.3e9)), 4)
+    0.0286
+    """
+    nu = {"fixed": 0.5, "hinged": 1.0}[end]
+    ratio = G / E
+    arg = 1 - (1 - ratio) / (0.5 + ratio) * (math.pi * 2 * mean_radius / (nu * free_length)) ** 2
+    return free_length / (2 * (1 - ratio)) * (1 - ca.sqrt(ca.fmax(arg, 1e-12)))
+
+
+def check_rows(g: dict, static_load, amplitudes, limits: DesignLimits, surge_hz,
+               name: str) -> list[tuple]:
+    """``[(name, g_expr, lower, upper)]`` of one spring's design checks (``amplitudes``: the
+    axial load amplitude at each band speed; ``surge_hz`` the highest excitation frequency)."""
+    d, r, n = g["wire_diameter"], g["mean_radius"], g["active_coils"]
+    rows = []
+    if limits.index is not None:
+        rows.append((f"{name}.index", spring_index(d, r), limits.index[0], limits.index[1]))
+    allowable = g.get("allowable_stress", STATIC_ALLOWABLE_FRACTION * g["tensile_strength"])
+    for k, amp in enumerate(amplitudes):
+        tau_m, tau_a = shear_stress(static_load, d, r), shear_stress(amp, d, r)
+        if limits.stress:
+            rows.append((f"{name}.stress[{k}]", (tau_m + tau_a) / allowable, -np.inf, 1.0))
+        if limits.fatigue:
+            rows.append((f"{name}.fatigue[{k}]", limits.fatigue_factor * goodman_inverse(
+                tau_a, tau_m, g["tensile_strength"]), -np.inf, 1.0))
+    if limits.surge_margin is not None:
+        f_s = surge_frequency(d, r, n, g["G"], g["density"])
+        rows.append((f"{name}.surge_margin", (1 + limits.surge_margin) * surge_hz / f_s,
+                     -np.inf, 1.0))
+    deflection = g["free_length"] - g["installed_length"]
+    if limits.buckling:
+        s_k = clamped_buckling_deflection(g["free_length"], r, g["E"], g["G"],
+                                          g.get("end", "fixed"))
+        rows.append((f"{name}.buckling", deflection / s_k, -np.inf, 1.0))
+    if limits.solid:
+        solid = g.get("total_coils", n + 2) * d
+        rows.append((f"{name}.solid", solid / g["installed_length"], -np.inf, 1.0))
+    return rows
+
+
+def design_check_rows(pump: Pump, variables, z, p_full, speeds, limits: DesignLimits):
+    """Every designed spring's :func:`check_rows` at the design ``p_full(z)`` over ``speeds``."""
+    model = model_of(pump)
+    layout = parameter_layout(pump)
+    amp_f = ca.Function("amp", [model.p], [ca.sum2(axial_amplitudes_expr(model))])
+    loads = model.functions["static_axial_loads"](p_full)
+    s_idx = layout.index("excitation.speed")
+    amps = []
+    for w in speeds:
+        p_w = ca.vertcat(p_full[:s_idx], w, p_full[s_idx + 1:])
+        amps.append(amp_f(p_w))
+    surge_hz = max(model.harmonics) * max(speeds) / (2 * math.pi)
+    rows = []
+    for i in designed_springs(pump, variables):
+        g = spring_geometry(pump, variables, z, i)
+        if g.get("model", "paper") == "column":
+            g, _ = with_height(g, loads[i])
+        rows += check_rows(g, loads[i], [a[i] for a in amps], limits, surge_hz,
+                           pump.springs[i].name)
+    return rows
+
+
+def fixed_point_residual(pump: Pump, designed: Pump) -> float:
+    """Largest relative difference between the NLP's rigidities (``pump``, evaluated) and the
+    loader's full fixed point of the same geometry (``designed``)."""
+    a = parameter_vector(pump)
+    b = parameter_vector(designed)
+    return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-300)))
+
+
+@dataclass
+class SpringDesign:
+    """A built spring-design NLP: ``min t`` s.t. ``force(z, w_k) <= t`` over the band, the sag
+    limit and the design checks, ``0 <= z <= 1``."""
+
+    pump: Pump
+    variables: tuple
+    speeds: np.ndarray
+    limits: DesignLimits
+    max_sag_m: float | None
+    quantity: str = "transmitted_force_N"
+
+    def __post_init__(self):
+        from ..energy import ENERGY_OUTPUTS, energy_function
+
+        model = model_of(self.pump)
+        n = len(self.variables)
+        z, t = ca.SX.sym("z", n), ca.SX.sym("t")
+        P = ca.DM(parameter_vector(self.pump))
+        p_full = geometry_map(self.pump, self.variables, z, P)
+        s_idx = parameter_layout(self.pump).index("excitation.speed")
+        ef = energy_function(model.n_springs, model.harmonics, model.inclined)
+        out = ENERGY_OUTPUTS.index(self.quantity)
+        band = ca.vertcat(*[ef(ca.vertcat(p_full[:s_idx], w, p_full[s_idx + 1:]))[out]
+                            for w in self.speeds])
+        rows = [(f"band[{k}]", band[k] - t, -np.inf, 0.0) for k in range(len(self.speeds))]
+        if self.max_sag_m is not None:
+            sag = -model.functions["static_displacement"](p_full)[2]
+            rows.append(("sag", sag / self.max_sag_m, -np.inf, 1.0))
+        rows += design_check_rows(self.pump, self.variables, z, p_full, self.speeds,
+                                  self.limits)
+        self.names = [r[0] for r in rows]
+        self.lbg = np.array([r[2] for r in rows], dtype=float)
+        self.ubg = np.array([r[3] for r in rows], dtype=float)
+        g = ca.vertcat(*[r[1] for r in rows])
+        w = ca.vertcat(z, t)
+        self.g_function = ca.Function("g", [z, t], [g])
+        self.band_function = ca.Function("band", [z], [band])
+        self.p_function = ca.Function("p", [z], [p_full])
+        self.solver = ca.nlpsol("spring_design", "ipopt", {"x": w, "f": t, "g": g},
+                                {"print_time": False, "ipopt.print_level": 0,
+                                 "ipopt.sb": "yes", "ipopt.tol": 1e-10,
+                                 "ipopt.max_iter": 500})
+
+    def start(self) -> np.ndarray:
+        """The pump's own geometry, scaled (clipped into the box)."""
+        return np.clip([v.scaled(self.pump.springs[self.pump.select(v.target)[0]]
+                                 .helical[v.parameter]) for v in self.variables], 0.0, 1.0)
+
+    def solve(self, z0, fixed: dict | None = None) -> dict:
+        """Solve from ``z0``; ``fixed``: ``{variable index: scaled value}`` held (``lbx = ubx``).
+
+        Returns ``{z, values, objective, success, status, lam_g, g}``.
+        """
+        n = len(self.variables)
+        lbx, ubx = np.zeros(n + 1), np.ones(n + 1)
+        lbx[n], ubx[n] = -np.inf, np.inf
+        z0 = np.array(z0, dtype=float)
+        for j, zj in (fixed or {}).items():
+            lbx[j] = ubx[j] = z0[j] = zj
+        t0 = float(np.max(np.asarray(self.band_function(z0))))
+        sol = self.solver(x0=np.append(z0, t0), lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
+        stats = self.solver.stats()
+        x = np.asarray(sol["x"]).ravel()
+        g = np.asarray(sol["g"]).ravel()
+        feasible = bool(np.all(g <= self.ubg + 1e-7) and np.all(g >= self.lbg - 1e-7))
+        return {"z": x[:n], "values": np.array([v.value(x[j]) for j, v in
+                                                 enumerate(self.variables)]),
+                "objective": float(x[n]), "success": bool(stats["success"]) and feasible,
+                "status": str(stats["return_status"]), "lam_g": np.asarray(sol["lam_g"]).ravel(),
+                "lam_x": np.asarray(sol["lam_x"]).ravel()[:n], "g": g}
+
+    def active_bounds(self, sol: dict, tol: float = 1e-7) -> list[dict]:
+        """Variables at a bound with their multipliers (N of objective per unit of ``z``)."""
+        return [{"variable": v.name, "bound": "lower" if sol["z"][j] < 0.5 else "upper",
+                 "multiplier": float(sol["lam_x"][j])}
+                for j, v in enumerate(self.variables)
+                if min(sol["z"][j], 1 - sol["z"][j]) <= tol]
+
+    def active_constraints(self, sol: dict, tol: float = 1e-6) -> list[dict]:
+        """Constraints at a bound with their multipliers (N of objective per unit of ``g``)."""
+        out = []
+        for k, name in enumerate(self.names):
+            if name.startswith("band["):
+                continue
+            at_upper = (np.isfinite(self.ubg[k])
+                        and abs(sol["g"][k] - self.ubg[k]) <= tol * max(1.0, abs(self.ubg[k])))
+            at_lower = (np.isfinite(self.lbg[k])
+                        and abs(sol["g"][k] - self.lbg[k]) <= tol * max(1.0, abs(self.lbg[k])))
+            if at_upper or at_lower:
+                out.append({"constraint": name, "bound": "upper" if at_upper else "lower",
+                            "value": float(sol["g"][k]), "multiplier": float(sol["lam_g"][k])})
+        return out

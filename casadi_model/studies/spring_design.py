@@ -1,0 +1,301 @@
+"""``kind: spring_design`` -- helical springs designed by wire diameter, coil radius and coil
+count for the worst transmitted force over a band, under the spring maker's limits.
+
+Study keys
+----------
+variables : list
+    ``{target, parameter: wire_diameter | mean_radius | active_coils, lower, upper}`` (m, m,
+    1); every spring of ``target`` must be ``helical`` (its rigidities then follow its geometry,
+    :mod:`casadi_model.optimise.spring_design`).
+objective : str
+    An energy output (default ``transmitted_force_N``); worst over ``speeds``.
+speeds : ``{start_rad_s, stop_rad_s, count}``
+constraints : mapping
+    ``max_sag_m`` (static z sag) and ``spring_design: {index: [C_min, C_max], stress: bool,
+    fatigue: bool, fatigue_factor, surge_margin, buckling: bool, solid: bool}`` (each absent or
+    false: not a constraint; ``index`` default [4, 12] when ``spring_design`` is given).
+reference : mapping, optional
+    A variant ``{name, target, rigidity}`` evaluated on the same band (e.g. today's ``opt_sag``
+    design), the yardstick of the notes.
+
+Outputs: ``geometry.csv`` (variables, start, optimum), ``constraints.csv`` (every design check
+at the optimum, active flag and multiplier: N of worst force per unit of the ratio),
+``neighbours.csv`` (coil count fixed at the integers either side of the optimum, re-solved),
+``springs.csv`` (rigidities of the designed springs at the optimum, loader fixed point),
+``band.csv`` and the figure ``band_force``, ``notes.md``, ``summary.json``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+from ..checks import apply_variant
+from ..energy import ENERGY_OUTPUTS
+from ..errors import StudyError
+from ..loader import helical_rigidity, resolve_column_springs
+from ..optimise.spring_design import (
+    GEOMETRY_PARAMETERS,
+    DesignLimits,
+    GeometryVariable,
+    SpringDesign,
+    fixed_point_residual,
+)
+from ..plotting import plot_sweep
+from ..pump import Study
+from ..results import StudyResult
+from ..schema import SPEEDS_SCHEMA, VARIANT_SCHEMA, number_schema, object_schema
+
+LIMIT_SCHEMA = object_schema({
+    "index": {"type": "array", "minItems": 2, "maxItems": 2,
+              "items": number_schema("a spring index within 1..30", "1", minimum=1, maximum=30),
+              "x-expected": "[C_min, C_max]"},
+    "stress": {"type": "boolean"}, "fatigue": {"type": "boolean"},
+    "fatigue_factor": number_schema("a Goodman factor >= 1", "1", minimum=1),
+    "surge_margin": number_schema("a margin 0 <= m <= 10", "1", minimum=0, maximum=10),
+    "buckling": {"type": "boolean"}, "solid": {"type": "boolean"},
+})
+SETTINGS = {
+    "variables": {"type": "array", "minItems": 1, "x-expected": "a list of geometry variables",
+                  "items": object_schema({
+                      "target": {"type": "string", "minLength": 1},
+                      "parameter": {"type": "string", "enum": list(GEOMETRY_PARAMETERS)},
+                      "lower": number_schema("a bound > 0 (m, or a coil count)", "SI",
+                                             exclusiveMinimum=0),
+                      "upper": number_schema("a bound > 0 (m, or a coil count)", "SI",
+                                             exclusiveMinimum=0)},
+                      ("target", "parameter", "lower", "upper"))},
+    "objective": {"type": "string", "enum": list(ENERGY_OUTPUTS)},
+    "speeds": SPEEDS_SCHEMA,
+    "constraints": object_schema({
+        "max_sag_m": number_schema("a sag > 0 in metres", "m", exclusiveMinimum=0),
+        "spring_design": LIMIT_SCHEMA}),
+    "reference": VARIANT_SCHEMA,
+}
+REQUIRED = ["variables", "speeds"]
+
+
+def variables_of(study: Study) -> tuple:
+    """The geometry variables, checked (targets helical, bounds ordered)."""
+    out = []
+    for k, raw in enumerate(study.settings["variables"]):
+        key = f"variables[{k}]"
+        try:
+            springs = study.pump.select(raw["target"])
+        except KeyError:
+            raise StudyError(study.source, key + ".target", "one of " +
+                             ", ".join(study.pump.targets()), raw["target"]) from None
+        for i in springs:
+            if study.pump.springs[i].helical is None:
+                raise StudyError(study.source, key + ".target", "springs given by helical "
+                                 "geometry (a geometry variable needs wire, radius and coils)",
+                                 study.pump.springs[i].name)
+        if not raw["lower"] < raw["upper"]:
+            raise StudyError(study.source, key + ".upper", f"an upper bound > lower "
+                             f"({raw['lower']:g})", raw["upper"])
+        out.append(GeometryVariable(raw["target"], raw["parameter"], float(raw["lower"]),
+                                    float(raw["upper"])))
+    return tuple(out)
+
+
+def limits_of(study: Study) -> DesignLimits:
+    """The design limits (none without ``constraints.spring_design``)."""
+    raw = study.settings.get("constraints", {}).get("spring_design")
+    if raw is None:
+        return DesignLimits(index=None, stress=False, fatigue=False, buckling=False,
+                            solid=False)
+    index = tuple(float(v) for v in raw.get("index", (4.0, 12.0)))
+    if not index[0] < index[1]:
+        raise StudyError(study.source, "constraints.spring_design.index",
+                         "[C_min, C_max] with C_min < C_max", list(index))
+    return DesignLimits(index=index, stress=raw.get("stress", False),
+                        fatigue=raw.get("fatigue", False),
+                        fatigue_factor=float(raw.get("fatigue_factor", 1.0)),
+                        surge_margin=raw.get("surge_margin"), buckling=raw.get("buckling", False),
+                        solid=raw.get("solid", False))
+
+
+def build(study: Study) -> SpringDesign:
+    s = study.settings["speeds"]
+    speeds = np.linspace(s["start_rad_s"], s["stop_rad_s"], s["count"])
+    return SpringDesign(study.pump, variables_of(study), speeds, limits_of(study),
+                        study.settings.get("constraints", {}).get("max_sag_m"),
+                        study.settings.get("objective", "transmitted_force_N"))
+
+
+def check(study: Study) -> None:
+    """Run-time checks without running: variables, limits, the reference variant."""
+    variables_of(study)
+    limits_of(study)
+    if "reference" in study.settings:
+        apply_variant(study.pump, study.settings["reference"], study.source, "reference")
+
+
+def designed_pump(pump, variables, values):
+    """The pump with the optimum geometry, its rigidities by the loader's full fixed point."""
+    from dataclasses import replace
+
+    springs = list(pump.springs)
+    for v, x in zip(variables, values):
+        for i in pump.select(v.target):
+            h = {k: val for k, val in springs[i].helical.items() if k != "axial_load_N"}
+            if not h.get("installed_length_given"):
+                h.pop("installed_length", None)
+            h[v.parameter] = float(x)
+            springs[i] = replace(springs[i], helical=h, rigidity=helical_rigidity(h))
+    return resolve_column_springs(replace(pump, springs=tuple(springs)), pump.source,
+                                  "springs")
+
+
+def neighbours(sd: SpringDesign, sol: dict) -> list[dict]:
+    """Coil count held at the integers either side of the optimum (re-solved)."""
+    rows = []
+    for j, v in enumerate(sd.variables):
+        if v.parameter != "active_coils":
+            continue
+        n_opt = sol["values"][j]
+        for n in sorted({math.floor(n_opt), math.ceil(n_opt)}):
+            if not v.lower <= n <= v.upper:
+                continue
+            s = sd.solve(sol["z"], fixed={j: v.scaled(float(n))})
+            rows.append({"variable": v.name, "active_coils": n, "objective": s["objective"],
+                         "feasible": s["success"], "status": s["status"],
+                         "cost_vs_continuous": s["objective"] - sol["objective"],
+                         **{w.name: s["values"][k] for k, w in enumerate(sd.variables)}})
+    return rows
+
+
+def constraint_frame(sd: SpringDesign, sol: dict) -> pd.DataFrame:
+    active = {a["constraint"] for a in sd.active_constraints(sol)}
+    return pd.DataFrame([{"constraint": n, "value": sol["g"][k], "lower": sd.lbg[k],
+                          "upper": sd.ubg[k], "active": int(n in active),
+                          "multiplier": sol["lam_g"][k]}
+                         for k, n in enumerate(sd.names) if not n.startswith("band[")])
+
+
+def reference_band(study: Study, sd: SpringDesign):
+    """``(name, worst, band values)`` of the reference variant on the same band, or None."""
+    if "reference" not in study.settings:
+        return None
+    from ..energy import energy_function
+    from ..assembly import model_for, parameter_layout, parameter_vector
+
+    ref = apply_variant(study.pump, study.settings["reference"], study.source, "reference")
+    model = model_for(ref)
+    ef = energy_function(model.n_springs, model.harmonics, model.inclined)
+    out = ENERGY_OUTPUTS.index(sd.quantity)
+    p = parameter_vector(ref)
+    s_idx = parameter_layout(ref).index("excitation.speed")
+    vals = []
+    for w in sd.speeds:
+        p[s_idx] = w
+        vals.append(float(ef(p)[out]))
+    sag = -float(model.evaluate("static_displacement", parameter_vector(ref))[2, 0])
+    return study.settings["reference"]["name"], max(vals), np.array(vals), sag
+
+
+def run(study: Study) -> StudyResult:
+    """Solve the spring design from the pump's geometry and tabulate what limits it."""
+    sd = build(study)
+    start = sd.start()
+    sol = sd.solve(start)
+    start_band = np.asarray(sd.band_function(start)).ravel()
+    opt_band = np.asarray(sd.band_function(sol["z"])).ravel()
+    designed = designed_pump(study.pump, sd.variables, sol["values"])
+    residual = fixed_point_residual(_evaluated_pump(study.pump, sd, sol), designed)
+    ref = reference_band(study, sd)
+    geometry = pd.DataFrame([{"variable": v.name, "lower": v.lower, "upper": v.upper,
+                              "start": v.value(start[j]), "optimum": sol["values"][j]}
+                             for j, v in enumerate(sd.variables)])
+    springs = pd.DataFrame([{"spring": s.name, **{k: getattr(s.rigidity, k) for k in
+                             ("kxx", "kyy", "kzz", "ktx", "kty", "ktz")},
+                             "installed_length_m": s.helical.get("installed_length"),
+                             "axial_load_N": s.helical.get("axial_load_N")}
+                            for s in designed.springs if s.helical is not None])
+    band = pd.DataFrame({"omega_rad_s": sd.speeds, "start_value": start_band,
+                         "optimum_value": opt_band})
+    if ref is not None:
+        band["reference_value"] = ref[2]
+    active = sd.active_constraints(sol)
+    summary = {
+        "study": study.name, "kind": study.kind, "title": study.title,
+        "reproduces": study.reproduces, "objective": sd.quantity,
+        "success": sol["success"], "status": sol["status"],
+        "start_objective": float(start_band.max()), "optimum_objective": sol["objective"],
+        "optimum": {v.name: sol["values"][j] for j, v in enumerate(sd.variables)},
+        "active_constraints": active,
+        "active_bounds": sd.active_bounds(sol),
+        "fixed_point_rel_residual": residual,
+        "neighbours": neighbours(sd, sol),
+    }
+    if ref is not None:
+        summary["reference"] = {"name": ref[0], "objective": ref[1], "sag_m": ref[3]}
+    tables = {"geometry": geometry, "constraints": constraint_frame(sd, sol),
+              "neighbours": pd.DataFrame(summary["neighbours"]), "springs": springs,
+              "band": band}
+    figures = {"band_force": lambda ax=None: _band_figure(band, sd, ref, ax)}
+    return StudyResult(summary=summary, tables=tables, figures=figures,
+                       texts={"notes.md": render_notes(summary, geometry)},
+                       exit_status=0 if sol["success"] else 3)
+
+
+def _evaluated_pump(pump, sd: SpringDesign, sol: dict):
+    """The pump whose parameter vector is the NLP's ``p(z*)`` (rigidities only differ)."""
+    from dataclasses import replace
+
+    from ..pump import Rigidity, RIGIDITY_KEYS
+    from ..assembly import parameter_layout
+
+    p = np.asarray(sd.p_function(sol["z"])).ravel()
+    layout = parameter_layout(pump)
+    springs = tuple(replace(s, rigidity=Rigidity(*(p[layout.spring_index(i, k)]
+                                                   for k in RIGIDITY_KEYS)))
+                    for i, s in enumerate(pump.springs))
+    return replace(pump, springs=springs)
+
+
+def _band_figure(band, sd, ref, ax):
+    curves = [(band.omega_rad_s, band.start_value, "start (pump's springs)", "--"),
+              (band.omega_rad_s, band.optimum_value, "optimum geometry", "-")]
+    if ref is not None:
+        curves.append((band.omega_rad_s, band.reference_value, f"reference: {ref[0]}", ":"))
+    return plot_sweep(curves, "transmitted force amplitude (N)" if sd.quantity.endswith("_N")
+                      else sd.quantity, "Spring design over the band", ax=ax)
+
+
+def render_notes(summary: dict, geometry: pd.DataFrame) -> str:
+    """notes.md from the computed numbers (no physics here)."""
+    lines = [f"# {summary['title']}", ""]
+    opt = ", ".join(f"{k} = {v:.5g}" for k, v in summary["optimum"].items())
+    lines.append(f"- Optimum ({summary['status']}): {opt}; worst {summary['objective']} "
+                 f"{summary['optimum_objective']:.4g} against {summary['start_objective']:.4g} "
+                 "for the pump's own springs.")
+    if "reference" in summary:
+        r = summary["reference"]
+        lines.append(f"- Reference `{r['name']}` on the same band: worst {r['objective']:.4g} "
+                     f"(static sag {r['sag_m'] * 1e3:.3g} mm); the optimum is "
+                     f"{summary['optimum_objective'] - r['objective']:+.4g} from it.")
+    if summary["active_constraints"]:
+        act = "; ".join(f"{a['constraint']} (multiplier {a['multiplier']:.3g} per unit ratio)"
+                        for a in summary["active_constraints"])
+        lines.append(f"- Active limits: {act}.")
+    else:
+        lines.append("- No design limit is active: the bounds of the variables decide.")
+    for b in summary["active_bounds"]:
+        lines.append(f"- {b['variable']} at its {b['bound']} bound (multiplier "
+                     f"{b['multiplier']:.3g} per unit of the scaled variable).")
+    for n in summary["neighbours"]:
+        lines.append(f"- Coils held at {n['active_coils']}: worst {n['objective']:.4g} "
+                     f"({n['cost_vs_continuous']:+.3g} vs the continuous optimum, "
+                     f"{'feasible' if n['feasible'] else 'not feasible: ' + n['status']}).")
+    if summary["neighbours"]:
+        best = min((n for n in summary["neighbours"] if n["feasible"]),
+                   key=lambda n: n["objective"], default=None)
+        if best is not None:
+            lines.append(f"- Best integer neighbour: {best['active_coils']} coils.")
+    lines.append(f"- The NLP's one fixed-point step on the axial loads differs from the "
+                 f"loader's full fixed point by {summary['fixed_point_rel_residual']:.2g} "
+                 "(relative, largest entry of p).")
+    return "\n".join(lines) + "\n"
