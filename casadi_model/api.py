@@ -272,7 +272,7 @@ def sweep(pump: Pump, speeds, variants=None, damping_ratio: float = 0.0) -> Swee
     >>> s.to_frame().groupby("variant").size().to_dict()
     {'baseline': 2, 'soft': 2}
     """
-    from .checks import apply_variant
+    from .variants import apply_variant
     from .sweep import modal_sweep
 
     grid = speeds_from(speeds)

@@ -15,6 +15,7 @@ Examples
 from __future__ import annotations
 
 import copy
+import math
 
 from .pump import INERTIA_KEYS, POSITION_KEYS, RIGIDITY_KEYS
 from .units import PLAIN, QUANTITY_PATTERN, UNIT_WORDS
@@ -231,11 +232,17 @@ VARIANT_SCHEMA = object_schema(
         "target": {"type": "string", "minLength": 1},
         "rigidity": object_schema(RIGIDITY_PROPERTIES),
         "position": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3},
+        # issue 11 (casadi_model.variants): geometry and mount changes
+        "helical": object_schema(HELICAL_SCHEMA["properties"]),
+        "axis": MOUNT_PROPERTIES["axis"],
+        "roll_rad": ANGLE_RAD,
+        "tilt_towards_centre_rad": number_schema("an angle in rad, 0 <= tilt < pi/2", "rad",
+                                                 minimum=0, exclusiveMaximum=math.pi / 2),
     },
     ("name",),
 )
 VARIANTS_SCHEMA = {"type": "array", "items": VARIANT_SCHEMA, "minItems": 1,
-                   "x-expected": "a list of variants {name, target, rigidity}"}
+                   "x-expected": "a list of variants {name, target, rigidity, position, helical, axis, ...}"}
 SPEEDS_SCHEMA = object_schema(
     {"start_rad_s": number_schema("a speed >= 0 in rad/s", "rad/s", minimum=0),
      "stop_rad_s": number_schema("a speed > 0 in rad/s", "rad/s", exclusiveMinimum=0),

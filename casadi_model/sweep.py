@@ -342,14 +342,14 @@ def variant_pumps(study) -> list[tuple[str, Pump]]:
     """``(name, pump)`` for each of a study's ``variants`` (default: the pump as ``pump``).
 
     Shared by the kinds that compare variants (sweep, parametric); each variant is applied and
-    checked by :func:`casadi_model.checks.apply_variant` (a bad one is a one-line error).
+    checked by :func:`casadi_model.variants.apply_variant` (a bad one is a one-line error).
 
     Parameters
     ----------
     study : casadi_model.pump.Study
         Its ``settings["variants"]``: ``{name, target, rigidity, position}`` mappings.
     """
-    from .checks import apply_variant
+    from .variants import apply_variant
 
     variants = study.settings.get("variants", [{"name": "pump"}])
     return [(v["name"], apply_variant(study.pump, v, study.source, f"variants[{i}]"))

@@ -32,7 +32,7 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..checks import apply_variant
+from ..variants import apply_variant
 from ..energy import ENERGY_OUTPUTS
 from ..errors import StudyError
 from ..loader import helical_rigidity, resolve_column_springs
