@@ -193,7 +193,40 @@ def reference_band(study: Study, sd: SpringDesign):
         p[s_idx] = w
         vals.append(float(ef(p)[out]))
     sag = -float(model.evaluate("static_displacement", parameter_vector(ref))[2, 0])
-    return study.settings["reference"]["name"], max(vals), np.array(vals), sag
+    return study.settings["reference"]["name"], max(vals), np.array(vals), sag, ref
+
+
+LEVER_GROUPS = {"kxx+kyy": ("kxx", "kyy"), "kzz": ("kzz",), "ktx+kty": ("ktx", "kty"),
+                "ktz": ("ktz",)}
+
+
+def lever_elasticities(pump, targets, speeds, quantity) -> dict:
+    """``d ln F / d ln k`` of the worst-speed objective for each rigidity group of the springs
+    of ``targets`` (all scaled together), from the CasADi gradient of the energy Function."""
+    import casadi as ca
+
+    from ..assembly import model_for, parameter_layout, parameter_vector
+    from ..energy import energy_function
+
+    model = model_for(pump)
+    ef = energy_function(model.n_springs, model.harmonics, model.inclined)
+    p_sym = ca.SX.sym("p", ef.size1_in(0))
+    value = ef(p_sym)[ENERGY_OUTPUTS.index(quantity)]
+    grad = ca.Function("grad", [p_sym], [value, ca.gradient(value, p_sym)])
+    layout = parameter_layout(pump)
+    p = parameter_vector(pump)
+    s_idx = layout.index("excitation.speed")
+    worst = None
+    for w in speeds:
+        p[s_idx] = w
+        f, g = (np.asarray(x).ravel() for x in grad(p))
+        if worst is None or f[0] > worst[0]:
+            worst = (f[0], g, p.copy())
+    f, g, p = worst
+    springs = sorted({i for t in targets for i in pump.select(t)})
+    return {name: float(sum(g[layout.spring_index(i, k)] * p[layout.spring_index(i, k)]
+                            for i in springs for k in keys) / f)
+            for name, keys in LEVER_GROUPS.items()}
 
 
 def run(study: Study) -> StudyResult:
@@ -219,6 +252,14 @@ def run(study: Study) -> StudyResult:
     if ref is not None:
         band["reference_value"] = ref[2]
     active = sd.active_constraints(sol)
+    targets = sorted({v.target for v in sd.variables})
+    lever_rows = [{"design": "start", **lever_elasticities(study.pump, targets, sd.speeds,
+                                                          sd.quantity)},
+                  {"design": "optimum", **lever_elasticities(designed, targets, sd.speeds,
+                                                            sd.quantity)}]
+    if ref is not None:
+        lever_rows.append({"design": f"reference ({ref[0]})", **lever_elasticities(
+            ref[4], targets, sd.speeds, sd.quantity)})
     summary = {
         "study": study.name, "kind": study.kind, "title": study.title,
         "reproduces": study.reproduces, "objective": sd.quantity,
@@ -229,12 +270,13 @@ def run(study: Study) -> StudyResult:
         "active_bounds": sd.active_bounds(sol),
         "fixed_point_rel_residual": residual,
         "neighbours": neighbours(sd, sol),
+        "levers": lever_rows,
     }
     if ref is not None:
         summary["reference"] = {"name": ref[0], "objective": ref[1], "sag_m": ref[3]}
     tables = {"geometry": geometry, "constraints": constraint_frame(sd, sol),
               "neighbours": pd.DataFrame(summary["neighbours"]), "springs": springs,
-              "band": band}
+              "band": band, "levers": pd.DataFrame(lever_rows)}
     figures = {"band_force": lambda ax=None: _band_figure(band, sd, ref, ax)}
     return StudyResult(summary=summary, tables=tables, figures=figures,
                        texts={"notes.md": render_notes(summary, geometry)},
@@ -295,6 +337,11 @@ def render_notes(summary: dict, geometry: pd.DataFrame) -> str:
                    key=lambda n: n["objective"], default=None)
         if best is not None:
             lines.append(f"- Best integer neighbour: {best['active_coils']} coils.")
+    for row in summary["levers"]:
+        ranked = sorted(LEVER_GROUPS, key=lambda k: -abs(row[k]))
+        lines.append(f"- Levers at the {row['design']} design (d ln F / d ln k of the worst "
+                     "speed, springs of the variables together): " + ", ".join(
+                         f"{k} {row[k]:+.3f}" for k in ranked) + f"; the largest is {ranked[0]}.")
     lines.append(f"- The NLP's one fixed-point step on the axial loads differs from the "
                  f"loader's full fixed point by {summary['fixed_point_rel_residual']:.2g} "
                  "(relative, largest entry of p).")
