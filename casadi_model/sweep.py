@@ -39,12 +39,14 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from .assembly import inclined_springs, model_for, parameter_vector, pump_model
+from .assembly import inclined_springs, model_for, model_key, parameter_vector, pump_model
+from .errors import ModelError
 from .pump import Pump
 from .energy import ENERGY_OUTPUTS
 from .modal import ModalResult
 from .progress import progress
-from .response import RESONANCE_REL, modal_damping_matrix, modal_of, response_function
+from .response import (RESONANCE_REL, has_spring_damping, modal_damping_matrix, modal_of,
+                       response_function, spring_damped_response_function)
 
 SWEEP_COLUMNS = ("variant", "omega_rad_s", "x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS,
                  "resonance")
@@ -87,12 +89,15 @@ def speed_grid(start: float, stop: float, count: int, centres, points_per_side: 
 
 
 @functools.lru_cache(maxsize=64)
-def force_of_speed(n_springs: int, harmonics: tuple[int, ...]) -> ca.Function:
-    """``(p, Omega) -> (F_1, F_h)``: the model's force vectors with the speed replaced."""
-    model = pump_model(n_springs, harmonics)
+def force_of_speed(n_springs: int, harmonics: tuple[int, ...],
+                   load_harmonics: tuple[int, ...] = (), imaginary: bool = False) -> ca.Function:
+    """``(p, Omega) -> (F_1, F_h)``: the model's force vectors with the speed replaced (their
+    imaginary parts, the extra loads' phases, with ``imaginary``)."""
+    model = pump_model(n_springs, harmonics, load_harmonics)
     w = ca.SX.sym("Omega")
     p_w = ca.vertcat(model.p[:8], w, model.p[9:])
-    f = ca.Function("forces", [model.p], [model.F_1, model.F_h])
+    outs = [model.F_1_im, model.F_h_im] if imaginary else [model.F_1, model.F_h]
+    f = ca.Function("forces", [model.p], [ca.SX(o) for o in outs])
     return ca.Function("forces_at", [model.p, w], f(p_w), ["p", "Omega"], ["F_1", "F_h"])
 
 
@@ -264,7 +269,11 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     SweepResult
     """
     w_all = np.asarray(speeds, dtype=float).ravel()
-    harmonics = tuple(pump.excitation.harmonics)
+    if has_spring_damping(pump):
+        raise ModelError(f"{pump.source}: a sweep solves modal damping only; per-spring "
+                         "damping (loss_factor, c) needs kind response at each speed")
+    harmonics = tuple(pump.excitation.solved_harmonics)
+    loads = pump.excitation.load_harmonics
     model = model_for(pump)
     p = parameter_vector(pump)
     M = model.evaluate("mass_matrix", p)
@@ -275,15 +284,21 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     # the model's forces with this pump's numbers folded in: a Function of Omega alone
     w_sym = ca.SX.sym("Omega")
     forces = ca.Function("forces_of_speed", [w_sym],
-                         force_of_speed(len(pump.springs), harmonics)(ca.DM(p), w_sym))
-    f1_unit, fh_unit = (np.asarray(v) for v in forces(1.0))
-    driven = driven_modes(modal, np.hstack([f1_unit, fh_unit]))
+                         force_of_speed(len(pump.springs), harmonics, loads)(ca.DM(p), w_sym))
+    forces_im = ca.Function("forces_im_of_speed", [w_sym], force_of_speed(
+        len(pump.springs), harmonics, loads, True)(ca.DM(p), w_sym)) if loads else None
+    units = [np.asarray(v) for v in forces(1.0)]
+    units += [np.asarray(v) for v in forces_im(1.0)] if loads else []
+    driven = driven_modes(modal, np.hstack(units))
     keep = driven.astype(float)
     values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     starts = range(0, w_all.size, chunk)
     for s in progress(starts, f"sweep {variant}", total=len(starts)):
         w = w_all[s:s + chunk]
         F1, Fh = _mapped_forces(forces, w, len(harmonics))
+        if loads:  # phased extra loads: complex forces
+            F1i, Fhi = _mapped_forces(forces_im, w, len(harmonics))
+            F1, Fh = F1 + 1j * F1i, Fh + 1j * Fhi
         with np.errstate(invalid="ignore"):  # inf * 0 at undamped resonances: set below
             out = _modal_chunk(w, F1, Fh, harmonics, modal.shapes, modal.omega_rad_s, keep,
                                damping_ratio, M, K, C, x_s)
@@ -303,11 +318,12 @@ def casadi_sweep(pump: Pump, speeds, damping_ratio: float = 0.0) -> dict[str, np
     """The :data:`NUMERIC_COLUMNS` from the CasADi response Function mapped over ``speeds``
     (the direct solve of the model; slower, used to cross-check :func:`modal_sweep`)."""
     w = np.asarray(speeds, dtype=float).ravel()
-    harmonics = tuple(pump.excitation.harmonics)
+    harmonics = tuple(pump.excitation.solved_harmonics)
     C = modal_damping_matrix(modal_of(pump), damping_ratio)
     p = np.tile(parameter_vector(pump)[:, None], (1, w.size))
     p[8, :] = w
-    f = response_function(len(pump.springs), harmonics, inclined_springs(pump))
+    f = (spring_damped_response_function(*model_key(pump)) if pump.excitation.loads
+         else response_function(len(pump.springs), harmonics, inclined_springs(pump)))
     out = dict(zip(f.name_out(), (np.asarray(v) for v in f.map(w.size)(p, C))))
     H = len(harmonics)
     if 1 in harmonics:

@@ -76,7 +76,7 @@ def sweep_variant(name: str, pump, speeds: dict, refinement: dict, zeta: float):
     base = np.linspace(speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"])
     first = modal_sweep(pump, base[:1], zeta, name)
     centres = [s for s, _, _ in resonance_speeds(first.modal, first.driven,
-                                                 pump.excitation.harmonics)]
+                                                 pump.excitation.solved_harmonics)]
     grid, _ = speed_grid(speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"], centres,
                          refinement.get("points_per_side", 30),
                          refinement.get("closest_rel", 1e-6),
@@ -200,7 +200,7 @@ def variant_summary(pump, sweep: SweepResult, base, zeta, running_speed) -> dict
         "dominant_dof": sweep.modal.dominant_dof,
         "driven_modes": [int(j + 1) for j in np.flatnonzero(sweep.driven)],
         "resonance_speeds_rad_s": [s for s, _, _ in resonance_speeds(
-            sweep.modal, sweep.driven, pump.excitation.harmonics)],
+            sweep.modal, sweep.driven, pump.excitation.solved_harmonics)],
         "rows": int(sweep.omega_rad_s.size),
         "resonance_rows": int(sweep.resonance.sum()),
         "at_running_speed": {k: float(v[0]) for k, v in run.values.items()},
@@ -226,7 +226,7 @@ def run(study: Study) -> StudyResult:
     summary = {
         "study": study.name, "kind": study.kind, "title": study.title,
         "reproduces": study.reproduces, "speeds": speeds, "damping_ratio": zeta,
-        "harmonics": list(study.pump.excitation.harmonics),
+        "harmonics": list(study.pump.excitation.solved_harmonics),
         "refinement": {"points_per_side": refinement.get("points_per_side", 30),
                        "closest_rel": refinement.get("closest_rel", 1e-6),
                        "farthest_rel": refinement.get("farthest_rel", 1e-2)},
