@@ -40,7 +40,7 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from .assembly import N_HEAD, mass_matrix_expr, parameter_vector, pump_model
+from .assembly import N_HEAD, mass_matrix_expr, model_for, parameter_vector
 from .pump import Pump
 from .energy import paper_energy_expr
 from .errors import SolverError
@@ -184,7 +184,7 @@ def _layout_pump_parameters(pump: Pump, corners, centre, theta, rigidity=None):
 
 def residual_expressions(pump: Pump, corners, centre, theta):
     """Scaled residuals (SX) and their descriptions: K entries and 18 frequencies."""
-    model = pump_model(len(pump.springs), (1,))
+    model = model_for(pump, (1,))  # its inclined springs and loads too
     K_of = model.functions["stiffness_matrix"]
     rows = []
     exprs = []
@@ -291,7 +291,7 @@ def energy_quadratics(pump: Pump, corners) -> dict:
     dict
         ``"<condition>.KE"`` / ``"<condition>.PE"`` -> ``(c0, c1, c2)``.
     """
-    model = pump_model(len(pump.springs), (1,))
+    model = model_for(pump, (1,))  # its inclined springs and loads too
     ke, pe = paper_energy_expr(model)
     radius = model.p[10]
     coeff = ca.Function("coeff", [model.p], [

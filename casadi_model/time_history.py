@@ -52,8 +52,10 @@ def integrator_for(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e
     v = ca.SX.sym("v", 6)
     t = ca.SX.sym("t")
     force = model.F_g
-    for j, h in enumerate(model.harmonics):
+    for j, h in enumerate(model.harmonics):  # Re[(F_re + i F_im) e^{i h Omega t}]
         force = force + model.F_h[:, j] * ca.cos(h * model.speed * t)
+        if model.load_harmonics:  # phased extra loads
+            force = force - model.F_h_im[:, j] * ca.sin(h * model.speed * t)
     acc = ca.solve(model.M, force - model.K @ x)
     dae = {"x": ca.vertcat(x, v), "p": model.p, "t": t, "ode": ca.vertcat(v, acc)}
     grid = [float(s) for s in np.asarray(t_grid, dtype=float)]
@@ -78,19 +80,40 @@ def exact_response(pump: Pump, t) -> np.ndarray:
     phi, w = modal.shapes, modal.omega_rad_s
     speed = pump.excitation.speed
     g_g = phi.T @ model.evaluate("gravity_force", p).ravel()
-    F_h = model.evaluate("harmonic_force", p)
+    F_h, F_im = (np.asarray(v) for v in model.functions["harmonic_force_complex"](p))
     q = (g_g / w**2)[None, :] * (1 - np.cos(np.outer(t, w)))
     for j, h in enumerate(model.harmonics):
-        g_h = phi.T @ F_h[:, j]
-        wh = h * speed
-        for k in range(w.size):
-            if g_h[k] == 0.0:
-                continue
-            if abs(w[k] - wh) <= 1e-9 * w[k]:
-                q[:, k] += g_h[k] * t * np.sin(w[k] * t) / (2 * w[k])
-            else:
-                q[:, k] += g_h[k] * (np.cos(wh * t) - np.cos(w[k] * t)) / (w[k] ** 2 - wh**2)
+        q += _cosine_from_rest(phi.T @ F_h[:, j], w, h * speed, t)
+        q += _sine_from_rest(-(phi.T @ F_im[:, j]), w, h * speed, t)
     return q @ phi.T
+
+
+def _cosine_from_rest(g, w, wh, t):
+    """Modal responses from rest to ``g cos(wh t)`` (n_t, n_modes), resonance by its limit."""
+    q = np.zeros((t.size, w.size))
+    for k in range(w.size):
+        if g[k] == 0.0:
+            continue
+        if abs(w[k] - wh) <= 1e-9 * w[k]:
+            q[:, k] = g[k] * t * np.sin(w[k] * t) / (2 * w[k])
+        else:
+            q[:, k] = g[k] * (np.cos(wh * t) - np.cos(w[k] * t)) / (w[k] ** 2 - wh**2)
+    return q
+
+
+def _sine_from_rest(g, w, wh, t):
+    """Modal responses from rest to ``g sin(wh t)``: ``g (sin wh t - (wh/w) sin w t) /
+    (w^2 - wh^2)``, at resonance ``g (sin w t - w t cos w t) / (2 w^2)``."""
+    q = np.zeros((t.size, w.size))
+    for k in range(w.size):
+        if g[k] == 0.0:
+            continue
+        if abs(w[k] - wh) <= 1e-9 * w[k]:
+            q[:, k] = g[k] * (np.sin(w[k] * t) - w[k] * t * np.cos(w[k] * t)) / (2 * w[k] ** 2)
+        else:
+            q[:, k] = g[k] * (np.sin(wh * t) - wh / w[k] * np.sin(w[k] * t)) / (
+                w[k] ** 2 - wh**2)
+    return q
 
 
 @dataclass(frozen=True)

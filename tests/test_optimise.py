@@ -401,7 +401,7 @@ def test_every_opt_study_validates():
     files = sorted(STUDIES.glob("opt_*.yaml"))
     assert len(files) >= 6
     for f in files:
-        assert load_study(f).kind == "optimise"
+        assert load_study(f).kind in ("optimise", "spring_design")
 
 
 # ---------------------------------------------------------------------------- an own pump

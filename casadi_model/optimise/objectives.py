@@ -60,8 +60,10 @@ class Objective:
                 f"{min(self.speeds):g}-{max(self.speeds):g} rad/s")
 
 
-def quantity_function(n_springs: int, harmonics: tuple, quantity: str) -> ca.Function:
-    """``p -> quantity`` as a single-output SX Function cut from the energy Function.
+def quantity_function(n_springs: int, harmonics: tuple, quantity: str,
+                      inclined: tuple = ()) -> ca.Function:
+    """``p -> quantity`` as a single-output SX Function cut from the energy Function
+    (``inclined``: the springs whose axes are not the pump's, as the model lists them).
 
     Examples
     --------
@@ -69,7 +71,7 @@ def quantity_function(n_springs: int, harmonics: tuple, quantity: str) -> ca.Fun
     >>> f.n_in(), f.n_out()
     (1, 1)
     """
-    ef = energy_function(n_springs, tuple(harmonics))
+    ef = energy_function(n_springs, tuple(harmonics), tuple(inclined))
     p = ca.SX.sym("p", ef.size1_in(0))
     out = ef(p)[ENERGY_OUTPUTS.index(quantity)]
     return ca.Function(quantity, [p], [out], ["p"], [quantity])
@@ -125,6 +127,6 @@ def objective_at(pump: Pump, objective: Objective, changes=()) -> float:
     speeds = tuple(float(x) for x in objective.speeds) or (float(p[s_idx]),)
     P = np.repeat(p[:, None], len(speeds), axis=1)
     P[s_idx] = speeds
-    fq = quantity_function(model.n_springs, model.harmonics, objective.quantity)
+    fq = quantity_function(model.n_springs, model.harmonics, objective.quantity, model.inclined)
     vals = np.asarray(fq.map(len(speeds))(P)).ravel()
     return float(vals.max() if objective.epigraph else vals.mean())

@@ -94,7 +94,7 @@ class Problem:
                                  or (pump.excitation.speed,))
         self.speed_index = self.layout.index("excitation.speed")
         self.quantity_function = quantity_function(self.model.n_springs, self.model.harmonics,
-                                                   objective.quantity)
+                                                   objective.quantity, self.model.inclined)
         z = ca.MX.sym("z", self.n)
         q = ca.MX.sym("q", self.layout.size + 1)
         p_full = self._design_part(z, q)

@@ -111,12 +111,26 @@ def _tie_of(study: Study, raw: dict, key: str) -> dict:
     return tie
 
 
+def _refuse_rigidity_of_helical(study: Study, raw: dict, springs, key: str) -> None:
+    """A rigidity variable on a spring given by its helical geometry is refused: its
+    rigidities follow the geometry (issue 11; a free kzz with kxx left behind is the error)."""
+    helical = [study.pump.springs[i].name for i in springs
+               if study.pump.springs[i].helical is not None]
+    if raw["parameter"] in RIGIDITY_KEYS and helical:
+        raise StudyError(study.source, key + ".parameter", "", raw["parameter"],
+                         message=f"expected no rigidity variable on helical springs "
+                         f"({', '.join(helical)}): their rigidities follow their geometry; "
+                         "design wire_diameter, mean_radius or active_coils instead "
+                         "(kind spring_design)")
+
+
 def variables_from(study: Study) -> list[Variable]:
     """Validated design variables (cross-field checks the schema cannot express)."""
     out, seen, ties = [], set(), []
     for k, raw in enumerate(study.settings["variables"]):
         key = f"variables[{k}]"
         springs = _springs_of(study, raw["target"], key + ".target")
+        _refuse_rigidity_of_helical(study, raw, springs, key)
         lo, hi = _check_bounds(study, raw, key)
         for i in springs:
             if (i, raw["parameter"]) in seen:
@@ -216,6 +230,10 @@ class OptimiseSettings:
 def settings_from(study: Study) -> OptimiseSettings:
     """Read and check every setting (the run-time checks of ``casadi-model check`` too),
     including whether the bounds let each constraint be met."""
+    if study.pump.excitation.loads:
+        raise StudyError(study.source, "pump", "", None, message="expected a pump without "
+                         "extra harmonic loads: the optimiser's energy Function solves the "
+                         "slider-crank force only (excitation.loads is not optimised yet)")
     variables = variables_from(study)
     objective = objective_from(study.settings, study.source, "")
     res_c, sag_c = constraints_from(study)

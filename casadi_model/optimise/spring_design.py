@@ -47,13 +47,16 @@ from ..helical import (
 from ..pump import RIGIDITY_KEYS, Pump
 
 GEOMETRY_PARAMETERS = ("wire_diameter", "mean_radius", "active_coils")
+ANGLE_PARAMETERS = ("tilt_rad", "azimuth_rad", "roll_rad")
 CHECKS = ("index", "stress", "fatigue", "surge_margin", "buckling", "solid")
 
 
 @dataclass(frozen=True)
 class GeometryVariable:
-    """``parameter`` (``wire_diameter | mean_radius | active_coils``) of every spring of
-    ``target`` in ``[lower, upper]`` (m, m, 1).
+    """``parameter`` (``wire_diameter | mean_radius | active_coils`` or an orientation angle
+    ``tilt_rad | azimuth_rad | roll_rad``) of every spring of ``target`` in ``[lower, upper]``
+    (m, m, 1, rad). An angle sets the tail entry of ``p`` (:mod:`casadi_model.springs`); the
+    springs it turns are then built as inclined springs whatever their starting angles.
 
     Examples
     --------
@@ -67,8 +70,9 @@ class GeometryVariable:
     upper: float
 
     def __post_init__(self):
-        if self.parameter not in GEOMETRY_PARAMETERS:
-            raise ValueError(f"{self.parameter!r} is not one of {GEOMETRY_PARAMETERS}")
+        if self.parameter not in GEOMETRY_PARAMETERS + ANGLE_PARAMETERS:
+            raise ValueError(f"{self.parameter!r} is not one of "
+                             f"{GEOMETRY_PARAMETERS + ANGLE_PARAMETERS}")
         if not self.lower < self.upper:
             raise ValueError(f"{self.name}: lower {self.lower} must be < upper {self.upper}")
 
@@ -106,8 +110,9 @@ class DesignLimits:
 
 
 def designed_springs(pump: Pump, variables) -> list[int]:
-    """Indices of the springs some variable sets, in file order (each must be helical)."""
-    out = sorted({i for v in variables for i in pump.select(v.target)})
+    """Indices of the springs some geometry variable sets, in file order (each helical)."""
+    out = sorted({i for v in variables if v.parameter in GEOMETRY_PARAMETERS
+                  for i in pump.select(v.target)})
     for i in out:
         if pump.springs[i].helical is None:
             raise ValueError(f"spring {pump.springs[i].name} has no helical geometry")
@@ -118,9 +123,18 @@ def spring_geometry(pump: Pump, variables, z, i: int) -> dict:
     """The helical mapping of spring ``i`` with its variable entries as expressions of ``z``."""
     g = dict(pump.springs[i].helical)
     for j, v in enumerate(variables):
-        if i in pump.select(v.target):
+        if v.parameter in GEOMETRY_PARAMETERS and i in pump.select(v.target):
             g[v.parameter] = v.value(z[j])
     return g
+
+
+def turned_springs(pump: Pump, variables) -> tuple[int, ...]:
+    """The springs an angle variable turns, with those already inclined (model structure)."""
+    from ..assembly import inclined_springs
+
+    turned = {i for v in variables if v.parameter in ANGLE_PARAMETERS
+              for i in pump.select(v.target)}
+    return tuple(sorted(turned | set(inclined_springs(pump))))
 
 
 def with_height(g: dict, load) -> tuple[dict, object]:
@@ -136,6 +150,10 @@ def _rigidity_entries(pump, variables, z, P, loads):
     """``p`` with the rigidities of the designed springs from their geometry at ``loads``."""
     layout = parameter_layout(pump)
     entries = [P[k] for k in range(layout.size)]
+    for j, v in enumerate(variables):
+        if v.parameter in ANGLE_PARAMETERS:
+            for i in pump.select(v.target):
+                entries[layout.tail_index(i, v.parameter)] = v.value(z[j])
     for i in designed_springs(pump, variables):
         g = spring_geometry(pump, variables, z, i)
         if g.get("model", "paper") == "column":
@@ -163,18 +181,19 @@ def geometry_map(pump: Pump, variables, z, P):
     >>> bool(abs(p[14, 0] - pump.springs[0].rigidity.kxx) < 1e-6 * pump.springs[0].rigidity.kxx)
     True
     """
-    model = model_of(pump)
+    model = model_of(pump, variables)
     start = [s.helical.get("axial_load_N", 0.0) if s.helical else 0.0 for s in pump.springs]
     p1 = _rigidity_entries(pump, variables, z, P, start)
     loads = model.functions["static_axial_loads"](p1)
     return _rigidity_entries(pump, variables, z, P, [loads[i] for i in range(len(start))])
 
 
-def model_of(pump: Pump):
-    """The model the spring design uses (the pump's harmonics and inclined springs)."""
-    from ..assembly import model_key
-
-    return pump_model(*model_key(pump))
+def model_of(pump: Pump, variables=()):
+    """The model the design uses: the pump's harmonics and loads, its inclined springs and
+    those the angle variables turn."""
+    e = pump.excitation
+    return pump_model(len(pump.springs), e.solved_harmonics, e.load_harmonics,
+                      turned_springs(pump, variables))
 
 
 def axial_amplitudes_expr(model):
@@ -240,7 +259,7 @@ def check_rows(g: dict, static_load, amplitudes, limits: DesignLimits, surge_hz,
 
 def design_check_rows(pump: Pump, variables, z, p_full, speeds, limits: DesignLimits):
     """Every designed spring's :func:`check_rows` at the design ``p_full(z)`` over ``speeds``."""
-    model = model_of(pump)
+    model = model_of(pump, variables)
     layout = parameter_layout(pump)
     amp_f = ca.Function("amp", [model.p], [ca.sum2(axial_amplitudes_expr(model))])
     loads = model.functions["static_axial_loads"](p_full)
@@ -258,6 +277,14 @@ def design_check_rows(pump: Pump, variables, z, p_full, speeds, limits: DesignLi
         rows += check_rows(g, loads[i], [a[i] for a in amps], limits, surge_hz,
                            pump.springs[i].name)
     return rows
+
+
+def pump_value(pump: Pump, v: GeometryVariable) -> float:
+    """The pump's own value of ``v`` (its target's first spring)."""
+    s = pump.springs[pump.select(v.target)[0]]
+    if v.parameter in ANGLE_PARAMETERS:
+        return float(s.orientation[ANGLE_PARAMETERS.index(v.parameter)])
+    return float(s.helical[v.parameter])
 
 
 def fixed_point_residual(pump: Pump, designed: Pump) -> float:
@@ -283,12 +310,15 @@ class SpringDesign:
     def __post_init__(self):
         from ..energy import ENERGY_OUTPUTS, energy_function
 
-        model = model_of(self.pump)
+        model = model_of(self.pump, self.variables)
         n = len(self.variables)
         z, t = ca.SX.sym("z", n), ca.SX.sym("t")
         P = ca.DM(parameter_vector(self.pump))
         p_full = geometry_map(self.pump, self.variables, z, P)
         s_idx = parameter_layout(self.pump).index("excitation.speed")
+        if self.pump.excitation.loads:
+            raise ValueError("spring design: extra harmonic loads are not in the energy "
+                             "Function the objective is cut from; design without them")
         ef = energy_function(model.n_springs, model.harmonics, model.inclined)
         out = ENERGY_OUTPUTS.index(self.quantity)
         band = ca.vertcat(*[ef(ca.vertcat(p_full[:s_idx], w, p_full[s_idx + 1:]))[out]
@@ -313,9 +343,8 @@ class SpringDesign:
                                  "ipopt.max_iter": 500})
 
     def start(self) -> np.ndarray:
-        """The pump's own geometry, scaled (clipped into the box)."""
-        return np.clip([v.scaled(self.pump.springs[self.pump.select(v.target)[0]]
-                                 .helical[v.parameter]) for v in self.variables], 0.0, 1.0)
+        """The pump's own geometry and angles, scaled (clipped into the box)."""
+        return np.clip([v.scaled(pump_value(self.pump, v)) for v in self.variables], 0.0, 1.0)
 
     def solve(self, z0, fixed: dict | None = None) -> dict:
         """Solve from ``z0``; ``fixed``: ``{variable index: scaled value}`` held (``lbx = ubx``).

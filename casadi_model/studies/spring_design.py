@@ -37,6 +37,7 @@ from ..energy import ENERGY_OUTPUTS
 from ..errors import StudyError
 from ..loader import helical_rigidity, resolve_column_springs
 from ..optimise.spring_design import (
+    ANGLE_PARAMETERS,
     GEOMETRY_PARAMETERS,
     DesignLimits,
     GeometryVariable,
@@ -61,11 +62,10 @@ SETTINGS = {
     "variables": {"type": "array", "minItems": 1, "x-expected": "a list of geometry variables",
                   "items": object_schema({
                       "target": {"type": "string", "minLength": 1},
-                      "parameter": {"type": "string", "enum": list(GEOMETRY_PARAMETERS)},
-                      "lower": number_schema("a bound > 0 (m, or a coil count)", "SI",
-                                             exclusiveMinimum=0),
-                      "upper": number_schema("a bound > 0 (m, or a coil count)", "SI",
-                                             exclusiveMinimum=0)},
+                      "parameter": {"type": "string",
+                                    "enum": list(GEOMETRY_PARAMETERS + ANGLE_PARAMETERS)},
+                      "lower": number_schema("a bound (m, a coil count or rad)", "SI"),
+                      "upper": number_schema("a bound (m, a coil count or rad)", "SI")},
                       ("target", "parameter", "lower", "upper"))},
     "objective": {"type": "string", "enum": list(ENERGY_OUTPUTS)},
     "speeds": SPEEDS_SCHEMA,
@@ -87,11 +87,13 @@ def variables_of(study: Study) -> tuple:
         except KeyError:
             raise StudyError(study.source, key + ".target", "one of " +
                              ", ".join(study.pump.targets()), raw["target"]) from None
-        for i in springs:
+        for i in springs if raw["parameter"] in GEOMETRY_PARAMETERS else ():
             if study.pump.springs[i].helical is None:
                 raise StudyError(study.source, key + ".target", "springs given by helical "
                                  "geometry (a geometry variable needs wire, radius and coils)",
                                  study.pump.springs[i].name)
+        if raw["parameter"] in GEOMETRY_PARAMETERS and not raw["lower"] > 0:
+            raise StudyError(study.source, key + ".lower", "a bound > 0", raw["lower"])
         if not raw["lower"] < raw["upper"]:
             raise StudyError(study.source, key + ".upper", f"an upper bound > lower "
                              f"({raw['lower']:g})", raw["upper"])
@@ -140,6 +142,11 @@ def designed_pump(pump, variables, values):
     springs = list(pump.springs)
     for v, x in zip(variables, values):
         for i in pump.select(v.target):
+            if v.parameter in ANGLE_PARAMETERS:
+                angles = list(springs[i].orientation)
+                angles[ANGLE_PARAMETERS.index(v.parameter)] = float(x)
+                springs[i] = replace(springs[i], orientation=tuple(angles))
+                continue
             h = {k: val for k, val in springs[i].helical.items() if k != "axial_load_N"}
             if not h.get("installed_length_given"):
                 h.pop("installed_length", None)
@@ -293,7 +300,9 @@ def _evaluated_pump(pump, sd: SpringDesign, sol: dict):
     p = np.asarray(sd.p_function(sol["z"])).ravel()
     layout = parameter_layout(pump)
     springs = tuple(replace(s, rigidity=Rigidity(*(p[layout.spring_index(i, k)]
-                                                   for k in RIGIDITY_KEYS)))
+                                                   for k in RIGIDITY_KEYS)),
+                            orientation=tuple(p[layout.tail_index(i, a)]
+                                              for a in ANGLE_PARAMETERS))
                     for i, s in enumerate(pump.springs))
     return replace(pump, springs=springs)
 
