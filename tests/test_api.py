@@ -161,8 +161,9 @@ def test_optimise_and_sweep_round_trip(tmp_path):
 @pytest.mark.parametrize("folder", COMMITTED, ids=[p.name for p in COMMITTED])
 def test_every_committed_folder_loads_and_round_trips(folder, tmp_path):
     loaded = StudyResult.load(folder)
-    assert loaded.summary["kind"] in {"calibrate", "modal", "optimise", "parametric",
-                                      "response", "springs", "sweep", "time_history"}
+    from casadi_model.studies import known_kinds
+
+    assert loaded.summary["kind"] in set(known_kinds())
     assert set(loaded.tables) == {p.stem for p in folder.glob("*.csv")} | {
         p.stem for p in folder.glob("*.parquet")}
     assert set(loaded.figure_files) == {p.name for p in folder.glob("*.png")}
