@@ -72,8 +72,8 @@ def test_geometry_map_at_a_new_wire_matches_the_loaders_fixed_point(column_pump)
 
 
 def test_geometry_map_of_a_paper_spring_is_the_equivalent_rod_rule(baseline):
-    h = dict(wire_diameter=1.2e-3, mean_radius=7e-3, active_coils=1.0, E=E, G=G, ktx=1.1551,
-             kty=1.1551, ktz=0.0, model="paper", end="fixed")
+    h = {"wire_diameter": 1.2e-3, "mean_radius": 7e-3, "active_coils": 1.0, "E": E, "G": G,
+         "ktx": 1.1551, "kty": 1.1551, "ktz": 0.0, "model": "paper", "end": "fixed"}
     pump = replace(baseline, springs=tuple(replace(s, helical=dict(h)) if i < 4 else s
                                            for i, s in enumerate(baseline.springs)))
     v = [GeometryVariable("suspension", "active_coils", 0.5, 4.0),

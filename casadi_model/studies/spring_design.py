@@ -32,7 +32,6 @@ import math
 import numpy as np
 import pandas as pd
 
-from ..variants import apply_variant
 from ..energy import ENERGY_OUTPUTS
 from ..errors import StudyError
 from ..loader import helical_rigidity, resolve_column_springs
@@ -48,6 +47,7 @@ from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import StudyResult
 from ..schema import SPEEDS_SCHEMA, VARIANT_SCHEMA, number_schema, object_schema
+from ..variants import apply_variant
 
 LIMIT_SCHEMA = object_schema({
     "index": {"type": "array", "minItems": 2, "maxItems": 2,
@@ -186,8 +186,8 @@ def reference_band(study: Study, sd: SpringDesign):
     """``(name, worst, band values)`` of the reference variant on the same band, or None."""
     if "reference" not in study.settings:
         return None
-    from ..energy import energy_function
     from ..assembly import model_for, parameter_layout, parameter_vector
+    from ..energy import energy_function
 
     ref = apply_variant(study.pump, study.settings["reference"], study.source, "reference")
     model = model_for(ref)
@@ -294,8 +294,8 @@ def _evaluated_pump(pump, sd: SpringDesign, sol: dict):
     """The pump whose parameter vector is the NLP's ``p(z*)`` (rigidities only differ)."""
     from dataclasses import replace
 
-    from ..pump import Rigidity, RIGIDITY_KEYS
     from ..assembly import parameter_layout
+    from ..pump import RIGIDITY_KEYS, Rigidity
 
     p = np.asarray(sd.p_function(sol["z"])).ravel()
     layout = parameter_layout(pump)
