@@ -120,6 +120,7 @@ def limits_of(study: Study) -> DesignLimits:
 
 
 def build(study: Study) -> SpringDesign:
+    """The :class:`SpringDesign` NLP of a study (variables, band, limits, sag)."""
     s = study.settings["speeds"]
     speeds = np.linspace(s["start_rad_s"], s["stop_rad_s"], s["count"])
     return SpringDesign(study.pump, variables_of(study), speeds, limits_of(study),
@@ -175,6 +176,7 @@ def neighbours(sd: SpringDesign, sol: dict) -> list[dict]:
 
 
 def constraint_frame(sd: SpringDesign, sol: dict) -> pd.DataFrame:
+    """Every constraint but the band's: value, bounds, active flag, multiplier."""
     active = {a["constraint"] for a in sd.active_constraints(sol)}
     return pd.DataFrame([{"constraint": n, "value": sol["g"][k], "lower": sd.lbg[k],
                           "upper": sd.ubg[k], "active": int(n in active),
