@@ -20,7 +20,8 @@ reference : mapping, optional
 
 Outputs: ``geometry.csv`` (variables, start, optimum), ``constraints.csv`` (every design check
 at the optimum, active flag and multiplier: N of worst force per unit of the ratio),
-``neighbours.csv`` (coil count fixed at the integers either side of the optimum, re-solved),
+``neighbours.csv`` (with a coil-count variable: the count fixed at the integers either side of
+the optimum, re-solved),
 ``springs.csv`` (rigidities of the designed springs at the optimum, loader fixed point),
 ``band.csv`` and the figure ``band_force``, ``notes.md``, ``summary.json``.
 """
@@ -284,8 +285,9 @@ def run(study: Study) -> StudyResult:
     if ref is not None:
         summary["reference"] = {"name": ref[0], "objective": ref[1], "sag_m": ref[3]}
     tables = {"geometry": geometry, "constraints": constraint_frame(sd, sol),
-              "neighbours": pd.DataFrame(summary["neighbours"]), "springs": springs,
-              "band": band, "levers": pd.DataFrame(lever_rows)}
+              "springs": springs, "band": band, "levers": pd.DataFrame(lever_rows)}
+    if summary["neighbours"]:
+        tables["neighbours"] = pd.DataFrame(summary["neighbours"])
     figures = {"band_force": lambda ax=None: _band_figure(band, sd, ref, ax)}
     return StudyResult(summary=summary, tables=tables, figures=figures,
                        texts={"notes.md": render_notes(summary, geometry)},
