@@ -282,8 +282,15 @@ def run(study: Study) -> StudyResult:
         "neighbours": neighbours(sd, sol),
         "levers": lever_rows,
     }
+    designed_idx = sorted({i for v in sd.variables for i in study.pump.select(v.target)})
+    summary["optimum_rigidities"] = {k: float(np.mean([getattr(designed.springs[i].rigidity, k)
+                                                       for i in designed_idx]))
+                                     for k in ("kxx", "kzz", "kty")}
     if ref is not None:
-        summary["reference"] = {"name": ref[0], "objective": ref[1], "sag_m": ref[3]}
+        summary["reference"] = {"name": ref[0], "objective": ref[1], "sag_m": ref[3],
+                                "rigidities": {k: float(np.mean([getattr(
+                                    ref[4].springs[i].rigidity, k) for i in designed_idx]))
+                                    for k in ("kxx", "kzz", "kty")}}
     tables = {"geometry": geometry, "constraints": constraint_frame(sd, sol),
               "springs": springs, "band": band, "levers": pd.DataFrame(lever_rows)}
     if summary["neighbours"]:
@@ -320,6 +327,32 @@ def _band_figure(band, sd, ref, ax):
                       else sd.quantity, "Spring design over the band", ax=ax)
 
 
+def _conclusion_lines(summary: dict) -> list[str]:
+    """Whether the rigidity lever and the reference design hold, from the numbers."""
+    if "reference" not in summary:
+        return []
+    rank = {row["design"]: max(LEVER_GROUPS, key=lambda k: abs(row[k]))
+            for row in summary["levers"]}
+    start = next(r for r in summary["levers"] if r["design"] == "start")
+    ref_row = summary["levers"][-1]
+    held = rank["start"] == rank[ref_row["design"]]
+    r, o = summary["reference"], summary["optimum_rigidities"]
+    lever = (
+        f"- The rigidity lever: {rank[ref_row['design']]} at the reference, {rank['start']} "
+        f"for this model's springs ({'holds' if held else 'does not hold'}); its elasticity "
+        f"moves from {ref_row[rank[ref_row['design']]]:+.3f} to "
+        f"{start[rank[ref_row['design']]]:+.3f}.")
+    springs = (
+        f"- Springs at the optimum: kzz {o['kzz']:.5g} N/m, kxx {o['kxx']:.5g} N/m, kty "
+        f"{o['kty']:.4g} N m/rad, against the reference's kzz {r['rigidities']['kzz']:.5g}, "
+        f"kxx {r['rigidities']['kxx']:.5g}, kty {r['rigidities']['kty']:.4g}: kzz "
+        f"{(o['kzz'] / r['rigidities']['kzz'] - 1) * 100:+.2f} %, kxx "
+        f"{(o['kxx'] / r['rigidities']['kxx'] - 1) * 100:+.1f} %; worst "
+        f"{summary['objective']} {summary['optimum_objective']:.4g} against "
+        f"{r['objective']:.4g} ({(summary['optimum_objective'] / r['objective'] - 1) * 100:+.1f} %).")
+    return [lever, springs]
+
+
 def render_notes(summary: dict, geometry: pd.DataFrame) -> str:
     """notes.md from the computed numbers (no physics here)."""
     lines = [f"# {summary['title']}", ""]
@@ -345,11 +378,18 @@ def render_notes(summary: dict, geometry: pd.DataFrame) -> str:
         lines.append(f"- Coils held at {n['active_coils']}: worst {n['objective']:.4g} "
                      f"({n['cost_vs_continuous']:+.3g} vs the continuous optimum, "
                      f"{'feasible' if n['feasible'] else 'not feasible: ' + n['status']}).")
-    if summary["neighbours"]:
-        best = min((n for n in summary["neighbours"] if n["feasible"]),
-                   key=lambda n: n["objective"], default=None)
-        if best is not None:
-            lines.append(f"- Best integer neighbour: {best['active_coils']} coils.")
+    feasible = [n for n in summary["neighbours"] if n["feasible"]]
+    if feasible:
+        best = min(feasible, key=lambda n: n["objective"])
+        spread = max(n["objective"] for n in feasible) - best["objective"]
+        if spread <= 1e-9 * abs(best["objective"]):
+            lines.append("- The integer neighbours tie (within 1e-9): the other variables "
+                         "absorb the coil count (at a given radius the rigidities depend on "
+                         "d^4 / n only).")
+        else:
+            lines.append(f"- Best integer neighbour: {best['active_coils']} coils, "
+                         f"{spread:.3g} better than the other.")
+    lines += _conclusion_lines(summary)
     for row in summary["levers"]:
         ranked = sorted(LEVER_GROUPS, key=lambda k: -abs(row[k]))
         lines.append(f"- Levers at the {row['design']} design (d ln F / d ln k of the worst "
