@@ -151,6 +151,15 @@ class SweepResult:
     modal: ModalResult
     driven: np.ndarray
     damping_ratio: float = 0.0
+    driven_by_harmonic: tuple = ()  # (6,) bool per solved harmonic, when loads make them differ
+
+    def resonances(self, harmonics) -> list[tuple[float, int, int]]:
+        """``(speed, mode, h)`` of every resonance: the modes each harmonic drives."""
+        if not self.driven_by_harmonic:
+            return resonance_speeds(self.modal, self.driven, harmonics)
+        return sorted((float(self.modal.omega_rad_s[j] / h), j, h)
+                      for h, on in zip(harmonics, self.driven_by_harmonic)
+                      for j in np.flatnonzero(on))
 
     def __getitem__(self, column: str) -> np.ndarray:
         return self.values[column]
@@ -290,6 +299,10 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     units = [np.asarray(v) for v in forces(1.0)]
     units += [np.asarray(v) for v in forces_im(1.0)] if loads else []
     driven = driven_modes(modal, np.hstack(units))
+    # with extra loads the harmonics drive different modes: resonances per harmonic
+    by_h = [driven_modes(modal, np.hstack([u[:, j:j + 1] for u in units[1::2]]))
+            for j in range(len(harmonics))] if loads else [driven] * len(harmonics)
+    first = (driven_modes(modal, np.hstack(units[0::2])) if loads else driven)
     keep = driven.astype(float)
     values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     starts = range(0, w_all.size, chunk)
@@ -304,14 +317,17 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
                                damping_ratio, M, K, C, x_s)
         for k in NUMERIC_COLUMNS:
             values[k][s:s + chunk] = out[k]
-    res1 = _resonant(w_all, modal.omega_rad_s, driven, (1,))
-    resh = _resonant(w_all, modal.omega_rad_s, driven, harmonics)
+    res1 = _resonant(w_all, modal.omega_rad_s, first, (1,))
+    resh = np.zeros(w_all.shape, dtype=bool)
+    for h, on in zip(harmonics, by_h):
+        resh |= _resonant(w_all, modal.omega_rad_s, on, (h,))
     if damping_ratio == 0.0:
         for k in NUMERIC_COLUMNS:
             hit = res1 if (k.startswith("paper") or k.endswith("amp_m") or
                            k.endswith("amp_rad")) else resh
             values[k][hit] = np.inf
-    return SweepResult(variant, w_all, values, res1 | resh, modal, driven, float(damping_ratio))
+    return SweepResult(variant, w_all, values, res1 | resh, modal, driven, float(damping_ratio),
+                       tuple(by_h) if loads else ())
 
 
 def casadi_sweep(pump: Pump, speeds, damping_ratio: float = 0.0) -> dict[str, np.ndarray]:

@@ -75,8 +75,7 @@ def sweep_variant(name: str, pump, speeds: dict, refinement: dict, zeta: float):
     """``(SweepResult, uniform grid)`` of one variant: uniform grid plus refinement."""
     base = np.linspace(speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"])
     first = modal_sweep(pump, base[:1], zeta, name)
-    centres = [s for s, _, _ in resonance_speeds(first.modal, first.driven,
-                                                 pump.excitation.solved_harmonics)]
+    centres = [s for s, _, _ in first.resonances(pump.excitation.solved_harmonics)]
     grid, _ = speed_grid(speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"], centres,
                          refinement.get("points_per_side", 30),
                          refinement.get("closest_rel", 1e-6),
@@ -199,8 +198,8 @@ def variant_summary(pump, sweep: SweepResult, base, zeta, running_speed) -> dict
         "natural_frequencies_rad_s": sweep.modal.omega_rad_s,
         "dominant_dof": sweep.modal.dominant_dof,
         "driven_modes": [int(j + 1) for j in np.flatnonzero(sweep.driven)],
-        "resonance_speeds_rad_s": [s for s, _, _ in resonance_speeds(
-            sweep.modal, sweep.driven, pump.excitation.solved_harmonics)],
+        "resonance_speeds_rad_s": [s for s, _, _ in sweep.resonances(
+            pump.excitation.solved_harmonics)],
         "rows": int(sweep.omega_rad_s.size),
         "resonance_rows": int(sweep.resonance.sum()),
         "at_running_speed": {k: float(v[0]) for k, v in run.values.items()},

@@ -4,7 +4,9 @@
 # compressor: the cylinder axis is x, offset b in z from the centre of mass, and the crank turns
 # about z); the motor's torque ripple acts on the suspended body (the stator's reaction) about
 # the shaft, at the 2nd harmonic of the crank speed (a two-pole motor's double-frequency
-# ripple, at crank speed), 0.5 N m zero-peak, in phase with the crank at TDC.
+# ripple, at crank speed), 0.5 N m zero-peak, in phase with the crank at TDC. The slider crank
+# drives at harmonics [1, 2] (its 2nd harmonic, R/L = 0.25 of the 1st with L = 4 R, shares the
+# ripple's harmonic; a load at harmonic 2 solves that harmonic anyway).
 mass:
   m: 6.159
   inertia: {Ixx: 0.010618, Iyy: 0.025819, Izz: 0.023880, Ixy: 0.0, Ixz: 0.005343, Iyz: 0.0}
@@ -15,7 +17,7 @@ springs:
   - {name: spring3, group: suspension, position: [-0.0337602, -0.0320097, -0.0524784], rigidity: {kxx: 19538, kyy: 19538, kzz: 7490, ktx: 1.1551, kty: 1.1551, ktz: 0}}
   - {name: spring4, group: suspension, position: [0.0302203, -0.0320097, -0.0524784], rigidity: {kxx: 19538, kyy: 19538, kzz: 7490, ktx: 1.1551, kty: 1.1551, ktz: 0}}
   - {name: shockloop, group: shockloop, position: [-0.0017699, 0.0000000, 0.0423069], rigidity: {kxx: 19538, kyy: 19538, kzz: 7490, ktx: 1.1551, kty: 1.1551, ktz: 0}}
-excitation: {speed: 361.0, reciprocating_mass: 0.10779, crank_radius: 0.0054774, rod_length: 0.0219096, cylinder_offset: 0.01741, harmonics: [1],
+excitation: {speed: 361.0, reciprocating_mass: 0.10779, crank_radius: 0.0054774, rod_length: 0.0219096, cylinder_offset: 0.01741, harmonics: [1, 2],
   loads: [{harmonic: 2, moment_Nm: [0, 0, 0.5], phase_rad: 0.0, note: "motor torque ripple about the shaft (pump z), 2nd harmonic, 0.5 N m (assumption)"}]}
 provenance:
   mass: "Paper's printed M, except Ixx = 0.010618 (printed 0.10618 is a typo: it breaks the triangle inequality of principal moments and misses every y-block frequency; FINDINGS.md s.2). studies/calibrate.yaml fits Ixx = 0.0106179 +- 1.9e-07, consistent with 0.010618."
