@@ -51,13 +51,14 @@ import casadi as ca
 import numpy as np
 import pandas as pd
 
-from .assembly import inclined_springs, model_for, parameter_vector, pump_model
+from .assembly import inclined_springs, model_for, model_key, parameter_vector, pump_model
+from .errors import ModelError
 from .pump import Pump
 from .energy import ENERGY_OUTPUTS
 from .modal import ModalResult
 from .progress import progress
-from .pump import Pump
-from .response import RESONANCE_REL, modal_damping_matrix, modal_of, response_function
+from .response import (RESONANCE_REL, has_spring_damping, modal_damping_matrix, modal_of,
+                       response_function, spring_damped_response_function)
 
 SWEEP_COLUMNS = ("variant", "omega_rad_s", "x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS,
                  "resonance")
@@ -100,12 +101,15 @@ def speed_grid(start: float, stop: float, count: int, centres, points_per_side: 
 
 
 @functools.lru_cache(maxsize=64)
-def force_of_speed(n_springs: int, harmonics: tuple[int, ...]) -> ca.Function:
-    """``(p, Omega) -> (F_1, F_h)``: the model's force vectors with the speed replaced."""
-    model = pump_model(n_springs, harmonics)
+def force_of_speed(n_springs: int, harmonics: tuple[int, ...],
+                   load_harmonics: tuple[int, ...] = (), imaginary: bool = False) -> ca.Function:
+    """``(p, Omega) -> (F_1, F_h)``: the model's force vectors with the speed replaced (their
+    imaginary parts, the extra loads' phases, with ``imaginary``)."""
+    model = pump_model(n_springs, harmonics, load_harmonics)
     w = ca.SX.sym("Omega")
     p_w = ca.vertcat(model.p[:8], w, model.p[9:])
-    f = ca.Function("forces", [model.p], [model.F_1, model.F_h])
+    outs = [model.F_1_im, model.F_h_im] if imaginary else [model.F_1, model.F_h]
+    f = ca.Function("forces", [model.p], [ca.SX(o) for o in outs])
     return ca.Function("forces_at", [model.p, w], f(p_w), ["p", "Omega"], ["F_1", "F_h"])
 
 
@@ -159,6 +163,15 @@ class SweepResult:
     modal: ModalResult
     driven: np.ndarray
     damping_ratio: float = 0.0
+    driven_by_harmonic: tuple = ()  # (6,) bool per solved harmonic, when loads make them differ
+
+    def resonances(self, harmonics) -> list[tuple[float, int, int]]:
+        """``(speed, mode, h)`` of every resonance: the modes each harmonic drives."""
+        if not self.driven_by_harmonic:
+            return resonance_speeds(self.modal, self.driven, harmonics)
+        return sorted((float(self.modal.omega_rad_s[j] / h), j, h)
+                      for h, on in zip(harmonics, self.driven_by_harmonic)
+                      for j in np.flatnonzero(on))
 
     def __getitem__(self, column: str) -> np.ndarray:
         return self.values[column]
@@ -479,6 +492,11 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     SweepResult
     """
     w_all = np.asarray(speeds, dtype=float).ravel()
+    if has_spring_damping(pump):
+        raise ModelError(f"{pump.source}: a sweep solves modal damping only; per-spring "
+                         "damping (loss_factor, c) needs kind response at each speed")
+    if pump.excitation.load_harmonics:
+        return loaded_modal_sweep(pump, w_all, damping_ratio, variant, chunk)
     c = modal_constants(pump, damping_ratio)
     values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     resonance = np.empty(w_all.shape, dtype=bool)
@@ -492,15 +510,132 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
                        float(damping_ratio))
 
 
+def loaded_modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "pump",
+                       chunk: int = CHUNK) -> SweepResult:
+    """:func:`modal_sweep` of a pump with extra harmonic loads (``excitation.loads``): their
+    phases make the forces complex and each harmonic drives its own modes, so the speed-
+    independent modal constants of the fast path do not apply; the forces are mapped through
+    the model's CasADi Function at every speed (slower; the same modal superposition).
+
+    Parameters
+    ----------
+    pump : Pump
+        With ``excitation.loads``.
+    speeds : array_like
+        Crank speeds (rad/s).
+    damping_ratio : float
+        Modal damping ratio of every mode.
+    variant : str
+        Label of the rows.
+    chunk : int
+        Speeds per vectorised block.
+
+    Returns
+    -------
+    SweepResult
+        With ``driven_by_harmonic`` (the modes each harmonic drives).
+    """
+    w_all = np.asarray(speeds, dtype=float).ravel()
+    harmonics = tuple(pump.excitation.solved_harmonics)
+    loads = pump.excitation.load_harmonics
+    model = model_for(pump)
+    p = parameter_vector(pump)
+    M = model.evaluate("mass_matrix", p)
+    K = model.evaluate("stiffness_matrix", p)
+    x_s = model.evaluate("static_displacement", p).ravel()
+    modal = modal_of(pump)
+    C = modal_damping_matrix(modal, damping_ratio)
+    # the model's forces with this pump's numbers folded in: a Function of Omega alone
+    w_sym = ca.SX.sym("Omega")
+    forces = ca.Function("forces_of_speed", [w_sym],
+                         force_of_speed(len(pump.springs), harmonics, loads)(ca.DM(p), w_sym))
+    forces_im = ca.Function("forces_im_of_speed", [w_sym], force_of_speed(
+        len(pump.springs), harmonics, loads, True)(ca.DM(p), w_sym)) if loads else None
+    units = [np.asarray(v) for v in forces(1.0)]
+    units += [np.asarray(v) for v in forces_im(1.0)] if loads else []
+    driven = driven_modes(modal, np.hstack(units))
+    # with extra loads the harmonics drive different modes: resonances per harmonic
+    by_h = [driven_modes(modal, np.hstack([u[:, j:j + 1] for u in units[1::2]]))
+            for j in range(len(harmonics))] if loads else [driven] * len(harmonics)
+    first = (driven_modes(modal, np.hstack(units[0::2])) if loads else driven)
+    keep = driven.astype(float)
+    values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
+    starts = range(0, w_all.size, chunk)
+    for s in progress(starts, f"sweep {variant}", total=len(starts)):
+        w = w_all[s:s + chunk]
+        F1, Fh = _mapped_forces(forces, w, len(harmonics))
+        if loads:  # phased extra loads: complex forces
+            F1i, Fhi = _mapped_forces(forces_im, w, len(harmonics))
+            F1, Fh = F1 + 1j * F1i, Fh + 1j * Fhi
+        with np.errstate(invalid="ignore"):  # inf * 0 at undamped resonances: set below
+            out = _loaded_modal_chunk(w, F1, Fh, harmonics, modal.shapes,
+                                      modal.omega_rad_s, keep, damping_ratio, M, K, C, x_s)
+        for k in NUMERIC_COLUMNS:
+            values[k][s:s + chunk] = out[k]
+    res1 = _resonant(w_all, modal.omega_rad_s, first, (1,))
+    resh = np.zeros(w_all.shape, dtype=bool)
+    for h, on in zip(harmonics, by_h):
+        resh |= _resonant(w_all, modal.omega_rad_s, on, (h,))
+    if damping_ratio == 0.0:
+        for k in NUMERIC_COLUMNS:
+            hit = res1 if (k.startswith("paper") or k.endswith("amp_m") or
+                           k.endswith("amp_rad")) else resh
+            values[k][hit] = np.inf
+    return SweepResult(variant, w_all, values, res1 | resh, modal, driven, float(damping_ratio),
+                       tuple(by_h) if loads else ())
+
+
+def _quadratic(A: np.ndarray, X: np.ndarray) -> np.ndarray:
+    """``Re(X^H A X)`` column by column, for real symmetric A (6, 6) and X (6, n)."""
+    if np.iscomplexobj(X):
+        return np.real(np.sum(X.conj() * (A @ X), axis=0))
+    return np.sum(X * (A @ X), axis=0)
+
+
+def _loaded_modal_chunk(w, F1, Fh, harmonics, phi, omega, keep, zeta, M, K, C, x_s):
+    """All :data:`NUMERIC_COLUMNS` for speeds ``w`` (n,), forces (6, n) and (6, H, n)."""
+    def amplitude(F, h):
+        gamma = (phi.T @ F) * keep[:, None]
+        den = omega[:, None] ** 2 - (h * w[None, :]) ** 2  # real when undamped: half the work
+        if zeta:
+            den = den + 2j * zeta * omega[:, None] * h * w[None, :]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            q = np.where(gamma != 0, gamma / den, 0.0)
+            return phi @ q
+
+    X1 = amplitude(F1, 1)
+    out = {"x_amp_m": np.abs(X1[0]), "thy_amp_rad": np.abs(X1[4])}
+    x = x_s[:, None] + X1.real
+    out["paper_kinetic_J"] = w**2 / 2 * _quadratic(M, x)
+    out["paper_potential_J"] = 0.5 * _quadratic(K, x)
+    ck = np.zeros_like(w)
+    cp = np.zeros_like(w)
+    force = np.zeros_like(w)
+    moment = np.zeros_like(w)
+    for j, h in enumerate(harmonics):
+        X = X1 if h == 1 else amplitude(Fh[:, j, :], h)
+        ck += (h * w) ** 2 / 4 * _quadratic(M, X)
+        cp += 0.25 * _quadratic(K, X)
+        T = K @ X + 1j * h * w[None, :] * (C @ X) if zeta else K @ X
+        force += np.sqrt((np.abs(T[0:3]) ** 2).sum(axis=0))
+        moment += np.sqrt((np.abs(T[3:6]) ** 2).sum(axis=0))
+    out["paper_total_J"] = out["paper_kinetic_J"] + out["paper_potential_J"]
+    out.update({"cycle_mean_kinetic_J": ck, "cycle_mean_potential_J": cp,
+                "cycle_mean_total_J": ck + cp, "transmitted_force_N": force,
+                "transmitted_moment_Nm": moment})
+    return out
+
+
 def casadi_sweep(pump: Pump, speeds, damping_ratio: float = 0.0) -> dict[str, np.ndarray]:
     """The :data:`NUMERIC_COLUMNS` from the CasADi response Function mapped over ``speeds``
     (the direct solve of the model; slower, used to cross-check :func:`modal_sweep`)."""
     w = np.asarray(speeds, dtype=float).ravel()
-    harmonics = tuple(pump.excitation.harmonics)
+    harmonics = tuple(pump.excitation.solved_harmonics)
     C = modal_damping_matrix(modal_of(pump), damping_ratio)
     p = np.tile(parameter_vector(pump)[:, None], (1, w.size))
     p[8, :] = w
-    f = response_function(len(pump.springs), harmonics, inclined_springs(pump))
+    f = (spring_damped_response_function(*model_key(pump)) if pump.excitation.loads
+         else response_function(len(pump.springs), harmonics, inclined_springs(pump)))
     out = dict(zip(f.name_out(), (np.asarray(v) for v in f.map(w.size)(p, C))))
     H = len(harmonics)
     if 1 in harmonics:
@@ -535,14 +670,14 @@ def variant_pumps(study) -> list[tuple[str, Pump]]:
     """``(name, pump)`` for each of a study's ``variants`` (default: the pump as ``pump``).
 
     Shared by the kinds that compare variants (sweep, parametric); each variant is applied and
-    checked by :func:`casadi_model.checks.apply_variant` (a bad one is a one-line error).
+    checked by :func:`casadi_model.variants.apply_variant` (a bad one is a one-line error).
 
     Parameters
     ----------
     study : casadi_model.pump.Study
         Its ``settings["variants"]``: ``{name, target, rigidity, position}`` mappings.
     """
-    from .checks import apply_variant
+    from .variants import apply_variant
 
     variants = study.settings.get("variants", [{"name": "pump"}])
     return [(v["name"], apply_variant(study.pump, v, study.source, f"variants[{i}]"))
@@ -644,16 +779,27 @@ def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement
     """
     from .decimate import Decimator
 
-    c = modal_constants(pump, damping_ratio)
-    modal = c.modal
-    centres = [s for s, _, _ in resonance_speeds(modal, c.driven, pump.excitation.harmonics)]
+    loaded = bool(pump.excitation.load_harmonics)
+    if loaded:  # extra loads: each harmonic its own driven modes (loaded_modal_sweep)
+        probe = loaded_modal_sweep(pump, [float(start)], damping_ratio, variant)
+        modal, driven, by_h = probe.modal, probe.driven, probe.driven_by_harmonic
+        centres = [s for s, _, _ in probe.resonances(pump.excitation.solved_harmonics)]
+    else:
+        if has_spring_damping(pump):
+            modal_sweep(pump, [], damping_ratio)  # raises the one-line refusal
+        c = modal_constants(pump, damping_ratio)
+        modal, driven, by_h = c.modal, c.driven, ()
+        centres = [s for s, _, _ in resonance_speeds(modal, driven, pump.excitation.harmonics)]
     ref = (refinement.get("points_per_side", 30), refinement.get("closest_rel", 1e-6),
            refinement.get("farthest_rel", 1e-2))
 
     def pieces():
         for w, _, uniform in speed_grid_chunks(start, stop, count, centres, *ref, chunk=chunk):
+            if loaded:
+                yield loaded_modal_sweep(pump, w, damping_ratio, variant), uniform
+                continue
             values, resonance = _blocked_values(c, w)
-            yield SweepResult(variant, w, values, resonance, modal, c.driven,
+            yield SweepResult(variant, w, values, resonance, modal, driven,
                               float(damping_ratio)), uniform
 
     decimator = Decimator(start, stop, NUMERIC_COLUMNS)
@@ -670,7 +816,8 @@ def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement
         decimator.add(part.omega_rad_s, {**part.values, "resonance": part.resonance})
     x, cols = decimator.result()
     resonance = cols.pop("resonance").astype(bool)
-    decimated = SweepResult(variant, x, cols, resonance, modal, c.driven, float(damping_ratio))
+    decimated = SweepResult(variant, x, cols, resonance, modal, driven, float(damping_ratio),
+                            by_h)
     return StreamedSweep(decimated, rows, resonance_rows, top,
                          lambda: (part.to_frame() for part, _ in pieces()))
 

@@ -38,6 +38,7 @@ KINDS = {
     "optimise": "casadi_model.studies.optimise",
     "springs": "casadi_model.studies.springs",
     "tolerance": "casadi_model.studies.tolerance",
+    "spring_design": "casadi_model.studies.spring_design",
 }
 
 

@@ -84,8 +84,8 @@ def crosscheck(pump, sweep: SweepResult, speeds: dict, refinement: dict, zeta: f
     """Modal superposition vs the mapped CasADi Function on a sample that proves it
     (:func:`~casadi_model.sweep.crosscheck_sample`): up to 2001 spread speeds of the uniform
     grid (all of it up to 2001 points) and every resonance neighbourhood."""
-    centres = [s for s, _, _ in resonance_speeds(sweep.modal, sweep.driven,
-                                                 pump.excitation.harmonics)]
+    centres = [s for s, _, _ in sweep.resonances(
+        pump.excitation.solved_harmonics)]
     spread, near = crosscheck_sample(speeds["start_rad_s"], speeds["stop_rad_s"],
                                      speeds["count"], centres, refinement)
     spread = spread[~np.isin(spread, centres)]
@@ -208,8 +208,8 @@ def variant_summary(pump, stream, speeds, refinement, zeta, running_speed) -> di
         "natural_frequencies_rad_s": sweep.modal.omega_rad_s,
         "dominant_dof": sweep.modal.dominant_dof,
         "driven_modes": [int(j + 1) for j in np.flatnonzero(sweep.driven)],
-        "resonance_speeds_rad_s": [s for s, _, _ in resonance_speeds(
-            sweep.modal, sweep.driven, pump.excitation.harmonics)],
+        "resonance_speeds_rad_s": [s for s, _, _ in sweep.resonances(
+            pump.excitation.solved_harmonics)],
         "rows": stream.rows,
         "resonance_rows": stream.resonance_rows,
         "at_running_speed": {k: float(v[0]) for k, v in run.values.items()},
@@ -236,7 +236,7 @@ def run(study: Study) -> StudyResult:
     summary = {
         "study": study.name, "kind": study.kind, "title": study.title,
         "reproduces": study.reproduces, "speeds": speeds, "damping_ratio": zeta,
-        "harmonics": list(study.pump.excitation.harmonics),
+        "harmonics": list(study.pump.excitation.solved_harmonics),
         "refinement": {"points_per_side": refinement.get("points_per_side", 30),
                        "closest_rel": refinement.get("closest_rel", 1e-6),
                        "farthest_rel": refinement.get("farthest_rel", 1e-2)},
