@@ -268,3 +268,24 @@ def pump_file_schema() -> dict:
 
 DAMPING_SCHEMA = number_schema("a modal damping ratio 0 <= zeta < 1", "1", minimum=0,
                                exclusiveMaximum=1)
+
+
+#: A piecewise-linear crank-speed profile (kind transient, and the clearance constraint of
+#: kind optimise): knots ``{t_s, speed_rad_s}``.
+PROFILE_SCHEMA = {"type": "array", "minItems": 2, "x-expected": "a list of at least two knots",
+    "items": object_schema({
+        "t_s": number_schema("a time in s, 0 <= t <= 1000", "s", minimum=0, maximum=1000),
+        "speed_rad_s": number_schema("a crank speed in rad/s, 0 <= speed <= 10000",
+                                     "rad/s", minimum=0, maximum=10_000),
+    }, ("t_s", "speed_rad_s"))}
+#: Clearance points ``{name, point_m, direction, gap_m}`` (kind transient, kind optimise).
+CLEARANCE_SCHEMA = {"type": "array", "items": object_schema({
+        "name": {"type": "string", "minLength": 1},
+        "point_m": {"type": "array", "minItems": 3, "maxItems": 3,
+                    "items": number_schema("a length in metres with |value| < 1", "m", minimum=-1,
+                                           maximum=1)},
+        "direction": {"type": ["array", "string"], "minItems": 3, "maxItems": 3,
+                      "items": number_schema(unit="1"),
+                      "x-expected": "a 3-vector or 'radial_xy' or 'radial'"},
+        "gap_m": number_schema("a gap in metres, 0 < gap < 1", "m", exclusiveMinimum=0, maximum=1),
+    }, ("name", "point_m", "direction", "gap_m"))}

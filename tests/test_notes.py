@@ -173,8 +173,13 @@ def test_paper_has_one_caption_and_claim_per_figure():
     assert all(f.caption and f.claim for f in PAPER_FIGURES.values())
 
 
-@pytest.mark.parametrize("kind", ["modal", "sweep", "time_history", "parametric", "response",
-                                  "calibrate", "springs"])
+def _every_kind():
+    from casadi_model.studies import known_kinds
+
+    return known_kinds()
+
+
+@pytest.mark.parametrize("kind", _every_kind())
 def test_runner_imports_no_runner_and_no_private_name(kind):
     """Shared helpers live in core modules: a runner imports neither another runner nor a
     ``_private`` name of any module."""

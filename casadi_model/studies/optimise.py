@@ -66,7 +66,8 @@ from __future__ import annotations
 
 from ..pump import SPRING_PARAMETERS, Study
 
-from ..schema import SPEEDS_SCHEMA, number_schema, object_schema, unit_from_schema
+from ..schema import (CLEARANCE_SCHEMA, DAMPING_SCHEMA, PROFILE_SCHEMA, SPEEDS_SCHEMA,
+                      number_schema, object_schema, unit_from_schema)
 from ..energy import ENERGY_OUTPUTS
 from ..notes import optimise as notes
 from ..optimise import build_problem
@@ -74,7 +75,6 @@ from ..optimise.computation import OptimiseRun, compute, summary_of, tables_of
 from ..optimise.figures import figures_of
 from ..optimise.settings import settings_from
 from ..results import StudyResult
-from .transient import SETTINGS as TRANSIENT_KEYS
 
 OBJECTIVE_SCHEMA = {"type": "string", "enum": list(ENERGY_OUTPUTS),
                     "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS)}
@@ -103,8 +103,9 @@ SETTINGS = {
             ("band_rad_s", "side")),
         "max_sag_m": number_schema("a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1),
         "transient": object_schema({  # the clearance during a start and stop
-            **{k: TRANSIENT_KEYS[k] for k in ("profile", "damping_ratio", "force")},
-            "clearance": {**TRANSIENT_KEYS["clearance"], "minItems": 1},
+            "profile": PROFILE_SCHEMA, "damping_ratio": DAMPING_SCHEMA,
+            "force": {"type": "string", "enum": ["exact", "harmonics"]},
+            "clearance": {**CLEARANCE_SCHEMA, "minItems": 1},
             "samples": {"type": "integer", "minimum": 3, "maximum": 200_001}},
             ("profile", "clearance")),
     }),

@@ -28,7 +28,7 @@ from ..notes.transient import notes
 from ..plotting import new_figure
 from ..pump import Study
 from ..results import StudyResult
-from ..schema import number_schema, object_schema
+from ..schema import CLEARANCE_SCHEMA, PROFILE_SCHEMA, number_schema, object_schema
 from ..transient import (
     FORCE_MODELS,
     INITIAL_STATES,
@@ -41,12 +41,7 @@ from ..transient import (
 
 TOLERANCES = {"reltol": 1e-12, "abstol": 1e-15}
 SETTINGS = {
-    "profile": {"type": "array", "minItems": 2, "x-expected": "a list of at least two knots",
-                "items": object_schema({
-                    "t_s": number_schema("a time in s, 0 <= t <= 1000", "s", minimum=0, maximum=1000),
-                    "speed_rad_s": number_schema("a crank speed in rad/s, 0 <= speed <= 10000",
-                                                 "rad/s", minimum=0, maximum=10_000),
-                }, ("t_s", "speed_rad_s"))},
+    "profile": PROFILE_SCHEMA,
     "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
     "damping_ratio": number_schema("a modal damping ratio 0 <= zeta < 1", "1", minimum=0,
                                    exclusiveMaximum=1),
@@ -58,16 +53,7 @@ SETTINGS = {
         "abstol": number_schema("an absolute tolerance 0 < tol < 1e-3", "SI", exclusiveMinimum=0,
                                 exclusiveMaximum=1e-3),
     }),
-    "clearance": {"type": "array", "items": object_schema({
-        "name": {"type": "string", "minLength": 1},
-        "point_m": {"type": "array", "minItems": 3, "maxItems": 3,
-                    "items": number_schema("a length in metres with |value| < 1", "m", minimum=-1,
-                                           maximum=1)},
-        "direction": {"type": ["array", "string"], "minItems": 3, "maxItems": 3,
-                      "items": number_schema(unit="1"),
-                      "x-expected": "a 3-vector or 'radial_xy' or 'radial'"},
-        "gap_m": number_schema("a gap in metres, 0 < gap < 1", "m", exclusiveMinimum=0, maximum=1),
-    }, ("name", "point_m", "direction", "gap_m"))},
+    "clearance": CLEARANCE_SCHEMA,
 }
 REQUIRED = ["profile", "samples"]
 
