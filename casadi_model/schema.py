@@ -23,8 +23,14 @@ from .units import PLAIN, QUANTITY_PATTERN, UNIT_WORDS
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
 TRANSLATIONAL_KEYS = ("kxx", "kyy", "kzz")
 #: The SI unit of each spring parameter an optimisation variable, lever or design point names.
+#: Design parameters of a helical spring (kind spring_design; kind optimise hands a study of
+#: these over to it): wire and coil geometry, and the mount angles.
+GEOMETRY_VARIABLES = ("wire_diameter", "mean_radius", "active_coils", "tilt_rad",
+                      "azimuth_rad", "roll_rad")
 PARAMETER_UNITS = {**{k: "N/m" if k in TRANSLATIONAL_KEYS else "N*m/rad" for k in RIGIDITY_KEYS},
-                   **{k: "m" for k in POSITION_KEYS}}
+                   **{k: "m" for k in POSITION_KEYS},
+                   "wire_diameter": "m", "mean_radius": "m", "active_coils": "1",
+                   "tilt_rad": "rad", "azimuth_rad": "rad", "roll_rad": "rad"}
 
 
 def number_schema(expected=None, unit=None, **bounds):
@@ -289,3 +295,14 @@ CLEARANCE_SCHEMA = {"type": "array", "items": object_schema({
                       "x-expected": "a 3-vector or 'radial_xy' or 'radial'"},
         "gap_m": number_schema("a gap in metres, 0 < gap < 1", "m", exclusiveMinimum=0, maximum=1),
     }, ("name", "point_m", "direction", "gap_m"))}
+
+#: The spring maker's limits (kind spring_design, and kind optimise on geometry variables).
+SPRING_LIMITS_SCHEMA = object_schema({
+    "index": {"type": "array", "minItems": 2, "maxItems": 2,
+              "items": number_schema("a spring index within 1..30", "1", minimum=1, maximum=30),
+              "x-expected": "[C_min, C_max]"},
+    "stress": {"type": "boolean"}, "fatigue": {"type": "boolean"},
+    "fatigue_factor": number_schema("a Goodman factor >= 1", "1", minimum=1),
+    "surge_margin": number_schema("a margin 0 <= m <= 10", "1", minimum=0, maximum=10),
+    "buckling": {"type": "boolean"}, "solid": {"type": "boolean"},
+})

@@ -28,6 +28,7 @@ from casadi_model.response import steady_state
 from casadi_model.studies import run_study
 from casadi_model.studies.spring_design import designed_pump
 from casadi_model.sweep import modal_sweep
+from tests.conftest import study_path
 from casadi_model.time_history import time_history
 from casadi_model.variants import apply_variant
 
@@ -247,3 +248,58 @@ def test_time_history_with_a_phased_load_matches_its_exact_solution():
     still = replace(pump, excitation=replace(pump.excitation, slider_crank=False))
     only_ripple = time_history(still, 0.2, 401)
     assert np.abs(only_ripple.exact[:, 5]).max() > 0  # the ripple turns the pump about z
+
+
+# ------------------------------------------------ kind optimise on geometry variables
+
+GEOMETRY_BODY = (
+    "pump: {pump}\nobjective: transmitted_force_N\n"
+    "speeds: {{start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 5}}\n"
+    "variables:\n  - {{target: suspension, parameter: wire_diameter, lower: 0.0012, upper: 0.003}}\n"
+    "constraints: {{max_sag_m: 0.002}}\n")
+
+
+def _geometry_study(tmp_path, kind, extra=""):
+    from casadi_model.loader import load_study
+
+    path = tmp_path / f"{kind}.yaml"
+    path.write_text(f"kind: {kind}\ntitle: t\n" + GEOMETRY_BODY.format(
+        pump=study_path("pumps/baseline_column")) + extra, encoding="utf-8")
+    return load_study(path)
+
+
+def test_optimise_on_geometry_variables_is_solved_as_spring_design(tmp_path):
+    from casadi_model.studies import run_study
+
+    via_optimise = run_study(_geometry_study(tmp_path, "optimise"))
+    direct = run_study(_geometry_study(tmp_path, "spring_design"))
+    assert via_optimise.summary["kind"] == "spring_design"
+    a, b = via_optimise.summary, direct.summary
+    assert a["success"] and b["success"]
+    assert a["optimum_objective"] == pytest.approx(b["optimum_objective"], rel=1e-9)
+    assert a["optimum"] == pytest.approx(b["optimum"], rel=1e-9)
+
+
+@pytest.mark.parametrize("extra, key", [
+    ("verification: {grid_per_axis: 3}\n", "verification"),
+    ("measure: mean\n", "measure"),
+])
+def test_optimise_on_geometry_refuses_what_spring_design_cannot_honour(tmp_path, extra, key):
+    from casadi_model.studies import run_study
+
+    with pytest.raises(StudyError) as err:
+        run_study(_geometry_study(tmp_path, "optimise", extra))
+    assert err.value.key == key and "\n" not in str(err.value)
+
+
+def test_optimise_refuses_geometry_mixed_with_rigidities(tmp_path):
+    from casadi_model.studies import check_study
+
+    study = _geometry_study(tmp_path, "optimise", "")
+    mixed = {**study.settings, "variables": [*study.settings["variables"], {
+        "target": "shockloop", "parameter": "kzz", "lower": 3700.0, "upper": 18700.0}]}
+    from dataclasses import replace
+
+    with pytest.raises(StudyError) as err:
+        check_study(replace(study, settings=mixed))
+    assert err.value.key == "variables[1].parameter"

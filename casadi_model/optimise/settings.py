@@ -121,8 +121,8 @@ def _refuse_rigidity_of_helical(study: Study, raw: dict, springs, key: str) -> N
         raise StudyError(study.source, key + ".parameter", "", raw["parameter"],
                          message=f"expected no rigidity variable on helical springs "
                          f"({', '.join(helical)}): their rigidities follow their geometry; "
-                         "design wire_diameter, mean_radius or active_coils instead "
-                         "(kind spring_design)")
+                         "make wire_diameter, mean_radius or active_coils the variables instead "
+                         "(solved as kind spring_design)")
 
 
 def variables_from(study: Study) -> list[Variable]:

@@ -58,11 +58,27 @@ def kind_schema(kind: str) -> tuple[dict, list]:
     return dict(module.SETTINGS), list(module.REQUIRED)
 
 
+def delegated(study):
+    """The study as the kind that runs it: a runner may define ``delegate(study)`` returning
+    the same study under another kind (``optimise`` on helical geometry variables is run by
+    ``spring_design``), or None to run it itself.
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A validated study.
+    """
+    delegate = getattr(runner(study.kind), "delegate", None)
+    other = delegate(study) if delegate is not None else None
+    return study if other is None else other
+
+
 def check_study(study) -> None:
     """The run-time checks of a study's kind (targets, bounds, resonance, ...) without running.
 
     Each runner may define ``check(study)``, raising the same errors ``run`` would.
     """
+    study = delegated(study)
     check = getattr(runner(study.kind), "check", None)
     if check is not None:
         check(study)
@@ -70,6 +86,7 @@ def check_study(study) -> None:
 
 def run_study(study):
     """Run a validated :class:`~casadi_model.pump.Study` and return its StudyResult."""
+    study = delegated(study)
     return runner(study.kind).run(study)
 
 

@@ -66,8 +66,10 @@ from __future__ import annotations
 
 from ..pump import SPRING_PARAMETERS, Study
 
-from ..schema import (CLEARANCE_SCHEMA, DAMPING_SCHEMA, PROFILE_SCHEMA, SPEEDS_SCHEMA,
-                      number_schema, object_schema, unit_from_schema)
+from ..errors import StudyError
+from ..schema import (CLEARANCE_SCHEMA, DAMPING_SCHEMA, GEOMETRY_VARIABLES, PROFILE_SCHEMA,
+                      SPEEDS_SCHEMA, SPRING_LIMITS_SCHEMA, number_schema, object_schema,
+                      unit_from_schema)
 from ..energy import ENERGY_OUTPUTS
 from ..notes import optimise as notes
 from ..optimise import build_problem
@@ -82,7 +84,7 @@ MEASURE_SCHEMA = {"type": "string", "enum": ["worst", "mean"]}
 SPEED_SCHEMA = number_schema("a speed in rad/s > 0", "rad/s", exclusiveMinimum=0, maximum=1e5)
 VARIABLE_SCHEMA = object_schema(
     {"target": {"type": "string", "minLength": 1},
-     "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
+     "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS + GEOMETRY_VARIABLES)},
      "lower": unit_from_schema("parameter"), "upper": unit_from_schema("parameter"),
      "tie": {"type": "object", "minProperties": 1, "additionalProperties": number_schema("a factor > 0", "1"),
              "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}"}},
@@ -102,6 +104,7 @@ SETTINGS = {
             "side": {"type": "string", "enum": ["below", "above"]}},
             ("band_rad_s", "side")),
         "max_sag_m": number_schema("a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1),
+        "spring_design": SPRING_LIMITS_SCHEMA,  # geometry variables only (kind spring_design)
         "transient": object_schema({  # the clearance during a start and stop
             "profile": PROFILE_SCHEMA, "damping_ratio": DAMPING_SCHEMA,
             "force": {"type": "string", "enum": ["exact", "harmonics"]},
@@ -136,6 +139,61 @@ SETTINGS = {
                     "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1)}),
 }
 REQUIRED = ["objective", "variables"]
+
+
+#: What kind spring_design understands of an optimise study on geometry variables.
+GEOMETRY_STUDY_KEYS = {"objective", "speeds", "measure", "variables", "constraints"}
+
+
+def delegate(study: Study) -> Study | None:
+    """An optimise study whose variables are helical geometry or mount angles
+    (``wire_diameter``, ``mean_radius``, ``active_coils``, ``tilt_rad``, ...) is run by kind
+    ``spring_design`` (the rigidities follow the geometry there, under the spring maker's
+    limits); None for every other study. Keys that kind does not take are refused.
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+
+    Raises
+    ------
+    StudyError
+        Geometry and rigidity/position variables mixed, or a key spring_design cannot honour.
+    """
+    variables = study.settings["variables"]
+    geometry = [v["parameter"] in GEOMETRY_VARIABLES for v in variables]
+    if not any(geometry):
+        return None
+    if not all(geometry):
+        k = geometry.index(False)
+        raise StudyError(study.source, f"variables[{k}].parameter", "", variables[k]["parameter"],
+                         message="expected geometry variables only (wire_diameter, mean_radius, "
+                         "active_coils, tilt_rad, azimuth_rad, roll_rad) once one is given: "
+                         f"got {variables[k]['parameter']!r} beside them")
+    settings = dict(study.settings)
+    for key in sorted(settings):
+        if key not in GEOMETRY_STUDY_KEYS:
+            raise StudyError(study.source, key, "", None, message="not available with geometry "
+                             "variables (they are solved as kind spring_design, which takes "
+                             "objective, speeds, measure: worst, variables, constraints)")
+    for k, v in enumerate(variables):
+        if "tie" in v:
+            raise StudyError(study.source, f"variables[{k}].tie", "", None, message="no tie on "
+                             "a geometry variable: the rigidities follow the geometry")
+    for key in settings.get("constraints", {}):
+        if key not in ("max_sag_m", "spring_design"):
+            raise StudyError(study.source, f"constraints.{key}", "", None, message="not "
+                             "available with geometry variables (max_sag_m, spring_design are)")
+    if settings.pop("measure", "worst") != "worst":
+        raise StudyError(study.source, "measure", "worst (the band-worst objective of "
+                         "geometry variables)", study.settings["measure"])
+    if "speeds" not in settings:
+        raise StudyError(study.source, "speeds", "this key", None, message="missing key; "
+                         "geometry variables are designed over a band of speeds")
+    from dataclasses import replace
+
+    return replace(study, kind="spring_design", settings=settings)
 
 
 def check(study: Study) -> None:

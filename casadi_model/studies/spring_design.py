@@ -47,18 +47,10 @@ from ..optimise.spring_design import (
 from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import StudyResult
-from ..schema import SPEEDS_SCHEMA, VARIANT_SCHEMA, number_schema, object_schema
+from ..schema import (SPEEDS_SCHEMA, SPRING_LIMITS_SCHEMA, VARIANT_SCHEMA, number_schema,
+                      object_schema)
 from ..variants import apply_variant
 
-LIMIT_SCHEMA = object_schema({
-    "index": {"type": "array", "minItems": 2, "maxItems": 2,
-              "items": number_schema("a spring index within 1..30", "1", minimum=1, maximum=30),
-              "x-expected": "[C_min, C_max]"},
-    "stress": {"type": "boolean"}, "fatigue": {"type": "boolean"},
-    "fatigue_factor": number_schema("a Goodman factor >= 1", "1", minimum=1),
-    "surge_margin": number_schema("a margin 0 <= m <= 10", "1", minimum=0, maximum=10),
-    "buckling": {"type": "boolean"}, "solid": {"type": "boolean"},
-})
 SETTINGS = {
     "variables": {"type": "array", "minItems": 1, "x-expected": "a list of geometry variables",
                   "items": object_schema({
@@ -72,7 +64,7 @@ SETTINGS = {
     "speeds": SPEEDS_SCHEMA,
     "constraints": object_schema({
         "max_sag_m": number_schema("a sag > 0 in metres", "m", exclusiveMinimum=0),
-        "spring_design": LIMIT_SCHEMA}),
+        "spring_design": SPRING_LIMITS_SCHEMA}),
     "reference": VARIANT_SCHEMA,
 }
 REQUIRED = ["variables", "speeds"]
