@@ -25,6 +25,7 @@ from .objectives import objective_at
 from .paper_rows import paper_rows
 from .problem import Problem, build_problem
 from .result import OptimisationResult, optimise
+from .robust import RobustProblem, robust_check, robust_optimise
 from .sensitivity import sensitivity
 from .settings import (
     OptimiseSettings,
@@ -80,6 +81,7 @@ class OptimiseRun:
     lever_summary: dict | None = None
     sensitivity: SensitivityResult | None = None
     tied: dict = field(default_factory=dict)
+    robust_check: dict | None = None
     run_time_s: float = 0.0
 
     @property
@@ -439,8 +441,10 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
     """Solve ``prob``, verify, and compute every table the study asks for (numbers only)."""
     t0 = time.perf_counter()
     ver = settings.verification
-    res = optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
-                   with_scipy=ver["scipy"])
+    robust = isinstance(prob, RobustProblem)
+    res = (robust_optimise if robust else optimise)(
+        prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
+        with_scipy=ver["scipy"])
     run = OptimiseRun(study, settings, prob, res, objective_unit(settings.objective.quantity))
     if not res.success:
         return run
@@ -459,6 +463,8 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
         run.lever_summary = lever_summary(run.levers)
     if s.get("sensitivity"):
         run.sensitivity = sensitivity_result(run)
+    if robust:
+        run.robust_check = robust_check(prob, sol.z)
     run.run_time_s = time.perf_counter() - t0 + prob.build_time_s
     return run
 
@@ -497,6 +503,8 @@ def summary_of(run: OptimiseRun) -> dict:
             if sens.fd_rel_diff.size else None,
             "elasticity": dict(zip(sens.table["parameter"], sens.table["elasticity"])),
         }
+    if run.robust_check is not None:
+        summary["robust_check"] = run.robust_check
     summary["run_time_s"] = run.run_time_s
     return summary
 

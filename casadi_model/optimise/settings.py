@@ -18,6 +18,7 @@ from .constraints import ResonanceConstraint, SagConstraint
 from .design import Variable
 from .feasibility import bound_infeasibility
 from .objectives import Objective
+from .robust import robust_settings
 
 VERIFICATION_DEFAULTS = {"grid_per_axis": 21, "multistart": 8, "scipy": True}
 
@@ -63,7 +64,9 @@ def objective_from(spec: dict, file, key: str) -> Objective:
                              f"a stop above start_rad_s ({band['start_rad_s']:g})",
                              band["stop_rad_s"])
         speeds = tuple(np.linspace(band["start_rad_s"], band["stop_rad_s"], band["count"]))
-    return Objective(spec["objective"], speeds, spec.get("measure", "mean"))
+    raw = spec["objective"]
+    quantity = raw["quantity"] if isinstance(raw, dict) else raw  # mapping form: robust.py
+    return Objective(quantity, speeds, spec.get("measure", "mean"))
 
 
 def compare_objectives(study: Study) -> list[tuple[str, Objective]]:
@@ -218,6 +221,8 @@ def settings_from(study: Study) -> OptimiseSettings:
     including whether the bounds let each constraint be met."""
     variables = variables_from(study)
     objective = objective_from(study.settings, study.source, "")
+    if isinstance(study.settings["objective"], dict) and "robust" in study.settings["objective"]:
+        objective = robust_settings(study, objective)
     res_c, sag_c = constraints_from(study)
     levers = levers_from(study)
     compare_objectives(study)

@@ -5,6 +5,10 @@ Study keys
 ``objective``
     An output of the energy Function: ``paper_total_J`` (the paper's convention),
     ``cycle_mean_total_J``, ``transmitted_force_N``, ... (:data:`casadi_model.energy.ENERGY_OUTPUTS`).
+    The mapping form ``{quantity, robust: {scatter, samples, seed, measure, k | q, check}}``
+    is robust design: a sample-average approximation over manufacturing scatter
+    (:mod:`casadi_model.optimise.robust`), checked by an independent Monte Carlo
+    (``robust_check`` in ``summary.json``).
 ``speed`` / ``speeds`` + ``measure``
     One speed (rad/s; default the pump's ``excitation.speed``) or a band
     ``{start_rad_s, stop_rad_s, count}`` with ``measure: worst | mean``.
@@ -66,11 +70,30 @@ from ..notes import optimise as notes
 from ..optimise import build_problem
 from ..optimise.computation import OptimiseRun, compute, summary_of, tables_of
 from ..optimise.figures import figures_of
+from ..optimise.robust import RobustObjective, build_robust
 from ..optimise.settings import settings_from
 from ..results import StudyResult
+from .tolerance import SETTINGS as TOLERANCE_SETTINGS
 
 OBJECTIVE_SCHEMA = {"type": "string", "enum": list(ENERGY_OUTPUTS),
                     "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS)}
+ROBUST_SCHEMA = object_schema({  # objective: {quantity, robust}: casadi_model.optimise.robust
+    "scatter": TOLERANCE_SETTINGS["scatter"],
+    "samples": {"type": "integer", "minimum": 2, "maximum": 4096,
+                "x-expected": "a number of SAA samples >= 2"},
+    "seed": {"type": "integer", "minimum": 0},
+    "measure": {"type": "string", "enum": ["mean_plus_k_sd", "quantile", "worst"]},
+    "k": number_schema("k >= 0", "1", minimum=0, maximum=100),
+    "q": number_schema("a probability in (0, 1)", "1", exclusiveMinimum=0, exclusiveMaximum=1),
+    "smoothing": number_schema("a smoothing > 0 (of the objective scale)", "1",
+                               exclusiveMinimum=0, maximum=1),
+    "check": object_schema({
+        "samples": {"type": "integer", "minimum": 100000, "maximum": 100_000_000,
+                    "x-expected": "a Monte Carlo of >= 100000 samples"},
+        "seed": {"type": "integer", "minimum": 0}})},
+    ("scatter", "samples"))
+OBJECTIVE_MAPPING_SCHEMA = object_schema(
+    {"quantity": OBJECTIVE_SCHEMA, "robust": ROBUST_SCHEMA}, ("quantity",))
 MEASURE_SCHEMA = {"type": "string", "enum": ["worst", "mean"]}
 SPEED_SCHEMA = number_schema("a speed in rad/s > 0", "rad/s", exclusiveMinimum=0, maximum=1e5)
 VARIABLE_SCHEMA = object_schema(
@@ -81,7 +104,9 @@ VARIABLE_SCHEMA = object_schema(
              "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}"}},
     ("target", "parameter", "lower", "upper"))
 SETTINGS = {
-    "objective": OBJECTIVE_SCHEMA,
+    "objective": {"oneOf": [OBJECTIVE_SCHEMA, OBJECTIVE_MAPPING_SCHEMA],
+                  "x-expected": "an objective name or {quantity, robust: {scatter, samples, "
+                  "seed, measure, k | q}}"},
     "speed": SPEED_SCHEMA,
     "speeds": SPEEDS_SCHEMA,
     "measure": MEASURE_SCHEMA,
@@ -134,8 +159,9 @@ def check(study: Study) -> None:
 def run(study: Study) -> StudyResult:
     """Optimise, verify and tabulate one ``optimise`` study."""
     st = settings_from(study)
-    prob = build_problem(study.pump, st.variables, st.objective, st.resonance, st.sag,
-                         st.solver, st.method)
+    build = build_robust if isinstance(st.objective, RobustObjective) else build_problem
+    prob = build(study.pump, st.variables, st.objective, st.resonance, st.sag, st.solver,
+                 st.method)
     try:
         return result_of(compute(study, st, prob))
     finally:
