@@ -322,6 +322,30 @@ def sensitivity_text(run) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _design_text(d: dict) -> str:
+    return ", ".join(f"{k} = {v:.6g}" for k, v in d["variables"].items())
+
+
+def robust_text(run) -> str:
+    """Notes paragraph of a robust (sample-average) design and its independent Monte Carlo."""
+    c, u = run.robust_check, UNITS[run.unit]
+    rob, nom = c["robust_design"], c["nominal_design"]
+    verdict = ("better" if c["robust_better"] else "NOT better")
+    size = ("a negligible margin: under this scatter the nominal optimum is already robust"
+            if abs(c["improvement_rel"]) < 1e-3 else "a margin worth having")
+    return (f"Robust design: the objective is the {c['measure']} (a sample-average "
+            "approximation in one IPOPT NLP: the model mapped over the samples, exact "
+            "derivatives; a relative scatter of a design variable multiplies its design value). "
+            f"Robust optimum {_design_text(rob)}; nominal optimum (no scatter) "
+            f"{_design_text(nom)}. Under an independent Monte Carlo of {c['samples']} samples "
+            f"(Sobol, seed {c['seed']}, through the batched tolerance evaluation) the robust "
+            f"design has mean {rob['mean']:.6g} {u}, sd {rob['sd']:.4g} {u} and measure "
+            f"{rob['measure']:.8g} {u}; the nominal optimum mean {nom['mean']:.6g} {u}, sd "
+            f"{nom['sd']:.4g} {u}, measure {nom['measure']:.8g} {u}. The robust design is "
+            f"{verdict} by {c['improvement']:.3g} {u} ({100 * c['improvement_rel']:.3g} %), "
+            f"{size}. Unphysical samples: {rob['unphysical']} and {nom['unphysical']}.\n")
+
+
 def render(run) -> str:
     """The whole ``notes.md`` of a successful run."""
     study, res, sol, prob = run.study, run.result, run.result.solution, run.problem
@@ -348,4 +372,6 @@ def render(run) -> str:
         notes.append(conclusion_text(run))
     if run.sensitivity is not None:
         notes.append(sensitivity_text(run))
+    if getattr(run, "robust_check", None) is not None:
+        notes.append(robust_text(run))
     return "\n".join(notes)

@@ -104,9 +104,8 @@ VARIABLE_SCHEMA = object_schema(
              "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}"}},
     ("target", "parameter", "lower", "upper"))
 SETTINGS = {
-    "objective": {"oneOf": [OBJECTIVE_SCHEMA, OBJECTIVE_MAPPING_SCHEMA],
-                  "x-expected": "an objective name or {quantity, robust: {scatter, samples, "
-                  "seed, measure, k | q}}"},
+    "objective": {"if": {"type": "string"}, "then": OBJECTIVE_SCHEMA,
+                  "else": OBJECTIVE_MAPPING_SCHEMA},
     "speed": SPEED_SCHEMA,
     "speeds": SPEEDS_SCHEMA,
     "measure": MEASURE_SCHEMA,

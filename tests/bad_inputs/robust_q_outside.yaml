@@ -1,0 +1,17 @@
+# robust objective: q outside (0, 1)
+# expect: StudyError: objective.robust.q
+# schema: invalid
+# requires-kind: optimise
+kind: optimise
+title: Bad robust objective
+pump: ../../studies/pumps/baseline.yaml
+objective:
+  quantity: transmitted_force_N
+  robust:
+    scatter:
+      - {target: suspension, parameter: kzz, distribution: normal, relative_sd: 0.05}
+    samples: 8
+    measure: quantile
+    q: 1.0
+variables:
+  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700}
