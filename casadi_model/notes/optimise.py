@@ -343,7 +343,16 @@ def robust_text(run) -> str:
             f"{rob['measure']:.8g} {u}; the nominal optimum mean {nom['mean']:.6g} {u}, sd "
             f"{nom['sd']:.4g} {u}, measure {nom['measure']:.8g} {u}. The robust design is "
             f"{verdict} by {c['improvement']:.3g} {u} ({100 * c['improvement_rel']:.3g} %), "
-            f"{size}. Unphysical samples: {rob['unphysical']} and {nom['unphysical']}.\n")
+            f"{size}. Unphysical samples: {rob['unphysical']} and {nom['unphysical']}."
+            + _sag_sentence(rob, nom) + "\n")
+
+
+def _sag_sentence(rob: dict, nom: dict) -> str:
+    if "sag_exceeded_fraction" not in rob:
+        return ""
+    return (" The sag limit is a limit on the design value, not per sample: under the scatter "
+            f"{100 * rob['sag_exceeded_fraction']:.1f} % of robust-design pumps and "
+            f"{100 * nom['sag_exceeded_fraction']:.1f} % of nominal-design pumps sag beyond it.")
 
 
 def render(run) -> str:

@@ -30,8 +30,9 @@ measure of the objective's distribution under manufacturing scatter (the ``scatt
 * **resonance**: the resonance-avoidance constraint (:mod:`.constraints`) held by every sample
   (one Cholesky block per sample); the sag limit stays on the design value (the nominal pump).
 
-The model is mapped over the samples (``Function.map``), derivatives are exact (CasADi AD) and
-IPOPT solves it. :meth:`RobustProblem.evaluate` returns the exact sample measure (the exact
+The model is mapped over the samples (``Function.map``), gradients and Jacobians are exact
+(CasADi AD), the Hessian IPOPT's limited-memory update (as for any band of more than
+:data:`~.options.EXPAND_MAX_SPEEDS` points; the exact one is an ``ipopt`` option away). :meth:`RobustProblem.evaluate` returns the exact sample measure (the exact
 empirical CVaR for ``quantile``). :func:`independent_check` re-evaluates a design by a fresh
 Monte Carlo through :func:`casadi_model.tolerance.evaluate_parameters` (the same physics,
 batched).
@@ -283,14 +284,16 @@ class RobustProblem(Problem):
         return mean
 
     def _assemble(self, z, q, f_obj, measure, blocks, ipopt):
-        """As :class:`~.problem.Problem`'s, but the SAA graph (samples x speeds calls of the
-        energy Function) stays mapped, never expanded to SX (expanding 64 x 11 calls takes
-        ~20 s to build), with IPOPT's exact Hessian through the maps unless ``ipopt`` says."""
+        """As :class:`~.problem.Problem`'s for a band of more than ``EXPAND_MAX_SPEEDS``
+        points (the SAA has samples x speeds calls of the energy Function): the graph stays
+        mapped, never expanded to SX (expanding 64 x 11 calls takes ~20 s to build), exact
+        gradients and Jacobians, IPOPT's limited-memory Hessian (``ipopt`` may ask
+        ``{"hessian_approximation": "exact"}``: on opt_robust the same 9 iterations, 6x the
+        time, ``benchmarks/bench_robust.py``)."""
         speeds = self.speeds
         self.speeds = np.resize(speeds, EXPAND_MAX_SPEEDS + 1)  # solver_options: no expansion
         try:
-            super()._assemble(z, q, f_obj, measure, blocks,
-                              {"hessian_approximation": "exact", **(ipopt or {})})
+            super()._assemble(z, q, f_obj, measure, blocks, ipopt)
         finally:
             self.speeds = speeds
 
@@ -457,31 +460,44 @@ def design_reference(prob: RobustProblem, z) -> Reference:
                      modal.shapes, modal.mass_matrix, np.asarray(prob.speeds, float), 0.10)
 
 
-def monte_carlo_values(prob: RobustProblem, z, samples: int, seed: int,
-                       chunk: int = 16384) -> np.ndarray:
-    """Per-sample band measure of the design ``z`` under ``samples`` fresh draws (seed), through
-    :func:`casadi_model.tolerance.evaluate_parameters` (batched modal superposition; NaN for an
-    unphysical sample)."""
+def monte_carlo_outputs(prob: RobustProblem, z, samples: int, seed: int,
+                        chunk: int = 16384) -> tuple[np.ndarray, np.ndarray]:
+    """``(per-sample band measure, sag_m)`` of the design ``z`` under ``samples`` fresh draws
+    (``seed``), through :func:`casadi_model.tolerance.evaluate_parameters` (batched modal
+    superposition; NaN for an unphysical sample)."""
     ref = design_reference(prob, z)
     R, D = sample_factors(prob.pump, prob.objective.robust, samples, seed, ref.nominal_p)
     q = prob.objective.quantity
     column = q if q in ENERGY_AT_PUMP_SPEED else (
         "transmitted_force_worst_N" if prob.objective.band_worst else "transmitted_force_mean_N")
-    out = np.empty(samples)
+    out, sag = np.empty(samples), np.empty(samples)
     for start in range(0, samples, chunk):
         P = ref.nominal_p[None, :] * R[start:start + chunk] + D[start:start + chunk]
-        out[start:start + chunk] = evaluate_parameters(ref, P)[column]
-    return out
+        values = evaluate_parameters(ref, P)
+        out[start:start + chunk] = values[column]
+        sag[start:start + chunk] = values["sag_m"]
+    return out, sag
+
+
+def monte_carlo_values(prob: RobustProblem, z, samples: int, seed: int,
+                       chunk: int = 16384) -> np.ndarray:
+    """The per-sample band measure of :func:`monte_carlo_outputs`."""
+    return monte_carlo_outputs(prob, z, samples, seed, chunk)[0]
 
 
 def design_statistics(prob: RobustProblem, z, samples: int, seed: int) -> dict:
-    """``{variables, mean, sd, measure, unphysical}`` of a design under the fresh sample."""
-    y = monte_carlo_values(prob, z, samples, seed)
+    """``{variables, mean, sd, measure, unphysical}`` of a design under the fresh sample (and
+    ``sag_exceeded_fraction``, the share of samples over the sag limit, when there is one)."""
+    y, sag = monte_carlo_outputs(prob, z, samples, seed)
     ok = y[np.isfinite(y)]
-    return {"variables": {v.name: float(x) for v, x in zip(prob.variables, prob.values(z))},
-            "mean": float(ok.mean()), "sd": float(ok.std(ddof=1)),
-            "measure": float(empirical_measure(ok[:, None], prob.objective.robust)[0]),
-            "unphysical": int(y.size - ok.size)}
+    out = {"variables": {v.name: float(x) for v, x in zip(prob.variables, prob.values(z))},
+           "mean": float(ok.mean()), "sd": float(ok.std(ddof=1)),
+           "measure": float(empirical_measure(ok[:, None], prob.objective.robust)[0]),
+           "unphysical": int(y.size - ok.size)}
+    if prob.sag is not None:
+        out["sag_exceeded_fraction"] = float(np.mean(sag[np.isfinite(sag)]
+                                                     > prob.sag.max_sag_m))
+    return out
 
 
 def robust_check(prob: RobustProblem, z_robust, samples: int | None = None,
