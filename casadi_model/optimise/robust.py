@@ -461,12 +461,14 @@ def design_reference(prob: RobustProblem, z) -> Reference:
 
 
 def monte_carlo_outputs(prob: RobustProblem, z, samples: int, seed: int,
-                        chunk: int = 16384) -> tuple[np.ndarray, np.ndarray]:
+                        chunk: int = 16384, factors=None) -> tuple[np.ndarray, np.ndarray]:
     """``(per-sample band measure, sag_m)`` of the design ``z`` under ``samples`` fresh draws
     (``seed``), through :func:`casadi_model.tolerance.evaluate_parameters` (batched modal
-    superposition; NaN for an unphysical sample)."""
+    superposition; NaN for an unphysical sample). ``factors``: the ``(R, D)`` of
+    :func:`sample_factors` for these samples, if already drawn."""
     ref = design_reference(prob, z)
-    R, D = sample_factors(prob.pump, prob.objective.robust, samples, seed, ref.nominal_p)
+    R, D = factors or sample_factors(prob.pump, prob.objective.robust, samples, seed,
+                                     ref.nominal_p)
     q = prob.objective.quantity
     column = q if q in ENERGY_AT_PUMP_SPEED else (
         "transmitted_force_worst_N" if prob.objective.band_worst else "transmitted_force_mean_N")
@@ -485,10 +487,10 @@ def monte_carlo_values(prob: RobustProblem, z, samples: int, seed: int,
     return monte_carlo_outputs(prob, z, samples, seed, chunk)[0]
 
 
-def design_statistics(prob: RobustProblem, z, samples: int, seed: int) -> dict:
+def design_statistics(prob: RobustProblem, z, samples: int, seed: int, factors=None) -> dict:
     """``{variables, mean, sd, measure, unphysical}`` of a design under the fresh sample (and
     ``sag_exceeded_fraction``, the share of samples over the sag limit, when there is one)."""
-    y, sag = monte_carlo_outputs(prob, z, samples, seed)
+    y, sag = monte_carlo_outputs(prob, z, samples, seed, factors=factors)
     ok = y[np.isfinite(y)]
     out = {"variables": {v.name: float(x) for v, x in zip(prob.variables, prob.values(z))},
            "mean": float(ok.mean()), "sd": float(ok.std(ddof=1)),
@@ -512,8 +514,9 @@ def robust_check(prob: RobustProblem, z_robust, samples: int | None = None,
     seed = ro.check_seed if seed is None else seed
     t0 = time.perf_counter()
     z_nom, f_nom = nominal_optimum(prob)
-    rob = design_statistics(prob, z_robust, samples, seed)
-    nom = design_statistics(prob, z_nom, samples, seed)
+    factors = sample_factors(prob.pump, ro, samples, seed, prob.p0)  # one sample, both designs
+    rob = design_statistics(prob, z_robust, samples, seed, factors)
+    nom = design_statistics(prob, z_nom, samples, seed, factors)
     nom["nominal_objective"] = f_nom
     gain = nom["measure"] - rob["measure"]
     return {"samples": samples, "seed": seed, "sampler": "sobol", "measure": ro.describe(),
