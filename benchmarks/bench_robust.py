@@ -25,12 +25,12 @@ import scipy.optimize
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
-from bench_optimise import numpy_spring_block  # noqa: E402
+from bench_optimise import numpy_spring_block
 
-from casadi_model.assembly import parameter_layout  # noqa: E402
-from casadi_model.loader import load_study  # noqa: E402
-from casadi_model.optimise.robust import build_robust  # noqa: E402
-from casadi_model.optimise.settings import settings_from  # noqa: E402
+from casadi_model.assembly import parameter_layout
+from casadi_model.loader import load_study
+from casadi_model.optimise.robust import build_robust
+from casadi_model.optimise.settings import settings_from
 
 REPEATS = 3
 

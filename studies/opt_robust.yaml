@@ -9,7 +9,8 @@ description: >
   objective is mean + 3 sd of the band-mean transmitted force over the 2800-3600 rpm band
   (11 speeds, fewer than opt_sag's 21 to keep the run short; band mean because mean + k sd is
   not monotone in the samples, so it takes no per-sample epigraph), as a sample-average
-  approximation over 64 scrambled-Sobol samples in one IPOPT NLP with exact derivatives. The
+  approximation over 64 scrambled-Sobol samples in one IPOPT NLP (exact gradients, limited-memory
+  Hessian). The
   robust and the nominal optimum are then compared under an independent Monte Carlo of
   131072 samples (another seed).
 pump: pumps/baseline.yaml

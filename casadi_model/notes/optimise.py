@@ -335,7 +335,7 @@ def robust_text(run) -> str:
             if abs(c["improvement_rel"]) < 1e-3 else "a margin worth having")
     return (f"Robust design: the objective is the {c['measure']} (a sample-average "
             "approximation in one IPOPT NLP: the model mapped over the samples, exact "
-            "derivatives; a relative scatter of a design variable multiplies its design value). "
+            "gradients; a relative scatter of a design variable multiplies its design value). "
             f"Robust optimum {_design_text(rob)}; nominal optimum (no scatter) "
             f"{_design_text(nom)}. Under an independent Monte Carlo of {c['samples']} samples "
             f"(Sobol, seed {c['seed']}, through the batched tolerance evaluation) the robust "

@@ -25,7 +25,7 @@ from .objectives import objective_at
 from .paper_rows import paper_rows
 from .problem import Problem, build_problem
 from .result import OptimisationResult, optimise
-from .robust import RobustProblem, robust_check, robust_optimise
+from .robust import RobustProblem, build_for, robust_check, robust_optimise
 from .sensitivity import sensitivity
 from .settings import (
     OptimiseSettings,
@@ -182,8 +182,8 @@ def constraint_prices(settings: OptimiseSettings, study, optimum: float) -> dict
         cases.append(("sag_limit_relaxed_1pct", res_c, SagConstraint(sag_c.max_sag_m * 1.01)))
     out = {}
     for name, r, sg in cases:
-        prob = build_problem(study.pump, settings.variables, settings.objective, r, sg,
-                             settings.solver, settings.method)
+        prob = build_for(study.pump, settings.variables, settings.objective, r, sg,
+                         settings.solver, settings.method)
         try:
             none = no_effect_variables(prob)
             sol = prob.solve(fixed={j: float(prob.z0[j]) for j in none})

@@ -367,6 +367,13 @@ class RobustProblem(Problem):
         return ok
 
 
+def build_for(pump, variables, objective, resonance=None, sag=None, ipopt=None,
+              method="ipopt") -> Problem:
+    """:func:`build_robust` for a :class:`RobustObjective`, else :func:`~.problem.build_problem`."""
+    build = build_robust if isinstance(objective, RobustObjective) else build_problem
+    return build(pump, variables, objective, resonance, sag, ipopt, method)
+
+
 def build_robust(pump, variables, objective: RobustObjective, resonance=None, sag=None,
                  ipopt=None, method="ipopt") -> RobustProblem:
     """Build the SAA NLP (:class:`RobustProblem`); arguments as :func:`~.problem.build_problem`."""

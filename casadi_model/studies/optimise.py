@@ -67,10 +67,9 @@ from ..pump import SPRING_PARAMETERS, Study
 from ..schema import SPEEDS_SCHEMA, number_schema, object_schema, unit_from_schema
 from ..energy import ENERGY_OUTPUTS
 from ..notes import optimise as notes
-from ..optimise import build_problem
 from ..optimise.computation import OptimiseRun, compute, summary_of, tables_of
 from ..optimise.figures import figures_of
-from ..optimise.robust import RobustObjective, build_robust
+from ..optimise.robust import build_for
 from ..optimise.settings import settings_from
 from ..results import StudyResult
 from .tolerance import SETTINGS as TOLERANCE_SETTINGS
@@ -158,9 +157,8 @@ def check(study: Study) -> None:
 def run(study: Study) -> StudyResult:
     """Optimise, verify and tabulate one ``optimise`` study."""
     st = settings_from(study)
-    build = build_robust if isinstance(st.objective, RobustObjective) else build_problem
-    prob = build(study.pump, st.variables, st.objective, st.resonance, st.sag, st.solver,
-                 st.method)
+    prob = build_for(study.pump, st.variables, st.objective, st.resonance, st.sag, st.solver,
+                     st.method)
     try:
         return result_of(compute(study, st, prob))
     finally:
