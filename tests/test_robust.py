@@ -103,16 +103,37 @@ def test_nlp_objective_is_the_measure_and_k0_is_the_mean():
         prob.close()
 
 
-def test_smoothed_cvar_bounds_the_exact_one():
-    prob = robust_problem("quantile", "mean", samples=16, q=0.75, smoothing=1e-4)
+@pytest.mark.parametrize("band", ["mean", "worst"])
+def test_nlp_cvar_at_its_start_is_the_exact_cvar(band):
+    """Rockafellar-Uryasev with slacks: at t = the sample q-quantile and u = (y - t)_+ the NLP
+    objective is the exact empirical CVaR of the samples."""
+    prob = robust_problem("quantile", band, samples=16, q=0.75)
     try:
         z = np.array([0.4, 0.6])
-        y = prob.sample_values(z[:, None])[:, 0] / prob.f_scale
-        exact = float(empirical_measure(y[:, None], prob.objective.robust)[0])
         w = prob.initial_w(z)
-        w[-1] = np.sort(y)[int(np.ceil(0.75 * 16)) - 1]  # t at the exact minimiser
-        smooth = float(prob.nlp_functions["f"](w, prob.q()))
-        assert exact <= smooth <= exact + 16 * np.log(2) * 1e-4 / (0.25 * 16) + 1e-12
+        y = prob.sample_values(z[:, None])[:, 0] / prob.f_scale
+        t = np.sort(y)[int(np.ceil(0.75 * 16)) - 1]
+        w[2] = t
+        w[3:] = np.clip(y - t, 0.0, None)
+        f = float(prob.nlp_functions["f"](w, prob.q()))
+        assert f == pytest.approx(prob.evaluate(z[:, None])[0] / prob.f_scale, rel=1e-13)
+        assert np.all(np.asarray(prob.nlp_functions["g"](w, prob.q())) <= 1e-15)
+    finally:
+        prob.close()
+
+
+@pytest.mark.parametrize("measure,band", [("quantile", "mean"), ("quantile", "worst"),
+                                          ("worst", "worst")])
+def test_epigraph_measures_solve_and_pass_kkt(measure, band):
+    kzz = Variable("suspension", "kzz", 3700.0, 18700.0, tie=(("kxx", 2.6087), ("kyy", 2.6087)))
+    spec = RobustSpec(SCATTER, 8, 3, measure, q=0.75)
+    prob = build_robust(PUMP, [kzz, ANGULAR[1]], RobustObjective(
+        Objective("transmitted_force_N", SPEEDS, band), spec), sag=SagConstraint(0.002))
+    try:
+        res = robust_optimise(prob, grid_per_axis=5)
+        assert res.success, res.solution.status
+        assert res.kkt["stationarity"] < 1e-6
+        assert res.grid.best_objective >= res.solution.objective * (1 - 1e-9)
     finally:
         prob.close()
 

@@ -20,11 +20,13 @@ measure of the objective's distribution under manufacturing scatter (the ``scatt
 * **robust measure** over the samples ``y_i`` (scaled by the objective at the starting pump):
   ``mean_plus_k_sd``: ``mean + k sd`` (sample sd, ``ddof = 1``, as ``kind: tolerance``
   reports it; ``sqrt(var + 1e-18)`` keeps it differentiable at zero scatter);
-  ``quantile``: the superquantile (CVaR) at ``q``, the smallest mean of the worst ``(1 - q)``
-  fraction, in Rockafellar-Uryasev form ``t + 1/((1 - q) N) sum_i softplus(y_i - t)`` with
-  ``t`` an extra NLP variable and ``softplus(x) = log(1 + exp(beta x)) / beta``,
-  ``beta = 1 / smoothing`` (default smoothing 1e-3 of the objective scale; an upper bound of
-  the q-quantile); ``worst``: the largest ``y_i`` through an epigraph variable.
+  ``quantile``: the superquantile (CVaR) at ``q``, the mean of the worst ``(1 - q)`` fraction
+  of the samples (an upper bound of the q-quantile, the smooth form of it), in
+  Rockafellar-Uryasev form ``min_t t + 1/((1 - q) N) sum_i (y_i - t)_+`` written smoothly with
+  ``t`` and one slack ``u_i >= 0`` per sample as extra NLP variables: minimise
+  ``t + sum_i u_i / ((1 - q) N)`` with ``y_i - t <= u_i`` (with a band worst, ``f_i(Omega_k) - t
+  <= u_i`` at every speed): exact, no smoothing parameter; ``worst``: the largest ``y_i``
+  through an epigraph variable.
   ``mean_plus_k_sd`` with ``k > 0`` is not monotone in the samples, so it takes a band
   ``measure: mean`` (or one speed), never a band worst.
 * **resonance**: the resonance-avoidance constraint (:mod:`.constraints`) held by every sample
@@ -59,7 +61,6 @@ from .verify import GridCheck, kkt_residual, multistart, no_effect_variables
 
 ROBUST_MEASURES = ("mean_plus_k_sd", "quantile", "worst")
 SD_FLOOR = 1e-18
-DEFAULT_SMOOTHING = 1e-3
 CHECK_SAMPLES = 131072
 
 
@@ -74,7 +75,7 @@ class RobustSpec:
     samples, seed : int
         The SAA sample set (scrambled Sobol, ``seed``).
     measure : {"mean_plus_k_sd", "quantile", "worst"}
-    k, q, smoothing : float
+    k, q : float
     check_samples, check_seed : int
         The independent Monte Carlo of the study (default 131072 samples, ``seed + 1``).
     """
@@ -85,7 +86,6 @@ class RobustSpec:
     measure: str = "mean_plus_k_sd"
     k: float = 3.0
     q: float = 0.95
-    smoothing: float = DEFAULT_SMOOTHING
     check_samples: int = CHECK_SAMPLES
     check_seed: int | None = None
 
@@ -144,7 +144,6 @@ def robust_from(raw: dict, base: Objective, pump, file, key: str = "objective.ro
     seed = int(raw.get("seed", 1))
     check = raw.get("check", {})
     spec = RobustSpec(tuple(raw["scatter"]), samples, seed, measure, k, q,
-                      float(raw.get("smoothing", DEFAULT_SMOOTHING)),
                       int(check.get("samples", CHECK_SAMPLES)), int(check.get("seed", seed + 1)))
     return RobustObjective(base, spec)
 
@@ -186,11 +185,6 @@ def sample_band_function(n_p: int, fq: ca.Function, speeds, speed_index: int) ->
     return ca.Function("sample_band", [p, r, d], [ca.horzcat(*cols)], ["p", "r", "d"], ["f"])
 
 
-def softplus(x, beta: float):
-    """``log(1 + exp(beta x)) / beta`` written overflow-free (smooth; >= max(x, 0))."""
-    return (ca.fmax(beta * x, 0) + ca.log1p(ca.exp(-ca.fabs(beta * x)))) / beta
-
-
 def empirical_measure(Y: np.ndarray, robust: RobustSpec) -> np.ndarray:
     """The exact sample measure of each column of ``Y`` (samples, points).
 
@@ -215,8 +209,9 @@ class RobustProblem(Problem):
     """The SAA NLP: :class:`~.problem.Problem` with the objective over the sample set and the
     resonance constraint per sample (see the module docstring). Use :func:`build_robust`.
 
-    Extra NLP variables after ``z``: ``s`` (one per sample, band worst), then ``t`` (quantile)
-    or ``T`` (worst), then one resonance factor (15 + 6) per sample.
+    Extra NLP variables after ``z``: ``s`` (one per sample, band worst with mean + k sd), or
+    ``t`` and ``u`` (one per sample; quantile) or ``T`` (worst), then one resonance factor
+    (15 + 6) per sample.
     """
 
     # -- the objective over the samples --------------------------------------------------------
@@ -245,8 +240,8 @@ class RobustProblem(Problem):
     def _band_part(self, F):
         """Per-sample band values ``y`` (1 x N) and the epigraph block of a band worst."""
         n, s = F.size2(), F.size1()
-        if not self.objective.band_worst or self.objective.robust.measure == "worst":
-            return [], ca.sum1(F) / s
+        if not self.objective.band_worst or self.objective.robust.measure != "mean_plus_k_sd":
+            return [], ca.sum1(F) / s  # worst and quantile take the band's values directly
         sv = ca.MX.sym("s", n)
         block = Block(w=[sv], lbw=[-np.inf] * n, ubw=[np.inf] * n,
                       g=[ca.vec(F - ca.repmat(sv.T, s, 1))], lbg=[-np.inf] * (n * s),
@@ -255,21 +250,25 @@ class RobustProblem(Problem):
         return [block], sv.T
 
     def _measure_part(self, F, y):
-        """The smooth robust measure (scaled) and its block (``t`` or ``T``)."""
+        """The robust measure (scaled) and its block (``t`` with slacks ``u``, or ``T``)."""
         ro, n = self.objective.robust, F.size2()
         if ro.measure == "mean_plus_k_sd":
             mean = ca.sum2(y) / n
             return mean + ro.k * ca.sqrt(ca.sumsqr(y - mean) / (n - 1) + SD_FLOOR)
-        v = ca.MX.sym("t" if ro.measure == "quantile" else "T")
+        vals = F if self.objective.band_worst else y  # (S or 1, N)
+        m = vals.numel()
         if ro.measure == "worst":
-            vals = ca.vec(F) if self.objective.band_worst else y.T
+            v = ca.MX.sym("T")
             self._robust_blocks.append(Block(
-                w=[v], lbw=[-np.inf], ubw=[np.inf], g=[vals - v], lbg=[-np.inf] * vals.numel(),
-                ubg=[0.0] * vals.numel(), kinds=[f"worst[{i}]" for i in range(vals.numel())]))
+                w=[v], lbw=[-np.inf], ubw=[np.inf], g=[ca.vec(vals) - v], lbg=[-np.inf] * m,
+                ubg=[0.0] * m, kinds=[f"worst[{i}]" for i in range(m)]))
             return v
-        self._robust_blocks.append(Block(w=[v], lbw=[-np.inf], ubw=[np.inf]))
-        beta = 1.0 / ro.smoothing
-        return v + ca.sum2(softplus(y - v, beta)) / ((1 - ro.q) * n)
+        t, u = ca.MX.sym("t"), ca.MX.sym("u", n)
+        g = ca.vec(vals - t - ca.repmat(u.T, vals.size1(), 1))
+        self._robust_blocks.append(Block(
+            w=[t, u], lbw=[-np.inf] + [0.0] * n, ubw=[np.inf] * (n + 1), g=[g],
+            lbg=[-np.inf] * m, ubg=[0.0] * m, kinds=[f"cvar[{i}]" for i in range(m)]))
+        return t + ca.sum1(u) / ((1 - ro.q) * n)
 
     def _scale_measure(self, F):
         """A closed-form measure of the scaled sample values (the quantile's is the mean)."""
@@ -337,12 +336,13 @@ class RobustProblem(Problem):
         F = np.asarray(self.samples_function(z0, q)) / self.f_scale  # (S, N)
         y = F.max(axis=0) if self.objective.band_worst else F.mean(axis=0)
         parts = [np.asarray(z0, dtype=float).ravel()]
-        if self.objective.band_worst and ro.measure != "worst":
+        if self.objective.band_worst and ro.measure == "mean_plus_k_sd":
             parts.append(y)
         if ro.measure == "worst":
             parts.append([float(F.max())])
         elif ro.measure == "quantile":
-            parts.append([float(np.quantile(y, ro.q))])
+            t = float(np.quantile(y, ro.q))
+            parts += [[t], np.clip(y - t, 0.0, None)]
         if self.resonance is not None:
             A = np.asarray(self.sample_resonance_function(z0, q))
             for i in range(ro.samples):

@@ -84,8 +84,6 @@ ROBUST_SCHEMA = object_schema({  # objective: {quantity, robust}: casadi_model.o
     "measure": {"type": "string", "enum": ["mean_plus_k_sd", "quantile", "worst"]},
     "k": number_schema("k >= 0", "1", minimum=0, maximum=100),
     "q": number_schema("a probability in (0, 1)", "1", exclusiveMinimum=0, exclusiveMaximum=1),
-    "smoothing": number_schema("a smoothing > 0 (of the objective scale)", "1",
-                               exclusiveMinimum=0, maximum=1),
     "check": object_schema({
         "samples": {"type": "integer", "minimum": 100000, "maximum": 100_000_000,
                     "x-expected": "a Monte Carlo of >= 100000 samples"},
