@@ -17,7 +17,6 @@ from casadi_model.optimise.robust import (
     RobustObjective,
     RobustSpec,
     build_robust,
-    empirical_measure,
     monte_carlo_values,
     robust_optimise,
 )
