@@ -48,11 +48,8 @@ from .assembly import parameter_layout, parameter_vector
 from .errors import StudyError
 from .pump import RIGIDITY_KEYS
 
-DISTRIBUTIONS = ("normal", "uniform", "lognormal")
-SAMPLERS = ("sobol", "lhs", "random")
-SD_KEYS = ("relative_sd", "sd")
-HALF_WIDTH_KEYS = ("relative_half_width", "half_width")
-WIDTH_KEYS = SD_KEYS + HALF_WIDTH_KEYS
+from .schema import (DISTRIBUTIONS, HALF_WIDTH_KEYS, SAMPLERS, SCATTER_SCHEMA,  # noqa: F401
+                     SD_KEYS, WIDTH_KEYS)
 #: parameters that must stay positive (a normal is truncated at zero for them)
 POSITIVE = ("mass.m", "mass.Ixx", "mass.Iyy", "mass.Izz", "gravity", "excitation.speed",
             "excitation.reciprocating_mass", "excitation.crank_radius", "excitation.rod_length",

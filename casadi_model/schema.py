@@ -306,3 +306,28 @@ SPRING_LIMITS_SCHEMA = object_schema({
     "surge_margin": number_schema("a margin 0 <= m <= 10", "1", minimum=0, maximum=10),
     "buckling": {"type": "boolean"}, "solid": {"type": "boolean"},
 })
+
+
+#: Scatter distributions, samplers and widths (kind tolerance; robust objectives).
+DISTRIBUTIONS = ("normal", "uniform", "lognormal")
+SAMPLERS = ("sobol", "lhs", "random")
+SD_KEYS = ("relative_sd", "sd")
+HALF_WIDTH_KEYS = ("relative_half_width", "half_width")
+WIDTH_KEYS = SD_KEYS + HALF_WIDTH_KEYS
+
+#: The JSON Schema of a ``scatter`` list (kind tolerance; robust objectives of kind optimise).
+SCATTER_ENTRY_SCHEMA = object_schema(
+    {
+        "target": {"type": "string", "minLength": 1},
+        "parameter": {"type": "string", "minLength": 1},
+        "distribution": {"type": "string", "enum": list(DISTRIBUTIONS)},
+        **{k: number_schema(f"a width >= 0 ({'relative' if k.startswith('relative') else 'SI'})",
+                            "1" if k.startswith("relative") else "SI", minimum=0)
+           for k in WIDTH_KEYS},
+        "per_spring": {"type": "boolean"},
+    },
+    ("parameter", "distribution"),
+)
+SCATTER_SCHEMA = {"type": "array", "items": SCATTER_ENTRY_SCHEMA, "minItems": 1,
+                "x-expected": "a list of scatter entries {target, parameter, distribution, "
+                "relative_sd | sd | relative_half_width | half_width}"}

@@ -25,6 +25,7 @@ from .objectives import objective_at
 from .paper_rows import paper_rows
 from .problem import Problem, build_problem
 from .result import OptimisationResult, optimise
+from .robust import RobustProblem, build_for, robust_check, robust_optimise
 from .sensitivity import sensitivity
 from .settings import (
     OptimiseSettings,
@@ -113,6 +114,7 @@ class OptimiseRun:
     lever_summary: dict | None = None
     sensitivity: SensitivityResult | None = None
     tied: dict = field(default_factory=dict)
+    robust_check: dict | None = None
     run_time_s: float = 0.0
     clearance: ClearanceResult | None = None
 
@@ -215,8 +217,8 @@ def constraint_prices(settings: OptimiseSettings, study, optimum: float,
         cases.append(("sag_limit_relaxed_1pct", res_c, SagConstraint(sag_c.max_sag_m * 1.01)))
     out = {}
     for name, r, sg in cases:
-        prob = build_problem(study.pump, settings.variables, settings.objective, r, sg,
-                             settings.solver, settings.method, settings.transient)
+        prob = build_for(study.pump, settings.variables, settings.objective, r, sg,
+                         settings.solver, settings.method, settings.transient)
         try:
             none = no_effect_variables(prob)
             sol = prob.solve(z0=z_start, fixed={j: float(prob.z0[j]) for j in none})
@@ -544,11 +546,13 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
     """Solve ``prob``, verify, and compute every table the study asks for (numbers only)."""
     t0 = time.perf_counter()
     ver = settings.verification
+    robust = isinstance(prob, RobustProblem)
     if settings.transient is not None:
         res, ref_res, rounds = clearance_solve(study, settings, prob)
     else:
-        res = optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
-                       with_scipy=ver["scipy"])
+        res = (robust_optimise if robust else optimise)(
+            prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
+            with_scipy=ver["scipy"])
     run = OptimiseRun(study, settings, prob, res, objective_unit(settings.objective.quantity))
     if not res.success:
         return run
@@ -569,6 +573,8 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
         run.lever_summary = lever_summary(run.levers)
     if s.get("sensitivity"):
         run.sensitivity = sensitivity_result(run)
+    if robust:
+        run.robust_check = robust_check(prob, sol.z)
     run.run_time_s = time.perf_counter() - t0 + prob.build_time_s
     return run
 
@@ -609,6 +615,8 @@ def summary_of(run: OptimiseRun) -> dict:
         }
     if run.clearance is not None:
         summary["transient"] = clearance_summary(run.clearance)
+    if run.robust_check is not None:
+        summary["robust_check"] = run.robust_check
     summary["run_time_s"] = run.run_time_s
     return summary
 

@@ -34,7 +34,7 @@ from ..notes.tolerance import tolerance_notes
 from ..plotting import new_figure, save_figure
 from ..pump import Study
 from ..results import ChunkedTable, StudyResult, write_chunked, write_json
-from ..sampling import DISTRIBUTIONS, SAMPLERS, WIDTH_KEYS, scatter_spec
+from ..sampling import SAMPLERS, SCATTER_SCHEMA, scatter_spec
 from ..schema import SPEEDS_SCHEMA, number_schema, object_schema
 from ..tolerance import (
     OMEGA_COLUMNS,
@@ -45,22 +45,8 @@ from ..tolerance import (
     summarise,
 )
 
-SCATTER_ENTRY = object_schema(
-    {
-        "target": {"type": "string", "minLength": 1},
-        "parameter": {"type": "string", "minLength": 1},
-        "distribution": {"type": "string", "enum": list(DISTRIBUTIONS)},
-        **{k: number_schema(f"a width >= 0 ({'relative' if k.startswith('relative') else 'SI'})",
-                            "1" if k.startswith("relative") else "SI", minimum=0)
-           for k in WIDTH_KEYS},
-        "per_spring": {"type": "boolean"},
-    },
-    ("parameter", "distribution"),
-)
 SETTINGS: dict = {
-    "scatter": {"type": "array", "items": SCATTER_ENTRY, "minItems": 1,
-                "x-expected": "a list of scatter entries {target, parameter, distribution, "
-                "relative_sd | sd | relative_half_width | half_width}"},
+    "scatter": SCATTER_SCHEMA,
     "samples": {"type": "integer", "minimum": 1, "maximum": 1_000_000_000,
                 "x-expected": "a number of samples >= 1"},
     "sampler": {"type": "string", "enum": list(SAMPLERS)},
