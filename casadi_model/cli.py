@@ -161,8 +161,9 @@ def cmd_check(paths) -> int:
 
     for path in paths:
         study = load_study(path)
-        check_study(study)
-        print(f"{path}: ok (kind {study.kind}, {len(study.pump.springs)} springs)")
+        detail = check_study(study)
+        extra = f"; {detail}" if isinstance(detail, str) and detail else ""
+        print(f"{path}: ok (kind {study.kind}, {len(study.pump.springs)} springs{extra})")
     return 0
 
 

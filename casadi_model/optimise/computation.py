@@ -372,7 +372,8 @@ def alternative(run: OptimiseRun, name: str, objective, paper_z) -> dict:
                          st.solver, st.method)
     try:
         res = optimise(prob, grid_per_axis=st.verification["grid_per_axis"],
-                       starts=st.verification["multistart"], with_scipy=True)
+                       starts=st.verification["multistart"], with_scipy=True,
+                       budget=st.verification["budget"])
         base = float(prob.evaluate(prob.z0[:, None])[0])
         paper_val = float(prob.evaluate(np.asarray(paper_z)[:, None])[0])
         return alternative_row(name, objective, res, base, paper_val)
@@ -440,7 +441,7 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
     t0 = time.perf_counter()
     ver = settings.verification
     res = optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
-                   with_scipy=ver["scipy"])
+                   with_scipy=ver["scipy"], budget=ver["budget"])
     run = OptimiseRun(study, settings, prob, res, objective_unit(settings.objective.quantity))
     if not res.success:
         return run

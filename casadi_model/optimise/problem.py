@@ -44,6 +44,8 @@ from .design import design_map, pump_values, selection_matrix
 from .objectives import band_measure, band_parameters, band_values, quantity_function
 from .options import METHODS, solver_options
 
+EVAL_CHUNK = 2048  # columns per mapped evaluation call (bounded memory, one call per chunk)
+
 
 @dataclass
 class Solution:
@@ -81,6 +83,7 @@ class Problem:
     def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
                  method="ipopt"):
         t0 = time.perf_counter()
+        self._maps = {}
         if method not in METHODS:
             raise ValueError(f"method {method!r} is not ipopt or sqpmethod")
         self.pump, self.variables, self.objective = pump, tuple(variables), objective
@@ -212,8 +215,36 @@ class Problem:
         [1.1011]
         """
         Z = np.atleast_2d(np.asarray(Z, dtype=float))
-        f = self.objective_function.map(Z.shape[1])
-        return np.asarray(f(Z, self.q(p=p))).ravel()
+        return self.map_columns("objective", Z, self.q(p=p)).ravel()
+
+    def map_columns(self, name: str, Z, q) -> np.ndarray:
+        """``self.<name>_function`` (or the Function ``name``) at every column of ``Z``.
+
+        One mapped CasADi call per chunk of :data:`EVAL_CHUNK` columns (the last chunk padded
+        by repeating its last column), the mapped Functions built once per problem and size;
+        the outputs of the columns side by side, as :meth:`casadi.Function.map` gives them.
+        """
+        Z = np.atleast_2d(np.asarray(Z, dtype=float))
+        n = Z.shape[1]
+        size = min(n, EVAL_CHUNK)
+        fn = self._mapped(name, size)
+        parts = []
+        for a in range(0, n, size):
+            chunk = Z[:, a: a + size]
+            m = chunk.shape[1]
+            if m < size:
+                chunk = np.hstack([chunk, np.repeat(chunk[:, -1:], size - m, axis=1)])
+            out = np.asarray(fn(chunk, q))
+            parts.append(out[:, : out.shape[1] // size * m])
+        return np.hstack(parts) if len(parts) > 1 else parts[0]
+
+    def _mapped(self, name: str, size: int) -> ca.Function:
+        """The Function ``name`` mapped over ``size`` columns, built once (serial map)."""
+        key = (name, size)
+        if key not in self._maps:
+            fn = getattr(self, f"{name}_function", None) or getattr(self, name)
+            self._maps[key] = fn.map(size, "serial")
+        return self._maps[key]
 
     def full_parameters(self, z, p=None) -> np.ndarray:
         """The parameter vector ``p`` with the design entries set from ``z``."""

@@ -32,7 +32,13 @@ def kkt_block(kkt: dict) -> dict:
 
 def grid_block(grid: GridCheck, variables, objective: float) -> dict:
     """The ``verification.grid`` block: the grid's best against IPOPT's ``objective``."""
-    return {"points": grid.points, "per_axis": grid.per_axis, "feasible": grid.feasible,
+    plan = grid.plan
+    covered = {} if plan is None else {
+        "kind": plan.kind, "dimensions": plan.dim, "requested_per_axis": plan.requested_per_axis,
+        "speeds": plan.speeds, "evaluations": plan.evaluations, "budget": plan.budget,
+        "covered": plan.describe()}
+    return {"points": grid.points, "per_axis": grid.per_axis, **covered,
+            "feasible": grid.feasible,
             "best_objective": grid.best_objective,
             "best_variables": _named(variables, grid.best_values),
             "ipopt_minus_grid": grid.gap(objective),
@@ -137,7 +143,7 @@ class OptimisationResult:
 
 
 def optimise(prob: Problem, grid_per_axis: int = 0, starts: int = 0,
-             with_scipy: bool = True) -> OptimisationResult:
+             with_scipy: bool = True, budget: int | None = None) -> OptimisationResult:
     """Find ``no_effect`` variables (fixed at the pump's value), solve, and verify.
 
     Parameters
@@ -149,6 +155,9 @@ def optimise(prob: Problem, grid_per_axis: int = 0, starts: int = 0,
         Multistart solves (0: none).
     with_scipy : bool
         Run the SLSQP cross-check.
+    budget : int, optional
+        Evaluations (points x speeds) the grid may use (default
+        :data:`~casadi_model.optimise.verify.DEFAULT_BUDGET`; :func:`~.verify.grid_plan`).
 
     Returns
     -------
@@ -163,7 +172,7 @@ def optimise(prob: Problem, grid_per_axis: int = 0, starts: int = 0,
     out.kkt = kkt_residual(prob, sol.w, fixed=list(fixed))
     active = [j for j in range(prob.n) if j not in fixed]
     if grid_per_axis and active:
-        out.grid = grid_check(prob, active, sol.z, grid_per_axis)
+        out.grid = grid_check(prob, active, sol.z, grid_per_axis, budget)
     if starts:
         out.starts = multistart(prob, starts, fixed)
     if with_scipy:

@@ -19,7 +19,8 @@ from .design import Variable
 from .feasibility import bound_infeasibility
 from .objectives import Objective
 
-VERIFICATION_DEFAULTS = {"grid_per_axis": 21, "multistart": 8, "scipy": True}
+VERIFICATION_DEFAULTS = {"grid_per_axis": 21, "multistart": 8, "scipy": True,
+                         "budget": 50_000}  # = verify.DEFAULT_BUDGET (evaluations)
 
 
 def objective_unit(quantity: str) -> str:

@@ -18,12 +18,9 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
-import scipy.optimize
-from scipy.stats import qmc
 
-from ..modal import modal_analysis
-from .problem import Problem, Solution
+from ..progress import progress
+from .problem import EVAL_CHUNK, Problem, Solution
 
 ACTIVE_TOL = 1e-6
 
@@ -98,6 +95,8 @@ def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
     cols, lb, active = cols + g_cols, lb + g_lb, active + g_active
     if cols:
         A = np.array(cols).T
+        import scipy.optimize  # lazy: only a proof needs it
+
         fit = scipy.optimize.lsq_linear(A, -gf, bounds=(lb, [np.inf] * len(lb)),
                                         method="bvls", tol=1e-14)
         r = gf + A @ fit.x
@@ -113,6 +112,8 @@ def sobol_points(dim: int, count: int, seed: int) -> np.ndarray:
     >>> sobol_points(2, 3, seed=0).shape
     (3, 2)
     """
+    from scipy.stats import qmc  # lazy: scipy.stats costs 0.5 s at import
+
     m = max(0, math.ceil(math.log2(max(count, 1))))
     return qmc.Sobol(dim, scramble=True, seed=seed).random_base2(m)[:count]
 
@@ -137,15 +138,108 @@ def no_effect_variables(prob: Problem, samples: int = 33, rtol: float = 1e-12) -
     return [j for j in range(prob.n) if np.max(np.abs(G[j])) <= rtol * prob.f_scale]
 
 
+DEFAULT_BUDGET = 50_000  # evaluations (points x speeds) of the proof grid: about 0.5 s
+SAMPLE_ABOVE = 3  # above this many variables a grid over budget becomes a Sobol sample
+
+
+@dataclass(frozen=True)
+class GridPlan:
+    """What the verification grid covers: a full grid, or a scrambled Sobol sample.
+
+    Attributes
+    ----------
+    kind : ``"grid"`` (``per_axis`` points per axis) or ``"sobol"`` (``points`` points of the
+        box, seed 2)
+    dim : variables the grid spans
+    points : points of the box evaluated
+    per_axis : points per axis (``grid``; ``None`` for ``sobol``)
+    requested_per_axis : what the study asked for
+    speeds : speeds of the objective's band (evaluations per point)
+    budget : the evaluation budget (points x speeds)
+    """
+
+    kind: str
+    dim: int
+    points: int
+    per_axis: int | None
+    requested_per_axis: int
+    speeds: int
+    budget: int
+
+    @property
+    def evaluations(self) -> int:
+        return self.points * self.speeds
+
+    def describe(self) -> str:
+        """One line: what the grid covers.
+
+        >>> grid_plan(2, 201, 1, 50_000).describe()
+        'grid 201^2 = 40401 points x 1 speed(s) = 40401 evaluations (budget 50000)'
+        >>> grid_plan(5, 21, 101, 50_000).describe()
+        'Sobol sample of 495 points in 5 dimensions x 101 speed(s) = 49995 evaluations (budget 50000)'
+        """
+        what = (f"grid {self.per_axis}^{self.dim} = {self.points} points" if self.kind == "grid"
+                else f"Sobol sample of {self.points} points in {self.dim} dimensions")
+        return (f"{what} x {self.speeds} speed(s) = {self.evaluations} evaluations "
+                f"(budget {self.budget})")
+
+
+def grid_plan(dim: int, per_axis: int, speeds: int, budget: int | None = None) -> GridPlan:
+    """The grid a proof runs within ``budget`` evaluations (points x speeds).
+
+    The requested ``per_axis ** dim`` grid when it fits; else, up to :data:`SAMPLE_ABOVE`
+    variables, the finest grid that fits (at least 2 per axis), and above, a Sobol sample of
+    ``budget // speeds`` points.
+
+    >>> p = grid_plan(3, 21, 1, 1000)
+    >>> p.kind, p.per_axis, p.points
+    ('grid', 10, 1000)
+    >>> grid_plan(4, 21, 101, 50_000).kind
+    'sobol'
+    """
+    budget = DEFAULT_BUDGET if budget is None else int(budget)
+    if budget < 1:
+        raise ValueError(f"budget {budget} is not a positive number of evaluations")
+    max_points = max(1, budget // max(speeds, 1))
+    if per_axis ** dim <= max_points:
+        return GridPlan("grid", dim, per_axis ** dim, per_axis, per_axis, speeds, budget)
+    if dim <= SAMPLE_ABOVE:
+        n = max(2, int(math.floor(max_points ** (1.0 / dim) + 1e-9)))
+        return GridPlan("grid", dim, n ** dim, n, per_axis, speeds, budget)
+    return GridPlan("sobol", dim, max_points, None, per_axis, speeds, budget)
+
+
+def plan_chunks(plan: GridPlan, chunk: int = EVAL_CHUNK):
+    """Yield the points of ``plan`` as ``dim x m`` arrays of at most ``chunk`` columns.
+
+    Grid points come from flat indices (``numpy.unravel_index``, row-major like
+    ``meshgrid(indexing="ij")``), Sobol points from one engine drawn chunk by chunk: memory
+    is bounded by the chunk, not by the grid.
+    """
+    if plan.kind == "sobol":
+        from scipy.stats import qmc  # lazy: only a sample above SAMPLE_ABOVE variables
+
+        engine = qmc.Sobol(plan.dim, scramble=True, seed=2)
+        for a in range(0, plan.points, chunk):
+            yield engine.random(min(chunk, plan.points - a)).T
+        return
+    shape = (plan.per_axis,) * plan.dim
+    step = 1.0 / (plan.per_axis - 1) if plan.per_axis > 1 else 0.0
+    for a in range(0, plan.points, chunk):
+        idx = np.unravel_index(np.arange(a, min(a + chunk, plan.points)), shape)
+        yield np.vstack(idx).astype(float) * step
+
+
 @dataclass
 class GridCheck:
-    """Best point of a dense grid over the box (feasible points only)."""
+    """Best point of a dense grid (or Sobol sample) over the box (feasible points only)."""
 
     points: int
-    per_axis: int
+    per_axis: int | None
     best_objective: float
     best_values: np.ndarray
     feasible: int
+    plan: GridPlan | None = None
 
     def gap(self, objective: float) -> float:
         """IPOPT's objective minus the grid best (<= 0: IPOPT at least as good)."""
@@ -158,29 +252,47 @@ def feasible_mask(prob: Problem, Z) -> np.ndarray:
     ok = np.ones(Z.shape[1], dtype=bool)
     q = prob.q()
     if prob.resonance is not None:
-        A = np.asarray(prob.resonance_matrix.map(Z.shape[1])(Z, q)).reshape(6, Z.shape[1], 6)
+        A = prob.map_columns("resonance_matrix", Z, q).reshape(6, Z.shape[1], 6)
         A = np.transpose(A, (1, 0, 2))
         ok &= np.linalg.eigvalsh(0.5 * (A + np.transpose(A, (0, 2, 1))))[:, 0] \
             >= prob.resonance.eps * (1 - 1e-6)
     if prob.sag is not None:
-        s = np.asarray(prob.sag_function.map(Z.shape[1])(Z, q)).ravel()
+        s = prob.map_columns("sag", Z, q).ravel()
         ok &= s <= prob.sag.max_sag_m * (1 + 1e-9)
     return ok
 
 
-def grid_check(prob: Problem, active: list[int], base_z, per_axis: int) -> GridCheck:
-    """Dense grid over the variables ``active`` (others held at ``base_z``)."""
-    axes = [np.linspace(0.0, 1.0, per_axis)] * len(active)
-    mesh = np.meshgrid(*axes, indexing="ij")
-    Z = np.repeat(np.asarray(base_z, float)[:, None], mesh[0].size, axis=1)
-    for k, j in enumerate(active):
-        Z[j] = mesh[k].ravel()
-    f = prob.evaluate(Z)
-    ok = feasible_mask(prob, Z)
-    f = np.where(ok, f, np.inf)
-    b = int(np.argmin(f))
-    return GridCheck(points=Z.shape[1], per_axis=per_axis, best_objective=float(f[b]),
-                     best_values=prob.values(Z[:, b]), feasible=int(ok.sum()))
+def grid_check(prob: Problem, active: list[int], base_z, per_axis: int,
+               budget: int | None = None, chunk: int = EVAL_CHUNK) -> GridCheck:
+    """Grid (or Sobol sample, :func:`grid_plan`) over the variables ``active`` (others held at
+    ``base_z``), evaluated chunk by chunk within ``budget`` evaluations, with a progress bar.
+
+    >>> from pathlib import Path
+    >>> from casadi_model.loader import load_pump
+    >>> from casadi_model.optimise import Objective, Variable, build_problem
+    >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
+    >>> prob = build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
+    ...                      Objective("paper_total_J"))
+    >>> g = grid_check(prob, [0], prob.z0, 11)
+    >>> g.points, g.plan.kind, round(g.best_objective, 4)
+    (11, 'grid', 0.2454)
+    """
+    plan = grid_plan(len(active), per_axis, len(prob.speeds), budget)
+    base = np.asarray(base_z, float)
+    best, best_z, feasible = np.inf, base.copy(), 0
+    n_chunks = -(-plan.points // chunk)
+    for U in progress(plan_chunks(plan, chunk), "verification grid", total=n_chunks):
+        Z = np.repeat(base[:, None], U.shape[1], axis=1)
+        Z[active] = U
+        f = prob.evaluate(Z)
+        ok = feasible_mask(prob, Z)
+        feasible += int(ok.sum())
+        f = np.where(ok, f, np.inf)
+        b = int(np.argmin(f))
+        if f[b] < best:
+            best, best_z = float(f[b]), Z[:, b].copy()
+    return GridCheck(points=plan.points, per_axis=plan.per_axis, best_objective=best,
+                     best_values=prob.values(best_z), feasible=feasible, plan=plan)
 
 
 def multistart(prob: Problem, starts: int, fixed: dict) -> list[Solution]:
@@ -280,6 +392,8 @@ def scipy_check(prob: Problem, fixed: dict, z0=None) -> ScipyCheck:
     fun, jac, cons, x0, bounds = _scipy_objective(prob, full, free, base, q)
     cons += _scipy_constraints(prob, full, free, q)
     t0 = time.perf_counter()
+    import scipy.optimize  # lazy: only the scipy check needs it
+
     res = scipy.optimize.minimize(fun, x0, jac=jac, bounds=bounds, constraints=cons,
                                   method="SLSQP", options={"ftol": 1e-14, "maxiter": 500})
     dt = time.perf_counter() - t0
@@ -292,6 +406,8 @@ def scipy_check(prob: Problem, fixed: dict, z0=None) -> ScipyCheck:
 
 def resonance_check(prob: Problem, z) -> dict:
     """Full eigen-analysis at ``z``: the natural frequencies against the constraint."""
+    from ..modal import modal_analysis  # lazy: modal imports scipy.linalg and pandas
+
     K, M = (np.asarray(x) for x in prob.km_function(np.asarray(z, float), prob.q()))
     modal = modal_analysis(K, M)
     omega = modal.omega_rad_s
@@ -308,6 +424,8 @@ def resonance_check(prob: Problem, z) -> dict:
 
 def curve(prob: Problem, z_opt, j: int, points: int) -> pd.DataFrame:
     """Objective against variable ``j`` over its box, the others at ``z_opt``."""
+    import pandas as pd  # lazy: only the tables need pandas
+
     Z = np.repeat(np.asarray(z_opt, float)[:, None], points, axis=1)
     Z[j] = np.linspace(0.0, 1.0, points)
     v = prob.variables[j]

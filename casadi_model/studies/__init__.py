@@ -56,14 +56,16 @@ def kind_schema(kind: str) -> tuple[dict, list]:
     return dict(module.SETTINGS), list(module.REQUIRED)
 
 
-def check_study(study) -> None:
+def check_study(study) -> str | None:
     """The run-time checks of a study's kind (targets, bounds, resonance, ...) without running.
 
-    Each runner may define ``check(study)``, raising the same errors ``run`` would.
+    Each runner may define ``check(study)``, raising the same errors ``run`` would; what it
+    returns (a short detail, e.g. the verification budget) is returned.
     """
     check = getattr(runner(study.kind), "check", None)
     if check is not None:
-        check(study)
+        return check(study)
+    return None
 
 
 def run_study(study):

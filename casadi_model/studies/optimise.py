@@ -18,7 +18,9 @@ Study keys
     ``resonance: {band_rad_s: [lo, hi], margin, side: below | above}`` (every natural frequency
     below ``lo / (1 + margin)`` or above ``hi (1 + margin)``) and ``max_sag_m``.
 ``verification``
-    ``{grid_per_axis, multistart, scipy}`` (defaults 21, 8, true).
+    ``{grid_per_axis, multistart, scipy, budget}`` (defaults 21, 8, true, 50000): the grid
+    runs within ``budget`` evaluations (points x speeds), coarser up to 3 variables, a Sobol
+    sample above (:func:`casadi_model.optimise.verify.grid_plan`).
 ``curves``
     ``[{variable: "<target>.<parameter>", points}]``: objective against one variable, the others
     at the optimum (Figs. 13-14).
@@ -99,7 +101,9 @@ SETTINGS = {
     "verification": object_schema({
         "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
         "multistart": {"type": "integer", "minimum": 0, "maximum": 256},
-        "scipy": {"type": "boolean"}}),
+        "scipy": {"type": "boolean"},
+        "budget": {"type": "integer", "minimum": 1, "maximum": 10**10,
+                   "x-expected": "evaluations (grid points x speeds) the proof may use"}}),
     "curves": {"type": "array", "minItems": 1, "items": object_schema(
         {"variable": {"type": "string", "minLength": 1},
          "points": {"type": "integer", "minimum": 3, "maximum": 100000}}, ("variable",))},
@@ -127,8 +131,19 @@ REQUIRED = ["objective", "variables"]
 
 def check(study: Study) -> None:
     """Run-time checks without solving: variables (targets, bounds, ties), objective,
-    constraints (and whether the bounds let each be met), levers, curves, the reference design."""
-    settings_from(study)
+    constraints (and whether the bounds let each be met), levers, curves, the reference design.
+
+    Returns the verification the study asks for (``grid: ... (budget N)``), which
+    ``casadi-model check`` prints."""
+    from ..optimise.verify import grid_plan
+
+    st = settings_from(study)
+    ver = st.verification
+    speeds = len(st.objective.speeds) or 1
+    plan = grid_plan(len(st.variables), ver["grid_per_axis"], speeds, ver["budget"])
+    if not ver["grid_per_axis"]:
+        return f"verification without grid (budget {ver['budget']} evaluations)"
+    return f"verification at most {plan.describe()}"
 
 
 def run(study: Study) -> StudyResult:
