@@ -44,6 +44,7 @@ from .verify import (
                      no_effect_variables,
                      resonance_check,
                      scipy_check,
+                     halton_points,
                      sobol_points,
 )
 
@@ -78,6 +79,7 @@ __all__ = [
                      "resonance_check",
                      "scipy_check",
                      "sensitivity",
+                     "halton_points",
                      "sobol_points",
                      "solver_options",
 ]

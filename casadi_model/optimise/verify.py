@@ -118,10 +118,35 @@ def sobol_points(dim: int, count: int, seed: int) -> np.ndarray:
     return qmc.Sobol(dim, scramble=True, seed=seed).random_base2(m)[:count]
 
 
+PRIMES = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79,
+          83, 89, 97, 101, 103, 107, 109, 113)
+
+
+def halton_points(dim: int, count: int, skip: int = 1) -> np.ndarray:
+    """``count`` Halton points in (0, 1)^dim: radical inverses of ``skip, skip + 1, ...`` in
+    the first ``dim`` primes (numpy only, deterministic; the sample of the multistart and of
+    the no-effect test, which need no scipy.stats import).
+
+    >>> halton_points(2, 3).tolist()
+    [[0.5, 0.3333333333333333], [0.25, 0.6666666666666666], [0.75, 0.1111111111111111]]
+    """
+    if dim > len(PRIMES):
+        raise ValueError(f"Halton points in {dim} > {len(PRIMES)} dimensions")
+    idx = np.arange(skip, skip + count)
+    out = np.zeros((count, dim))
+    for d, base in enumerate(PRIMES[:dim]):
+        i, f = idx.copy(), np.ones(count)
+        while np.any(i > 0):
+            f /= base
+            out[:, d] += f * (i % base)
+            i //= base
+    return out
+
+
 def no_effect_variables(prob: Problem, samples: int = 33, rtol: float = 1e-12) -> list[int]:
     """Indices of variables whose gradient vanishes at every sample point of the box.
 
-    Samples: the box centre, the pump's point and a scrambled Sobol set (seed 0). A gradient
+    Samples: the box centre, the pump's point and a Halton set (:func:`halton_points`). A gradient
     counts as zero below ``rtol`` times the objective scale.
 
     >>> from pathlib import Path
@@ -132,7 +157,7 @@ def no_effect_variables(prob: Problem, samples: int = 33, rtol: float = 1e-12) -
     >>> no_effect_variables(build_problem(pump, vs, Objective("paper_total_J")))
     [0]
     """
-    pts = sobol_points(prob.n, samples, seed=0)
+    pts = halton_points(prob.n, samples, skip=2)
     Z = np.vstack([np.full(prob.n, 0.5), prob.z0, pts]).T
     G = np.asarray(prob.grad_z_function.map(Z.shape[1])(Z, prob.q()))
     return [j for j in range(prob.n) if np.max(np.abs(G[j])) <= rtol * prob.f_scale]
@@ -296,14 +321,15 @@ def grid_check(prob: Problem, active: list[int], base_z, per_axis: int,
 
 
 def multistart(prob: Problem, starts: int, fixed: dict) -> list[Solution]:
-    """Solves from ``starts`` scrambled Sobol points (seed 1) of the box.
+    """Solves from ``starts`` Halton points (:func:`halton_points`) of the box.
 
     With constraints, only feasible points (:func:`feasible_mask`) are used as starts, drawn
-    from up to 16 times as many Sobol points.
+    from up to 16 times as many Halton points. Each solve starts cold from its own point (the
+    starts are there to find other basins, so a warm start from the optimum would defeat them).
     """
-    pts = sobol_points(prob.n, starts, seed=1)
+    pts = halton_points(prob.n, starts)
     if prob.resonance is not None or prob.sag is not None:
-        cand = sobol_points(prob.n, 16 * starts, seed=1)
+        cand = halton_points(prob.n, 16 * starts)
         for j, zj in fixed.items():
             cand[:, j] = zj
         pts = cand[feasible_mask(prob, cand.T)][:starts]
