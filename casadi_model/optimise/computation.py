@@ -164,11 +164,26 @@ def lever_summary(frame: pd.DataFrame) -> dict:
 # ---------------------------------------------------------------------------- constraints
 
 
-def constraint_prices(settings: OptimiseSettings, study, optimum: float) -> dict:
+def _price_entry(sol, optimum: float) -> dict:
+    return {"optimum": sol.objective if sol.success else None,
+            "change": sol.objective - optimum if sol.success else None,
+            "status": sol.status}
+
+
+def sag_price(prob: Problem, fixed: dict, optimum: float) -> dict:
+    """The sag limit relaxed 1 % on the built NLP: ``sag / sag_max <= 1.01`` (no rebuild)."""
+    ubg = prob.ubg.copy()
+    ubg[prob.g_kinds.index("sag")] = 1.01
+    return _price_entry(prob.solve(fixed=fixed, ubg=ubg), optimum)
+
+
+def constraint_prices(settings: OptimiseSettings, study, optimum: float,
+                      prob: Problem | None = None, fixed: dict | None = None) -> dict:
     """Change of the optimum when each constraint limit is relaxed by 1 % (re-solved).
 
     Resonance ``below``: limit frequency raised 1 % (``above``: lowered 1 %); sag: limit
-    raised 1 %. A negative change means the constraint costs that much.
+    raised 1 % (on ``prob`` itself when given, with its ``fixed`` variables). A negative change
+    means the constraint costs that much.
     """
     res_c, sag_c = settings.resonance, settings.sag
     cases = []
@@ -176,20 +191,20 @@ def constraint_prices(settings: OptimiseSettings, study, optimum: float) -> dict
         f = 1.01 if res_c.side == "below" else 0.99
         cases.append(("resonance_limit_relaxed_1pct",
                       replace(res_c, omega_rad_s=res_c.omega_rad_s * f), sag_c))
-    if sag_c is not None:
+    if sag_c is not None and prob is None:
         cases.append(("sag_limit_relaxed_1pct", res_c, SagConstraint(sag_c.max_sag_m * 1.01)))
     out = {}
     for name, r, sg in cases:
-        prob = build_problem(study.pump, settings.variables, settings.objective, r, sg,
-                             settings.solver, settings.method)
+        other = build_problem(study.pump, settings.variables, settings.objective, r, sg,
+                              settings.solver, settings.method)
         try:
-            none = no_effect_variables(prob)
-            sol = prob.solve(fixed={j: float(prob.z0[j]) for j in none})
-            out[name] = {"optimum": sol.objective if sol.success else None,
-                         "change": sol.objective - optimum if sol.success else None,
-                         "status": sol.status}
+            none = no_effect_variables(other)
+            out[name] = _price_entry(other.solve(fixed={j: float(other.z0[j]) for j in none}),
+                                     optimum)
         finally:
-            prob.close()
+            other.close()
+    if sag_c is not None and prob is not None:
+        out["sag_limit_relaxed_1pct"] = sag_price(prob, fixed or {}, optimum)
     return out
 
 
@@ -205,7 +220,8 @@ def constraint_check(run: OptimiseRun) -> dict:
         check["sag_limit_derivative_per_m"] = float(-sol.lam_g[k] * prob.f_scale
                                                     / sag_c.max_sag_m)
         check["sag_active"] = bool(check["sag_m"] >= sag_c.max_sag_m * (1 - ACTIVE_TOL))
-    check["price"] = constraint_prices(run.settings, run.study, sol.objective)
+    check["price"] = constraint_prices(run.settings, run.study, sol.objective, prob,
+                                       run.result.fixed)
     return check
 
 

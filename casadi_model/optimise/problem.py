@@ -261,10 +261,12 @@ class Problem:
                                      self.resonance.eps)
         return np.concatenate([np.ravel(x) for x in parts])
 
-    def solve(self, z0=None, p=None, fixed=None) -> Solution:
+    def solve(self, z0=None, p=None, fixed=None, ubg=None) -> Solution:
         """Solve from ``z0`` (default: the pump's values) with IPOPT.
 
-        ``fixed`` maps variable index -> scaled value held fixed (used for ``no_effect``).
+        ``fixed`` maps variable index -> scaled value held fixed (used for ``no_effect``);
+        ``ubg`` replaces the upper bounds of the constraints (e.g. a relaxed sag limit: the
+        same NLP, no rebuild).
         """
         z0 = self.z0 if z0 is None else np.asarray(z0, dtype=float)
         lbw, ubw = self.lbw.copy(), self.ubw.copy()
@@ -275,7 +277,8 @@ class Problem:
         w0 = self.initial_w(z0, p)
         before = os.path.getsize(self.log_path) if os.path.exists(self.log_path) else 0
         t0 = time.perf_counter()
-        res = self.solver(x0=w0, p=self.q(p=p), lbx=lbw, ubx=ubw, lbg=self.lbg, ubg=self.ubg)
+        ubg = self.ubg if ubg is None else np.asarray(ubg, dtype=float)
+        res = self.solver(x0=w0, p=self.q(p=p), lbx=lbw, ubx=ubw, lbg=self.lbg, ubg=ubg)
         elapsed = time.perf_counter() - t0
         stats = self.solver.stats()
         log = self._log_since(before, stats, elapsed)
