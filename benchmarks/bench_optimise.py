@@ -13,8 +13,10 @@ from the pump's point, on this machine):
   scaled to [0, 1] as for IPOPT, which favours SLSQP;
 * ``slsqp_exact``: SLSQP on the CasADi objective Function with its exact AD gradient.
 
-Cases: the paper's two optimisations, and a speed-band study (mean transmitted force over
-300 speeds of 2800-3600 rpm, five rigidities).
+Cases: the paper's two optimisations, and speed-band studies (mean transmitted force over
+21 and 300 speeds of 2800-3600 rpm, five rigidities). ``optimise.<case>`` rows put IPOPT's
+speed-up over ``slsqp_fd`` beside the goal of issue 9; ``optimise.verification_grid.<study>``
+rows time the budgeted proof grid of each ``opt_*`` study (goal <= 1 s).
 
 Run: ``.venv/bin/python benchmarks/bench_optimise.py`` (prints one row per measurement).
 """
@@ -175,18 +177,83 @@ def bench_case(name, pump, variables, objective):
     return rows
 
 
+GOALS = {"opt_stiffness": 1.0, "opt_position": 1.0, "band21_transmitted_mean": 10.0,
+         "band300_transmitted_mean": 10.0}  # issue 9: IPOPT speed-up over SLSQP-FD (numpy port)
+
+
+def goal_rows(rows) -> list[dict]:
+    """``optimise.<case>: ipopt speed-up over slsqp_fd``: each ratio beside its goal."""
+    out = []
+    for name, goal in GOALS.items():
+        t = {r["benchmark"].split(": ")[1][: -len(" solve time")]: r["value"] for r in rows
+             if r["benchmark"].startswith(name + ":") and r["benchmark"].endswith("solve time")}
+        if "ipopt" not in t:
+            continue
+        ratio = t["slsqp_fd"] / t["ipopt"]
+        out.append({"benchmark": f"optimise.{name}: ipopt speed-up over slsqp_fd",
+                    "value": ratio, "unit": "x",
+                    "note": (f"ipopt {1e3 * t['ipopt']:.2f} ms vs slsqp_fd {1e3 * t['slsqp_fd']:.2f}"
+                             f" ms, slsqp_exact {1e3 * t['slsqp_exact']:.2f} ms, sqpmethod "
+                             f"{1e3 * t['sqpmethod']:.2f} ms; goal >= {goal:g}x: "
+                             f"{'met' if ratio >= goal else 'NOT met'}")})
+    return out
+
+
+def verification_rows() -> list[dict]:
+    """Wall time of the budgeted proof grid of each ``opt_*`` study and of 4 and 5 variables
+    over a 101-speed band (the issue's examples: 21^4 x 101 = 19.6 M and 21^5 x 101 = 412 M
+    evaluations unbudgeted, 62 s and killed at 120 s / 12.7 GB before)."""
+    from casadi_model.loader import load_study
+    from casadi_model.optimise.settings import settings_from
+    from casadi_model.optimise.verify import grid_check, no_effect_variables
+
+    cases = []
+    for path in sorted((ROOT / "studies").glob("opt_*.yaml")):
+        study = load_study(path)
+        st = settings_from(study)
+        cases.append((path.stem, study.pump, st.variables, st.objective, st.resonance, st.sag,
+                      st.verification["grid_per_axis"], st.verification["budget"]))
+    base = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
+    band = tuple(np.linspace(293.2153, 376.9911, 101))
+    free = [Variable("suspension", "kxx", 10000, 50000), Variable("suspension", "kzz", 3700, 18700),
+            Variable("suspension", "kty", 0.5, 5.0), Variable("shockloop", "rx", -0.01, 0.01),
+            Variable("shockloop", "ry", -0.01, 0.01)]  # each with an effect
+    worst = Objective("transmitted_force_N", band, "worst")
+    cases.append(("4var_101speeds", base, free[:4], worst, None, None, 21, None))
+    cases.append(("5var_101speeds", base, free, worst, None, None, 21, None))
+    rows = []
+    for name, pump, variables, objective, res, sag, per_axis, budget in cases:
+        prob = build_problem(pump, variables, objective, res, sag)
+        try:
+            active = [j for j in range(prob.n) if j not in no_effect_variables(prob)]
+            t0 = time.perf_counter()
+            g = grid_check(prob, active, prob.z0, per_axis, budget)
+            dt = time.perf_counter() - t0
+        finally:
+            prob.close()
+        rows.append({"benchmark": f"optimise.verification_grid.{name}", "value": dt,
+                     "unit": "s", "note": f"{g.plan.describe()}; goal <= 1 s: "
+                     f"{'met' if dt <= 1.0 else 'NOT met'}"})
+    return rows
+
+
 def run() -> list[dict]:
     """All benchmark rows ``{benchmark, value, unit, note}``."""
     base = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
     opt2 = load_pump(ROOT / "studies" / "pumps" / "opt_position.yaml")
     stiff = [Variable("suspension", p, lo, hi) for p, lo, hi in STIFFNESS]
     pos = [Variable("shockloop", "rx", -0.01, 0.01), Variable("shockloop", "ry", -0.01, 0.01)]
+    band21 = tuple(np.linspace(293.2153, 376.9911, 21))
     band = tuple(np.linspace(293.2153, 376.9911, 300))
     rows = []
     rows += bench_case("opt_stiffness", base, stiff, Objective("paper_total_J"))
     rows += bench_case("opt_position", opt2, pos, Objective("paper_total_J"))
+    rows += bench_case("band21_transmitted_mean", base, stiff,
+                       Objective("transmitted_force_N", band21, "mean"))
     rows += bench_case("band300_transmitted_mean", base, stiff,
                        Objective("transmitted_force_N", band, "mean"))
+    rows += goal_rows(rows)
+    rows += verification_rows()
     return rows
 
 

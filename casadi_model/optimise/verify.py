@@ -1,8 +1,9 @@
 """Proof, not trust: the checks of an optimum, apart from the NLP builder.
 
 * a dense grid over the box (variables with an effect only) -> best grid value against IPOPT
-  (:func:`grid_check`);
-* a multistart from Sobol points of the box (:func:`multistart`);
+  (:func:`grid_check`), within an evaluation budget (:func:`grid_plan`: coarser up to three
+  variables, a Halton sample above), evaluated chunk by chunk (bounded memory);
+* a multistart from Halton points of the box (:func:`multistart`);
 * the KKT conditions checked *without* IPOPT's multipliers (:func:`kkt_residual`: bounded
   least squares for the multipliers of the active set, residual in scaled variables);
 * an independent ``scipy.optimize`` SLSQP solve of the same objective (:func:`scipy_check`: the
@@ -16,11 +17,15 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..progress import progress
 from .problem import EVAL_CHUNK, Problem, Solution
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
 
 ACTIVE_TOL = 1e-6
 
@@ -164,20 +169,20 @@ def no_effect_variables(prob: Problem, samples: int = 33, rtol: float = 1e-12) -
 
 
 DEFAULT_BUDGET = 50_000  # evaluations (points x speeds) of the proof grid: about 0.5 s
-SAMPLE_ABOVE = 3  # above this many variables a grid over budget becomes a Sobol sample
+SAMPLE_ABOVE = 3  # above this many variables a grid over budget becomes a Halton sample
 
 
 @dataclass(frozen=True)
 class GridPlan:
-    """What the verification grid covers: a full grid, or a scrambled Sobol sample.
+    """What the verification grid covers: a full grid, or a Halton (space-filling) sample.
 
     Attributes
     ----------
-    kind : ``"grid"`` (``per_axis`` points per axis) or ``"sobol"`` (``points`` points of the
-        box, seed 2)
+    kind : ``"grid"`` (``per_axis`` points per axis) or ``"halton"`` (the first ``points``
+        Halton points of the box, :func:`halton_points`)
     dim : variables the grid spans
     points : points of the box evaluated
-    per_axis : points per axis (``grid``; ``None`` for ``sobol``)
+    per_axis : points per axis (``grid``; ``None`` for ``halton``)
     requested_per_axis : what the study asked for
     speeds : speeds of the objective's band (evaluations per point)
     budget : the evaluation budget (points x speeds)
@@ -201,10 +206,10 @@ class GridPlan:
         >>> grid_plan(2, 201, 1, 50_000).describe()
         'grid 201^2 = 40401 points x 1 speed(s) = 40401 evaluations (budget 50000)'
         >>> grid_plan(5, 21, 101, 50_000).describe()
-        'Sobol sample of 495 points in 5 dimensions x 101 speed(s) = 49995 evaluations (budget 50000)'
+        'Halton sample of 495 points in 5 dimensions x 101 speed(s) = 49995 evaluations (budget 50000)'
         """
         what = (f"grid {self.per_axis}^{self.dim} = {self.points} points" if self.kind == "grid"
-                else f"Sobol sample of {self.points} points in {self.dim} dimensions")
+                else f"Halton sample of {self.points} points in {self.dim} dimensions")
         return (f"{what} x {self.speeds} speed(s) = {self.evaluations} evaluations "
                 f"(budget {self.budget})")
 
@@ -213,14 +218,14 @@ def grid_plan(dim: int, per_axis: int, speeds: int, budget: int | None = None) -
     """The grid a proof runs within ``budget`` evaluations (points x speeds).
 
     The requested ``per_axis ** dim`` grid when it fits; else, up to :data:`SAMPLE_ABOVE`
-    variables, the finest grid that fits (at least 2 per axis), and above, a Sobol sample of
+    variables, the finest grid that fits (at least 2 per axis), and above, a Halton sample of
     ``budget // speeds`` points.
 
     >>> p = grid_plan(3, 21, 1, 1000)
     >>> p.kind, p.per_axis, p.points
     ('grid', 10, 1000)
     >>> grid_plan(4, 21, 101, 50_000).kind
-    'sobol'
+    'halton'
     """
     budget = DEFAULT_BUDGET if budget is None else int(budget)
     if budget < 1:
@@ -229,24 +234,21 @@ def grid_plan(dim: int, per_axis: int, speeds: int, budget: int | None = None) -
     if per_axis ** dim <= max_points:
         return GridPlan("grid", dim, per_axis ** dim, per_axis, per_axis, speeds, budget)
     if dim <= SAMPLE_ABOVE:
-        n = max(2, int(math.floor(max_points ** (1.0 / dim) + 1e-9)))
+        n = max(2, math.floor(max_points ** (1.0 / dim) + 1e-9))
         return GridPlan("grid", dim, n ** dim, n, per_axis, speeds, budget)
-    return GridPlan("sobol", dim, max_points, None, per_axis, speeds, budget)
+    return GridPlan("halton", dim, max_points, None, per_axis, speeds, budget)
 
 
 def plan_chunks(plan: GridPlan, chunk: int = EVAL_CHUNK):
     """Yield the points of ``plan`` as ``dim x m`` arrays of at most ``chunk`` columns.
 
     Grid points come from flat indices (``numpy.unravel_index``, row-major like
-    ``meshgrid(indexing="ij")``), Sobol points from one engine drawn chunk by chunk: memory
-    is bounded by the chunk, not by the grid.
+    ``meshgrid(indexing="ij")``), Halton points from their indices (:func:`halton_points`):
+    memory is bounded by the chunk, not by the grid.
     """
-    if plan.kind == "sobol":
-        from scipy.stats import qmc  # lazy: only a sample above SAMPLE_ABOVE variables
-
-        engine = qmc.Sobol(plan.dim, scramble=True, seed=2)
+    if plan.kind == "halton":
         for a in range(0, plan.points, chunk):
-            yield engine.random(min(chunk, plan.points - a)).T
+            yield halton_points(plan.dim, min(chunk, plan.points - a), skip=a + 1).T
         return
     shape = (plan.per_axis,) * plan.dim
     step = 1.0 / (plan.per_axis - 1) if plan.per_axis > 1 else 0.0
@@ -257,7 +259,7 @@ def plan_chunks(plan: GridPlan, chunk: int = EVAL_CHUNK):
 
 @dataclass
 class GridCheck:
-    """Best point of a dense grid (or Sobol sample) over the box (feasible points only)."""
+    """Best point of a dense grid (or Halton sample) over the box (feasible points only)."""
 
     points: int
     per_axis: int | None
@@ -275,6 +277,8 @@ def feasible_mask(prob: Problem, Z) -> np.ndarray:
     """Which columns of ``Z`` satisfy the constraints, checked physically (eigenvalues, sag)."""
     Z = np.atleast_2d(Z)
     ok = np.ones(Z.shape[1], dtype=bool)
+    if prob.resonance is None and prob.sag is None:
+        return ok
     q = prob.q()
     if prob.resonance is not None:
         A = prob.map_columns("resonance_matrix", Z, q).reshape(6, Z.shape[1], 6)
@@ -289,7 +293,7 @@ def feasible_mask(prob: Problem, Z) -> np.ndarray:
 
 def grid_check(prob: Problem, active: list[int], base_z, per_axis: int,
                budget: int | None = None, chunk: int = EVAL_CHUNK) -> GridCheck:
-    """Grid (or Sobol sample, :func:`grid_plan`) over the variables ``active`` (others held at
+    """Grid (or Halton sample, :func:`grid_plan`) over the variables ``active`` (others held at
     ``base_z``), evaluated chunk by chunk within ``budget`` evaluations, with a progress bar.
 
     >>> from pathlib import Path

@@ -143,7 +143,9 @@ def check(study: Study) -> None:
     plan = grid_plan(len(st.variables), ver["grid_per_axis"], speeds, ver["budget"])
     if not ver["grid_per_axis"]:
         return f"verification without grid (budget {ver['budget']} evaluations)"
-    return f"verification at most {plan.describe()}"
+    return (f"verification budget {ver['budget']} evaluations, grid {ver['grid_per_axis']} per "
+            f"axis x {speeds} speed(s) over the variables with an effect; with all "
+            f"{len(st.variables)}: {plan.describe().split(' (budget')[0]}")
 
 
 def run(study: Study) -> StudyResult:
