@@ -130,6 +130,25 @@ def write_csv_atomic(frame: pd.DataFrame, path: Path) -> None:
         raise
 
 
+def print_optimise_table(rows) -> None:
+    """Issue 9 (optimisation): each figure beside its reference and its goal, one table.
+
+    ``cli_run.opt_*`` (end to end, goal <= 1 s), ``optimise.<case>`` (IPOPT's speed-up over
+    SLSQP with finite differences on a numpy port, the exact-gradient SLSQP and CasADi
+    sqpmethod beside it) and ``optimise.verification_grid.*`` (goal <= 1 s).
+    """
+    print("\noptimisation (issue 9: figure, reference and goal measured in this run)")
+    for r in rows:
+        b, v = r["benchmark"], r["value"]
+        if b.startswith("cli_run.opt_"):
+            note = f"end to end, fresh process; goal <= 1 s: {'met' if v <= 1.0 else 'NOT met'}"
+        elif b.startswith("optimise."):
+            note = r["note"]
+        else:
+            continue
+        print(f"  {b:<58} {v:>9.4g} {r['unit']:<2} {note}")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--no-cold", action="store_true", help="skip the fresh-clone cold timing")
@@ -146,6 +165,7 @@ def main(argv=None) -> int:
     write_csv_atomic(frame, args.out)
     for r in rows:
         print(f"{r['benchmark']:<60} {r['value']:>12.6g} {r['unit']:<6} {r['note']}")
+    print_optimise_table(rows)
     print(f"wrote {args.out}")
     return 0
 
