@@ -38,12 +38,15 @@ def verification_text(v: dict, no_effect: list, active: list) -> str:
                      f"{v['kkt']['primal_infeasibility']:.2e}.")
     if "grid" in v:
         g = v["grid"]
-        lines.append(f"- Grid of {g['points']} points ({g['per_axis']} per axis over the "
-                     f"variables with an effect, {g['feasible']} feasible): best "
+        over = (f"{g['per_axis']} per axis over the variables with an effect"
+                if g.get("kind", "grid") == "grid" else
+                f"a Halton sample of the {g['dimensions']} variables with an effect within the "
+                f"budget of {g['budget']} evaluations")
+        lines.append(f"- Grid of {g['points']} points ({over}, {g['feasible']} feasible): best "
                      f"{g['best_objective']:.8g}, IPOPT minus grid {g['ipopt_minus_grid']:.2e}.")
     if "multistart" in v:
         m = v["multistart"]
-        lines.append(f"- Multistart: {m['converged']}/{m['starts']} Sobol starts converged, best "
+        lines.append(f"- Multistart: {m['converged']}/{m['starts']} Halton starts converged, best "
                      f"{m['best_objective']:.8g}, worst {m['worst_objective']:.8g}, variable "
                      f"spread {m['max_variable_spread_scaled']:.1e} (scaled).")
     if "scipy" in v:

@@ -19,7 +19,7 @@ Study keys
     below ``lo / (1 + margin)`` or above ``hi (1 + margin)``) and ``max_sag_m``.
 ``verification``
     ``{grid_per_axis, multistart, scipy, budget}`` (defaults 21, 8, true, 50000): the grid
-    runs within ``budget`` evaluations (points x speeds), coarser up to 3 variables, a Sobol
+    runs within ``budget`` evaluations (points x speeds), coarser up to 3 variables, a Halton
     sample above (:func:`casadi_model.optimise.verify.grid_plan`).
 ``curves``
     ``[{variable: "<target>.<parameter>", points}]``: objective against one variable, the others
