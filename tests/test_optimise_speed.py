@@ -14,7 +14,13 @@ import pytest
 
 from casadi_model.cli import main
 from casadi_model.loader import load_pump, load_study
-from casadi_model.optimise import Objective, SagConstraint, Variable, build_problem
+from casadi_model.optimise import (
+    Objective,
+    SagConstraint,
+    Variable,
+    build_problem,
+    kkt_residual,
+)
 from casadi_model.optimise.computation import constraint_prices
 from casadi_model.optimise.settings import settings_from
 from casadi_model.optimise.verify import (
@@ -231,3 +237,59 @@ def test_budget_key_is_validated(tmp_path, capsys):
         "pump: pumps/", f"pump: {STUDIES}/pumps/"))
     assert main(["check", str(bad)]) == 2
     assert "verification.budget" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------------- lifted vs condensed
+
+
+LIFT_CASES = [
+    ("paper_total_J", (), "mean", None, None),
+    ("transmitted_force_N", BAND21, "worst", None, None),
+    ("cycle_mean_total_J", BAND21, "mean", None, None),
+    ("transmitted_force_N", BAND21, "mean", None, SagConstraint(0.00175)),
+]
+
+
+@pytest.mark.parametrize("quantity, speeds, measure, resonance, sag", LIFT_CASES)
+def test_lifted_and_condensed_give_the_same_optimum(baseline, quantity, speeds, measure,
+                                                    resonance, sag):
+    vs = [Variable("suspension", "kxx", 10000, 50000), Variable("suspension", "kzz", 3700, 18700),
+          Variable("suspension", "kty", 0.5, 5.0)]
+    out = {}
+    for form in ("condensed", "lifted"):
+        prob = build_problem(baseline, vs, Objective(quantity, speeds, measure), resonance, sag,
+                             formulation=form)
+        try:
+            sol = prob.solve()
+            out[form] = (sol, kkt_residual(prob, sol.w), prob.n_w)
+        finally:
+            prob.close()
+    (c, kc, nc), (lf, kl, nl) = out["condensed"], out["lifted"]
+    assert kc["stationarity"] < 1e-6
+    assert c.success and lf.success
+    assert nl > nc  # the lifted NLP carries the amplitudes
+    assert lf.objective == pytest.approx(c.objective, rel=1e-9)
+    np.testing.assert_allclose(lf.z, c.z, atol=1e-6)
+    assert kl["stationarity"] < 1e-6 and kl["primal_infeasibility"] < 1e-8
+
+
+def test_lifted_states_solve_the_equations_of_motion(baseline):
+    """At the optimum the lifted amplitudes are the model's own (condensed) solution."""
+    vs = [Variable("suspension", "kzz", 3700, 18700)]
+    prob = build_problem(baseline, vs, Objective("paper_total_J", BAND21[:3], "mean"),
+                         formulation="lifted")
+    try:
+        sol = prob.solve()
+        states = np.asarray(prob.states_function(sol.z, prob.q())).ravel()
+    finally:
+        prob.close()
+    np.testing.assert_allclose(sol.w[-states.size:], states, rtol=1e-8, atol=1e-10)
+
+
+def test_lifted_with_sqpmethod_is_a_one_line_error(tmp_path, capsys):
+    text = (STUDIES / "opt_position.yaml").read_text().replace(
+        "pump: pumps/", f"pump: {STUDIES}/pumps/")
+    bad = tmp_path / "b.yaml"
+    bad.write_text(text + "solver: {method: sqpmethod, formulation: lifted}\n")
+    assert main(["check", str(bad)]) == 2
+    assert "solver.formulation" in capsys.readouterr().err

@@ -8,13 +8,20 @@ pump, so it is O(1).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
-from ..assembly import model_for, parameter_layout, parameter_vector
-from ..energy import ENERGY_OUTPUTS, energy_function
+from ..assembly import model_for, parameter_layout, parameter_vector, pump_model
+from ..energy import (
+    ENERGY_OUTPUTS,
+    cycle_mean_energy_expr,
+    energy_function,
+    paper_energy_expr,
+    transmitted_expr,
+)
 from ..pump import Pump
 
 
@@ -128,3 +135,61 @@ def objective_at(pump: Pump, objective: Objective, changes=()) -> float:
     fq = quantity_function(model.n_springs, model.harmonics, objective.quantity)
     vals = np.asarray(fq.map(len(speeds))(P)).ravel()
     return float(vals.max() if objective.epigraph else vals.mean())
+
+
+FORMULATIONS = ("condensed", "lifted")
+
+
+class _AmplitudeView:
+    """A :class:`~casadi_model.assembly.PumpModel` whose static sag and harmonic amplitudes are
+    free symbols: the energy expressions of :mod:`casadi_model.energy` read them as they read
+    the model's own (solved) ones, so the lifted quantity is the same formula, not a copy."""
+
+    def __init__(self, model, x_static, X_1, X_h):
+        self.M, self.K, self.speed, self.harmonics = model.M, model.K, model.speed, model.harmonics
+        self.x_static, self.X_1, self.X_h = x_static, X_1, X_h
+
+
+@functools.lru_cache(maxsize=32)
+def lifted_quantity(n_springs: int, harmonics: tuple, quantity: str):
+    """``(quantity(p, u), residual(p, u), states(p), n_u)``: the lifted form of an output.
+
+    ``u`` stacks the static sag and the harmonic amplitudes the quantity reads (the blocks it
+    does not depend on are left out); ``residual = [K x_s - F_g; (K - (h Omega)^2 M) X_h - F_h]``
+    vanishes exactly where ``u`` is the model's solution, and ``states(p)`` is that solution
+    (the condensed solve, used only to start the NLP and to scale it).
+
+    Examples
+    --------
+    >>> fq, fr, fs, n_u = lifted_quantity(5, (1,), "transmitted_force_N")
+    >>> n_u  # the first-harmonic amplitude only
+    6
+    """
+    model = pump_model(n_springs, tuple(harmonics))
+    blocks = {"x_static": (ca.SX.sym("xs", 6), model.K, model.F_g, model.x_static),
+              "X_1": (ca.SX.sym("X1", 6), model.K - model.speed ** 2 * model.M, model.F_1,
+                      model.X_1)}
+    for j, h in enumerate(model.harmonics):
+        if h != 1:
+            blocks[f"X_{h}"] = (ca.SX.sym(f"X{h}", 6), model.K - (h * model.speed) ** 2 * model.M,
+                                model.F_h[:, j], model.X_h[:, j])
+    X_h = ca.horzcat(*[blocks["X_1"][0] if h == 1 else blocks[f"X_{h}"][0]
+                       for h in model.harmonics])
+    view = _AmplitudeView(model, blocks["x_static"][0], blocks["X_1"][0], X_h)
+    out = _quantity_expr(view, quantity)
+    used = [b for b in blocks.values() if ca.depends_on(out, b[0])]
+    u = ca.vertcat(*[b[0] for b in used])
+    res = ca.vertcat(*[A @ x - F for x, A, F, _ in used])
+    states = ca.vertcat(*[s for *_, s in used])
+    return (ca.Function(f"{quantity}_lifted", [model.p, u], [out]),
+            ca.Function("state_residual", [model.p, u], [res]),
+            ca.Function("states", [model.p], [states]), int(u.numel()))
+
+
+def _quantity_expr(view, quantity: str):
+    """One output of :data:`ENERGY_OUTPUTS` from the expressions of :mod:`casadi_model.energy`."""
+    pk, pp = paper_energy_expr(view)
+    ck, cp = cycle_mean_energy_expr(view)
+    _, force, moment = transmitted_expr(view)
+    outs = dict(zip(ENERGY_OUTPUTS, [pk, pp, pk + pp, ck, cp, ck + cp, force, moment]))
+    return outs[quantity]

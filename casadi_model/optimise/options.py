@@ -59,7 +59,31 @@ SQP_OPTIONS = {  # the lighter solver for tiny problems (benchmarks/bench_optimi
 METHODS = ("ipopt", "sqpmethod")
 
 
-def solver_options(method: str, overrides: dict | None, log_path: str, n_speeds: int) -> dict:
+def default_formulation(n_speeds: int, method: str = "ipopt") -> str:
+    """The NLP formulation used when a study does not choose one (``solver: {formulation}``):
+    the faster one measured by ``benchmarks/bench_optimise.py``.
+
+    ``lifted`` (amplitudes as variables, equations of motion as equalities, exact sparse
+    Hessian, SX-expanded) up to :data:`EXPAND_MAX_SPEEDS` speeds: 1.1-1.6x faster than
+    ``condensed`` on one speed and 2-3x on 21-speed bands; above, ``condensed`` with a
+    limited-memory Hessian, since expanding hundreds of lifted speed blocks costs more to
+    build (1.5 s at 300 speeds) than it saves per solve.
+
+    ``sqpmethod`` (whose ``qrqp`` QP solver fails on the lifted equalities) always takes
+    ``condensed``.
+
+    >>> default_formulation(1), default_formulation(21), default_formulation(300)
+    ('lifted', 'lifted', 'condensed')
+    >>> default_formulation(1, "sqpmethod")
+    'condensed'
+    """
+    if method != "ipopt":
+        return "condensed"
+    return "lifted" if n_speeds <= EXPAND_MAX_SPEEDS else "condensed"
+
+
+def solver_options(method: str, overrides: dict | None, log_path: str, n_speeds: int,
+                   formulation: str = "condensed") -> dict:
     """The ``nlpsol`` options of ``method`` with the study's ``overrides``.
 
     Parameters
@@ -71,7 +95,9 @@ def solver_options(method: str, overrides: dict | None, log_path: str, n_speeds:
     log_path : str
         File IPOPT writes its iteration log to.
     n_speeds : int
-        Speeds of the objective's band (decides SX expansion and the Hessian).
+        Speeds of the objective's band (decides SX expansion and the Hessian of the condensed
+        form; the lifted form is always expanded, with its exact, sparse Hessian).
+    formulation : {"condensed", "lifted"}
 
     Returns
     -------
@@ -94,7 +120,8 @@ def solver_options(method: str, overrides: dict | None, log_path: str, n_speeds:
         opts = dict(IPOPT_OPTIONS)
         opts.update({f"ipopt.{k}": v for k, v in overrides.items()})
         opts["ipopt.output_file"] = log_path
-        if n_speeds > EXPAND_MAX_SPEEDS and "hessian_approximation" not in overrides:
+        if (n_speeds > EXPAND_MAX_SPEEDS and formulation == "condensed"
+                and "hessian_approximation" not in overrides):
             # many speeds: the exact Hessian of the mapped band costs more than it saves
             # (benchmarks/bench_optimise.py: 300 speeds 0.23 s exact vs 0.05 s L-BFGS)
             opts["ipopt.hessian_approximation"] = "limited-memory"
@@ -104,5 +131,5 @@ def solver_options(method: str, overrides: dict | None, log_path: str, n_speeds:
             tol = overrides.pop("tol")
             opts.update({"tol_pr": tol, "tol_du": tol})
         opts.update(overrides)
-    opts["expand"] = n_speeds <= EXPAND_MAX_SPEEDS
+    opts["expand"] = n_speeds <= EXPAND_MAX_SPEEDS or formulation == "lifted"
     return opts

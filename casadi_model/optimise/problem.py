@@ -41,8 +41,15 @@ from .constraints import (
     sag_block,
 )
 from .design import design_map, pump_values, selection_matrix
-from .objectives import band_measure, band_parameters, band_values, quantity_function
-from .options import METHODS, solver_options
+from .objectives import (
+    FORMULATIONS,
+    band_measure,
+    band_parameters,
+    band_values,
+    lifted_quantity,
+    quantity_function,
+)
+from .options import METHODS, default_formulation, solver_options
 
 EVAL_CHUNK = 2048  # columns per mapped evaluation call (bounded memory, one call per chunk)
 
@@ -81,11 +88,18 @@ class Problem:
     """
 
     def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                 method="ipopt"):
+                 method="ipopt", formulation=None):
         t0 = time.perf_counter()
         self._maps = {}
         if method not in METHODS:
             raise ValueError(f"method {method!r} is not ipopt or sqpmethod")
+        ipopt = dict(ipopt or {})
+        self.formulation = ipopt.pop("formulation", formulation) or default_formulation(
+            len(objective.speeds), method)
+        if self.formulation not in FORMULATIONS:
+            raise ValueError(f"formulation {self.formulation!r} is not one of {FORMULATIONS}")
+        if self.formulation == "lifted" and method != "ipopt":
+            raise ValueError(f"formulation lifted needs ipopt, not {method}")
         self.pump, self.variables, self.objective = pump, tuple(variables), objective
         self.resonance, self.sag, self.method = resonance, sag, method
         self.layout = parameter_layout(pump)
@@ -100,15 +114,19 @@ class Problem:
                                                    objective.quantity)
         z = ca.MX.sym("z", self.n)
         q = ca.MX.sym("q", self.layout.size + 1)
-        p_full = self._design_part(z, q)
-        vals, measure = self._objective_part(z, q, p_full)
-        blocks = [self._epigraph_part(vals)] if objective.epigraph else []
-        blocks += self._constraint_parts(z, q, p_full)
-        f_obj = blocks[0].w[0] if objective.epigraph else measure
-        self._assemble(z, q, f_obj, measure, blocks, ipopt)
         self.p0 = parameter_vector(pump)
         self.z0 = np.clip([v.scaled(x) for v, x in zip(self.variables, self.pump_values())],
                           0.0, 1.0)
+        p_full = self._design_part(z, q)
+        vals, measure = self._objective_part(z, q, p_full)
+        lifted = None
+        if self.formulation == "lifted":
+            lifted, vals, measure = self._lifted_part(z, q)
+        blocks = [self._epigraph_part(vals)] if objective.epigraph else []
+        blocks += self._constraint_parts(z, q, p_full)
+        blocks += [lifted] if lifted is not None else []
+        f_obj = blocks[0].w[0] if objective.epigraph else measure
+        self._assemble(z, q, f_obj, measure, blocks, ipopt)
         self.f_scale = abs(float(self.objective_function(self.z0, self.q(1.0)))) or 1.0
         self.build_time_s = time.perf_counter() - t0
 
@@ -124,6 +142,7 @@ class Problem:
         f_scale = q[self.layout.size]
         p_band = (band_parameters(p_full, self.speeds, self.speed_index)
                   if self.objective.speeds else p_full)
+        self._p_band = p_band
         vals = band_values(self.quantity_function, p_band, len(self.speeds)) / f_scale
         measure = band_measure(vals, self.objective)
         self.objective_function = ca.Function("objective", [z, q], [measure * f_scale])
@@ -133,6 +152,43 @@ class Problem:
         self.grad_z_function = ca.Function("grad_z", [z, q],
                                            [ca.gradient(measure * f_scale, z)])
         return vals, measure
+
+    def _lifted_part(self, z, q):
+        """``lifted``: the sag and amplitudes of every speed as NLP variables ``Y`` (scaled by
+        their size at the pump's point) with ``(K - (h Omega)^2 M) X = F`` (and ``K x_s = F_g``)
+        as equality constraints, one block per speed: the objective no longer holds a symbolic
+        6x6 solve, so its derivatives are sparse and cheap.
+
+        Returns ``(block, band values, measure)`` of the lifted objective.
+        """
+        n_s = len(self.speeds)
+        fq, fr, fs, n_u = lifted_quantity(self.model.n_springs, self.model.harmonics,
+                                          self.objective.quantity)
+        P0 = np.repeat(np.asarray(self.p_full_function(self.z0, self.q(1.0)))[:, :1], n_s, 1)
+        if self.objective.speeds:
+            P0[self.speed_index] = self.speeds
+        U0 = np.asarray(fs.map(n_s)(P0)).reshape(n_u, n_s, order="F")
+        u_scale = np.max(np.abs(U0), axis=1)
+        u_scale = np.where(u_scale > 0, u_scale, 1.0)[:, None] * np.ones((1, n_s))
+        J = ca.Function("J", [fr.mx_in(0), fr.mx_in(1)],
+                        [ca.jacobian(fr(fr.mx_in(0), fr.mx_in(1)), fr.mx_in(1))])
+        r_scale = np.ones((n_u, n_s))
+        for k in range(n_s):
+            Jk = np.abs(np.asarray(J(P0[:, k], U0[:, k]))) * u_scale[:, k]
+            r_scale[:, k] = np.where(Jk.max(axis=1) > 0, Jk.max(axis=1), 1.0)
+        Y = ca.MX.sym("Y", n_u, n_s)
+        U = Y * ca.DM(u_scale)
+        f_scale = q[self.layout.size]
+        vals = (fq.map(n_s)(self._p_band, U) if n_s > 1 else fq(self._p_band, U)) / f_scale
+        res = (fr.map(n_s)(self._p_band, U) if n_s > 1 else fr(self._p_band, U)) / ca.DM(r_scale)
+        states = fs.map(n_s)(self._p_band) if n_s > 1 else fs(self._p_band)
+        self.states_function = ca.Function("states", [z, q],
+                                           [ca.vec(states / ca.DM(u_scale))])
+        n = n_u * n_s
+        block = Block(w=[ca.vec(Y)], lbw=[-np.inf] * n, ubw=[np.inf] * n, g=[ca.vec(res)],
+                      lbg=[0.0] * n, ubg=[0.0] * n,
+                      kinds=[f"state[{k}][{i}]" for k in range(n_s) for i in range(n_u)])
+        return block, vals, band_measure(vals, self.objective)
 
     def _epigraph_part(self, vals) -> Block:
         """``worst``: minimise ``t`` with ``f_k(z) <= t`` at every speed of the band."""
@@ -183,7 +239,8 @@ class Problem:
         self.sensitivity_function = ca.Function("dL_dq", [w, q, lam_g], [ca.gradient(lag, q)])
         with tempfile.NamedTemporaryFile(prefix="ipopt-", suffix=".log", delete=False) as fh:
             self.log_path = fh.name
-        opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds))
+        opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds),
+                              self.formulation)
         self.solver = ca.nlpsol("solver", self.method, {"x": w, "p": q, "f": f_obj, "g": g},
                                 opts)
 
@@ -259,6 +316,8 @@ class Problem:
         if self.resonance is not None:
             parts += resonance_start(np.asarray(self.resonance_matrix(z0, q)),
                                      self.resonance.eps)
+        if self.formulation == "lifted":
+            parts.append(np.asarray(self.states_function(z0, q)).ravel())
         return np.concatenate([np.ravel(x) for x in parts])
 
     def solve(self, z0=None, p=None, fixed=None, ubg=None) -> Solution:
@@ -316,7 +375,7 @@ class Problem:
 
 
 def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                  method="ipopt") -> Problem:
+                  method="ipopt", formulation=None) -> Problem:
     """Build the NLP (see :mod:`casadi_model.optimise.problem`) for a pump.
 
     Parameters
@@ -333,6 +392,12 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
         IPOPT (default: robust, logged) or CasADi's ``sqpmethod`` with the ``qrqp`` active-set
         QP solver (:data:`casadi_model.optimise.options.SQP_OPTIONS`), the lighter solver for
         tiny problems.
+    formulation : {"condensed", "lifted"}, optional
+        ``condensed``: the objective through the symbolic solve of the amplitudes; ``lifted``:
+        the amplitudes as NLP variables with the equations of motion as equality constraints
+        (:meth:`Problem._lifted_part`). Also read from ``ipopt["formulation"]`` (a study's
+        ``solver: {formulation: ...}``); default
+        :func:`~casadi_model.optimise.options.default_formulation`.
 
     Returns
     -------
@@ -344,8 +409,9 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
     >>> from casadi_model.loader import load_pump
     >>> from casadi_model.optimise import Objective, Variable
     >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
-    >>> build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
-    ...               Objective("paper_total_J")).n_w
-    1
+    >>> [build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
+    ...                Objective("paper_total_J"), formulation=f).n_w
+    ...  for f in ("condensed", "lifted")]  # lifted: + static sag and amplitude (6 + 6)
+    [1, 13]
     """
-    return Problem(pump, variables, objective, resonance, sag, ipopt, method)
+    return Problem(pump, variables, objective, resonance, sag, ipopt, method, formulation)

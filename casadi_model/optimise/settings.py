@@ -178,7 +178,11 @@ def variable_index(study: Study, variables, name: str, key: str) -> int:
 def solver_from(study: Study) -> tuple[str, dict]:
     """``(method, options)`` of ``solver`` (``method`` default ``ipopt``)."""
     opts = dict(study.settings.get("solver", {}))
-    return opts.pop("method", "ipopt"), opts
+    method = opts.pop("method", "ipopt")
+    if opts.get("formulation") == "lifted" and method != "ipopt":
+        raise StudyError(study.source, "solver.formulation", "condensed with sqpmethod",
+                         "lifted")
+    return method, opts
 
 
 def check_references(study: Study, variables) -> None:

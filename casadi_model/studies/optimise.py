@@ -42,7 +42,11 @@ Study keys
 ``solver``
     ``{method, max_iter, tol}``: ``method`` ``ipopt`` (default) or ``sqpmethod`` (CasADi SQP
     with the qrqp QP solver: faster on tiny problems, see ``benchmarks/bench_optimise.py``);
-    ``max_iter`` and ``tol`` override the solver's options.
+    ``max_iter`` and ``tol`` override the solver's options; ``formulation`` ``lifted`` (the
+    amplitudes as NLP variables, the equations of motion as equality constraints, one block
+    per speed) or ``condensed`` (the objective through the symbolic solve); default lifted up
+    to 64 speeds, condensed above (the faster one,
+    :func:`casadi_model.optimise.options.default_formulation`). Both give the same optimum.
 
 Outputs: ``summary.json`` (``optimum``, ``verification``, and per feature blocks),
 ``variables.csv``, ``curve_*.csv`` with ``curve_*.png``, ``alternatives.csv`` / ``.png``,
@@ -123,6 +127,7 @@ SETTINGS = {
     "sensitivity": {"type": "boolean"},
     "paper": {"type": "string", "enum": ["opt1", "opt2"]},
     "solver": object_schema({"method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
+                    "formulation": {"type": "string", "enum": ["lifted", "condensed"]},
                     "max_iter": {"type": "integer", "minimum": 0, "maximum": 100000},
                     "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1)}),
 }
