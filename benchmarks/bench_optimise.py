@@ -4,7 +4,8 @@ Three solvers per case, side by side in one run (times are medians of ``REPEATS`
 from the pump's point, on this machine):
 
 * ``ipopt``: :func:`casadi_model.optimise.build_problem` (exact Hessian, options of
-  :data:`casadi_model.optimise.IPOPT_OPTIONS`), the wall time of the IPOPT call;
+  :data:`casadi_model.optimise.IPOPT_OPTIONS`, the default formulation: lifted up to 64
+  speeds), the wall time of the IPOPT call; ``ipopt_condensed`` the condensed formulation;
   ``ipopt_lbfgs`` the same with a limited-memory Hessian; ``sqpmethod`` the package's lighter
   solver for tiny problems (CasADi SQP + qrqp, ``method="sqpmethod"``);
 * ``slsqp_fd``: SLSQP with finite-difference gradients on a PLAIN NUMPY PORT of the model, as a
@@ -142,30 +143,41 @@ def bench_case(name, pump, variables, objective):
             lsols = [lb.solve() for _ in range(REPEATS)]
         finally:
             lb.close()
+        cb = build_problem(pump, variables, objective, formulation="condensed")
+        try:
+            csols = [cb.solve() for _ in range(REPEATS)]
+        finally:
+            cb.close()
         sq = build_problem(pump, variables, objective, method="sqpmethod")
         try:
             ssols = [sq.solve() for _ in range(REPEATS)]
         finally:
             sq.close()
-        obj = {"ipopt": sol.objective, "ipopt_lbfgs": lsols[-1].objective,
+        obj = {"ipopt": sol.objective, "ipopt_condensed": csols[-1].objective,
+               "ipopt_lbfgs": lsols[-1].objective,
                "sqpmethod": ssols[-1].objective, "slsqp_fd": float(prob.evaluate(r_fd.x[:, None])[0]),
                "slsqp_exact": float(prob.evaluate(r_ex.x[:, None])[0])}
-        its = {"ipopt": sol.iterations, "ipopt_lbfgs": lsols[-1].iterations,
+        its = {"ipopt": sol.iterations, "ipopt_condensed": csols[-1].iterations,
+               "ipopt_lbfgs": lsols[-1].iterations,
                "sqpmethod": ssols[-1].iterations, "slsqp_fd": r_fd.nit, "slsqp_exact": r_ex.nit}
         tim = {"ipopt": t_ip,
+               "ipopt_condensed": statistics.median(x.solve_time_s for x in csols),
                "ipopt_lbfgs": statistics.median(x.solve_time_s for x in lsols),
                "sqpmethod": statistics.median(x.solve_time_s for x in ssols), "slsqp_fd": t_fd, "slsqp_exact": t_ex}
-        nfev = {"ipopt": "", "ipopt_lbfgs": "(limited-memory Hessian)",
+        nfev = {"ipopt": f"({prob.formulation}, the package default)",
+                "ipopt_condensed": "(condensed: symbolic 6x6 solve in the objective)",
+                "ipopt_lbfgs": "(limited-memory Hessian)",
                 "sqpmethod": "(CasADi sqpmethod + qrqp, exact Hessian)", "slsqp_fd": f"{r_fd.nfev} objective evaluations",
                 "slsqp_exact": f"{r_ex.nfev} objective evaluations"}
         rows.append({"benchmark": f"{name}: IPOPT build", "value": build, "unit": "s",
                      "note": f"NLP + nlpsol construction, {len(speeds)} speed(s)"})
-        for k in ("ipopt", "ipopt_lbfgs", "sqpmethod", "slsqp_fd", "slsqp_exact"):
+        for k in ("ipopt", "ipopt_condensed", "ipopt_lbfgs", "sqpmethod", "slsqp_fd",
+                  "slsqp_exact"):
             rows.append({"benchmark": f"{name}: {k} solve time", "value": tim[k], "unit": "s",
                          "note": f"median of {REPEATS}; {its[k]} iterations {nfev[k]}".strip()})
             rows.append({"benchmark": f"{name}: {k} objective", "value": obj[k],
                          "unit": "", "note": objective.describe()})
-        for k in ("ipopt_lbfgs", "sqpmethod", "slsqp_fd", "slsqp_exact"):
+        for k in ("ipopt_condensed", "ipopt_lbfgs", "sqpmethod", "slsqp_fd", "slsqp_exact"):
             rows.append({"benchmark": f"{name}: {k} / ipopt time ratio",
                          "value": tim[k] / tim["ipopt"], "unit": "x",
                          "note": "> 1: IPOPT faster"})
@@ -193,7 +205,8 @@ def goal_rows(rows) -> list[dict]:
         out.append({"benchmark": f"optimise.{name}: ipopt speed-up over slsqp_fd",
                     "value": ratio, "unit": "x",
                     "note": (f"ipopt {1e3 * t['ipopt']:.2f} ms vs slsqp_fd {1e3 * t['slsqp_fd']:.2f}"
-                             f" ms, slsqp_exact {1e3 * t['slsqp_exact']:.2f} ms, sqpmethod "
+                             f" ms (ipopt condensed {1e3 * t['ipopt_condensed']:.2f} ms), "
+                             f"slsqp_exact {1e3 * t['slsqp_exact']:.2f} ms, sqpmethod "
                              f"{1e3 * t['sqpmethod']:.2f} ms; goal >= {goal:g}x: "
                              f"{'met' if ratio >= goal else 'NOT met'}")})
     return out
