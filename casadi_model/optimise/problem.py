@@ -119,12 +119,12 @@ class Problem:
                           0.0, 1.0)
         p_full = self._design_part(z, q)
         vals, measure = self._objective_part(z, q, p_full)
-        lifted = None
+        constraints = self._constraint_parts(z, q, p_full)
+        self._kkt_part(z, q, vals, measure, constraints)
         if self.formulation == "lifted":
             lifted, vals, measure = self._lifted_part(z, q)
-        blocks = [self._epigraph_part(vals)] if objective.epigraph else []
-        blocks += self._constraint_parts(z, q, p_full)
-        blocks += [lifted] if lifted is not None else []
+            constraints = [*constraints, lifted]
+        blocks = ([self._epigraph_part(vals)] if objective.epigraph else []) + constraints
         f_obj = blocks[0].w[0] if objective.epigraph else measure
         self._assemble(z, q, f_obj, measure, blocks, ipopt)
         self.f_scale = abs(float(self.objective_function(self.z0, self.q(1.0)))) or 1.0
@@ -152,6 +152,23 @@ class Problem:
         self.grad_z_function = ca.Function("grad_z", [z, q],
                                            [ca.gradient(measure * f_scale, z)])
         return vals, measure
+
+    def _kkt_part(self, z, q, vals, measure, constraints) -> None:
+        """The condensed NLP's ``f, g`` and derivatives, which the KKT proof checks
+        (:func:`~casadi_model.optimise.verify.kkt_residual`) whatever the formulation solved:
+        its ``w`` and ``g`` are the leading entries of the lifted ones (the lifted block is
+        last), so a lifted optimum is proven in the condensed space."""
+        blocks = ([self._epigraph_part(vals)] if self.objective.epigraph else []) + constraints
+        f = blocks[0].w[0] if self.objective.epigraph else measure
+        w = ca.vertcat(z, *[x for b in blocks for x in b.w])
+        g_parts = [x for b in blocks for x in b.g]
+        g = ca.vertcat(*g_parts) if g_parts else ca.MX(0, 1)
+        self.kkt_n_w, self.kkt_n_g = int(w.numel()), int(g.numel())
+        self.kkt_functions = {
+            "g": ca.Function("g", [w, q], [g]),
+            "grad_f": ca.Function("grad_f", [w, q], [ca.gradient(f, w)]),
+            "jac_g": ca.Function("jac_g", [w, q], [ca.jacobian(g, w)]),
+        }
 
     def _lifted_part(self, z, q):
         """``lifted``: the sag and amplitudes of every speed as NLP variables ``Y`` (scaled by

@@ -77,6 +77,8 @@ def _constraint_columns(prob, g, J, tol):
 def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
     """KKT check without IPOPT's multipliers.
 
+    Checked on the condensed NLP (``prob.kkt_functions``: for a lifted problem, its leading
+    entries of ``w``, without the amplitudes and their equations).
     Active set: bounds within ``tol`` (scaled), inequality constraints within ``tol`` of a bound,
     all equalities. Multipliers come from a bounded least-squares fit of
     ``grad f + A mu = 0`` (``mu >= 0`` for inequalities); the residual is the infinity norm of
@@ -88,11 +90,12 @@ def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
     dict with ``stationarity`` (the residual), ``primal_infeasibility`` and ``active``.
     """
     q = prob.q(p=p)
-    w = np.asarray(w, dtype=float)
-    gf = np.asarray(prob.nlp_functions["grad_f"](w, q)).ravel()
-    g = np.asarray(prob.nlp_functions["g"](w, q)).ravel()
-    J = np.asarray(prob.nlp_functions["jac_g"](w, q)) if g.size else np.zeros((0, w.size))
-    lbw, ubw = prob.lbw.copy(), prob.ubw.copy()
+    w = np.asarray(w, dtype=float)[: prob.kkt_n_w]  # the condensed part of a lifted w
+    fns = prob.kkt_functions
+    gf = np.asarray(fns["grad_f"](w, q)).ravel()
+    g = np.asarray(fns["g"](w, q)).ravel()
+    J = np.asarray(fns["jac_g"](w, q)) if g.size else np.zeros((0, w.size))
+    lbw, ubw = prob.lbw[: prob.kkt_n_w].copy(), prob.ubw[: prob.kkt_n_w].copy()
     for j in fixed:
         lbw[j] = ubw[j] = w[j]
     cols, lb, active = _bound_columns(w, lbw, ubw, tol)
