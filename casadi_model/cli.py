@@ -31,6 +31,10 @@ def _parser() -> argparse.ArgumentParser:
     run.add_argument("studies", type=Path, nargs="+", metavar="study")
     run.add_argument("--out", type=Path, default=None,
                      help="output folder, with one study only (default results/<study stem>/)")
+    run.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                     help="Dask scheduler (tcp://HOST:8786) for batch kinds (tolerance)")
+    run.add_argument("--workers", type=int, default=None, metavar="N",
+                     help="local worker processes for batch kinds (tolerance)")
     run.add_argument("--adopt", action="store_true",
                      help="keep every earlier results file that agrees with the new one within "
                           "the golden tolerances (what make uses; see casadi_model.golden)")
@@ -112,12 +116,22 @@ def save_result(result, out: Path, adopt: bool = False) -> Path:
     return target
 
 
-def run_one(study_path: Path, out: Path | None, adopt: bool = False) -> int:
-    """Run one study into ``out`` (default ``results/<stem>``); print one line; its status."""
+def run_one(study_path: Path, out: Path | None, adopt: bool = False,
+            execution: dict | None = None) -> int:
+    """Run one study into ``out`` (default ``results/<stem>``); print one line; its status.
+
+    ``execution`` (``{"scheduler": ..., "workers": ...}`` from the command line) applies to
+    the kinds whose studies take an ``execution:`` key (batch kinds) and overrides it.
+    """
     from .loader import load_study
-    from .studies import run_study
+    from .studies import kind_schema, run_study
 
     study = load_study(study_path)
+    if execution and any(v is not None for v in execution.values()) \
+            and "execution" in kind_schema(study.kind)[0]:
+        from .engine import with_execution
+
+        study = with_execution(study, execution.get("scheduler"), execution.get("workers"))
     out = out if out is not None else Path("results") / study.name
     result = run_study(study)
     written = save_result(result, out, adopt)
@@ -131,7 +145,8 @@ def run_one(study_path: Path, out: Path | None, adopt: bool = False) -> int:
     return result.exit_status
 
 
-def cmd_run(paths: list[Path], out: Path | None, adopt: bool = False) -> int:
+def cmd_run(paths: list[Path], out: Path | None, adopt: bool = False,
+            execution: dict | None = None) -> int:
     """Run every study (a failure in one does not stop the others); the largest status."""
     if out is not None and len(paths) > 1:
         raise StudyError(None, "--out", "one study with --out", None,
@@ -140,7 +155,7 @@ def cmd_run(paths: list[Path], out: Path | None, adopt: bool = False) -> int:
     worst = 0
     for path in paths:
         try:
-            status = run_one(path, out, adopt)
+            status = run_one(path, out, adopt, execution)
         except CasadiModelError as exc:
             print(f"casadi-model: {exc}", file=sys.stderr)
             status = exc.exit_status
@@ -246,7 +261,10 @@ def cmd_deps(paths, results: Path) -> int:
 def dispatch(args) -> int:
     """Run the parsed command."""
     if args.command == "run":
-        return cmd_run(args.studies, args.out, args.adopt)
+        if args.workers is not None and args.workers < 1:
+            raise StudyError(None, "--workers", "a number of worker processes >= 1", args.workers)
+        return cmd_run(args.studies, args.out, args.adopt,
+                       {"scheduler": args.scheduler, "workers": args.workers})
     if args.command == "check":
         return cmd_check(args.studies)
     if args.command == "report":
@@ -259,7 +277,15 @@ def dispatch(args) -> int:
 
 
 def main(argv=None) -> int:
-    """Entry point of the ``casadi-model`` console script."""
+    """Entry point of the ``casadi-model`` console script.
+
+    The command line is the one place that chooses a matplotlib backend: the non-interactive
+    Agg (figures go to files), set through ``MPLBACKEND`` before matplotlib is imported, unless
+    the user set one. The package itself never selects a backend.
+    """
+    import os
+
+    os.environ.setdefault("MPLBACKEND", "Agg")
     args = _parser().parse_args(argv)
     try:
         return dispatch(args)

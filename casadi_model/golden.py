@@ -216,6 +216,21 @@ def compare_csv(new_path: Path, old_path: Path, rtol: float, name: str | None = 
     name = name or new_path.name
     new = pd.read_csv(new_path, keep_default_na=False, na_values=["nan", "NaN"])
     old = pd.read_csv(old_path, keep_default_na=False, na_values=["nan", "NaN"])
+    return compare_frames(new, old, rtol, name, limit)
+
+
+def compare_parquet(new_path: Path, old_path: Path, rtol: float, name: str | None = None,
+                    limit: int = 5) -> list[Difference]:
+    """Differences between two Parquet tables, compared as :func:`compare_frames` does
+    (numbers within ``rtol``: the bytes of a Parquet file are not a stable record)."""
+    return compare_frames(pd.read_parquet(new_path), pd.read_parquet(old_path), rtol,
+                          name or new_path.name, limit)
+
+
+def compare_frames(new: pd.DataFrame, old: pd.DataFrame, rtol: float, name: str,
+                   limit: int = 5) -> list[Difference]:
+    """Differences between two tables: columns, row count, then cell by cell (numeric
+    columns within ``rtol``, others exactly; at most ``limit`` listed per column)."""
     if list(new.columns) != list(old.columns):
         return [Difference(name, "columns", f"new {list(new.columns)}, record {list(old.columns)}")]
     if len(new) != len(old):
@@ -265,6 +280,8 @@ def compare_file(new_path: Path, old_path: Path, rtol: float, name: str) -> list
     """Differences between two versions of one results file (by its type, see module doc)."""
     if new_path.suffix == ".csv":
         return compare_csv(new_path, old_path, rtol, name)
+    if new_path.suffix == ".parquet":
+        return compare_parquet(new_path, old_path, rtol, name)
     if new_path.suffix == ".json":
         new = json.loads(new_path.read_text(encoding="utf-8"))
         old = json.loads(old_path.read_text(encoding="utf-8"))

@@ -197,7 +197,7 @@ def test_sag_price_on_the_built_nlp_equals_the_rebuilt_one():
     try:
         fixed = {j: float(prob.z0[j]) for j in no_effect_variables(prob)}
         optimum = prob.solve(fixed=fixed).objective
-        reused = constraint_prices(st, study, optimum, prob, fixed)
+        reused = constraint_prices(st, study, optimum, prob=prob, fixed=fixed)
         rebuilt = constraint_prices(st, study, optimum)
     finally:
         prob.close()
@@ -213,12 +213,19 @@ def test_sag_price_on_the_built_nlp_equals_the_rebuilt_one():
 def test_every_opt_study_proof_passes(stem):
     res = run_study(load_study(STUDIES / f"{stem}.yaml"))
     v = res.summary["verification"]
+    ver = settings_from(load_study(STUDIES / f"{stem}.yaml")).verification
     assert v["kkt"]["stationarity_inf"] < 1e-6
     assert v["kkt"]["primal_infeasibility"] < 1e-8
-    assert v["grid"]["ipopt_not_worse"] and v["grid"]["evaluations"] <= v["grid"]["budget"]
-    assert v["grid"]["kind"] == "grid"
-    assert v["scipy"]["agree"]
-    assert v["multistart"]["ipopt_minus_best"] <= 1e-9 * abs(res.summary["optimum"]["objective"])
+    assert ("grid" in v) == bool(ver["grid_per_axis"])  # every proof the study asks for
+    assert ("scipy" in v) == ver["scipy"] and ("multistart" in v) == bool(ver["multistart"])
+    if "grid" in v:
+        assert v["grid"]["ipopt_not_worse"] and v["grid"]["evaluations"] <= v["grid"]["budget"]
+        assert v["grid"]["kind"] == "grid"
+    if "scipy" in v:
+        assert v["scipy"]["agree"]
+    if "multistart" in v:
+        best = v["multistart"]["ipopt_minus_best"]
+        assert best <= 1e-9 * abs(res.summary["optimum"]["objective"])
 
 
 def test_check_prints_the_budget(capsys):

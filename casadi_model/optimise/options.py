@@ -59,7 +59,7 @@ SQP_OPTIONS = {  # the lighter solver for tiny problems (benchmarks/bench_optimi
 METHODS = ("ipopt", "sqpmethod")
 
 
-def default_formulation(n_speeds: int, method: str = "ipopt") -> str:
+def default_formulation(n_speeds: int, method: str = "ipopt", transient: bool = False) -> str:
     """The NLP formulation used when a study does not choose one (``solver: {formulation}``):
     the faster one measured by ``benchmarks/bench_optimise.py``.
 
@@ -69,15 +69,15 @@ def default_formulation(n_speeds: int, method: str = "ipopt") -> str:
     limited-memory Hessian, since expanding hundreds of lifted speed blocks costs more to
     build (1.5 s at 300 speeds) than it saves per solve.
 
-    ``sqpmethod`` (whose ``qrqp`` QP solver fails on the lifted equalities) always takes
-    ``condensed``.
+    ``sqpmethod`` (whose ``qrqp`` QP solver fails on the lifted equalities) and a problem with
+    a transient (clearance) constraint (kept as MX, not expanded) take ``condensed``.
 
     >>> default_formulation(1), default_formulation(21), default_formulation(300)
     ('lifted', 'lifted', 'condensed')
     >>> default_formulation(1, "sqpmethod")
     'condensed'
     """
-    if method != "ipopt":
+    if method != "ipopt" or transient:
         return "condensed"
     return "lifted" if n_speeds <= EXPAND_MAX_SPEEDS else "condensed"
 

@@ -50,6 +50,7 @@ from .objectives import (
     quantity_function,
 )
 from .options import METHODS, default_formulation, solver_options
+from .transient_constraint import DiscreteTransient, transient_block
 
 EVAL_CHUNK = 2048  # columns per mapped evaluation call (bounded memory, one call per chunk)
 
@@ -88,20 +89,21 @@ class Problem:
     """
 
     def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                 method="ipopt", formulation=None):
+                 method="ipopt", transient=None, formulation=None):
         t0 = time.perf_counter()
         self._maps = {}
         if method not in METHODS:
             raise ValueError(f"method {method!r} is not ipopt or sqpmethod")
         ipopt = dict(ipopt or {})
         self.formulation = ipopt.pop("formulation", formulation) or default_formulation(
-            len(objective.speeds), method)
+            len(objective.speeds), method, transient is not None)
         if self.formulation not in FORMULATIONS:
             raise ValueError(f"formulation {self.formulation!r} is not one of {FORMULATIONS}")
         if self.formulation == "lifted" and method != "ipopt":
             raise ValueError(f"formulation lifted needs ipopt, not {method}")
         self.pump, self.variables, self.objective = pump, tuple(variables), objective
         self.resonance, self.sag, self.method = resonance, sag, method
+        self.transient = transient  # a TransientConstraint (clearance during start and stop)
         self.layout = parameter_layout(pump)
         self.model = model_for(pump)
         self.n_springs = self.model.n_springs
@@ -231,6 +233,11 @@ class Problem:
             self.sag_function = ca.Function("sag", [z, q], [sag_m])
             self.sag_jac_function = ca.Function("sag_jac", [z, q], [ca.jacobian(sag_m, z)])
             blocks.append(sag_block(sag_m, self.sag))
+        if self.transient is not None:
+            self.discrete_transient = DiscreteTransient(self.pump, self.transient)
+            block, rows = transient_block(self.discrete_transient, p_full)
+            self.clearance_function = ca.Function("clearance", [z, q], [rows])
+            blocks.append(block)
         return blocks
 
     def _assemble(self, z, q, f_obj, measure, blocks, ipopt) -> None:
@@ -258,6 +265,8 @@ class Problem:
             self.log_path = fh.name
         opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds),
                               self.formulation)
+        if self.transient is not None:  # keep the mapaccum'ed trajectory as MX (no unrolling)
+            opts["expand"] = False
         self.solver = ca.nlpsol("solver", self.method, {"x": w, "p": q, "f": f_obj, "g": g},
                                 opts)
 
@@ -392,7 +401,7 @@ class Problem:
 
 
 def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                  method="ipopt", formulation=None) -> Problem:
+                  method="ipopt", transient=None, formulation=None) -> Problem:
     """Build the NLP (see :mod:`casadi_model.optimise.problem`) for a pump.
 
     Parameters
@@ -409,6 +418,8 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
         IPOPT (default: robust, logged) or CasADi's ``sqpmethod`` with the ``qrqp`` active-set
         QP solver (:data:`casadi_model.optimise.options.SQP_OPTIONS`), the lighter solver for
         tiny problems.
+    transient : TransientConstraint, optional
+        The clearance during a start and stop (:mod:`.transient_constraint`).
     formulation : {"condensed", "lifted"}, optional
         ``condensed``: the objective through the symbolic solve of the amplitudes; ``lifted``:
         the amplitudes as NLP variables with the equations of motion as equality constraints
@@ -431,4 +442,5 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
     ...  for f in ("condensed", "lifted")]  # lifted: + static sag and amplitude (6 + 6)
     [1, 13]
     """
-    return Problem(pump, variables, objective, resonance, sag, ipopt, method, formulation)
+    return Problem(pump, variables, objective, resonance, sag, ipopt, method, transient,
+                   formulation)

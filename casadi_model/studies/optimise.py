@@ -16,7 +16,13 @@ Study keys
     also a free variable of those springs, with a factor > 0.
 ``constraints``
     ``resonance: {band_rad_s: [lo, hi], margin, side: below | above}`` (every natural frequency
-    below ``lo / (1 + margin)`` or above ``hi (1 + margin)``) and ``max_sag_m``.
+    below ``lo / (1 + margin)`` or above ``hi (1 + margin)``), ``max_sag_m`` and
+    ``transient: {profile, clearance, damping_ratio, samples, force}``: the clearance during a
+    start and stop (keys as in ``kind: transient``; ``samples`` of the exact discretisation,
+    default a 0.5 ms step), every output sample of every point's excursion within its gap
+    inside the NLP (:mod:`casadi_model.optimise.transient_constraint`), the optimum
+    re-simulated with CVODES (``summary.json`` ``transient``); needs ``verification`` off
+    (grid 0, multistart 0, scipy false: those checks do not know the clearance).
 ``verification``
     ``{grid_per_axis, multistart, scipy, budget}`` (defaults 21, 8, true, 50000): the grid
     runs within ``budget`` evaluations (points x speeds), coarser up to 3 variables, a Halton
@@ -74,6 +80,7 @@ from ..optimise.computation import OptimiseRun, compute, summary_of, tables_of
 from ..optimise.figures import figures_of
 from ..optimise.settings import settings_from
 from ..results import StudyResult
+from .transient import SETTINGS as TRANSIENT_KEYS
 
 OBJECTIVE_SCHEMA = {"type": "string", "enum": list(ENERGY_OUTPUTS),
                     "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS)}
@@ -101,6 +108,11 @@ SETTINGS = {
             "side": {"type": "string", "enum": ["below", "above"]}},
             ("band_rad_s", "side")),
         "max_sag_m": number_schema("a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1),
+        "transient": object_schema({  # the clearance during a start and stop
+            **{k: TRANSIENT_KEYS[k] for k in ("profile", "damping_ratio", "force")},
+            "clearance": {**TRANSIENT_KEYS["clearance"], "minItems": 1},
+            "samples": {"type": "integer", "minimum": 3, "maximum": 200_001}},
+            ("profile", "clearance")),
     }),
     "verification": object_schema({
         "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
@@ -157,7 +169,7 @@ def run(study: Study) -> StudyResult:
     """Optimise, verify and tabulate one ``optimise`` study."""
     st = settings_from(study)
     prob = build_problem(study.pump, st.variables, st.objective, st.resonance, st.sag,
-                         st.solver, st.method)
+                         st.solver, st.method, st.transient)
     try:
         return result_of(compute(study, st, prob))
     finally:
