@@ -255,9 +255,10 @@ def constraint_check(run: OptimiseRun) -> dict:
         check["sag_limit_derivative_per_m"] = float(-sol.lam_g[k] * prob.f_scale
                                                     / sag_c.max_sag_m)
         check["sag_active"] = bool(check["sag_m"] >= sag_c.max_sag_m * (1 - ACTIVE_TOL))
-    check["price"] = constraint_prices(
-        run.settings, run.study, sol.objective,
-        sol.z if run.settings.transient is not None else None, prob, run.result.fixed)
+    transient = run.settings.transient is not None  # its NLP's bounds may be tightened:
+    check["price"] = constraint_prices(                # rebuild for the price
+        run.settings, run.study, sol.objective, sol.z if transient else None,
+        None if transient else prob, run.result.fixed)
     return check
 
 
