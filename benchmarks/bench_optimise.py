@@ -204,8 +204,8 @@ def goal_rows(rows) -> list[dict]:
         ratio = t["slsqp_fd"] / t["ipopt"]
         out.append({"benchmark": f"optimise.{name}: ipopt speed-up over slsqp_fd",
                     "value": ratio, "unit": "x",
-                    "note": (f"ipopt {1e3 * t['ipopt']:.2f} ms vs slsqp_fd {1e3 * t['slsqp_fd']:.2f}"
-                             f" ms (ipopt condensed {1e3 * t['ipopt_condensed']:.2f} ms), "
+                    "note": (f"ipopt {1e3 * t['ipopt']:.2f} ms vs slsqp_fd "
+                             f"{1e3 * t['slsqp_fd']:.2f} ms (ipopt condensed {1e3 * t['ipopt_condensed']:.2f} ms), "
                              f"slsqp_exact {1e3 * t['slsqp_exact']:.2f} ms, sqpmethod "
                              f"{1e3 * t['sqpmethod']:.2f} ms; goal >= {goal:g}x: "
                              f"{'met' if ratio >= goal else 'NOT met'}")})
@@ -224,6 +224,8 @@ def verification_rows() -> list[dict]:
     for path in sorted((ROOT / "studies").glob("opt_*.yaml")):
         study = load_study(path)
         st = settings_from(study)
+        if not st.verification["grid_per_axis"]:
+            continue  # the study asks for no grid
         cases.append((path.stem, study.pump, st.variables, st.objective, st.resonance, st.sag,
                       st.verification["grid_per_axis"], st.verification["budget"]))
     base = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
