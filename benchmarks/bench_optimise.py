@@ -205,7 +205,8 @@ def goal_rows(rows) -> list[dict]:
         out.append({"benchmark": f"optimise.{name}: ipopt speed-up over slsqp_fd",
                     "value": ratio, "unit": "x",
                     "note": (f"ipopt {1e3 * t['ipopt']:.2f} ms vs slsqp_fd "
-                             f"{1e3 * t['slsqp_fd']:.2f} ms (ipopt condensed {1e3 * t['ipopt_condensed']:.2f} ms), "
+                             f"{1e3 * t['slsqp_fd']:.2f} ms (ipopt condensed "
+                             f"{1e3 * t['ipopt_condensed']:.2f} ms), "
                              f"slsqp_exact {1e3 * t['slsqp_exact']:.2f} ms, sqpmethod "
                              f"{1e3 * t['sqpmethod']:.2f} ms; goal >= {goal:g}x: "
                              f"{'met' if ratio >= goal else 'NOT met'}")})
