@@ -200,12 +200,26 @@ def lever_summary(frame: pd.DataFrame) -> dict:
 # ---------------------------------------------------------------------------- constraints
 
 
-def constraint_prices(settings: OptimiseSettings, study, optimum: float,
-                      z_start=None) -> dict:
+def _price_entry(sol, optimum: float) -> dict:
+    return {"optimum": sol.objective if sol.success else None,
+            "change": sol.objective - optimum if sol.success else None,
+            "status": sol.status}
+
+
+def sag_price(prob: Problem, fixed: dict, optimum: float, z0=None) -> dict:
+    """The sag limit relaxed 1 % on the built NLP: ``sag / sag_max <= 1.01`` (no rebuild)."""
+    ubg = prob.ubg.copy()
+    ubg[prob.g_kinds.index("sag")] = 1.01
+    return _price_entry(prob.solve(z0=z0, fixed=fixed, ubg=ubg), optimum)
+
+
+def constraint_prices(settings: OptimiseSettings, study, optimum: float, z_start=None,
+                      prob: Problem | None = None, fixed: dict | None = None) -> dict:
     """Change of the optimum when each constraint limit is relaxed by 1 % (re-solved).
 
     Resonance ``below``: limit frequency raised 1 % (``above``: lowered 1 %); sag: limit
-    raised 1 %. A negative change means the constraint costs that much.
+    raised 1 % (on ``prob`` itself when given, with its ``fixed`` variables). A negative change
+    means the constraint costs that much.
     """
     res_c, sag_c = settings.resonance, settings.sag
     cases = []
@@ -213,20 +227,21 @@ def constraint_prices(settings: OptimiseSettings, study, optimum: float,
         f = 1.01 if res_c.side == "below" else 0.99
         cases.append(("resonance_limit_relaxed_1pct",
                       replace(res_c, omega_rad_s=res_c.omega_rad_s * f), sag_c))
-    if sag_c is not None:
+    if sag_c is not None and prob is None:
         cases.append(("sag_limit_relaxed_1pct", res_c, SagConstraint(sag_c.max_sag_m * 1.01)))
     out = {}
     for name, r, sg in cases:
-        prob = build_for(study.pump, settings.variables, settings.objective, r, sg,
-                         settings.solver, settings.method, settings.transient)
+        other = build_for(study.pump, settings.variables, settings.objective, r, sg,
+                          settings.solver, settings.method, settings.transient)
         try:
-            none = no_effect_variables(prob)
-            sol = prob.solve(z0=z_start, fixed={j: float(prob.z0[j]) for j in none})
-            out[name] = {"optimum": sol.objective if sol.success else None,
-                         "change": sol.objective - optimum if sol.success else None,
-                         "status": sol.status}
+            none = no_effect_variables(other)
+            out[name] = _price_entry(other.solve(z0=z_start,
+                                                 fixed={j: float(other.z0[j]) for j in none}),
+                                     optimum)
         finally:
-            prob.close()
+            other.close()
+    if sag_c is not None and prob is not None:
+        out["sag_limit_relaxed_1pct"] = sag_price(prob, fixed or {}, optimum, z_start)
     return out
 
 
@@ -242,8 +257,10 @@ def constraint_check(run: OptimiseRun) -> dict:
         check["sag_limit_derivative_per_m"] = float(-sol.lam_g[k] * prob.f_scale
                                                     / sag_c.max_sag_m)
         check["sag_active"] = bool(check["sag_m"] >= sag_c.max_sag_m * (1 - ACTIVE_TOL))
-    check["price"] = constraint_prices(run.settings, run.study, sol.objective,
-                                       sol.z if run.settings.transient is not None else None)
+    transient = run.settings.transient is not None  # its NLP's bounds may be tightened:
+    check["price"] = constraint_prices(                # rebuild for the price
+        run.settings, run.study, sol.objective, sol.z if transient else None,
+        None if transient else prob, run.result.fixed)
     return check
 
 
@@ -410,7 +427,8 @@ def alternative(run: OptimiseRun, name: str, objective, paper_z) -> dict:
                          st.solver, st.method)
     try:
         res = optimise(prob, grid_per_axis=st.verification["grid_per_axis"],
-                       starts=st.verification["multistart"], with_scipy=True)
+                       starts=st.verification["multistart"], with_scipy=True,
+                       budget=st.verification["budget"])
         base = float(prob.evaluate(prob.z0[:, None])[0])
         paper_val = float(prob.evaluate(np.asarray(paper_z)[:, None])[0])
         return alternative_row(name, objective, res, base, paper_val)
@@ -550,9 +568,10 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
     if settings.transient is not None:
         res, ref_res, rounds = clearance_solve(study, settings, prob)
     else:
-        res = (robust_optimise if robust else optimise)(
-            prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
-            with_scipy=ver["scipy"])
+        res = (robust_optimise(prob, grid_per_axis=ver["grid_per_axis"],
+                               starts=ver["multistart"], with_scipy=ver["scipy"]) if robust
+               else optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
+                             with_scipy=ver["scipy"], budget=ver["budget"]))
     run = OptimiseRun(study, settings, prob, res, objective_unit(settings.objective.quantity))
     if not res.success:
         return run

@@ -41,9 +41,18 @@ from .constraints import (
     sag_block,
 )
 from .design import design_map, pump_values, selection_matrix
-from .objectives import band_measure, band_parameters, band_values, quantity_function
-from .options import METHODS, solver_options
+from .objectives import (
+    FORMULATIONS,
+    band_measure,
+    band_parameters,
+    band_values,
+    lifted_quantity,
+    quantity_function,
+)
+from .options import METHODS, default_formulation, solver_options
 from .transient_constraint import DiscreteTransient, transient_block
+
+EVAL_CHUNK = 2048  # columns per mapped evaluation call (bounded memory, one call per chunk)
 
 
 @dataclass
@@ -80,10 +89,18 @@ class Problem:
     """
 
     def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                 method="ipopt", transient=None):
+                 method="ipopt", transient=None, formulation=None):
         t0 = time.perf_counter()
+        self._maps = {}
         if method not in METHODS:
             raise ValueError(f"method {method!r} is not ipopt or sqpmethod")
+        ipopt = dict(ipopt or {})
+        self.formulation = ipopt.pop("formulation", formulation) or default_formulation(
+            len(objective.speeds), method, transient is not None)
+        if self.formulation not in FORMULATIONS:
+            raise ValueError(f"formulation {self.formulation!r} is not one of {FORMULATIONS}")
+        if self.formulation == "lifted" and method != "ipopt":
+            raise ValueError(f"formulation lifted needs ipopt, not {method}")
         self.pump, self.variables, self.objective = pump, tuple(variables), objective
         self.resonance, self.sag, self.method = resonance, sag, method
         self.transient = transient  # a TransientConstraint (clearance during start and stop)
@@ -99,15 +116,19 @@ class Problem:
                                                    objective.quantity, self.model.inclined)
         z = ca.MX.sym("z", self.n)
         q = ca.MX.sym("q", self.layout.size + 1)
-        p_full = self._design_part(z, q)
-        vals, measure = self._objective_part(z, q, p_full)
-        blocks = [self._epigraph_part(vals)] if objective.epigraph else []
-        blocks += self._constraint_parts(z, q, p_full)
-        f_obj = blocks[0].w[0] if objective.epigraph else measure
-        self._assemble(z, q, f_obj, measure, blocks, ipopt)
         self.p0 = parameter_vector(pump)
         self.z0 = np.clip([v.scaled(x) for v, x in zip(self.variables, self.pump_values())],
                           0.0, 1.0)
+        p_full = self._design_part(z, q)
+        vals, measure = self._objective_part(z, q, p_full)
+        constraints = self._constraint_parts(z, q, p_full)
+        self._kkt_part(z, q, vals, measure, constraints)
+        if self.formulation == "lifted":
+            lifted, vals, measure = self._lifted_part(z, q)
+            constraints = [*constraints, lifted]
+        blocks = ([self._epigraph_part(vals)] if objective.epigraph else []) + constraints
+        f_obj = blocks[0].w[0] if objective.epigraph else measure
+        self._assemble(z, q, f_obj, measure, blocks, ipopt)
         self.f_scale = abs(float(self.objective_function(self.z0, self.q(1.0)))) or 1.0
         self.build_time_s = time.perf_counter() - t0
 
@@ -123,6 +144,7 @@ class Problem:
         f_scale = q[self.layout.size]
         p_band = (band_parameters(p_full, self.speeds, self.speed_index)
                   if self.objective.speeds else p_full)
+        self._p_band = p_band
         vals = band_values(self.quantity_function, p_band, len(self.speeds)) / f_scale
         measure = band_measure(vals, self.objective)
         self.objective_function = ca.Function("objective", [z, q], [measure * f_scale])
@@ -132,6 +154,60 @@ class Problem:
         self.grad_z_function = ca.Function("grad_z", [z, q],
                                            [ca.gradient(measure * f_scale, z)])
         return vals, measure
+
+    def _kkt_part(self, z, q, vals, measure, constraints) -> None:
+        """The condensed NLP's ``f, g`` and derivatives, which the KKT proof checks
+        (:func:`~casadi_model.optimise.verify.kkt_residual`) whatever the formulation solved:
+        its ``w`` and ``g`` are the leading entries of the lifted ones (the lifted block is
+        last), so a lifted optimum is proven in the condensed space."""
+        blocks = ([self._epigraph_part(vals)] if self.objective.epigraph else []) + constraints
+        f = blocks[0].w[0] if self.objective.epigraph else measure
+        w = ca.vertcat(z, *[x for b in blocks for x in b.w])
+        g_parts = [x for b in blocks for x in b.g]
+        g = ca.vertcat(*g_parts) if g_parts else ca.MX(0, 1)
+        self.kkt_n_w, self.kkt_n_g = int(w.numel()), int(g.numel())
+        self.kkt_functions = {
+            "g": ca.Function("g", [w, q], [g]),
+            "grad_f": ca.Function("grad_f", [w, q], [ca.gradient(f, w)]),
+            "jac_g": ca.Function("jac_g", [w, q], [ca.jacobian(g, w)]),
+        }
+
+    def _lifted_part(self, z, q):
+        """``lifted``: the sag and amplitudes of every speed as NLP variables ``Y`` (scaled by
+        their size at the pump's point) with ``(K - (h Omega)^2 M) X = F`` (and ``K x_s = F_g``)
+        as equality constraints, one block per speed: the objective no longer holds a symbolic
+        6x6 solve, so its derivatives are sparse and cheap.
+
+        Returns ``(block, band values, measure)`` of the lifted objective.
+        """
+        n_s = len(self.speeds)
+        fq, fr, fs, n_u = lifted_quantity(self.model.n_springs, self.model.harmonics,
+                                          self.objective.quantity)
+        P0 = np.repeat(np.asarray(self.p_full_function(self.z0, self.q(1.0)))[:, :1], n_s, 1)
+        if self.objective.speeds:
+            P0[self.speed_index] = self.speeds
+        U0 = np.asarray(fs.map(n_s)(P0)).reshape(n_u, n_s, order="F")
+        u_scale = np.max(np.abs(U0), axis=1)
+        u_scale = np.where(u_scale > 0, u_scale, 1.0)[:, None] * np.ones((1, n_s))
+        J = ca.Function("J", [fr.mx_in(0), fr.mx_in(1)],
+                        [ca.jacobian(fr(fr.mx_in(0), fr.mx_in(1)), fr.mx_in(1))])
+        r_scale = np.ones((n_u, n_s))
+        for k in range(n_s):
+            Jk = np.abs(np.asarray(J(P0[:, k], U0[:, k]))) * u_scale[:, k]
+            r_scale[:, k] = np.where(Jk.max(axis=1) > 0, Jk.max(axis=1), 1.0)
+        Y = ca.MX.sym("Y", n_u, n_s)
+        U = Y * ca.DM(u_scale)
+        f_scale = q[self.layout.size]
+        vals = (fq.map(n_s)(self._p_band, U) if n_s > 1 else fq(self._p_band, U)) / f_scale
+        res = (fr.map(n_s)(self._p_band, U) if n_s > 1 else fr(self._p_band, U)) / ca.DM(r_scale)
+        states = fs.map(n_s)(self._p_band) if n_s > 1 else fs(self._p_band)
+        self.states_function = ca.Function("states", [z, q],
+                                           [ca.vec(states / ca.DM(u_scale))])
+        n = n_u * n_s
+        block = Block(w=[ca.vec(Y)], lbw=[-np.inf] * n, ubw=[np.inf] * n, g=[ca.vec(res)],
+                      lbg=[0.0] * n, ubg=[0.0] * n,
+                      kinds=[f"state[{k}][{i}]" for k in range(n_s) for i in range(n_u)])
+        return block, vals, band_measure(vals, self.objective)
 
     def _epigraph_part(self, vals) -> Block:
         """``worst``: minimise ``t`` with ``f_k(z) <= t`` at every speed of the band."""
@@ -187,7 +263,8 @@ class Problem:
         self.sensitivity_function = ca.Function("dL_dq", [w, q, lam_g], [ca.gradient(lag, q)])
         with tempfile.NamedTemporaryFile(prefix="ipopt-", suffix=".log", delete=False) as fh:
             self.log_path = fh.name
-        opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds))
+        opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds),
+                              self.formulation)
         if self.transient is not None:  # keep the mapaccum'ed trajectory as MX (no unrolling)
             opts["expand"] = False
         self.solver = ca.nlpsol("solver", self.method, {"x": w, "p": q, "f": f_obj, "g": g},
@@ -221,8 +298,36 @@ class Problem:
         [1.1011]
         """
         Z = np.atleast_2d(np.asarray(Z, dtype=float))
-        f = self.objective_function.map(Z.shape[1])
-        return np.asarray(f(Z, self.q(p=p))).ravel()
+        return self.map_columns("objective", Z, self.q(p=p)).ravel()
+
+    def map_columns(self, name: str, Z, q) -> np.ndarray:
+        """``self.<name>_function`` (or the Function ``name``) at every column of ``Z``.
+
+        One mapped CasADi call per chunk of :data:`EVAL_CHUNK` columns (the last chunk padded
+        by repeating its last column), the mapped Functions built once per problem and size;
+        the outputs of the columns side by side, as :meth:`casadi.Function.map` gives them.
+        """
+        Z = np.atleast_2d(np.asarray(Z, dtype=float))
+        n = Z.shape[1]
+        size = min(n, EVAL_CHUNK)
+        fn = self._mapped(name, size)
+        parts = []
+        for a in range(0, n, size):
+            chunk = Z[:, a: a + size]
+            m = chunk.shape[1]
+            if m < size:
+                chunk = np.hstack([chunk, np.repeat(chunk[:, -1:], size - m, axis=1)])
+            out = np.asarray(fn(chunk, q))
+            parts.append(out[:, : out.shape[1] // size * m])
+        return np.hstack(parts) if len(parts) > 1 else parts[0]
+
+    def _mapped(self, name: str, size: int) -> ca.Function:
+        """The Function ``name`` mapped over ``size`` columns, built once (serial map)."""
+        key = (name, size)
+        if key not in self._maps:
+            fn = getattr(self, f"{name}_function", None) or getattr(self, name)
+            self._maps[key] = fn.map(size, "serial")
+        return self._maps[key]
 
     def full_parameters(self, z, p=None) -> np.ndarray:
         """The parameter vector ``p`` with the design entries set from ``z``."""
@@ -237,12 +342,16 @@ class Problem:
         if self.resonance is not None:
             parts += resonance_start(np.asarray(self.resonance_matrix(z0, q)),
                                      self.resonance.eps)
+        if self.formulation == "lifted":
+            parts.append(np.asarray(self.states_function(z0, q)).ravel())
         return np.concatenate([np.ravel(x) for x in parts])
 
-    def solve(self, z0=None, p=None, fixed=None) -> Solution:
+    def solve(self, z0=None, p=None, fixed=None, ubg=None) -> Solution:
         """Solve from ``z0`` (default: the pump's values) with IPOPT.
 
-        ``fixed`` maps variable index -> scaled value held fixed (used for ``no_effect``).
+        ``fixed`` maps variable index -> scaled value held fixed (used for ``no_effect``);
+        ``ubg`` replaces the upper bounds of the constraints (e.g. a relaxed sag limit: the
+        same NLP, no rebuild).
         """
         z0 = self.z0 if z0 is None else np.asarray(z0, dtype=float)
         lbw, ubw = self.lbw.copy(), self.ubw.copy()
@@ -253,7 +362,8 @@ class Problem:
         w0 = self.initial_w(z0, p)
         before = os.path.getsize(self.log_path) if os.path.exists(self.log_path) else 0
         t0 = time.perf_counter()
-        res = self.solver(x0=w0, p=self.q(p=p), lbx=lbw, ubx=ubw, lbg=self.lbg, ubg=self.ubg)
+        ubg = self.ubg if ubg is None else np.asarray(ubg, dtype=float)
+        res = self.solver(x0=w0, p=self.q(p=p), lbx=lbw, ubx=ubw, lbg=self.lbg, ubg=ubg)
         elapsed = time.perf_counter() - t0
         stats = self.solver.stats()
         log = self._log_since(before, stats, elapsed)
@@ -291,7 +401,7 @@ class Problem:
 
 
 def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                  method="ipopt", transient=None) -> Problem:
+                  method="ipopt", transient=None, formulation=None) -> Problem:
     """Build the NLP (see :mod:`casadi_model.optimise.problem`) for a pump.
 
     Parameters
@@ -310,6 +420,12 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
         tiny problems.
     transient : TransientConstraint, optional
         The clearance during a start and stop (:mod:`.transient_constraint`).
+    formulation : {"condensed", "lifted"}, optional
+        ``condensed``: the objective through the symbolic solve of the amplitudes; ``lifted``:
+        the amplitudes as NLP variables with the equations of motion as equality constraints
+        (:meth:`Problem._lifted_part`). Also read from ``ipopt["formulation"]`` (a study's
+        ``solver: {formulation: ...}``); default
+        :func:`~casadi_model.optimise.options.default_formulation`.
 
     Returns
     -------
@@ -321,8 +437,10 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
     >>> from casadi_model.loader import load_pump
     >>> from casadi_model.optimise import Objective, Variable
     >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
-    >>> build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
-    ...               Objective("paper_total_J")).n_w
-    1
+    >>> [build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
+    ...                Objective("paper_total_J"), formulation=f).n_w
+    ...  for f in ("condensed", "lifted")]  # lifted: + static sag and amplitude (6 + 6)
+    [1, 13]
     """
-    return Problem(pump, variables, objective, resonance, sag, ipopt, method, transient)
+    return Problem(pump, variables, objective, resonance, sag, ipopt, method, transient,
+                   formulation)

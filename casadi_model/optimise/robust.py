@@ -215,8 +215,17 @@ class RobustProblem(Problem):
 
     Extra NLP variables after ``z``: ``s`` (one per sample, band worst with mean + k sd), or
     ``t`` and ``u`` (one per sample; quantile) or ``T`` (worst), then one resonance factor
-    (15 + 6) per sample.
+    (15 + 6) per sample. The formulation is always condensed (the sample-mapped objective is
+    its own part; the lifted amplitudes of the nominal NLP do not apply).
     """
+
+    def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
+                 method="ipopt"):
+        ipopt = dict(ipopt or {})
+        if ipopt.pop("formulation", "condensed") != "condensed":
+            raise ValueError("a robust objective is solved condensed (formulation: condensed)")
+        super().__init__(pump, variables, objective, resonance, sag, ipopt, method,
+                         formulation="condensed")
 
     # -- the objective over the samples --------------------------------------------------------
     def _objective_part(self, z, q, p_full):

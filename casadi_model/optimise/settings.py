@@ -21,7 +21,8 @@ from .objectives import Objective
 from .transient_constraint import ClearancePoint, SpeedProfile, TransientConstraint
 from .robust import robust_settings
 
-VERIFICATION_DEFAULTS = {"grid_per_axis": 21, "multistart": 8, "scipy": True}
+VERIFICATION_DEFAULTS = {"grid_per_axis": 21, "multistart": 8, "scipy": True,
+                         "budget": 50_000}  # = verify.DEFAULT_BUDGET (evaluations)
 
 
 def objective_unit(quantity: str) -> str:
@@ -237,7 +238,11 @@ def variable_index(study: Study, variables, name: str, key: str) -> int:
 def solver_from(study: Study) -> tuple[str, dict]:
     """``(method, options)`` of ``solver`` (``method`` default ``ipopt``)."""
     opts = dict(study.settings.get("solver", {}))
-    return opts.pop("method", "ipopt"), opts
+    method = opts.pop("method", "ipopt")
+    if opts.get("formulation") == "lifted" and method != "ipopt":
+        raise StudyError(study.source, "solver.formulation", "condensed with sqpmethod",
+                         "lifted")
+    return method, opts
 
 
 def check_references(study: Study, variables) -> None:

@@ -1,8 +1,9 @@
 """Proof, not trust: the checks of an optimum, apart from the NLP builder.
 
 * a dense grid over the box (variables with an effect only) -> best grid value against IPOPT
-  (:func:`grid_check`);
-* a multistart from Sobol points of the box (:func:`multistart`);
+  (:func:`grid_check`), within an evaluation budget (:func:`grid_plan`: coarser up to three
+  variables, a Halton sample above), evaluated chunk by chunk (bounded memory);
+* a multistart from Halton points of the box (:func:`multistart`);
 * the KKT conditions checked *without* IPOPT's multipliers (:func:`kkt_residual`: bounded
   least squares for the multipliers of the active set, residual in scaled variables);
 * an independent ``scipy.optimize`` SLSQP solve of the same objective (:func:`scipy_check`: the
@@ -16,14 +17,15 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
-import scipy.optimize
-from scipy.stats import qmc
 
-from ..modal import modal_analysis
-from .problem import Problem, Solution
+from ..progress import progress
+from .problem import EVAL_CHUNK, Problem, Solution
+
+if TYPE_CHECKING:  # pragma: no cover
+    import pandas as pd
 
 ACTIVE_TOL = 1e-6
 
@@ -75,6 +77,8 @@ def _constraint_columns(prob, g, J, tol):
 def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
     """KKT check without IPOPT's multipliers.
 
+    Checked on the condensed NLP (``prob.kkt_functions``: for a lifted problem, its leading
+    entries of ``w``, without the amplitudes and their equations).
     Active set: bounds within ``tol`` (scaled), inequality constraints within ``tol`` of a bound,
     all equalities. Multipliers come from a bounded least-squares fit of
     ``grad f + A mu = 0`` (``mu >= 0`` for inequalities); the residual is the infinity norm of
@@ -86,11 +90,12 @@ def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
     dict with ``stationarity`` (the residual), ``primal_infeasibility`` and ``active``.
     """
     q = prob.q(p=p)
-    w = np.asarray(w, dtype=float)
-    gf = np.asarray(prob.nlp_functions["grad_f"](w, q)).ravel()
-    g = np.asarray(prob.nlp_functions["g"](w, q)).ravel()
-    J = np.asarray(prob.nlp_functions["jac_g"](w, q)) if g.size else np.zeros((0, w.size))
-    lbw, ubw = prob.lbw.copy(), prob.ubw.copy()
+    w = np.asarray(w, dtype=float)[: prob.kkt_n_w]  # the condensed part of a lifted w
+    fns = prob.kkt_functions
+    gf = np.asarray(fns["grad_f"](w, q)).ravel()
+    g = np.asarray(fns["g"](w, q)).ravel()
+    J = np.asarray(fns["jac_g"](w, q)) if g.size else np.zeros((0, w.size))
+    lbw, ubw = prob.lbw[: prob.kkt_n_w].copy(), prob.ubw[: prob.kkt_n_w].copy()
     for j in fixed:
         lbw[j] = ubw[j] = w[j]
     cols, lb, active = _bound_columns(w, lbw, ubw, tol)
@@ -98,6 +103,8 @@ def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
     cols, lb, active = cols + g_cols, lb + g_lb, active + g_active
     if cols:
         A = np.array(cols).T
+        import scipy.optimize  # lazy: only a proof needs it
+
         fit = scipy.optimize.lsq_linear(A, -gf, bounds=(lb, [np.inf] * len(lb)),
                                         method="bvls", tol=1e-14)
         r = gf + A @ fit.x
@@ -113,14 +120,41 @@ def sobol_points(dim: int, count: int, seed: int) -> np.ndarray:
     >>> sobol_points(2, 3, seed=0).shape
     (3, 2)
     """
+    from scipy.stats import qmc  # lazy: scipy.stats costs 0.5 s at import
+
     m = max(0, math.ceil(math.log2(max(count, 1))))
     return qmc.Sobol(dim, scramble=True, seed=seed).random_base2(m)[:count]
+
+
+PRIMES = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79,
+          83, 89, 97, 101, 103, 107, 109, 113)
+
+
+def halton_points(dim: int, count: int, skip: int = 1) -> np.ndarray:
+    """``count`` Halton points in (0, 1)^dim: radical inverses of ``skip, skip + 1, ...`` in
+    the first ``dim`` primes (numpy only, deterministic; the sample of the multistart and of
+    the no-effect test, which need no scipy.stats import).
+
+    >>> halton_points(2, 3).tolist()
+    [[0.5, 0.3333333333333333], [0.25, 0.6666666666666666], [0.75, 0.1111111111111111]]
+    """
+    if dim > len(PRIMES):
+        raise ValueError(f"Halton points in {dim} > {len(PRIMES)} dimensions")
+    idx = np.arange(skip, skip + count)
+    out = np.zeros((count, dim))
+    for d, base in enumerate(PRIMES[:dim]):
+        i, f = idx.copy(), np.ones(count)
+        while np.any(i > 0):
+            f /= base
+            out[:, d] += f * (i % base)
+            i //= base
+    return out
 
 
 def no_effect_variables(prob: Problem, samples: int = 33, rtol: float = 1e-12) -> list[int]:
     """Indices of variables whose gradient vanishes at every sample point of the box.
 
-    Samples: the box centre, the pump's point and a scrambled Sobol set (seed 0). A gradient
+    Samples: the box centre, the pump's point and a Halton set (:func:`halton_points`). A gradient
     counts as zero below ``rtol`` times the objective scale.
 
     >>> from pathlib import Path
@@ -131,21 +165,111 @@ def no_effect_variables(prob: Problem, samples: int = 33, rtol: float = 1e-12) -
     >>> no_effect_variables(build_problem(pump, vs, Objective("paper_total_J")))
     [0]
     """
-    pts = sobol_points(prob.n, samples, seed=0)
+    pts = halton_points(prob.n, samples, skip=2)
     Z = np.vstack([np.full(prob.n, 0.5), prob.z0, pts]).T
     G = np.asarray(prob.grad_z_function.map(Z.shape[1])(Z, prob.q()))
     return [j for j in range(prob.n) if np.max(np.abs(G[j])) <= rtol * prob.f_scale]
 
 
+DEFAULT_BUDGET = 50_000  # evaluations (points x speeds) of the proof grid: about 0.5 s
+SAMPLE_ABOVE = 3  # above this many variables a grid over budget becomes a Halton sample
+
+
+@dataclass(frozen=True)
+class GridPlan:
+    """What the verification grid covers: a full grid, or a Halton (space-filling) sample.
+
+    Attributes
+    ----------
+    kind : ``"grid"`` (``per_axis`` points per axis) or ``"halton"`` (the first ``points``
+        Halton points of the box, :func:`halton_points`)
+    dim : variables the grid spans
+    points : points of the box evaluated
+    per_axis : points per axis (``grid``; ``None`` for ``halton``)
+    requested_per_axis : what the study asked for
+    speeds : speeds of the objective's band (evaluations per point)
+    budget : the evaluation budget (points x speeds)
+    """
+
+    kind: str
+    dim: int
+    points: int
+    per_axis: int | None
+    requested_per_axis: int
+    speeds: int
+    budget: int
+
+    @property
+    def evaluations(self) -> int:
+        return self.points * self.speeds
+
+    def describe(self) -> str:
+        """One line: what the grid covers.
+
+        >>> grid_plan(2, 201, 1, 50_000).describe()
+        'grid 201^2 = 40401 points x 1 speed(s) = 40401 evaluations (budget 50000)'
+        >>> grid_plan(5, 21, 101, 50_000).describe().split(" (")[0]
+        'Halton sample of 495 points in 5 dimensions x 101 speed(s) = 49995 evaluations'
+        """
+        what = (f"grid {self.per_axis}^{self.dim} = {self.points} points" if self.kind == "grid"
+                else f"Halton sample of {self.points} points in {self.dim} dimensions")
+        return (f"{what} x {self.speeds} speed(s) = {self.evaluations} evaluations "
+                f"(budget {self.budget})")
+
+
+def grid_plan(dim: int, per_axis: int, speeds: int, budget: int | None = None) -> GridPlan:
+    """The grid a proof runs within ``budget`` evaluations (points x speeds).
+
+    The requested ``per_axis ** dim`` grid when it fits; else, up to :data:`SAMPLE_ABOVE`
+    variables, the finest grid that fits (at least 2 per axis), and above, a Halton sample of
+    ``budget // speeds`` points.
+
+    >>> p = grid_plan(3, 21, 1, 1000)
+    >>> p.kind, p.per_axis, p.points
+    ('grid', 10, 1000)
+    >>> grid_plan(4, 21, 101, 50_000).kind
+    'halton'
+    """
+    budget = DEFAULT_BUDGET if budget is None else int(budget)
+    if budget < 1:
+        raise ValueError(f"budget {budget} is not a positive number of evaluations")
+    max_points = max(1, budget // max(speeds, 1))
+    if per_axis ** dim <= max_points:
+        return GridPlan("grid", dim, per_axis ** dim, per_axis, per_axis, speeds, budget)
+    if dim <= SAMPLE_ABOVE:
+        n = max(2, math.floor(max_points ** (1.0 / dim) + 1e-9))
+        return GridPlan("grid", dim, n ** dim, n, per_axis, speeds, budget)
+    return GridPlan("halton", dim, max_points, None, per_axis, speeds, budget)
+
+
+def plan_chunks(plan: GridPlan, chunk: int = EVAL_CHUNK):
+    """Yield the points of ``plan`` as ``dim x m`` arrays of at most ``chunk`` columns.
+
+    Grid points come from flat indices (``numpy.unravel_index``, row-major like
+    ``meshgrid(indexing="ij")``), Halton points from their indices (:func:`halton_points`):
+    memory is bounded by the chunk, not by the grid.
+    """
+    if plan.kind == "halton":
+        for a in range(0, plan.points, chunk):
+            yield halton_points(plan.dim, min(chunk, plan.points - a), skip=a + 1).T
+        return
+    shape = (plan.per_axis,) * plan.dim
+    step = 1.0 / (plan.per_axis - 1) if plan.per_axis > 1 else 0.0
+    for a in range(0, plan.points, chunk):
+        idx = np.unravel_index(np.arange(a, min(a + chunk, plan.points)), shape)
+        yield np.vstack(idx).astype(float) * step
+
+
 @dataclass
 class GridCheck:
-    """Best point of a dense grid over the box (feasible points only)."""
+    """Best point of a dense grid (or Halton sample) over the box (feasible points only)."""
 
     points: int
-    per_axis: int
+    per_axis: int | None
     best_objective: float
     best_values: np.ndarray
     feasible: int
+    plan: GridPlan | None = None
 
     def gap(self, objective: float) -> float:
         """IPOPT's objective minus the grid best (<= 0: IPOPT at least as good)."""
@@ -156,42 +280,63 @@ def feasible_mask(prob: Problem, Z) -> np.ndarray:
     """Which columns of ``Z`` satisfy the constraints, checked physically (eigenvalues, sag)."""
     Z = np.atleast_2d(Z)
     ok = np.ones(Z.shape[1], dtype=bool)
+    if prob.resonance is None and prob.sag is None:
+        return ok
     q = prob.q()
     if prob.resonance is not None:
-        A = np.asarray(prob.resonance_matrix.map(Z.shape[1])(Z, q)).reshape(6, Z.shape[1], 6)
+        A = prob.map_columns("resonance_matrix", Z, q).reshape(6, Z.shape[1], 6)
         A = np.transpose(A, (1, 0, 2))
         ok &= np.linalg.eigvalsh(0.5 * (A + np.transpose(A, (0, 2, 1))))[:, 0] \
             >= prob.resonance.eps * (1 - 1e-6)
     if prob.sag is not None:
-        s = np.asarray(prob.sag_function.map(Z.shape[1])(Z, q)).ravel()
+        s = prob.map_columns("sag", Z, q).ravel()
         ok &= s <= prob.sag.max_sag_m * (1 + 1e-9)
     return ok
 
 
-def grid_check(prob: Problem, active: list[int], base_z, per_axis: int) -> GridCheck:
-    """Dense grid over the variables ``active`` (others held at ``base_z``)."""
-    axes = [np.linspace(0.0, 1.0, per_axis)] * len(active)
-    mesh = np.meshgrid(*axes, indexing="ij")
-    Z = np.repeat(np.asarray(base_z, float)[:, None], mesh[0].size, axis=1)
-    for k, j in enumerate(active):
-        Z[j] = mesh[k].ravel()
-    f = prob.evaluate(Z)
-    ok = feasible_mask(prob, Z)
-    f = np.where(ok, f, np.inf)
-    b = int(np.argmin(f))
-    return GridCheck(points=Z.shape[1], per_axis=per_axis, best_objective=float(f[b]),
-                     best_values=prob.values(Z[:, b]), feasible=int(ok.sum()))
+def grid_check(prob: Problem, active: list[int], base_z, per_axis: int,
+               budget: int | None = None, chunk: int = EVAL_CHUNK) -> GridCheck:
+    """Grid (or Halton sample, :func:`grid_plan`) over the variables ``active`` (others held at
+    ``base_z``), evaluated chunk by chunk within ``budget`` evaluations, with a progress bar.
+
+    >>> from pathlib import Path
+    >>> from casadi_model.loader import load_pump
+    >>> from casadi_model.optimise import Objective, Variable, build_problem
+    >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
+    >>> prob = build_problem(pump, [Variable("suspension", "kzz", 3700, 18700)],
+    ...                      Objective("paper_total_J"))
+    >>> g = grid_check(prob, [0], prob.z0, 11)
+    >>> g.points, g.plan.kind, round(g.best_objective, 4)
+    (11, 'grid', 0.2454)
+    """
+    plan = grid_plan(len(active), per_axis, len(prob.speeds), budget)
+    base = np.asarray(base_z, float)
+    best, best_z, feasible = np.inf, base.copy(), 0
+    n_chunks = -(-plan.points // chunk)
+    for U in progress(plan_chunks(plan, chunk), "verification grid", total=n_chunks):
+        Z = np.repeat(base[:, None], U.shape[1], axis=1)
+        Z[active] = U
+        f = prob.evaluate(Z)
+        ok = feasible_mask(prob, Z)
+        feasible += int(ok.sum())
+        f = np.where(ok, f, np.inf)
+        b = int(np.argmin(f))
+        if f[b] < best:
+            best, best_z = float(f[b]), Z[:, b].copy()
+    return GridCheck(points=plan.points, per_axis=plan.per_axis, best_objective=best,
+                     best_values=prob.values(best_z), feasible=feasible, plan=plan)
 
 
 def multistart(prob: Problem, starts: int, fixed: dict) -> list[Solution]:
-    """Solves from ``starts`` scrambled Sobol points (seed 1) of the box.
+    """Solves from ``starts`` Halton points (:func:`halton_points`) of the box.
 
     With constraints, only feasible points (:func:`feasible_mask`) are used as starts, drawn
-    from up to 16 times as many Sobol points.
+    from up to 16 times as many Halton points. Each solve starts cold from its own point (the
+    starts are there to find other basins, so a warm start from the optimum would defeat them).
     """
-    pts = sobol_points(prob.n, starts, seed=1)
+    pts = halton_points(prob.n, starts)
     if prob.resonance is not None or prob.sag is not None:
-        cand = sobol_points(prob.n, 16 * starts, seed=1)
+        cand = halton_points(prob.n, 16 * starts)
         for j, zj in fixed.items():
             cand[:, j] = zj
         pts = cand[feasible_mask(prob, cand.T)][:starts]
@@ -280,6 +425,8 @@ def scipy_check(prob: Problem, fixed: dict, z0=None) -> ScipyCheck:
     fun, jac, cons, x0, bounds = _scipy_objective(prob, full, free, base, q)
     cons += _scipy_constraints(prob, full, free, q)
     t0 = time.perf_counter()
+    import scipy.optimize  # lazy: only the scipy check needs it
+
     res = scipy.optimize.minimize(fun, x0, jac=jac, bounds=bounds, constraints=cons,
                                   method="SLSQP", options={"ftol": 1e-14, "maxiter": 500})
     dt = time.perf_counter() - t0
@@ -292,6 +439,8 @@ def scipy_check(prob: Problem, fixed: dict, z0=None) -> ScipyCheck:
 
 def resonance_check(prob: Problem, z) -> dict:
     """Full eigen-analysis at ``z``: the natural frequencies against the constraint."""
+    from ..modal import modal_analysis  # lazy: modal imports scipy.linalg and pandas
+
     K, M = (np.asarray(x) for x in prob.km_function(np.asarray(z, float), prob.q()))
     modal = modal_analysis(K, M)
     omega = modal.omega_rad_s
@@ -308,6 +457,8 @@ def resonance_check(prob: Problem, z) -> dict:
 
 def curve(prob: Problem, z_opt, j: int, points: int) -> pd.DataFrame:
     """Objective against variable ``j`` over its box, the others at ``z_opt``."""
+    import pandas as pd  # lazy: only the tables need pandas
+
     Z = np.repeat(np.asarray(z_opt, float)[:, None], points, axis=1)
     Z[j] = np.linspace(0.0, 1.0, points)
     v = prob.variables[j]

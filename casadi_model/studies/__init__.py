@@ -73,15 +73,17 @@ def delegated(study):
     return study if other is None else other
 
 
-def check_study(study) -> None:
+def check_study(study) -> str | None:
     """The run-time checks of a study's kind (targets, bounds, resonance, ...) without running.
 
-    Each runner may define ``check(study)``, raising the same errors ``run`` would.
+    Each runner may define ``check(study)``, raising the same errors ``run`` would; what it
+    returns (a short detail, e.g. the verification budget) is returned.
     """
     study = delegated(study)
     check = getattr(runner(study.kind), "check", None)
     if check is not None:
-        check(study)
+        return check(study)
+    return None
 
 
 def run_study(study):

@@ -28,7 +28,9 @@ Study keys
     re-simulated with CVODES (``summary.json`` ``transient``); needs ``verification`` off
     (grid 0, multistart 0, scipy false: those checks do not know the clearance).
 ``verification``
-    ``{grid_per_axis, multistart, scipy}`` (defaults 21, 8, true).
+    ``{grid_per_axis, multistart, scipy, budget}`` (defaults 21, 8, true, 50000): the grid
+    runs within ``budget`` evaluations (points x speeds), coarser up to 3 variables, a Halton
+    sample above (:func:`casadi_model.optimise.verify.grid_plan`).
 ``curves``
     ``[{variable: "<target>.<parameter>", points}]``: objective against one variable, the others
     at the optimum (Figs. 13-14).
@@ -50,7 +52,11 @@ Study keys
 ``solver``
     ``{method, max_iter, tol}``: ``method`` ``ipopt`` (default) or ``sqpmethod`` (CasADi SQP
     with the qrqp QP solver: faster on tiny problems, see ``benchmarks/bench_optimise.py``);
-    ``max_iter`` and ``tol`` override the solver's options.
+    ``max_iter`` and ``tol`` override the solver's options; ``formulation`` ``lifted`` (the
+    amplitudes as NLP variables, the equations of motion as equality constraints, one block
+    per speed) or ``condensed`` (the objective through the symbolic solve); default lifted up
+    to 64 speeds, condensed above (the faster one,
+    :func:`casadi_model.optimise.options.default_formulation`). Both give the same optimum.
 
 Outputs: ``summary.json`` (``optimum``, ``verification``, and per feature blocks),
 ``variables.csv``, ``curve_*.csv`` with ``curve_*.png``, ``alternatives.csv`` / ``.png``,
@@ -136,7 +142,9 @@ SETTINGS = {
     "verification": object_schema({
         "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
         "multistart": {"type": "integer", "minimum": 0, "maximum": 256},
-        "scipy": {"type": "boolean"}}),
+        "scipy": {"type": "boolean"},
+        "budget": {"type": "integer", "minimum": 1, "maximum": 10**10,
+                   "x-expected": "evaluations (grid points x speeds) the proof may use"}}),
     "curves": {"type": "array", "minItems": 1, "items": object_schema(
         {"variable": {"type": "string", "minLength": 1},
          "points": {"type": "integer", "minimum": 3, "maximum": 100000}}, ("variable",))},
@@ -156,6 +164,7 @@ SETTINGS = {
     "sensitivity": {"type": "boolean"},
     "paper": {"type": "string", "enum": ["opt1", "opt2"]},
     "solver": object_schema({"method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
+                    "formulation": {"type": "string", "enum": ["lifted", "condensed"]},
                     "max_iter": {"type": "integer", "minimum": 0, "maximum": 100000},
                     "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1)}),
 }
@@ -219,8 +228,21 @@ def delegate(study: Study) -> Study | None:
 
 def check(study: Study) -> None:
     """Run-time checks without solving: variables (targets, bounds, ties), objective,
-    constraints (and whether the bounds let each be met), levers, curves, the reference design."""
-    settings_from(study)
+    constraints (and whether the bounds let each be met), levers, curves, the reference design.
+
+    Returns the verification the study asks for (``grid: ... (budget N)``), which
+    ``casadi-model check`` prints."""
+    from ..optimise.verify import grid_plan
+
+    st = settings_from(study)
+    ver = st.verification
+    speeds = len(st.objective.speeds) or 1
+    plan = grid_plan(len(st.variables), ver["grid_per_axis"], speeds, ver["budget"])
+    if not ver["grid_per_axis"]:
+        return f"verification without grid (budget {ver['budget']} evaluations)"
+    return (f"verification budget {ver['budget']} evaluations, grid {ver['grid_per_axis']} per "
+            f"axis x {speeds} speed(s) over the variables with an effect; with all "
+            f"{len(st.variables)}: {plan.describe().split(' (budget')[0]}")
 
 
 def run(study: Study) -> StudyResult:
