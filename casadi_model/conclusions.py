@@ -302,6 +302,73 @@ def tolerance_part(summary: dict | None) -> str:
     return text + "."
 
 
+def clearance_part(summary: dict | None) -> str:
+    """The clearance during start and stop as a design limit (``opt_clearance``)."""
+    t = (summary or {}).get("transient") or {}
+    opt = (summary or {}).get("optimum") or {}
+    ref = t.get("without_transient_constraint") or {}
+    if not t or not opt.get("success") or not ref:
+        return ""
+    unit = summary.get("objective_unit", "")
+    knocking = [n for n, q in (ref.get("clearance") or {}).items() if q.get("knocks")]
+    gaps = ", ".join(f"{n} {_num(q['gap_m'] * 1e3, 3)} mm" for n, q in t["points"].items())
+    ref_text = (f"the design that ignores the transient knocks at {', '.join(knocking)}"
+                if knocking else "the design that ignores the transient clears every gap")
+    cost = opt["objective"] / ref["objective"] if ref.get("objective") else math.nan
+    return (f"**Clearance as a limit** ({_link('opt_clearance')}; gaps assumed: {gaps}): "
+            f"{ref_text}; holding every gap during the start and stop costs "
+            f"{(cost - 1) * 100:+.3f} % of the "
+            f"objective ({_num(opt['objective'])} against {_num(ref['objective'])} {unit}), "
+            f"verified by a dense re-simulation ({'holds' if t.get('holds') else 'FAILS'}).")
+
+
+def robust_part(summary: dict | None) -> str:
+    """The robust design and its independent Monte Carlo (``opt_robust``)."""
+    c = (summary or {}).get("robust_check")
+    if not c:
+        return ""
+    unit = summary.get("objective_unit", "")
+    rob, nom = c["robust_design"], c["nominal_design"]
+    text = (f"**Robust design** ({_link('opt_robust')}): on {c['measure']}, under an "
+            f"independent Monte Carlo of {c['samples']} pumps the robust optimum gives "
+            f"{_num(rob['measure'], 7)} {unit} against {_num(nom['measure'], 7)} {unit} for the "
+            f"nominal optimum ({'better' if c['robust_better'] else 'not better'} by "
+            f"{_num(c['improvement'], 3)} {unit})")
+    if "sag_exceeded_fraction" in rob:
+        text += (f"; the sag limit holds for the nominal design only: "
+                 f"{_num(rob['sag_exceeded_fraction'] * 100, 3)} % of the produced pumps sag "
+                 "beyond it")
+    return text + "."
+
+
+def spring_design_part(geometry: dict | None, column: dict | None) -> str:
+    """Real coils: the column model and the design by wire and coil (``opt_sag_column``,
+    ``opt_spring_geometry``)."""
+    out = []
+    if column and column.get("success"):
+        ref = column.get("reference") or {}
+        lev = {row["design"]: row for row in column.get("levers", [])}
+        at = lev.get("optimum", {})
+        out.append(
+            f"**Real coils** ({_link('opt_sag_column')}: a coil of the paper's axial rigidity, "
+            f"assumptions in its pump file, Haringx column model): the sag-limited design gives "
+            f"{_num(column['optimum_objective'], 4)} N against {_num(ref.get('objective'), 4)} N "
+            f"for `opt_sag` under the paper's rule, with kxx "
+            f"{_num(column['optimum_rigidities'].get('kxx'), 4)} N/m (paper rule: "
+            f"{_num((ref.get('rigidities') or {}).get('kxx'), 5)} N/m); Kxx stays the lever "
+            f"(elasticity {at.get('kxx+kyy', math.nan):.3g}, Kzz {at.get('kzz', math.nan):.2g}).")
+    if geometry and geometry.get("success"):
+        active = ", ".join(c["constraint"] for c in geometry.get("active_constraints", [])) \
+            or "none"
+        design = ", ".join(f"{k.split('.')[-1]} {_num(v * (1e3 if 'coils' not in k else 1), 4)}"
+                           f"{'' if 'coils' in k else ' mm'}"
+                           for k, v in geometry["optimum"].items())
+        out.append(f"**Springs by wire and coil** ({_link('opt_spring_geometry')}): {design} "
+                   f"gives {_num(geometry['optimum_objective'], 4)} N band-worst force; active "
+                   f"limits: {active}.")
+    return " ".join(out)
+
+
 def render_conclusions(parts: dict) -> str:
     """The design-conclusions section from the studies' saved numbers.
 
@@ -330,5 +397,7 @@ def render_conclusions(parts: dict) -> str:
               position_part(summary("opt_position_physical")),
               sensitivity_part(summary("opt_sensitivity")),
               start_stop_part(summary("start_stop"), summary("start_stop_damped")),
-              tolerance_part(summary("tolerance_baseline"))]
+              tolerance_part(summary("tolerance_baseline")),
+              robust_part(summary("opt_robust")), clearance_part(summary("opt_clearance")),
+              spring_design_part(summary("opt_spring_geometry"), summary("opt_sag_column"))]
     return "\n\n".join(b for b in blocks if b)
