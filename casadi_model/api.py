@@ -17,9 +17,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from .pump import Pump, Study
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 
 def load_pump(path) -> Pump:

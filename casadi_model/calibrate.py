@@ -38,13 +38,15 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from .assembly import N_HEAD, mass_matrix_expr, parameter_vector, pump_model
 from .pump import Pump
 from .energy import paper_energy_expr
 from .errors import SolverError
 from .paper import CONDITION_RIGIDITY, CONDITIONS, DOF_LABELS, PUBLISHED, TABLE2
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 LAYOUT_NAMES = ("a_m", "h_m", "c_m", "p_m", "q_m", "Ixx")
 LAYOUT_SCALE = np.array([1e-2, 1e-2, 1e-3, 1e-2, 1e-2, 1e-2])  # variables are O(1) in the NLP

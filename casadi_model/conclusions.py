@@ -22,7 +22,9 @@ from __future__ import annotations
 
 import math
 
-import pandas as pd
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 BANDS = {"transmitted force, band worst", "transmitted force, band mean"}
 

@@ -44,9 +44,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from .results import atomic_directory
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 TIGHT_RTOL = 1e-7
 LOOSE_RTOL = 1e-4

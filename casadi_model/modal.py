@@ -30,10 +30,12 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
-import scipy.linalg
 
 from .assembly import DOF
+from .lazy import lazy_module
+
+linalg = lazy_module("scipy.linalg")
+pd = lazy_module("pandas")
 
 BLOCK_XZTHY = (0, 2, 4)
 BLOCK_YTHXTHZ = (1, 3, 5)
@@ -113,7 +115,7 @@ def modal_analysis(K, M) -> ModalResult:
     """
     K = np.asarray(K, dtype=float)
     M = np.asarray(M, dtype=float)
-    lam, phi = scipy.linalg.eigh(0.5 * (K + K.T), 0.5 * (M + M.T))
+    lam, phi = linalg.eigh(0.5 * (K + K.T), 0.5 * (M + M.T))
     lam = np.where(np.abs(lam) < 1e-12 * max(1.0, np.abs(lam).max()), 0.0, lam)
     omega = np.sqrt(np.clip(lam, 0.0, None))
     # deterministic sign: largest-magnitude entry of each shape positive

@@ -23,12 +23,17 @@ Examples
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import matplotlib
 import numpy as np
-from matplotlib.figure import Figure
 
+from .lazy import lazy_module
 from .modal import rad_s_of, rpm_of
+
+matplotlib = lazy_module("matplotlib")
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 STYLE = {
     "figure.figsize": (7.0, 4.2),
@@ -61,6 +66,8 @@ def new_figure(nrows: int = 1, ncols: int = 1, **kwargs):
     >>> fig.get_size_inches().tolist()
     [7.0, 4.2]
     """
+    from matplotlib.figure import Figure
+
     fig_kw = {k: kwargs.pop(k) for k in ("figsize",) if k in kwargs}
     with matplotlib.rc_context(STYLE):
         fig = Figure(**fig_kw)

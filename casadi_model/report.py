@@ -43,12 +43,14 @@ import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import pandas as pd
 
 from .conclusions import render_conclusions
 from .paper import PUBLISHED
 from .results import StudyResult, atomic_write_text
 from .yaml12 import load_yaml_text
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 #: files at the top of results/ that the report writes or that are not results
 GENERATED = ("report.md", "metadata.json", "benchmarks.csv")

@@ -36,7 +36,6 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from .assembly import (
     DOF,
@@ -51,6 +50,9 @@ from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
 from .modal import ModalResult, modal_analysis
 from .pump import Pump
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 RESONANCE_REL = 1e-9
 RESPONSE_OUTPUTS = ("x_static", "X_re", "X_im", "F_h", "T_re", "T_im", "S_re", "S_im",

@@ -34,9 +34,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
 from .paper import Published
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure

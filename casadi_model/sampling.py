@@ -41,12 +41,14 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import special
-from scipy.stats import qmc
 
 from .assembly import parameter_layout, parameter_vector
 from .errors import StudyError
 from .pump import RIGIDITY_KEYS
+from .lazy import lazy_module
+
+special = lazy_module("scipy.special")
+qmc = lazy_module("scipy.stats.qmc")
 
 DISTRIBUTIONS = ("normal", "uniform", "lognormal")
 SAMPLERS = ("sobol", "lhs", "random")

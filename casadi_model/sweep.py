@@ -49,7 +49,6 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from .assembly import inclined_springs, model_for, parameter_vector, pump_model
 from .pump import Pump
@@ -58,6 +57,9 @@ from .modal import ModalResult
 from .progress import progress
 from .pump import Pump
 from .response import RESONANCE_REL, modal_damping_matrix, modal_of, response_function
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 SWEEP_COLUMNS = ("variant", "omega_rad_s", "x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS,
                  "resonance")

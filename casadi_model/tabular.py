@@ -34,7 +34,9 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
-import pandas as pd
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 DIGITS = 10
 TIE_WINDOW = 1e-4  # distance from a rounding tie below which Python rounds instead

@@ -34,12 +34,14 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from .assembly import DOF, model_for, parameter_vector
 from .pump import Pump
 from .modal import ModalResult
 from .response import DOF_COLUMNS, modal_of
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 TIME_COLUMNS = ("t_s", *DOF_COLUMNS)
 GROUPS = {"translations": (0, 1, 2), "rotations": (3, 4, 5)}

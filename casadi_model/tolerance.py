@@ -35,12 +35,14 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from .assembly import pump_model
 from .energy import ENERGY_OUTPUTS, energy_function
 from .sampling import ScatterSpec, saltelli_rows, unit_samples
 from .sweep import DRIVEN_REL, force_of_speed
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 OMEGA_COLUMNS = tuple(f"omega{k}_rad_s" for k in range(1, 7))
 OUTPUT_COLUMNS = OMEGA_COLUMNS + ("sag_m", "transmitted_force_worst_N",

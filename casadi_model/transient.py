@@ -61,7 +61,6 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from .assembly import HEAD_PARAMETERS, model_for, parameter_vector, pump_model
 from .crank import _kinematics_functions, shaking_force_direction
@@ -71,6 +70,9 @@ from .progress import progress
 from .pump import Pump
 from .response import DOF_COLUMNS, modal_damping_matrix, modal_of
 from .sweep import driven_modes
+from .lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 FORCE_MODELS = ("exact", "harmonics")
 INITIAL_STATES = ("static", "unloaded")

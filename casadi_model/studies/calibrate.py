@@ -19,7 +19,6 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-import pandas as pd
 
 from ..assembly import mass_matrix_of, stiffness_matrix_numeric
 from ..calibrate import (LAYOUT_NAMES, algebraic_roots_from_printed_k, apply_layout,
@@ -34,6 +33,9 @@ from ..paper import BASELINE_RAD_S, CONDITION_RIGIDITY, CONDITIONS, PUBLISHED
 from ..notes import calibrate as calibrate_notes
 from ..plotting import plot_crank_intervals, plot_fit_residuals
 from ..results import StudyResult, comparison_frame, comparison_row
+from ..lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 SETTINGS = {
     "corners": {"type": "string", "minLength": 1},

@@ -14,7 +14,6 @@ modes by number, ascending, labelled with their dominant DOF (``mode 1 (z)``).
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from ..assembly import DOF, mass_matrix_of, stiffness_matrix_numeric
 from ..comparisons import eq15_16_rows
@@ -24,6 +23,9 @@ from ..paper import BASELINE_RAD_S, DOF_LABELS, PUBLISHED, published
 from ..plotting import plot_natural_frequencies
 from ..pump import Study
 from ..results import StudyResult, comparison_frame, comparison_row
+from ..lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 SETTINGS: dict = {}
 REQUIRED: list = []

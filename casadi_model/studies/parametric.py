@@ -24,7 +24,6 @@ modes in ascending order, without ``reproduces`` -- each with ``_rad_s``, ``_rpm
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from ..schema import VARIANTS_SCHEMA
 
@@ -38,6 +37,9 @@ from ..plotting import plot_energy_ranking
 from ..response import modal_of
 from ..results import StudyResult, comparison_frame, comparison_row
 from ..sweep import variant_pumps
+from ..lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 SETTINGS = {"variants": VARIANTS_SCHEMA}
 REQUIRED = ["variants"]

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import math
 
-import pandas as pd
 
 from ..schema import HELICAL_SCHEMA, number_schema
 
@@ -26,6 +25,9 @@ from ..pump import Study
 from ..paper import PUBLISHED
 from ..results import StudyResult, comparison_frame, comparison_row
 from ..springs import helical_spring_rigidities, wire_second_moment
+from ..lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 SETTINGS = {
     "helical": HELICAL_SCHEMA,

@@ -28,7 +28,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 
 from ..pump import Study
 from ..schema import SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
@@ -42,6 +41,9 @@ from ..schema import DAMPING_SCHEMA
 from ..sweep import (SweepResult, casadi_sweep, crosscheck_sample, max_relative_difference,
                      modal_sweep, resonance_speeds, streamed_sweep, variant_pumps,
                      worst_relative_difference)
+from ..lazy import lazy_module
+
+pd = lazy_module("pandas")
 
 FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean",
            "transmitted_force")
