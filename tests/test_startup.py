@@ -1,0 +1,73 @@
+"""Start-up: a command imports only what it uses (lazy imports; no timed assertions here:
+``make bench`` times the start-up). Each check runs in a fresh interpreter and reads
+``sys.modules``."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+#: Packages that validating a study file never needs.
+NOT_FOR_CHECK = ("matplotlib", "scipy.stats", "dask", "SALib", "pyarrow", "pint", "pandas",
+                 "tqdm", "tabulate")
+#: Study kinds whose runner modules belong to casadi_model.optimise (checked elsewhere).
+OWN_KINDS = ("modal", "calibrate", "response", "time_history", "transient", "sweep",
+             "parametric", "springs", "tolerance")
+
+
+def imported_after(code: str, modules) -> list[str]:
+    """The ``modules`` present in ``sys.modules`` after running ``code`` in a fresh process."""
+    probe = f"{code}\nimport sys, json\nprint(json.dumps([m for m in {list(modules)!r} " \
+            "if m in sys.modules]))"
+    out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True,
+                         text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def study_of_kind(kind: str) -> Path:
+    for path in sorted((ROOT / "studies").glob("*.yaml")):
+        if f"kind: {kind}\n" in path.read_text():
+            return path
+    pytest.skip(f"no study of kind {kind}")
+
+
+@pytest.mark.parametrize("kind", OWN_KINDS)
+def test_check_imports_no_plotting_tables_or_statistics(kind):
+    path = study_of_kind(kind)
+    code = ("from casadi_model.cli import main\n"
+            f"assert main(['check', {str(path)!r}]) == 0")
+    assert imported_after(code, NOT_FOR_CHECK) == []
+
+
+def test_a_unit_string_imports_pint_and_none_does_not(tmp_path):
+    text = (ROOT / "studies" / "pumps" / "baseline.yaml").read_text()
+    assert "gravity: 9.81\n" in text
+    (tmp_path / "pumps").mkdir()
+    (tmp_path / "pumps" / "baseline.yaml").write_text(
+        text.replace("gravity: 9.81\n", "gravity: 9.81 m/s^2\n"))
+    study = tmp_path / "modal.yaml"
+    study.write_text("kind: modal\ntitle: units\npump: pumps/baseline.yaml\n")
+    code = f"from casadi_model.loader import load_study\nload_study({str(study)!r})"
+    assert imported_after(code, ["pint"]) == ["pint"]
+    plain = ROOT / "studies" / "baseline_modal.yaml"
+    assert imported_after(f"from casadi_model.loader import load_study\n"
+                          f"load_study({str(plain)!r})", ["pint"]) == []
+
+
+def test_matplotlib_is_imported_when_a_figure_is_drawn_not_before():
+    run = ("from casadi_model.loader import load_study\n"
+           "from casadi_model.studies import run_study\n"
+           "r = run_study(load_study('studies/baseline_modal.yaml'))\n")
+    assert imported_after(run, ["matplotlib"]) == []
+    drawn = run + "r.figure(r.figure_names[0])\n"
+    assert imported_after(drawn, ["matplotlib"]) == ["matplotlib"]
+
+
+def test_lazy_module_imports_on_first_attribute():
+    code = ("from casadi_model.lazy import lazy_module\n"
+            "m = lazy_module('colorsys')\nimport sys\nassert 'colorsys' not in sys.modules\n"
+            "assert m.rgb_to_hsv(0.0, 0.0, 1.0) == (2 / 3, 1.0, 1.0)\n")
+    assert imported_after(code, ["colorsys"]) == ["colorsys"]
