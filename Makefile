@@ -12,7 +12,7 @@
 #   make fresh-clone    time `make reproduce` in a fresh clone of HEAD and check git status stays clean
 #   make clean-results  remove the study folders, report.md and metadata.json (benchmarks.csv stays)
 #
-# The studies that are out of date run in ONE process (`casadi-model run A.yaml B.yaml ...`, no
+# The studies that are out of date run in ONE command (`casadi-model run -jN A.yaml B.yaml ...`, no
 # start-up cost per study): each out-of-date results/<study>/summary.json only queues its study
 # (results/.tmp-queue), and the target that needs them (report, `make <study>`, `make fig7`) runs
 # the queue. `make -j2 reproduce` is safe. Each study writes only its own folder, through a scratch
@@ -34,17 +34,12 @@ SOURCES := $(filter-out casadi_model/report.py casadi_model/conclusions.py casad
 PUMPS := $(wildcard studies/pumps/*.yaml)
 QUEUE := results/.tmp-queue
 DEPS := $(VENV)/study-deps.mk
-# Run the queued studies (nothing when the queue is empty): one `casadi-model run` process, or
-# with `make -jN` N processes, the studies dealt out round-robin; the status is the largest.
-JOBS = $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),1)
-RUN_QUEUE = if [ -s $(QUEUE) ]; then sort -u $(QUEUE) | sed 's|.*|studies/&.yaml|' > $(QUEUE).run; \
-  rm -f $(QUEUE); pids=; worst=0; \
-  for i in $$(seq 1 $(JOBS)); do \
-    studies="$$(awk -v n=$(JOBS) -v i=$$i '(NR - 1) % n == i - 1' $(QUEUE).run)"; \
-    if [ -n "$$studies" ]; then $(CLI) run $(if $(GOLDEN),,--adopt) $$studies & pids="$$pids $$!"; fi; \
-  done; \
-  for p in $$pids; do wait $$p; s=$$?; [ $$s -gt $$worst ] && worst=$$s; done; \
-  rm -f $(QUEUE).run; exit $$worst; fi
+# Run the queued studies (nothing when the queue is empty): one `casadi-model run -jN` process
+# whose N workers (forked after the common imports) each take the next study when free; N from
+# `make -jN`, else the number of cores. The status is the largest of any study.
+JOBS = $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),$(shell nproc 2>/dev/null || echo 1))
+RUN_QUEUE = if [ -s $(QUEUE) ]; then studies="$$(sort -u $(QUEUE) | sed 's|.*|studies/&.yaml|')"; \
+  rm -f $(QUEUE); $(CLI) run -j$(JOBS) $(if $(GOLDEN),,--adopt) $$studies; fi
 STUDIES := $(basename $(notdir $(wildcard studies/*.yaml)))
 SUMMARIES := $(addprefix results/,$(addsuffix /summary.json,$(STUDIES)))
 REPORT := results/report.md results/metadata.json

@@ -35,6 +35,9 @@ def _parser() -> argparse.ArgumentParser:
                      help="Dask scheduler (tcp://HOST:8786) for batch kinds (tolerance)")
     run.add_argument("--workers", type=int, default=None, metavar="N",
                      help="local worker processes for batch kinds (tolerance)")
+    run.add_argument("--jobs", "-j", type=int, default=1, metavar="N",
+                     help="run the studies in N processes, each taking the next study when "
+                          "free (default 1: one after another)")
     run.add_argument("--adopt", action="store_true",
                      help="keep every earlier results file that agrees with the new one within "
                           "the golden tolerances (what make uses; see casadi_model.golden)")
@@ -146,27 +149,61 @@ def run_one(study_path: Path, out: Path | None, adopt: bool = False,
 
 
 def cmd_run(paths: list[Path], out: Path | None, adopt: bool = False,
-            execution: dict | None = None) -> int:
-    """Run every study (a failure in one does not stop the others); the largest status."""
+            execution: dict | None = None, jobs: int = 1) -> int:
+    """Run every study (a failure in one does not stop the others); the largest status.
+
+    With ``jobs`` > 1 the studies run in that many processes (:func:`run_in_processes`)."""
     if out is not None and len(paths) > 1:
         raise StudyError(None, "--out", "one study with --out", None,
                          message=f"--out takes one study, got {len(paths)}: each of several "
                          "studies goes to results/<study stem>/")
+    if jobs > 1 and len(paths) > 1:
+        return run_in_processes(paths, adopt, execution, jobs)
     worst = 0
     for path in paths:
-        try:
-            status = run_one(path, out, adopt, execution)
-        except CasadiModelError as exc:
-            print(f"casadi-model: {exc}", file=sys.stderr)
-            status = exc.exit_status
-        except Exception:
-            if len(paths) == 1:
-                raise
-            traceback.print_exc()
-            print(f"casadi-model: {path}: internal error (traceback above)", file=sys.stderr)
-            status = 1
-        worst = max(worst, status)
+        worst = max(worst, run_guarded(path, out, adopt, execution, raise_internal=len(paths) == 1))
     return worst
+
+
+def run_guarded(path: Path, out: Path | None, adopt: bool = False, execution: dict | None = None,
+                raise_internal: bool = False) -> int:
+    """:func:`run_one`, its errors a one-line message and their exit status (an internal error
+    a traceback and 1, unless ``raise_internal``), so that one study cannot stop a batch."""
+    try:
+        return run_one(path, out, adopt, execution)
+    except CasadiModelError as exc:
+        print(f"casadi-model: {exc}", file=sys.stderr)
+        return exc.exit_status
+    except Exception:
+        if raise_internal:
+            raise
+        traceback.print_exc()
+        print(f"casadi-model: {path}: internal error (traceback above)", file=sys.stderr)
+        return 1
+    finally:
+        sys.stdout.flush()
+        sys.stderr.flush()
+
+
+def run_in_processes(paths: list[Path], adopt: bool, execution: dict | None, jobs: int) -> int:
+    """Run a batch in ``jobs`` forked worker processes, each taking the next study when it is
+    free; the largest status. The parent imports what every study uses first, so the
+    workers inherit it instead of each importing it again (where ``fork`` is unavailable
+    the studies run one after another in this process)."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    if "fork" not in multiprocessing.get_all_start_methods():
+        return max(run_guarded(p, None, adopt, execution) for p in paths)
+    import matplotlib.figure  # noqa: F401  (inherited by the workers)
+    import pandas  # noqa: F401
+
+    from . import loader, results  # noqa: F401
+
+    context = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=min(jobs, len(paths)), mp_context=context) as pool:
+        futures = [pool.submit(run_guarded, p, None, adopt, execution) for p in paths]
+        return max(f.result() for f in futures)
 
 
 def cmd_check(paths) -> int:
@@ -262,8 +299,10 @@ def dispatch(args) -> int:
     if args.command == "run":
         if args.workers is not None and args.workers < 1:
             raise StudyError(None, "--workers", "a number of worker processes >= 1", args.workers)
+        if args.jobs < 1:
+            raise StudyError(None, "--jobs", "a number of processes >= 1", args.jobs)
         return cmd_run(args.studies, args.out, args.adopt,
-                       {"scheduler": args.scheduler, "workers": args.workers})
+                       {"scheduler": args.scheduler, "workers": args.workers}, args.jobs)
     if args.command == "check":
         return cmd_check(args.studies)
     if args.command == "report":

@@ -71,3 +71,32 @@ def test_lazy_module_imports_on_first_attribute():
             "m = lazy_module('colorsys')\nimport sys\nassert 'colorsys' not in sys.modules\n"
             "assert m.rgb_to_hsv(0.0, 0.0, 1.0) == (2 / 3, 1.0, 1.0)\n")
     assert imported_after(code, ["colorsys"]) == ["colorsys"]
+
+
+def test_batch_in_processes_writes_what_one_process_writes(tmp_path):
+    """``run -j2``: every study into its own folder, the same files as a sequential batch,
+    the worst status, a bad study one line on stderr."""
+    pump = ROOT / "studies" / "pumps" / "baseline.yaml"
+    studies = []
+    for name in ("baseline_modal", "table1", "response_baseline"):
+        path = tmp_path / f"{name}.yaml"
+        path.write_text((ROOT / "studies" / f"{name}.yaml").read_text()
+                        .replace("pumps/baseline.yaml", str(pump)))
+        studies.append(str(path))
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("kind: modal\ntitle: x\npump: missing.yaml\n")
+    cli = [sys.executable, "-m", "casadi_model", "run"]
+    (tmp_path / "seq").mkdir()
+    (tmp_path / "par").mkdir()
+    seq = subprocess.run([*cli, *studies], cwd=tmp_path / "seq", capture_output=True, text=True)
+    par = subprocess.run([*cli, "-j2", str(bad), *studies], cwd=tmp_path / "par",
+                         capture_output=True, text=True)
+    assert seq.returncode == 0 and par.returncode == 2
+    assert len(par.stderr.strip().splitlines()) == 1 and "bad.yaml" in par.stderr
+    assert sorted(par.stdout.splitlines()) == sorted(
+        f"{s}: wrote results/{Path(s).stem}" for s in studies)
+    for name in ("baseline_modal", "table1", "response_baseline"):
+        one, two = tmp_path / "seq" / "results" / name, tmp_path / "par" / "results" / name
+        assert sorted(p.name for p in one.iterdir()) == sorted(p.name for p in two.iterdir())
+        for csv in one.glob("*.csv"):
+            assert (two / csv.name).read_text() == csv.read_text(), csv.name
