@@ -1,6 +1,17 @@
-"""All benchmarks (``make bench``): writes ``results/benchmarks.csv``.
+"""All benchmarks (``make bench``): writes ``results/benchmarks.csv`` and prints one table.
 
-Rows ``benchmark, value, unit, note``:
+Rows ``benchmark, value, unit, note`` (the format of ``benchmarks/_rows.py``), each with the
+columns ``reference, reference_value, speedup, goal, met`` of the headline pairs written there
+(``_rows.PAIRS``): every figure beside its reference measured in the same run, and its goal.
+The printed table holds the headline rows; the CSV holds every row.
+
+* ``startup.check`` / ``startup.run_response``: ``casadi-model check`` of a modal study and
+  ``casadi-model run`` of ``response_baseline`` in a fresh process (best of 5), beside
+  ``startup.ref_import_numpy_casadi`` (a fresh interpreter importing numpy and casadi: the
+  floor of any command that touches the model);
+* ``golden.batch``: every study (``casadi-model run -jN``, N the cores) and the report into a
+  scratch folder: the work of ``make golden``; beside ``golden.ref_one_process`` (the same
+  batch in one process) and ``golden.ref_process_per_study`` (the sum of ``cli_run.*``);
 
 * ``make_reproduce_warm``: wall time of ``make reproduce`` with everything up to date (median
   of three, after one warming run);
@@ -8,8 +19,8 @@ Rows ``benchmark, value, unit, note``:
   install, run every study, build the report), unless ``--no-cold``;
 * ``cli_run.<study>``: wall time of ``casadi-model run`` of each ``studies/*.yaml`` in a fresh
   process (imports included) into a scratch folder;
-* the rows of ``benchmarks/bench_responses.py`` and ``benchmarks/bench_optimise.py`` when
-  present, each providing ``run() -> list[dict]`` with the same keys. The sweep rows
+* the rows of every ``benchmarks/bench_*.py`` (found by name, sorted: a new suite needs no
+  edit here), each providing ``run() -> list[dict]`` with the same keys. The sweep rows
   (``sweep_kernel.*``, ``csv_writer.*``, ``sweep_figure.*``, ``sweep_study_*``) put each
   figure beside its reference measured in the same run (``*.ref_*``: numpy batched solve,
   previous modal superposition, mapped CasADi Function, ``DataFrame.to_csv``, raw figure) and
@@ -30,6 +41,7 @@ import argparse
 import importlib.util
 import os
 import re
+import shutil
 import statistics
 import subprocess
 import sys
@@ -40,8 +52,10 @@ from pathlib import Path
 import pandas as pd
 
 ROOT = Path(__file__).resolve().parents[1]
-COLUMNS = ["benchmark", "value", "unit", "note"]
-SUITES = ("bench_responses", "bench_optimise")
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from _rows import ROW_COLUMNS as COLUMNS
+from _rows import TABLE_COLUMNS, annotated, format_table, row, table
+
 ENV = {**os.environ, "CASADI_MODEL_QUIET": "1"}
 
 
@@ -54,17 +68,6 @@ def wall_time(cmd, cwd=ROOT) -> float:
         raise RuntimeError(f"{' '.join(map(str, cmd))} failed ({proc.returncode}):\n"
                            f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
     return elapsed
-
-
-def row(benchmark: str, value: float, unit: str, note: str = "") -> dict:
-    """One benchmarks.csv row.
-
-    Examples
-    --------
-    >>> row("x", 1.5, "s")
-    {'benchmark': 'x', 'value': 1.5, 'unit': 's', 'note': ''}
-    """
-    return {"benchmark": benchmark, "value": float(value), "unit": unit, "note": note}
 
 
 def bench_make_warm(repeat: int = 3) -> list[dict]:
@@ -99,6 +102,62 @@ def bench_studies() -> list[dict]:
             t = wall_time([*cmd, "run", str(study.relative_to(ROOT)), "--out", str(out)])
             rows.append(row(f"cli_run.{study.stem}", t, "s",
                             "fresh process, imports included"))
+    return rows
+
+
+def suites() -> list[str]:
+    """The suite names: every ``benchmarks/bench_*.py``, sorted."""
+    return sorted(p.stem for p in (ROOT / "benchmarks").glob("bench_*.py"))
+
+
+def cli_command() -> list[str]:
+    cli = ROOT / ".venv" / "bin" / "casadi-model"
+    return [str(cli)] if cli.exists() else [sys.executable, "-m", "casadi_model"]
+
+
+def best_wall_time(cmd, repeat: int = 5, cwd=ROOT) -> float:
+    """The least of ``repeat`` wall times (the least disturbed by other load)."""
+    return min(wall_time(cmd, cwd) for _ in range(repeat))
+
+
+def bench_startup(repeat: int = 5) -> list[dict]:
+    """Start-up: ``check`` and a ``response`` run in a fresh process, and the import floor."""
+    cmd = cli_command()
+    note = f"fresh process, best of {repeat}; {os.cpu_count()} cores"
+    floor = best_wall_time([sys.executable, "-c", "import numpy, casadi"], repeat)
+    check = best_wall_time([*cmd, "check", "studies/baseline_modal.yaml"], repeat)
+    with tempfile.TemporaryDirectory() as scratch:
+        run = best_wall_time([*cmd, "run", "studies/response_baseline.yaml", "--out",
+                              str(Path(scratch) / "response")], repeat)
+    return [row("startup.check", check, "s", "casadi-model check studies/baseline_modal.yaml; "
+                + note),
+            row("startup.run_response", run, "s",
+                "casadi-model run studies/response_baseline.yaml; " + note),
+            row("startup.ref_import_numpy_casadi", floor, "s",
+                "reference: python -c 'import numpy, casadi'; " + note)]
+
+
+def bench_golden(per_study: list[dict]) -> list[dict]:
+    """Every study and the report into a scratch folder: ``-jN`` and in one process."""
+    cmd = cli_command()
+    jobs = os.cpu_count() or 1
+    rows = []
+    for name, flags in (("golden.batch", [f"-j{jobs}"]), ("golden.ref_one_process", [])):
+        with tempfile.TemporaryDirectory() as scratch:
+            shutil.copytree(ROOT / "studies", Path(scratch) / "studies")
+            studies = sorted(str(p.relative_to(scratch))
+                             for p in (Path(scratch) / "studies").glob("*.yaml"))
+            start = time.perf_counter()
+            wall_time([*cmd, "run", *flags, *studies], cwd=scratch)
+            wall_time([*cmd, "report", "--results", "results"], cwd=scratch)
+            rows.append(row(name, time.perf_counter() - start, "s",
+                            f"casadi-model run {' '.join(flags + ['studies/*.yaml'])} + report "
+                            f"into a scratch folder ({len(studies)} studies; what make golden "
+                            f"runs); {jobs} cores"))
+    total = sum(r["value"] for r in per_study)
+    rows.append(row("golden.ref_process_per_study", total, "s",
+                    f"reference: the sum of the {len(per_study)} cli_run.* rows (one fresh "
+                    "process per study, no report)"))
     return rows
 
 
@@ -144,14 +203,15 @@ def main(argv=None) -> int:
     rows = bench_make_warm()
     if not args.no_cold:
         rows += bench_make_cold()
-    rows += bench_studies()
-    for name in SUITES:
+    rows += bench_startup()
+    per_study = bench_studies()
+    rows += per_study + bench_golden(per_study)
+    for name in suites():
         rows += suite_rows(name)
-    frame = pd.DataFrame(rows, columns=COLUMNS)
+    frame = pd.DataFrame(annotated(rows), columns=COLUMNS + TABLE_COLUMNS)
     write_csv_atomic(frame, args.out)
-    for r in rows:
-        print(f"{r['benchmark']:<60} {r['value']:>12.6g} {r['unit']:<6} {r['note']}")
-    print(f"wrote {args.out}")
+    print(format_table(table(rows)))
+    print(f"wrote {args.out} ({len(rows)} rows; the table above holds the headline figures)")
     return 0
 
 
