@@ -54,11 +54,12 @@ $(STAMP): pyproject.toml requirements.lock
 	@touch $@
 
 # Three steps, so that the report sees the studies' new summary.json files: queue the studies
-# that are out of date, run the queue, then the report (rebuilt if any summary is newer).
+# that are out of date, run the queue, then the report (rebuilt if any summary is newer; without
+# GOLDEN, which would queue and run every study a second time).
 reproduce: $(STAMP)
 	@$(MAKE) --no-print-directory queue-studies
 	@$(RUN_QUEUE)
-	@$(MAKE) --no-print-directory -s results/report.md
+	@$(MAKE) --no-print-directory -s GOLDEN= results/report.md
 
 .PHONY: queue-studies
 queue-studies: $(SUMMARIES)
