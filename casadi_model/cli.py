@@ -185,9 +185,25 @@ def run_guarded(path: Path, out: Path | None, adopt: bool = False, execution: di
         sys.stderr.flush()
 
 
+def previous_output_bytes(study_path: Path) -> int:
+    """Bytes in ``results/<stem>/`` from an earlier run (0 if none): the cost estimate by
+    which :func:`run_in_processes` orders a batch.
+
+    Examples
+    --------
+    >>> previous_output_bytes(Path("studies/no_such_study.yaml"))
+    0
+    """
+    folder = Path("results") / Path(study_path).stem
+    if not folder.is_dir():
+        return 0
+    return sum(f.stat().st_size for f in folder.iterdir() if f.is_file())
+
+
 def run_in_processes(paths: list[Path], adopt: bool, execution: dict | None, jobs: int) -> int:
     """Run a batch in ``jobs`` forked worker processes, each taking the next study when it is
-    free; the largest status. The parent imports what every study uses first, so the
+    free, the studies that wrote most last time first (so that a long one does not start
+    last while the other workers are idle); the largest status. The parent imports what every study uses first, so the
     workers inherit it instead of each importing it again (where ``fork`` is unavailable
     the studies run one after another in this process)."""
     import multiprocessing
@@ -201,8 +217,9 @@ def run_in_processes(paths: list[Path], adopt: bool, execution: dict | None, job
     from . import loader, results  # noqa: F401
 
     context = multiprocessing.get_context("fork")
+    ordered = sorted(paths, key=previous_output_bytes, reverse=True)
     with ProcessPoolExecutor(max_workers=min(jobs, len(paths)), mp_context=context) as pool:
-        futures = [pool.submit(run_guarded, p, None, adopt, execution) for p in paths]
+        futures = [pool.submit(run_guarded, p, None, adopt, execution) for p in ordered]
         return max(f.result() for f in futures)
 
 
