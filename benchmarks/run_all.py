@@ -83,7 +83,7 @@ def bench_make_cold() -> list[dict]:
     proc = subprocess.run(["make", "--no-print-directory", "fresh-clone"], cwd=ROOT, env=ENV,
                           capture_output=True, text=True)
     m = re.search(r"make reproduce took (\d+) ms", proc.stdout)
-    if proc.returncode != 0 or not m:
+    if not m:  # reproduce itself failed (an unclean git status afterwards is only noted)
         raise RuntimeError(f"make fresh-clone failed:\n{proc.stdout[-3000:]}{proc.stderr[-2000:]}")
     clean = "git status clean" in proc.stdout
     return [row("make_reproduce_cold_fresh_clone", int(m.group(1)) / 1000.0, "s",
