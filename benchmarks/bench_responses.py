@@ -279,13 +279,13 @@ def figure_rows(n: int = 1_000_000) -> list[dict]:
 
     matplotlib.use("Agg")
     from casadi_model.decimate import extreme_rows
-    from casadi_model.plotting import plot_sweep
+    from casadi_model.plotting import plot_sweep, save_figure
 
     pump = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
     s = modal_sweep(pump, np.linspace(0.0, 471.24, n))
     with tempfile.TemporaryDirectory() as tmp:
         def draw(x, y):
-            plot_sweep([(x, y, "x", "-")], "x (m)", Path(tmp) / "f.png", "t")
+            save_figure(plot_sweep([(x, y, "x", "-")], "x (m)", "t"), Path(tmp) / "f.png")
 
         t = time.perf_counter()
         keep = extreme_rows(s.omega_rad_s, {k: s[k] for k in NUMERIC_COLUMNS}, 0.0, 471.24)

@@ -173,7 +173,12 @@ def suite_rows(name: str) -> list[dict]:
         return [row(f"{name}.missing_run", float("nan"), "-",
                     f"benchmarks/{name}.py defines no run() -> list[dict]; not collected")]
     rows = []
-    for r in module.run():
+    try:
+        suite = module.run()
+    except Exception as exc:  # one broken suite does not lose the others' rows
+        return [row(f"{name}.failed", float("nan"), "-",
+                    f"benchmarks/{name}.py run() raised {type(exc).__name__}: {exc}")]
+    for r in suite:
         missing = set(COLUMNS) - set(r)
         if missing:
             raise ValueError(f"benchmarks/{name}.py: row {r} lacks {sorted(missing)}")
