@@ -70,7 +70,7 @@ def _optimise_pairs() -> list[Pair]:
     cases = {"opt_stiffness": 1.0, "opt_position": 1.0, "band300_transmitted_mean": 10.0}
     pairs = []
     for case, times in cases.items():
-        words = "IPOPT never slower" if times == 1.0 else f"IPOPT >= {times:g}x"
+        words = "IPOPT never slower" if times == 1.0 else f"IPOPT >= {times:g}x faster"
         pairs.append(Pair(f"{case}: ipopt solve time", f"{case}: slsqp_fd solve time",
                           Goal("speedup", ">=", times, f"{words} than SLSQP + finite diff.")))
         pairs.append(Pair(f"{case}: ipopt solve time", f"{case}: slsqp_exact solve time"))
