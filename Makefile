@@ -38,8 +38,11 @@ DEPS := $(VENV)/study-deps.mk
 # whose N workers (forked after the common imports) each take the next study when free; N from
 # `make -jN`, else the number of cores. The status is the largest of any study.
 JOBS = $(or $(patsubst -j%,%,$(filter -j%,$(MAKEFLAGS))),$(shell nproc 2>/dev/null || echo 1))
-RUN_QUEUE = if [ -s $(QUEUE) ]; then studies="$$(sort -u $(QUEUE) | sed 's|.*|studies/&.yaml|')"; \
-  rm -f $(QUEUE); $(CLI) run -j$(JOBS) $(if $(GOLDEN),,--adopt) $$studies; fi
+# A recipe claims the queue by renaming it (atomic), so two targets run by `make -j2 A B` do not
+# both run it.
+RUN_QUEUE = if mv $(QUEUE) $(QUEUE).$$$$ 2>/dev/null; then \
+  studies="$$(sort -u $(QUEUE).$$$$ | sed 's|.*|studies/&.yaml|')"; rm -f $(QUEUE).$$$$; \
+  if [ -n "$$studies" ]; then $(CLI) run -j$(JOBS) $(if $(GOLDEN),,--adopt) $$studies; fi; fi
 STUDIES := $(basename $(notdir $(wildcard studies/*.yaml)))
 SUMMARIES := $(addprefix results/,$(addsuffix /summary.json,$(STUDIES)))
 REPORT := results/report.md results/metadata.json
