@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .pump import Pump, Study
 from .lazy import lazy_module
+from .pump import Pump, Study
 
 pd = lazy_module("pandas")
 

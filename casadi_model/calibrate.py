@@ -40,11 +40,11 @@ import casadi as ca
 import numpy as np
 
 from .assembly import N_HEAD, mass_matrix_expr, parameter_vector, pump_model
+from .lazy import lazy_module
 from .pump import Pump
 from .energy import paper_energy_expr
 from .errors import SolverError
 from .paper import CONDITION_RIGIDITY, CONDITIONS, DOF_LABELS, PUBLISHED, TABLE2
-from .lazy import lazy_module
 
 pd = lazy_module("pandas")
 

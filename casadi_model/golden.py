@@ -45,8 +45,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .results import atomic_directory
 from .lazy import lazy_module
+from .results import atomic_directory
 
 pd = lazy_module("pandas")
 

@@ -45,10 +45,10 @@ from pathlib import Path
 
 
 from .conclusions import render_conclusions
+from .lazy import lazy_module
 from .paper import PUBLISHED
 from .results import StudyResult, atomic_write_text
 from .yaml12 import load_yaml_text
-from .lazy import lazy_module
 
 pd = lazy_module("pandas")
 

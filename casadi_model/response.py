@@ -48,9 +48,9 @@ from .assembly import (
 )
 from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
+from .lazy import lazy_module
 from .modal import ModalResult, modal_analysis
 from .pump import Pump
-from .lazy import lazy_module
 
 pd = lazy_module("pandas")
 

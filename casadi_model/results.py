@@ -35,8 +35,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .paper import Published
 from .lazy import lazy_module
+from .paper import Published
 
 pd = lazy_module("pandas")
 

@@ -44,8 +44,8 @@ import numpy as np
 
 from .assembly import parameter_layout, parameter_vector
 from .errors import StudyError
-from .pump import RIGIDITY_KEYS
 from .lazy import lazy_module
+from .pump import RIGIDITY_KEYS
 
 special = lazy_module("scipy.special")
 qmc = lazy_module("scipy.stats.qmc")

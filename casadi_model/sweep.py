@@ -51,13 +51,13 @@ import casadi as ca
 import numpy as np
 
 from .assembly import inclined_springs, model_for, parameter_vector, pump_model
+from .lazy import lazy_module
 from .pump import Pump
 from .energy import ENERGY_OUTPUTS
 from .modal import ModalResult
 from .progress import progress
 from .pump import Pump
 from .response import RESONANCE_REL, modal_damping_matrix, modal_of, response_function
-from .lazy import lazy_module
 
 pd = lazy_module("pandas")
 

@@ -36,10 +36,10 @@ import casadi as ca
 import numpy as np
 
 from .assembly import DOF, model_for, parameter_vector
+from .lazy import lazy_module
 from .pump import Pump
 from .modal import ModalResult
 from .response import DOF_COLUMNS, modal_of
-from .lazy import lazy_module
 
 pd = lazy_module("pandas")
 

@@ -38,9 +38,9 @@ import numpy as np
 
 from .assembly import pump_model
 from .energy import ENERGY_OUTPUTS, energy_function
+from .lazy import lazy_module
 from .sampling import ScatterSpec, saltelli_rows, unit_samples
 from .sweep import DRIVEN_REL, force_of_speed
-from .lazy import lazy_module
 
 pd = lazy_module("pandas")
 

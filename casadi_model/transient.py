@@ -65,12 +65,12 @@ import numpy as np
 from .assembly import HEAD_PARAMETERS, model_for, parameter_vector, pump_model
 from .crank import _kinematics_functions, shaking_force_direction
 from .errors import SolverError
+from .lazy import lazy_module
 from .modal import ModalResult
 from .progress import progress
 from .pump import Pump
 from .response import DOF_COLUMNS, modal_damping_matrix, modal_of
 from .sweep import driven_modes
-from .lazy import lazy_module
 
 pd = lazy_module("pandas")
 

@@ -23,6 +23,7 @@ from dataclasses import replace
 from ..assembly import mass_matrix_of, stiffness_matrix_numeric
 from ..calibrate import (LAYOUT_NAMES, algebraic_roots_from_printed_k, apply_layout,
                          calibrate_crank_radius, fit_layout)
+from ..lazy import lazy_module
 from ..pump import Study
 from ..schema import number_schema
 from ..energy import energies
@@ -33,7 +34,6 @@ from ..paper import BASELINE_RAD_S, CONDITION_RIGIDITY, CONDITIONS, PUBLISHED
 from ..notes import calibrate as calibrate_notes
 from ..plotting import plot_crank_intervals, plot_fit_residuals
 from ..results import StudyResult, comparison_frame, comparison_row
-from ..lazy import lazy_module
 
 pd = lazy_module("pandas")
 

@@ -17,13 +17,13 @@ import numpy as np
 
 from ..assembly import DOF, mass_matrix_of, stiffness_matrix_numeric
 from ..comparisons import eq15_16_rows
+from ..lazy import lazy_module
 from ..modal import ModalResult, mode_labels, modal_analysis, paper_order_baseline, rpm_of
 from ..notes import modal as modal_notes
 from ..paper import BASELINE_RAD_S, DOF_LABELS, PUBLISHED, published
 from ..plotting import plot_natural_frequencies
 from ..pump import Study
 from ..results import StudyResult, comparison_frame, comparison_row
-from ..lazy import lazy_module
 
 pd = lazy_module("pandas")
 

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..lazy import lazy_module
 from ..schema import VARIANTS_SCHEMA
 
 from ..pump import Study
@@ -37,7 +38,6 @@ from ..plotting import plot_energy_ranking
 from ..response import modal_of
 from ..results import StudyResult, comparison_frame, comparison_row
 from ..sweep import variant_pumps
-from ..lazy import lazy_module
 
 pd = lazy_module("pandas")
 

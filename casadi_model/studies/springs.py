@@ -19,13 +19,13 @@ from __future__ import annotations
 import math
 
 
+from ..lazy import lazy_module
 from ..schema import HELICAL_SCHEMA, number_schema
 
 from ..pump import Study
 from ..paper import PUBLISHED
 from ..results import StudyResult, comparison_frame, comparison_row
 from ..springs import helical_spring_rigidities, wire_second_moment
-from ..lazy import lazy_module
 
 pd = lazy_module("pandas")
 

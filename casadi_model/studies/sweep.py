@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..lazy import lazy_module
 from ..pump import Study
 from ..schema import SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
 from ..modal import rpm_of
@@ -41,7 +42,6 @@ from ..schema import DAMPING_SCHEMA
 from ..sweep import (SweepResult, casadi_sweep, crosscheck_sample, max_relative_difference,
                      modal_sweep, resonance_speeds, streamed_sweep, variant_pumps,
                      worst_relative_difference)
-from ..lazy import lazy_module
 
 pd = lazy_module("pandas")
 
