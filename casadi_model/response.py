@@ -36,7 +36,6 @@ from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from .assembly import (
     DOF,
@@ -49,8 +48,11 @@ from .assembly import (
 )
 from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
+from .lazy import lazy_module
 from .modal import ModalResult, modal_analysis
 from .pump import Pump
+
+pd = lazy_module("pandas")
 
 RESONANCE_REL = 1e-9
 RESPONSE_OUTPUTS = ("x_static", "X_re", "X_im", "F_h", "T_re", "T_im", "S_re", "S_im",

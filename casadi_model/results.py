@@ -34,9 +34,11 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
-import pandas as pd
 
+from .lazy import lazy_module
 from .paper import Published
+
+pd = lazy_module("pandas")
 
 if TYPE_CHECKING:  # pragma: no cover
     from matplotlib.figure import Figure

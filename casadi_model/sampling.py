@@ -41,12 +41,14 @@ import warnings
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import special
-from scipy.stats import qmc
 
 from .assembly import parameter_layout, parameter_vector
 from .errors import StudyError
+from .lazy import lazy_module
 from .pump import RIGIDITY_KEYS
+
+special = lazy_module("scipy.special")
+qmc = lazy_module("scipy.stats.qmc")
 
 from .schema import (DISTRIBUTIONS, HALF_WIDTH_KEYS, SAMPLERS, SCATTER_SCHEMA,  # noqa: F401
                      SD_KEYS, WIDTH_KEYS)

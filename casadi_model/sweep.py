@@ -49,16 +49,18 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-import pandas as pd
 
 from .assembly import inclined_springs, model_for, model_key, parameter_vector, pump_model
 from .errors import ModelError
+from .lazy import lazy_module
 from .pump import Pump
 from .energy import ENERGY_OUTPUTS
 from .modal import ModalResult
 from .progress import progress
 from .response import (RESONANCE_REL, has_spring_damping, modal_damping_matrix, modal_of,
                        response_function, spring_damped_response_function)
+
+pd = lazy_module("pandas")
 
 SWEEP_COLUMNS = ("variant", "omega_rad_s", "x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS,
                  "resonance")

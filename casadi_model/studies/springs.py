@@ -18,14 +18,16 @@ from __future__ import annotations
 
 import math
 
-import pandas as pd
 
+from ..lazy import lazy_module
 from ..schema import HELICAL_SCHEMA, number_schema
 
 from ..pump import Study
 from ..paper import PUBLISHED
 from ..results import StudyResult, comparison_frame, comparison_row
 from ..springs import helical_spring_rigidities, wire_second_moment
+
+pd = lazy_module("pandas")
 
 SETTINGS = {
     "helical": HELICAL_SCHEMA,
