@@ -104,7 +104,10 @@ report: $(STAMP)
 golden: $(STAMP)
 	$(MAKE) --no-print-directory GOLDEN=1 reproduce
 
+# ruff (lint and format check, configured in pyproject.toml), then the test suite.
 test: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
 	$(PY) -m pytest -q
 
 bench: $(STAMP)

@@ -71,23 +71,33 @@ def _optimise_pairs() -> list[Pair]:
     pairs = []
     for case, times in cases.items():
         words = "IPOPT never slower" if times == 1.0 else f"IPOPT >= {times:g}x faster"
-        pairs.append(Pair(f"{case}: ipopt solve time", f"{case}: slsqp_fd solve time",
-                          Goal("speedup", ">=", times, f"{words} than SLSQP + finite diff.")))
+        pairs.append(
+            Pair(
+                f"{case}: ipopt solve time",
+                f"{case}: slsqp_fd solve time",
+                Goal("speedup", ">=", times, f"{words} than SLSQP + finite diff."),
+            )
+        )
         pairs.append(Pair(f"{case}: ipopt solve time", f"{case}: slsqp_exact solve time"))
     return pairs
 
 
 #: Every headline figure of issue 9, its reference measured in the same run, and its goal.
 PAIRS: list[Pair] = [
-    Pair("startup.check", "startup.ref_import_numpy_casadi",
-         Goal("value", "<=", 0.5, "<= 0.5 s")),
-    Pair("startup.run_response", "startup.ref_import_numpy_casadi",
-         Goal("value", "<=", 1.0, "<= 1 s")),
+    Pair("startup.check", "startup.ref_import_numpy_casadi", Goal("value", "<=", 0.5, "<= 0.5 s")),
+    Pair(
+        "startup.run_response",
+        "startup.ref_import_numpy_casadi",
+        Goal("value", "<=", 1.0, "<= 1 s"),
+    ),
     Pair("golden.batch", "golden.ref_process_per_study", Goal("value", "<=", 10.0, "<= 10 s")),
     Pair("golden.batch", "golden.ref_one_process"),
     Pair("sweep_kernel.modal_constants_h1", None, Goal("value", ">=", 1e7, ">= 1e7 speeds/s")),
-    Pair("sweep_kernel.modal_constants_h1", "sweep_kernel.ref_numpy_batched_solve_h1",
-         Goal("speedup", ">=", 10.0, ">= 10x numpy solve")),
+    Pair(
+        "sweep_kernel.modal_constants_h1",
+        "sweep_kernel.ref_numpy_batched_solve_h1",
+        Goal("speedup", ">=", 10.0, ">= 10x numpy solve"),
+    ),
     Pair("sweep_kernel.modal_constants_h1", "sweep_kernel.ref_previous_modal_h1"),
     Pair("sweep_kernel.modal_constants_h1", "sweep_kernel.ref_casadi_map_h1"),
     Pair("sweep_study_1e6_csv.wall", None, Goal("value", "<=", 5.0, "<= 5 s")),
@@ -96,9 +106,18 @@ PAIRS: list[Pair] = [
     Pair("sweep_study_1e7_parquet.peak_rss", None, Goal("value", "<=", 2048.0, "<= 2048 MB")),
     Pair("csv_writer.tabular", "csv_writer.ref_pandas_to_csv"),
     Pair("sweep_figure.decimated", "sweep_figure.ref_raw", Goal("value", "<=", 1.0, "< 1 s")),
-    *[Pair(f"cli_run.{s}", None, Goal("value", "<=", 1.0, "<= 1 s"))
-      for s in ("opt_position", "opt_position_physical", "opt_resonance", "opt_sag",
-                "opt_sensitivity", "opt_stiffness", "opt_stiffness_physical")],
+    *[
+        Pair(f"cli_run.{s}", None, Goal("value", "<=", 1.0, "<= 1 s"))
+        for s in (
+            "opt_position",
+            "opt_position_physical",
+            "opt_resonance",
+            "opt_sag",
+            "opt_sensitivity",
+            "opt_stiffness",
+            "opt_stiffness_physical",
+        )
+    ],
     *_optimise_pairs(),
     Pair("tolerance_1e6_in_process_cpu", "tolerance_numpy_loop_1e6_extrapolated"),
     Pair("transient.end_to_end_3s", None, Goal("value", "<=", 1.0, "<= 1 s")),
@@ -129,10 +148,16 @@ def table(rows: list[dict], pairs: list[Pair] = PAIRS) -> list[dict]:
         ref = by_name.get(pair.reference) if pair.reference else None
         ref_value = ref["value"] if ref is not None else None
         up = speedup(fig["value"], fig["unit"], ref_value)
-        out.append({**{k: fig[k] for k in ROW_COLUMNS},
-                    "reference": pair.reference or "", "reference_value": ref_value,
-                    "speedup": up, "goal": pair.goal.text if pair.goal else "",
-                    "met": pair.goal.met(fig["value"], up) if pair.goal else ""})
+        out.append(
+            {
+                **{k: fig[k] for k in ROW_COLUMNS},
+                "reference": pair.reference or "",
+                "reference_value": ref_value,
+                "speedup": up,
+                "goal": pair.goal.text if pair.goal else "",
+                "met": pair.goal.met(fig["value"], up) if pair.goal else "",
+            }
+        )
     return out
 
 
@@ -142,8 +167,7 @@ def annotated(rows: list[dict], pairs: list[Pair] = PAIRS) -> list[dict]:
     for t in table(rows, pairs):
         first.setdefault(t["benchmark"], t)
     blank = {"reference": "", "reference_value": None, "speedup": None, "goal": "", "met": ""}
-    return [{**r, **{k: first.get(r["benchmark"], blank)[k] for k in TABLE_COLUMNS}}
-            for r in rows]
+    return [{**r, **{k: first.get(r["benchmark"], blank)[k] for k in TABLE_COLUMNS}} for r in rows]
 
 
 def _number(x) -> str:
@@ -152,13 +176,32 @@ def _number(x) -> str:
 
 def format_table(headline: list[dict]) -> str:
     """The one printed table: figure, value, unit, reference, its value, speed-up, goal, met."""
-    header = ["figure", "value", "unit", "reference (same run)", "ref. value", "speed-up",
-              "goal", "met"]
-    body = [[t["benchmark"], _number(t["value"]), t["unit"], t["reference"],
-             _number(t["reference_value"]),
-             "" if t["speedup"] is None else f"{t['speedup']:.3g}x", t["goal"], t["met"]]
-            for t in headline]
+    header = [
+        "figure",
+        "value",
+        "unit",
+        "reference (same run)",
+        "ref. value",
+        "speed-up",
+        "goal",
+        "met",
+    ]
+    body = [
+        [
+            t["benchmark"],
+            _number(t["value"]),
+            t["unit"],
+            t["reference"],
+            _number(t["reference_value"]),
+            "" if t["speedup"] is None else f"{t['speedup']:.3g}x",
+            t["goal"],
+            t["met"],
+        ]
+        for t in headline
+    ]
     widths = [max(len(str(c)) for c in col) for col in zip(header, *body)]
-    lines = ["  ".join(str(c).ljust(w) for c, w in zip(line, widths)).rstrip()
-             for line in [header, ["-" * w for w in widths], *body]]
+    lines = [
+        "  ".join(str(c).ljust(w) for c, w in zip(line, widths)).rstrip()
+        for line in [header, ["-" * w for w in widths], *body]
+    ]
     return "\n".join(lines)

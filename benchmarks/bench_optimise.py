@@ -36,8 +36,13 @@ from casadi_model.optimise import Objective, Variable, build_problem
 
 ROOT = Path(__file__).resolve().parents[1]
 REPEATS = 5
-STIFFNESS = [("kxx", 10000, 50000), ("kyy", 10000, 50000), ("kzz", 3700, 18700),
-             ("ktx", 0.5, 5.0), ("kty", 0.5, 5.0)]
+STIFFNESS = [
+    ("kxx", 10000, 50000),
+    ("kyy", 10000, 50000),
+    ("kzz", 3700, 18700),
+    ("ktx", 0.5, 5.0),
+    ("kty", 0.5, 5.0),
+]
 
 
 # ---------------------------------------------------------------- plain numpy port (benchmark only)
@@ -47,14 +52,37 @@ def numpy_spring_block(k, r):
     """Eq. 8 of the paper for one spring, hand-written in numpy (benchmark copy)."""
     kxx, kyy, kzz, ktx, kty, ktz = k
     rx, ry, rz = r
-    return np.array([
-        [kxx, 0, 0, 0, rz * kxx, -ry * kxx],
-        [0, kyy, 0, -rz * kyy, 0, rx * kyy],
-        [0, 0, kzz, ry * kzz, -rx * kzz, 0],
-        [0, -rz * kyy, ry * kzz, ktx + ry**2 * kzz + rz**2 * kyy, -rx * ry * kzz, -rx * rz * kyy],
-        [rz * kxx, 0, -rx * kzz, -rx * ry * kzz, kty + rz**2 * kxx + rx**2 * kzz, -ry * rz * kxx],
-        [-ry * kxx, rx * kyy, 0, -rx * rz * kyy, -ry * rz * kxx, ktz + ry**2 * kxx + rx**2 * kyy],
-    ])
+    return np.array(
+        [
+            [kxx, 0, 0, 0, rz * kxx, -ry * kxx],
+            [0, kyy, 0, -rz * kyy, 0, rx * kyy],
+            [0, 0, kzz, ry * kzz, -rx * kzz, 0],
+            [
+                0,
+                -rz * kyy,
+                ry * kzz,
+                ktx + ry**2 * kzz + rz**2 * kyy,
+                -rx * ry * kzz,
+                -rx * rz * kyy,
+            ],
+            [
+                rz * kxx,
+                0,
+                -rx * kzz,
+                -rx * ry * kzz,
+                kty + rz**2 * kxx + rx**2 * kzz,
+                -ry * rz * kxx,
+            ],
+            [
+                -ry * kxx,
+                rx * kyy,
+                0,
+                -rx * rz * kyy,
+                -ry * rz * kxx,
+                ktz + ry**2 * kxx + rx**2 * kyy,
+            ],
+        ]
+    )
 
 
 def numpy_objective(pump, quantity, speeds):
@@ -129,16 +157,25 @@ def bench_case(name, pump, variables, objective):
         assert port_err < 1e-9, f"numpy port disagrees with the CasADi model: {port_err:g}"
         bounds = [(0.0, 1.0)] * len(variables)
         opts = {"ftol": 1e-12, "maxiter": 1000}
-        t_fd, r_fd = _median_time(lambda: scipy.optimize.minimize(
-            lambda z: fz(z) / prob.f_scale, prob.z0, method="SLSQP", bounds=bounds,
-            options=opts))
+        t_fd, r_fd = _median_time(
+            lambda: scipy.optimize.minimize(
+                lambda z: fz(z) / prob.f_scale, prob.z0, method="SLSQP", bounds=bounds, options=opts
+            )
+        )
         q = prob.q()
-        t_ex, r_ex = _median_time(lambda: scipy.optimize.minimize(
-            lambda z: float(prob.objective_function(z, q)) / prob.f_scale, prob.z0,
-            jac=lambda z: np.asarray(prob.grad_z_function(z, q)).ravel() / prob.f_scale,
-            method="SLSQP", bounds=bounds, options=opts))
-        lb = build_problem(pump, variables, objective,
-                           ipopt={"hessian_approximation": "limited-memory"})
+        t_ex, r_ex = _median_time(
+            lambda: scipy.optimize.minimize(
+                lambda z: float(prob.objective_function(z, q)) / prob.f_scale,
+                prob.z0,
+                jac=lambda z: np.asarray(prob.grad_z_function(z, q)).ravel() / prob.f_scale,
+                method="SLSQP",
+                bounds=bounds,
+                options=opts,
+            )
+        )
+        lb = build_problem(
+            pump, variables, objective, ipopt={"hessian_approximation": "limited-memory"}
+        )
         try:
             lsols = [lb.solve() for _ in range(REPEATS)]
         finally:
@@ -153,63 +190,127 @@ def bench_case(name, pump, variables, objective):
             ssols = [sq.solve() for _ in range(REPEATS)]
         finally:
             sq.close()
-        obj = {"ipopt": sol.objective, "ipopt_condensed": csols[-1].objective,
-               "ipopt_lbfgs": lsols[-1].objective,
-               "sqpmethod": ssols[-1].objective, "slsqp_fd": float(prob.evaluate(r_fd.x[:, None])[0]),
-               "slsqp_exact": float(prob.evaluate(r_ex.x[:, None])[0])}
-        its = {"ipopt": sol.iterations, "ipopt_condensed": csols[-1].iterations,
-               "ipopt_lbfgs": lsols[-1].iterations,
-               "sqpmethod": ssols[-1].iterations, "slsqp_fd": r_fd.nit, "slsqp_exact": r_ex.nit}
-        tim = {"ipopt": t_ip,
-               "ipopt_condensed": statistics.median(x.solve_time_s for x in csols),
-               "ipopt_lbfgs": statistics.median(x.solve_time_s for x in lsols),
-               "sqpmethod": statistics.median(x.solve_time_s for x in ssols), "slsqp_fd": t_fd, "slsqp_exact": t_ex}
-        nfev = {"ipopt": f"({prob.formulation}, the package default)",
-                "ipopt_condensed": "(condensed: symbolic 6x6 solve in the objective)",
-                "ipopt_lbfgs": "(limited-memory Hessian)",
-                "sqpmethod": "(CasADi sqpmethod + qrqp, exact Hessian)", "slsqp_fd": f"{r_fd.nfev} objective evaluations",
-                "slsqp_exact": f"{r_ex.nfev} objective evaluations"}
-        rows.append({"benchmark": f"{name}: IPOPT build", "value": build, "unit": "s",
-                     "note": f"NLP + nlpsol construction, {len(speeds)} speed(s)"})
-        for k in ("ipopt", "ipopt_condensed", "ipopt_lbfgs", "sqpmethod", "slsqp_fd",
-                  "slsqp_exact"):
-            rows.append({"benchmark": f"{name}: {k} solve time", "value": tim[k], "unit": "s",
-                         "note": f"median of {REPEATS}; {its[k]} iterations {nfev[k]}".strip()})
-            rows.append({"benchmark": f"{name}: {k} objective", "value": obj[k],
-                         "unit": "", "note": objective.describe()})
+        obj = {
+            "ipopt": sol.objective,
+            "ipopt_condensed": csols[-1].objective,
+            "ipopt_lbfgs": lsols[-1].objective,
+            "sqpmethod": ssols[-1].objective,
+            "slsqp_fd": float(prob.evaluate(r_fd.x[:, None])[0]),
+            "slsqp_exact": float(prob.evaluate(r_ex.x[:, None])[0]),
+        }
+        its = {
+            "ipopt": sol.iterations,
+            "ipopt_condensed": csols[-1].iterations,
+            "ipopt_lbfgs": lsols[-1].iterations,
+            "sqpmethod": ssols[-1].iterations,
+            "slsqp_fd": r_fd.nit,
+            "slsqp_exact": r_ex.nit,
+        }
+        tim = {
+            "ipopt": t_ip,
+            "ipopt_condensed": statistics.median(x.solve_time_s for x in csols),
+            "ipopt_lbfgs": statistics.median(x.solve_time_s for x in lsols),
+            "sqpmethod": statistics.median(x.solve_time_s for x in ssols),
+            "slsqp_fd": t_fd,
+            "slsqp_exact": t_ex,
+        }
+        nfev = {
+            "ipopt": f"({prob.formulation}, the package default)",
+            "ipopt_condensed": "(condensed: symbolic 6x6 solve in the objective)",
+            "ipopt_lbfgs": "(limited-memory Hessian)",
+            "sqpmethod": "(CasADi sqpmethod + qrqp, exact Hessian)",
+            "slsqp_fd": f"{r_fd.nfev} objective evaluations",
+            "slsqp_exact": f"{r_ex.nfev} objective evaluations",
+        }
+        rows.append(
+            {
+                "benchmark": f"{name}: IPOPT build",
+                "value": build,
+                "unit": "s",
+                "note": f"NLP + nlpsol construction, {len(speeds)} speed(s)",
+            }
+        )
+        for k in (
+            "ipopt",
+            "ipopt_condensed",
+            "ipopt_lbfgs",
+            "sqpmethod",
+            "slsqp_fd",
+            "slsqp_exact",
+        ):
+            rows.append(
+                {
+                    "benchmark": f"{name}: {k} solve time",
+                    "value": tim[k],
+                    "unit": "s",
+                    "note": f"median of {REPEATS}; {its[k]} iterations {nfev[k]}".strip(),
+                }
+            )
+            rows.append(
+                {
+                    "benchmark": f"{name}: {k} objective",
+                    "value": obj[k],
+                    "unit": "",
+                    "note": objective.describe(),
+                }
+            )
         for k in ("ipopt_condensed", "ipopt_lbfgs", "sqpmethod", "slsqp_fd", "slsqp_exact"):
-            rows.append({"benchmark": f"{name}: {k} / ipopt time ratio",
-                         "value": tim[k] / tim["ipopt"], "unit": "x",
-                         "note": "> 1: IPOPT faster"})
-            rows.append({"benchmark": f"{name}: {k} objective rel. diff vs ipopt",
-                         "value": (obj[k] - obj["ipopt"]) / abs(obj["ipopt"]), "unit": "",
-                         "note": "> 0: IPOPT better"})
+            rows.append(
+                {
+                    "benchmark": f"{name}: {k} / ipopt time ratio",
+                    "value": tim[k] / tim["ipopt"],
+                    "unit": "x",
+                    "note": "> 1: IPOPT faster",
+                }
+            )
+            rows.append(
+                {
+                    "benchmark": f"{name}: {k} objective rel. diff vs ipopt",
+                    "value": (obj[k] - obj["ipopt"]) / abs(obj["ipopt"]),
+                    "unit": "",
+                    "note": "> 0: IPOPT better",
+                }
+            )
     finally:
         prob.close()
     return rows
 
 
-GOALS = {"opt_stiffness": 1.0, "opt_position": 1.0, "band21_transmitted_mean": 10.0,
-         "band300_transmitted_mean": 10.0}  # issue 9: IPOPT speed-up over SLSQP-FD (numpy port)
+GOALS = {
+    "opt_stiffness": 1.0,
+    "opt_position": 1.0,
+    "band21_transmitted_mean": 10.0,
+    "band300_transmitted_mean": 10.0,
+}  # issue 9: IPOPT speed-up over SLSQP-FD (numpy port)
 
 
 def goal_rows(rows) -> list[dict]:
     """``optimise.<case>: ipopt speed-up over slsqp_fd``: each ratio beside its goal."""
     out = []
     for name, goal in GOALS.items():
-        t = {r["benchmark"].split(": ")[1][: -len(" solve time")]: r["value"] for r in rows
-             if r["benchmark"].startswith(name + ":") and r["benchmark"].endswith("solve time")}
+        t = {
+            r["benchmark"].split(": ")[1][: -len(" solve time")]: r["value"]
+            for r in rows
+            if r["benchmark"].startswith(name + ":") and r["benchmark"].endswith("solve time")
+        }
         if "ipopt" not in t:
             continue
         ratio = t["slsqp_fd"] / t["ipopt"]
-        out.append({"benchmark": f"optimise.{name}: ipopt speed-up over slsqp_fd",
-                    "value": ratio, "unit": "x",
-                    "note": (f"ipopt {1e3 * t['ipopt']:.2f} ms vs slsqp_fd "
-                             f"{1e3 * t['slsqp_fd']:.2f} ms (ipopt condensed "
-                             f"{1e3 * t['ipopt_condensed']:.2f} ms), "
-                             f"slsqp_exact {1e3 * t['slsqp_exact']:.2f} ms, sqpmethod "
-                             f"{1e3 * t['sqpmethod']:.2f} ms; goal >= {goal:g}x: "
-                             f"{'met' if ratio >= goal else 'NOT met'}")})
+        out.append(
+            {
+                "benchmark": f"optimise.{name}: ipopt speed-up over slsqp_fd",
+                "value": ratio,
+                "unit": "x",
+                "note": (
+                    f"ipopt {1e3 * t['ipopt']:.2f} ms vs slsqp_fd "
+                    f"{1e3 * t['slsqp_fd']:.2f} ms (ipopt condensed "
+                    f"{1e3 * t['ipopt_condensed']:.2f} ms), "
+                    f"slsqp_exact {1e3 * t['slsqp_exact']:.2f} ms, sqpmethod "
+                    f"{1e3 * t['sqpmethod']:.2f} ms; goal >= {goal:g}x: "
+                    f"{'met' if ratio >= goal else 'NOT met'}"
+                ),
+            }
+        )
     return out
 
 
@@ -227,13 +328,27 @@ def verification_rows() -> list[dict]:
         st = settings_from(study)
         if not st.verification["grid_per_axis"]:
             continue  # the study asks for no grid
-        cases.append((path.stem, study.pump, st.variables, st.objective, st.resonance, st.sag,
-                      st.verification["grid_per_axis"], st.verification["budget"]))
+        cases.append(
+            (
+                path.stem,
+                study.pump,
+                st.variables,
+                st.objective,
+                st.resonance,
+                st.sag,
+                st.verification["grid_per_axis"],
+                st.verification["budget"],
+            )
+        )
     base = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
     band = tuple(np.linspace(293.2153, 376.9911, 101))
-    free = [Variable("suspension", "kxx", 10000, 50000), Variable("suspension", "kzz", 3700, 18700),
-            Variable("suspension", "kty", 0.5, 5.0), Variable("shockloop", "rx", -0.01, 0.01),
-            Variable("shockloop", "ry", -0.01, 0.01)]  # each with an effect
+    free = [
+        Variable("suspension", "kxx", 10000, 50000),
+        Variable("suspension", "kzz", 3700, 18700),
+        Variable("suspension", "kty", 0.5, 5.0),
+        Variable("shockloop", "rx", -0.01, 0.01),
+        Variable("shockloop", "ry", -0.01, 0.01),
+    ]  # each with an effect
     worst = Objective("transmitted_force_N", band, "worst")
     cases.append(("4var_101speeds", base, free[:4], worst, None, None, 21, None))
     cases.append(("5var_101speeds", base, free, worst, None, None, 21, None))
@@ -247,9 +362,14 @@ def verification_rows() -> list[dict]:
             dt = time.perf_counter() - t0
         finally:
             prob.close()
-        rows.append({"benchmark": f"optimise.verification_grid.{name}", "value": dt,
-                     "unit": "s", "note": f"{g.plan.describe()}; goal <= 1 s: "
-                     f"{'met' if dt <= 1.0 else 'NOT met'}"})
+        rows.append(
+            {
+                "benchmark": f"optimise.verification_grid.{name}",
+                "value": dt,
+                "unit": "s",
+                "note": f"{g.plan.describe()}; goal <= 1 s: {'met' if dt <= 1.0 else 'NOT met'}",
+            }
+        )
     return rows
 
 
@@ -264,10 +384,12 @@ def run() -> list[dict]:
     rows = []
     rows += bench_case("opt_stiffness", base, stiff, Objective("paper_total_J"))
     rows += bench_case("opt_position", opt2, pos, Objective("paper_total_J"))
-    rows += bench_case("band21_transmitted_mean", base, stiff,
-                       Objective("transmitted_force_N", band21, "mean"))
-    rows += bench_case("band300_transmitted_mean", base, stiff,
-                       Objective("transmitted_force_N", band, "mean"))
+    rows += bench_case(
+        "band21_transmitted_mean", base, stiff, Objective("transmitted_force_N", band21, "mean")
+    )
+    rows += bench_case(
+        "band300_transmitted_mean", base, stiff, Objective("transmitted_force_N", band, "mean")
+    )
     rows += goal_rows(rows)
     rows += verification_rows()
     return rows

@@ -42,8 +42,7 @@ from casadi_model.sweep import (
 )
 
 ROOT = Path(__file__).resolve().parents[1]
-ENV = {**os.environ, "CASADI_MODEL_QUIET": "1", "OMP_NUM_THREADS": "1",
-       "OPENBLAS_NUM_THREADS": "1"}
+ENV = {**os.environ, "CASADI_MODEL_QUIET": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
 
 
 def best_time(fn, repeat: int = 3) -> float:
@@ -80,8 +79,9 @@ class _Model:
         self.zeta = zeta
         self.harmonics = tuple(pump.excitation.harmonics)
         w = ca.SX.sym("Omega")
-        self.forces = ca.Function("f", [w], force_of_speed(len(pump.springs), self.harmonics)(
-            ca.DM(p), w))
+        self.forces = ca.Function(
+            "f", [w], force_of_speed(len(pump.springs), self.harmonics)(ca.DM(p), w)
+        )
         f1, fh = (np.asarray(v) for v in self.forces(1.0))
         self.keep = driven_modes(self.modal, np.hstack([f1, fh])).astype(float)
 
@@ -98,7 +98,7 @@ def previous_modal_sweep(m: _Model, w_all, chunk: int = 250_000) -> dict:
     phi, omega = m.modal.shapes, m.modal.omega_rad_s
     out_all = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     for s in range(0, w_all.size, chunk):
-        w = w_all[s:s + chunk]
+        w = w_all[s : s + chunk]
         F1, Fh = _mapped_forces(m.forces, w, len(m.harmonics))
 
         def amplitude(F, h, w=w):
@@ -123,11 +123,17 @@ def previous_modal_sweep(m: _Model, w_all, chunk: int = 250_000) -> dict:
             force += np.sqrt((np.abs(T[0:3]) ** 2).sum(axis=0))
             moment += np.sqrt((np.abs(T[3:6]) ** 2).sum(axis=0))
         out["paper_total_J"] = out["paper_kinetic_J"] + out["paper_potential_J"]
-        out.update({"cycle_mean_kinetic_J": ck, "cycle_mean_potential_J": cp,
-                    "cycle_mean_total_J": ck + cp, "transmitted_force_N": force,
-                    "transmitted_moment_Nm": moment})
+        out.update(
+            {
+                "cycle_mean_kinetic_J": ck,
+                "cycle_mean_potential_J": cp,
+                "cycle_mean_total_J": ck + cp,
+                "transmitted_force_N": force,
+                "transmitted_moment_Nm": moment,
+            }
+        )
         for k in NUMERIC_COLUMNS:
-            out_all[k][s:s + chunk] = out[k]
+            out_all[k][s : s + chunk] = out[k]
     return out_all
 
 
@@ -138,23 +144,31 @@ def numpy_batched_solve(m: _Model, w_all, F1_all, chunk: int = 65_536) -> dict:
     out_all = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     M, K = m.M, m.K
     for s in range(0, w_all.size, chunk):
-        w = w_all[s:s + chunk]
-        F1 = F1_all[:, s:s + chunk]
+        w = w_all[s : s + chunk]
+        F1 = F1_all[:, s : s + chunk]
         A = K[None] - (w**2)[:, None, None] * M[None]
         X = np.linalg.solve(A, F1.T[:, :, None])[:, :, 0].T  # (6, n)
         x = m.x_s[:, None] + X
-        out = {"x_amp_m": np.abs(X[0]), "thy_amp_rad": np.abs(X[4]),
-               "paper_kinetic_J": w**2 / 2 * _quadratic(M, x),
-               "paper_potential_J": 0.5 * _quadratic(K, x)}
+        out = {
+            "x_amp_m": np.abs(X[0]),
+            "thy_amp_rad": np.abs(X[4]),
+            "paper_kinetic_J": w**2 / 2 * _quadratic(M, x),
+            "paper_potential_J": 0.5 * _quadratic(K, x),
+        }
         out["paper_total_J"] = out["paper_kinetic_J"] + out["paper_potential_J"]
         ck, cp = w**2 / 4 * _quadratic(M, X), 0.25 * _quadratic(K, X)
         T = K @ X
-        out.update({"cycle_mean_kinetic_J": ck, "cycle_mean_potential_J": cp,
-                    "cycle_mean_total_J": ck + cp,
-                    "transmitted_force_N": np.sqrt((T[0:3] ** 2).sum(axis=0)),
-                    "transmitted_moment_Nm": np.sqrt((T[3:6] ** 2).sum(axis=0))})
+        out.update(
+            {
+                "cycle_mean_kinetic_J": ck,
+                "cycle_mean_potential_J": cp,
+                "cycle_mean_total_J": ck + cp,
+                "transmitted_force_N": np.sqrt((T[0:3] ** 2).sum(axis=0)),
+                "transmitted_moment_Nm": np.sqrt((T[3:6] ** 2).sum(axis=0)),
+            }
+        )
         for k in NUMERIC_COLUMNS:
-            out_all[k][s:s + chunk] = out[k]
+            out_all[k][s : s + chunk] = out[k]
     return out_all
 
 
@@ -166,16 +180,24 @@ def _cli() -> list[str]:
     return [str(cli)] if cli.exists() else [sys.executable, "-m", "casadi_model"]
 
 
-_MEASURE = ("import resource, subprocess, sys, time; t = time.perf_counter(); "
-            "subprocess.run(sys.argv[1:], check=True, capture_output=True); "
-            "print(time.perf_counter() - t, "
-            "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
+_MEASURE = (
+    "import resource, subprocess, sys, time; t = time.perf_counter(); "
+    "subprocess.run(sys.argv[1:], check=True, capture_output=True); "
+    "print(time.perf_counter() - t, "
+    "resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)"
+)
 
 
 def run_measured(args) -> tuple[float, float]:
     """``(wall s, peak RSS MB)`` of a command in a fresh child process."""
-    proc = subprocess.run([sys.executable, "-c", _MEASURE, *args], cwd=ROOT, env=ENV,
-                          check=True, capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-c", _MEASURE, *args],
+        cwd=ROOT,
+        env=ENV,
+        check=True,
+        capture_output=True,
+        text=True,
+    )
     wall, rss_kb = proc.stdout.split()
     return float(wall), float(rss_kb) / 1024.0
 
@@ -184,7 +206,8 @@ def sweep_study(tmp: Path, count: int, fmt: str = "csv") -> Path:
     """A copy of studies/sweep_baseline.yaml with ``count`` uniform speeds."""
     text = (ROOT / "studies" / "sweep_baseline.yaml").read_text()
     text = text.replace("count: 2001", f"count: {count}").replace(
-        "pump: pumps/baseline.yaml", f"pump: {ROOT / 'studies' / 'pumps' / 'baseline.yaml'}")
+        "pump: pumps/baseline.yaml", f"pump: {ROOT / 'studies' / 'pumps' / 'baseline.yaml'}"
+    )
     path = tmp / f"sweep_{count}_{fmt}.yaml"
     path.write_text(text + f"output: {{format: {fmt}}}\n")
     return path
@@ -197,18 +220,31 @@ def study_rows(tmp: Path, big: bool = True) -> list[dict]:
         cases += [(10_000_000, "csv"), (10_000_000, "parquet")]
     for count, fmt in cases:
         out = tmp / f"out_{count}_{fmt}"
-        wall, rss = run_measured([*_cli(), "run", str(sweep_study(tmp, count, fmt)), "--out",
-                                  str(out)])
+        wall, rss = run_measured(
+            [*_cli(), "run", str(sweep_study(tmp, count, fmt)), "--out", str(out)]
+        )
         size = sum(f.stat().st_size for f in out.iterdir()) / 1e6
         label = f"{count:.0e}".replace("+0", "")
-        note = (f"casadi-model run of sweep_baseline with {count} uniform speeds "
-                f"(+183 refinement), {fmt} table, 5 figures, notes; fresh process, imports "
-                f"included; {os.cpu_count()} cores; folder {size:.0f} MB")
-        rows += [{"benchmark": f"sweep_study_{label}_{fmt}.wall", "value": wall, "unit": "s",
-                  "note": note + "; goal <= 5 s at 1e6"},
-                 {"benchmark": f"sweep_study_{label}_{fmt}.peak_rss", "value": rss,
-                  "unit": "MB", "note": "peak resident memory of that run; goal <= 2048 MB, "
-                  "not growing with the speeds"}]
+        note = (
+            f"casadi-model run of sweep_baseline with {count} uniform speeds "
+            f"(+183 refinement), {fmt} table, 5 figures, notes; fresh process, imports "
+            f"included; {os.cpu_count()} cores; folder {size:.0f} MB"
+        )
+        rows += [
+            {
+                "benchmark": f"sweep_study_{label}_{fmt}.wall",
+                "value": wall,
+                "unit": "s",
+                "note": note + "; goal <= 5 s at 1e6",
+            },
+            {
+                "benchmark": f"sweep_study_{label}_{fmt}.peak_rss",
+                "value": rss,
+                "unit": "MB",
+                "note": "peak resident memory of that run; goal <= 2048 MB, "
+                "not growing with the speeds",
+            },
+        ]
         for f in out.iterdir():
             f.unlink()
         out.rmdir()
@@ -232,24 +268,56 @@ def kernel_rows(n: int = 1_000_000) -> list[dict]:
     casadi = throughput(lambda w: casadi_sweep(pump, w), 100_000, repeat=1)
     every = "every output (x, theta_y amplitudes, 8 energies, transmitted force and moment)"
     return [
-        {"benchmark": "sweep_kernel.modal_constants_h1", "unit": "speeds/s", "value": fast,
-         "note": f"modal_sweep, {n:.0e} speeds, harmonics [1], {every}, one core, best of 3; "
-                 "goal >= 1e7"},
-        {"benchmark": "sweep_kernel.modal_constants_h12", "unit": "speeds/s", "value": fast2,
-         "note": f"modal_sweep, {n:.0e} speeds, harmonics [1, 2], best of 3"},
-        {"benchmark": "sweep_kernel.ref_numpy_batched_solve_h1", "unit": "speeds/s",
-         "value": solve, "note": "reference: numpy batched 6x6 solve, same outputs, forces "
-                                 "precomputed (not timed), same run"},
-        {"benchmark": "sweep_kernel.ref_previous_modal_h1", "unit": "speeds/s", "value": prev,
-         "note": "reference: the previous modal superposition (forces mapped per speed)"},
-        {"benchmark": "sweep_kernel.ref_previous_modal_h12", "unit": "speeds/s",
-         "value": prev2, "note": "reference: the previous modal superposition, harmonics [1, 2]"},
-        {"benchmark": "sweep_kernel.ref_casadi_map_h1", "unit": "speeds/s", "value": casadi,
-         "note": "reference: mapped CasADi response Function (cross-check path), 1e5 speeds"},
-        {"benchmark": "sweep_kernel.ratio_vs_numpy_solve", "unit": "x", "value": fast / solve,
-         "note": "modal_constants_h1 / ref_numpy_batched_solve_h1; goal >= 10"},
-        {"benchmark": "sweep_kernel.ratio_vs_previous_modal", "unit": "x", "value": fast / prev,
-         "note": "modal_constants_h1 / ref_previous_modal_h1"},
+        {
+            "benchmark": "sweep_kernel.modal_constants_h1",
+            "unit": "speeds/s",
+            "value": fast,
+            "note": f"modal_sweep, {n:.0e} speeds, harmonics [1], {every}, one core, best of 3; "
+            "goal >= 1e7",
+        },
+        {
+            "benchmark": "sweep_kernel.modal_constants_h12",
+            "unit": "speeds/s",
+            "value": fast2,
+            "note": f"modal_sweep, {n:.0e} speeds, harmonics [1, 2], best of 3",
+        },
+        {
+            "benchmark": "sweep_kernel.ref_numpy_batched_solve_h1",
+            "unit": "speeds/s",
+            "value": solve,
+            "note": "reference: numpy batched 6x6 solve, same outputs, forces "
+            "precomputed (not timed), same run",
+        },
+        {
+            "benchmark": "sweep_kernel.ref_previous_modal_h1",
+            "unit": "speeds/s",
+            "value": prev,
+            "note": "reference: the previous modal superposition (forces mapped per speed)",
+        },
+        {
+            "benchmark": "sweep_kernel.ref_previous_modal_h12",
+            "unit": "speeds/s",
+            "value": prev2,
+            "note": "reference: the previous modal superposition, harmonics [1, 2]",
+        },
+        {
+            "benchmark": "sweep_kernel.ref_casadi_map_h1",
+            "unit": "speeds/s",
+            "value": casadi,
+            "note": "reference: mapped CasADi response Function (cross-check path), 1e5 speeds",
+        },
+        {
+            "benchmark": "sweep_kernel.ratio_vs_numpy_solve",
+            "unit": "x",
+            "value": fast / solve,
+            "note": "modal_constants_h1 / ref_numpy_batched_solve_h1; goal >= 10",
+        },
+        {
+            "benchmark": "sweep_kernel.ratio_vs_previous_modal",
+            "unit": "x",
+            "value": fast / prev,
+            "note": "modal_constants_h1 / ref_previous_modal_h1",
+        },
     ]
 
 
@@ -261,16 +329,36 @@ def writer_rows(n: int = 1_000_000) -> list[dict]:
     fast = best_time(lambda: write_csv(io.BytesIO(), frame), 2)
     one = best_time(lambda: write_csv(io.BytesIO(), frame, threads=1), 1)
     part = frame.iloc[:100_000]
-    ref = best_time(lambda: part.to_csv(io.StringIO(), index=False, float_format="%.10g",
-                                        lineterminator="\n"), 1) * n / len(part)
+    ref = (
+        best_time(
+            lambda: part.to_csv(
+                io.StringIO(), index=False, float_format="%.10g", lineterminator="\n"
+            ),
+            1,
+        )
+        * n
+        / len(part)
+    )
     return [
-        {"benchmark": "csv_writer.tabular", "unit": "s", "value": fast,
-         "note": f"casadi_model.tabular.write_csv, {n:.0e} sweep rows, 13 columns, in memory, "
-                 f"{min(2, os.cpu_count() or 1)} threads"},
-        {"benchmark": "csv_writer.tabular_one_thread", "unit": "s", "value": one,
-         "note": "the same, one thread"},
-        {"benchmark": "csv_writer.ref_pandas_to_csv", "unit": "s", "value": ref,
-         "note": "reference: DataFrame.to_csv(float_format='%.10g') (1e5 rows, scaled)"},
+        {
+            "benchmark": "csv_writer.tabular",
+            "unit": "s",
+            "value": fast,
+            "note": f"casadi_model.tabular.write_csv, {n:.0e} sweep rows, 13 columns, in memory, "
+            f"{min(2, os.cpu_count() or 1)} threads",
+        },
+        {
+            "benchmark": "csv_writer.tabular_one_thread",
+            "unit": "s",
+            "value": one,
+            "note": "the same, one thread",
+        },
+        {
+            "benchmark": "csv_writer.ref_pandas_to_csv",
+            "unit": "s",
+            "value": ref,
+            "note": "reference: DataFrame.to_csv(float_format='%.10g') (1e5 rows, scaled)",
+        },
     ]
 
 
@@ -284,6 +372,7 @@ def figure_rows(n: int = 1_000_000) -> list[dict]:
     pump = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
     s = modal_sweep(pump, np.linspace(0.0, 471.24, n))
     with tempfile.TemporaryDirectory() as tmp:
+
         def draw(x, y):
             save_figure(plot_sweep([(x, y, "x", "-")], "x (m)", "t"), Path(tmp) / "f.png")
 
@@ -293,11 +382,19 @@ def figure_rows(n: int = 1_000_000) -> list[dict]:
         drawn = best_time(lambda: draw(s.omega_rad_s[keep], s["x_amp_m"][keep]), 2)
         raw = best_time(lambda: draw(s.omega_rad_s, s["x_amp_m"]), 1)
     return [
-        {"benchmark": "sweep_figure.decimated", "unit": "s", "value": dec + drawn,
-         "note": f"{n:.0e} speeds: decimation of all 10 columns ({dec:.2f} s, {keep.size} "
-                 "rows kept) + one figure drawn and saved; goal well under 1 s"},
-        {"benchmark": "sweep_figure.ref_raw", "unit": "s", "value": raw,
-         "note": "reference: the same figure from every point"},
+        {
+            "benchmark": "sweep_figure.decimated",
+            "unit": "s",
+            "value": dec + drawn,
+            "note": f"{n:.0e} speeds: decimation of all 10 columns ({dec:.2f} s, {keep.size} "
+            "rows kept) + one figure drawn and saved; goal well under 1 s",
+        },
+        {
+            "benchmark": "sweep_figure.ref_raw",
+            "unit": "s",
+            "value": raw,
+            "note": "reference: the same figure from every point",
+        },
     ]
 
 

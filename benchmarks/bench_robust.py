@@ -48,8 +48,11 @@ def numpy_robust(prob):
     def mass(m, iyy):
         mp = pump.mass
         M = np.diag([m, m, m, 0, 0, 0]).astype(float)
-        M[3:, 3:] = [[mp.Ixx, -mp.Ixy, -mp.Ixz], [-mp.Ixy, iyy, -mp.Iyz],
-                     [-mp.Ixz, -mp.Iyz, mp.Izz]]
+        M[3:, 3:] = [
+            [mp.Ixx, -mp.Ixy, -mp.Ixz],
+            [-mp.Ixy, iyy, -mp.Iyz],
+            [-mp.Ixz, -mp.Iyz, mp.Izz],
+        ]
         return M
 
     def f(z):
@@ -61,8 +64,11 @@ def numpy_robust(prob):
         M = np.stack([mass(P[s, i_m], P[s, i_iyy]) for s in range(P.shape[0])])
         force = np.zeros(P.shape[0])
         for w in speeds:
-            rhs = np.repeat((e.reciprocating_mass * e.crank_radius * w**2 * d)[None, :, None],
-                            P.shape[0], axis=0)
+            rhs = np.repeat(
+                (e.reciprocating_mass * e.crank_radius * w**2 * d)[None, :, None],
+                P.shape[0],
+                axis=0,
+            )
             X = np.linalg.solve(K - w**2 * M, rhs)
             force += np.linalg.norm((K @ X)[:, :3, 0], axis=1) / speeds.size
         Kd = sum(numpy_spring_block(p[ix[:6]], p[ix[6:]]) for ix in idx)
@@ -82,8 +88,14 @@ def run() -> list[dict]:
     try:
         sols = [prob.solve() for _ in range(REPEATS)]
         t_ip = statistics.median(s.solve_time_s for s in sols)
-        exact = build_robust(study.pump, st.variables, st.objective, st.resonance, st.sag,
-                             {"hessian_approximation": "exact"})
+        exact = build_robust(
+            study.pump,
+            st.variables,
+            st.objective,
+            st.resonance,
+            st.sag,
+            {"hessian_approximation": "exact"},
+        )
         try:
             ex = [exact.solve() for _ in range(REPEATS)]
         finally:
@@ -97,10 +109,14 @@ def run() -> list[dict]:
         times, res = [], None
         for _ in range(REPEATS):
             t0 = time.perf_counter()
-            res = scipy.optimize.minimize(lambda z: f(z)[0] / prob.f_scale, prob.z0,
-                                          method="SLSQP", bounds=[(0.0, 1.0)] * prob.n,
-                                          constraints=cons,
-                                          options={"ftol": 1e-12, "maxiter": 1000})
+            res = scipy.optimize.minimize(
+                lambda z: f(z)[0] / prob.f_scale,
+                prob.z0,
+                method="SLSQP",
+                bounds=[(0.0, 1.0)] * prob.n,
+                constraints=cons,
+                options={"ftol": 1e-12, "maxiter": 1000},
+            )
             times.append(time.perf_counter() - t0)
         t_fd = statistics.median(times)
         obj_fd = float(prob.evaluate(np.clip(res.x, 0, 1)[:, None])[0])
@@ -108,23 +124,50 @@ def run() -> list[dict]:
         note = f"{n} samples x {len(prob.speeds)} speeds"
         return [
             {"benchmark": "robust: IPOPT build", "value": build, "unit": "s", "note": note},
-            {"benchmark": "robust: ipopt solve time", "value": t_ip, "unit": "s",
-             "note": f"median of {REPEATS}; {sols[-1].iterations} iterations, limited-memory "
-                     "Hessian"},
-            {"benchmark": "robust: ipopt_exact_hessian solve time", "value": t_ex, "unit": "s",
-             "note": f"median of {REPEATS}; {ex_its} iterations, exact Hessian"},
-            {"benchmark": "robust: ipopt objective", "value": sols[-1].objective, "unit": "N",
-             "note": prob.objective.describe()},
-            {"benchmark": "robust: slsqp_fd solve time", "value": t_fd, "unit": "s",
-             "note": f"median of {REPEATS}; {res.nit} iterations, {res.nfev} objective "
-                     "evaluations (numpy port, batched over samples)"},
-            {"benchmark": "robust: slsqp_fd objective", "value": obj_fd, "unit": "N",
-             "note": f"success {res.success}: {res.message}"},
-            {"benchmark": "robust: slsqp_fd / ipopt time ratio", "value": t_fd / t_ip,
-             "unit": "x", "note": "> 1: IPOPT faster"},
-            {"benchmark": "robust: slsqp_fd objective rel. diff vs ipopt",
-             "value": (obj_fd - sols[-1].objective) / abs(sols[-1].objective), "unit": "",
-             "note": "> 0: IPOPT better"},
+            {
+                "benchmark": "robust: ipopt solve time",
+                "value": t_ip,
+                "unit": "s",
+                "note": f"median of {REPEATS}; {sols[-1].iterations} iterations, limited-memory "
+                "Hessian",
+            },
+            {
+                "benchmark": "robust: ipopt_exact_hessian solve time",
+                "value": t_ex,
+                "unit": "s",
+                "note": f"median of {REPEATS}; {ex_its} iterations, exact Hessian",
+            },
+            {
+                "benchmark": "robust: ipopt objective",
+                "value": sols[-1].objective,
+                "unit": "N",
+                "note": prob.objective.describe(),
+            },
+            {
+                "benchmark": "robust: slsqp_fd solve time",
+                "value": t_fd,
+                "unit": "s",
+                "note": f"median of {REPEATS}; {res.nit} iterations, {res.nfev} objective "
+                "evaluations (numpy port, batched over samples)",
+            },
+            {
+                "benchmark": "robust: slsqp_fd objective",
+                "value": obj_fd,
+                "unit": "N",
+                "note": f"success {res.success}: {res.message}",
+            },
+            {
+                "benchmark": "robust: slsqp_fd / ipopt time ratio",
+                "value": t_fd / t_ip,
+                "unit": "x",
+                "note": "> 1: IPOPT faster",
+            },
+            {
+                "benchmark": "robust: slsqp_fd objective rel. diff vs ipopt",
+                "value": (obj_fd - sols[-1].objective) / abs(sols[-1].objective),
+                "unit": "",
+                "note": "> 0: IPOPT better",
+            },
         ]
     finally:
         prob.close()

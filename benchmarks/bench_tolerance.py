@@ -39,8 +39,12 @@ LOOP_SAMPLES = 2000
 def million_plan():
     """The tolerance_baseline scatter, plain Sobol sampling of 1e6 samples, 41 speeds."""
     study = load_study(ROOT / "studies" / "tolerance_baseline.yaml")
-    settings = {**study.settings, "samples": SAMPLES, "sobol_indices": False,
-                "execution": {"chunk_size": CHUNK}}
+    settings = {
+        **study.settings,
+        "samples": SAMPLES,
+        "sobol_indices": False,
+        "execution": {"chunk_size": CHUNK},
+    }
     return plan_of(replace(study, settings=settings))
 
 
@@ -71,7 +75,8 @@ def numpy_loop_seconds(plan, n: int) -> float:
     P[:, list(plan.spec.indices)] = plan.spec.values(u)
     pv = point_values(ref.n_springs, ref.harmonics, P)
     f1, _ = force_of_speed(ref.n_springs, ref.harmonics).map(ref.speeds.size)(
-        np.repeat(ref.nominal_p[None], ref.speeds.size, axis=0).T, ref.speeds[None])
+        np.repeat(ref.nominal_p[None], ref.speeds.size, axis=0).T, ref.speeds[None]
+    )
     F = np.asarray(f1).T
     start = time.process_time()
     for M, K in zip(pv["M"], pv["K"]):
@@ -90,22 +95,48 @@ def run() -> list[dict]:
     one, one_cpu = pipeline_seconds(plan, Execution())
     two, two_cpu = pipeline_seconds(plan, Execution(workers=2))
     loop = numpy_loop_seconds(plan, LOOP_SAMPLES) * SAMPLES / LOOP_SAMPLES
-    note = (f"{SAMPLES} samples, {plan.spec.dimension} scattered factors, "
-            f"{plan.reference.speeds.size} speeds, chunks of {CHUNK}")
+    note = (
+        f"{SAMPLES} samples, {plan.spec.dimension} scattered factors, "
+        f"{plan.reference.speeds.size} speeds, chunks of {CHUNK}"
+    )
     return [
-        {"benchmark": "tolerance_1e6_in_process", "value": round(one, 2), "unit": "s",
-         "note": note},
-        {"benchmark": "tolerance_1e6_in_process_cpu", "value": round(one_cpu, 2), "unit": "s",
-         "note": "CPU seconds of the in-process run (independent of other load)"},
-        {"benchmark": "tolerance_1e6_two_workers_cpu", "value": round(two_cpu, 2), "unit": "s",
-         "note": "CPU seconds of both workers and the parent"},
-        {"benchmark": "tolerance_1e6_two_workers", "value": round(two, 2), "unit": "s",
-         "note": note + "; 2 local processes (spawned, imports included)"},
-        {"benchmark": "tolerance_numpy_loop_1e6_extrapolated", "value": round(loop, 1),
-         "unit": "s", "note": f"CPU seconds of a plain per-sample scipy eigh + 41 solves, {LOOP_SAMPLES} "
-         "samples timed and extrapolated"},
-        {"benchmark": "tolerance_speedup_cpu_vs_loop", "value": round(loop / one_cpu, 1),
-         "unit": "x", "note": "numpy loop CPU time over the batched pipeline's CPU time"},
+        {
+            "benchmark": "tolerance_1e6_in_process",
+            "value": round(one, 2),
+            "unit": "s",
+            "note": note,
+        },
+        {
+            "benchmark": "tolerance_1e6_in_process_cpu",
+            "value": round(one_cpu, 2),
+            "unit": "s",
+            "note": "CPU seconds of the in-process run (independent of other load)",
+        },
+        {
+            "benchmark": "tolerance_1e6_two_workers_cpu",
+            "value": round(two_cpu, 2),
+            "unit": "s",
+            "note": "CPU seconds of both workers and the parent",
+        },
+        {
+            "benchmark": "tolerance_1e6_two_workers",
+            "value": round(two, 2),
+            "unit": "s",
+            "note": note + "; 2 local processes (spawned, imports included)",
+        },
+        {
+            "benchmark": "tolerance_numpy_loop_1e6_extrapolated",
+            "value": round(loop, 1),
+            "unit": "s",
+            "note": f"CPU seconds of a plain per-sample scipy eigh + 41 solves, {LOOP_SAMPLES} "
+            "samples timed and extrapolated",
+        },
+        {
+            "benchmark": "tolerance_speedup_cpu_vs_loop",
+            "value": round(loop / one_cpu, 1),
+            "unit": "x",
+            "note": "numpy loop CPU time over the batched pipeline's CPU time",
+        },
     ]
 
 

@@ -50,10 +50,14 @@ from casadi_model.transient import (
 ROOT = Path(__file__).parents[1]
 PROFILE = SpeedProfile((0.0, 0.3, 1.5, 3.0), (0.0, 361.0, 361.0, 0.0))
 SAMPLES = 20000
-POINTS = (ClearancePoint("motor_top", (0.0, 0.0, 0.09), "radial_xy", 0.006),
-          ClearancePoint("crankcase_side", (0.08, 0.0, 0.0), (1.0, 0.0, 0.0), 0.005))
-METHODS = {"adams": {}, "bdf": {"linear_multistep_method": "bdf",
-                               "nonlinear_solver_iteration": "newton"}}
+POINTS = (
+    ClearancePoint("motor_top", (0.0, 0.0, 0.09), "radial_xy", 0.006),
+    ClearancePoint("crankcase_side", (0.08, 0.0, 0.0), (1.0, 0.0, 0.0), 0.005),
+)
+METHODS = {
+    "adams": {},
+    "bdf": {"linear_multistep_method": "bdf", "nonlinear_solver_iteration": "newton"},
+}
 
 
 def best_of(fn, repeat: int = 3) -> float:
@@ -88,8 +92,10 @@ def segmented(tm, params, z0, t, options):
     size = max(1, -(-(n - 1) // CHUNKS))
     dt = (t[-1] - t[0]) / (n - 1)
     starts = list(range(0, n - 1, size))
-    funcs = {k: integrator_for(tm, dt * np.arange(k + 1), options=options)
-             for k in {min(size, n - 1 - s) for s in starts}}
+    funcs = {
+        k: integrator_for(tm, dt * np.arange(k + 1), options=options)
+        for k in {min(size, n - 1 - s) for s in starts}
+    }
 
     def run():
         z = z0
@@ -106,11 +112,14 @@ def angle_state_integrator(tm, t):
     theta = ca.SX.sym("theta")
     _, omega, alpha = profile_exprs(tm.t, tm.t_k, tm.w_k)
     rhs, _ = equations_of_motion(tm.model, tm.z, theta, omega, alpha, tm.C, tm.force)
-    dae = {"x": ca.vertcat(tm.z, theta), "t": tm.t, "p": tm.parameter_symbol(),
-           "ode": ca.vertcat(rhs, omega)}
+    dae = {
+        "x": ca.vertcat(tm.z, theta),
+        "t": tm.t,
+        "p": tm.parameter_symbol(),
+        "ode": ca.vertcat(rhs, omega),
+    }
     opts = {"reltol": 1e-12, "abstol": 1e-15, "max_num_steps": 10_000_000, **CVODES_OPTIONS}
-    return ca.integrator("angle_state", "cvodes", dae, float(t[0]), [float(v) for v in t[1:]],
-                         opts)
+    return ca.integrator("angle_state", "cvodes", dae, float(t[0]), [float(v) for v in t[1:]], opts)
 
 
 def run() -> list[dict]:
@@ -121,28 +130,52 @@ def run() -> list[dict]:
         tm, params, z0, t = setup(pump, zeta)
         for name, options in METHODS.items():
             go = segmented(tm, params, z0, t, options)
-            rows.append({"benchmark": f"transient.integrate_3s.{name}.zeta{zeta:g}",
-                         "value": best_of(go), "unit": "s",
-                         "note": f"CVODES {name}, {SAMPLES} samples in {CHUNKS} segments, "
-                                 "reltol 1e-12, abstol 1e-15; goal <= 1 s"})
+            rows.append(
+                {
+                    "benchmark": f"transient.integrate_3s.{name}.zeta{zeta:g}",
+                    "value": best_of(go),
+                    "unit": "s",
+                    "note": f"CVODES {name}, {SAMPLES} samples in {CHUNKS} segments, "
+                    "reltol 1e-12, abstol 1e-15; goal <= 1 s",
+                }
+            )
         one = integrator_for(tm, t - t[0])
         p_one = np.concatenate([params, [0.0]])
-        rows.append({"benchmark": f"transient.one_call_3s.zeta{zeta:g}",
-                     "value": best_of(lambda f=one, z=z0, q=p_one: f(x0=z, p=q)),
-                     "unit": "s", "note": "CVODES adams, one call over the whole grid"})
+        rows.append(
+            {
+                "benchmark": f"transient.one_call_3s.zeta{zeta:g}",
+                "value": best_of(lambda f=one, z=z0, q=p_one: f(x0=z, p=q)),
+                "unit": "s",
+                "note": "CVODES adams, one call over the whole grid",
+            }
+        )
         ang = angle_state_integrator(tm, t)
         z_ang = np.concatenate([z0, [0.0]])
-        rows.append({"benchmark": f"transient.angle_state_3s.zeta{zeta:g}",
-                     "value": best_of(lambda f=ang, z=z_ang, q=p_one: f(x0=z, p=q)),
-                     "unit": "s", "note": "crank angle as a state, one CVODES call (adams)"})
+        rows.append(
+            {
+                "benchmark": f"transient.angle_state_3s.zeta{zeta:g}",
+                "value": best_of(lambda f=ang, z=z_ang, q=p_one: f(x0=z, p=q)),
+                "unit": "s",
+                "note": "crank angle as a state, one CVODES call (adams)",
+            }
+        )
     tm, params, z0, t = setup(pump, 0.0)
-    rows.append({"benchmark": "transient.build",
-                 "value": best_of(lambda: segmented(tm, params, z0, t, {})), "unit": "s",
-                 "note": "building the segment integrators of one run"})
-    rows.append({"benchmark": "transient.end_to_end_3s",
-                 "value": best_of(lambda: transient(pump, PROFILE, SAMPLES, 0.02,
-                                                    clearance=POINTS)),
-                 "unit": "s", "note": "transient(): integrators, integration, post-processing"})
+    rows.append(
+        {
+            "benchmark": "transient.build",
+            "value": best_of(lambda: segmented(tm, params, z0, t, {})),
+            "unit": "s",
+            "note": "building the segment integrators of one run",
+        }
+    )
+    rows.append(
+        {
+            "benchmark": "transient.end_to_end_3s",
+            "value": best_of(lambda: transient(pump, PROFILE, SAMPLES, 0.02, clearance=POINTS)),
+            "unit": "s",
+            "note": "transient(): integrators, integration, post-processing",
+        }
+    )
     rows.append(optimise_clearance_row())
     return rows
 
@@ -156,9 +189,13 @@ def optimise_clearance_row() -> dict:
     result = run_study(load_study(ROOT / "studies" / "opt_clearance.yaml"))
     elapsed = time.perf_counter() - t
     holds = result.summary.get("transient", {}).get("holds")
-    return {"benchmark": "transient.optimise_clearance", "value": elapsed, "unit": "s",
-            "note": f"opt_clearance end to end (exit {result.exit_status}, clearance holds: "
-                    f"{holds}); goal <= 30 s on 2 cores"}
+    return {
+        "benchmark": "transient.optimise_clearance",
+        "value": elapsed,
+        "unit": "s",
+        "note": f"opt_clearance end to end (exit {result.exit_status}, clearance holds: "
+        f"{holds}); goal <= 30 s on 2 cores",
+    }
 
 
 if __name__ == "__main__":

@@ -65,8 +65,10 @@ def wall_time(cmd, cwd=ROOT) -> float:
     proc = subprocess.run(cmd, cwd=cwd, env=ENV, capture_output=True, text=True)
     elapsed = time.perf_counter() - start
     if proc.returncode != 0:
-        raise RuntimeError(f"{' '.join(map(str, cmd))} failed ({proc.returncode}):\n"
-                           f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}")
+        raise RuntimeError(
+            f"{' '.join(map(str, cmd))} failed ({proc.returncode}):\n"
+            f"{proc.stdout[-2000:]}{proc.stderr[-2000:]}"
+        )
     return elapsed
 
 
@@ -74,21 +76,38 @@ def bench_make_warm(repeat: int = 3) -> list[dict]:
     """``make reproduce`` with nothing to do: the warm rebuild."""
     wall_time(["make", "--no-print-directory", "reproduce"])
     times = [wall_time(["make", "--no-print-directory", "reproduce"]) for _ in range(repeat)]
-    return [row("make_reproduce_warm", statistics.median(times), "s",
-                f"median of {repeat}, everything up to date; {os.cpu_count()} cores")]
+    return [
+        row(
+            "make_reproduce_warm",
+            statistics.median(times),
+            "s",
+            f"median of {repeat}, everything up to date; {os.cpu_count()} cores",
+        )
+    ]
 
 
 def bench_make_cold() -> list[dict]:
     """``make fresh-clone``: cold ``make reproduce`` in a fresh clone of HEAD, venv included."""
-    proc = subprocess.run(["make", "--no-print-directory", "fresh-clone"], cwd=ROOT, env=ENV,
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        ["make", "--no-print-directory", "fresh-clone"],
+        cwd=ROOT,
+        env=ENV,
+        capture_output=True,
+        text=True,
+    )
     m = re.search(r"make reproduce took (\d+) ms", proc.stdout)
     if not m:  # reproduce itself failed (an unclean git status afterwards is only noted)
         raise RuntimeError(f"make fresh-clone failed:\n{proc.stdout[-3000:]}{proc.stderr[-2000:]}")
     clean = "git status clean" in proc.stdout
-    return [row("make_reproduce_cold_fresh_clone", int(m.group(1)) / 1000.0, "s",
-                f"fresh clone of HEAD, venv creation and install included; git status "
-                f"{'clean' if clean else 'NOT clean'} afterwards; {os.cpu_count()} cores")]
+    return [
+        row(
+            "make_reproduce_cold_fresh_clone",
+            int(m.group(1)) / 1000.0,
+            "s",
+            f"fresh clone of HEAD, venv creation and install included; git status "
+            f"{'clean' if clean else 'NOT clean'} afterwards; {os.cpu_count()} cores",
+        )
+    ]
 
 
 def bench_studies() -> list[dict]:
@@ -100,8 +119,7 @@ def bench_studies() -> list[dict]:
         for study in sorted((ROOT / "studies").glob("*.yaml")):
             out = Path(scratch) / study.stem
             t = wall_time([*cmd, "run", str(study.relative_to(ROOT)), "--out", str(out)])
-            rows.append(row(f"cli_run.{study.stem}", t, "s",
-                            "fresh process, imports included"))
+            rows.append(row(f"cli_run.{study.stem}", t, "s", "fresh process, imports included"))
     return rows
 
 
@@ -127,14 +145,31 @@ def bench_startup(repeat: int = 5) -> list[dict]:
     floor = best_wall_time([sys.executable, "-c", "import numpy, casadi"], repeat)
     check = best_wall_time([*cmd, "check", "studies/baseline_modal.yaml"], repeat)
     with tempfile.TemporaryDirectory() as scratch:
-        run = best_wall_time([*cmd, "run", "studies/response_baseline.yaml", "--out",
-                              str(Path(scratch) / "response")], repeat)
-    return [row("startup.check", check, "s", "casadi-model check studies/baseline_modal.yaml; "
-                + note),
-            row("startup.run_response", run, "s",
-                "casadi-model run studies/response_baseline.yaml; " + note),
-            row("startup.ref_import_numpy_casadi", floor, "s",
-                "reference: python -c 'import numpy, casadi'; " + note)]
+        run = best_wall_time(
+            [
+                *cmd,
+                "run",
+                "studies/response_baseline.yaml",
+                "--out",
+                str(Path(scratch) / "response"),
+            ],
+            repeat,
+        )
+    return [
+        row("startup.check", check, "s", "casadi-model check studies/baseline_modal.yaml; " + note),
+        row(
+            "startup.run_response",
+            run,
+            "s",
+            "casadi-model run studies/response_baseline.yaml; " + note,
+        ),
+        row(
+            "startup.ref_import_numpy_casadi",
+            floor,
+            "s",
+            "reference: python -c 'import numpy, casadi'; " + note,
+        ),
+    ]
 
 
 def bench_golden(per_study: list[dict]) -> list[dict]:
@@ -145,19 +180,32 @@ def bench_golden(per_study: list[dict]) -> list[dict]:
     for name, flags in (("golden.batch", [f"-j{jobs}"]), ("golden.ref_one_process", [])):
         with tempfile.TemporaryDirectory() as scratch:
             shutil.copytree(ROOT / "studies", Path(scratch) / "studies")
-            studies = sorted(str(p.relative_to(scratch))
-                             for p in (Path(scratch) / "studies").glob("*.yaml"))
+            studies = sorted(
+                str(p.relative_to(scratch)) for p in (Path(scratch) / "studies").glob("*.yaml")
+            )
             start = time.perf_counter()
             wall_time([*cmd, "run", *flags, *studies], cwd=scratch)
             wall_time([*cmd, "report", "--results", "results"], cwd=scratch)
-            rows.append(row(name, time.perf_counter() - start, "s",
-                            f"casadi-model run {' '.join(flags + ['studies/*.yaml'])} + report "
-                            f"into a scratch folder ({len(studies)} studies; what make golden "
-                            f"runs); {jobs} cores"))
+            rows.append(
+                row(
+                    name,
+                    time.perf_counter() - start,
+                    "s",
+                    f"casadi-model run {' '.join(flags + ['studies/*.yaml'])} + report "
+                    f"into a scratch folder ({len(studies)} studies; what make golden "
+                    f"runs); {jobs} cores",
+                )
+            )
     total = sum(r["value"] for r in per_study)
-    rows.append(row("golden.ref_process_per_study", total, "s",
-                    f"reference: the sum of the {len(per_study)} cli_run.* rows (one fresh "
-                    "process per study, no report)"))
+    rows.append(
+        row(
+            "golden.ref_process_per_study",
+            total,
+            "s",
+            f"reference: the sum of the {len(per_study)} cli_run.* rows (one fresh "
+            "process per study, no report)",
+        )
+    )
     return rows
 
 
@@ -170,14 +218,26 @@ def suite_rows(name: str) -> list[dict]:
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     if not hasattr(module, "run"):
-        return [row(f"{name}.missing_run", float("nan"), "-",
-                    f"benchmarks/{name}.py defines no run() -> list[dict]; not collected")]
+        return [
+            row(
+                f"{name}.missing_run",
+                float("nan"),
+                "-",
+                f"benchmarks/{name}.py defines no run() -> list[dict]; not collected",
+            )
+        ]
     rows = []
     try:
         suite = module.run()
     except Exception as exc:  # one broken suite does not lose the others' rows
-        return [row(f"{name}.failed", float("nan"), "-",
-                    f"benchmarks/{name}.py run() raised {type(exc).__name__}: {exc}")]
+        return [
+            row(
+                f"{name}.failed",
+                float("nan"),
+                "-",
+                f"benchmarks/{name}.py run() raised {type(exc).__name__}: {exc}",
+            )
+        ]
     for r in suite:
         missing = set(COLUMNS) - set(r)
         if missing:

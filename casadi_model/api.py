@@ -236,10 +236,12 @@ def speeds_from(speeds) -> np.ndarray:
     if isinstance(speeds, dict):
         unknown = set(speeds) - {"start_rad_s", "stop_rad_s", "count"}
         if unknown:
-            raise ValueError(f"speeds: unknown keys {sorted(unknown)}; expected start_rad_s, "
-                             "stop_rad_s, count")
-        return np.linspace(float(speeds["start_rad_s"]), float(speeds["stop_rad_s"]),
-                           int(speeds["count"]))
+            raise ValueError(
+                f"speeds: unknown keys {sorted(unknown)}; expected start_rad_s, stop_rad_s, count"
+            )
+        return np.linspace(
+            float(speeds["start_rad_s"]), float(speeds["stop_rad_s"]), int(speeds["count"])
+        )
     return np.asarray(speeds, dtype=float).ravel()
 
 
@@ -274,8 +276,8 @@ def sweep(pump: Pump, speeds, variants=None, damping_ratio: float = 0.0) -> Swee
     >>> s.to_frame().groupby("variant").size().to_dict()
     {'baseline': 2, 'soft': 2}
     """
-    from .variants import apply_variant
     from .sweep import modal_sweep
+    from .variants import apply_variant
 
     grid = speeds_from(speeds)
     variants = variants or [{"name": "pump"}]
@@ -284,4 +286,3 @@ def sweep(pump: Pump, speeds, variants=None, damping_ratio: float = 0.0) -> Swee
         changed = apply_variant(pump, dict(variant), pump.source, f"variants[{i}]")
         out.append(modal_sweep(changed, grid, damping_ratio, str(variant.get("name", i))))
     return SweepSet(tuple(out))
-

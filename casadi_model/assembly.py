@@ -69,8 +69,13 @@ from .springs import (
 DOF = ("x", "y", "z", "thx", "thy", "thz")
 DOF_UNITS = ("m", "m", "m", "rad", "rad", "rad")
 HEAD_PARAMETERS = (
-    "mass.m", *(f"mass.{k}" for k in INERTIA_KEYS), "gravity", "excitation.speed",
-    "excitation.reciprocating_mass", "excitation.crank_radius", "excitation.rod_length",
+    "mass.m",
+    *(f"mass.{k}" for k in INERTIA_KEYS),
+    "gravity",
+    "excitation.speed",
+    "excitation.reciprocating_mass",
+    "excitation.crank_radius",
+    "excitation.rod_length",
     "excitation.cylinder_offset",
 )
 N_HEAD = len(HEAD_PARAMETERS)
@@ -97,11 +102,13 @@ class ParameterLayout:
 
     @property
     def names(self) -> tuple[str, ...]:
-        return (HEAD_PARAMETERS
-                + tuple(f"{s}.{k}" for s in self.spring_names for k in SPRING_PARAMETERS)
-                + tuple(f"{s}.{k}" for s in self.spring_names for k in SPRING_TAIL_PARAMETERS)
-                + ("excitation.slider_crank",)
-                + tuple(f"loads[{j}].{k}" for j in range(self.n_loads) for k in LOAD_PARAMETERS))
+        return (
+            HEAD_PARAMETERS
+            + tuple(f"{s}.{k}" for s in self.spring_names for k in SPRING_PARAMETERS)
+            + tuple(f"{s}.{k}" for s in self.spring_names for k in SPRING_TAIL_PARAMETERS)
+            + ("excitation.slider_crank",)
+            + tuple(f"loads[{j}].{k}" for j in range(self.n_loads) for k in LOAD_PARAMETERS)
+        )
 
     @property
     def size(self) -> int:
@@ -113,13 +120,21 @@ class ParameterLayout:
         >>> ParameterLayout(("a", "b")).tail_index(1, "roll_rad") == N_HEAD + 18 + 10 + 2
         True
         """
-        return (tail_start(len(self.spring_names)) + N_TAIL * spring
-                + SPRING_TAIL_PARAMETERS.index(parameter))
+        return (
+            tail_start(len(self.spring_names))
+            + N_TAIL * spring
+            + SPRING_TAIL_PARAMETERS.index(parameter)
+        )
 
     def load_index(self, load: int, parameter: str) -> int:
         """Index of entry ``parameter`` (``force_x_N`` .. ``phase_rad``) of load ``load``."""
-        return (tail_start(len(self.spring_names)) + N_TAIL * len(self.spring_names) + 1
-                + N_LOAD * load + LOAD_PARAMETERS.index(parameter))
+        return (
+            tail_start(len(self.spring_names))
+            + N_TAIL * len(self.spring_names)
+            + 1
+            + N_LOAD * load
+            + LOAD_PARAMETERS.index(parameter)
+        )
 
     def index(self, name: str) -> int:
         """Index of a named entry (``"spring1.kzz"``, ``"excitation.speed"``, ...)."""
@@ -141,13 +156,21 @@ def parameter_layout(pump: Pump) -> ParameterLayout:
 def parameter_vector(pump: Pump) -> np.ndarray:
     """The numeric parameter vector ``p`` of a pump (see module docstring)."""
     e = pump.excitation
-    head = [*pump.mass.as_tuple(), pump.gravity, e.speed, e.reciprocating_mass,
-            e.crank_radius, e.rod_length, e.cylinder_offset]
+    head = [
+        *pump.mass.as_tuple(),
+        pump.gravity,
+        e.speed,
+        e.reciprocating_mass,
+        e.crank_radius,
+        e.rod_length,
+        e.cylinder_offset,
+    ]
     springs = [v for s in pump.springs for v in s.parameters()]
     tails = [v for s in pump.springs for v in s.tail_parameters()]
     loads = [v for ld in e.loads for v in ld.parameters()]
-    return np.asarray(head + springs + tails + [1.0 if e.slider_crank else 0.0] + loads,
-                      dtype=float)
+    return np.asarray(
+        head + springs + tails + [1.0 if e.slider_crank else 0.0] + loads, dtype=float
+    )
 
 
 def mass_matrix_expr(mass):
@@ -205,8 +228,13 @@ class PumpModel:
     Use :func:`pump_model` to get a cached instance.
     """
 
-    def __init__(self, n_springs: int, harmonics: tuple[int, ...] = (1,),
-                 load_harmonics: tuple[int, ...] = (), inclined: tuple[int, ...] = ()):
+    def __init__(
+        self,
+        n_springs: int,
+        harmonics: tuple[int, ...] = (1,),
+        load_harmonics: tuple[int, ...] = (),
+        inclined: tuple[int, ...] = (),
+    ):
         self.n_springs = n_springs
         self.harmonics = tuple(harmonics)
         self.load_harmonics = tuple(load_harmonics)
@@ -221,43 +249,60 @@ class PumpModel:
         self._build_forces()
         K = self.K
         self.x_static = ca.solve(K, self.F_g)
-        self.static_axial_loads = ca.vertcat(*[
-            -ca.dot(self.spring_axis(i),
-                    (self.spring_blocks[i] @ self.x_static)[0:3]) for i in range(n_springs)])
+        self.static_axial_loads = ca.vertcat(
+            *[
+                -ca.dot(self.spring_axis(i), (self.spring_blocks[i] @ self.x_static)[0:3])
+                for i in range(n_springs)
+            ]
+        )
         A1 = K - speed**2 * self.M
         self.X_1 = ca.solve(A1, self.F_1)
-        self.X_h = ca.horzcat(*[
-            self.X_1 if h == 1 else ca.solve(K - (h * speed) ** 2 * self.M, self.F_h[:, j])
-            for j, h in enumerate(self.harmonics)
-        ])
-        self.X_h_im = ca.horzcat(*[
-            ca.solve(K - (h * speed) ** 2 * self.M, self.F_h_im[:, j]) if self.load_harmonics
-            else ca.SX.zeros(6, 1) for j, h in enumerate(self.harmonics)
-        ])
+        self.X_h = ca.horzcat(
+            *[
+                self.X_1 if h == 1 else ca.solve(K - (h * speed) ** 2 * self.M, self.F_h[:, j])
+                for j, h in enumerate(self.harmonics)
+            ]
+        )
+        self.X_h_im = ca.horzcat(
+            *[
+                ca.solve(K - (h * speed) ** 2 * self.M, self.F_h_im[:, j])
+                if self.load_harmonics
+                else ca.SX.zeros(6, 1)
+                for j, h in enumerate(self.harmonics)
+            ]
+        )
         self.functions = {
             "mass_matrix": ca.Function("mass_matrix", [p], [self.M], ["p"], ["M"]),
             "stiffness_matrix": ca.Function("stiffness_matrix", [p], [K], ["p"], ["K"]),
             "gravity_force": ca.Function("gravity_force", [p], [self.F_g], ["p"], ["F_g"]),
             "harmonic_force": ca.Function("harmonic_force", [p], [self.F_h], ["p"], ["F_h"]),
-            "static_displacement": ca.Function("static_displacement", [p], [self.x_static],
-                                               ["p"], ["x_static"]),
-            "harmonic_amplitudes": ca.Function("harmonic_amplitudes", [p], [self.X_h],
-                                               ["p"], ["X_h"]),
+            "static_displacement": ca.Function(
+                "static_displacement", [p], [self.x_static], ["p"], ["x_static"]
+            ),
+            "harmonic_amplitudes": ca.Function(
+                "harmonic_amplitudes", [p], [self.X_h], ["p"], ["X_h"]
+            ),
             "harmonic_force_complex": ca.Function(
-                "harmonic_force_complex", [p], [self.F_h, self.F_h_im], ["p"],
-                ["F_re", "F_im"]),
-            "damping_matrices": ca.Function("damping_matrices", [p], [self.H, self.C_springs],
-                                            ["p"], ["H", "C"]),
-            "static_axial_loads": ca.Function("static_axial_loads", [p],
-                                              [self.static_axial_loads], ["p"], ["P"]),
+                "harmonic_force_complex", [p], [self.F_h, self.F_h_im], ["p"], ["F_re", "F_im"]
+            ),
+            "damping_matrices": ca.Function(
+                "damping_matrices", [p], [self.H, self.C_springs], ["p"], ["H", "C"]
+            ),
+            "static_axial_loads": ca.Function(
+                "static_axial_loads", [p], [self.static_axial_loads], ["p"], ["P"]
+            ),
         }
 
     def spring_parameters(self, i: int):
         """``(p9, angles, loss_factor, viscous)`` of spring ``i``: SX slices of ``p``."""
         p, n = self.p, self.n_springs
         tail = tail_start(n) + N_TAIL * i
-        return (p[N_HEAD + 9 * i: N_HEAD + 9 * (i + 1)], p[tail: tail + 3], p[tail + 3],
-                p[tail + 4: tail + 10])
+        return (
+            p[N_HEAD + 9 * i : N_HEAD + 9 * (i + 1)],
+            p[tail : tail + 3],
+            p[tail + 3],
+            p[tail + 4 : tail + 10],
+        )
 
     def _build_springs(self):
         self.spring_blocks, self.damper_blocks = [], []
@@ -266,8 +311,9 @@ class PumpModel:
             p9, angles, eta, c = self.spring_parameters(i)
             if i in self.inclined:
                 block = spring_stiffness_block(p9, angles)
-                damper = transfer_block(oriented_diagonal(c[0:3], angles),
-                                        oriented_diagonal(c[3:6], angles), p9[6:9])
+                damper = transfer_block(
+                    oriented_diagonal(c[0:3], angles), oriented_diagonal(c[3:6], angles), p9[6:9]
+                )
             else:  # today's sparse Eq. 8 block, operation for operation
                 block = spring_stiffness_block(p9)
                 damper = transfer_block(ca.diag(c[0:3]), ca.diag(c[3:6]), p9[6:9])
@@ -286,7 +332,7 @@ class PumpModel:
     def load_parameters(self, j: int):
         """The ten SX entries of extra load ``j``."""
         start = tail_start(self.n_springs) + N_TAIL * self.n_springs + 1 + N_LOAD * j
-        return self.p[start: start + N_LOAD]
+        return self.p[start : start + N_LOAD]
 
     def _build_forces(self):
         p = self.p
@@ -318,25 +364,33 @@ class PumpModel:
 
 
 @functools.lru_cache(maxsize=64)
-def pump_model(n_springs: int, harmonics: tuple[int, ...] = (1,),
-               load_harmonics: tuple[int, ...] = (),
-               inclined: tuple[int, ...] = ()) -> PumpModel:
+def pump_model(
+    n_springs: int,
+    harmonics: tuple[int, ...] = (1,),
+    load_harmonics: tuple[int, ...] = (),
+    inclined: tuple[int, ...] = (),
+) -> PumpModel:
     """A cached :class:`PumpModel` (building one takes milliseconds; reuse is free)."""
     return PumpModel(n_springs, tuple(harmonics), tuple(load_harmonics), tuple(inclined))
 
 
 def inclined_springs(pump: Pump) -> tuple[int, ...]:
     """Indices of the springs whose axes are not the pump's (``tilt`` or ``roll`` not 0)."""
-    return tuple(i for i, s in enumerate(pump.springs)
-                 if s.orientation[0] != 0 or s.orientation[2] != 0)
+    return tuple(
+        i for i, s in enumerate(pump.springs) if s.orientation[0] != 0 or s.orientation[2] != 0
+    )
 
 
 def model_key(pump: Pump, harmonics=None) -> tuple:
     """``(n_springs, harmonics, load_harmonics, inclined)``: the structure of a pump's model
     (:func:`pump_model` arguments); its own harmonics and its loads' unless ``harmonics``."""
     e = pump.excitation
-    return (len(pump.springs), tuple(harmonics or e.solved_harmonics), e.load_harmonics,
-            inclined_springs(pump))
+    return (
+        len(pump.springs),
+        tuple(harmonics or e.solved_harmonics),
+        e.load_harmonics,
+        inclined_springs(pump),
+    )
 
 
 def model_for(pump: Pump, harmonics=None) -> PumpModel:

@@ -40,11 +40,11 @@ import casadi as ca
 import numpy as np
 
 from .assembly import N_HEAD, mass_matrix_expr, model_for, parameter_vector
-from .lazy import lazy_module
-from .pump import Pump
 from .energy import paper_energy_expr
 from .errors import SolverError
+from .lazy import lazy_module
 from .paper import CONDITION_RIGIDITY, CONDITIONS, DOF_LABELS, PUBLISHED, TABLE2
+from .pump import Pump
 
 pd = lazy_module("pandas")
 
@@ -53,8 +53,12 @@ LAYOUT_SCALE = np.array([1e-2, 1e-2, 1e-3, 1e-2, 1e-2, 1e-2])  # variables are O
 BLOCKS = {"xz_thy": (0, 2, 4), "y_thx_thz": (1, 3, 5)}
 FITTED_K_ENTRIES = ((0, 4), (1, 3), (1, 5), (2, 4), (3, 3), (3, 5), (4, 4), (5, 5))
 IPOPT_OPTIONS = {
-    "ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
-    "ipopt.tol": 1e-10, "ipopt.acceptable_tol": 1e-8, "ipopt.max_iter": 500,
+    "ipopt.print_level": 0,
+    "print_time": False,
+    "ipopt.sb": "yes",
+    "ipopt.tol": 1e-10,
+    "ipopt.acceptable_tol": 1e-8,
+    "ipopt.max_iter": 500,
     "ipopt.hessian_approximation": "exact",
 }
 
@@ -83,13 +87,15 @@ def algebraic_roots_from_printed_k(kxy: float, kz: float, ktheta: float) -> list
     list of dict
         Each with keys ``a, h, c, p, q`` (m), shockloop-above root first.
     """
-    pk = {f"{i}{j}": PUBLISHED[f"K[{DOF_LABELS[i]},{DOF_LABELS[j]}]"].value
-          for i, j in FITTED_K_ENTRIES}
-    s1 = pk["04"] / kxy                      # sum rz = 4a + h
-    c = -pk["24"] / kz / 5.0                 # sum rx = 5c
+    pk = {
+        f"{i}{j}": PUBLISHED[f"K[{DOF_LABELS[i]},{DOF_LABELS[j]}]"].value
+        for i, j in FITTED_K_ENTRIES
+    }
+    s1 = pk["04"] / kxy  # sum rz = 4a + h
+    c = -pk["24"] / kz / 5.0  # sum rx = 5c
     A = np.array([[kz, 0.0, kxy], [0.0, kz, kxy], [kxy, kxy, 0.0]])
     b = np.array([pk["33"] - 5 * ktheta, pk["44"] - 5 * ktheta, pk["55"]])
-    sy2, sx2, sz2 = np.linalg.solve(A, b)   # sums of ry^2, rx^2, rz^2
+    sy2, sx2, sz2 = np.linalg.solve(A, b)  # sums of ry^2, rx^2, rz^2
     p = math.sqrt(max(sx2 - 5 * c**2, 0.0) / 4.0)
     q = math.sqrt(max(sy2, 0.0) / 4.0)
     roots = np.roots([20.0, -8.0 * s1, s1**2 - sz2]).real
@@ -146,8 +152,10 @@ def block_frequencies(K, M):
 def _paper_block_values(condition: str):
     """The printed frequencies of a condition, split by block and sorted ascending."""
     vals = TABLE2[condition]
-    return {"xz_thy": sorted(["f1", "f2", "f3"], key=lambda k: float(vals[k])),
-            "y_thx_thz": sorted(["f4", "f5", "f6"], key=lambda k: float(vals[k]))}
+    return {
+        "xz_thy": sorted(["f1", "f2", "f3"], key=lambda k: float(vals[k])),
+        "y_thx_thz": sorted(["f4", "f5", "f6"], key=lambda k: float(vals[k])),
+    }
 
 
 @dataclass
@@ -196,8 +204,9 @@ def residual_expressions(pump: Pump, corners, centre, theta):
         key = f"K[{DOF_LABELS[i]},{DOF_LABELS[j]}]"
         pub = PUBLISHED[key]
         exprs.append((K[i, j] - pub.value) / pub.half_unit)
-        rows.append({"quantity": key, "paper": pub.value, "scale": pub.half_unit,
-                     "kind": "K entry"})
+        rows.append(
+            {"quantity": key, "paper": pub.value, "scale": pub.half_unit, "kind": "K entry"}
+        )
     for cond in CONDITIONS:
         p_c = _layout_pump_parameters(pump, corners, centre, theta, CONDITION_RIGIDITY[cond])
         freqs = block_frequencies(K_of(p_c), mass_matrix_expr(p_c[0:7]))
@@ -205,8 +214,14 @@ def residual_expressions(pump: Pump, corners, centre, theta):
             for k, label in enumerate(labels):
                 pub = PUBLISHED[f"table2.{cond}.{label}"]
                 exprs.append((freqs[block][k] - pub.value) / pub.half_unit)
-                rows.append({"quantity": f"table2.{cond}.{label}", "paper": pub.value,
-                             "scale": pub.half_unit, "kind": f"frequency ({block})"})
+                rows.append(
+                    {
+                        "quantity": f"table2.{cond}.{label}",
+                        "paper": pub.value,
+                        "scale": pub.half_unit,
+                        "kind": f"frequency ({block})",
+                    }
+                )
     return ca.vertcat(*exprs), rows
 
 
@@ -236,19 +251,29 @@ def fit_layout(pump: Pump, corners, centre, starts: dict[str, dict]) -> LayoutFi
     ubx = np.array([0.0, 20.0, 20.0, 20.0, 20.0, 50.0])
     tried = []
     for name, start in starts.items():
-        x0 = np.array([start["a"], start["h"], start["c"], start["p"], start["q"],
-                       start["Ixx"]]) / LAYOUT_SCALE
+        x0 = (
+            np.array([start["a"], start["h"], start["c"], start["p"], start["q"], start["Ixx"]])
+            / LAYOUT_SCALE
+        )
         sol = solver(x0=x0, lbx=lbx, ubx=ubx)
         stats = solver.stats()
-        tried.append({"start": name, **{k: float(v) for k, v in zip(LAYOUT_NAMES, x0 * LAYOUT_SCALE)},
-                      "objective": float(sol["f"]), "status": stats["return_status"],
-                      "iterations": int(stats["iter_count"]),
-                      "solution": (np.asarray(sol["x"]).ravel() * LAYOUT_SCALE).tolist()})
+        tried.append(
+            {
+                "start": name,
+                **{k: float(v) for k, v in zip(LAYOUT_NAMES, x0 * LAYOUT_SCALE)},
+                "objective": float(sol["f"]),
+                "status": stats["return_status"],
+                "iterations": int(stats["iter_count"]),
+                "solution": (np.asarray(sol["x"]).ravel() * LAYOUT_SCALE).tolist(),
+            }
+        )
     ok = [t for t in tried if t["status"] in ("Solve_Succeeded", "Solved_To_Acceptable_Level")]
     if not ok:
-        raise SolverError("layout fit: IPOPT failed from every start: "
-                          + ", ".join(f"{t['start']}: {t['status']}" for t in tried),
-                          status=tried[0]["status"])
+        raise SolverError(
+            "layout fit: IPOPT failed from every start: "
+            + ", ".join(f"{t['start']}: {t['status']}" for t in tried),
+            status=tried[0]["status"],
+        )
     best = min(ok, key=lambda t: t["objective"])
     x = np.asarray(best["solution"]) / LAYOUT_SCALE
     r = np.asarray(res_f(x)).ravel()
@@ -260,26 +285,39 @@ def fit_layout(pump: Pump, corners, centre, starts: dict[str, dict]) -> LayoutFi
     # Rounding errors are uniform within +-1 half unit: variance 1/3 in scaled units.
     cov = np.linalg.pinv(J.T @ J) / 3.0
     std = {k: float(math.sqrt(max(cov[i, i], 0.0))) for i, k in enumerate(LAYOUT_NAMES)}
-    return LayoutFit(values=dict(zip(LAYOUT_NAMES, best["solution"])), start=best["start"],
-                     objective=best["objective"], status=best["status"],
-                     iterations=best["iterations"], residuals=frame, singular_values=sv,
-                     std_errors=std, starts=tried)
+    return LayoutFit(
+        values=dict(zip(LAYOUT_NAMES, best["solution"])),
+        start=best["start"],
+        objective=best["objective"],
+        status=best["status"],
+        iterations=best["iterations"],
+        residuals=frame,
+        singular_values=sv,
+        std_errors=std,
+        starts=tried,
+    )
 
 
 def apply_layout(pump: Pump, corners, centre, values: dict, digits: int = 7) -> Pump:
     """The pump with springs moved to a fitted layout (positions rounded to ``digits``)."""
-    positions = corner_positions(values["a_m"], values["h_m"], values["c_m"], values["p_m"],
-                                 values["q_m"])
+    positions = corner_positions(
+        values["a_m"], values["h_m"], values["c_m"], values["p_m"], values["q_m"]
+    )
     springs = list(pump.springs)
     for k, idx in enumerate(list(corners) + [centre]):
         pos = tuple(round(float(v), digits) + 0.0 for v in positions[k])
         springs[idx] = pump.springs[idx].__class__(
-            name=springs[idx].name, position=pos, rigidity=springs[idx].rigidity,
-            group=springs[idx].group, helical=springs[idx].helical)
+            name=springs[idx].name,
+            position=pos,
+            rigidity=springs[idx].rigidity,
+            group=springs[idx].group,
+            helical=springs[idx].helical,
+        )
     from dataclasses import replace
 
-    return replace(pump, springs=tuple(springs),
-                   mass=replace(pump.mass, Ixx=round(float(values["Ixx"]), 9)))
+    return replace(
+        pump, springs=tuple(springs), mass=replace(pump.mass, Ixx=round(float(values["Ixx"]), 9))
+    )
 
 
 # ---------------------------------------------------------------------------- crank radius
@@ -296,9 +334,14 @@ def energy_quadratics(pump: Pump, corners) -> dict:
     model = model_for(pump, (1,))  # its inclined springs and loads too
     ke, pe = paper_energy_expr(model)
     radius = model.p[10]
-    coeff = ca.Function("coeff", [model.p], [
-        ca.vertcat(ke, ca.jacobian(ke, radius), ca.hessian(ke, radius)[0] / 2),
-        ca.vertcat(pe, ca.jacobian(pe, radius), ca.hessian(pe, radius)[0] / 2)])
+    coeff = ca.Function(
+        "coeff",
+        [model.p],
+        [
+            ca.vertcat(ke, ca.jacobian(ke, radius), ca.hessian(ke, radius)[0] / 2),
+            ca.vertcat(pe, ca.jacobian(pe, radius), ca.hessian(pe, radius)[0] / 2),
+        ],
+    )
     out = {}
     for cond in CONDITIONS:
         variant = pump
@@ -361,8 +404,10 @@ def calibrate_crank_radius(pump: Pump, corners) -> CrankCalibration:
     for key, coeffs in quads.items():
         cond, what = key.split(".")
         pub = PUBLISHED[f"table2.{cond}.{what}"]
-        readings = {"rounded": (pub.value - pub.half_unit, pub.value + pub.half_unit),
-                    "truncated": (pub.value, pub.value + pub.unit_in_last_place)}
+        readings = {
+            "rounded": (pub.value - pub.half_unit, pub.value + pub.half_unit),
+            "truncated": (pub.value, pub.value + pub.unit_in_last_place),
+        }
         row = {"quantity": f"table2.{cond}.{what}", "paper": pub.value}
         for reading, (lo, hi) in readings.items():
             r_lo, r_hi = _interval_of_quadratic(coeffs, lo, hi)
@@ -372,21 +417,25 @@ def calibrate_crank_radius(pump: Pump, corners) -> CrankCalibration:
             bounds[reading][1] = min(bounds[reading][1], r_hi)
         r_mid = _interval_of_quadratic(coeffs, pub.value, pub.value)[0]
         reachable = _interval_of_quadratic(coeffs, pub.value, pub.value)[0] > max(
-            -coeffs[1] / (2 * coeffs[2]), 0.0)
+            -coeffs[1] / (2 * coeffs[2]), 0.0
+        )
         row["E_static_only_J"] = coeffs[0]
         row["R_exact_m"] = r_mid if reachable else math.nan
         if reachable:
             lsq_terms.append((r_mid, pub.rel_half_unit))
         rows.append(row)
     if any(c[2] <= 0 for c in quads.values()):
-        raise SolverError("crank-radius calibration: an energy is not convex in R; "
-                          "the interval construction does not apply")
+        raise SolverError(
+            "crank-radius calibration: an energy is not convex in R; "
+            "the interval construction does not apply"
+        )
     consistent = {k: bool(v[0] < v[1]) for k, v in bounds.items()}
     # weighted least squares over the six point estimates (weights: printed precision)
     w = np.array([1.0 / t[1] ** 2 for t in lsq_terms])
     r_lsq = float(np.sum(w * np.array([t[0] for t in lsq_terms])) / np.sum(w))
-    reading = "truncated" if consistent["truncated"] else ("rounded" if consistent["rounded"]
-                                                            else "none")
+    reading = (
+        "truncated" if consistent["truncated"] else ("rounded" if consistent["rounded"] else "none")
+    )
     if reading == "none":
         interval = (math.nan, math.nan)
         radius = r_lsq
@@ -395,8 +444,12 @@ def calibrate_crank_radius(pump: Pump, corners) -> CrankCalibration:
         radius = 0.5 * (interval[0] + interval[1])
     e = pump.excitation
     f1 = e.reciprocating_mass * radius * e.speed**2
-    return CrankCalibration(crank_radius_m=radius, F1_N=f1, interval_m=interval,
-                            reading=reading, intervals=pd.DataFrame(rows),
-                            least_squares_m=r_lsq,
-                            consistent={k: (list(v) if consistent[k] else None)
-                                        for k, v in bounds.items()})
+    return CrankCalibration(
+        crank_radius_m=radius,
+        F1_N=f1,
+        interval_m=interval,
+        reading=reading,
+        intervals=pd.DataFrame(rows),
+        least_squares_m=r_lsq,
+        consistent={k: (list(v) if consistent[k] else None) for k, v in bounds.items()},
+    )

@@ -31,37 +31,65 @@ def mass_properties_from_mapping(raw: dict, file, key: str) -> MassProperties:
         expected[:3, :3] = m * np.eye(3)
         expected[3:, 3:] = mat[3:, 3:]
         if not np.allclose(mat, expected, rtol=0, atol=1e-12 * max(1.0, abs(m))):
-            raise StudyError(file, key + ".matrix",
-                             "an Eq. 7 mass matrix (translation block m*I, no translation-"
-                             "rotation coupling: the origin is the centre of mass)", None,
-                             message="expected an Eq. 7 mass matrix (translation block m*I and no "
-                             "translation-rotation coupling, since the origin is the centre of "
-                             "mass)")
+            raise StudyError(
+                file,
+                key + ".matrix",
+                "an Eq. 7 mass matrix (translation block m*I, no translation-"
+                "rotation coupling: the origin is the centre of mass)",
+                None,
+                message="expected an Eq. 7 mass matrix (translation block m*I and no "
+                "translation-rotation coupling, since the origin is the centre of "
+                "mass)",
+            )
         if not np.allclose(mat, mat.T, rtol=0, atol=1e-14):
-            raise StudyError(file, key + ".matrix", "a symmetric matrix", None,
-                             message="expected a symmetric matrix, got an unsymmetric one")
-        props = MassProperties(m=m, Ixx=mat[3, 3], Iyy=mat[4, 4], Izz=mat[5, 5],
-                               Ixy=-mat[3, 4], Ixz=-mat[3, 5], Iyz=-mat[4, 5])
+            raise StudyError(
+                file,
+                key + ".matrix",
+                "a symmetric matrix",
+                None,
+                message="expected a symmetric matrix, got an unsymmetric one",
+            )
+        props = MassProperties(
+            m=m,
+            Ixx=mat[3, 3],
+            Iyy=mat[4, 4],
+            Izz=mat[5, 5],
+            Ixy=-mat[3, 4],
+            Ixz=-mat[3, 5],
+            Iyz=-mat[4, 5],
+        )
         where = key + ".matrix"
     else:
-        props = MassProperties(m=float(raw["m"]),
-                               **{k: float(raw["inertia"][k]) for k in INERTIA_KEYS})
+        props = MassProperties(
+            m=float(raw["m"]), **{k: float(raw["inertia"][k]) for k in INERTIA_KEYS}
+        )
         where = key + ".inertia"
     if not props.m > 0:
-        raise StudyError(file, key + (".matrix[0][0]" if "matrix" in raw else ".m"),
-                         "a mass > 0 in kg", props.m)
+        raise StudyError(
+            file, key + (".matrix[0][0]" if "matrix" in raw else ".m"), "a mass > 0 in kg", props.m
+        )
     eig = np.linalg.eigvalsh(mass_matrix_numeric(props)[3:, 3:])
     if eig.min() <= 0:
-        raise StudyError(file, where, "a positive definite inertia tensor", None,
-                         message="expected a positive definite inertia tensor, got principal "
-                         f"moments {', '.join(f'{v:.6g}' for v in eig)} kg m^2")
+        raise StudyError(
+            file,
+            where,
+            "a positive definite inertia tensor",
+            None,
+            message="expected a positive definite inertia tensor, got principal "
+            f"moments {', '.join(f'{v:.6g}' for v in eig)} kg m^2",
+        )
     principal = np.sort(eig)
     if principal[0] + principal[1] < principal[2] * (1 - 1e-9):
-        raise StudyError(file, where, "principal moments obeying the triangle inequality", None,
-                         message="expected a physical inertia tensor (principal moments obeying the "
-                         "triangle inequality "
-                         "I1 + I2 >= I3), got principal moments "
-                         f"{', '.join(f'{v:.6g}' for v in principal)} kg m^2")
+        raise StudyError(
+            file,
+            where,
+            "principal moments obeying the triangle inequality",
+            None,
+            message="expected a physical inertia tensor (principal moments obeying the "
+            "triangle inequality "
+            "I1 + I2 >= I3), got principal moments "
+            f"{', '.join(f'{v:.6g}' for v in principal)} kg m^2",
+        )
     return props
 
 
@@ -79,10 +107,15 @@ def check_held(pump: Pump, file, key: str) -> None:
             names = [dof[i] for i in range(6) if k[i, i] <= 0]
         else:
             names = [dof[i] for i in np.argsort(-np.abs(free))[:2]]
-        raise StudyError(file, key, "springs that hold the pump in all six DOF", None,
-                         message="expected springs that hold the pump in all six DOF (K positive "
-                         f"definite), got a singular stiffness matrix: free motion along "
-                         f"{', '.join(names)}")
+        raise StudyError(
+            file,
+            key,
+            "springs that hold the pump in all six DOF",
+            None,
+            message="expected springs that hold the pump in all six DOF (K positive "
+            f"definite), got a singular stiffness matrix: free motion along "
+            f"{', '.join(names)}",
+        )
 
 
 def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
@@ -92,12 +125,18 @@ def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
     """
     if "target" not in variant:
         if "rigidity" in variant or "position" in variant:
-            raise StudyError(file, key + ".target", "a spring name or group to apply "
-                             "the change to", None, message="missing key; expected a spring "
-                             "name or group to apply rigidity/position to")
+            raise StudyError(
+                file,
+                key + ".target",
+                "a spring name or group to apply the change to",
+                None,
+                message="missing key; expected a spring "
+                "name or group to apply rigidity/position to",
+            )
         return pump
-    return pump.with_changes(variant["target"], variant.get("rigidity"), variant.get("position"),
-                             file=file, key=key)
+    return pump.with_changes(
+        variant["target"], variant.get("rigidity"), variant.get("position"), file=file, key=key
+    )
 
 
 def _check_changed_pump_held(pump: Pump, file, key: str) -> None:
@@ -109,5 +148,3 @@ def _check_changed_pump_held(pump: Pump, file, key: str) -> None:
 
 
 register_check(_check_changed_pump_held)
-
-

@@ -29,31 +29,64 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True)
     run = sub.add_parser("run", help="run studies, each into its results folder")
     run.add_argument("studies", type=Path, nargs="+", metavar="study")
-    run.add_argument("--out", type=Path, default=None,
-                     help="output folder, with one study only (default results/<study stem>/)")
-    run.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                     help="Dask scheduler (tcp://HOST:8786) for batch kinds (tolerance)")
-    run.add_argument("--workers", type=int, default=None, metavar="N",
-                     help="local worker processes for batch kinds (tolerance)")
-    run.add_argument("--jobs", "-j", type=int, default=1, metavar="N",
-                     help="run the studies in N processes, each taking the next study when "
-                          "free (default 1: one after another)")
-    run.add_argument("--adopt", action="store_true",
-                     help="keep every earlier results file that agrees with the new one within "
-                          "the golden tolerances (what make uses; see casadi_model.golden)")
+    run.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="output folder, with one study only (default results/<study stem>/)",
+    )
+    run.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="Dask scheduler (tcp://HOST:8786) for batch kinds (tolerance)",
+    )
+    run.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        metavar="N",
+        help="local worker processes for batch kinds (tolerance)",
+    )
+    run.add_argument(
+        "--jobs",
+        "-j",
+        type=int,
+        default=1,
+        metavar="N",
+        help="run the studies in N processes, each taking the next study when "
+        "free (default 1: one after another)",
+    )
+    run.add_argument(
+        "--adopt",
+        action="store_true",
+        help="keep every earlier results file that agrees with the new one within "
+        "the golden tolerances (what make uses; see casadi_model.golden)",
+    )
     check = sub.add_parser("check", help="validate study files without running them")
     check.add_argument("studies", type=Path, nargs="+")
     schema = sub.add_parser("schema", help="print the JSON Schema of study (or pump) files")
     schema.add_argument("--pump", action="store_true", help="the pump-file schema instead")
     schema.add_argument("--out", type=Path, default=None, help="write to a file")
     report = sub.add_parser("report", help="build results/report.md and results/metadata.json")
-    report.add_argument("--results", type=Path, default=Path("results"),
-                        help="results folder to read and write (default results/)")
-    report.add_argument("--studies", type=Path, default=None,
-                        help="study files folder (default <results>/../studies)")
-    report.add_argument("--studies-for", metavar="ARTEFACT", default=None,
-                        help="only print the studies whose reproduces: names figN / tableN "
-                             "(exit 1 if none)")
+    report.add_argument(
+        "--results",
+        type=Path,
+        default=Path("results"),
+        help="results folder to read and write (default results/)",
+    )
+    report.add_argument(
+        "--studies",
+        type=Path,
+        default=None,
+        help="study files folder (default <results>/../studies)",
+    )
+    report.add_argument(
+        "--studies-for",
+        metavar="ARTEFACT",
+        default=None,
+        help="only print the studies whose reproduces: names figN / tableN (exit 1 if none)",
+    )
     golden = sub.add_parser("golden", help="compare with or adopt into the golden record")
     gsub = golden.add_subparsers(dest="golden_command", required=True)
     adopt = gsub.add_parser("adopt", help="replace TARGET by NEW, keeping files that agree")
@@ -119,8 +152,9 @@ def save_result(result, out: Path, adopt: bool = False) -> Path:
     return target
 
 
-def run_one(study_path: Path, out: Path | None, adopt: bool = False,
-            execution: dict | None = None) -> int:
+def run_one(
+    study_path: Path, out: Path | None, adopt: bool = False, execution: dict | None = None
+) -> int:
     """Run one study into ``out`` (default ``results/<stem>``); print one line; its status.
 
     ``execution`` (``{"scheduler": ..., "workers": ...}`` from the command line) applies to
@@ -130,8 +164,11 @@ def run_one(study_path: Path, out: Path | None, adopt: bool = False,
     from .studies import kind_schema, run_study
 
     study = load_study(study_path)
-    if execution and any(v is not None for v in execution.values()) \
-            and "execution" in kind_schema(study.kind)[0]:
+    if (
+        execution
+        and any(v is not None for v in execution.values())
+        and "execution" in kind_schema(study.kind)[0]
+    ):
         from .engine import with_execution
 
         study = with_execution(study, execution.get("scheduler"), execution.get("workers"))
@@ -141,22 +178,34 @@ def run_one(study_path: Path, out: Path | None, adopt: bool = False,
     if result.exit_status:
         status = result.summary.get("optimum", {}).get("status", "failed")
         kept = f"; earlier results in {out} kept" if out.is_dir() else ""
-        print(f"{study_path}: solver failed ({status}); failed run and log in {written}{kept}",
-              file=sys.stderr)
+        print(
+            f"{study_path}: solver failed ({status}); failed run and log in {written}{kept}",
+            file=sys.stderr,
+        )
     else:
         print(f"{study_path}: wrote {out}")
     return result.exit_status
 
 
-def cmd_run(paths: list[Path], out: Path | None, adopt: bool = False,
-            execution: dict | None = None, jobs: int = 1) -> int:
+def cmd_run(
+    paths: list[Path],
+    out: Path | None,
+    adopt: bool = False,
+    execution: dict | None = None,
+    jobs: int = 1,
+) -> int:
     """Run every study (a failure in one does not stop the others); the largest status.
 
     With ``jobs`` > 1 the studies run in that many processes (:func:`run_in_processes`)."""
     if out is not None and len(paths) > 1:
-        raise StudyError(None, "--out", "one study with --out", None,
-                         message=f"--out takes one study, got {len(paths)}: each of several "
-                         "studies goes to results/<study stem>/")
+        raise StudyError(
+            None,
+            "--out",
+            "one study with --out",
+            None,
+            message=f"--out takes one study, got {len(paths)}: each of several "
+            "studies goes to results/<study stem>/",
+        )
     if jobs > 1 and len(paths) > 1:
         return run_in_processes(paths, adopt, execution, jobs)
     worst = 0
@@ -165,8 +214,13 @@ def cmd_run(paths: list[Path], out: Path | None, adopt: bool = False,
     return worst
 
 
-def run_guarded(path: Path, out: Path | None, adopt: bool = False, execution: dict | None = None,
-                raise_internal: bool = False) -> int:
+def run_guarded(
+    path: Path,
+    out: Path | None,
+    adopt: bool = False,
+    execution: dict | None = None,
+    raise_internal: bool = False,
+) -> int:
     """:func:`run_one`, its errors a one-line message and their exit status (an internal error
     a traceback and 1, unless ``raise_internal``), so that one study cannot stop a batch."""
     try:
@@ -319,8 +373,13 @@ def dispatch(args) -> int:
             raise StudyError(None, "--workers", "a number of worker processes >= 1", args.workers)
         if args.jobs < 1:
             raise StudyError(None, "--jobs", "a number of processes >= 1", args.jobs)
-        return cmd_run(args.studies, args.out, args.adopt,
-                       {"scheduler": args.scheduler, "workers": args.workers}, args.jobs)
+        return cmd_run(
+            args.studies,
+            args.out,
+            args.adopt,
+            {"scheduler": args.scheduler, "workers": args.workers},
+            args.jobs,
+        )
     if args.command == "check":
         return cmd_check(args.studies)
     if args.command == "report":

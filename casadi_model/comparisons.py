@@ -19,11 +19,15 @@ from .paper import published
 from .results import comparison_row
 
 ENERGY_TOLERANCE = 0.003
-PAPER_ENERGY_NOTE = ("paper convention x = K^-1 F_g + (K - Omega^2 M)^-1 F_1 (FINDINGS.md s.5); "
-                     "tolerance 0.3 % (printed digits read as truncated)")
-EQ_MISS = ("The third pair (x 0.043779, theta_y 0.80413) cannot be matched together with the "
-           "printed K: K[z,thy] and K[y,thz] imply slightly different shockloop x positions "
-           "(FINDINGS.md s.4); a 2e-4 relative inconsistency of the printed matrix.")
+PAPER_ENERGY_NOTE = (
+    "paper convention x = K^-1 F_g + (K - Omega^2 M)^-1 F_1 (FINDINGS.md s.5); "
+    "tolerance 0.3 % (printed digits read as truncated)"
+)
+EQ_MISS = (
+    "The third pair (x 0.043779, theta_y 0.80413) cannot be matched together with the "
+    "printed K: K[z,thy] and K[y,thz] imply slightly different shockloop x positions "
+    "(FINDINGS.md s.4); a 2e-4 relative inconsistency of the printed matrix."
+)
 
 
 def eq15_16_rows(modal: ModalResult, order) -> list[dict]:
@@ -42,13 +46,16 @@ def eq15_16_rows(modal: ModalResult, order) -> list[dict]:
         paper_thy = published(f"eq16.thy.f{n + 1}").value
         sign = np.sign(paper_thy) * np.sign(vec[4]) or 1.0
         for key, dof in ((f"eq15.x.f{n + 1}", 0), (f"eq16.thy.f{n + 1}", 4)):
-            rows.append(comparison_row(
-                f"{key}: {'Eq. 15 x' if dof == 0 else 'Eq. 16 theta_y'} coefficient of "
-                f"y{n + 1} (unit 2-norm shape of f{n + 1})",
-                published(key), sign * vec[dof],
-                note="unit 2-norm eigenvector of inv(M)K, sign fixed to the paper's.",
-                miss_note=EQ_MISS if n == 2 else "",
-            ))
+            rows.append(
+                comparison_row(
+                    f"{key}: {'Eq. 15 x' if dof == 0 else 'Eq. 16 theta_y'} coefficient of "
+                    f"y{n + 1} (unit 2-norm shape of f{n + 1})",
+                    published(key),
+                    sign * vec[dof],
+                    note="unit 2-norm eigenvector of inv(M)K, sign fixed to the paper's.",
+                    miss_note=EQ_MISS if n == 2 else "",
+                )
+            )
     return rows
 
 
@@ -63,10 +70,18 @@ def paper_energy_rows(energy: dict, condition: str = "baseline") -> list[dict]:
         Table 2 column: ``condition1``, ``baseline`` or ``condition2``.
     """
     return [
-        comparison_row(f"table2.{condition}.KE: kinetic energy, paper convention (J)",
-                       published(f"table2.{condition}.KE"), energy["paper_kinetic_J"],
-                       tolerance=ENERGY_TOLERANCE, note=PAPER_ENERGY_NOTE),
-        comparison_row(f"table2.{condition}.PE: elastic potential energy, paper convention (J)",
-                       published(f"table2.{condition}.PE"), energy["paper_potential_J"],
-                       tolerance=ENERGY_TOLERANCE, note=PAPER_ENERGY_NOTE),
+        comparison_row(
+            f"table2.{condition}.KE: kinetic energy, paper convention (J)",
+            published(f"table2.{condition}.KE"),
+            energy["paper_kinetic_J"],
+            tolerance=ENERGY_TOLERANCE,
+            note=PAPER_ENERGY_NOTE,
+        ),
+        comparison_row(
+            f"table2.{condition}.PE: elastic potential energy, paper convention (J)",
+            published(f"table2.{condition}.PE"),
+            energy["paper_potential_J"],
+            tolerance=ENERGY_TOLERANCE,
+            note=PAPER_ENERGY_NOTE,
+        ),
     ]

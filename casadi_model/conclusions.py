@@ -86,14 +86,19 @@ def lever_table(levers: pd.DataFrame) -> pd.DataFrame:
         value_col = next((c for c in levers.columns if c.startswith(name + " [")), None)
         if value_col is None:
             continue
-        unit = value_col[len(name) + 2:-1]
+        unit = value_col[len(name) + 2 : -1]
         changes = levers.iloc[1:]
         best = changes.loc[(changes[col] - 1.0).abs().idxmax()]
-        rows.append({"objective": name, "baseline": f"{_num(levers[value_col].iloc[0])} {unit}",
-                     "largest lever": best["change"], "value": f"{_num(best[value_col])} {unit}",
-                     "change": _pct(best[col])})
-    return pd.DataFrame(rows, columns=["objective", "baseline", "largest lever", "value",
-                                       "change"])
+        rows.append(
+            {
+                "objective": name,
+                "baseline": f"{_num(levers[value_col].iloc[0])} {unit}",
+                "largest lever": best["change"],
+                "value": f"{_num(best[value_col])} {unit}",
+                "change": _pct(best[col]),
+            }
+        )
+    return pd.DataFrame(rows, columns=["objective", "baseline", "largest lever", "value", "change"])
 
 
 def design_table(alternatives: pd.DataFrame) -> pd.DataFrame:
@@ -122,13 +127,17 @@ def design_table(alternatives: pd.DataFrame) -> pd.DataFrame:
     rows = []
     for _, r in alternatives.iterrows():
         design = ", ".join(f"{c[4:]} = {_num(r[c], 6)}" for c in variables)
-        rows.append({"objective": r["name"],
-                     "optimum (vs baseline)": f"{_num(r['optimum'])} {r['unit']} "
-                                              f"({_pct(r['optimum_over_baseline'])})",
-                     "recommended design": design,
-                     "paper's design": f"{_num(r['paper_design'])} {r['unit']} "
-                                       f"({_num(r['paper_design_over_optimum'], 4)} x optimum)",
-                     "verdict": r["verdict"]})
+        rows.append(
+            {
+                "objective": r["name"],
+                "optimum (vs baseline)": f"{_num(r['optimum'])} {r['unit']} "
+                f"({_pct(r['optimum_over_baseline'])})",
+                "recommended design": design,
+                "paper's design": f"{_num(r['paper_design'])} {r['unit']} "
+                f"({_num(r['paper_design_over_optimum'], 4)} x optimum)",
+                "verdict": r["verdict"],
+            }
+        )
     return pd.DataFrame(rows)
 
 
@@ -162,13 +171,19 @@ def lever_part(levers: pd.DataFrame | None) -> str:
     rigidity = physical["largest lever"].str.split().str[0]
     lever = rigidity.mode().iloc[0]
     what = " (the rigidity along the piston axis x)" if lever == "Kxx" else ""
-    text = [(f"**The lever is {lever}{what}**: it is the largest one-at-a-time change for "
-             f"{int((rigidity == lever).sum())} of {len(physical)} physical objectives "
-             f"({_link('opt_stiffness_physical')}, `levers.csv`).")]
+    text = [
+        (
+            f"**The lever is {lever}{what}**: it is the largest one-at-a-time change for "
+            f"{int((rigidity == lever).sum())} of {len(physical)} physical objectives "
+            f"({_link('opt_stiffness_physical')}, `levers.csv`)."
+        )
+    ]
     if not paper.empty:
         p = paper.iloc[0]
-        text.append(f"The paper's energy convention (the study objective) is moved most by "
-                    f"{p['largest lever']} ({p['change']}).")
+        text.append(
+            f"The paper's energy convention (the study objective) is moved most by "
+            f"{p['largest lever']} ({p['change']})."
+        )
     return " ".join(text) + "\n\n" + markdown(table)
 
 
@@ -185,10 +200,12 @@ def designs_part(alternatives: pd.DataFrame | None) -> str:
     if common and len(bounds) == len(physical):
         at = ", ".join(b.replace("=", " at its ") + " bound" for b in common)
         shared = f"; every physical objective puts {at}"
-    return (f"**Recommended designs** (same variables and bounds as the paper's optimisation 1, "
-            f"{_link('opt_stiffness_physical')}, `alternatives.csv`): the paper's design "
-            f"fails {fails} of {len(physical)} physical objectives{shared}.\n\n"
-            + markdown(design_table(alternatives)))
+    return (
+        f"**Recommended designs** (same variables and bounds as the paper's optimisation 1, "
+        f"{_link('opt_stiffness_physical')}, `alternatives.csv`): the paper's design "
+        f"fails {fails} of {len(physical)} physical objectives{shared}.\n\n"
+        + markdown(design_table(alternatives))
+    )
 
 
 def sag_part(summary: dict | None) -> str:
@@ -203,14 +220,16 @@ def sag_part(summary: dict | None) -> str:
     price = cons.get("price", {}).get("sag_limit_relaxed_1pct", {})
     unit = summary.get("objective_unit", "")
     gain = opt["objective"] / summary["baseline_objective"]
-    return (f"**Limit: static sag** ({_link('opt_sag')}). A helical spring ties Kxx = Kyy to Kzz "
-            f"(E/G), so softening Kxx lets the pump sag: under a {_num(cons['max_sag_m'] * 1e3)} mm "
-            f"sag limit the objective ({summary.get('objective')}) is {_num(opt['objective'])} {unit} "
-            f"({_pct(gain)} against the baseline {_num(summary['baseline_objective'])} {unit}) at "
-            f"Kzz = {_num(kzz)} N/m, Kxx = {_num(kxx)} N/m, with the sag at "
-            f"{_num(cons['sag_m'] * 1e3)} mm (the limit is active). Each extra mm of sag allowed "
-            f"is worth {_num(cons.get('sag_limit_derivative_per_m', math.nan) * 1e-3, 4)} {unit}; "
-            f"a 1 % looser limit gives {_num(price.get('optimum'))} {unit}.")
+    return (
+        f"**Limit: static sag** ({_link('opt_sag')}). A helical spring ties Kxx = Kyy to Kzz "
+        f"(E/G), so softening Kxx lets the pump sag: under a {_num(cons['max_sag_m'] * 1e3)} mm "
+        f"sag limit the objective ({summary.get('objective')}) is {_num(opt['objective'])} {unit} "
+        f"({_pct(gain)} against the baseline {_num(summary['baseline_objective'])} {unit}) at "
+        f"Kzz = {_num(kzz)} N/m, Kxx = {_num(kxx)} N/m, with the sag at "
+        f"{_num(cons['sag_m'] * 1e3)} mm (the limit is active). Each extra mm of sag allowed "
+        f"is worth {_num(cons.get('sag_limit_derivative_per_m', math.nan) * 1e-3, 4)} {unit}; "
+        f"a 1 % looser limit gives {_num(price.get('optimum'))} {unit}."
+    )
 
 
 def resonance_part(summary: dict | None) -> str:
@@ -222,13 +241,15 @@ def resonance_part(summary: dict | None) -> str:
     kzz = opt.get("variables", {}).get("suspension.kzz")
     unit = summary.get("objective_unit", "")
     price = cons.get("price", {}).get("resonance_limit_relaxed_1pct", {})
-    return (f"**Limit: resonance** ({_link('opt_resonance')}). Stiffening for "
-            f"{summary.get('objective')} goes up to Kzz = {_num(kzz)} N/m ({_num(opt['objective'])} {unit} against "
-            f"{_num(summary['baseline_objective'])} {unit} for the baseline) before a natural "
-            f"frequency reaches the operating band: the highest mode is "
-            f"{_num(cons['closest_rad_s'], 6)} rad/s, the limit {_num(cons['limit_rad_s'], 6)} "
-            f"rad/s ({cons.get('side', 'below')} the band with its margin); a 1 % looser limit "
-            f"gives {_num(price.get('optimum'))} {unit}.")
+    return (
+        f"**Limit: resonance** ({_link('opt_resonance')}). Stiffening for "
+        f"{summary.get('objective')} goes up to Kzz = {_num(kzz)} N/m ({_num(opt['objective'])} {unit} against "
+        f"{_num(summary['baseline_objective'])} {unit} for the baseline) before a natural "
+        f"frequency reaches the operating band: the highest mode is "
+        f"{_num(cons['closest_rad_s'], 6)} rad/s, the limit {_num(cons['limit_rad_s'], 6)} "
+        f"rad/s ({cons.get('side', 'below')} the band with its margin); a 1 % looser limit "
+        f"gives {_num(price.get('optimum'))} {unit}."
+    )
 
 
 def position_part(summary: dict | None) -> str:
@@ -238,9 +259,11 @@ def position_part(summary: dict | None) -> str:
         return ""
     best = min(float(a["optimum_over_baseline"]) for a in alts)
     irrelevant = sum(1 for a in alts if "irrelevant" in str(a.get("verdict")))
-    return (f"**The shockloop position is not a lever** ({_link('opt_position_physical')}): "
-            f"moving it within the paper's box improves no objective by more than "
-            f"{_pct(best)[1:]} ({irrelevant} of {len(alts)} objectives `irrelevant`).")
+    return (
+        f"**The shockloop position is not a lever** ({_link('opt_position_physical')}): "
+        f"moving it within the paper's box improves no objective by more than "
+        f"{_pct(best)[1:]} ({irrelevant} of {len(alts)} objectives `irrelevant`)."
+    )
 
 
 def sensitivity_part(summary: dict | None) -> str:
@@ -250,15 +273,20 @@ def sensitivity_part(summary: dict | None) -> str:
         return ""
     top = sorted(el.items(), key=lambda kv: -abs(kv[1]))[:3]
     named = ", ".join(f"{k} {v:+.3f}" for k, v in top)
-    return (f"**What the optimum depends on** ({_link('opt_sensitivity')}): elasticities of the "
-            f"optimum of {summary.get('objective')} (percent per +1 % of the datum): {named}.")
+    return (
+        f"**What the optimum depends on** ({_link('opt_sensitivity')}): elasticities of the "
+        f"optimum of {summary.get('objective')} (percent per +1 % of the datum): {named}."
+    )
 
 
 def start_stop_part(undamped: dict | None, damped: dict | None) -> str:
     """Whether the pump knocks against the shell on starting and stopping (``start_stop``,
     ``start_stop_damped``)."""
-    cases = [(name, s) for name, s in (("start_stop", undamped), ("start_stop_damped", damped))
-             if s and s.get("clearance")]
+    cases = [
+        (name, s)
+        for name, s in (("start_stop", undamped), ("start_stop_damped", damped))
+        if s and s.get("clearance")
+    ]
     if not cases:
         return ""
     sentences = []
@@ -274,11 +302,15 @@ def start_stop_part(undamped: dict | None, damped: dict | None) -> str:
             f" mm against its {_num(q['gap_m'] * 1e3, 3)} mm gap (margin "
             f"{_num(q['margin_m'] * 1e3, 3)} mm, at {_num(q['time_of_max_s'], 3)} s, "
             f"{_num(q['speed_at_max_rad_s'], 4)} rad/s, {q.get('phase_at_max', '')}), and the "
-            f"peak transmitted force is {_num(s['transmitted_force']['peak_N'], 4)} N")
+            f"peak transmitted force is {_num(s['transmitted_force']['peak_N'], 4)} N"
+        )
     crossings = len(cases[0][1].get("crossings") or [])
-    return ("**Start and stop** (the gaps are assumptions, study keys): running up through the "
-            f"suspension resonances and coasting down ({crossings} resonance crossings), "
-            + "; ".join(sentences) + ".")
+    return (
+        "**Start and stop** (the gaps are assumptions, study keys): running up through the "
+        f"suspension resonances and coasting down ({crossings} resonance crossings), "
+        + "; ".join(sentences)
+        + "."
+    )
 
 
 def tolerance_part(summary: dict | None) -> str:
@@ -292,13 +324,15 @@ def tolerance_part(summary: dict | None) -> str:
     by_entry = (s.get("sobol_by_entry") or {}).get("transmitted_force_worst_N") or {}
     lead = ", ".join(f"{k} (total index {v['ST']:.2f})" for k, v in list(by_entry.items())[:3])
     low, high = risk["ci95"]
-    text = (f"**Production scatter** ({_link('tolerance_baseline')}, {s.get('evaluations')} "
-            f"sampled pumps, {s.get('unphysical', 0)} unphysical): the risk that a driven mode "
-            f"falls within {_num(s.get('margin', math.nan) * 100, 3)} % of a harmonic of the "
-            f"{_num(band[0], 4)}-{_num(band[1], 4)} rad/s band is {_num(risk['fraction'] * 100, 3)} % "
-            f"(95 % interval {_num(low * 100, 3)}-{_num(high * 100, 3)} %); the band-worst "
-            f"transmitted force spreads {_num(stats['p05'], 4)}-{_num(stats['p95'], 4)} N "
-            f"(p05-p95, mean {_num(stats['mean'], 4)} N)")
+    text = (
+        f"**Production scatter** ({_link('tolerance_baseline')}, {s.get('evaluations')} "
+        f"sampled pumps, {s.get('unphysical', 0)} unphysical): the risk that a driven mode "
+        f"falls within {_num(s.get('margin', math.nan) * 100, 3)} % of a harmonic of the "
+        f"{_num(band[0], 4)}-{_num(band[1], 4)} rad/s band is {_num(risk['fraction'] * 100, 3)} % "
+        f"(95 % interval {_num(low * 100, 3)}-{_num(high * 100, 3)} %); the band-worst "
+        f"transmitted force spreads {_num(stats['p05'], 4)}-{_num(stats['p95'], 4)} N "
+        f"(p05-p95, mean {_num(stats['mean'], 4)} N)"
+    )
     if lead:
         text += f", driven by {lead}"
     return text + "."
@@ -314,14 +348,19 @@ def clearance_part(summary: dict | None) -> str:
     unit = summary.get("objective_unit", "")
     knocking = [n for n, q in (ref.get("clearance") or {}).items() if q.get("knocks")]
     gaps = ", ".join(f"{n} {_num(q['gap_m'] * 1e3, 3)} mm" for n, q in t["points"].items())
-    ref_text = (f"the design that ignores the transient knocks at {', '.join(knocking)}"
-                if knocking else "the design that ignores the transient clears every gap")
+    ref_text = (
+        f"the design that ignores the transient knocks at {', '.join(knocking)}"
+        if knocking
+        else "the design that ignores the transient clears every gap"
+    )
     cost = opt["objective"] / ref["objective"] if ref.get("objective") else math.nan
-    return (f"**Clearance as a limit** ({_link('opt_clearance')}; gaps assumed: {gaps}): "
-            f"{ref_text}; holding every gap during the start and stop costs "
-            f"{(cost - 1) * 100:+.3f} % of the "
-            f"objective ({_num(opt['objective'])} against {_num(ref['objective'])} {unit}), "
-            f"verified by a dense re-simulation ({'holds' if t.get('holds') else 'FAILS'}).")
+    return (
+        f"**Clearance as a limit** ({_link('opt_clearance')}; gaps assumed: {gaps}): "
+        f"{ref_text}; holding every gap during the start and stop costs "
+        f"{(cost - 1) * 100:+.3f} % of the "
+        f"objective ({_num(opt['objective'])} against {_num(ref['objective'])} {unit}), "
+        f"verified by a dense re-simulation ({'holds' if t.get('holds') else 'FAILS'})."
+    )
 
 
 def robust_part(summary: dict | None) -> str:
@@ -331,15 +370,19 @@ def robust_part(summary: dict | None) -> str:
         return ""
     unit = summary.get("objective_unit", "")
     rob, nom = c["robust_design"], c["nominal_design"]
-    text = (f"**Robust design** ({_link('opt_robust')}): on {c['measure']}, under an "
-            f"independent Monte Carlo of {c['samples']} pumps the robust optimum gives "
-            f"{_num(rob['measure'], 7)} {unit} against {_num(nom['measure'], 7)} {unit} for the "
-            f"nominal optimum ({'better' if c['robust_better'] else 'not better'} by "
-            f"{_num(c['improvement'], 3)} {unit})")
+    text = (
+        f"**Robust design** ({_link('opt_robust')}): on {c['measure']}, under an "
+        f"independent Monte Carlo of {c['samples']} pumps the robust optimum gives "
+        f"{_num(rob['measure'], 7)} {unit} against {_num(nom['measure'], 7)} {unit} for the "
+        f"nominal optimum ({'better' if c['robust_better'] else 'not better'} by "
+        f"{_num(c['improvement'], 3)} {unit})"
+    )
     if "sag_exceeded_fraction" in rob:
-        text += (f"; the sag limit holds for the nominal design only: "
-                 f"{_num(rob['sag_exceeded_fraction'] * 100, 3)} % of the produced pumps sag "
-                 "beyond it")
+        text += (
+            f"; the sag limit holds for the nominal design only: "
+            f"{_num(rob['sag_exceeded_fraction'] * 100, 3)} % of the produced pumps sag "
+            "beyond it"
+        )
     return text + "."
 
 
@@ -358,16 +401,22 @@ def spring_design_part(geometry: dict | None, column: dict | None) -> str:
             f"for `opt_sag` under the paper's rule, with kxx "
             f"{_num(column['optimum_rigidities'].get('kxx'), 4)} N/m (paper rule: "
             f"{_num((ref.get('rigidities') or {}).get('kxx'), 5)} N/m); Kxx stays the lever "
-            f"(elasticity {at.get('kxx+kyy', math.nan):.3g}, Kzz {at.get('kzz', math.nan):.2g}).")
+            f"(elasticity {at.get('kxx+kyy', math.nan):.3g}, Kzz {at.get('kzz', math.nan):.2g})."
+        )
     if geometry and geometry.get("success"):
-        active = ", ".join(c["constraint"] for c in geometry.get("active_constraints", [])) \
-            or "none"
-        design = ", ".join(f"{k.split('.')[-1]} {_num(v * (1e3 if 'coils' not in k else 1), 4)}"
-                           f"{'' if 'coils' in k else ' mm'}"
-                           for k, v in geometry["optimum"].items())
-        out.append(f"**Springs by wire and coil** ({_link('opt_spring_geometry')}): {design} "
-                   f"gives {_num(geometry['optimum_objective'], 4)} N band-worst force; active "
-                   f"limits: {active}.")
+        active = (
+            ", ".join(c["constraint"] for c in geometry.get("active_constraints", [])) or "none"
+        )
+        design = ", ".join(
+            f"{k.split('.')[-1]} {_num(v * (1e3 if 'coils' not in k else 1), 4)}"
+            f"{'' if 'coils' in k else ' mm'}"
+            for k, v in geometry["optimum"].items()
+        )
+        out.append(
+            f"**Springs by wire and coil** ({_link('opt_spring_geometry')}): {design} "
+            f"gives {_num(geometry['optimum_objective'], 4)} N band-worst force; active "
+            f"limits: {active}."
+        )
     return " ".join(out)
 
 
@@ -385,6 +434,7 @@ def render_conclusions(parts: dict) -> str:
     str
         Markdown (empty when none of the optimise studies is present).
     """
+
     def table(study, name):
         result = parts.get(study)
         return None if result is None else result.tables.get(name)
@@ -393,13 +443,17 @@ def render_conclusions(parts: dict) -> str:
         result = parts.get(study)
         return None if result is None else result.summary
 
-    blocks = [lever_part(table("opt_stiffness_physical", "levers")),
-              designs_part(table("opt_stiffness_physical", "alternatives")),
-              sag_part(summary("opt_sag")), resonance_part(summary("opt_resonance")),
-              position_part(summary("opt_position_physical")),
-              sensitivity_part(summary("opt_sensitivity")),
-              start_stop_part(summary("start_stop"), summary("start_stop_damped")),
-              tolerance_part(summary("tolerance_baseline")),
-              robust_part(summary("opt_robust")), clearance_part(summary("opt_clearance")),
-              spring_design_part(summary("opt_spring_geometry"), summary("opt_sag_column"))]
+    blocks = [
+        lever_part(table("opt_stiffness_physical", "levers")),
+        designs_part(table("opt_stiffness_physical", "alternatives")),
+        sag_part(summary("opt_sag")),
+        resonance_part(summary("opt_resonance")),
+        position_part(summary("opt_position_physical")),
+        sensitivity_part(summary("opt_sensitivity")),
+        start_stop_part(summary("start_stop"), summary("start_stop_damped")),
+        tolerance_part(summary("tolerance_baseline")),
+        robust_part(summary("opt_robust")),
+        clearance_part(summary("opt_clearance")),
+        spring_design_part(summary("opt_spring_geometry"), summary("opt_sag_column")),
+    ]
     return "\n\n".join(b for b in blocks if b)

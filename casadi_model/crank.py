@@ -44,7 +44,7 @@ def shaking_force_direction(cylinder_offset):
     return ca.vertcat(1, 0, 0, 0, -cylinder_offset, 0)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _kinematics_functions():
     theta = ca.SX.sym("theta")
     R = ca.SX.sym("R")
@@ -58,8 +58,13 @@ def _kinematics_functions():
         dx = ca.jacobian(x, theta)
         ddx = ca.jacobian(dx, theta)
         # time derivatives with theta = Omega t
-        out[name] = ca.Function(f"piston_{name}", [theta, R, L, w], [x, w * dx, w**2 * ddx],
-                                ["theta", "R", "L", "Omega"], ["x", "v", "a"])
+        out[name] = ca.Function(
+            f"piston_{name}",
+            [theta, R, L, w],
+            [x, w * dx, w**2 * ddx],
+            ["theta", "R", "L", "Omega"],
+            ["x", "v", "a"],
+        )
     return out
 
 

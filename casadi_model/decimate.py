@@ -58,8 +58,9 @@ def extreme_rows(x, columns: dict, start: float, stop: float, bins: int = BINS) 
     for v in columns.values():
         v = np.asarray(v, dtype=float)
         finite = np.isfinite(v)
-        variants = [v] if finite.all() else [v, np.where(finite, v, -np.inf),
-                                              np.where(finite, v, np.inf)]
+        variants = (
+            [v] if finite.all() else [v, np.where(finite, v, -np.inf), np.where(finite, v, np.inf)]
+        )
         for k, u in enumerate(variants):
             if k != 1:
                 low = np.repeat(np.fmin.reduceat(u, starts), counts)
@@ -92,8 +93,9 @@ class Decimator:
     (True, True)
     """
 
-    def __init__(self, start: float, stop: float, value_names, bins: int = BINS,
-                 limit: int = LIMIT):
+    def __init__(
+        self, start: float, stop: float, value_names, bins: int = BINS, limit: int = LIMIT
+    ):
         self.start, self.stop, self.bins, self.limit = start, stop, bins, limit
         self.value_names = list(value_names)
         self._x: list[np.ndarray] = []
@@ -113,14 +115,17 @@ class Decimator:
 
     def _joined(self):
         x = np.concatenate(self._x) if self._x else np.zeros(0)
-        cols = {k: np.concatenate([c[k] for c in self._cols]) for k in
-                (self._cols[0] if self._cols else {})}
+        cols = {
+            k: np.concatenate([c[k] for c in self._cols])
+            for k in (self._cols[0] if self._cols else {})
+        }
         return x, cols
 
     def _reduce(self) -> None:
         x, cols = self._joined()
-        keep = extreme_rows(x, {k: cols[k] for k in self.value_names}, self.start, self.stop,
-                            self.bins)
+        keep = extreme_rows(
+            x, {k: cols[k] for k in self.value_names}, self.start, self.stop, self.bins
+        )
         self._x = [x[keep]]
         self._cols = [{k: v[keep] for k, v in cols.items()}]
         self._buffered = keep.size

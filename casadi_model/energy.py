@@ -36,9 +36,14 @@ import numpy as np
 from .assembly import PumpModel, model_for, parameter_vector, pump_model
 
 ENERGY_OUTPUTS = (
-    "paper_kinetic_J", "paper_potential_J", "paper_total_J",
-    "cycle_mean_kinetic_J", "cycle_mean_potential_J", "cycle_mean_total_J",
-    "transmitted_force_N", "transmitted_moment_Nm",
+    "paper_kinetic_J",
+    "paper_potential_J",
+    "paper_total_J",
+    "cycle_mean_kinetic_J",
+    "cycle_mean_potential_J",
+    "cycle_mean_total_J",
+    "transmitted_force_N",
+    "transmitted_moment_Nm",
 )
 CONVENTIONS = ("paper", "cycle_mean")
 
@@ -74,8 +79,9 @@ def transmitted_expr(model: PumpModel):
 
 
 @functools.lru_cache(maxsize=64)
-def energy_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
-                    inclined: tuple[int, ...] = ()) -> ca.Function:
+def energy_function(
+    n_springs: int, harmonics: tuple[int, ...] = (1,), inclined: tuple[int, ...] = ()
+) -> ca.Function:
     """``p -> (paper KE, PE, total, cycle-mean KE, PE, total, force, moment)`` as one Function
     (``inclined``: the springs whose axes are not the pump's, as in ``model_key``)."""
     model = pump_model(n_springs, harmonics, (), inclined)

@@ -59,8 +59,9 @@ class Execution:
     chunk_rows: int = DEFAULT_CHUNK_ROWS
 
 
-def execution_from(settings: dict, scheduler: str | None = None,
-                   workers: int | None = None) -> Execution:
+def execution_from(
+    settings: dict, scheduler: str | None = None, workers: int | None = None
+) -> Execution:
     """The study's ``execution:`` mapping, overridden by the command line's options.
 
     >>> execution_from({"execution": {"workers": 2}}, workers=3)
@@ -70,7 +71,8 @@ def execution_from(settings: dict, scheduler: str | None = None,
     return Execution(
         scheduler=scheduler if scheduler is not None else raw.get("scheduler"),
         workers=int(workers if workers is not None else raw.get("workers", 1)),
-        chunk_rows=int(raw.get("chunk_size", DEFAULT_CHUNK_ROWS)))
+        chunk_rows=int(raw.get("chunk_size", DEFAULT_CHUNK_ROWS)),
+    )
 
 
 def _bar(total: int, label: str):
@@ -79,8 +81,13 @@ def _bar(total: int, label: str):
     return tqdm(total=total, desc=label, unit="chunk", disable=not enabled(), leave=False)
 
 
-def _windowed(submit: Callable[[int], object], result: Callable[[object], object], n: int,
-              window: int, label: str) -> Iterator:
+def _windowed(
+    submit: Callable[[int], object],
+    result: Callable[[object], object],
+    n: int,
+    window: int,
+    label: str,
+) -> Iterator:
     """Submit chunks ``0..n-1`` keeping ``window`` in flight; yield results in chunk order."""
     pending = collections.deque()
     following = 0
@@ -101,10 +108,13 @@ def _dask_client(address: str, source):
     try:
         return Client(address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
     except (OSError, TimeoutError, ValueError) as exc:
-        raise StudyError(source, "execution.scheduler", "a reachable Dask scheduler address "
-                         "(tcp://HOST:8786)", address,
-                         message=f"cannot reach the Dask scheduler {address!r}: "
-                         f"{type(exc).__name__}") from None
+        raise StudyError(
+            source,
+            "execution.scheduler",
+            "a reachable Dask scheduler address (tcp://HOST:8786)",
+            address,
+            message=f"cannot reach the Dask scheduler {address!r}: {type(exc).__name__}",
+        ) from None
 
 
 def check_reachable(execution: Execution, source=None) -> None:
@@ -117,27 +127,40 @@ def _on_dask(task, plan, n: int, client, label: str) -> Iterator:
     try:
         threads = sum(client.nthreads().values()) or 1
         shared = client.scatter(plan, broadcast=True)
-        yield from _windowed(lambda i: client.submit(task, shared, i, pure=False),
-                             lambda f: f.result(), n, 2 * threads, label)
+        yield from _windowed(
+            lambda i: client.submit(task, shared, i, pure=False),
+            lambda f: f.result(),
+            n,
+            2 * threads,
+            label,
+        )
     finally:
         client.close()
 
 
 def _on_processes(task, plan, n: int, execution: Execution, label: str) -> Iterator:
-    pool = ProcessPoolExecutor(max_workers=execution.workers,
-                               mp_context=multiprocessing.get_context("spawn"))
+    pool = ProcessPoolExecutor(
+        max_workers=execution.workers, mp_context=multiprocessing.get_context("spawn")
+    )
     try:
-        yield from _windowed(lambda i: pool.submit(task, plan, i), lambda f: f.result(), n,
-                             2 * execution.workers, label)
+        yield from _windowed(
+            lambda i: pool.submit(task, plan, i),
+            lambda f: f.result(),
+            n,
+            2 * execution.workers,
+            label,
+        )
     except BrokenProcessPool:
-        raise ModelError(f"{label}: a worker process died (killed or out of memory); "
-                         "nothing was written") from None
+        raise ModelError(
+            f"{label}: a worker process died (killed or out of memory); nothing was written"
+        ) from None
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
 
-def map_chunks(task: Callable, plan, n: int, execution: Execution, label: str = "chunks",
-               source=None) -> Iterator:
+def map_chunks(
+    task: Callable, plan, n: int, execution: Execution, label: str = "chunks", source=None
+) -> Iterator:
     """``task(plan, i)`` for ``i`` in ``0..n-1``, yielded in chunk order.
 
     Parameters

@@ -117,8 +117,10 @@ def numbers_agree(new: float, old: float, rtol: float, scale: float = 0.0) -> bo
 def _describe(new: float, old: float, rtol: float) -> str:
     diff = abs(new - old)
     rel = diff / abs(old) if old else math.inf
-    return (f"new {new:.10g}, record {old:.10g}, difference {diff:.3g} "
-            f"(rel {rel:.3g} > rtol {rtol:.3g})")
+    return (
+        f"new {new:.10g}, record {old:.10g}, difference {diff:.3g} "
+        f"(rel {rel:.3g} > rtol {rtol:.3g})"
+    )
 
 
 def _is_number(value) -> bool:
@@ -130,8 +132,9 @@ def _scale(values) -> float:
     return max(finite, default=0.0)
 
 
-def compare_json(new, old, file: str, rtol: float, path: str = "", scale: float = 0.0,
-                 residual: bool = False) -> list[Difference]:
+def compare_json(
+    new, old, file: str, rtol: float, path: str = "", scale: float = 0.0, residual: bool = False
+) -> list[Difference]:
     """Differences between two parsed JSON documents (timing keys skipped).
 
     Parameters
@@ -157,8 +160,10 @@ def compare_json(new, old, file: str, rtol: float, path: str = "", scale: float 
     if _is_number(new) and _is_number(old):
         if residual:
             ok = abs(new - old) <= RESIDUAL_ATOL or (math.isnan(new) and math.isnan(old))
-            detail = (f"new {new:.6g}, record {old:.6g}, difference {abs(new - old):.3g} "
-                      f"> atol {RESIDUAL_ATOL:g}")
+            detail = (
+                f"new {new:.6g}, record {old:.6g}, difference {abs(new - old):.3g} "
+                f"> atol {RESIDUAL_ATOL:g}"
+            )
         else:
             ok = numbers_agree(float(new), float(old), rtol, scale)
             detail = _describe(float(new), float(old), rtol)
@@ -168,13 +173,21 @@ def compare_json(new, old, file: str, rtol: float, path: str = "", scale: float 
         if set(new) != set(old):
             only_new = sorted(set(new) - set(old))
             only_old = sorted(set(old) - set(new))
-            out.append(Difference(file, where, f"keys differ: new only {only_new}, "
-                                  f"record only {only_old}"))
+            out.append(
+                Difference(file, where, f"keys differ: new only {only_new}, record only {only_old}")
+            )
         for key in new:
             if key in old and not is_timing_key(key):
                 sub = f"{path}.{key}" if path else str(key)
-                out += compare_json(new[key], old[key], file, rtol, sub, 0.0,
-                                    residual or bool(RESIDUAL_KEY.search(str(key))))
+                out += compare_json(
+                    new[key],
+                    old[key],
+                    file,
+                    rtol,
+                    sub,
+                    0.0,
+                    residual or bool(RESIDUAL_KEY.search(str(key))),
+                )
         return out
     if isinstance(new, list) and isinstance(old, list):
         if len(new) != len(old):
@@ -208,8 +221,9 @@ def _as_numbers(column: pd.Series) -> np.ndarray | None:
     return values.to_numpy(dtype=float)
 
 
-def compare_csv(new_path: Path, old_path: Path, rtol: float, name: str | None = None,
-                limit: int = 5) -> list[Difference]:
+def compare_csv(
+    new_path: Path, old_path: Path, rtol: float, name: str | None = None, limit: int = 5
+) -> list[Difference]:
     """Differences between two CSV files: columns, row count, then cell by cell.
 
     Numeric columns are compared within ``rtol`` (see module docstring), other columns
@@ -221,16 +235,19 @@ def compare_csv(new_path: Path, old_path: Path, rtol: float, name: str | None = 
     return compare_frames(new, old, rtol, name, limit)
 
 
-def compare_parquet(new_path: Path, old_path: Path, rtol: float, name: str | None = None,
-                    limit: int = 5) -> list[Difference]:
+def compare_parquet(
+    new_path: Path, old_path: Path, rtol: float, name: str | None = None, limit: int = 5
+) -> list[Difference]:
     """Differences between two Parquet tables, compared as :func:`compare_frames` does
     (numbers within ``rtol``: the bytes of a Parquet file are not a stable record)."""
-    return compare_frames(pd.read_parquet(new_path), pd.read_parquet(old_path), rtol,
-                          name or new_path.name, limit)
+    return compare_frames(
+        pd.read_parquet(new_path), pd.read_parquet(old_path), rtol, name or new_path.name, limit
+    )
 
 
-def compare_frames(new: pd.DataFrame, old: pd.DataFrame, rtol: float, name: str,
-                   limit: int = 5) -> list[Difference]:
+def compare_frames(
+    new: pd.DataFrame, old: pd.DataFrame, rtol: float, name: str, limit: int = 5
+) -> list[Difference]:
     """Differences between two tables: columns, row count, then cell by cell (numeric
     columns within ``rtol``, others exactly; at most ``limit`` listed per column)."""
     if list(new.columns) != list(old.columns):
@@ -246,17 +263,30 @@ def compare_frames(new: pd.DataFrame, old: pd.DataFrame, rtol: float, name: str,
             scale = float(finite.max()) if finite.size else 0.0
             both_nan = np.isnan(av) & np.isnan(bv)
             with np.errstate(invalid="ignore"):
-                ok = both_nan | (av == bv) | (
-                    np.abs(av - bv) <= rtol * np.maximum(np.abs(bv), SCALE_FLOOR * scale))
+                ok = (
+                    both_nan
+                    | (av == bv)
+                    | (np.abs(av - bv) <= rtol * np.maximum(np.abs(bv), SCALE_FLOOR * scale))
+                )
             bad = np.flatnonzero(~ok)
             for row in bad[:limit]:
-                out.append(Difference(name, f"column {col}, row {row}",
-                                      _describe(float(av[row]), float(bv[row]), rtol)))
+                out.append(
+                    Difference(
+                        name,
+                        f"column {col}, row {row}",
+                        _describe(float(av[row]), float(bv[row]), rtol),
+                    )
+                )
         else:
             bad = np.flatnonzero(a.astype(str).to_numpy() != b.astype(str).to_numpy())
             for row in bad[:limit]:
-                out.append(Difference(name, f"column {col}, row {row}",
-                                      f"new {a.iloc[row]!r}, record {b.iloc[row]!r}"))
+                out.append(
+                    Difference(
+                        name,
+                        f"column {col}, row {row}",
+                        f"new {a.iloc[row]!r}, record {b.iloc[row]!r}",
+                    )
+                )
         if len(bad) > limit:
             out.append(Difference(name, f"column {col}", f"... {len(bad) - limit} more rows"))
     return out
@@ -294,7 +324,8 @@ def compare_file(new_path: Path, old_path: Path, rtol: float, name: str) -> list
         return []
     if new_path.suffix == ".md":
         if mask_durations(new_path.read_text(encoding="utf-8")) != mask_durations(
-                old_path.read_text(encoding="utf-8")):
+            old_path.read_text(encoding="utf-8")
+        ):
             return [Difference(name, "(text)", "text differs (beyond durations in ms)")]
         return []
     if new_path.read_bytes() != old_path.read_bytes():
@@ -305,9 +336,11 @@ def compare_file(new_path: Path, old_path: Path, rtol: float, name: str) -> list
 def list_files(folder: Path) -> list[str]:
     """Relative paths of the files in a results folder, sorted (hidden entries skipped)."""
     folder = Path(folder)
-    return sorted(str(p.relative_to(folder)) for p in folder.rglob("*")
-                  if p.is_file() and not any(part.startswith(".")
-                                             for part in p.relative_to(folder).parts))
+    return sorted(
+        str(p.relative_to(folder))
+        for p in folder.rglob("*")
+        if p.is_file() and not any(part.startswith(".") for part in p.relative_to(folder).parts)
+    )
 
 
 def study_kind(folder: Path) -> str | None:
@@ -383,4 +416,3 @@ def adopt(new: Path, target: Path, force: bool = False) -> list[str]:
     (target / "summary.json").touch()
     shutil.rmtree(new, ignore_errors=True)
     return changed
-

@@ -101,8 +101,9 @@ def wire_second_moment(wire_diameter):
     return math.pi * wire_diameter**4 / 64.0
 
 
-def helical_spring_rigidities(wire_diameter, mean_radius, active_coils, E, G,
-                              ktx=0.0, kty=0.0, ktz=0.0):
+def helical_spring_rigidities(
+    wire_diameter, mean_radius, active_coils, E, G, ktx=0.0, kty=0.0, ktz=0.0
+):
     """The six rigidities of a helical spring by the paper's equivalent-rod rule (numbers).
 
     Parameters
@@ -149,8 +150,9 @@ def paper_rigidities(wire_diameter, mean_radius, active_coils, E, G):
 
 def column_shear_rigidity(wire_diameter, mean_radius, active_coils, height, E):
     """Haringx's shear rigidity ``beta = E I l / (pi n r^3)`` (N per unit shear strain)."""
-    return E * (math.pi * wire_diameter**4 / 64.0) * height / (
-        math.pi * active_coils * mean_radius**3)
+    return (
+        E * (math.pi * wire_diameter**4 / 64.0) * height / (math.pi * active_coils * mean_radius**3)
+    )
 
 
 def column_bending_rigidity(wire_diameter, mean_radius, active_coils, height, E, G):
@@ -183,12 +185,14 @@ def lateral_compliance(alpha, beta, height, axial_load, end="fixed"):
     series = height / beta + load_factor**2 * bend * _tan_series_ratio(w2)
     u = ca.sqrt(ca.fmax(axial_load * load_factor / alpha, 1e-300))
     exact = (half * load_factor * ca.tan(u * height / half) / u - height) / ca.fmax(
-        axial_load, 1e-300)
+        axial_load, 1e-300
+    )
     return ca.if_else(w2 < SERIES_LIMIT, series, exact)
 
 
-def column_rigidities(wire_diameter, mean_radius, active_coils, installed_length, axial_load,
-                      E, G, end="fixed"):
+def column_rigidities(
+    wire_diameter, mean_radius, active_coils, installed_length, axial_load, E, G, end="fixed"
+):
     """The six rigidities of ``model: column`` (N/m, N m/rad), numbers or SX.
 
     Parameters
@@ -217,8 +221,9 @@ def column_rigidities(wire_diameter, mean_radius, active_coils, installed_length
     (19538, 7489.8)
     """
     beta = column_shear_rigidity(wire_diameter, mean_radius, active_coils, installed_length, E)
-    alpha = column_bending_rigidity(wire_diameter, mean_radius, active_coils,
-                                    installed_length, E, G)
+    alpha = column_bending_rigidity(
+        wire_diameter, mean_radius, active_coils, installed_length, E, G
+    )
     lateral = 1 / lateral_compliance(alpha, beta, installed_length, axial_load, end)
     tilt = alpha / installed_length if end == "fixed" else 0 * alpha
     torsion = E * wire_diameter**4 / (64.0 * 2 * mean_radius * active_coils)
@@ -248,8 +253,12 @@ def rigidities_from_geometry(geometry, axial_load=None):
     g = geometry
     d, r, n, E, G = (g[k] for k in ("wire_diameter", "mean_radius", "active_coils", "E", "G"))
     if g.get("model", "paper") == "paper":
-        return (*paper_rigidities(d, r, n, E, G), g.get("ktx", 0.0), g.get("kty", 0.0),
-                g.get("ktz", 0.0))
+        return (
+            *paper_rigidities(d, r, n, E, G),
+            g.get("ktx", 0.0),
+            g.get("kty", 0.0),
+            g.get("ktz", 0.0),
+        )
     load = g.get("axial_load_N", 0.0) if axial_load is None else axial_load
     return column_rigidities(d, r, n, g["installed_length"], load, E, G, g.get("end", "fixed"))
 
@@ -271,8 +280,13 @@ def wahl_factor(index):
 def shear_stress(force, wire_diameter, mean_radius):
     """Wahl-corrected shear stress ``tau = K_w 8 F D / (pi d^3)`` (Pa) under ``force`` (N)."""
     D = 2 * mean_radius
-    return wahl_factor(spring_index(wire_diameter, mean_radius)) * 8 * force * D / (
-        math.pi * wire_diameter**3)
+    return (
+        wahl_factor(spring_index(wire_diameter, mean_radius))
+        * 8
+        * force
+        * D
+        / (math.pi * wire_diameter**3)
+    )
 
 
 def surge_frequency(wire_diameter, mean_radius, active_coils, G, density):
@@ -290,18 +304,33 @@ def buckling_deflection(free_length, mean_radius, E, G, end="fixed"):
     return ca.if_else(arg > 0, s_k, ca.inf)
 
 
-def goodman_factor(tau_amplitude, tau_mean, tensile_strength,
-                   endurance_amplitude=ZIMMERLI_AMPLITUDE_PA, endurance_mean=ZIMMERLI_MEAN_PA):
+def goodman_factor(
+    tau_amplitude,
+    tau_mean,
+    tensile_strength,
+    endurance_amplitude=ZIMMERLI_AMPLITUDE_PA,
+    endurance_mean=ZIMMERLI_MEAN_PA,
+):
     """Goodman fatigue factor ``1 / (tau_a / S_se + tau_m / S_su)`` (> 1: safe)."""
     s_su = ULTIMATE_SHEAR_FRACTION * tensile_strength
     s_se = endurance_amplitude / (1 - endurance_mean / s_su)
     return 1 / (tau_amplitude / s_se + tau_mean / s_su)
 
 
-DESIGN_CHECKS = ("spring_index", "wahl_factor", "static_stress_Pa", "max_stress_Pa",
-                 "allowable_stress_Pa", "stress_ratio", "goodman_factor", "surge_frequency_Hz",
-                 "buckling_deflection_m", "buckling_ratio", "solid_height_m",
-                 "solid_clearance_m")
+DESIGN_CHECKS = (
+    "spring_index",
+    "wahl_factor",
+    "static_stress_Pa",
+    "max_stress_Pa",
+    "allowable_stress_Pa",
+    "stress_ratio",
+    "goodman_factor",
+    "surge_frequency_Hz",
+    "buckling_deflection_m",
+    "buckling_ratio",
+    "solid_height_m",
+    "solid_clearance_m",
+)
 
 
 def design_checks(geometry, static_load, load_amplitude):

@@ -42,11 +42,13 @@ def read_yaml(path) -> object:
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise StudyError(path, "(file)", "an existing file", None,
-                         message="file not found") from None
+        raise StudyError(
+            path, "(file)", "an existing file", None, message="file not found"
+        ) from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise StudyError(path, "(file)", "a readable UTF-8 file", None,
-                         message=f"cannot read: {exc}") from None
+        raise StudyError(
+            path, "(file)", "a readable UTF-8 file", None, message=f"cannot read: {exc}"
+        ) from None
     try:
         return load_yaml_text(text)
     except DuplicateKeyError as exc:
@@ -55,8 +57,9 @@ def read_yaml(path) -> object:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
-        raise StudyError(path, "(document)", "valid YAML", None,
-                         message=f"YAML syntax error{where}: {problem}") from None
+        raise StudyError(
+            path, "(document)", "valid YAML", None, message=f"YAML syntax error{where}: {problem}"
+        ) from None
 
 
 def load_pump(path) -> Pump:
@@ -94,28 +97,49 @@ def pump_from_mapping(data, file, key_prefix: str = "") -> Pump:
         else:
             helical = helical_from_mapping(raw["helical"], file, key + ".helical")
             rigidity = helical_rigidity(helical)
-        springs.append(Spring(name=raw["name"], group=raw.get("group"),
-                              position=tuple(float(v) for v in raw["position"]),
-                              rigidity=rigidity, helical=helical,
-                              **spring_mount_from_mapping(raw, file, key)))
+        springs.append(
+            Spring(
+                name=raw["name"],
+                group=raw.get("group"),
+                position=tuple(float(v) for v in raw["position"]),
+                rigidity=rigidity,
+                helical=helical,
+                **spring_mount_from_mapping(raw, file, key),
+            )
+        )
     for s in springs:
         if s.group is not None and s.group in names and s.group != s.name:
-            raise StudyError(file, f"{pre}springs.{s.name}.group",
-                             "a group label that is not also a spring name", s.group)
+            raise StudyError(
+                file,
+                f"{pre}springs.{s.name}.group",
+                "a group label that is not also a spring name",
+                s.group,
+            )
     exc = data["excitation"]
     excitation = Excitation(
-        speed=float(exc["speed"]), reciprocating_mass=float(exc["reciprocating_mass"]),
-        crank_radius=float(exc["crank_radius"]), rod_length=float(exc["rod_length"]),
-        cylinder_offset=float(exc["cylinder_offset"]), harmonics=tuple(exc["harmonics"]),
+        speed=float(exc["speed"]),
+        reciprocating_mass=float(exc["reciprocating_mass"]),
+        crank_radius=float(exc["crank_radius"]),
+        rod_length=float(exc["rod_length"]),
+        cylinder_offset=float(exc["cylinder_offset"]),
+        harmonics=tuple(exc["harmonics"]),
         **excitation_loads_from_mapping(exc, file, f"{pre}excitation"),
     )
     if excitation.rod_length <= excitation.crank_radius:
-        raise StudyError(file, f"{pre}excitation.rod_length",
-                         f"a rod length > crank_radius ({excitation.crank_radius:g} m)",
-                         excitation.rod_length)
-    pump = Pump(mass=mass, gravity=float(data["gravity"]), springs=tuple(springs),
-                excitation=excitation, provenance=dict(data.get("provenance", {})),
-                source=str(file))
+        raise StudyError(
+            file,
+            f"{pre}excitation.rod_length",
+            f"a rod length > crank_radius ({excitation.crank_radius:g} m)",
+            excitation.rod_length,
+        )
+    pump = Pump(
+        mass=mass,
+        gravity=float(data["gravity"]),
+        springs=tuple(springs),
+        excitation=excitation,
+        provenance=dict(data.get("provenance", {})),
+        source=str(file),
+    )
     pump = resolve_column_springs(pump, file, pre + "springs")
     check_held(pump, file, pre + "springs")
     return pump
@@ -141,33 +165,48 @@ def load_study(path) -> Study:
         raise StudyError(path, "(document)", "a mapping with kind, title and pump", data)
     kind = data.get("kind")
     if kind is None:
-        raise StudyError(path, "kind", "this key", None,
-                         message=f"missing key; expected one of {', '.join(known_kinds())}")
+        raise StudyError(
+            path,
+            "kind",
+            "this key",
+            None,
+            message=f"missing key; expected one of {', '.join(known_kinds())}",
+        )
     if kind not in known_kinds():
         raise StudyError(path, "kind", "one of " + ", ".join(known_kinds()), kind)
     settings_props, settings_required = kind_schema(kind)
-    schema = object_schema({**COMMON_STUDY_PROPERTIES, **settings_props},
-                  ["kind", "title", "pump", *settings_required])
+    schema = object_schema(
+        {**COMMON_STUDY_PROPERTIES, **settings_props}, ["kind", "title", "pump", *settings_required]
+    )
     data = to_si(data, schema, path)
     validate(data, schema, path)
     pump_raw = data["pump"]
     if isinstance(pump_raw, str):
         pump_path = (path.parent / pump_raw).resolve()
         if not pump_path.is_file():
-            raise StudyError(path, "pump", "an existing pump file", pump_raw,
-                             message=f"pump file not found: {pump_raw!r} "
-                             f"(resolved to {pump_path})")
+            raise StudyError(
+                path,
+                "pump",
+                "an existing pump file",
+                pump_raw,
+                message=f"pump file not found: {pump_raw!r} (resolved to {pump_path})",
+            )
         pump = load_pump(pump_path)
         pump_source = str(pump_path)
     else:
         pump = pump_from_mapping(pump_raw, path, "pump")
         pump_source = None
     settings = {k: copy.deepcopy(v) for k, v in data.items() if k in settings_props}
-    return Study(kind=kind, title=data["title"], pump=pump, settings=settings, source=str(path),
-                 reproduces=data.get("reproduces"), description=data.get("description"),
-                 pump_source=pump_source)
-
-
+    return Study(
+        kind=kind,
+        title=data["title"],
+        pump=pump,
+        settings=settings,
+        source=str(path),
+        reproduces=data.get("reproduces"),
+        description=data.get("description"),
+        pump_source=pump_source,
+    )
 
 
 # ------------------------------------------------ issue 11: orientation, helical, damping, loads
@@ -178,11 +217,21 @@ def spring_mount_from_mapping(raw: dict, file, key: str) -> dict:
     ``damping`` keys (schema-validated): ``orientation`` (tilt, azimuth, roll), ``loss_factor``
     and ``viscous``. Refuses a zero axis, a non-orthonormal rotation and the forbidden pairs."""
     if "axis" in raw and "rotation" in raw:
-        raise StudyError(file, key + ".rotation", "either axis or rotation, not both", None,
-                         message="expected either axis (with roll_rad) or rotation, not both")
+        raise StudyError(
+            file,
+            key + ".rotation",
+            "either axis or rotation, not both",
+            None,
+            message="expected either axis (with roll_rad) or rotation, not both",
+        )
     if "rotation" in raw and "roll_rad" in raw:
-        raise StudyError(file, key + ".roll_rad", "no roll_rad with rotation", None,
-                         message="expected no roll_rad with rotation (the rotation fixes the roll)")
+        raise StudyError(
+            file,
+            key + ".roll_rad",
+            "no roll_rad with rotation",
+            None,
+            message="expected no roll_rad with rotation (the rotation fixes the roll)",
+        )
     out = {}
     if "axis" in raw:
         axis = np.asarray(raw["axis"], dtype=float)
@@ -194,10 +243,15 @@ def spring_mount_from_mapping(raw: dict, file, key: str) -> dict:
     elif "rotation" in raw:
         rotation = orthonormalised(raw["rotation"])
         if rotation is None:
-            raise StudyError(file, key + ".rotation", "an orthonormal 3x3 rotation (within "
-                             "1e-6) with determinant +1", None, message="expected an "
-                             "orthonormal 3x3 rotation (columns the spring's x, y, z axes, "
-                             "within 1e-6) with determinant +1")
+            raise StudyError(
+                file,
+                key + ".rotation",
+                "an orthonormal 3x3 rotation (within 1e-6) with determinant +1",
+                None,
+                message="expected an "
+                "orthonormal 3x3 rotation (columns the spring's x, y, z axes, "
+                "within 1e-6) with determinant +1",
+            )
         out["orientation"] = angles_from_rotation(rotation)
     damping = raw.get("damping", {})
     if "loss_factor" in damping:
@@ -216,33 +270,64 @@ def helical_from_mapping(raw: dict, file, key: str) -> dict:
     material = raw.get("material", {})
     for name in ("E", "G"):
         if name in raw and name in material:
-            raise StudyError(file, f"{key}.material.{name}", f"{name} given once", None,
-                             message=f"expected {name} either in helical or in its material, "
-                             "not both")
+            raise StudyError(
+                file,
+                f"{key}.material.{name}",
+                f"{name} given once",
+                None,
+                message=f"expected {name} either in helical or in its material, not both",
+            )
         if name not in raw and name not in material:
-            raise StudyError(file, f"{key}.{name}", "this key", None, message="missing key; "
-                             f"expected {name} (Pa) in helical or in helical.material")
+            raise StudyError(
+                file,
+                f"{key}.{name}",
+                "this key",
+                None,
+                message=f"missing key; expected {name} (Pa) in helical or in helical.material",
+            )
     out.update(material)
     out.setdefault("model", "paper")
     out.setdefault("end", "fixed")
     if out["model"] == "paper":
         for name in ("ktx", "kty", "ktz"):
             if name not in out:
-                raise StudyError(file, f"{key}.{name}", "this key", None, message="missing "
-                                 "key; expected a stiffness >= 0 in N m/rad (model: paper)")
+                raise StudyError(
+                    file,
+                    f"{key}.{name}",
+                    "this key",
+                    None,
+                    message="missing key; expected a stiffness >= 0 in N m/rad (model: paper)",
+                )
     elif "free_length" not in out and "installed_length" not in out:
-        raise StudyError(file, key + ".free_length", "this key", None, message="missing key; "
-                         "expected a free length in metres (model: column)")
+        raise StudyError(
+            file,
+            key + ".free_length",
+            "this key",
+            None,
+            message="missing key; expected a free length in metres (model: column)",
+        )
     index = 2 * float(out["mean_radius"]) / float(out["wire_diameter"])
     if not 1 <= index <= 30:
-        raise StudyError(file, key + ".mean_radius", "a spring index 2 r / d within 1..30",
-                         None, message=f"expected a spring index C = 2 r / d within 1..30, got "
-                         f"{index:.4g} (mean_radius {out['mean_radius']!r} m, wire_diameter "
-                         f"{out['wire_diameter']!r} m)")
-    if ("installed_length" in out and "free_length" in out
-            and out["installed_length"] > out["free_length"]):
-        raise StudyError(file, key + ".installed_length", "an installed length <= "
-                         f"free_length ({out['free_length']:g} m)", out["installed_length"])
+        raise StudyError(
+            file,
+            key + ".mean_radius",
+            "a spring index 2 r / d within 1..30",
+            None,
+            message=f"expected a spring index C = 2 r / d within 1..30, got "
+            f"{index:.4g} (mean_radius {out['mean_radius']!r} m, wire_diameter "
+            f"{out['wire_diameter']!r} m)",
+        )
+    if (
+        "installed_length" in out
+        and "free_length" in out
+        and out["installed_length"] > out["free_length"]
+    ):
+        raise StudyError(
+            file,
+            key + ".installed_length",
+            f"an installed length <= free_length ({out['free_length']:g} m)",
+            out["installed_length"],
+        )
     return {k: (v if isinstance(v, str) else float(v)) for k, v in out.items()}
 
 
@@ -250,9 +335,16 @@ def helical_rigidity(helical: dict) -> Rigidity:
     """The paper-rule rigidities of a flat ``helical`` mapping; ``model: column`` springs start
     from them and are resolved by :func:`resolve_column_springs`."""
     ktx = [helical.get(k, 0.0) for k in ("ktx", "kty", "ktz")]
-    return Rigidity(*helical_spring_rigidities(
-        helical["wire_diameter"], helical["mean_radius"], helical["active_coils"],
-        helical["E"], helical["G"], *ktx))
+    return Rigidity(
+        *helical_spring_rigidities(
+            helical["wire_diameter"],
+            helical["mean_radius"],
+            helical["active_coils"],
+            helical["E"],
+            helical["G"],
+            *ktx,
+        )
+    )
 
 
 def resolve_column_springs(pump: Pump, file, key: str, iterations: int = 50) -> Pump:
@@ -265,14 +357,21 @@ def resolve_column_springs(pump: Pump, file, key: str, iterations: int = 50) -> 
     are iterated to a fixed point (relative change below 1e-13; ``kzz`` is the same in both
     models, so this converges in a few steps).
     """
-    column = [i for i, s in enumerate(pump.springs)
-              if s.helical is not None and s.helical.get("model") == "column"]
+    column = [
+        i
+        for i, s in enumerate(pump.springs)
+        if s.helical is not None and s.helical.get("model") == "column"
+    ]
     previous = None
     for _ in range(iterations if column else 0):
         loads = static_axial_loads(pump)
-        pump = replace(pump, springs=tuple(
-            column_spring(s, float(loads[i]), file, f"{key}[{i}].helical") if i in column else s
-            for i, s in enumerate(pump.springs)))
+        pump = replace(
+            pump,
+            springs=tuple(
+                column_spring(s, float(loads[i]), file, f"{key}[{i}].helical") if i in column else s
+                for i, s in enumerate(pump.springs)
+            ),
+        )
         if previous is not None and np.allclose(loads, previous, rtol=1e-13, atol=0):
             break
         previous = loads
@@ -287,30 +386,47 @@ def column_spring(spring: Spring, static_load: float, file, key: str) -> Spring:
     if "installed_length" in h and "axial_load_N" not in h:  # first pass: given in the file
         h["installed_length_given"] = True
     if h.get("installed_length_given"):
-        load = spring.rigidity.kzz * (h.get("free_length", h["installed_length"])
-                                      - h["installed_length"])
+        load = spring.rigidity.kzz * (
+            h.get("free_length", h["installed_length"]) - h["installed_length"]
+        )
     else:
         load = static_load
         h["installed_length"] = h["free_length"] - load / spring.rigidity.kzz
     if load < 0 or h["installed_length"] <= 0:
-        raise StudyError(file, key, "a compressed spring of positive height", None,
-                         message=f"expected a compressed spring of positive height, got axial "
-                         f"load {load:.4g} N at height {h['installed_length']:.4g} m (does its "
-                         "axis point from its seat to the pump, and is free_length long "
-                         "enough?)")
+        raise StudyError(
+            file,
+            key,
+            "a compressed spring of positive height",
+            None,
+            message=f"expected a compressed spring of positive height, got axial "
+            f"load {load:.4g} N at height {h['installed_length']:.4g} m (does its "
+            "axis point from its seat to the pump, and is free_length long "
+            "enough?)",
+        )
     h["axial_load_N"] = load
-    k = column_rigidities(h["wire_diameter"], h["mean_radius"], h["active_coils"],
-                          h["installed_length"], load, h["E"], h["G"], h["end"])
+    k = column_rigidities(
+        h["wire_diameter"],
+        h["mean_radius"],
+        h["active_coils"],
+        h["installed_length"],
+        load,
+        h["E"],
+        h["G"],
+        h["end"],
+    )
     return replace(spring, rigidity=Rigidity(*(float(v) for v in k)), helical=h)
 
 
 def excitation_loads_from_mapping(raw: dict, file, key: str) -> dict:
     """``Excitation`` keyword arguments from ``loads`` and ``slider_crank`` (schema-checked)."""
     loads = tuple(
-        HarmonicLoad(harmonic=int(ld["harmonic"]),
-                     force_N=tuple(float(v) for v in ld.get("force_N", (0, 0, 0))),
-                     moment_Nm=tuple(float(v) for v in ld.get("moment_Nm", (0, 0, 0))),
-                     point_m=tuple(float(v) for v in ld.get("point_m", (0, 0, 0))),
-                     phase_rad=float(ld.get("phase_rad", 0.0)))
-        for ld in raw.get("loads", ()))
+        HarmonicLoad(
+            harmonic=int(ld["harmonic"]),
+            force_N=tuple(float(v) for v in ld.get("force_N", (0, 0, 0))),
+            moment_Nm=tuple(float(v) for v in ld.get("moment_Nm", (0, 0, 0))),
+            point_m=tuple(float(v) for v in ld.get("point_m", (0, 0, 0))),
+            phase_rad=float(ld.get("phase_rad", 0.0)),
+        )
+        for ld in raw.get("loads", ())
+    )
     return {"loads": loads, "slider_crank": bool(raw.get("slider_crank", True))}

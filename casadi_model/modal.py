@@ -202,7 +202,9 @@ def track_modes(reference: ModalResult, other: ModalResult) -> tuple[list[int], 
     return list(perm), score[np.arange(score.shape[0]), perm]
 
 
-def paper_order(result: ModalResult, baseline: ModalResult, baseline_order) -> tuple[list[int], np.ndarray]:
+def paper_order(
+    result: ModalResult, baseline: ModalResult, baseline_order
+) -> tuple[list[int], np.ndarray]:
     """Map a (possibly modified) pump's modes onto the paper's f1..f6 via MAC to the baseline.
 
     Parameters

@@ -82,26 +82,56 @@ PUBLISHED: dict[str, Published] = {}
 for i in range(6):
     for j in range(i, 6):
         PUBLISHED[f"K[{DOF_LABELS[i]},{DOF_LABELS[j]}]"] = _p(
-            K_PRINTED[i][j], "printed K", "total stiffness entry (N/m, N/rad or N m/rad)")
+            K_PRINTED[i][j], "printed K", "total stiffness entry (N/m, N/rad or N m/rad)"
+        )
         PUBLISHED[f"M[{DOF_LABELS[i]},{DOF_LABELS[j]}]"] = _p(
-            M_PRINTED[i][j], "printed M", "mass-inertia entry (kg or kg m^2)")
+            M_PRINTED[i][j], "printed M", "mass-inertia entry (kg or kg m^2)"
+        )
 
-PUBLISHED.update({
-    "table1.reciprocating_mass": _p("0.10779", "Table 1", "m_r (kg); its parts sum to 0.107779"),
-    "table1.wire_second_moment_mm4": _p("0.101788", "Table 1", "I of the wire (mm^4)"),
-    "rigidity.kxx": _p("19538", "Table 2 text", "per-spring shear rigidity (N/m)"),
-    "rigidity.kyy": _p("19358", "Table 2 text", "per-spring shear rigidity (N/m), as printed"),
-    "rigidity.kzz": _p("7490", "Table 2 text", "per-spring compressive rigidity (N/m)"),
-    "rigidity.ktheta": _p("1.1551", "Table 2 text", "flexural rigidity (N m/rad), given data"),
-})
+PUBLISHED.update(
+    {
+        "table1.reciprocating_mass": _p(
+            "0.10779", "Table 1", "m_r (kg); its parts sum to 0.107779"
+        ),
+        "table1.wire_second_moment_mm4": _p("0.101788", "Table 1", "I of the wire (mm^4)"),
+        "rigidity.kxx": _p("19538", "Table 2 text", "per-spring shear rigidity (N/m)"),
+        "rigidity.kyy": _p("19358", "Table 2 text", "per-spring shear rigidity (N/m), as printed"),
+        "rigidity.kzz": _p("7490", "Table 2 text", "per-spring compressive rigidity (N/m)"),
+        "rigidity.ktheta": _p("1.1551", "Table 2 text", "flexural rigidity (N m/rad), given data"),
+    }
+)
 
 TABLE2 = {
-    "condition1": {"KE": "2.95", "PE": "0.0823", "f1": "107.83", "f2": "66.94", "f3": "60.09",
-                   "f4": "143.14", "f5": "85.46", "f6": "57.15"},
-    "baseline": {"KE": "1.051", "PE": "0.0496", "f1": "148.44", "f2": "70.14", "f3": "78.07",
-                 "f4": "197.28", "f5": "75.97", "f6": "94.27"},
-    "condition2": {"KE": "0.242", "PE": "0.0272", "f1": "235.49", "f2": "77.17", "f3": "113.65",
-                   "f4": "312.58", "f5": "92.70", "f6": "136.03"},
+    "condition1": {
+        "KE": "2.95",
+        "PE": "0.0823",
+        "f1": "107.83",
+        "f2": "66.94",
+        "f3": "60.09",
+        "f4": "143.14",
+        "f5": "85.46",
+        "f6": "57.15",
+    },
+    "baseline": {
+        "KE": "1.051",
+        "PE": "0.0496",
+        "f1": "148.44",
+        "f2": "70.14",
+        "f3": "78.07",
+        "f4": "197.28",
+        "f5": "75.97",
+        "f6": "94.27",
+    },
+    "condition2": {
+        "KE": "0.242",
+        "PE": "0.0272",
+        "f1": "235.49",
+        "f2": "77.17",
+        "f3": "113.65",
+        "f4": "312.58",
+        "f5": "92.70",
+        "f6": "136.03",
+    },
 }
 for cond, values in TABLE2.items():
     for key, text in values.items():
@@ -116,18 +146,24 @@ CONDITION_RIGIDITY = {
 }
 
 EQ15_16 = {  # x and theta_y rows of the unit 2-norm eigenvectors for f1, f2, f3
-    "eq15.x.f1": "0.085824", "eq15.x.f2": "0.048533", "eq15.x.f3": "0.043779",
-    "eq16.thy.f1": "-0.99631", "eq16.thy.f2": "0.99878", "eq16.thy.f3": "0.80413",
+    "eq15.x.f1": "0.085824",
+    "eq15.x.f2": "0.048533",
+    "eq15.x.f3": "0.043779",
+    "eq16.thy.f1": "-0.99631",
+    "eq16.thy.f2": "0.99878",
+    "eq16.thy.f3": "0.80413",
 }
 for key, text in EQ15_16.items():
     PUBLISHED[key] = _p(text, "Eqs. 15-16", "unit 2-norm mode-shape coefficient")
 
-PUBLISHED.update({
-    "opt1.energy_J": _p("0.245", "optimisation 1 text", "minimum total energy (J)"),
-    "opt1.kzz": _p("18700", "optimisation 1 text", "optimal Kzz, the upper bound (N/m)"),
-    "opt2.energy_J": _p("0.1934", "optimisation 2 text", "minimum total energy (J)"),
-    "opt2.rx5_m": _p("0.00413", "optimisation 2 text", "optimal x position of spring 5 (m)"),
-})
+PUBLISHED.update(
+    {
+        "opt1.energy_J": _p("0.245", "optimisation 1 text", "minimum total energy (J)"),
+        "opt1.kzz": _p("18700", "optimisation 1 text", "optimal Kzz, the upper bound (N/m)"),
+        "opt2.energy_J": _p("0.1934", "optimisation 2 text", "minimum total energy (J)"),
+        "opt2.rx5_m": _p("0.00413", "optimisation 2 text", "optimal x position of spring 5 (m)"),
+    }
+)
 
 
 def published(key: str) -> Published:
@@ -156,35 +192,41 @@ PAPER_FIGURES: dict[str, PaperFigure] = {
         "Displacement in x, y and z (solid, dashed and dotted lines) as a function of time",
         "No movement in y; x excited at the frequency of 361 rad/s; z moves due to gravity with "
         "amplitude equal to twice the static displacement; the most important movement is in "
-        "x."),
+        "x.",
+    ),
     "Fig. 6": PaperFigure(
         "Rotations theta_x, theta_y and theta_z (solid, dashed and dotted lines) as a function "
         "of time",
         "The main rotation is about y, at the excitation frequency, small because b = 0.01741 m "
-        "is small; no theta_x, theta_z by symmetry."),
+        "is small; no theta_x, theta_z by symmetry.",
+    ),
     "Fig. 7": PaperFigure(
         "Displacement in the x direction as a function of frequency.",
         "Only the first three resonance frequencies dominate the movement (148.44, 70.14 "
         "and 78.07 rad/s); the 148.44 rad/s (1417 rpm) peak is higher than the 70.14 and "
-        "78.07 rad/s peaks; the three other resonances can be neglected."),
+        "78.07 rad/s peaks; the three other resonances can be neglected.",
+    ),
     "Fig. 8": PaperFigure(
         "Rotation around the y axis (theta_y) as a function of frequency.",
         "Only the first three resonances dominate (148.44, 70.14 and 78.07 rad/s), "
-        "the 148.44 rad/s peak highest; the three others are negligible."),
+        "the 148.44 rad/s peak highest; the three others are negligible.",
+    ),
     "Fig. 9": PaperFigure(
         "Kinetic, potential and the sum of kinetic and elastic potential energies as a "
         "function of frequency (solid, dashed and dotted lines).",
         "The highest variation of these energies is at the first resonance frequency "
-        "(148.44 rad/s); smaller variations at 70.14 and 78.07 rad/s."),
+        "(148.44 rad/s); smaller variations at 70.14 and 78.07 rad/s.",
+    ),
     "Fig. 10": PaperFigure(
         "Displacement in the x direction as function of frequency for condition 1 "
         "(solid line) and 2 (dotted line).",
-        "Higher resonance frequencies for condition 2."),
+        "Higher resonance frequencies for condition 2.",
+    ),
     "Fig. 11": PaperFigure(
         "Rotation around the y axis (theta_y) as function of frequency for condition 1 "
         "(solid line) and 2 (dotted line).",
-        "The resonance frequencies increased for condition 2, caused by the stiffness "
-        "increase."),
+        "The resonance frequencies increased for condition 2, caused by the stiffness increase.",
+    ),
     "Fig. 12": PaperFigure(
         "Sum of the kinetic and the elastic potential energies as a function of "
         "frequency: condition 1 (solid line); baseline (dashed line); condition 2 "
@@ -192,20 +234,24 @@ PAPER_FIGURES: dict[str, PaperFigure] = {
         "Resonances move to the right with increasing spring rigidity; far from the "
         "resonance frequencies the total energy decreases with increasing rigidity; "
         "close to resonance the peaks are very sensitive and depend on the numerical "
-        "refinement frequency."),
+        "refinement frequency.",
+    ),
     "Fig. 13": PaperFigure(
         "Total energy (sum of kinetic and elastic potential energies) variation with K_zz.",
         "minimum 0.245 J at the upper bound Kzz = 18700 N/m; no dependence on the "
-        "other rigidities; \"a quasi linear variation with K_zz\"."),
+        'other rigidities; "a quasi linear variation with K_zz".',
+    ),
     "Fig. 14": PaperFigure(
         "Total energy (sum of kinetic and elastic potential energies) variation with r_x for "
         "the fifth spring.",
-        "minimum 0.1934 J at rx5 = 0.00413 m; \"It was not found any variation of the total "
-        "energy with the spring position in the y direction\"."),
+        'minimum 0.1934 J at rx5 = 0.00413 m; "It was not found any variation of the total '
+        'energy with the spring position in the y direction".',
+    ),
     "Table 2": PaperFigure(
         "Table 2: Results from computational simulation of spring stiffness variation",
         "An increase in the spring stiffness leads to an increase of the resonance frequency "
-        "and to a decrease of the overall kinetic and potential energies."),
+        "and to a decrease of the overall kinetic and potential energies.",
+    ),
 }
 
 
@@ -220,5 +266,6 @@ def paper_figure(key: str) -> PaperFigure:
     try:
         return PAPER_FIGURES[key]
     except KeyError:
-        raise KeyError(f"{key!r} is not a figure of the paper; known: "
-                       + ", ".join(PAPER_FIGURES)) from None
+        raise KeyError(
+            f"{key!r} is not a figure of the paper; known: " + ", ".join(PAPER_FIGURES)
+        ) from None

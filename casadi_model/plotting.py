@@ -123,8 +123,9 @@ def add_rpm_axis(ax, which: str = "x"):
     return sec
 
 
-def plot_natural_frequencies(omega_rad_s, labels, paper_rad_s=None, title="", *, ax=None,
-                             paper_label="paper (Table 2)") -> Figure:
+def plot_natural_frequencies(
+    omega_rad_s, labels, paper_rad_s=None, title="", *, ax=None, paper_label="paper (Table 2)"
+) -> Figure:
     """Bar chart of natural frequencies, published values marked, rpm on the right axis.
 
     Parameters
@@ -200,8 +201,9 @@ def plot_time_history(t_s, values, labels, ylabel, title="", references=(), *, a
     return fig
 
 
-def plot_sweep(curves, ylabel, title="", natural=(), paper_points=(), running_speed=None,
-               note="", *, ax=None) -> Figure:
+def plot_sweep(
+    curves, ylabel, title="", natural=(), paper_points=(), running_speed=None, note="", *, ax=None
+) -> Figure:
     """Response against speed on a log amplitude axis, natural frequencies marked, rpm on top.
 
     Parameters
@@ -230,32 +232,54 @@ def plot_sweep(curves, ylabel, title="", natural=(), paper_points=(), running_sp
         ok = np.isfinite(values) & (values > 0)
         ax.plot(omega[ok], values[ok], style, lw=0.9, label=label, color=f"C{k}")
     for omega, label, driven, *color in natural:
-        ax.axvline(omega, color=color[0] if color else "grey", lw=0.6,
-                   ls="-" if driven else ":", alpha=0.8)
+        ax.axvline(
+            omega, color=color[0] if color else "grey", lw=0.6, ls="-" if driven else ":", alpha=0.8
+        )
         if label:
-            ax.annotate(label, (omega, 1.0), xycoords=("data", "axes fraction"), rotation=90,
-                        ha="right", va="top", fontsize=6, color="dimgrey")
+            ax.annotate(
+                label,
+                (omega, 1.0),
+                xycoords=("data", "axes fraction"),
+                rotation=90,
+                ha="right",
+                va="top",
+                fontsize=6,
+                color="dimgrey",
+            )
     for k, (omega, value, label) in enumerate(paper_points):
         marker = ("x", "+", "*", "1", "D")[k % 5]
         ax.plot([omega], [value], label=label, **{**PAPER_STYLE, "marker": marker})
     if running_speed is not None:
-        ax.axvline(running_speed, color="black", lw=0.8, ls="-.",
-                   label=f"running speed {running_speed:g} rad/s "
-                         f"({float(rpm_of(running_speed)):.0f} rpm)")
+        ax.axvline(
+            running_speed,
+            color="black",
+            lw=0.8,
+            ls="-.",
+            label=f"running speed {running_speed:g} rad/s ({float(rpm_of(running_speed)):.0f} rpm)",
+        )
     ax.set_yscale("log")
     ax.set_xlabel("crank speed $\\Omega$ (rad/s)")
     add_rpm_axis(ax, "x")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
     if note:
-        ax.text(0.99, 0.01, note, transform=ax.transAxes, ha="right", va="bottom", fontsize=6,
-                color="dimgrey")
+        ax.text(
+            0.99,
+            0.01,
+            note,
+            transform=ax.transAxes,
+            ha="right",
+            va="bottom",
+            fontsize=6,
+            color="dimgrey",
+        )
     ax.legend(loc="upper right", fontsize=7)
     return fig
 
 
-def plot_energy_ranking(variants, measures, title="", paper=None, *, ax=None,
-                        paper_label="paper KE + PE (Table 2)") -> Figure:
+def plot_energy_ranking(
+    variants, measures, title="", paper=None, *, ax=None, paper_label="paper KE + PE (Table 2)"
+) -> Figure:
     """Grouped bars: each measure per variant as a ratio to the baseline variant (log axis).
 
     Parameters
@@ -285,8 +309,9 @@ def plot_energy_ranking(variants, measures, title="", paper=None, *, ax=None,
         # baseline, where a bar from the axis floor would have an arbitrary length
         ax.bar(x, ratio - 1.0, width, bottom=1.0, label=label, color=f"C{k}", alpha=0.85)
         for xi, r in zip(x, ratio):
-            ax.annotate(f"{r:.3g}", (xi, r), ha="center", va="bottom" if r >= 1 else "top",
-                        fontsize=6)
+            ax.annotate(
+                f"{r:.3g}", (xi, r), ha="center", va="bottom" if r >= 1 else "top", fontsize=6
+            )
     if paper is not None and paper[ref]:
         first_bar = -0.4 + width * 0.5  # over the first measure (the paper convention)
         pts = [(i + first_bar, v / paper[ref]) for i, v in enumerate(paper) if v is not None]
@@ -343,13 +368,28 @@ def plot_crank_intervals(frame, reading, interval_m, radius_m, *, ax=None) -> Fi
     """
     fig, ax = figure_and_axes(ax)
     for k, rec in enumerate(frame.itertuples()):
-        ax.plot([rec.truncated_R_low_m * 1e3, rec.truncated_R_high_m * 1e3], [k + 0.1] * 2,
-                color="tab:blue", lw=3, label="truncated reading" if k == 0 else None)
-        ax.plot([rec.rounded_R_low_m * 1e3, rec.rounded_R_high_m * 1e3], [k - 0.1] * 2,
-                color="tab:orange", lw=3, label="rounded reading" if k == 0 else None)
+        ax.plot(
+            [rec.truncated_R_low_m * 1e3, rec.truncated_R_high_m * 1e3],
+            [k + 0.1] * 2,
+            color="tab:blue",
+            lw=3,
+            label="truncated reading" if k == 0 else None,
+        )
+        ax.plot(
+            [rec.rounded_R_low_m * 1e3, rec.rounded_R_high_m * 1e3],
+            [k - 0.1] * 2,
+            color="tab:orange",
+            lw=3,
+            label="rounded reading" if k == 0 else None,
+        )
     if reading != "none":
-        ax.axvspan(interval_m[0] * 1e3, interval_m[1] * 1e3, color="tab:green",
-                   alpha=0.2, label=f"common interval ({reading})")
+        ax.axvspan(
+            interval_m[0] * 1e3,
+            interval_m[1] * 1e3,
+            color="tab:green",
+            alpha=0.2,
+            label=f"common interval ({reading})",
+        )
         ax.axvline(radius_m * 1e3, color="tab:green", lw=1, label="R chosen")
     ax.set_yticks(range(len(frame)), frame.quantity)
     ax.set_xlim(3.5, 7.0)
@@ -357,4 +397,3 @@ def plot_crank_intervals(frame, reading, interval_m, radius_m, *, ax=None) -> Fi
     ax.set_title("Crank radius consistent with each published energy")
     ax.legend(loc="upper left")
     return fig
-

@@ -28,8 +28,11 @@ def enabled() -> bool:
     >>> isinstance(enabled(), bool)
     True
     """
-    return sys.stderr.isatty() and not os.environ.get("CI") and not os.environ.get(
-        "CASADI_MODEL_QUIET")
+    return (
+        sys.stderr.isatty()
+        and not os.environ.get("CI")
+        and not os.environ.get("CASADI_MODEL_QUIET")
+    )
 
 
 def progress(iterable, label: str, total: int | None = None):
@@ -55,5 +58,12 @@ def progress(iterable, label: str, total: int | None = None):
         return
     from tqdm import tqdm
 
-    yield from tqdm(iterable, desc=label, total=total, file=sys.stderr, leave=False,
-                    dynamic_ncols=True, mininterval=0.1)
+    yield from tqdm(
+        iterable,
+        desc=label,
+        total=total,
+        file=sys.stderr,
+        leave=False,
+        dynamic_ncols=True,
+        mininterval=0.1,
+    )

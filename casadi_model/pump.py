@@ -31,8 +31,18 @@ ORIENTATION_KEYS = ("tilt_rad", "azimuth_rad", "roll_rad")
 VISCOUS_KEYS = ("cxx", "cyy", "czz", "ctx", "cty", "ctz")
 # per spring, in the tail of p after every spring's SPRING_PARAMETERS (see assembly.py)
 SPRING_TAIL_PARAMETERS = ORIENTATION_KEYS + ("loss_factor",) + VISCOUS_KEYS
-LOAD_PARAMETERS = ("force_x_N", "force_y_N", "force_z_N", "moment_x_Nm", "moment_y_Nm",
-                   "moment_z_Nm", "point_x_m", "point_y_m", "point_z_m", "phase_rad")
+LOAD_PARAMETERS = (
+    "force_x_N",
+    "force_y_N",
+    "force_z_N",
+    "moment_x_Nm",
+    "moment_y_Nm",
+    "moment_z_Nm",
+    "point_x_m",
+    "point_y_m",
+    "point_z_m",
+    "phase_rad",
+)
 INERTIA_KEYS = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
 
@@ -101,8 +111,11 @@ class Spring:
 
     def tail_parameters(self) -> tuple[float, ...]:
         """(tilt, azimuth, roll, loss_factor, cxx .. ctz): :data:`SPRING_TAIL_PARAMETERS`."""
-        return (tuple(float(v) for v in self.orientation) + (float(self.loss_factor),)
-                + tuple(float(v) for v in self.viscous))
+        return (
+            tuple(float(v) for v in self.orientation)
+            + (float(self.loss_factor),)
+            + tuple(float(v) for v in self.viscous)
+        )
 
 
 @dataclass(frozen=True)
@@ -118,8 +131,9 @@ class HarmonicLoad:
 
     def parameters(self) -> tuple[float, ...]:
         """The :data:`LOAD_PARAMETERS` in SI units."""
-        return tuple(float(v) for v in (*self.force_N, *self.moment_Nm, *self.point_m,
-                                        self.phase_rad))
+        return tuple(
+            float(v) for v in (*self.force_N, *self.moment_Nm, *self.point_m, self.phase_rad)
+        )
 
 
 @dataclass(frozen=True)
@@ -248,7 +262,7 @@ class Pump:
         return out
 
     # -- modification ----------------------------------------------------------------------
-    def with_rigidity(self, target: str, overrides: dict) -> "Pump":
+    def with_rigidity(self, target: str, overrides: dict) -> Pump:
         """A copy with some rigidities of the targeted springs replaced."""
         idx = set(self.select(target))
         springs = tuple(
@@ -257,14 +271,16 @@ class Pump:
         )
         return replace(self, springs=springs)
 
-    def with_position(self, target: str, position) -> "Pump":
+    def with_position(self, target: str, position) -> Pump:
         """A copy with the targeted springs moved to ``position`` (m)."""
         idx = set(self.select(target))
-        springs = tuple(replace(s, position=tuple(float(v) for v in position)) if i in idx else s
-                        for i, s in enumerate(self.springs))
+        springs = tuple(
+            replace(s, position=tuple(float(v) for v in position)) if i in idx else s
+            for i, s in enumerate(self.springs)
+        )
         return replace(self, springs=springs)
 
-    def with_spring_parameter(self, target: str, parameter: str, value: float) -> "Pump":
+    def with_spring_parameter(self, target: str, parameter: str, value: float) -> Pump:
         """A copy with one of ``kxx..ktz, rx, ry, rz`` set on every targeted spring."""
         if parameter in RIGIDITY_KEYS:
             return self.with_rigidity(target, {parameter: float(value)})
@@ -279,8 +295,15 @@ class Pump:
             springs.append(s)
         return replace(self, springs=tuple(springs))
 
-    def with_changes(self, target: str, rigidity: dict | None = None, position=None, *,
-                     file="with_changes", key: str = "") -> Pump:
+    def with_changes(
+        self,
+        target: str,
+        rigidity: dict | None = None,
+        position=None,
+        *,
+        file="with_changes",
+        key: str = "",
+    ) -> Pump:
         """A new pump with the targeted springs changed, as a study's ``variants`` change it.
 
         The changes are validated here (``target`` a spring name or group, rigidity keys
@@ -327,21 +350,22 @@ class Pump:
         """
         where = f"{key}." if key else ""
         if target not in self.targets():
-            raise StudyError(file, where + "target", "one of " + ", ".join(self.targets()),
-                             target)
+            raise StudyError(file, where + "target", "one of " + ", ".join(self.targets()), target)
         pump = self
         if rigidity is not None:
             pump = pump.with_rigidity(target, _checked_rigidity(rigidity, file, where))
         if position is not None:
             pump = pump.with_position(target, _checked_position(position, file, where))
         if not _HELD_CHECKS:
-            raise ModelError("Pump.with_changes: no physical check registered; import "
-                             "casadi_model.checks (or load pumps with casadi_model.loader)")
+            raise ModelError(
+                "Pump.with_changes: no physical check registered; import "
+                "casadi_model.checks (or load pumps with casadi_model.loader)"
+            )
         for check in _HELD_CHECKS:
             check(pump, file, key or "springs")
         return pump
 
-    def with_excitation(self, **changes) -> "Pump":
+    def with_excitation(self, **changes) -> Pump:
         """A copy with excitation fields replaced (``speed``, ``harmonics``, ...)."""
         if "harmonics" in changes:
             changes["harmonics"] = tuple(changes["harmonics"])
@@ -387,7 +411,6 @@ class Study:
         return Path(self.source).stem
 
 
-
 #: Checks every :meth:`Pump.with_changes` result must pass, ``check(pump, file, key)``.
 _HELD_CHECKS: list = []
 
@@ -421,8 +444,13 @@ def _checked_rigidity(rigidity: dict, file, where: str) -> dict:
     for k, raw in rigidity.items():
         if k not in RIGIDITY_KEYS:
             allowed = ", ".join(sorted(RIGIDITY_KEYS))
-            raise StudyError(file, f"{where}rigidity.{k}", allowed, k,
-                             message=f"unknown key; expected one of: {allowed}")
+            raise StudyError(
+                file,
+                f"{where}rigidity.{k}",
+                allowed,
+                k,
+                message=f"unknown key; expected one of: {allowed}",
+            )
         unit = "N/m" if k in RIGIDITY_KEYS[:3] else "N*m/rad"
         out[k] = _value(raw, unit, file, f"{where}rigidity.{k}", f"a stiffness >= 0 in {unit}")
         if not 0 <= out[k] <= 1e9:
@@ -432,8 +460,12 @@ def _checked_rigidity(rigidity: dict, file, where: str) -> dict:
 
 def _checked_position(position, file, where: str) -> tuple:
     if isinstance(position, (str, bytes)) or not hasattr(position, "__len__") or len(position) != 3:
-        raise StudyError(file, where + "position", "a list of 3 coordinates [x, y, z] in metres",
-                         position if isinstance(position, (str, list)) else None)
+        raise StudyError(
+            file,
+            where + "position",
+            "a list of 3 coordinates [x, y, z] in metres",
+            position if isinstance(position, (str, list)) else None,
+        )
     out = []
     for i, raw in enumerate(position):
         value = _value(raw, "m", file, f"{where}position[{i}]", "a length in metres, |x| < 1")
@@ -449,9 +481,13 @@ def pump_to_mapping(pump: Pump) -> dict:
         "mass": {"m": pump.mass.m, "inertia": {k: getattr(pump.mass, k) for k in INERTIA_KEYS}},
         "gravity": pump.gravity,
         "springs": [
-            {"name": s.name, **({"group": s.group} if s.group else {}),
-             "position": list(s.position), "rigidity": dataclasses.asdict(s.rigidity),
-             **_spring_extras(s)}
+            {
+                "name": s.name,
+                **({"group": s.group} if s.group else {}),
+                "position": list(s.position),
+                "rigidity": dataclasses.asdict(s.rigidity),
+                **_spring_extras(s),
+            }
             for s in pump.springs
         ],
         "excitation": _excitation_mapping(pump.excitation),
@@ -463,8 +499,11 @@ def _spring_extras(spring: Spring) -> dict:
     out = {}
     tilt, azimuth, roll = spring.orientation
     if any(spring.orientation):
-        out["axis"] = [math.sin(tilt) * math.cos(azimuth), math.sin(tilt) * math.sin(azimuth),
-                       math.cos(tilt)]
+        out["axis"] = [
+            math.sin(tilt) * math.cos(azimuth),
+            math.sin(tilt) * math.sin(azimuth),
+            math.cos(tilt),
+        ]
         if roll:
             out["roll_rad"] = roll
     damping = {}
@@ -479,13 +518,23 @@ def _spring_extras(spring: Spring) -> dict:
 
 def _excitation_mapping(excitation: Excitation) -> dict:
     """The excitation in the pump-file format; ``loads`` and ``slider_crank`` only when set."""
-    out = {k: v for k, v in dataclasses.asdict(excitation).items()
-           if k not in ("loads", "slider_crank")}
+    out = {
+        k: v
+        for k, v in dataclasses.asdict(excitation).items()
+        if k not in ("loads", "slider_crank")
+    }
     out["harmonics"] = list(excitation.harmonics)
     if excitation.loads:
-        out["loads"] = [{"harmonic": ld.harmonic, "force_N": list(ld.force_N),
-                         "moment_Nm": list(ld.moment_Nm), "point_m": list(ld.point_m),
-                         "phase_rad": ld.phase_rad} for ld in excitation.loads]
+        out["loads"] = [
+            {
+                "harmonic": ld.harmonic,
+                "force_N": list(ld.force_N),
+                "moment_Nm": list(ld.moment_Nm),
+                "point_m": list(ld.point_m),
+                "phase_rad": ld.phase_rad,
+            }
+            for ld in excitation.loads
+        ]
     if not excitation.slider_crank:
         out["slider_crank"] = False
     return out
@@ -493,7 +542,4 @@ def _excitation_mapping(excitation: Excitation) -> dict:
 
 def is_finite_number(value) -> bool:
     """True for a finite int/float that is not a bool."""
-    return (isinstance(value, (int, float)) and not isinstance(value, bool)
-            and math.isfinite(value))
-
-
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)

@@ -43,7 +43,6 @@ import subprocess
 from dataclasses import dataclass, field
 from pathlib import Path
 
-
 from .conclusions import render_conclusions
 from .lazy import lazy_module
 from .paper import PUBLISHED
@@ -55,46 +54,74 @@ pd = lazy_module("pandas")
 #: files at the top of results/ that the report writes or that are not results
 GENERATED = ("report.md", "metadata.json", "benchmarks.csv")
 #: packages whose versions metadata.json records (distribution names)
-PACKAGES = ("casadi", "numpy", "scipy", "pandas", "matplotlib", "PyYAML", "jsonschema",
-            "casadi-model")
+PACKAGES = (
+    "casadi",
+    "numpy",
+    "scipy",
+    "pandas",
+    "matplotlib",
+    "PyYAML",
+    "jsonschema",
+    "casadi-model",
+)
 
 #: Paper figures 5-14: caption and what the paper's text claims about each.
 FIGURES = {
-    5: ("Displacement in x, y and z (solid, dashed and dotted lines) as a function of time",
+    5: (
+        "Displacement in x, y and z (solid, dashed and dotted lines) as a function of time",
         "No motion in y; x oscillates at the excitation frequency 361 rad/s; z moves under "
         "gravity with an amplitude of twice the static displacement; x is the most important "
-        "movement."),
-    6: ("Rotations theta_x, theta_y and theta_z (solid, dashed and dotted lines) as a function "
+        "movement.",
+    ),
+    6: (
+        "Rotations theta_x, theta_y and theta_z (solid, dashed and dotted lines) as a function "
         "of time",
         "The main rotation is about y, at the excitation frequency; it is small because the "
-        "cylinder axis is only b = 0.01741 m from the centre of mass."),
-    7: ("Displacement in the x direction as a function of frequency",
+        "cylinder axis is only b = 0.01741 m from the centre of mass.",
+    ),
+    7: (
+        "Displacement in the x direction as a function of frequency",
         "0 to 4500 rpm (0 to 471.24 rad/s); only the first three resonances (148.44, 70.14, "
-        "78.07 rad/s) show, the 148.44 rad/s peak highest."),
-    8: ("Rotation around the y axis (theta_y) as a function of frequency",
-        "Same three resonances as Fig. 7, the 148.44 rad/s peak dominating."),
-    9: ("Kinetic, potential and the sum of kinetic and elastic potential energies as a function "
+        "78.07 rad/s) show, the 148.44 rad/s peak highest.",
+    ),
+    8: (
+        "Rotation around the y axis (theta_y) as a function of frequency",
+        "Same three resonances as Fig. 7, the 148.44 rad/s peak dominating.",
+    ),
+    9: (
+        "Kinetic, potential and the sum of kinetic and elastic potential energies as a function "
         "of frequency (solid, dashed and dotted lines)",
         "The kinetic energy changes with frequency; the largest variation is at the first "
-        "resonance 148.44 rad/s, smaller ones at 70.14 and 78.07 rad/s."),
-    10: ("Displacement in the x direction as function of frequency for condition 1 (solid line) "
-         "and 2 (dotted line)",
-         "Resonance frequencies are higher for condition 2."),
-    11: ("Rotation around the y axis (theta_y) as function of frequency for condition 1 (solid "
-         "line) and 2 (dotted line)",
-         "Resonance frequencies increase for condition 2 (stiffer springs)."),
-    12: ("Sum of the kinetic and the elastic potential energies as a function of frequency: "
-         "condition 1 (solid line); baseline (dashed line); condition 2 (dotted line)",
-         "Resonances move right as stiffness increases; away from resonance the total energy "
-         "decreases with stiffness; peaks depend on the frequency refinement."),
-    13: ("Total energy (sum of kinetic and elastic potential energies) variation with K_zz",
-         "fmincon over five rigidities finds the minimum 0.245 J at the upper bound Kzz = "
-         "18700 N/m; the energy does not depend on the other rigidities and varies "
-         "quasi-linearly with Kzz."),
-    14: ("Total energy (sum of kinetic and elastic potential energies) variation with r_x for the "
-         "fifth spring",
-         "With Kzz = 18700 N/m, a true minimum of 0.1934 J at rx5 = 0.00413 m; no variation "
-         "with the y position."),
+        "resonance 148.44 rad/s, smaller ones at 70.14 and 78.07 rad/s.",
+    ),
+    10: (
+        "Displacement in the x direction as function of frequency for condition 1 (solid line) "
+        "and 2 (dotted line)",
+        "Resonance frequencies are higher for condition 2.",
+    ),
+    11: (
+        "Rotation around the y axis (theta_y) as function of frequency for condition 1 (solid "
+        "line) and 2 (dotted line)",
+        "Resonance frequencies increase for condition 2 (stiffer springs).",
+    ),
+    12: (
+        "Sum of the kinetic and the elastic potential energies as a function of frequency: "
+        "condition 1 (solid line); baseline (dashed line); condition 2 (dotted line)",
+        "Resonances move right as stiffness increases; away from resonance the total energy "
+        "decreases with stiffness; peaks depend on the frequency refinement.",
+    ),
+    13: (
+        "Total energy (sum of kinetic and elastic potential energies) variation with K_zz",
+        "fmincon over five rigidities finds the minimum 0.245 J at the upper bound Kzz = "
+        "18700 N/m; the energy does not depend on the other rigidities and varies "
+        "quasi-linearly with Kzz.",
+    ),
+    14: (
+        "Total energy (sum of kinetic and elastic potential energies) variation with r_x for the "
+        "fifth spring",
+        "With Kzz = 18700 N/m, a true minimum of 0.1934 J at rx5 = 0.00413 m; no variation "
+        "with the y position.",
+    ),
 }
 
 #: Report sections of the published numbers: (heading, key prefixes).
@@ -289,23 +316,34 @@ def load_folder(path: Path, studies_dir: Path | None = None) -> StudyFolder:
     spec = _study_file_fields(studies_dir, path.name)
     reproduces = summary.get("reproduces") if "reproduces" in summary else spec.get("reproduces")
     figure_map = summary.get("paper_figures") or spec.get("paper_figures") or {}
-    return StudyFolder(name=path.name, path=path, result=result, reproduces=reproduces,
-                       description=summary.get("description") or spec.get("description"),
-                       paper_figures=figure_map if isinstance(figure_map, dict) else {})
+    return StudyFolder(
+        name=path.name,
+        path=path,
+        result=result,
+        reproduces=reproduces,
+        description=summary.get("description") or spec.get("description"),
+        paper_figures=figure_map if isinstance(figure_map, dict) else {},
+    )
 
 
 def load_folders(results_dir: Path, studies_dir: Path | None = None) -> list[StudyFolder]:
     """Every results folder of ``results_dir`` (scratch ``.*`` and ``*.failed`` skipped)."""
-    return [load_folder(p, studies_dir) for p in sorted(Path(results_dir).iterdir())
-            if p.is_dir() and not p.name.startswith(".") and not p.name.endswith(".failed")
-            and (p / "summary.json").is_file()]
+    return [
+        load_folder(p, studies_dir)
+        for p in sorted(Path(results_dir).iterdir())
+        if p.is_dir()
+        and not p.name.startswith(".")
+        and not p.name.endswith(".failed")
+        and (p / "summary.json").is_file()
+    ]
 
 
 # ---------------------------------------------------------------------------- gathering
 
 
-def gather_rows(folders: list[StudyFolder]) -> tuple[dict[str, list[tuple[str, dict]]],
-                                                      list[tuple[str, dict]]]:
+def gather_rows(
+    folders: list[StudyFolder],
+) -> tuple[dict[str, list[tuple[str, dict]]], list[tuple[str, dict]]]:
     """Comparison rows by published key, and the rows that name no published key.
 
     Returns
@@ -349,8 +387,11 @@ def images_for_figure(folder: StudyFolder, number: int) -> tuple[list[str], str]
     figure number in the file name; a ``notes.md`` paragraph that names both the figure and the
     file; the study's only PNG; otherwise all its PNGs.
     """
-    mapped = [im for im in folder.images
-              if number in parse_figures(str(folder.paper_figures.get(Path(im).stem, "")))]
+    mapped = [
+        im
+        for im in folder.images
+        if number in parse_figures(str(folder.paper_figures.get(Path(im).stem, "")))
+    ]
     if mapped:
         return mapped, "the study's paper_figures"
     named = [im for im in folder.images if number in figure_numbers_in_name(im)]
@@ -401,22 +442,45 @@ def markdown_table(rows: list[dict], columns: list[str]) -> str:
     return frame.to_markdown(index=False, disable_numparse=True)
 
 
-PUBLISHED_COLUMNS = ["key", "quantity", "paper", "ours", "rel. error", "tolerance", "status",
-                     "study", "note"]
+PUBLISHED_COLUMNS = [
+    "key",
+    "quantity",
+    "paper",
+    "ours",
+    "rel. error",
+    "tolerance",
+    "status",
+    "study",
+    "note",
+]
 
 
 def published_cells(key: str, study: str | None, row: dict | None) -> dict:
     """The cells of one published-numbers row (``not yet reproduced`` without a row)."""
     pub = PUBLISHED[key]
     if row is None:
-        return {"key": f"`{key}`", "quantity": md_cell(pub.description), "paper": pub.text,
-                "ours": "-", "rel. error": "-", "tolerance": "-", "status": "not yet reproduced",
-                "study": "-", "note": "no study's paper_comparison.csv has this key yet"}
-    return {"key": f"`{key}`", "quantity": md_cell(pub.description), "paper": pub.text,
-            "ours": fmt_number(row.get("ours")), "rel. error": fmt_number(row.get("rel_error"), 3),
-            "tolerance": fmt_number(row.get("tolerance"), 3),
-            "status": md_cell(row.get("status", "")), "study": str(study),
-            "note": md_cell(row.get("note", ""))}
+        return {
+            "key": f"`{key}`",
+            "quantity": md_cell(pub.description),
+            "paper": pub.text,
+            "ours": "-",
+            "rel. error": "-",
+            "tolerance": "-",
+            "status": "not yet reproduced",
+            "study": "-",
+            "note": "no study's paper_comparison.csv has this key yet",
+        }
+    return {
+        "key": f"`{key}`",
+        "quantity": md_cell(pub.description),
+        "paper": pub.text,
+        "ours": fmt_number(row.get("ours")),
+        "rel. error": fmt_number(row.get("rel_error"), 3),
+        "tolerance": fmt_number(row.get("tolerance"), 3),
+        "status": md_cell(row.get("status", "")),
+        "study": str(study),
+        "note": md_cell(row.get("note", "")),
+    }
 
 
 def render_published(by_key: dict) -> str:
@@ -428,10 +492,13 @@ def render_published(by_key: dict) -> str:
         for key in keys:
             found = by_key.get(key, [])
             rows += [published_cells(key, s, r) for s, r in found] or [
-                published_cells(key, None, None)]
+                published_cells(key, None, None)
+            ]
         done = sum(1 for k in keys if by_key.get(k))
-        parts.append(f"### {title}\n\n{done} of {len(keys)} numbers have a comparison row.\n\n"
-                     + markdown_table(rows, PUBLISHED_COLUMNS))
+        parts.append(
+            f"### {title}\n\n{done} of {len(keys)} numbers have a comparison row.\n\n"
+            + markdown_table(rows, PUBLISHED_COLUMNS)
+        )
     return "\n\n".join(parts)
 
 
@@ -439,24 +506,38 @@ def render_other(other: list) -> str:
     """Comparison rows that do not name a published key (checks beyond the printed numbers)."""
     if not other:
         return "None."
-    rows = [{"study": study, "quantity": md_cell(r.get("quantity")),
-             "paper": fmt_number(r.get("paper")), "ours": fmt_number(r.get("ours")),
-             "rel. error": fmt_number(r.get("rel_error"), 3),
-             "tolerance": fmt_number(r.get("tolerance"), 3), "status": md_cell(r.get("status")),
-             "note": md_cell(r.get("note"))} for study, r in other]
-    return markdown_table(rows, ["study", "quantity", "paper", "ours", "rel. error", "tolerance",
-                                 "status", "note"])
+    rows = [
+        {
+            "study": study,
+            "quantity": md_cell(r.get("quantity")),
+            "paper": fmt_number(r.get("paper")),
+            "ours": fmt_number(r.get("ours")),
+            "rel. error": fmt_number(r.get("rel_error"), 3),
+            "tolerance": fmt_number(r.get("tolerance"), 3),
+            "status": md_cell(r.get("status")),
+            "note": md_cell(r.get("note")),
+        }
+        for study, r in other
+    ]
+    return markdown_table(
+        rows, ["study", "quantity", "paper", "ours", "rel. error", "tolerance", "status", "note"]
+    )
 
 
 def render_overview(folders: list[StudyFolder], by_key: dict) -> str:
     """Counts of reproduced / missed / pending numbers and figures, and the study index."""
     status = {k: key_status(by_key.get(k, [])) for k in PUBLISHED}
-    counts = {s: sum(1 for v in status.values() if v == s)
-              for s in ("pass", "miss", "not yet reproduced")}
+    counts = {
+        s: sum(1 for v in status.values() if v == s) for s in ("pass", "miss", "not yet reproduced")
+    }
     covered = sorted({n for f in folders for n in f.figures if n in FIGURES})
     missing_figs = [n for n in FIGURES if n not in covered]
-    unexplained = [(s, r) for rows in by_key.values() for s, r in rows
-                   if str(r.get("status")) != "pass" and not str(r.get("note", "")).strip()]
+    unexplained = [
+        (s, r)
+        for rows in by_key.values()
+        for s, r in rows
+        if str(r.get("status")) != "pass" and not str(r.get("note", "")).strip()
+    ]
     lines = [
         f"- Published numbers: {len(PUBLISHED)}. Within tolerance in every study that computes "
         f"them: **{counts['pass']}**; missed in at least one study (each miss explained in its "
@@ -467,20 +548,28 @@ def render_overview(folders: list[StudyFolder], by_key: dict) -> str:
         f"{', '.join(map(str, missing_figs)) or 'none'}.",
     ]
     if unexplained:
-        lines.append("- Misses without an explanation (a defect of the study that wrote them): "
-                     + "; ".join(f"{s}: {md_cell(r.get('quantity'))}" for s, r in unexplained))
+        lines.append(
+            "- Misses without an explanation (a defect of the study that wrote them): "
+            + "; ".join(f"{s}: {md_cell(r.get('quantity'))}" for s, r in unexplained)
+        )
     index = []
     for f in folders:
         comp = "-"
         if f.comparison is not None:
             st = f.comparison["status"].astype(str)
             comp = f"{len(st)} ({int((st == 'pass').sum())} / {int((st == 'miss').sum())})"
-        index.append({"study": f"[{f.name}]({f.name}/)", "kind": f.kind,
-                      "title": md_cell(f.title),
-                      "reproduces": md_cell(f.reproduces or "- (beyond the paper)"),
-                      "comparison rows (pass / miss)": comp})
-    table = markdown_table(index, ["study", "kind", "title", "reproduces",
-                                   "comparison rows (pass / miss)"])
+        index.append(
+            {
+                "study": f"[{f.name}]({f.name}/)",
+                "kind": f.kind,
+                "title": md_cell(f.title),
+                "reproduces": md_cell(f.reproduces or "- (beyond the paper)"),
+                "comparison rows (pass / miss)": comp,
+            }
+        )
+    table = markdown_table(
+        index, ["study", "kind", "title", "reproduces", "comparison rows (pass / miss)"]
+    )
     return "\n".join(lines) + "\n\n" + table
 
 
@@ -490,8 +579,10 @@ def render_misses(by_key: dict) -> str:
     for key, rows in by_key.items():
         for study, r in rows:
             if str(r.get("status")) != "pass":
-                lines.append(f"- `{key}` ({study}): paper {PUBLISHED[key].text}, ours "
-                             f"{fmt_number(r.get('ours'))}. {md_cell(r.get('note') or 'no note')}")
+                lines.append(
+                    f"- `{key}` ({study}): paper {PUBLISHED[key].text}, ours "
+                    f"{fmt_number(r.get('ours'))}. {md_cell(r.get('note') or 'no note')}"
+                )
     return "\n".join(lines) or "No published number is missed by any study that computes it."
 
 
@@ -502,19 +593,26 @@ def render_figures(folders: list[StudyFolder]) -> str:
         block = [f"### Figure {number}: {caption}", "", f"*Paper's text:* {claim}", ""]
         studies = [f for f in folders if number in f.figures]
         if not studies:
-            block.append("**Not yet reproduced**: no results folder declares `reproduces:` "
-                         f"with Fig. {number}.")
+            block.append(
+                "**Not yet reproduced**: no results folder declares `reproduces:` "
+                f"with Fig. {number}."
+            )
         for f in studies:
             images, how = images_for_figure(f, number)
-            block.append(f"Ours: study [`{f.name}`]({f.name}/) ({md_cell(f.title)}; "
-                         f"reproduces {md_cell(f.reproduces)}).")
+            block.append(
+                f"Ours: study [`{f.name}`]({f.name}/) ({md_cell(f.title)}; "
+                f"reproduces {md_cell(f.reproduces)})."
+            )
             block.append("")
             if not images:
                 block.append("The study wrote no PNG.")
             for im in images:
                 csv = Path(im).with_suffix(".csv").name
-                data = f" Numbers plotted: [{f.name}/{csv}]({f.name}/{csv})." if (
-                    f.path / csv).is_file() else ""
+                data = (
+                    f" Numbers plotted: [{f.name}/{csv}]({f.name}/{csv})."
+                    if (f.path / csv).is_file()
+                    else ""
+                )
                 block.append(f"![Fig. {number} ({f.name}/{im})]({f.name}/{im})")
                 block.append("")
                 block.append(f"*{f.name}/{im}* (matched by {how}).{data}")
@@ -536,36 +634,58 @@ def render_inputs(folders: list[StudyFolder], pump_file: Path | None) -> str:
         s = cal.summary
         err = s.get("layout_std_error", {})
         rows = []
-        meaning = {"a_m": "height of springs 1-4 (m, z up from the CoM)",
-                   "h_m": "height of the shockloop (m)", "c_m": "x offset of the pattern (m)",
-                   "p_m": "half side of the spring rectangle in x (m)",
-                   "q_m": "half side of the spring rectangle in y (m)"}
+        meaning = {
+            "a_m": "height of springs 1-4 (m, z up from the CoM)",
+            "h_m": "height of the shockloop (m)",
+            "c_m": "x offset of the pattern (m)",
+            "p_m": "half side of the spring rectangle in x (m)",
+            "q_m": "half side of the spring rectangle in y (m)",
+        }
         for k, v in s.get("layout", {}).items():
-            rows.append({"input": k, "value": fmt_number(v), "1-sigma": fmt_number(err.get(k), 2),
-                         "meaning": meaning.get(k, "")})
-        extra = (("Ixx", "Ixx (kg m^2): printed 0.10618 is a typo"),
-                 ("crank_radius_m", "crank radius R (m)"),
-                 ("F1_N", "first-harmonic piston force m_r R Omega^2 (N)"),
-                 ("crank_radius_interval_m", "R consistent with the published energies (m)"),
-                 ("reading", "how the published energies read (rounded or truncated)"))
+            rows.append(
+                {
+                    "input": k,
+                    "value": fmt_number(v),
+                    "1-sigma": fmt_number(err.get(k), 2),
+                    "meaning": meaning.get(k, ""),
+                }
+            )
+        extra = (
+            ("Ixx", "Ixx (kg m^2): printed 0.10618 is a typo"),
+            ("crank_radius_m", "crank radius R (m)"),
+            ("F1_N", "first-harmonic piston force m_r R Omega^2 (N)"),
+            ("crank_radius_interval_m", "R consistent with the published energies (m)"),
+            ("reading", "how the published energies read (rounded or truncated)"),
+        )
         for k, what in extra:
             if k in s:
                 v = s[k]
-                shown = (", ".join(fmt_number(x) for x in v) if isinstance(v, list)
-                         else fmt_number(v))
-                rows.append({"input": k, "value": shown, "1-sigma": fmt_number(err.get(k), 2),
-                             "meaning": what})
-        parts.append(f"From [`{cal.name}/summary.json`]({cal.name}/summary.json) "
-                     f"({md_cell(cal.title)}):\n\n"
-                     + markdown_table(rows, ["input", "value", "1-sigma", "meaning"]))
+                shown = (
+                    ", ".join(fmt_number(x) for x in v) if isinstance(v, list) else fmt_number(v)
+                )
+                rows.append(
+                    {
+                        "input": k,
+                        "value": shown,
+                        "1-sigma": fmt_number(err.get(k), 2),
+                        "meaning": what,
+                    }
+                )
+        parts.append(
+            f"From [`{cal.name}/summary.json`]({cal.name}/summary.json) "
+            f"({md_cell(cal.title)}):\n\n"
+            + markdown_table(rows, ["input", "value", "1-sigma", "meaning"])
+        )
         if cal.notes:
             parts.append("Its notes:\n\n" + quote(cal.notes))
     if pump_file is not None and pump_file.is_file():
         data = load_yaml_text(pump_file.read_text(encoding="utf-8")) or {}
         prov = data.get("provenance", {}) if isinstance(data, dict) else {}
         lines = [f"- **{md_cell(k)}**: {md_cell(v)}" for k, v in prov.items()]
-        parts.append(f"Provenance block of the baseline pump file "
-                     f"(`studies/pumps/{pump_file.name}`):\n\n" + ("\n".join(lines) or "(none)"))
+        parts.append(
+            f"Provenance block of the baseline pump file "
+            f"(`studies/pumps/{pump_file.name}`):\n\n" + ("\n".join(lines) or "(none)")
+        )
     return "\n\n".join(parts)
 
 
@@ -585,13 +705,19 @@ def render_optimum(summary: dict) -> str:
     if not isinstance(opt, dict):
         return ""
     variables = ", ".join(f"{k} = {fmt_number(v)}" for k, v in opt.get("variables", {}).items())
-    bounds = ", ".join(f"{b.get('variable')} at its {b.get('bound')} bound"
-                       for b in opt.get("active_bounds", []) if isinstance(b, dict))
+    bounds = ", ".join(
+        f"{b.get('variable')} at its {b.get('bound')} bound"
+        for b in opt.get("active_bounds", [])
+        if isinstance(b, dict)
+    )
     no_effect = ", ".join(map(str, opt.get("no_effect", [])))
-    return (f"Optimum: objective {fmt_number(opt.get('objective'))} with {variables or '-'}; "
-            f"status {opt.get('status')}, success {opt.get('success')}"
-            + (f"; active bounds: {bounds}" if bounds else "")
-            + (f"; no effect: {no_effect}" if no_effect else "") + ".")
+    return (
+        f"Optimum: objective {fmt_number(opt.get('objective'))} with {variables or '-'}; "
+        f"status {opt.get('status')}, success {opt.get('success')}"
+        + (f"; active bounds: {bounds}" if bounds else "")
+        + (f"; no effect: {no_effect}" if no_effect else "")
+        + "."
+    )
 
 
 def render_beyond(folders: list[StudyFolder]) -> str:
@@ -619,8 +745,10 @@ def render_study_notes(folders: list[StudyFolder]) -> str:
     parts = []
     for f in folders:
         if f.reproduces and f.notes:
-            parts.append(f"<details><summary>{md_cell(f.name)}: {md_cell(f.title)}</summary>\n\n"
-                         f"{quote(f.notes)}\n\n</details>")
+            parts.append(
+                f"<details><summary>{md_cell(f.name)}: {md_cell(f.title)}</summary>\n\n"
+                f"{quote(f.notes)}\n\n</details>"
+            )
     return "\n\n".join(parts) or "None yet."
 
 
@@ -661,15 +789,23 @@ def build_report(results_dir, studies_dir=None) -> str:
         "compares the paper with ours. Every comparison row comes from a study's "
         "`paper_comparison.csv`; `rel. error` and `tolerance` are relative unless the note says "
         "*absolute*. The default tolerance is half a unit of the paper's last printed digit. "
-        "Citations \"FINDINGS.md s.N\" refer to section N of "
+        'Citations "FINDINGS.md s.N" refer to section N of '
         "[docs/FINDINGS.md](../docs/FINDINGS.md), the lab notebook on what the paper does not "
         "say; every inferred value is re-derived by a study here.",
-        "## Design conclusions\n\n" + (render_conclusions({f.name: f.result for f in folders})
-                                        or "No optimisation results yet."),
+        "## Design conclusions\n\n"
+        + (
+            render_conclusions({f.name: f.result for f in folders})
+            or "No optimisation results yet."
+        ),
         "## Overview\n\n" + render_overview(folders, by_key),
-        "## What is not reproduced, and why\n\n" + render_misses(by_key)
-        + ("\n\nNumbers listed as *not yet reproduced* below have no study row yet (their "
-           "studies have not landed)." if any(key not in by_key for key in PUBLISHED) else ""),
+        "## What is not reproduced, and why\n\n"
+        + render_misses(by_key)
+        + (
+            "\n\nNumbers listed as *not yet reproduced* below have no study row yet (their "
+            "studies have not landed)."
+            if any(key not in by_key for key in PUBLISHED)
+            else ""
+        ),
         "## Every published number\n\n" + render_published(by_key),
         "## Other comparisons (checks that are not printed numbers)\n\n" + render_other(other),
         "## Figures 5-14\n\n" + render_figures(folders),
@@ -707,8 +843,11 @@ def result_files(results_dir: Path) -> list[Path]:
     out = []
     for p in results_dir.rglob("*"):
         rel = p.relative_to(results_dir).parts
-        if p.is_file() and not any(part.startswith(".") for part in rel) and not (
-                len(rel) == 1 and rel[0] in GENERATED):
+        if (
+            p.is_file()
+            and not any(part.startswith(".") for part in rel)
+            and not (len(rel) == 1 and rel[0] in GENERATED)
+        ):
             out.append(p)
     return out
 
@@ -725,9 +864,14 @@ def ipopt_version() -> str | None:
     """IPOPT version of the library bundled with casadi (from its file name)."""
     spec = importlib.util.find_spec("casadi")
     for where in (spec.submodule_search_locations or []) if spec else []:
-        versions = [m.group(1) for p in Path(where).glob("libipopt*")
-                    if (m := re.search(r"libipopt\.(?:so|dylib)\.(\d+\.\d+\.\d+)", p.name)
-                        or re.search(r"libipopt[-.](\d+\.\d+\.\d+)", p.name))]
+        versions = [
+            m.group(1)
+            for p in Path(where).glob("libipopt*")
+            if (
+                m := re.search(r"libipopt\.(?:so|dylib)\.(\d+\.\d+\.\d+)", p.name)
+                or re.search(r"libipopt[-.](\d+\.\d+\.\d+)", p.name)
+            )
+        ]
         if versions:
             return max(versions)
     return None
@@ -747,18 +891,36 @@ def versions() -> dict:
 def git_state(root: Path) -> tuple[str | None, bool | None]:
     """``(HEAD commit, sources differ from it)`` or ``(None, None)`` outside a git work tree."""
     try:
-        head = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True,
-                              text=True, check=True).stdout.strip()
-        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--",
-                                "casadi_model", "studies", "pyproject.toml"],
-                               capture_output=True, text=True, check=True).stdout.strip()
+        head = subprocess.run(
+            ["git", "-C", str(root), "rev-parse", "HEAD"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
+        dirty = subprocess.run(
+            [
+                "git",
+                "-C",
+                str(root),
+                "status",
+                "--porcelain",
+                "--",
+                "casadi_model",
+                "studies",
+                "pyproject.toml",
+            ],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
     except (OSError, subprocess.CalledProcessError):
         return None, None
     return head, bool(dirty)
 
 
-def build_metadata(results_dir, root=None, previous: dict | None = None,
-                   today: str | None = None) -> dict:
+def build_metadata(
+    results_dir, root=None, previous: dict | None = None, today: str | None = None
+) -> dict:
     """The content of ``metadata.json`` (see the module docstring for the date policy).
 
     Parameters
@@ -791,22 +953,24 @@ def build_metadata(results_dir, root=None, previous: dict | None = None,
     else:
         commit, dirty = git_state(root)
     same = previous.get("results_sha256") == results_digest and previous.get("date")
-    date = previous["date"] if same else (today or _dt.datetime.now(_dt.timezone.utc).date()
-                                          .isoformat())
+    date = previous["date"] if same else (today or _dt.datetime.now(_dt.UTC).date().isoformat())
     studies = {}
-    for folder in sorted(p for p in results_dir.iterdir()
-                         if p.is_dir() and not p.name.startswith(".")) if results_dir.is_dir() else []:
+    for folder in (
+        sorted(p for p in results_dir.iterdir() if p.is_dir() and not p.name.startswith("."))
+        if results_dir.is_dir()
+        else []
+    ):
         studies[folder.name] = digest_files(folder, result_files(folder))
     return {
         "generated_by": "casadi-model report",
         "date": date,
         "date_policy": "UTC date on which results_sha256 last changed (a rerun that reproduces "
-                       "the same results keeps it)",
+        "the same results keeps it)",
         "git_commit": commit,
         "git_sources_modified": dirty,
         "git_policy": "HEAD when sources_sha256 last changed; git_sources_modified tells whether "
-                      "the sources then differed from that commit (results are generated before "
-                      "they are committed)",
+        "the sources then differed from that commit (results are generated before "
+        "they are committed)",
         "sources_sha256": sources_digest,
         "results_sha256": results_digest,
         "versions": versions(),
@@ -822,12 +986,16 @@ def committed_metadata(meta_path: Path) -> dict | None:
     """``metadata.json`` as committed at git HEAD (after ``make clean-results``), if any."""
     meta_path = Path(meta_path).resolve()
     try:
-        top = subprocess.run(["git", "-C", str(meta_path.parent.parent), "rev-parse",
-                              "--show-toplevel"], capture_output=True, text=True,
-                             check=True).stdout.strip()
+        top = subprocess.run(
+            ["git", "-C", str(meta_path.parent.parent), "rev-parse", "--show-toplevel"],
+            capture_output=True,
+            text=True,
+            check=True,
+        ).stdout.strip()
         rel = meta_path.relative_to(Path(top).resolve()).as_posix()
-        text = subprocess.run(["git", "-C", top, "show", f"HEAD:{rel}"], capture_output=True,
-                              text=True, check=True).stdout
+        text = subprocess.run(
+            ["git", "-C", top, "show", f"HEAD:{rel}"], capture_output=True, text=True, check=True
+        ).stdout
         data = json.loads(text)
     except (OSError, ValueError, subprocess.CalledProcessError):
         return None
@@ -871,9 +1039,11 @@ def studies_for(artefact: str, studies_dir) -> list[str]:
     out = []
     for path in sorted(Path(studies_dir).glob("*.yaml")):
         text = _study_file_fields(Path(studies_dir), path.stem).get("reproduces") or ""
-        hit = (number in parse_figures(text) if m.group(1) == "fig"
-               else re.search(rf"\bTable\s*{number}\b", text, re.IGNORECASE))
+        hit = (
+            number in parse_figures(text)
+            if m.group(1) == "fig"
+            else re.search(rf"\bTable\s*{number}\b", text, re.IGNORECASE)
+        )
         if hit:
             out.append(path.stem)
     return out
-

@@ -55,8 +55,17 @@ from .pump import Pump
 pd = lazy_module("pandas")
 
 RESONANCE_REL = 1e-9
-RESPONSE_OUTPUTS = ("x_static", "X_re", "X_im", "F_h", "T_re", "T_im", "S_re", "S_im",
-                    *ENERGY_OUTPUTS)
+RESPONSE_OUTPUTS = (
+    "x_static",
+    "X_re",
+    "X_im",
+    "F_h",
+    "T_re",
+    "T_im",
+    "S_re",
+    "S_im",
+    *ENERGY_OUTPUTS,
+)
 DOF_COLUMNS = tuple(f"{d}_{u}" for d, u in zip(DOF, DOF_UNITS))
 
 
@@ -69,8 +78,9 @@ def complex_amplitude_expr(K, M, C, w, F):
 
 
 @functools.lru_cache(maxsize=64)
-def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
-                      inclined: tuple[int, ...] = ()) -> ca.Function:
+def response_function(
+    n_springs: int, harmonics: tuple[int, ...] = (1,), inclined: tuple[int, ...] = ()
+) -> ca.Function:
     """``(p, C) -> (x_static, X_re, X_im, F_h, T_re, T_im, <ENERGY_OUTPUTS>)``.
 
     ``X_*`` and ``T_*`` (transmitted ``(K + i h Omega C) X_h``) are 6 x H, column j for
@@ -98,8 +108,17 @@ def response_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
     blocks = [model.spring_blocks[i][0:3, :] for i in range(n_springs)]
     S_re = ca.vertcat(*[b @ X_re for b in blocks])
     S_im = ca.vertcat(*[b @ X_im for b in blocks])
-    outs = [model.x_static, X_re, X_im, model.F_h, ca.horzcat(*t_res), ca.horzcat(*t_ims),
-            S_re, S_im, *energy]
+    outs = [
+        model.x_static,
+        X_re,
+        X_im,
+        model.F_h,
+        ca.horzcat(*t_res),
+        ca.horzcat(*t_ims),
+        S_re,
+        S_im,
+        *energy,
+    ]
     return ca.Function("response", [model.p, C], outs, ["p", "C"], list(RESPONSE_OUTPUTS))
 
 
@@ -198,9 +217,16 @@ class SteadyState:
         for i, name in enumerate(self.spring_names):
             for j, h in enumerate(self.harmonics):
                 f = self.spring_forces[i, :, j]
-                rows.append({"spring": name, "harmonic": h, "fx_amp_N": abs(f[0]),
-                             "fy_amp_N": abs(f[1]), "fz_amp_N": abs(f[2]),
-                             "force_amp_N": float(np.sqrt((np.abs(f) ** 2).sum()))})
+                rows.append(
+                    {
+                        "spring": name,
+                        "harmonic": h,
+                        "fx_amp_N": abs(f[0]),
+                        "fy_amp_N": abs(f[1]),
+                        "fz_amp_N": abs(f[2]),
+                        "force_amp_N": float(np.sqrt((np.abs(f) ** 2).sum())),
+                    }
+                )
         return pd.DataFrame(rows)
 
     @property
@@ -245,8 +271,9 @@ class SteadyState:
         return frame.fillna(0.0) if damped else frame
 
 
-def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 0.0,
-                 source: str = "<pump>") -> SteadyState:
+def steady_state(
+    pump: Pump, speed: float | None = None, damping_ratio: float = 0.0, source: str = "<pump>"
+) -> SteadyState:
     """Steady-state response of ``pump`` at ``speed`` (its ``excitation.speed`` by default).
 
     A pump with extra loads or per-spring damping is solved by
@@ -282,23 +309,41 @@ def steady_state(pump: Pump, speed: float | None = None, damping_ratio: float = 
                 f"{source}: speed: {speed:g} rad/s puts harmonic {h} within "
                 f"{RESONANCE_REL:g} (relative) of natural frequency mode {j + 1} "
                 f"({modal.omega_rad_s[j]:.6f} rad/s, {modal.dominant_dof[j]}-dominant): the "
-                "undamped response is unbounded; choose another speed or set damping_ratio > 0")
+                "undamped response is unbounded; choose another speed or set damping_ratio > 0"
+            )
     C = modal_damping_matrix(modal, damping_ratio)
     f = response_function(len(pump.springs), harmonics, inclined_springs(pump))
     out = dict(zip(RESPONSE_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
     return SteadyState(
-        speed_rad_s=float(speed), harmonics=harmonics, damping_ratio=float(damping_ratio),
-        static=out["x_static"].ravel(), amplitude=out["X_re"] + 1j * out["X_im"],
-        force=out["F_h"], transmitted=out["T_re"] + 1j * out["T_im"],
+        speed_rad_s=float(speed),
+        harmonics=harmonics,
+        damping_ratio=float(damping_ratio),
+        static=out["x_static"].ravel(),
+        amplitude=out["X_re"] + 1j * out["X_im"],
+        force=out["F_h"],
+        transmitted=out["T_re"] + 1j * out["T_im"],
         spring_forces=(out["S_re"] + 1j * out["S_im"]).reshape(len(pump.springs), 3, -1),
         spring_names=tuple(s.name for s in pump.springs),
-        energy={k: float(out[k].item()) for k in ENERGY_OUTPUTS})
+        energy={k: float(out[k].item()) for k in ENERGY_OUTPUTS},
+    )
 
 
 # ------------------------------------------ per-spring damping: the non-proportional system
 
-SPRING_DAMPED_OUTPUTS = ("x_static", "X_re", "X_im", "F_re", "F_im", "T_re", "T_im", "S_re",
-                         "S_im", "dissipated_J", "input_work_J", *ENERGY_OUTPUTS)
+SPRING_DAMPED_OUTPUTS = (
+    "x_static",
+    "X_re",
+    "X_im",
+    "F_re",
+    "F_im",
+    "T_re",
+    "T_im",
+    "S_re",
+    "S_im",
+    "dissipated_J",
+    "input_work_J",
+    *ENERGY_OUTPUTS,
+)
 
 
 def complex_system_solve_expr(K, M, B, w, F_re, F_im):
@@ -322,9 +367,12 @@ def _spring_forces_expr(model, i, w, xr, xi):
 
 
 @functools.lru_cache(maxsize=64)
-def spring_damped_response_function(n_springs: int, harmonics: tuple[int, ...] = (1,),
-                                    load_harmonics: tuple[int, ...] = (),
-                                    inclined: tuple[int, ...] = ()) -> ca.Function:
+def spring_damped_response_function(
+    n_springs: int,
+    harmonics: tuple[int, ...] = (1,),
+    load_harmonics: tuple[int, ...] = (),
+    inclined: tuple[int, ...] = (),
+) -> ca.Function:
     """``(p, C) -> SPRING_DAMPED_OUTPUTS``: the steady state with per-spring damping.
 
     Solves ``(K - (h Omega)^2 M + i (H + h Omega (C_springs + C))) X_h = F_h + i F_h_im`` for
@@ -350,11 +398,16 @@ def spring_damped_response_function(n_springs: int, harmonics: tuple[int, ...] =
         xr, xi = complex_system_solve_expr(model.K, model.M, B, h * w, fr, fi)
         tr, ti = model.K @ xr - B @ xi, model.K @ xi + B @ xr
         springs = [_spring_forces_expr(model, i, h * w, xr, xi) for i in range(n_springs)]
-        for key, val in (("xr", xr), ("xi", xi), ("tr", tr), ("ti", ti),
-                         ("sr", ca.vertcat(*[s[0] for s in springs])),
-                         ("si", ca.vertcat(*[s[1] for s in springs])),
-                         ("wd", ca.pi * (ca.dot(xr, B @ xr) + ca.dot(xi, B @ xi))),
-                         ("wi", ca.pi * (ca.dot(fi, xr) - ca.dot(fr, xi)))):
+        for key, val in (
+            ("xr", xr),
+            ("xi", xi),
+            ("tr", tr),
+            ("ti", ti),
+            ("sr", ca.vertcat(*[s[0] for s in springs])),
+            ("si", ca.vertcat(*[s[1] for s in springs])),
+            ("wd", ca.pi * (ca.dot(xr, B @ xr) + ca.dot(xi, B @ xi))),
+            ("wi", ca.pi * (ca.dot(fi, xr) - ca.dot(fr, xi))),
+        ):
             cols[key].append(val)
         force += ca.norm_2(ca.vertcat(tr[0:3], ti[0:3]))
         moment += ca.norm_2(ca.vertcat(tr[3:6], ti[3:6]))
@@ -365,11 +418,20 @@ def spring_damped_response_function(n_springs: int, harmonics: tuple[int, ...] =
         B1 = model.H + w * (model.C_springs + C)
         x1_re = complex_system_solve_expr(model.K, model.M, B1, w, model.F_1, model.F_1_im)[0]
     energy = complex_energy_exprs(model, model.C_springs + C, X_re, X_im, x1_re)[:-2]
-    outs = [model.x_static, X_re, X_im, model.F_h, model.F_h_im,
-            *(ca.horzcat(*cols[k]) for k in ("tr", "ti", "sr", "si", "wd", "wi")),
-            *energy, force, moment]
-    return ca.Function("spring_damped_response", [model.p, C], outs, ["p", "C"],
-                       list(SPRING_DAMPED_OUTPUTS))
+    outs = [
+        model.x_static,
+        X_re,
+        X_im,
+        model.F_h,
+        model.F_h_im,
+        *(ca.horzcat(*cols[k]) for k in ("tr", "ti", "sr", "si", "wd", "wi")),
+        *energy,
+        force,
+        moment,
+    ]
+    return ca.Function(
+        "spring_damped_response", [model.p, C], outs, ["p", "C"], list(SPRING_DAMPED_OUTPUTS)
+    )
 
 
 @dataclass(frozen=True)
@@ -390,9 +452,9 @@ def has_spring_damping(pump: Pump) -> bool:
     return any(s.loss_factor or any(s.viscous) for s in pump.springs)
 
 
-def spring_damped_steady_state(pump: Pump, speed: float | None = None,
-                               damping_ratio: float = 0.0,
-                               source: str = "<pump>") -> SpringDampedSteadyState:
+def spring_damped_steady_state(
+    pump: Pump, speed: float | None = None, damping_ratio: float = 0.0, source: str = "<pump>"
+) -> SpringDampedSteadyState:
     """Steady state with each spring's own damping (``loss_factor``, viscous ``c``), extra
     loads and their phases, and optionally modal ``damping_ratio`` on top.
 
@@ -434,22 +496,37 @@ def spring_damped_steady_state(pump: Pump, speed: float | None = None,
             raise ModelError(
                 f"{source}: speed: {e.speed:g} rad/s puts harmonic {h} at natural frequency "
                 f"mode {j + 1} ({modal.omega_rad_s[j]:.6f} rad/s) with no damping: the response "
-                "is unbounded; give the springs damping or set damping_ratio > 0")
+                "is unbounded; give the springs damping or set damping_ratio > 0"
+            )
     C = modal_damping_matrix(modal, damping_ratio)
     f = spring_damped_response_function(*model_key(pump))
     out = dict(zip(SPRING_DAMPED_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
     return SpringDampedSteadyState(
-        speed_rad_s=float(e.speed), harmonics=harmonics, damping_ratio=float(damping_ratio),
-        static=out["x_static"].ravel(), amplitude=out["X_re"] + 1j * out["X_im"],
-        force=out["F_re"] + 1j * out["F_im"], transmitted=out["T_re"] + 1j * out["T_im"],
+        speed_rad_s=float(e.speed),
+        harmonics=harmonics,
+        damping_ratio=float(damping_ratio),
+        static=out["x_static"].ravel(),
+        amplitude=out["X_re"] + 1j * out["X_im"],
+        force=out["F_re"] + 1j * out["F_im"],
+        transmitted=out["T_re"] + 1j * out["T_im"],
         spring_forces=(out["S_re"] + 1j * out["S_im"]).reshape(len(pump.springs), 3, -1),
         spring_names=tuple(s.name for s in pump.springs),
         energy={k: float(out[k].item()) for k in ENERGY_OUTPUTS},
-        dissipated_J=out["dissipated_J"].ravel(), input_work_J=out["input_work_J"].ravel())
+        dissipated_J=out["dissipated_J"].ravel(),
+        input_work_J=out["input_work_J"].ravel(),
+    )
 
 
-DESIGN_GEOMETRY_KEYS = ("wire_diameter", "mean_radius", "active_coils", "free_length", "E", "G",
-                        "density", "tensile_strength")
+DESIGN_GEOMETRY_KEYS = (
+    "wire_diameter",
+    "mean_radius",
+    "active_coils",
+    "free_length",
+    "E",
+    "G",
+    "density",
+    "tensile_strength",
+)
 
 
 def helical_design_frame(pump: Pump, response: SteadyState) -> pd.DataFrame:
@@ -488,13 +565,20 @@ def helical_design_frame(pump: Pump, response: SteadyState) -> pd.DataFrame:
         axis = np.asarray(ca.evalf(axis_from_angles(s.orientation[0], s.orientation[1]))).ravel()
         amplitude = float(np.abs(axis @ response.spring_forces[i]).sum())
         load = float(h.get("axial_load_N", loads[i]))
-        geometry = {**h, "installed_length": h.get(
-            "installed_length", h["free_length"] - load / s.rigidity.kzz)}
+        geometry = {
+            **h,
+            "installed_length": h.get("installed_length", h["free_length"] - load / s.rigidity.kzz),
+        }
         checks = design_checks(geometry, load, amplitude)
-        row = {"spring": s.name, "axial_load_N": load, "load_amplitude_N": amplitude,
-               **{k: float(v) for k, v in checks.items()}}
-        ratios = surge_ratios(checks["surge_frequency_Hz"], response.speed_rad_s,
-                              response.harmonics)
+        row = {
+            "spring": s.name,
+            "axial_load_N": load,
+            "load_amplitude_N": amplitude,
+            **{k: float(v) for k, v in checks.items()},
+        }
+        ratios = surge_ratios(
+            checks["surge_frequency_Hz"], response.speed_rad_s, response.harmonics
+        )
         row.update({f"surge_ratio_h{hh}": float(r) for hh, r in zip(response.harmonics, ratios)})
         rows.append(row)
     return pd.DataFrame(rows)

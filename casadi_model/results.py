@@ -47,9 +47,16 @@ COMPARISON_COLUMNS = ["quantity", "paper", "ours", "rel_error", "tolerance", "st
 FLOAT_FORMAT = "%.10g"
 
 
-def comparison_row(quantity: str, paper: Published | float, ours: float, *,
-                   tolerance: float | None = None, note: str = "", miss_note: str = "",
-                   absolute: bool = False) -> dict:
+def comparison_row(
+    quantity: str,
+    paper: Published | float,
+    ours: float,
+    *,
+    tolerance: float | None = None,
+    note: str = "",
+    miss_note: str = "",
+    absolute: bool = False,
+) -> dict:
     """One ``quantity, paper, ours, rel_error, tolerance, status, note`` row.
 
     Parameters
@@ -76,20 +83,33 @@ def comparison_row(quantity: str, paper: Published | float, ours: float, *,
         absolute = True
     if absolute:
         err = abs(ours - value)
-        tol = tolerance if tolerance is not None else (
-            paper.half_unit if isinstance(paper, Published) else 0.0)
+        tol = (
+            tolerance
+            if tolerance is not None
+            else (paper.half_unit if isinstance(paper, Published) else 0.0)
+        )
     else:
         err = abs(ours - value) / abs(value)
-        tol = tolerance if tolerance is not None else (
-            paper.rel_half_unit if isinstance(paper, Published) else 0.0)
+        tol = (
+            tolerance
+            if tolerance is not None
+            else (paper.rel_half_unit if isinstance(paper, Published) else 0.0)
+        )
     ok = err <= tol * (1 + 1e-9)
     text = note
     if absolute:
         text = ("absolute error (paper value 0). " + text).strip()
     if not ok and miss_note:
         text = (text + " " + miss_note).strip()
-    return {"quantity": quantity, "paper": value, "ours": ours, "rel_error": err,
-            "tolerance": tol, "status": "pass" if ok else "miss", "note": text}
+    return {
+        "quantity": quantity,
+        "paper": value,
+        "ours": ours,
+        "rel_error": err,
+        "tolerance": tol,
+        "status": "pass" if ok else "miss",
+        "note": text,
+    }
 
 
 def comparison_frame(rows: list[dict]) -> pd.DataFrame:
@@ -250,8 +270,11 @@ def write_chunked(path: Path, table: ChunkedTable) -> None:
             for chunk in table.chunks():
                 batch = pa.Table.from_pandas(chunk, preserve_index=False)
                 if writer is None:  # dictionary-encode text columns only (floats: plain)
-                    text = [f.name for f in batch.schema if pa.types.is_string(f.type)
-                            or pa.types.is_large_string(f.type)]
+                    text = [
+                        f.name
+                        for f in batch.schema
+                        if pa.types.is_string(f.type) or pa.types.is_large_string(f.type)
+                    ]
                     writer = pq.ParquetWriter(path, batch.schema, use_dictionary=text)
                 writer.write_table(batch)
         finally:
@@ -294,7 +317,7 @@ class StudyResult:
 
     summary: dict
     tables: dict[str, pd.DataFrame | ChunkedTable] = field(default_factory=dict)
-    figures: dict[str, Callable[..., "Figure"]] = field(default_factory=dict)
+    figures: dict[str, Callable[..., Figure]] = field(default_factory=dict)
     texts: dict[str, str] = field(default_factory=dict)
     exit_status: int = 0
     figure_files: tuple[str, ...] = ()
@@ -314,7 +337,7 @@ class StudyResult:
             return list(self.figures)
         return [Path(f).stem for f in self.figure_files]
 
-    def figure(self, name: str, ax=None) -> "Figure":
+    def figure(self, name: str, ax=None) -> Figure:
         """The named figure, built in memory (no file written); drawn into ``ax`` when given.
 
         Parameters
@@ -384,8 +407,9 @@ class StudyResult:
             raise FileNotFoundError(f"{directory}: not a results folder (no summary.json)")
         summary = json.loads(summary_path.read_text(encoding="utf-8"))
         tables, texts, pngs = {}, {}, []
-        for path in sorted(p for p in directory.iterdir()
-                           if p.is_file() and not p.name.startswith(".")):
+        for path in sorted(
+            p for p in directory.iterdir() if p.is_file() and not p.name.startswith(".")
+        ):
             if path.suffix == ".csv":
                 tables[path.stem] = read_csv(path)
             elif path.suffix == ".parquet":
@@ -445,8 +469,13 @@ def scratch_directory(target, purpose: str = "tmp") -> Path:
     except OSError as exc:
         from .errors import StudyError
 
-        raise StudyError(target, "--out", "a writable output folder", None,
-                         message=f"cannot write the output folder: {exc.strerror or exc}") from None
+        raise StudyError(
+            target,
+            "--out",
+            "a writable output folder",
+            None,
+            message=f"cannot write the output folder: {exc.strerror or exc}",
+        ) from None
     os.chmod(tmp, user_mode("folder"))
     return tmp
 

@@ -46,16 +46,33 @@ from .assembly import parameter_layout, parameter_vector
 from .errors import StudyError
 from .lazy import lazy_module
 from .pump import RIGIDITY_KEYS
+from .schema import (  # noqa: F401  (re-exported: the sampling vocabulary lives in the schema)
+    DISTRIBUTIONS,
+    HALF_WIDTH_KEYS,
+    SAMPLERS,
+    SCATTER_SCHEMA,
+    SD_KEYS,
+    WIDTH_KEYS,
+)
 
 special = lazy_module("scipy.special")
 qmc = lazy_module("scipy.stats.qmc")
 
-from .schema import (DISTRIBUTIONS, HALF_WIDTH_KEYS, SAMPLERS, SCATTER_SCHEMA,  # noqa: F401
-                     SD_KEYS, WIDTH_KEYS)
 #: parameters that must stay positive (a normal is truncated at zero for them)
-POSITIVE = ("mass.m", "mass.Ixx", "mass.Iyy", "mass.Izz", "gravity", "excitation.speed",
-            "excitation.reciprocating_mass", "excitation.crank_radius", "excitation.rod_length",
-            "kxx", "kyy", "kzz")
+POSITIVE = (
+    "mass.m",
+    "mass.Ixx",
+    "mass.Iyy",
+    "mass.Izz",
+    "gravity",
+    "excitation.speed",
+    "excitation.reciprocating_mass",
+    "excitation.crank_radius",
+    "excitation.rod_length",
+    "kxx",
+    "kyy",
+    "kzz",
+)
 #: the smallest quantile used, so that the quantile functions stay finite at u = 0 or 1
 U_EPS = 1e-12
 
@@ -152,8 +169,11 @@ class ScatterSpec:
 
     def problem(self) -> dict:
         """The SALib problem of the factors (unit bounds; :meth:`values` maps them)."""
-        return {"num_vars": self.dimension, "names": list(self.factors),
-                "bounds": [[0.0, 1.0]] * self.dimension}
+        return {
+            "num_vars": self.dimension,
+            "names": list(self.factors),
+            "bounds": [[0.0, 1.0]] * self.dimension,
+        }
 
 
 def _width(entry: dict, nominal: float, file, key: str) -> float:
@@ -164,16 +184,29 @@ def _width(entry: dict, nominal: float, file, key: str) -> float:
     allowed = HALF_WIDTH_KEYS if dist == "uniform" else SD_KEYS
     given = [k for k in WIDTH_KEYS if k in entry]
     if len(given) != 1 or given[0] not in allowed:
-        raise StudyError(file, key, f"exactly one of {' or '.join(allowed)} for a {dist} "
-                         "distribution", ", ".join(given) or None)
+        raise StudyError(
+            file,
+            key,
+            f"exactly one of {' or '.join(allowed)} for a {dist} distribution",
+            ", ".join(given) or None,
+        )
     width = entry[given[0]]
-    if not isinstance(width, (int, float)) or isinstance(width, bool) or not np.isfinite(width) \
-            or width < 0:
+    if (
+        not isinstance(width, (int, float))
+        or isinstance(width, bool)
+        or not np.isfinite(width)
+        or width < 0
+    ):
         raise StudyError(file, f"{key}.{given[0]}", "a width >= 0", width)
     if dist == "lognormal":
         if nominal <= 0:
-            raise StudyError(file, key + ".distribution", "normal or uniform for a parameter "
-                             f"whose nominal value is {nominal} (lognormal needs > 0)", dist)
+            raise StudyError(
+                file,
+                key + ".distribution",
+                "normal or uniform for a parameter "
+                f"whose nominal value is {nominal} (lognormal needs > 0)",
+                dist,
+            )
         return float(width) if given[0].startswith("relative") else float(width) / nominal
     return float(width) * abs(nominal) if given[0].startswith("relative") else float(width)
 
@@ -186,17 +219,27 @@ def _entry_columns(pump, entry: dict, file, key: str) -> list[list[str]]:
         try:
             springs = pump.select(entry["target"])
         except KeyError:
-            raise StudyError(file, key + ".target", "one of " + ", ".join(pump.targets()),
-                             entry["target"]) from None
+            raise StudyError(
+                file, key + ".target", "one of " + ", ".join(pump.targets()), entry["target"]
+            ) from None
         cols = [f"{pump.springs[i].name}.{parameter}" for i in springs]
         if any(c not in names for c in cols):
-            raise StudyError(file, key + ".parameter", "a spring parameter (" +
-                             ", ".join(RIGIDITY_KEYS) + ", rx, ry, rz)", parameter)
+            raise StudyError(
+                file,
+                key + ".parameter",
+                "a spring parameter (" + ", ".join(RIGIDITY_KEYS) + ", rx, ry, rz)",
+                parameter,
+            )
         return [[c] for c in cols] if entry.get("per_spring", True) else [cols]
     if parameter not in names:
-        raise StudyError(file, key + ".parameter", "an entry of the parameter vector (mass.m, "
-                         "mass.Iyy, excitation.speed, spring1.kzz, ...) or a target with a spring "
-                         "parameter", parameter)
+        raise StudyError(
+            file,
+            key + ".parameter",
+            "an entry of the parameter vector (mass.m, "
+            "mass.Iyy, excitation.speed, spring1.kzz, ...) or a target with a spring "
+            "parameter",
+            parameter,
+        )
     return [[parameter]]
 
 
@@ -218,17 +261,26 @@ def scatter_spec(pump, scatter: list[dict], file=None, key: str = "scatter") -> 
         for cols in groups:
             factor = cols[0] if len(cols) == 1 else f"{entry['target']}.{entry['parameter']}"
             factors.append(factor)
-            entries.append(f"{entry['target']}.{entry['parameter']}" if entry.get("target")
-                           else entry["parameter"])
+            entries.append(
+                f"{entry['target']}.{entry['parameter']}"
+                if entry.get("target")
+                else entry["parameter"]
+            )
             for col in cols:
                 if col in (m.column for m in marginals):
                     raise StudyError(file, k, "each parameter scattered once", col)
                 idx = layout.index(col)
                 nominal = float(p0[idx])
-                marginals.append(Marginal(
-                    col, idx, nominal, entry.get("distribution"),
-                    _width(entry, nominal, file, k),
-                    col in POSITIVE or col.rsplit(".", 1)[-1] in POSITIVE))
+                marginals.append(
+                    Marginal(
+                        col,
+                        idx,
+                        nominal,
+                        entry.get("distribution"),
+                        _width(entry, nominal, file, k),
+                        col in POSITIVE or col.rsplit(".", 1)[-1] in POSITIVE,
+                    )
+                )
                 factor_of.append(len(factors) - 1)
     if not factors:
         raise StudyError(file, key, "at least one scatter entry", scatter)
@@ -246,8 +298,9 @@ def chunk_seed(seed: int, chunk: int) -> np.random.SeedSequence:
     return np.random.SeedSequence(seed, spawn_key=(chunk,))
 
 
-def unit_samples(sampler: str, dimension: int, seed: int, chunk: int, start: int,
-                 count: int) -> np.ndarray:
+def unit_samples(
+    sampler: str, dimension: int, seed: int, chunk: int, start: int, count: int
+) -> np.ndarray:
     """Unit-hypercube samples ``start .. start+count-1`` of the study (rows of chunk ``chunk``).
 
     Parameters
@@ -268,8 +321,9 @@ def unit_samples(sampler: str, dimension: int, seed: int, chunk: int, start: int
     True
     """
     if sampler == "sobol":
-        engine = qmc.Sobol(dimension, scramble=True,
-                           seed=np.random.default_rng(np.random.SeedSequence(seed)))
+        engine = qmc.Sobol(
+            dimension, scramble=True, seed=np.random.default_rng(np.random.SeedSequence(seed))
+        )
         if start:
             engine.fast_forward(start)
         with warnings.catch_warnings():
@@ -310,7 +364,7 @@ def saltelli_rows(dimension: int, seed: int, base_start: int, base_count: int) -
     rows = np.empty((base_count, 2 * d + 2, d))
     rows[:, 0] = a
     eye = np.eye(d, dtype=bool)
-    rows[:, 1:d + 1] = np.where(eye[None], b[:, None, :], a[:, None, :])
-    rows[:, d + 1:2 * d + 1] = np.where(eye[None], a[:, None, :], b[:, None, :])
+    rows[:, 1 : d + 1] = np.where(eye[None], b[:, None, :], a[:, None, :])
+    rows[:, d + 1 : 2 * d + 1] = np.where(eye[None], a[:, None, :], b[:, None, :])
     rows[:, 2 * d + 1] = b
     return rows.reshape(-1, d)

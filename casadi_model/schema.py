@@ -25,12 +25,24 @@ TRANSLATIONAL_KEYS = ("kxx", "kyy", "kzz")
 #: The SI unit of each spring parameter an optimisation variable, lever or design point names.
 #: Design parameters of a helical spring (kind spring_design; kind optimise hands a study of
 #: these over to it): wire and coil geometry, and the mount angles.
-GEOMETRY_VARIABLES = ("wire_diameter", "mean_radius", "active_coils", "tilt_rad",
-                      "azimuth_rad", "roll_rad")
-PARAMETER_UNITS = {**{k: "N/m" if k in TRANSLATIONAL_KEYS else "N*m/rad" for k in RIGIDITY_KEYS},
-                   **{k: "m" for k in POSITION_KEYS},
-                   "wire_diameter": "m", "mean_radius": "m", "active_coils": "1",
-                   "tilt_rad": "rad", "azimuth_rad": "rad", "roll_rad": "rad"}
+GEOMETRY_VARIABLES = (
+    "wire_diameter",
+    "mean_radius",
+    "active_coils",
+    "tilt_rad",
+    "azimuth_rad",
+    "roll_rad",
+)
+PARAMETER_UNITS = {
+    **{k: "N/m" if k in TRANSLATIONAL_KEYS else "N*m/rad" for k in RIGIDITY_KEYS},
+    **{k: "m" for k in POSITION_KEYS},
+    "wire_diameter": "m",
+    "mean_radius": "m",
+    "active_coils": "1",
+    "tilt_rad": "rad",
+    "azimuth_rad": "rad",
+    "roll_rad": "rad",
+}
 
 
 def number_schema(expected=None, unit=None, **bounds):
@@ -74,8 +86,12 @@ def unit_from_schema(key: str, expected=None, **bounds):
     >>> unit_from_schema("parameter")["x-unit-from"]["units"]["kzz"]
     'N/m'
     """
-    s = {"type": ["number", "string"], "pattern": QUANTITY_PATTERN, **bounds,
-         "x-unit-from": {"key": key, "units": dict(PARAMETER_UNITS)}}
+    s = {
+        "type": ["number", "string"],
+        "pattern": QUANTITY_PATTERN,
+        **bounds,
+        "x-unit-from": {"key": key, "units": dict(PARAMETER_UNITS)},
+    }
     if expected:
         s["x-expected"] = expected
     return s
@@ -88,32 +104,52 @@ def integer_schema(**bounds):
 
 def object_schema(properties, required=(), **extra):
     """JSON Schema of a mapping with exactly these ``properties`` (unknown keys refused)."""
-    return {"type": "object", "additionalProperties": False, "properties": properties,
-            "required": list(required), **extra}
+    return {
+        "type": "object",
+        "additionalProperties": False,
+        "properties": properties,
+        "required": list(required),
+        **extra,
+    }
 
 
-LENGTH_M = number_schema("a length in metres with |value| < 1 (a plain number is metres: "
-                         "write mm with its unit, e.g. '30.2 mm')", "m", minimum=-1, maximum=1)
-STIFFNESS = number_schema("a stiffness >= 0 in N/m (e.g. 18700 or '18.7 N/mm')", "N/m",
-                          minimum=0, maximum=1e9)
-ROTATIONAL_STIFFNESS = number_schema("a rotational stiffness >= 0 in N m/rad", "N*m/rad",
-                                     minimum=0, maximum=1e9)
-MODULUS_PA = number_schema("a modulus in Pa between 1e8 and 1e13 (a plain number is Pa: "
-                           "write e.g. '206.8 GPa')", "Pa", minimum=1e8, maximum=1e13)
+LENGTH_M = number_schema(
+    "a length in metres with |value| < 1 (a plain number is metres: "
+    "write mm with its unit, e.g. '30.2 mm')",
+    "m",
+    minimum=-1,
+    maximum=1,
+)
+STIFFNESS = number_schema(
+    "a stiffness >= 0 in N/m (e.g. 18700 or '18.7 N/mm')", "N/m", minimum=0, maximum=1e9
+)
+ROTATIONAL_STIFFNESS = number_schema(
+    "a rotational stiffness >= 0 in N m/rad", "N*m/rad", minimum=0, maximum=1e9
+)
+MODULUS_PA = number_schema(
+    "a modulus in Pa between 1e8 and 1e13 (a plain number is Pa: write e.g. '206.8 GPa')",
+    "Pa",
+    minimum=1e8,
+    maximum=1e13,
+)
 INERTIA = number_schema("a moment of inertia > 0 in kg m^2", "kg*m^2", exclusiveMinimum=0)
 PRODUCT_OF_INERTIA = number_schema("a product of inertia in kg m^2", "kg*m^2")
-SPEED_RAD_S = number_schema("a crank speed in rad/s, 0 <= speed <= 1e5", "rad/s", minimum=0,
-                            maximum=1e5)
-RIGIDITY_PROPERTIES = {k: STIFFNESS if k in TRANSLATIONAL_KEYS else ROTATIONAL_STIFFNESS
-                       for k in RIGIDITY_KEYS}
+SPEED_RAD_S = number_schema(
+    "a crank speed in rad/s, 0 <= speed <= 1e5", "rad/s", minimum=0, maximum=1e5
+)
+RIGIDITY_PROPERTIES = {
+    k: STIFFNESS if k in TRANSLATIONAL_KEYS else ROTATIONAL_STIFFNESS for k in RIGIDITY_KEYS
+}
 
 RIGIDITY_SCHEMA = object_schema(RIGIDITY_PROPERTIES, RIGIDITY_KEYS)
 HELICAL_SCHEMA = object_schema(
     {
-        "wire_diameter": number_schema("a wire diameter in metres, 0 < d < 0.1", "m",
-                                       exclusiveMinimum=0, maximum=0.1),
-        "mean_radius": number_schema("a mean coil radius in metres, 0 < r < 0.5", "m",
-                                     exclusiveMinimum=0, maximum=0.5),
+        "wire_diameter": number_schema(
+            "a wire diameter in metres, 0 < d < 0.1", "m", exclusiveMinimum=0, maximum=0.1
+        ),
+        "mean_radius": number_schema(
+            "a mean coil radius in metres, 0 < r < 0.5", "m", exclusiveMinimum=0, maximum=0.5
+        ),
         "active_coils": number_schema("a number of active coils > 0", "1", exclusiveMinimum=0),
         "E": MODULUS_PA,
         "G": MODULUS_PA,
@@ -121,45 +157,76 @@ HELICAL_SCHEMA = object_schema(
         "kty": ROTATIONAL_STIFFNESS,
         "ktz": ROTATIONAL_STIFFNESS,
         # issue 11: geometry of a real coil (E, G, ktx..ktz checked by the loader)
-        "free_length": number_schema("a free length in metres, 0 < L0 < 2", "m",
-                                     exclusiveMinimum=0, maximum=2),
-        "installed_length": number_schema("an installed length in metres, 0 < l < 2", "m",
-                                          exclusiveMinimum=0, maximum=2),
+        "free_length": number_schema(
+            "a free length in metres, 0 < L0 < 2", "m", exclusiveMinimum=0, maximum=2
+        ),
+        "installed_length": number_schema(
+            "an installed length in metres, 0 < l < 2", "m", exclusiveMinimum=0, maximum=2
+        ),
         "total_coils": number_schema("a number of total coils > 0", "1", exclusiveMinimum=0),
         "end": {"type": "string", "enum": ["fixed", "hinged"]},
         "model": {"type": "string", "enum": ["paper", "column"]},
         "allowable_stress": number_schema("a stress > 0 in Pa", "Pa", exclusiveMinimum=0),
-        "material": object_schema({
-            "E": MODULUS_PA, "G": MODULUS_PA,
-            "density": number_schema("a density > 0 in kg/m^3", "kg/m^3", exclusiveMinimum=0),
-            "tensile_strength": number_schema("a tensile strength > 0 in Pa", "Pa",
-                                              exclusiveMinimum=0),
-        }, ("E", "G")),
+        "material": object_schema(
+            {
+                "E": MODULUS_PA,
+                "G": MODULUS_PA,
+                "density": number_schema("a density > 0 in kg/m^3", "kg/m^3", exclusiveMinimum=0),
+                "tensile_strength": number_schema(
+                    "a tensile strength > 0 in Pa", "Pa", exclusiveMinimum=0
+                ),
+            },
+            ("E", "G"),
+        ),
     },
     ("wire_diameter", "mean_radius", "active_coils"),
 )
 FINITE = number_schema(unit="1")
 ANGLE_RAD = number_schema("an angle in rad", "rad")
-VECTOR3 = {"type": "array", "items": FINITE, "minItems": 3, "maxItems": 3,
-           "x-expected": "a list of 3 numbers"}
+VECTOR3 = {
+    "type": "array",
+    "items": FINITE,
+    "minItems": 3,
+    "maxItems": 3,
+    "x-expected": "a list of 3 numbers",
+}
 MOUNT_PROPERTIES = {  # issue 11: orientation and per-spring damping of a spring
     "axis": {**VECTOR3, "x-expected": "a list of 3 numbers [ax, ay, az] (the spring's own z)"},
     "roll_rad": ANGLE_RAD,
-    "rotation": {"type": "array", "items": VECTOR3, "minItems": 3, "maxItems": 3,
-                 "x-expected": "a 3x3 rotation (rows of 3 numbers)"},
-    "damping": object_schema({
-        "loss_factor": number_schema("a loss factor >= 0 and <= 2", "1", minimum=0, maximum=2),
-        "c": {"type": "array", "items": number_schema("a damping coefficient >= 0 (N s/m, N m s/rad)", "SI", minimum=0), "minItems": 6, "maxItems": 6,
-              "x-expected": "a list of 6 damping coefficients >= 0 [cxx, cyy, czz, ctx, cty, "
-                            "ctz]"},
-    }),
+    "rotation": {
+        "type": "array",
+        "items": VECTOR3,
+        "minItems": 3,
+        "maxItems": 3,
+        "x-expected": "a 3x3 rotation (rows of 3 numbers)",
+    },
+    "damping": object_schema(
+        {
+            "loss_factor": number_schema("a loss factor >= 0 and <= 2", "1", minimum=0, maximum=2),
+            "c": {
+                "type": "array",
+                "items": number_schema(
+                    "a damping coefficient >= 0 (N s/m, N m s/rad)", "SI", minimum=0
+                ),
+                "minItems": 6,
+                "maxItems": 6,
+                "x-expected": "a list of 6 damping coefficients >= 0 [cxx, cyy, czz, ctx, cty, "
+                "ctz]",
+            },
+        }
+    ),
 }
 SPRING_SCHEMA = object_schema(
     {
         "name": {"type": "string", "minLength": 1},
         "group": {"type": "string", "minLength": 1},
-        "position": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3,
-                     "x-expected": "a list of 3 coordinates [x, y, z] in metres"},
+        "position": {
+            "type": "array",
+            "items": LENGTH_M,
+            "minItems": 3,
+            "maxItems": 3,
+            "x-expected": "a list of 3 coordinates [x, y, z] in metres",
+        },
         "rigidity": RIGIDITY_SCHEMA,
         "helical": HELICAL_SCHEMA,
         "note": {"type": "string"},
@@ -169,33 +236,64 @@ SPRING_SCHEMA = object_schema(
     oneOf=[{"required": ["rigidity"]}, {"required": ["helical"]}],
 )
 INERTIA_SCHEMA = object_schema(
-    {"Ixx": INERTIA, "Iyy": INERTIA, "Izz": INERTIA, "Ixy": PRODUCT_OF_INERTIA,
-     "Ixz": PRODUCT_OF_INERTIA, "Iyz": PRODUCT_OF_INERTIA},
+    {
+        "Ixx": INERTIA,
+        "Iyy": INERTIA,
+        "Izz": INERTIA,
+        "Ixy": PRODUCT_OF_INERTIA,
+        "Ixz": PRODUCT_OF_INERTIA,
+        "Iyz": PRODUCT_OF_INERTIA,
+    },
     INERTIA_KEYS,
 )
 MASS_SCHEMA = object_schema(
     {
         "m": number_schema("a mass > 0 in kg", "kg", exclusiveMinimum=0),
         "inertia": INERTIA_SCHEMA,
-        "matrix": {"type": "array", "minItems": 6, "maxItems": 6, "x-expected": "a 6x6 matrix",
-                   "items": {"type": "array", "minItems": 6, "maxItems": 6,
-                             "items": number_schema("a number in SI units (kg, kg m^2)", "SI"),
-                             "x-expected": "a row of 6 numbers"}},
+        "matrix": {
+            "type": "array",
+            "minItems": 6,
+            "maxItems": 6,
+            "x-expected": "a 6x6 matrix",
+            "items": {
+                "type": "array",
+                "minItems": 6,
+                "maxItems": 6,
+                "items": number_schema("a number in SI units (kg, kg m^2)", "SI"),
+                "x-expected": "a row of 6 numbers",
+            },
+        },
     },
     oneOf=[{"required": ["m", "inertia"]}, {"required": ["matrix"]}],
 )
-HARMONICS_SCHEMA = {"type": "array", "items": integer_schema(enum=[1, 2]),
-                    "minItems": 1, "maxItems": 2, "uniqueItems": True,
-                    "x-expected": "a list of harmonics drawn from [1, 2]"}
+HARMONICS_SCHEMA = {
+    "type": "array",
+    "items": integer_schema(enum=[1, 2]),
+    "minItems": 1,
+    "maxItems": 2,
+    "uniqueItems": True,
+    "x-expected": "a list of harmonics drawn from [1, 2]",
+}
 LOAD_SCHEMA = object_schema(  # issue 11: an extra harmonic load
     {
         "harmonic": integer_schema(minimum=1, maximum=50),
-        "force_N": {**VECTOR3, "items": number_schema("a force in N", "N"),
-                    "x-expected": "a list of 3 force components in N"},
-        "moment_Nm": {**VECTOR3, "items": number_schema("a moment in N m", "N*m"),
-                      "x-expected": "a list of 3 moment components in N m"},
-        "point_m": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3,
-                    "x-expected": "a list of 3 coordinates [x, y, z] in metres"},
+        "force_N": {
+            **VECTOR3,
+            "items": number_schema("a force in N", "N"),
+            "x-expected": "a list of 3 force components in N",
+        },
+        "moment_Nm": {
+            **VECTOR3,
+            "items": number_schema("a moment in N m", "N*m"),
+            "x-expected": "a list of 3 moment components in N m",
+        },
+        "point_m": {
+            "type": "array",
+            "items": LENGTH_M,
+            "minItems": 3,
+            "maxItems": 3,
+            "x-expected": "a list of 3 coordinates [x, y, z] in metres",
+        },
         "phase_rad": ANGLE_RAD,
         "note": {"type": "string"},
     },
@@ -209,10 +307,12 @@ EXCITATION_SCHEMA = object_schema(
     {
         "speed": SPEED_RAD_S,
         "reciprocating_mass": number_schema("a mass >= 0 in kg", "kg", minimum=0),
-        "crank_radius": number_schema("a crank radius in metres, 0 < R < 1", "m",
-                                      exclusiveMinimum=0, exclusiveMaximum=1),
-        "rod_length": number_schema("a rod length in metres, 0 < L < 10", "m",
-                                    exclusiveMinimum=0, exclusiveMaximum=10),
+        "crank_radius": number_schema(
+            "a crank radius in metres, 0 < R < 1", "m", exclusiveMinimum=0, exclusiveMaximum=1
+        ),
+        "rod_length": number_schema(
+            "a rod length in metres, 0 < L < 10", "m", exclusiveMinimum=0, exclusiveMaximum=10
+        ),
         "cylinder_offset": LENGTH_M,
         "harmonics": HARMONICS_SCHEMA,
         **LOAD_PROPERTIES,
@@ -222,13 +322,21 @@ EXCITATION_SCHEMA = object_schema(
 PUMP_SCHEMA = object_schema(
     {
         "mass": MASS_SCHEMA,
-        "gravity": number_schema("a gravitational acceleration >= 0 in m/s^2", "m/s^2", minimum=0,
-                                 maximum=1e3),
-        "springs": {"type": "array", "items": SPRING_SCHEMA, "minItems": 1,
-                    "x-expected": "a list of springs"},
+        "gravity": number_schema(
+            "a gravitational acceleration >= 0 in m/s^2", "m/s^2", minimum=0, maximum=1e3
+        ),
+        "springs": {
+            "type": "array",
+            "items": SPRING_SCHEMA,
+            "minItems": 1,
+            "x-expected": "a list of springs",
+        },
         "excitation": EXCITATION_SCHEMA,
-        "provenance": {"type": "object", "additionalProperties": {"type": "string"},
-                       "x-expected": "a mapping of key to text"},
+        "provenance": {
+            "type": "object",
+            "additionalProperties": {"type": "string"},
+            "x-expected": "a mapping of key to text",
+        },
     },
     ("mass", "gravity", "springs", "excitation"),
 )
@@ -242,17 +350,24 @@ VARIANT_SCHEMA = object_schema(
         "helical": object_schema(HELICAL_SCHEMA["properties"]),
         "axis": MOUNT_PROPERTIES["axis"],
         "roll_rad": ANGLE_RAD,
-        "tilt_towards_centre_rad": number_schema("an angle in rad, 0 <= tilt < pi/2", "rad",
-                                                 minimum=0, exclusiveMaximum=math.pi / 2),
+        "tilt_towards_centre_rad": number_schema(
+            "an angle in rad, 0 <= tilt < pi/2", "rad", minimum=0, exclusiveMaximum=math.pi / 2
+        ),
     },
     ("name",),
 )
-VARIANTS_SCHEMA = {"type": "array", "items": VARIANT_SCHEMA, "minItems": 1,
-                   "x-expected": "a list of variants {name, target, rigidity, position, helical, axis, ...}"}
+VARIANTS_SCHEMA = {
+    "type": "array",
+    "items": VARIANT_SCHEMA,
+    "minItems": 1,
+    "x-expected": "a list of variants {name, target, rigidity, position, helical, axis, ...}",
+}
 SPEEDS_SCHEMA = object_schema(
-    {"start_rad_s": number_schema("a speed >= 0 in rad/s", "rad/s", minimum=0),
-     "stop_rad_s": number_schema("a speed > 0 in rad/s", "rad/s", exclusiveMinimum=0),
-     "count": integer_schema(minimum=1, maximum=10_000_000)},
+    {
+        "start_rad_s": number_schema("a speed >= 0 in rad/s", "rad/s", minimum=0),
+        "stop_rad_s": number_schema("a speed > 0 in rad/s", "rad/s", exclusiveMinimum=0),
+        "count": integer_schema(minimum=1, maximum=10_000_000),
+    },
     ("start_rad_s", "stop_rad_s", "count"),
     **{"x-check": "speed-range"},  # stop > start, or count 1 and stop == start (validation.py)
 )
@@ -265,47 +380,79 @@ COMMON_STUDY_PROPERTIES = {
 }
 
 
-
-
 def pump_file_schema() -> dict:
     """JSON Schema of a pump file."""
     return {"$schema": DIALECT, "title": "casadi-model pump file", **copy.deepcopy(PUMP_SCHEMA)}
 
 
-DAMPING_SCHEMA = number_schema("a modal damping ratio 0 <= zeta < 1", "1", minimum=0,
-                               exclusiveMaximum=1)
+DAMPING_SCHEMA = number_schema(
+    "a modal damping ratio 0 <= zeta < 1", "1", minimum=0, exclusiveMaximum=1
+)
 
 
 #: A piecewise-linear crank-speed profile (kind transient, and the clearance constraint of
 #: kind optimise): knots ``{t_s, speed_rad_s}``.
-PROFILE_SCHEMA = {"type": "array", "minItems": 2, "x-expected": "a list of at least two knots",
-    "items": object_schema({
-        "t_s": number_schema("a time in s, 0 <= t <= 1000", "s", minimum=0, maximum=1000),
-        "speed_rad_s": number_schema("a crank speed in rad/s, 0 <= speed <= 10000",
-                                     "rad/s", minimum=0, maximum=10_000),
-    }, ("t_s", "speed_rad_s"))}
+PROFILE_SCHEMA = {
+    "type": "array",
+    "minItems": 2,
+    "x-expected": "a list of at least two knots",
+    "items": object_schema(
+        {
+            "t_s": number_schema("a time in s, 0 <= t <= 1000", "s", minimum=0, maximum=1000),
+            "speed_rad_s": number_schema(
+                "a crank speed in rad/s, 0 <= speed <= 10000", "rad/s", minimum=0, maximum=10_000
+            ),
+        },
+        ("t_s", "speed_rad_s"),
+    ),
+}
 #: Clearance points ``{name, point_m, direction, gap_m}`` (kind transient, kind optimise).
-CLEARANCE_SCHEMA = {"type": "array", "items": object_schema({
-        "name": {"type": "string", "minLength": 1},
-        "point_m": {"type": "array", "minItems": 3, "maxItems": 3,
-                    "items": number_schema("a length in metres with |value| < 1", "m", minimum=-1,
-                                           maximum=1)},
-        "direction": {"type": ["array", "string"], "minItems": 3, "maxItems": 3,
-                      "items": number_schema(unit="1"),
-                      "x-expected": "a 3-vector or 'radial_xy' or 'radial'"},
-        "gap_m": number_schema("a gap in metres, 0 < gap < 1", "m", exclusiveMinimum=0, maximum=1),
-    }, ("name", "point_m", "direction", "gap_m"))}
+CLEARANCE_SCHEMA = {
+    "type": "array",
+    "items": object_schema(
+        {
+            "name": {"type": "string", "minLength": 1},
+            "point_m": {
+                "type": "array",
+                "minItems": 3,
+                "maxItems": 3,
+                "items": number_schema(
+                    "a length in metres with |value| < 1", "m", minimum=-1, maximum=1
+                ),
+            },
+            "direction": {
+                "type": ["array", "string"],
+                "minItems": 3,
+                "maxItems": 3,
+                "items": number_schema(unit="1"),
+                "x-expected": "a 3-vector or 'radial_xy' or 'radial'",
+            },
+            "gap_m": number_schema(
+                "a gap in metres, 0 < gap < 1", "m", exclusiveMinimum=0, maximum=1
+            ),
+        },
+        ("name", "point_m", "direction", "gap_m"),
+    ),
+}
 
 #: The spring maker's limits (kind spring_design, and kind optimise on geometry variables).
-SPRING_LIMITS_SCHEMA = object_schema({
-    "index": {"type": "array", "minItems": 2, "maxItems": 2,
-              "items": number_schema("a spring index within 1..30", "1", minimum=1, maximum=30),
-              "x-expected": "[C_min, C_max]"},
-    "stress": {"type": "boolean"}, "fatigue": {"type": "boolean"},
-    "fatigue_factor": number_schema("a Goodman factor >= 1", "1", minimum=1),
-    "surge_margin": number_schema("a margin 0 <= m <= 10", "1", minimum=0, maximum=10),
-    "buckling": {"type": "boolean"}, "solid": {"type": "boolean"},
-})
+SPRING_LIMITS_SCHEMA = object_schema(
+    {
+        "index": {
+            "type": "array",
+            "minItems": 2,
+            "maxItems": 2,
+            "items": number_schema("a spring index within 1..30", "1", minimum=1, maximum=30),
+            "x-expected": "[C_min, C_max]",
+        },
+        "stress": {"type": "boolean"},
+        "fatigue": {"type": "boolean"},
+        "fatigue_factor": number_schema("a Goodman factor >= 1", "1", minimum=1),
+        "surge_margin": number_schema("a margin 0 <= m <= 10", "1", minimum=0, maximum=10),
+        "buckling": {"type": "boolean"},
+        "solid": {"type": "boolean"},
+    }
+)
 
 
 #: Scatter distributions, samplers and widths (kind tolerance; robust objectives).
@@ -321,13 +468,22 @@ SCATTER_ENTRY_SCHEMA = object_schema(
         "target": {"type": "string", "minLength": 1},
         "parameter": {"type": "string", "minLength": 1},
         "distribution": {"type": "string", "enum": list(DISTRIBUTIONS)},
-        **{k: number_schema(f"a width >= 0 ({'relative' if k.startswith('relative') else 'SI'})",
-                            "1" if k.startswith("relative") else "SI", minimum=0)
-           for k in WIDTH_KEYS},
+        **{
+            k: number_schema(
+                f"a width >= 0 ({'relative' if k.startswith('relative') else 'SI'})",
+                "1" if k.startswith("relative") else "SI",
+                minimum=0,
+            )
+            for k in WIDTH_KEYS
+        },
         "per_spring": {"type": "boolean"},
     },
     ("parameter", "distribution"),
 )
-SCATTER_SCHEMA = {"type": "array", "items": SCATTER_ENTRY_SCHEMA, "minItems": 1,
-                "x-expected": "a list of scatter entries {target, parameter, distribution, "
-                "relative_sd | sd | relative_half_width | half_width}"}
+SCATTER_SCHEMA = {
+    "type": "array",
+    "items": SCATTER_ENTRY_SCHEMA,
+    "minItems": 1,
+    "x-expected": "a list of scatter entries {target, parameter, distribution, "
+    "relative_sd | sd | relative_half_width | half_width}",
+}

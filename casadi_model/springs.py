@@ -70,8 +70,7 @@ def cross_matrix(r):
 
 def axis_from_angles(tilt, azimuth):
     """The spring's own z axis ``(sin t cos az, sin t sin az, cos t)`` (SX 3-vector)."""
-    return ca.vertcat(ca.sin(tilt) * ca.cos(azimuth), ca.sin(tilt) * ca.sin(azimuth),
-                      ca.cos(tilt))
+    return ca.vertcat(ca.sin(tilt) * ca.cos(azimuth), ca.sin(tilt) * ca.sin(azimuth), ca.cos(tilt))
 
 
 def rotation_from_angles(tilt, azimuth, roll):
@@ -172,8 +171,9 @@ def spring_stiffness_block(params, angles=None):
     (3.0, 1.0)
     """
     p = ca.SX(ca.vcat([params[i] for i in range(9)])) if not isinstance(params, ca.SX) else params
-    return transfer_block(oriented_diagonal(p[0:3], angles), oriented_diagonal(p[3:6], angles),
-                          p[6:9])
+    return transfer_block(
+        oriented_diagonal(p[0:3], angles), oriented_diagonal(p[3:6], angles), p[6:9]
+    )
 
 
 def oriented_diagonal(diagonal, angles=None):

@@ -51,26 +51,38 @@ import casadi as ca
 import numpy as np
 
 from .assembly import inclined_springs, model_for, model_key, parameter_vector, pump_model
+from .energy import ENERGY_OUTPUTS
 from .errors import ModelError
 from .lazy import lazy_module
-from .pump import Pump
-from .energy import ENERGY_OUTPUTS
 from .modal import ModalResult
 from .progress import progress
-from .response import (RESONANCE_REL, has_spring_damping, modal_damping_matrix, modal_of,
-                       response_function, spring_damped_response_function)
+from .pump import Pump
+from .response import (
+    RESONANCE_REL,
+    has_spring_damping,
+    modal_damping_matrix,
+    modal_of,
+    response_function,
+    spring_damped_response_function,
+)
 
 pd = lazy_module("pandas")
 
-SWEEP_COLUMNS = ("variant", "omega_rad_s", "x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS,
-                 "resonance")
+SWEEP_COLUMNS = ("variant", "omega_rad_s", "x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS, "resonance")
 NUMERIC_COLUMNS = ("x_amp_m", "thy_amp_rad", *ENERGY_OUTPUTS)
 DRIVEN_REL = 1e-9
 CHUNK = 8192  # speeds per block: the block's arrays stay in cache (fastest here)
 
 
-def speed_grid(start: float, stop: float, count: int, centres, points_per_side: int = 30,
-               closest_rel: float = 1e-6, farthest_rel: float = 1e-2):
+def speed_grid(
+    start: float,
+    stop: float,
+    count: int,
+    centres,
+    points_per_side: int = 30,
+    closest_rel: float = 1e-6,
+    farthest_rel: float = 1e-2,
+):
     """A uniform grid plus refinement around each centre (resonance) speed.
 
     Parameters
@@ -103,8 +115,12 @@ def speed_grid(start: float, stop: float, count: int, centres, points_per_side: 
 
 
 @functools.lru_cache(maxsize=64)
-def force_of_speed(n_springs: int, harmonics: tuple[int, ...],
-                   load_harmonics: tuple[int, ...] = (), imaginary: bool = False) -> ca.Function:
+def force_of_speed(
+    n_springs: int,
+    harmonics: tuple[int, ...],
+    load_harmonics: tuple[int, ...] = (),
+    imaginary: bool = False,
+) -> ca.Function:
     """``(p, Omega) -> (F_1, F_h)``: the model's force vectors with the speed replaced (their
     imaginary parts, the extra loads' phases, with ``imaginary``)."""
     model = pump_model(n_springs, harmonics, load_harmonics)
@@ -131,8 +147,9 @@ def driven_modes(modal: ModalResult, forces: np.ndarray, rel: float = DRIVEN_REL
 
 def resonance_speeds(modal: ModalResult, driven, harmonics) -> list[tuple[float, int, int]]:
     """``(speed, mode, h)`` with ``h speed = omega_mode`` for each driven mode and harmonic."""
-    return sorted((float(modal.omega_rad_s[j] / h), j, h) for h in harmonics
-                  for j in np.flatnonzero(driven))
+    return sorted(
+        (float(modal.omega_rad_s[j] / h), j, h) for h in harmonics for j in np.flatnonzero(driven)
+    )
 
 
 @dataclass(frozen=True)
@@ -171,9 +188,11 @@ class SweepResult:
         """``(speed, mode, h)`` of every resonance: the modes each harmonic drives."""
         if not self.driven_by_harmonic:
             return resonance_speeds(self.modal, self.driven, harmonics)
-        return sorted((float(self.modal.omega_rad_s[j] / h), j, h)
-                      for h, on in zip(harmonics, self.driven_by_harmonic)
-                      for j in np.flatnonzero(on))
+        return sorted(
+            (float(self.modal.omega_rad_s[j] / h), j, h)
+            for h, on in zip(harmonics, self.driven_by_harmonic)
+            for j in np.flatnonzero(on)
+        )
 
     def __getitem__(self, column: str) -> np.ndarray:
         return self.values[column]
@@ -236,6 +255,7 @@ def _quadratic_in_speed(forces: ca.Function, n_harmonics: int):
     """``(F_0, F_2)`` with ``F(Omega) = F_0 + Omega^2 F_2`` for every force vector (6, 1 + H),
     checked against the Function at spread speeds (1e-12 of the largest entry); ``None`` when
     the model's force is not of that form."""
+
     def both(w):
         f1, fh = forces(w)
         return np.hstack([np.asarray(f1), np.asarray(fh).reshape(6, n_harmonics)])
@@ -271,31 +291,48 @@ def modal_constants(pump: Pump, damping_ratio: float = 0.0) -> ModalConstants:
     C = modal_damping_matrix(modal, damping_ratio)
     # the model's forces with this pump's numbers folded in: a Function of Omega alone
     w_sym = ca.SX.sym("Omega")
-    forces = ca.Function("forces_of_speed", [w_sym],
-                         force_of_speed(len(pump.springs), harmonics)(ca.DM(p), w_sym))
+    forces = ca.Function(
+        "forces_of_speed", [w_sym], force_of_speed(len(pump.springs), harmonics)(ca.DM(p), w_sym)
+    )
     f1_unit, fh_unit = (np.asarray(v) for v in forces(1.0))
     driven = driven_modes(modal, np.hstack([f1_unit, fh_unit]))
     basis = _quadratic_in_speed(forces, len(harmonics))
     columns = 1 + len(harmonics)
     if basis is not None:
         g0, g2 = phi.T @ basis[0], phi.T @ basis[1]
-        modes = tuple(np.flatnonzero(driven & ((g0[:, k] != 0) | (g2[:, k] != 0)))
-                      for k in range(columns))
+        modes = tuple(
+            np.flatnonzero(driven & ((g0[:, k] != 0) | (g2[:, k] != 0))) for k in range(columns)
+        )
         force_0 = tuple(g0[m, k] for k, m in enumerate(modes))
         force_2 = tuple(g2[m, k] for k, m in enumerate(modes))
     else:
         modes = tuple(np.flatnonzero(driven) for _ in range(columns))
         force_0 = force_2 = None
-    return ModalConstants(harmonics, float(damping_ratio), modal.omega_rad_s, modes, force_0,
-                          force_2, phi[[0, 4], :], K @ phi, C @ phi, phi.T @ M @ x_s, forces,
-                          phi, driven, modal)
+    return ModalConstants(
+        harmonics,
+        float(damping_ratio),
+        modal.omega_rad_s,
+        modes,
+        force_0,
+        force_2,
+        phi[[0, 4], :],
+        K @ phi,
+        C @ phi,
+        phi.T @ M @ x_s,
+        forces,
+        phi,
+        driven,
+        modal,
+    )
 
 
 def _modal_forces(c: ModalConstants, w: np.ndarray, w2: np.ndarray) -> list:
     """Modal forces ``(k, n)`` per harmonic column at speeds ``w``."""
     if c.force_2 is not None:
-        return [b[:, None] * w2[None, :] if not a.any() else
-                a[:, None] + b[:, None] * w2[None, :] for a, b in zip(c.force_0, c.force_2)]
+        return [
+            b[:, None] * w2[None, :] if not a.any() else a[:, None] + b[:, None] * w2[None, :]
+            for a, b in zip(c.force_0, c.force_2)
+        ]
     F1, Fh = _mapped_forces(c.forces, w, len(c.harmonics))
     g = [c.phi.T @ F1] + [c.phi.T @ Fh[:, j, :] for j in range(len(c.harmonics))]
     return [gk[m] for gk, m in zip(g, c.modes)]
@@ -368,8 +405,7 @@ def _modal_chunk(c: ModalConstants, w: np.ndarray, out: dict | None = None) -> d
     return out
 
 
-def _mapped_forces(forces: ca.Function, w: np.ndarray, n_harmonics: int,
-                   block: int = 8192):
+def _mapped_forces(forces: ca.Function, w: np.ndarray, n_harmonics: int, block: int = 8192):
     """Evaluate ``forces`` (Omega -> F_1, F_h) over ``w``: one map of ``block`` speeds, called
     block by block through CasADi's zero-copy buffer interface (a map's construction costs
     more per element than its evaluation). Returns F_1 (6, n) and F_h (6, H, n)."""
@@ -381,8 +417,8 @@ def _mapped_forces(forces: ca.Function, w: np.ndarray, n_harmonics: int,
     for s in range(0, n, block):
         m = min(block, n - s)
         if m == block:
-            arg = np.ascontiguousarray(w[s:s + m], dtype=float)
-            o1, oh = f1[s:s + m], fh[s * n_harmonics:(s + m) * n_harmonics]
+            arg = np.ascontiguousarray(w[s : s + m], dtype=float)
+            o1, oh = f1[s : s + m], fh[s * n_harmonics : (s + m) * n_harmonics]
         else:  # last, partial block: pad
             arg = np.zeros(block)
             arg[:m] = w[s:]
@@ -393,7 +429,7 @@ def _mapped_forces(forces: ca.Function, w: np.ndarray, n_harmonics: int,
         evaluate()
         if m != block:
             f1[s:] = o1[:m]
-            fh[s * n_harmonics:] = oh[:m * n_harmonics]
+            fh[s * n_harmonics :] = oh[: m * n_harmonics]
     return f1.T, fh.reshape(n, n_harmonics, 6).transpose(2, 1, 0)
 
 
@@ -406,8 +442,9 @@ def _resonant(w, omega, driven, harmonics):
     lo, hi = float(w.min()), float(w.max())
     for h in harmonics:
         for wn in omega[driven]:
-            if (wn - RESONANCE_REL * wn) / h <= hi * (1 + 1e-12) and \
-                    (wn + RESONANCE_REL * wn) / h >= lo * (1 - 1e-12):
+            if (wn - RESONANCE_REL * wn) / h <= hi * (1 + 1e-12) and (
+                wn + RESONANCE_REL * wn
+            ) / h >= lo * (1 - 1e-12):
                 hit |= np.abs(h * w - wn) <= RESONANCE_REL * wn
     return hit
 
@@ -426,8 +463,9 @@ def _chunk_values(c: ModalConstants, w: np.ndarray, out: dict | None = None):
     return values, res1 | resh
 
 
-def _blocked_values(c: ModalConstants, w: np.ndarray, block: int = CHUNK, values=None,
-                    resonance=None):
+def _blocked_values(
+    c: ModalConstants, w: np.ndarray, block: int = CHUNK, values=None, resonance=None
+):
     """:func:`_chunk_values` over ``w`` in cache-sized blocks (into ``values``, a dict of
     arrays like ``w``, and ``resonance`` when given)."""
     if w.size <= block and values is None:
@@ -436,13 +474,13 @@ def _blocked_values(c: ModalConstants, w: np.ndarray, block: int = CHUNK, values
         values = {k: np.empty_like(w) for k in NUMERIC_COLUMNS}
         resonance = np.empty(w.shape, dtype=bool)
     for s in range(0, w.size, block):
-        _, resonance[s:s + block] = _chunk_values(
-            c, w[s:s + block], {k: v[s:s + block] for k, v in values.items()})
+        _, resonance[s : s + block] = _chunk_values(
+            c, w[s : s + block], {k: v[s : s + block] for k, v in values.items()}
+        )
     return values, resonance
 
 
-def sweep_chunks(pump: Pump, speed_chunks, damping_ratio: float = 0.0,
-                 variant: str = "pump"):
+def sweep_chunks(pump: Pump, speed_chunks, damping_ratio: float = 0.0, variant: str = "pump"):
     """Stream a sweep: one :class:`SweepResult` per chunk of speeds (memory bounded by a chunk).
 
     Parameters
@@ -473,8 +511,9 @@ def sweep_chunks(pump: Pump, speed_chunks, damping_ratio: float = 0.0,
         yield SweepResult(variant, w, values, resonance, modal, c.driven, float(damping_ratio))
 
 
-def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "pump",
-                chunk: int = CHUNK) -> SweepResult:
+def modal_sweep(
+    pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "pump", chunk: int = CHUNK
+) -> SweepResult:
     """Sweep ``pump`` over ``speeds`` (rad/s) by modal superposition (see module docstring).
 
     Parameters
@@ -495,8 +534,10 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     """
     w_all = np.asarray(speeds, dtype=float).ravel()
     if has_spring_damping(pump):
-        raise ModelError(f"{pump.source}: a sweep solves modal damping only; per-spring "
-                         "damping (loss_factor, c) needs kind response at each speed")
+        raise ModelError(
+            f"{pump.source}: a sweep solves modal damping only; per-spring "
+            "damping (loss_factor, c) needs kind response at each speed"
+        )
     if pump.excitation.load_harmonics:
         return loaded_modal_sweep(pump, w_all, damping_ratio, variant, chunk)
     c = modal_constants(pump, damping_ratio)
@@ -506,14 +547,15 @@ def modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "
     starts = range(0, w_all.size, step)
     for s in progress(starts, f"sweep {variant}", total=len(starts)):
         e = s + step
-        _blocked_values(c, w_all[s:e], chunk, {k: v[s:e] for k, v in values.items()},
-                        resonance[s:e])
-    return SweepResult(variant, w_all, values, resonance, c.modal, c.driven,
-                       float(damping_ratio))
+        _blocked_values(
+            c, w_all[s:e], chunk, {k: v[s:e] for k, v in values.items()}, resonance[s:e]
+        )
+    return SweepResult(variant, w_all, values, resonance, c.modal, c.driven, float(damping_ratio))
 
 
-def loaded_modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "pump",
-                       chunk: int = CHUNK) -> SweepResult:
+def loaded_modal_sweep(
+    pump: Pump, speeds, damping_ratio: float = 0.0, variant: str = "pump", chunk: int = CHUNK
+) -> SweepResult:
     """:func:`modal_sweep` of a pump with extra harmonic loads (``excitation.loads``): their
     phases make the forces complex and each harmonic drives its own modes, so the speed-
     independent modal constants of the fast path do not apply; the forces are mapped through
@@ -547,44 +589,64 @@ def loaded_modal_sweep(pump: Pump, speeds, damping_ratio: float = 0.0, variant: 
     x_s = model.evaluate("static_displacement", p).ravel()
     modal = modal_of(pump)
     C = modal_damping_matrix(modal, damping_ratio)
-    # the model's forces with this pump's numbers folded in: a Function of Omega alone
-    w_sym = ca.SX.sym("Omega")
-    forces = ca.Function("forces_of_speed", [w_sym],
-                         force_of_speed(len(pump.springs), harmonics, loads)(ca.DM(p), w_sym))
-    forces_im = ca.Function("forces_im_of_speed", [w_sym], force_of_speed(
-        len(pump.springs), harmonics, loads, True)(ca.DM(p), w_sym)) if loads else None
-    units = [np.asarray(v) for v in forces(1.0)]
-    units += [np.asarray(v) for v in forces_im(1.0)] if loads else []
-    driven = driven_modes(modal, np.hstack(units))
-    # with extra loads the harmonics drive different modes: resonances per harmonic
-    by_h = [driven_modes(modal, np.hstack([u[:, j:j + 1] for u in units[1::2]]))
-            for j in range(len(harmonics))] if loads else [driven] * len(harmonics)
-    first = (driven_modes(modal, np.hstack(units[0::2])) if loads else driven)
+    forces, forces_im, driven, by_h, first = _loaded_forces(pump, p, harmonics, loads, modal)
     keep = driven.astype(float)
     values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     starts = range(0, w_all.size, chunk)
     for s in progress(starts, f"sweep {variant}", total=len(starts)):
-        w = w_all[s:s + chunk]
+        w = w_all[s : s + chunk]
         F1, Fh = _mapped_forces(forces, w, len(harmonics))
-        if loads:  # phased extra loads: complex forces
-            F1i, Fhi = _mapped_forces(forces_im, w, len(harmonics))
-            F1, Fh = F1 + 1j * F1i, Fh + 1j * Fhi
+        F1i, Fhi = _mapped_forces(forces_im, w, len(harmonics))  # the loads' phases
         with np.errstate(invalid="ignore"):  # inf * 0 at undamped resonances: set below
-            out = _loaded_modal_chunk(w, F1, Fh, harmonics, modal.shapes,
-                                      modal.omega_rad_s, keep, damping_ratio, M, K, C, x_s)
+            out = _loaded_modal_chunk(
+                w,
+                F1 + 1j * F1i,
+                Fh + 1j * Fhi,
+                harmonics,
+                modal.shapes,
+                modal.omega_rad_s,
+                keep,
+                damping_ratio,
+                M,
+                K,
+                C,
+                x_s,
+            )
         for k in NUMERIC_COLUMNS:
-            values[k][s:s + chunk] = out[k]
+            values[k][s : s + chunk] = out[k]
     res1 = _resonant(w_all, modal.omega_rad_s, first, (1,))
     resh = np.zeros(w_all.shape, dtype=bool)
     for h, on in zip(harmonics, by_h):
         resh |= _resonant(w_all, modal.omega_rad_s, on, (h,))
     if damping_ratio == 0.0:
         for k in NUMERIC_COLUMNS:
-            hit = res1 if (k.startswith("paper") or k.endswith("amp_m") or
-                           k.endswith("amp_rad")) else resh
-            values[k][hit] = np.inf
-    return SweepResult(variant, w_all, values, res1 | resh, modal, driven, float(damping_ratio),
-                       tuple(by_h) if loads else ())
+            first_harmonic = k.startswith("paper") or k.endswith(("amp_m", "amp_rad"))
+            values[k][res1 if first_harmonic else resh] = np.inf
+    return SweepResult(
+        variant, w_all, values, res1 | resh, modal, driven, float(damping_ratio), tuple(by_h)
+    )
+
+
+def _loaded_forces(pump: Pump, p, harmonics, loads, modal: ModalResult):
+    """The forces of a loaded pump as Functions of Omega alone (real and imaginary parts:
+    the loads' phases), the modes they drive, per harmonic, and by the first harmonic."""
+    w_sym = ca.SX.sym("Omega")
+    n = len(pump.springs)
+    forces = ca.Function(
+        "forces_of_speed", [w_sym], force_of_speed(n, harmonics, loads)(ca.DM(p), w_sym)
+    )
+    forces_im = ca.Function(
+        "forces_im_of_speed", [w_sym], force_of_speed(n, harmonics, loads, True)(ca.DM(p), w_sym)
+    )
+    units = [np.asarray(v) for v in (*forces(1.0), *forces_im(1.0))]
+    driven = driven_modes(modal, np.hstack(units))
+    # with extra loads the harmonics drive different modes: resonances per harmonic
+    by_h = [
+        driven_modes(modal, np.hstack([u[:, j : j + 1] for u in units[1::2]]))
+        for j in range(len(harmonics))
+    ]
+    first = driven_modes(modal, np.hstack(units[0::2]))
+    return forces, forces_im, driven, by_h, first
 
 
 def _quadratic(A: np.ndarray, X: np.ndarray) -> np.ndarray:
@@ -596,6 +658,7 @@ def _quadratic(A: np.ndarray, X: np.ndarray) -> np.ndarray:
 
 def _loaded_modal_chunk(w, F1, Fh, harmonics, phi, omega, keep, zeta, M, K, C, x_s):
     """All :data:`NUMERIC_COLUMNS` for speeds ``w`` (n,), forces (6, n) and (6, H, n)."""
+
     def amplitude(F, h):
         gamma = (phi.T @ F) * keep[:, None]
         den = omega[:, None] ** 2 - (h * w[None, :]) ** 2  # real when undamped: half the work
@@ -622,9 +685,15 @@ def _loaded_modal_chunk(w, F1, Fh, harmonics, phi, omega, keep, zeta, M, K, C, x
         force += np.sqrt((np.abs(T[0:3]) ** 2).sum(axis=0))
         moment += np.sqrt((np.abs(T[3:6]) ** 2).sum(axis=0))
     out["paper_total_J"] = out["paper_kinetic_J"] + out["paper_potential_J"]
-    out.update({"cycle_mean_kinetic_J": ck, "cycle_mean_potential_J": cp,
-                "cycle_mean_total_J": ck + cp, "transmitted_force_N": force,
-                "transmitted_moment_Nm": moment})
+    out.update(
+        {
+            "cycle_mean_kinetic_J": ck,
+            "cycle_mean_potential_J": cp,
+            "cycle_mean_total_J": ck + cp,
+            "transmitted_force_N": force,
+            "transmitted_moment_Nm": moment,
+        }
+    )
     return out
 
 
@@ -636,16 +705,21 @@ def casadi_sweep(pump: Pump, speeds, damping_ratio: float = 0.0) -> dict[str, np
     C = modal_damping_matrix(modal_of(pump), damping_ratio)
     p = np.tile(parameter_vector(pump)[:, None], (1, w.size))
     p[8, :] = w
-    f = (spring_damped_response_function(*model_key(pump)) if pump.excitation.loads
-         else response_function(len(pump.springs), harmonics, inclined_springs(pump)))
+    f = (
+        spring_damped_response_function(*model_key(pump))
+        if pump.excitation.loads
+        else response_function(len(pump.springs), harmonics, inclined_springs(pump))
+    )
     out = dict(zip(f.name_out(), (np.asarray(v) for v in f.map(w.size)(p, C))))
     H = len(harmonics)
     if 1 in harmonics:
         j = harmonics.index(1)
         X1 = (out["X_re"] + 1j * out["X_im"]).reshape(6, w.size, H)[:, :, j]
     else:  # first harmonic not listed: x/theta_y amplitudes from its own model
-        return {**casadi_sweep(pump.with_excitation(harmonics=(1,)), w, damping_ratio),
-                **{k: out[k].ravel() for k in ENERGY_OUTPUTS if not k.startswith("paper")}}
+        return {
+            **casadi_sweep(pump.with_excitation(harmonics=(1,)), w, damping_ratio),
+            **{k: out[k].ravel() for k in ENERGY_OUTPUTS if not k.startswith("paper")},
+        }
     res = {"x_amp_m": np.abs(X1[0]), "thy_amp_rad": np.abs(X1[4])}
     res.update({k: out[k].ravel() for k in ENERGY_OUTPUTS})
     return res
@@ -682,8 +756,10 @@ def variant_pumps(study) -> list[tuple[str, Pump]]:
     from .variants import apply_variant
 
     variants = study.settings.get("variants", [{"name": "pump"}])
-    return [(v["name"], apply_variant(study.pump, v, study.source, f"variants[{i}]"))
-            for i, v in enumerate(variants)]
+    return [
+        (v["name"], apply_variant(study.pump, v, study.source, f"variants[{i}]"))
+        for i, v in enumerate(variants)
+    ]
 
 
 def _uniform(start: float, stop: float, count: int, i0: int, i1: int) -> np.ndarray:
@@ -699,8 +775,9 @@ def _uniform(start: float, stop: float, count: int, i0: int, i1: int) -> np.ndar
     return y
 
 
-def refinement_points(start, stop, centres, points_per_side=30, closest_rel=1e-6,
-                      farthest_rel=1e-2) -> np.ndarray:
+def refinement_points(
+    start, stop, centres, points_per_side=30, closest_rel=1e-6, farthest_rel=1e-2
+) -> np.ndarray:
     """The refinement speeds of :func:`speed_grid` (centres included), sorted, in range."""
     centres = np.asarray([c for c in centres if start <= c <= stop], dtype=float)
     parts = [centres]
@@ -711,8 +788,16 @@ def refinement_points(start, stop, centres, points_per_side=30, closest_rel=1e-6
     return np.unique(r[(r >= start) & (r <= stop)])
 
 
-def speed_grid_chunks(start: float, stop: float, count: int, centres, points_per_side=30,
-                      closest_rel=1e-6, farthest_rel=1e-2, chunk: int = 65_536):
+def speed_grid_chunks(
+    start: float,
+    stop: float,
+    count: int,
+    centres,
+    points_per_side=30,
+    closest_rel=1e-6,
+    farthest_rel=1e-2,
+    chunk: int = 65_536,
+):
     """:func:`speed_grid` in chunks of about ``chunk`` uniform speeds, in bounded memory.
 
     Yields
@@ -765,9 +850,16 @@ class StreamedSweep:
     frames: object
 
 
-def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement: dict,
-                   damping_ratio: float = 0.0, variant: str = "pump",
-                   chunk: int = 65_536) -> StreamedSweep:
+def streamed_sweep(
+    pump: Pump,
+    start: float,
+    stop: float,
+    count: int,
+    refinement: dict,
+    damping_ratio: float = 0.0,
+    variant: str = "pump",
+    chunk: int = 65_536,
+) -> StreamedSweep:
     """Sweep the uniform grid plus refinement around every driven resonance
     (:func:`speed_grid_chunks`), chunk by chunk: memory is bounded by a chunk and the
     decimated rows, whatever ``count``.
@@ -792,8 +884,11 @@ def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement
         c = modal_constants(pump, damping_ratio)
         modal, driven, by_h = c.modal, c.driven, ()
         centres = [s for s, _, _ in resonance_speeds(modal, driven, pump.excitation.harmonics)]
-    ref = (refinement.get("points_per_side", 30), refinement.get("closest_rel", 1e-6),
-           refinement.get("farthest_rel", 1e-2))
+    ref = (
+        refinement.get("points_per_side", 30),
+        refinement.get("closest_rel", 1e-6),
+        refinement.get("farthest_rel", 1e-2),
+    )
 
     def pieces():
         for w, _, uniform in speed_grid_chunks(start, stop, count, centres, *ref, chunk=chunk):
@@ -801,8 +896,10 @@ def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement
                 yield loaded_modal_sweep(pump, w, damping_ratio, variant), uniform
                 continue
             values, resonance = _blocked_values(c, w)
-            yield SweepResult(variant, w, values, resonance, modal, driven,
-                              float(damping_ratio)), uniform
+            yield (
+                SweepResult(variant, w, values, resonance, modal, driven, float(damping_ratio)),
+                uniform,
+            )
 
     decimator = Decimator(start, stop, NUMERIC_COLUMNS)
     rows = resonance_rows = 0
@@ -818,14 +915,15 @@ def streamed_sweep(pump: Pump, start: float, stop: float, count: int, refinement
         decimator.add(part.omega_rad_s, {**part.values, "resonance": part.resonance})
     x, cols = decimator.result()
     resonance = cols.pop("resonance").astype(bool)
-    decimated = SweepResult(variant, x, cols, resonance, modal, driven, float(damping_ratio),
-                            by_h)
-    return StreamedSweep(decimated, rows, resonance_rows, top,
-                         lambda: (part.to_frame() for part, _ in pieces()))
+    decimated = SweepResult(variant, x, cols, resonance, modal, driven, float(damping_ratio), by_h)
+    return StreamedSweep(
+        decimated, rows, resonance_rows, top, lambda: (part.to_frame() for part, _ in pieces())
+    )
 
 
-def crosscheck_sample(start: float, stop: float, count: int, centres, refinement: dict,
-                      spread: int = 2001) -> tuple[np.ndarray, np.ndarray]:
+def crosscheck_sample(
+    start: float, stop: float, count: int, centres, refinement: dict, spread: int = 2001
+) -> tuple[np.ndarray, np.ndarray]:
     """Speeds that prove the modal path: ``(spread speeds, resonance neighbourhoods)``.
 
     The spread speeds are ``spread`` points of the uniform grid, evenly spaced in index (the
@@ -840,9 +938,14 @@ def crosscheck_sample(start: float, stop: float, count: int, centres, refinement
     """
     idx = np.unique(np.linspace(0, count - 1, min(count, spread)).round().astype(np.int64))
     uniform = _uniform_at(start, stop, count, idx)
-    near = refinement_points(start, stop, centres, refinement.get("points_per_side", 30),
-                             refinement.get("closest_rel", 1e-6),
-                             refinement.get("farthest_rel", 1e-2))
+    near = refinement_points(
+        start,
+        stop,
+        centres,
+        refinement.get("points_per_side", 30),
+        refinement.get("closest_rel", 1e-6),
+        refinement.get("farthest_rel", 1e-2),
+    )
     near = near[~np.isin(near, centres)]
     return uniform, near
 

@@ -34,6 +34,7 @@ import os
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+
 from .lazy import lazy_module
 
 pd = lazy_module("pandas")
@@ -42,7 +43,7 @@ DIGITS = 10
 TIE_WINDOW = 1e-4  # distance from a rounding tie below which Python rounds instead
 _EXTREME = (1e-290, 1e290)
 ROWS = 8192  # rows formatted at once: the slot matrices stay in cache
-_SPECIAL = "\",\n\r\x00"
+_SPECIAL = '",\n\r\x00'
 
 
 _POW10 = np.array([float(f"1e{k}") for k in range(-350, 351)])  # 10^k, k = -350..350
@@ -125,13 +126,13 @@ def float_text(x) -> np.ndarray:
         if g < 0:  # 0.000ddd
             z = -g - 1
             sub[:, 0], sub[:, 1] = ord("0"), ord(".")
-            sub[:, 2:2 + z] = ord("0")
-            sub[:, 2 + z:12 + z] = d
+            sub[:, 2 : 2 + z] = ord("0")
+            sub[:, 2 + z : 12 + z] = d
         else:
             p = 0 if g == DIGITS else g
-            sub[:, :p + 1] = d[:, :p + 1]
+            sub[:, : p + 1] = d[:, : p + 1]
             sub[:, p + 1] = ord(".")
-            sub[:, p + 2:DIGITS + 1] = d[:, p + 1:]
+            sub[:, p + 2 : DIGITS + 1] = d[:, p + 1 :]
         mant[rows] = sub
     text = np.strings.rstrip(np.strings.rstrip(mant.view("S16").ravel(), b"0"), b".")
     sci = ~fixed & regular
@@ -139,8 +140,7 @@ def float_text(x) -> np.ndarray:
         text = np.strings.add(text, _EXP_TEXT[np.where(sci, X + 401, 0)])
     sign = np.signbit(x) & ~np.isnan(x)
     if not everything:
-        text = np.where(regular, text, np.where(np.isinf(x), b"inf", np.where(a == 0, b"0",
-                                                                              b"")))
+        text = np.where(regular, text, np.where(np.isinf(x), b"inf", np.where(a == 0, b"0", b"")))
     if sign.any():
         text = np.strings.add(np.where(sign, b"-", b""), text)
     return _matrix(text)
@@ -185,8 +185,7 @@ def str_text(values) -> np.ndarray | None:
     quoting)."""
     codes, uniques = pd.factorize(np.asarray(values, dtype=object), use_na_sentinel=False)
     texts = list(uniques)
-    if not all(isinstance(t, str) for t in texts) or any(
-            c in t for t in texts for c in _SPECIAL):
+    if not all(isinstance(t, str) for t in texts) or any(c in t for t in texts for c in _SPECIAL):
         return None
     table = np.array([t.encode("utf-8") for t in texts] or [b""])
     return _matrix(table[codes])
@@ -212,8 +211,7 @@ def column_text(series: pd.Series) -> np.ndarray | None:
 
 def _pandas_text(frame: pd.DataFrame, header: bool) -> bytes:
     buf = io.StringIO()
-    frame.to_csv(buf, index=False, header=header, float_format=f"%.{DIGITS}g",
-                 lineterminator="\n")
+    frame.to_csv(buf, index=False, header=header, float_format=f"%.{DIGITS}g", lineterminator="\n")
     return buf.getvalue().encode("utf-8")
 
 
@@ -241,8 +239,9 @@ def csv_bytes(frame: pd.DataFrame, header: bool = True) -> bytes:
     return head + table[table != 0].tobytes()
 
 
-def write_csv(target, frame: pd.DataFrame, header: bool = True, rows: int = ROWS,
-              threads: int | None = None) -> None:
+def write_csv(
+    target, frame: pd.DataFrame, header: bool = True, rows: int = ROWS, threads: int | None = None
+) -> None:
     """Write ``frame`` as CSV to a path or an open binary handle, ``rows`` rows at a time,
     formatted by ``threads`` threads (default: up to 2 as the machine allows; numpy releases
     the GIL) and written in order.
@@ -277,4 +276,4 @@ def write_csv(target, frame: pd.DataFrame, header: bool = True, rows: int = ROWS
 
 
 def _rows_text(frame: pd.DataFrame, rows: int, header: bool, start: int) -> bytes:
-    return csv_bytes(frame.iloc[start:start + rows], header and start == 0)
+    return csv_bytes(frame.iloc[start : start + rows], header and start == 0)

@@ -37,8 +37,8 @@ import numpy as np
 
 from .assembly import DOF, model_for, parameter_vector
 from .lazy import lazy_module
-from .pump import Pump
 from .modal import ModalResult
+from .pump import Pump
 from .response import DOF_COLUMNS, modal_of
 
 pd = lazy_module("pandas")
@@ -113,8 +113,7 @@ def _sine_from_rest(g, w, wh, t):
         if abs(w[k] - wh) <= 1e-9 * w[k]:
             q[:, k] = g[k] * (np.sin(w[k] * t) - w[k] * t * np.cos(w[k] * t)) / (2 * w[k] ** 2)
         else:
-            q[:, k] = g[k] * (np.sin(wh * t) - wh / w[k] * np.sin(w[k] * t)) / (
-                w[k] ** 2 - wh**2)
+            q[:, k] = g[k] * (np.sin(wh * t) - wh / w[k] * np.sin(w[k] * t)) / (w[k] ** 2 - wh**2)
     return q
 
 
@@ -168,8 +167,9 @@ class TimeHistory:
         return float(freqs[int(np.argmax(spec))])
 
 
-def time_history(pump: Pump, t_end_s: float, samples: int, reltol: float = 1e-12,
-                 abstol: float = 1e-15) -> TimeHistory:
+def time_history(
+    pump: Pump, t_end_s: float, samples: int, reltol: float = 1e-12, abstol: float = 1e-15
+) -> TimeHistory:
     """Integrate from rest over ``[0, t_end_s]`` at ``samples`` equally spaced times and
     evaluate the exact solution at the same times.
 
@@ -186,7 +186,12 @@ def time_history(pump: Pump, t_end_s: float, samples: int, reltol: float = 1e-12
     t = np.linspace(0.0, t_end_s, samples)
     model = model_for(pump)
     p = parameter_vector(pump)
-    return TimeHistory(t, integrate(pump, t, reltol, abstol), exact_response(pump, t),
-                       float(pump.excitation.speed),
-                       model.evaluate("static_displacement", p).ravel(), modal_of(pump),
-                       model.evaluate("gravity_force", p).ravel())
+    return TimeHistory(
+        t,
+        integrate(pump, t, reltol, abstol),
+        exact_response(pump, t),
+        float(pump.excitation.speed),
+        model.evaluate("static_displacement", p).ravel(),
+        modal_of(pump),
+        model.evaluate("gravity_force", p).ravel(),
+    )

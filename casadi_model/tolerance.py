@@ -45,9 +45,13 @@ from .sweep import DRIVEN_REL, force_of_speed
 pd = lazy_module("pandas")
 
 OMEGA_COLUMNS = tuple(f"omega{k}_rad_s" for k in range(1, 7))
-OUTPUT_COLUMNS = OMEGA_COLUMNS + ("sag_m", "transmitted_force_worst_N",
-                                  "transmitted_force_mean_N", "paper_total_J",
-                                  "cycle_mean_total_J")
+OUTPUT_COLUMNS = OMEGA_COLUMNS + (
+    "sag_m",
+    "transmitted_force_worst_N",
+    "transmitted_force_mean_N",
+    "paper_total_J",
+    "cycle_mean_total_J",
+)
 FLAG_COLUMNS = ("resonance_risk", "physical")
 #: entries of p that change the force vectors at a given speed (m_r, R, L, b)
 EXCITATION_SLICE = slice(9, 13)
@@ -62,12 +66,21 @@ def point_function(n_springs: int, harmonics: tuple[int, ...]) -> ca.Function:
     model = pump_model(n_springs, harmonics)
     p = model.p
     energies = dict(zip(ENERGY_OUTPUTS, energy_function(n_springs, harmonics)(p)))
-    outs = [model.function("mass_matrix")(p), model.function("stiffness_matrix")(p),
-            model.function("static_displacement")(p), energies["paper_total_J"],
-            energies["cycle_mean_total_J"]]
+    outs = [
+        model.function("mass_matrix")(p),
+        model.function("stiffness_matrix")(p),
+        model.function("static_displacement")(p),
+        energies["paper_total_J"],
+        energies["cycle_mean_total_J"],
+    ]
     outs = [ca.densify(o) for o in outs]  # dense, so the zero-copy buffers are plain arrays
-    return ca.Function("tolerance_point", [p], outs, ["p"],
-                       ["M", "K", "x_static", "paper_total_J", "cycle_mean_total_J"])
+    return ca.Function(
+        "tolerance_point",
+        [p],
+        outs,
+        ["p"],
+        ["M", "K", "x_static", "paper_total_J", "cycle_mean_total_J"],
+    )
 
 
 @functools.lru_cache(maxsize=32)
@@ -86,8 +99,13 @@ def point_values(n_springs: int, harmonics, P: np.ndarray) -> dict[str, np.ndarr
     n = P.shape[0]
     buf, evaluate = _mapped("point", n_springs, tuple(harmonics), n).buffer()
     arg = np.ascontiguousarray(P, dtype=float)
-    out = {"M": np.empty((n, 6, 6)), "K": np.empty((n, 6, 6)), "x_static": np.empty((n, 6)),
-           "paper_total_J": np.empty(n), "cycle_mean_total_J": np.empty(n)}
+    out = {
+        "M": np.empty((n, 6, 6)),
+        "K": np.empty((n, 6, 6)),
+        "x_static": np.empty((n, 6)),
+        "paper_total_J": np.empty(n),
+        "cycle_mean_total_J": np.empty(n),
+    }
     buf.set_arg(0, memoryview(arg))
     for i, value in enumerate(out.values()):
         buf.set_res(i, memoryview(value))
@@ -151,16 +169,19 @@ def batched_modes(M: np.ndarray, K: np.ndarray):
     return lam, np.swapaxes(Linv, 1, 2) @ Y
 
 
-def track_to_reference(phi: np.ndarray, reference_shapes: np.ndarray,
-                       reference_mass: np.ndarray) -> np.ndarray:
+def track_to_reference(
+    phi: np.ndarray, reference_shapes: np.ndarray, reference_mass: np.ndarray
+) -> np.ndarray:
     """``order`` (n, 6): ``order[s, k]`` is sample s's mode matching reference mode k.
 
     The assignment maximising the summed mass-weighted MAC (weighted with ``reference_mass``).
     """
     wa = reference_shapes.T @ reference_mass  # (6, 6)
     num = (wa[None] @ phi) ** 2
-    den = np.einsum("ij,ij->j", reference_shapes, reference_mass @ reference_shapes)[None, :, None] \
+    den = (
+        np.einsum("ij,ij->j", reference_shapes, reference_mass @ reference_shapes)[None, :, None]
         * np.einsum("nij,nij->nj", phi, reference_mass[None] @ phi)[:, None, :]
+    )
     score = num / den
     order = score.argmax(axis=2)
     clash = ~(np.sort(order, axis=1) == np.arange(6)).all(axis=1)
@@ -312,7 +333,6 @@ def evaluate_chunk(plan: TolerancePlan, chunk: int) -> pd.DataFrame:
     return chunk_frame(plan, chunk, P, inputs)
 
 
-
 #: the normal quantile of a two-sided 95 % interval
 Z95 = 1.959963984540054
 PERCENTILES = (1, 5, 50, 95, 99)
@@ -370,12 +390,24 @@ def sobol_of(problem: dict, Y: np.ndarray, seed: int) -> dict | None:
         return None
     d = problem["num_vars"]
     rows = Y.reshape(-1, 2 * d + 2)
-    first_layout = np.concatenate([rows[:, :d + 1], rows[:, -1:]], axis=1).ravel()
-    r = salib_sobol.analyze(problem, first_layout, calc_second_order=False, conf_level=0.95,
-                            num_resamples=100, seed=seed)
-    return {name: {"S1": float(r["S1"][k]), "S1_conf": float(r["S1_conf"][k]),
-                   "ST": float(r["ST"][k]), "ST_conf": float(r["ST_conf"][k])}
-            for k, name in enumerate(problem["names"])}
+    first_layout = np.concatenate([rows[:, : d + 1], rows[:, -1:]], axis=1).ravel()
+    r = salib_sobol.analyze(
+        problem,
+        first_layout,
+        calc_second_order=False,
+        conf_level=0.95,
+        num_resamples=100,
+        seed=seed,
+    )
+    return {
+        name: {
+            "S1": float(r["S1"][k]),
+            "S1_conf": float(r["S1_conf"][k]),
+            "ST": float(r["ST"][k]),
+            "ST_conf": float(r["ST_conf"][k]),
+        }
+        for k, name in enumerate(problem["names"])
+    }
 
 
 def summarise(read_column: Callable[[str], np.ndarray], plan: TolerancePlan) -> dict:
@@ -387,15 +419,21 @@ def summarise(read_column: Callable[[str], np.ndarray], plan: TolerancePlan) -> 
     risk = read_column("resonance_risk").astype(bool)
     n_ok = int(physical.sum())
     k = int((risk & physical).sum())
-    out = {"unphysical": int(physical.size - n_ok),
-           "statistics": {c: column_statistics(read_column(c)) for c in OUTPUT_COLUMNS},
-           "resonance_risk": {"count": k, "fraction": k / n_ok if n_ok else float("nan"),
-                              "ci95": list(wilson_interval(k, n_ok))}}
+    out = {
+        "unphysical": int(physical.size - n_ok),
+        "statistics": {c: column_statistics(read_column(c)) for c in OUTPUT_COLUMNS},
+        "resonance_risk": {
+            "count": k,
+            "fraction": k / n_ok if n_ok else float("nan"),
+            "ci95": list(wilson_interval(k, n_ok)),
+        },
+    }
     if plan.saltelli:
         problem = plan.spec.problem()
         out["sobol"] = {c: sobol_of(problem, read_column(c), plan.seed) for c in OUTPUT_COLUMNS}
-        out["sobol_by_entry"] = {c: indices_by_entry(v, plan.spec) for c, v in out["sobol"].items()
-                                 if v is not None}
+        out["sobol_by_entry"] = {
+            c: indices_by_entry(v, plan.spec) for c, v in out["sobol"].items() if v is not None
+        }
     return out
 
 

@@ -83,8 +83,10 @@ CHUNKS = 50
 # functional iteration is about 3x faster than CVODES's default BDF at the same tolerances
 # (benchmarks/bench_transient.py).
 CVODES_OPTIONS = {"linear_multistep_method": "adams", "nonlinear_solver_iteration": "functional"}
-_M_R, _R, _L, _B = (HEAD_PARAMETERS.index(f"excitation.{k}") for k in (
-    "reciprocating_mass", "crank_radius", "rod_length", "cylinder_offset"))
+_M_R, _R, _L, _B = (
+    HEAD_PARAMETERS.index(f"excitation.{k}")
+    for k in ("reciprocating_mass", "crank_radius", "rod_length", "cylinder_offset")
+)
 
 
 @dataclass(frozen=True)
@@ -156,8 +158,13 @@ def profile_exprs(t, t_k, w_k):
 def profile_function(n_knots: int) -> ca.Function:
     """``(t, t_k, Omega_k) -> (theta, Omega, alpha)`` for a profile of ``n_knots`` knots."""
     t, t_k, w_k = ca.SX.sym("t"), ca.SX.sym("t_k", n_knots), ca.SX.sym("w_k", n_knots)
-    return ca.Function("speed_profile", [t, t_k, w_k], list(profile_exprs(t, t_k, w_k)),
-                       ["t", "t_k", "Omega_k"], ["theta", "Omega", "alpha"])
+    return ca.Function(
+        "speed_profile",
+        [t, t_k, w_k],
+        list(profile_exprs(t, t_k, w_k)),
+        ["t", "t_k", "Omega_k"],
+        ["theta", "Omega", "alpha"],
+    )
 
 
 def piston_force_expr(model, theta, omega, alpha, force: str = "exact"):
@@ -214,16 +221,22 @@ class TransientModel:
         self.p = model.p
         x, v = self.z[:6], self.z[6:]
         theta, omega, alpha = profile_exprs(self.t, self.t_k, self.w_k)
-        self.rhs, self.quad = equations_of_motion(model, self.z, theta, omega, alpha, self.C,
-                                                  force)
+        self.rhs, self.quad = equations_of_motion(model, self.z, theta, omega, alpha, self.C, force)
         damper = self.C @ v
         f = (model.K @ (x - model.x_static) + damper)[0:3]
-        args, names = [self.z, self.t, self.p, self.t_k, self.w_k, self.C], \
-            ["z", "t", "p", "t_k", "Omega_k", "C"]
+        args, names = (
+            [self.z, self.t, self.p, self.t_k, self.w_k, self.C],
+            ["z", "t", "p", "t_k", "Omega_k", "C"],
+        )
         self.functions = {
             "rhs": ca.Function("transient_rhs", args, [self.rhs], names, ["dz"]),
-            "transmitted": ca.Function("transmitted", [self.z, self.p, self.C],
-                                       [f, ca.norm_2(f)], ["z", "p", "C"], ["f", "f_N"]),
+            "transmitted": ca.Function(
+                "transmitted",
+                [self.z, self.p, self.C],
+                [f, ca.norm_2(f)],
+                ["z", "p", "C"],
+                ["f", "f_N"],
+            ),
         }
 
     def parameter_symbol(self):
@@ -236,31 +249,46 @@ class TransientModel:
 
 
 @functools.lru_cache(maxsize=32)
-def transient_model(n_springs: int, harmonics: tuple[int, ...], n_knots: int,
-                    force: str = "exact") -> TransientModel:
+def transient_model(
+    n_springs: int, harmonics: tuple[int, ...], n_knots: int, force: str = "exact"
+) -> TransientModel:
     """A cached :class:`TransientModel`."""
     return TransientModel(n_springs, tuple(harmonics), n_knots, force)
 
 
 def transient_model_for(pump: Pump, profile: SpeedProfile, force: str = "exact"):
     """The cached :class:`TransientModel` of a pump, profile size and force model."""
-    return transient_model(len(pump.springs), tuple(pump.excitation.harmonics), profile.size,
-                           force)
+    return transient_model(len(pump.springs), tuple(pump.excitation.harmonics), profile.size, force)
 
 
-def integrator_for(tm: TransientModel, tau_grid, reltol: float = 1e-12,
-                   abstol: float = 1e-15, options: dict | None = None) -> ca.Function:
+def integrator_for(
+    tm: TransientModel,
+    tau_grid,
+    reltol: float = 1e-12,
+    abstol: float = 1e-15,
+    options: dict | None = None,
+) -> ca.Function:
     """CVODES integrator of the transient over ``tau_grid`` (starting at 0), time
     ``t = t_offset + tau``; parameter :meth:`TransientModel.parameter_symbol`; quadratures
     ``[work, dissipated]`` (J) from the start of the call; ``options`` CVODES options over
     :data:`CVODES_OPTIONS` (Adams, functional iteration)."""
     tau = ca.SX.sym("tau")
     t = tm.t_offset + tau
-    dae = {"x": tm.z, "t": tau, "p": tm.parameter_symbol(),
-           "ode": ca.substitute(tm.rhs, tm.t, t), "quad": ca.substitute(tm.quad, tm.t, t)}
+    dae = {
+        "x": tm.z,
+        "t": tau,
+        "p": tm.parameter_symbol(),
+        "ode": ca.substitute(tm.rhs, tm.t, t),
+        "quad": ca.substitute(tm.quad, tm.t, t),
+    }
     grid = [float(s) for s in np.asarray(tau_grid, dtype=float)]
-    opts = {"reltol": reltol, "abstol": abstol, "max_num_steps": 10_000_000,
-            **CVODES_OPTIONS, **(options or {})}
+    opts = {
+        "reltol": reltol,
+        "abstol": abstol,
+        "max_num_steps": 10_000_000,
+        **CVODES_OPTIONS,
+        **(options or {}),
+    }
     return ca.integrator("pump_transient", "cvodes", dae, grid[0], grid[1:], opts)
 
 
@@ -326,9 +354,16 @@ def crossings(profile: SpeedProfile, modal: ModalResult, driven, harmonics) -> l
                 if w[i] == w[i + 1] or not lo < target <= hi:
                     continue
                 ti = t[i] + (target - w[i]) / (w[i + 1] - w[i]) * (t[i + 1] - t[i])
-                out.append({"t_s": float(ti), "speed_rad_s": float(target), "mode": int(j + 1),
-                            "harmonic": int(h), "omega_rad_s": float(modal.omega_rad_s[j]),
-                            "phase": "run_up" if w[i + 1] > w[i] else "coast_down"})
+                out.append(
+                    {
+                        "t_s": float(ti),
+                        "speed_rad_s": float(target),
+                        "mode": int(j + 1),
+                        "harmonic": int(h),
+                        "omega_rad_s": float(modal.omega_rad_s[j]),
+                        "phase": "run_up" if w[i + 1] > w[i] else "coast_down",
+                    }
+                )
     return sorted(out, key=lambda c: (c["t_s"], c["mode"], c["harmonic"]))
 
 
@@ -396,11 +431,15 @@ class Transient:
         for i, pt in enumerate(self.points):
             k = int(np.argmax(self.excursion[:, i]))
             peak = float(self.excursion[k, i])
-            out[pt.name] = {"max_excursion_m": peak, "time_of_max_s": float(self.t_s[k]),
-                            "speed_at_max_rad_s": float(self.speed_rad_s[k]),
-                            "phase_at_max": self.phase(k),
-                            "gap_m": pt.gap_m, "margin_m": pt.gap_m - peak,
-                            "knocks": bool(peak > pt.gap_m)}
+            out[pt.name] = {
+                "max_excursion_m": peak,
+                "time_of_max_s": float(self.t_s[k]),
+                "speed_at_max_rad_s": float(self.speed_rad_s[k]),
+                "phase_at_max": self.phase(k),
+                "gap_m": pt.gap_m,
+                "margin_m": pt.gap_m - peak,
+                "knocks": bool(peak > pt.gap_m),
+            }
         return out
 
 
@@ -435,16 +474,27 @@ def _first_line(exc: Exception) -> str:
     """The integrator's status and explanation from a CasADi error, on one line."""
     text = str(exc)
     status = re.search(r'returned "(\w+)"', text)
-    detail = [ln.strip() for ln in text.splitlines()
-              if ln.strip() and ".cpp" not in ln and "Consult" not in ln]
+    detail = [
+        ln.strip()
+        for ln in text.splitlines()
+        if ln.strip() and ".cpp" not in ln and "Consult" not in ln
+    ]
     parts = ([status.group(1)] if status else []) + detail[-1:]
     return ": ".join(parts) or "integration failed"
 
 
-def transient(pump: Pump, profile: SpeedProfile, samples: int, damping_ratio: float = 0.0,
-              force: str = "exact", initial: str = "static", clearance=(),
-              reltol: float = 1e-12, abstol: float = 1e-15,
-              label: str = "transient") -> Transient:
+def transient(
+    pump: Pump,
+    profile: SpeedProfile,
+    samples: int,
+    damping_ratio: float = 0.0,
+    force: str = "exact",
+    initial: str = "static",
+    clearance=(),
+    reltol: float = 1e-12,
+    abstol: float = 1e-15,
+    label: str = "transient",
+) -> Transient:
     """Integrate the pump through ``profile`` and evaluate clearances and transmitted force.
 
     Parameters
@@ -472,17 +522,33 @@ def transient(pump: Pump, profile: SpeedProfile, samples: int, damping_ratio: fl
     static = model.evaluate("static_displacement", p).ravel()
     t = np.linspace(profile.t_s[0], profile.t_s[-1], samples)
     params = np.concatenate([p, profile.parameters(), C.ravel(order="F")])
-    Z, Q = _integrate_chunks(tm, t, initial_state(static, initial), params,
-                             {"reltol": reltol, "abstol": abstol}, label)
+    Z, Q = _integrate_chunks(
+        tm, t, initial_state(static, initial), params, {"reltol": reltol, "abstol": abstol}, label
+    )
     points = tuple(clearance)
     u = Z[:, :6] - static
-    exc = (np.asarray(clearance_function(points).map(samples)(u.T)).T if points
-           else np.zeros((samples, 0)))
+    exc = (
+        np.asarray(clearance_function(points).map(samples)(u.T)).T
+        if points
+        else np.zeros((samples, 0))
+    )
     _, f_N = tm.functions["transmitted"].map(samples)(Z.T, p, C)
     harmonics = force_harmonics(pump, force)
     direction = np.asarray(ca.evalf(shaking_force_direction(pump.excitation.cylinder_offset)))
     cross = crossings(profile, modal, driven_modes(modal, direction), harmonics)
-    return Transient(t, profile.speed(t), Z[:, :6], Z[:, 6:], static, exc,
-                     np.asarray(f_N).ravel(), Q[:, 0], Q[:, 1], points, cross,
-                     modal.mass_matrix, model.evaluate("stiffness_matrix", p),
-                     profile.acceleration(t))
+    return Transient(
+        t,
+        profile.speed(t),
+        Z[:, :6],
+        Z[:, 6:],
+        static,
+        exc,
+        np.asarray(f_N).ravel(),
+        Q[:, 0],
+        Q[:, 1],
+        points,
+        cross,
+        modal.mass_matrix,
+        model.evaluate("stiffness_matrix", p),
+        profile.acceleration(t),
+    )

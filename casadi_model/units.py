@@ -33,8 +33,10 @@ import re
 from .errors import StudyError
 
 #: A number followed by a unit that starts with a letter (``10_000`` and ``6:01`` do not match).
-QUANTITY_PATTERN = (r"^\s*[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
-                    r"\s*[A-Za-z\u00b5\u03bc\u00b0%][^:]*$")
+QUANTITY_PATTERN = (
+    r"^\s*[-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?"
+    r"\s*[A-Za-z\u00b5\u03bc\u00b0%][^:]*$"
+)
 _QUANTITY = re.compile(QUANTITY_PATTERN)
 _NUMBER = re.compile(r"^\s*([-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][-+]?[0-9]+)?)\s*(.*?)\s*$")
 
@@ -117,18 +119,21 @@ def quantity_to_si(text: str, unit: str) -> float:
     words, names = UNIT_WORDS[unit]
     match = _NUMBER.match(text)
     if not match or not match.group(2):
-        raise QuantityError(f"expected {words} ({names}) as a number or 'NUMBER UNIT', got {text!r}")
+        raise QuantityError(
+            f"expected {words} ({names}) as a number or 'NUMBER UNIT', got {text!r}"
+        )
     ureg = registry()
     try:
         given = ureg.parse_units(match.group(2))
     # pint's parser fails in many ways (PintError, AssertionError, TokenError): all malformed
     except Exception:  # noqa: BLE001
-        raise QuantityError(f"expected {words} ({names}) as a number or 'NUMBER UNIT', got "
-                            f"{text!r} (unknown unit {match.group(2)!r})") from None
+        raise QuantityError(
+            f"expected {words} ({names}) as a number or 'NUMBER UNIT', got "
+            f"{text!r} (unknown unit {match.group(2)!r})"
+        ) from None
     target = ureg.parse_units(unit)
     if _root(given) != _root(target):
-        raise QuantityError(f"expected {words} ({names}), got {text!r}"
-                            + _dimension_words(given))
+        raise QuantityError(f"expected {words} ({names}), got {text!r}" + _dimension_words(given))
     value = ureg.Quantity(float(match.group(1)), given).to(target).magnitude
     return float(f"{value:.15g}")
 
@@ -147,8 +152,13 @@ def _unit_of(schema: dict, parent, file, key, value):
     name = parent.get(source["key"]) if isinstance(parent, dict) else None
     name = name.rsplit(".", 1)[-1] if isinstance(name, str) else name
     if name not in source["units"]:
-        raise StudyError(file, key, f"a plain number (its unit follows {source['key']}, which "
-                         f"is not one of {', '.join(source['units'])})", value)
+        raise StudyError(
+            file,
+            key,
+            f"a plain number (its unit follows {source['key']}, which "
+            f"is not one of {', '.join(source['units'])})",
+            value,
+        )
     return source["units"][name]
 
 
@@ -159,9 +169,14 @@ def _convert(value, schema: dict, parent, file, key: str):
         return value
     unit = _unit_of(schema, parent, file, key, value)
     if unit in PLAIN:
-        raise StudyError(file, key, "a plain number without a unit", value,
-                         message=f"expected a plain number without a unit "
-                         f"({schema.get('x-expected', 'dimensionless')}), got {value!r}")
+        raise StudyError(
+            file,
+            key,
+            "a plain number without a unit",
+            value,
+            message=f"expected a plain number without a unit "
+            f"({schema.get('x-expected', 'dimensionless')}), got {value!r}",
+        )
     try:
         return quantity_to_si(value, unit)
     except QuantityError as exc:
@@ -208,10 +223,10 @@ def to_si(data, schema: dict, file, path: str = ""):
         out = {}
         for key, value in data.items():
             sub = props.get(key, extra if isinstance(extra, dict) else None)
-            out[key] = value if sub is None else _convert(value, sub, data, file,
-                                                          _join(path, key))
+            out[key] = value if sub is None else _convert(value, sub, data, file, _join(path, key))
         return out
     if isinstance(data, list) and isinstance(schema.get("items"), dict):
-        return [_convert(v, schema["items"], data, file, _join(path, i))
-                for i, v in enumerate(data)]
+        return [
+            _convert(v, schema["items"], data, file, _join(path, i)) for i, v in enumerate(data)
+        ]
     return data

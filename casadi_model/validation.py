@@ -41,8 +41,7 @@ _RANK = {"additionalProperties": 0, "required": 1, "oneOf": 2, "type": 3, "enum"
 
 
 def _is_number(checker, value) -> bool:
-    return (isinstance(value, (int, float)) and not isinstance(value, bool)
-            and math.isfinite(value))
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _is_integer(checker, value) -> bool:
@@ -50,7 +49,8 @@ def _is_integer(checker, value) -> bool:
 
 
 _TYPES = jsonschema.Draft202012Validator.TYPE_CHECKER.redefine_many(
-    {"number": _is_number, "integer": _is_integer})
+    {"number": _is_number, "integer": _is_integer}
+)
 Validator = jsonschema.validators.extend(jsonschema.Draft202012Validator, type_checker=_TYPES)
 
 
@@ -95,7 +95,11 @@ def expected_words(schema: dict) -> str:
         return " or ".join(_TYPE_WORDS[t] for t in types)
     if types in ("number", "integer"):
         return _number_words(schema)
-    if types == "array" and "minItems" in schema and schema.get("minItems") == schema.get("maxItems"):
+    if (
+        types == "array"
+        and "minItems" in schema
+        and schema.get("minItems") == schema.get("maxItems")
+    ):
         return f"a list of {schema['minItems']}"
     return _TYPE_WORDS.get(types, "a valid value")
 
@@ -151,21 +155,35 @@ def _study_error(error, file, path: str) -> StudyError:
     if kind == "additionalProperties" and schema.get("additionalProperties") is False:
         key = _unknown_keys(error)[0]
         allowed = ", ".join(sorted(schema.get("properties", {}))) or "no keys"
-        return StudyError(file, _join(path if where == "(document)" else where, key),
-                          f"a known key ({allowed})", key,
-                          message=f"unknown key; expected one of: {allowed}")
+        return StudyError(
+            file,
+            _join(path if where == "(document)" else where, key),
+            f"a known key ({allowed})",
+            key,
+            message=f"unknown key; expected one of: {allowed}",
+        )
     if kind == "required":
         key = _missing_key(error)
         words = expected_words(schema.get("properties", {}).get(key, {}))
-        return StudyError(file, _join(path if where == "(document)" else where, key),
-                          "this key", None, message=f"missing key; expected {words}")
+        return StudyError(
+            file,
+            _join(path if where == "(document)" else where, key),
+            "this key",
+            None,
+            message=f"missing key; expected {words}",
+        )
     if kind == "oneOf":
         alternatives = [alt.get("required", []) for alt in error.validator_value]
         words = " or ".join("{" + ", ".join(alt) + "}" for alt in alternatives)
         present = sorted(k for alt in alternatives for k in alt if k in value)
-        return StudyError(file, where, f"exactly one of {words}", None,
-                          message=f"expected exactly one of {words}, got "
-                          + (", ".join(present) if present else "none of them"))
+        return StudyError(
+            file,
+            where,
+            f"exactly one of {words}",
+            None,
+            message=f"expected exactly one of {words}, got "
+            + (", ".join(present) if present else "none of them"),
+        )
     if kind in ("minItems", "maxItems"):
         return StudyError(file, where, _array_words(schema), value)
     if kind == "uniqueItems":
@@ -211,12 +229,17 @@ def _speed_range(value: dict, file, where: str) -> None:
     """A speed grid: ``stop_rad_s > start_rad_s``, or one speed (``count: 1``, start == stop)."""
     start, stop, count = value["start_rad_s"], value["stop_rad_s"], value["count"]
     if count == 1 and stop != start:
-        raise StudyError(file, _join(where, "count"), f"a count >= 2 for speeds from {start:g} "
-                         f"to {stop:g} rad/s (count 1 needs stop_rad_s equal to start_rad_s)",
-                         count)
+        raise StudyError(
+            file,
+            _join(where, "count"),
+            f"a count >= 2 for speeds from {start:g} "
+            f"to {stop:g} rad/s (count 1 needs stop_rad_s equal to start_rad_s)",
+            count,
+        )
     if count > 1 and not stop > start:
-        raise StudyError(file, _join(where, "stop_rad_s"),
-                         f"a speed > start_rad_s ({start:g} rad/s)", stop)
+        raise StudyError(
+            file, _join(where, "stop_rad_s"), f"a speed > start_rad_s ({start:g} rad/s)", stop
+        )
 
 
 #: Rules JSON Schema cannot express, named by a schema node's ``x-check``.

@@ -67,19 +67,33 @@ def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
     if not changes:
         return apply_rigidity_position(pump, variant, file, key)
     if "target" not in variant:
-        raise StudyError(file, key + ".target", "a spring name or group", None,
-                         message="missing key; expected a spring name or group to apply "
-                         + ", ".join(changes) + " to")
+        raise StudyError(
+            file,
+            key + ".target",
+            "a spring name or group",
+            None,
+            message="missing key; expected a spring name or group to apply "
+            + ", ".join(changes)
+            + " to",
+        )
     if variant["target"] not in pump.targets():
-        raise StudyError(file, key + ".target", "one of " + ", ".join(pump.targets()),
-                         variant["target"])
+        raise StudyError(
+            file, key + ".target", "one of " + ", ".join(pump.targets()), variant["target"]
+        )
     if "axis" in variant and "tilt_towards_centre_rad" in variant:
-        raise StudyError(file, key + ".tilt_towards_centre_rad", "either axis or "
-                         "tilt_towards_centre_rad, not both", None, message="expected either "
-                         "axis or tilt_towards_centre_rad, not both")
+        raise StudyError(
+            file,
+            key + ".tilt_towards_centre_rad",
+            "either axis or tilt_towards_centre_rad, not both",
+            None,
+            message="expected either axis or tilt_towards_centre_rad, not both",
+        )
     base = {k: v for k, v in variant.items() if k not in ("helical",) + MOUNT_KEYS}
-    pump = apply_rigidity_position(pump, base, file, key) if "target" in base and (
-        "rigidity" in base or "position" in base) else pump
+    pump = (
+        apply_rigidity_position(pump, base, file, key)
+        if "target" in base and ("rigidity" in base or "position" in base)
+        else pump
+    )
     idx = set(pump.select(variant["target"]))
     springs = list(pump.springs)
     for i in sorted(idx):
@@ -117,7 +131,11 @@ def _orientation(spring, variant: dict, file, key: str) -> tuple:
     if "tilt_towards_centre_rad" in variant:
         rx, ry = spring.position[0], spring.position[1]
         if math.hypot(rx, ry) < 1e-12:
-            raise StudyError(file, key + ".tilt_towards_centre_rad", "a spring off the "
-                             "vertical through the centre of mass", spring.name)
+            raise StudyError(
+                file,
+                key + ".tilt_towards_centre_rad",
+                "a spring off the vertical through the centre of mass",
+                spring.name,
+            )
         return (float(variant["tilt_towards_centre_rad"]), math.atan2(-ry, -rx), roll)
     return (spring.orientation[0], spring.orientation[1], roll)

@@ -37,7 +37,8 @@ class _CoreConstructor(SafeConstructor):
                 duplicate = False
             if duplicate:
                 raise DuplicateKeyError(
-                    f"duplicate key {key!r} (line {key_node.start_mark.line + 1})")
+                    f"duplicate key {key!r} (line {key_node.start_mark.line + 1})"
+                )
             seen.add(key)
         return super().construct_mapping(node, deep=deep)
 
@@ -52,10 +53,12 @@ def _number_or_text(construct):
     return constructor
 
 
-_CoreConstructor.add_constructor("tag:yaml.org,2002:int",
-                                 _number_or_text(SafeConstructor.construct_yaml_int))
-_CoreConstructor.add_constructor("tag:yaml.org,2002:float",
-                                 _number_or_text(SafeConstructor.construct_yaml_float))
+_CoreConstructor.add_constructor(
+    "tag:yaml.org,2002:int", _number_or_text(SafeConstructor.construct_yaml_int)
+)
+_CoreConstructor.add_constructor(
+    "tag:yaml.org,2002:float", _number_or_text(SafeConstructor.construct_yaml_float)
+)
 for _tag in ("tag:yaml.org,2002:timestamp", "tag:yaml.org,2002:value"):
     _CoreConstructor.add_constructor(_tag, SafeConstructor.construct_yaml_str)
 

@@ -15,11 +15,16 @@ study = cm.load_study(ROOT / "studies" / "opt_stiffness.yaml")
 result = cm.run(study)  # IPOPT on the symbolic model, verified by grid, multistart and SLSQP
 
 optimum = result.summary["optimum"]
-print(f"{study.title}: {optimum['status']}, objective {optimum['objective']:.5f} "
-      f"{result.summary['objective_unit']}")
+print(
+    f"{study.title}: {optimum['status']}, objective {optimum['objective']:.5f} "
+    f"{result.summary['objective_unit']}"
+)
 variables = result.to_pandas("variables")
-print(variables[["variable", "lower", "upper", "pump_value", "optimum", "active_bound"]]
-      .to_string(index=False))
+print(
+    variables[["variable", "lower", "upper", "pump_value", "optimum", "active_bound"]].to_string(
+        index=False
+    )
+)
 print("\ntables:", ", ".join(sorted(result.tables)))
 if len(sys.argv) > 1:
     out = Path(sys.argv[1])

@@ -30,8 +30,9 @@ for ax in (top, bottom):
 top.set_title(result.summary.get("title", "sweep_baseline"))
 fig.tight_layout()
 
-print(f"{len(sweep)} speeds read back; figures saved with the study: "
-      f"{', '.join(result.figure_files)}")
+print(
+    f"{len(sweep)} speeds read back; figures saved with the study: {', '.join(result.figure_files)}"
+)
 if len(sys.argv) > 1:
     fig.savefig(sys.argv[1], dpi=100)
     print(f"wrote {sys.argv[1]}")

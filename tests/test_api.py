@@ -28,17 +28,23 @@ from casadi_model.results import StudyResult, to_jsonable
 from tests.conftest import ROOT, study_path
 
 RESULTS = ROOT / "results"
-COMMITTED = sorted(p for p in RESULTS.iterdir()
-                   if p.is_dir() and not p.name.startswith(".") and (p / "summary.json").is_file())
+COMMITTED = sorted(
+    p
+    for p in RESULTS.iterdir()
+    if p.is_dir() and not p.name.startswith(".") and (p / "summary.json").is_file()
+)
 
 
 def test_import_is_cheap_and_selects_no_backend():
-    code = ("import sys, casadi_model as cm; heavy = ('casadi', 'scipy', 'matplotlib', 'pandas'); "
-            "print([m for m in heavy if m in sys.modules]); "
-            "cm.load_pump('studies/pumps/baseline.yaml'); "
-            "print('matplotlib' in sys.modules)")
-    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True,
-                         check=True).stdout.splitlines()
+    code = (
+        "import sys, casadi_model as cm; heavy = ('casadi', 'scipy', 'matplotlib', 'pandas'); "
+        "print([m for m in heavy if m in sys.modules]); "
+        "cm.load_pump('studies/pumps/baseline.yaml'); "
+        "print('matplotlib' in sys.modules)"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
+    ).stdout.splitlines()
     assert out == ["[]", "False"]
 
 
@@ -87,15 +93,23 @@ def test_sweep_variants_change_the_pump_like_a_study(baseline_pump):
     soft = {"name": "soft", "target": "suspension", "rigidity": {"kzz": 3700.0}}
     sweeps = cm.sweep(baseline_pump, grid, variants=[{"name": "base"}, soft], damping_ratio=0.02)
     assert sweeps.names == ["base", "soft"] and len(sweeps.to_frame()) == 82
-    direct = modal_sweep(baseline_pump.with_rigidity("suspension", {"kzz": 3700.0}),
-                         np.linspace(50.0, 450.0, 41), 0.02, "soft")
+    direct = modal_sweep(
+        baseline_pump.with_rigidity("suspension", {"kzz": 3700.0}),
+        np.linspace(50.0, 450.0, 41),
+        0.02,
+        "soft",
+    )
     pd.testing.assert_frame_equal(sweeps["soft"].to_frame(), direct.to_frame())
     assert not np.allclose(sweeps["base"]["x_amp_m"], sweeps["soft"]["x_amp_m"])
-    np.testing.assert_array_equal(cm.sweep(baseline_pump, [100.0, 200.0]).to_frame().omega_rad_s,
-                                  [100.0, 200.0])
+    np.testing.assert_array_equal(
+        cm.sweep(baseline_pump, [100.0, 200.0]).to_frame().omega_rad_s, [100.0, 200.0]
+    )
     with pytest.raises(cm.CasadiModelError):
-        cm.sweep(baseline_pump, [100.0], variants=[{"name": "x", "target": "nowhere",
-                                                   "rigidity": {"kzz": 1.0}}])
+        cm.sweep(
+            baseline_pump,
+            [100.0],
+            variants=[{"name": "x", "target": "nowhere", "rigidity": {"kzz": 1.0}}],
+        )
 
 
 def test_run_accepts_a_path_or_a_study():
@@ -124,15 +138,22 @@ def assert_round_trip(result: StudyResult, tmp_path: Path) -> StudyResult:
     assert sorted(loaded.tables) == sorted(result.tables)
     assert loaded.texts == result.texts
     assert loaded.figures == {} and set(loaded.figure_files) == {
-        f"{name}.png" for name in result.figures}
+        f"{name}.png" for name in result.figures
+    }
     for name in result.tables:
         ours, back = result.to_frame(name), loaded.to_pandas(name)
         assert list(back.columns) == list(ours.columns), name
         for col in ours.columns:
             if pd.api.types.is_numeric_dtype(ours[col]) and not pd.api.types.is_bool_dtype(
-                    ours[col]):
-                np.testing.assert_allclose(back[col].to_numpy(float), ours[col].to_numpy(float),
-                                           rtol=1e-9, atol=0, err_msg=f"{name}.{col}")
+                ours[col]
+            ):
+                np.testing.assert_allclose(
+                    back[col].to_numpy(float),
+                    ours[col].to_numpy(float),
+                    rtol=1e-9,
+                    atol=0,
+                    err_msg=f"{name}.{col}",
+                )
     loaded.save(second)
     for path in first.glob("*.csv"):
         assert (second / path.name).read_text() == path.read_text(), path.name
@@ -146,15 +167,19 @@ def test_fresh_run_round_trips(study, tmp_path):
 
 def test_optimise_and_sweep_round_trip(tmp_path):
     opt = tmp_path / "opt.yaml"
-    opt.write_text(f"kind: optimise\ntitle: t\npump: {study_path('pumps/baseline')}\n"
-                   "objective: paper_total_J\nverification: {grid_per_axis: 3, multistart: 1, "
-                   "scipy: false}\nvariables:\n  - {target: suspension, parameter: kzz, "
-                   "lower: 3700, upper: 18700}\n")
+    opt.write_text(
+        f"kind: optimise\ntitle: t\npump: {study_path('pumps/baseline')}\n"
+        "objective: paper_total_J\nverification: {grid_per_axis: 3, multistart: 1, "
+        "scipy: false}\nvariables:\n  - {target: suspension, parameter: kzz, "
+        "lower: 3700, upper: 18700}\n"
+    )
     assert_round_trip(cm.run(opt), tmp_path / "o")
     sweep = tmp_path / "sweep.yaml"
-    sweep.write_text(f"kind: sweep\ntitle: t\npump: {study_path('pumps/baseline')}\n"
-                     "speeds: {start_rad_s: 10.0, stop_rad_s: 400.0, count: 50}\n"
-                     "variants:\n  - {name: baseline}\n")
+    sweep.write_text(
+        f"kind: sweep\ntitle: t\npump: {study_path('pumps/baseline')}\n"
+        "speeds: {start_rad_s: 10.0, stop_rad_s: 400.0, count: 50}\n"
+        "variants:\n  - {name: baseline}\n"
+    )
     assert_round_trip(cm.run(sweep), tmp_path / "s")
 
 
@@ -165,7 +190,8 @@ def test_every_committed_folder_loads_and_round_trips(folder, tmp_path):
 
     assert loaded.summary["kind"] in known_kinds()
     assert set(loaded.tables) == {p.stem for p in folder.glob("*.csv")} | {
-        p.stem for p in folder.glob("*.parquet")}
+        p.stem for p in folder.glob("*.parquet")
+    }
     assert set(loaded.figure_files) == {p.name for p in folder.glob("*.png")}
     assert loaded.exit_status == (3 if loaded.summary.get("success") is False else 0)
     again = tmp_path / "again"
@@ -174,7 +200,8 @@ def test_every_committed_folder_loads_and_round_trips(folder, tmp_path):
     for path in folder.glob("*.csv"):
         assert (again / path.name).read_text() == path.read_text(), path.name
     assert json.loads((again / "summary.json").read_text()) == json.loads(
-        (folder / "summary.json").read_text())
+        (folder / "summary.json").read_text()
+    )
 
 
 def test_committed_folders_cover_every_kind():

@@ -104,9 +104,11 @@ def test_no_import_cycle_in_the_package():
 def test_data_classes_and_schema_pieces_are_leaves():
     graph = import_graph()
     for leaf in ("casadi_model.pump", "casadi_model.schema", "casadi_model.errors"):
-        physics = {m for m in graph[leaf] if m not in ("casadi_model.errors",
-                                                       "casadi_model.units",
-                                                       "casadi_model.pump")}
+        physics = {
+            m
+            for m in graph[leaf]
+            if m not in ("casadi_model.errors", "casadi_model.units", "casadi_model.pump")
+        }
         assert not physics, f"{leaf} imports {sorted(physics)}"
 
 
@@ -115,8 +117,12 @@ def test_no_module_selects_a_matplotlib_backend():
         if f.name == "cli.py":
             continue
         for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
-            if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute) \
-                    and node.func.attr == "use" and getattr(node.func.value, "id", "") == "matplotlib":
+            if (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Attribute)
+                and node.func.attr == "use"
+                and getattr(node.func.value, "id", "") == "matplotlib"
+            ):
                 raise AssertionError(f"{f.relative_to(PACKAGE.parent)} calls matplotlib.use")
 
 

@@ -4,25 +4,41 @@ implementation, and the invariants."""
 import numpy as np
 import pytest
 
-from casadi_model.assembly import (PumpModel, mass_matrix_of, parameter_layout, parameter_vector,
-                                   pump_model, stiffness_matrix_numeric)
-from casadi_model.pump import Excitation, MassProperties, Pump, Rigidity, Spring
+from casadi_model.assembly import (
+    PumpModel,
+    mass_matrix_of,
+    parameter_layout,
+    parameter_vector,
+    pump_model,
+    stiffness_matrix_numeric,
+)
 from casadi_model.paper import K_PRINTED, PUBLISHED
+from casadi_model.pump import Excitation, MassProperties, Pump, Rigidity, Spring
 from tests.test_springs import eq8_as_printed
 
 
 def random_pump(rng, n_springs=None):
     n = n_springs or int(rng.integers(1, 9))
     springs = tuple(
-        Spring(name=f"s{i}", position=tuple(rng.uniform(-0.1, 0.1, 3)),
-               rigidity=Rigidity(*rng.uniform(1e3, 5e4, 3), *rng.uniform(0.1, 5, 3)),
-               group="g" if i % 2 else None)
-        for i in range(n))
+        Spring(
+            name=f"s{i}",
+            position=tuple(rng.uniform(-0.1, 0.1, 3)),
+            rigidity=Rigidity(*rng.uniform(1e3, 5e4, 3), *rng.uniform(0.1, 5, 3)),
+            group="g" if i % 2 else None,
+        )
+        for i in range(n)
+    )
     a = rng.uniform(0.005, 0.03, 3)
-    mass = MassProperties(float(rng.uniform(1, 10)), a[0] + a[1], a[1] + a[2], a[0] + a[2],
-                          *rng.uniform(-0.002, 0.002, 3))
-    exc = Excitation(float(rng.uniform(50, 500)), 0.1, 0.005, 0.02, float(rng.uniform(-0.03, 0.03)),
-                     (1, 2))
+    mass = MassProperties(
+        float(rng.uniform(1, 10)),
+        a[0] + a[1],
+        a[1] + a[2],
+        a[0] + a[2],
+        *rng.uniform(-0.002, 0.002, 3),
+    )
+    exc = Excitation(
+        float(rng.uniform(50, 500)), 0.1, 0.005, 0.02, float(rng.uniform(-0.03, 0.03)), (1, 2)
+    )
     return Pump(mass=mass, gravity=9.81, springs=springs, excitation=exc)
 
 
@@ -51,7 +67,9 @@ def test_baseline_reproduces_every_printed_k_entry(baseline_pump):
     for i in range(6):
         for j in range(6):
             pub = K_PRINTED[min(i, j)][max(i, j)]
-            half = PUBLISHED[f"K[{'x y z thx thy thz'.split()[min(i, j)]},{'x y z thx thy thz'.split()[max(i, j)]}]"].half_unit
+            half = PUBLISHED[
+                f"K[{'x y z thx thy thz'.split()[min(i, j)]},{'x y z thx thy thz'.split()[max(i, j)]}]"
+            ].half_unit
             assert abs(K[i, j] - float(pub)) <= half, (i, j, K[i, j], pub)
 
 
@@ -102,8 +120,9 @@ def test_steady_state_solves_the_equations_of_motion(seed):
     X, F = model.evaluate("harmonic_amplitudes", p), model.evaluate("harmonic_force", p)
     w = pump.excitation.speed
     for j, h in enumerate((1, 2)):
-        np.testing.assert_allclose((K - (h * w) ** 2 * M) @ X[:, j], F[:, j], rtol=1e-9,
-                                   atol=1e-9 * np.abs(F).max())
+        np.testing.assert_allclose(
+            (K - (h * w) ** 2 * M) @ X[:, j], F[:, j], rtol=1e-9, atol=1e-9 * np.abs(F).max()
+        )
         # energy balance of the undamped steady state: 2 (PE - KE) amplitudes = F . X
         pe = 0.5 * X[:, j] @ K @ X[:, j]
         ke = 0.5 * (h * w) ** 2 * X[:, j] @ M @ X[:, j]

@@ -73,8 +73,14 @@ def parse_case(path: Path) -> Case:
         if m:
             fields[m.group(1)] = m.group(2)
     error, _, key = fields["expect"].partition(": ")
-    return Case(path=path, what=lines[0].lstrip("# "), error=error, key=key,
-                schema=fields["schema"], kind=fields.get("requires-kind"))
+    return Case(
+        path=path,
+        what=lines[0].lstrip("# "),
+        error=error,
+        key=key,
+        schema=fields["schema"],
+        kind=fields.get("requires-kind"),
+    )
 
 
 CASES = [parse_case(p) for p in sorted(CORPUS.glob("*.yaml"))]
@@ -84,14 +90,21 @@ CASE_IDS = [c.name for c in CASES]
 def cli(*args, timeout: float = 300) -> subprocess.CompletedProcess:
     """Run ``python -m casadi_model ARGS`` from the project root (quiet, no progress bar)."""
     env = {**os.environ, "CASADI_MODEL_QUIET": "1"}
-    return subprocess.run([sys.executable, "-m", "casadi_model", *map(str, args)], cwd=ROOT,
-                          capture_output=True, text=True, timeout=timeout, env=env)
+    return subprocess.run(
+        [sys.executable, "-m", "casadi_model", *map(str, args)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=env,
+    )
 
 
 def snapshot(folder: Path) -> dict[str, bytes]:
     """Every file under ``folder`` with its bytes (hidden entries included)."""
-    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*"))
-            if p.is_file()}
+    return {
+        str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()
+    }
 
 
 def seed_earlier_results(out: Path) -> dict[str, bytes]:
@@ -106,8 +119,10 @@ def seed_earlier_results(out: Path) -> dict[str, bytes]:
 def skip_unless_kind(case: Case) -> None:
     """Skip, saying why, a case whose study kind has not landed yet."""
     if case.kind and case.kind not in known_kinds():
-        pytest.skip(f"{case.name}: needs study kind {case.kind!r}, not available yet "
-                    f"(casadi_model/studies/{case.kind}.py has not landed)")
+        pytest.skip(
+            f"{case.name}: needs study kind {case.kind!r}, not available yet "
+            f"(casadi_model/studies/{case.kind}.py has not landed)"
+        )
 
 
 @pytest.fixture(scope="module")
@@ -145,8 +160,12 @@ def test_corpus_covers_the_required_categories():
         "wrong type": {"title_wrong_type", "pump_wrong_type"},
         "string where a number belongs": {"mass_string"},
         "NaN and inf": {"mass_nan", "stiffness_inf", "product_of_inertia_inf"},
-        "negative or zero mass, stiffness, inertia": {"negative_mass", "zero_mass",
-                                                      "negative_stiffness", "zero_inertia"},
+        "negative or zero mass, stiffness, inertia": {
+            "negative_mass",
+            "zero_mass",
+            "negative_stiffness",
+            "zero_inertia",
+        },
         "non-positive-definite inertia": {"inertia_not_positive_definite"},
         "springs that leave K singular": {"singular_stiffness"},
         "lower bound above upper bound": {"optimise_lower_above_upper"},
@@ -155,8 +174,11 @@ def test_corpus_covers_the_required_categories():
         "study file not a mapping": {"not_a_mapping_list", "not_a_mapping_scalar"},
         "pump path that does not exist": {"pump_path_missing"},
         "duplicate keys": {"duplicate_key"},
-        "YAML 1.1 numbers and booleans": {"yaml11_boolean_yes", "yaml11_sexagesimal",
-                                          "yaml11_underscore_int"},
+        "YAML 1.1 numbers and booleans": {
+            "yaml11_boolean_yes",
+            "yaml11_sexagesimal",
+            "yaml11_underscore_int",
+        },
         "speed grid stop below start": {"sweep_stop_below_start"},
         "one-point sweep over a range": {"sweep_one_point_range"},
         "tie factor that is not a number": {"optimise_tie_not_a_number"},
@@ -202,7 +224,8 @@ def test_in_process_error_type_and_key(case):
         assert exc.key == case.key, str(exc)
         assert Path(exc.file).resolve() == case.path.resolve(), str(exc)
     assert str(exc).startswith(f"{case.path}: {case.key}: ") or str(exc).startswith(
-        f"{case.cli_path}: {case.key}: "), str(exc)
+        f"{case.cli_path}: {case.key}: "
+    ), str(exc)
 
 
 #: The exact message (after ``FILE: KEY: ``) of the cases added with the units and jsonschema
@@ -210,18 +233,18 @@ def test_in_process_error_type_and_key(case):
 EXACT_MESSAGES = {
     "sweep_stop_below_start": "expected a speed > start_rad_s (400 rad/s), got 100.0",
     "sweep_one_point_range": "expected a count >= 2 for speeds from 100 to 400 rad/s (count 1 "
-                             "needs stop_rad_s equal to start_rad_s), got 1",
+    "needs stop_rad_s equal to start_rad_s), got 1",
     "optimise_tie_not_a_number": "expected a factor > 0, got 'abc'",
     "quantity_wrong_dimension": "expected a stiffness (N/m), got '18.7 N' (a force)",
     "quantity_speed_in_hz": "expected an angular speed (rad/s, rpm), got '57.5 Hz' (a "
-                            "frequency: cycles or radians per second? write rpm or rad/s)",
+    "frequency: cycles or radians per second? write rpm or rad/s)",
     "quantity_unknown_unit": "expected a stiffness (N/m) as a number or 'NUMBER UNIT', got "
-                             "'18.7 Nmm' (unknown unit 'Nmm')",
+    "'18.7 Nmm' (unknown unit 'Nmm')",
     "quantity_on_dimensionless_key": "expected a plain number without a unit (a number of "
-                                     "active coils > 0), got '3 mm'",
+    "active coils > 0), got '3 mm'",
     "mass_string": "expected a mass > 0 in kg, got 'heavy'",
     "yaml11_underscore_int": "expected a stiffness >= 0 in N/m (e.g. 18700 or '18.7 N/mm'), "
-                             "got '10_000'",
+    "got '10_000'",
     "yaml11_sexagesimal": "expected a crank speed in rad/s, 0 <= speed <= 1e5, got '6:01'",
     "yaml11_boolean_yes": "expected a gravitational acceleration >= 0 in m/s^2, got 'yes'",
 }
@@ -232,7 +255,9 @@ def test_exact_messages(name, cli_runs):
     case = next(c for c in CASES if c.name == name)
     skip_unless_kind(case)
     proc = cli_runs[name][0]
-    assert proc.stderr.strip() == f"casadi-model: {case.cli_path}: {case.key}: {EXACT_MESSAGES[name]}"
+    assert (
+        proc.stderr.strip() == f"casadi-model: {case.cli_path}: {case.key}: {EXACT_MESSAGES[name]}"
+    )
 
 
 def test_output_folder_below_a_file_cannot_be_written(tmp_path):
@@ -248,9 +273,12 @@ def test_output_folder_below_a_file_cannot_be_written(tmp_path):
     assert blocker.read_text() == "a file, not a folder\n"
 
 
-@pytest.mark.skipif(os.geteuid() == 0, reason="running as root: permission bits do not stop "
-                    "root, so a read-only folder cannot be unwritable here (the case of a file "
-                    "in the way, above, covers the error path)")
+@pytest.mark.skipif(
+    os.geteuid() == 0,
+    reason="running as root: permission bits do not stop "
+    "root, so a read-only folder cannot be unwritable here (the case of a file "
+    "in the way, above, covers the error path)",
+)
 def test_read_only_output_parent(tmp_path):
     parent = tmp_path / "read_only"
     parent.mkdir()
@@ -308,8 +336,9 @@ def test_killed_run_leaves_earlier_results_intact(tmp_path):
     scratch = lambda: any(p.name.startswith(".tmp-") for p in tmp_path.iterdir())  # noqa: E731
     # 1: early in the run; 2: as soon as the scratch folder exists (during the save).
     for when in ("mid-run", "during save"):
-        proc = subprocess.Popen(cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL,
-                                stderr=subprocess.DEVNULL)
+        proc = subprocess.Popen(
+            cmd, cwd=ROOT, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
         if when == "mid-run":
             time.sleep(0.4 * full)
         else:
@@ -331,10 +360,22 @@ def test_killed_run_leaves_earlier_results_intact(tmp_path):
 CHECK_MISSES: set = set()  # every run-time check also runs in `casadi-model check`
 
 
-@pytest.mark.parametrize("case", [
-    pytest.param(c, marks=pytest.mark.xfail(
-        strict=True, reason="validation gap: `check` does not run this kind's run-time checks"))
-    if c.name in CHECK_MISSES else c for c in CASES], ids=CASE_IDS)
+@pytest.mark.parametrize(
+    "case",
+    [
+        pytest.param(
+            c,
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="validation gap: `check` does not run this kind's run-time checks",
+            ),
+        )
+        if c.name in CHECK_MISSES
+        else c
+        for c in CASES
+    ],
+    ids=CASE_IDS,
+)
 def test_check_rejects_what_run_rejects(case, capsys):
     skip_unless_kind(case)
     from casadi_model.cli import main
@@ -357,7 +398,8 @@ def test_ipopt_iteration_limit_is_a_clear_failure(tmp_path):
         "objective: paper_total_J\nvariables:\n"
         "  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700}\n"
         "  - {target: suspension, parameter: kxx, lower: 10000, upper: 50000}\n"
-        "solver: {max_iter: 1}\n")
+        "solver: {max_iter: 1}\n"
+    )
     out = tmp_path / "out"
     proc = cli("run", study, "--out", out)
     assert proc.returncode == 3, proc.stderr

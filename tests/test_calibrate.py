@@ -6,12 +6,16 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from casadi_model.calibrate import (algebraic_roots_from_printed_k, block_frequencies,
-                                    corner_positions, symmetric_eigenvalues_3x3)
-from casadi_model.loader import load_study
-from casadi_model.studies import run_study
 from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
+from casadi_model.calibrate import (
+    algebraic_roots_from_printed_k,
+    block_frequencies,
+    corner_positions,
+    symmetric_eigenvalues_3x3,
+)
+from casadi_model.loader import load_study
 from casadi_model.modal import modal_analysis
+from casadi_model.studies import run_study
 from tests.conftest import ROOT, study_path
 
 
@@ -37,10 +41,14 @@ def test_block_frequencies_match_the_full_eigenproblem(baseline_pump):
 
 def test_algebraic_roots_reproduce_findings():
     above, below = algebraic_roots_from_printed_k(19538.0, 7490.0, 1.1551)
-    assert above["a"] == pytest.approx(-0.0525, abs=5e-4) and above["h"] == pytest.approx(0.042, abs=1e-3)
+    assert above["a"] == pytest.approx(-0.0525, abs=5e-4) and above["h"] == pytest.approx(
+        0.042, abs=1e-3
+    )
     assert below["h"] == pytest.approx(-0.109, abs=1e-3)
     assert above["c"] == pytest.approx(-0.0018, abs=1e-4)
-    assert 2 * above["p"] == pytest.approx(0.064, abs=1e-3) and 2 * above["q"] == pytest.approx(0.064, abs=1e-3)
+    assert 2 * above["p"] == pytest.approx(0.064, abs=1e-3) and 2 * above["q"] == pytest.approx(
+        0.064, abs=1e-3
+    )
 
 
 def test_fit_is_within_printed_digits_and_keeps_the_shockloop_above(calibration):
@@ -49,7 +57,11 @@ def test_fit_is_within_printed_digits_and_keeps_the_shockloop_above(calibration)
     assert s["fit"]["max_abs_residual_half_units"] < 1.0
     assert s["layout"]["h_m"] > 0 and s["start_kept"].startswith("shockloop_above")
     assert s["Ixx"] == pytest.approx(0.010618, abs=1e-6)
-    below = [r for r in calibration.tables["starts"].itertuples() if r.start.startswith("shockloop_below")]
+    below = [
+        r
+        for r in calibration.tables["starts"].itertuples()
+        if r.start.startswith("shockloop_below")
+    ]
     assert min(r.objective for r in below) > 1e4 * s["fit"]["objective"]
 
 
@@ -71,7 +83,9 @@ def test_baseline_pump_file_holds_the_calibrated_values(calibration, baseline_pu
     assert baseline_pump.excitation.crank_radius == pytest.approx(s["crank_radius_m"], abs=1e-7)
     assert abs(baseline_pump.mass.Ixx - s["Ixx"]) < 3 * s["layout_std_error"]["Ixx"]
     layout = s["layout"]
-    pos = corner_positions(layout["a_m"], layout["h_m"], layout["c_m"], layout["p_m"], layout["q_m"])
+    pos = corner_positions(
+        layout["a_m"], layout["h_m"], layout["c_m"], layout["p_m"], layout["q_m"]
+    )
     np.testing.assert_allclose(baseline_pump.springs[0].position, pos[0], atol=1e-7)
 
 
@@ -79,4 +93,6 @@ def test_committed_calibration_summary_matches_a_fresh_run(calibration):
     committed = json.loads((ROOT / "results" / "calibrate" / "summary.json").read_text())
     for k in ("a_m", "h_m", "c_m", "p_m", "q_m"):
         assert committed["layout"][k] == pytest.approx(calibration.summary["layout"][k], abs=1e-9)
-    assert committed["crank_radius_m"] == pytest.approx(calibration.summary["crank_radius_m"], rel=1e-8)
+    assert committed["crank_radius_m"] == pytest.approx(
+        calibration.summary["crank_radius_m"], rel=1e-8
+    )

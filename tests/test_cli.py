@@ -30,13 +30,17 @@ def test_run_writes_the_modal_outputs(tmp_path, capsys):
 def test_check_and_bad_file_exit_2_without_traceback(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: modal\ntitle: x\npump: {mass: {m: -1}}\n")
-    proc = subprocess.run([sys.executable, "-m", "casadi_model", "check", str(bad)],
-                          capture_output=True, text=True)
+    proc = subprocess.run(
+        [sys.executable, "-m", "casadi_model", "check", str(bad)], capture_output=True, text=True
+    )
     assert proc.returncode == 2
     assert "Traceback" not in proc.stderr and len(proc.stderr.strip().splitlines()) == 1
     assert str(bad) in proc.stderr
-    ok = subprocess.run([sys.executable, "-m", "casadi_model", "check",
-                         str(study_path("baseline_modal"))], capture_output=True, text=True)
+    ok = subprocess.run(
+        [sys.executable, "-m", "casadi_model", "check", str(study_path("baseline_modal"))],
+        capture_output=True,
+        text=True,
+    )
     assert ok.returncode == 0 and "ok (kind modal" in ok.stdout
 
 
@@ -63,11 +67,13 @@ def test_schema_is_valid_json_schema(capsys):
 
 # Each limit alone is met somewhere in the box, together they are not: IPOPT decides (exit 3).
 # (A limit the bounds alone rule out is refused before solving, exit 2: tests/test_optimise.py.)
-INFEASIBLE = ("kind: optimise\ntitle: t\npump: {pump}\nobjective: paper_total_J\n"
-              "constraints: {{max_sag_m: 1.0e-3, resonance: {{band_rad_s: [200, 400], "
-              "side: below}}}}\n"
-              "verification: {{grid_per_axis: 3, multistart: 1, scipy: false}}\n"
-              "variables:\n  - {{target: suspension, parameter: kzz, lower: 3700, upper: 18700}}\n")
+INFEASIBLE = (
+    "kind: optimise\ntitle: t\npump: {pump}\nobjective: paper_total_J\n"
+    "constraints: {{max_sag_m: 1.0e-3, resonance: {{band_rad_s: [200, 400], "
+    "side: below}}}}\n"
+    "verification: {{grid_per_axis: 3, multistart: 1, scipy: false}}\n"
+    "variables:\n  - {{target: suspension, parameter: kzz, lower: 3700, upper: 18700}}\n"
+)
 FEASIBLE = INFEASIBLE.replace("max_sag_m: 1.0e-3", "max_sag_m: 5.0e-3")
 
 
@@ -101,15 +107,20 @@ def test_batch_runs_every_study_and_exits_with_the_worst(tmp_path, monkeypatch, 
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: modal\ntitle: x\npump: missing.yaml\n")
     modal = tmp_path / "modal.yaml"
-    modal.write_text(study_path("baseline_modal").read_text().replace(
-        "pumps/baseline.yaml", str(study_path("pumps/baseline"))))
+    modal.write_text(
+        study_path("baseline_modal")
+        .read_text()
+        .replace("pumps/baseline.yaml", str(study_path("pumps/baseline")))
+    )
     infeasible = _optimise_study(tmp_path, INFEASIBLE)
     status = main(["run", str(bad), str(infeasible), str(modal)])
     captured = capsys.readouterr()
     assert status == 3  # the largest of 2 (bad input), 3 (solver failed) and 0
     assert (tmp_path / "results" / "modal" / "summary.json").is_file()  # ran after the failures
     assert (tmp_path / "results" / "opt.failed" / "summary.json").is_file()
-    assert not (tmp_path / "results" / "opt").exists() and not (tmp_path / "results" / "bad").exists()
+    assert (
+        not (tmp_path / "results" / "opt").exists() and not (tmp_path / "results" / "bad").exists()
+    )
     assert "wrote results/modal" in captured.out
     assert len(captured.err.strip().splitlines()) == 2  # one line per failed study
     assert main(["run", str(modal), str(modal), "--out", "x"]) == 2
@@ -152,8 +163,7 @@ def test_deps_names_each_study_pump(capsys):
 def test_report_and_golden_are_subcommands(tmp_path, capsys):
     assert main(["report", "--studies-for", "fig7", "--studies", str(study_path("x").parent)]) == 0
     assert "sweep_baseline" in capsys.readouterr().out.split()
-    assert main(["report", "--studies-for", "fig99", "--studies",
-                 str(study_path("x").parent)]) == 1
+    assert main(["report", "--studies-for", "fig99", "--studies", str(study_path("x").parent)]) == 1
     a, b = tmp_path / "a", tmp_path / "b"
     for folder in (a, b):
         assert main(["run", str(study_path("baseline_modal")), "--out", str(folder)]) == 0

@@ -15,8 +15,10 @@ from tests.conftest import STUDIES, study_path
 
 
 def test_yaml12_numbers_and_booleans():
-    doc = load_yaml_text("a: 1e5\nb: 206842.0e6\nc: -2.5E-3\nd: 0o17\ne: 0x1F\nf: yes\ng: on\n"
-                         "h: true\ni: .nan\nj: -.inf\nk: 010\nl: null\nm: 1_000")
+    doc = load_yaml_text(
+        "a: 1e5\nb: 206842.0e6\nc: -2.5E-3\nd: 0o17\ne: 0x1F\nf: yes\ng: on\n"
+        "h: true\ni: .nan\nj: -.inf\nk: 010\nl: null\nm: 1_000"
+    )
     assert doc["a"] == 1e5 and isinstance(doc["a"], float)
     assert doc["b"] == 206842.0e6 and doc["c"] == -2.5e-3
     assert doc["d"] == 15 and doc["e"] == 31 and doc["k"] == 10
@@ -25,8 +27,23 @@ def test_yaml12_numbers_and_booleans():
     assert doc["m"] == "1_000"
 
 
-@pytest.mark.parametrize("text", ["1:30", "6:01", "12:30:00", "10_000", "1_0.5", "0b11",
-                                  "2020-01-01", "on", "off", "y", "n", "="])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "1:30",
+        "6:01",
+        "12:30:00",
+        "10_000",
+        "1_0.5",
+        "0b11",
+        "2020-01-01",
+        "on",
+        "off",
+        "y",
+        "n",
+        "=",
+    ],
+)
 def test_yaml11_forms_stay_strings(text):
     assert load_yaml_text(f"a: {text}") == {"a": text}
 
@@ -51,30 +68,66 @@ def _baseline_mapping():
     return read_yaml(study_path("pumps/baseline"))
 
 
-@pytest.mark.parametrize("edit, key, words", [
-    (lambda d: d["mass"].__setitem__("m", -1.0), "mass.m", "expected a mass > 0 in kg, got -1.0"),
-    (lambda d: d["mass"].__setitem__("m", "6.159 N"), "mass.m",
-     "expected a mass (kg), got '6.159 N' (a force)"),
-    (lambda d: d["mass"].__setitem__("m", "six kg"), "mass.m", "got 'six kg'"),
-    (lambda d: d["mass"]["inertia"].__setitem__("Ixx", 0.10618), "mass.inertia",
-     "triangle"),
-    (lambda d: d["mass"]["inertia"].__setitem__("Ixz", 0.05), "mass.inertia", "positive definite"),
-    (lambda d: d["springs"][0]["rigidity"].__setitem__("kzz", -5.0), "springs[0].rigidity.kzz",
-     "stiffness >= 0"),
-    (lambda d: d["springs"][1].__setitem__("postion", [0, 0, 0]), "springs[1].postion",
-     "unknown key"),
-    (lambda d: d["springs"][1]["rigidity"].pop("kyy"), "springs[1].rigidity.kyy", "missing key"),
-    (lambda d: d["springs"][2].__setitem__("position", [0.0, 0.0]), "springs[2].position",
-     "list of 3"),
-    (lambda d: d["springs"][2].__setitem__("position", [30.0, 32.0, -52.0]),
-     "springs[2].position[0]", "a plain number is metres"),
-    (lambda d: d["springs"][3].__setitem__("name", "spring1"), "springs[3].name", "unique"),
-    (lambda d: d["excitation"].__setitem__("speed", float("nan")), "excitation.speed", "finite"),
-    (lambda d: d["excitation"].__setitem__("harmonics", [3]), "excitation.harmonics[0]",
-     "one of 1, 2"),
-    (lambda d: d.__setitem__("springs", d["springs"][:1]), "springs", "all six DOF"),
-    (lambda d: d["springs"][0].__setitem__("helical", {}), "springs[0]", "exactly one of"),
-])
+@pytest.mark.parametrize(
+    "edit, key, words",
+    [
+        (
+            lambda d: d["mass"].__setitem__("m", -1.0),
+            "mass.m",
+            "expected a mass > 0 in kg, got -1.0",
+        ),
+        (
+            lambda d: d["mass"].__setitem__("m", "6.159 N"),
+            "mass.m",
+            "expected a mass (kg), got '6.159 N' (a force)",
+        ),
+        (lambda d: d["mass"].__setitem__("m", "six kg"), "mass.m", "got 'six kg'"),
+        (lambda d: d["mass"]["inertia"].__setitem__("Ixx", 0.10618), "mass.inertia", "triangle"),
+        (
+            lambda d: d["mass"]["inertia"].__setitem__("Ixz", 0.05),
+            "mass.inertia",
+            "positive definite",
+        ),
+        (
+            lambda d: d["springs"][0]["rigidity"].__setitem__("kzz", -5.0),
+            "springs[0].rigidity.kzz",
+            "stiffness >= 0",
+        ),
+        (
+            lambda d: d["springs"][1].__setitem__("postion", [0, 0, 0]),
+            "springs[1].postion",
+            "unknown key",
+        ),
+        (
+            lambda d: d["springs"][1]["rigidity"].pop("kyy"),
+            "springs[1].rigidity.kyy",
+            "missing key",
+        ),
+        (
+            lambda d: d["springs"][2].__setitem__("position", [0.0, 0.0]),
+            "springs[2].position",
+            "list of 3",
+        ),
+        (
+            lambda d: d["springs"][2].__setitem__("position", [30.0, 32.0, -52.0]),
+            "springs[2].position[0]",
+            "a plain number is metres",
+        ),
+        (lambda d: d["springs"][3].__setitem__("name", "spring1"), "springs[3].name", "unique"),
+        (
+            lambda d: d["excitation"].__setitem__("speed", float("nan")),
+            "excitation.speed",
+            "finite",
+        ),
+        (
+            lambda d: d["excitation"].__setitem__("harmonics", [3]),
+            "excitation.harmonics[0]",
+            "one of 1, 2",
+        ),
+        (lambda d: d.__setitem__("springs", d["springs"][:1]), "springs", "all six DOF"),
+        (lambda d: d["springs"][0].__setitem__("helical", {}), "springs[0]", "exactly one of"),
+    ],
+)
 def test_pump_validation_messages(edit, key, words):
     data = _baseline_mapping()
     edit(data)
@@ -96,8 +149,16 @@ def test_helical_geometry_gives_the_same_pump_within_rounding():
     data = _baseline_mapping()
     for s in data["springs"]:
         s.pop("rigidity")
-        s["helical"] = {"wire_diameter": 1.2e-3, "mean_radius": 7.0e-3, "active_coils": 1,
-                        "E": 2.06842e11, "G": 7.929e10, "ktx": 1.1551, "kty": 1.1551, "ktz": 0.0}
+        s["helical"] = {
+            "wire_diameter": 1.2e-3,
+            "mean_radius": 7.0e-3,
+            "active_coils": 1,
+            "E": 2.06842e11,
+            "G": 7.929e10,
+            "ktx": 1.1551,
+            "kty": 1.1551,
+            "ktz": 0.0,
+        }
     pump = pump_from_mapping(data, "pump.yaml")
     assert pump.springs[0].rigidity.kxx == pytest.approx(19538, abs=0.5)
     assert pump.springs[0].rigidity.kzz == pytest.approx(7490, abs=0.5)
@@ -151,17 +212,32 @@ def test_study_errors_name_file_and_key(tmp_path):
 
 
 def test_variants_change_only_their_target(baseline_pump):
-    v = apply_variant(baseline_pump, {"name": "c1", "target": "suspension",
-                                      "rigidity": {"kzz": 3700.0}}, "s.yaml", "variants[0]")
+    v = apply_variant(
+        baseline_pump,
+        {"name": "c1", "target": "suspension", "rigidity": {"kzz": 3700.0}},
+        "s.yaml",
+        "variants[0]",
+    )
     assert [s.rigidity.kzz for s in v.springs] == [3700.0] * 4 + [7490.0]
     assert apply_variant(baseline_pump, {"name": "as is"}, "s.yaml", "variants[1]") is baseline_pump
     with pytest.raises(StudyError, match=r"variants\[2\]\.target: expected one of"):
-        apply_variant(baseline_pump, {"name": "x", "target": "nope", "rigidity": {"kzz": 1.0}},
-                      "s.yaml", "variants[2]")
+        apply_variant(
+            baseline_pump,
+            {"name": "x", "target": "nope", "rigidity": {"kzz": 1.0}},
+            "s.yaml",
+            "variants[2]",
+        )
     with pytest.raises(StudyError, match=r"variants\[3\]: .*all six DOF"):
-        apply_variant(baseline_pump, {"name": "x", "target": "suspension",
-                                      "rigidity": {"kxx": 0.0, "kyy": 0.0, "ktx": 0.0, "kty": 0.0}},
-                      "s.yaml", "variants[3]")
+        apply_variant(
+            baseline_pump,
+            {
+                "name": "x",
+                "target": "suspension",
+                "rigidity": {"kxx": 0.0, "kyy": 0.0, "ktx": 0.0, "kty": 0.0},
+            },
+            "s.yaml",
+            "variants[3]",
+        )
 
 
 def test_first_error_is_the_first_in_document_order():
@@ -193,23 +269,38 @@ def test_tie_of_text_is_a_one_line_error(tmp_path):
     from casadi_model.cli import main
 
     f = tmp_path / "tie.yaml"
-    f.write_text(study_path("opt_sag").read_text().replace("kxx: 2.6087", "kxx: abc")
-                 .replace("pumps/baseline.yaml", str(study_path("pumps/baseline"))))
-    with pytest.raises(StudyError, match=r"variables\[0\]\.tie\.kxx: expected a factor > 0, "
-                       r"got 'abc'"):
+    f.write_text(
+        study_path("opt_sag")
+        .read_text()
+        .replace("kxx: 2.6087", "kxx: abc")
+        .replace("pumps/baseline.yaml", str(study_path("pumps/baseline")))
+    )
+    with pytest.raises(
+        StudyError,
+        match=r"variables\[0\]\.tie\.kxx: expected a factor > 0, "
+        r"got 'abc'",
+    ):
         load_study(f)
     assert main(["check", str(f)]) == 2
 
 
 def test_with_changes_is_apply_variant(baseline_pump):
-    for variant in ({"name": "c1", "target": "suspension", "rigidity": {"kzz": 3700.0}},
-                    {"name": "p", "target": "shockloop", "position": [0.004, 0.0, 0.0423]},
-                    {"name": "b", "target": "spring2", "rigidity": {"kxx": 12000, "ktz": 0.5},
-                     "position": [0.03, -0.03, -0.05]}):
+    for variant in (
+        {"name": "c1", "target": "suspension", "rigidity": {"kzz": 3700.0}},
+        {"name": "p", "target": "shockloop", "position": [0.004, 0.0, 0.0423]},
+        {
+            "name": "b",
+            "target": "spring2",
+            "rigidity": {"kxx": 12000, "ktz": 0.5},
+            "position": [0.03, -0.03, -0.05],
+        },
+    ):
         via_study = apply_variant(baseline_pump, variant, "s.yaml", "variants[0]")
-        direct = baseline_pump.with_changes(target=variant["target"],
-                                            rigidity=variant.get("rigidity"),
-                                            position=variant.get("position"))
+        direct = baseline_pump.with_changes(
+            target=variant["target"],
+            rigidity=variant.get("rigidity"),
+            position=variant.get("position"),
+        )
         assert direct == via_study
         assert direct != baseline_pump
 
@@ -224,18 +315,28 @@ def test_with_changes_examples_of_the_issue(baseline_pump):
     assert in_units == soft
 
 
-@pytest.mark.parametrize("changes, match", [
-    ({"target": "nope", "rigidity": {"kzz": 1.0}},
-     r"^with_changes: target: expected one of spring1, .*suspension, got 'nope'$"),
-    ({"target": "suspension", "rigidity": {"kqq": 1.0}}, r"rigidity\.kqq: unknown key"),
-    ({"target": "suspension", "rigidity": {"kzz": -1.0}}, r"rigidity\.kzz: expected a stiffness"),
-    ({"target": "suspension", "rigidity": {"kzz": float("nan")}}, r"rigidity\.kzz: expected"),
-    ({"target": "suspension", "rigidity": {"kzz": "12 N"}}, r"expected a stiffness \(N/m\)"),
-    ({"target": "shockloop", "position": [0.004, 0.0]}, r"position: expected a list of 3"),
-    ({"target": "shockloop", "position": [4.0, 0.0, 0.0423]}, r"position\[0\]: expected a len"),
-    ({"target": "suspension", "rigidity": {"kxx": 0.0, "kyy": 0.0, "ktx": 0.0, "kty": 0.0}},
-     r"^with_changes: springs: expected springs that hold the pump in all six DOF"),
-])
+@pytest.mark.parametrize(
+    "changes, match",
+    [
+        (
+            {"target": "nope", "rigidity": {"kzz": 1.0}},
+            r"^with_changes: target: expected one of spring1, .*suspension, got 'nope'$",
+        ),
+        ({"target": "suspension", "rigidity": {"kqq": 1.0}}, r"rigidity\.kqq: unknown key"),
+        (
+            {"target": "suspension", "rigidity": {"kzz": -1.0}},
+            r"rigidity\.kzz: expected a stiffness",
+        ),
+        ({"target": "suspension", "rigidity": {"kzz": float("nan")}}, r"rigidity\.kzz: expected"),
+        ({"target": "suspension", "rigidity": {"kzz": "12 N"}}, r"expected a stiffness \(N/m\)"),
+        ({"target": "shockloop", "position": [0.004, 0.0]}, r"position: expected a list of 3"),
+        ({"target": "shockloop", "position": [4.0, 0.0, 0.0423]}, r"position\[0\]: expected a len"),
+        (
+            {"target": "suspension", "rigidity": {"kxx": 0.0, "kyy": 0.0, "ktx": 0.0, "kty": 0.0}},
+            r"^with_changes: springs: expected springs that hold the pump in all six DOF",
+        ),
+    ],
+)
 def test_with_changes_refuses(baseline_pump, changes, match):
     with pytest.raises(StudyError, match=match):
         baseline_pump.with_changes(**changes)

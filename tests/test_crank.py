@@ -17,12 +17,13 @@ def test_exact_displacement_is_eq1():
 
 def test_two_harmonic_forms_are_eqs_2_to_4():
     x, v, a = piston_kinematics(THETA, R, L, W, exact=False)
-    np.testing.assert_allclose(x, R * (1 - np.cos(THETA)) + R**2 / (2 * L) * np.sin(THETA) ** 2,
-                               atol=1e-15)
-    np.testing.assert_allclose(v, R * W * (np.sin(THETA) + R / (2 * L) * np.sin(2 * THETA)),
-                               atol=1e-12)
-    np.testing.assert_allclose(a, R * W**2 * (np.cos(THETA) + R / L * np.cos(2 * THETA)),
-                               atol=1e-9)
+    np.testing.assert_allclose(
+        x, R * (1 - np.cos(THETA)) + R**2 / (2 * L) * np.sin(THETA) ** 2, atol=1e-15
+    )
+    np.testing.assert_allclose(
+        v, R * W * (np.sin(THETA) + R / (2 * L) * np.sin(2 * THETA)), atol=1e-12
+    )
+    np.testing.assert_allclose(a, R * W**2 * (np.cos(THETA) + R / L * np.cos(2 * THETA)), atol=1e-9)
 
 
 def test_exact_derivatives_match_finite_differences():

@@ -35,8 +35,9 @@ def test_streamed_decimation_equals_the_whole():
     y = np.sin(3 * x) + 0.1 * rng.standard_normal(x.size)
     d = Decimator(0.0, 5.0, ["y"], bins=500, limit=20_000)
     for s in range(0, x.size, 17_000):
-        d.add(x[s:s + 17_000], {"y": y[s:s + 17_000], "i": np.arange(s, min(s + 17_000,
-                                                                             x.size))})
+        d.add(
+            x[s : s + 17_000], {"y": y[s : s + 17_000], "i": np.arange(s, min(s + 17_000, x.size))}
+        )
     xs, cols = d.result()
     whole = extreme_rows(x, {"y": y}, 0.0, 5.0, bins=500)
     np.testing.assert_array_equal(cols["i"], whole)

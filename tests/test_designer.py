@@ -28,9 +28,9 @@ from casadi_model.response import steady_state
 from casadi_model.studies import run_study
 from casadi_model.studies.spring_design import designed_pump
 from casadi_model.sweep import modal_sweep
-from tests.conftest import study_path
 from casadi_model.time_history import time_history
 from casadi_model.variants import apply_variant
+from tests.conftest import study_path
 
 ROOT = Path(__file__).resolve().parents[1]
 PUMPS = ROOT / "studies" / "pumps"
@@ -54,11 +54,13 @@ def wire(lo=1.5e-3, hi=2.5e-3):
 
 def p_of(pump, variables, values):
     z = [v.scaled(x) for v, x in zip(variables, values)]
-    return np.asarray(ca.evalf(geometry_map(pump, variables, ca.DM(z),
-                                            ca.DM(parameter_vector(pump))))).ravel()
+    return np.asarray(
+        ca.evalf(geometry_map(pump, variables, ca.DM(z), ca.DM(parameter_vector(pump))))
+    ).ravel()
 
 
 # ------------------------------------------------------------------------------ design map
+
 
 def test_geometry_map_at_a_new_wire_matches_the_loaders_fixed_point(column_pump):
     v = [wire()]
@@ -73,12 +75,28 @@ def test_geometry_map_at_a_new_wire_matches_the_loaders_fixed_point(column_pump)
 
 
 def test_geometry_map_of_a_paper_spring_is_the_equivalent_rod_rule(baseline):
-    h = {"wire_diameter": 1.2e-3, "mean_radius": 7e-3, "active_coils": 1.0, "E": E, "G": G,
-         "ktx": 1.1551, "kty": 1.1551, "ktz": 0.0, "model": "paper", "end": "fixed"}
-    pump = replace(baseline, springs=tuple(replace(s, helical=dict(h)) if i < 4 else s
-                                           for i, s in enumerate(baseline.springs)))
-    v = [GeometryVariable("suspension", "active_coils", 0.5, 4.0),
-         GeometryVariable("suspension", "mean_radius", 5e-3, 9e-3)]
+    h = {
+        "wire_diameter": 1.2e-3,
+        "mean_radius": 7e-3,
+        "active_coils": 1.0,
+        "E": E,
+        "G": G,
+        "ktx": 1.1551,
+        "kty": 1.1551,
+        "ktz": 0.0,
+        "model": "paper",
+        "end": "fixed",
+    }
+    pump = replace(
+        baseline,
+        springs=tuple(
+            replace(s, helical=dict(h)) if i < 4 else s for i, s in enumerate(baseline.springs)
+        ),
+    )
+    v = [
+        GeometryVariable("suspension", "active_coils", 0.5, 4.0),
+        GeometryVariable("suspension", "mean_radius", 5e-3, 9e-3),
+    ]
     p = p_of(pump, v, [2.5, 6e-3])
     layout = parameter_layout(pump)
     d, r, n = 1.2e-3, 6e-3, 2.5  # independent: kxx = E d^4 / (64 r^3 n), kzz with G
@@ -89,16 +107,29 @@ def test_geometry_map_of_a_paper_spring_is_the_equivalent_rod_rule(baseline):
 
 def test_angle_variable_turns_the_springs_like_an_inclined_pump_file(baseline):
     inclined = load_pump(PUMPS / "inclined15.yaml")
-    start = replace(baseline, springs=tuple(
-        replace(s, orientation=(0.0, t.orientation[1], 0.0))
-        for s, t in zip(baseline.springs, inclined.springs)))
+    start = replace(
+        baseline,
+        springs=tuple(
+            replace(s, orientation=(0.0, t.orientation[1], 0.0))
+            for s, t in zip(baseline.springs, inclined.springs)
+        ),
+    )
     v = (GeometryVariable("suspension", "tilt_rad", 0.0, 0.6),)
-    sd = SpringDesign(start, v, BAND, DesignLimits(index=None, stress=False, fatigue=False,
-                                                   buckling=False, solid=False), None)
+    sd = SpringDesign(
+        start,
+        v,
+        BAND,
+        DesignLimits(index=None, stress=False, fatigue=False, buckling=False, solid=False),
+        None,
+    )
     band = np.asarray(sd.band_function([v[0].scaled(math.radians(15))])).ravel()
-    turned = replace(start, springs=tuple(
-        replace(s, orientation=(math.radians(15), s.orientation[1], 0.0)) if i < 4 else s
-        for i, s in enumerate(start.springs)))
+    turned = replace(
+        start,
+        springs=tuple(
+            replace(s, orientation=(math.radians(15), s.orientation[1], 0.0)) if i < 4 else s
+            for i, s in enumerate(start.springs)
+        ),
+    )
     want = [energies(turned.with_excitation(speed=w))["transmitted_force_N"] for w in BAND]
     assert band == pytest.approx(want, rel=1e-10)
     upright = np.asarray(sd.band_function([0.0])).ravel()
@@ -106,6 +137,7 @@ def test_angle_variable_turns_the_springs_like_an_inclined_pump_file(baseline):
 
 
 # ------------------------------------------------------------------------ design constraints
+
 
 def test_constraint_rows_are_the_design_checks(column_pump):
     v = (wire(),)
@@ -120,13 +152,13 @@ def test_constraint_rows_are_the_design_checks(column_pump):
     by = dict(zip(sd.names, g))
     assert by["spring1.index"] == pytest.approx(float(checks["spring_index"]), rel=1e-12)
     assert by["spring1.stress[0]"] == pytest.approx(float(checks["stress_ratio"]), rel=1e-6)
-    assert 1 / by["spring1.fatigue[0]"] == pytest.approx(float(checks["goodman_factor"]),
-                                                          rel=1e-6)
+    assert 1 / by["spring1.fatigue[0]"] == pytest.approx(float(checks["goodman_factor"]), rel=1e-6)
     solid = (s.helical["active_coils"] + 2) * s.helical["wire_diameter"]
     assert by["spring1.solid"] == pytest.approx(solid / s.helical["installed_length"], rel=1e-9)
     f_exc = BAND[-1] / (2 * math.pi)
     assert by["spring1.surge_margin"] == pytest.approx(
-        1.1 * f_exc / float(checks["surge_frequency_Hz"]), rel=1e-12)
+        1.1 * f_exc / float(checks["surge_frequency_Hz"]), rel=1e-12
+    )
     assert by["sag"] * 0.002 == pytest.approx(-steady_state(column_pump).static[2], rel=1e-6)
 
 
@@ -142,6 +174,7 @@ def test_clamped_buckling_is_en13906_where_it_buckles_and_smooth_where_not():
 
 
 # ---------------------------------------------------------------------------- the studies
+
 
 @pytest.fixture(scope="module")
 def sag_column():
@@ -171,7 +204,8 @@ def test_spring_geometry_study_neighbours_and_limits():
     assert s["optimum_objective"] < s["start_objective"] < s["reference"]["objective"]
     assert {n["active_coils"] for n in s["neighbours"]} == {
         math.floor(s["optimum"]["suspension.active_coils"]),
-        math.ceil(s["optimum"]["suspension.active_coils"])}
+        math.ceil(s["optimum"]["suspension.active_coils"]),
+    }
     for n in s["neighbours"]:
         assert n["objective"] >= s["optimum_objective"] - 1e-9
     frame = r.tables["constraints"]
@@ -187,25 +221,39 @@ def test_rigidity_variable_on_helical_springs_is_refused_naming_the_geometry():
 
 # ------------------------------------------------------------------------------- variants
 
+
 def test_helical_variant_is_the_pump_file_with_that_geometry(column_pump):
-    thin = apply_variant(column_pump, {"name": "t", "target": "suspension",
-                                       "helical": {"wire_diameter": 0.0017,
-                                                   "active_coils": 7}}, "s", "v")
-    direct = designed_pump(column_pump, [wire(), GeometryVariable("suspension", "active_coils",
-                                                                  3, 15)], [0.0017, 7])
+    thin = apply_variant(
+        column_pump,
+        {
+            "name": "t",
+            "target": "suspension",
+            "helical": {"wire_diameter": 0.0017, "active_coils": 7},
+        },
+        "s",
+        "v",
+    )
+    direct = designed_pump(
+        column_pump, [wire(), GeometryVariable("suspension", "active_coils", 3, 15)], [0.0017, 7]
+    )
     for a, b in zip(thin.springs, direct.springs):
         assert a.rigidity.as_tuple() == pytest.approx(b.rigidity.as_tuple(), rel=1e-12)
     assert thin.springs[0].helical["active_coils"] == 7
 
 
 def test_tilt_towards_centre_variant_matches_the_inclined_pump_file(baseline):
-    tilted = apply_variant(baseline, {"name": "t", "target": "suspension",
-                                      "tilt_towards_centre_rad": math.radians(15)}, "s", "v")
+    tilted = apply_variant(
+        baseline,
+        {"name": "t", "target": "suspension", "tilt_towards_centre_rad": math.radians(15)},
+        "s",
+        "v",
+    )
     inclined = load_pump(PUMPS / "inclined15.yaml")
     for a, b in zip(tilted.springs, inclined.springs):
         assert a.orientation == pytest.approx(b.orientation, abs=2e-6)
-    axis_variant = apply_variant(baseline, {"name": "a", "target": "spring1",
-                                            "axis": [1, 0, 0], "roll_rad": 0.3}, "s", "v")
+    axis_variant = apply_variant(
+        baseline, {"name": "a", "target": "spring1", "axis": [1, 0, 0], "roll_rad": 0.3}, "s", "v"
+    )
     assert axis_variant.springs[0].orientation == pytest.approx((math.pi / 2, 0.0, 0.3))
     assert axis_variant.springs[1].orientation == (0.0, 0.0, 0.0)
 
@@ -213,36 +261,48 @@ def test_tilt_towards_centre_variant_matches_the_inclined_pump_file(baseline):
 def test_objective_at_follows_inclined_springs():
     inclined = load_pump(PUMPS / "inclined15.yaml")
     assert objective_at(inclined, Objective("transmitted_force_N")) == pytest.approx(
-        energies(inclined)["transmitted_force_N"], rel=1e-12)
+        energies(inclined)["transmitted_force_N"], rel=1e-12
+    )
 
 
 # ------------------------------------------------------------------- extra loads in sweeps
 
+
 def test_sweep_with_phased_load_matches_the_direct_complex_solve():
     pump = load_pump(PUMPS / "motor_ripple.yaml")
-    pump = replace(pump, excitation=replace(pump.excitation, loads=tuple(
-        replace(ld, phase_rad=0.9, force_N=(0.0, 2.0, 0.0)) for ld in pump.excitation.loads)))
+    pump = replace(
+        pump,
+        excitation=replace(
+            pump.excitation,
+            loads=tuple(
+                replace(ld, phase_rad=0.9, force_N=(0.0, 2.0, 0.0)) for ld in pump.excitation.loads
+            ),
+        ),
+    )
     speeds = np.array([30.0, 120.0, 361.0])
     s = modal_sweep(pump, speeds, 0.0, "ripple")
     for k, w in enumerate(speeds):
         r = steady_state(pump.with_excitation(speed=float(w)))
-        assert s["transmitted_force_N"][k] == pytest.approx(r.transmitted_force_N.sum(),
-                                                            rel=1e-9)
-        assert s["cycle_mean_total_J"][k] == pytest.approx(r.energy["cycle_mean_total_J"],
-                                                           rel=1e-9)
+        assert s["transmitted_force_N"][k] == pytest.approx(r.transmitted_force_N.sum(), rel=1e-9)
+        assert s["cycle_mean_total_J"][k] == pytest.approx(r.energy["cycle_mean_total_J"], rel=1e-9)
 
 
 def test_sweep_refuses_per_spring_damping(baseline):
-    damped = replace(baseline, springs=tuple(replace(s, loss_factor=0.05)
-                                             for s in baseline.springs))
+    damped = replace(
+        baseline, springs=tuple(replace(s, loss_factor=0.05) for s in baseline.springs)
+    )
     with pytest.raises(ModelError, match="per-spring damping"):
         modal_sweep(damped, [100.0], 0.0, "d")
 
 
 def test_time_history_with_a_phased_load_matches_its_exact_solution():
     pump = load_pump(PUMPS / "motor_ripple.yaml")
-    pump = replace(pump, excitation=replace(pump.excitation, loads=tuple(
-        replace(ld, phase_rad=0.7) for ld in pump.excitation.loads)))
+    pump = replace(
+        pump,
+        excitation=replace(
+            pump.excitation, loads=tuple(replace(ld, phase_rad=0.7) for ld in pump.excitation.loads)
+        ),
+    )
     th = time_history(pump, 0.2, 401)
     assert max(th.max_error_relative().values()) < 1e-8
     still = replace(pump, excitation=replace(pump.excitation, slider_crank=False))
@@ -256,15 +316,20 @@ GEOMETRY_BODY = (
     "pump: {pump}\nobjective: transmitted_force_N\n"
     "speeds: {{start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 5}}\n"
     "variables:\n  - {{target: suspension, parameter: wire_diameter, lower: 0.0012, upper: 0.003}}\n"
-    "constraints: {{max_sag_m: 0.002}}\n")
+    "constraints: {{max_sag_m: 0.002}}\n"
+)
 
 
 def _geometry_study(tmp_path, kind, extra=""):
     from casadi_model.loader import load_study
 
     path = tmp_path / f"{kind}.yaml"
-    path.write_text(f"kind: {kind}\ntitle: t\n" + GEOMETRY_BODY.format(
-        pump=study_path("pumps/baseline_column")) + extra, encoding="utf-8")
+    path.write_text(
+        f"kind: {kind}\ntitle: t\n"
+        + GEOMETRY_BODY.format(pump=study_path("pumps/baseline_column"))
+        + extra,
+        encoding="utf-8",
+    )
     return load_study(path)
 
 
@@ -280,10 +345,13 @@ def test_optimise_on_geometry_variables_is_solved_as_spring_design(tmp_path):
     assert a["optimum"] == pytest.approx(b["optimum"], rel=1e-9)
 
 
-@pytest.mark.parametrize("extra, key", [
-    ("verification: {grid_per_axis: 3}\n", "verification"),
-    ("measure: mean\n", "measure"),
-])
+@pytest.mark.parametrize(
+    "extra, key",
+    [
+        ("verification: {grid_per_axis: 3}\n", "verification"),
+        ("measure: mean\n", "measure"),
+    ],
+)
 def test_optimise_on_geometry_refuses_what_spring_design_cannot_honour(tmp_path, extra, key):
     from casadi_model.studies import run_study
 
@@ -296,8 +364,13 @@ def test_optimise_refuses_geometry_mixed_with_rigidities(tmp_path):
     from casadi_model.studies import check_study
 
     study = _geometry_study(tmp_path, "optimise", "")
-    mixed = {**study.settings, "variables": [*study.settings["variables"], {
-        "target": "shockloop", "parameter": "kzz", "lower": 3700.0, "upper": 18700.0}]}
+    mixed = {
+        **study.settings,
+        "variables": [
+            *study.settings["variables"],
+            {"target": "shockloop", "parameter": "kzz", "lower": 3700.0, "upper": 18700.0},
+        ],
+    }
     from dataclasses import replace
 
     with pytest.raises(StudyError) as err:

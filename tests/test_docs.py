@@ -12,8 +12,11 @@ import pytest
 
 import casadi_model
 
-MODULES = sorted(m.name for m in pkgutil.walk_packages(casadi_model.__path__, "casadi_model.")
-                 if not m.name.endswith("__main__"))
+MODULES = sorted(
+    m.name
+    for m in pkgutil.walk_packages(casadi_model.__path__, "casadi_model.")
+    if not m.name.endswith("__main__")
+)
 
 
 def _public_callables(module):
@@ -32,7 +35,9 @@ def test_module_and_public_api_are_documented(module_name):
         assert obj.__doc__ and obj.__doc__.strip(), f"{module_name}.{name} has no docstring"
         if inspect.isfunction(obj) and "Parameters\n" in obj.__doc__:
             section = obj.__doc__.split("Parameters\n", 1)[1]
-            section = re.split(r"\n\s*(Returns|Raises|Yields|Examples|Notes|See Also)\n", section)[0]
+            section = re.split(r"\n\s*(Returns|Raises|Yields|Examples|Notes|See Also)\n", section)[
+                0
+            ]
             documented = set(re.findall(r"^\s*([A-Za-z_][\w, ]*?)\s*:", section, re.MULTILINE))
             documented = {n.strip() for d in documented for n in d.split(",")}
             for arg in inspect.signature(obj).parameters:
@@ -61,12 +66,15 @@ def test_every_exported_name_has_a_numpydoc_docstring_with_an_example(name):
     doc = inspect.getdoc(obj) or ""
     assert doc.strip(), f"casadi_model.{name} has no docstring"
     assert re.search(r"^Examples\n-{8}\n(.*\n)*?>>> ", doc, re.MULTILINE), (
-        f"casadi_model.{name}: no runnable Examples section")
+        f"casadi_model.{name}: no runnable Examples section"
+    )
     if _takes_arguments(obj):
-        section = "Attributes" if inspect.isclass(obj) and "Attributes\n---" in doc else (
-            "Parameters")
+        section = (
+            "Attributes" if inspect.isclass(obj) and "Attributes\n---" in doc else ("Parameters")
+        )
         assert f"{section}\n{'-' * len(section)}\n" in doc, (
-            f"casadi_model.{name}: no Parameters (or, for a data class, Attributes) section")
+            f"casadi_model.{name}: no Parameters (or, for a data class, Attributes) section"
+        )
 
 
 def readme_api_blocks() -> list[str]:

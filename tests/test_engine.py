@@ -25,18 +25,27 @@ SCATTER = [
 
 
 def write_study(tmp_path, sampler="random", samples=600, chunk=128, **extra):
-    body = {"kind": "tolerance", "title": "Engine test", "pump": str(study_path("pumps/baseline")),
-            "scatter": SCATTER, "samples": samples, "sampler": sampler, "seed": 3,
-            "speeds": {"start_rad_s": 293.2, "stop_rad_s": 377.0, "count": 5},
-            "execution": {"chunk_size": chunk}, **extra}
+    body = {
+        "kind": "tolerance",
+        "title": "Engine test",
+        "pump": str(study_path("pumps/baseline")),
+        "scatter": SCATTER,
+        "samples": samples,
+        "sampler": sampler,
+        "seed": 3,
+        "speeds": {"start_rad_s": 293.2, "stop_rad_s": 377.0, "count": 5},
+        "execution": {"chunk_size": chunk},
+        **extra,
+    }
     path = tmp_path / f"{sampler}_{chunk}.yaml"
     path.write_text(json.dumps(body), encoding="utf-8")
     return load_study(path)
 
 
 def frames(plan, execution, order=None):
-    return pd.concat(list(map_chunks(evaluate_chunk, plan, plan.chunks, execution)),
-                     ignore_index=True)
+    return pd.concat(
+        list(map_chunks(evaluate_chunk, plan, plan.chunks, execution)), ignore_index=True
+    )
 
 
 def test_map_chunks_yields_in_chunk_order_in_process():
@@ -66,8 +75,9 @@ def test_local_processes_are_bit_identical(random_plan, in_process):
 
 def test_dask_local_cluster_is_bit_identical(random_plan, in_process):
     distributed = pytest.importorskip("distributed")
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                  dashboard_address=None) as cluster:
+    with distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:
         on_dask = frames(random_plan, Execution(scheduler=cluster.scheduler_address))
     pd.testing.assert_frame_equal(on_dask, in_process, check_exact=True)
 
@@ -82,8 +92,9 @@ def test_saltelli_chunks_are_whole_base_points(tmp_path):
     plan = plan_of(write_study(tmp_path, "sobol", 16, 50, sobol_indices=True))
     per = 2 * plan.spec.dimension + 2
     assert plan.chunk_rows % per == 0 and plan.evaluations == 16 * per
-    whole = frames(plan_of(write_study(tmp_path, "sobol", 16, 10_000, sobol_indices=True)),
-                   Execution())
+    whole = frames(
+        plan_of(write_study(tmp_path, "sobol", 16, 10_000, sobol_indices=True)), Execution()
+    )
     pd.testing.assert_frame_equal(frames(plan, Execution()), whole, check_exact=True)
 
 

@@ -22,8 +22,12 @@ def test_there_are_at_least_four_examples_each_linked_from_readme():
 
 
 #: what each example's optional argument is: a figure file, an output folder, or none
-ARGUMENT = {"compare_two_designs": "figure", "replot_results_folder": "figure",
-            "optimise_to_dataframe": "folder", "own_pump_from_yaml": None}
+ARGUMENT = {
+    "compare_two_designs": "figure",
+    "replot_results_folder": "figure",
+    "optimise_to_dataframe": "folder",
+    "own_pump_from_yaml": None,
+}
 
 
 def test_every_example_is_listed_here():
@@ -35,9 +39,15 @@ def test_example_runs(path, tmp_path):
     kind = ARGUMENT[path.stem]
     out = tmp_path / ("out.png" if kind == "figure" else "out")
     env = dict(os.environ, MPLBACKEND="Agg")
-    proc = subprocess.run([sys.executable, str(path), *([str(out)] if kind else [])],
-                          cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600,
-                          check=False)
+    proc = subprocess.run(
+        [sys.executable, str(path), *([str(out)] if kind else [])],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        check=False,
+    )
     assert proc.returncode == 0, proc.stderr
     assert proc.stdout.strip()
     if kind == "figure":

@@ -11,7 +11,6 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-
 from matplotlib.figure import Figure
 
 from casadi_model.loader import load_study
@@ -61,7 +60,8 @@ def test_png_equals_the_committed_one(drawn, study_name, fig):
     if not committed.is_file():
         pytest.skip(f"results/{study_name}/{fig}.png is not committed yet")
     assert drawn[(study_name, fig, ".png")][0].read_bytes() == committed.read_bytes(), (
-        f"results/{study_name}/{fig}.png differs from a fresh drawing (run `make golden`?)")
+        f"results/{study_name}/{fig}.png differs from a fresh drawing (run `make golden`?)"
+    )
 
 
 def test_figure_is_built_in_memory_and_into_given_axes(tmp_path):
@@ -82,9 +82,11 @@ def test_importing_the_package_selects_no_backend():
     import subprocess
     import sys
 
-    code = ("import matplotlib, sys; import casadi_model.plotting, casadi_model.results; "
-            "import casadi_model.studies.sweep; "
-            "sys.exit(0 if 'matplotlib.pyplot' not in sys.modules else 1)")
+    code = (
+        "import matplotlib, sys; import casadi_model.plotting, casadi_model.results; "
+        "import casadi_model.studies.sweep; "
+        "sys.exit(0 if 'matplotlib.pyplot' not in sys.modules else 1)"
+    )
     env = {k: v for k, v in __import__("os").environ.items() if k != "MPLBACKEND"}
     assert subprocess.run([sys.executable, "-c", code], env=env).returncode == 0
 

@@ -42,13 +42,18 @@ STUDY_FILES = sorted((ROOT / "studies").glob("*.yaml"))
 def test_every_results_folder_has_a_study_file():
     folders = sorted(p.name for p in RESULTS.iterdir() if p.is_dir() and not p.name.startswith("."))
     orphans = [name for name in folders if not (ROOT / "studies" / f"{name}.yaml").is_file()]
-    assert not orphans, (f"results/ has folders without a study file: {orphans} "
-                         "(renamed or deleted study? remove the folder or restore studies/<name>.yaml)")
+    assert not orphans, (
+        f"results/ has folders without a study file: {orphans} "
+        "(renamed or deleted study? remove the folder or restore studies/<name>.yaml)"
+    )
 
 
 def test_results_top_level_holds_only_study_folders_and_generated_files():
-    stray = sorted(p.name for p in RESULTS.iterdir()
-                   if p.is_file() and not p.name.startswith(".") and p.name not in GENERATED)
+    stray = sorted(
+        p.name
+        for p in RESULTS.iterdir()
+        if p.is_file() and not p.name.startswith(".") and p.name not in GENERATED
+    )
     assert not stray, f"unexpected files at the top of results/: {stray}"
 
 
@@ -68,7 +73,8 @@ def test_study_matches_the_golden_record(study_file, tmp_path, monkeypatch):
     assert not diffs, (
         f"{name} (kind {study.kind}, rtol {rtol:g}): regenerated results differ from the record "
         f"results/{name}/ ({len(diffs)} differences; `make golden` rewrites the record after an "
-        "intended change):\n" + "\n".join(diffs[:40]))
+        "intended change):\n" + "\n".join(diffs[:40])
+    )
 
 
 # ---------------------------------------------------------------- the comparator itself
@@ -84,8 +90,9 @@ def _folder(path: Path, summary: dict, table: pd.DataFrame, extra: dict | None =
 
 
 def test_comparator_names_file_column_row_and_difference(tmp_path):
-    table = pd.DataFrame({"omega_rad_s": [1.0, 2.0, 3.0], "x_m": [1e-3, 2e-3, 3e-3],
-                          "dof": ["x", "y", "z"]})
+    table = pd.DataFrame(
+        {"omega_rad_s": [1.0, 2.0, 3.0], "x_m": [1e-3, 2e-3, 3e-3], "dof": ["x", "y", "z"]}
+    )
     old = _folder(tmp_path / "old", {"kind": "sweep", "a": [1.0, 2.0]}, table)
     changed = table.copy()
     changed.loc[2, "x_m"] = 3.0001e-3
@@ -93,21 +100,38 @@ def test_comparator_names_file_column_row_and_difference(tmp_path):
     new = _folder(tmp_path / "new", {"kind": "sweep", "a": [1.0, 2.0]}, changed)
     diffs = [str(d) for ds in golden.compare_folders(new, old).values() for d in ds]
     assert len(diffs) == 2, diffs
-    assert diffs[0].startswith("curve.csv: column x_m, row 2: new 0.0030001, record 0.003, "
-                               "difference 1e-07")
+    assert diffs[0].startswith(
+        "curve.csv: column x_m, row 2: new 0.0030001, record 0.003, difference 1e-07"
+    )
     assert diffs[1] == "curve.csv: column dof, row 1: new 'thy', record 'y'"
 
 
 def test_comparator_tolerances_and_timing_fields(tmp_path):
     table = pd.DataFrame({"x_m": [1.0, 0.0]})
-    old = _folder(tmp_path / "old", {"kind": "optimise", "optimum": {
-        "objective": 0.245, "solve_time_s": 0.01, "kkt_residual": 1e-10}}, table)
-    new = _folder(tmp_path / "new", {"kind": "optimise", "optimum": {
-        "objective": 0.245 * (1 + 5e-5), "solve_time_s": 3.0, "kkt_residual": 4e-10}},
-        pd.DataFrame({"x_m": [1.0 + 5e-5, 1e-12]}))
+    old = _folder(
+        tmp_path / "old",
+        {
+            "kind": "optimise",
+            "optimum": {"objective": 0.245, "solve_time_s": 0.01, "kkt_residual": 1e-10},
+        },
+        table,
+    )
+    new = _folder(
+        tmp_path / "new",
+        {
+            "kind": "optimise",
+            "optimum": {
+                "objective": 0.245 * (1 + 5e-5),
+                "solve_time_s": 3.0,
+                "kkt_residual": 4e-10,
+            },
+        },
+        pd.DataFrame({"x_m": [1.0 + 5e-5, 1e-12]}),
+    )
     assert all(not d for d in golden.compare_folders(new, old).values())  # loose: optimiser
-    tight = [str(d) for ds in golden.compare_folders(new, old, golden.TIGHT_RTOL).values()
-             for d in ds]
+    tight = [
+        str(d) for ds in golden.compare_folders(new, old, golden.TIGHT_RTOL).values() for d in ds
+    ]
     assert any("optimum.objective" in d for d in tight) and any("x_m, row 0" in d for d in tight)
     assert not any("solve_time_s" in d or "kkt_residual" in d for d in tight)
 
@@ -123,16 +147,24 @@ def test_comparator_files_present_in_one_folder_only(tmp_path):
 
 def test_adopt_keeps_agreeing_files_and_takes_changed_ones(tmp_path):
     table = pd.DataFrame({"x_m": [1.0, 2.0]})
-    target = _folder(tmp_path / "results" / "s", {"kind": "modal", "build_time_s": 1.0}, table,
-                     {"notes.md": "same\n", "old_only.md": "gone\n"})
+    target = _folder(
+        tmp_path / "results" / "s",
+        {"kind": "modal", "build_time_s": 1.0},
+        table,
+        {"notes.md": "same\n", "old_only.md": "gone\n"},
+    )
     os.utime(target / "notes.md", (1_000_000, 1_000_000))
-    new = _folder(tmp_path / "results" / ".tmp-run-s", {"kind": "modal", "build_time_s": 7.0},
-                  pd.DataFrame({"x_m": [1.0, 2.5]}), {"notes.md": "same\n"})
+    new = _folder(
+        tmp_path / "results" / ".tmp-run-s",
+        {"kind": "modal", "build_time_s": 7.0},
+        pd.DataFrame({"x_m": [1.0, 2.5]}),
+        {"notes.md": "same\n"},
+    )
     before_summary = (target / "summary.json").read_text()
     changed = golden.adopt(new, target)
     assert changed == ["curve.csv"]
     assert (target / "summary.json").read_text() == before_summary  # only timing differed
-    assert (target / "notes.md").stat().st_mtime == 1_000_000       # kept as it was
+    assert (target / "notes.md").stat().st_mtime == 1_000_000  # kept as it was
     assert pd.read_csv(target / "curve.csv").x_m.tolist() == [1.0, 2.5]
     assert not (target / "old_only.md").exists() and not new.exists()
     assert sorted(p.name for p in target.parent.iterdir()) == ["s"]  # no scratch left
@@ -164,4 +196,6 @@ def test_comparator_numeric_column_with_blank_cells(tmp_path):
     (tmp_path / "diff.csv").write_text("q,R_m\na,0.1\nb,0.005267987159\n")
     assert golden.compare_csv(tmp_path / "same.csv", tmp_path / "old.csv", 1e-7) == []
     diffs = [str(d) for d in golden.compare_csv(tmp_path / "diff.csv", tmp_path / "old.csv", 1e-7)]
-    assert len(diffs) == 1 and diffs[0].startswith("diff.csv: column R_m, row 0: new 0.1, record nan")
+    assert len(diffs) == 1 and diffs[0].startswith(
+        "diff.csv: column R_m, row 0: new 0.1, record nan"
+    )

@@ -17,14 +17,27 @@ from casadi_model.pump import pump_to_mapping
 E, G = 206842e6, 79290e6
 TABLE1 = {"wire_diameter": 1.2e-3, "mean_radius": 7.0e-3, "active_coils": 1, "E": E, "G": G}
 # a steel spring for hand calculations: d = 2 mm, D = 16 mm (C = 8), 10 active coils
-HAND = {"wire_diameter": 2e-3, "mean_radius": 8e-3, "active_coils": 10, "free_length": 0.06,
-            "installed_length": 0.05, "E": 206e9, "G": 79.3e9, "density": 7850.0, "tensile_strength": 1.8e9}
+HAND = {
+    "wire_diameter": 2e-3,
+    "mean_radius": 8e-3,
+    "active_coils": 10,
+    "free_length": 0.06,
+    "installed_length": 0.05,
+    "E": 206e9,
+    "G": 79.3e9,
+    "density": 7850.0,
+    "tensile_strength": 1.8e9,
+}
 
 
 def column(l, P=0.0, end="fixed", geom=TABLE1, n=None):
     g = {**geom, **({"active_coils": n} if n else {})}
-    return [float(v) for v in hx.column_rigidities(
-        g["wire_diameter"], g["mean_radius"], g["active_coils"], l, P, g["E"], g["G"], end)]
+    return [
+        float(v)
+        for v in hx.column_rigidities(
+            g["wire_diameter"], g["mean_radius"], g["active_coils"], l, P, g["E"], g["G"], end
+        )
+    ]
 
 
 def test_paper_model_reproduces_table1_rigidities():
@@ -38,8 +51,9 @@ def test_springs_module_re_exports_the_paper_rule():
     assert springs.helical_spring_rigidities is hx.helical_spring_rigidities
 
 
-@pytest.mark.parametrize("l, P, end", [(0.01, 0.0, "fixed"), (0.05, 3.0, "fixed"),
-                                       (0.03, 1.0, "hinged")])
+@pytest.mark.parametrize(
+    "l, P, end", [(0.01, 0.0, "fixed"), (0.05, 3.0, "fixed"), (0.03, 1.0, "hinged")]
+)
 def test_axial_rigidity_is_the_same_in_both_models(l, P, end):
     paper = hx.helical_spring_rigidities(**TABLE1)[2]
     assert column(l, P, end)[2] == pytest.approx(paper, rel=1e-15)
@@ -62,8 +76,11 @@ def test_tall_spring_tends_to_bending():
         bending = 12 * alpha / l**3
         share = column(l, geom=g)[0] / bending
         assert share == pytest.approx(1 / (1 + 12 * alpha / (beta * l**2)), rel=1e-12)
-    assert column(8.0, geom=g)[0] / (12 * hx.column_bending_rigidity(
-        1.2e-3, 7e-3, 10, 8.0, E, G) / 8.0**3) > 0.9999
+    assert (
+        column(8.0, geom=g)[0]
+        / (12 * hx.column_bending_rigidity(1.2e-3, 7e-3, 10, 8.0, E, G) / 8.0**3)
+        > 0.9999
+    )
 
 
 def test_bending_rigidity_from_the_coil_energy():
@@ -72,8 +89,9 @@ def test_bending_rigidity_from_the_coil_energy():
     d, r, n, l = 1.2e-3, 7e-3, 6, 0.04
     inertia = math.pi * d**4 / 64
     per_coil = math.pi * 2 * r / 2 * (1 / (E * inertia) + 1 / (G * 2 * inertia))
-    assert hx.column_bending_rigidity(d, r, n, l, E, G) == pytest.approx(l / (n * per_coil),
-                                                                          rel=1e-14)
+    assert hx.column_bending_rigidity(d, r, n, l, E, G) == pytest.approx(
+        l / (n * per_coil), rel=1e-14
+    )
 
 
 def haringx_compliance_by_shooting(alpha, beta, l, P, end):
@@ -82,8 +100,10 @@ def haringx_compliance_by_shooting(alpha, beta, l, P, end):
     Q = 1.0
 
     def end_state(y_l, M0):
-        rhs = lambda x, s: [s[1] + (Q + P * s[1]) / beta,
-                            (M0 + Q * (l - x) + P * (y_l - s[0])) / alpha]
+        rhs = lambda x, s: [
+            s[1] + (Q + P * s[1]) / beta,
+            (M0 + Q * (l - x) + P * (y_l - s[0])) / alpha,
+        ]
         sol = solve_ivp(rhs, (0, l), [0.0, 0.0], rtol=1e-12, atol=1e-16)
         return sol.y[:, -1]
 
@@ -109,15 +129,16 @@ def test_lateral_rigidity_matches_a_numerical_solution_of_haringx_column(end, P_
     p_cr = (-1 + math.sqrt(1 + 4 * alpha * target**2 / beta)) / (2 / beta)
     P = P_share * p_cr
     ours = float(hx.lateral_compliance(alpha, beta, l, P, end))
-    assert ours == pytest.approx(haringx_compliance_by_shooting(alpha, beta, l, P, end),
-                                 rel=1e-7)
+    assert ours == pytest.approx(haringx_compliance_by_shooting(alpha, beta, l, P, end), rel=1e-7)
 
 
 def test_lateral_compliance_is_continuous_across_the_series_switch():
     alpha, beta, l = 2e-3, 40.0, 0.05
     p_switch = hx.SERIES_LIMIT * alpha / (l / 2) ** 2  # approximately where it switches
-    values = [float(hx.lateral_compliance(alpha, beta, l, p, "fixed"))
-              for p in (p_switch * 0.999, p_switch * 1.001)]
+    values = [
+        float(hx.lateral_compliance(alpha, beta, l, p, "fixed"))
+        for p in (p_switch * 0.999, p_switch * 1.001)
+    ]
     assert values[0] == pytest.approx(values[1], rel=1e-5)
 
 
@@ -166,7 +187,9 @@ def test_design_checks_against_hand_calculation():
     # surge: (0.002 / (2 pi 10 0.016^2)) sqrt(79.3e9 / (2 * 7850)) = 279.45 Hz
     assert c["surge_frequency_Hz"] == pytest.approx(279.445, rel=1e-5)
     # solid height (10 + 2) * 2 mm = 24 mm, clearance 50 - 24 = 26 mm
-    assert c["solid_height_m"] == pytest.approx(0.024) and c["solid_clearance_m"] == pytest.approx(0.026)
+    assert c["solid_height_m"] == pytest.approx(0.024) and c["solid_clearance_m"] == pytest.approx(
+        0.026
+    )
     # L0 = 60 mm with D = 16 mm and fixed ends cannot buckle (negative root)
     assert math.isinf(c["buckling_deflection_m"]) and c["buckling_ratio"] == 0.0
 
@@ -176,7 +199,8 @@ def test_surge_frequency_is_half_the_root_of_rate_over_active_mass():
     k = hx.axial_rigidity(d, r, n, 79.3e9)
     mass = rho * math.pi * d**2 / 4 * math.pi * 2 * r * n
     assert float(hx.surge_frequency(d, r, n, 79.3e9, rho)) == pytest.approx(
-        0.5 * math.sqrt(k / mass), rel=1e-14)
+        0.5 * math.sqrt(k / mass), rel=1e-14
+    )
 
 
 def test_buckling_of_a_slender_spring_by_hand():
@@ -187,7 +211,10 @@ def test_buckling_of_a_slender_spring_by_hand():
 
 
 def test_surge_ratios():
-    assert [round(float(v), 6) for v in hx.surge_ratios(100.0, 2 * math.pi * 50, (1, 2))] == [2.0, 1.0]
+    assert [round(float(v), 6) for v in hx.surge_ratios(100.0, 2 * math.pi * 50, (1, 2))] == [
+        2.0,
+        1.0,
+    ]
 
 
 # ------------------------------------------------------------------------ pump files
@@ -195,14 +222,17 @@ def helical_pump(baseline_pump, **helical):
     data = pump_to_mapping(baseline_pump)
     for s in data["springs"][:4]:
         del s["rigidity"]
-        s["helical"] = {"wire_diameter": 1.2e-3, "mean_radius": 7e-3, "active_coils": 1,
-                        **helical}
+        s["helical"] = {"wire_diameter": 1.2e-3, "mean_radius": 7e-3, "active_coils": 1, **helical}
     return data
 
 
 def test_column_springs_in_a_pump_file_get_their_installed_state(baseline_pump):
-    data = helical_pump(baseline_pump, model="column", free_length=0.03,
-                        material={"E": E, "G": G, "density": 7850, "tensile_strength": 1.8e9})
+    data = helical_pump(
+        baseline_pump,
+        model="column",
+        free_length=0.03,
+        material={"E": E, "G": G, "density": 7850, "tensile_strength": 1.8e9},
+    )
     pump = pump_from_mapping(data, "p.yaml")
     s = pump.springs[0]
     P = s.helical["axial_load_N"]
@@ -224,21 +254,43 @@ def test_paper_model_with_material_keeps_todays_rigidities(baseline_pump):
     assert pump.springs[0].rigidity.kxx == pytest.approx(19538.4, abs=0.05)
 
 
-@pytest.mark.parametrize("helical, key, words", [
-    ({"mean_radius": 40e-3, "E": E, "G": G, "ktx": 0, "kty": 0, "ktz": 0},
-     "springs[0].helical.mean_radius", "spring index"),
-    ({"mean_radius": 0.5e-3, "E": E, "G": G, "ktx": 0, "kty": 0, "ktz": 0},
-     "springs[0].helical.mean_radius", "within 1..30"),
-    ({"material": {"E": E, "G": G, "density": 0}, "model": "column", "free_length": 0.03},
-     "springs[0].helical.material.density", "density > 0"),
-    ({"material": {"E": E, "G": G, "tensile_strength": -1}, "model": "column",
-      "free_length": 0.03}, "springs[0].helical.material.tensile_strength", "strength > 0"),
-    ({"E": E, "G": G, "model": "column"}, "springs[0].helical.free_length", "missing key"),
-    ({"G": G, "ktx": 0, "kty": 0, "ktz": 0}, "springs[0].helical.E", "missing key"),
-    ({"E": E, "G": G}, "springs[0].helical.ktx", "model: paper"),
-    ({"E": E, "G": G, "model": "column", "end": "welded", "free_length": 0.03},
-     "springs[0].helical.end", "'fixed', 'hinged'"),
-])
+@pytest.mark.parametrize(
+    "helical, key, words",
+    [
+        (
+            {"mean_radius": 40e-3, "E": E, "G": G, "ktx": 0, "kty": 0, "ktz": 0},
+            "springs[0].helical.mean_radius",
+            "spring index",
+        ),
+        (
+            {"mean_radius": 0.5e-3, "E": E, "G": G, "ktx": 0, "kty": 0, "ktz": 0},
+            "springs[0].helical.mean_radius",
+            "within 1..30",
+        ),
+        (
+            {"material": {"E": E, "G": G, "density": 0}, "model": "column", "free_length": 0.03},
+            "springs[0].helical.material.density",
+            "density > 0",
+        ),
+        (
+            {
+                "material": {"E": E, "G": G, "tensile_strength": -1},
+                "model": "column",
+                "free_length": 0.03,
+            },
+            "springs[0].helical.material.tensile_strength",
+            "strength > 0",
+        ),
+        ({"E": E, "G": G, "model": "column"}, "springs[0].helical.free_length", "missing key"),
+        ({"G": G, "ktx": 0, "kty": 0, "ktz": 0}, "springs[0].helical.E", "missing key"),
+        ({"E": E, "G": G}, "springs[0].helical.ktx", "model: paper"),
+        (
+            {"E": E, "G": G, "model": "column", "end": "welded", "free_length": 0.03},
+            "springs[0].helical.end",
+            "'fixed', 'hinged'",
+        ),
+    ],
+)
 def test_bad_helical_keys_are_one_line_errors(baseline_pump, helical, key, words):
     data = helical_pump(baseline_pump, **helical)
     with pytest.raises(StudyError) as err:
@@ -250,8 +302,12 @@ def test_bad_helical_keys_are_one_line_errors(baseline_pump, helical, key, words
 def test_helical_design_frame_of_a_column_pump(baseline_pump):
     from casadi_model.response import helical_design_frame, steady_state
 
-    data = helical_pump(baseline_pump, model="column", free_length=0.03,
-                        material={"E": E, "G": G, "density": 7850, "tensile_strength": 1.8e9})
+    data = helical_pump(
+        baseline_pump,
+        model="column",
+        free_length=0.03,
+        material={"E": E, "G": G, "density": 7850, "tensile_strength": 1.8e9},
+    )
     pump = pump_from_mapping(data, "p.yaml")
     r = steady_state(pump)
     frame = helical_design_frame(pump, r)
@@ -267,21 +323,29 @@ def test_helical_design_frame_of_a_column_pump(baseline_pump):
 
 
 def test_given_installed_length_sets_the_preload(baseline_pump):
-    data = helical_pump(baseline_pump, model="column", free_length=0.03, installed_length=0.025,
-                        E=E, G=G)
+    data = helical_pump(
+        baseline_pump, model="column", free_length=0.03, installed_length=0.025, E=E, G=G
+    )
     s = pump_from_mapping(data, "p.yaml").springs[0]
     assert s.helical["axial_load_N"] == pytest.approx(s.rigidity.kzz * 0.005)
-    np.testing.assert_allclose(s.rigidity.as_tuple(), column(0.025, s.rigidity.kzz * 0.005),
-                               rtol=1e-14)
+    np.testing.assert_allclose(
+        s.rigidity.as_tuple(), column(0.025, s.rigidity.kzz * 0.005), rtol=1e-14
+    )
 
 
 def test_rigidities_from_geometry_dispatch_on_the_model():
     g = {**TABLE1, "ktx": 1.1551, "kty": 1.1551, "ktz": 0.0}
     assert tuple(float(v) for v in hx.rigidities_from_geometry(g)) == pytest.approx(
-        hx.helical_spring_rigidities(**g))
+        hx.helical_spring_rigidities(**g)
+    )
     c = {**TABLE1, "model": "column", "installed_length": 0.02, "end": "hinged"}
-    np.testing.assert_allclose([float(v) for v in hx.rigidities_from_geometry(c, 3.0)],
-                               column(0.02, 3.0, "hinged"), rtol=1e-15)
+    np.testing.assert_allclose(
+        [float(v) for v in hx.rigidities_from_geometry(c, 3.0)],
+        column(0.02, 3.0, "hinged"),
+        rtol=1e-15,
+    )
     x = ca.SX.sym("d")
     k = ca.vertcat(*hx.rigidities_from_geometry({**c, "wire_diameter": x}, 3.0))
-    assert float(ca.Function("k", [x], [k])(1.2e-3)[0]) == pytest.approx(column(0.02, 3.0, "hinged")[0])
+    assert float(ca.Function("k", [x], [k])(1.2e-3)[0]) == pytest.approx(
+        column(0.02, 3.0, "hinged")[0]
+    )

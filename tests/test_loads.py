@@ -18,8 +18,9 @@ from casadi_model.response import spring_damped_steady_state
 
 
 def with_loads(pump, loads, slider_crank=True):
-    return replace(pump, excitation=replace(pump.excitation, loads=tuple(loads),
-                                            slider_crank=slider_crank))
+    return replace(
+        pump, excitation=replace(pump.excitation, loads=tuple(loads), slider_crank=slider_crank)
+    )
 
 
 def complex_force(pump):
@@ -31,8 +32,9 @@ def complex_force(pump):
 def test_force_at_a_point_equals_the_force_at_the_com_plus_its_moment(baseline_pump):
     F, rho = np.array([3.0, -2.0, 5.0]), np.array([0.04, -0.01, 0.07])
     at_point = with_loads(baseline_pump, [HarmonicLoad(2, tuple(F), point_m=tuple(rho))], False)
-    at_com = with_loads(baseline_pump, [HarmonicLoad(2, tuple(F),
-                                                     moment_Nm=tuple(np.cross(rho, F)))], False)
+    at_com = with_loads(
+        baseline_pump, [HarmonicLoad(2, tuple(F), moment_Nm=tuple(np.cross(rho, F)))], False
+    )
     a, harmonics = complex_force(at_point)
     b, _ = complex_force(at_com)
     assert harmonics == (1, 2)
@@ -45,8 +47,11 @@ def test_force_at_a_point_equals_the_force_at_the_com_plus_its_moment(baseline_p
 def test_loads_of_one_harmonic_add_as_complex_amplitudes(baseline_pump):
     f1, f2 = np.array([1.0, 0.5, 0.0]), np.array([0.0, 2.0, -1.0])
     p1, p2 = 0.4, 2.1
-    two = with_loads(baseline_pump, [HarmonicLoad(1, tuple(f1), phase_rad=p1),
-                                     HarmonicLoad(1, tuple(f2), phase_rad=p2)], False)
+    two = with_loads(
+        baseline_pump,
+        [HarmonicLoad(1, tuple(f1), phase_rad=p1), HarmonicLoad(1, tuple(f2), phase_rad=p2)],
+        False,
+    )
     F, _ = complex_force(two)
     total = f1 * np.exp(1j * p1) + f2 * np.exp(1j * p2)
     np.testing.assert_allclose(F[0:3, 0], total, rtol=1e-14)
@@ -62,10 +67,14 @@ def test_loads_of_one_harmonic_add_as_complex_amplitudes(baseline_pump):
 
 
 def test_two_equal_loads_in_quadrature_make_one_of_root_two_at_45_degrees(baseline_pump):
-    quad = with_loads(baseline_pump, [HarmonicLoad(1, (1.0, 0, 0)),
-                                      HarmonicLoad(1, (1.0, 0, 0), phase_rad=np.pi / 2)], False)
-    one = with_loads(baseline_pump, [HarmonicLoad(1, (np.sqrt(2), 0, 0), phase_rad=np.pi / 4)],
-                     False)
+    quad = with_loads(
+        baseline_pump,
+        [HarmonicLoad(1, (1.0, 0, 0)), HarmonicLoad(1, (1.0, 0, 0), phase_rad=np.pi / 2)],
+        False,
+    )
+    one = with_loads(
+        baseline_pump, [HarmonicLoad(1, (np.sqrt(2), 0, 0), phase_rad=np.pi / 4)], False
+    )
     np.testing.assert_allclose(complex_force(quad)[0], complex_force(one)[0], atol=1e-15)
 
 
@@ -83,8 +92,9 @@ def test_a_load_on_its_own_harmonic_is_solved_beside_the_crank(baseline_pump):
     assert r.harmonics == (1, 3)
     w = 3 * pump.excitation.speed
     A = stiffness_matrix_numeric(pump) - w**2 * mass_matrix_of(pump)
-    np.testing.assert_allclose(r.amplitude[:, 1], np.linalg.solve(A, [0, 0, 0, 0, 0, 0.5]),
-                               rtol=1e-10)
+    np.testing.assert_allclose(
+        r.amplitude[:, 1], np.linalg.solve(A, [0, 0, 0, 0, 0, 0.5]), rtol=1e-10
+    )
     crank_only = spring_damped_steady_state(baseline_pump)
     np.testing.assert_allclose(r.amplitude[:, 0], crank_only.amplitude[:, 0], rtol=1e-12)
 
@@ -105,22 +115,36 @@ def load_file(baseline_pump, loads, **extra):
 
 
 def test_loads_from_a_file_and_their_round_trip(baseline_pump):
-    data = load_file(baseline_pump, [{"harmonic": 2, "moment_Nm": [0, 0, 0.3],
-                                      "phase_rad": 0.5}], slider_crank=False)
+    data = load_file(
+        baseline_pump,
+        [{"harmonic": 2, "moment_Nm": [0, 0, 0.3], "phase_rad": 0.5}],
+        slider_crank=False,
+    )
     pump = pump_from_mapping(data, "p.yaml")
     assert pump.excitation.loads == (HarmonicLoad(2, moment_Nm=(0.0, 0.0, 0.3), phase_rad=0.5),)
     assert not pump.excitation.slider_crank
     assert pump_from_mapping(pump_to_mapping(pump), "p.yaml") == pump
 
 
-@pytest.mark.parametrize("load, key, words", [
-    ({"harmonic": 1, "force_N": [1, 2]}, "excitation.loads[0].force_N", "a list of 3"),
-    ({"harmonic": 1, "moment_Nm": [1, 2, 3, 4]}, "excitation.loads[0].moment_Nm", "a list of 3, got a list of 4"),
-    ({"harmonic": 1, "point_m": [0, 0, 5]}, "excitation.loads[0].point_m[2]", "metres"),
-    ({"harmonic": 1, "phase_rad": "quarter"}, "excitation.loads[0].phase_rad", "an angle in rad"),
-    ({"harmonic": 0}, "excitation.loads[0].harmonic", "integer >= 1"),
-    ({"force_N": [1, 0, 0]}, "excitation.loads[0].harmonic", "missing key"),
-])
+@pytest.mark.parametrize(
+    "load, key, words",
+    [
+        ({"harmonic": 1, "force_N": [1, 2]}, "excitation.loads[0].force_N", "a list of 3"),
+        (
+            {"harmonic": 1, "moment_Nm": [1, 2, 3, 4]},
+            "excitation.loads[0].moment_Nm",
+            "a list of 3, got a list of 4",
+        ),
+        ({"harmonic": 1, "point_m": [0, 0, 5]}, "excitation.loads[0].point_m[2]", "metres"),
+        (
+            {"harmonic": 1, "phase_rad": "quarter"},
+            "excitation.loads[0].phase_rad",
+            "an angle in rad",
+        ),
+        ({"harmonic": 0}, "excitation.loads[0].harmonic", "integer >= 1"),
+        ({"force_N": [1, 0, 0]}, "excitation.loads[0].harmonic", "missing key"),
+    ],
+)
 def test_bad_loads_are_one_line_errors(baseline_pump, load, key, words):
     with pytest.raises(StudyError) as err:
         pump_from_mapping(load_file(baseline_pump, [load]), "pump.yaml")

@@ -17,8 +17,9 @@ def test_modes_are_mass_orthonormal_and_solve_the_eigenproblem(seed):
     K, M = stiffness_matrix_numeric(pump), mass_matrix_of(pump)
     r = modal_analysis(K, M)
     np.testing.assert_allclose(r.shapes.T @ M @ r.shapes, np.eye(6), atol=1e-10)
-    np.testing.assert_allclose(r.shapes.T @ K @ r.shapes, np.diag(r.omega_rad_s**2),
-                               atol=1e-8 * r.omega_rad_s.max() ** 2)
+    np.testing.assert_allclose(
+        r.shapes.T @ K @ r.shapes, np.diag(r.omega_rad_s**2), atol=1e-8 * r.omega_rad_s.max() ** 2
+    )
     assert np.all(np.diff(r.omega_rad_s) >= 0)
     np.testing.assert_allclose(r.energy_share_pct.sum(axis=1), 100.0)
     np.testing.assert_allclose(np.linalg.norm(r.paper_shapes, axis=0), 1.0)

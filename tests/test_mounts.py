@@ -61,8 +61,9 @@ def random_axis(rng):
 
 
 def inclined(pump, orientations):
-    return replace(pump, springs=tuple(replace(s, orientation=o)
-                                       for s, o in zip(pump.springs, orientations)))
+    return replace(
+        pump, springs=tuple(replace(s, orientation=o) for s, o in zip(pump.springs, orientations))
+    )
 
 
 # ----------------------------------------------------------------------- orientation tests
@@ -92,12 +93,22 @@ def test_axis_along_pump_x_swaps_kxx_and_kzz(baseline_pump):
     tilted = pump_from_mapping(data, "x.yaml")
     # own z = pump x, own x = pump y, own y = pump z: the same as an upright spring of
     # rigidities (kzz, kxx, kyy, ktz, ktx, kty)
-    swapped = baseline_pump.with_rigidity("suspension", {"kxx": 7490, "kzz": 19538, "ktx": 0, "ktz": 1.1551})
-    swapped = swapped.with_rigidity("shockloop", {"kxx": 7490, "kzz": 19538, "ktx": 0, "ktz": 1.1551})
-    np.testing.assert_allclose(stiffness_matrix_numeric(tilted), stiffness_matrix_numeric(swapped),
-                               rtol=1e-12, atol=1e-9)
-    k = np.asarray(ca.evalf(spring_stiffness_block([1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0, 0, 0],
-                                                    angles_from_axis([1, 0, 0]))))
+    swapped = baseline_pump.with_rigidity(
+        "suspension", {"kxx": 7490, "kzz": 19538, "ktx": 0, "ktz": 1.1551}
+    )
+    swapped = swapped.with_rigidity(
+        "shockloop", {"kxx": 7490, "kzz": 19538, "ktx": 0, "ktz": 1.1551}
+    )
+    np.testing.assert_allclose(
+        stiffness_matrix_numeric(tilted), stiffness_matrix_numeric(swapped), rtol=1e-12, atol=1e-9
+    )
+    k = np.asarray(
+        ca.evalf(
+            spring_stiffness_block(
+                [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0, 0, 0], angles_from_axis([1, 0, 0])
+            )
+        )
+    )
     np.testing.assert_allclose(np.diag(k), [3.0, 1.0, 2.0, 6.0, 4.0, 5.0], atol=1e-15)
 
 
@@ -126,8 +137,14 @@ def test_random_inclined_layouts_match_an_independent_implementation(baseline_pu
         axis, roll = random_axis(rng), rng.uniform(-np.pi, np.pi)
         k6 = np.concatenate([rng.uniform(1e3, 5e4, 3), rng.uniform(0.1, 5, 3)])
         r = rng.uniform(-0.1, 0.1, 3)
-        springs.append(replace(s, position=tuple(r), orientation=angles_from_axis(axis, roll),
-                               rigidity=type(s.rigidity)(*k6)))
+        springs.append(
+            replace(
+                s,
+                position=tuple(r),
+                orientation=angles_from_axis(axis, roll),
+                rigidity=type(s.rigidity)(*k6),
+            )
+        )
         expected += np_spring_block(k6, r, np_axis_frame(axis, roll))
     K = stiffness_matrix_numeric(replace(baseline_pump, springs=tuple(springs)))
     np.testing.assert_allclose(K, expected, rtol=1e-12, atol=1e-10 * abs(expected).max())
@@ -137,21 +154,29 @@ def rotated_pump(pump, Q):
     """The whole pump turned by Q: inertia Q I Q^T, positions Q r, spring frames Q R."""
     I = mass_matrix_of(pump)[3:, 3:]
     Ir = Q @ I @ Q.T
-    mass = MassProperties(pump.mass.m, Ir[0, 0], Ir[1, 1], Ir[2, 2], -Ir[0, 1], -Ir[0, 2],
-                          -Ir[1, 2])
+    mass = MassProperties(
+        pump.mass.m, Ir[0, 0], Ir[1, 1], Ir[2, 2], -Ir[0, 1], -Ir[0, 2], -Ir[1, 2]
+    )
     springs = []
     for s in pump.springs:
         R = np.asarray(ca.evalf(rotation_from_angles(*s.orientation)))
-        springs.append(replace(s, position=tuple(Q @ np.asarray(s.position)),
-                               orientation=angles_from_rotation(Q @ R)))
+        springs.append(
+            replace(
+                s,
+                position=tuple(Q @ np.asarray(s.position)),
+                orientation=angles_from_rotation(Q @ R),
+            )
+        )
     return replace(pump, mass=mass, springs=tuple(springs))
 
 
 @pytest.mark.parametrize("seed", range(5))
 def test_rotating_the_whole_pump_rotates_K_and_keeps_the_frequencies(baseline_pump, seed):
     rng = np.random.default_rng(seed)
-    base = inclined(baseline_pump, [angles_from_axis(random_axis(rng), rng.uniform(-3, 3))
-                                    for _ in baseline_pump.springs])
+    base = inclined(
+        baseline_pump,
+        [angles_from_axis(random_axis(rng), rng.uniform(-3, 3)) for _ in baseline_pump.springs],
+    )
     Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
     Q *= np.sign(np.linalg.det(Q))
     turned = rotated_pump(base, Q)
@@ -189,16 +214,19 @@ def test_file_axis_and_rotation_round_trip(baseline_pump):
     np.testing.assert_allclose(c.springs[0].orientation, a.springs[0].orientation, atol=1e-12)
 
 
-@pytest.mark.parametrize("extra, key, words", [
-    ({"axis": [0, 0, 0]}, "springs[0].axis", "non-zero axis"),
-    ({"rotation": [[1, 0, 0], [0, 1, 0], [0, 0.01, 1]]}, "springs[0].rotation", "orthonormal"),
-    ({"rotation": [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}, "springs[0].rotation", "determinant +1"),
-    ({"axis": [0, 0, 1], "rotation": np.eye(3).tolist()}, "springs[0].rotation", "not both"),
-    ({"rotation": np.eye(3).tolist(), "roll_rad": 0.1}, "springs[0].roll_rad", "no roll_rad"),
-    ({"axis": [0, 1]}, "springs[0].axis", "a list of 3"),
-    ({"damping": {"c": [1, 2, 3]}}, "springs[0].damping.c", "a list of 6"),
-    ({"damping": {"loss_factor": -0.1}}, "springs[0].damping.loss_factor", "loss factor"),
-])
+@pytest.mark.parametrize(
+    "extra, key, words",
+    [
+        ({"axis": [0, 0, 0]}, "springs[0].axis", "non-zero axis"),
+        ({"rotation": [[1, 0, 0], [0, 1, 0], [0, 0.01, 1]]}, "springs[0].rotation", "orthonormal"),
+        ({"rotation": [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}, "springs[0].rotation", "determinant +1"),
+        ({"axis": [0, 0, 1], "rotation": np.eye(3).tolist()}, "springs[0].rotation", "not both"),
+        ({"rotation": np.eye(3).tolist(), "roll_rad": 0.1}, "springs[0].roll_rad", "no roll_rad"),
+        ({"axis": [0, 1]}, "springs[0].axis", "a list of 3"),
+        ({"damping": {"c": [1, 2, 3]}}, "springs[0].damping.c", "a list of 6"),
+        ({"damping": {"loss_factor": -0.1}}, "springs[0].damping.loss_factor", "loss factor"),
+    ],
+)
 def test_bad_mount_keys_are_one_line_errors(baseline_pump, extra, key, words):
     with pytest.raises(StudyError) as err:
         pump_from_mapping(spring_file(baseline_pump, **extra), "pump.yaml")
@@ -216,7 +244,7 @@ def test_rotation_within_tolerance_is_reorthonormalised(baseline_pump):
 def np_damped_solve(pump, w, eta, c6):
     """Direct complex solve: (K + i sum eta_i K_i + i w sum C_i - w^2 M) X = F, with each
     spring's viscous block built like its stiffness (own axes, rigid-body transfer)."""
-    Z = -w**2 * mass_matrix_of(pump) + 0j
+    Z = -(w**2) * mass_matrix_of(pump) + 0j
     for s, e, c in zip(pump.springs, eta, c6):
         R3 = np.asarray(ca.evalf(rotation_from_angles(*s.orientation)))
         Ks = np_spring_block(np.asarray(s.rigidity.as_tuple()), np.asarray(s.position), R3)
@@ -227,8 +255,12 @@ def np_damped_solve(pump, w, eta, c6):
 
 
 def damped(pump, eta, c6):
-    return replace(pump, springs=tuple(replace(s, loss_factor=e, viscous=tuple(c))
-                                       for s, e, c in zip(pump.springs, eta, c6)))
+    return replace(
+        pump,
+        springs=tuple(
+            replace(s, loss_factor=e, viscous=tuple(c)) for s, e, c in zip(pump.springs, eta, c6)
+        ),
+    )
 
 
 def test_vanishing_loss_factor_gives_the_undamped_response(baseline_pump):
@@ -255,8 +287,9 @@ def test_viscous_and_hysteretic_springs_match_a_direct_complex_solve(baseline_pu
     rng = np.random.default_rng(seed)
     eta = rng.uniform(0, 0.1, 5)
     c6 = [rng.uniform(0, 30, 6) for _ in range(5)]
-    base = inclined(baseline_pump, [angles_from_axis(random_axis(rng), rng.uniform(-3, 3))
-                                    for _ in range(5)])
+    base = inclined(
+        baseline_pump, [angles_from_axis(random_axis(rng), rng.uniform(-3, 3)) for _ in range(5)]
+    )
     pump = damped(base, eta, c6)
     w = rng.uniform(100, 500)
     r = spring_damped_steady_state(pump, speed=w)
@@ -269,8 +302,9 @@ def test_viscous_and_hysteretic_springs_match_a_direct_complex_solve(baseline_pu
     # energy dissipated per cycle equals the work of the force
     assert r.dissipated_J[0] > 0
     assert r.dissipated_J[0] == pytest.approx(r.input_work_J[0], rel=1e-9)
-    assert r.input_work_J[0] == pytest.approx(-np.pi * np.imag(np.conj(r.force[:, 0]) @ X),
-                                              rel=1e-9)
+    assert r.input_work_J[0] == pytest.approx(
+        -np.pi * np.imag(np.conj(r.force[:, 0]) @ X), rel=1e-9
+    )
 
 
 def test_spring_damped_frame_reports_magnitudes_and_phases(baseline_pump):
@@ -292,14 +326,17 @@ def test_modal_damping_in_the_new_solve_equals_todays_modal_solve(baseline_pump)
 def test_model_for_lists_the_inclined_springs(baseline_pump):
     from casadi_model.assembly import model_key
 
-    pump = inclined(baseline_pump, [(0.2, 0.0, 0.0), (0.0, 1.3, 0.0), (0.0, 0.0, 0.1),
-                                    (0.0, 0.0, 0.0), (1.0, 2.0, 3.0)])
+    pump = inclined(
+        baseline_pump,
+        [(0.2, 0.0, 0.0), (0.0, 1.3, 0.0), (0.0, 0.0, 0.1), (0.0, 0.0, 0.0), (1.0, 2.0, 3.0)],
+    )
     assert model_key(pump) == (5, (1,), (), (0, 2, 4))
     assert model_for(pump).inclined == (0, 2, 4)
     # azimuth alone (tilt 0) is no rotation: the upright block is exact
     turned = inclined(baseline_pump, [(0.0, 1.3, 0.0)] * 5)
-    np.testing.assert_array_equal(stiffness_matrix_numeric(turned),
-                                  stiffness_matrix_numeric(baseline_pump))
+    np.testing.assert_array_equal(
+        stiffness_matrix_numeric(turned), stiffness_matrix_numeric(baseline_pump)
+    )
     R = np.asarray(ca.evalf(rotation_from_angles(0.0, 1.3, 0.0)))
     np.testing.assert_allclose(R, np.eye(3), atol=1e-16)
 
@@ -328,5 +365,6 @@ def test_energies_and_casadi_sweep_of_an_inclined_pump_use_its_inclined_stiffnes
     assert e["paper_total_J"] != pytest.approx(energies(baseline_pump)["paper_total_J"], rel=1e-3)
     speeds = [250.0, 361.0, 420.0]
     direct, modal = casadi_sweep(pump, speeds), modal_sweep(pump, speeds)
-    np.testing.assert_allclose(direct["transmitted_force_N"], modal.values["transmitted_force_N"],
-                               rtol=1e-8)
+    np.testing.assert_allclose(
+        direct["transmitted_force_N"], modal.values["transmitted_force_N"], rtol=1e-8
+    )

@@ -20,9 +20,21 @@ from casadi_model.loader import load_study
 from casadi_model.notes import fmt, rpm
 from casadi_model.studies import run_study
 
-PAPER_PHRASES = [r"\bpaper\b", r"\bPaper\b", "FINDINGS", "Table 1", "Table 2", "springs 1-4",
-                 r"\bf[1-6] \(", "Fig.", "E/G", "148.44", "1417", "as in the paper",
-                 "does not drive none"]
+PAPER_PHRASES = [
+    r"\bpaper\b",
+    r"\bPaper\b",
+    "FINDINGS",
+    "Table 1",
+    "Table 2",
+    "springs 1-4",
+    r"\bf[1-6] \(",
+    "Fig.",
+    "E/G",
+    "148.44",
+    "1417",
+    "as in the paper",
+    "does not drive none",
+]
 KINDS = ("modal", "sweep", "time_history", "parametric", "response")
 
 
@@ -45,20 +57,28 @@ def random_pump_yaml(rng) -> str:
     for k in range(int(rng.integers(3, 7))):
         pos = [rng.uniform(-0.05, 0.05), rng.uniform(-0.05, 0.05), rng.uniform(-0.06, 0.05)]
         kxy, kz, kt = rng.uniform(5e3, 4e4), rng.uniform(2e3, 2e4), rng.uniform(0.3, 3.0)
-        springs.append(f"  - {{name: s{k + 1}, group: mount, position: [{pos[0]:.5f}, "
-                       f"{pos[1]:.5f}, {pos[2]:.5f}], rigidity: {{kxx: {kxy:.1f}, "
-                       f"kyy: {kxy * rng.uniform(0.8, 1.2):.1f}, kzz: {kz:.1f}, ktx: {kt:.3f}, "
-                       f"kty: {kt:.3f}, ktz: 0}}}}")
-    return "\n".join([
-        "mass:", f"  m: {m:.4f}",
-        f"  inertia: {{Ixx: {inertia[0, 0]:.7f}, Iyy: {inertia[1, 1]:.7f}, "
-        f"Izz: {inertia[2, 2]:.7f}, Ixy: {-inertia[0, 1]:.7f}, Ixz: {-inertia[0, 2]:.7f}, "
-        f"Iyz: {-inertia[1, 2]:.7f}}}",  # products of inertia: minus the tensor's off-diagonal
-        "gravity: 9.81", "springs:", *springs,
-        f"excitation: {{speed: {rng.uniform(200, 450):.2f}, reciprocating_mass: "
-        f"{rng.uniform(0.05, 0.2):.4f}, crank_radius: {rng.uniform(0.004, 0.008):.5f}, "
-        f"rod_length: 0.025, cylinder_offset: {rng.uniform(0.0, 0.03):.4f}, harmonics: [1]}}",
-        ""])
+        springs.append(
+            f"  - {{name: s{k + 1}, group: mount, position: [{pos[0]:.5f}, "
+            f"{pos[1]:.5f}, {pos[2]:.5f}], rigidity: {{kxx: {kxy:.1f}, "
+            f"kyy: {kxy * rng.uniform(0.8, 1.2):.1f}, kzz: {kz:.1f}, ktx: {kt:.3f}, "
+            f"kty: {kt:.3f}, ktz: 0}}}}"
+        )
+    return "\n".join(
+        [
+            "mass:",
+            f"  m: {m:.4f}",
+            f"  inertia: {{Ixx: {inertia[0, 0]:.7f}, Iyy: {inertia[1, 1]:.7f}, "
+            f"Izz: {inertia[2, 2]:.7f}, Ixy: {-inertia[0, 1]:.7f}, Ixz: {-inertia[0, 2]:.7f}, "
+            f"Iyz: {-inertia[1, 2]:.7f}}}",  # products of inertia: minus the tensor's off-diagonal
+            "gravity: 9.81",
+            "springs:",
+            *springs,
+            f"excitation: {{speed: {rng.uniform(200, 450):.2f}, reciprocating_mass: "
+            f"{rng.uniform(0.05, 0.2):.4f}, crank_radius: {rng.uniform(0.004, 0.008):.5f}, "
+            f"rod_length: 0.025, cylinder_offset: {rng.uniform(0.0, 0.03):.4f}, harmonics: [1]}}",
+            "",
+        ]
+    )
 
 
 def study_yaml(kind: str, zeta: float) -> str:
@@ -66,13 +86,17 @@ def study_yaml(kind: str, zeta: float) -> str:
     damping = f"damping_ratio: {zeta}\n" if zeta else ""
     body = {
         "modal": "",
-        "sweep": ("speeds: {start_rad_s: 5.0, stop_rad_s: 600.0, count: 301}\n"
-                  "refinement: {points_per_side: 5}\n"
-                  "variants:\n  - {name: mine}\n"
-                  "  - {name: stiffer, target: mount, rigidity: {kzz: 25000}}\n" + damping),
+        "sweep": (
+            "speeds: {start_rad_s: 5.0, stop_rad_s: 600.0, count: 301}\n"
+            "refinement: {points_per_side: 5}\n"
+            "variants:\n  - {name: mine}\n"
+            "  - {name: stiffer, target: mount, rigidity: {kzz: 25000}}\n" + damping
+        ),
         "time_history": "window: {t_end_s: 0.2, samples: 2001}\n",
-        "parametric": ("variants:\n  - {name: mine}\n"
-                       "  - {name: softer, target: mount, rigidity: {kzz: 2500}}\n"),
+        "parametric": (
+            "variants:\n  - {name: mine}\n"
+            "  - {name: softer, target: mount, rigidity: {kzz: 2500}}\n"
+        ),
         "response": damping,
     }[kind]
     return f"kind: {kind}\ntitle: My pump {kind}\npump: pump.yaml\n" + body
@@ -158,8 +182,10 @@ def test_own_notes_cite_the_computed_numbers(own_results):
     _, par = results["parametric"]
     frame = par.tables["variants"]
     for rec in frame.to_dict("records"):
-        assert f"{rec['variant']}: KE + PE incl. static sag {fmt(rec['paper_total_J'])} J" in (
-            par.texts["notes.md"])
+        assert (
+            f"{rec['variant']}: KE + PE incl. static sag {fmt(rec['paper_total_J'])} J"
+            in (par.texts["notes.md"])
+        )
 
 
 def test_rpm_helpers_agree():

@@ -34,14 +34,21 @@ from casadi_model.transient import ClearancePoint, SpeedProfile, transient
 
 ROOT = Path(__file__).parents[1]
 PUMP = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
-POINTS = (ClearancePoint("motor_top", (0.0, 0.0, 0.09), "radial_xy", 3e-4),
-          ClearancePoint("crankcase_side", (0.08, 0.0, 0.0), (1.0, 0.0, 0.0), 6.2e-4))
+POINTS = (
+    ClearancePoint("motor_top", (0.0, 0.0, 0.09), "radial_xy", 3e-4),
+    ClearancePoint("crankcase_side", (0.08, 0.0, 0.0), (1.0, 0.0, 0.0), 6.2e-4),
+)
 SHORT = SpeedProfile((0.0, 0.3, 0.35, 0.6), (0.0, 361.0, 361.0, 200.0))
-VARIABLES = [Variable("suspension", "kzz", 3700, 18700, (("kxx", 2.6087), ("kyy", 2.6087))),
-             Variable("suspension", "ktx", 0.5, 5.0), Variable("suspension", "kty", 0.5, 5.0)]
+VARIABLES = [
+    Variable("suspension", "kzz", 3700, 18700, (("kxx", 2.6087), ("kyy", 2.6087))),
+    Variable("suspension", "ktx", 0.5, 5.0),
+    Variable("suspension", "kty", 0.5, 5.0),
+]
 FAST = SpeedProfile((0.0, 0.3, 0.35, 1.0), (0.0, 361.0, 361.0, 0.0))  # a quick start-stop
-TEST_POINTS = (POINTS[0], ClearancePoint("crankcase_side", (0.08, 0.0, 0.0), (1.0, 0.0, 0.0),
-                                         4.4e-4))  # the design without the constraint knocks
+TEST_POINTS = (
+    POINTS[0],
+    ClearancePoint("crankcase_side", (0.08, 0.0, 0.0), (1.0, 0.0, 0.0), 4.4e-4),
+)  # the design without the constraint knocks
 BAND = Objective("transmitted_force_N", tuple(np.linspace(293.2153, 376.9911, 5)), "worst")
 
 
@@ -61,6 +68,7 @@ def test_newton_schulz_damping_equals_the_modal_construction():
 
 def _K(pump):
     from casadi_model.assembly import model_for
+
     return model_for(pump).evaluate("stiffness_matrix", parameter_vector(pump))
 
 
@@ -84,15 +92,28 @@ def test_harmonics_force_and_radial_point_equal_the_cvodes_transient():
     points = (ClearancePoint("motor_top", (0.0, 0.0, 0.09), "radial", 3e-4),)
     tc = TransientConstraint(SHORT, points, 0.02, force="harmonics")
     E = DiscreteTransient(PUMP, tc).excursions(parameter_vector(PUMP))
-    tr = transient(PUMP, SHORT, tc.steps + 1, damping_ratio=0.02, force="harmonics",
-                   clearance=points, label=None)
+    tr = transient(
+        PUMP,
+        SHORT,
+        tc.steps + 1,
+        damping_ratio=0.02,
+        force="harmonics",
+        clearance=points,
+        label=None,
+    )
     assert np.abs(E - tr.excursion[1:]).max() < 1e-9
 
 
 def _problem(points=POINTS, profile=SHORT, zeta=0.02):
     tc = TransientConstraint(profile, points, zeta)
-    return build_problem(PUMP, VARIABLES, BAND, sag=SagConstraint(0.002),
-                         ipopt={"hessian_approximation": "limited-memory"}, transient=tc)
+    return build_problem(
+        PUMP,
+        VARIABLES,
+        BAND,
+        sag=SagConstraint(0.002),
+        ipopt={"hessian_approximation": "limited-memory"},
+        transient=tc,
+    )
 
 
 def test_constraint_gradient_against_finite_differences():
@@ -106,8 +127,10 @@ def test_constraint_gradient_against_finite_differences():
         for j in range(3):
             dz = np.zeros(3)
             dz[j] = h
-            fd = (np.asarray(prob.clearance_function(z + dz, q)).ravel()
-                  - np.asarray(prob.clearance_function(z - dz, q)).ravel()) / (2 * h)
+            fd = (
+                np.asarray(prob.clearance_function(z + dz, q)).ravel()
+                - np.asarray(prob.clearance_function(z - dz, q)).ravel()
+            ) / (2 * h)
             np.testing.assert_allclose(J[:, j], fd, rtol=0, atol=1e-6 * top)
     finally:
         prob.close()
@@ -122,20 +145,31 @@ def test_pump_at_sets_the_ties():
     pump = pump_at(PUMP, VARIABLES, [5000.0, 1.0, 2.0])
     r = pump.springs[0].rigidity
     assert (r.kzz, r.kxx, r.kyy, r.ktx, r.kty) == pytest.approx(
-        (5000.0, 2.6087 * 5000, 2.6087 * 5000, 1.0, 2.0))
+        (5000.0, 2.6087 * 5000, 2.6087 * 5000, 1.0, 2.0)
+    )
 
 
 def _study(tmp_path, **transient_changes):
     study = load_study(ROOT / "studies" / "opt_clearance.yaml")
-    tr = {**study.settings["constraints"]["transient"],
-          "profile": [{"t_s": t, "speed_rad_s": w} for t, w in zip(FAST.t_s, FAST.speed_rad_s)],
-          "clearance": [{"name": p.name, "point_m": list(p.point_m),
-                         "direction": p.direction if isinstance(p.direction, str)
-                         else list(p.direction), "gap_m": p.gap_m} for p in TEST_POINTS],
-          **transient_changes}
-    settings = {**study.settings, "speeds": {"start_rad_s": 293.2153,
-                                             "stop_rad_s": 376.9911, "count": 5},
-                "constraints": {**study.settings["constraints"], "transient": tr}}
+    tr = {
+        **study.settings["constraints"]["transient"],
+        "profile": [{"t_s": t, "speed_rad_s": w} for t, w in zip(FAST.t_s, FAST.speed_rad_s)],
+        "clearance": [
+            {
+                "name": p.name,
+                "point_m": list(p.point_m),
+                "direction": p.direction if isinstance(p.direction, str) else list(p.direction),
+                "gap_m": p.gap_m,
+            }
+            for p in TEST_POINTS
+        ],
+        **transient_changes,
+    }
+    settings = {
+        **study.settings,
+        "speeds": {"start_rad_s": 293.2153, "stop_rad_s": 376.9911, "count": 5},
+        "constraints": {**study.settings["constraints"], "transient": tr},
+    }
     return with_changes(study, settings=settings)
 
 
@@ -151,7 +185,8 @@ def test_optimum_satisfies_the_dense_re_simulated_clearance(tmp_path):
     for i, pt in enumerate(TEST_POINTS):
         assert tr.excursion[:, i].max() <= pt.gap_m
         assert block["points"][pt.name]["max_excursion_m"] == pytest.approx(
-            tr.excursion[:, i].max(), rel=1e-9)
+            tr.excursion[:, i].max(), rel=1e-9
+        )
     assert block["discretisation_error_m"] < 1e-9
     active = [n for n, p in block["points"].items() if p["active"]]
     assert active, "the gaps are chosen so the clearance binds"
@@ -164,8 +199,14 @@ def test_optimum_satisfies_the_dense_re_simulated_clearance(tmp_path):
 
 
 def test_infeasible_gap_exits_3_with_the_ipopt_log(tmp_path):
-    points = [{"name": "crankcase_side", "point_m": [0.08, 0.0, 0.0], "direction": [1, 0, 0],
-               "gap_m": 1e-5}]
+    points = [
+        {
+            "name": "crankcase_side",
+            "point_m": [0.08, 0.0, 0.0],
+            "direction": [1, 0, 0],
+            "gap_m": 1e-5,
+        }
+    ]
     result = run_study(_study(tmp_path, clearance=points, samples=401))
     assert result.exit_status == 3
     assert result.summary["success"] is False
@@ -182,18 +223,36 @@ def _write(tmp_path, text_old, text_new) -> Path:
     return path
 
 
-@pytest.mark.parametrize("old,new,key", [
-    ("direction: radial_xy, gap_m: 0.0003", "direction: radial_xy, gap_m: -0.0003",
-     "constraints.transient.clearance[0].gap_m"),
-    ("direction: [1, 0, 0], gap_m: 0.00062", "direction: [0, 0, 0], gap_m: 0.00062",
-     "constraints.transient.clearance[1].direction"),
-    ("{t_s: 0.8, speed_rad_s: 361.0}", "{t_s: 0.2, speed_rad_s: 361.0}",
-     "constraints.transient.profile[2].t_s"),
-    ("{t_s: 0.8, speed_rad_s: 361.0}", "{t_s: 0.8, speed_rad_s: -1.0}",
-     "constraints.transient.profile[2].speed_rad_s"),
-    ("verification: {grid_per_axis: 0,", "verification: {grid_per_axis: 5,",
-     "verification.grid_per_axis"),
-])
+@pytest.mark.parametrize(
+    "old,new,key",
+    [
+        (
+            "direction: radial_xy, gap_m: 0.0003",
+            "direction: radial_xy, gap_m: -0.0003",
+            "constraints.transient.clearance[0].gap_m",
+        ),
+        (
+            "direction: [1, 0, 0], gap_m: 0.00062",
+            "direction: [0, 0, 0], gap_m: 0.00062",
+            "constraints.transient.clearance[1].direction",
+        ),
+        (
+            "{t_s: 0.8, speed_rad_s: 361.0}",
+            "{t_s: 0.2, speed_rad_s: 361.0}",
+            "constraints.transient.profile[2].t_s",
+        ),
+        (
+            "{t_s: 0.8, speed_rad_s: 361.0}",
+            "{t_s: 0.8, speed_rad_s: -1.0}",
+            "constraints.transient.profile[2].speed_rad_s",
+        ),
+        (
+            "verification: {grid_per_axis: 0,",
+            "verification: {grid_per_axis: 5,",
+            "verification.grid_per_axis",
+        ),
+    ],
+)
 def test_bad_input_is_a_one_line_study_error(tmp_path, old, new, key):
     path = _write(tmp_path, old, new)
     with pytest.raises(StudyError) as info:

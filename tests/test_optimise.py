@@ -14,14 +14,22 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
 from casadi_model.cli import main
-from casadi_model.loader import load_pump, load_study, read_yaml
 from casadi_model.energy import energies
 from casadi_model.errors import StudyError
+from casadi_model.loader import load_pump, load_study, read_yaml
 from casadi_model.modal import modal_analysis
-from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
-from casadi_model.optimise import (Objective, ResonanceConstraint, SagConstraint, Variable,
-                                   build_problem, grid_check, kkt_residual, optimise)
+from casadi_model.optimise import (
+    Objective,
+    ResonanceConstraint,
+    SagConstraint,
+    Variable,
+    build_problem,
+    grid_check,
+    kkt_residual,
+    optimise,
+)
 from casadi_model.studies import run_study
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -47,8 +55,9 @@ def position_result():
 
 def write_study(tmp_path, body: str, name="s.yaml") -> Path:
     path = tmp_path / name
-    path.write_text(f"kind: optimise\ntitle: t\npump: {PUMPS / 'baseline.yaml'}\n" + body,
-                    encoding="utf-8")
+    path.write_text(
+        f"kind: optimise\ntitle: t\npump: {PUMPS / 'baseline.yaml'}\n" + body, encoding="utf-8"
+    )
     return path
 
 
@@ -77,23 +86,29 @@ def test_opt_stiffness_reproduces_paper(stiffness_result):
     assert opt["variables"]["suspension.kzz"] == pytest.approx(18700, rel=1e-8)
     assert abs(opt["objective"] - 0.245) / 0.245 <= 0.005
     assert {"variable": "suspension.kzz", "bound": "upper"} in [
-        {k: a[k] for k in ("variable", "bound")} for a in opt["active_bounds"]]
+        {k: a[k] for k in ("variable", "bound")} for a in opt["active_bounds"]
+    ]
     assert set(opt["no_effect"]) == {"suspension.kyy", "suspension.ktx"}
     # reported at the pump's value, not wherever IPOPT would leave them
-    assert opt["variables"]["suspension.kyy"] == 19538 and opt["variables"]["suspension.ktx"] == 1.1551
+    assert (
+        opt["variables"]["suspension.kyy"] == 19538 and opt["variables"]["suspension.ktx"] == 1.1551
+    )
     assert opt["kkt_residual"] < 1e-8
     v = s["verification"]
     assert v["grid"]["ipopt_not_worse"] and v["scipy"]["agree"]
     comp = stiffness_result.tables["paper_comparison"]
-    assert list(comp.quantity.str.split(": ").str[0]) == ["opt1.energy_J", "opt1.true_minimum_J",
-                                                          "opt1.kzz"]
+    assert list(comp.quantity.str.split(": ").str[0]) == [
+        "opt1.energy_J",
+        "opt1.true_minimum_J",
+        "opt1.kzz",
+    ]
     at_paper, true_opt, kzz = (comp.iloc[i] for i in range(3))
     # the paper's design (Kzz 18700, others at the pump): inside the truncated [0.245, 0.246)
     assert 0.245 <= at_paper.ours < 0.246 and at_paper.status == "pass"
     base = load_pump(PUMPS / "baseline.yaml")
     assert at_paper.ours == pytest.approx(
-        energies(base.with_rigidity("suspension", {"kzz": 18700.0}))["paper_total_J"],
-        rel=1e-12)
+        energies(base.with_rigidity("suspension", {"kzz": 18700.0}))["paper_total_J"], rel=1e-12
+    )
     # the true optimum of the box lies below: what the paper missed
     assert true_opt.ours == pytest.approx(opt["objective"], rel=1e-12)
     assert true_opt.ours < 0.245 and true_opt.status == "miss"
@@ -131,9 +146,12 @@ def test_random_pumps_ipopt_not_worse_than_grid(baseline, seed):
     pump = pump.with_excitation(speed=float(rng.uniform(250, 450)))
     quantity = ["paper_total_J", "cycle_mean_total_J", "transmitted_force_N"][seed]
     lo = float(rng.uniform(3000, 8000))
-    variables = [Variable("suspension", "kzz", lo, lo + float(rng.uniform(5000, 20000))),
-                 Variable("shockloop", "rx", -float(rng.uniform(0.005, 0.02)),
-                          float(rng.uniform(0.005, 0.02)))]
+    variables = [
+        Variable("suspension", "kzz", lo, lo + float(rng.uniform(5000, 20000))),
+        Variable(
+            "shockloop", "rx", -float(rng.uniform(0.005, 0.02)), float(rng.uniform(0.005, 0.02))
+        ),
+    ]
     prob = build_problem(pump, variables, Objective(quantity))
     try:
         res = optimise(prob, grid_per_axis=0, starts=4, with_scipy=False)
@@ -147,12 +165,15 @@ def test_random_pumps_ipopt_not_worse_than_grid(baseline, seed):
 
 
 def test_sqpmethod_agrees_with_ipopt(baseline):
-    variables = [Variable("suspension", p, lo, hi) for p, lo, hi in
-                 (("kxx", 10000, 50000), ("kzz", 3700, 18700), ("kty", 0.5, 5.0))]
+    variables = [
+        Variable("suspension", p, lo, hi)
+        for p, lo, hi in (("kxx", 10000, 50000), ("kzz", 3700, 18700), ("kty", 0.5, 5.0))
+    ]
     out = {}
     for method in ("ipopt", "sqpmethod"):
-        prob = build_problem(pump=baseline, variables=variables,
-                             objective=Objective("paper_total_J"), method=method)
+        prob = build_problem(
+            pump=baseline, variables=variables, objective=Objective("paper_total_J"), method=method
+        )
         try:
             out[method] = prob.solve()
         finally:
@@ -163,8 +184,9 @@ def test_sqpmethod_agrees_with_ipopt(baseline):
 
 
 def test_kkt_residual_flags_a_non_optimum(baseline):
-    prob = build_problem(baseline, [Variable("shockloop", "rx", -0.01, 0.01)],
-                         Objective("paper_total_J"))
+    prob = build_problem(
+        baseline, [Variable("shockloop", "rx", -0.01, 0.01)], Objective("paper_total_J")
+    )
     try:
         sol = prob.solve()
         assert kkt_residual(prob, sol.w)["stationarity"] < 1e-8
@@ -190,8 +212,12 @@ def test_band_objectives_match_independent_evaluation(baseline):
 def test_resonance_constraint_holds_by_eigenanalysis(baseline):
     limit = 200.0
     variables = [Variable("suspension", "kzz", 3700, 200000)]
-    prob = build_problem(baseline, variables, Objective("paper_total_J"),
-                         resonance=ResonanceConstraint(limit, "below"))
+    prob = build_problem(
+        baseline,
+        variables,
+        Objective("paper_total_J"),
+        resonance=ResonanceConstraint(limit, "below"),
+    )
     try:
         res = optimise(prob, grid_per_axis=201, starts=0, with_scipy=True)
         assert res.success
@@ -206,8 +232,12 @@ def test_resonance_constraint_holds_by_eigenanalysis(baseline):
 
 
 def test_sag_constraint_active(baseline):
-    prob = build_problem(baseline, [Variable("suspension", "kzz", 3700, 18700)],
-                         Objective("transmitted_force_N"), sag=SagConstraint(0.002))
+    prob = build_problem(
+        baseline,
+        [Variable("suspension", "kzz", 3700, 18700)],
+        Objective("transmitted_force_N"),
+        sag=SagConstraint(0.002),
+    )
     try:
         res = optimise(prob, grid_per_axis=0, starts=0, with_scipy=False)
         pump = baseline.with_rigidity("suspension", {"kzz": float(res.solution.values[0])})
@@ -223,8 +253,9 @@ def test_tie_sets_the_tied_entries_of_p(baseline):
     from casadi_model.assembly import parameter_layout
 
     v = Variable("suspension", "kzz", 3700, 18700, tie=(("kxx", 2.6087), ("kyy", 2.6087)))
-    prob = build_problem(baseline, [v, Variable("suspension", "kty", 0.5, 5.0)],
-                         Objective("paper_total_J"))
+    prob = build_problem(
+        baseline, [v, Variable("suspension", "kty", 0.5, 5.0)], Objective("paper_total_J")
+    )
     try:
         layout = parameter_layout(baseline)
         p = prob.full_parameters([0.3, 0.7])
@@ -239,11 +270,13 @@ def test_tie_sets_the_tied_entries_of_p(baseline):
         for k in ("kxx", "kyy", "kzz"):  # the shockloop keeps the pump's values
             assert p[layout.spring_index(i5, k)] == prob.p0[layout.spring_index(i5, k)]
         # the NLP objective at that point equals the energy of an explicitly modified pump
-        pump = baseline.with_rigidity("suspension", {"kzz": kzz, "kxx": 2.6087 * kzz,
-                                                      "kyy": 2.6087 * kzz,
-                                                      "kty": 0.5 + 0.7 * 4.5})
+        pump = baseline.with_rigidity(
+            "suspension",
+            {"kzz": kzz, "kxx": 2.6087 * kzz, "kyy": 2.6087 * kzz, "kty": 0.5 + 0.7 * 4.5},
+        )
         assert float(prob.evaluate(np.array([[0.3], [0.7]]))[0]) == pytest.approx(
-            energies(pump)["paper_total_J"], rel=1e-10)
+            energies(pump)["paper_total_J"], rel=1e-10
+        )
     finally:
         prob.close()
 
@@ -258,17 +291,31 @@ def test_tie_validation_in_the_dataclass():
 
 
 BAD_TIES = [
-    ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
-     "tie: {kzz: 2.6}}\n", "variables[0].tie.kzz"),
-    ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
-     "tie: {rx: 2.6}}\n", "variables[0].tie.rx"),
-    ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
-     "tie: {kxx: -1.0}}\n", "variables[0].tie.kxx"),
-    ("variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
-     "tie: {kxx: 2.6}}\n  - {target: suspension, parameter: kxx, lower: 1e4, upper: 5e4}\n",
-     "variables[0].tie.kxx"),
-    ("variables:\n  - {target: shockloop, parameter: rx, lower: -0.01, upper: 0.01, "
-     "tie: {kxx: 2.6}}\n", "variables[0].tie"),
+    (
+        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
+        "tie: {kzz: 2.6}}\n",
+        "variables[0].tie.kzz",
+    ),
+    (
+        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
+        "tie: {rx: 2.6}}\n",
+        "variables[0].tie.rx",
+    ),
+    (
+        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
+        "tie: {kxx: -1.0}}\n",
+        "variables[0].tie.kxx",
+    ),
+    (
+        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, upper: 18700, "
+        "tie: {kxx: 2.6}}\n  - {target: suspension, parameter: kxx, lower: 1e4, upper: 5e4}\n",
+        "variables[0].tie.kxx",
+    ),
+    (
+        "variables:\n  - {target: shockloop, parameter: rx, lower: -0.01, upper: 0.01, "
+        "tie: {kxx: 2.6}}\n",
+        "variables[0].tie",
+    ),
 ]
 
 
@@ -286,15 +333,22 @@ def test_sag_study_tied_springs_limit_active():
     change = c["price"]["sag_limit_relaxed_1pct"]["change"]
     assert change < -0.005 * s["optimum"]["objective"]
     # envelope derivative x 1 % of the limit agrees with the re-solve to first order
-    assert c["sag_limit_derivative_per_m"] * 0.01 * c["max_sag_m"] == pytest.approx(change,
-                                                                                     rel=0.05)
+    assert c["sag_limit_derivative_per_m"] * 0.01 * c["max_sag_m"] == pytest.approx(
+        change, rel=0.05
+    )
     kzz = s["optimum"]["variables"]["suspension.kzz"]
     assert s["tied"]["suspension.kxx"] == pytest.approx(2.6087 * kzz, rel=1e-12)
     # independent check of the sag: numpy solve on the explicitly modified pump
     base = load_pump(PUMPS / "baseline.yaml")
-    pump = base.with_rigidity("suspension", {"kzz": kzz, "kxx": 2.6087 * kzz,
-                                             "kyy": 2.6087 * kzz,
-                                             "kty": s["optimum"]["variables"]["suspension.kty"]})
+    pump = base.with_rigidity(
+        "suspension",
+        {
+            "kzz": kzz,
+            "kxx": 2.6087 * kzz,
+            "kyy": 2.6087 * kzz,
+            "kty": s["optimum"]["variables"]["suspension.kty"],
+        },
+    )
     K = stiffness_matrix_numeric(pump)
     F_g = np.array([0, 0, -base.mass.m * base.gravity, 0, 0, 0])
     assert -np.linalg.solve(K, F_g)[2] == pytest.approx(0.002, rel=1e-6)
@@ -312,9 +366,12 @@ def test_sag_study_tied_springs_limit_active():
 
 
 def test_failed_solve_exits_3_without_optimum(tmp_path):
-    path = write_study(tmp_path, "objective: paper_total_J\nsolver: {max_iter: 1}\n"
-                       "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
-                       "upper: 18700}\n")
+    path = write_study(
+        tmp_path,
+        "objective: paper_total_J\nsolver: {max_iter: 1}\n"
+        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
+        "upper: 18700}\n",
+    )
     out = tmp_path / "out"
     assert main(["run", str(path), "--out", str(out)]) == 3
     out = tmp_path / "out.failed"  # a failed run goes beside the results folder, not over it
@@ -327,15 +384,20 @@ def test_failed_solve_exits_3_without_optimum(tmp_path):
 
 def test_sag_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, capsys, baseline):
     """The bounds decide it: exit 2 before solving, naming the sag at the stiffest bound."""
-    path = write_study(tmp_path, "objective: paper_total_J\nconstraints: {max_sag_m: 1.0e-4}\n"
-                       "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
-                       "upper: 18700}\n")
+    path = write_study(
+        tmp_path,
+        "objective: paper_total_J\nconstraints: {max_sag_m: 1.0e-4}\n"
+        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
+        "upper: 18700}\n",
+    )
     out = tmp_path / "out"
     for command in (["run", str(path), "--out", str(out)], ["check", str(path)]):
         assert main(command) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and "Traceback" not in err
-        assert ": constraints.max_sag_m: sag at the stiffest bound (suspension.kzz = 18700) is" in err
+        assert (
+            ": constraints.max_sag_m: sag at the stiffest bound (suspension.kzz = 18700) is" in err
+        )
         assert "above the 0.1 mm limit" in err
         # the quoted sag, independently: numpy solve on the stiffest pump of the box
         stiff = baseline.with_rigidity("suspension", {"kzz": 18700.0})
@@ -348,10 +410,13 @@ def test_sag_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, capsys, 
 def test_resonance_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, capsys, baseline):
     """Every frequency below 150 rad/s is out of reach: the theta_x mode stays above 190 rad/s
     at the softest Kzz; the message quotes the best highest frequency (the softest corner)."""
-    path = write_study(tmp_path, "objective: paper_total_J\n"
-                       "constraints: {resonance: {band_rad_s: [150, 400], side: below}}\n"
-                       "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
-                       "upper: 18700}\n")
+    path = write_study(
+        tmp_path,
+        "objective: paper_total_J\n"
+        "constraints: {resonance: {band_rad_s: [150, 400], side: below}}\n"
+        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
+        "upper: 18700}\n",
+    )
     assert main(["check", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     soft = baseline.with_rigidity("suspension", {"kzz": 3700.0})
@@ -363,11 +428,14 @@ def test_resonance_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, ca
 def test_constraints_infeasible_together_exit_3_with_log(tmp_path):
     # each limit alone is met somewhere in the box (sag <= 1 mm needs Kzz >= 13233 N/m, every
     # frequency below 200 rad/s needs a soft Kzz), together they are not: IPOPT decides
-    path = write_study(tmp_path, "objective: paper_total_J\nconstraints: {max_sag_m: 1.0e-3, "
-                       "resonance: {band_rad_s: [200, 400], side: below}}\n"
-                       "verification: {grid_per_axis: 3, multistart: 1, scipy: false}\n"
-                       "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
-                       "upper: 18700}\n")
+    path = write_study(
+        tmp_path,
+        "objective: paper_total_J\nconstraints: {max_sag_m: 1.0e-3, "
+        "resonance: {band_rad_s: [200, 400], side: below}}\n"
+        "verification: {grid_per_axis: 3, multistart: 1, scipy: false}\n"
+        "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
+        "upper: 18700}\n",
+    )
     out = tmp_path / "out"
     assert main(["check", str(path)]) == 0
     assert main(["run", str(path), "--out", str(out)]) == 3
@@ -379,16 +447,30 @@ def test_constraints_infeasible_together_exit_3_with_log(tmp_path):
     assert "EXIT" in (out / "ipopt.log").read_text()
 
 
-@pytest.mark.parametrize("body, key", [
-    ("variables:\n  - {target: suspension, parameter: kzz, lower: 5, upper: 1}\n",
-     "variables[0].lower"),
-    ("variables:\n  - {target: nowhere, parameter: kzz, lower: 1, upper: 5}\n",
-     "variables[0].target"),
-    ("variables:\n  - {target: suspension, parameter: kzz, lower: 1, upper: 5}\n"
-     "curves:\n  - {variable: shockloop.rx}\n", "curves[0].variable"),
-    ("variables:\n  - {target: suspension, parameter: kzz, lower: 1, upper: 5}\n"
-     "measure: worst\n", "measure"),
-] + BAD_TIES)
+@pytest.mark.parametrize(
+    "body, key",
+    [
+        (
+            "variables:\n  - {target: suspension, parameter: kzz, lower: 5, upper: 1}\n",
+            "variables[0].lower",
+        ),
+        (
+            "variables:\n  - {target: nowhere, parameter: kzz, lower: 1, upper: 5}\n",
+            "variables[0].target",
+        ),
+        (
+            "variables:\n  - {target: suspension, parameter: kzz, lower: 1, upper: 5}\n"
+            "curves:\n  - {variable: shockloop.rx}\n",
+            "curves[0].variable",
+        ),
+        (
+            "variables:\n  - {target: suspension, parameter: kzz, lower: 1, upper: 5}\n"
+            "measure: worst\n",
+            "measure",
+        ),
+    ]
+    + BAD_TIES,
+)
 def test_bad_settings_name_the_key(tmp_path, body, key):
     # covers the tie errors too (BAD_TIES)
     path = write_study(tmp_path, "objective: paper_total_J\n" + body)
@@ -406,8 +488,19 @@ def test_every_opt_study_validates():
 
 # ---------------------------------------------------------------------------- an own pump
 
-PAPER_PHRASES = ("paper's", "findings", "springs 1-4", "table 1", "fmincon", "figure 13",
-                 "fig. 13", "fig. 14", "0.245 j", "0.1934", "rx5")
+PAPER_PHRASES = (
+    "paper's",
+    "findings",
+    "springs 1-4",
+    "table 1",
+    "fmincon",
+    "figure 13",
+    "fig. 13",
+    "fig. 14",
+    "0.245 j",
+    "0.1934",
+    "rx5",
+)
 
 
 def random_pump_yaml(seed: int) -> str:
@@ -416,36 +509,50 @@ def random_pump_yaml(seed: int) -> str:
     springs = []
     for k in range(3):
         x, y = 0.05 * np.cos(2 * np.pi * k / 3), 0.05 * np.sin(2 * np.pi * k / 3)
-        r = {"kxx": rng.uniform(8e3, 3e4), "kyy": rng.uniform(8e3, 3e4),
-             "kzz": rng.uniform(4e3, 1.2e4), "ktx": rng.uniform(0.5, 3),
-             "kty": rng.uniform(0.5, 3), "ktz": rng.uniform(0.5, 3)}
-        springs.append(f"    - {{name: m{k}, group: mounts, position: [{x:.5f}, {y:.5f}, "
-                       f"{rng.uniform(-0.06, -0.03):.5f}], rigidity: {{"
-                       + ", ".join(f"{key}: {val:.6g}" for key, val in r.items()) + "}}")
-    return ("pump:\n"
-            f"  mass: {{m: {rng.uniform(3, 9):.4f}, inertia: {{Ixx: 0.012, Iyy: 0.02, "
-            "Izz: 0.018, Ixy: 0.0, Ixz: 0.001, Iyz: 0.0}}\n  gravity: 9.81\n  springs:\n"
-            + "\n".join(springs) + "\n"
-            f"  excitation: {{speed: {rng.uniform(250, 400):.2f}, reciprocating_mass: 0.08, "
-            "crank_radius: 0.006, rod_length: 0.024, cylinder_offset: 0.01, harmonics: [1]}\n")
+        r = {
+            "kxx": rng.uniform(8e3, 3e4),
+            "kyy": rng.uniform(8e3, 3e4),
+            "kzz": rng.uniform(4e3, 1.2e4),
+            "ktx": rng.uniform(0.5, 3),
+            "kty": rng.uniform(0.5, 3),
+            "ktz": rng.uniform(0.5, 3),
+        }
+        springs.append(
+            f"    - {{name: m{k}, group: mounts, position: [{x:.5f}, {y:.5f}, "
+            f"{rng.uniform(-0.06, -0.03):.5f}], rigidity: {{"
+            + ", ".join(f"{key}: {val:.6g}" for key, val in r.items())
+            + "}}"
+        )
+    return (
+        "pump:\n"
+        f"  mass: {{m: {rng.uniform(3, 9):.4f}, inertia: {{Ixx: 0.012, Iyy: 0.02, "
+        "Izz: 0.018, Ixy: 0.0, Ixz: 0.001, Iyz: 0.0}}\n  gravity: 9.81\n  springs:\n"
+        + "\n".join(springs)
+        + "\n"
+        f"  excitation: {{speed: {rng.uniform(250, 400):.2f}, reciprocating_mass: 0.08, "
+        "crank_radius: 0.006, rod_length: 0.024, cylinder_offset: 0.01, harmonics: [1]}\n"
+    )
 
 
 def test_own_pump_study_carries_no_paper_text(tmp_path):
     """Notes, tables and figures of an optimise study of one's own pump (no ``reproduces:``,
     no ``paper:``) speak of that pump: no caption or claim of the paper, no FINDINGS, no
     Table 1 steel, no springs 1-4."""
-    body = ("kind: optimise\ntitle: My own pump\n" + random_pump_yaml(7) +
-            "objective: transmitted_force_N\n"
-            "variables:\n"
-            "  - {target: mounts, parameter: kzz, lower: 3000, upper: 20000, tie: {kxx: 2.6}}\n"
-            "  - {target: mounts, parameter: kty, lower: 0.5, upper: 5.0}\n"
-            "constraints: {max_sag_m: 0.05}\n"
-            "verification: {grid_per_axis: 5, multistart: 2, scipy: true}\n"
-            "curves:\n  - {variable: mounts.kzz, points: 21}\n"
-            "compare:\n  - {name: cycle-mean energy, objective: cycle_mean_total_J}\n"
-            "levers:\n  - {target: mounts, parameter: kxx, value: 9000}\n"
-            "  - {target: mounts, parameter: kzz, value: 3000}\n"
-            "sensitivity: true\n")
+    body = (
+        "kind: optimise\ntitle: My own pump\n"
+        + random_pump_yaml(7)
+        + "objective: transmitted_force_N\n"
+        "variables:\n"
+        "  - {target: mounts, parameter: kzz, lower: 3000, upper: 20000, tie: {kxx: 2.6}}\n"
+        "  - {target: mounts, parameter: kty, lower: 0.5, upper: 5.0}\n"
+        "constraints: {max_sag_m: 0.05}\n"
+        "verification: {grid_per_axis: 5, multistart: 2, scipy: true}\n"
+        "curves:\n  - {variable: mounts.kzz, points: 21}\n"
+        "compare:\n  - {name: cycle-mean energy, objective: cycle_mean_total_J}\n"
+        "levers:\n  - {target: mounts, parameter: kxx, value: 9000}\n"
+        "  - {target: mounts, parameter: kzz, value: 3000}\n"
+        "sensitivity: true\n"
+    )
     path = tmp_path / "own.yaml"
     path.write_text(body, encoding="utf-8")
     result = run_study(load_study(path))

@@ -36,6 +36,8 @@ from casadi_model.studies import run_study
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"
 BAND21 = tuple(np.linspace(293.2153, 376.9911, 21))
+
+
 def _nominal_optimise(path) -> bool:
     """Kind optimise with a nominal objective and no clearance constraint (the studies whose
     proofs are grid, multistart, KKT and scipy; robust and clearance studies have their own)."""
@@ -73,17 +75,26 @@ class Quadratic:
 # ------------------------------------------------------------------------- the plan
 
 
-@pytest.mark.parametrize("dim, per_axis, speeds, budget", [
-    (1, 21, 1, 10), (2, 201, 1, 50_000), (3, 41, 21, 50_000), (3, 41, 21, 100),
-    (4, 21, 101, 50_000), (5, 21, 1, 1000), (2, 5, 3, 15)])
+@pytest.mark.parametrize(
+    "dim, per_axis, speeds, budget",
+    [
+        (1, 21, 1, 10),
+        (2, 201, 1, 50_000),
+        (3, 41, 21, 50_000),
+        (3, 41, 21, 100),
+        (4, 21, 101, 50_000),
+        (5, 21, 1, 1000),
+        (2, 5, 3, 15),
+    ],
+)
 def test_plan_stays_within_budget_and_says_what_it_covers(dim, per_axis, speeds, budget):
     plan = grid_plan(dim, per_axis, speeds, budget)
     assert plan.evaluations == plan.points * speeds
-    assert plan.evaluations <= max(budget, 2 ** dim * speeds)  # >= 2 per axis on a grid
+    assert plan.evaluations <= max(budget, 2**dim * speeds)  # >= 2 per axis on a grid
     if plan.kind == "grid":
-        assert plan.points == plan.per_axis ** dim
+        assert plan.points == plan.per_axis**dim
         assert f"{plan.per_axis}^{dim}" in plan.describe()
-        if per_axis ** dim * speeds <= budget:
+        if per_axis**dim * speeds <= budget:
             assert plan.per_axis == per_axis  # the requested grid when it fits
     else:
         assert dim > 3 and plan.points == budget // speeds
@@ -109,8 +120,9 @@ def test_default_budget_keeps_every_committed_grid():
         prob = build_problem(study.pump, st.variables, st.objective, st.resonance, st.sag)
         try:
             dim = prob.n - len(no_effect_variables(prob))
-            plan = grid_plan(dim, st.verification["grid_per_axis"], len(prob.speeds),
-                             st.verification["budget"])
+            plan = grid_plan(
+                dim, st.verification["grid_per_axis"], len(prob.speeds), st.verification["budget"]
+            )
         finally:
             prob.close()
         assert st.verification["budget"] == DEFAULT_BUDGET
@@ -120,8 +132,10 @@ def test_default_budget_keeps_every_committed_grid():
 # ------------------------------------------------------------------------- the grid
 
 
-@pytest.mark.parametrize("centre, per_axis, budget", [
-    ((0.31, 0.77), 11, 10_000), ((0.52, 0.1, 0.9), 41, 3_000), ((0.2, 0.6, 0.4, 0.8), 9, 10_000)])
+@pytest.mark.parametrize(
+    "centre, per_axis, budget",
+    [((0.31, 0.77), 11, 10_000), ((0.52, 0.1, 0.9), 41, 3_000), ((0.2, 0.6, 0.4, 0.8), 9, 10_000)],
+)
 def test_budgeted_grid_finds_the_grid_minimum_of_a_known_function(centre, per_axis, budget):
     fn = Quadratic(centre)
     g = grid_check(fn, list(range(fn.n)), np.zeros(fn.n), per_axis, budget, chunk=64)
@@ -130,7 +144,7 @@ def test_budgeted_grid_finds_the_grid_minimum_of_a_known_function(centre, per_ax
     best_node = nodes[np.argmin(np.abs(nodes[:, None] - np.asarray(centre)[None]), axis=0)]
     np.testing.assert_allclose(g.best_values, best_node, atol=1e-14)
     assert g.best_objective == pytest.approx(np.sum((best_node - centre) ** 2), abs=1e-15)
-    assert g.points == n ** fn.n and g.feasible == g.points
+    assert g.points == n**fn.n and g.feasible == g.points
 
 
 def test_halton_sample_above_three_variables_gets_close_to_a_known_minimum():
@@ -145,8 +159,7 @@ def test_halton_sample_above_three_variables_gets_close_to_a_known_minimum():
 @pytest.mark.parametrize("sag", [None, SagConstraint(0.00165)])
 def test_chunked_grid_equals_the_unchunked_one(baseline, sag):
     vs = [Variable("suspension", "kzz", 3700, 18700), Variable("suspension", "kxx", 1e4, 5e4)]
-    prob = build_problem(baseline, vs, Objective("transmitted_force_N", BAND21, "worst"),
-                         sag=sag)
+    prob = build_problem(baseline, vs, Objective("transmitted_force_N", BAND21, "worst"), sag=sag)
     try:
         one = grid_check(prob, [0, 1], prob.z0, 23, chunk=10**6)
         many = grid_check(prob, [0, 1], prob.z0, 23, chunk=13)
@@ -172,8 +185,9 @@ def test_mapped_evaluation_equals_one_call_per_column(baseline):
     try:
         Z = np.random.default_rng(3).random((2, 2 * 2048 + 5))  # two full chunks and a rest
         fast = prob.evaluate(Z)
-        slow = np.array([float(prob.objective_function(Z[:, k], prob.q()))
-                         for k in range(Z.shape[1])])
+        slow = np.array(
+            [float(prob.objective_function(Z[:, k], prob.q())) for k in range(Z.shape[1])]
+        )
     finally:
         prob.close()
     np.testing.assert_allclose(fast, slow, rtol=1e-14)
@@ -199,8 +213,9 @@ def test_halton_points_are_radical_inverses():
 def test_sag_price_on_the_built_nlp_equals_the_rebuilt_one():
     study = load_study(STUDIES / "opt_sag.yaml")
     st = settings_from(study)
-    prob = build_problem(study.pump, st.variables, st.objective, st.resonance, st.sag,
-                         st.solver, st.method)
+    prob = build_problem(
+        study.pump, st.variables, st.objective, st.resonance, st.sag, st.solver, st.method
+    )
     try:
         fixed = {j: float(prob.z0[j]) for j in no_effect_variables(prob)}
         optimum = prob.solve(fixed=fixed).objective
@@ -236,8 +251,10 @@ def test_every_opt_study_proof_passes(stem):
 
 
 def test_check_prints_the_budget(capsys):
-    assert main(["check", str(STUDIES / "opt_position.yaml"),
-                 str(STUDIES / "opt_stiffness.yaml")]) == 0
+    assert (
+        main(["check", str(STUDIES / "opt_position.yaml"), str(STUDIES / "opt_stiffness.yaml")])
+        == 0
+    )
     out = capsys.readouterr().out
     assert "budget 50000 evaluations, grid 201 per axis x 1 speed(s)" in out
     assert "grid 201^2 = 40401 points x 1 speed(s) = 40401 evaluations" in out
@@ -247,8 +264,11 @@ def test_check_prints_the_budget(capsys):
 def test_budget_key_is_validated(tmp_path, capsys):
     text = (STUDIES / "opt_position.yaml").read_text()
     bad = tmp_path / "b.yaml"
-    bad.write_text(text.replace("scipy: true}", "scipy: true, budget: 0}").replace(
-        "pump: pumps/", f"pump: {STUDIES}/pumps/"))
+    bad.write_text(
+        text.replace("scipy: true}", "scipy: true, budget: 0}").replace(
+            "pump: pumps/", f"pump: {STUDIES}/pumps/"
+        )
+    )
     assert main(["check", str(bad)]) == 2
     assert "verification.budget" in capsys.readouterr().err
 
@@ -265,14 +285,19 @@ LIFT_CASES = [
 
 
 @pytest.mark.parametrize("quantity, speeds, measure, resonance, sag", LIFT_CASES)
-def test_lifted_and_condensed_give_the_same_optimum(baseline, quantity, speeds, measure,
-                                                    resonance, sag):
-    vs = [Variable("suspension", "kxx", 10000, 50000), Variable("suspension", "kzz", 3700, 18700),
-          Variable("suspension", "kty", 0.5, 5.0)]
+def test_lifted_and_condensed_give_the_same_optimum(
+    baseline, quantity, speeds, measure, resonance, sag
+):
+    vs = [
+        Variable("suspension", "kxx", 10000, 50000),
+        Variable("suspension", "kzz", 3700, 18700),
+        Variable("suspension", "kty", 0.5, 5.0),
+    ]
     out = {}
     for form in ("condensed", "lifted"):
-        prob = build_problem(baseline, vs, Objective(quantity, speeds, measure), resonance, sag,
-                             formulation=form)
+        prob = build_problem(
+            baseline, vs, Objective(quantity, speeds, measure), resonance, sag, formulation=form
+        )
         try:
             sol = prob.solve()
             out[form] = (sol, kkt_residual(prob, sol.w), prob.n_w)
@@ -290,19 +315,23 @@ def test_lifted_and_condensed_give_the_same_optimum(baseline, quantity, speeds, 
 def test_lifted_states_solve_the_equations_of_motion(baseline):
     """At the optimum the lifted amplitudes are the model's own (condensed) solution."""
     vs = [Variable("suspension", "kzz", 3700, 18700)]
-    prob = build_problem(baseline, vs, Objective("paper_total_J", BAND21[:3], "mean"),
-                         formulation="lifted")
+    prob = build_problem(
+        baseline, vs, Objective("paper_total_J", BAND21[:3], "mean"), formulation="lifted"
+    )
     try:
         sol = prob.solve()
         states = np.asarray(prob.states_function(sol.z, prob.q())).ravel()
     finally:
         prob.close()
-    np.testing.assert_allclose(sol.w[-states.size:], states, rtol=1e-8, atol=1e-10)
+    np.testing.assert_allclose(sol.w[-states.size :], states, rtol=1e-8, atol=1e-10)
 
 
 def test_lifted_with_sqpmethod_is_a_one_line_error(tmp_path, capsys):
-    text = (STUDIES / "opt_position.yaml").read_text().replace(
-        "pump: pumps/", f"pump: {STUDIES}/pumps/")
+    text = (
+        (STUDIES / "opt_position.yaml")
+        .read_text()
+        .replace("pump: pumps/", f"pump: {STUDIES}/pumps/")
+    )
     bad = tmp_path / "b.yaml"
     bad.write_text(text + "solver: {method: sqpmethod, formulation: lifted}\n")
     assert main(["check", str(bad)]) == 2

@@ -8,8 +8,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from casadi_model.cli import main
 from casadi_model.checks import apply_variant
+from casadi_model.cli import main
 from casadi_model.loader import load_study
 from casadi_model.paper import CONDITION_RIGIDITY, PUBLISHED
 from casadi_model.studies import run_study
@@ -27,13 +27,23 @@ def table2(tmp_path_factory):
 
 def test_every_table2_number_passes(table2):
     comp = pd.read_csv(table2 / "paper_comparison.csv")
-    assert list(comp.columns) == ["quantity", "paper", "ours", "rel_error", "tolerance",
-                                  "status", "note"]
+    assert list(comp.columns) == [
+        "quantity",
+        "paper",
+        "ours",
+        "rel_error",
+        "tolerance",
+        "status",
+        "note",
+    ]
     assert len(comp) == 24 and (comp.status == "pass").all()
     keys = [q.split(":")[0] for q in comp.quantity]
     assert all(k in PUBLISHED for k in keys)
-    assert {f"table2.{c}.{q}" for c in ("condition1", "baseline", "condition2")
-            for q in ("KE", "PE", *(f"f{i}" for i in range(1, 7)))} == set(keys)
+    assert {
+        f"table2.{c}.{q}"
+        for c in ("condition1", "baseline", "condition2")
+        for q in ("KE", "PE", *(f"f{i}" for i in range(1, 7)))
+    } == set(keys)
     energy = comp[comp.quantity.str.contains(r"\.(?:KE|PE):", regex=True)]
     assert (energy.tolerance == 0.003).all()
     freq = comp[~comp.index.isin(energy.index)]
@@ -46,8 +56,11 @@ def test_condition1_f5_f6_swap_is_stated(table2):
     for f in ("f5", "f6"):
         assert "swapped relative to mode shape" in comp.loc[f"table2.condition1.{f}", "note"]
         assert "MAC" in comp.loc[f"table2.condition1.{f}", "note"]
-    assert not comp.note.str.contains("swapped").drop(
-        ["table2.condition1.f5", "table2.condition1.f6"]).any()
+    assert (
+        not comp.note.str.contains("swapped")
+        .drop(["table2.condition1.f5", "table2.condition1.f6"])
+        .any()
+    )
 
 
 def test_physical_measures_reverse_the_ranking(table2):
@@ -76,9 +89,11 @@ def test_conditions_change_springs_1_to_4_only():
 
 def test_bare_variant_is_the_pump_and_bad_target_fails(tmp_path, capsys):
     study = tmp_path / "p.yaml"
-    study.write_text(f"kind: parametric\ntitle: t\npump: {PUMP}\n"
-                     "variants: [{name: mine}, {name: stiff, target: suspension, "
-                     "rigidity: {kzz: 18700}}]\n")
+    study.write_text(
+        f"kind: parametric\ntitle: t\npump: {PUMP}\n"
+        "variants: [{name: mine}, {name: stiff, target: suspension, "
+        "rigidity: {kzz: 18700}}]\n"
+    )
     assert main(["run", str(study), "--out", str(tmp_path / "o")]) == 0
     v = pd.read_csv(tmp_path / "o" / "variants.csv").set_index("variant")
     # without reproduces: the reference's modes by number (ascending), no paper comparison
@@ -86,7 +101,8 @@ def test_bare_variant_is_the_pump_and_bad_target_fails(tmp_path, capsys):
     assert v.loc["mine", [f"mode{n}_rad_s" for n in range(1, 7)]].is_monotonic_increasing
     assert v.loc["mine", "mode1_rpm"] == pytest.approx(v.loc["mine", "mode1_rad_s"] * 30 / np.pi)
     assert not (tmp_path / "o" / "paper_comparison.csv").exists()
-    study.write_text(f"kind: parametric\ntitle: t\npump: {PUMP}\n"
-                     "variants: [{name: a, rigidity: {kzz: 1}}]\n")
+    study.write_text(
+        f"kind: parametric\ntitle: t\npump: {PUMP}\nvariants: [{{name: a, rigidity: {{kzz: 1}}}}]\n"
+    )
     assert main(["run", str(study), "--out", str(tmp_path / "o2")]) == 2
     assert "variants[0].target" in capsys.readouterr().err

@@ -70,8 +70,12 @@ def test_every_figure_has_a_section_and_links_resolve(committed_report):
 def test_every_miss_is_explained(committed_report):
     folders = report.load_folders(RESULTS, ROOT / "studies")
     by_key, other = report.gather_rows(folders)
-    silent = [(s, r["quantity"]) for rows in by_key.values() for s, r in rows
-              if r["status"] != "pass" and not str(r["note"]).strip()]
+    silent = [
+        (s, r["quantity"])
+        for rows in by_key.values()
+        for s, r in rows
+        if r["status"] != "pass" and not str(r["note"]).strip()
+    ]
     assert not silent, f"misses without a note: {silent}"
 
 
@@ -79,19 +83,27 @@ def test_committed_report_and_metadata_are_up_to_date(committed_report):
     if not (RESULTS / "report.md").is_file():
         pytest.fail("results/report.md is not committed: run `make reproduce`")
     assert (RESULTS / "report.md").read_text(encoding="utf-8") == committed_report, (
-        "results/report.md is stale: run `make report` (or `make reproduce`) and commit it")
+        "results/report.md is stale: run `make report` (or `make reproduce`) and commit it"
+    )
     meta = json.loads((RESULTS / "metadata.json").read_text(encoding="utf-8"))
     again = report.build_metadata(RESULTS, ROOT, previous=meta)
     assert again["results_sha256"] == meta["results_sha256"], (
-        "results/metadata.json does not describe the committed results: run `make report`")
+        "results/metadata.json does not describe the committed results: run `make report`"
+    )
     assert set(meta["versions"]) >= {"python", "casadi", "ipopt", "numpy", "scipy", "matplotlib"}
 
 
 # ---------------------------------------------------------------- synthetic results folder
 
 
-def _study(results: Path, name: str, summary: dict, rows: list[dict] | None = None,
-           images=(), notes: str | None = None) -> None:
+def _study(
+    results: Path,
+    name: str,
+    summary: dict,
+    rows: list[dict] | None = None,
+    images=(),
+    notes: str | None = None,
+) -> None:
     folder = results / name
     folder.mkdir(parents=True)
     (folder / "summary.json").write_text(json.dumps(summary))
@@ -105,31 +117,75 @@ def _study(results: Path, name: str, summary: dict, rows: list[dict] | None = No
 
 def test_synthetic_results(tmp_path):
     results = tmp_path / "results"
-    row = {"quantity": "table2.baseline.f1: baseline f1 (rad/s)", "paper": 148.44,
-           "ours": 148.4373, "rel_error": 1.8e-5, "tolerance": 3.4e-5, "status": "pass",
-           "note": "matched by block"}
-    miss = dict(row, quantity="table2.baseline.KE: KE (J)", paper=1.051, ours=1.2,
-                status="miss", note="because the paper truncates")
+    row = {
+        "quantity": "table2.baseline.f1: baseline f1 (rad/s)",
+        "paper": 148.44,
+        "ours": 148.4373,
+        "rel_error": 1.8e-5,
+        "tolerance": 3.4e-5,
+        "status": "pass",
+        "note": "matched by block",
+    }
+    miss = dict(
+        row,
+        quantity="table2.baseline.KE: KE (J)",
+        paper=1.051,
+        ours=1.2,
+        status="miss",
+        note="because the paper truncates",
+    )
     extra = dict(row, quantity="my own check (J)")
-    _study(results, "sweepy", {"kind": "sweep", "title": "A sweep", "reproduces": "Figs. 7-9"},
-           [row, miss, extra], images=["fig08_thy.png", "x_amp.png"],
-           notes="# Sweep\n\nFig. 7: see x_amp.png, peaks at 148 rad/s.\n\nOther text.\n")
-    _study(results, "mapped", {"kind": "sweep", "title": "Mapped", "reproduces": "Figs. 10-11",
-                               "paper_figures": {"a": "Fig. 11", "b": "none"}},
-           images=["a.png", "b.png"])
-    _study(results, "opt_new", {"kind": "optimise", "title": "A new design question",
-                                "optimum": {"variables": {"shockloop.rx": 0.004},
-                                            "objective": 0.19, "status": "Solve_Succeeded",
-                                            "success": True}},
-           notes="Conclusion: move it.\n")
+    _study(
+        results,
+        "sweepy",
+        {"kind": "sweep", "title": "A sweep", "reproduces": "Figs. 7-9"},
+        [row, miss, extra],
+        images=["fig08_thy.png", "x_amp.png"],
+        notes="# Sweep\n\nFig. 7: see x_amp.png, peaks at 148 rad/s.\n\nOther text.\n",
+    )
+    _study(
+        results,
+        "mapped",
+        {
+            "kind": "sweep",
+            "title": "Mapped",
+            "reproduces": "Figs. 10-11",
+            "paper_figures": {"a": "Fig. 11", "b": "none"},
+        },
+        images=["a.png", "b.png"],
+    )
+    _study(
+        results,
+        "opt_new",
+        {
+            "kind": "optimise",
+            "title": "A new design question",
+            "optimum": {
+                "variables": {"shockloop.rx": 0.004},
+                "objective": 0.19,
+                "status": "Solve_Succeeded",
+                "success": True,
+            },
+        },
+        notes="Conclusion: move it.\n",
+    )
     text = report.build_report(results, tmp_path / "studies")
     rows = table_rows(text)
     assert rows["table2.baseline.f1"][0][2] == "148.4373"
     assert rows["table2.baseline.KE"][0][5] == "miss"
     assert "because the paper truncates" in text.split("## Every published number")[0]
-    assert rows["table2.condition1.f1"] == [[PUBLISHED["table2.condition1.f1"].description,
-                                             "107.83", "-", "-", "-", "not yet reproduced", "-",
-                                             "no study's paper_comparison.csv has this key yet"]]
+    assert rows["table2.condition1.f1"] == [
+        [
+            PUBLISHED["table2.condition1.f1"].description,
+            "107.83",
+            "-",
+            "-",
+            "-",
+            "not yet reproduced",
+            "-",
+            "no study's paper_comparison.csv has this key yet",
+        ]
+    ]
     assert "my own check (J)" in text.split("## Other comparisons")[1]
     fig7 = text.split("### Figure 7:")[1].split("### Figure 8:")[0]
     fig8 = text.split("### Figure 8:")[1].split("### Figure 9:")[0]
@@ -188,8 +244,13 @@ def test_report_opens_with_the_design_conclusions(committed_report):
     sections = committed_report.split("\n## ")
     assert sections[1].startswith("Design conclusions")
     head = sections[1]
-    for study in ("opt_stiffness_physical", "opt_sag", "opt_resonance", "opt_position_physical",
-                  "opt_sensitivity"):
+    for study in (
+        "opt_stiffness_physical",
+        "opt_sag",
+        "opt_resonance",
+        "opt_position_physical",
+        "opt_sensitivity",
+    ):
         assert f"]({study}/)" in head, study
     assert "**The lever is Kxx" in head and "sag" in head and "resonance" in head
 

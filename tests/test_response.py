@@ -11,9 +11,9 @@ import pytest
 
 from casadi_model.assembly import model_for, parameter_vector
 from casadi_model.cli import main
-from casadi_model.loader import load_pump, load_study
 from casadi_model.energy import ENERGY_OUTPUTS, energies
 from casadi_model.errors import ModelError
+from casadi_model.loader import load_pump, load_study
 from casadi_model.response import modal_damping_matrix, modal_of, steady_state
 
 ROOT = Path(__file__).parents[1]
@@ -28,8 +28,9 @@ def pump():
 def random_pump(pump, rng):
     """The baseline with random rigidities and positions of springs 1-4 and random harmonics."""
     scale = rng.uniform(0.5, 2.0, 3)
-    p = pump.with_rigidity("suspension", {"kxx": 19538 * scale[0], "kyy": 19538 * scale[1],
-                                          "kzz": 7490 * scale[2]})
+    p = pump.with_rigidity(
+        "suspension", {"kxx": 19538 * scale[0], "kyy": 19538 * scale[1], "kzz": 7490 * scale[2]}
+    )
     p = p.with_spring_parameter("shockloop", "rx", rng.uniform(-0.01, 0.01))
     p = p.with_spring_parameter("shockloop", "ry", rng.uniform(-0.01, 0.01))
     return p.with_excitation(harmonics=[(1,), (1, 2), (2,)][rng.integers(3)])
@@ -38,8 +39,12 @@ def random_pump(pump, rng):
 def matrices(pump):
     model = model_for(pump)
     p = parameter_vector(pump)
-    return (model.evaluate("mass_matrix", p), model.evaluate("stiffness_matrix", p),
-            model.evaluate("gravity_force", p).ravel(), model.evaluate("harmonic_force", p))
+    return (
+        model.evaluate("mass_matrix", p),
+        model.evaluate("stiffness_matrix", p),
+        model.evaluate("gravity_force", p).ravel(),
+        model.evaluate("harmonic_force", p),
+    )
 
 
 def test_steady_state_matches_numpy_solve_random_pumps(pump):
@@ -56,8 +61,9 @@ def test_steady_state_matches_numpy_solve_random_pumps(pump):
             w = h * speed
             X = np.linalg.solve(K - w**2 * M + 1j * w * C, Fh[:, j])
             np.testing.assert_allclose(r.amplitude[:, j], X, rtol=1e-9, atol=1e-15)
-            np.testing.assert_allclose(r.transmitted[:, j], (K + 1j * w * C) @ X, rtol=1e-9,
-                                       atol=1e-12)
+            np.testing.assert_allclose(
+                r.transmitted[:, j], (K + 1j * w * C) @ X, rtol=1e-9, atol=1e-12
+            )
 
 
 def test_undamped_energies_equal_energy_function(pump):
@@ -98,10 +104,13 @@ def test_time_reconstruction_solves_equation_of_motion(pump):
     t = np.linspace(0, 0.05, 7)
     x = r.displacement(t)
     w = pu.excitation.speed
-    acc = sum(-(h * w) ** 2 * np.outer(np.cos(h * w * t), r.amplitude[:, j].real)
-              for j, h in enumerate(pu.excitation.harmonics))
-    force = Fg + sum(np.outer(np.cos(h * w * t), Fh[:, j])
-                     for j, h in enumerate(pu.excitation.harmonics))
+    acc = sum(
+        -((h * w) ** 2) * np.outer(np.cos(h * w * t), r.amplitude[:, j].real)
+        for j, h in enumerate(pu.excitation.harmonics)
+    )
+    force = Fg + sum(
+        np.outer(np.cos(h * w * t), Fh[:, j]) for j, h in enumerate(pu.excitation.harmonics)
+    )
     np.testing.assert_allclose(acc @ M + x @ K, force, atol=1e-9 * np.abs(force).max())
     np.testing.assert_allclose(x[0], r.static + r.amplitude.real.sum(axis=1))
 
@@ -125,8 +134,7 @@ def test_resonance_refused_naming_the_mode(pump):
 
 def test_response_study_cli(tmp_path, capsys):
     out = tmp_path / "out"
-    assert main(["run", str(ROOT / "studies" / "response_baseline.yaml"), "--out",
-                 str(out)]) == 0
+    assert main(["run", str(ROOT / "studies" / "response_baseline.yaml"), "--out", str(out)]) == 0
     s = json.loads((out / "summary.json").read_text())
     for key in ("speed_rad_s", "static_displacement", "amplitude", "energy", "transmitted"):
         assert key in s

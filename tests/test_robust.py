@@ -34,31 +34,38 @@ SPEEDS = (300.0, 340.0, 370.0)
 ANGULAR = [Variable("suspension", "ktx", 0.5, 5.0), Variable("suspension", "kty", 0.5, 5.0)]
 
 
-def robust_problem(measure="mean_plus_k_sd", band="mean", samples=8, variables=ANGULAR,
-                   scatter=SCATTER, **kw):
+def robust_problem(
+    measure="mean_plus_k_sd", band="mean", samples=8, variables=ANGULAR, scatter=SCATTER, **kw
+):
     spec = RobustSpec(tuple(scatter), samples, 3, measure, **kw)
-    return build_robust(PUMP, variables, RobustObjective(Objective(
-        "transmitted_force_N", SPEEDS, band), spec))
+    return build_robust(
+        PUMP, variables, RobustObjective(Objective("transmitted_force_N", SPEEDS, band), spec)
+    )
 
 
 def direct_sample_values(prob, z, band="mean"):
     """Per-sample band measure by a plain loop: sampling.py's parameter vectors (relative entries
     scaled to the design value), the energy Function at each speed."""
     spec = scatter_spec(PUMP, list(prob.objective.robust.scatter))
-    u = unit_samples("sobol", spec.dimension, prob.objective.robust.seed, 0, 0,
-                     prob.objective.robust.samples)
+    u = unit_samples(
+        "sobol", spec.dimension, prob.objective.robust.seed, 0, 0, prob.objective.robust.samples
+    )
     values = spec.values(u)
     p_design = prob.full_parameters(z)
-    fq = quantity_function(len(PUMP.springs), tuple(PUMP.excitation.harmonics),
-                           "transmitted_force_N")
+    fq = quantity_function(
+        len(PUMP.springs), tuple(PUMP.excitation.harmonics), "transmitted_force_N"
+    )
     s_idx = parameter_layout(PUMP).index("excitation.speed")
     out = []
     for i in range(values.shape[0]):
         p = p_design.copy()
         for k, m in enumerate(spec.marginals):
             relative = m.column.endswith(("kzz", "kxx", "mass.Iyy"))
-            p[m.index] = (p_design[m.index] * values[i, k] / m.nominal if relative
-                          else p_design[m.index] + values[i, k] - m.nominal)
+            p[m.index] = (
+                p_design[m.index] * values[i, k] / m.nominal
+                if relative
+                else p_design[m.index] + values[i, k] - m.nominal
+            )
         f = []
         for s in SPEEDS:
             p[s_idx] = s
@@ -67,8 +74,10 @@ def direct_sample_values(prob, z, band="mean"):
     return np.array(out)
 
 
-@pytest.mark.parametrize("measure,band", [("mean_plus_k_sd", "mean"), ("quantile", "worst"),
-                                          ("worst", "worst"), ("worst", "mean")])
+@pytest.mark.parametrize(
+    "measure,band",
+    [("mean_plus_k_sd", "mean"), ("quantile", "worst"), ("worst", "worst"), ("worst", "mean")],
+)
 def test_saa_objective_equals_direct_loop(measure, band):
     kzz = Variable("suspension", "kzz", 3700.0, 18700.0)  # a relatively scattered design variable
     prob = robust_problem(measure, band, variables=[kzz] + ANGULAR)
@@ -121,13 +130,18 @@ def test_nlp_cvar_at_its_start_is_the_exact_cvar(band):
         prob.close()
 
 
-@pytest.mark.parametrize("measure,band", [("quantile", "mean"), ("quantile", "worst"),
-                                          ("worst", "worst")])
+@pytest.mark.parametrize(
+    "measure,band", [("quantile", "mean"), ("quantile", "worst"), ("worst", "worst")]
+)
 def test_epigraph_measures_solve_and_pass_kkt(measure, band):
     kzz = Variable("suspension", "kzz", 3700.0, 18700.0, tie=(("kxx", 2.6087), ("kyy", 2.6087)))
     spec = RobustSpec(SCATTER, 8, 3, measure, q=0.75)
-    prob = build_robust(PUMP, [kzz, ANGULAR[1]], RobustObjective(
-        Objective("transmitted_force_N", SPEEDS, band), spec), sag=SagConstraint(0.002))
+    prob = build_robust(
+        PUMP,
+        [kzz, ANGULAR[1]],
+        RobustObjective(Objective("transmitted_force_N", SPEEDS, band), spec),
+        sag=SagConstraint(0.002),
+    )
     try:
         res = robust_optimise(prob, grid_per_axis=5)
         assert res.success, res.solution.status
@@ -141,11 +155,13 @@ def test_zero_scatter_gives_the_nominal_optimum():
     zero = [{**e, **{k: 0.0 for k in ("relative_sd", "sd") if k in e}} for e in SCATTER]
     kzz = Variable("suspension", "kzz", 3700.0, 18700.0, tie=(("kxx", 2.6087), ("kyy", 2.6087)))
     variables = [kzz, ANGULAR[1]]
-    nominal = build_problem(PUMP, variables, Objective("transmitted_force_N", SPEEDS, "mean"),
-                            sag=SagConstraint(0.002))
+    nominal = build_problem(
+        PUMP, variables, Objective("transmitted_force_N", SPEEDS, "mean"), sag=SagConstraint(0.002)
+    )
     spec = RobustSpec(tuple(zero), 8, 3, "mean_plus_k_sd", 3.0)
-    robust = build_robust(PUMP, variables, RobustObjective(nominal.objective, spec),
-                          sag=SagConstraint(0.002))
+    robust = build_robust(
+        PUMP, variables, RobustObjective(nominal.objective, spec), sag=SagConstraint(0.002)
+    )
     try:
         a, b = nominal.solve(), robust.solve()
         assert a.success and b.success
@@ -159,15 +175,22 @@ def test_zero_scatter_gives_the_nominal_optimum():
 def test_robust_optimum_passes_kkt_and_verification():
     kzz = Variable("suspension", "kzz", 3700.0, 18700.0, tie=(("kxx", 2.6087), ("kyy", 2.6087)))
     spec = RobustSpec(SCATTER, 8, 3, "mean_plus_k_sd", 3.0)
-    prob = build_robust(PUMP, [kzz, ANGULAR[1]], RobustObjective(
-        Objective("transmitted_force_N", SPEEDS, "mean"), spec), sag=SagConstraint(0.002))
+    prob = build_robust(
+        PUMP,
+        [kzz, ANGULAR[1]],
+        RobustObjective(Objective("transmitted_force_N", SPEEDS, "mean"), spec),
+        sag=SagConstraint(0.002),
+    )
     try:
         res = robust_optimise(prob, grid_per_axis=5, starts=2)
         assert res.success
         assert res.kkt["stationarity"] < 1e-6 and res.kkt["primal_infeasibility"] < 1e-9
         assert res.grid.best_objective >= res.solution.objective - 1e-9
-        assert all(abs(s.objective - res.solution.objective) < 1e-7 * res.solution.objective
-                   for s in res.starts if s.success)
+        assert all(
+            abs(s.objective - res.solution.objective) < 1e-7 * res.solution.objective
+            for s in res.starts
+            if s.success
+        )
     finally:
         prob.close()
 
@@ -178,10 +201,23 @@ def test_resonance_is_held_by_every_sample():
     stiffer and meets it in every sample."""
     kzz = Variable("suspension", "kzz", 3700.0, 18700.0)
     res_c = ResonanceConstraint(70.0, "above")
-    nominal = build_problem(PUMP, [kzz], Objective("transmitted_force_N", SPEEDS, "mean"),
-                            resonance=res_c)
-    spec = RobustSpec(({"target": "suspension", "parameter": "kzz", "distribution": "normal",
-                        "relative_sd": 0.1},), 8, 3, "mean_plus_k_sd", 0.0)
+    nominal = build_problem(
+        PUMP, [kzz], Objective("transmitted_force_N", SPEEDS, "mean"), resonance=res_c
+    )
+    spec = RobustSpec(
+        (
+            {
+                "target": "suspension",
+                "parameter": "kzz",
+                "distribution": "normal",
+                "relative_sd": 0.1,
+            },
+        ),
+        8,
+        3,
+        "mean_plus_k_sd",
+        0.0,
+    )
     robust = build_robust(PUMP, [kzz], RobustObjective(nominal.objective, spec), resonance=res_c)
     try:
         a, b = nominal.solve(), robust.solve()

@@ -40,7 +40,9 @@ def test_samplers_are_uniform_and_seeded(sampler):
 
 def test_sobol_rows_do_not_depend_on_the_chunking():
     whole = unit_samples("sobol", 3, 9, 0, 0, 1000)
-    parts = np.vstack([unit_samples("sobol", 3, 9, i, s, 250) for i, s in enumerate(range(0, 1000, 250))])
+    parts = np.vstack(
+        [unit_samples("sobol", 3, 9, i, s, 250) for i, s in enumerate(range(0, 1000, 250))]
+    )
     assert np.array_equal(whole, parts)
 
 
@@ -77,12 +79,30 @@ def test_normal_is_truncated_where_the_value_must_stay_positive():
 
 
 def test_scatter_spec_per_spring_and_together(baseline_pump):
-    each = scatter_spec(baseline_pump, [{"target": "suspension", "parameter": "kzz",
-                                         "distribution": "normal", "relative_sd": 0.05}])
+    each = scatter_spec(
+        baseline_pump,
+        [
+            {
+                "target": "suspension",
+                "parameter": "kzz",
+                "distribution": "normal",
+                "relative_sd": 0.05,
+            }
+        ],
+    )
     assert each.factors == ("spring1.kzz", "spring2.kzz", "spring3.kzz", "spring4.kzz")
-    together = scatter_spec(baseline_pump, [{"target": "suspension", "parameter": "kzz",
-                                             "distribution": "normal", "relative_sd": 0.05,
-                                             "per_spring": False}])
+    together = scatter_spec(
+        baseline_pump,
+        [
+            {
+                "target": "suspension",
+                "parameter": "kzz",
+                "distribution": "normal",
+                "relative_sd": 0.05,
+                "per_spring": False,
+            }
+        ],
+    )
     assert together.factors == ("suspension.kzz",)
     p = together.apply(parameter_vector(baseline_pump), np.array([[0.8]]))
     vals = p[0, list(together.indices)]
@@ -92,19 +112,42 @@ def test_scatter_spec_per_spring_and_together(baseline_pump):
     assert sorted(changed) == sorted(together.indices)
 
 
-@pytest.mark.parametrize("entry, key", [
-    ({"target": "suspension", "parameter": "kzz", "distribution": "gaussian",
-      "relative_sd": 0.1}, "scatter[0].distribution"),
-    ({"target": "suspension", "parameter": "kzz", "distribution": "normal",
-      "relative_sd": -0.1}, "scatter[0].relative_sd"),
-    ({"target": "nothing", "parameter": "kzz", "distribution": "normal", "sd": 1.0},
-     "scatter[0].target"),
-    ({"target": "suspension", "parameter": "mass", "distribution": "normal", "sd": 1.0},
-     "scatter[0].parameter"),
-    ({"parameter": "mass.m", "distribution": "normal"}, "scatter[0]"),
-    ({"parameter": "spring1.ktz", "distribution": "lognormal", "relative_sd": 0.1},
-     "scatter[0].distribution"),
-])
+@pytest.mark.parametrize(
+    "entry, key",
+    [
+        (
+            {
+                "target": "suspension",
+                "parameter": "kzz",
+                "distribution": "gaussian",
+                "relative_sd": 0.1,
+            },
+            "scatter[0].distribution",
+        ),
+        (
+            {
+                "target": "suspension",
+                "parameter": "kzz",
+                "distribution": "normal",
+                "relative_sd": -0.1,
+            },
+            "scatter[0].relative_sd",
+        ),
+        (
+            {"target": "nothing", "parameter": "kzz", "distribution": "normal", "sd": 1.0},
+            "scatter[0].target",
+        ),
+        (
+            {"target": "suspension", "parameter": "mass", "distribution": "normal", "sd": 1.0},
+            "scatter[0].parameter",
+        ),
+        ({"parameter": "mass.m", "distribution": "normal"}, "scatter[0]"),
+        (
+            {"parameter": "spring1.ktz", "distribution": "lognormal", "relative_sd": 0.1},
+            "scatter[0].distribution",
+        ),
+    ],
+)
 def test_bad_entries_are_study_errors(baseline_pump, entry, key):
     with pytest.raises(StudyError) as info:
         scatter_spec(baseline_pump, [entry], "s.yaml")
@@ -116,8 +159,11 @@ ISHIGAMI_A, ISHIGAMI_B = 7.0, 0.1
 
 def ishigami(u):
     x = -np.pi + 2 * np.pi * u
-    return (np.sin(x[:, 0]) + ISHIGAMI_A * np.sin(x[:, 1]) ** 2
-            + ISHIGAMI_B * x[:, 2] ** 4 * np.sin(x[:, 0]))
+    return (
+        np.sin(x[:, 0])
+        + ISHIGAMI_A * np.sin(x[:, 1]) ** 2
+        + ISHIGAMI_B * x[:, 2] ** 4 * np.sin(x[:, 0])
+    )
 
 
 def ishigami_indices():

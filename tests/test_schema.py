@@ -29,8 +29,13 @@ PUMPS = sorted((ROOT / "studies" / "pumps").glob("*.yaml"))
 
 def exported_schema(*flags) -> dict:
     """The schema as ``casadi-model schema`` prints it."""
-    proc = subprocess.run([sys.executable, "-m", "casadi_model", "schema", *flags], cwd=ROOT,
-                          capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "casadi_model", "schema", *flags],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout)
 
@@ -61,14 +66,21 @@ def schema_mark(path: Path) -> str:
 
 
 def errors_of(validator, data) -> list[str]:
-    return [f"{'/'.join(map(str, e.absolute_path)) or '(document)'}: {e.message}"
-            for e in validator.iter_errors(data)]
+    return [
+        f"{'/'.join(map(str, e.absolute_path)) or '(document)'}: {e.message}"
+        for e in validator.iter_errors(data)
+    ]
 
 
 def test_schema_written_to_a_file_is_the_same(tmp_path):
     out = tmp_path / "study.schema.json"
-    proc = subprocess.run([sys.executable, "-m", "casadi_model", "schema", "--out", str(out)],
-                          cwd=ROOT, capture_output=True, text=True, timeout=120)
+    proc = subprocess.run(
+        [sys.executable, "-m", "casadi_model", "schema", "--out", str(out)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert proc.returncode == 0, proc.stderr
     assert json.loads(out.read_text()) == exported_schema()
 
@@ -102,8 +114,8 @@ def test_corpus_against_schema(path, study_validator):
 
 
 def test_unparsable_corpus_files_do_not_parse():
-    from casadi_model.loader import read_yaml
     from casadi_model.errors import StudyError
+    from casadi_model.loader import read_yaml
 
     marked = [p for p in sorted(CORPUS.glob("*.yaml")) if schema_mark(p) == "unparsable"]
     assert marked

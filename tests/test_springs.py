@@ -7,21 +7,49 @@ import numpy as np
 import pytest
 
 from casadi_model.paper import PUBLISHED
-from casadi_model.springs import helical_spring_rigidities, spring_stiffness_block, wire_second_moment
+from casadi_model.springs import (
+    helical_spring_rigidities,
+    spring_stiffness_block,
+    wire_second_moment,
+)
 
 TABLE1 = dict(wire_diameter=1.2e-3, mean_radius=7.0e-3, active_coils=1, E=206842e6, G=79290e6)
 
 
 def eq8_as_printed(kxx, kyy, kzz, ktx, kty, ktz, rx, ry, rz):
     """Eq. 8 typed entry by entry from the paper (an independent oracle)."""
-    return np.array([
-        [kxx, 0, 0, 0, rz * kxx, -ry * kxx],
-        [0, kyy, 0, -rz * kyy, 0, rx * kyy],
-        [0, 0, kzz, ry * kzz, -rx * kzz, 0],
-        [0, -rz * kyy, ry * kzz, ktx + ry**2 * kzz + rz**2 * kyy, -rx * ry * kzz, -rx * rz * kyy],
-        [rz * kxx, 0, -rx * kzz, -rx * ry * kzz, kty + rz**2 * kxx + rx**2 * kzz, -ry * rz * kxx],
-        [-ry * kxx, rx * kyy, 0, -rx * rz * kyy, -ry * rz * kxx, ktz + ry**2 * kxx + rx**2 * kyy],
-    ], dtype=float)
+    return np.array(
+        [
+            [kxx, 0, 0, 0, rz * kxx, -ry * kxx],
+            [0, kyy, 0, -rz * kyy, 0, rx * kyy],
+            [0, 0, kzz, ry * kzz, -rx * kzz, 0],
+            [
+                0,
+                -rz * kyy,
+                ry * kzz,
+                ktx + ry**2 * kzz + rz**2 * kyy,
+                -rx * ry * kzz,
+                -rx * rz * kyy,
+            ],
+            [
+                rz * kxx,
+                0,
+                -rx * kzz,
+                -rx * ry * kzz,
+                kty + rz**2 * kxx + rx**2 * kzz,
+                -ry * rz * kxx,
+            ],
+            [
+                -ry * kxx,
+                rx * kyy,
+                0,
+                -rx * rz * kyy,
+                -ry * rz * kxx,
+                ktz + ry**2 * kxx + rx**2 * kyy,
+            ],
+        ],
+        dtype=float,
+    )
 
 
 def test_table1_geometry_gives_the_papers_rounded_rigidities():
@@ -59,7 +87,9 @@ def test_rigidities_scale_with_coils_and_geometry():
 @pytest.mark.parametrize("seed", range(20))
 def test_spring_block_matches_eq8_as_printed(seed):
     rng = np.random.default_rng(seed)
-    params = np.concatenate([rng.uniform(0, 5e4, 3), rng.uniform(0, 5, 3), rng.uniform(-0.1, 0.1, 3)])
+    params = np.concatenate(
+        [rng.uniform(0, 5e4, 3), rng.uniform(0, 5, 3), rng.uniform(-0.1, 0.1, 3)]
+    )
     ours = np.asarray(ca.evalf(spring_stiffness_block(list(params))))
     np.testing.assert_allclose(ours, eq8_as_printed(*params), rtol=1e-13, atol=1e-10)
     assert np.allclose(ours, ours.T)
@@ -78,16 +108,23 @@ def test_table1_study_compares_every_table1_number():
 
     comp = run_study(load_study(study_path("table1"))).tables["paper_comparison"]
     status = dict(zip(comp.quantity.str.split(":").str[0], comp.status))
-    assert status == {"rigidity.kxx": "pass", "rigidity.kyy": "miss", "rigidity.kzz": "pass",
-                      "rigidity.ktheta": "miss", "table1.wire_second_moment_mm4": "pass",
-                      "table1.reciprocating_mass": "miss"}
+    assert status == {
+        "rigidity.kxx": "pass",
+        "rigidity.kyy": "miss",
+        "rigidity.kzz": "pass",
+        "rigidity.ktheta": "miss",
+        "table1.wire_second_moment_mm4": "pass",
+        "table1.reciprocating_mass": "miss",
+    }
     assert comp.note[comp.status == "miss"].str.len().min() > 40  # every miss explained
 
 
 @pytest.mark.parametrize("seed", range(5))
 def test_zero_orientation_angles_reproduce_eq8_as_printed_exactly(seed):
     rng = np.random.default_rng(50 + seed)
-    params = np.concatenate([rng.uniform(0, 5e4, 3), rng.uniform(0, 5, 3), rng.uniform(-0.1, 0.1, 3)])
+    params = np.concatenate(
+        [rng.uniform(0, 5e4, 3), rng.uniform(0, 5, 3), rng.uniform(-0.1, 0.1, 3)]
+    )
     ours = np.asarray(ca.evalf(spring_stiffness_block(list(params), [0.0, 0.0, 0.0])))
     plain = np.asarray(ca.evalf(spring_stiffness_block(list(params))))
     np.testing.assert_array_equal(ours, plain)
@@ -100,5 +137,6 @@ def test_axis_along_pump_y_is_eq8_with_permuted_rigidities():
 
     params = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 0.02, -0.03, 0.05]
     k = np.asarray(ca.evalf(spring_stiffness_block(params, angles_from_axis([0, 1, 0]))))
-    np.testing.assert_allclose(k, eq8_as_printed(1.0, 3.0, 2.0, 4.0, 6.0, 5.0, *params[6:]),
-                               atol=1e-14)
+    np.testing.assert_allclose(
+        k, eq8_as_printed(1.0, 3.0, 2.0, 4.0, 6.0, 5.0, *params[6:]), atol=1e-14
+    )

@@ -11,19 +11,40 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 #: Packages that validating a study file never needs.
-NOT_FOR_CHECK = ("matplotlib", "scipy.stats", "dask", "SALib", "pyarrow", "pint", "pandas",
-                 "tqdm", "tabulate")
+NOT_FOR_CHECK = (
+    "matplotlib",
+    "scipy.stats",
+    "dask",
+    "SALib",
+    "pyarrow",
+    "pint",
+    "pandas",
+    "tqdm",
+    "tabulate",
+)
 #: Study kinds whose runner modules belong to casadi_model.optimise (checked elsewhere).
-OWN_KINDS = ("modal", "calibrate", "response", "time_history", "transient", "sweep",
-             "parametric", "springs", "tolerance")
+OWN_KINDS = (
+    "modal",
+    "calibrate",
+    "response",
+    "time_history",
+    "transient",
+    "sweep",
+    "parametric",
+    "springs",
+    "tolerance",
+)
 
 
 def imported_after(code: str, modules) -> list[str]:
     """The ``modules`` present in ``sys.modules`` after running ``code`` in a fresh process."""
-    probe = f"{code}\nimport sys, json\nprint(json.dumps([m for m in {list(modules)!r} " \
-            "if m in sys.modules]))"
-    out = subprocess.run([sys.executable, "-c", probe], cwd=ROOT, capture_output=True,
-                         text=True, check=True)
+    probe = (
+        f"{code}\nimport sys, json\nprint(json.dumps([m for m in {list(modules)!r} "
+        "if m in sys.modules]))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", probe], cwd=ROOT, capture_output=True, text=True, check=True
+    )
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
@@ -37,8 +58,7 @@ def study_of_kind(kind: str) -> Path:
 @pytest.mark.parametrize("kind", OWN_KINDS)
 def test_check_imports_no_plotting_tables_or_statistics(kind):
     path = study_of_kind(kind)
-    code = ("from casadi_model.cli import main\n"
-            f"assert main(['check', {str(path)!r}]) == 0")
+    code = f"from casadi_model.cli import main\nassert main(['check', {str(path)!r}]) == 0"
     assert imported_after(code, NOT_FOR_CHECK) == []
 
 
@@ -47,29 +67,38 @@ def test_a_unit_string_imports_pint_and_none_does_not(tmp_path):
     assert "gravity: 9.81\n" in text
     (tmp_path / "pumps").mkdir()
     (tmp_path / "pumps" / "baseline.yaml").write_text(
-        text.replace("gravity: 9.81\n", "gravity: 9.81 m/s^2\n"))
+        text.replace("gravity: 9.81\n", "gravity: 9.81 m/s^2\n")
+    )
     study = tmp_path / "modal.yaml"
     study.write_text("kind: modal\ntitle: units\npump: pumps/baseline.yaml\n")
     code = f"from casadi_model.loader import load_study\nload_study({str(study)!r})"
     assert imported_after(code, ["pint"]) == ["pint"]
     plain = ROOT / "studies" / "baseline_modal.yaml"
-    assert imported_after(f"from casadi_model.loader import load_study\n"
-                          f"load_study({str(plain)!r})", ["pint"]) == []
+    assert (
+        imported_after(
+            f"from casadi_model.loader import load_study\nload_study({str(plain)!r})", ["pint"]
+        )
+        == []
+    )
 
 
 def test_matplotlib_is_imported_when_a_figure_is_drawn_not_before():
-    run = ("from casadi_model.loader import load_study\n"
-           "from casadi_model.studies import run_study\n"
-           "r = run_study(load_study('studies/baseline_modal.yaml'))\n")
+    run = (
+        "from casadi_model.loader import load_study\n"
+        "from casadi_model.studies import run_study\n"
+        "r = run_study(load_study('studies/baseline_modal.yaml'))\n"
+    )
     assert imported_after(run, ["matplotlib"]) == []
     drawn = run + "r.figure(r.figure_names[0])\n"
     assert imported_after(drawn, ["matplotlib"]) == ["matplotlib"]
 
 
 def test_lazy_module_imports_on_first_attribute():
-    code = ("from casadi_model.lazy import lazy_module\n"
-            "m = lazy_module('colorsys')\nimport sys\nassert 'colorsys' not in sys.modules\n"
-            "assert m.rgb_to_hsv(0.0, 0.0, 1.0) == (2 / 3, 1.0, 1.0)\n")
+    code = (
+        "from casadi_model.lazy import lazy_module\n"
+        "m = lazy_module('colorsys')\nimport sys\nassert 'colorsys' not in sys.modules\n"
+        "assert m.rgb_to_hsv(0.0, 0.0, 1.0) == (2 / 3, 1.0, 1.0)\n"
+    )
     assert imported_after(code, ["colorsys"]) == ["colorsys"]
 
 
@@ -80,8 +109,11 @@ def test_batch_in_processes_writes_what_one_process_writes(tmp_path):
     studies = []
     for name in ("baseline_modal", "table1", "response_baseline"):
         path = tmp_path / f"{name}.yaml"
-        path.write_text((ROOT / "studies" / f"{name}.yaml").read_text()
-                        .replace("pumps/baseline.yaml", str(pump)))
+        path.write_text(
+            (ROOT / "studies" / f"{name}.yaml")
+            .read_text()
+            .replace("pumps/baseline.yaml", str(pump))
+        )
         studies.append(str(path))
     bad = tmp_path / "bad.yaml"
     bad.write_text("kind: modal\ntitle: x\npump: missing.yaml\n")
@@ -89,12 +121,14 @@ def test_batch_in_processes_writes_what_one_process_writes(tmp_path):
     (tmp_path / "seq").mkdir()
     (tmp_path / "par").mkdir()
     seq = subprocess.run([*cli, *studies], cwd=tmp_path / "seq", capture_output=True, text=True)
-    par = subprocess.run([*cli, "-j2", str(bad), *studies], cwd=tmp_path / "par",
-                         capture_output=True, text=True)
+    par = subprocess.run(
+        [*cli, "-j2", str(bad), *studies], cwd=tmp_path / "par", capture_output=True, text=True
+    )
     assert seq.returncode == 0 and par.returncode == 2
     assert len(par.stderr.strip().splitlines()) == 1 and "bad.yaml" in par.stderr
     assert sorted(par.stdout.splitlines()) == sorted(
-        f"{s}: wrote results/{Path(s).stem}" for s in studies)
+        f"{s}: wrote results/{Path(s).stem}" for s in studies
+    )
     for name in ("baseline_modal", "table1", "response_baseline"):
         one, two = tmp_path / "seq" / "results" / name, tmp_path / "par" / "results" / name
         assert sorted(p.name for p in one.iterdir()) == sorted(p.name for p in two.iterdir())

@@ -11,12 +11,18 @@ import pandas as pd
 import pytest
 
 from casadi_model.cli import main
-from casadi_model.loader import load_pump
 from casadi_model.energy import energies
+from casadi_model.loader import load_pump
 from casadi_model.response import modal_of, steady_state
-from casadi_model.sweep import (NUMERIC_COLUMNS, SWEEP_COLUMNS, casadi_sweep,
-                                max_relative_difference, modal_sweep, resonance_speeds,
-                                speed_grid)
+from casadi_model.sweep import (
+    NUMERIC_COLUMNS,
+    SWEEP_COLUMNS,
+    casadi_sweep,
+    max_relative_difference,
+    modal_sweep,
+    resonance_speeds,
+    speed_grid,
+)
 
 ROOT = Path(__file__).parents[1]
 PUMP = ROOT / "studies" / "pumps" / "baseline.yaml"
@@ -27,12 +33,14 @@ def pump():
     return load_pump(PUMP)
 
 
-@pytest.mark.parametrize("harmonics,zeta", [((1,), 0.0), ((1, 2), 0.0), ((1, 2), 0.04),
-                                            ((2,), 0.0)])
+@pytest.mark.parametrize(
+    "harmonics,zeta", [((1,), 0.0), ((1, 2), 0.0), ((1, 2), 0.04), ((2,), 0.0)]
+)
 def test_modal_sweep_matches_casadi_function(pump, harmonics, zeta):
     rng = np.random.default_rng(11)
-    pu = pump.with_rigidity("suspension", {"kxx": rng.uniform(1e4, 5e4),
-                                           "kzz": rng.uniform(3700, 18700)})
+    pu = pump.with_rigidity(
+        "suspension", {"kxx": rng.uniform(1e4, 5e4), "kzz": rng.uniform(3700, 18700)}
+    )
     pu = pu.with_spring_parameter("shockloop", "ry", 0.004).with_excitation(harmonics=harmonics)
     w = np.sort(rng.uniform(0.0, 471.24, 400))
     s = modal_sweep(pu, w, zeta)
@@ -40,8 +48,9 @@ def test_modal_sweep_matches_casadi_function(pump, harmonics, zeta):
     # spot check against the single-speed response and the energy Function
     k = 123
     r = steady_state(pu, w[k], zeta)
-    assert s["x_amp_m"][k] == pytest.approx(abs(r.amplitude[0, pu.excitation.harmonics.index(1)])
-                                            if 1 in harmonics else s["x_amp_m"][k])
+    assert s["x_amp_m"][k] == pytest.approx(
+        abs(r.amplitude[0, pu.excitation.harmonics.index(1)]) if 1 in harmonics else s["x_amp_m"][k]
+    )
     if zeta == 0:
         e = energies(pu.with_excitation(speed=w[k]))
         for col in NUMERIC_COLUMNS[2:]:
@@ -101,8 +110,13 @@ def test_sweep_studies(tmp_path, name):
     for v in summary["variants"].values():
         assert v["crosscheck_casadi_max_rel_diff"] < 1e-8
         assert len(v["driven_modes"]) == 3
-    for fig in ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean",
-                "transmitted_force"):
+    for fig in (
+        "x_amplitude",
+        "thy_amplitude",
+        "energy_paper",
+        "energy_cycle_mean",
+        "transmitted_force",
+    ):
         assert (out / f"{fig}.png").stat().st_size > 10_000
         assert f"## {fig}.png" in (out / "notes.md").read_text()
     notes = (out / "notes.md").read_text()
@@ -111,8 +125,7 @@ def test_sweep_studies(tmp_path, name):
 
 def test_conditions_shift_and_ranking(tmp_path):
     out = tmp_path / "c"
-    assert main(["run", str(ROOT / "studies" / "sweep_conditions.yaml"), "--out",
-                 str(out)]) == 0
+    assert main(["run", str(ROOT / "studies" / "sweep_conditions.yaml"), "--out", str(out)]) == 0
     s = json.loads((out / "summary.json").read_text())["variants"]
     f1 = [s[v]["resonance_speeds_rad_s"][-1] for v in ("condition1", "baseline", "condition2")]
     assert f1 == sorted(f1) and f1[0] == pytest.approx(107.83, abs=0.005)
@@ -123,9 +136,11 @@ def test_conditions_shift_and_ranking(tmp_path):
 
 def test_bad_variant_target_exits_2(tmp_path, capsys):
     study = tmp_path / "bad.yaml"
-    study.write_text(f"kind: sweep\ntitle: t\npump: {PUMP}\n"
-                     "speeds: {start_rad_s: 0, stop_rad_s: 10, count: 5}\n"
-                     "variants: [{name: a, target: nosuch, rigidity: {kzz: 1}}]\n")
+    study.write_text(
+        f"kind: sweep\ntitle: t\npump: {PUMP}\n"
+        "speeds: {start_rad_s: 0, stop_rad_s: 10, count: 5}\n"
+        "variants: [{name: a, target: nosuch, rigidity: {kzz: 1}}]\n"
+    )
     assert main(["run", str(study), "--out", str(tmp_path / "o")]) == 2
     assert "variants[0].target" in capsys.readouterr().err
 
@@ -139,9 +154,11 @@ def test_block_edges_of_mapped_forces(pump, n):
 
 def test_damped_sweep_has_finite_peaks(tmp_path):
     study = tmp_path / "d.yaml"
-    study.write_text(f"kind: sweep\ntitle: t\npump: {PUMP}\ndamping_ratio: 0.02\n"
-                     "speeds: {start_rad_s: 0, stop_rad_s: 471.24, count: 501}\n"
-                     "paper_figures: {x_amplitude: Fig. 7}\n")
+    study.write_text(
+        f"kind: sweep\ntitle: t\npump: {PUMP}\ndamping_ratio: 0.02\n"
+        "speeds: {start_rad_s: 0, stop_rad_s: 471.24, count: 501}\n"
+        "paper_figures: {x_amplitude: Fig. 7}\n"
+    )
     assert main(["run", str(study), "--out", str(tmp_path / "o")]) == 0
     frame = pd.read_csv(tmp_path / "o" / "sweep.csv")
     assert np.isfinite(frame[list(NUMERIC_COLUMNS)].to_numpy()).all()
@@ -153,9 +170,11 @@ def test_damped_sweep_has_finite_peaks(tmp_path):
 
 def test_unknown_paper_figure_is_rejected(tmp_path, capsys):
     study = tmp_path / "d.yaml"
-    study.write_text(f"kind: sweep\ntitle: t\npump: {PUMP}\n"
-                     "speeds: {start_rad_s: 0, stop_rad_s: 10, count: 5}\n"
-                     "paper_figures: {x_amplitude: Fig. 99}\n")
+    study.write_text(
+        f"kind: sweep\ntitle: t\npump: {PUMP}\n"
+        "speeds: {start_rad_s: 0, stop_rad_s: 10, count: 5}\n"
+        "paper_figures: {x_amplitude: Fig. 99}\n"
+    )
     assert main(["check", str(study)]) == 2
     assert "paper_figures.x_amplitude" in capsys.readouterr().err
 
@@ -190,8 +209,12 @@ def _direct_modal(pump, w, zeta):
 
         X1 = solve(F1, 1)
         x = x_s + X1.real
-        vals = {"x_amp_m": abs(X1[0]), "thy_amp_rad": abs(X1[4]),
-                "paper_kinetic_J": wi**2 / 2 * x @ M @ x, "paper_potential_J": x @ K @ x / 2}
+        vals = {
+            "x_amp_m": abs(X1[0]),
+            "thy_amp_rad": abs(X1[4]),
+            "paper_kinetic_J": wi**2 / 2 * x @ M @ x,
+            "paper_potential_J": x @ K @ x / 2,
+        }
         ck = cp = fo = mo = 0.0
         for j, h in enumerate(harmonics):
             X = solve(Fh[:, j], h)
@@ -200,10 +223,16 @@ def _direct_modal(pump, w, zeta):
             T = K @ X + 1j * h * wi * (C @ X)
             fo += np.linalg.norm(T[:3])
             mo += np.linalg.norm(T[3:])
-        vals.update({"paper_total_J": vals["paper_kinetic_J"] + vals["paper_potential_J"],
-                     "cycle_mean_kinetic_J": ck, "cycle_mean_potential_J": cp,
-                     "cycle_mean_total_J": ck + cp, "transmitted_force_N": fo,
-                     "transmitted_moment_Nm": mo})
+        vals.update(
+            {
+                "paper_total_J": vals["paper_kinetic_J"] + vals["paper_potential_J"],
+                "cycle_mean_kinetic_J": ck,
+                "cycle_mean_potential_J": cp,
+                "cycle_mean_total_J": ck + cp,
+                "transmitted_force_N": fo,
+                "transmitted_moment_Nm": mo,
+            }
+        )
         for k in NUMERIC_COLUMNS:
             out[k][i] = vals[k]
     return out
@@ -211,8 +240,7 @@ def _direct_modal(pump, w, zeta):
 
 def _sample_near_resonances(pu, rng, closest=1e-6):
     s0 = modal_sweep(pu, [1.0])
-    centres = [c for c, _, _ in resonance_speeds(s0.modal, s0.driven,
-                                                 pu.excitation.harmonics)]
+    centres = [c for c, _, _ in resonance_speeds(s0.modal, s0.driven, pu.excitation.harmonics)]
     d = 10.0 ** rng.uniform(np.log10(closest), -2, (len(centres), 8))
     near = (np.array(centres)[:, None] * (1 + rng.choice([-1, 1], d.shape) * d)).ravel()
     return np.sort(np.concatenate([rng.uniform(0.0, 471.24, 300), near]))
@@ -235,25 +263,35 @@ def test_fast_kernel_equals_the_mapped_casadi_function(pump, harmonics, zeta):
     spread = rng.uniform(0.0, 471.24, 1000)
     # near a resonance the eigen-solution's round-off (~1e-13 of omega^2) is divided by the
     # detuning: ~1e-7 at 1e-6 (what the summary's sample cross-check reports), ~1e-9 at 1e-4
-    assert max_relative_difference(modal_sweep(pu, w, zeta).values,
-                                   casadi_sweep(pu, w, zeta)) < 1e-8
-    assert max_relative_difference(modal_sweep(pu, spread, zeta).values,
-                                   casadi_sweep(pu, spread, zeta)) < 1e-9
+    assert (
+        max_relative_difference(modal_sweep(pu, w, zeta).values, casadi_sweep(pu, w, zeta)) < 1e-8
+    )
+    assert (
+        max_relative_difference(
+            modal_sweep(pu, spread, zeta).values, casadi_sweep(pu, spread, zeta)
+        )
+        < 1e-9
+    )
 
 
 def test_speed_grid_chunks_equal_speed_grid():
     from casadi_model.sweep import speed_grid_chunks
 
-    for start, stop, count, chunk in [(0.0, 471.24, 2001, 300), (0.0, 471.24, 2001, 5000),
-                                      (3.0, 10.0, 1, 4), (0.0, 1.0, 77, 7),
-                                      (0.0, 471.24, 100_003, 65_536)]:
+    for start, stop, count, chunk in [
+        (0.0, 471.24, 2001, 300),
+        (0.0, 471.24, 2001, 5000),
+        (3.0, 10.0, 1, 4),
+        (0.0, 1.0, 77, 7),
+        (0.0, 471.24, 100_003, 65_536),
+    ]:
         centres = [70.138, 148.437, 5.0, 0.5]
         whole, centre = speed_grid(start, stop, count, centres, 5)
         parts = list(speed_grid_chunks(start, stop, count, centres, 5, chunk=chunk))
         np.testing.assert_array_equal(np.concatenate([p[0] for p in parts]), whole)
         np.testing.assert_array_equal(np.concatenate([p[1] for p in parts]), centre)
-        np.testing.assert_array_equal(np.concatenate([p[2] for p in parts]),
-                                      np.isin(whole, np.linspace(start, stop, count)))
+        np.testing.assert_array_equal(
+            np.concatenate([p[2] for p in parts]), np.isin(whole, np.linspace(start, stop, count))
+        )
 
 
 def test_streamed_sweep_equals_the_whole_sweep(pump):
@@ -264,8 +302,9 @@ def test_streamed_sweep_equals_the_whole_sweep(pump):
     grid, _ = speed_grid(0.0, 471.24, 120_001, centres)
     whole = modal_sweep(pump, grid, variant="b")
     stream = streamed_sweep(pump, 0.0, 471.24, 120_001, {}, variant="b", chunk=50_000)
-    pd.testing.assert_frame_equal(pd.concat(list(stream.frames()), ignore_index=True),
-                                  whole.to_frame())
+    pd.testing.assert_frame_equal(
+        pd.concat(list(stream.frames()), ignore_index=True), whole.to_frame()
+    )
     assert stream.rows == grid.size and stream.resonance_rows == 3
     base = np.isin(grid, np.linspace(0.0, 471.24, 120_001))
     for k in NUMERIC_COLUMNS:
@@ -292,15 +331,18 @@ def test_sample_crosscheck_finds_the_known_worst_error(pump):
     assert check["spread_speeds"] == 2001 and check["resonance_neighbourhood_speeds"] == 180
     assert check["max_rel_diff"] == full  # the worst speed of the whole grid is in the sample
     assert min(abs(check["worst_speed_rad_s"] / c - 1) for c in centres) == pytest.approx(
-        1e-6, rel=1e-3)
+        1e-6, rel=1e-3
+    )
 
 
 def test_parquet_output(tmp_path):
     for fmt in ("csv", "parquet"):
         study = tmp_path / f"{fmt}.yaml"
-        study.write_text(f"kind: sweep\ntitle: t\npump: {PUMP}\n"
-                         "speeds: {start_rad_s: 0, stop_rad_s: 471.24, count: 3001}\n"
-                         f"output: {{format: {fmt}}}\n")
+        study.write_text(
+            f"kind: sweep\ntitle: t\npump: {PUMP}\n"
+            "speeds: {start_rad_s: 0, stop_rad_s: 471.24, count: 3001}\n"
+            f"output: {{format: {fmt}}}\n"
+        )
         assert main(["run", str(study), "--out", str(tmp_path / fmt)]) == 0
     csv = pd.read_csv(tmp_path / "csv" / "sweep.csv")
     pq = pd.read_parquet(tmp_path / "parquet" / "sweep.parquet")

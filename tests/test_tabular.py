@@ -24,15 +24,38 @@ def pandas_text(frame: pd.DataFrame) -> bytes:
 
 def awkward_floats(n: int = 50_000, seed: int = 3) -> np.ndarray:
     rng = np.random.default_rng(seed)
-    return np.concatenate([
-        rng.standard_normal(n) * 10.0 ** rng.integers(-40, 40, n),
-        np.round(rng.uniform(-1e5, 1e5, n), 3),
-        rng.integers(-10**12, 10**12, 1000).astype(float),
-        10.0 ** np.arange(-12, 16), -(10.0 ** np.arange(-6, 12)),
-        [0.0, -0.0, np.inf, -np.inf, np.nan, 5e-324, 2.2250738585072014e-308, 1.7e308,
-         0.5, 0.05, 9.9999999995, 9.99999999949, 99999.999995, 12345678905.0, 12345678915.0,
-         1.0000000005, 0.00010000000005, 1e-5, 0.0001, 123456789.0, 1234567890.0],
-    ])
+    return np.concatenate(
+        [
+            rng.standard_normal(n) * 10.0 ** rng.integers(-40, 40, n),
+            np.round(rng.uniform(-1e5, 1e5, n), 3),
+            rng.integers(-(10**12), 10**12, 1000).astype(float),
+            10.0 ** np.arange(-12, 16),
+            -(10.0 ** np.arange(-6, 12)),
+            [
+                0.0,
+                -0.0,
+                np.inf,
+                -np.inf,
+                np.nan,
+                5e-324,
+                2.2250738585072014e-308,
+                1.7e308,
+                0.5,
+                0.05,
+                9.9999999995,
+                9.99999999949,
+                99999.999995,
+                12345678905.0,
+                12345678915.0,
+                1.0000000005,
+                0.00010000000005,
+                1e-5,
+                0.0001,
+                123456789.0,
+                1234567890.0,
+            ],
+        ]
+    )
 
 
 def test_float_text_is_percent_10g():
@@ -54,12 +77,16 @@ def test_ints_and_bools():
 def test_mixed_frame_equals_pandas():
     rng = np.random.default_rng(5)
     n = 20_000
-    frame = pd.DataFrame({"variant": rng.choice(["baseline", "condition1", "c2"], n),
-                          "omega_rad_s": np.linspace(0, 471.24, n),
-                          "x_m": rng.standard_normal(n) * 1e-4,
-                          "e_J": np.where(rng.random(n) < 0.01, np.inf, rng.random(n)),
-                          "nan": np.where(rng.random(n) < 0.5, np.nan, 1.5),
-                          "k": rng.integers(0, 2, n)})
+    frame = pd.DataFrame(
+        {
+            "variant": rng.choice(["baseline", "condition1", "c2"], n),
+            "omega_rad_s": np.linspace(0, 471.24, n),
+            "x_m": rng.standard_normal(n) * 1e-4,
+            "e_J": np.where(rng.random(n) < 0.01, np.inf, rng.random(n)),
+            "nan": np.where(rng.random(n) < 0.5, np.nan, 1.5),
+            "k": rng.integers(0, 2, n),
+        }
+    )
     assert csv_bytes(frame) == pandas_text(frame)
     frame["variant"] = frame["variant"].astype(object)
     assert csv_bytes(frame) == pandas_text(frame)
@@ -72,8 +99,9 @@ def test_text_needing_quotes_falls_back_to_pandas():
     assert csv_bytes(frame) == pandas_text(frame)
 
 
-@pytest.mark.parametrize("path", sorted(str(p.relative_to(ROOT))
-                                        for p in (ROOT / "results").glob("*/*.csv")))
+@pytest.mark.parametrize(
+    "path", sorted(str(p.relative_to(ROOT)) for p in (ROOT / "results").glob("*/*.csv"))
+)
 def test_committed_tables_rewrite_identically(path):
     frame = pd.read_csv(ROOT / path)
     assert csv_bytes(frame) == pandas_text(frame)
@@ -86,15 +114,20 @@ def test_committed_sweep_files_byte_identical(study):
 
 
 def _chunked(frame: pd.DataFrame, size: int, fmt: str = "csv") -> ChunkedTable:
-    return ChunkedTable(lambda: (frame.iloc[s:s + size] for s in range(0, len(frame), size)),
-                        fmt)
+    return ChunkedTable(lambda: (frame.iloc[s : s + size] for s in range(0, len(frame), size)), fmt)
 
 
 def test_streaming_writes_the_same_file_as_the_whole_frame(tmp_path):
     rng = np.random.default_rng(8)
     n = 30_011
-    frame = pd.DataFrame({"variant": "v", "w": np.sort(rng.uniform(0, 400, n)),
-                          "a": rng.lognormal(-10, 4, n), "r": rng.integers(0, 2, n)})
+    frame = pd.DataFrame(
+        {
+            "variant": "v",
+            "w": np.sort(rng.uniform(0, 400, n)),
+            "a": rng.lognormal(-10, 4, n),
+            "r": rng.integers(0, 2, n),
+        }
+    )
     write_csv(tmp_path / "whole.csv", frame)
     write_chunked(tmp_path / "chunks.csv", _chunked(frame, 7_000))
     whole = (tmp_path / "whole.csv").read_bytes()
@@ -106,16 +139,23 @@ def test_streaming_writes_the_same_file_as_the_whole_frame(tmp_path):
 def test_csv_and_parquet_round_trip(tmp_path):
     rng = np.random.default_rng(9)
     n = 20_000
-    frame = pd.DataFrame({"variant": np.repeat(["a", "b"], n // 2),
-                          "w": np.linspace(0, 1, n), "x": rng.standard_normal(n),
-                          "e": np.where(np.arange(n) == 7, np.inf, rng.random(n)),
-                          "r": (np.arange(n) == 7).astype(int)})
+    frame = pd.DataFrame(
+        {
+            "variant": np.repeat(["a", "b"], n // 2),
+            "w": np.linspace(0, 1, n),
+            "x": rng.standard_normal(n),
+            "e": np.where(np.arange(n) == 7, np.inf, rng.random(n)),
+            "r": (np.arange(n) == 7).astype(int),
+        }
+    )
     write_chunked(tmp_path / "t.parquet", _chunked(frame, 3_000, "parquet"))
     back = pd.read_parquet(tmp_path / "t.parquet")
     pd.testing.assert_frame_equal(back, frame, check_dtype=False)  # bit-exact values
     write_chunked(tmp_path / "t.csv", _chunked(frame, 3_000))
     csv = pd.read_csv(tmp_path / "t.csv")
-    assert list(csv.columns) == list(frame.columns) and csv["variant"].tolist() == \
-        frame["variant"].tolist()
+    assert (
+        list(csv.columns) == list(frame.columns)
+        and csv["variant"].tolist() == frame["variant"].tolist()
+    )
     for col in ("w", "x", "e"):
         np.testing.assert_allclose(csv[col], frame[col], rtol=5e-10)

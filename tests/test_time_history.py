@@ -67,8 +67,11 @@ def test_time_history_study(tmp_path):
     out = tmp_path / "th"
     assert main(["run", str(ROOT / "studies" / "time_history.yaml"), "--out", str(out)]) == 0
     frame = pd.read_csv(out / "time_history.csv")
-    assert tuple(frame.columns) == TIME_COLUMNS == ("t_s", "x_m", "y_m", "z_m", "thx_rad",
-                                                    "thy_rad", "thz_rad")
+    assert (
+        tuple(frame.columns)
+        == TIME_COLUMNS
+        == ("t_s", "x_m", "y_m", "z_m", "thx_rad", "thy_rad", "thz_rad")
+    )
     s = json.loads((out / "summary.json").read_text())
     assert s["agrees_with_exact"] is True
     assert max(s["max_error_relative"].values()) < 1e-8

@@ -31,8 +31,12 @@ from tests.conftest import study_path
 
 SCATTER = [
     {"target": "suspension", "parameter": "kzz", "distribution": "normal", "relative_sd": 0.05},
-    {"target": "suspension", "parameter": "kxx", "distribution": "uniform",
-     "relative_half_width": 0.10},
+    {
+        "target": "suspension",
+        "parameter": "kxx",
+        "distribution": "uniform",
+        "relative_half_width": 0.10,
+    },
     {"target": "shockloop", "parameter": "rx", "distribution": "normal", "sd": 0.0005},
     {"parameter": "mass.m", "distribution": "normal", "relative_sd": 0.01},
     {"parameter": "mass.Iyy", "distribution": "lognormal", "relative_sd": 0.03},
@@ -42,10 +46,16 @@ SCATTER = [
 
 def write_study(tmp_path, name="tol", **settings):
     """A tolerance study of the baseline pump written to ``tmp_path`` and loaded."""
-    body = {"kind": "tolerance", "title": "Tolerance test",
-            "pump": str(study_path("pumps/baseline")), "scatter": SCATTER, "samples": 256,
-            "seed": 7, "speeds": {"start_rad_s": 293.2, "stop_rad_s": 377.0, "count": 9},
-            **settings}
+    body = {
+        "kind": "tolerance",
+        "title": "Tolerance test",
+        "pump": str(study_path("pumps/baseline")),
+        "scatter": SCATTER,
+        "samples": 256,
+        "seed": 7,
+        "speeds": {"start_rad_s": 293.2, "stop_rad_s": 377.0, "count": 9},
+        **settings,
+    }
     if "speed" in settings and "speeds" not in settings:
         del body["speeds"]
     path = tmp_path / f"{name}.yaml"
@@ -69,9 +79,15 @@ def direct_row(pump, p, speeds, reference):
         forces.append(float(f(q)[6]))
     e = [float(v) for v in f(p)]
     row = {c: modal.omega_rad_s[order[k]] for k, c in enumerate(OMEGA_COLUMNS)}
-    row.update({"sag_m": -x_s[2], "transmitted_force_worst_N": max(forces),
-                "transmitted_force_mean_N": float(np.mean(forces)),
-                "paper_total_J": e[2], "cycle_mean_total_J": e[5]})
+    row.update(
+        {
+            "sag_m": -x_s[2],
+            "transmitted_force_worst_N": max(forces),
+            "transmitted_force_mean_N": float(np.mean(forces)),
+            "paper_total_J": e[2],
+            "cycle_mean_total_J": e[5],
+        }
+    )
     f1, fh = (np.asarray(v) for v in force_of_speed(model.n_springs, model.harmonics)(p, 1.0))
     driven = driven_modes(modal, np.hstack([f1, fh]))
     return row, modal, driven
@@ -79,8 +95,7 @@ def direct_row(pump, p, speeds, reference):
 
 @pytest.fixture(scope="module")
 def loop_case(tmp_path_factory):
-    study = write_study(tmp_path_factory.mktemp("loop"), samples=300,
-                        execution={"chunk_size": 128})
+    study = write_study(tmp_path_factory.mktemp("loop"), samples=300, execution={"chunk_size": 128})
     plan = plan_of(study)
     frame = pd.concat([evaluate_chunk(plan, i) for i in range(plan.chunks)], ignore_index=True)
     return study, plan, frame
@@ -89,8 +104,10 @@ def loop_case(tmp_path_factory):
 def test_chunks_equal_a_direct_loop_through_the_model_functions(loop_case):
     study, plan, frame = loop_case
     pump = study.pump
-    reference = modal_analysis(model_for(pump).evaluate("stiffness_matrix", parameter_vector(pump)),
-                               model_for(pump).evaluate("mass_matrix", parameter_vector(pump)))
+    reference = modal_analysis(
+        model_for(pump).evaluate("stiffness_matrix", parameter_vector(pump)),
+        model_for(pump).evaluate("mass_matrix", parameter_vector(pump)),
+    )
     p0 = parameter_vector(pump)
     assert len(frame) == 300 and frame["sample"].tolist() == list(range(300))
     worst = {c: 0.0 for c in OUTPUT_COLUMNS}
@@ -106,9 +123,19 @@ def test_chunks_equal_a_direct_loop_through_the_model_functions(loop_case):
 def test_scattered_inputs_are_the_parameters_the_entries_name(loop_case):
     _, plan, frame = loop_case
     assert plan.spec.columns == (
-        "spring1.kzz", "spring2.kzz", "spring3.kzz", "spring4.kzz", "spring1.kxx",
-        "spring2.kxx", "spring3.kxx", "spring4.kxx", "shockloop.rx", "mass.m", "mass.Iyy",
-        "excitation.crank_radius")
+        "spring1.kzz",
+        "spring2.kzz",
+        "spring3.kzz",
+        "spring4.kzz",
+        "spring1.kxx",
+        "spring2.kxx",
+        "spring3.kxx",
+        "spring4.kxx",
+        "shockloop.rx",
+        "mass.m",
+        "mass.Iyy",
+        "excitation.crank_radius",
+    )
     expected = ["sample", *plan.spec.columns, *OUTPUT_COLUMNS, *FLAG_COLUMNS]
     assert list(frame.columns) == expected
     kxx = frame["spring1.kxx"]
@@ -121,14 +148,16 @@ def test_zero_scatter_gives_the_nominal_numbers(tmp_path, baseline_pump):
     zero = [{**e, **{k: 0.0 for k in e if k.endswith(("sd", "half_width"))}} for e in SCATTER]
     study = write_study(tmp_path, scatter=zero, samples=4, speed=361.0)
     frame = evaluate_chunk(plan_of(study), 0)
-    modal = modal_analysis(model_for(baseline_pump).evaluate(
-        "stiffness_matrix", parameter_vector(baseline_pump)),
-        model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)))
+    modal = modal_analysis(
+        model_for(baseline_pump).evaluate("stiffness_matrix", parameter_vector(baseline_pump)),
+        model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)),
+    )
     e = energies(baseline_pump)
     force = steady_state(baseline_pump).transmitted_force_N.sum()
     for _, r in frame.iterrows():
-        np.testing.assert_allclose(r[list(OMEGA_COLUMNS)].to_numpy(float), modal.omega_rad_s,
-                                   rtol=1e-12)
+        np.testing.assert_allclose(
+            r[list(OMEGA_COLUMNS)].to_numpy(float), modal.omega_rad_s, rtol=1e-12
+        )
         assert r["paper_total_J"] == pytest.approx(e["paper_total_J"], rel=1e-12)
         assert r["cycle_mean_total_J"] == pytest.approx(e["cycle_mean_total_J"], rel=1e-12)
         assert r["transmitted_force_worst_N"] == pytest.approx(force, rel=1e-10)
@@ -139,9 +168,10 @@ def test_zero_scatter_gives_the_nominal_numbers(tmp_path, baseline_pump):
 
 def test_mode_tracking_follows_shapes_across_a_crossing(baseline_pump):
     """Swapped columns (a crossing) are put back in the reference's order."""
-    ref = modal_analysis(model_for(baseline_pump).evaluate(
-        "stiffness_matrix", parameter_vector(baseline_pump)),
-        model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)))
+    ref = modal_analysis(
+        model_for(baseline_pump).evaluate("stiffness_matrix", parameter_vector(baseline_pump)),
+        model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)),
+    )
     perm = np.array([1, 0, 2, 5, 3, 4])
     phi = ref.shapes[:, perm][None]
     order = track_to_reference(phi, ref.shapes, ref.mass_matrix)
@@ -149,10 +179,20 @@ def test_mode_tracking_follows_shapes_across_a_crossing(baseline_pump):
 
 
 def test_unphysical_samples_are_counted_not_dropped(tmp_path):
-    scatter = [{"target": "suspension", "parameter": "kzz", "distribution": "uniform",
-                "relative_half_width": 3.0},
-               {"target": "shockloop", "parameter": "kzz", "distribution": "uniform",
-                "relative_half_width": 3.0}]
+    scatter = [
+        {
+            "target": "suspension",
+            "parameter": "kzz",
+            "distribution": "uniform",
+            "relative_half_width": 3.0,
+        },
+        {
+            "target": "shockloop",
+            "parameter": "kzz",
+            "distribution": "uniform",
+            "relative_half_width": 3.0,
+        },
+    ]
     study = write_study(tmp_path, scatter=scatter, samples=64, sampler="random")
     result = run_study(study)
     out = tmp_path / "out"
@@ -174,17 +214,24 @@ def test_resonance_risk_is_a_driven_mode_near_a_harmonic_of_the_band(tmp_path, b
     """A band around the main driven mode (148 rad/s) is a risk; the y-block modes are not
     driven, so a band around one of them alone is not."""
     scatter = [{"parameter": "mass.m", "distribution": "normal", "relative_sd": 1e-6}]
-    modal = modal_analysis(model_for(baseline_pump).evaluate(
-        "stiffness_matrix", parameter_vector(baseline_pump)),
-        model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)))
-    driven = driven_modes(modal, np.asarray(force_of_speed(5, (1,))(
-        parameter_vector(baseline_pump), 1.0)[0]))
+    modal = modal_analysis(
+        model_for(baseline_pump).evaluate("stiffness_matrix", parameter_vector(baseline_pump)),
+        model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)),
+    )
+    driven = driven_modes(
+        modal, np.asarray(force_of_speed(5, (1,))(parameter_vector(baseline_pump), 1.0)[0])
+    )
     assert driven.sum() == 3
     for j in range(6):
         w = modal.omega_rad_s[j]
-        study = write_study(tmp_path, name=f"m{j}", scatter=scatter, samples=8, margin=0.001,
-                            speeds={"start_rad_s": w * 0.999, "stop_rad_s": w * 1.001,
-                                    "count": 3})
+        study = write_study(
+            tmp_path,
+            name=f"m{j}",
+            scatter=scatter,
+            samples=8,
+            margin=0.001,
+            speeds={"start_rad_s": w * 0.999, "stop_rad_s": w * 1.001, "count": 3},
+        )
         frame = evaluate_chunk(plan_of(study), 0)
         near = np.abs(modal.omega_rad_s - w) <= 0.003 * w
         assert frame["resonance_risk"].all() == bool((near & driven).any()), j
@@ -197,8 +244,13 @@ def test_saved_folder_has_the_issue_columns_and_summary(tmp_path):
     out.mkdir()
     result.save(out)
     assert sorted(p.name for p in out.iterdir()) == [
-        "force_cdf.png", "frequencies.png", "notes.md", "samples.parquet", "sobol.png",
-        "summary.json"]
+        "force_cdf.png",
+        "frequencies.png",
+        "notes.md",
+        "samples.parquet",
+        "sobol.png",
+        "summary.json",
+    ]
     table = pq.read_table(out / "samples.parquet")
     assert result.summary["evaluations"] == 16 * (2 * len(result.summary["factors"]) + 2)
     assert table.num_rows == result.summary["evaluations"]
@@ -206,10 +258,20 @@ def test_saved_folder_has_the_issue_columns_and_summary(tmp_path):
     assert s["samples"] == 16 and s["unphysical"] == 0
     assert set(s["statistics"]) == set(OUTPUT_COLUMNS)
     assert list(s["statistics"]["omega1_rad_s"]) == [
-        "mean", "sd", "p01", "p05", "p50", "p95", "p99", "min", "max"]
+        "mean",
+        "sd",
+        "p01",
+        "p05",
+        "p50",
+        "p95",
+        "p99",
+        "min",
+        "max",
+    ]
     col = table.column("transmitted_force_worst_N").to_numpy()
     assert s["statistics"]["transmitted_force_worst_N"]["p95"] == pytest.approx(
-        np.percentile(col, 95), rel=1e-12)
+        np.percentile(col, 95), rel=1e-12
+    )
     assert set(s["sobol"]["omega1_rad_s"]) == set(s["factors"])
     assert set(s["resonance_risk"]) >= {"fraction", "ci95"}
     assert "driven by" in (out / "notes.md").read_text()
@@ -226,19 +288,39 @@ def test_wilson_interval_contains_the_fraction_and_shrinks_as_one_over_sqrt_n():
     assert wilson_interval(0, 100)[0] == 0.0
 
 
-@pytest.mark.parametrize("settings, key", [
-    ({"speed": 300.0, "speeds": {"start_rad_s": 1.0, "stop_rad_s": 2.0, "count": 2}},
-     "speeds"),  # both speed and speeds
-    ({"speeds": {"start_rad_s": 3.0, "stop_rad_s": 2.0, "count": 2}}, "speeds.stop_rad_s"),
-    ({"samples": 24, "sobol_indices": True}, "samples"),  # not a power of two
-    ({"scatter": [{"parameter": "mass.q", "distribution": "normal", "sd": 1.0}]},
-     "scatter[0].parameter"),
-    ({"scatter": [{"parameter": "mass.m", "distribution": "uniform", "sd": 1.0}]},
-     "scatter[0]"),
-    ({"scatter": [{"target": "suspension", "parameter": "kzz", "distribution": "normal",
-                   "relative_sd": 0.1}, {"parameter": "spring1.kzz", "distribution": "normal",
-                                         "relative_sd": 0.1}]}, "scatter[1]"),
-])
+@pytest.mark.parametrize(
+    "settings, key",
+    [
+        (
+            {"speed": 300.0, "speeds": {"start_rad_s": 1.0, "stop_rad_s": 2.0, "count": 2}},
+            "speeds",
+        ),  # both speed and speeds
+        ({"speeds": {"start_rad_s": 3.0, "stop_rad_s": 2.0, "count": 2}}, "speeds.stop_rad_s"),
+        ({"samples": 24, "sobol_indices": True}, "samples"),  # not a power of two
+        (
+            {"scatter": [{"parameter": "mass.q", "distribution": "normal", "sd": 1.0}]},
+            "scatter[0].parameter",
+        ),
+        (
+            {"scatter": [{"parameter": "mass.m", "distribution": "uniform", "sd": 1.0}]},
+            "scatter[0]",
+        ),
+        (
+            {
+                "scatter": [
+                    {
+                        "target": "suspension",
+                        "parameter": "kzz",
+                        "distribution": "normal",
+                        "relative_sd": 0.1,
+                    },
+                    {"parameter": "spring1.kzz", "distribution": "normal", "relative_sd": 0.1},
+                ]
+            },
+            "scatter[1]",
+        ),
+    ],
+)
 def test_bad_settings_are_one_line_study_errors(tmp_path, settings, key):
     with pytest.raises(StudyError) as info:  # on load (schema rules) or on run (plan rules)
         run_study(write_study(tmp_path, **settings))

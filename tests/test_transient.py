@@ -64,10 +64,18 @@ def test_profile_speed_angle_and_acceleration():
     assert np.allclose(prof.speed(t), [0, 180.5, 361, 361, 180.5, 0, 0])
     # angle: the area under the speed curve, in closed form
     ramp = 0.5 * 361 * 0.3
-    assert np.allclose(prof.angle(t), [0, 0.5 * 180.5 * 0.15, ramp, ramp + 361 * 0.7,
-                                       ramp + 361 + 361 * 0.75 - 0.5 * 180.5 * 0.75,
-                                       ramp + 361 + 0.5 * 361 * 1.5,
-                                       ramp + 361 + 0.5 * 361 * 1.5])
+    assert np.allclose(
+        prof.angle(t),
+        [
+            0,
+            0.5 * 180.5 * 0.15,
+            ramp,
+            ramp + 361 * 0.7,
+            ramp + 361 + 361 * 0.75 - 0.5 * 180.5 * 0.75,
+            ramp + 361 + 0.5 * 361 * 1.5,
+            ramp + 361 + 0.5 * 361 * 1.5,
+        ],
+    )
     assert np.allclose(prof.acceleration([0.1, 1.0, 2.0]), [361 / 0.3, 0, -361 / 1.5])
 
 
@@ -107,8 +115,9 @@ def test_exact_force_angular_acceleration_term():
 def test_constant_speed_from_unloaded_equals_time_history(harmonics):
     pump = with_changes(PUMP, excitation=with_changes(PUMP.excitation, harmonics=harmonics))
     w = pump.excitation.speed
-    tr = transient(pump, SpeedProfile((0.0, 0.2), (w, w)), 401, force="harmonics",
-                   initial="unloaded")
+    tr = transient(
+        pump, SpeedProfile((0.0, 0.2), (w, w)), 401, force="harmonics", initial="unloaded"
+    )
     th = integrate(pump, tr.t_s)
     exact = exact_response(pump, tr.t_s)
     for ref in (th, exact):
@@ -125,8 +134,9 @@ def test_slow_ramp_follows_the_steady_state_amplitude():
     theta = prof.angle(tr.t_s)
     for centre in (1.5, 3.0, 4.5):
         win = np.abs(tr.t_s - centre) <= 0.05  # about 5 cycles
-        A = np.column_stack([np.cos(theta[win]), np.sin(theta[win]), np.ones(win.sum()),
-                             tr.t_s[win] - centre])
+        A = np.column_stack(
+            [np.cos(theta[win]), np.sin(theta[win]), np.ones(win.sum()), tr.t_s[win] - centre]
+        )
         coef, *_ = np.linalg.lstsq(A, tr.x[win, 0], rcond=None)
         amplitude = np.hypot(coef[0], coef[1])
         ss = steady_state(PUMP, speed=float(prof.speed(centre)[0]), damping_ratio=zeta)
@@ -170,8 +180,7 @@ def test_cvodes_against_dop853(zeta):
     tr = transient(PUMP, prof, 501, damping_ratio=zeta)
     rhs = numpy_rhs(PUMP, prof, zeta)
     z0 = np.concatenate([tr.static, np.zeros(6)])
-    sol = solve_ivp(rhs, (0.0, 0.5), z0, method="DOP853", t_eval=tr.t_s, rtol=1e-11,
-                    atol=1e-14)
+    sol = solve_ivp(rhs, (0.0, 0.5), z0, method="DOP853", t_eval=tr.t_s, rtol=1e-11, atol=1e-14)
     ref = sol.y[:6].T
     for idx in ((0, 1, 2), (3, 4, 5)):
         dyn = ref[:, idx] - tr.static[list(idx)]
@@ -190,10 +199,12 @@ def test_energy_balance(zeta, initial):
 
 
 def test_clearance_excursion_direct_formula():
-    pts = (ClearancePoint("a", (0.01, -0.02, 0.09), "radial_xy", 0.006),
-           ClearancePoint("b", (0.08, 0.0, 0.0), (2.0, 0.0, 0.0), 0.005),
-           ClearancePoint("c", (-0.03, 0.05, 0.02), "radial", 0.004),
-           ClearancePoint("d", (0.0, 0.04, -0.05), (1.0, 1.0, -1.0), 0.004))
+    pts = (
+        ClearancePoint("a", (0.01, -0.02, 0.09), "radial_xy", 0.006),
+        ClearancePoint("b", (0.08, 0.0, 0.0), (2.0, 0.0, 0.0), 0.005),
+        ClearancePoint("c", (-0.03, 0.05, 0.02), "radial", 0.004),
+        ClearancePoint("d", (0.0, 0.04, -0.05), (1.0, 1.0, -1.0), 0.004),
+    )
     rng = np.random.default_rng(1)
     u = rng.normal(scale=1e-3, size=(20, 6))
     got = np.asarray(clearance_function(pts).map(20)(u.T)).T
@@ -225,8 +236,9 @@ def test_crossings_at_h_omega_equal_natural_frequency():
     modal = modal_of(PUMP)
     assert tr.crossings
     for c in tr.crossings:
-        assert c["harmonic"] * START_STOP.speed(c["t_s"])[0] == pytest.approx(c["omega_rad_s"],
-                                                                               rel=1e-12)
+        assert c["harmonic"] * START_STOP.speed(c["t_s"])[0] == pytest.approx(
+            c["omega_rad_s"], rel=1e-12
+        )
         assert modal.omega_rad_s[c["mode"] - 1] == c["omega_rad_s"]
         assert c["phase"] == ("run_up" if c["t_s"] < 0.3 else "coast_down")
     # every driven mode lies below 361 rad/s, so h = 1 and h = 2
@@ -246,8 +258,7 @@ def test_harmonics_model_uses_only_the_pump_harmonics():
 
 def test_failed_integration_is_a_solver_error():
     with pytest.raises(SolverError, match="CVODES failed.*CV_"):
-        transient(PUMP, SpeedProfile((0.0, 0.1), (0.0, 300.0)), 11, reltol=1e-30,
-                  abstol=1e-30)
+        transient(PUMP, SpeedProfile((0.0, 0.1), (0.0, 300.0)), 11, reltol=1e-30, abstol=1e-30)
 
 
 def test_integrator_has_sensitivities():
@@ -282,9 +293,19 @@ def test_start_stop_study_runs_and_reports():
     study = with_changes(study, settings={**study.settings, "samples": 2001})
     result = run_study(study)
     frame = result.to_frame("transient")
-    assert list(frame.columns) == ["t_s", "speed_rad_s", "x_m", "y_m", "z_m", "thx_rad",
-                                   "thy_rad", "thz_rad", "motor_top_excursion_m",
-                                   "crankcase_side_excursion_m", "transmitted_force_N"]
+    assert list(frame.columns) == [
+        "t_s",
+        "speed_rad_s",
+        "x_m",
+        "y_m",
+        "z_m",
+        "thx_rad",
+        "thy_rad",
+        "thz_rad",
+        "motor_top_excursion_m",
+        "crankcase_side_excursion_m",
+        "transmitted_force_N",
+    ]
     s = result.summary
     for name in ("motor_top", "crankcase_side"):
         c = s["clearance"][name]
@@ -301,17 +322,40 @@ def _study_with(**settings):
     return with_changes(study, settings={**study.settings, **settings})
 
 
-@pytest.mark.parametrize("settings,key", [
-    ({"profile": [{"t_s": 0.0, "speed_rad_s": 0.0}, {"t_s": 0.0, "speed_rad_s": 1.0}]},
-     "profile[1].t_s"),
-    ({"clearance": [{"name": "a", "point_m": [0, 0, 0], "direction": [0, 0, 0],
-                     "gap_m": 0.001}]}, "clearance[0].direction"),
-    ({"clearance": [{"name": "a", "point_m": [0, 0, 0], "direction": "axial",
-                     "gap_m": 0.001}]}, "clearance[0].direction"),
-    ({"clearance": [{"name": "a", "point_m": [0, 0, 0], "direction": "radial", "gap_m": 0.001},
-                    {"name": "a", "point_m": [0, 0, 0], "direction": "radial",
-                     "gap_m": 0.001}]}, "clearance[1].name"),
-])
+@pytest.mark.parametrize(
+    "settings,key",
+    [
+        (
+            {"profile": [{"t_s": 0.0, "speed_rad_s": 0.0}, {"t_s": 0.0, "speed_rad_s": 1.0}]},
+            "profile[1].t_s",
+        ),
+        (
+            {
+                "clearance": [
+                    {"name": "a", "point_m": [0, 0, 0], "direction": [0, 0, 0], "gap_m": 0.001}
+                ]
+            },
+            "clearance[0].direction",
+        ),
+        (
+            {
+                "clearance": [
+                    {"name": "a", "point_m": [0, 0, 0], "direction": "axial", "gap_m": 0.001}
+                ]
+            },
+            "clearance[0].direction",
+        ),
+        (
+            {
+                "clearance": [
+                    {"name": "a", "point_m": [0, 0, 0], "direction": "radial", "gap_m": 0.001},
+                    {"name": "a", "point_m": [0, 0, 0], "direction": "radial", "gap_m": 0.001},
+                ]
+            },
+            "clearance[1].name",
+        ),
+    ],
+)
 def test_runtime_checks_are_study_errors(settings, key):
     with pytest.raises(StudyError) as info:
         check_study(_study_with(**settings))

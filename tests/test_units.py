@@ -19,26 +19,29 @@ from tests.conftest import study_path
 TWO_PI_OVER_60 = 2 * math.pi / 60
 
 
-@pytest.mark.parametrize("text, unit, si", [
-    ("18.7 N/mm", "N/m", 18700.0),
-    ("7.49 kN/m", "N/m", 7490.0),
-    ("1.1551 N*m/rad", "N*m/rad", 1.1551),
-    ("1 N m/deg", "N*m/rad", 180 / math.pi),
-    ("30.2 mm", "m", 0.0302),
-    ("-52.5 mm", "m", -0.0525),
-    ("2 in", "m", 0.0508),
-    ("6159 g", "kg", 6.159),
-    ("10618 kg*mm^2", "kg*m^2", 0.010618),
-    ("3450 rpm", "rad/s", 3450 * TWO_PI_OVER_60),
-    ("90 deg/s", "rad/s", math.pi / 2),
-    ("206.8 GPa", "Pa", 206.8e9),
-    ("206800 N/mm^2", "Pa", 206.8e9),
-    ("1 g0", "m/s^2", 9.80665),
-    ("250 ms", "s", 0.25),
-    ("2 kN", "N", 2000.0),
-    ("180 deg", "rad", math.pi),
-    ("1e3 N/mm", "N/m", 1e6),
-])
+@pytest.mark.parametrize(
+    "text, unit, si",
+    [
+        ("18.7 N/mm", "N/m", 18700.0),
+        ("7.49 kN/m", "N/m", 7490.0),
+        ("1.1551 N*m/rad", "N*m/rad", 1.1551),
+        ("1 N m/deg", "N*m/rad", 180 / math.pi),
+        ("30.2 mm", "m", 0.0302),
+        ("-52.5 mm", "m", -0.0525),
+        ("2 in", "m", 0.0508),
+        ("6159 g", "kg", 6.159),
+        ("10618 kg*mm^2", "kg*m^2", 0.010618),
+        ("3450 rpm", "rad/s", 3450 * TWO_PI_OVER_60),
+        ("90 deg/s", "rad/s", math.pi / 2),
+        ("206.8 GPa", "Pa", 206.8e9),
+        ("206800 N/mm^2", "Pa", 206.8e9),
+        ("1 g0", "m/s^2", 9.80665),
+        ("250 ms", "s", 0.25),
+        ("2 kN", "N", 2000.0),
+        ("180 deg", "rad", math.pi),
+        ("1e3 N/mm", "N/m", 1e6),
+    ],
+)
 def test_each_dimension_converts_to_si(text, unit, si):
     assert quantity_to_si(text, unit) == pytest.approx(si, rel=1e-14)
 
@@ -57,31 +60,46 @@ def test_rpm_is_two_pi_over_sixty_rad_s():
     assert quantity_to_si("60 rpm", "rad/s") == pytest.approx(2 * math.pi, rel=1e-15)
 
 
-@pytest.mark.parametrize("text, unit, words", [
-    ("18.7 N", "N/m", "expected a stiffness (N/m), got '18.7 N' (a force)"),
-    ("1.2 N*m", "N*m/rad", "expected a rotational stiffness (N m/rad), got '1.2 N*m'"),
-    ("30 kg", "m", "expected a length (m), got '30 kg' (a mass)"),
-    ("57.5 Hz", "rad/s", "(a frequency: cycles or radians per second? write rpm or rad/s)"),
-    ("3 m", "rad", "expected an angle (rad, deg), got '3 m' (a length)"),
-])
+@pytest.mark.parametrize(
+    "text, unit, words",
+    [
+        ("18.7 N", "N/m", "expected a stiffness (N/m), got '18.7 N' (a force)"),
+        ("1.2 N*m", "N*m/rad", "expected a rotational stiffness (N m/rad), got '1.2 N*m'"),
+        ("30 kg", "m", "expected a length (m), got '30 kg' (a mass)"),
+        ("57.5 Hz", "rad/s", "(a frequency: cycles or radians per second? write rpm or rad/s)"),
+        ("3 m", "rad", "expected an angle (rad, deg), got '3 m' (a length)"),
+    ],
+)
 def test_wrong_dimension_is_refused(text, unit, words):
     with pytest.raises(QuantityError) as info:
         quantity_to_si(text, unit)
     assert words in str(info.value)
 
 
-@pytest.mark.parametrize("text", ["18.7 Nmm", "18.7 N/*mm", "18.7 N/", "18.7 (N/mm",
-                                  "12 furlongs_per_blink"])
+@pytest.mark.parametrize(
+    "text", ["18.7 Nmm", "18.7 N/*mm", "18.7 N/", "18.7 (N/mm", "12 furlongs_per_blink"]
+)
 def test_malformed_quantity_is_refused(text):
     with pytest.raises(QuantityError, match=r"as a number or 'NUMBER UNIT', got"):
         quantity_to_si(text, "N/m")
 
 
-@pytest.mark.parametrize("text, is_quantity", [
-    ("18.7 N/mm", True), ("3450 rpm", True), ("1e5 Pa", True), ("-.5 mm", True),
-    ("10_000", False), ("6:01", False), ("1:30", False), ("abc", False), ("18.7", False),
-    ("N/mm 18.7", False), ("", False),
-])
+@pytest.mark.parametrize(
+    "text, is_quantity",
+    [
+        ("18.7 N/mm", True),
+        ("3450 rpm", True),
+        ("1e5 Pa", True),
+        ("-.5 mm", True),
+        ("10_000", False),
+        ("6:01", False),
+        ("1:30", False),
+        ("abc", False),
+        ("18.7", False),
+        ("N/mm 18.7", False),
+        ("", False),
+    ],
+)
 def test_what_counts_as_a_quantity_string(text, is_quantity):
     assert is_quantity_text(text) is is_quantity
 
@@ -104,26 +122,47 @@ def test_helical_geometry_with_units(tmp_path):
     data = read_yaml(study_path("pumps/baseline"))
     for s in data["springs"]:
         s.pop("rigidity")
-        s["helical"] = {"wire_diameter": "1.2 mm", "mean_radius": "7 mm", "active_coils": 1,
-                        "E": "206.842 GPa", "G": "79.29 GPa", "ktx": 1.1551, "kty": 1.1551,
-                        "ktz": 0.0}
+        s["helical"] = {
+            "wire_diameter": "1.2 mm",
+            "mean_radius": "7 mm",
+            "active_coils": 1,
+            "E": "206.842 GPa",
+            "G": "79.29 GPa",
+            "ktx": 1.1551,
+            "kty": 1.1551,
+            "ktz": 0.0,
+        }
     pump = pump_from_mapping(data, "pump.yaml")
     assert pump.springs[0].helical["wire_diameter"] == 0.0012
     assert pump.springs[0].helical["E"] == 2.06842e11
     assert pump.springs[0].rigidity.kzz == pytest.approx(7490, abs=0.5)
 
 
-@pytest.mark.parametrize("where, value, words", [
-    (("springs", 0, "rigidity", "kzz"), "18.7 N",
-     "springs[0].rigidity.kzz: expected a stiffness (N/m), got '18.7 N' (a force)"),
-    (("springs", 0, "rigidity", "ktx"), "1.1 N/m",
-     "springs[0].rigidity.ktx: expected a rotational stiffness (N m/rad), got '1.1 N/m'"),
-    (("springs", 0, "rigidity", "kzz"), "18.7 Nmm",
-     ("springs[0].rigidity.kzz: expected a stiffness (N/m) as a number or 'NUMBER UNIT', got "
-      "'18.7 Nmm' (unknown unit 'Nmm')")),
-    (("excitation", "harmonics", 0), "1 rad", "excitation.harmonics[0]: expected "),
-    (("gravity",), "9.81 m/s", "gravity: expected an acceleration (m/s^2), got '9.81 m/s'"),
-])
+@pytest.mark.parametrize(
+    "where, value, words",
+    [
+        (
+            ("springs", 0, "rigidity", "kzz"),
+            "18.7 N",
+            "springs[0].rigidity.kzz: expected a stiffness (N/m), got '18.7 N' (a force)",
+        ),
+        (
+            ("springs", 0, "rigidity", "ktx"),
+            "1.1 N/m",
+            "springs[0].rigidity.ktx: expected a rotational stiffness (N m/rad), got '1.1 N/m'",
+        ),
+        (
+            ("springs", 0, "rigidity", "kzz"),
+            "18.7 Nmm",
+            (
+                "springs[0].rigidity.kzz: expected a stiffness (N/m) as a number or 'NUMBER UNIT', got "
+                "'18.7 Nmm' (unknown unit 'Nmm')"
+            ),
+        ),
+        (("excitation", "harmonics", 0), "1 rad", "excitation.harmonics[0]: expected "),
+        (("gravity",), "9.81 m/s", "gravity: expected an acceleration (m/s^2), got '9.81 m/s'"),
+    ],
+)
 def test_unit_errors_in_a_pump_file(where, value, words):
     data = read_yaml(study_path("pumps/baseline"))
     node = data
@@ -138,13 +177,19 @@ def test_unit_errors_in_a_pump_file(where, value, words):
 def test_optimise_bounds_take_the_unit_of_their_parameter(tmp_path):
     base = study_path("opt_sag").read_text()
     path = tmp_path / "opt_units.yaml"
-    path.write_text(base.replace("lower: 3700, upper: 18700", "lower: 3.7 N/mm, upper: 18.7 N/mm")
-                    .replace("pumps/baseline.yaml", str(study_path("pumps/baseline"))))
+    path.write_text(
+        base.replace("lower: 3700, upper: 18700", "lower: 3.7 N/mm, upper: 18.7 N/mm").replace(
+            "pumps/baseline.yaml", str(study_path("pumps/baseline"))
+        )
+    )
     study = load_study(path)
     assert study.settings == load_study(study_path("opt_sag")).settings
     path.write_text(path.read_text().replace("lower: 3.7 N/mm", "lower: 3.7 mm"))
-    with pytest.raises(StudyError, match=r"variables\[0\]\.lower: expected a stiffness \(N/m\), "
-                       r"got '3.7 mm' \(a length\)"):
+    with pytest.raises(
+        StudyError,
+        match=r"variables\[0\]\.lower: expected a stiffness \(N/m\), "
+        r"got '3.7 mm' \(a length\)",
+    ):
         load_study(path)
 
 
@@ -160,7 +205,8 @@ def test_position_variable_bounds_in_mm(tmp_path):
     path.write_text(text.replace("pumps/", str(study_path("pumps/baseline").parent) + "/"))
     again = load_study(path).settings["variables"]
     assert [v[s] for v in again for s in ("lower", "upper")] == pytest.approx(
-        [v[s] for v in variables for s in ("lower", "upper")], rel=1e-14)
+        [v[s] for v in variables for s in ("lower", "upper")], rel=1e-14
+    )
 
 
 def _numeric_nodes(node, path="$"):

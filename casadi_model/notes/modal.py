@@ -30,9 +30,12 @@ def render_own(title: str, omega_rad_s, dominant_dof, blocks=None) -> str:
     """
     lines = title_line(title) + ["## frequencies.png -- natural frequencies by mode number", ""]
     for j, (w, d) in enumerate(zip(omega_rad_s, dominant_dof)):
-        lines.append(f"- mode {j + 1} ({d}): {w:.4f} rad/s ({rpm(w)}, "
-                     f"{w / (2 * math.pi):.4f} Hz)"
-                     + (f", block {blocks[j]}" if blocks is not None else "") + ".")
+        lines.append(
+            f"- mode {j + 1} ({d}): {w:.4f} rad/s ({rpm(w)}, "
+            f"{w / (2 * math.pi):.4f} Hz)"
+            + (f", block {blocks[j]}" if blocks is not None else "")
+            + "."
+        )
     lines.append("")
     return "\n".join(lines)
 
@@ -55,9 +58,10 @@ def render_paper(title: str, freqs, dom, blocks, comp) -> str:
         "## frequencies.png -- natural frequencies in the paper's f1..f6 order",
         "- Paper text: six resonance frequencies; the main one 148.44 rad/s (1417 rpm); only "
         "the first three (148.44, 70.14, 78.07 rad/s) matter for x and theta_y, the other three "
-        "\"can be neglected because the system response in these frequencies is negligible\".",
-        "- Ours: " + ", ".join(f"f{n + 1} = {w:.4f} rad/s ({d})" for n, (w, d) in
-                               enumerate(zip(freqs, dom))) + ".",
+        '"can be neglected because the system response in these frequencies is negligible".',
+        "- Ours: "
+        + ", ".join(f"f{n + 1} = {w:.4f} rad/s ({d})" for n, (w, d) in enumerate(zip(freqs, dom)))
+        + ".",
         f"- Baseline frequencies: {passed(f_rows)} of {len(f_rows)} within "
         f"half a unit of the printed digit (largest difference "
         f"{(f_rows.ours - f_rows.paper).abs().max():.4f} rad/s). Agree.",

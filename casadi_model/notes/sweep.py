@@ -16,11 +16,12 @@ import numpy as np
 from ..paper import PAPER_FIGURES, TABLE2
 from . import fmt
 
-FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean",
-           "transmitted_force")
+FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean", "transmitted_force")
 PAPER_RESONANCE = 148.44  # rad/s: the resonance the paper calls the main one (Figs. 7-9)
-CONVENTION = {True: {"paper": "paper", "cycle_mean": "cycle_mean"},
-              False: {"paper": "static-sag (x_s + X_1)", "cycle_mean": "cycle-mean"}}
+CONVENTION = {
+    True: {"paper": "paper", "cycle_mean": "cycle_mean"},
+    False: {"paper": "static-sag (x_s + X_1)", "cycle_mean": "cycle-mean"},
+}
 
 
 @dataclass
@@ -65,34 +66,48 @@ class SweepNotes:
 
 def header(n: SweepNotes) -> list[str]:
     """Title and the paragraph on grid, damping and the cross-check."""
-    damping = ((("undamped as in the paper" if n.reproduces else "undamped") if n.zeta == 0
-                else f"modal damping ratio {n.zeta:g}"))
-    return [f"# {n.title}: notes", "",
-            f"Study `{n.study_file}`; amplitudes are first-harmonic, zero-peak (m, rad); "
-            f"{damping}. Grid: uniform {n.count} speeds plus refinement on both sides of every "
-            "driven resonance down to 1e-6 relative distance (rows per variant: "
-            + ", ".join(f"{k} {v['rows']}" for k, v in n.summaries.items()) + "). Evaluation "
-            "by modal superposition of the CasADi model; its largest relative difference from "
-            "the mapped CasADi response Function on the uniform grid is "
-            + ", ".join(f"{k} {v['crosscheck_casadi_max_rel_diff']:.1e}"
-                        for k, v in n.summaries.items()) + ".", ""]
+    damping = (
+        ("undamped as in the paper" if n.reproduces else "undamped")
+        if n.zeta == 0
+        else f"modal damping ratio {n.zeta:g}"
+    )
+    return [
+        f"# {n.title}: notes",
+        "",
+        f"Study `{n.study_file}`; amplitudes are first-harmonic, zero-peak (m, rad); "
+        f"{damping}. Grid: uniform {n.count} speeds plus refinement on both sides of every "
+        "driven resonance down to 1e-6 relative distance (rows per variant: "
+        + ", ".join(f"{k} {v['rows']}" for k, v in n.summaries.items())
+        + "). Evaluation "
+        "by modal superposition of the CasADi model; its largest relative difference from "
+        "the mapped CasADi response Function on the uniform grid is "
+        + ", ".join(
+            f"{k} {v['crosscheck_casadi_max_rel_diff']:.1e}" for k, v in n.summaries.items()
+        )
+        + ".",
+        "",
+    ]
 
 
 def drive_sentence(f: VariantFacts, reproduces: bool) -> str:
     """Which modes the piston force drives and which it does not (with the reason)."""
     driven = [f"{w:.2f} ({d})" for w, d, on in f.modes if on]
     idle = [f"{w:.2f} ({d})" for w, d, on in f.modes if not on]
-    text = ("the piston force drives the modes at " + (", ".join(driven) or "none")
-            + " rad/s; ")
+    text = "the piston force drives the modes at " + (", ".join(driven) or "none") + " rad/s; "
     if not idle:
         return text + "it drives every mode."
     if reproduces:
-        return text + (f"it does not drive {', '.join(idle)} (modal participation exactly "
-                       "zero: the y-theta_x-theta_z block is decoupled from the x-z-theta_y "
-                       "block, FINDINGS.md s.4), so those three give no peak at all.")
-    return text + (f"it does not drive {', '.join(idle)} (modal participation below 1e-9 of "
-                   "the largest), so " + ("that mode gives" if len(idle) == 1 else
-                                           "those modes give") + " no peak.")
+        return text + (
+            f"it does not drive {', '.join(idle)} (modal participation exactly "
+            "zero: the y-theta_x-theta_z block is decoupled from the x-z-theta_y "
+            "block, FINDINGS.md s.4), so those three give no peak at all."
+        )
+    return text + (
+        f"it does not drive {', '.join(idle)} (modal participation below 1e-9 of "
+        "the largest), so "
+        + ("that mode gives" if len(idle) == 1 else "those modes give")
+        + " no peak."
+    )
 
 
 def peak_sentence(peaks, unit: str, detuning: float) -> str:
@@ -100,27 +115,33 @@ def peak_sentence(peaks, unit: str, detuning: float) -> str:
     if not peaks:
         return "No driven resonance, so no peak."
     top = max(peaks, key=lambda p: p[1])
-    return (f"At the same relative detuning {detuning:g} above each resonance the amplitude is "
-            + ", ".join(f"{fmt(v)} {unit} at {w:.2f} rad/s" for w, v in peaks)
-            + f"; the highest is at {top[0]:.2f} rad/s.")
+    return (
+        f"At the same relative detuning {detuning:g} above each resonance the amplitude is "
+        + ", ".join(f"{fmt(v)} {unit} at {w:.2f} rad/s" for w, v in peaks)
+        + f"; the highest is at {top[0]:.2f} rad/s."
+    )
 
 
 def amplitude_notes(n: SweepNotes, column: str, unit: str, paper_fig: str) -> list[str]:
     """Bullets of an amplitude figure."""
-    out = [f"- {name}: {drive_sentence(f, n.reproduces)} "
-           f"{peak_sentence(f.peaks[column], unit, n.detuning)}"
-           for name, f in n.facts.items()]
+    out = [
+        f"- {name}: {drive_sentence(f, n.reproduces)} "
+        f"{peak_sentence(f.peaks[column], unit, n.detuning)}"
+        for name, f in n.facts.items()
+    ]
     if not n.reproduces:
         return out
     if paper_fig in ("Fig. 7", "Fig. 8"):
         first = next(iter(n.facts.values()))
         top = max(first.peaks[column], key=lambda p: p[1])[0]
         ok = abs(top - PAPER_RESONANCE) < 0.01
-        out.append(f"- Verdict: {'agree' if ok else 'disagree'} -- three "
-                   "driven resonances, the one near 148.44 rad/s "
-                   f"{'the highest' if ok else 'not the highest'} at "
-                   "equal detuning. Undamped peaks are unbounded, so peak heights are compared "
-                   "at equal relative detuning, not as grid maxima.")
+        out.append(
+            f"- Verdict: {'agree' if ok else 'disagree'} -- three "
+            "driven resonances, the one near 148.44 rad/s "
+            f"{'the highest' if ok else 'not the highest'} at "
+            "equal detuning. Undamped peaks are unbounded, so peak heights are compared "
+            "at equal relative detuning, not as grid maxima."
+        )
     elif paper_fig in ("Fig. 10", "Fig. 11"):
         out += shift_verdict(n.facts)
     return out
@@ -130,38 +151,54 @@ def shift_verdict(facts: dict) -> list[str]:
     """Whether the driven resonances of condition 2 lie above those of condition 1."""
     if not {"condition1", "condition2"} <= set(facts):
         return []
-    w1, w2 = (np.sort([w for w, _, on in facts[c].modes if on])
-              for c in ("condition1", "condition2"))
+    w1, w2 = (
+        np.sort([w for w, _, on in facts[c].modes if on]) for c in ("condition1", "condition2")
+    )
     up = bool(np.all(w2 > w1))
-    return [f"- Verdict: {'agree' if up else 'disagree'} -- driven resonances "
-            f"{', '.join(f'{w:.2f}' for w in w1)} rad/s (condition 1) move to "
-            f"{', '.join(f'{w:.2f}' for w in w2)} rad/s (condition 2)."]
+    return [
+        f"- Verdict: {'agree' if up else 'disagree'} -- driven resonances "
+        f"{', '.join(f'{w:.2f}' for w in w1)} rad/s (condition 1) move to "
+        f"{', '.join(f'{w:.2f}' for w in w2)} rad/s (condition 2)."
+    ]
 
 
 def running_sentence(n: SweepNotes, name: str, f: VariantFacts) -> str:
     """KE and PE (static-sag convention) at the running speed, the published values beside."""
-    published = (f" (paper: {TABLE2[name]['KE']} / {TABLE2[name]['PE']} J, marked x)"
-                 if n.reproduces and name in TABLE2 else "")
-    return (f"  At the running speed {n.running_speed:g} rad/s: KE "
-            f"{fmt(f.running['paper_kinetic_J'])} J, PE {fmt(f.running['paper_potential_J'])} J"
-            + published + f"; the static sag alone gives KE {fmt(f.sag_only_kinetic_J)}"
-            " J of it.")
+    published = (
+        f" (paper: {TABLE2[name]['KE']} / {TABLE2[name]['PE']} J, marked x)"
+        if n.reproduces and name in TABLE2
+        else ""
+    )
+    return (
+        f"  At the running speed {n.running_speed:g} rad/s: KE "
+        f"{fmt(f.running['paper_kinetic_J'])} J, PE {fmt(f.running['paper_potential_J'])} J"
+        + published
+        + f"; the static sag alone gives KE {fmt(f.sag_only_kinetic_J)}"
+        " J of it."
+    )
 
 
 def grid_sentence(n: SweepNotes, col: str) -> str:
     """Largest totals on the uniform and on the refined grid (and what an undamped peak is)."""
-    values = (", ".join(f"{k} {fmt(v['max_on_uniform_grid'][col])} J"
-                        for k, v in n.summaries.items())
-              + ", on the refined grid "
-              + ", ".join(f"{k} {fmt(f.refined_max[col])} J" for k, f in n.facts.items()))
+    values = (
+        ", ".join(f"{k} {fmt(v['max_on_uniform_grid'][col])} J" for k, v in n.summaries.items())
+        + ", on the refined grid "
+        + ", ".join(f"{k} {fmt(f.refined_max[col])} J" for k, f in n.facts.items())
+    )
     if n.zeta > 0:
-        return (f"- Grid: with modal damping ratio {n.zeta:g} the peaks are finite; the largest "
-                "total on the uniform grid alone is " + values + ".")
-    return ("- Grid dependence: undamped peaks are unbounded; the largest total on the "
-            "uniform grid alone is " + values
-            + " (closest refinement point 1e-6 relative): any finite peak value is a "
-            "property of the grid" + (", which is what the paper saw" if n.reproduces else "")
-            + ". We flag the resonances (`resonance = 1`, values `inf`) instead.")
+        return (
+            f"- Grid: with modal damping ratio {n.zeta:g} the peaks are finite; the largest "
+            "total on the uniform grid alone is " + values + "."
+        )
+    return (
+        "- Grid dependence: undamped peaks are unbounded; the largest total on the "
+        "uniform grid alone is "
+        + values
+        + " (closest refinement point 1e-6 relative): any finite peak value is a "
+        "property of the grid"
+        + (", which is what the paper saw" if n.reproduces else "")
+        + ". We flag the resonances (`resonance = 1`, values `inf`) instead."
+    )
 
 
 def energy_notes(n: SweepNotes, conv: str, paper_fig: str) -> list[str]:
@@ -170,17 +207,26 @@ def energy_notes(n: SweepNotes, conv: str, paper_fig: str) -> list[str]:
     label = CONVENTION[n.reproduces][conv]
     for name, f in n.facts.items():
         peaks = f.peaks[col]
-        out.append(f"- {name}: total energy at detuning {n.detuning:g} above each driven "
-                   "resonance " + (", ".join(f"{fmt(v)} J at {w:.2f} rad/s" for w, v in peaks)
-                                   + f" (largest at {max(peaks, key=lambda p: p[1])[0]:.2f} "
-                                   "rad/s)." if peaks else "none (no driven resonance)."))
+        out.append(
+            f"- {name}: total energy at detuning {n.detuning:g} above each driven "
+            "resonance "
+            + (
+                ", ".join(f"{fmt(v)} J at {w:.2f} rad/s" for w, v in peaks)
+                + f" (largest at {max(peaks, key=lambda p: p[1])[0]:.2f} "
+                "rad/s)."
+                if peaks
+                else "none (no driven resonance)."
+            )
+        )
         if conv == "paper":
             out.append(running_sentence(n, name, f))
     if len(n.facts) > 1:
         for k, w in enumerate(n.probes):
-            out.append(f"- Off resonance at {w:.2f} rad/s, {label} total: "
-                       + ", ".join(f"{v} {fmt(f.probes[col][k])} J" for v, f in n.facts.items())
-                       + ".")
+            out.append(
+                f"- Off resonance at {w:.2f} rad/s, {label} total: "
+                + ", ".join(f"{v} {fmt(f.probes[col][k])} J" for v, f in n.facts.items())
+                + "."
+            )
     out.append(grid_sentence(n, col))
     if n.reproduces:
         out += energy_verdicts(n, col, paper_fig)
@@ -192,10 +238,12 @@ def energy_verdicts(n: SweepNotes, col: str, paper_fig: str) -> list[str]:
     if paper_fig == "Fig. 9":
         top = max(next(iter(n.facts.values())).peaks[col], key=lambda p: p[1])
         ok = abs(top[0] - PAPER_RESONANCE) < 0.01
-        return [f"- Verdict: {'agree' if ok else 'disagree'} -- "
-                "the largest energy variation is at the resonance near 148.44 rad/s. Under "
-                "the paper convention the off-resonance level is the Omega^2-weighted static "
-                "sag (FINDINGS.md s.5), not an energy of motion."]
+        return [
+            f"- Verdict: {'agree' if ok else 'disagree'} -- "
+            "the largest energy variation is at the resonance near 148.44 rad/s. Under "
+            "the paper convention the off-resonance level is the Omega^2-weighted static "
+            "sag (FINDINGS.md s.5), not an energy of motion."
+        ]
     if paper_fig != "Fig. 12":
         return []
     out = shift_verdict(n.facts)
@@ -219,11 +267,15 @@ def ranking_verdict(n: SweepNotes) -> str:
         if up:
             parts.append(f"does not fall at {', '.join(up)} rad/s")
         verdicts.append(f"{conv} total " + ", ".join(parts))
-    return ("- Verdict at the sampled speeds " + ", ".join(f"{w:.2f}" for w in n.probes)
-            + " rad/s (a sample, not a proof over the range): " + "; ".join(verdicts)
-            + ". Agree for the paper convention; the physical measure reverses the ranking at "
-            "the running speed: above its first resonance the response is mass-controlled and "
-            "the stiffer pump has its first resonance closer to the running speed.")
+    return (
+        "- Verdict at the sampled speeds "
+        + ", ".join(f"{w:.2f}" for w in n.probes)
+        + " rad/s (a sample, not a proof over the range): "
+        + "; ".join(verdicts)
+        + ". Agree for the paper convention; the physical measure reverses the ranking at "
+        "the running speed: above its first resonance the response is mass-controlled and "
+        "the stiffer pump has its first resonance closer to the running speed."
+    )
 
 
 def figure_heading(n: SweepNotes, fig: str) -> list[str]:
@@ -234,18 +286,28 @@ def figure_heading(n: SweepNotes, fig: str) -> list[str]:
     if pf not in PAPER_FIGURES:
         return [f"## {fig}.png -- no paper counterpart"]
     paper = PAPER_FIGURES[pf]
-    return [f"## {fig}.png -- counterpart of the paper's {pf}",
-            f"- Paper caption: \"{paper.caption}\"", f"- Paper text: {paper.claim}"]
+    return [
+        f"## {fig}.png -- counterpart of the paper's {pf}",
+        f'- Paper caption: "{paper.caption}"',
+        f"- Paper text: {paper.claim}",
+    ]
 
 
 def force_sentence(n: SweepNotes) -> str:
     """The transmitted force and moment at the running speed."""
     path = " (the noise path of the paper's introduction)" if n.reproduces else ""
-    return ("- Amplitude of the force the springs transmit to the housing" + path
-            + ", at the running speed: "
-            + ", ".join(f"{k} {fmt(v['at_running_speed']['transmitted_force_N'])}"
-                        f" N / {fmt(v['at_running_speed']['transmitted_moment_Nm'])}"
-                        " N m" for k, v in n.summaries.items()) + ".")
+    return (
+        "- Amplitude of the force the springs transmit to the housing"
+        + path
+        + ", at the running speed: "
+        + ", ".join(
+            f"{k} {fmt(v['at_running_speed']['transmitted_force_N'])}"
+            f" N / {fmt(v['at_running_speed']['transmitted_moment_Nm'])}"
+            " N m"
+            for k, v in n.summaries.items()
+        )
+        + "."
+    )
 
 
 def render(n: SweepNotes) -> str:
@@ -268,9 +330,11 @@ def render(n: SweepNotes) -> str:
         elif fig == "energy_paper":
             lines += energy_notes(n, "paper", pf)
         elif fig == "energy_cycle_mean":
-            lines.append("- The physical measure: time-averaged kinetic and elastic energy of "
-                         "the dynamic response (static sag excluded)"
-                         + (", FINDINGS.md s.5." if n.reproduces else "."))
+            lines.append(
+                "- The physical measure: time-averaged kinetic and elastic energy of "
+                "the dynamic response (static sag excluded)"
+                + (", FINDINGS.md s.5." if n.reproduces else ".")
+            )
             lines += energy_notes(n, "cycle_mean", pf)
         else:
             lines.append(force_sentence(n))

@@ -50,9 +50,11 @@ def spread_line(column: str, stats: dict | None, sobol: dict | None) -> str:
     name, scale, unit = NOTE_OUTPUTS[column]
     if stats is None:
         return f"- {name}: no physical sample."
-    line = (f"- {name}: mean {stats['mean'] * scale:.4g} {unit}, p05-p95 "
-            f"{stats['p05'] * scale:.4g}-{stats['p95'] * scale:.4g} {unit} "
-            f"(sd {stats['sd'] / abs(stats['mean']) if stats['mean'] else np.nan:.2%} of the mean)")
+    line = (
+        f"- {name}: mean {stats['mean'] * scale:.4g} {unit}, p05-p95 "
+        f"{stats['p05'] * scale:.4g}-{stats['p95'] * scale:.4g} {unit} "
+        f"(sd {stats['sd'] / abs(stats['mean']) if stats['mean'] else np.nan:.2%} of the mean)"
+    )
     lead = ranking(sobol)
     if lead:
         line += "; driven by " + ", ".join(f"{k} (total index {v:.2f})" for k, v in lead)
@@ -66,7 +68,8 @@ def tolerance_notes(study, plan, summary: dict) -> str:
     sobol = summary.get("sobol") or {}
     groups = {sp.name: sp.group or sp.name for sp in study.pump.springs}
     lines = [
-        f"# {study.title}: notes", "",
+        f"# {study.title}: notes",
+        "",
         f"- {summary['evaluations']} evaluations ({summary['sampler']} sampling, seed "
         f"{summary['seed']}) of {len(plan.spec.factors)} independent tolerances; "
         f"{summary['unphysical']} unphysical samples (counted, outputs NaN).",
@@ -76,16 +79,24 @@ def tolerance_notes(study, plan, summary: dict) -> str:
         f"[{risk['ci95'][0]:.4%}, {risk['ci95'][1]:.4%}].",
         "",
         "## Spread of each output (samples.parquet, frequencies.png, force_cdf.png)",
-        *(spread_line(c, summary["statistics"].get(c), grouped(sobol.get(c), groups))
-          for c in NOTE_OUTPUTS),
+        *(
+            spread_line(c, summary["statistics"].get(c), grouped(sobol.get(c), groups))
+            for c in NOTE_OUTPUTS
+        ),
         "",
     ]
     if not sobol:
-        lines += ["Which tolerance drives which spread needs the Sobol indices "
-                  "(`sobol_indices: true`); this study did not compute them.", ""]
+        lines += [
+            "Which tolerance drives which spread needs the Sobol indices "
+            "(`sobol_indices: true`); this study did not compute them.",
+            "",
+        ]
     else:
-        lines += ["Total Sobol indices (ST, interactions included) are summed over the springs "
-                  "of a group (suspension.kxx: the four corner springs' kxx, each scattered on "
-                  "its own); per-factor indices with 95 % confidence intervals are in "
-                  "summary.json, sobol.png shows the force and the sag.", ""]
+        lines += [
+            "Total Sobol indices (ST, interactions included) are summed over the springs "
+            "of a group (suspension.kxx: the four corner springs' kxx, each scattered on "
+            "its own); per-factor indices with 95 % confidence intervals are in "
+            "summary.json, sobol.png shows the force and the sag.",
+            "",
+        ]
     return "\n".join(lines)

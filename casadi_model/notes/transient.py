@@ -30,10 +30,15 @@ def crossing_table(crossings: list[dict]) -> list[str]:
     """Markdown rows of the resonance crossings."""
     if not crossings:
         return ["No driven natural frequency is crossed by any harmonic of the force."]
-    rows = ["| t (s) | speed (rad/s) | mode | harmonic | omega (rad/s) | phase |",
-            "|---|---|---|---|---|---|"]
-    rows += [f"| {c['t_s']:.4f} | {c['speed_rad_s']:.2f} | {c['mode']} | {c['harmonic']} | "
-             f"{c['omega_rad_s']:.2f} | {PHASE_WORDS[c['phase']]} |" for c in crossings]
+    rows = [
+        "| t (s) | speed (rad/s) | mode | harmonic | omega (rad/s) | phase |",
+        "|---|---|---|---|---|---|",
+    ]
+    rows += [
+        f"| {c['t_s']:.4f} | {c['speed_rad_s']:.2f} | {c['mode']} | {c['harmonic']} | "
+        f"{c['omega_rad_s']:.2f} | {PHASE_WORDS[c['phase']]} |"
+        for c in crossings
+    ]
     return rows
 
 
@@ -41,44 +46,69 @@ def clearance_lines(clearance: dict) -> list[str]:
     """One line per clearance point: peak, when, at which speed, gap and margin."""
     if not clearance:
         return ["- No clearance points were given."]
-    return [f"- `{name}`: largest excursion {c['max_excursion_m'] * 1e3:.4f} mm at "
-            f"t = {c['time_of_max_s']:.4f} s ({c['speed_at_max_rad_s']:.1f} rad/s, "
-            f"{PHASE_WORDS[c['phase_at_max']]}); gap {c['gap_m'] * 1e3:g} mm, margin "
-            f"{c['margin_m'] * 1e3:.4f} mm"
-            + (" -- the pump KNOCKS against the shell here." if c["knocks"] else ".")
-            for name, c in clearance.items()]
+    return [
+        f"- `{name}`: largest excursion {c['max_excursion_m'] * 1e3:.4f} mm at "
+        f"t = {c['time_of_max_s']:.4f} s ({c['speed_at_max_rad_s']:.1f} rad/s, "
+        f"{PHASE_WORDS[c['phase_at_max']]}); gap {c['gap_m'] * 1e3:g} mm, margin "
+        f"{c['margin_m'] * 1e3:.4f} mm"
+        + (" -- the pump KNOCKS against the shell here." if c["knocks"] else ".")
+        for name, c in clearance.items()
+    ]
 
 
 def notes(name: str, title: str, s: dict) -> str:
     """``notes.md`` from a transient summary ``s``."""
     st, f, e = s["settings"], s["transmitted_force"], s["energy_balance"]
     tol = st["integrator"]
-    damping = ("undamped, as in the paper" if st["damping_ratio"] == 0 else
-               f"{st['damping_ratio'] * 100:g} % modal damping in every mode")
-    start = ("at rest in its static equilibrium" if st["initial"] == "static" else
-             "at rest in the unloaded position, gravity switched on at the start")
-    force = ("the exact slider-crank inertia force (angular-acceleration term included; "
-             "harmonics 1 and 2 counted for crossings)" if st["force"] == "exact" else
-             "the pump's force harmonics at the instantaneous speed and crank angle")
-    return "\n".join([
-        f"# {title}: notes", "",
-        f"Study `studies/{name}.yaml`, beyond the paper. Crank speed piecewise linear through "
-        f"{profile_sentence(st['profile'])}; the pump starts {start}; {damping}; {force}. "
-        f"CVODES ({tol['reltol']:g} / {tol['abstol']:g}), {st['samples']} output samples. "
-        f"Energy balance (work of gravity and the piston force = kinetic + elastic energy + "
-        f"dissipated): largest residual {e['max_residual_J']:.2e} J, "
-        f"{e['relative']:.1e} of the {e['scale_J']:.4f} J scale.", "",
-        "## Resonance crossings",
-        "Each time h Omega(t) passes a natural frequency the piston force drives (modes it "
-        "does not drive omitted):", "", *crossing_table(s["crossings"]), "",
-        "## Clearance (excursion_time.png, excursion_speed.png)",
-        "Excursions are measured from each point's static equilibrium position. The gaps are "
-        "assumptions of this study file (the paper gives none), a key a user sets.", "",
-        *clearance_lines(s["clearance"]), "",
-        ("Some point exceeds its gap: this design knocks during the profile." if s["knocks"]
-         else "Every point stays within its gap over the whole profile."), "",
-        "## Transmitted force",
-        f"The dynamic force the springs and dampers pass to the shell (static weight share "
-        f"removed) peaks at {f['peak_N']:.2f} N at t = {f['time_s']:.4f} s "
-        f"({f['speed_rad_s']:.1f} rad/s, {PHASE_WORDS[f['phase']]}).", "",
-    ])
+    damping = (
+        "undamped, as in the paper"
+        if st["damping_ratio"] == 0
+        else f"{st['damping_ratio'] * 100:g} % modal damping in every mode"
+    )
+    start = (
+        "at rest in its static equilibrium"
+        if st["initial"] == "static"
+        else "at rest in the unloaded position, gravity switched on at the start"
+    )
+    force = (
+        "the exact slider-crank inertia force (angular-acceleration term included; "
+        "harmonics 1 and 2 counted for crossings)"
+        if st["force"] == "exact"
+        else "the pump's force harmonics at the instantaneous speed and crank angle"
+    )
+    return "\n".join(
+        [
+            f"# {title}: notes",
+            "",
+            f"Study `studies/{name}.yaml`, beyond the paper. Crank speed piecewise linear through "
+            f"{profile_sentence(st['profile'])}; the pump starts {start}; {damping}; {force}. "
+            f"CVODES ({tol['reltol']:g} / {tol['abstol']:g}), {st['samples']} output samples. "
+            f"Energy balance (work of gravity and the piston force = kinetic + elastic energy + "
+            f"dissipated): largest residual {e['max_residual_J']:.2e} J, "
+            f"{e['relative']:.1e} of the {e['scale_J']:.4f} J scale.",
+            "",
+            "## Resonance crossings",
+            "Each time h Omega(t) passes a natural frequency the piston force drives (modes it "
+            "does not drive omitted):",
+            "",
+            *crossing_table(s["crossings"]),
+            "",
+            "## Clearance (excursion_time.png, excursion_speed.png)",
+            "Excursions are measured from each point's static equilibrium position. The gaps are "
+            "assumptions of this study file (the paper gives none), a key a user sets.",
+            "",
+            *clearance_lines(s["clearance"]),
+            "",
+            (
+                "Some point exceeds its gap: this design knocks during the profile."
+                if s["knocks"]
+                else "Every point stays within its gap over the whole profile."
+            ),
+            "",
+            "## Transmitted force",
+            f"The dynamic force the springs and dampers pass to the shell (static weight share "
+            f"removed) peaks at {f['peak_N']:.2f} N at t = {f['time_s']:.4f} s "
+            f"({f['speed_rad_s']:.1f} rad/s, {PHASE_WORDS[f['phase']]}).",
+            "",
+        ]
+    )

@@ -137,17 +137,31 @@ def variables_frame(res: OptimisationResult) -> pd.DataFrame:
     prob, sol = res.problem, res.solution
     act = {a["variable"]: a["bound"] for a in res.active_bounds()}
     pump_values = prob.pump_values()
-    return pd.DataFrame([{"variable": v.name, "lower": v.lower, "upper": v.upper,
-                          "pump_value": pump_values[j], "optimum": sol.values[j],
-                          "optimum_scaled": sol.z[j], "active_bound": act.get(v.name, ""),
-                          "tie": v.describe_tie(), "no_effect": int(j in res.no_effect)}
-                         for j, v in enumerate(prob.variables)])
+    return pd.DataFrame(
+        [
+            {
+                "variable": v.name,
+                "lower": v.lower,
+                "upper": v.upper,
+                "pump_value": pump_values[j],
+                "optimum": sol.values[j],
+                "optimum_scaled": sol.z[j],
+                "active_bound": act.get(v.name, ""),
+                "tie": v.describe_tie(),
+                "no_effect": int(j in res.no_effect),
+            }
+            for j, v in enumerate(prob.variables)
+        ]
+    )
 
 
 def tied_values(prob, sol) -> dict:
     """``{"<target>.<key>": value}`` of every tied rigidity at the optimum."""
-    return {f"{v.target}.{par}": float(f * x) for v, x in zip(prob.variables, sol.values)
-            for par, f in v.tie}
+    return {
+        f"{v.target}.{par}": float(f * x)
+        for v, x in zip(prob.variables, sol.values)
+        for par, f in v.tie
+    }
 
 
 def lever_frame(study, prob, objective, levers) -> pd.DataFrame:
@@ -156,17 +170,28 @@ def lever_frame(study, prob, objective, levers) -> pd.DataFrame:
     rows = []
     for change in [None] + list(levers):
         if change is None:
-            row = {"change": "baseline pump", "target": "", "parameter": "",
-                   "pump_value": np.nan, "value": np.nan}
+            row = {
+                "change": "baseline pump",
+                "target": "",
+                "parameter": "",
+                "pump_value": np.nan,
+                "value": np.nan,
+            }
         else:
             t, par, val = change
             springs = prob.pump.select(t)
             before = prob.p0[prob.layout.spring_index(springs[0], par)]
-            row = {"change": f"{symbol(par)} of {spring_list(springs)} {before:g} -> {val:g}",
-                   "target": t, "parameter": par, "pump_value": before, "value": val}
+            row = {
+                "change": f"{symbol(par)} of {spring_list(springs)} {before:g} -> {val:g}",
+                "target": t,
+                "parameter": par,
+                "pump_value": before,
+                "value": val,
+            }
         for name, obj in objs:
             row[f"{name} [{UNITS[objective_unit(obj.quantity)]}]"] = objective_at(
-                prob.pump, obj, [] if change is None else [change])
+                prob.pump, obj, [] if change is None else [change]
+            )
         rows.append(row)
     frame = pd.DataFrame(rows)
     for name, obj in objs:
@@ -183,17 +208,21 @@ def lever_summary(frame: pd.DataFrame) -> dict:
     """
     out = {}
     for name in [c[: -len(" / baseline")] for c in frame.columns if c.endswith(" / baseline")]:
-        vcol = next(c for c in frame.columns if c.startswith(name + " [") and
-                    not c.endswith("/ baseline"))
+        vcol = next(
+            c for c in frame.columns if c.startswith(name + " [") and not c.endswith("/ baseline")
+        )
         ratio = frame[f"{name} / baseline"].to_numpy()
         by_par = {}
         for i in range(1, len(frame)):
             par = frame["parameter"].iloc[i]
             d = 100 * (ratio[i] - 1)
             by_par[par] = d if abs(d) > abs(by_par.get(par, 0.0)) else by_par.get(par, 0.0)
-        out[name] = {"unit": vcol[len(name) + 2: -1], "column": vcol,
-                     "largest": 1 + int(np.argmin(ratio[1:])) if len(ratio) > 1 else 0,
-                     "by_parameter": sorted(by_par.items(), key=lambda kv: -abs(kv[1]))}
+        out[name] = {
+            "unit": vcol[len(name) + 2 : -1],
+            "column": vcol,
+            "largest": 1 + int(np.argmin(ratio[1:])) if len(ratio) > 1 else 0,
+            "by_parameter": sorted(by_par.items(), key=lambda kv: -abs(kv[1])),
+        }
     return out
 
 
@@ -201,9 +230,11 @@ def lever_summary(frame: pd.DataFrame) -> dict:
 
 
 def _price_entry(sol, optimum: float) -> dict:
-    return {"optimum": sol.objective if sol.success else None,
-            "change": sol.objective - optimum if sol.success else None,
-            "status": sol.status}
+    return {
+        "optimum": sol.objective if sol.success else None,
+        "change": sol.objective - optimum if sol.success else None,
+        "status": sol.status,
+    }
 
 
 def sag_price(prob: Problem, fixed: dict, optimum: float, z0=None) -> dict:
@@ -213,8 +244,14 @@ def sag_price(prob: Problem, fixed: dict, optimum: float, z0=None) -> dict:
     return _price_entry(prob.solve(z0=z0, fixed=fixed, ubg=ubg), optimum)
 
 
-def constraint_prices(settings: OptimiseSettings, study, optimum: float, z_start=None,
-                      prob: Problem | None = None, fixed: dict | None = None) -> dict:
+def constraint_prices(
+    settings: OptimiseSettings,
+    study,
+    optimum: float,
+    z_start=None,
+    prob: Problem | None = None,
+    fixed: dict | None = None,
+) -> dict:
     """Change of the optimum when each constraint limit is relaxed by 1 % (re-solved).
 
     Resonance ``below``: limit frequency raised 1 % (``above``: lowered 1 %); sag: limit
@@ -225,19 +262,32 @@ def constraint_prices(settings: OptimiseSettings, study, optimum: float, z_start
     cases = []
     if res_c is not None:
         f = 1.01 if res_c.side == "below" else 0.99
-        cases.append(("resonance_limit_relaxed_1pct",
-                      replace(res_c, omega_rad_s=res_c.omega_rad_s * f), sag_c))
+        cases.append(
+            (
+                "resonance_limit_relaxed_1pct",
+                replace(res_c, omega_rad_s=res_c.omega_rad_s * f),
+                sag_c,
+            )
+        )
     if sag_c is not None and prob is None:
         cases.append(("sag_limit_relaxed_1pct", res_c, SagConstraint(sag_c.max_sag_m * 1.01)))
     out = {}
     for name, r, sg in cases:
-        other = build_for(study.pump, settings.variables, settings.objective, r, sg,
-                          settings.solver, settings.method, settings.transient)
+        other = build_for(
+            study.pump,
+            settings.variables,
+            settings.objective,
+            r,
+            sg,
+            settings.solver,
+            settings.method,
+            settings.transient,
+        )
         try:
             none = no_effect_variables(other)
-            out[name] = _price_entry(other.solve(z0=z_start,
-                                                 fixed={j: float(other.z0[j]) for j in none}),
-                                     optimum)
+            out[name] = _price_entry(
+                other.solve(z0=z_start, fixed={j: float(other.z0[j]) for j in none}), optimum
+            )
         finally:
             other.close()
     if sag_c is not None and prob is not None:
@@ -254,22 +304,30 @@ def constraint_check(run: OptimiseRun) -> dict:
         check["max_sag_m"] = sag_c.max_sag_m
         k = prob.g_kinds.index("sag")
         # g = sag / sag_max <= 1: dF*/d(sag_max) = -lam_g f_scale / sag_max (envelope)
-        check["sag_limit_derivative_per_m"] = float(-sol.lam_g[k] * prob.f_scale
-                                                    / sag_c.max_sag_m)
+        check["sag_limit_derivative_per_m"] = float(-sol.lam_g[k] * prob.f_scale / sag_c.max_sag_m)
         check["sag_active"] = bool(check["sag_m"] >= sag_c.max_sag_m * (1 - ACTIVE_TOL))
     transient = run.settings.transient is not None  # its NLP's bounds may be tightened:
-    check["price"] = constraint_prices(                # rebuild for the price
-        run.settings, run.study, sol.objective, sol.z if transient else None,
-        None if transient else prob, run.result.fixed)
+    check["price"] = constraint_prices(  # rebuild for the price
+        run.settings,
+        run.study,
+        sol.objective,
+        sol.z if transient else None,
+        None if transient else prob,
+        run.result.fixed,
+    )
     return check
 
 
 def frequencies_frame(check: dict) -> pd.DataFrame:
     """The natural frequencies at the optimum (rad/s and rpm) with their dominant DOF."""
-    return pd.DataFrame({
-        "mode": np.arange(1, 7), "omega_rad_s": check["natural_frequencies_rad_s"],
-        "omega_rpm": np.asarray(check["natural_frequencies_rad_s"]) * RPM,
-        "dominant_dof": check["dominant_dof"]})
+    return pd.DataFrame(
+        {
+            "mode": np.arange(1, 7),
+            "omega_rad_s": check["natural_frequencies_rad_s"],
+            "omega_rpm": np.asarray(check["natural_frequencies_rad_s"]) * RPM,
+            "dominant_dof": check["dominant_dof"],
+        }
+    )
 
 
 # ---------------------------------------------------------------------------- curves
@@ -302,18 +360,25 @@ def opt1_curve_facts(prob, res, j: int, x, y) -> dict:
     lin = np.polyfit(x, y, 1)
     r2_lin = 1 - np.sum((y - np.polyval(lin, x)) ** 2) / np.sum((y - y.mean()) ** 2)
     mine = prob.pump.select(v.target)
-    k_rest = sum(prob.p0[prob.layout.spring_index(i, "kzz")]
-                 for i in range(len(prob.pump.springs)) if i not in mine)
+    k_rest = sum(
+        prob.p0[prob.layout.spring_index(i, "kzz")]
+        for i in range(len(prob.pump.springs))
+        if i not in mine
+    )
     kz = len(mine) * x + k_rest
     basis = np.vstack([1 / kz**2, np.ones_like(kz)]).T
     c = np.linalg.lstsq(basis, y, rcond=None)[0]
     r2_inv = 1 - np.sum((y - basis @ c) ** 2) / np.sum((y - y.mean()) ** 2)
     z_pd = prob.z0.copy()
     z_pd[j] = v.scaled(published("opt1.kzz").value)
-    return {"r2_linear": float(r2_lin), "r2_inverse_square": float(r2_inv),
-            "n_target": len(mine), "k_rest": float(k_rest),
-            "e_paper_design": float(prob.evaluate(z_pd[:, None])[0]),
-            "others": [a for a in res.active_bounds() if a["variable"] != v.name]}
+    return {
+        "r2_linear": float(r2_lin),
+        "r2_inverse_square": float(r2_inv),
+        "n_target": len(mine),
+        "k_rest": float(k_rest),
+        "e_paper_design": float(prob.evaluate(z_pd[:, None])[0]),
+        "others": [a for a in res.active_bounds() if a["variable"] != v.name],
+    }
 
 
 def curve_facts(run: OptimiseRun, j: int, x, y) -> dict:
@@ -339,8 +404,9 @@ def curves(run: OptimiseRun) -> list[CurveResult]:
         frame = frame.rename(columns={v.name: col, "objective": f"objective_{unit}"})
         frame = pd.concat([frame, curve_extras(prob, frame, j, sol.z)], axis=1)
         fig_no = PAPER_FIGURES.get(run.study.settings.get("paper"), {}).get(v.parameter)
-        name = (f"fig{fig_no}_{v.target}_{v.parameter}" if fig_no
-                else f"curve_{v.target}_{v.parameter}")
+        name = (
+            f"fig{fig_no}_{v.target}_{v.parameter}" if fig_no else f"curve_{v.target}_{v.parameter}"
+        )
         facts = curve_facts(run, j, frame[col].to_numpy(), frame[f"objective_{unit}"].to_numpy())
         out.append(CurveResult(name, j, frame, col, facts))
     return out
@@ -383,39 +449,52 @@ def paper_design_z(study, prob, default_z) -> np.ndarray:
         return np.asarray(default_z, float)
     z = prob.z0.copy()
     for k, item in enumerate(spec):
-        j = variable_index(study, prob.variables, item["variable"],
-                           f"paper_design[{k}].variable")
+        j = variable_index(study, prob.variables, item["variable"], f"paper_design[{k}].variable")
         v = prob.variables[j]
         if not v.lower <= item["value"] <= v.upper:
-            raise StudyError(study.source, f"paper_design[{k}].value",
-                             f"a value within the bounds [{v.lower:g}, {v.upper:g}]",
-                             item["value"])
+            raise StudyError(
+                study.source,
+                f"paper_design[{k}].value",
+                f"a value within the bounds [{v.lower:g}, {v.upper:g}]",
+                item["value"],
+            )
         z[j] = v.scaled(item["value"])
     return z
 
 
-def alternative_row(name, objective, res: OptimisationResult, base: float,
-                    paper_val: float) -> dict:
+def alternative_row(
+    name, objective, res: OptimisationResult, base: float, paper_val: float
+) -> dict:
     """One row of ``alternatives.csv``: baseline, reference design and own optimum."""
     sol, variables = res.solution, res.problem.variables
-    row = {"name": name, "objective": objective.describe(),
-           "unit": UNITS[objective_unit(objective.quantity)], "status": sol.status,
-           "success": res.success, "baseline": base, "paper_design": paper_val}
+    row = {
+        "name": name,
+        "objective": objective.describe(),
+        "unit": UNITS[objective_unit(objective.quantity)],
+        "status": sol.status,
+        "success": res.success,
+        "baseline": base,
+        "paper_design": paper_val,
+    }
     if not res.success:
         return row
     ver = res.verification()
-    row.update({
-        "optimum": sol.objective,
-        **{f"opt:{v.name}": x for v, x in zip(variables, sol.values)},
-        "active_bounds": "; ".join(f"{a['variable']}={a['bound']}" for a in res.active_bounds()),
-        "paper_design_over_optimum": paper_val / sol.objective,
-        "paper_design_over_baseline": paper_val / base,
-        "optimum_over_baseline": sol.objective / base,
-        "kkt_residual": res.kkt["stationarity"],
-        "grid_gap": ver.get("grid", {}).get("ipopt_minus_grid"),
-        "scipy_rel_diff": ver.get("scipy", {}).get("objective_rel_diff"),
-        "iterations": sol.iterations,
-    })
+    row.update(
+        {
+            "optimum": sol.objective,
+            **{f"opt:{v.name}": x for v, x in zip(variables, sol.values)},
+            "active_bounds": "; ".join(
+                f"{a['variable']}={a['bound']}" for a in res.active_bounds()
+            ),
+            "paper_design_over_optimum": paper_val / sol.objective,
+            "paper_design_over_baseline": paper_val / base,
+            "optimum_over_baseline": sol.objective / base,
+            "kkt_residual": res.kkt["stationarity"],
+            "grid_gap": ver.get("grid", {}).get("ipopt_minus_grid"),
+            "scipy_rel_diff": ver.get("scipy", {}).get("objective_rel_diff"),
+            "iterations": sol.iterations,
+        }
+    )
     row["verdict"] = verdict(row)
     return row
 
@@ -423,12 +502,17 @@ def alternative_row(name, objective, res: OptimisationResult, base: float,
 def alternative(run: OptimiseRun, name: str, objective, paper_z) -> dict:
     """Optimise one alternative objective over the same variables and constraints."""
     st = run.settings
-    prob = build_problem(run.study.pump, st.variables, objective, st.resonance, st.sag,
-                         st.solver, st.method)
+    prob = build_problem(
+        run.study.pump, st.variables, objective, st.resonance, st.sag, st.solver, st.method
+    )
     try:
-        res = optimise(prob, grid_per_axis=st.verification["grid_per_axis"],
-                       starts=st.verification["multistart"], with_scipy=True,
-                       budget=st.verification["budget"])
+        res = optimise(
+            prob,
+            grid_per_axis=st.verification["grid_per_axis"],
+            starts=st.verification["multistart"],
+            with_scipy=True,
+            budget=st.verification["budget"],
+        )
         base = float(prob.evaluate(prob.z0[:, None])[0])
         paper_val = float(prob.evaluate(np.asarray(paper_z)[:, None])[0])
         return alternative_row(name, objective, res, base, paper_val)
@@ -442,11 +526,13 @@ def alternatives(run: OptimiseRun) -> tuple[dict, pd.DataFrame]:
     paper_z = paper_design_z(run.study, prob, res.solution.z)
     design = dict(zip([v.name for v in prob.variables], prob.values(paper_z).tolist()))
     paper_ref = float(prob.evaluate(paper_z[:, None])[0])
-    first = alternative_row("study objective", run.settings.objective, res,
-                            run.baseline_value, paper_ref)
+    first = alternative_row(
+        "study objective", run.settings.objective, res, run.baseline_value, paper_ref
+    )
     first["verdict"] = "reference: " + first["verdict"]
-    rows = [first] + [alternative(run, name, obj, paper_z)
-                      for name, obj in compare_objectives(run.study)]
+    rows = [first] + [
+        alternative(run, name, obj, paper_z) for name, obj in compare_objectives(run.study)
+    ]
     return design, pd.DataFrame(rows)
 
 
@@ -502,8 +588,15 @@ def clearance_solve(study: Study, settings: OptimiseSettings, prob: Problem):
     densely and a point whose dense peak exceeds its gap has its bound tightened and the NLP
     re-solved (at most :data:`TIGHTEN_ROUNDS` times)."""
     ver = settings.verification
-    ref = build_problem(study.pump, settings.variables, settings.objective,
-                        settings.resonance, settings.sag, settings.solver, settings.method)
+    ref = build_problem(
+        study.pump,
+        settings.variables,
+        settings.objective,
+        settings.resonance,
+        settings.sag,
+        settings.solver,
+        settings.method,
+    )
     try:
         ref_res = optimise(ref, 0, 0, False)
     finally:
@@ -512,14 +605,20 @@ def clearance_solve(study: Study, settings: OptimiseSettings, prob: Problem):
     prob.z0 = ref_res.solution.z if ref_res.success else z_pump
     try:
         while True:
-            res = optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
-                           with_scipy=ver["scipy"])
+            res = optimise(
+                prob,
+                grid_per_axis=ver["grid_per_axis"],
+                starts=ver["multistart"],
+                with_scipy=ver["scipy"],
+            )
             if not res.success or rounds >= TIGHTEN_ROUNDS:
                 return res, ref_res, rounds
-            tr = dense_transient(study.pump, prob.variables, res.solution.values,
-                                 settings.transient)
-            ub, changed = tightened_bounds(settings.transient, prob.ubg[rows],
-                                           tr.excursion.max(axis=0))
+            tr = dense_transient(
+                study.pump, prob.variables, res.solution.values, settings.transient
+            )
+            ub, changed = tightened_bounds(
+                settings.transient, prob.ubg[rows], tr.excursion.max(axis=0)
+            )
             if not changed:
                 return res, ref_res, rounds
             prob.ubg[rows], prob.z0, rounds = ub, res.solution.z, rounds + 1
@@ -534,25 +633,38 @@ def clearance_check(run: OptimiseRun, ref_res, rounds: int) -> ClearanceResult:
     rows = _clearance_rows(prob)
     tr = dense_transient(run.study.pump, prob.variables, sol.values, tc)
     g = np.asarray(prob.clearance_function(sol.z, prob.q())).ravel()
-    points = point_report(tc, tr, g, prob.ubg[rows], sol.lam_g[rows], prob.f_scale,
-                          UNITS[run.unit])
+    points = point_report(tc, tr, g, prob.ubg[rows], sol.lam_g[rows], prob.f_scale, UNITS[run.unit])
     disc = prob.discrete_transient.excursions(prob.full_parameters(sol.z))
     error = float(np.abs(disc - tr.excursion[tc_dense_slice(tc)]).max())
     ref = ref_values = ref_obj = ref_exc = None
     if ref_res.success:
-        ref_values = dict(zip([v.name for v in prob.variables],
-                              ref_res.solution.values.tolist()))
+        ref_values = dict(zip([v.name for v in prob.variables], ref_res.solution.values.tolist()))
         ref_tr = dense_transient(run.study.pump, prob.variables, ref_res.solution.values, tc)
         ref, ref_exc = ref_tr.clearance_summary(), ref_tr.excursion
         ref_obj = ref_res.solution.objective
-    settings = {"profile": {"t_s": list(tc.profile.t_s),
-                            "speed_rad_s": list(tc.profile.speed_rad_s)},
-                "damping_ratio": tc.damping_ratio, "force": tc.force, "steps": tc.steps,
-                "step_s": tc.step_s, "dense_samples": int(tr.t_s.size)}
-    return ClearanceResult(points, ref or {}, ref_values or {}, ref_obj, rounds, error,
-                           not any(p["knocks"] for p in points.values()), settings,
-                           time.perf_counter() - t0, tr.t_s, tr.excursion, ref_exc,
-                           tuple(pt.gap_m for pt in tc.points))
+    settings = {
+        "profile": {"t_s": list(tc.profile.t_s), "speed_rad_s": list(tc.profile.speed_rad_s)},
+        "damping_ratio": tc.damping_ratio,
+        "force": tc.force,
+        "steps": tc.steps,
+        "step_s": tc.step_s,
+        "dense_samples": int(tr.t_s.size),
+    }
+    return ClearanceResult(
+        points,
+        ref or {},
+        ref_values or {},
+        ref_obj,
+        rounds,
+        error,
+        not any(p["knocks"] for p in points.values()),
+        settings,
+        time.perf_counter() - t0,
+        tr.t_s,
+        tr.excursion,
+        ref_exc,
+        tuple(pt.gap_m for pt in tc.points),
+    )
 
 
 def tc_dense_slice(tc) -> slice:
@@ -568,10 +680,22 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
     if settings.transient is not None:
         res, ref_res, rounds = clearance_solve(study, settings, prob)
     else:
-        res = (robust_optimise(prob, grid_per_axis=ver["grid_per_axis"],
-                               starts=ver["multistart"], with_scipy=ver["scipy"]) if robust
-               else optimise(prob, grid_per_axis=ver["grid_per_axis"], starts=ver["multistart"],
-                             with_scipy=ver["scipy"], budget=ver["budget"]))
+        res = (
+            robust_optimise(
+                prob,
+                grid_per_axis=ver["grid_per_axis"],
+                starts=ver["multistart"],
+                with_scipy=ver["scipy"],
+            )
+            if robust
+            else optimise(
+                prob,
+                grid_per_axis=ver["grid_per_axis"],
+                starts=ver["multistart"],
+                with_scipy=ver["scipy"],
+                budget=ver["budget"],
+            )
+        )
     run = OptimiseRun(study, settings, prob, res, objective_unit(settings.objective.quantity))
     if not res.success:
         return run
@@ -601,9 +725,15 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
 def summary_of(run: OptimiseRun) -> dict:
     """``summary.json`` of a run (``success: false`` and no optimum when the solve failed)."""
     study, prob, res = run.study, run.problem, run.result
-    summary = {"study": study.name, "kind": study.kind, "title": study.title,
-               "reproduces": study.reproduces, "objective": run.settings.objective.describe(),
-               "objective_unit": UNITS[run.unit], "optimum": res.optimum(prob.build_time_s)}
+    summary = {
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "reproduces": study.reproduces,
+        "objective": run.settings.objective.describe(),
+        "objective_unit": UNITS[run.unit],
+        "optimum": res.optimum(prob.build_time_s),
+    }
     summary["success"] = res.success
     if not res.success:
         return summary
@@ -615,9 +745,11 @@ def summary_of(run: OptimiseRun) -> dict:
         summary["constraints"] = {k: v for k, v in run.constraints.items() if k != "sag_active"}
     if run.paper_rows is not None:
         rows = run.paper_rows
-        summary["paper_comparison"] = {"rows": len(rows),
-                                       "pass": sum(r["status"] == "pass" for r in rows),
-                                       "miss": sum(r["status"] == "miss" for r in rows)}
+        summary["paper_comparison"] = {
+            "rows": len(rows),
+            "pass": sum(r["status"] == "pass" for r in rows),
+            "miss": sum(r["status"] == "miss" for r in rows),
+        }
     if run.alternatives is not None:
         summary["paper_design"] = run.paper_design
         summary["alternatives"] = run.alternatives.to_dict(orient="records")
@@ -629,7 +761,8 @@ def summary_of(run: OptimiseRun) -> dict:
             "method": "envelope theorem: gradient of f + lam_g^T g w.r.t. the data (CasADi AD)",
             "lam_p_agreement_rel": sens.lam_p_agreement,
             "fd_resolve_max_rel_diff": float(sens.fd_rel_diff.max())
-            if sens.fd_rel_diff.size else None,
+            if sens.fd_rel_diff.size
+            else None,
             "elasticity": dict(zip(sens.table["parameter"], sens.table["elasticity"])),
         }
     if run.clearance is not None:
@@ -642,14 +775,20 @@ def summary_of(run: OptimiseRun) -> dict:
 
 def clearance_summary(c: ClearanceResult) -> dict:
     """The ``transient`` block of ``summary.json``."""
-    return {"settings": c.settings, "holds": c.holds, "points": c.points,
-            "tightening_rounds": c.rounds, "discretisation_error_m": c.discretisation_error_m,
-            "verify_time_s": c.verify_time_s,
-            "without_transient_constraint": {"variables": c.reference_values,
-                                             "objective": c.reference_objective,
-                                             "clearance": c.reference,
-                                             "knocks": any(p["knocks"]
-                                                           for p in c.reference.values())}}
+    return {
+        "settings": c.settings,
+        "holds": c.holds,
+        "points": c.points,
+        "tightening_rounds": c.rounds,
+        "discretisation_error_m": c.discretisation_error_m,
+        "verify_time_s": c.verify_time_s,
+        "without_transient_constraint": {
+            "variables": c.reference_values,
+            "objective": c.reference_objective,
+            "clearance": c.reference,
+            "knocks": any(p["knocks"] for p in c.reference.values()),
+        },
+    }
 
 
 def tables_of(run: OptimiseRun) -> dict:

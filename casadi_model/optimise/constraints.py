@@ -78,9 +78,15 @@ def resonance_block(A, resonance: ResonanceConstraint) -> Block:
     Dv = ca.MX.sym("D", 6)  # pivots, bounded below by 0: A - eps I = L diag(D) L^T
     Lm = ca.MX.eye(6) + ca.MX(strict_lower(6), Lv)
     R = A - resonance.eps * ca.MX.eye(6) - ca.mtimes([Lm, ca.diag(Dv), Lm.T])
-    return Block(w=[Lv, Dv], lbw=[-np.inf] * 15 + [0.0] * 6, ubw=[np.inf] * 21,
-                 g=[ca.vertcat(*[R[i, j] for j in range(6) for i in range(j, 6)])],
-                 lbg=[0.0] * 21, ubg=[0.0] * 21, kinds=[f"ldl[{k}]" for k in range(21)])
+    return Block(
+        w=[Lv, Dv],
+        lbw=[-np.inf] * 15 + [0.0] * 6,
+        ubw=[np.inf] * 21,
+        g=[ca.vertcat(*[R[i, j] for j in range(6) for i in range(j, 6)])],
+        lbg=[0.0] * 21,
+        ubg=[0.0] * 21,
+        kinds=[f"ldl[{k}]" for k in range(21)],
+    )
 
 
 def resonance_start(A: np.ndarray, eps: float) -> list:
@@ -127,4 +133,4 @@ def strict_lower_entries(L: np.ndarray) -> np.ndarray:
     >>> strict_lower_entries(np.arange(9.0).reshape(3, 3)).tolist()
     [3.0, 6.0, 7.0]
     """
-    return np.concatenate([L[j + 1:, j] for j in range(L.shape[0])])
+    return np.concatenate([L[j + 1 :, j] for j in range(L.shape[0])])

@@ -55,8 +55,9 @@ class Variable:
             raise ValueError(f"tie on {self.parameter!r}: only a rigidity variable can be tied")
         for par, factor in self.tie:
             if par not in RIGIDITY_KEYS or par == self.parameter or keys.count(par) > 1:
-                raise ValueError(f"tie {par!r}: a rigidity key other than {self.parameter!r}, "
-                                 "each at most once")
+                raise ValueError(
+                    f"tie {par!r}: a rigidity key other than {self.parameter!r}, each at most once"
+                )
             if not float(factor) > 0:
                 raise ValueError(f"tie {par!r}: factor {factor!r} must be > 0")
 
@@ -99,8 +100,7 @@ def selection_matrix(pump: Pump, variables) -> np.ndarray:
             for par, factor in ((v.parameter, 1.0),) + tuple(v.tie):
                 k = layout.spring_index(i, par)
                 if np.any(S[k] != 0):
-                    raise ValueError(f"two variables set {par} of spring {i + 1} "
-                                     f"({v.name})")
+                    raise ValueError(f"two variables set {par} of spring {i + 1} ({v.name})")
                 S[k, j] = float(factor)
     return S
 
@@ -127,5 +127,6 @@ def design_map(S: np.ndarray, variables, z, P):
 def pump_values(pump: Pump, variables, p0) -> np.ndarray:
     """The pump's own value of each variable (first spring of its target) in ``p0``."""
     layout = parameter_layout(pump)
-    return np.array([p0[layout.spring_index(pump.select(v.target)[0], v.parameter)]
-                     for v in variables])
+    return np.array(
+        [p0[layout.spring_index(pump.select(v.target)[0], v.parameter)] for v in variables]
+    )

@@ -77,19 +77,18 @@ def _functions(pump, variables):
     """SX Functions of the scaled design ``z``: the sag, its gradient and ``(K, M)``."""
     model = model_for(pump)
     z = ca.SX.sym("z", len(variables))
-    p = design_map(selection_matrix(pump, variables), variables, z,
-                   ca.DM(parameter_vector(pump)))
+    p = design_map(selection_matrix(pump, variables), variables, z, ca.DM(parameter_vector(pump)))
     fns = model.functions
     sag = -fns["static_displacement"](p)[2]
     K, M = fns["stiffness_matrix"](p), fns["mass_matrix"](p)
-    return (ca.Function("sag", [z], [sag, ca.gradient(sag, z)]),
-            ca.Function("KM", [z], [K, M]))
+    return (ca.Function("sag", [z], [sag, ca.gradient(sag, z)]), ca.Function("KM", [z], [K, M]))
 
 
 def _polish(fun, z0, jac=None) -> np.ndarray:
     """Bound-constrained minimum of ``fun`` in [0, 1]^n from ``z0`` (never worse than ``z0``)."""
-    res = scipy.optimize.minimize(fun, z0, jac=jac, method="L-BFGS-B",
-                                  bounds=[(0.0, 1.0)] * len(z0))
+    res = scipy.optimize.minimize(
+        fun, z0, jac=jac, method="L-BFGS-B", bounds=[(0.0, 1.0)] * len(z0)
+    )
     z = np.clip(res.x, 0.0, 1.0)
     return z if fun(z) <= fun(z0) else z0
 
@@ -103,15 +102,23 @@ def sag_best_case(pump, variables, sag: SagConstraint) -> BestCase:
     sag_fn, _ = _functions(pump, variables)
     Z = box_candidates(variables)
     vals = np.asarray(sag_fn.map(Z.shape[0])(Z.T)[0]).ravel()
-    z = _polish(lambda x: float(sag_fn(x)[0]), Z[int(np.argmin(vals))],
-                jac=lambda x: np.asarray(sag_fn(x)[1]).ravel())
+    z = _polish(
+        lambda x: float(sag_fn(x)[0]),
+        Z[int(np.argmin(vals))],
+        jac=lambda x: np.asarray(sag_fn(x)[1]).ravel(),
+    )
     best = float(sag_fn(z)[0])
     violated = best > sag.max_sag_m * (1 + 1e-9)
-    where = ("at the stiffest bound" if all(v.parameter in RIGIDITY_KEYS for v in variables)
-             else "at its smallest within the bounds")
-    message = (f"sag {where} ({_at(variables, z)}) is {1e3 * best:.3g} mm, "
-               f"above the {1e3 * sag.max_sag_m:g} mm limit: no design within the variable "
-               "bounds meets it")
+    where = (
+        "at the stiffest bound"
+        if all(v.parameter in RIGIDITY_KEYS for v in variables)
+        else "at its smallest within the bounds"
+    )
+    message = (
+        f"sag {where} ({_at(variables, z)}) is {1e3 * best:.3g} mm, "
+        f"above the {1e3 * sag.max_sag_m:g} mm limit: no design within the variable "
+        "bounds meets it"
+    )
     return BestCase("sag", "constraints.max_sag_m", message, violated)
 
 
@@ -130,10 +137,12 @@ def resonance_best_case(pump, variables, resonance: ResonanceConstraint) -> Best
     omega = modal_analysis(*(np.asarray(x) for x in km(z))).omega_rad_s
     below = resonance.side == "below"
     closest = omega.max() if below else omega.min()
-    message = (f"the {'highest' if below else 'lowest'} natural frequency is at best "
-               f"{closest:.4g} rad/s ({_at(variables, z)}), "
-               f"{'above' if below else 'below'} the {resonance.omega_rad_s:.4g} rad/s limit: "
-               "no design within the variable bounds meets it")
+    message = (
+        f"the {'highest' if below else 'lowest'} natural frequency is at best "
+        f"{closest:.4g} rad/s ({_at(variables, z)}), "
+        f"{'above' if below else 'below'} the {resonance.omega_rad_s:.4g} rad/s limit: "
+        "no design within the variable bounds meets it"
+    )
     return BestCase("resonance", "constraints.resonance", message, violated)
 
 

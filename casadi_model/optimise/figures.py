@@ -26,8 +26,9 @@ from .labels import OBJECTIVE_LABELS, UNITS, param_label
 
 def _wrapped(title: str, width: int) -> str:
     """Each line of ``title`` wrapped at ``width`` characters (titles must not be clipped)."""
-    return "\n".join(textwrap.fill(line, width, break_on_hyphens=False)
-                     for line in str(title).splitlines())
+    return "\n".join(
+        textwrap.fill(line, width, break_on_hyphens=False) for line in str(title).splitlines()
+    )
 
 
 def _figure(ax, **kwargs):
@@ -43,8 +44,13 @@ def _draw_curve(ax, pan: dict, ylabel: str) -> None:
     feas = np.asarray(pan.get("feasible", np.ones(x.size, bool)), bool)
     ax.plot(x, np.where(feas, y, np.nan), color="tab:blue", label="this model")
     if not feas.all():
-        ax.plot(x, np.where(feas, np.nan, y), color="0.6", linestyle=":",
-                label="infeasible (constraint violated)")
+        ax.plot(
+            x,
+            np.where(feas, np.nan, y),
+            color="0.6",
+            linestyle=":",
+            label="infeasible (constraint violated)",
+        )
     if pan.get("optimum") is not None:
         ox, oy = pan["optimum"]
         ax.plot([ox], [oy], "o", color="tab:red", label=f"IPOPT optimum ({ox:.6g}, {oy:.5g})")
@@ -68,8 +74,13 @@ def _draw_curve(ax, pan: dict, ylabel: str) -> None:
         ax2 = ax.twinx()
         ax2.plot(x, y2, color="tab:green", linestyle="-.", label=lab2)
         if pan.get("limit") is not None:
-            ax2.axhline(pan["limit"][0], color="tab:green", linestyle=":", linewidth=1,
-                        label=pan["limit"][1])
+            ax2.axhline(
+                pan["limit"][0],
+                color="tab:green",
+                linestyle=":",
+                linewidth=1,
+                label=pan["limit"][1],
+            )
         ax2.set_ylabel(lab2, color="tab:green")
         ax2.legend(loc="center right")
         ax2.grid(False)
@@ -112,8 +123,9 @@ def plot_objective_curves(panels, ylabel, title="", *, ax=None):
         _draw_curve(ax, panels[0], ylabel)
         ax.set_title(_wrapped(title, 70), fontsize=10)
         return ax.figure
-    fig, axes = new_figure(1, len(panels), squeeze=False,
-                           figsize=(7.0 if len(panels) == 1 else 10.0, 4.2))
+    fig, axes = new_figure(
+        1, len(panels), squeeze=False, figsize=(7.0 if len(panels) == 1 else 10.0, 4.2)
+    )
     for a, pan in zip(axes[0], panels):
         _draw_curve(a, pan, ylabel)
     fig.suptitle(_wrapped(title, 70 if len(panels) == 1 else 100), fontsize=10)
@@ -151,8 +163,9 @@ def plot_alternatives(labels, series, ylabel, title="", *, ax=None):
     for k, (name, vals) in enumerate(series.items()):
         bars = ax.bar(pos + (k - (len(series) - 1) / 2) * width, vals, width, label=name)
         for b, v in zip(bars, vals):
-            ax.annotate(f"{v:.3g}", (b.get_x() + b.get_width() / 2, v), ha="center",
-                        va="bottom", fontsize=6)
+            ax.annotate(
+                f"{v:.3g}", (b.get_x() + b.get_width() / 2, v), ha="center", va="bottom", fontsize=6
+            )
     ax.axhline(1.0, color="black", linewidth=0.6)
     ax.set_xticks(pos, labels, rotation=15, ha="right", fontsize=7)
     ax.set_ylabel(ylabel)
@@ -188,9 +201,15 @@ def plot_sensitivity(names, elasticity, title="", *, ax=None):
     span = (hi - lo) or 1.0
     ax.set_xlim(lo - 0.22 * span, hi + 0.22 * span)
     for y, v in zip(pos, vals):
-        ax.annotate(f"{v:+.3f}", (v, y), xytext=(3 if v >= 0 else -3, 0),
-                    textcoords="offset points", va="center",
-                    ha="left" if v >= 0 else "right", fontsize=7)
+        ax.annotate(
+            f"{v:+.3f}",
+            (v, y),
+            xytext=(3 if v >= 0 else -3, 0),
+            textcoords="offset points",
+            va="center",
+            ha="left" if v >= 0 else "right",
+            fontsize=7,
+        )
     ax.set_yticks(pos, names, fontsize=7)
     ax.axvline(0.0, color="black", linewidth=0.6)
     ax.set_xlabel("elasticity of the optimal objective E* (% change per +1 % of the datum)")
@@ -205,10 +224,14 @@ def curve_panel(run, c) -> dict:
     """The panel of one curve: the objective, the optimum, paper marks, constraint twin."""
     prob, sol = run.problem, run.result.solution
     v, frame, j = prob.variables[c.index], c.frame, c.index
-    panel = {"x": frame[c.column].to_numpy(), "y": frame[f"objective_{run.unit}"].to_numpy(),
-             "xlabel": param_label(v, prob.pump), "optimum": (sol.values[j], sol.objective),
-             "feasible": frame["feasible"].to_numpy().astype(bool),
-             "delta": v.parameter in ("rx", "ry", "rz")}
+    panel = {
+        "x": frame[c.column].to_numpy(),
+        "y": frame[f"objective_{run.unit}"].to_numpy(),
+        "xlabel": param_label(v, prob.pump),
+        "optimum": (sol.values[j], sol.objective),
+        "feasible": frame["feasible"].to_numpy().astype(bool),
+        "delta": v.parameter in ("rx", "ry", "rz"),
+    }
     paper = run.study.settings.get("paper")
     if paper == "opt1" and v.parameter == "kzz":
         panel["paper"] = (published("opt1.kzz").value, published("opt1.energy_J").value)
@@ -218,9 +241,10 @@ def curve_panel(run, c) -> dict:
         panel["paper_label"] = "paper: rx5 0.00413 m, 0.1934 J"
     res_c, sag_c = run.settings.resonance, run.settings.sag
     if "critical_natural_frequency_rad_s" in frame:
-        panel["twin"] = (frame["critical_natural_frequency_rad_s"].to_numpy(),
-                         f"{'highest' if res_c.side == 'below' else 'lowest'} natural "
-                         "frequency (rad/s)")
+        panel["twin"] = (
+            frame["critical_natural_frequency_rad_s"].to_numpy(),
+            f"{'highest' if res_c.side == 'below' else 'lowest'} natural frequency (rad/s)",
+        )
         panel["limit"] = (res_c.omega_rad_s, f"limit {res_c.omega_rad_s:.1f} rad/s")
     elif "sag_m" in frame:
         panel["twin"] = (frame["sag_m"].to_numpy(), "static z sag (m)")
@@ -246,8 +270,10 @@ def reference_label(run) -> str:
 def _curve_maker(run, c):
     """``make(ax=None)`` of one curve figure."""
     panel, ylabel = curve_panel(run, c), objective_label(run)
-    title = (f"{run.study.title}\nobjective against {run.problem.variables[c.index].name}, "
-             "other variables at the optimum")
+    title = (
+        f"{run.study.title}\nobjective against {run.problem.variables[c.index].name}, "
+        "other variables at the optimum"
+    )
 
     def make(ax=None):
         return plot_objective_curves([panel], ylabel, title=title, ax=ax)
@@ -264,18 +290,26 @@ def figures_of(run) -> dict:
     if run.alternatives is not None:
         ok = run.alternatives[run.alternatives["success"]]
         labels = [f"{r['name']}" for _, r in ok.iterrows()]
-        series = {"baseline": [1.0] * len(ok),
-                  reference_label(run): list(ok["paper_design_over_baseline"]),
-                  "this objective's optimum": list(ok["optimum_over_baseline"])}
+        series = {
+            "baseline": [1.0] * len(ok),
+            reference_label(run): list(ok["paper_design_over_baseline"]),
+            "this objective's optimum": list(ok["optimum_over_baseline"]),
+        }
         out["alternatives"] = lambda ax=None: plot_alternatives(
-            labels, series, "objective relative to the baseline pump (1 = baseline)",
-            title=title, ax=ax)
+            labels,
+            series,
+            "objective relative to the baseline pump (1 = baseline)",
+            title=title,
+            ax=ax,
+        )
     if run.sensitivity is not None:
         shown = run.sensitivity.table[run.sensitivity.table["value"] != 0]
-        sens_title = (f"{title}\n{run.settings.objective.describe()}; design re-optimised "
-                      "(envelope theorem)")
+        sens_title = (
+            f"{title}\n{run.settings.objective.describe()}; design re-optimised (envelope theorem)"
+        )
         out["sensitivity"] = lambda ax=None: plot_sensitivity(
-            list(shown["parameter"]), list(shown["elasticity"]), title=sens_title, ax=ax)
+            list(shown["parameter"]), list(shown["elasticity"]), title=sens_title, ax=ax
+        )
     if getattr(run, "clearance", None) is not None:
         out["clearance_time"] = lambda ax=None: plot_clearance(run.clearance, title, ax=ax)
     return out
@@ -286,14 +320,29 @@ def plot_clearance(c, title: str, ax=None):
     optimum solid, the optimum without the transient constraint dashed, the gaps dotted."""
     fig, ax = new_figure() if ax is None else (ax.figure, ax)
     for i, name in enumerate(c.points):
-        line, = ax.plot(c.t_s, 1e3 * c.excursion[:, i], linewidth=0.7,
-                        label=f"{name}: optimum with the clearance constraint")
+        (line,) = ax.plot(
+            c.t_s,
+            1e3 * c.excursion[:, i],
+            linewidth=0.7,
+            label=f"{name}: optimum with the clearance constraint",
+        )
         if c.reference_excursion is not None:
-            ax.plot(c.t_s, 1e3 * c.reference_excursion[:, i], linewidth=0.5, linestyle="--",
-                    color=line.get_color(), alpha=0.7,
-                    label=f"{name}: optimum without it")
-        ax.axhline(1e3 * c.gaps_m[i], color=line.get_color(), linestyle=":", linewidth=1.0,
-                   label=f"{name} gap {1e3 * c.gaps_m[i]:g} mm")
+            ax.plot(
+                c.t_s,
+                1e3 * c.reference_excursion[:, i],
+                linewidth=0.5,
+                linestyle="--",
+                color=line.get_color(),
+                alpha=0.7,
+                label=f"{name}: optimum without it",
+            )
+        ax.axhline(
+            1e3 * c.gaps_m[i],
+            color=line.get_color(),
+            linestyle=":",
+            linewidth=1.0,
+            label=f"{name} gap {1e3 * c.gaps_m[i]:g} mm",
+        )
     ax.set_xlabel("time t [s]")
     ax.set_ylabel("excursion from the static position [mm]")
     ax.set_title("\n".join(textwrap.wrap(title, 80)), fontsize=8)

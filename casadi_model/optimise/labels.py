@@ -11,8 +11,17 @@ from __future__ import annotations
 from ..pump import RIGIDITY_KEYS
 
 UNITS = {"J": "J", "N": "N", "Nm": "N m"}
-PARAM_SYMBOLS = {"kxx": "Kxx", "kyy": "Kyy", "kzz": "Kzz", "ktx": "Ktheta_x",
-                 "kty": "Ktheta_y", "ktz": "Ktheta_z", "rx": "rx", "ry": "ry", "rz": "rz"}
+PARAM_SYMBOLS = {
+    "kxx": "Kxx",
+    "kyy": "Kyy",
+    "kzz": "Kzz",
+    "ktx": "Ktheta_x",
+    "kty": "Ktheta_y",
+    "ktz": "Ktheta_z",
+    "rx": "rx",
+    "ry": "ry",
+    "rz": "rz",
+}
 OBJECTIVE_LABELS = {
     "paper_total_J": "total energy, paper convention",
     "paper_kinetic_J": "kinetic energy, paper convention",
@@ -40,8 +49,14 @@ def param_unit(parameter: str) -> str:
     >>> param_unit("kzz"), param_unit("ktx"), param_unit("rx")
     ('N_m', 'Nm_rad', 'm')
     """
-    return {"kxx": "N_m", "kyy": "N_m", "kzz": "N_m", "ktx": "Nm_rad", "kty": "Nm_rad",
-            "ktz": "Nm_rad"}.get(parameter, "m")
+    return {
+        "kxx": "N_m",
+        "kyy": "N_m",
+        "kzz": "N_m",
+        "ktx": "Nm_rad",
+        "kty": "Nm_rad",
+        "ktz": "Nm_rad",
+    }.get(parameter, "m")
 
 
 def spring_list(indices) -> str:

@@ -63,12 +63,15 @@ class Objective:
             return f"{self.quantity} at the pump's speed"
         if len(self.speeds) == 1:
             return f"{self.quantity} at {self.speeds[0]:g} rad/s"
-        return (f"{self.measure} {self.quantity} over {len(self.speeds)} speeds "
-                f"{min(self.speeds):g}-{max(self.speeds):g} rad/s")
+        return (
+            f"{self.measure} {self.quantity} over {len(self.speeds)} speeds "
+            f"{min(self.speeds):g}-{max(self.speeds):g} rad/s"
+        )
 
 
-def quantity_function(n_springs: int, harmonics: tuple, quantity: str,
-                      inclined: tuple = ()) -> ca.Function:
+def quantity_function(
+    n_springs: int, harmonics: tuple, quantity: str, inclined: tuple = ()
+) -> ca.Function:
     """``p -> quantity`` as a single-output SX Function cut from the energy Function
     (``inclined``: the springs whose axes are not the pump's, as the model lists them).
 
@@ -90,7 +93,8 @@ def band_parameters(p_full, speeds, speed_index: int):
     e_s = ca.DM.zeros(n_p, 1)
     e_s[speed_index] = 1
     return ca.repmat(p_full, 1, len(speeds)) + ca.mtimes(
-        e_s, ca.DM(np.asarray(speeds)).T - p_full[speed_index])
+        e_s, ca.DM(np.asarray(speeds)).T - p_full[speed_index]
+    )
 
 
 def band_values(fq: ca.Function, p_band, n_speeds: int):
@@ -168,24 +172,33 @@ def lifted_quantity(n_springs: int, harmonics: tuple, quantity: str):
     6
     """
     model = pump_model(n_springs, tuple(harmonics))
-    blocks = {"x_static": (ca.SX.sym("xs", 6), model.K, model.F_g, model.x_static),
-              "X_1": (ca.SX.sym("X1", 6), model.K - model.speed ** 2 * model.M, model.F_1,
-                      model.X_1)}
+    blocks = {
+        "x_static": (ca.SX.sym("xs", 6), model.K, model.F_g, model.x_static),
+        "X_1": (ca.SX.sym("X1", 6), model.K - model.speed**2 * model.M, model.F_1, model.X_1),
+    }
     for j, h in enumerate(model.harmonics):
         if h != 1:
-            blocks[f"X_{h}"] = (ca.SX.sym(f"X{h}", 6), model.K - (h * model.speed) ** 2 * model.M,
-                                model.F_h[:, j], model.X_h[:, j])
-    X_h = ca.horzcat(*[blocks["X_1"][0] if h == 1 else blocks[f"X_{h}"][0]
-                       for h in model.harmonics])
+            blocks[f"X_{h}"] = (
+                ca.SX.sym(f"X{h}", 6),
+                model.K - (h * model.speed) ** 2 * model.M,
+                model.F_h[:, j],
+                model.X_h[:, j],
+            )
+    X_h = ca.horzcat(
+        *[blocks["X_1"][0] if h == 1 else blocks[f"X_{h}"][0] for h in model.harmonics]
+    )
     view = _AmplitudeView(model, blocks["x_static"][0], blocks["X_1"][0], X_h)
     out = _quantity_expr(view, quantity)
     used = [b for b in blocks.values() if ca.depends_on(out, b[0])]
     u = ca.vertcat(*[b[0] for b in used])
     res = ca.vertcat(*[A @ x - F for x, A, F, _ in used])
     states = ca.vertcat(*[s for *_, s in used])
-    return (ca.Function(f"{quantity}_lifted", [model.p, u], [out]),
-            ca.Function("state_residual", [model.p, u], [res]),
-            ca.Function("states", [model.p], [states]), int(u.numel()))
+    return (
+        ca.Function(f"{quantity}_lifted", [model.p, u], [out]),
+        ca.Function("state_residual", [model.p, u], [res]),
+        ca.Function("states", [model.p], [states]),
+        int(u.numel()),
+    )
 
 
 def _quantity_expr(view, quantity: str):

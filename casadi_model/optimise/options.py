@@ -44,8 +44,12 @@ IPOPT_OPTIONS = {
 
 SQP_OPTIONS = {  # the lighter solver for tiny problems (benchmarks/bench_optimise.py)
     "qpsol": "qrqp",
-    "qpsol_options": {"print_iter": False, "print_header": False, "print_info": False,
-                      "error_on_fail": False},
+    "qpsol_options": {
+        "print_iter": False,
+        "print_header": False,
+        "print_info": False,
+        "error_on_fail": False,
+    },
     "convexify_strategy": "eigen-clip",
     "tol_pr": 1e-10,
     "tol_du": 1e-10,
@@ -82,8 +86,13 @@ def default_formulation(n_speeds: int, method: str = "ipopt", transient: bool = 
     return "lifted" if n_speeds <= EXPAND_MAX_SPEEDS else "condensed"
 
 
-def solver_options(method: str, overrides: dict | None, log_path: str, n_speeds: int,
-                   formulation: str = "condensed") -> dict:
+def solver_options(
+    method: str,
+    overrides: dict | None,
+    log_path: str,
+    n_speeds: int,
+    formulation: str = "condensed",
+) -> dict:
     """The ``nlpsol`` options of ``method`` with the study's ``overrides``.
 
     Parameters
@@ -120,8 +129,11 @@ def solver_options(method: str, overrides: dict | None, log_path: str, n_speeds:
         opts = dict(IPOPT_OPTIONS)
         opts.update({f"ipopt.{k}": v for k, v in overrides.items()})
         opts["ipopt.output_file"] = log_path
-        if (n_speeds > EXPAND_MAX_SPEEDS and formulation == "condensed"
-                and "hessian_approximation" not in overrides):
+        if (
+            n_speeds > EXPAND_MAX_SPEEDS
+            and formulation == "condensed"
+            and "hessian_approximation" not in overrides
+        ):
             # many speeds: the exact Hessian of the mapped band costs more than it saves
             # (benchmarks/bench_optimise.py: 300 speeds 0.23 s exact vs 0.05 s L-BFGS)
             opts["ipopt.hessian_approximation"] = "limited-memory"

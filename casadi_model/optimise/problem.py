@@ -88,15 +88,26 @@ class Problem:
     Use :func:`build_problem`.
     """
 
-    def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                 method="ipopt", transient=None, formulation=None):
+    def __init__(
+        self,
+        pump,
+        variables,
+        objective,
+        resonance=None,
+        sag=None,
+        ipopt=None,
+        method="ipopt",
+        transient=None,
+        formulation=None,
+    ):
         t0 = time.perf_counter()
         self._maps = {}
         if method not in METHODS:
             raise ValueError(f"method {method!r} is not ipopt or sqpmethod")
         ipopt = dict(ipopt or {})
         self.formulation = ipopt.pop("formulation", formulation) or default_formulation(
-            len(objective.speeds), method, transient is not None)
+            len(objective.speeds), method, transient is not None
+        )
         if self.formulation not in FORMULATIONS:
             raise ValueError(f"formulation {self.formulation!r} is not one of {FORMULATIONS}")
         if self.formulation == "lifted" and method != "ipopt":
@@ -109,16 +120,19 @@ class Problem:
         self.n_springs = self.model.n_springs
         self.n = len(self.variables)
         self.selection = selection_matrix(pump, self.variables)
-        self.speeds = np.asarray(tuple(float(s) for s in objective.speeds)
-                                 or (pump.excitation.speed,))
+        self.speeds = np.asarray(
+            tuple(float(s) for s in objective.speeds) or (pump.excitation.speed,)
+        )
         self.speed_index = self.layout.index("excitation.speed")
-        self.quantity_function = quantity_function(self.model.n_springs, self.model.harmonics,
-                                                   objective.quantity, self.model.inclined)
+        self.quantity_function = quantity_function(
+            self.model.n_springs, self.model.harmonics, objective.quantity, self.model.inclined
+        )
         z = ca.MX.sym("z", self.n)
         q = ca.MX.sym("q", self.layout.size + 1)
         self.p0 = parameter_vector(pump)
-        self.z0 = np.clip([v.scaled(x) for v, x in zip(self.variables, self.pump_values())],
-                          0.0, 1.0)
+        self.z0 = np.clip(
+            [v.scaled(x) for v, x in zip(self.variables, self.pump_values())], 0.0, 1.0
+        )
         p_full = self._design_part(z, q)
         vals, measure = self._objective_part(z, q, p_full)
         constraints = self._constraint_parts(z, q, p_full)
@@ -142,17 +156,18 @@ class Problem:
     def _objective_part(self, z, q, p_full):
         """The band values (scaled by ``f_scale = q[-1]``) and their measure."""
         f_scale = q[self.layout.size]
-        p_band = (band_parameters(p_full, self.speeds, self.speed_index)
-                  if self.objective.speeds else p_full)
+        p_band = (
+            band_parameters(p_full, self.speeds, self.speed_index)
+            if self.objective.speeds
+            else p_full
+        )
         self._p_band = p_band
         vals = band_values(self.quantity_function, p_band, len(self.speeds)) / f_scale
         measure = band_measure(vals, self.objective)
         self.objective_function = ca.Function("objective", [z, q], [measure * f_scale])
         self.band_function = ca.Function("band", [z, q], [vals * f_scale])
-        self.band_jac_function = ca.Function("band_jac", [z, q],
-                                             [ca.jacobian(vals.T * f_scale, z)])
-        self.grad_z_function = ca.Function("grad_z", [z, q],
-                                           [ca.gradient(measure * f_scale, z)])
+        self.band_jac_function = ca.Function("band_jac", [z, q], [ca.jacobian(vals.T * f_scale, z)])
+        self.grad_z_function = ca.Function("grad_z", [z, q], [ca.gradient(measure * f_scale, z)])
         return vals, measure
 
     def _kkt_part(self, z, q, vals, measure, constraints) -> None:
@@ -181,16 +196,20 @@ class Problem:
         Returns ``(block, band values, measure)`` of the lifted objective.
         """
         n_s = len(self.speeds)
-        fq, fr, fs, n_u = lifted_quantity(self.model.n_springs, self.model.harmonics,
-                                          self.objective.quantity)
+        fq, fr, fs, n_u = lifted_quantity(
+            self.model.n_springs, self.model.harmonics, self.objective.quantity
+        )
         P0 = np.repeat(np.asarray(self.p_full_function(self.z0, self.q(1.0)))[:, :1], n_s, 1)
         if self.objective.speeds:
             P0[self.speed_index] = self.speeds
         U0 = np.asarray(fs.map(n_s)(P0)).reshape(n_u, n_s, order="F")
         u_scale = np.max(np.abs(U0), axis=1)
         u_scale = np.where(u_scale > 0, u_scale, 1.0)[:, None] * np.ones((1, n_s))
-        J = ca.Function("J", [fr.mx_in(0), fr.mx_in(1)],
-                        [ca.jacobian(fr(fr.mx_in(0), fr.mx_in(1)), fr.mx_in(1))])
+        J = ca.Function(
+            "J",
+            [fr.mx_in(0), fr.mx_in(1)],
+            [ca.jacobian(fr(fr.mx_in(0), fr.mx_in(1)), fr.mx_in(1))],
+        )
         r_scale = np.ones((n_u, n_s))
         for k in range(n_s):
             Jk = np.abs(np.asarray(J(P0[:, k], U0[:, k]))) * u_scale[:, k]
@@ -201,21 +220,32 @@ class Problem:
         vals = (fq.map(n_s)(self._p_band, U) if n_s > 1 else fq(self._p_band, U)) / f_scale
         res = (fr.map(n_s)(self._p_band, U) if n_s > 1 else fr(self._p_band, U)) / ca.DM(r_scale)
         states = fs.map(n_s)(self._p_band) if n_s > 1 else fs(self._p_band)
-        self.states_function = ca.Function("states", [z, q],
-                                           [ca.vec(states / ca.DM(u_scale))])
+        self.states_function = ca.Function("states", [z, q], [ca.vec(states / ca.DM(u_scale))])
         n = n_u * n_s
-        block = Block(w=[ca.vec(Y)], lbw=[-np.inf] * n, ubw=[np.inf] * n, g=[ca.vec(res)],
-                      lbg=[0.0] * n, ubg=[0.0] * n,
-                      kinds=[f"state[{k}][{i}]" for k in range(n_s) for i in range(n_u)])
+        block = Block(
+            w=[ca.vec(Y)],
+            lbw=[-np.inf] * n,
+            ubw=[np.inf] * n,
+            g=[ca.vec(res)],
+            lbg=[0.0] * n,
+            ubg=[0.0] * n,
+            kinds=[f"state[{k}][{i}]" for k in range(n_s) for i in range(n_u)],
+        )
         return block, vals, band_measure(vals, self.objective)
 
     def _epigraph_part(self, vals) -> Block:
         """``worst``: minimise ``t`` with ``f_k(z) <= t`` at every speed of the band."""
         t = ca.MX.sym("t")
         n_s = len(self.speeds)
-        return Block(w=[t], lbw=[-np.inf], ubw=[np.inf], g=[(vals - t).T],
-                     lbg=[-np.inf] * n_s, ubg=[0.0] * n_s,
-                     kinds=[f"band[{k}]" for k in range(n_s)])
+        return Block(
+            w=[t],
+            lbw=[-np.inf],
+            ubw=[np.inf],
+            g=[(vals - t).T],
+            lbg=[-np.inf] * n_s,
+            ubg=[0.0] * n_s,
+            kinds=[f"band[{k}]" for k in range(n_s)],
+        )
 
     def _constraint_parts(self, z, q, p_full) -> list[Block]:
         """The resonance and sag blocks (and the Functions the verification evaluates)."""
@@ -263,12 +293,10 @@ class Problem:
         self.sensitivity_function = ca.Function("dL_dq", [w, q, lam_g], [ca.gradient(lag, q)])
         with tempfile.NamedTemporaryFile(prefix="ipopt-", suffix=".log", delete=False) as fh:
             self.log_path = fh.name
-        opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds),
-                              self.formulation)
+        opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds), self.formulation)
         if self.transient is not None:  # keep the mapaccum'ed trajectory as MX (no unrolling)
             opts["expand"] = False
-        self.solver = ca.nlpsol("solver", self.method, {"x": w, "p": q, "f": f_obj, "g": g},
-                                opts)
+        self.solver = ca.nlpsol("solver", self.method, {"x": w, "p": q, "f": f_obj, "g": g}, opts)
 
     # -- helpers -----------------------------------------------------------------------------
     def q(self, f_scale=None, p=None) -> np.ndarray:
@@ -313,7 +341,7 @@ class Problem:
         fn = self._mapped(name, size)
         parts = []
         for a in range(0, n, size):
-            chunk = Z[:, a: a + size]
+            chunk = Z[:, a : a + size]
             m = chunk.shape[1]
             if m < size:
                 chunk = np.hstack([chunk, np.repeat(chunk[:, -1:], size - m, axis=1)])
@@ -340,8 +368,7 @@ class Problem:
         if self.objective.epigraph:
             parts.append([float(np.max(np.asarray(self.band_function(z0, q)))) / self.f_scale])
         if self.resonance is not None:
-            parts += resonance_start(np.asarray(self.resonance_matrix(z0, q)),
-                                     self.resonance.eps)
+            parts += resonance_start(np.asarray(self.resonance_matrix(z0, q)), self.resonance.eps)
         if self.formulation == "lifted":
             parts.append(np.asarray(self.states_function(z0, q)).ravel())
         return np.concatenate([np.ravel(x) for x in parts])
@@ -370,11 +397,19 @@ class Problem:
         w = np.asarray(res["x"]).ravel()
         z = np.clip(w[: self.n], 0.0, 1.0)
         return Solution(
-            z=z, values=self.values(z), objective=float(self.evaluate(z[:, None], p)[0]),
-            status=stats["return_status"], success=bool(stats["success"]),
-            iterations=int(stats["iter_count"]), solve_time_s=elapsed, w=w,
-            lam_w=np.asarray(res["lam_x"]).ravel(), lam_g=np.asarray(res["lam_g"]).ravel(),
-            lam_p=np.asarray(res["lam_p"]).ravel(), log=log)
+            z=z,
+            values=self.values(z),
+            objective=float(self.evaluate(z[:, None], p)[0]),
+            status=stats["return_status"],
+            success=bool(stats["success"]),
+            iterations=int(stats["iter_count"]),
+            solve_time_s=elapsed,
+            w=w,
+            lam_w=np.asarray(res["lam_x"]).ravel(),
+            lam_g=np.asarray(res["lam_g"]).ravel(),
+            lam_p=np.asarray(res["lam_p"]).ravel(),
+            log=log,
+        )
 
     def _log_since(self, before: int, stats: dict, elapsed: float) -> str:
         """IPOPT's log written since byte ``before`` (a short account for ``sqpmethod``)."""
@@ -382,9 +417,11 @@ class Problem:
             fh.seek(before)
             log = fh.read()
         if self.method == "sqpmethod":
-            log = (f"CasADi sqpmethod (qpsol qrqp, exact Hessian, eigen-clip convexification)\n"
-                   f"return status: {stats['return_status']}\niterations: "
-                   f"{stats['iter_count']}\nwall time of the call: {elapsed:.6f} s\n")
+            log = (
+                f"CasADi sqpmethod (qpsol qrqp, exact Hessian, eigen-clip convexification)\n"
+                f"return status: {stats['return_status']}\niterations: "
+                f"{stats['iter_count']}\nwall time of the call: {elapsed:.6f} s\n"
+            )
         return log
 
     def close(self):
@@ -400,8 +437,17 @@ class Problem:
         self.close()
 
 
-def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                  method="ipopt", transient=None, formulation=None) -> Problem:
+def build_problem(
+    pump,
+    variables,
+    objective,
+    resonance=None,
+    sag=None,
+    ipopt=None,
+    method="ipopt",
+    transient=None,
+    formulation=None,
+) -> Problem:
     """Build the NLP (see :mod:`casadi_model.optimise.problem`) for a pump.
 
     Parameters
@@ -442,5 +488,6 @@ def build_problem(pump, variables, objective, resonance=None, sag=None, ipopt=No
     ...  for f in ("condensed", "lifted")]  # lifted: + static sag and amplitude (6 + 6)
     [1, 13]
     """
-    return Problem(pump, variables, objective, resonance, sag, ipopt, method, transient,
-                   formulation)
+    return Problem(
+        pump, variables, objective, resonance, sag, ipopt, method, transient, formulation
+    )

@@ -25,24 +25,39 @@ def _named(variables, values) -> dict:
 
 def kkt_block(kkt: dict) -> dict:
     """The ``verification.kkt`` block."""
-    return {"stationarity_inf": kkt["stationarity"],
-            "primal_infeasibility": kkt["primal_infeasibility"],
-            "active_set": [f"{k}:{i}" for k, i in kkt["active"]]}
+    return {
+        "stationarity_inf": kkt["stationarity"],
+        "primal_infeasibility": kkt["primal_infeasibility"],
+        "active_set": [f"{k}:{i}" for k, i in kkt["active"]],
+    }
 
 
 def grid_block(grid: GridCheck, variables, objective: float) -> dict:
     """The ``verification.grid`` block: the grid's best against IPOPT's ``objective``."""
     plan = grid.plan
-    covered = {} if plan is None else {
-        "kind": plan.kind, "dimensions": plan.dim, "requested_per_axis": plan.requested_per_axis,
-        "speeds": plan.speeds, "evaluations": plan.evaluations, "budget": plan.budget,
-        "covered": plan.describe()}
-    return {"points": grid.points, "per_axis": grid.per_axis, **covered,
-            "feasible": grid.feasible,
-            "best_objective": grid.best_objective,
-            "best_variables": _named(variables, grid.best_values),
-            "ipopt_minus_grid": grid.gap(objective),
-            "ipopt_not_worse": bool(grid.gap(objective) <= 1e-9 * abs(objective))}
+    covered = (
+        {}
+        if plan is None
+        else {
+            "kind": plan.kind,
+            "dimensions": plan.dim,
+            "requested_per_axis": plan.requested_per_axis,
+            "speeds": plan.speeds,
+            "evaluations": plan.evaluations,
+            "budget": plan.budget,
+            "covered": plan.describe(),
+        }
+    )
+    return {
+        "points": grid.points,
+        "per_axis": grid.per_axis,
+        **covered,
+        "feasible": grid.feasible,
+        "best_objective": grid.best_objective,
+        "best_variables": _named(variables, grid.best_values),
+        "ipopt_minus_grid": grid.gap(objective),
+        "ipopt_not_worse": bool(grid.gap(objective) <= 1e-9 * abs(objective)),
+    }
 
 
 def multistart_block(starts: list, sol: Solution, constrained: bool) -> dict:
@@ -50,13 +65,17 @@ def multistart_block(starts: list, sol: Solution, constrained: bool) -> dict:
     objs = np.array([s.objective for s in starts if s.success])
     found = objs.size > 0
     return {
-        "starts": len(starts), "converged": len(objs),
+        "starts": len(starts),
+        "converged": len(objs),
         "feasible_starts_only": constrained,
         "best_objective": float(objs.min()) if found else None,
         "worst_objective": float(objs.max()) if found else None,
         "ipopt_minus_best": float(sol.objective - objs.min()) if found else None,
-        "max_variable_spread_scaled": float(np.max(np.ptp(
-            np.array([s.z for s in starts if s.success]), axis=0))) if found else None,
+        "max_variable_spread_scaled": float(
+            np.max(np.ptp(np.array([s.z for s in starts if s.success]), axis=0))
+        )
+        if found
+        else None,
         "mean_iterations": float(np.mean([s.iterations for s in starts])),
     }
 
@@ -66,12 +85,20 @@ def scipy_block(sc: ScipyCheck, variables, sol: Solution) -> dict:
     rel = abs(sc.objective - sol.objective) / max(abs(sol.objective), 1e-300)
     return {
         "method": "SLSQP (CasADi objective and exact gradient; resonance by eigvalsh)",
-        "success": sc.success, "message": sc.message, "iterations": sc.iterations,
-        "solve_time_s": sc.time_s, "objective": sc.objective,
+        "success": sc.success,
+        "message": sc.message,
+        "iterations": sc.iterations,
+        "solve_time_s": sc.time_s,
+        "objective": sc.objective,
         "variables": _named(variables, sc.values),
         "objective_rel_diff": rel,
-        "max_variable_diff_scaled": float(np.max(np.abs(
-            [v.scaled(a) - v.scaled(b) for v, a, b in zip(variables, sc.values, sol.values)]))),
+        "max_variable_diff_scaled": float(
+            np.max(
+                np.abs(
+                    [v.scaled(a) - v.scaled(b) for v, a, b in zip(variables, sc.values, sol.values)]
+                )
+            )
+        ),
         "agree": bool(rel <= 1e-6),
     }
 
@@ -107,21 +134,32 @@ class OptimisationResult:
                 continue
             for bound, dist in (("lower", sol.z[j]), ("upper", 1.0 - sol.z[j])):
                 if dist <= ACTIVE_TOL:
-                    out.append({"variable": v.name, "bound": bound,
-                                "multiplier": float(sol.lam_w[j]) * prob.f_scale
-                                / (v.upper - v.lower)})
+                    out.append(
+                        {
+                            "variable": v.name,
+                            "bound": bound,
+                            "multiplier": float(sol.lam_w[j]) * prob.f_scale / (v.upper - v.lower),
+                        }
+                    )
         return out
 
     def optimum(self, build_time_s: float) -> dict:
         """The ``optimum`` block of ``summary.json`` (no values when the solve failed)."""
         sol = self.solution
-        base = {"status": sol.status, "success": sol.success, "iterations": sol.iterations,
-                "solve_time_s": sol.solve_time_s, "build_time_s": build_time_s}
+        base = {
+            "status": sol.status,
+            "success": sol.success,
+            "iterations": sol.iterations,
+            "solve_time_s": sol.solve_time_s,
+            "build_time_s": build_time_s,
+        }
         if not sol.success:
             return base
         return {
             "variables": _named(self.problem.variables, sol.values),
-            "objective": sol.objective, **base, "active_bounds": self.active_bounds(),
+            "objective": sol.objective,
+            **base,
+            "active_bounds": self.active_bounds(),
             "no_effect": [self.problem.variables[j].name for j in self.no_effect],
             "kkt_residual": self.kkt["stationarity"],
         }
@@ -142,8 +180,13 @@ class OptimisationResult:
         return out
 
 
-def optimise(prob: Problem, grid_per_axis: int = 0, starts: int = 0,
-             with_scipy: bool = True, budget: int | None = None) -> OptimisationResult:
+def optimise(
+    prob: Problem,
+    grid_per_axis: int = 0,
+    starts: int = 0,
+    with_scipy: bool = True,
+    budget: int | None = None,
+) -> OptimisationResult:
     """Find ``no_effect`` variables (fixed at the pump's value), solve, and verify.
 
     Parameters

@@ -93,8 +93,11 @@ class RobustSpec:
         >>> RobustSpec((), 64, 1).describe()
         'mean + 3 sd over 64 scatter samples'
         """
-        what = {"mean_plus_k_sd": f"mean + {self.k:g} sd", "quantile": f"CVaR_{self.q:g}",
-                "worst": "worst"}[self.measure]
+        what = {
+            "mean_plus_k_sd": f"mean + {self.k:g} sd",
+            "quantile": f"CVaR_{self.q:g}",
+            "worst": "worst",
+        }[self.measure]
         return f"{what} over {self.samples} scatter samples"
 
 
@@ -137,14 +140,26 @@ def robust_from(raw: dict, base: Objective, pump, file, key: str = "objective.ro
     if measure == "quantile" and not 0 < q < 1:
         raise StudyError(file, key + ".q", "a probability in (0, 1)", raw.get("q"))
     if measure == "mean_plus_k_sd" and k > 0 and base.epigraph:
-        raise StudyError(file, key + ".measure", "quantile or worst with a band worst (mean + k "
-                         "sd is not monotone in the samples), or measure: mean for the band",
-                         measure)
+        raise StudyError(
+            file,
+            key + ".measure",
+            "quantile or worst with a band worst (mean + k "
+            "sd is not monotone in the samples), or measure: mean for the band",
+            measure,
+        )
     scatter_spec(pump, list(raw.get("scatter", [])), file, key + ".scatter")
     seed = int(raw.get("seed", 1))
     check = raw.get("check", {})
-    spec = RobustSpec(tuple(raw["scatter"]), samples, seed, measure, k, q,
-                      int(check.get("samples", CHECK_SAMPLES)), int(check.get("seed", seed + 1)))
+    spec = RobustSpec(
+        tuple(raw["scatter"]),
+        samples,
+        seed,
+        measure,
+        k,
+        q,
+        int(check.get("samples", CHECK_SAMPLES)),
+        int(check.get("seed", seed + 1)),
+    )
     return RobustObjective(base, spec)
 
 
@@ -184,7 +199,7 @@ def sample_band_function(n_p: int, fq: ca.Function, speeds, speed_index: int) ->
     p_i = p * r + d
     cols = []
     for speed in speeds:
-        col = ca.vertcat(p_i[:speed_index], float(speed), p_i[speed_index + 1:])
+        col = ca.vertcat(p_i[:speed_index], float(speed), p_i[speed_index + 1 :])
         cols.append(fq(col))
     return ca.Function("sample_band", [p, r, d], [ca.horzcat(*cols)], ["p", "r", "d"], ["f"])
 
@@ -219,35 +234,43 @@ class RobustProblem(Problem):
     its own part; the lifted amplitudes of the nominal NLP do not apply).
     """
 
-    def __init__(self, pump, variables, objective, resonance=None, sag=None, ipopt=None,
-                 method="ipopt"):
+    def __init__(
+        self, pump, variables, objective, resonance=None, sag=None, ipopt=None, method="ipopt"
+    ):
         ipopt = dict(ipopt or {})
         if ipopt.pop("formulation", "condensed") != "condensed":
             raise ValueError("a robust objective is solved condensed (formulation: condensed)")
-        super().__init__(pump, variables, objective, resonance, sag, ipopt, method,
-                         formulation="condensed")
+        super().__init__(
+            pump, variables, objective, resonance, sag, ipopt, method, formulation="condensed"
+        )
 
     # -- the objective over the samples --------------------------------------------------------
     def _objective_part(self, z, q, p_full):
         ro = self.objective.robust
-        self.R, self.D = sample_factors(self.pump, ro, ro.samples, ro.seed,
-                                        np.zeros(self.layout.size))
+        self.R, self.D = sample_factors(
+            self.pump, ro, ro.samples, ro.seed, np.zeros(self.layout.size)
+        )
         n, s = ro.samples, len(self.speeds)
-        fb = sample_band_function(self.layout.size, self.quantity_function, self.speeds,
-                                  self.speed_index)
+        fb = sample_band_function(
+            self.layout.size, self.quantity_function, self.speeds, self.speed_index
+        )
         f_scale = q[self.layout.size]
-        F = ca.reshape(fb.map(n)(ca.repmat(p_full, 1, n), ca.DM(self.R.T), ca.DM(self.D.T)),
-                       s, n) / f_scale  # (S, N) scaled
+        F = (
+            ca.reshape(fb.map(n)(ca.repmat(p_full, 1, n), ca.DM(self.R.T), ca.DM(self.D.T)), s, n)
+            / f_scale
+        )  # (S, N) scaled
         self.samples_function = ca.Function("sample_values", [z, q], [F * f_scale])
         self.grad_z_function = ca.Function(  # |d f_ik / dz| summed: no-effect detection
-            "grad_z", [z, q], [ca.sum1(ca.fabs(ca.jacobian(ca.vec(F) * f_scale, z))).T])
+            "grad_z", [z, q], [ca.sum1(ca.fabs(ca.jacobian(ca.vec(F) * f_scale, z))).T]
+        )
         nominal = fb(p_full, ca.DM.ones(self.layout.size), ca.DM.zeros(self.layout.size))
         self.band_function = ca.Function("band", [z, q], [nominal])  # the design, no scatter
         self.band_jac_function = ca.Function("band_jac", [z, q], [ca.jacobian(nominal.T, z)])
         self._robust_blocks, y = self._band_part(F)
         f = self._measure_part(F, y)
         self.objective_function = ca.Function(  # exact for mean_plus_k_sd / worst (scale)
-            "objective", [z, q], [self._scale_measure(F) * f_scale])
+            "objective", [z, q], [self._scale_measure(F) * f_scale]
+        )
         return F, f
 
     def _band_part(self, F):
@@ -256,10 +279,15 @@ class RobustProblem(Problem):
         if not self.objective.band_worst or self.objective.robust.measure != "mean_plus_k_sd":
             return [], ca.sum1(F) / s  # worst and quantile take the band's values directly
         sv = ca.MX.sym("s", n)
-        block = Block(w=[sv], lbw=[-np.inf] * n, ubw=[np.inf] * n,
-                      g=[ca.vec(F - ca.repmat(sv.T, s, 1))], lbg=[-np.inf] * (n * s),
-                      ubg=[0.0] * (n * s), kinds=[f"band[{i},{k}]" for i in range(n)
-                                                  for k in range(s)])
+        block = Block(
+            w=[sv],
+            lbw=[-np.inf] * n,
+            ubw=[np.inf] * n,
+            g=[ca.vec(F - ca.repmat(sv.T, s, 1))],
+            lbg=[-np.inf] * (n * s),
+            ubg=[0.0] * (n * s),
+            kinds=[f"band[{i},{k}]" for i in range(n) for k in range(s)],
+        )
         return [block], sv.T
 
     def _measure_part(self, F, y):
@@ -272,22 +300,41 @@ class RobustProblem(Problem):
         m = vals.numel()
         if ro.measure == "worst":
             v = ca.MX.sym("T")
-            self._robust_blocks.append(Block(
-                w=[v], lbw=[-np.inf], ubw=[np.inf], g=[ca.vec(vals) - v], lbg=[-np.inf] * m,
-                ubg=[0.0] * m, kinds=[f"worst[{i}]" for i in range(m)]))
+            self._robust_blocks.append(
+                Block(
+                    w=[v],
+                    lbw=[-np.inf],
+                    ubw=[np.inf],
+                    g=[ca.vec(vals) - v],
+                    lbg=[-np.inf] * m,
+                    ubg=[0.0] * m,
+                    kinds=[f"worst[{i}]" for i in range(m)],
+                )
+            )
             return v
         t, u = ca.MX.sym("t"), ca.MX.sym("u", n)
         g = ca.vec(vals - t - ca.repmat(u.T, vals.size1(), 1))
-        self._robust_blocks.append(Block(
-            w=[t, u], lbw=[-np.inf] + [0.0] * n, ubw=[np.inf] * (n + 1), g=[g],
-            lbg=[-np.inf] * m, ubg=[0.0] * m, kinds=[f"cvar[{i}]" for i in range(m)]))
+        self._robust_blocks.append(
+            Block(
+                w=[t, u],
+                lbw=[-np.inf] + [0.0] * n,
+                ubw=[np.inf] * (n + 1),
+                g=[g],
+                lbg=[-np.inf] * m,
+                ubg=[0.0] * m,
+                kinds=[f"cvar[{i}]" for i in range(m)],
+            )
+        )
         return t + ca.sum1(u) / ((1 - ro.q) * n)
 
     def _scale_measure(self, F):
         """A closed-form measure of the scaled sample values (the quantile's is the mean)."""
         ro, n = self.objective.robust, F.size2()
-        y = (ca.horzcat(*[ca.mmax(F[:, i]) for i in range(n)]) if self.objective.band_worst
-             else ca.sum1(F) / F.size1())
+        y = (
+            ca.horzcat(*[ca.mmax(F[:, i]) for i in range(n)])
+            if self.objective.band_worst
+            else ca.sum1(F) / F.size1()
+        )
         mean = ca.sum2(y) / n
         if ro.measure == "worst":
             return ca.mmax(y)
@@ -317,14 +364,22 @@ class RobustProblem(Problem):
             n = self.objective.robust.samples
             p = ca.MX.sym("p", self.layout.size)
             fns = self.model.functions
-            a_fn = ca.Function("A_res_sample", [p], [resonance_matrix(
-                ca.MX(fns["stiffness_matrix"](p)), ca.MX(fns["mass_matrix"](p)),
-                self.resonance)])
+            a_fn = ca.Function(
+                "A_res_sample",
+                [p],
+                [
+                    resonance_matrix(
+                        ca.MX(fns["stiffness_matrix"](p)),
+                        ca.MX(fns["mass_matrix"](p)),
+                        self.resonance,
+                    )
+                ],
+            )
             P = ca.repmat(p_full, 1, n) * ca.DM(self.R.T) + ca.DM(self.D.T)
             A = a_fn.map(n)(P)  # 6 x 6N
             self.sample_resonance_function = ca.Function("A_res_samples", [z, q], [A])
             for i in range(n):
-                b = resonance_block(A[:, 6 * i:6 * i + 6], self.resonance)
+                b = resonance_block(A[:, 6 * i : 6 * i + 6], self.resonance)
                 b.kinds = [f"sample{i}.{k}" for k in b.kinds]
                 out.append(b)
         return out + blocks
@@ -359,7 +414,7 @@ class RobustProblem(Problem):
         if self.resonance is not None:
             A = np.asarray(self.sample_resonance_function(z0, q))
             for i in range(ro.samples):
-                parts += resonance_start(A[:, 6 * i:6 * i + 6], self.resonance.eps)
+                parts += resonance_start(A[:, 6 * i : 6 * i + 6], self.resonance.eps)
         return np.concatenate([np.ravel(x) for x in parts])
 
     def feasible(self, Z) -> np.ndarray:
@@ -380,8 +435,9 @@ class RobustProblem(Problem):
         return ok
 
 
-def build_for(pump, variables, objective, resonance=None, sag=None, ipopt=None,
-              method="ipopt", transient=None) -> Problem:
+def build_for(
+    pump, variables, objective, resonance=None, sag=None, ipopt=None, method="ipopt", transient=None
+) -> Problem:
     """:func:`build_robust` for a :class:`RobustObjective`, else :func:`~.problem.build_problem`
     (``transient``: the clearance constraint, nominal objectives only)."""
     if isinstance(objective, RobustObjective):
@@ -391,8 +447,15 @@ def build_for(pump, variables, objective, resonance=None, sag=None, ipopt=None,
     return build_problem(pump, variables, objective, resonance, sag, ipopt, method, transient)
 
 
-def build_robust(pump, variables, objective: RobustObjective, resonance=None, sag=None,
-                 ipopt=None, method="ipopt") -> RobustProblem:
+def build_robust(
+    pump,
+    variables,
+    objective: RobustObjective,
+    resonance=None,
+    sag=None,
+    ipopt=None,
+    method="ipopt",
+) -> RobustProblem:
     """Build the SAA NLP (:class:`RobustProblem`); arguments as :func:`~.problem.build_problem`."""
     return RobustProblem(pump, variables, objective, resonance, sag, ipopt, method)
 
@@ -410,14 +473,24 @@ def robust_settings(study, base: Objective) -> RobustObjective:
     raw = study.settings["objective"]
     for key in NOT_WITH_ROBUST:
         if key in study.settings:
-            raise StudyError(study.source, key, "no " + key + " together with a robust "
-                             "objective (its tables are nominal)", "given")
+            raise StudyError(
+                study.source,
+                key,
+                "no " + key + " together with a robust objective (its tables are nominal)",
+                "given",
+            )
     pump_speed = (float(study.pump.excitation.speed),)
     if base.quantity != "transmitted_force_N" and not (
-            base.quantity in ENERGY_AT_PUMP_SPEED and base.speeds in ((), pump_speed)):
-        raise StudyError(study.source, "objective.quantity", "transmitted_force_N (any speeds) "
-                         "or paper_total_J / cycle_mean_total_J at the pump's speed (what the "
-                         "independent Monte Carlo evaluates)", base.quantity)
+        base.quantity in ENERGY_AT_PUMP_SPEED and base.speeds in ((), pump_speed)
+    ):
+        raise StudyError(
+            study.source,
+            "objective.quantity",
+            "transmitted_force_N (any speeds) "
+            "or paper_total_J / cycle_mean_total_J at the pump's speed (what the "
+            "independent Monte Carlo evaluates)",
+            base.quantity,
+        )
     return robust_from(raw["robust"], base, study.pump, study.source)
 
 
@@ -433,12 +506,18 @@ def robust_grid(prob: RobustProblem, active: list[int], base_z, per_axis: int):
         Z[j] = mesh[k].ravel()
     f = np.where(prob.feasible(Z), prob.evaluate(Z), np.inf)
     b = int(np.argmin(f))
-    return GridCheck(points=Z.shape[1], per_axis=per_axis, best_objective=float(f[b]),
-                     best_values=prob.values(Z[:, b]), feasible=int(np.isfinite(f).sum()))
+    return GridCheck(
+        points=Z.shape[1],
+        per_axis=per_axis,
+        best_objective=float(f[b]),
+        best_values=prob.values(Z[:, b]),
+        feasible=int(np.isfinite(f).sum()),
+    )
 
 
-def robust_optimise(prob: RobustProblem, grid_per_axis: int = 0, starts: int = 0,
-                    with_scipy: bool = False) -> OptimisationResult:
+def robust_optimise(
+    prob: RobustProblem, grid_per_axis: int = 0, starts: int = 0, with_scipy: bool = False
+) -> OptimisationResult:
     """Solve the SAA NLP and verify it: KKT (without IPOPT's multipliers), a grid of the sample
     measure with per-sample feasibility, a multistart. The SLSQP cross-check of
     :func:`~.result.optimise` is not run (``with_scipy`` is ignored: its objective form is the
@@ -464,8 +543,7 @@ def robust_optimise(prob: RobustProblem, grid_per_axis: int = 0, starts: int = 0
 def nominal_optimum(prob: RobustProblem):
     """The nominal (no scatter) optimum of the same band objective, variables and constraints:
     ``(z, objective)``."""
-    nom = build_problem(prob.pump, prob.variables, prob.objective.base, prob.resonance,
-                        prob.sag)
+    nom = build_problem(prob.pump, prob.variables, prob.objective.base, prob.resonance, prob.sag)
     try:
         fixed = {j: float(np.clip(nom.z0[j], 0.0, 1.0)) for j in no_effect_variables(nom)}
         sol = nom.solve(fixed=fixed)
@@ -482,12 +560,20 @@ def design_reference(prob: RobustProblem, z):
 
     K, M = (np.asarray(x) for x in prob.km_function(np.asarray(z, float), prob.q()))
     modal = modal_analysis(K, M)
-    return Reference(prob.n_springs, tuple(prob.model.harmonics), prob.full_parameters(z),
-                     modal.shapes, modal.mass_matrix, np.asarray(prob.speeds, float), 0.10)
+    return Reference(
+        prob.n_springs,
+        tuple(prob.model.harmonics),
+        prob.full_parameters(z),
+        modal.shapes,
+        modal.mass_matrix,
+        np.asarray(prob.speeds, float),
+        0.10,
+    )
 
 
-def monte_carlo_outputs(prob: RobustProblem, z, samples: int, seed: int,
-                        chunk: int = 16384, factors=None) -> tuple[np.ndarray, np.ndarray]:
+def monte_carlo_outputs(
+    prob: RobustProblem, z, samples: int, seed: int, chunk: int = 16384, factors=None
+) -> tuple[np.ndarray, np.ndarray]:
     """``(per-sample band measure, sag_m)`` of the design ``z`` under ``samples`` fresh draws
     (``seed``), through :func:`casadi_model.tolerance.evaluate_parameters` (batched modal
     superposition; NaN for an unphysical sample). ``factors``: the ``(R, D)`` of
@@ -495,22 +581,27 @@ def monte_carlo_outputs(prob: RobustProblem, z, samples: int, seed: int,
     from ..tolerance import evaluate_parameters
 
     ref = design_reference(prob, z)
-    R, D = factors or sample_factors(prob.pump, prob.objective.robust, samples, seed,
-                                     ref.nominal_p)
+    R, D = factors or sample_factors(prob.pump, prob.objective.robust, samples, seed, ref.nominal_p)
     q = prob.objective.quantity
-    column = q if q in ENERGY_AT_PUMP_SPEED else (
-        "transmitted_force_worst_N" if prob.objective.band_worst else "transmitted_force_mean_N")
+    column = (
+        q
+        if q in ENERGY_AT_PUMP_SPEED
+        else (
+            "transmitted_force_worst_N" if prob.objective.band_worst else "transmitted_force_mean_N"
+        )
+    )
     out, sag = np.empty(samples), np.empty(samples)
     for start in range(0, samples, chunk):
-        P = ref.nominal_p[None, :] * R[start:start + chunk] + D[start:start + chunk]
+        P = ref.nominal_p[None, :] * R[start : start + chunk] + D[start : start + chunk]
         values = evaluate_parameters(ref, P)
-        out[start:start + chunk] = values[column]
-        sag[start:start + chunk] = values["sag_m"]
+        out[start : start + chunk] = values[column]
+        sag[start : start + chunk] = values["sag_m"]
     return out, sag
 
 
-def monte_carlo_values(prob: RobustProblem, z, samples: int, seed: int,
-                       chunk: int = 16384) -> np.ndarray:
+def monte_carlo_values(
+    prob: RobustProblem, z, samples: int, seed: int, chunk: int = 16384
+) -> np.ndarray:
     """The per-sample band measure of :func:`monte_carlo_outputs`."""
     return monte_carlo_outputs(prob, z, samples, seed, chunk)[0]
 
@@ -520,18 +611,21 @@ def design_statistics(prob: RobustProblem, z, samples: int, seed: int, factors=N
     ``sag_exceeded_fraction``, the share of samples over the sag limit, when there is one)."""
     y, sag = monte_carlo_outputs(prob, z, samples, seed, factors=factors)
     ok = y[np.isfinite(y)]
-    out = {"variables": {v.name: float(x) for v, x in zip(prob.variables, prob.values(z))},
-           "mean": float(ok.mean()), "sd": float(ok.std(ddof=1)),
-           "measure": float(empirical_measure(ok[:, None], prob.objective.robust)[0]),
-           "unphysical": int(y.size - ok.size)}
+    out = {
+        "variables": {v.name: float(x) for v, x in zip(prob.variables, prob.values(z))},
+        "mean": float(ok.mean()),
+        "sd": float(ok.std(ddof=1)),
+        "measure": float(empirical_measure(ok[:, None], prob.objective.robust)[0]),
+        "unphysical": int(y.size - ok.size),
+    }
     if prob.sag is not None:
-        out["sag_exceeded_fraction"] = float(np.mean(sag[np.isfinite(sag)]
-                                                     > prob.sag.max_sag_m))
+        out["sag_exceeded_fraction"] = float(np.mean(sag[np.isfinite(sag)] > prob.sag.max_sag_m))
     return out
 
 
-def robust_check(prob: RobustProblem, z_robust, samples: int | None = None,
-                 seed: int | None = None) -> dict:
+def robust_check(
+    prob: RobustProblem, z_robust, samples: int | None = None, seed: int | None = None
+) -> dict:
     """The ``robust_check`` block: robust and nominal optimum under one independent sample.
 
     ``improvement`` is nominal minus robust measure (the quantity's unit), ``improvement_rel``
@@ -547,7 +641,15 @@ def robust_check(prob: RobustProblem, z_robust, samples: int | None = None,
     nom = design_statistics(prob, z_nom, samples, seed, factors)
     nom["nominal_objective"] = f_nom
     gain = nom["measure"] - rob["measure"]
-    return {"samples": samples, "seed": seed, "sampler": "sobol", "measure": ro.describe(),
-            "robust_design": rob, "nominal_design": nom, "improvement": gain,
-            "improvement_rel": gain / nom["measure"], "robust_better": bool(gain > 0),
-            "time_s": time.perf_counter() - t0}
+    return {
+        "samples": samples,
+        "seed": seed,
+        "sampler": "sobol",
+        "measure": ro.describe(),
+        "robust_design": rob,
+        "nominal_design": nom,
+        "improvement": gain,
+        "improvement_rel": gain / nom["measure"],
+        "robust_better": bool(gain > 0),
+        "time_s": time.perf_counter() - t0,
+    }

@@ -52,7 +52,13 @@ def sensitivity(prob: Problem, sol: Solution, unit: str) -> Sensitivity:
         if name == "excitation.speed" and prob.objective.speeds:
             continue  # the study's own speed(s) replace the pump's: not a datum here
         theta = p_opt[i]
-        rows.append({"parameter": name, "value": theta, f"dE_dtheta_{unit}_per_unit": d_phys[i],
-                     "elasticity": theta * d_phys[i] / sol.objective if sol.objective else 0.0,
-                     f"change_for_plus_1pct_{unit}": 0.01 * theta * d_phys[i]})
+        rows.append(
+            {
+                "parameter": name,
+                "value": theta,
+                f"dE_dtheta_{unit}_per_unit": d_phys[i],
+                "elasticity": theta * d_phys[i] / sol.objective if sol.objective else 0.0,
+                f"change_for_plus_1pct_{unit}": 0.01 * theta * d_phys[i],
+            }
+        )
     return Sensitivity(frame=pd.DataFrame(rows), lam_p_agreement=agree)

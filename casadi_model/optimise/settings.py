@@ -18,11 +18,15 @@ from .constraints import ResonanceConstraint, SagConstraint
 from .design import Variable
 from .feasibility import bound_infeasibility
 from .objectives import Objective
-from .transient_constraint import ClearancePoint, SpeedProfile, TransientConstraint
 from .robust import robust_settings
+from .transient_constraint import ClearancePoint, SpeedProfile, TransientConstraint
 
-VERIFICATION_DEFAULTS = {"grid_per_axis": 21, "multistart": 8, "scipy": True,
-                         "budget": 50_000}  # = verify.DEFAULT_BUDGET (evaluations)
+VERIFICATION_DEFAULTS = {
+    "grid_per_axis": 21,
+    "multistart": 8,
+    "scipy": True,
+    "budget": 50_000,
+}  # = verify.DEFAULT_BUDGET (evaluations)
 
 
 def objective_unit(quantity: str) -> str:
@@ -54,17 +58,21 @@ def objective_from(spec: dict, file, key: str) -> Objective:
     if "speed" in spec and "speeds" in spec:
         raise StudyError(file, f"{key}speeds", "either speed or speeds, not both", spec["speeds"])
     if "measure" in spec and "speeds" not in spec:
-        raise StudyError(file, f"{key}measure", "measure only together with a speeds band",
-                         spec["measure"])
+        raise StudyError(
+            file, f"{key}measure", "measure only together with a speeds band", spec["measure"]
+        )
     speeds = ()
     if "speed" in spec:
         speeds = (float(spec["speed"]),)
     elif "speeds" in spec:
         band = spec["speeds"]
         if not band["stop_rad_s"] > band["start_rad_s"]:
-            raise StudyError(file, f"{key}speeds.stop_rad_s",
-                             f"a stop above start_rad_s ({band['start_rad_s']:g})",
-                             band["stop_rad_s"])
+            raise StudyError(
+                file,
+                f"{key}speeds.stop_rad_s",
+                f"a stop above start_rad_s ({band['start_rad_s']:g})",
+                band["stop_rad_s"],
+            )
         speeds = tuple(np.linspace(band["start_rad_s"], band["stop_rad_s"], band["count"]))
     raw = spec["objective"]
     quantity = raw["quantity"] if isinstance(raw, dict) else raw  # mapping form: robust.py
@@ -73,8 +81,10 @@ def objective_from(spec: dict, file, key: str) -> Objective:
 
 def compare_objectives(study: Study) -> list[tuple[str, Objective]]:
     """``[(name, Objective)]`` of the study's ``compare`` entries."""
-    return [(c["name"], objective_from(c, study.source, f"compare[{k}]."))
-            for k, c in enumerate(study.settings.get("compare", []))]
+    return [
+        (c["name"], objective_from(c, study.source, f"compare[{k}]."))
+        for k, c in enumerate(study.settings.get("compare", []))
+    ]
 
 
 def _check_bounds(study: Study, raw: dict, key: str) -> tuple[float, float]:
@@ -85,8 +95,7 @@ def _check_bounds(study: Study, raw: dict, key: str) -> tuple[float, float]:
     if raw["parameter"] in SPRING_PARAMETERS[:6] and lo < 0:
         raise StudyError(study.source, key + ".lower", "a rigidity bound >= 0", lo)
     if raw["parameter"] in SPRING_PARAMETERS[6:] and (lo < -1 or hi > 1):
-        raise StudyError(study.source, key, "position bounds within +-1 m (SI: metres)",
-                         [lo, hi])
+        raise StudyError(study.source, key, "position bounds within +-1 m (SI: metres)", [lo, hi])
     return lo, hi
 
 
@@ -94,23 +103,33 @@ def _springs_of(study: Study, target: str, key: str) -> list[int]:
     try:
         return study.pump.select(target)
     except KeyError:
-        raise StudyError(study.source, key, "one of " + ", ".join(study.pump.targets()),
-                         target) from None
+        raise StudyError(
+            study.source, key, "one of " + ", ".join(study.pump.targets()), target
+        ) from None
 
 
 def _tie_of(study: Study, raw: dict, key: str) -> dict:
     """The variable's ``tie`` checked: only on a rigidity, other rigidity keys, factors > 0."""
     tie = raw.get("tie", {})
     if tie and raw["parameter"] not in RIGIDITY_KEYS:
-        raise StudyError(study.source, key + ".tie", "a tie only on a rigidity variable "
-                         "(" + ", ".join(RIGIDITY_KEYS) + ")", raw["parameter"])
+        raise StudyError(
+            study.source,
+            key + ".tie",
+            "a tie only on a rigidity variable (" + ", ".join(RIGIDITY_KEYS) + ")",
+            raw["parameter"],
+        )
     for par, factor in tie.items():
         tkey = f"{key}.tie.{par}"
         if par not in RIGIDITY_KEYS or par == raw["parameter"]:
-            raise StudyError(study.source, tkey, "a rigidity key other than the "
-                             f"variable's own {raw['parameter']!r} (one of " +
-                             ", ".join(k for k in RIGIDITY_KEYS if k != raw["parameter"])
-                             + ")", par)
+            raise StudyError(
+                study.source,
+                tkey,
+                "a rigidity key other than the "
+                f"variable's own {raw['parameter']!r} (one of "
+                + ", ".join(k for k in RIGIDITY_KEYS if k != raw["parameter"])
+                + ")",
+                par,
+            )
         if not float(factor) > 0:
             raise StudyError(study.source, tkey, "a tie factor > 0", factor)
     return tie
@@ -119,14 +138,20 @@ def _tie_of(study: Study, raw: dict, key: str) -> dict:
 def _refuse_rigidity_of_helical(study: Study, raw: dict, springs, key: str) -> None:
     """A rigidity variable on a spring given by its helical geometry is refused: its
     rigidities follow the geometry (issue 11; a free kzz with kxx left behind is the error)."""
-    helical = [study.pump.springs[i].name for i in springs
-               if study.pump.springs[i].helical is not None]
+    helical = [
+        study.pump.springs[i].name for i in springs if study.pump.springs[i].helical is not None
+    ]
     if raw["parameter"] in RIGIDITY_KEYS and helical:
-        raise StudyError(study.source, key + ".parameter", "", raw["parameter"],
-                         message=f"expected no rigidity variable on helical springs "
-                         f"({', '.join(helical)}): their rigidities follow their geometry; "
-                         "make wire_diameter, mean_radius or active_coils the variables instead "
-                         "(solved as kind spring_design)")
+        raise StudyError(
+            study.source,
+            key + ".parameter",
+            "",
+            raw["parameter"],
+            message=f"expected no rigidity variable on helical springs "
+            f"({', '.join(helical)}): their rigidities follow their geometry; "
+            "make wire_diameter, mean_radius or active_coils the variables instead "
+            "(solved as kind spring_design)",
+        )
 
 
 def variables_from(study: Study) -> list[Variable]:
@@ -139,18 +164,34 @@ def variables_from(study: Study) -> list[Variable]:
         lo, hi = _check_bounds(study, raw, key)
         for i in springs:
             if (i, raw["parameter"]) in seen:
-                raise StudyError(study.source, key, "a parameter of a spring not already set "
-                                 "by another variable", raw["target"])
+                raise StudyError(
+                    study.source,
+                    key,
+                    "a parameter of a spring not already set by another variable",
+                    raw["target"],
+                )
             seen.add((i, raw["parameter"]))
         tie = _tie_of(study, raw, key)
         ties += [(f"{key}.tie.{par}", par, springs) for par in tie]
-        out.append(Variable(raw["target"], raw["parameter"], lo, hi,
-                            tuple((par, float(f)) for par, f in tie.items())))
+        out.append(
+            Variable(
+                raw["target"],
+                raw["parameter"],
+                lo,
+                hi,
+                tuple((par, float(f)) for par, f in tie.items()),
+            )
+        )
     for tkey, par, springs in ties:  # after all variables: order in the file does not matter
         for i in springs:
             if (i, par) in seen:
-                raise StudyError(study.source, tkey, "a rigidity not also set by a free "
-                                 "variable (or another tie) of the same springs", par)
+                raise StudyError(
+                    study.source,
+                    tkey,
+                    "a rigidity not also set by a free "
+                    "variable (or another tie) of the same springs",
+                    par,
+                )
             seen.add((i, par))
     return out
 
@@ -163,8 +204,12 @@ def constraints_from(study: Study):
         r = raw["resonance"]
         lo, hi = (float(v) for v in r["band_rad_s"])
         if not lo < hi:
-            raise StudyError(study.source, "constraints.resonance.band_rad_s",
-                             "[lower, upper] with lower < upper", r["band_rad_s"])
+            raise StudyError(
+                study.source,
+                "constraints.resonance.band_rad_s",
+                "[lower, upper] with lower < upper",
+                r["band_rad_s"],
+            )
         margin = float(r.get("margin", 0.0))
         edge = lo / (1 + margin) if r["side"] == "below" else hi * (1 + margin)
         res = ResonanceConstraint(edge, r["side"])
@@ -177,11 +222,15 @@ def _profile_from(study: Study, knots, key: str) -> SpeedProfile:
     """A :class:`SpeedProfile` from ``[{t_s, speed_rad_s}]``; times must increase strictly."""
     for i in range(1, len(knots)):
         if not knots[i]["t_s"] > knots[i - 1]["t_s"]:
-            raise StudyError(study.source, f"{key}[{i}].t_s",
-                             f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
-                             knots[i]["t_s"])
-    return SpeedProfile(tuple(float(k["t_s"]) for k in knots),
-                        tuple(float(k["speed_rad_s"]) for k in knots))
+            raise StudyError(
+                study.source,
+                f"{key}[{i}].t_s",
+                f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
+                knots[i]["t_s"],
+            )
+    return SpeedProfile(
+        tuple(float(k["t_s"]) for k in knots), tuple(float(k["speed_rad_s"]) for k in knots)
+    )
 
 
 def _clearance_from(study: Study, raw, key: str) -> tuple:
@@ -190,16 +239,22 @@ def _clearance_from(study: Study, raw, key: str) -> tuple:
     for i, c in enumerate(raw):
         d, k = c["direction"], f"{key}[{i}]"
         if isinstance(d, str) and d not in ("radial_xy", "radial"):
-            raise StudyError(study.source, k + ".direction",
-                             "a 3-vector or 'radial_xy' or 'radial'", d)
+            raise StudyError(
+                study.source, k + ".direction", "a 3-vector or 'radial_xy' or 'radial'", d
+            )
         if not isinstance(d, str) and not np.linalg.norm(np.asarray(d, dtype=float)) > 0:
             raise StudyError(study.source, k + ".direction", "a non-zero 3-vector", d)
         if c["name"] in seen:
             raise StudyError(study.source, k + ".name", "a name not used before", c["name"])
         seen.add(c["name"])
-        out.append(ClearancePoint(c["name"], tuple(float(v) for v in c["point_m"]),
-                                  d if isinstance(d, str) else tuple(float(v) for v in d),
-                                  float(c["gap_m"])))
+        out.append(
+            ClearancePoint(
+                c["name"],
+                tuple(float(v) for v in c["point_m"]),
+                d if isinstance(d, str) else tuple(float(v) for v in d),
+                float(c["gap_m"]),
+            )
+        )
     return tuple(out)
 
 
@@ -211,8 +266,13 @@ def transient_from(study: Study) -> TransientConstraint | None:
     key = "constraints.transient"
     profile = _profile_from(study, raw["profile"], key + ".profile")
     points = _clearance_from(study, raw["clearance"], key + ".clearance")
-    return TransientConstraint(profile, points, float(raw.get("damping_ratio", 0.0)),
-                               int(raw.get("samples", 0)), raw.get("force", "exact"))
+    return TransientConstraint(
+        profile,
+        points,
+        float(raw.get("damping_ratio", 0.0)),
+        int(raw.get("samples", 0)),
+        raw.get("force", "exact"),
+    )
 
 
 def levers_from(study: Study) -> list[tuple]:
@@ -221,8 +281,7 @@ def levers_from(study: Study) -> list[tuple]:
     for k, raw in enumerate(study.settings.get("levers", [])):
         _springs_of(study, raw["target"], f"levers[{k}].target")
         if raw["parameter"] in RIGIDITY_KEYS and raw["value"] < 0:
-            raise StudyError(study.source, f"levers[{k}].value", "a rigidity >= 0",
-                             raw["value"])
+            raise StudyError(study.source, f"levers[{k}].value", "a rigidity >= 0", raw["value"])
         out.append((raw["target"], raw["parameter"], float(raw["value"])))
     return out
 
@@ -240,8 +299,7 @@ def solver_from(study: Study) -> tuple[str, dict]:
     opts = dict(study.settings.get("solver", {}))
     method = opts.pop("method", "ipopt")
     if opts.get("formulation") == "lifted" and method != "ipopt":
-        raise StudyError(study.source, "solver.formulation", "condensed with sqpmethod",
-                         "lifted")
+        raise StudyError(study.source, "solver.formulation", "condensed with sqpmethod", "lifted")
     return method, opts
 
 
@@ -250,12 +308,16 @@ def check_references(study: Study, variables) -> None:
     for k, c in enumerate(study.settings.get("curves", [])):
         variable_index(study, variables, c["variable"], f"curves[{k}].variable")
     for k, item in enumerate(study.settings.get("paper_design", [])):
-        v = variables[variable_index(study, variables, item["variable"],
-                                     f"paper_design[{k}].variable")]
+        v = variables[
+            variable_index(study, variables, item["variable"], f"paper_design[{k}].variable")
+        ]
         if not v.lower <= item["value"] <= v.upper:
-            raise StudyError(study.source, f"paper_design[{k}].value",
-                             f"a value within the bounds [{v.lower:g}, {v.upper:g}]",
-                             item["value"])
+            raise StudyError(
+                study.source,
+                f"paper_design[{k}].value",
+                f"a value within the bounds [{v.lower:g}, {v.upper:g}]",
+                item["value"],
+            )
 
 
 def check_feasible_box(study: Study, variables, resonance, sag) -> None:
@@ -283,9 +345,15 @@ def settings_from(study: Study) -> OptimiseSettings:
     """Read and check every setting (the run-time checks of ``casadi-model check`` too),
     including whether the bounds let each constraint be met."""
     if study.pump.excitation.loads:
-        raise StudyError(study.source, "pump", "", None, message="expected a pump without "
-                         "extra harmonic loads: the optimiser's energy Function solves the "
-                         "slider-crank force only (excitation.loads is not optimised yet)")
+        raise StudyError(
+            study.source,
+            "pump",
+            "",
+            None,
+            message="expected a pump without "
+            "extra harmonic loads: the optimiser's energy Function solves the "
+            "slider-crank force only (excitation.loads is not optimised yet)",
+        )
     variables = variables_from(study)
     objective = objective_from(study.settings, study.source, "")
     if isinstance(study.settings["objective"], dict) and "robust" in study.settings["objective"]:
@@ -304,8 +372,9 @@ def settings_from(study: Study) -> OptimiseSettings:
     verification = {**VERIFICATION_DEFAULTS, **study.settings.get("verification", {})}
     if transient is not None:
         check_transient_verification(study, verification)
-    return OptimiseSettings(variables, objective, res_c, sag_c, levers, verification,
-                            method, solver, transient)
+    return OptimiseSettings(
+        variables, objective, res_c, sag_c, levers, verification, method, solver, transient
+    )
 
 
 def check_transient_verification(study: Study, verification: dict) -> None:
@@ -313,7 +382,11 @@ def check_transient_verification(study: Study, verification: dict) -> None:
     do not know the clearance constraint (the optimum is verified by re-simulation)."""
     for key, off in (("grid_per_axis", 0), ("multistart", 0), ("scipy", False)):
         if verification[key] != off:
-            raise StudyError(study.source, f"verification.{key}",
-                             f"{str(off).lower()} with constraints.transient (the grid, multistart"
-                             " and scipy checks do not know the clearance; the optimum is "
-                             "verified by re-simulation)", verification[key])
+            raise StudyError(
+                study.source,
+                f"verification.{key}",
+                f"{str(off).lower()} with constraints.transient (the grid, multistart"
+                " and scipy checks do not know the clearance; the optimum is "
+                "verified by re-simulation)",
+                verification[key],
+            )

@@ -71,8 +71,9 @@ class GeometryVariable:
 
     def __post_init__(self):
         if self.parameter not in GEOMETRY_PARAMETERS + ANGLE_PARAMETERS:
-            raise ValueError(f"{self.parameter!r} is not one of "
-                             f"{GEOMETRY_PARAMETERS + ANGLE_PARAMETERS}")
+            raise ValueError(
+                f"{self.parameter!r} is not one of {GEOMETRY_PARAMETERS + ANGLE_PARAMETERS}"
+            )
         if not self.lower < self.upper:
             raise ValueError(f"{self.name}: lower {self.lower} must be < upper {self.upper}")
 
@@ -111,8 +112,9 @@ class DesignLimits:
 
 def designed_springs(pump: Pump, variables) -> list[int]:
     """Indices of the springs some geometry variable sets, in file order (each helical)."""
-    out = sorted({i for v in variables if v.parameter in GEOMETRY_PARAMETERS
-                  for i in pump.select(v.target)})
+    out = sorted(
+        {i for v in variables if v.parameter in GEOMETRY_PARAMETERS for i in pump.select(v.target)}
+    )
     for i in out:
         if pump.springs[i].helical is None:
             raise ValueError(f"spring {pump.springs[i].name} has no helical geometry")
@@ -132,8 +134,9 @@ def turned_springs(pump: Pump, variables) -> tuple[int, ...]:
     """The springs an angle variable turns, with those already inclined (model structure)."""
     from ..assembly import inclined_springs
 
-    turned = {i for v in variables if v.parameter in ANGLE_PARAMETERS
-              for i in pump.select(v.target)}
+    turned = {
+        i for v in variables if v.parameter in ANGLE_PARAMETERS for i in pump.select(v.target)
+    }
     return tuple(sorted(turned | set(inclined_springs(pump))))
 
 
@@ -192,8 +195,9 @@ def model_of(pump: Pump, variables=()):
     """The model the design uses: the pump's harmonics and loads, its inclined springs and
     those the angle variables turn."""
     e = pump.excitation
-    return pump_model(len(pump.springs), e.solved_harmonics, e.load_harmonics,
-                      turned_springs(pump, variables))
+    return pump_model(
+        len(pump.springs), e.solved_harmonics, e.load_harmonics, turned_springs(pump, variables)
+    )
 
 
 def axial_amplitudes_expr(model):
@@ -201,8 +205,10 @@ def axial_amplitudes_expr(model):
     rows = []
     for i in range(model.n_springs):
         a = model.spring_axis(i)
-        row = [(ca.dot(a, (model.spring_blocks[i] @ model.X_h[:, j])[0:3])) for j in
-               range(len(model.harmonics))]
+        row = [
+            (ca.dot(a, (model.spring_blocks[i] @ model.X_h[:, j])[0:3]))
+            for j in range(len(model.harmonics))
+        ]
         rows.append(ca.horzcat(*[ca.sqrt(x**2 + 1e-12) for x in row]))
     return ca.vertcat(*rows)
 
@@ -226,8 +232,9 @@ def clamped_buckling_deflection(free_length, mean_radius, E, G, end="fixed"):
     return free_length / (2 * (1 - ratio)) * (1 - ca.sqrt(ca.fmax(arg, 1e-12)))
 
 
-def check_rows(g: dict, static_load, amplitudes, limits: DesignLimits, surge_hz,
-               name: str) -> list[tuple]:
+def check_rows(
+    g: dict, static_load, amplitudes, limits: DesignLimits, surge_hz, name: str
+) -> list[tuple]:
     """``[(name, g_expr, lower, upper)]`` of one spring's design checks (``amplitudes``: the
     axial load amplitude at each band speed; ``surge_hz`` the highest excitation frequency)."""
     d, r, n = g["wire_diameter"], g["mean_radius"], g["active_coils"]
@@ -240,16 +247,24 @@ def check_rows(g: dict, static_load, amplitudes, limits: DesignLimits, surge_hz,
         if limits.stress:
             rows.append((f"{name}.stress[{k}]", (tau_m + tau_a) / allowable, -np.inf, 1.0))
         if limits.fatigue:
-            rows.append((f"{name}.fatigue[{k}]", limits.fatigue_factor * goodman_inverse(
-                tau_a, tau_m, g["tensile_strength"]), -np.inf, 1.0))
+            rows.append(
+                (
+                    f"{name}.fatigue[{k}]",
+                    limits.fatigue_factor * goodman_inverse(tau_a, tau_m, g["tensile_strength"]),
+                    -np.inf,
+                    1.0,
+                )
+            )
     if limits.surge_margin is not None:
         f_s = surge_frequency(d, r, n, g["G"], g["density"])
-        rows.append((f"{name}.surge_margin", (1 + limits.surge_margin) * surge_hz / f_s,
-                     -np.inf, 1.0))
+        rows.append(
+            (f"{name}.surge_margin", (1 + limits.surge_margin) * surge_hz / f_s, -np.inf, 1.0)
+        )
     deflection = g["free_length"] - g["installed_length"]
     if limits.buckling:
-        s_k = clamped_buckling_deflection(g["free_length"], r, g["E"], g["G"],
-                                          g.get("end", "fixed"))
+        s_k = clamped_buckling_deflection(
+            g["free_length"], r, g["E"], g["G"], g.get("end", "fixed")
+        )
         rows.append((f"{name}.buckling", deflection / s_k, -np.inf, 1.0))
     if limits.solid:
         solid = g.get("total_coils", n + 2) * d
@@ -266,7 +281,7 @@ def design_check_rows(pump: Pump, variables, z, p_full, speeds, limits: DesignLi
     s_idx = layout.index("excitation.speed")
     amps = []
     for w in speeds:
-        p_w = ca.vertcat(p_full[:s_idx], w, p_full[s_idx + 1:])
+        p_w = ca.vertcat(p_full[:s_idx], w, p_full[s_idx + 1 :])
         amps.append(amp_f(p_w))
     surge_hz = max(model.harmonics) * max(speeds) / (2 * math.pi)
     rows = []
@@ -274,8 +289,9 @@ def design_check_rows(pump: Pump, variables, z, p_full, speeds, limits: DesignLi
         g = spring_geometry(pump, variables, z, i)
         if g.get("model", "paper") == "column":
             g, _ = with_height(g, loads[i])
-        rows += check_rows(g, loads[i], [a[i] for a in amps], limits, surge_hz,
-                           pump.springs[i].name)
+        rows += check_rows(
+            g, loads[i], [a[i] for a in amps], limits, surge_hz, pump.springs[i].name
+        )
     return rows
 
 
@@ -317,18 +333,20 @@ class SpringDesign:
         p_full = geometry_map(self.pump, self.variables, z, P)
         s_idx = parameter_layout(self.pump).index("excitation.speed")
         if self.pump.excitation.loads:
-            raise ValueError("spring design: extra harmonic loads are not in the energy "
-                             "Function the objective is cut from; design without them")
+            raise ValueError(
+                "spring design: extra harmonic loads are not in the energy "
+                "Function the objective is cut from; design without them"
+            )
         ef = energy_function(model.n_springs, model.harmonics, model.inclined)
         out = ENERGY_OUTPUTS.index(self.quantity)
-        band = ca.vertcat(*[ef(ca.vertcat(p_full[:s_idx], w, p_full[s_idx + 1:]))[out]
-                            for w in self.speeds])
+        band = ca.vertcat(
+            *[ef(ca.vertcat(p_full[:s_idx], w, p_full[s_idx + 1 :]))[out] for w in self.speeds]
+        )
         rows = [(f"band[{k}]", band[k] - t, -np.inf, 0.0) for k in range(len(self.speeds))]
         if self.max_sag_m is not None:
             sag = -model.functions["static_displacement"](p_full)[2]
             rows.append(("sag", sag / self.max_sag_m, -np.inf, 1.0))
-        rows += design_check_rows(self.pump, self.variables, z, p_full, self.speeds,
-                                  self.limits)
+        rows += design_check_rows(self.pump, self.variables, z, p_full, self.speeds, self.limits)
         self.names = [r[0] for r in rows]
         self.lbg = np.array([r[2] for r in rows], dtype=float)
         self.ubg = np.array([r[3] for r in rows], dtype=float)
@@ -337,10 +355,18 @@ class SpringDesign:
         self.g_function = ca.Function("g", [z, t], [g])
         self.band_function = ca.Function("band", [z], [band])
         self.p_function = ca.Function("p", [z], [p_full])
-        self.solver = ca.nlpsol("spring_design", "ipopt", {"x": w, "f": t, "g": g},
-                                {"print_time": False, "ipopt.print_level": 0,
-                                 "ipopt.sb": "yes", "ipopt.tol": 1e-10,
-                                 "ipopt.max_iter": 500})
+        self.solver = ca.nlpsol(
+            "spring_design",
+            "ipopt",
+            {"x": w, "f": t, "g": g},
+            {
+                "print_time": False,
+                "ipopt.print_level": 0,
+                "ipopt.sb": "yes",
+                "ipopt.tol": 1e-10,
+                "ipopt.max_iter": 500,
+            },
+        )
 
     def start(self) -> np.ndarray:
         """The pump's own geometry and angles, scaled (clipped into the box)."""
@@ -363,18 +389,28 @@ class SpringDesign:
         x = np.asarray(sol["x"]).ravel()
         g = np.asarray(sol["g"]).ravel()
         feasible = bool(np.all(g <= self.ubg + 1e-7) and np.all(g >= self.lbg - 1e-7))
-        return {"z": x[:n], "values": np.array([v.value(x[j]) for j, v in
-                                                 enumerate(self.variables)]),
-                "objective": float(x[n]), "success": bool(stats["success"]) and feasible,
-                "status": str(stats["return_status"]), "lam_g": np.asarray(sol["lam_g"]).ravel(),
-                "lam_x": np.asarray(sol["lam_x"]).ravel()[:n], "g": g}
+        return {
+            "z": x[:n],
+            "values": np.array([v.value(x[j]) for j, v in enumerate(self.variables)]),
+            "objective": float(x[n]),
+            "success": bool(stats["success"]) and feasible,
+            "status": str(stats["return_status"]),
+            "lam_g": np.asarray(sol["lam_g"]).ravel(),
+            "lam_x": np.asarray(sol["lam_x"]).ravel()[:n],
+            "g": g,
+        }
 
     def active_bounds(self, sol: dict, tol: float = 1e-7) -> list[dict]:
         """Variables at a bound with their multipliers (N of objective per unit of ``z``)."""
-        return [{"variable": v.name, "bound": "lower" if sol["z"][j] < 0.5 else "upper",
-                 "multiplier": float(sol["lam_x"][j])}
-                for j, v in enumerate(self.variables)
-                if min(sol["z"][j], 1 - sol["z"][j]) <= tol]
+        return [
+            {
+                "variable": v.name,
+                "bound": "lower" if sol["z"][j] < 0.5 else "upper",
+                "multiplier": float(sol["lam_x"][j]),
+            }
+            for j, v in enumerate(self.variables)
+            if min(sol["z"][j], 1 - sol["z"][j]) <= tol
+        ]
 
     def active_constraints(self, sol: dict, tol: float = 1e-6) -> list[dict]:
         """Constraints at a bound with their multipliers (N of objective per unit of ``g``)."""
@@ -382,11 +418,19 @@ class SpringDesign:
         for k, name in enumerate(self.names):
             if name.startswith("band["):
                 continue
-            at_upper = (np.isfinite(self.ubg[k])
-                        and abs(sol["g"][k] - self.ubg[k]) <= tol * max(1.0, abs(self.ubg[k])))
-            at_lower = (np.isfinite(self.lbg[k])
-                        and abs(sol["g"][k] - self.lbg[k]) <= tol * max(1.0, abs(self.lbg[k])))
+            at_upper = np.isfinite(self.ubg[k]) and abs(sol["g"][k] - self.ubg[k]) <= tol * max(
+                1.0, abs(self.ubg[k])
+            )
+            at_lower = np.isfinite(self.lbg[k]) and abs(sol["g"][k] - self.lbg[k]) <= tol * max(
+                1.0, abs(self.lbg[k])
+            )
             if at_upper or at_lower:
-                out.append({"constraint": name, "bound": "upper" if at_upper else "lower",
-                            "value": float(sol["g"][k]), "multiplier": float(sol["lam_g"][k])})
+                out.append(
+                    {
+                        "constraint": name,
+                        "bound": "upper" if at_upper else "lower",
+                        "value": float(sol["g"][k]),
+                        "multiplier": float(sol["lam_g"][k]),
+                    }
+                )
         return out

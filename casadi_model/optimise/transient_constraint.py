@@ -175,8 +175,7 @@ def force_coefficients(model, p0: np.ndarray, offset: float, tc: TransientConstr
     t = ca.SX.sym("t")
     t_k, w_k = ca.DM(tc.profile.t_s), ca.DM(tc.profile.speed_rad_s)
     theta, omega, alpha = profile_exprs(t, t_k, w_k)
-    f = ca.substitute(piston_force_expr(model, theta, omega, alpha, tc.force), model.p,
-                      ca.DM(p0))
+    f = ca.substitute(piston_force_expr(model, theta, omega, alpha, tc.force), model.p, ca.DM(p0))
     direction = np.asarray(ca.evalf(shaking_force_direction(offset))).ravel()
     h, n = tc.step_s, tc.steps
     nodes = (tc.profile.t_s[0] + h * (np.arange(n)[:, None] + CHEBYSHEV[None, :])).ravel()
@@ -215,10 +214,15 @@ class DiscreteTransient:
         K = model.functions["stiffness_matrix"](p)
         h, w0, n = self.tc.step_s, self.w0, 16
         Minv = ca.DM(np.linalg.inv(self.M))
-        C = (modal_damping_expr(K, self.M, self.tc.damping_ratio) if self.tc.damping_ratio
-             else ca.DM.zeros(6, 6))
-        A = ca.vertcat(ca.horzcat(ca.DM.zeros(6, 6), w0 * ca.DM.eye(6)),
-                       ca.horzcat(-ca.mtimes(Minv, K) / w0, -ca.mtimes(Minv, C)))
+        C = (
+            modal_damping_expr(K, self.M, self.tc.damping_ratio)
+            if self.tc.damping_ratio
+            else ca.DM.zeros(6, 6)
+        )
+        A = ca.vertcat(
+            ca.horzcat(ca.DM.zeros(6, 6), w0 * ca.DM.eye(6)),
+            ca.horzcat(-ca.mtimes(Minv, K) / w0, -ca.mtimes(Minv, C)),
+        )
         aug = ca.SX.zeros(n, n)
         aug[:12, :12] = A * h
         aug[:12, 12] = ca.DM(self.b) * h
@@ -226,8 +230,7 @@ class DiscreteTransient:
             aug[12 + j, 13 + j] = 1.0
         num = ca.Function("aug", [p], [aug])(parameter_vector(self.pump))
         E = taylor_expm(aug, squarings=self._squarings(np.asarray(num) * 4))
-        return ca.Function("step_matrices", [p], [E[:12, :12], E[:12, 12:]], ["p"],
-                           ["Phi", "G"])
+        return ca.Function("step_matrices", [p], [E[:12, :12], E[:12, 12:]], ["p"], ["Phi", "G"])
 
     def _trajectory(self) -> ca.Function:
         """``p -> (Y 12 x N, G rows)``: the scaled state after each step and the constraint
@@ -301,8 +304,6 @@ def pump_at(pump, variables, values):
     return pump
 
 
-
-
 DENSE_FACTOR = 4
 ACTIVE_ROW_TOL = 1e-6
 
@@ -311,9 +312,15 @@ def dense_transient(pump, variables, values, tc: TransientConstraint, label=None
     """Re-simulate a design through ``tc.profile`` with CVODES at tight tolerances
     (:func:`casadi_model.transient.transient`, 1e-12 / 1e-15) on a grid
     :data:`DENSE_FACTOR` times finer than the constraint's."""
-    return transient(pump_at(pump, variables, values), tc.profile,
-                     DENSE_FACTOR * tc.steps + 1, damping_ratio=tc.damping_ratio,
-                     force=tc.force, clearance=tc.points, label=label)
+    return transient(
+        pump_at(pump, variables, values),
+        tc.profile,
+        DENSE_FACTOR * tc.steps + 1,
+        damping_ratio=tc.damping_ratio,
+        force=tc.force,
+        clearance=tc.points,
+        label=label,
+    )
 
 
 def row_scale(pt: ClearancePoint) -> int:
@@ -333,14 +340,16 @@ def tightened_bounds(tc: TransientConstraint, ubg_rows: np.ndarray, dense_max) -
     return ub.ravel(), changed
 
 
-def point_report(tc: TransientConstraint, tr, rows, ubg_rows, lam_rows, f_scale: float,
-                 unit: str) -> dict:
+def point_report(
+    tc: TransientConstraint, tr, rows, ubg_rows, lam_rows, f_scale: float, unit: str
+) -> dict:
     """Per point: the NLP's sampled and the dense re-simulated maximum, margin, knocks, and the
     active samples (rows within :data:`ACTIVE_ROW_TOL` of their bound) with multipliers and
     ``dF*/d gap`` (envelope: ``-sum lam f_scale power / gap``)."""
     n = tc.steps
-    rows, ubg_rows, lam_rows = (np.asarray(a, float).reshape(len(tc.points), n)
-                                for a in (rows, ubg_rows, lam_rows))
+    rows, ubg_rows, lam_rows = (
+        np.asarray(a, float).reshape(len(tc.points), n) for a in (rows, ubg_rows, lam_rows)
+    )
     summary, times = tr.clearance_summary(), tc.times_s
     out = {}
     for i, pt in enumerate(tc.points):
@@ -354,14 +363,31 @@ def point_report(tc: TransientConstraint, tr, rows, ubg_rows, lam_rows, f_scale:
             "nlp_time_of_max_s": float(times[int(np.argmax(nlp))]),
             "nlp_bound_m": float(pt.gap_m * ubg_rows[i].min() ** (1 / c)),
             "active": bool(active.size),
-            "active_samples": [{"t_s": float(times[k]), "excursion_m": float(nlp[k]),
-                                f"multiplier_{unit}": float(m)}
-                               for k, m in zip(active, lam)],
+            "active_samples": [
+                {
+                    "t_s": float(times[k]),
+                    "excursion_m": float(nlp[k]),
+                    f"multiplier_{unit}": float(m),
+                }
+                for k, m in zip(active, lam)
+            ],
             f"gap_derivative_{unit}_per_m": float(-lam.sum() * c / pt.gap_m),
         }
     return out
 
 
-__all__ = ["ClearancePoint", "DiscreteTransient", "SpeedProfile", "TransientConstraint",
-           "dense_transient", "measure_function", "modal_damping_expr", "newton_schulz_sqrtm",
-           "point_report", "pump_at", "taylor_expm", "tightened_bounds", "transient_block"]
+__all__ = [
+    "ClearancePoint",
+    "DiscreteTransient",
+    "SpeedProfile",
+    "TransientConstraint",
+    "dense_transient",
+    "measure_function",
+    "modal_damping_expr",
+    "newton_schulz_sqrtm",
+    "point_report",
+    "pump_at",
+    "taylor_expm",
+    "tightened_bounds",
+    "transient_block",
+]

@@ -105,13 +105,17 @@ def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
         A = np.array(cols).T
         import scipy.optimize  # lazy: only a proof needs it
 
-        fit = scipy.optimize.lsq_linear(A, -gf, bounds=(lb, [np.inf] * len(lb)),
-                                        method="bvls", tol=1e-14)
+        fit = scipy.optimize.lsq_linear(
+            A, -gf, bounds=(lb, [np.inf] * len(lb)), method="bvls", tol=1e-14
+        )
         r = gf + A @ fit.x
     else:
         r = gf
-    return {"stationarity": float(np.max(np.abs(r))) if r.size else 0.0,
-            "primal_infeasibility": float(viol), "active": active}
+    return {
+        "stationarity": float(np.max(np.abs(r))) if r.size else 0.0,
+        "primal_infeasibility": float(viol),
+        "active": active,
+    }
 
 
 def sobol_points(dim: int, count: int, seed: int) -> np.ndarray:
@@ -126,8 +130,38 @@ def sobol_points(dim: int, count: int, seed: int) -> np.ndarray:
     return qmc.Sobol(dim, scramble=True, seed=seed).random_base2(m)[:count]
 
 
-PRIMES = (2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37, 41, 43, 47, 53, 59, 61, 67, 71, 73, 79,
-          83, 89, 97, 101, 103, 107, 109, 113)
+PRIMES = (
+    2,
+    3,
+    5,
+    7,
+    11,
+    13,
+    17,
+    19,
+    23,
+    29,
+    31,
+    37,
+    41,
+    43,
+    47,
+    53,
+    59,
+    61,
+    67,
+    71,
+    73,
+    79,
+    83,
+    89,
+    97,
+    101,
+    103,
+    107,
+    109,
+    113,
+)
 
 
 def halton_points(dim: int, count: int, skip: int = 1) -> np.ndarray:
@@ -211,10 +245,15 @@ class GridPlan:
         >>> grid_plan(5, 21, 101, 50_000).describe().split(" (")[0]
         'Halton sample of 495 points in 5 dimensions x 101 speed(s) = 49995 evaluations'
         """
-        what = (f"grid {self.per_axis}^{self.dim} = {self.points} points" if self.kind == "grid"
-                else f"Halton sample of {self.points} points in {self.dim} dimensions")
-        return (f"{what} x {self.speeds} speed(s) = {self.evaluations} evaluations "
-                f"(budget {self.budget})")
+        what = (
+            f"grid {self.per_axis}^{self.dim} = {self.points} points"
+            if self.kind == "grid"
+            else f"Halton sample of {self.points} points in {self.dim} dimensions"
+        )
+        return (
+            f"{what} x {self.speeds} speed(s) = {self.evaluations} evaluations "
+            f"(budget {self.budget})"
+        )
 
 
 def grid_plan(dim: int, per_axis: int, speeds: int, budget: int | None = None) -> GridPlan:
@@ -234,11 +273,11 @@ def grid_plan(dim: int, per_axis: int, speeds: int, budget: int | None = None) -
     if budget < 1:
         raise ValueError(f"budget {budget} is not a positive number of evaluations")
     max_points = max(1, budget // max(speeds, 1))
-    if per_axis ** dim <= max_points:
-        return GridPlan("grid", dim, per_axis ** dim, per_axis, per_axis, speeds, budget)
+    if per_axis**dim <= max_points:
+        return GridPlan("grid", dim, per_axis**dim, per_axis, per_axis, speeds, budget)
     if dim <= SAMPLE_ABOVE:
         n = max(2, math.floor(max_points ** (1.0 / dim) + 1e-9))
-        return GridPlan("grid", dim, n ** dim, n, per_axis, speeds, budget)
+        return GridPlan("grid", dim, n**dim, n, per_axis, speeds, budget)
     return GridPlan("halton", dim, max_points, None, per_axis, speeds, budget)
 
 
@@ -286,16 +325,23 @@ def feasible_mask(prob: Problem, Z) -> np.ndarray:
     if prob.resonance is not None:
         A = prob.map_columns("resonance_matrix", Z, q).reshape(6, Z.shape[1], 6)
         A = np.transpose(A, (1, 0, 2))
-        ok &= np.linalg.eigvalsh(0.5 * (A + np.transpose(A, (0, 2, 1))))[:, 0] \
-            >= prob.resonance.eps * (1 - 1e-6)
+        ok &= np.linalg.eigvalsh(0.5 * (A + np.transpose(A, (0, 2, 1))))[
+            :, 0
+        ] >= prob.resonance.eps * (1 - 1e-6)
     if prob.sag is not None:
         s = prob.map_columns("sag", Z, q).ravel()
         ok &= s <= prob.sag.max_sag_m * (1 + 1e-9)
     return ok
 
 
-def grid_check(prob: Problem, active: list[int], base_z, per_axis: int,
-               budget: int | None = None, chunk: int = EVAL_CHUNK) -> GridCheck:
+def grid_check(
+    prob: Problem,
+    active: list[int],
+    base_z,
+    per_axis: int,
+    budget: int | None = None,
+    chunk: int = EVAL_CHUNK,
+) -> GridCheck:
     """Grid (or Halton sample, :func:`grid_plan`) over the variables ``active`` (others held at
     ``base_z``), evaluated chunk by chunk within ``budget`` evaluations, with a progress bar.
 
@@ -323,8 +369,14 @@ def grid_check(prob: Problem, active: list[int], base_z, per_axis: int,
         b = int(np.argmin(f))
         if f[b] < best:
             best, best_z = float(f[b]), Z[:, b].copy()
-    return GridCheck(points=plan.points, per_axis=plan.per_axis, best_objective=best,
-                     best_values=prob.values(best_z), feasible=feasible, plan=plan)
+    return GridCheck(
+        points=plan.points,
+        per_axis=plan.per_axis,
+        best_objective=best,
+        best_values=prob.values(best_z),
+        feasible=feasible,
+        plan=plan,
+    )
 
 
 def multistart(prob: Problem, starts: int, fixed: dict) -> list[Solution]:
@@ -360,6 +412,7 @@ def _scipy_objective(prob: Problem, full, free, base, q):
     nf = len(free)
     band = prob.band_function
     if not prob.objective.epigraph:
+
         def fun(x):
             return float(prob.objective_function(full(x), q)) / prob.f_scale
 
@@ -384,8 +437,13 @@ def _scipy_objective(prob: Problem, full, free, base, q):
         return np.hstack([-Jz, np.ones((Jz.shape[0], 1))])
 
     x0 = np.append(base[free], float(np.max(np.asarray(band(base, q)))) / prob.f_scale)
-    return (fun, jac, [{"type": "ineq", "fun": c_band, "jac": cj_band}], x0,
-            [(0.0, 1.0)] * nf + [(None, None)])
+    return (
+        fun,
+        jac,
+        [{"type": "ineq", "fun": c_band, "jac": cj_band}],
+        x0,
+        [(0.0, 1.0)] * nf + [(None, None)],
+    )
 
 
 def _scipy_constraints(prob: Problem, full, free, q) -> list:
@@ -393,13 +451,20 @@ def _scipy_constraints(prob: Problem, full, free, q) -> list:
     nf = len(free)
     cons = []
     if prob.sag is not None:
-        cons.append({
-            "type": "ineq",
-            "fun": lambda x: np.array([1.0 - float(prob.sag_function(full(x), q))
-                                       / prob.sag.max_sag_m]),
-            "jac": lambda x: np.pad(-np.asarray(prob.sag_jac_function(full(x), q))[:, free]
-                                    / prob.sag.max_sag_m, ((0, 0), (0, len(x) - nf)))})
+        cons.append(
+            {
+                "type": "ineq",
+                "fun": lambda x: np.array(
+                    [1.0 - float(prob.sag_function(full(x), q)) / prob.sag.max_sag_m]
+                ),
+                "jac": lambda x: np.pad(
+                    -np.asarray(prob.sag_jac_function(full(x), q))[:, free] / prob.sag.max_sag_m,
+                    ((0, 0), (0, len(x) - nf)),
+                ),
+            }
+        )
     if prob.resonance is not None:
+
         def c_res(x):
             A = np.asarray(prob.resonance_matrix(full(x), q))
             return np.array([np.linalg.eigvalsh(0.5 * (A + A.T))[0] - prob.resonance.eps])
@@ -427,14 +492,29 @@ def scipy_check(prob: Problem, fixed: dict, z0=None) -> ScipyCheck:
     t0 = time.perf_counter()
     import scipy.optimize  # lazy: only the scipy check needs it
 
-    res = scipy.optimize.minimize(fun, x0, jac=jac, bounds=bounds, constraints=cons,
-                                  method="SLSQP", options={"ftol": 1e-14, "maxiter": 500})
+    res = scipy.optimize.minimize(
+        fun,
+        x0,
+        jac=jac,
+        bounds=bounds,
+        constraints=cons,
+        method="SLSQP",
+        options={"ftol": 1e-14, "maxiter": 500},
+    )
     dt = time.perf_counter() - t0
-    z = full(np.clip(res.x, 0, 1) if not prob.objective.epigraph
-             else np.append(np.clip(res.x[:nf], 0, 1), res.x[-1]))
-    return ScipyCheck(values=prob.values(z), objective=float(prob.evaluate(z[:, None])[0]),
-                      success=bool(res.success), message=str(res.message),
-                      iterations=int(res.nit), time_s=dt)
+    z = full(
+        np.clip(res.x, 0, 1)
+        if not prob.objective.epigraph
+        else np.append(np.clip(res.x[:nf], 0, 1), res.x[-1])
+    )
+    return ScipyCheck(
+        values=prob.values(z),
+        objective=float(prob.evaluate(z[:, None])[0]),
+        success=bool(res.success),
+        message=str(res.message),
+        iterations=int(res.nit),
+        time_s=dt,
+    )
 
 
 def resonance_check(prob: Problem, z) -> dict:
@@ -447,11 +527,19 @@ def resonance_check(prob: Problem, z) -> dict:
     out = {"natural_frequencies_rad_s": omega.tolist(), "dominant_dof": modal.dominant_dof}
     if prob.resonance is not None:
         wc = prob.resonance.omega_rad_s
-        ok = bool(np.all(omega < wc)) if prob.resonance.side == "below" else bool(
-            np.all(omega > wc))
-        out.update({"limit_rad_s": wc, "side": prob.resonance.side, "satisfied": ok,
-                    "closest_rad_s": float(omega.max() if prob.resonance.side == "below"
-                                           else omega.min())})
+        ok = (
+            bool(np.all(omega < wc)) if prob.resonance.side == "below" else bool(np.all(omega > wc))
+        )
+        out.update(
+            {
+                "limit_rad_s": wc,
+                "side": prob.resonance.side,
+                "satisfied": ok,
+                "closest_rad_s": float(
+                    omega.max() if prob.resonance.side == "below" else omega.min()
+                ),
+            }
+        )
     return out
 
 

@@ -95,18 +95,24 @@ def run_study(study):
 def study_file_schema() -> dict:
     """JSON Schema of a study file: common keys plus, per ``kind``, that kind's keys."""
     common = copy.deepcopy(COMMON_STUDY_PROPERTIES)
-    common["pump"] = {"oneOf": [{"type": "string"}, copy.deepcopy(PUMP_SCHEMA)],
-                      "description": "pump file path (relative to the study) or inline pump"}
+    common["pump"] = {
+        "oneOf": [{"type": "string"}, copy.deepcopy(PUMP_SCHEMA)],
+        "description": "pump file path (relative to the study) or inline pump",
+    }
     kinds = known_kinds()
     branches = []
     for kind in kinds:
         props, required = kind_schema(kind)
-        branches.append({
-            "if": {"properties": {"kind": {"const": kind}}},
-            "then": {"properties": {**{k: {} for k in common}, **copy.deepcopy(props)},
-                     "required": ["kind", "title", "pump", *required],
-                     "additionalProperties": False},
-        })
+        branches.append(
+            {
+                "if": {"properties": {"kind": {"const": kind}}},
+                "then": {
+                    "properties": {**{k: {} for k in common}, **copy.deepcopy(props)},
+                    "required": ["kind", "title", "pump", *required],
+                    "additionalProperties": False,
+                },
+            }
+        )
     return {
         "$schema": DIALECT,
         "title": "casadi-model study file",

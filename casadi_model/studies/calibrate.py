@@ -19,30 +19,39 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-
 from ..assembly import mass_matrix_of, stiffness_matrix_numeric
-from ..calibrate import (LAYOUT_NAMES, algebraic_roots_from_printed_k, apply_layout,
-                         calibrate_crank_radius, fit_layout)
-from ..lazy import lazy_module
-from ..pump import Study
-from ..schema import number_schema
+from ..calibrate import (
+    LAYOUT_NAMES,
+    algebraic_roots_from_printed_k,
+    apply_layout,
+    calibrate_crank_radius,
+    fit_layout,
+)
+from ..comparisons import eq15_16_rows
 from ..energy import energies
 from ..errors import StudyError
-from ..comparisons import eq15_16_rows
+from ..lazy import lazy_module
 from ..modal import modal_analysis, paper_order_baseline
-from ..paper import BASELINE_RAD_S, CONDITION_RIGIDITY, CONDITIONS, PUBLISHED
 from ..notes import calibrate as calibrate_notes
+from ..paper import BASELINE_RAD_S, CONDITION_RIGIDITY, CONDITIONS, PUBLISHED
 from ..plotting import plot_crank_intervals, plot_fit_residuals
+from ..pump import Study
 from ..results import StudyResult, comparison_frame, comparison_row
+from ..schema import number_schema
 
 pd = lazy_module("pandas")
 
 SETTINGS = {
     "corners": {"type": "string", "minLength": 1},
     "centre": {"type": "string", "minLength": 1},
-    "ixx_starts": {"type": "array", "minItems": 1, "maxItems": 6,
-                   "items": number_schema("an inertia > 0 in kg m^2", "kg*m^2",
-                                                exclusiveMinimum=0, maximum=10)},
+    "ixx_starts": {
+        "type": "array",
+        "minItems": 1,
+        "maxItems": 6,
+        "items": number_schema(
+            "an inertia > 0 in kg m^2", "kg*m^2", exclusiveMinimum=0, maximum=10
+        ),
+    },
 }
 REQUIRED: list = []
 
@@ -52,22 +61,32 @@ def _select(study: Study, key: str, default: str, count: int) -> tuple[int, ...]
     try:
         idx = study.pump.select(target)
     except KeyError:
-        raise StudyError(study.source, key, "one of " + ", ".join(study.pump.targets()),
-                         target) from None
+        raise StudyError(
+            study.source, key, "one of " + ", ".join(study.pump.targets()), target
+        ) from None
     if len(idx) != count:
-        raise StudyError(study.source, key, f"a target selecting exactly {count} spring(s)",
-                         target, message=f"expected a target selecting exactly {count} "
-                         f"spring(s), got {target!r} selecting {len(idx)}")
+        raise StudyError(
+            study.source,
+            key,
+            f"a target selecting exactly {count} spring(s)",
+            target,
+            message=f"expected a target selecting exactly {count} "
+            f"spring(s), got {target!r} selecting {len(idx)}",
+        )
     return idx
 
 
 def _check_uniform_rigidity(study: Study, springs) -> tuple[float, float, float]:
     rig = {study.pump.springs[i].rigidity for i in springs}
     if len(rig) != 1:
-        raise StudyError(study.source, "pump.springs", "the five springs with equal rigidities "
-                         "(the printed K is 5x one spring's)", None,
-                         message="expected all five springs to share one rigidity set (the "
-                         "printed K totals are exactly 5x one spring's), got several")
+        raise StudyError(
+            study.source,
+            "pump.springs",
+            "the five springs with equal rigidities (the printed K is 5x one spring's)",
+            None,
+            message="expected all five springs to share one rigidity set (the "
+            "printed K totals are exactly 5x one spring's), got several",
+        )
     r = next(iter(rig))
     if r.kxx != r.kyy or r.ktx != r.kty:
         raise StudyError(study.source, "pump.springs", "kxx == kyy and ktx == kty", None)
@@ -78,29 +97,42 @@ def _comparison(fit, fitted_pump, crank) -> pd.DataFrame:
     rows = []
     for rec in fit.residuals.itertuples():
         pub = PUBLISHED[rec.quantity]
-        rows.append(comparison_row(
-            f"{rec.quantity}: {pub.description} [fitted]", pub, rec.ours,
-            note=f"fitted; residual {rec.residual_in_half_units:+.3f} half-units of the last "
-                 "printed digit",
-            miss_note="beyond the printed precision: the printed numbers are not exactly "
-                      "consistent with one layout (FINDINGS.md s.4)"))
+        rows.append(
+            comparison_row(
+                f"{rec.quantity}: {pub.description} [fitted]",
+                pub,
+                rec.ours,
+                note=f"fitted; residual {rec.residual_in_half_units:+.3f} half-units of the last "
+                "printed digit",
+                miss_note="beyond the printed precision: the printed numbers are not exactly "
+                "consistent with one layout (FINDINGS.md s.4)",
+            )
+        )
     K = stiffness_matrix_numeric(fitted_pump)
     modal = modal_analysis(K, mass_matrix_of(fitted_pump))
     order = paper_order_baseline(modal, BASELINE_RAD_S)
     rows += [dict(r, note="check, not fitted; " + r["note"]) for r in eq15_16_rows(modal, order)]
     for cond in CONDITIONS:
         pump_c = fitted_pump.with_excitation(crank_radius=crank.crank_radius_m)
-        pump_c = pump_c.with_rigidity("suspension", CONDITION_RIGIDITY[cond]) \
-            if cond != "baseline" else pump_c
+        pump_c = (
+            pump_c.with_rigidity("suspension", CONDITION_RIGIDITY[cond])
+            if cond != "baseline"
+            else pump_c
+        )
         e = energies(pump_c)
         for what, key in (("KE", "paper_kinetic_J"), ("PE", "paper_potential_J")):
             pub = PUBLISHED[f"table2.{cond}.{what}"]
             lo, hi = pub.value, pub.value + pub.unit_in_last_place
-            rows.append(comparison_row(
-                f"table2.{cond}.{what}: {what} paper convention (J) at the calibrated R",
-                pub, e[key], tolerance=0.003,
-                note=f"R fitted to these six values; truncated-reading interval "
-                     f"[{lo:g}, {hi:g}) {'contains' if lo <= e[key] < hi else 'misses'} ours"))
+            rows.append(
+                comparison_row(
+                    f"table2.{cond}.{what}: {what} paper convention (J) at the calibrated R",
+                    pub,
+                    e[key],
+                    tolerance=0.003,
+                    note=f"R fitted to these six values; truncated-reading interval "
+                    f"[{lo:g}, {hi:g}) {'contains' if lo <= e[key] < hi else 'misses'} ours",
+                )
+            )
     return comparison_frame(rows)
 
 
@@ -115,23 +147,35 @@ def run(study: Study) -> StudyResult:
         for ixx in study.settings.get("ixx_starts", [0.10618, 0.010618]):
             starts[f"{name}_Ixx_{ixx:g}"] = {**root, "Ixx": float(ixx)}
     fit = fit_layout(study.pump, corners, centre, starts)
-    other = min(s["objective"] for s in fit.starts if s["start"].startswith(
-        "shockloop_below" if fit.start.startswith("shockloop_above") else "shockloop_above"))
+    other = min(
+        s["objective"]
+        for s in fit.starts
+        if s["start"].startswith(
+            "shockloop_below" if fit.start.startswith("shockloop_above") else "shockloop_above"
+        )
+    )
     fitted = apply_layout(study.pump, corners, centre, fit.values)
     crank = calibrate_crank_radius(fitted, corners)
-    fitted = replace(fitted, excitation=replace(fitted.excitation,
-                                                crank_radius=round(crank.crank_radius_m, 7)))
+    fitted = replace(
+        fitted, excitation=replace(fitted.excitation, crank_radius=round(crank.crank_radius_m, 7))
+    )
     comp = _comparison(fit, fitted, crank)
     summary = {
-        "study": study.name, "kind": study.kind, "title": study.title,
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
         "reproduces": study.reproduces,
         "layout": {k: fit.values[k] for k in LAYOUT_NAMES[:5]},
         "Ixx": fit.values["Ixx"],
         "layout_std_error": fit.std_errors,
         "start_kept": fit.start,
-        "fit": {"objective": fit.objective, "status": fit.status, "iterations": fit.iterations,
-                "residuals": len(fit.residuals),
-                "max_abs_residual_half_units": float(fit.residuals.residual_in_half_units.abs().max())},
+        "fit": {
+            "objective": fit.objective,
+            "status": fit.status,
+            "iterations": fit.iterations,
+            "residuals": len(fit.residuals),
+            "max_abs_residual_half_units": float(fit.residuals.residual_in_half_units.abs().max()),
+        },
         "algebraic_roots": roots,
         "positions_m": {s.name: list(s.position) for s in fitted.springs},
         "crank_radius_m": crank.crank_radius_m,
@@ -140,16 +184,30 @@ def run(study: Study) -> StudyResult:
         "reading": crank.reading,
         "crank_radius_least_squares_m": crank.least_squares_m,
         "readings_consistent": crank.consistent,
-        "paper_comparison": {"rows": len(comp), "pass": int((comp.status == "pass").sum()),
-                             "miss": int((comp.status == "miss").sum())},
+        "paper_comparison": {
+            "rows": len(comp),
+            "pass": int((comp.status == "pass").sum()),
+            "miss": int((comp.status == "miss").sum()),
+        },
     }
-    starts_frame = pd.DataFrame([{k: v for k, v in s.items() if k != "solution"}
-                                 | {f"fitted_{n}": x for n, x in zip(LAYOUT_NAMES, s["solution"])}
-                                 for s in fit.starts])
-    tables = {"residuals": fit.residuals, "paper_comparison": comp, "starts": starts_frame,
-              "crank_intervals": crank.intervals}
-    figures = {"residuals": lambda ax=None: plot_fit_residuals(fit.residuals, ax=ax),
-               "crank_radius": lambda ax=None: plot_crank_intervals(
-                   crank.intervals, crank.reading, crank.interval_m, crank.crank_radius_m, ax=ax)}
+    starts_frame = pd.DataFrame(
+        [
+            {k: v for k, v in s.items() if k != "solution"}
+            | {f"fitted_{n}": x for n, x in zip(LAYOUT_NAMES, s["solution"])}
+            for s in fit.starts
+        ]
+    )
+    tables = {
+        "residuals": fit.residuals,
+        "paper_comparison": comp,
+        "starts": starts_frame,
+        "crank_intervals": crank.intervals,
+    }
+    figures = {
+        "residuals": lambda ax=None: plot_fit_residuals(fit.residuals, ax=ax),
+        "crank_radius": lambda ax=None: plot_crank_intervals(
+            crank.intervals, crank.reading, crank.interval_m, crank.crank_radius_m, ax=ax
+        ),
+    }
     texts = {"notes.md": calibrate_notes.render(fit, crank, roots, {"other": other})}
     return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)

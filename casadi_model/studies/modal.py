@@ -18,7 +18,7 @@ import numpy as np
 from ..assembly import DOF, mass_matrix_of, stiffness_matrix_numeric
 from ..comparisons import eq15_16_rows
 from ..lazy import lazy_module
-from ..modal import ModalResult, mode_labels, modal_analysis, paper_order_baseline, rpm_of
+from ..modal import ModalResult, modal_analysis, mode_labels, paper_order_baseline, rpm_of
 from ..notes import modal as modal_notes
 from ..paper import BASELINE_RAD_S, DOF_LABELS, PUBLISHED, published
 from ..plotting import plot_natural_frequencies
@@ -52,11 +52,17 @@ def k_rows(K: np.ndarray) -> list[dict]:
             note = K_NOTES.get(key, "")
             if pub.value == 0.0 and not note:
                 note = "structural zero of Eq. 8 for this layout"
-            rows.append(comparison_row(
-                f"{key}: stiffness entry (N/m, N/rad, N m/rad)", pub, K[i, j] + 0.0, note=note,
-                miss_note="the printed K is not exactly consistent with one layout: the "
-                "least-squares layout balances all entries and the 18 frequencies "
-                "(FINDINGS.md s.3-4)"))
+            rows.append(
+                comparison_row(
+                    f"{key}: stiffness entry (N/m, N/rad, N m/rad)",
+                    pub,
+                    K[i, j] + 0.0,
+                    note=note,
+                    miss_note="the printed K is not exactly consistent with one layout: the "
+                    "least-squares layout balances all entries and the 18 frequencies "
+                    "(FINDINGS.md s.3-4)",
+                )
+            )
     return rows
 
 
@@ -67,13 +73,18 @@ def m_rows(M: np.ndarray) -> list[dict]:
     for i in range(6):
         for j in range(i, 6):
             key = f"M[{DOF_LABELS[i]},{DOF_LABELS[j]}]"
-            rows.append(comparison_row(
-                f"{key}: mass-inertia entry ({'kg' if j < 3 else 'kg m^2'})", PUBLISHED[key],
-                M[i, j] + 0.0,
-                miss_note="printed 0.10618 is a typo for 0.010618: the printed value breaks "
-                "the triangle inequality of principal moments and gives y-block frequencies "
-                "that match nothing in Table 2 (FINDINGS.md s.2, printed_ixx_check.csv)"
-                if (i, j) == (3, 3) else ""))
+            rows.append(
+                comparison_row(
+                    f"{key}: mass-inertia entry ({'kg' if j < 3 else 'kg m^2'})",
+                    PUBLISHED[key],
+                    M[i, j] + 0.0,
+                    miss_note="printed 0.10618 is a typo for 0.010618: the printed value breaks "
+                    "the triangle inequality of principal moments and gives y-block frequencies "
+                    "that match nothing in Table 2 (FINDINGS.md s.2, printed_ixx_check.csv)"
+                    if (i, j) == (3, 3)
+                    else "",
+                )
+            )
     return rows
 
 
@@ -81,11 +92,15 @@ def frequency_rows(modal: ModalResult, order) -> list[dict]:
     """Comparison rows of the six baseline frequencies in the paper's order."""
     rows = []
     for n, j in enumerate(order):
-        rows.append(comparison_row(
-            f"table2.baseline.f{n + 1}: baseline f{n + 1} (rad/s), our mode {j + 1} "
-            f"({modal.dominant_dof[j]})",
-            published(f"table2.baseline.f{n + 1}"), modal.omega_rad_s[j],
-            note="matched within its block by nearest frequency"))
+        rows.append(
+            comparison_row(
+                f"table2.baseline.f{n + 1}: baseline f{n + 1} (rad/s), our mode {j + 1} "
+                f"({modal.dominant_dof[j]})",
+                published(f"table2.baseline.f{n + 1}"),
+                modal.omega_rad_s[j],
+                note="matched within its block by nearest frequency",
+            )
+        )
     return rows
 
 
@@ -96,30 +111,41 @@ def printed_ixx_check(pump, M: np.ndarray, K: np.ndarray, order) -> pd.DataFrame
     printed = modal_analysis(K, Mp)
     ours = modal_analysis(K, M)
     rows = []
-    ys = sorted((j for j in range(6) if printed.block_of(j) == "y_thx_thz"),
-                key=lambda j: printed.omega_rad_s[j])
-    yo = sorted((j for j in range(6) if ours.block_of(j) == "y_thx_thz"),
-                key=lambda j: ours.omega_rad_s[j])
+    ys = sorted(
+        (j for j in range(6) if printed.block_of(j) == "y_thx_thz"),
+        key=lambda j: printed.omega_rad_s[j],
+    )
+    yo = sorted(
+        (j for j in range(6) if ours.block_of(j) == "y_thx_thz"), key=lambda j: ours.omega_rad_s[j]
+    )
     paper_y = sorted(PAPER_BASELINE[3:])
     for n in range(3):
-        rows.append({"y_block_mode": n + 1, "paper_rad_s": paper_y[n],
-                     "with_Ixx_0.010618_rad_s": ours.omega_rad_s[yo[n]],
-                     "with_printed_Ixx_0.10618_rad_s": printed.omega_rad_s[ys[n]]})
+        rows.append(
+            {
+                "y_block_mode": n + 1,
+                "paper_rad_s": paper_y[n],
+                "with_Ixx_0.010618_rad_s": ours.omega_rad_s[yo[n]],
+                "with_printed_Ixx_0.10618_rad_s": printed.omega_rad_s[ys[n]],
+            }
+        )
     return pd.DataFrame(rows)
 
 
 def modes_frame(modal: ModalResult) -> pd.DataFrame:
     """``modes.csv``: :meth:`ModalResult.to_frame` with ``omega_rpm`` beside ``omega_rad_s``."""
     frame = modal.to_frame()
-    frame.insert(frame.columns.get_loc("omega_rad_s") + 1, "omega_rpm",
-                 rpm_of(frame.omega_rad_s.to_numpy()))
+    frame.insert(
+        frame.columns.get_loc("omega_rad_s") + 1, "omega_rpm", rpm_of(frame.omega_rad_s.to_numpy())
+    )
     return frame
 
 
 def frequency_figure(title: str, freqs, labels, paper=None):
     """``make(ax=None) -> Figure`` of the natural-frequency bar chart."""
+
     def make(ax=None):
         return plot_natural_frequencies(freqs, labels, paper, title=title, ax=ax)
+
     return make
 
 
@@ -129,10 +155,16 @@ def paper_parts(pump, modal: ModalResult, K, M, order) -> tuple[dict, dict]:
     comp = comparison_frame(rows)
     tables = {"paper_comparison": comp, "printed_ixx_check": printed_ixx_check(pump, M, K, order)}
     summary = {
-        "paper_order": {f"f{n + 1}": {"mode": j + 1, "omega_rad_s": modal.omega_rad_s[j]}
-                        for n, j in enumerate(order)},
-        "paper_comparison": {"rows": len(comp), "pass": int((comp.status == "pass").sum()),
-                             "miss": int((comp.status == "miss").sum())}}
+        "paper_order": {
+            f"f{n + 1}": {"mode": j + 1, "omega_rad_s": modal.omega_rad_s[j]}
+            for n, j in enumerate(order)
+        },
+        "paper_comparison": {
+            "rows": len(comp),
+            "pass": int((comp.status == "pass").sum()),
+            "miss": int((comp.status == "miss").sum()),
+        },
+    }
     return tables, summary
 
 
@@ -151,12 +183,15 @@ def run(study: Study) -> StudyResult:
     M = mass_matrix_of(pump)
     modal = modal_analysis(K, M)
     summary = {
-        "study": study.name, "kind": study.kind, "title": study.title,
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
         "reproduces": study.reproduces,
         "natural_frequencies_rad_s": modal.omega_rad_s,
         "natural_frequencies_Hz": modal.f_Hz,
         "dominant_dof": modal.dominant_dof,
-        "mass_matrix": M, "stiffness_matrix": K,
+        "mass_matrix": M,
+        "stiffness_matrix": K,
         "dof": list(DOF),
     }
     tables = {"modes": modes_frame(modal)}
@@ -164,15 +199,25 @@ def run(study: Study) -> StudyResult:
     order = paper_order_or_none(modal) if study.reproduces else None
     if order is None:
         figures = {"frequencies": frequency_figure(title, modal.omega_rad_s, mode_labels(modal))}
-        texts = {"notes.md": modal_notes.render_own(study.title, modal.omega_rad_s,
-                                                    modal.dominant_dof)}
+        texts = {
+            "notes.md": modal_notes.render_own(study.title, modal.omega_rad_s, modal.dominant_dof)
+        }
         return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
     paper_tables, paper_summary = paper_parts(pump, modal, K, M, order)
     tables.update(paper_tables)
     summary.update(paper_summary)
-    texts = {"notes.md": modal_notes.render_paper(
-        study.title, modal.omega_rad_s[order], [modal.dominant_dof[j] for j in order],
-        [modal.block_of(j) for j in order], tables["paper_comparison"])}
-    figures = {"frequencies": frequency_figure(title, modal.omega_rad_s[order],
-                                               paper_mode_labels(modal, order), PAPER_BASELINE)}
+    texts = {
+        "notes.md": modal_notes.render_paper(
+            study.title,
+            modal.omega_rad_s[order],
+            [modal.dominant_dof[j] for j in order],
+            [modal.block_of(j) for j in order],
+            tables["paper_comparison"],
+        )
+    }
+    figures = {
+        "frequencies": frequency_figure(
+            title, modal.omega_rad_s[order], paper_mode_labels(modal, order), PAPER_BASELINE
+        )
+    }
     return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)

@@ -74,99 +74,198 @@ Layout: this module holds the schema and the runner; the settings are read by
 
 from __future__ import annotations
 
-from ..pump import SPRING_PARAMETERS, Study
-
-from ..errors import StudyError
-from ..schema import (CLEARANCE_SCHEMA, DAMPING_SCHEMA, GEOMETRY_VARIABLES, PROFILE_SCHEMA,
-                      SPEEDS_SCHEMA, SPRING_LIMITS_SCHEMA, number_schema, object_schema,
-                      unit_from_schema)
 from ..energy import ENERGY_OUTPUTS
+from ..errors import StudyError
 from ..notes import optimise as notes
 from ..optimise.computation import OptimiseRun, compute, summary_of, tables_of
 from ..optimise.figures import figures_of
 from ..optimise.robust import build_for
 from ..optimise.settings import settings_from
+from ..pump import SPRING_PARAMETERS, Study
 from ..results import StudyResult
-from ..schema import SCATTER_SCHEMA
+from ..schema import (
+    CLEARANCE_SCHEMA,
+    DAMPING_SCHEMA,
+    GEOMETRY_VARIABLES,
+    PROFILE_SCHEMA,
+    SCATTER_SCHEMA,
+    SPEEDS_SCHEMA,
+    SPRING_LIMITS_SCHEMA,
+    number_schema,
+    object_schema,
+    unit_from_schema,
+)
 
-OBJECTIVE_SCHEMA = {"type": "string", "enum": list(ENERGY_OUTPUTS),
-                    "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS)}
-ROBUST_SCHEMA = object_schema({  # objective: {quantity, robust}: casadi_model.optimise.robust
-    "scatter": SCATTER_SCHEMA,
-    "samples": {"type": "integer", "minimum": 2, "maximum": 4096,
-                "x-expected": "a number of SAA samples >= 2"},
-    "seed": {"type": "integer", "minimum": 0},
-    "measure": {"type": "string", "enum": ["mean_plus_k_sd", "quantile", "worst"]},
-    "k": number_schema("k >= 0", "1", minimum=0, maximum=100),
-    "q": number_schema("a probability in (0, 1)", "1", exclusiveMinimum=0, exclusiveMaximum=1),
-    "check": object_schema({
-        "samples": {"type": "integer", "minimum": 100000, "maximum": 100_000_000,
-                    "x-expected": "a Monte Carlo of >= 100000 samples"},
-        "seed": {"type": "integer", "minimum": 0}})},
-    ("scatter", "samples"))
+OBJECTIVE_SCHEMA = {
+    "type": "string",
+    "enum": list(ENERGY_OUTPUTS),
+    "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS),
+}
+ROBUST_SCHEMA = object_schema(
+    {  # objective: {quantity, robust}: casadi_model.optimise.robust
+        "scatter": SCATTER_SCHEMA,
+        "samples": {
+            "type": "integer",
+            "minimum": 2,
+            "maximum": 4096,
+            "x-expected": "a number of SAA samples >= 2",
+        },
+        "seed": {"type": "integer", "minimum": 0},
+        "measure": {"type": "string", "enum": ["mean_plus_k_sd", "quantile", "worst"]},
+        "k": number_schema("k >= 0", "1", minimum=0, maximum=100),
+        "q": number_schema("a probability in (0, 1)", "1", exclusiveMinimum=0, exclusiveMaximum=1),
+        "check": object_schema(
+            {
+                "samples": {
+                    "type": "integer",
+                    "minimum": 100000,
+                    "maximum": 100_000_000,
+                    "x-expected": "a Monte Carlo of >= 100000 samples",
+                },
+                "seed": {"type": "integer", "minimum": 0},
+            }
+        ),
+    },
+    ("scatter", "samples"),
+)
 OBJECTIVE_MAPPING_SCHEMA = object_schema(
-    {"quantity": OBJECTIVE_SCHEMA, "robust": ROBUST_SCHEMA}, ("quantity",))
+    {"quantity": OBJECTIVE_SCHEMA, "robust": ROBUST_SCHEMA}, ("quantity",)
+)
 MEASURE_SCHEMA = {"type": "string", "enum": ["worst", "mean"]}
 SPEED_SCHEMA = number_schema("a speed in rad/s > 0", "rad/s", exclusiveMinimum=0, maximum=1e5)
 VARIABLE_SCHEMA = object_schema(
-    {"target": {"type": "string", "minLength": 1},
-     "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS + GEOMETRY_VARIABLES)},
-     "lower": unit_from_schema("parameter"), "upper": unit_from_schema("parameter"),
-     "tie": {"type": "object", "minProperties": 1, "additionalProperties": number_schema("a factor > 0", "1"),
-             "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}"}},
-    ("target", "parameter", "lower", "upper"))
+    {
+        "target": {"type": "string", "minLength": 1},
+        "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS + GEOMETRY_VARIABLES)},
+        "lower": unit_from_schema("parameter"),
+        "upper": unit_from_schema("parameter"),
+        "tie": {
+            "type": "object",
+            "minProperties": 1,
+            "additionalProperties": number_schema("a factor > 0", "1"),
+            "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}",
+        },
+    },
+    ("target", "parameter", "lower", "upper"),
+)
 SETTINGS = {
-    "objective": {"if": {"type": "string"}, "then": OBJECTIVE_SCHEMA,
-                  "else": OBJECTIVE_MAPPING_SCHEMA},
+    "objective": {
+        "if": {"type": "string"},
+        "then": OBJECTIVE_SCHEMA,
+        "else": OBJECTIVE_MAPPING_SCHEMA,
+    },
     "speed": SPEED_SCHEMA,
     "speeds": SPEEDS_SCHEMA,
     "measure": MEASURE_SCHEMA,
-    "variables": {"type": "array", "items": VARIABLE_SCHEMA, "minItems": 1, "maxItems": 20,
-                  "x-expected": "a list of {target, parameter, lower, upper}"},
-    "constraints": object_schema({
-        "resonance": object_schema({
-            "band_rad_s": {"type": "array", "items": number_schema(unit="rad/s", minimum=0),
-                           "minItems": 2, "maxItems": 2, "x-expected": "[lower, upper] in rad/s"},
-            "margin": number_schema("a relative margin >= 0", "1", minimum=0, maximum=10),
-            "side": {"type": "string", "enum": ["below", "above"]}},
-            ("band_rad_s", "side")),
-        "max_sag_m": number_schema("a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1),
-        "spring_design": SPRING_LIMITS_SCHEMA,  # geometry variables only (kind spring_design)
-        "transient": object_schema({  # the clearance during a start and stop
-            "profile": PROFILE_SCHEMA, "damping_ratio": DAMPING_SCHEMA,
-            "force": {"type": "string", "enum": ["exact", "harmonics"]},
-            "clearance": {**CLEARANCE_SCHEMA, "minItems": 1},
-            "samples": {"type": "integer", "minimum": 3, "maximum": 200_001}},
-            ("profile", "clearance")),
-    }),
-    "verification": object_schema({
-        "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
-        "multistart": {"type": "integer", "minimum": 0, "maximum": 256},
-        "scipy": {"type": "boolean"},
-        "budget": {"type": "integer", "minimum": 1, "maximum": 10**10,
-                   "x-expected": "evaluations (grid points x speeds) the proof may use"}}),
-    "curves": {"type": "array", "minItems": 1, "items": object_schema(
-        {"variable": {"type": "string", "minLength": 1},
-         "points": {"type": "integer", "minimum": 3, "maximum": 100000}}, ("variable",))},
-    "compare": {"type": "array", "minItems": 1, "items": object_schema(
-        {"name": {"type": "string", "minLength": 1}, "objective": OBJECTIVE_SCHEMA,
-         "speed": SPEED_SCHEMA, "speeds": SPEEDS_SCHEMA, "measure": MEASURE_SCHEMA},
-        ("name", "objective"))},
-    "paper_design": {"type": "array", "minItems": 1, "items": object_schema(
-        {"variable": {"type": "string", "minLength": 1}, "value": unit_from_schema("variable")},
-        ("variable", "value")),
-        "x-expected": "a list of {variable, value}: the paper's recommended design"},
-    "levers": {"type": "array", "minItems": 1, "items": object_schema(
-        {"target": {"type": "string", "minLength": 1},
-         "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
-         "value": unit_from_schema("parameter")}, ("target", "parameter", "value")),
-        "x-expected": "a list of {target, parameter, value}: one-at-a-time pump changes"},
+    "variables": {
+        "type": "array",
+        "items": VARIABLE_SCHEMA,
+        "minItems": 1,
+        "maxItems": 20,
+        "x-expected": "a list of {target, parameter, lower, upper}",
+    },
+    "constraints": object_schema(
+        {
+            "resonance": object_schema(
+                {
+                    "band_rad_s": {
+                        "type": "array",
+                        "items": number_schema(unit="rad/s", minimum=0),
+                        "minItems": 2,
+                        "maxItems": 2,
+                        "x-expected": "[lower, upper] in rad/s",
+                    },
+                    "margin": number_schema("a relative margin >= 0", "1", minimum=0, maximum=10),
+                    "side": {"type": "string", "enum": ["below", "above"]},
+                },
+                ("band_rad_s", "side"),
+            ),
+            "max_sag_m": number_schema(
+                "a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1
+            ),
+            "spring_design": SPRING_LIMITS_SCHEMA,  # geometry variables only (kind spring_design)
+            "transient": object_schema(
+                {  # the clearance during a start and stop
+                    "profile": PROFILE_SCHEMA,
+                    "damping_ratio": DAMPING_SCHEMA,
+                    "force": {"type": "string", "enum": ["exact", "harmonics"]},
+                    "clearance": {**CLEARANCE_SCHEMA, "minItems": 1},
+                    "samples": {"type": "integer", "minimum": 3, "maximum": 200_001},
+                },
+                ("profile", "clearance"),
+            ),
+        }
+    ),
+    "verification": object_schema(
+        {
+            "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
+            "multistart": {"type": "integer", "minimum": 0, "maximum": 256},
+            "scipy": {"type": "boolean"},
+            "budget": {
+                "type": "integer",
+                "minimum": 1,
+                "maximum": 10**10,
+                "x-expected": "evaluations (grid points x speeds) the proof may use",
+            },
+        }
+    ),
+    "curves": {
+        "type": "array",
+        "minItems": 1,
+        "items": object_schema(
+            {
+                "variable": {"type": "string", "minLength": 1},
+                "points": {"type": "integer", "minimum": 3, "maximum": 100000},
+            },
+            ("variable",),
+        ),
+    },
+    "compare": {
+        "type": "array",
+        "minItems": 1,
+        "items": object_schema(
+            {
+                "name": {"type": "string", "minLength": 1},
+                "objective": OBJECTIVE_SCHEMA,
+                "speed": SPEED_SCHEMA,
+                "speeds": SPEEDS_SCHEMA,
+                "measure": MEASURE_SCHEMA,
+            },
+            ("name", "objective"),
+        ),
+    },
+    "paper_design": {
+        "type": "array",
+        "minItems": 1,
+        "items": object_schema(
+            {"variable": {"type": "string", "minLength": 1}, "value": unit_from_schema("variable")},
+            ("variable", "value"),
+        ),
+        "x-expected": "a list of {variable, value}: the paper's recommended design",
+    },
+    "levers": {
+        "type": "array",
+        "minItems": 1,
+        "items": object_schema(
+            {
+                "target": {"type": "string", "minLength": 1},
+                "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
+                "value": unit_from_schema("parameter"),
+            },
+            ("target", "parameter", "value"),
+        ),
+        "x-expected": "a list of {target, parameter, value}: one-at-a-time pump changes",
+    },
     "sensitivity": {"type": "boolean"},
     "paper": {"type": "string", "enum": ["opt1", "opt2"]},
-    "solver": object_schema({"method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
-                    "formulation": {"type": "string", "enum": ["lifted", "condensed"]},
-                    "max_iter": {"type": "integer", "minimum": 0, "maximum": 100000},
-                    "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1)}),
+    "solver": object_schema(
+        {
+            "method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
+            "formulation": {"type": "string", "enum": ["lifted", "condensed"]},
+            "max_iter": {"type": "integer", "minimum": 0, "maximum": 100000},
+            "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1),
+        }
+    ),
 }
 REQUIRED = ["objective", "variables"]
 
@@ -197,30 +296,60 @@ def delegate(study: Study) -> Study | None:
         return None
     if not all(geometry):
         k = geometry.index(False)
-        raise StudyError(study.source, f"variables[{k}].parameter", "", variables[k]["parameter"],
-                         message="expected geometry variables only (wire_diameter, mean_radius, "
-                         "active_coils, tilt_rad, azimuth_rad, roll_rad) once one is given: "
-                         f"got {variables[k]['parameter']!r} beside them")
+        raise StudyError(
+            study.source,
+            f"variables[{k}].parameter",
+            "",
+            variables[k]["parameter"],
+            message="expected geometry variables only (wire_diameter, mean_radius, "
+            "active_coils, tilt_rad, azimuth_rad, roll_rad) once one is given: "
+            f"got {variables[k]['parameter']!r} beside them",
+        )
     settings = dict(study.settings)
     for key in sorted(settings):
         if key not in GEOMETRY_STUDY_KEYS:
-            raise StudyError(study.source, key, "", None, message="not available with geometry "
-                             "variables (they are solved as kind spring_design, which takes "
-                             "objective, speeds, measure: worst, variables, constraints)")
+            raise StudyError(
+                study.source,
+                key,
+                "",
+                None,
+                message="not available with geometry "
+                "variables (they are solved as kind spring_design, which takes "
+                "objective, speeds, measure: worst, variables, constraints)",
+            )
     for k, v in enumerate(variables):
         if "tie" in v:
-            raise StudyError(study.source, f"variables[{k}].tie", "", None, message="no tie on "
-                             "a geometry variable: the rigidities follow the geometry")
+            raise StudyError(
+                study.source,
+                f"variables[{k}].tie",
+                "",
+                None,
+                message="no tie on a geometry variable: the rigidities follow the geometry",
+            )
     for key in settings.get("constraints", {}):
         if key not in ("max_sag_m", "spring_design"):
-            raise StudyError(study.source, f"constraints.{key}", "", None, message="not "
-                             "available with geometry variables (max_sag_m, spring_design are)")
+            raise StudyError(
+                study.source,
+                f"constraints.{key}",
+                "",
+                None,
+                message="not available with geometry variables (max_sag_m, spring_design are)",
+            )
     if settings.pop("measure", "worst") != "worst":
-        raise StudyError(study.source, "measure", "worst (the band-worst objective of "
-                         "geometry variables)", study.settings["measure"])
+        raise StudyError(
+            study.source,
+            "measure",
+            "worst (the band-worst objective of geometry variables)",
+            study.settings["measure"],
+        )
     if "speeds" not in settings:
-        raise StudyError(study.source, "speeds", "this key", None, message="missing key; "
-                         "geometry variables are designed over a band of speeds")
+        raise StudyError(
+            study.source,
+            "speeds",
+            "this key",
+            None,
+            message="missing key; geometry variables are designed over a band of speeds",
+        )
     from dataclasses import replace
 
     return replace(study, kind="spring_design", settings=settings)
@@ -240,16 +369,26 @@ def check(study: Study) -> None:
     plan = grid_plan(len(st.variables), ver["grid_per_axis"], speeds, ver["budget"])
     if not ver["grid_per_axis"]:
         return f"verification without grid (budget {ver['budget']} evaluations)"
-    return (f"verification budget {ver['budget']} evaluations, grid {ver['grid_per_axis']} per "
-            f"axis x {speeds} speed(s) over the variables with an effect; with all "
-            f"{len(st.variables)}: {plan.describe().split(' (budget')[0]}")
+    return (
+        f"verification budget {ver['budget']} evaluations, grid {ver['grid_per_axis']} per "
+        f"axis x {speeds} speed(s) over the variables with an effect; with all "
+        f"{len(st.variables)}: {plan.describe().split(' (budget')[0]}"
+    )
 
 
 def run(study: Study) -> StudyResult:
     """Optimise, verify and tabulate one ``optimise`` study."""
     st = settings_from(study)
-    prob = build_for(study.pump, st.variables, st.objective, st.resonance, st.sag, st.solver,
-                     st.method, st.transient)
+    prob = build_for(
+        study.pump,
+        st.variables,
+        st.objective,
+        st.resonance,
+        st.sag,
+        st.solver,
+        st.method,
+        st.transient,
+    )
     try:
         return result_of(compute(study, st, prob))
     finally:
@@ -263,9 +402,9 @@ def result_of(run: OptimiseRun) -> StudyResult:
     texts = {log_name: sol.log}
     summary = summary_of(run)
     if not run.result.success:
-        texts["notes.md"] = notes.failure_text(run.study.title, prob.method, sol.status,
-                                               sol.iterations, log_name)
+        texts["notes.md"] = notes.failure_text(
+            run.study.title, prob.method, sol.status, sol.iterations, log_name
+        )
         return StudyResult(summary=summary, texts=texts, exit_status=3)
     texts["notes.md"] = notes.render(run)
-    return StudyResult(summary=summary, tables=tables_of(run), figures=figures_of(run),
-                       texts=texts)
+    return StudyResult(summary=summary, tables=tables_of(run), figures=figures_of(run), texts=texts)

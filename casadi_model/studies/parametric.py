@@ -25,18 +25,17 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..lazy import lazy_module
-from ..schema import VARIANTS_SCHEMA
-
-from ..pump import Study
 from ..comparisons import paper_energy_rows
 from ..energy import ENERGY_OUTPUTS, energies
+from ..lazy import lazy_module
 from ..modal import ModalResult, mac, paper_order, paper_order_baseline, rpm_of
 from ..notes import parametric as parametric_notes
 from ..paper import BASELINE_RAD_S, TABLE2, published
 from ..plotting import plot_energy_ranking
+from ..pump import Study
 from ..response import modal_of
 from ..results import StudyResult, comparison_frame, comparison_row
+from ..schema import VARIANTS_SCHEMA
 from ..sweep import variant_pumps
 
 pd = lazy_module("pandas")
@@ -60,18 +59,22 @@ def reference_index(study: Study) -> int:
     return 0
 
 
-def frequency_rows(name: str, modal: ModalResult, order, mac_values, reference: ModalResult,
-                   ref_order) -> list[dict]:
+def frequency_rows(
+    name: str, modal: ModalResult, order, mac_values, reference: ModalResult, ref_order
+) -> list[dict]:
     """Table 2 rows f1..f6 of one condition, with the swap check within each block."""
     rows = []
     for n in range(6):
         key = f"table2.{name}.f{n + 1}"
         pub = published(key)
         j = order[n]
-        row = comparison_row(f"{key}: f{n + 1} (rad/s), our mode {j + 1} "
-                             f"({modal.dominant_dof[j]}), MAC {mac_values[n]:.3f}", pub,
-                             modal.omega_rad_s[j], note="tracked from the baseline by "
-                             "mass-weighted MAC")
+        row = comparison_row(
+            f"{key}: f{n + 1} (rad/s), our mode {j + 1} "
+            f"({modal.dominant_dof[j]}), MAC {mac_values[n]:.3f}",
+            pub,
+            modal.omega_rad_s[j],
+            note="tracked from the baseline by mass-weighted MAC",
+        )
         if row["status"] == "miss":
             block = next(b for b in BLOCKS if n in b)
             for m in block:
@@ -80,24 +83,32 @@ def frequency_rows(name: str, modal: ModalResult, order, mac_values, reference: 
                     continue
                 alt = comparison_row(row["quantity"], pub, modal.omega_rad_s[k])
                 if alt["status"] == "pass":
-                    shape = mac(reference.shapes[:, [ref_order[n]]], modal.shapes[:, [k]],
-                                reference.mass_matrix)[0, 0]
+                    shape = mac(
+                        reference.shapes[:, [ref_order[n]]],
+                        modal.shapes[:, [k]],
+                        reference.mass_matrix,
+                    )[0, 0]
                     row = comparison_row(
                         f"{key}: f{n + 1} (rad/s), our mode {k + 1} ({modal.dominant_dof[k]})",
-                        pub, modal.omega_rad_s[k],
-                        note=(f"the paper's labels are swapped relative to mode shape: the "
-                              f"printed f{n + 1} is our mode {k + 1} (MAC {shape:.3f} with the "
-                              f"baseline f{n + 1} shape), while shape tracking labels our mode "
-                              f"{j + 1} ({modal.omega_rad_s[j]:.2f} rad/s, MAC "
-                              f"{mac_values[n]:.3f}) as f{n + 1} and this one as "
-                              f"f{m + 1} (FINDINGS.md s.4: f5/f6 can swap)"))
+                        pub,
+                        modal.omega_rad_s[k],
+                        note=(
+                            f"the paper's labels are swapped relative to mode shape: the "
+                            f"printed f{n + 1} is our mode {k + 1} (MAC {shape:.3f} with the "
+                            f"baseline f{n + 1} shape), while shape tracking labels our mode "
+                            f"{j + 1} ({modal.omega_rad_s[j]:.2f} rad/s, MAC "
+                            f"{mac_values[n]:.3f}) as f{n + 1} and this one as "
+                            f"f{m + 1} (FINDINGS.md s.4: f5/f6 can swap)"
+                        ),
+                    )
                     break
         rows.append(row)
     return rows
 
 
-def variant_row(name: str, energy: dict, modal: ModalResult, order, mac_values,
-                label: str = "f{n}") -> dict:
+def variant_row(
+    name: str, energy: dict, modal: ModalResult, order, mac_values, label: str = "f{n}"
+) -> dict:
     """One row of ``variants.csv`` (``label`` names the modes: ``f{n}`` in the paper's order,
     ``mode{n}`` for the reference's ascending modes); ``_rpm`` beside each ``_rad_s``."""
     row = {"variant": name, **{k: energy[k] for k in ENERGY_OUTPUTS}}
@@ -114,14 +125,25 @@ def energy_figure(frame: pd.DataFrame, title: str, reproduces: bool):
     """``make(ax=None)`` of the energy-ranking bars (Table 2's energies marked when the study
     reproduces the paper)."""
     sag_label = "paper KE + PE" if reproduces else "KE + PE incl. static sag (x_s + X_1)"
-    measures = {sag_label: frame.paper_total_J, "cycle-mean KE + PE": frame.cycle_mean_total_J,
-                "transmitted force": frame.transmitted_force_N}
-    published_total = ([float(TABLE2[v]["KE"]) + float(TABLE2[v]["PE"]) if v in TABLE2 else None
-                        for v in frame.variant] if reproduces else None)
+    measures = {
+        sag_label: frame.paper_total_J,
+        "cycle-mean KE + PE": frame.cycle_mean_total_J,
+        "transmitted force": frame.transmitted_force_N,
+    }
+    published_total = (
+        [
+            float(TABLE2[v]["KE"]) + float(TABLE2[v]["PE"]) if v in TABLE2 else None
+            for v in frame.variant
+        ]
+        if reproduces
+        else None
+    )
 
     def make(ax=None):
-        return plot_energy_ranking(list(frame.variant), measures, title, paper=published_total,
-                                   ax=ax)
+        return plot_energy_ranking(
+            list(frame.variant), measures, title, paper=published_total, ax=ax
+        )
+
     return make
 
 
@@ -152,8 +174,9 @@ def run(study: Study) -> StudyResult:
         table.append(variant_row(name, energy, modal, order, mac_values, label))
         per_variant[name] = {
             "energy": {k: energy[k] for k in ENERGY_OUTPUTS},
-            "frequencies_rad_s": {label.format(n=n + 1): modal.omega_rad_s[j]
-                                  for n, j in enumerate(order)},
+            "frequencies_rad_s": {
+                label.format(n=n + 1): modal.omega_rad_s[j] for n, j in enumerate(order)
+            },
             "mac": {label.format(n=n + 1): mac_values[n] for n in range(len(order))},
         }
         if study.reproduces and name in TABLE2:
@@ -162,8 +185,11 @@ def run(study: Study) -> StudyResult:
     frame = pd.DataFrame(table)
     speed = study.pump.excitation.speed
     summary = {
-        "study": study.name, "kind": study.kind, "title": study.title,
-        "reproduces": study.reproduces, "speed_rad_s": speed,
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "reproduces": study.reproduces,
+        "speed_rad_s": speed,
         "variants": per_variant,
     }
     tables = {"variants": frame}
@@ -171,12 +197,17 @@ def run(study: Study) -> StudyResult:
     figures = {"energy_ranking": energy_figure(frame, title, bool(study.reproduces))}
     if not study.reproduces:
         notes = parametric_notes.render_own(study.title, speed, frame, len(ref_order))
-        return StudyResult(summary=summary, tables=tables, figures=figures,
-                           texts={"notes.md": notes})
+        return StudyResult(
+            summary=summary, tables=tables, figures=figures, texts={"notes.md": notes}
+        )
     comp = comparison_frame(rows)
-    summary["paper_comparison"] = {"rows": len(comp), "pass": int((comp.status == "pass").sum()),
-                                   "miss": int((comp.status == "miss").sum())}
+    summary["paper_comparison"] = {
+        "rows": len(comp),
+        "pass": int((comp.status == "pass").sum()),
+        "miss": int((comp.status == "miss").sum()),
+    }
     tables = {"paper_comparison": comp, **tables}
-    notes = parametric_notes.render_paper(study.title, study.name, speed, frame, comp,
-                                          max_abs_frequency_error(comp))
+    notes = parametric_notes.render_paper(
+        study.title, study.name, speed, frame, comp, max_abs_frequency_error(comp)
+    )
     return StudyResult(summary=summary, tables=tables, figures=figures, texts={"notes.md": notes})

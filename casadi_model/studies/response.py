@@ -18,12 +18,11 @@ Outputs (SI units, amplitudes zero-peak):
 
 from __future__ import annotations
 
-from ..pump import Study
-
 from ..comparisons import paper_energy_rows
-from ..schema import DAMPING_SCHEMA, SPEED_RAD_S
+from ..pump import Study
 from ..response import steady_state
 from ..results import StudyResult, comparison_frame
+from ..schema import DAMPING_SCHEMA, SPEED_RAD_S
 
 SETTINGS = {
     "speed": SPEED_RAD_S,
@@ -34,15 +33,22 @@ REQUIRED: list = []
 
 def energy_summary(energy: dict) -> dict:
     """``{paper: {kinetic_J, potential_J, total_J}, cycle_mean: {...}}`` from energy outputs."""
-    return {conv: {f"{part}_J": energy[f"{conv}_{part}_J"]
-                   for part in ("kinetic", "potential", "total")}
-            for conv in ("paper", "cycle_mean")}
+    return {
+        conv: {
+            f"{part}_J": energy[f"{conv}_{part}_J"] for part in ("kinetic", "potential", "total")
+        }
+        for conv in ("paper", "cycle_mean")
+    }
 
 
 def check(study: Study) -> None:
     """Run-time checks without writing: the speed is not an undamped resonance."""
-    steady_state(study.pump, study.settings.get("speed"),
-                 float(study.settings.get("damping_ratio", 0.0)), source=study.source)
+    steady_state(
+        study.pump,
+        study.settings.get("speed"),
+        float(study.settings.get("damping_ratio", 0.0)),
+        source=study.source,
+    )
 
 
 def run(study: Study) -> StudyResult:
@@ -52,24 +58,34 @@ def run(study: Study) -> StudyResult:
     damped = zeta > 0
     amplitude = (r.magnitude if damped else r.amplitude.real).T + 0.0
     summary = {
-        "study": study.name, "kind": study.kind, "title": study.title,
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
         "reproduces": study.reproduces,
-        "speed_rad_s": r.speed_rad_s, "damping_ratio": zeta, "harmonics": list(r.harmonics),
-        "static_displacement": r.static + 0.0, "amplitude": amplitude,
+        "speed_rad_s": r.speed_rad_s,
+        "damping_ratio": zeta,
+        "harmonics": list(r.harmonics),
+        "static_displacement": r.static + 0.0,
+        "amplitude": amplitude,
     }
     if damped:
         summary["phase_rad"] = r.phase_rad.T
     summary["energy"] = energy_summary(r.energy)
     summary["transmitted"] = {
-        "force_N": r.transmitted_force_N, "moment_Nm": r.transmitted_moment_Nm,
-        "per_spring_force_N": {name: r.spring_force_frame().query("spring == @name")
-                               ["force_amp_N"].to_numpy() for name in r.spring_names},
+        "force_N": r.transmitted_force_N,
+        "moment_Nm": r.transmitted_moment_Nm,
+        "per_spring_force_N": {
+            name: r.spring_force_frame().query("spring == @name")["force_amp_N"].to_numpy()
+            for name in r.spring_names
+        },
     }
     tables = {"response": r.to_frame(), "spring_forces": r.spring_force_frame()}
     if study.reproduces:
         comp = comparison_frame(paper_energy_rows(r.energy))
         tables["paper_comparison"] = comp
-        summary["paper_comparison"] = {"rows": len(comp),
-                                       "pass": int((comp.status == "pass").sum()),
-                                       "miss": int((comp.status == "miss").sum())}
+        summary["paper_comparison"] = {
+            "rows": len(comp),
+            "pass": int((comp.status == "pass").sum()),
+            "miss": int((comp.status == "miss").sum()),
+        }
     return StudyResult(summary=summary, tables=tables)

@@ -47,24 +47,41 @@ from ..optimise.spring_design import (
 from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import StudyResult
-from ..schema import (SPEEDS_SCHEMA, SPRING_LIMITS_SCHEMA, VARIANT_SCHEMA, number_schema,
-                      object_schema)
+from ..schema import (
+    SPEEDS_SCHEMA,
+    SPRING_LIMITS_SCHEMA,
+    VARIANT_SCHEMA,
+    number_schema,
+    object_schema,
+)
 from ..variants import apply_variant
 
 SETTINGS = {
-    "variables": {"type": "array", "minItems": 1, "x-expected": "a list of geometry variables",
-                  "items": object_schema({
-                      "target": {"type": "string", "minLength": 1},
-                      "parameter": {"type": "string",
-                                    "enum": list(GEOMETRY_PARAMETERS + ANGLE_PARAMETERS)},
-                      "lower": number_schema("a bound (m, a coil count or rad)", "SI"),
-                      "upper": number_schema("a bound (m, a coil count or rad)", "SI")},
-                      ("target", "parameter", "lower", "upper"))},
+    "variables": {
+        "type": "array",
+        "minItems": 1,
+        "x-expected": "a list of geometry variables",
+        "items": object_schema(
+            {
+                "target": {"type": "string", "minLength": 1},
+                "parameter": {
+                    "type": "string",
+                    "enum": list(GEOMETRY_PARAMETERS + ANGLE_PARAMETERS),
+                },
+                "lower": number_schema("a bound (m, a coil count or rad)", "SI"),
+                "upper": number_schema("a bound (m, a coil count or rad)", "SI"),
+            },
+            ("target", "parameter", "lower", "upper"),
+        ),
+    },
     "objective": {"type": "string", "enum": list(ENERGY_OUTPUTS)},
     "speeds": SPEEDS_SCHEMA,
-    "constraints": object_schema({
-        "max_sag_m": number_schema("a sag > 0 in metres", "m", exclusiveMinimum=0),
-        "spring_design": SPRING_LIMITS_SCHEMA}),
+    "constraints": object_schema(
+        {
+            "max_sag_m": number_schema("a sag > 0 in metres", "m", exclusiveMinimum=0),
+            "spring_design": SPRING_LIMITS_SCHEMA,
+        }
+    ),
     "reference": VARIANT_SCHEMA,
 }
 REQUIRED = ["variables", "speeds"]
@@ -78,20 +95,35 @@ def variables_of(study: Study) -> tuple:
         try:
             springs = study.pump.select(raw["target"])
         except KeyError:
-            raise StudyError(study.source, key + ".target", "one of " +
-                             ", ".join(study.pump.targets()), raw["target"]) from None
+            raise StudyError(
+                study.source,
+                key + ".target",
+                "one of " + ", ".join(study.pump.targets()),
+                raw["target"],
+            ) from None
         for i in springs if raw["parameter"] in GEOMETRY_PARAMETERS else ():
             if study.pump.springs[i].helical is None:
-                raise StudyError(study.source, key + ".target", "springs given by helical "
-                                 "geometry (a geometry variable needs wire, radius and coils)",
-                                 study.pump.springs[i].name)
+                raise StudyError(
+                    study.source,
+                    key + ".target",
+                    "springs given by helical "
+                    "geometry (a geometry variable needs wire, radius and coils)",
+                    study.pump.springs[i].name,
+                )
         if raw["parameter"] in GEOMETRY_PARAMETERS and not raw["lower"] > 0:
             raise StudyError(study.source, key + ".lower", "a bound > 0", raw["lower"])
         if not raw["lower"] < raw["upper"]:
-            raise StudyError(study.source, key + ".upper", f"an upper bound > lower "
-                             f"({raw['lower']:g})", raw["upper"])
-        out.append(GeometryVariable(raw["target"], raw["parameter"], float(raw["lower"]),
-                                    float(raw["upper"])))
+            raise StudyError(
+                study.source,
+                key + ".upper",
+                f"an upper bound > lower ({raw['lower']:g})",
+                raw["upper"],
+            )
+        out.append(
+            GeometryVariable(
+                raw["target"], raw["parameter"], float(raw["lower"]), float(raw["upper"])
+            )
+        )
     return tuple(out)
 
 
@@ -99,26 +131,38 @@ def limits_of(study: Study) -> DesignLimits:
     """The design limits (none without ``constraints.spring_design``)."""
     raw = study.settings.get("constraints", {}).get("spring_design")
     if raw is None:
-        return DesignLimits(index=None, stress=False, fatigue=False, buckling=False,
-                            solid=False)
+        return DesignLimits(index=None, stress=False, fatigue=False, buckling=False, solid=False)
     index = tuple(float(v) for v in raw.get("index", (4.0, 12.0)))
     if not index[0] < index[1]:
-        raise StudyError(study.source, "constraints.spring_design.index",
-                         "[C_min, C_max] with C_min < C_max", list(index))
-    return DesignLimits(index=index, stress=raw.get("stress", False),
-                        fatigue=raw.get("fatigue", False),
-                        fatigue_factor=float(raw.get("fatigue_factor", 1.0)),
-                        surge_margin=raw.get("surge_margin"), buckling=raw.get("buckling", False),
-                        solid=raw.get("solid", False))
+        raise StudyError(
+            study.source,
+            "constraints.spring_design.index",
+            "[C_min, C_max] with C_min < C_max",
+            list(index),
+        )
+    return DesignLimits(
+        index=index,
+        stress=raw.get("stress", False),
+        fatigue=raw.get("fatigue", False),
+        fatigue_factor=float(raw.get("fatigue_factor", 1.0)),
+        surge_margin=raw.get("surge_margin"),
+        buckling=raw.get("buckling", False),
+        solid=raw.get("solid", False),
+    )
 
 
 def build(study: Study) -> SpringDesign:
     """The :class:`SpringDesign` NLP of a study (variables, band, limits, sag)."""
     s = study.settings["speeds"]
     speeds = np.linspace(s["start_rad_s"], s["stop_rad_s"], s["count"])
-    return SpringDesign(study.pump, variables_of(study), speeds, limits_of(study),
-                        study.settings.get("constraints", {}).get("max_sag_m"),
-                        study.settings.get("objective", "transmitted_force_N"))
+    return SpringDesign(
+        study.pump,
+        variables_of(study),
+        speeds,
+        limits_of(study),
+        study.settings.get("constraints", {}).get("max_sag_m"),
+        study.settings.get("objective", "transmitted_force_N"),
+    )
 
 
 def check(study: Study) -> None:
@@ -146,8 +190,7 @@ def designed_pump(pump, variables, values):
                 h.pop("installed_length", None)
             h[v.parameter] = float(x)
             springs[i] = replace(springs[i], helical=h, rigidity=helical_rigidity(h))
-    return resolve_column_springs(replace(pump, springs=tuple(springs)), pump.source,
-                                  "springs")
+    return resolve_column_springs(replace(pump, springs=tuple(springs)), pump.source, "springs")
 
 
 def neighbours(sd: SpringDesign, sol: dict) -> list[dict]:
@@ -161,20 +204,37 @@ def neighbours(sd: SpringDesign, sol: dict) -> list[dict]:
             if not v.lower <= n <= v.upper:
                 continue
             s = sd.solve(sol["z"], fixed={j: v.scaled(float(n))})
-            rows.append({"variable": v.name, "active_coils": n, "objective": s["objective"],
-                         "feasible": s["success"], "status": s["status"],
-                         "cost_vs_continuous": s["objective"] - sol["objective"],
-                         **{w.name: s["values"][k] for k, w in enumerate(sd.variables)}})
+            rows.append(
+                {
+                    "variable": v.name,
+                    "active_coils": n,
+                    "objective": s["objective"],
+                    "feasible": s["success"],
+                    "status": s["status"],
+                    "cost_vs_continuous": s["objective"] - sol["objective"],
+                    **{w.name: s["values"][k] for k, w in enumerate(sd.variables)},
+                }
+            )
     return rows
 
 
 def constraint_frame(sd: SpringDesign, sol: dict) -> pd.DataFrame:
     """Every constraint but the band's: value, bounds, active flag, multiplier."""
     active = {a["constraint"] for a in sd.active_constraints(sol)}
-    return pd.DataFrame([{"constraint": n, "value": sol["g"][k], "lower": sd.lbg[k],
-                          "upper": sd.ubg[k], "active": int(n in active),
-                          "multiplier": sol["lam_g"][k]}
-                         for k, n in enumerate(sd.names) if not n.startswith("band[")])
+    return pd.DataFrame(
+        [
+            {
+                "constraint": n,
+                "value": sol["g"][k],
+                "lower": sd.lbg[k],
+                "upper": sd.ubg[k],
+                "active": int(n in active),
+                "multiplier": sol["lam_g"][k],
+            }
+            for k, n in enumerate(sd.names)
+            if not n.startswith("band[")
+        ]
+    )
 
 
 def reference_band(study: Study, sd: SpringDesign):
@@ -198,8 +258,12 @@ def reference_band(study: Study, sd: SpringDesign):
     return study.settings["reference"]["name"], max(vals), np.array(vals), sag, ref
 
 
-LEVER_GROUPS = {"kxx+kyy": ("kxx", "kyy"), "kzz": ("kzz",), "ktx+kty": ("ktx", "kty"),
-                "ktz": ("ktz",)}
+LEVER_GROUPS = {
+    "kxx+kyy": ("kxx", "kyy"),
+    "kzz": ("kzz",),
+    "ktx+kty": ("ktx", "kty"),
+    "ktz": ("ktz",),
+}
 
 
 def lever_elasticities(pump, targets, speeds, quantity) -> dict:
@@ -226,9 +290,17 @@ def lever_elasticities(pump, targets, speeds, quantity) -> dict:
             worst = (f[0], g, p.copy())
     f, g, p = worst
     springs = sorted({i for t in targets for i in pump.select(t)})
-    return {name: float(sum(g[layout.spring_index(i, k)] * p[layout.spring_index(i, k)]
-                            for i in springs for k in keys) / f)
-            for name, keys in LEVER_GROUPS.items()}
+    return {
+        name: float(
+            sum(
+                g[layout.spring_index(i, k)] * p[layout.spring_index(i, k)]
+                for i in springs
+                for k in keys
+            )
+            / f
+        )
+        for name, keys in LEVER_GROUPS.items()
+    }
 
 
 def run(study: Study) -> StudyResult:
@@ -241,32 +313,30 @@ def run(study: Study) -> StudyResult:
     designed = designed_pump(study.pump, sd.variables, sol["values"])
     residual = fixed_point_residual(_evaluated_pump(study.pump, sd, sol), designed)
     ref = reference_band(study, sd)
-    geometry = pd.DataFrame([{"variable": v.name, "lower": v.lower, "upper": v.upper,
-                              "start": v.value(start[j]), "optimum": sol["values"][j]}
-                             for j, v in enumerate(sd.variables)])
-    springs = pd.DataFrame([{"spring": s.name, **{k: getattr(s.rigidity, k) for k in
-                             ("kxx", "kyy", "kzz", "ktx", "kty", "ktz")},
-                             "installed_length_m": s.helical.get("installed_length"),
-                             "axial_load_N": s.helical.get("axial_load_N")}
-                            for s in designed.springs if s.helical is not None])
-    band = pd.DataFrame({"omega_rad_s": sd.speeds, "start_value": start_band,
-                         "optimum_value": opt_band})
-    if ref is not None:
-        band["reference_value"] = ref[2]
+    geometry, springs, band = _design_tables(sd, start, sol, designed, start_band, opt_band, ref)
     active = sd.active_constraints(sol)
     targets = sorted({v.target for v in sd.variables})
-    lever_rows = [{"design": "start", **lever_elasticities(study.pump, targets, sd.speeds,
-                                                          sd.quantity)},
-                  {"design": "optimum", **lever_elasticities(designed, targets, sd.speeds,
-                                                            sd.quantity)}]
+    lever_rows = [
+        {"design": "start", **lever_elasticities(study.pump, targets, sd.speeds, sd.quantity)},
+        {"design": "optimum", **lever_elasticities(designed, targets, sd.speeds, sd.quantity)},
+    ]
     if ref is not None:
-        lever_rows.append({"design": f"reference ({ref[0]})", **lever_elasticities(
-            ref[4], targets, sd.speeds, sd.quantity)})
+        lever_rows.append(
+            {
+                "design": f"reference ({ref[0]})",
+                **lever_elasticities(ref[4], targets, sd.speeds, sd.quantity),
+            }
+        )
     summary = {
-        "study": study.name, "kind": study.kind, "title": study.title,
-        "reproduces": study.reproduces, "objective": sd.quantity,
-        "success": sol["success"], "status": sol["status"],
-        "start_objective": float(start_band.max()), "optimum_objective": sol["objective"],
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "reproduces": study.reproduces,
+        "objective": sd.quantity,
+        "success": sol["success"],
+        "status": sol["status"],
+        "start_objective": float(start_band.max()),
+        "optimum_objective": sol["objective"],
         "optimum": {v.name: sol["values"][j] for j, v in enumerate(sd.variables)},
         "active_constraints": active,
         "active_bounds": sd.active_bounds(sol),
@@ -275,22 +345,71 @@ def run(study: Study) -> StudyResult:
         "levers": lever_rows,
     }
     designed_idx = sorted({i for v in sd.variables for i in study.pump.select(v.target)})
-    summary["optimum_rigidities"] = {k: float(np.mean([getattr(designed.springs[i].rigidity, k)
-                                                       for i in designed_idx]))
-                                     for k in ("kxx", "kzz", "kty")}
+    summary["optimum_rigidities"] = {
+        k: float(np.mean([getattr(designed.springs[i].rigidity, k) for i in designed_idx]))
+        for k in ("kxx", "kzz", "kty")
+    }
     if ref is not None:
-        summary["reference"] = {"name": ref[0], "objective": ref[1], "sag_m": ref[3],
-                                "rigidities": {k: float(np.mean([getattr(
-                                    ref[4].springs[i].rigidity, k) for i in designed_idx]))
-                                    for k in ("kxx", "kzz", "kty")}}
-    tables = {"geometry": geometry, "constraints": constraint_frame(sd, sol),
-              "springs": springs, "band": band, "levers": pd.DataFrame(lever_rows)}
+        summary["reference"] = {
+            "name": ref[0],
+            "objective": ref[1],
+            "sag_m": ref[3],
+            "rigidities": {
+                k: float(np.mean([getattr(ref[4].springs[i].rigidity, k) for i in designed_idx]))
+                for k in ("kxx", "kzz", "kty")
+            },
+        }
+    tables = {
+        "geometry": geometry,
+        "constraints": constraint_frame(sd, sol),
+        "springs": springs,
+        "band": band,
+        "levers": pd.DataFrame(lever_rows),
+    }
     if summary["neighbours"]:
         tables["neighbours"] = pd.DataFrame(summary["neighbours"])
     figures = {"band_force": lambda ax=None: _band_figure(band, sd, ref, ax)}
-    return StudyResult(summary=summary, tables=tables, figures=figures,
-                       texts={"notes.md": render_notes(summary, geometry)},
-                       exit_status=0 if sol["success"] else 3)
+    return StudyResult(
+        summary=summary,
+        tables=tables,
+        figures=figures,
+        texts={"notes.md": render_notes(summary, geometry)},
+        exit_status=0 if sol["success"] else 3,
+    )
+
+
+def _design_tables(sd, start, sol, designed, start_band, opt_band, ref):
+    """``geometry``, ``springs`` and ``band`` tables of a solved spring design."""
+    geometry = pd.DataFrame(
+        [
+            {
+                "variable": v.name,
+                "lower": v.lower,
+                "upper": v.upper,
+                "start": v.value(start[j]),
+                "optimum": sol["values"][j],
+            }
+            for j, v in enumerate(sd.variables)
+        ]
+    )
+    springs = pd.DataFrame(
+        [
+            {
+                "spring": s.name,
+                **{k: getattr(s.rigidity, k) for k in ("kxx", "kyy", "kzz", "ktx", "kty", "ktz")},
+                "installed_length_m": s.helical.get("installed_length"),
+                "axial_load_N": s.helical.get("axial_load_N"),
+            }
+            for s in designed.springs
+            if s.helical is not None
+        ]
+    )
+    band = pd.DataFrame(
+        {"omega_rad_s": sd.speeds, "start_value": start_band, "optimum_value": opt_band}
+    )
+    if ref is not None:
+        band["reference_value"] = ref[2]
+    return geometry, springs, band
 
 
 def _evaluated_pump(pump, sd: SpringDesign, sol: dict):
@@ -302,29 +421,39 @@ def _evaluated_pump(pump, sd: SpringDesign, sol: dict):
 
     p = np.asarray(sd.p_function(sol["z"])).ravel()
     layout = parameter_layout(pump)
-    springs = tuple(replace(s, rigidity=Rigidity(*(p[layout.spring_index(i, k)]
-                                                   for k in RIGIDITY_KEYS)),
-                            orientation=tuple(p[layout.tail_index(i, a)]
-                                              for a in ANGLE_PARAMETERS))
-                    for i, s in enumerate(pump.springs))
+    springs = tuple(
+        replace(
+            s,
+            rigidity=Rigidity(*(p[layout.spring_index(i, k)] for k in RIGIDITY_KEYS)),
+            orientation=tuple(p[layout.tail_index(i, a)] for a in ANGLE_PARAMETERS),
+        )
+        for i, s in enumerate(pump.springs)
+    )
     return replace(pump, springs=springs)
 
 
 def _band_figure(band, sd, ref, ax):
-    curves = [(band.omega_rad_s, band.start_value, "start (pump's springs)", "--"),
-              (band.omega_rad_s, band.optimum_value, "optimum geometry", "-")]
+    curves = [
+        (band.omega_rad_s, band.start_value, "start (pump's springs)", "--"),
+        (band.omega_rad_s, band.optimum_value, "optimum geometry", "-"),
+    ]
     if ref is not None:
         curves.append((band.omega_rad_s, band.reference_value, f"reference: {ref[0]}", ":"))
-    return plot_sweep(curves, "transmitted force amplitude (N)" if sd.quantity.endswith("_N")
-                      else sd.quantity, "Spring design over the band", ax=ax)
+    return plot_sweep(
+        curves,
+        "transmitted force amplitude (N)" if sd.quantity.endswith("_N") else sd.quantity,
+        "Spring design over the band",
+        ax=ax,
+    )
 
 
 def _conclusion_lines(summary: dict) -> list[str]:
     """Whether the rigidity lever and the reference design hold, from the numbers."""
     if "reference" not in summary:
         return []
-    rank = {row["design"]: max(LEVER_GROUPS, key=lambda k: abs(row[k]))
-            for row in summary["levers"]}
+    rank = {
+        row["design"]: max(LEVER_GROUPS, key=lambda k: abs(row[k])) for row in summary["levers"]
+    }
     start = next(r for r in summary["levers"] if r["design"] == "start")
     ref_row = summary["levers"][-1]
     held = rank["start"] == rank[ref_row["design"]]
@@ -333,7 +462,8 @@ def _conclusion_lines(summary: dict) -> list[str]:
         f"- The rigidity lever: {rank[ref_row['design']]} at the reference, {rank['start']} "
         f"for this model's springs ({'holds' if held else 'does not hold'}); its elasticity "
         f"moves from {ref_row[rank[ref_row['design']]]:+.3f} to "
-        f"{start[rank[ref_row['design']]]:+.3f}.")
+        f"{start[rank[ref_row['design']]]:+.3f}."
+    )
     springs = (
         f"- Springs at the optimum: kzz {o['kzz']:.5g} N/m, kxx {o['kxx']:.5g} N/m, kty "
         f"{o['kty']:.4g} N m/rad, against the reference's kzz {r['rigidities']['kzz']:.5g}, "
@@ -341,7 +471,8 @@ def _conclusion_lines(summary: dict) -> list[str]:
         f"{(o['kzz'] / r['rigidities']['kzz'] - 1) * 100:+.2f} %, kxx "
         f"{(o['kxx'] / r['rigidities']['kxx'] - 1) * 100:+.1f} %; worst "
         f"{summary['objective']} {summary['optimum_objective']:.4g} against "
-        f"{r['objective']:.4g} ({(summary['optimum_objective'] / r['objective'] - 1) * 100:+.1f} %).")
+        f"{r['objective']:.4g} ({(summary['optimum_objective'] / r['objective'] - 1) * 100:+.1f} %)."
+    )
     return [lever, springs]
 
 
@@ -349,45 +480,64 @@ def render_notes(summary: dict, geometry: pd.DataFrame) -> str:
     """notes.md from the computed numbers (no physics here)."""
     lines = [f"# {summary['title']}", ""]
     opt = ", ".join(f"{k} = {v:.5g}" for k, v in summary["optimum"].items())
-    lines.append(f"- Optimum ({summary['status']}): {opt}; worst {summary['objective']} "
-                 f"{summary['optimum_objective']:.4g} against {summary['start_objective']:.4g} "
-                 "for the pump's own springs.")
+    lines.append(
+        f"- Optimum ({summary['status']}): {opt}; worst {summary['objective']} "
+        f"{summary['optimum_objective']:.4g} against {summary['start_objective']:.4g} "
+        "for the pump's own springs."
+    )
     if "reference" in summary:
         r = summary["reference"]
-        lines.append(f"- Reference `{r['name']}` on the same band: worst {r['objective']:.4g} "
-                     f"(static sag {r['sag_m'] * 1e3:.3g} mm); the optimum is "
-                     f"{summary['optimum_objective'] - r['objective']:+.4g} from it.")
+        lines.append(
+            f"- Reference `{r['name']}` on the same band: worst {r['objective']:.4g} "
+            f"(static sag {r['sag_m'] * 1e3:.3g} mm); the optimum is "
+            f"{summary['optimum_objective'] - r['objective']:+.4g} from it."
+        )
     if summary["active_constraints"]:
-        act = "; ".join(f"{a['constraint']} (multiplier {a['multiplier']:.3g} per unit ratio)"
-                        for a in summary["active_constraints"])
+        act = "; ".join(
+            f"{a['constraint']} (multiplier {a['multiplier']:.3g} per unit ratio)"
+            for a in summary["active_constraints"]
+        )
         lines.append(f"- Active limits: {act}.")
     else:
         lines.append("- No design limit is active: the bounds of the variables decide.")
     for b in summary["active_bounds"]:
-        lines.append(f"- {b['variable']} at its {b['bound']} bound (multiplier "
-                     f"{b['multiplier']:.3g} per unit of the scaled variable).")
+        lines.append(
+            f"- {b['variable']} at its {b['bound']} bound (multiplier "
+            f"{b['multiplier']:.3g} per unit of the scaled variable)."
+        )
     for n in summary["neighbours"]:
-        lines.append(f"- Coils held at {n['active_coils']}: worst {n['objective']:.4g} "
-                     f"({n['cost_vs_continuous']:+.3g} vs the continuous optimum, "
-                     f"{'feasible' if n['feasible'] else 'not feasible: ' + n['status']}).")
+        lines.append(
+            f"- Coils held at {n['active_coils']}: worst {n['objective']:.4g} "
+            f"({n['cost_vs_continuous']:+.3g} vs the continuous optimum, "
+            f"{'feasible' if n['feasible'] else 'not feasible: ' + n['status']})."
+        )
     feasible = [n for n in summary["neighbours"] if n["feasible"]]
     if feasible:
         best = min(feasible, key=lambda n: n["objective"])
         spread = max(n["objective"] for n in feasible) - best["objective"]
         if spread <= 1e-9 * abs(best["objective"]):
-            lines.append("- The integer neighbours tie (within 1e-9): the other variables "
-                         "absorb the coil count (at a given radius the rigidities depend on "
-                         "d^4 / n only).")
+            lines.append(
+                "- The integer neighbours tie (within 1e-9): the other variables "
+                "absorb the coil count (at a given radius the rigidities depend on "
+                "d^4 / n only)."
+            )
         else:
-            lines.append(f"- Best integer neighbour: {best['active_coils']} coils, "
-                         f"{spread:.3g} better than the other.")
+            lines.append(
+                f"- Best integer neighbour: {best['active_coils']} coils, "
+                f"{spread:.3g} better than the other."
+            )
     lines += _conclusion_lines(summary)
     for row in summary["levers"]:
         ranked = sorted(LEVER_GROUPS, key=lambda k: -abs(row[k]))
-        lines.append(f"- Levers at the {row['design']} design (d ln F / d ln k of the worst "
-                     "speed, springs of the variables together): " + ", ".join(
-                         f"{k} {row[k]:+.3f}" for k in ranked) + f"; the largest is {ranked[0]}.")
-    lines.append(f"- The NLP's one fixed-point step on the axial loads differs from the "
-                 f"loader's full fixed point by {summary['fixed_point_rel_residual']:.2g} "
-                 "(relative, largest entry of p).")
+        lines.append(
+            f"- Levers at the {row['design']} design (d ln F / d ln k of the worst "
+            "speed, springs of the variables together): "
+            + ", ".join(f"{k} {row[k]:+.3f}" for k in ranked)
+            + f"; the largest is {ranked[0]}."
+        )
+    lines.append(
+        f"- The NLP's one fixed-point step on the axial loads differs from the "
+        f"loader's full fixed point by {summary['fixed_point_rel_residual']:.2g} "
+        "(relative, largest entry of p)."
+    )
     return "\n".join(lines) + "\n"

@@ -18,21 +18,22 @@ from __future__ import annotations
 
 import math
 
-
 from ..lazy import lazy_module
-from ..schema import HELICAL_SCHEMA, number_schema
-
-from ..pump import Study
 from ..paper import PUBLISHED
+from ..pump import Study
 from ..results import StudyResult, comparison_frame, comparison_row
+from ..schema import HELICAL_SCHEMA, number_schema
 from ..springs import helical_spring_rigidities, wire_second_moment
 
 pd = lazy_module("pandas")
 
 SETTINGS = {
     "helical": HELICAL_SCHEMA,
-    "reciprocating_parts": {"type": "object", "x-expected": "a mapping of part name to mass (kg)",
-                            "additionalProperties": number_schema("a mass >= 0 in kg", "kg", minimum=0)},
+    "reciprocating_parts": {
+        "type": "object",
+        "x-expected": "a mapping of part name to mass (kg)",
+        "additionalProperties": number_schema("a mass >= 0 in kg", "kg", minimum=0),
+    },
 }
 REQUIRED = ["helical"]
 
@@ -53,43 +54,76 @@ def geometry_table(helical: dict) -> pd.DataFrame:
     np.float64(7489.8)
     """
     values = helical_spring_rigidities(**helical)
-    formulas = ["E d^4 / (64 r^3 n)", "E d^4 / (64 r^3 n)", "G d^4 / (64 r^3 n)",
-                "given", "given", "given"]
+    formulas = [
+        "E d^4 / (64 r^3 n)",
+        "E d^4 / (64 r^3 n)",
+        "G d^4 / (64 r^3 n)",
+        "given",
+        "given",
+        "given",
+    ]
     units = ["N/m"] * 3 + ["N m/rad"] * 3
-    return pd.DataFrame({"rigidity": ["kxx", "kyy", "kzz", "ktx", "kty", "ktz"],
-                         "value": values, "unit": units, "formula": formulas})
+    return pd.DataFrame(
+        {
+            "rigidity": ["kxx", "kyy", "kzz", "ktx", "kty", "ktz"],
+            "value": values,
+            "unit": units,
+            "formula": formulas,
+        }
+    )
 
 
 def _comparison(helical: dict, parts: dict | None, pump) -> list[dict]:
     kxx, kyy, kzz, *_ = helical_spring_rigidities(**helical)
     d, r, G = helical["wire_diameter"], helical["mean_radius"], helical["G"]
     rows = [
-        comparison_row("rigidity.kxx: shear rigidity E d^4/(64 r^3 n) from Table 1 (N/m)",
-                       PUBLISHED["rigidity.kxx"], kxx, note="equivalent-rod rigidity, n = 1"),
-        comparison_row("rigidity.kyy: shear rigidity E d^4/(64 r^3 n) from Table 1 (N/m)",
-                       PUBLISHED["rigidity.kyy"], kyy,
-                       miss_note="the text prints 19358, a transposition of 19538: Kxx = Kyy "
-                       "for a helical spring, the Table 2 baseline and the printed K use 19538 "
-                       "(FINDINGS.md s.1)"),
-        comparison_row("rigidity.kzz: compressive rigidity G d^4/(64 r^3 n) from Table 1 (N/m)",
-                       PUBLISHED["rigidity.kzz"], kzz, note="n = 1"),
-        comparison_row("rigidity.ktheta: flexural rigidity, nearest closed form G I / r (N m/rad)",
-                       PUBLISHED["rigidity.ktheta"], G * wire_second_moment(d) / r,
-                       miss_note="no closed form from Table 1 gives 1.1551 exactly; G I / r is "
-                       "the nearest (-0.19 %). The pump files use 1.1551 as given data "
-                       "(FINDINGS.md s.1)"),
-        comparison_row("table1.wire_second_moment_mm4: pi d^4 / 64 (mm^4)",
-                       PUBLISHED["table1.wire_second_moment_mm4"], wire_second_moment(d) * 1e12),
+        comparison_row(
+            "rigidity.kxx: shear rigidity E d^4/(64 r^3 n) from Table 1 (N/m)",
+            PUBLISHED["rigidity.kxx"],
+            kxx,
+            note="equivalent-rod rigidity, n = 1",
+        ),
+        comparison_row(
+            "rigidity.kyy: shear rigidity E d^4/(64 r^3 n) from Table 1 (N/m)",
+            PUBLISHED["rigidity.kyy"],
+            kyy,
+            miss_note="the text prints 19358, a transposition of 19538: Kxx = Kyy "
+            "for a helical spring, the Table 2 baseline and the printed K use 19538 "
+            "(FINDINGS.md s.1)",
+        ),
+        comparison_row(
+            "rigidity.kzz: compressive rigidity G d^4/(64 r^3 n) from Table 1 (N/m)",
+            PUBLISHED["rigidity.kzz"],
+            kzz,
+            note="n = 1",
+        ),
+        comparison_row(
+            "rigidity.ktheta: flexural rigidity, nearest closed form G I / r (N m/rad)",
+            PUBLISHED["rigidity.ktheta"],
+            G * wire_second_moment(d) / r,
+            miss_note="no closed form from Table 1 gives 1.1551 exactly; G I / r is "
+            "the nearest (-0.19 %). The pump files use 1.1551 as given data "
+            "(FINDINGS.md s.1)",
+        ),
+        comparison_row(
+            "table1.wire_second_moment_mm4: pi d^4 / 64 (mm^4)",
+            PUBLISHED["table1.wire_second_moment_mm4"],
+            wire_second_moment(d) * 1e12,
+        ),
     ]
     if parts:
         total = math.fsum(parts.values())
-        rows.append(comparison_row(
-            "table1.reciprocating_mass: sum of the printed reciprocating parts (kg)",
-            PUBLISHED["table1.reciprocating_mass"], total,
-            note=f"the pump uses the printed {pump.excitation.reciprocating_mass:g} kg.",
-            miss_note="Table 1 prints 0.10779 but its parts sum to 0.107779: a dropped digit; "
-            "the 1e-4 relative difference scales every shaking force alike and is absorbed by "
-            "the calibrated crank radius"))
+        rows.append(
+            comparison_row(
+                "table1.reciprocating_mass: sum of the printed reciprocating parts (kg)",
+                PUBLISHED["table1.reciprocating_mass"],
+                total,
+                note=f"the pump uses the printed {pump.excitation.reciprocating_mass:g} kg.",
+                miss_note="Table 1 prints 0.10779 but its parts sum to 0.107779: a dropped digit; "
+                "the 1e-4 relative difference scales every shaking force alike and is absorbed by "
+                "the calibrated crank radius",
+            )
+        )
     return rows
 
 
@@ -98,21 +132,34 @@ def run(study: Study) -> StudyResult:
     helical = {k: float(v) for k, v in study.settings["helical"].items()}
     parts = study.settings.get("reciprocating_parts")
     derived = geometry_table(helical)
-    pump_rig = pd.DataFrame([{"spring": s.name, "group": s.group or "",
-                              **{k: getattr(s.rigidity, k) for k in derived.rigidity},
-                              "source": "helical geometry" if s.helical else "given"}
-                             for s in study.pump.springs])
-    summary = {"study": study.name, "kind": study.kind, "title": study.title,
-               "reproduces": study.reproduces,
-               "derived_rigidity": dict(zip(derived.rigidity, derived.value)),
-               "wire_second_moment_m4": wire_second_moment(helical["wire_diameter"])}
+    pump_rig = pd.DataFrame(
+        [
+            {
+                "spring": s.name,
+                "group": s.group or "",
+                **{k: getattr(s.rigidity, k) for k in derived.rigidity},
+                "source": "helical geometry" if s.helical else "given",
+            }
+            for s in study.pump.springs
+        ]
+    )
+    summary = {
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "reproduces": study.reproduces,
+        "derived_rigidity": dict(zip(derived.rigidity, derived.value)),
+        "wire_second_moment_m4": wire_second_moment(helical["wire_diameter"]),
+    }
     tables = {"derived_rigidities": derived, "pump_rigidities": pump_rig}
     if parts:
         summary["reciprocating_parts_sum_kg"] = math.fsum(float(v) for v in parts.values())
     if study.reproduces:
         comp = comparison_frame(_comparison(helical, parts, study.pump))
         tables["paper_comparison"] = comp
-        summary["paper_comparison"] = {"rows": len(comp),
-                                       "pass": int((comp.status == "pass").sum()),
-                                       "miss": int((comp.status == "miss").sum())}
+        summary["paper_comparison"] = {
+            "rows": len(comp),
+            "pass": int((comp.status == "pass").sum()),
+            "miss": int((comp.status == "miss").sum()),
+        }
     return StudyResult(summary=summary, tables=tables)

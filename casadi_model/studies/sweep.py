@@ -30,38 +30,49 @@ from pathlib import Path
 import numpy as np
 
 from ..lazy import lazy_module
-from ..pump import Study
-from ..schema import SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
 from ..modal import rpm_of
 from ..notes.sweep import SweepNotes, VariantFacts
 from ..notes.sweep import render as render_notes
 from ..paper import TABLE2
 from ..plotting import plot_sweep
+from ..pump import Study
 from ..results import ChunkedTable, StudyResult
-from ..schema import DAMPING_SCHEMA
-from ..sweep import (SweepResult, casadi_sweep, crosscheck_sample, max_relative_difference,
-                     modal_sweep, resonance_speeds, streamed_sweep, variant_pumps,
-                     worst_relative_difference)
+from ..schema import DAMPING_SCHEMA, SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
+from ..sweep import (
+    SweepResult,
+    casadi_sweep,
+    crosscheck_sample,
+    max_relative_difference,
+    modal_sweep,
+    resonance_speeds,
+    streamed_sweep,
+    variant_pumps,
+    worst_relative_difference,
+)
 
 pd = lazy_module("pandas")
 
-FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean",
-           "transmitted_force")
+FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean", "transmitted_force")
 PAPER_FIGURE_NAMES = ("Fig. 7", "Fig. 8", "Fig. 9", "Fig. 10", "Fig. 11", "Fig. 12", "none")
-REFINEMENT_SCHEMA = object_schema({
-    "points_per_side": {"type": "integer", "minimum": 0, "maximum": 1000},
-    "closest_rel": number_schema("a relative distance 0 < d <= 0.1", "1", exclusiveMinimum=0,
-                                 maximum=0.1),
-    "farthest_rel": number_schema("a relative distance 0 < d <= 0.5", "1", exclusiveMinimum=0,
-                                  maximum=0.5),
-})
+REFINEMENT_SCHEMA = object_schema(
+    {
+        "points_per_side": {"type": "integer", "minimum": 0, "maximum": 1000},
+        "closest_rel": number_schema(
+            "a relative distance 0 < d <= 0.1", "1", exclusiveMinimum=0, maximum=0.1
+        ),
+        "farthest_rel": number_schema(
+            "a relative distance 0 < d <= 0.5", "1", exclusiveMinimum=0, maximum=0.5
+        ),
+    }
+)
 SETTINGS = {
     "speeds": SPEEDS_SCHEMA,
     "variants": VARIANTS_SCHEMA,
     "damping_ratio": DAMPING_SCHEMA,
     "refinement": REFINEMENT_SCHEMA,
-    "paper_figures": object_schema({k: {"type": "string", "enum": list(PAPER_FIGURE_NAMES)}
-                           for k in FIGURES}),
+    "paper_figures": object_schema(
+        {k: {"type": "string", "enum": list(PAPER_FIGURE_NAMES)} for k in FIGURES}
+    ),
     "output": object_schema({"format": {"type": "string", "enum": ["csv", "parquet"]}}),
 }
 REQUIRED = ["speeds"]
@@ -78,28 +89,36 @@ def check(study: Study) -> None:
 def sweep_variant(name: str, pump, speeds: dict, refinement: dict, zeta: float):
     """The :class:`~casadi_model.sweep.StreamedSweep` of one variant: uniform grid plus
     refinement, streamed (totals, decimated rows for the figures, the table's chunks)."""
-    return streamed_sweep(pump, speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"],
-                          refinement, zeta, name)
+    return streamed_sweep(
+        pump, speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"], refinement, zeta, name
+    )
 
 
 def crosscheck(pump, sweep: SweepResult, speeds: dict, refinement: dict, zeta: float) -> dict:
     """Modal superposition vs the mapped CasADi Function on a sample that proves it
     (:func:`~casadi_model.sweep.crosscheck_sample`): up to 2001 spread speeds of the uniform
     grid (all of it up to 2001 points) and every resonance neighbourhood."""
-    centres = [s for s, _, _ in sweep.resonances(
-        pump.excitation.solved_harmonics)]
-    spread, near = crosscheck_sample(speeds["start_rad_s"], speeds["stop_rad_s"],
-                                     speeds["count"], centres, refinement)
+    centres = [s for s, _, _ in sweep.resonances(pump.excitation.solved_harmonics)]
+    spread, near = crosscheck_sample(
+        speeds["start_rad_s"], speeds["stop_rad_s"], speeds["count"], centres, refinement
+    )
     spread = spread[~np.isin(spread, centres)]
     w = np.concatenate([spread, near])
     ours, ref = modal_sweep(pump, w, zeta).values, casadi_sweep(pump, w, zeta)
     worst, at, column = worst_relative_difference(ours, ref, w)
     n = spread.size
-    return {"uniform": max_relative_difference({k: v[:n] for k, v in ours.items()},
-                                               {k: v[:n] for k, v in ref.items()}),
-            "sample": {"spread_speeds": int(n), "resonance_neighbourhood_speeds":
-                       int(near.size), "max_rel_diff": worst, "worst_speed_rad_s": at,
-                       "worst_column": column}}
+    return {
+        "uniform": max_relative_difference(
+            {k: v[:n] for k, v in ours.items()}, {k: v[:n] for k, v in ref.items()}
+        ),
+        "sample": {
+            "spread_speeds": int(n),
+            "resonance_neighbourhood_speeds": int(near.size),
+            "max_rel_diff": worst,
+            "worst_speed_rad_s": at,
+            "worst_column": column,
+        },
+    }
 
 
 def at_speeds(pump, speeds, zeta: float, name: str) -> SweepResult:
@@ -112,9 +131,16 @@ def natural_frame(sweeps: list[SweepResult]) -> pd.DataFrame:
     rows = []
     for s in sweeps:
         for j, w in enumerate(s.modal.omega_rad_s):
-            rows.append({"variant": s.variant, "mode": j + 1, "omega_rad_s": w,
-                         "omega_rpm": float(rpm_of(w)),
-                         "dominant_dof": s.modal.dominant_dof[j], "driven": int(s.driven[j])})
+            rows.append(
+                {
+                    "variant": s.variant,
+                    "mode": j + 1,
+                    "omega_rad_s": w,
+                    "omega_rpm": float(rpm_of(w)),
+                    "dominant_dof": s.modal.dominant_dof[j],
+                    "driven": int(s.driven[j]),
+                }
+            )
     return pd.DataFrame(rows)
 
 
@@ -123,24 +149,34 @@ def _natural_marks(sweeps):
     lines in the variant's colour (values in notes.md and natural_frequencies.csv)."""
     if len(sweeps) == 1:
         s = sweeps[0]
-        return [(w, f"{w:.2f} ({s.modal.dominant_dof[j]})", bool(s.driven[j]))
-                for j, w in enumerate(s.modal.omega_rad_s)]
-    return [(w, "", True, f"C{k}") for k, s in enumerate(sweeps)
-            for j, w in enumerate(s.modal.omega_rad_s) if s.driven[j]]
+        return [
+            (w, f"{w:.2f} ({s.modal.dominant_dof[j]})", bool(s.driven[j]))
+            for j, w in enumerate(s.modal.omega_rad_s)
+        ]
+    return [
+        (w, "", True, f"C{k}")
+        for k, s in enumerate(sweeps)
+        for j, w in enumerate(s.modal.omega_rad_s)
+        if s.driven[j]
+    ]
 
 
 def sweep_curves(sweeps, column: str, label_fmt: str = "{v}") -> list:
     """``(omega, values, label, style)`` of one column for every variant."""
-    return [(s.omega_rad_s, s[column], label_fmt.format(v=s.variant), STYLES[k % 4])
-            for k, s in enumerate(sweeps)]
+    return [
+        (s.omega_rad_s, s[column], label_fmt.format(v=s.variant), STYLES[k % 4])
+        for k, s in enumerate(sweeps)
+    ]
 
 
 def energy_curves(sweeps, conv: str) -> list:
     """One variant: kinetic, potential and total; several: each variant's total."""
     if len(sweeps) == 1:
         s = sweeps[0]
-        return [(s.omega_rad_s, s[f"{conv}_{part}_J"], f"{part}", STYLES[k])
-                for k, part in enumerate(("kinetic", "potential", "total"))]
+        return [
+            (s.omega_rad_s, s[f"{conv}_{part}_J"], f"{part}", STYLES[k])
+            for k, part in enumerate(("kinetic", "potential", "total"))
+        ]
     return sweep_curves(sweeps, f"{conv}_total_J", "{v}: total")
 
 
@@ -151,8 +187,10 @@ def published_points(sweeps, running_speed: float) -> list:
         if s.variant in TABLE2:
             ke, pe = (float(TABLE2[s.variant][k]) for k in ("KE", "PE"))
             if len(sweeps) == 1:
-                pts += [(running_speed, ke, f"paper KE ({s.variant})"),
-                        (running_speed, pe, f"paper PE ({s.variant})")]
+                pts += [
+                    (running_speed, ke, f"paper KE ({s.variant})"),
+                    (running_speed, pe, f"paper PE ({s.variant})"),
+                ]
             pts.append((running_speed, ke + pe, f"paper KE + PE ({s.variant})"))
     return pts
 
@@ -162,29 +200,46 @@ def figure_specs(sweeps, running_speed: float, title: str, reproduces: bool) -> 
     sag_label = "paper convention" if reproduces else "static-sag convention"
     points = published_points(sweeps, running_speed) if reproduces else []
     return {
-        "x_amplitude": (sweep_curves(sweeps, "x_amp_m"),
-                        "x amplitude, 1st harmonic, zero-peak (m)", f"{title}: x displacement",
-                        []),
-        "thy_amplitude": (sweep_curves(sweeps, "thy_amp_rad"),
-                          "$\\theta_y$ amplitude, 1st harmonic, zero-peak (rad)",
-                          f"{title}: rotation about y", []),
-        "energy_paper": (energy_curves(sweeps, "paper"),
-                         f"{sag_label}: $x = x_s + X_1$, KE = $\\Omega^2/2\\, x^T M x$ (J)",
-                         f"{title}: energies ({'paper' if reproduces else 'incl. static sag'})",
-                         points),
-        "energy_cycle_mean": (energy_curves(sweeps, "cycle_mean"),
-                              "cycle-mean energy of the dynamic response (J)",
-                              f"{title}: energies (cycle_mean)", []),
-        "transmitted_force": (sweep_curves(sweeps, "transmitted_force_N", "{v}: force"),
-                              "force amplitude transmitted to the housing (N)",
-                              f"{title}: transmitted force", []),
+        "x_amplitude": (
+            sweep_curves(sweeps, "x_amp_m"),
+            "x amplitude, 1st harmonic, zero-peak (m)",
+            f"{title}: x displacement",
+            [],
+        ),
+        "thy_amplitude": (
+            sweep_curves(sweeps, "thy_amp_rad"),
+            "$\\theta_y$ amplitude, 1st harmonic, zero-peak (rad)",
+            f"{title}: rotation about y",
+            [],
+        ),
+        "energy_paper": (
+            energy_curves(sweeps, "paper"),
+            f"{sag_label}: $x = x_s + X_1$, KE = $\\Omega^2/2\\, x^T M x$ (J)",
+            f"{title}: energies ({'paper' if reproduces else 'incl. static sag'})",
+            points,
+        ),
+        "energy_cycle_mean": (
+            energy_curves(sweeps, "cycle_mean"),
+            "cycle-mean energy of the dynamic response (J)",
+            f"{title}: energies (cycle_mean)",
+            [],
+        ),
+        "transmitted_force": (
+            sweep_curves(sweeps, "transmitted_force_N", "{v}: force"),
+            "force amplitude transmitted to the housing (N)",
+            f"{title}: transmitted force",
+            [],
+        ),
     }
 
 
 def figure_functions(sweeps, running_speed, zeta, title, reproduces: bool = True) -> dict:
     """``name -> make(ax=None) -> Figure`` for the five sweep figures."""
-    note = ("undamped: resonance peaks are unbounded (drawn up to 1e-6 relative distance)"
-            if zeta == 0 else f"modal damping ratio {zeta:g}")
+    note = (
+        "undamped: resonance peaks are unbounded (drawn up to 1e-6 relative distance)"
+        if zeta == 0
+        else f"modal damping ratio {zeta:g}"
+    )
     if len(sweeps) > 1:
         note = "vertical lines: driven natural frequencies, variant colour; " + note
     marks = _natural_marks(sweeps)
@@ -194,8 +249,8 @@ def figure_functions(sweeps, running_speed, zeta, title, reproduces: bool = True
         curves, ylabel, fig_title, points = specs[name]
 
         def make(ax=None):
-            return plot_sweep(curves, ylabel, fig_title, marks, points, running_speed, note,
-                              ax=ax)
+            return plot_sweep(curves, ylabel, fig_title, marks, points, running_speed, note, ax=ax)
+
         return make
 
     return {k: maker(k) for k in FIGURES}
@@ -210,8 +265,9 @@ def variant_summary(pump, stream, speeds, refinement, zeta, running_speed) -> di
         "natural_frequencies_rad_s": sweep.modal.omega_rad_s,
         "dominant_dof": sweep.modal.dominant_dof,
         "driven_modes": [int(j + 1) for j in np.flatnonzero(sweep.driven)],
-        "resonance_speeds_rad_s": [s for s, _, _ in sweep.resonances(
-            pump.excitation.solved_harmonics)],
+        "resonance_speeds_rad_s": [
+            s for s, _, _ in sweep.resonances(pump.excitation.solved_harmonics)
+        ],
         "rows": stream.rows,
         "resonance_rows": stream.resonance_rows,
         "at_running_speed": {k: float(v[0]) for k, v in run.values.items()},
@@ -233,23 +289,29 @@ def run(study: Study) -> StudyResult:
         stream = sweep_variant(name, pump, speeds, refinement, zeta)
         streams.append(stream)
         sweeps.append(stream.decimated)  # every row up to 50,000; else each bin's extremes
-        summaries[name] = variant_summary(pump, stream, speeds, refinement, zeta,
-                                          running_speed)
+        summaries[name] = variant_summary(pump, stream, speeds, refinement, zeta, running_speed)
     summary = {
-        "study": study.name, "kind": study.kind, "title": study.title,
-        "reproduces": study.reproduces, "speeds": speeds, "damping_ratio": zeta,
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "reproduces": study.reproduces,
+        "speeds": speeds,
+        "damping_ratio": zeta,
         "harmonics": list(study.pump.excitation.solved_harmonics),
-        "refinement": {"points_per_side": refinement.get("points_per_side", 30),
-                       "closest_rel": refinement.get("closest_rel", 1e-6),
-                       "farthest_rel": refinement.get("farthest_rel", 1e-2)},
+        "refinement": {
+            "points_per_side": refinement.get("points_per_side", 30),
+            "closest_rel": refinement.get("closest_rel", 1e-6),
+            "farthest_rel": refinement.get("farthest_rel", 1e-2),
+        },
         "running_speed_rad_s": running_speed,
         "variants": summaries,
     }
     fmt = study.settings.get("output", {}).get("format", "csv")
-    tables = {"sweep": ChunkedTable(lambda: (f for s in streams for f in s.frames()), fmt),
-              "natural_frequencies": natural_frame(sweeps)}
-    figures = figure_functions(sweeps, running_speed, zeta, study.title,
-                               bool(study.reproduces))
+    tables = {
+        "sweep": ChunkedTable(lambda: (f for s in streams for f in s.frames()), fmt),
+        "natural_frequencies": natural_frame(sweeps),
+    }
+    figures = figure_functions(sweeps, running_speed, zeta, study.title, bool(study.reproduces))
     texts = {"notes.md": render_notes(notes_numbers(study, pumps, sweeps, summaries, zeta))}
     return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
 
@@ -275,21 +337,26 @@ def refined_max(s: SweepResult, col: str) -> float:
     return float(np.max(v[np.isfinite(v)]))
 
 
-def variant_facts(pump, sweep: SweepResult, zeta: float, running_speed: float,
-                  probes) -> VariantFacts:
+def variant_facts(
+    pump, sweep: SweepResult, zeta: float, running_speed: float, probes
+) -> VariantFacts:
     """The numbers notes.md says about one variant (model evaluations at a few speeds)."""
     run = at_speeds(pump, [running_speed], zeta, sweep.variant)
-    sag_only = at_speeds(pump.with_excitation(reciprocating_mass=0.0), [running_speed], zeta,
-                         sweep.variant)  # no piston force: the static sag alone
+    sag_only = at_speeds(
+        pump.with_excitation(reciprocating_mass=0.0), [running_speed], zeta, sweep.variant
+    )  # no piston force: the static sag alone
     at_probes = at_speeds(pump, probes, zeta, sweep.variant)
     return VariantFacts(
-        modes=[(float(w), sweep.modal.dominant_dof[j], bool(sweep.driven[j]))
-               for j, w in enumerate(sweep.modal.omega_rad_s)],
+        modes=[
+            (float(w), sweep.modal.dominant_dof[j], bool(sweep.driven[j]))
+            for j, w in enumerate(sweep.modal.omega_rad_s)
+        ],
         peaks=peaks_at_detuning(pump, sweep, zeta),
         running={k: float(run[k][0]) for k in ("paper_kinetic_J", "paper_potential_J")},
         sag_only_kinetic_J=float(sag_only["paper_kinetic_J"][0]),
         probes={c: [float(v) for v in at_probes[c]] for c in TOTAL_COLUMNS},
-        refined_max={c: refined_max(sweep, c) for c in TOTAL_COLUMNS})
+        refined_max={c: refined_max(sweep, c) for c in TOTAL_COLUMNS},
+    )
 
 
 def study_file(study: Study) -> str:
@@ -308,10 +375,20 @@ def notes_numbers(study: Study, pumps, sweeps, summaries, zeta) -> SweepNotes:
     """Everything notes.md cites, computed (no text)."""
     running_speed = study.pump.excitation.speed
     probes = [30.0, running_speed, float(sweeps[0].omega_rad_s[-1])]
-    facts = {s.variant: variant_facts(p, s, zeta, running_speed, probes)
-             for (_, p), s in zip(pumps, sweeps)}
+    facts = {
+        s.variant: variant_facts(p, s, zeta, running_speed, probes)
+        for (_, p), s in zip(pumps, sweeps)
+    }
     return SweepNotes(
-        title=study.title, study_file=study_file(study), reproduces=bool(study.reproduces),
-        zeta=zeta, count=study.settings["speeds"]["count"], running_speed=running_speed,
-        detuning=DETUNING, probes=probes, summaries=summaries, facts=facts,
-        paper_figures=study.settings.get("paper_figures", {}))
+        title=study.title,
+        study_file=study_file(study),
+        reproduces=bool(study.reproduces),
+        zeta=zeta,
+        count=study.settings["speeds"]["count"],
+        running_speed=running_speed,
+        detuning=DETUNING,
+        probes=probes,
+        summaries=summaries,
+        facts=facts,
+        paper_figures=study.settings.get("paper_figures", {}),
+    )

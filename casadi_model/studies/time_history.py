@@ -15,31 +15,45 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..pump import Study
-
-from ..schema import number_schema, object_schema
 from ..notes import time_history as th_notes
 from ..plotting import plot_time_history
+from ..pump import Study
 from ..response import steady_state
 from ..results import StudyResult
+from ..schema import number_schema, object_schema
 from ..sweep import driven_modes
 from ..time_history import TimeHistory, time_history
 
 SETTINGS = {
-    "window": object_schema({
-        "t_end_s": number_schema("a window length in s, 0 < t_end <= 100", "s", exclusiveMinimum=0,
-                        maximum=100),
-        "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
-    }, ("t_end_s", "samples")),
-    "tolerances": object_schema({
-        "reltol": number_schema("a relative tolerance 0 < tol < 1e-3", "1", exclusiveMinimum=0,
-                       exclusiveMaximum=1e-3),
-        "abstol": number_schema("an absolute tolerance 0 < tol < 1e-3", "SI", exclusiveMinimum=0,
-                       exclusiveMaximum=1e-3),
-    }),
+    "window": object_schema(
+        {
+            "t_end_s": number_schema(
+                "a window length in s, 0 < t_end <= 100", "s", exclusiveMinimum=0, maximum=100
+            ),
+            "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
+        },
+        ("t_end_s", "samples"),
+    ),
+    "tolerances": object_schema(
+        {
+            "reltol": number_schema(
+                "a relative tolerance 0 < tol < 1e-3",
+                "1",
+                exclusiveMinimum=0,
+                exclusiveMaximum=1e-3,
+            ),
+            "abstol": number_schema(
+                "an absolute tolerance 0 < tol < 1e-3",
+                "SI",
+                exclusiveMinimum=0,
+                exclusiveMaximum=1e-3,
+            ),
+        }
+    ),
 }
 REQUIRED = ["window"]
 AGREEMENT = 1e-8
+
 
 def free_vibration_peak(th: TimeHistory, steady, dof: int) -> float:
     """Peak of the exact response minus the steady state ``x_s + X_1 cos(Omega t)``."""
@@ -51,16 +65,17 @@ def driven_frequencies(th: TimeHistory, steady) -> list[float]:
     """Natural frequencies (rad/s) of the modes gravity or the piston force drives."""
     pump_modal = th.modal
     forces = np.column_stack([th.gravity_force, steady.force])
-    return [float(w) for w, d in zip(pump_modal.omega_rad_s, driven_modes(pump_modal, forces))
-            if d]
+    return [float(w) for w, d in zip(pump_modal.omega_rad_s, driven_modes(pump_modal, forces)) if d]
 
 
 def summarise(th: TimeHistory, steady, window: dict, tol: dict) -> dict:
     """The summary entries of a time history."""
     err = th.max_error_relative()
     return {
-        "window": window, "integrator": {"method": "cvodes", **tol},
-        "max_error_relative": err, "agrees_with_exact": bool(max(err.values()) <= AGREEMENT),
+        "window": window,
+        "integrator": {"method": "cvodes", **tol},
+        "max_error_relative": err,
+        "agrees_with_exact": bool(max(err.values()) <= AGREEMENT),
         "agreement_tolerance": AGREEMENT,
         "speed_rad_s": th.speed_rad_s,
         "static_displacement": th.static + 0.0,
@@ -68,11 +83,14 @@ def summarise(th: TimeHistory, steady, window: dict, tol: dict) -> dict:
         "peak": th.peak(),
         "z_range_m": [float(th.x[:, 2].min()), float(th.x[:, 2].max())],
         "twice_static_sag_m": float(2 * th.static[2]),
-        "dominant_frequency_rad_s": {d: th.dominant_frequency_rad_s(i)
-                                     for d, i in (("x", 0), ("z", 2), ("thy", 4))},
+        "dominant_frequency_rad_s": {
+            d: th.dominant_frequency_rad_s(i) for d, i in (("x", 0), ("z", 2), ("thy", 4))
+        },
         "driven_natural_frequencies_rad_s": driven_frequencies(th, steady),
-        "free_vibration_peak": {"x_m": free_vibration_peak(th, steady, 0),
-                                "thy_rad": free_vibration_peak(th, steady, 4)},
+        "free_vibration_peak": {
+            "x_m": free_vibration_peak(th, steady, 0),
+            "thy_rad": free_vibration_peak(th, steady, 4),
+        },
     }
 
 
@@ -84,14 +102,24 @@ def time_history_figures(th: TimeHistory, title: str, reproduces: bool) -> dict:
 
     def displacements(ax=None):
         return plot_time_history(
-            th.t_s, th.x[:, 0:3] * 1e3, ("x", "y", "z"), "displacement (mm)",
+            th.t_s,
+            th.x[:, 0:3] * 1e3,
+            ("x", "y", "z"),
+            "displacement (mm)",
             f"{title}: displacements{fig5}",
-            references=((sag * 1e3, "twice the static z sag"),), ax=ax)
+            references=((sag * 1e3, "twice the static z sag"),),
+            ax=ax,
+        )
 
     def rotations(ax=None):
         return plot_time_history(
-            th.t_s, th.x[:, 3:6] * 1e3, ("$\\theta_x$", "$\\theta_y$", "$\\theta_z$"),
-            "rotation (mrad)", f"{title}: rotations{fig6}", ax=ax)
+            th.t_s,
+            th.x[:, 3:6] * 1e3,
+            ("$\\theta_x$", "$\\theta_y$", "$\\theta_z$"),
+            "rotation (mrad)",
+            f"{title}: rotations{fig6}",
+            ax=ax,
+        )
 
     return {"displacements": displacements, "rotations": rotations}
 
@@ -100,13 +128,26 @@ def run(study: Study) -> StudyResult:
     """Integrate the study's pump from rest over its window."""
     window = study.settings["window"]
     tol = {"reltol": 1e-12, "abstol": 1e-15, **study.settings.get("tolerances", {})}
-    th = time_history(study.pump, window["t_end_s"], window["samples"], tol["reltol"],
-                      tol["abstol"])
+    th = time_history(
+        study.pump, window["t_end_s"], window["samples"], tol["reltol"], tol["abstol"]
+    )
     steady = steady_state(study.pump, source=study.source)
-    summary = {"study": study.name, "kind": study.kind, "title": study.title,
-               "reproduces": study.reproduces, **summarise(th, steady, window, tol)}
+    summary = {
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "reproduces": study.reproduces,
+        **summarise(th, steady, window, tol),
+    }
     figures = time_history_figures(th, study.title, bool(study.reproduces))
-    notes = (th_notes.render_paper(study.title, study.name, summary) if study.reproduces
-             else th_notes.render_own(study.title, summary))
-    return StudyResult(summary=summary, tables={"time_history": th.to_frame()},
-                       figures=figures, texts={"notes.md": notes})
+    notes = (
+        th_notes.render_paper(study.title, study.name, summary)
+        if study.reproduces
+        else th_notes.render_own(study.title, summary)
+    )
+    return StudyResult(
+        summary=summary,
+        tables={"time_history": th.to_frame()},
+        figures=figures,
+        texts={"notes.md": notes},
+    )

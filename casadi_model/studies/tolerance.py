@@ -47,20 +47,27 @@ from ..tolerance import (
 
 SETTINGS: dict = {
     "scatter": SCATTER_SCHEMA,
-    "samples": {"type": "integer", "minimum": 1, "maximum": 1_000_000_000,
-                "x-expected": "a number of samples >= 1"},
+    "samples": {
+        "type": "integer",
+        "minimum": 1,
+        "maximum": 1_000_000_000,
+        "x-expected": "a number of samples >= 1",
+    },
     "sampler": {"type": "string", "enum": list(SAMPLERS)},
     "seed": {"type": "integer", "minimum": 0},
     "speeds": SPEEDS_SCHEMA,
     "speed": number_schema("a speed in rad/s > 0", "rad/s", exclusiveMinimum=0),
-    "margin": number_schema("a relative margin 0 <= margin < 1", "1", minimum=0,
-                            exclusiveMaximum=1),
+    "margin": number_schema(
+        "a relative margin 0 <= margin < 1", "1", minimum=0, exclusiveMaximum=1
+    ),
     "sobol_indices": {"type": "boolean"},
-    "execution": object_schema({
-        "scheduler": {"type": "string", "minLength": 1},
-        "workers": {"type": "integer", "minimum": 1, "maximum": 1024},
-        "chunk_size": {"type": "integer", "minimum": 1, "maximum": 10_000_000},
-    }),
+    "execution": object_schema(
+        {
+            "scheduler": {"type": "string", "minLength": 1},
+            "workers": {"type": "integer", "minimum": 1, "maximum": 1024},
+            "chunk_size": {"type": "integer", "minimum": 1, "maximum": 10_000_000},
+        }
+    ),
 }
 REQUIRED = ["scatter", "samples", "seed"]
 DEFAULT_MARGIN = 0.10
@@ -70,14 +77,22 @@ def band_speeds(study: Study) -> np.ndarray:
     """The band's speeds (rad/s): ``speeds`` as a uniform grid, or the one ``speed``."""
     s = study.settings
     if ("speeds" in s) == ("speed" in s):
-        raise StudyError(study.source, "speeds", "exactly one of speeds or speed",
-                         "both" if "speeds" in s else None)
+        raise StudyError(
+            study.source,
+            "speeds",
+            "exactly one of speeds or speed",
+            "both" if "speeds" in s else None,
+        )
     if "speed" in s:
         return np.array([float(s["speed"])])
     sp = s["speeds"]
     if sp["stop_rad_s"] < sp["start_rad_s"]:
-        raise StudyError(study.source, "speeds.stop_rad_s", f"a speed >= start_rad_s "
-                         f"({sp['start_rad_s']})", sp["stop_rad_s"])
+        raise StudyError(
+            study.source,
+            "speeds.stop_rad_s",
+            f"a speed >= start_rad_s ({sp['start_rad_s']})",
+            sp["stop_rad_s"],
+        )
     return np.linspace(sp["start_rad_s"], sp["stop_rad_s"], sp["count"])
 
 
@@ -86,11 +101,18 @@ def reference_of(study: Study, speeds: np.ndarray) -> Reference:
     pump = study.pump
     model = model_for(pump)
     p0 = parameter_vector(pump)
-    modal = modal_analysis(model.evaluate("stiffness_matrix", p0),
-                           model.evaluate("mass_matrix", p0))
-    return Reference(len(pump.springs), tuple(pump.excitation.harmonics), p0, modal.shapes,
-                     modal.mass_matrix, speeds,
-                     float(study.settings.get("margin", DEFAULT_MARGIN)))
+    modal = modal_analysis(
+        model.evaluate("stiffness_matrix", p0), model.evaluate("mass_matrix", p0)
+    )
+    return Reference(
+        len(pump.springs),
+        tuple(pump.excitation.harmonics),
+        p0,
+        modal.shapes,
+        modal.mass_matrix,
+        speeds,
+        float(study.settings.get("margin", DEFAULT_MARGIN)),
+    )
 
 
 def plan_of(study: Study, execution: Execution | None = None) -> TolerancePlan:
@@ -104,13 +126,24 @@ def plan_of(study: Study, execution: Execution | None = None) -> TolerancePlan:
     evaluations = samples
     if saltelli:
         if samples & (samples - 1):
-            raise StudyError(study.source, "samples", "a power of two with sobol_indices "
-                             "(SALib's base N)", samples)
+            raise StudyError(
+                study.source,
+                "samples",
+                "a power of two with sobol_indices (SALib's base N)",
+                samples,
+            )
         per = 2 * spec.dimension + 2
         evaluations = samples * per
         chunk = max(1, chunk // per) * per
-    return TolerancePlan(reference_of(study, band_speeds(study)), spec,
-                         s.get("sampler", "sobol"), int(s["seed"]), evaluations, chunk, saltelli)
+    return TolerancePlan(
+        reference_of(study, band_speeds(study)),
+        spec,
+        s.get("sampler", "sobol"),
+        int(s["seed"]),
+        evaluations,
+        chunk,
+        saltelli,
+    )
 
 
 def check(study: Study) -> None:
@@ -168,20 +201,32 @@ def frequency_histograms(read, plan: TolerancePlan, title: str):
             a.hist(v, bins=60, color="C0", label="samples")
             span = (v.min(), v.max())
             for h in plan.reference.harmonics:
-                a.axvspan(h * lo, h * hi, color="C3", alpha=0.25,
-                          label=f"{h} x band" if k == 0 else None)
-                a.axvspan(h * lo * (1 - m), h * hi * (1 + m), color="C3", alpha=0.1,
-                          label=f"{h} x band +- margin" if k == 0 else None)
+                a.axvspan(
+                    h * lo, h * hi, color="C3", alpha=0.25, label=f"{h} x band" if k == 0 else None
+                )
+                a.axvspan(
+                    h * lo * (1 - m),
+                    h * hi * (1 + m),
+                    color="C3",
+                    alpha=0.1,
+                    label=f"{h} x band +- margin" if k == 0 else None,
+                )
             pad = 0.05 * (span[1] - span[0] or 1.0)
             a.set_xlim(span[0] - pad, span[1] + pad)
-            a.text(0.02, 0.97, _band_distance(span, plan), transform=a.transAxes, va="top",
-                   fontsize="small")
+            a.text(
+                0.02,
+                0.97,
+                _band_distance(span, plan),
+                transform=a.transAxes,
+                va="top",
+                fontsize="small",
+            )
             a.set_xlabel(f"omega{k + 1} (rad/s)")
             a.set_ylabel("samples")
         axes[0].legend(loc="upper right", fontsize="small")
-        fig.suptitle(f"{title}: natural frequencies (band {lo:.1f}-{hi:.1f} rad/s, "
-                     f"margin {m:.0%})")
+        fig.suptitle(f"{title}: natural frequencies (band {lo:.1f}-{hi:.1f} rad/s, margin {m:.0%})")
         return fig
+
     return make
 
 
@@ -192,13 +237,18 @@ def _band_distance(span, plan: TolerancePlan) -> str:
     edges = [(h * lo * (1 - m), h * hi * (1 + m), h) for h in plan.reference.harmonics]
     if any(a <= span[1] and b >= span[0] for a, b, _ in edges):
         return "band +- margin overlaps"
-    gaps = [(a - span[1], f"{h} x band +- margin from {a:.1f} rad/s") if a > span[1] else
-            (span[0] - b, f"{h} x band +- margin up to {b:.1f} rad/s") for a, b, h in edges]
+    gaps = [
+        (a - span[1], f"{h} x band +- margin from {a:.1f} rad/s")
+        if a > span[1]
+        else (span[0] - b, f"{h} x band +- margin up to {b:.1f} rad/s")
+        for a, b, h in edges
+    ]
     return min(gaps)[1]
 
 
 def force_cdf(read, title: str):
     """``make(ax=None) -> Figure``: the empirical CDF of the worst transmitted force."""
+
     def make(ax=None):
         fig, ax = new_figure() if ax is None else (ax.figure, ax)
         v = np.sort(read("transmitted_force_worst_N"))
@@ -209,10 +259,13 @@ def force_cdf(read, title: str):
             ax.axvline(np.quantile(v, p), color="0.5", ls=":", lw=0.8)
         ax.set_xlabel("worst transmitted force over the band (N)")
         ax.set_ylabel("cumulative probability")
-        ax.set_title(f"{title}:\nworst transmitted force over the band (dotted: p05, p50, p95)",
-                     fontsize="medium")
+        ax.set_title(
+            f"{title}:\nworst transmitted force over the band (dotted: p05, p50, p95)",
+            fontsize="medium",
+        )
         ax.legend()
         return fig
+
     return make
 
 
@@ -221,6 +274,7 @@ SOBOL_PANELS = ("transmitted_force_worst_N", "sag_m")
 
 def sobol_bars(summary: dict, title: str):
     """``make(ax=None) -> Figure``: first-order and total indices (95 % CI) per factor."""
+
     def make(ax=None):
         fig, axes = new_figure(1, 2, figsize=(11, 5)) if ax is None else (ax.figure, [ax])
         for a, out in zip(np.atleast_1d(axes), SOBOL_PANELS):
@@ -229,22 +283,35 @@ def sobol_bars(summary: dict, title: str):
                 continue
             names = list(s)
             y = np.arange(len(names))
-            a.barh(y - 0.2, [s[n]["S1"] for n in names], 0.4,
-                   xerr=[s[n]["S1_conf"] for n in names], label="first order S1")
-            a.barh(y + 0.2, [s[n]["ST"] for n in names], 0.4,
-                   xerr=[s[n]["ST_conf"] for n in names], label="total ST")
+            a.barh(
+                y - 0.2,
+                [s[n]["S1"] for n in names],
+                0.4,
+                xerr=[s[n]["S1_conf"] for n in names],
+                label="first order S1",
+            )
+            a.barh(
+                y + 0.2,
+                [s[n]["ST"] for n in names],
+                0.4,
+                xerr=[s[n]["ST_conf"] for n in names],
+                label="total ST",
+            )
             a.set_yticks(y, names, fontsize="small")
             a.set_xlabel(f"Sobol index of {out} (-)")
             a.legend(fontsize="small")
         fig.suptitle(f"{title}: Sobol indices (95 % confidence)")
         return fig
+
     return make
 
 
 def figure_makers(read, plan: TolerancePlan, summary: dict, title: str) -> dict:
     """The study's figures as ``name -> make(ax=None) -> Figure``."""
-    makes = {"frequencies": frequency_histograms(read, plan, title),
-             "force_cdf": force_cdf(read, title)}
+    makes = {
+        "frequencies": frequency_histograms(read, plan, title),
+        "force_cdf": force_cdf(read, title),
+    }
     if plan.saltelli:
         makes["sobol"] = sobol_bars(summary, title)
     return makes
@@ -257,6 +324,7 @@ def _finish(study: Study, plan: TolerancePlan):
         makes = figure_makers(read, plan, summary, study.title)
         notes = tolerance_notes(study, plan, {**header, **summary})
         return summary, {"notes.md": notes}, makes
+
     return finish
 
 
@@ -267,21 +335,36 @@ def run(study: Study) -> StudyResult:
     check_reachable(execution, study.source)
 
     def chunks():
-        return map_chunks(evaluate_chunk, plan, plan.chunks, execution,
-                          label=f"{study.name} chunks", source=study.source)
+        return map_chunks(
+            evaluate_chunk,
+            plan,
+            plan.chunks,
+            execution,
+            label=f"{study.name} chunks",
+            source=study.source,
+        )
 
     header = {
-        "study": study.name, "kind": study.kind, "title": study.title,
-        "sampler": "saltelli" if plan.saltelli else plan.sampler, "seed": plan.seed,
-        "samples": int(study.settings["samples"]), "evaluations": plan.evaluations,
-        "chunk_rows": plan.chunk_rows, "factors": list(plan.spec.factors),
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "sampler": "saltelli" if plan.saltelli else plan.sampler,
+        "seed": plan.seed,
+        "samples": int(study.settings["samples"]),
+        "evaluations": plan.evaluations,
+        "chunk_rows": plan.chunk_rows,
+        "factors": list(plan.spec.factors),
         "factor_entries": list(plan.spec.entries),
         "scattered_inputs": list(plan.spec.columns),
         "band_rad_s": [float(plan.reference.speeds.min()), float(plan.reference.speeds.max())],
-        "band_speeds": int(plan.reference.speeds.size), "margin": plan.reference.margin,
+        "band_speeds": int(plan.reference.speeds.size),
+        "margin": plan.reference.margin,
         "harmonics": list(plan.reference.harmonics),
-        "outputs": list(OUTPUT_COLUMNS), "mode_columns": list(OMEGA_COLUMNS),
+        "outputs": list(OUTPUT_COLUMNS),
+        "mode_columns": list(OMEGA_COLUMNS),
     }
-    return StreamedStudyResult(summary=header,
-                               tables={"samples": ChunkedTable(chunks, fmt="parquet")},
-                               finish=_finish(study, plan))
+    return StreamedStudyResult(
+        summary=header,
+        tables={"samples": ChunkedTable(chunks, fmt="parquet")},
+        finish=_finish(study, plan),
+    )

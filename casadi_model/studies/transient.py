@@ -43,16 +43,27 @@ TOLERANCES = {"reltol": 1e-12, "abstol": 1e-15}
 SETTINGS = {
     "profile": PROFILE_SCHEMA,
     "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
-    "damping_ratio": number_schema("a modal damping ratio 0 <= zeta < 1", "1", minimum=0,
-                                   exclusiveMaximum=1),
+    "damping_ratio": number_schema(
+        "a modal damping ratio 0 <= zeta < 1", "1", minimum=0, exclusiveMaximum=1
+    ),
     "force": {"type": "string", "enum": list(FORCE_MODELS)},
     "initial": {"type": "string", "enum": list(INITIAL_STATES)},
-    "tolerances": object_schema({
-        "reltol": number_schema("a relative tolerance 0 < tol < 1e-3", "1", exclusiveMinimum=0,
-                                exclusiveMaximum=1e-3),
-        "abstol": number_schema("an absolute tolerance 0 < tol < 1e-3", "SI", exclusiveMinimum=0,
-                                exclusiveMaximum=1e-3),
-    }),
+    "tolerances": object_schema(
+        {
+            "reltol": number_schema(
+                "a relative tolerance 0 < tol < 1e-3",
+                "1",
+                exclusiveMinimum=0,
+                exclusiveMaximum=1e-3,
+            ),
+            "abstol": number_schema(
+                "an absolute tolerance 0 < tol < 1e-3",
+                "SI",
+                exclusiveMinimum=0,
+                exclusiveMaximum=1e-3,
+            ),
+        }
+    ),
     "clearance": CLEARANCE_SCHEMA,
 }
 REQUIRED = ["profile", "samples"]
@@ -63,11 +74,15 @@ def profile_of(study: Study) -> SpeedProfile:
     knots = study.settings["profile"]
     for i in range(1, len(knots)):
         if not knots[i]["t_s"] > knots[i - 1]["t_s"]:
-            raise StudyError(study.source, f"profile[{i}].t_s",
-                             f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
-                             knots[i]["t_s"])
-    return SpeedProfile(tuple(float(k["t_s"]) for k in knots),
-                        tuple(float(k["speed_rad_s"]) for k in knots))
+            raise StudyError(
+                study.source,
+                f"profile[{i}].t_s",
+                f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
+                knots[i]["t_s"],
+            )
+    return SpeedProfile(
+        tuple(float(k["t_s"]) for k in knots), tuple(float(k["speed_rad_s"]) for k in knots)
+    )
 
 
 def clearance_of(study: Study) -> tuple[ClearancePoint, ...]:
@@ -77,18 +92,27 @@ def clearance_of(study: Study) -> tuple[ClearancePoint, ...]:
         d = c["direction"]
         if isinstance(d, str):
             if d not in RADIAL:
-                raise StudyError(study.source, f"clearance[{i}].direction",
-                                 "a 3-vector or 'radial_xy' or 'radial'", d)
+                raise StudyError(
+                    study.source,
+                    f"clearance[{i}].direction",
+                    "a 3-vector or 'radial_xy' or 'radial'",
+                    d,
+                )
         elif not np.linalg.norm(np.asarray(d, dtype=float)) > 0:
-            raise StudyError(study.source, f"clearance[{i}].direction", "a non-zero 3-vector",
-                             d)
+            raise StudyError(study.source, f"clearance[{i}].direction", "a non-zero 3-vector", d)
         if c["name"] in seen:
-            raise StudyError(study.source, f"clearance[{i}].name", "a name not used before",
-                             c["name"])
+            raise StudyError(
+                study.source, f"clearance[{i}].name", "a name not used before", c["name"]
+            )
         seen.add(c["name"])
-        out.append(ClearancePoint(c["name"], tuple(float(v) for v in c["point_m"]),
-                                  d if isinstance(d, str) else tuple(float(v) for v in d),
-                                  float(c["gap_m"])))
+        out.append(
+            ClearancePoint(
+                c["name"],
+                tuple(float(v) for v in c["point_m"]),
+                d if isinstance(d, str) else tuple(float(v) for v in d),
+                float(c["gap_m"]),
+            )
+        )
     return tuple(out)
 
 
@@ -108,21 +132,40 @@ def summarise(tr: Transient, settings: dict) -> dict:
         "static_displacement": tr.static + 0.0,
         "clearance": tr.clearance_summary(),
         "knocks": any(c["knocks"] for c in tr.clearance_summary().values()),
-        "transmitted_force": {"peak_N": float(tr.transmitted_N[k]), "time_s": float(tr.t_s[k]),
-                              "speed_rad_s": float(tr.speed_rad_s[k]), "phase": tr.phase(k)},
+        "transmitted_force": {
+            "peak_N": float(tr.transmitted_N[k]),
+            "time_s": float(tr.t_s[k]),
+            "speed_rad_s": float(tr.speed_rad_s[k]),
+            "phase": tr.phase(k),
+        },
         "crossings": tr.crossings,
-        "energy_balance": {"max_residual_J": float(residual), "scale_J": float(scale),
-                           "relative": float(residual / scale)},
+        "energy_balance": {
+            "max_residual_J": float(residual),
+            "scale_J": float(scale),
+            "relative": float(residual / scale),
+        },
     }
 
 
 def _mark_crossings(ax, crossings, key: str) -> None:
     for i, c in enumerate(crossings):
-        ax.axvline(c[key], color="0.6", linestyle=":", linewidth=0.8,
-                   label="$h\\Omega = \\omega_j$ (driven mode)" if i == 0 else None)
-        ax.annotate(f"m{c['mode']} h{c['harmonic']}", (c[key], 1.0),
-                    xycoords=("data", "axes fraction"), rotation=90, fontsize=6,
-                    va="top", ha="right", color="0.4")
+        ax.axvline(
+            c[key],
+            color="0.6",
+            linestyle=":",
+            linewidth=0.8,
+            label="$h\\Omega = \\omega_j$ (driven mode)" if i == 0 else None,
+        )
+        ax.annotate(
+            f"m{c['mode']} h{c['harmonic']}",
+            (c[key], 1.0),
+            xycoords=("data", "axes fraction"),
+            rotation=90,
+            fontsize=6,
+            va="top",
+            ha="right",
+            color="0.4",
+        )
 
 
 def _leave_room(ax, tr: Transient) -> None:
@@ -135,8 +178,7 @@ def excursion_time_figure(tr: Transient, title: str, ax=None):
     fig, ax = new_figure() if ax is None else (ax.figure, ax)
     for i, pt in enumerate(tr.points):
         (line,) = ax.plot(tr.t_s, tr.excursion[:, i] * 1e3, linewidth=0.6, label=pt.name)
-        ax.axhline(pt.gap_m * 1e3, color=line.get_color(), linestyle="--",
-                   label=f"{pt.name} gap")
+        ax.axhline(pt.gap_m * 1e3, color=line.get_color(), linestyle="--", label=f"{pt.name} gap")
     _mark_crossings(ax, tr.crossings, "t_s")
     _leave_room(ax, tr)
     ax.set_xlabel("time (s)")
@@ -154,10 +196,21 @@ def excursion_speed_figure(tr: Transient, title: str, ax=None):
         up = np.where(dw > 0, tr.excursion[:, i], np.nan) * 1e3
         down = np.where(dw < 0, tr.excursion[:, i], np.nan) * 1e3
         (line,) = ax.plot(tr.speed_rad_s, up, linewidth=0.6, label=f"{pt.name} run-up")
-        ax.plot(tr.speed_rad_s, down, linewidth=0.6, linestyle="--", color=line.get_color(),
-                label=f"{pt.name} coast-down")
-        ax.axhline(pt.gap_m * 1e3, color=line.get_color(), linestyle="-.", linewidth=0.8,
-                   label=f"{pt.name} gap")
+        ax.plot(
+            tr.speed_rad_s,
+            down,
+            linewidth=0.6,
+            linestyle="--",
+            color=line.get_color(),
+            label=f"{pt.name} coast-down",
+        )
+        ax.axhline(
+            pt.gap_m * 1e3,
+            color=line.get_color(),
+            linestyle="-.",
+            linewidth=0.8,
+            label=f"{pt.name} gap",
+        )
     unique = {(c["mode"], c["harmonic"]): c for c in tr.crossings}
     _mark_crossings(ax, list(unique.values()), "speed_rad_s")
     _leave_room(ax, tr)
@@ -173,20 +226,44 @@ def run(study: Study) -> StudyResult:
     profile, points = profile_of(study), clearance_of(study)
     s = study.settings
     tol = {**TOLERANCES, **s.get("tolerances", {})}
-    settings = {"profile": s["profile"], "samples": s["samples"],
-                "damping_ratio": s.get("damping_ratio", 0.0), "force": s.get("force", "exact"),
-                "initial": s.get("initial", "static"),
-                "integrator": {"method": "cvodes", **tol}}
-    tr = transient(study.pump, profile, s["samples"], settings["damping_ratio"],
-                   settings["force"], settings["initial"], points, tol["reltol"], tol["abstol"],
-                   label=study.name)
-    summary = {"study": study.name, "kind": study.kind, "title": study.title,
-               "reproduces": study.reproduces, **summarise(tr, settings)}
+    settings = {
+        "profile": s["profile"],
+        "samples": s["samples"],
+        "damping_ratio": s.get("damping_ratio", 0.0),
+        "force": s.get("force", "exact"),
+        "initial": s.get("initial", "static"),
+        "integrator": {"method": "cvodes", **tol},
+    }
+    tr = transient(
+        study.pump,
+        profile,
+        s["samples"],
+        settings["damping_ratio"],
+        settings["force"],
+        settings["initial"],
+        points,
+        tol["reltol"],
+        tol["abstol"],
+        label=study.name,
+    )
+    summary = {
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "reproduces": study.reproduces,
+        **summarise(tr, settings),
+    }
     figures = {
         "excursion_time": lambda ax=None: excursion_time_figure(
-            tr, f"{study.name}: clearance excursions against time", ax=ax),
+            tr, f"{study.name}: clearance excursions against time", ax=ax
+        ),
         "excursion_speed": lambda ax=None: excursion_speed_figure(
-            tr, f"{study.name}: run-up diagram (excursion against speed)", ax=ax),
+            tr, f"{study.name}: run-up diagram (excursion against speed)", ax=ax
+        ),
     }
-    return StudyResult(summary=summary, tables={"transient": tr.to_frame()}, figures=figures,
-                       texts={"notes.md": notes(study.name, study.title, summary)})
+    return StudyResult(
+        summary=summary,
+        tables={"transient": tr.to_frame()},
+        figures=figures,
+        texts={"notes.md": notes(study.name, study.title, summary)},
+    )
