@@ -325,6 +325,9 @@ def verification_rows() -> list[dict]:
     cases = []
     for path in sorted((ROOT / "studies").glob("opt_*.yaml")):
         study = load_study(path)
+        text = path.read_text(encoding="utf-8")
+        if study.kind != "optimise" or "robust:" in text or "transient:" in text:
+            continue  # spring_design, robust and clearance studies have proofs of their own
         st = settings_from(study)
         if not st.verification["grid_per_axis"]:
             continue  # the study asks for no grid
