@@ -487,3 +487,16 @@ SCATTER_SCHEMA = {
     "x-expected": "a list of scatter entries {target, parameter, distribution, "
     "relative_sd | sd | relative_half_width | half_width}",
 }
+
+
+#: CVODES tolerances ``{reltol, abstol}`` (kinds time_history and transient).
+INTEGRATOR_TOLERANCES_SCHEMA = object_schema(
+    {
+        "reltol": number_schema(
+            "a relative tolerance 0 < tol < 1e-3", "1", exclusiveMinimum=0, exclusiveMaximum=1e-3
+        ),
+        "abstol": number_schema(
+            "an absolute tolerance 0 < tol < 1e-3", "SI", exclusiveMinimum=0, exclusiveMaximum=1e-3
+        ),
+    }
+)

@@ -64,7 +64,7 @@ import numpy as np
 
 from .assembly import HEAD_PARAMETERS, model_for, parameter_vector, pump_model
 from .crank import _kinematics_functions, shaking_force_direction
-from .errors import SolverError
+from .errors import SolverError, StudyError
 from .lazy import lazy_module
 from .modal import ModalResult
 from .progress import progress
@@ -132,6 +132,30 @@ class SpeedProfile:
     def acceleration(self, t) -> np.ndarray:
         """Angular acceleration (rad/s^2) at times ``t``."""
         return self._evaluate(t, 2)
+
+
+def speed_profile_from(knots, source, key: str = "profile") -> SpeedProfile:
+    """A :class:`SpeedProfile` from a study's ``[{t_s, speed_rad_s}, ...]`` (validated SI
+    numbers); the times must increase strictly (a one-line :class:`StudyError` naming
+    ``key[i].t_s`` otherwise).
+
+    Examples
+    --------
+    >>> speed_profile_from([{"t_s": 0, "speed_rad_s": 0}, {"t_s": 0.3, "speed_rad_s": 361}],
+    ...                    "s.yaml").t_s
+    (0.0, 0.3)
+    """
+    for i in range(1, len(knots)):
+        if not knots[i]["t_s"] > knots[i - 1]["t_s"]:
+            raise StudyError(
+                source,
+                f"{key}[{i}].t_s",
+                f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
+                knots[i]["t_s"],
+            )
+    return SpeedProfile(
+        tuple(float(k["t_s"]) for k in knots), tuple(float(k["speed_rad_s"]) for k in knots)
+    )
 
 
 def profile_exprs(t, t_k, w_k):

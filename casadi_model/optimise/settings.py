@@ -220,17 +220,9 @@ def constraints_from(study: Study):
 
 def _profile_from(study: Study, knots, key: str) -> SpeedProfile:
     """A :class:`SpeedProfile` from ``[{t_s, speed_rad_s}]``; times must increase strictly."""
-    for i in range(1, len(knots)):
-        if not knots[i]["t_s"] > knots[i - 1]["t_s"]:
-            raise StudyError(
-                study.source,
-                f"{key}[{i}].t_s",
-                f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
-                knots[i]["t_s"],
-            )
-    return SpeedProfile(
-        tuple(float(k["t_s"]) for k in knots), tuple(float(k["speed_rad_s"]) for k in knots)
-    )
+    from ..transient import speed_profile_from
+
+    return speed_profile_from(knots, study.source, key)
 
 
 def _clearance_from(study: Study, raw, key: str) -> tuple:

@@ -20,7 +20,7 @@ from ..plotting import plot_time_history
 from ..pump import Study
 from ..response import steady_state
 from ..results import StudyResult
-from ..schema import number_schema, object_schema
+from ..schema import INTEGRATOR_TOLERANCES_SCHEMA, number_schema, object_schema
 from ..sweep import driven_modes
 from ..time_history import TimeHistory, time_history
 
@@ -34,22 +34,7 @@ SETTINGS = {
         },
         ("t_end_s", "samples"),
     ),
-    "tolerances": object_schema(
-        {
-            "reltol": number_schema(
-                "a relative tolerance 0 < tol < 1e-3",
-                "1",
-                exclusiveMinimum=0,
-                exclusiveMaximum=1e-3,
-            ),
-            "abstol": number_schema(
-                "an absolute tolerance 0 < tol < 1e-3",
-                "SI",
-                exclusiveMinimum=0,
-                exclusiveMaximum=1e-3,
-            ),
-        }
-    ),
+    "tolerances": INTEGRATOR_TOLERANCES_SCHEMA,
 }
 REQUIRED = ["window"]
 AGREEMENT = 1e-8

@@ -28,7 +28,12 @@ from ..notes.transient import notes
 from ..plotting import new_figure
 from ..pump import Study
 from ..results import StudyResult
-from ..schema import CLEARANCE_SCHEMA, PROFILE_SCHEMA, number_schema, object_schema
+from ..schema import (
+    CLEARANCE_SCHEMA,
+    INTEGRATOR_TOLERANCES_SCHEMA,
+    PROFILE_SCHEMA,
+    number_schema,
+)
 from ..transient import (
     FORCE_MODELS,
     INITIAL_STATES,
@@ -36,6 +41,7 @@ from ..transient import (
     ClearancePoint,
     SpeedProfile,
     Transient,
+    speed_profile_from,
     transient,
 )
 
@@ -48,22 +54,7 @@ SETTINGS = {
     ),
     "force": {"type": "string", "enum": list(FORCE_MODELS)},
     "initial": {"type": "string", "enum": list(INITIAL_STATES)},
-    "tolerances": object_schema(
-        {
-            "reltol": number_schema(
-                "a relative tolerance 0 < tol < 1e-3",
-                "1",
-                exclusiveMinimum=0,
-                exclusiveMaximum=1e-3,
-            ),
-            "abstol": number_schema(
-                "an absolute tolerance 0 < tol < 1e-3",
-                "SI",
-                exclusiveMinimum=0,
-                exclusiveMaximum=1e-3,
-            ),
-        }
-    ),
+    "tolerances": INTEGRATOR_TOLERANCES_SCHEMA,
     "clearance": CLEARANCE_SCHEMA,
 }
 REQUIRED = ["profile", "samples"]
@@ -71,18 +62,7 @@ REQUIRED = ["profile", "samples"]
 
 def profile_of(study: Study) -> SpeedProfile:
     """The study's :class:`SpeedProfile`; times must increase strictly."""
-    knots = study.settings["profile"]
-    for i in range(1, len(knots)):
-        if not knots[i]["t_s"] > knots[i - 1]["t_s"]:
-            raise StudyError(
-                study.source,
-                f"profile[{i}].t_s",
-                f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
-                knots[i]["t_s"],
-            )
-    return SpeedProfile(
-        tuple(float(k["t_s"]) for k in knots), tuple(float(k["speed_rad_s"]) for k in knots)
-    )
+    return speed_profile_from(study.settings["profile"], study.source)
 
 
 def clearance_of(study: Study) -> tuple[ClearancePoint, ...]:
