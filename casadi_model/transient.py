@@ -134,6 +134,37 @@ class SpeedProfile:
         return self._evaluate(t, 2)
 
 
+def clearance_points_from(entries, source, key: str = "clearance") -> tuple:
+    """:class:`ClearancePoint` s from a study's ``[{name, point_m, direction, gap_m}, ...]``:
+    directions a non-zero 3-vector or ``radial_xy`` / ``radial``, names unique (a one-line
+    :class:`StudyError` naming ``key[i].direction`` or ``key[i].name`` otherwise).
+
+    Examples
+    --------
+    >>> p, = clearance_points_from([{"name": "top", "point_m": [0, 0, 0.09],
+    ...                              "direction": "radial_xy", "gap_m": 0.006}], "s.yaml")
+    >>> p.name, p.gap_m
+    ('top', 0.006)
+    """
+    out, seen = [], set()
+    for i, c in enumerate(entries):
+        d, k = c["direction"], f"{key}[{i}]"
+        if isinstance(d, str) and d not in RADIAL:
+            raise StudyError(source, k + ".direction", "a 3-vector or 'radial_xy' or 'radial'", d)
+        if not isinstance(d, str) and not np.linalg.norm(np.asarray(d, dtype=float)) > 0:
+            raise StudyError(source, k + ".direction", "a non-zero 3-vector", d)
+        if c["name"] in seen:
+            raise StudyError(source, k + ".name", "a name not used before", c["name"])
+        seen.add(c["name"])
+        direction = d if isinstance(d, str) else tuple(float(v) for v in d)
+        out.append(
+            ClearancePoint(
+                c["name"], tuple(float(v) for v in c["point_m"]), direction, float(c["gap_m"])
+            )
+        )
+    return tuple(out)
+
+
 def speed_profile_from(knots, source, key: str = "profile") -> SpeedProfile:
     """A :class:`SpeedProfile` from a study's ``[{t_s, speed_rad_s}, ...]`` (validated SI
     numbers); the times must increase strictly (a one-line :class:`StudyError` naming

@@ -19,7 +19,7 @@ from .design import Variable
 from .feasibility import bound_infeasibility
 from .objectives import Objective
 from .robust import robust_settings
-from .transient_constraint import ClearancePoint, SpeedProfile, TransientConstraint
+from .transient_constraint import SpeedProfile, TransientConstraint
 
 VERIFICATION_DEFAULTS = {
     "grid_per_axis": 21,
@@ -227,27 +227,9 @@ def _profile_from(study: Study, knots, key: str) -> SpeedProfile:
 
 def _clearance_from(study: Study, raw, key: str) -> tuple:
     """Clearance points: directions a non-zero 3-vector or radial, names unique."""
-    out, seen = [], set()
-    for i, c in enumerate(raw):
-        d, k = c["direction"], f"{key}[{i}]"
-        if isinstance(d, str) and d not in ("radial_xy", "radial"):
-            raise StudyError(
-                study.source, k + ".direction", "a 3-vector or 'radial_xy' or 'radial'", d
-            )
-        if not isinstance(d, str) and not np.linalg.norm(np.asarray(d, dtype=float)) > 0:
-            raise StudyError(study.source, k + ".direction", "a non-zero 3-vector", d)
-        if c["name"] in seen:
-            raise StudyError(study.source, k + ".name", "a name not used before", c["name"])
-        seen.add(c["name"])
-        out.append(
-            ClearancePoint(
-                c["name"],
-                tuple(float(v) for v in c["point_m"]),
-                d if isinstance(d, str) else tuple(float(v) for v in d),
-                float(c["gap_m"]),
-            )
-        )
-    return tuple(out)
+    from ..transient import clearance_points_from
+
+    return clearance_points_from(raw, study.source, key)
 
 
 def transient_from(study: Study) -> TransientConstraint | None:

@@ -23,7 +23,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import StudyError
 from ..notes.transient import notes
 from ..plotting import new_figure
 from ..pump import Study
@@ -37,10 +36,10 @@ from ..schema import (
 from ..transient import (
     FORCE_MODELS,
     INITIAL_STATES,
-    RADIAL,
     ClearancePoint,
     SpeedProfile,
     Transient,
+    clearance_points_from,
     speed_profile_from,
     transient,
 )
@@ -67,33 +66,7 @@ def profile_of(study: Study) -> SpeedProfile:
 
 def clearance_of(study: Study) -> tuple[ClearancePoint, ...]:
     """The study's clearance points; directions non-zero, names unique."""
-    out, seen = [], set()
-    for i, c in enumerate(study.settings.get("clearance", [])):
-        d = c["direction"]
-        if isinstance(d, str):
-            if d not in RADIAL:
-                raise StudyError(
-                    study.source,
-                    f"clearance[{i}].direction",
-                    "a 3-vector or 'radial_xy' or 'radial'",
-                    d,
-                )
-        elif not np.linalg.norm(np.asarray(d, dtype=float)) > 0:
-            raise StudyError(study.source, f"clearance[{i}].direction", "a non-zero 3-vector", d)
-        if c["name"] in seen:
-            raise StudyError(
-                study.source, f"clearance[{i}].name", "a name not used before", c["name"]
-            )
-        seen.add(c["name"])
-        out.append(
-            ClearancePoint(
-                c["name"],
-                tuple(float(v) for v in c["point_m"]),
-                d if isinstance(d, str) else tuple(float(v) for v in d),
-                float(c["gap_m"]),
-            )
-        )
-    return tuple(out)
+    return clearance_points_from(study.settings.get("clearance", []), study.source)
 
 
 def check(study: Study) -> None:
