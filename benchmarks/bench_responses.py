@@ -34,6 +34,7 @@ from casadi_model.loader import load_pump
 from casadi_model.response import modal_damping_matrix, modal_of
 from casadi_model.sweep import (
     NUMERIC_COLUMNS,
+    _loaded_modal_chunk,
     _mapped_forces,
     casadi_sweep,
     driven_modes,
@@ -94,44 +95,17 @@ def _quadratic(A, X):
 
 def previous_modal_sweep(m: _Model, w_all, chunk: int = 250_000) -> dict:
     """The previous kernel: forces mapped through CasADi at every speed, full modal matrices,
-    6x6 quadratic forms (the package's modal_sweep before the modal-constants kernel)."""
+    6x6 quadratic forms (the package's modal_sweep before the modal-constants kernel; it lives
+    on in :func:`casadi_model.sweep._loaded_modal_chunk`, the path of pumps with extra loads)."""
     phi, omega = m.modal.shapes, m.modal.omega_rad_s
     out_all = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     for s in range(0, w_all.size, chunk):
         w = w_all[s : s + chunk]
         F1, Fh = _mapped_forces(m.forces, w, len(m.harmonics))
-
-        def amplitude(F, h, w=w):
-            gamma = (phi.T @ F) * m.keep[:, None]
-            den = omega[:, None] ** 2 - (h * w[None, :]) ** 2
-            if m.zeta:
-                den = den + 2j * m.zeta * omega[:, None] * h * w[None, :]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return phi @ np.where(gamma != 0, gamma / den, 0.0)
-
-        X1 = amplitude(F1, 1)
-        out = {"x_amp_m": np.abs(X1[0]), "thy_amp_rad": np.abs(X1[4])}
-        x = m.x_s[:, None] + X1.real
-        out["paper_kinetic_J"] = w**2 / 2 * _quadratic(m.M, x)
-        out["paper_potential_J"] = 0.5 * _quadratic(m.K, x)
-        ck, cp, force, moment = (np.zeros_like(w) for _ in range(4))
-        for j, h in enumerate(m.harmonics):
-            X = X1 if h == 1 else amplitude(Fh[:, j, :], h)
-            ck += (h * w) ** 2 / 4 * _quadratic(m.M, X)
-            cp += 0.25 * _quadratic(m.K, X)
-            T = m.K @ X
-            force += np.sqrt((np.abs(T[0:3]) ** 2).sum(axis=0))
-            moment += np.sqrt((np.abs(T[3:6]) ** 2).sum(axis=0))
-        out["paper_total_J"] = out["paper_kinetic_J"] + out["paper_potential_J"]
-        out.update(
-            {
-                "cycle_mean_kinetic_J": ck,
-                "cycle_mean_potential_J": cp,
-                "cycle_mean_total_J": ck + cp,
-                "transmitted_force_N": force,
-                "transmitted_moment_Nm": moment,
-            }
-        )
+        with np.errstate(invalid="ignore"):
+            out = _loaded_modal_chunk(
+                w, F1, Fh, m.harmonics, phi, omega, m.keep, m.zeta, m.M, m.K, m.C, m.x_s
+            )
         for k in NUMERIC_COLUMNS:
             out_all[k][s : s + chunk] = out[k]
     return out_all

@@ -206,6 +206,35 @@ def optimise(
     -------
     OptimisationResult
     """
+
+    def grid(p, active, z, per_axis):
+        return grid_check(p, active, z, per_axis, budget)
+
+    out = solve_and_prove(prob, grid_per_axis, starts, grid)
+    if out.solution.success and with_scipy:
+        out.scipy = scipy_check(prob, out.fixed)
+    return out
+
+
+def solve_and_prove(prob: Problem, grid_per_axis: int, starts: int, grid) -> OptimisationResult:
+    """The solve and the proofs every optimum gets: ``no_effect`` variables fixed at the
+    pump's value, the solve, the KKT residual, a grid over the variables with an effect
+    (``grid(prob, active, z, grid_per_axis)``: the nominal or the robust one) and a multistart.
+
+    Parameters
+    ----------
+    prob : Problem
+    grid_per_axis : int
+        Points per axis of the grid (0: none).
+    starts : int
+        Multistart solves (0: none).
+    grid : callable
+        The grid check to run.
+
+    Returns
+    -------
+    OptimisationResult
+    """
     none = no_effect_variables(prob)
     fixed = {j: float(np.clip(prob.z0[j], 0.0, 1.0)) for j in none}
     sol = prob.solve(fixed=fixed)
@@ -215,9 +244,7 @@ def optimise(
     out.kkt = kkt_residual(prob, sol.w, fixed=list(fixed))
     active = [j for j in range(prob.n) if j not in fixed]
     if grid_per_axis and active:
-        out.grid = grid_check(prob, active, sol.z, grid_per_axis, budget)
+        out.grid = grid(prob, active, sol.z, grid_per_axis)
     if starts:
         out.starts = multistart(prob, starts, fixed)
-    if with_scipy:
-        out.scipy = scipy_check(prob, fixed)
     return out

@@ -54,8 +54,8 @@ from .constraints import Block, resonance_block, resonance_matrix, resonance_sta
 from .objectives import Objective
 from .options import EXPAND_MAX_SPEEDS
 from .problem import Problem, build_problem
-from .result import OptimisationResult
-from .verify import GridCheck, kkt_residual, multistart, no_effect_variables
+from .result import OptimisationResult, solve_and_prove
+from .verify import GridCheck, no_effect_variables
 
 ROBUST_MEASURES = ("mean_plus_k_sd", "quantile", "worst")
 SD_FLOOR = 1e-18
@@ -522,19 +522,7 @@ def robust_optimise(
     measure with per-sample feasibility, a multistart. The SLSQP cross-check of
     :func:`~.result.optimise` is not run (``with_scipy`` is ignored: its objective form is the
     nominal band's)."""
-    none = no_effect_variables(prob)
-    fixed = {j: float(np.clip(prob.z0[j], 0.0, 1.0)) for j in none}
-    sol = prob.solve(fixed=fixed)
-    out = OptimisationResult(problem=prob, solution=sol, fixed=fixed, no_effect=none)
-    if not sol.success:
-        return out
-    out.kkt = kkt_residual(prob, sol.w, fixed=list(fixed))
-    active = [j for j in range(prob.n) if j not in fixed]
-    if grid_per_axis and active:
-        out.grid = robust_grid(prob, active, sol.z, grid_per_axis)
-    if starts:
-        out.starts = multistart(prob, starts, fixed)
-    return out
+    return solve_and_prove(prob, grid_per_axis, starts, robust_grid)
 
 
 # ---------------------------------------------------------------------------- independent MC
