@@ -28,8 +28,9 @@ CLI := $(VENV)/bin/casadi-model
 STAMP := $(VENV)/.installed
 
 # Sources a study result depends on (the report and golden-record code do not change results).
-REPORT_SOURCES := casadi_model/report.py casadi_model/conclusions.py casadi_model/paper.py
-SOURCES := $(filter-out casadi_model/report.py casadi_model/conclusions.py casadi_model/golden.py,\
+REPORT_CODE := $(wildcard casadi_model/report/*.py)
+REPORT_SOURCES := $(REPORT_CODE) casadi_model/conclusions.py casadi_model/paper.py
+SOURCES := $(filter-out $(REPORT_CODE) casadi_model/conclusions.py casadi_model/golden.py,\
              $(wildcard casadi_model/*.py casadi_model/*/*.py))
 PUMPS := $(wildcard studies/pumps/*.yaml)
 QUEUE := results/.tmp-queue
