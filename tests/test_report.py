@@ -272,3 +272,16 @@ def test_conclusions_are_rendered_from_the_saved_numbers():
     levers.tables["levers"] = swapped
     assert "**The lever is Kq**" in render_conclusions({"opt_stiffness_physical": levers})
     assert render_conclusions({}) == ""
+
+
+def test_metadata_records_every_requirement_of_the_project():
+    """metadata.json's versions name each dependency of pyproject.toml (none it lacks)."""
+    import tomllib
+
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    names = report.metadata.requirement_names(deps)
+    recorded = report.metadata.versions()
+    assert "PyYAML" not in recorded
+    for name in names:
+        assert recorded.get(name), (name, recorded)
+    assert {"pint", "SALib", "pyarrow", "dask", "distributed", "ruamel.yaml"} <= set(recorded)

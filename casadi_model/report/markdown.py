@@ -17,7 +17,7 @@ from pathlib import Path
 
 from ..conclusions import render_conclusions
 from ..lazy import lazy_module
-from ..paper import PUBLISHED
+from ..paper import PAPER_FIGURES, PUBLISHED
 from ..yaml12 import load_yaml_text
 from .folders import StudyFolder, load_folders
 from .gathering import (
@@ -31,64 +31,8 @@ from .gathering import (
 
 pd = lazy_module("pandas")
 
-#: Paper figures 5-14: caption and what the paper's text claims about each.
-FIGURES = {
-    5: (
-        "Displacement in x, y and z (solid, dashed and dotted lines) as a function of time",
-        "No motion in y; x oscillates at the excitation frequency 361 rad/s; z moves under "
-        "gravity with an amplitude of twice the static displacement; x is the most important "
-        "movement.",
-    ),
-    6: (
-        "Rotations theta_x, theta_y and theta_z (solid, dashed and dotted lines) as a function "
-        "of time",
-        "The main rotation is about y, at the excitation frequency; it is small because the "
-        "cylinder axis is only b = 0.01741 m from the centre of mass.",
-    ),
-    7: (
-        "Displacement in the x direction as a function of frequency",
-        "0 to 4500 rpm (0 to 471.24 rad/s); only the first three resonances (148.44, 70.14, "
-        "78.07 rad/s) show, the 148.44 rad/s peak highest.",
-    ),
-    8: (
-        "Rotation around the y axis (theta_y) as a function of frequency",
-        "Same three resonances as Fig. 7, the 148.44 rad/s peak dominating.",
-    ),
-    9: (
-        "Kinetic, potential and the sum of kinetic and elastic potential energies as a function "
-        "of frequency (solid, dashed and dotted lines)",
-        "The kinetic energy changes with frequency; the largest variation is at the first "
-        "resonance 148.44 rad/s, smaller ones at 70.14 and 78.07 rad/s.",
-    ),
-    10: (
-        "Displacement in the x direction as function of frequency for condition 1 (solid line) "
-        "and 2 (dotted line)",
-        "Resonance frequencies are higher for condition 2.",
-    ),
-    11: (
-        "Rotation around the y axis (theta_y) as function of frequency for condition 1 (solid "
-        "line) and 2 (dotted line)",
-        "Resonance frequencies increase for condition 2 (stiffer springs).",
-    ),
-    12: (
-        "Sum of the kinetic and the elastic potential energies as a function of frequency: "
-        "condition 1 (solid line); baseline (dashed line); condition 2 (dotted line)",
-        "Resonances move right as stiffness increases; away from resonance the total energy "
-        "decreases with stiffness; peaks depend on the frequency refinement.",
-    ),
-    13: (
-        "Total energy (sum of kinetic and elastic potential energies) variation with K_zz",
-        "fmincon over five rigidities finds the minimum 0.245 J at the upper bound Kzz = "
-        "18700 N/m; the energy does not depend on the other rigidities and varies "
-        "quasi-linearly with Kzz.",
-    ),
-    14: (
-        "Total energy (sum of kinetic and elastic potential energies) variation with r_x for the "
-        "fifth spring",
-        "With Kzz = 18700 N/m, a true minimum of 0.1934 J at rx5 = 0.00413 m; no variation "
-        "with the y position.",
-    ),
-}
+#: Paper figure numbers (5-14), in order, of :data:`casadi_model.paper.PAPER_FIGURES`.
+FIGURES = tuple(int(k.split()[1]) for k in PAPER_FIGURES if k.startswith("Fig. "))
 
 
 def md_cell(value) -> str:
@@ -300,8 +244,10 @@ def render_misses(by_key: dict) -> str:
 def render_figures(folders: list[StudyFolder]) -> str:
     """One subsection per paper figure 5-14: caption, claim, our figure(s) and notes."""
     parts = []
-    for number, (caption, claim) in FIGURES.items():
-        block = [f"### Figure {number}: {caption}", "", f"*Paper's text:* {claim}", ""]
+    for number in FIGURES:
+        paper = PAPER_FIGURES[f"Fig. {number}"]
+        caption = paper.caption.rstrip(".")
+        block = [f"### Figure {number}: {caption}", "", f"*Paper's text:* {paper.claim}", ""]
         studies = [f for f in folders if number in f.figures]
         if not studies:
             block.append(

@@ -22,17 +22,54 @@ from pathlib import Path
 
 #: files at the top of results/ that the report writes or that are not results
 GENERATED = ("report.md", "metadata.json", "benchmarks.csv")
-#: packages whose versions metadata.json records (distribution names)
-PACKAGES = (
-    "casadi",
-    "numpy",
-    "scipy",
-    "pandas",
-    "matplotlib",
-    "PyYAML",
-    "jsonschema",
-    "casadi-model",
-)
+#: the distribution whose requirements metadata.json records (with itself)
+PROJECT = "casadi-model"
+
+_NAME = re.compile(r"^\s*([A-Za-z0-9][A-Za-z0-9._-]*)\s*(?:\[([^\]]*)\])?")
+
+
+def requirement_names(requirements) -> list[str]:
+    """Distribution names of the unconditional requirements (those without a marker), each
+    followed by the names an extra it requests adds (``dask[distributed]`` -> ``dask``,
+    ``distributed``).
+
+    Parameters
+    ----------
+    requirements : list of str
+        Requirement strings as :func:`importlib.metadata.requires` gives them.
+
+    Returns
+    -------
+    list of str
+        In the requirements' order, without repeats.
+
+    Examples
+    --------
+    >>> requirement_names(["numpy<3,>=1.26", 'pytest>=8; extra == "test"', "ruamel.yaml>=0.18"])
+    ['numpy', 'ruamel.yaml']
+    """
+    out: list[str] = []
+    for req in requirements or []:
+        if ";" in req:
+            continue
+        m = _NAME.match(req)
+        if not m:
+            continue
+        out.append(m.group(1))
+        for extra in filter(None, (e.strip() for e in (m.group(2) or "").split(","))):
+            out += [
+                _NAME.match(r).group(1)
+                for r in _requires(m.group(1))
+                if re.search(rf"extra\s*==\s*[\"']{re.escape(extra)}[\"']", r) and _NAME.match(r)
+            ]
+    return list(dict.fromkeys(out))
+
+
+def _requires(dist: str) -> list[str]:
+    try:
+        return importlib.metadata.requires(dist) or []
+    except importlib.metadata.PackageNotFoundError:
+        return []
 
 
 # ---------------------------------------------------------------------------- metadata
@@ -97,9 +134,11 @@ def ipopt_version() -> str | None:
 
 
 def versions() -> dict:
-    """Python, IPOPT and the package versions."""
+    """Python, IPOPT, and the installed version of every requirement of the project (read from
+    its installed metadata, extras' packages included) and of the project itself (None when a
+    distribution is not installed)."""
     out = {"python": platform.python_version(), "ipopt": ipopt_version()}
-    for dist in PACKAGES:
+    for dist in [*requirement_names(_requires(PROJECT)), PROJECT]:
         try:
             out[dist] = importlib.metadata.version(dist)
         except importlib.metadata.PackageNotFoundError:
