@@ -28,6 +28,7 @@ from .assembly import static_axial_loads
 from .checks import check_held, mass_properties_from_mapping
 from .errors import StudyError
 from .helical import column_rigidities, helical_spring_rigidities
+from .kinds import kind_schema, known_kinds
 from .pump import RIGIDITY_KEYS, Excitation, HarmonicLoad, Pump, Rigidity, Spring, Study
 from .schema import COMMON_STUDY_PROPERTIES, PUMP_SCHEMA, object_schema
 from .springs import angles_from_axis, angles_from_rotation, orthonormalised
@@ -157,8 +158,6 @@ def load_study(path) -> Study:
     -------
     Study
     """
-    from .studies import kind_schema, known_kinds
-
     path = Path(path)
     data = read_yaml(path)
     if not isinstance(data, dict):

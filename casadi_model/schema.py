@@ -22,9 +22,8 @@ from .units import PLAIN, QUANTITY_PATTERN, UNIT_WORDS
 
 DIALECT = "https://json-schema.org/draft/2020-12/schema"
 TRANSLATIONAL_KEYS = ("kxx", "kyy", "kzz")
-#: The SI unit of each spring parameter an optimisation variable, lever or design point names.
-#: Design parameters of a helical spring (kind spring_design; kind optimise hands a study of
-#: these over to it): wire and coil geometry, and the mount angles.
+#: Design parameters of a helical spring (kind spring_design): wire and coil geometry, and
+#: the mount angles.
 GEOMETRY_VARIABLES = (
     "wire_diameter",
     "mean_radius",
@@ -33,6 +32,7 @@ GEOMETRY_VARIABLES = (
     "azimuth_rad",
     "roll_rad",
 )
+#: The SI unit of each spring parameter an optimisation variable, lever or design point names.
 PARAMETER_UNITS = {
     **{k: "N/m" if k in TRANSLATIONAL_KEYS else "N*m/rad" for k in RIGIDITY_KEYS},
     **{k: "m" for k in POSITION_KEYS},

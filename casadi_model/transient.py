@@ -74,8 +74,6 @@ from .sweep import driven_modes
 
 pd = lazy_module("pandas")
 
-FORCE_MODELS = ("exact", "harmonics")
-INITIAL_STATES = ("static", "unloaded")
 RADIAL = ("radial_xy", "radial")
 EXACT_HARMONICS = (1, 2)
 CHUNKS = 50

@@ -1,7 +1,10 @@
 """The house rules that keep the package easy to change, checked on its source.
 
-* no import cycle among the modules of ``casadi_model`` (static imports, those inside
-  functions included; a package ``__init__`` importing its own submodules is not a cycle);
+* no import cycle among the modules of ``casadi_model``: static imports, those inside
+  functions, and modules named by a string (the kind registries' ``importlib`` strings, the
+  package's lazy exports) all count; a module built from an f-string cannot be checked and is
+  refused; a package ``__init__`` importing its own submodules is not a cycle;
+* each kind's keys (``casadi_model.kinds``) are read by the loader without reaching a runner;
 * the data classes (``pump.py``) and the schema pieces (``schema.py``) are leaves: they import
   none of the package's physics;
 * importing the package selects no matplotlib backend (``plotting.py`` never calls
@@ -28,8 +31,23 @@ def _modules() -> dict[str, Path]:
     return out
 
 
+def _named_modules(tree: ast.AST, mods) -> set[str]:
+    """Package modules named by a string constant (``importlib.import_module("casadi_model.x")``,
+    a registry ``{"kind": "casadi_model.studies.kind"}``, a lazy export table)."""
+    return {
+        node.value
+        for node in ast.walk(tree)
+        if isinstance(node, ast.Constant) and isinstance(node.value, str) and node.value in mods
+    }
+
+
 def import_graph() -> dict[str, set[str]]:
-    """Module -> the package modules it imports (anywhere in its source)."""
+    """Module -> the package modules it imports (anywhere in its source, or names in a string).
+
+    An edge from a module to a package that contains it is left out: Python runs the package's
+    ``__init__`` before the module in any case, and an ``__init__`` importing its own
+    submodules is how a package is made, not a cycle.
+    """
     mods = _modules()
 
     def resolve(name: str):
@@ -40,7 +58,9 @@ def import_graph() -> dict[str, set[str]]:
     graph = {m: set() for m in mods}
     for m, f in mods.items():
         pkg = m if f.name == "__init__.py" else m.rpartition(".")[0]
-        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+        tree = ast.parse(f.read_text(encoding="utf-8"))
+        graph[m] |= _named_modules(tree, mods) - {m}
+        for node in ast.walk(tree):
             targets = []
             if isinstance(node, ast.Import):
                 targets = [a.name for a in node.names]
@@ -55,6 +75,7 @@ def import_graph() -> dict[str, set[str]]:
                 r = resolve(t)
                 if r and r != m and r.startswith("casadi_model"):
                     graph[m].add(r)
+        graph[m] = {r for r in graph[m] if not m.startswith(r + ".")}
     return graph
 
 
@@ -99,6 +120,60 @@ def test_the_cycle_finder_finds_a_cycle():
 def test_no_import_cycle_in_the_package():
     found = cycles(import_graph())
     assert not found, f"import cycles (the house plan wants none): {found}"
+
+
+def test_the_graph_resolves_registry_strings_and_function_level_imports():
+    """The loader -> registry -> runner -> loader cycle once hid in importlib strings: the graph
+    sees such edges, so a runner module named by a string and importing the loader is found."""
+    graph = import_graph()
+    assert "casadi_model.studies.modal" in graph["casadi_model.studies"]  # RUNNERS strings
+    assert "casadi_model.kinds.sweep" in graph["casadi_model.kinds"]  # SCHEMAS strings
+    assert "casadi_model.api" in graph["casadi_model"]  # the lazy exports
+    assert "casadi_model.loader" in graph["casadi_model.api"]  # imports inside functions
+    assert "casadi_model.kinds" in graph["casadi_model.loader"]
+    looped = {m: set(v) for m, v in graph.items()}
+    looped["casadi_model.kinds.modal"].add("casadi_model.studies.spring_design")
+    assert any("casadi_model.loader" in c for c in cycles(looped))
+
+
+def test_no_module_is_named_by_an_fstring():
+    """``importlib.import_module(f"casadi_model.{x}")`` would hide an edge from the graph."""
+    found = []
+    for f in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.JoinedStr):
+                head = node.values[0] if node.values else None
+                if isinstance(head, ast.Constant) and str(head.value).startswith("casadi_model."):
+                    found.append(f"{f.relative_to(PACKAGE.parent)}:{node.lineno}")
+    assert not found, f"module names built at run time: {found}"
+
+
+def _reach(graph, start):
+    seen, todo = set(), [start]
+    while todo:
+        for nxt in graph[todo.pop()] - seen:
+            seen.add(nxt)
+            todo.append(nxt)
+    return seen
+
+
+def test_the_loader_reads_the_kinds_keys_without_reaching_a_runner():
+    graph = import_graph()
+    kinds = [m for m in graph if m == "casadi_model.kinds" or m.startswith("casadi_model.kinds.")]
+    assert len(kinds) > 1
+    for m in ["casadi_model.loader", *kinds]:
+        runners = sorted(r for r in _reach(graph, m) if r.startswith("casadi_model.studies"))
+        assert not runners, f"{m} reaches the runners {runners}"
+
+
+def test_every_kind_has_its_keys_and_its_runner():
+    from casadi_model.kinds import SCHEMAS
+    from casadi_model.studies import RUNNERS
+
+    assert set(SCHEMAS) == set(RUNNERS)
+    for kind in SCHEMAS:
+        assert SCHEMAS[kind] == f"casadi_model.kinds.{kind}"
+        assert RUNNERS[kind] == f"casadi_model.studies.{kind}"
 
 
 def test_data_classes_and_schema_pieces_are_leaves():

@@ -333,46 +333,10 @@ def _geometry_study(tmp_path, kind, extra=""):
     return load_study(path)
 
 
-def test_optimise_on_geometry_variables_is_solved_as_spring_design(tmp_path):
-    from casadi_model.studies import run_study
-
-    via_optimise = run_study(_geometry_study(tmp_path, "optimise"))
-    direct = run_study(_geometry_study(tmp_path, "spring_design"))
-    assert via_optimise.summary["kind"] == "spring_design"
-    a, b = via_optimise.summary, direct.summary
-    assert a["success"] and b["success"]
-    assert a["optimum_objective"] == pytest.approx(b["optimum_objective"], rel=1e-9)
-    assert a["optimum"] == pytest.approx(b["optimum"], rel=1e-9)
-
-
-@pytest.mark.parametrize(
-    "extra, key",
-    [
-        ("verification: {grid_per_axis: 3}\n", "verification"),
-        ("measure: mean\n", "measure"),
-    ],
-)
-def test_optimise_on_geometry_refuses_what_spring_design_cannot_honour(tmp_path, extra, key):
-    from casadi_model.studies import run_study
-
+def test_optimise_refuses_geometry_variables_naming_spring_design(tmp_path):
+    """Helical geometry is designed by kind spring_design; kind optimise says so on load."""
     with pytest.raises(StudyError) as err:
-        run_study(_geometry_study(tmp_path, "optimise", extra))
-    assert err.value.key == key and "\n" not in str(err.value)
-
-
-def test_optimise_refuses_geometry_mixed_with_rigidities(tmp_path):
-    from casadi_model.studies import check_study
-
-    study = _geometry_study(tmp_path, "optimise", "")
-    mixed = {
-        **study.settings,
-        "variables": [
-            *study.settings["variables"],
-            {"target": "shockloop", "parameter": "kzz", "lower": 3700.0, "upper": 18700.0},
-        ],
-    }
-    from dataclasses import replace
-
-    with pytest.raises(StudyError) as err:
-        check_study(replace(study, settings=mixed))
-    assert err.value.key == "variables[1].parameter"
+        _geometry_study(tmp_path, "optimise")
+    assert err.value.key == "variables[0].parameter"
+    assert "kind spring_design" in str(err.value) and "\n" not in str(err.value)
+    assert _geometry_study(tmp_path, "spring_design").kind == "spring_design"

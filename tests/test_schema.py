@@ -141,7 +141,7 @@ def test_schema_accepts_quantities_with_units(pump_validator, study_validator):
 
 def test_loader_validates_against_the_exported_schema():
     """The loader's schema of a kind is the exported one's branch for that kind."""
-    from casadi_model.studies import kind_schema, known_kinds, study_file_schema
+    from casadi_model.kinds import kind_schema, known_kinds, study_file_schema
 
     exported = study_file_schema()
     for kind, branch in zip(known_kinds(), exported["allOf"]):

@@ -223,7 +223,7 @@ def _numeric_nodes(node, path="$"):
 
 
 def test_every_number_in_the_exported_schemas_names_its_unit():
-    from casadi_model.studies import study_file_schema
+    from casadi_model.kinds import study_file_schema
 
     nodes = list(_numeric_nodes(study_file_schema()))
     assert len(nodes) > 40

@@ -13,10 +13,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..kinds.sweep import FIGURES
 from ..paper import PAPER_FIGURES, TABLE2
 from . import fmt
 
-FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean", "transmitted_force")
 PAPER_RESONANCE = 148.44  # rad/s: the resonance the paper calls the main one (Figs. 7-9)
 CONVENTION = {
     True: {"paper": "paper", "cycle_mean": "cycle_mean"},

@@ -2,32 +2,30 @@
 
 Each runner module defines
 
-* ``SETTINGS``: the JSON-Schema ``properties`` of the keys its study files may set (beyond
-  ``kind``, ``title``, ``reproduces``, ``description``, ``pump``);
-* ``REQUIRED``: which of them are required;
 * ``run(study) -> StudyResult``: pure (no file I/O);
 * optionally ``check(study)``: the run-time checks of ``run`` (targets, bounds, resonance)
-  without running, used by ``casadi-model check``.
+  without running, used by ``casadi-model check``; it may return a short detail to print.
 
-Runner modules are imported on first use, so a command imports only the kinds it runs.
+The keys each kind takes are not here but in :mod:`casadi_model.kinds` (schema only, read by
+the loader, which the runners import). Runner modules are imported on first use, so a command
+imports only the kinds it runs.
 
 Examples
 --------
->>> known_kinds()[:2]
+>>> sorted(RUNNERS)[:2]
 ['calibrate', 'modal']
->>> s = study_file_schema()
->>> s["$schema"], sorted(s["properties"]["kind"]["enum"])[:2]
-('https://json-schema.org/draft/2020-12/schema', ['calibrate', 'modal'])
+>>> runner("modal").__name__
+'casadi_model.studies.modal'
 """
 
 from __future__ import annotations
 
-import copy
 import importlib
 
-from ..schema import COMMON_STUDY_PROPERTIES, DIALECT, PUMP_SCHEMA
+from ..kinds import kind_schema, known_kinds, study_file_schema  # noqa: F401  (the registry of keys)
 
-KINDS = {
+#: kind -> its runner module (imported on first use; strings, resolved by the import test)
+RUNNERS = {
     "calibrate": "casadi_model.studies.calibrate",
     "modal": "casadi_model.studies.modal",
     "response": "casadi_model.studies.response",
@@ -42,44 +40,40 @@ KINDS = {
 }
 
 
-def known_kinds() -> list[str]:
-    """Names of the study kinds, sorted."""
-    return sorted(KINDS)
-
-
 def runner(kind: str):
-    """The runner module of a kind (imported on first use)."""
-    return importlib.import_module(KINDS[kind])
-
-
-def kind_schema(kind: str) -> tuple[dict, list]:
-    """``(properties, required)`` of a kind's own study keys."""
-    module = runner(kind)
-    return dict(module.SETTINGS), list(module.REQUIRED)
-
-
-def delegated(study):
-    """The study as the kind that runs it: a runner may define ``delegate(study)`` returning
-    the same study under another kind (``optimise`` on helical geometry variables is run by
-    ``spring_design``), or None to run it itself.
+    """The runner module of a kind (imported on first use).
 
     Parameters
     ----------
-    study : casadi_model.pump.Study
-        A validated study.
+    kind : str
+        A study kind (:func:`casadi_model.kinds.known_kinds`).
+
+    Returns
+    -------
+    module
+        ``casadi_model.studies.<kind>``.
     """
-    delegate = getattr(runner(study.kind), "delegate", None)
-    other = delegate(study) if delegate is not None else None
-    return study if other is None else other
+    return importlib.import_module(RUNNERS[kind])
 
 
 def check_study(study) -> str | None:
     """The run-time checks of a study's kind (targets, bounds, resonance, ...) without running.
 
-    Each runner may define ``check(study)``, raising the same errors ``run`` would; what it
-    returns (a short detail, e.g. the verification budget) is returned.
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A validated study.
+
+    Returns
+    -------
+    str or None
+        What the kind's ``check`` returns (a short detail, e.g. the verification budget).
+
+    Raises
+    ------
+    StudyError
+        The errors ``run`` would raise on these settings.
     """
-    study = delegated(study)
     check = getattr(runner(study.kind), "check", None)
     if check is not None:
         return check(study)
@@ -87,37 +81,15 @@ def check_study(study) -> str | None:
 
 
 def run_study(study):
-    """Run a validated :class:`~casadi_model.pump.Study` and return its StudyResult."""
-    study = delegated(study)
+    """Run a validated study.
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A validated study.
+
+    Returns
+    -------
+    StudyResult
+    """
     return runner(study.kind).run(study)
-
-
-def study_file_schema() -> dict:
-    """JSON Schema of a study file: common keys plus, per ``kind``, that kind's keys."""
-    common = copy.deepcopy(COMMON_STUDY_PROPERTIES)
-    common["pump"] = {
-        "oneOf": [{"type": "string"}, copy.deepcopy(PUMP_SCHEMA)],
-        "description": "pump file path (relative to the study) or inline pump",
-    }
-    kinds = known_kinds()
-    branches = []
-    for kind in kinds:
-        props, required = kind_schema(kind)
-        branches.append(
-            {
-                "if": {"properties": {"kind": {"const": kind}}},
-                "then": {
-                    "properties": {**{k: {} for k in common}, **copy.deepcopy(props)},
-                    "required": ["kind", "title", "pump", *required],
-                    "additionalProperties": False,
-                },
-            }
-        )
-    return {
-        "$schema": DIALECT,
-        "title": "casadi-model study file",
-        "type": "object",
-        "properties": {**common, "kind": {"type": "string", "enum": kinds}},
-        "required": ["kind", "title", "pump"],
-        "allOf": branches,
-    }

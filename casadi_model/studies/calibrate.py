@@ -37,23 +37,8 @@ from ..paper import BASELINE_RAD_S, CONDITION_RIGIDITY, CONDITIONS, PUBLISHED
 from ..plotting import plot_crank_intervals, plot_fit_residuals
 from ..pump import Study
 from ..results import StudyResult, comparison_frame, comparison_row
-from ..schema import number_schema
 
 pd = lazy_module("pandas")
-
-SETTINGS = {
-    "corners": {"type": "string", "minLength": 1},
-    "centre": {"type": "string", "minLength": 1},
-    "ixx_starts": {
-        "type": "array",
-        "minItems": 1,
-        "maxItems": 6,
-        "items": number_schema(
-            "an inertia > 0 in kg m^2", "kg*m^2", exclusiveMinimum=0, maximum=10
-        ),
-    },
-}
-REQUIRED: list = []
 
 
 def _select(study: Study, key: str, default: str, count: int) -> tuple[int, ...]:

@@ -27,8 +27,6 @@ from ..results import StudyResult, comparison_frame, comparison_row
 
 pd = lazy_module("pandas")
 
-SETTINGS: dict = {}
-REQUIRED: list = []
 
 PAPER_BASELINE = list(BASELINE_RAD_S)
 K_NOTES = {

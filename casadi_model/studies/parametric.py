@@ -35,13 +35,10 @@ from ..plotting import plot_energy_ranking
 from ..pump import Study
 from ..response import modal_of
 from ..results import StudyResult, comparison_frame, comparison_row
-from ..schema import VARIANTS_SCHEMA
 from ..sweep import variant_pumps
 
 pd = lazy_module("pandas")
 
-SETTINGS = {"variants": VARIANTS_SCHEMA}
-REQUIRED = ["variants"]
 PAPER_BASELINE = list(BASELINE_RAD_S)
 BLOCKS = ((0, 1, 2), (3, 4, 5))
 

@@ -22,13 +22,6 @@ from ..comparisons import paper_energy_rows
 from ..pump import Study
 from ..response import steady_state
 from ..results import StudyResult, comparison_frame
-from ..schema import DAMPING_SCHEMA, SPEED_RAD_S
-
-SETTINGS = {
-    "speed": SPEED_RAD_S,
-    "damping_ratio": DAMPING_SCHEMA,
-}
-REQUIRED: list = []
 
 
 def energy_summary(energy: dict) -> dict:

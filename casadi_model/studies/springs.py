@@ -22,20 +22,9 @@ from ..lazy import lazy_module
 from ..paper import PUBLISHED
 from ..pump import Study
 from ..results import StudyResult, comparison_frame, comparison_row
-from ..schema import HELICAL_SCHEMA, number_schema
 from ..springs import helical_spring_rigidities, wire_second_moment
 
 pd = lazy_module("pandas")
-
-SETTINGS = {
-    "helical": HELICAL_SCHEMA,
-    "reciprocating_parts": {
-        "type": "object",
-        "x-expected": "a mapping of part name to mass (kg)",
-        "additionalProperties": number_schema("a mass >= 0 in kg", "kg", minimum=0),
-    },
-}
-REQUIRED = ["helical"]
 
 
 def geometry_table(helical: dict) -> pd.DataFrame:

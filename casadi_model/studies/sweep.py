@@ -29,6 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..kinds.sweep import FIGURES
 from ..lazy import lazy_module
 from ..modal import rpm_of
 from ..notes.sweep import SweepNotes, VariantFacts
@@ -37,7 +38,6 @@ from ..paper import TABLE2
 from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import ChunkedTable, StudyResult
-from ..schema import DAMPING_SCHEMA, SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
 from ..sweep import (
     SweepResult,
     casadi_sweep,
@@ -52,30 +52,6 @@ from ..sweep import (
 
 pd = lazy_module("pandas")
 
-FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean", "transmitted_force")
-PAPER_FIGURE_NAMES = ("Fig. 7", "Fig. 8", "Fig. 9", "Fig. 10", "Fig. 11", "Fig. 12", "none")
-REFINEMENT_SCHEMA = object_schema(
-    {
-        "points_per_side": {"type": "integer", "minimum": 0, "maximum": 1000},
-        "closest_rel": number_schema(
-            "a relative distance 0 < d <= 0.1", "1", exclusiveMinimum=0, maximum=0.1
-        ),
-        "farthest_rel": number_schema(
-            "a relative distance 0 < d <= 0.5", "1", exclusiveMinimum=0, maximum=0.5
-        ),
-    }
-)
-SETTINGS = {
-    "speeds": SPEEDS_SCHEMA,
-    "variants": VARIANTS_SCHEMA,
-    "damping_ratio": DAMPING_SCHEMA,
-    "refinement": REFINEMENT_SCHEMA,
-    "paper_figures": object_schema(
-        {k: {"type": "string", "enum": list(PAPER_FIGURE_NAMES)} for k in FIGURES}
-    ),
-    "output": object_schema({"format": {"type": "string", "enum": ["csv", "parquet"]}}),
-}
-REQUIRED = ["speeds"]
 DETUNING = 1e-3  # relative distance at which resonance peaks are compared (grid-independent)
 
 STYLES = ("-", ":", "--", "-.")

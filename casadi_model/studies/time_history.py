@@ -20,23 +20,9 @@ from ..plotting import plot_time_history
 from ..pump import Study
 from ..response import steady_state
 from ..results import StudyResult
-from ..schema import INTEGRATOR_TOLERANCES_SCHEMA, number_schema, object_schema
 from ..sweep import driven_modes
 from ..time_history import TimeHistory, time_history
 
-SETTINGS = {
-    "window": object_schema(
-        {
-            "t_end_s": number_schema(
-                "a window length in s, 0 < t_end <= 100", "s", exclusiveMinimum=0, maximum=100
-            ),
-            "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
-        },
-        ("t_end_s", "samples"),
-    ),
-    "tolerances": INTEGRATOR_TOLERANCES_SCHEMA,
-}
-REQUIRED = ["window"]
 AGREEMENT = 1e-8
 
 

@@ -34,8 +34,7 @@ from ..notes.tolerance import tolerance_notes
 from ..plotting import new_figure, save_figure
 from ..pump import Study
 from ..results import ChunkedTable, StudyResult, write_chunked, write_json
-from ..sampling import SAMPLERS, SCATTER_SCHEMA, scatter_spec
-from ..schema import SPEEDS_SCHEMA, number_schema, object_schema
+from ..sampling import scatter_spec
 from ..tolerance import (
     OMEGA_COLUMNS,
     OUTPUT_COLUMNS,
@@ -45,31 +44,6 @@ from ..tolerance import (
     summarise,
 )
 
-SETTINGS: dict = {
-    "scatter": SCATTER_SCHEMA,
-    "samples": {
-        "type": "integer",
-        "minimum": 1,
-        "maximum": 1_000_000_000,
-        "x-expected": "a number of samples >= 1",
-    },
-    "sampler": {"type": "string", "enum": list(SAMPLERS)},
-    "seed": {"type": "integer", "minimum": 0},
-    "speeds": SPEEDS_SCHEMA,
-    "speed": number_schema("a speed in rad/s > 0", "rad/s", exclusiveMinimum=0),
-    "margin": number_schema(
-        "a relative margin 0 <= margin < 1", "1", minimum=0, exclusiveMaximum=1
-    ),
-    "sobol_indices": {"type": "boolean"},
-    "execution": object_schema(
-        {
-            "scheduler": {"type": "string", "minLength": 1},
-            "workers": {"type": "integer", "minimum": 1, "maximum": 1024},
-            "chunk_size": {"type": "integer", "minimum": 1, "maximum": 10_000_000},
-        }
-    ),
-}
-REQUIRED = ["scatter", "samples", "seed"]
 DEFAULT_MARGIN = 0.10
 
 

@@ -27,15 +27,7 @@ from ..notes.transient import notes
 from ..plotting import new_figure
 from ..pump import Study
 from ..results import StudyResult
-from ..schema import (
-    CLEARANCE_SCHEMA,
-    INTEGRATOR_TOLERANCES_SCHEMA,
-    PROFILE_SCHEMA,
-    number_schema,
-)
 from ..transient import (
-    FORCE_MODELS,
-    INITIAL_STATES,
     ClearancePoint,
     SpeedProfile,
     Transient,
@@ -45,18 +37,6 @@ from ..transient import (
 )
 
 TOLERANCES = {"reltol": 1e-12, "abstol": 1e-15}
-SETTINGS = {
-    "profile": PROFILE_SCHEMA,
-    "samples": {"type": "integer", "minimum": 2, "maximum": 1_000_000},
-    "damping_ratio": number_schema(
-        "a modal damping ratio 0 <= zeta < 1", "1", minimum=0, exclusiveMaximum=1
-    ),
-    "force": {"type": "string", "enum": list(FORCE_MODELS)},
-    "initial": {"type": "string", "enum": list(INITIAL_STATES)},
-    "tolerances": INTEGRATOR_TOLERANCES_SCHEMA,
-    "clearance": CLEARANCE_SCHEMA,
-}
-REQUIRED = ["profile", "samples"]
 
 
 def profile_of(study: Study) -> SpeedProfile:

@@ -1,0 +1,195 @@
+"""The keys of ``kind: optimise`` (JSON Schema of its settings; run by :mod:`casadi_model.studies.optimise`)."""
+
+from __future__ import annotations
+
+from ..energy import ENERGY_OUTPUTS
+from ..pump import SPRING_PARAMETERS
+from ..schema import (
+    CLEARANCE_SCHEMA,
+    DAMPING_SCHEMA,
+    PROFILE_SCHEMA,
+    SCATTER_SCHEMA,
+    SPEEDS_SCHEMA,
+    SPRING_LIMITS_SCHEMA,
+    number_schema,
+    object_schema,
+    unit_from_schema,
+)
+
+OBJECTIVE_SCHEMA = {
+    "type": "string",
+    "enum": list(ENERGY_OUTPUTS),
+    "x-expected": "one of " + ", ".join(ENERGY_OUTPUTS),
+}
+ROBUST_SCHEMA = object_schema(
+    {  # objective: {quantity, robust}: casadi_model.optimise.robust
+        "scatter": SCATTER_SCHEMA,
+        "samples": {
+            "type": "integer",
+            "minimum": 2,
+            "maximum": 4096,
+            "x-expected": "a number of SAA samples >= 2",
+        },
+        "seed": {"type": "integer", "minimum": 0},
+        "measure": {"type": "string", "enum": ["mean_plus_k_sd", "quantile", "worst"]},
+        "k": number_schema("k >= 0", "1", minimum=0, maximum=100),
+        "q": number_schema("a probability in (0, 1)", "1", exclusiveMinimum=0, exclusiveMaximum=1),
+        "check": object_schema(
+            {
+                "samples": {
+                    "type": "integer",
+                    "minimum": 100000,
+                    "maximum": 100_000_000,
+                    "x-expected": "a Monte Carlo of >= 100000 samples",
+                },
+                "seed": {"type": "integer", "minimum": 0},
+            }
+        ),
+    },
+    ("scatter", "samples"),
+)
+OBJECTIVE_MAPPING_SCHEMA = object_schema(
+    {"quantity": OBJECTIVE_SCHEMA, "robust": ROBUST_SCHEMA}, ("quantity",)
+)
+MEASURE_SCHEMA = {"type": "string", "enum": ["worst", "mean"]}
+SPEED_SCHEMA = number_schema("a speed in rad/s > 0", "rad/s", exclusiveMinimum=0, maximum=1e5)
+VARIABLE_SCHEMA = object_schema(
+    {
+        "target": {"type": "string", "minLength": 1},
+        "parameter": {
+            "type": "string",
+            "enum": list(SPRING_PARAMETERS),
+            "x-expected": "a rigidity kxx..ktz or a position rx..rz (helical geometry and "
+            "mount angles are designed by kind spring_design)",
+        },
+        "lower": unit_from_schema("parameter"),
+        "upper": unit_from_schema("parameter"),
+        "tie": {
+            "type": "object",
+            "minProperties": 1,
+            "additionalProperties": number_schema("a factor > 0", "1"),
+            "x-expected": "{rigidity key: factor > 0}, e.g. {kxx: 2.6087, kyy: 2.6087}",
+        },
+    },
+    ("target", "parameter", "lower", "upper"),
+)
+SETTINGS = {
+    "objective": {
+        "if": {"type": "string"},
+        "then": OBJECTIVE_SCHEMA,
+        "else": OBJECTIVE_MAPPING_SCHEMA,
+    },
+    "speed": SPEED_SCHEMA,
+    "speeds": SPEEDS_SCHEMA,
+    "measure": MEASURE_SCHEMA,
+    "variables": {
+        "type": "array",
+        "items": VARIABLE_SCHEMA,
+        "minItems": 1,
+        "maxItems": 20,
+        "x-expected": "a list of {target, parameter, lower, upper}",
+    },
+    "constraints": object_schema(
+        {
+            "resonance": object_schema(
+                {
+                    "band_rad_s": {
+                        "type": "array",
+                        "items": number_schema(unit="rad/s", minimum=0),
+                        "minItems": 2,
+                        "maxItems": 2,
+                        "x-expected": "[lower, upper] in rad/s",
+                    },
+                    "margin": number_schema("a relative margin >= 0", "1", minimum=0, maximum=10),
+                    "side": {"type": "string", "enum": ["below", "above"]},
+                },
+                ("band_rad_s", "side"),
+            ),
+            "max_sag_m": number_schema(
+                "a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1
+            ),
+            "spring_design": SPRING_LIMITS_SCHEMA,  # geometry variables only (kind spring_design)
+            "transient": object_schema(
+                {  # the clearance during a start and stop
+                    "profile": PROFILE_SCHEMA,
+                    "damping_ratio": DAMPING_SCHEMA,
+                    "force": {"type": "string", "enum": ["exact", "harmonics"]},
+                    "clearance": {**CLEARANCE_SCHEMA, "minItems": 1},
+                    "samples": {"type": "integer", "minimum": 3, "maximum": 200_001},
+                },
+                ("profile", "clearance"),
+            ),
+        }
+    ),
+    "verification": object_schema(
+        {
+            "grid_per_axis": {"type": "integer", "minimum": 0, "maximum": 2001},
+            "multistart": {"type": "integer", "minimum": 0, "maximum": 256},
+            "scipy": {"type": "boolean"},
+            "budget": {
+                "type": "integer",
+                "minimum": 1,
+                "maximum": 10**10,
+                "x-expected": "evaluations (grid points x speeds) the proof may use",
+            },
+        }
+    ),
+    "curves": {
+        "type": "array",
+        "minItems": 1,
+        "items": object_schema(
+            {
+                "variable": {"type": "string", "minLength": 1},
+                "points": {"type": "integer", "minimum": 3, "maximum": 100000},
+            },
+            ("variable",),
+        ),
+    },
+    "compare": {
+        "type": "array",
+        "minItems": 1,
+        "items": object_schema(
+            {
+                "name": {"type": "string", "minLength": 1},
+                "objective": OBJECTIVE_SCHEMA,
+                "speed": SPEED_SCHEMA,
+                "speeds": SPEEDS_SCHEMA,
+                "measure": MEASURE_SCHEMA,
+            },
+            ("name", "objective"),
+        ),
+    },
+    "paper_design": {
+        "type": "array",
+        "minItems": 1,
+        "items": object_schema(
+            {"variable": {"type": "string", "minLength": 1}, "value": unit_from_schema("variable")},
+            ("variable", "value"),
+        ),
+        "x-expected": "a list of {variable, value}: the paper's recommended design",
+    },
+    "levers": {
+        "type": "array",
+        "minItems": 1,
+        "items": object_schema(
+            {
+                "target": {"type": "string", "minLength": 1},
+                "parameter": {"type": "string", "enum": list(SPRING_PARAMETERS)},
+                "value": unit_from_schema("parameter"),
+            },
+            ("target", "parameter", "value"),
+        ),
+        "x-expected": "a list of {target, parameter, value}: one-at-a-time pump changes",
+    },
+    "sensitivity": {"type": "boolean"},
+    "paper": {"type": "string", "enum": ["opt1", "opt2"]},
+    "solver": object_schema(
+        {
+            "method": {"type": "string", "enum": ["ipopt", "sqpmethod"]},
+            "formulation": {"type": "string", "enum": ["lifted", "condensed"]},
+            "max_iter": {"type": "integer", "minimum": 0, "maximum": 100000},
+            "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1),
+        }
+    ),
+}
+REQUIRED = ["objective", "variables"]
