@@ -1,8 +1,8 @@
-"""Physical checks of a pump, made with the model: mass properties that a body can have,
-springs that hold it in all six DOF, and variants (changed pumps) that stay so.
+"""Physical checks of a pump, made with the model: mass properties that a body can have, and
+springs that hold it in all six DOF.
 
-The loader calls these after schema validation; a failure is a one-line :class:`StudyError`
-naming the file and key.
+The loader calls these after schema validation, and :func:`casadi_model.variants.apply_variant`
+on every changed pump; a failure is a one-line :class:`StudyError` naming the file and key.
 
 Examples
 --------
@@ -18,7 +18,7 @@ import numpy as np
 
 from .assembly import mass_matrix_numeric, stiffness_matrix_numeric
 from .errors import StudyError
-from .pump import INERTIA_KEYS, MassProperties, Pump, register_check
+from .pump import INERTIA_KEYS, MassProperties, Pump
 
 
 def mass_properties_from_mapping(raw: dict, file, key: str) -> MassProperties:
@@ -116,35 +116,3 @@ def check_held(pump: Pump, file, key: str) -> None:
             f"definite), got a singular stiffness matrix: free motion along "
             f"{', '.join(names)}",
         )
-
-
-def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
-    """Apply one ``{name, target, rigidity, position}`` variant to a pump (validated).
-
-    A variant with only a ``name`` is the pump as it is.
-    """
-    if "target" not in variant:
-        if "rigidity" in variant or "position" in variant:
-            raise StudyError(
-                file,
-                key + ".target",
-                "a spring name or group to apply the change to",
-                None,
-                message="missing key; expected a spring "
-                "name or group to apply rigidity/position to",
-            )
-        return pump
-    return pump.with_changes(
-        variant["target"], variant.get("rigidity"), variant.get("position"), file=file, key=key
-    )
-
-
-def _check_changed_pump_held(pump: Pump, file, key: str) -> None:
-    """The check :meth:`Pump.with_changes` runs: the changed pump is held in all six DOF."""
-    try:
-        check_held(pump, file, key)
-    except StudyError as exc:
-        raise StudyError(file, key, "", None, message=exc.reason) from None
-
-
-register_check(_check_changed_pump_held)

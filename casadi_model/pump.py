@@ -21,7 +21,7 @@ import math
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
-from .errors import ModelError, StudyError
+from .errors import StudyError
 from .units import is_quantity_text, quantity_to_si
 
 RIGIDITY_KEYS = ("kxx", "kyy", "kzz", "ktx", "kty", "ktz")
@@ -308,12 +308,9 @@ class Pump:
 
         The changes are validated here (``target`` a spring name or group, rigidity keys
         among ``kxx..ktz``, finite values: stiffnesses >= 0, a position of three coordinates
-        with |x| < 1 m), and the new pump must still be held in all six DOF. That last check
-        needs the model, which this leaf module must not import (the package has no import
-        cycle, counting imports inside functions): :mod:`casadi_model.checks` registers it
-        with :func:`register_check` when imported, which loading any pump does
-        (:mod:`casadi_model.loader` imports it). Without a registered check this method refuses
-        rather than return an unchecked pump.
+        with |x| < 1 m). This is data only: whether the new pump is still held in all six
+        DOF needs the model, so the code that changes pumps for a study checks it
+        (:func:`casadi_model.variants.apply_variant`, :func:`casadi_model.checks.check_held`).
 
         Parameters
         ----------
@@ -335,8 +332,7 @@ class Pump:
         Raises
         ------
         StudyError
-            An unknown target or rigidity key, a bad value, or a pump no longer held in all
-            six DOF.
+            An unknown target or rigidity key, or a bad value.
 
         Examples
         --------
@@ -356,13 +352,6 @@ class Pump:
             pump = pump.with_rigidity(target, _checked_rigidity(rigidity, file, where))
         if position is not None:
             pump = pump.with_position(target, _checked_position(position, file, where))
-        if not _HELD_CHECKS:
-            raise ModelError(
-                "Pump.with_changes: no physical check registered; import "
-                "casadi_model.checks (or load pumps with casadi_model.loader)"
-            )
-        for check in _HELD_CHECKS:
-            check(pump, file, key or "springs")
         return pump
 
     def with_excitation(self, **changes) -> Pump:
@@ -409,20 +398,6 @@ class Study:
     def name(self) -> str:
         """The study's name: its file stem (``studies/table2.yaml`` -> ``table2``)."""
         return Path(self.source).stem
-
-
-#: Checks every :meth:`Pump.with_changes` result must pass, ``check(pump, file, key)``.
-_HELD_CHECKS: list = []
-
-
-def register_check(check) -> None:
-    """Register a physical check run on every :meth:`Pump.with_changes` result.
-
-    :mod:`casadi_model.checks` registers that the pump is held in all six DOF; this module
-    cannot import that check itself (it needs the model, and pump.py is a leaf).
-    """
-    if check not in _HELD_CHECKS:
-        _HELD_CHECKS.append(check)
 
 
 def _value(raw, unit: str, file, key: str, words: str) -> float:

@@ -2,8 +2,8 @@
 
 :func:`apply_variant` is what the sweep and parametric kinds (and :func:`casadi_model.api.sweep`)
 apply to each variant. Rigidity and position changes go through
-:meth:`casadi_model.pump.Pump.with_changes` (:func:`casadi_model.checks.apply_variant`); this
-module adds, for every spring of the variant's ``target``:
+:meth:`casadi_model.pump.Pump.with_changes` (data only); this module adds, for every spring of
+the variant's ``target``:
 
 * ``helical: {...}``: geometry keys (``wire_diameter``, ``mean_radius``, ``active_coils``,
   ``free_length``, ``installed_length``, ``model``, ``end``, ``total_coils``, ``material``, ...)
@@ -13,7 +13,10 @@ module adds, for every spring of the variant's ``target``:
 * ``axis: [ax, ay, az]`` and ``roll_rad``: the spring's own z axis and roll, as in a pump file;
 * ``tilt_towards_centre_rad``: the axis tilted from pump z by this angle in the vertical plane
   through the spring and the centre of mass, its pump end leaning towards the centre (azimuth
-  ``atan2(-ry, -rx)`` from the spring's position); ``roll_rad`` may go with it.
+  ``atan2(-ry, -rx)`` from the spring's position); ``roll_rad`` may go with it;
+
+and checks that every changed pump is still held in all six DOF
+(:func:`casadi_model.checks.check_held`).
 
 Python loads no study here: this module sits above the loader (it uses the loader's helical
 checks), and nothing below imports it, so the package keeps no import cycle.
@@ -40,7 +43,6 @@ from dataclasses import replace
 
 import numpy as np
 
-from .checks import apply_variant as apply_rigidity_position
 from .checks import check_held
 from .errors import StudyError
 from .loader import helical_from_mapping, helical_rigidity, resolve_column_springs
@@ -54,32 +56,63 @@ DERIVED_HELICAL_KEYS = ("axial_load_N", "installed_length_given")
 def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
     """Apply one variant (see module docstring); a bad one is a one-line StudyError.
 
+    Rigidity and position changes are :meth:`~casadi_model.pump.Pump.with_changes`; geometry
+    and mount changes follow; the changed pump must still be held in all six DOF.
+
     Parameters
     ----------
     pump : Pump
+        The pump the variant changes.
     variant : dict
         ``{name, target, rigidity, position, helical, axis, roll_rad,
-        tilt_towards_centre_rad}`` (SI, schema-validated).
+        tilt_towards_centre_rad}`` (SI, schema-validated). A variant with only a ``name`` is
+        the pump as it is.
     file, key : str
         Where the variant comes from (for the message).
+
+    Returns
+    -------
+    Pump
+        The changed pump (the same pump for a variant with only a ``name``).
+
+    Raises
+    ------
+    StudyError
+        A change without a ``target``, an unknown target, a bad value, or a changed pump no
+        longer held in all six DOF.
     """
     changes = [k for k in ("helical",) + MOUNT_KEYS if k in variant]
-    if not changes:
-        return apply_rigidity_position(pump, variant, file, key)
     if "target" not in variant:
-        raise StudyError(
-            file,
-            key + ".target",
-            "a spring name or group",
-            None,
-            message="missing key; expected a spring name or group to apply "
-            + ", ".join(changes)
-            + " to",
-        )
-    if variant["target"] not in pump.targets():
-        raise StudyError(
-            file, key + ".target", "one of " + ", ".join(pump.targets()), variant["target"]
-        )
+        _refuse_untargeted(variant, changes, file, key)
+        return pump
+    changed = pump.with_changes(
+        variant["target"], variant.get("rigidity"), variant.get("position"), file=file, key=key
+    )
+    if changes:
+        changed = _with_geometry(changed, variant, file, key)
+    check_held(changed, file, key)
+    return changed
+
+
+def _refuse_untargeted(variant: dict, changes: list, file, key: str) -> None:
+    """A variant that changes something must name a spring or group to change."""
+    if changes:
+        what = ", ".join(changes)
+    elif "rigidity" in variant or "position" in variant:
+        what = "rigidity/position"
+    else:
+        return
+    raise StudyError(
+        file,
+        key + ".target",
+        "a spring name or group to apply the change to",
+        None,
+        message=f"missing key; expected a spring name or group to apply {what} to",
+    )
+
+
+def _with_geometry(pump: Pump, variant: dict, file, key: str) -> Pump:
+    """The targeted springs with the variant's helical geometry and mount keys applied."""
     if "axis" in variant and "tilt_towards_centre_rad" in variant:
         raise StudyError(
             file,
@@ -88,12 +121,6 @@ def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
             None,
             message="expected either axis or tilt_towards_centre_rad, not both",
         )
-    base = {k: v for k, v in variant.items() if k not in ("helical",) + MOUNT_KEYS}
-    pump = (
-        apply_rigidity_position(pump, base, file, key)
-        if "target" in base and ("rigidity" in base or "position" in base)
-        else pump
-    )
     idx = set(pump.select(variant["target"]))
     springs = list(pump.springs)
     for i in sorted(idx):
@@ -103,9 +130,7 @@ def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
         if any(k in variant for k in MOUNT_KEYS):
             s = replace(s, orientation=_orientation(s, variant, file, key))
         springs[i] = s
-    changed = resolve_column_springs(replace(pump, springs=tuple(springs)), file, key)
-    check_held(changed, file, key)
-    return changed
+    return resolve_column_springs(replace(pump, springs=tuple(springs)), file, key)
 
 
 def _with_helical(spring, change: dict, file, key: str):

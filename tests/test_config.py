@@ -6,10 +6,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from casadi_model.checks import apply_variant
 from casadi_model.errors import StudyError
 from casadi_model.loader import load_pump, load_study, pump_from_mapping
 from casadi_model.pump import pump_to_mapping
+from casadi_model.variants import apply_variant
 from casadi_model.yaml12 import load_yaml_text
 from tests.conftest import STUDIES, study_path
 
@@ -331,15 +331,25 @@ def test_with_changes_examples_of_the_issue(baseline_pump):
         ({"target": "suspension", "rigidity": {"kzz": "12 N"}}, r"expected a stiffness \(N/m\)"),
         ({"target": "shockloop", "position": [0.004, 0.0]}, r"position: expected a list of 3"),
         ({"target": "shockloop", "position": [4.0, 0.0, 0.0423]}, r"position\[0\]: expected a len"),
-        (
-            {"target": "suspension", "rigidity": {"kxx": 0.0, "kyy": 0.0, "ktx": 0.0, "kty": 0.0}},
-            r"^with_changes: springs: expected springs that hold the pump in all six DOF",
-        ),
     ],
 )
 def test_with_changes_refuses(baseline_pump, changes, match):
     with pytest.raises(StudyError, match=match):
         baseline_pump.with_changes(**changes)
+
+
+def test_with_changes_is_data_and_apply_variant_checks_the_pump_is_held(baseline_pump):
+    """``with_changes`` needs no model (pump.py is a leaf); a variant that frees the pump is
+    refused by :func:`apply_variant`, which runs the six-DOF check."""
+    free = {"kxx": 0.0, "kyy": 0.0, "ktx": 0.0, "kty": 0.0}
+    loose = baseline_pump.with_changes(target="suspension", rigidity=free)
+    assert [s.rigidity.kxx for s in loose.springs[:4]] == [0.0] * 4
+    variant = {"name": "loose", "target": "suspension", "rigidity": free}
+    with pytest.raises(
+        StudyError,
+        match=r"^s\.yaml: variants\[0\]: expected springs that hold the pump in all six DOF",
+    ):
+        apply_variant(baseline_pump, variant, "s.yaml", "variants[0]")
 
 
 def test_every_shipped_study_and_pump_file_validates():

@@ -8,11 +8,11 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from casadi_model.checks import apply_variant
 from casadi_model.cli import main
 from casadi_model.loader import load_study
 from casadi_model.paper import CONDITION_RIGIDITY, PUBLISHED
 from casadi_model.studies import run_study
+from casadi_model.variants import apply_variant
 
 ROOT = Path(__file__).parents[1]
 PUMP = ROOT / "studies" / "pumps" / "baseline.yaml"
