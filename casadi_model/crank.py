@@ -44,15 +44,21 @@ def shaking_force_direction(cylinder_offset):
     return ca.vertcat(1, 0, 0, 0, -cylinder_offset, 0)
 
 
+def piston_position_expr(theta, R, L, exact=True):
+    """Piston displacement from TDC (SX): Eq. 1 exactly, or its two-harmonic form (Eq. 2)."""
+    if exact:
+        return R * (1 - ca.cos(theta)) + L * (1 - ca.sqrt(1 - (R / L) ** 2 * ca.sin(theta) ** 2))
+    return R * (1 - ca.cos(theta)) + R**2 / (2 * L) * ca.sin(theta) ** 2
+
+
 @functools.cache
 def _kinematics_functions():
     theta = ca.SX.sym("theta")
     R = ca.SX.sym("R")
     L = ca.SX.sym("L")
     w = ca.SX.sym("Omega")
-    lam = R / L
-    exact = R * (1 - ca.cos(theta)) + L * (1 - ca.sqrt(1 - lam**2 * ca.sin(theta) ** 2))
-    approx = R * (1 - ca.cos(theta)) + R**2 / (2 * L) * ca.sin(theta) ** 2
+    exact = piston_position_expr(theta, R, L, exact=True)
+    approx = piston_position_expr(theta, R, L, exact=False)
     out = {}
     for name, x in (("exact", exact), ("approx", approx)):
         dx = ca.jacobian(x, theta)
@@ -96,3 +102,24 @@ def piston_kinematics(theta, crank_radius, rod_length, speed, exact=True):
     f = _kinematics_functions()["exact" if exact else "approx"].map(theta.size)
     res = f(theta[None, :], crank_radius, rod_length, speed)
     return tuple(np.asarray(r).ravel() for r in res)
+
+
+@functools.lru_cache(maxsize=8)
+def _slope_function(n: int) -> ca.Function:
+    theta, R, L = ca.SX.sym("theta"), ca.SX.sym("R"), ca.SX.sym("L")
+    slope = ca.jacobian(piston_position_expr(theta, R, L, exact=True), theta)
+    return ca.Function("piston_slope", [theta, R, L], [slope]).map(n)
+
+
+def piston_slope(theta, crank_radius, rod_length) -> np.ndarray:
+    """``dx/dtheta`` (m/rad) of the exact piston displacement (Eq. 1), by CasADi's derivative
+    of the same formula as :func:`piston_kinematics` (whose velocity is ``Omega dx/dtheta``).
+
+    Examples
+    --------
+    >>> piston_slope([np.pi / 2], 0.005, 0.02).round(9).tolist()  # R at 90 deg
+    [0.005]
+    """
+    theta = np.atleast_1d(np.asarray(theta, dtype=float))
+    f = _slope_function(theta.size)
+    return np.asarray(f(theta[None, :], crank_radius, rod_length)).ravel()

@@ -24,12 +24,22 @@ from pathlib import Path
 
 import numpy as np
 
+from . import gas
 from .assembly import static_axial_loads
 from .checks import check_held, mass_properties_from_mapping
 from .errors import StudyError
 from .helical import column_rigidities, helical_spring_rigidities
 from .kinds import kind_schema, known_kinds
-from .pump import RIGIDITY_KEYS, Excitation, HarmonicLoad, Pump, Rigidity, Spring, Study
+from .pump import (
+    RIGIDITY_KEYS,
+    Excitation,
+    GasExcitation,
+    HarmonicLoad,
+    Pump,
+    Rigidity,
+    Spring,
+    Study,
+)
 from .schema import COMMON_STUDY_PROPERTIES, PUMP_SCHEMA, object_schema
 from .springs import angles_from_axis, angles_from_rotation, orthonormalised
 from .units import to_si
@@ -133,6 +143,7 @@ def pump_from_mapping(data, file, key_prefix: str = "") -> Pump:
             f"a rod length > crank_radius ({excitation.crank_radius:g} m)",
             excitation.rod_length,
         )
+    excitation = with_gas_torque(excitation, exc, file, f"{pre}excitation")
     pump = Pump(
         mass=mass,
         gravity=float(data["gravity"]),
@@ -414,6 +425,70 @@ def column_spring(spring: Spring, static_load: float, file, key: str) -> Spring:
         h["end"],
     )
     return replace(spring, rigidity=Rigidity(*(float(v) for v in k)), helical=h)
+
+
+def with_gas_torque(excitation: Excitation, raw: dict, file, key: str) -> Excitation:
+    """The excitation with ``gas`` and ``motor`` read (schema-checked) and the gas torque's
+    body moment appended to its loads (:mod:`casadi_model.gas`); unchanged without ``gas``."""
+    motor = dict(raw.get("motor", {"model": "constant_torque"}))
+    induction_keys = {"rotor_inertia", "torque_slope"}
+    if motor["model"] == "induction" and not induction_keys <= set(motor):
+        missing = ", ".join(sorted(induction_keys - set(motor)))
+        raise StudyError(file, f"{key}.motor", f"an induction motor with {missing}", None)
+    if motor["model"] == "constant_torque" and induction_keys & set(motor):
+        extra = ", ".join(sorted(induction_keys & set(motor)))
+        raise StudyError(
+            file,
+            f"{key}.motor.{extra.split(',')[0]}",
+            "no rotor data for a constant_torque motor",
+            extra,
+        )
+    if "gas" not in raw:
+        if "motor" in raw:
+            raise StudyError(file, f"{key}.motor", "a motor only beside excitation.gas", None)
+        return excitation
+    g = raw["gas"]
+    harmonics = int(g.get("harmonics", 10))
+    path = Path(g["pressure"])
+    if not path.is_absolute():
+        path = Path(file).parent / path
+    try:
+        angle, pressure = gas.read_pressure_curve(path)
+        torque = gas.gas_torque(
+            angle,
+            pressure,
+            float(g["bore"]),
+            float(g.get("shell_pressure", 0.0)),
+            excitation.crank_radius,
+            excitation.rod_length,
+            harmonics=harmonics,
+            speed=excitation.speed,
+            motor=motor,
+        )
+    except OSError as exc:
+        raise StudyError(
+            file,
+            f"{key}.gas.pressure",
+            "a readable CSV file",
+            str(path),
+            message=f"cannot read {path}: {exc.strerror}",
+        ) from None
+    except gas.TooFewSamples as exc:
+        raise StudyError(file, f"{key}.gas.harmonics", "", harmonics, message=str(exc)) from None
+    except ValueError as exc:
+        raise StudyError(
+            file, f"{key}.gas.pressure", "", str(path), message=f"{path}: {exc}"
+        ) from None
+    spec = GasExcitation(
+        pressure=str(g["pressure"]),
+        bore=float(g["bore"]),
+        shell_pressure=float(g.get("shell_pressure", 0.0)),
+        harmonics=harmonics,
+        motor=motor,
+        torque=torque,
+        path=str(path.resolve()),
+    )
+    return replace(excitation, loads=excitation.loads + gas.gas_loads(torque), gas=spec)
 
 
 def excitation_loads_from_mapping(raw: dict, file, key: str) -> dict:

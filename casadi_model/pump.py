@@ -128,12 +128,55 @@ class HarmonicLoad:
     moment_Nm: tuple[float, float, float] = (0.0, 0.0, 0.0)
     point_m: tuple[float, float, float] = (0.0, 0.0, 0.0)
     phase_rad: float = 0.0
+    origin: str = "file"  # "gas": derived from excitation.gas (not written back as a load)
 
     def parameters(self) -> tuple[float, ...]:
         """The :data:`LOAD_PARAMETERS` in SI units."""
         return tuple(
             float(v) for v in (*self.force_N, *self.moment_Nm, *self.point_m, self.phase_rad)
         )
+
+
+@dataclass(frozen=True)
+class GasExcitation:
+    """The cylinder-pressure excitation of a pump (issue 18): the inputs, as given, and the gas
+    torque computed from them on load (:mod:`casadi_model.gas`).
+
+    Attributes
+    ----------
+    pressure : str
+        The pressure-curve CSV file (``crank_angle_deg, pressure_Pa``).
+    bore : float
+        Cylinder bore (m).
+    shell_pressure : float
+        Pressure in the shell, on the piston's back (Pa).
+    harmonics : int
+        Harmonics of the gas torque kept (1 .. H).
+    motor : dict
+        ``{model: constant_torque}`` or ``{model: induction, rotor_inertia (kg m^2),
+        torque_slope (N m s/rad)}``.
+    torque : object
+        The :class:`casadi_model.gas.GasTorque` computed on load (not compared).
+    path : str
+        ``pressure`` resolved against the pump file's folder (what :meth:`mapping` writes).
+    """
+
+    pressure: str = field(compare=False)  # as written; ``path`` is compared
+    bore: float
+    shell_pressure: float
+    harmonics: int = 10
+    motor: dict = field(default_factory=lambda: {"model": "constant_torque"}, compare=False)
+    torque: object = field(default=None, compare=False, repr=False)
+    path: str = ""
+
+    def mapping(self) -> dict:
+        """The pump-file form of ``excitation.gas``, its curve by its resolved path."""
+        return {
+            "pressure": self.path or self.pressure,
+            "bore": self.bore,
+            "shell_pressure": self.shell_pressure,
+            "harmonics": self.harmonics,
+        }
 
 
 @dataclass(frozen=True)
@@ -195,6 +238,7 @@ class Excitation:
     harmonics: tuple[int, ...] = (1,)
     loads: tuple[HarmonicLoad, ...] = ()
     slider_crank: bool = True
+    gas: GasExcitation | None = None  # its body moment is in ``loads`` (origin "gas")
 
     @property
     def load_harmonics(self) -> tuple[int, ...]:
@@ -496,7 +540,7 @@ def _excitation_mapping(excitation: Excitation) -> dict:
     out = {
         k: v
         for k, v in dataclasses.asdict(excitation).items()
-        if k not in ("loads", "slider_crank")
+        if k not in ("loads", "slider_crank", "gas")
     }
     out["harmonics"] = list(excitation.harmonics)
     if excitation.loads:
@@ -509,7 +553,13 @@ def _excitation_mapping(excitation: Excitation) -> dict:
                 "phase_rad": ld.phase_rad,
             }
             for ld in excitation.loads
+            if ld.origin != "gas"
         ]
+        if not out["loads"]:
+            del out["loads"]
+    if excitation.gas is not None:
+        out["gas"] = excitation.gas.mapping()
+        out["motor"] = dict(excitation.gas.motor)
     if not excitation.slider_crank:
         out["slider_crank"] = False
     return out

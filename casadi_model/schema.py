@@ -299,9 +299,40 @@ LOAD_SCHEMA = object_schema(  # issue 11: an extra harmonic load
     },
     ("harmonic",),
 )
+GAS_SCHEMA = object_schema(  # issue 18: the cylinder pressure's torque
+    {
+        "pressure": {
+            "type": "string",
+            "minLength": 1,
+            "x-expected": "a CSV file (crank_angle_deg, pressure_Pa) relative to the pump file",
+        },
+        "bore": number_schema(
+            "a bore in metres, 0 < d < 1", "m", exclusiveMinimum=0, exclusiveMaximum=1
+        ),
+        "shell_pressure": number_schema(
+            "an absolute shell pressure >= 0 in Pa", "Pa", minimum=0, maximum=1e8
+        ),
+        "harmonics": integer_schema(minimum=1, maximum=50),
+    },
+    ("pressure", "bore"),
+)
+MOTOR_SCHEMA = object_schema(
+    {
+        "model": {"enum": ["constant_torque", "induction"]},
+        "rotor_inertia": number_schema(
+            "a rotor inertia > 0 in kg m^2", "kg*m^2", exclusiveMinimum=0
+        ),
+        "torque_slope": number_schema(
+            "a torque-speed slope >= 0 in N m s/rad", "N*m*s/rad", minimum=0
+        ),
+    },
+    ("model",),
+)
 LOAD_PROPERTIES = {
     "loads": {"type": "array", "items": LOAD_SCHEMA, "x-expected": "a list of loads"},
     "slider_crank": {"type": "boolean"},
+    "gas": GAS_SCHEMA,
+    "motor": MOTOR_SCHEMA,
 }
 EXCITATION_SCHEMA = object_schema(
     {

@@ -55,6 +55,7 @@ UNIT_WORDS = {
     "s": ("a time", "s"),
     "N": ("a force", "N"),
     "rad": ("an angle", "rad, deg"),
+    "N*m*s/rad": ("a rotational damping (torque per angular speed)", "N m s/rad"),
 }
 #: Units that take plain numbers only: dimensionless, and mixed SI (a mass matrix).
 PLAIN = ("1", "SI")

@@ -83,6 +83,9 @@ def check_study(study) -> str | None:
 def run_study(study):
     """Run a validated study.
 
+    A pump with ``excitation.gas`` adds, whatever the kind, the summary key ``gas_torque``, the
+    table ``gas_torque`` and its figure (:mod:`casadi_model.gas`).
+
     Parameters
     ----------
     study : casadi_model.pump.Study
@@ -92,4 +95,26 @@ def run_study(study):
     -------
     StudyResult
     """
-    return runner(study.kind).run(study)
+    result = runner(study.kind).run(study)
+    gas = study.pump.excitation.gas
+    if gas is not None:
+        add_gas_torque(result, gas.torque, study.title)
+    return result
+
+
+def add_gas_torque(result, torque, title: str) -> None:
+    """Add the ``gas_torque`` summary key, table and figure of ``torque`` to ``result``.
+
+    Parameters
+    ----------
+    result : casadi_model.results.StudyResult
+    torque : casadi_model.gas.GasTorque
+    title : str
+        The study's title (the figure's).
+    """
+    from ..figures_gas import plot_gas_torque
+    from ..gas import harmonic_frame
+
+    result.summary["gas_torque"] = torque.summary()
+    result.tables["gas_torque"] = harmonic_frame(torque)
+    result.figures["gas_torque"] = lambda ax=None: plot_gas_torque(torque, title)
