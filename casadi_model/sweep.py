@@ -132,15 +132,19 @@ def force_of_speed(
 
 
 def driven_modes(modal: ModalResult, forces: np.ndarray, rel: float = DRIVEN_REL) -> np.ndarray:
-    """Bool per mode: does any column of ``forces`` (n x k) drive it (modal participation)?
+    """Bool per mode: does any column of ``forces`` (n x k, real or complex: a phased load's
+    imaginary part drives as much as its real part) drive it (modal participation)?
 
     Examples
     --------
     >>> from casadi_model.modal import modal_analysis
     >>> driven_modes(modal_analysis(np.diag([1.0, 4.0]), np.eye(2)), np.array([[1.0], [0.0]]))
     array([ True, False])
+    >>> driven_modes(modal_analysis(np.diag([1.0, 4.0]), np.eye(2)), np.array([[1.0], [1j]]))
+    array([ True,  True])
     """
-    forces = np.asarray(forces, dtype=float)
+    forces = np.asarray(forces)
+    forces = forces.astype(complex if np.iscomplexobj(forces) else float)
     gamma = np.abs(modal.shapes.T @ forces.reshape(forces.shape[0], -1))
     return (gamma > rel * gamma.max()).any(axis=1)
 
