@@ -6,6 +6,11 @@ Study keys: none beyond the common ones.
 Outputs: ``summary.json`` (``natural_frequencies_rad_s``, ``f_Hz``, ``mass_matrix``,
 ``stiffness_matrix``; with ``reproduces``, ``paper_order`` and the comparison counts),
 ``modes.csv`` (``omega_rpm`` beside ``omega_rad_s``), ``frequencies.png`` and ``notes.md``.
+Mount metrics (issue 18, :mod:`casadi_model.metrics`): summary keys ``decoupling: {mode N: {dof,
+share}}``, ``tra: {direction, through, mode, angle_deg, angles_deg}``, ``elastic_centre:
+{position_m, residual_coupling}`` and ``mode_axes`` (each mode's rotation axis), the table
+``mode_axes.csv`` (dominant DOF, decoupling ratio, axis direction, point, pitch) and a notes
+section.
 With ``reproduces`` the bars are in the paper's f1..f6 order with Table 2 marked, and
 ``paper_comparison.csv`` and ``printed_ixx_check.csv`` are written; without it the bars are the
 modes by number, ascending, labelled with their dominant DOF (``mode 1 (z)``).
@@ -18,8 +23,10 @@ import numpy as np
 from ..assembly import DOF, mass_matrix_of, stiffness_matrix_numeric
 from ..comparisons import eq15_16_rows
 from ..lazy import lazy_module
+from ..metrics import axes_frame, mount_metrics
 from ..modal import ModalResult, modal_analysis, mode_labels, paper_order_baseline, rpm_of
 from ..notes import modal as modal_notes
+from ..notes.metrics import mount_section
 from ..paper import BASELINE_RAD_S, DOF_LABELS, PUBLISHED, published
 from ..plotting import plot_natural_frequencies
 from ..pump import Study
@@ -192,13 +199,17 @@ def run(study: Study) -> StudyResult:
         "stiffness_matrix": K,
         "dof": list(DOF),
     }
-    tables = {"modes": modes_frame(modal)}
+    metrics = mount_metrics(modal, K, M)
+    summary.update(metrics)
+    tables = {"modes": modes_frame(modal), "mode_axes": axes_frame(modal)}
     title = f"{study.title}: natural frequencies"
     order = paper_order_or_none(modal) if study.reproduces else None
     if order is None:
         figures = {"frequencies": frequency_figure(title, modal.omega_rad_s, mode_labels(modal))}
         texts = {
             "notes.md": modal_notes.render_own(study.title, modal.omega_rad_s, modal.dominant_dof)
+            + "\n"
+            + mount_section(metrics)
         }
         return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
     paper_tables, paper_summary = paper_parts(pump, modal, K, M, order)
@@ -212,6 +223,8 @@ def run(study: Study) -> StudyResult:
             [modal.block_of(j) for j in order],
             tables["paper_comparison"],
         )
+        + "\n"
+        + mount_section(metrics)
     }
     figures = {
         "frequencies": frequency_figure(
