@@ -84,6 +84,8 @@ def _optimise_pairs() -> list[Pair]:
 
 #: Every headline figure of issue 9, its reference measured in the same run, and its goal.
 PAIRS: list[Pair] = [
+    Pair("gas.harmonics_3600", "gas.ref_numpy_slope_3600", Goal("value", "<=", 0.010, "<= 10 ms")),
+    Pair("metrics.modal_extra", "metrics.ref_modal_analysis", Goal("value", "<=", 0.5, "<= 0.5 s")),
     Pair("startup.check", "startup.ref_import_numpy_casadi", Goal("value", "<=", 0.5, "<= 0.5 s")),
     Pair(
         "startup.run_response",
