@@ -4,6 +4,11 @@
 variable ``t`` with ``f_k(z) <= t`` for every speed (smooth, unlike ``max``; the NLP part is in
 :mod:`casadi_model.optimise.problem`). The objective is divided by its value at the starting
 pump, so it is O(1).
+
+Beside the energy Function's outputs (:data:`casadi_model.energy.ENERGY_OUTPUTS`) an objective
+may be the static sag ``sag_m`` (``-z`` of the static displacement under gravity, m; it does
+not depend on the speed): :data:`OBJECTIVE_QUANTITIES`, the vocabulary of the Pareto fronts
+(:mod:`casadi_model.pareto`).
 """
 
 from __future__ import annotations
@@ -24,6 +29,9 @@ from ..energy import (
 )
 from ..pump import Pump
 
+#: What an :class:`Objective` may minimise: the energy Function's outputs and the static sag.
+OBJECTIVE_QUANTITIES = (*ENERGY_OUTPUTS, "sag_m")
+
 
 @dataclass(frozen=True)
 class Objective:
@@ -32,7 +40,7 @@ class Objective:
     Parameters
     ----------
     quantity : str
-        One of :data:`casadi_model.energy.ENERGY_OUTPUTS`.
+        One of :data:`OBJECTIVE_QUANTITIES` (the energy outputs, ``sag_m``).
     speeds : tuple of float
         Speeds (rad/s); empty means the pump's ``excitation.speed``.
     measure : {"mean", "worst"}
@@ -49,8 +57,8 @@ class Objective:
     measure: str = "mean"
 
     def __post_init__(self):
-        if self.quantity not in ENERGY_OUTPUTS:
-            raise ValueError(f"objective {self.quantity!r} is not one of {ENERGY_OUTPUTS}")
+        if self.quantity not in OBJECTIVE_QUANTITIES:
+            raise ValueError(f"objective {self.quantity!r} is not one of {OBJECTIVE_QUANTITIES}")
         if self.measure not in ("mean", "worst"):
             raise ValueError(f"measure {self.measure!r} is not mean or worst")
 
@@ -81,6 +89,9 @@ def quantity_function(
     >>> f.n_in(), f.n_out()
     (1, 1)
     """
+    if quantity == "sag_m":
+        model = pump_model(n_springs, tuple(harmonics), (), tuple(inclined))
+        return ca.Function(quantity, [model.p], [-model.x_static[2]], ["p"], [quantity])
     ef = energy_function(n_springs, tuple(harmonics), tuple(inclined))
     p = ca.SX.sym("p", ef.size1_in(0))
     out = ef(p)[ENERGY_OUTPUTS.index(quantity)]
@@ -207,4 +218,5 @@ def _quantity_expr(view, quantity: str):
     ck, cp = cycle_mean_energy_expr(view)
     _, force, moment = transmitted_expr(view)
     outs = dict(zip(ENERGY_OUTPUTS, [pk, pp, pk + pp, ck, cp, ck + cp, force, moment]))
+    outs["sag_m"] = -view.x_static[2]
     return outs[quantity]

@@ -41,6 +41,7 @@ from .constraints import (
     sag_block,
 )
 from .design import design_map, pump_values, selection_matrix
+from .limits import limit_block
 from .objectives import (
     FORMULATIONS,
     band_measure,
@@ -99,6 +100,7 @@ class Problem:
         method="ipopt",
         transient=None,
         formulation=None,
+        limits=(),
     ):
         t0 = time.perf_counter()
         self._maps = {}
@@ -115,6 +117,8 @@ class Problem:
         self.pump, self.variables, self.objective = pump, tuple(variables), objective
         self.resonance, self.sag, self.method = resonance, sag, method
         self.transient = transient  # a TransientConstraint (clearance during start and stop)
+        self.limits = tuple(limits)  # QuantityLimits (epsilon constraints, .limits)
+        self.limit_functions, self.limit_scales = [], []
         self.layout = parameter_layout(pump)
         self.model = model_for(pump)
         self.n_springs = self.model.n_springs
@@ -268,6 +272,7 @@ class Problem:
             block, rows = transient_block(self.discrete_transient, p_full)
             self.clearance_function = ca.Function("clearance", [z, q], [rows])
             blocks.append(block)
+        blocks += [limit_block(self, k, p_full, z, q) for k in range(len(self.limits))]
         return blocks
 
     def _assemble(self, z, q, f_obj, measure, blocks, ipopt) -> None:
@@ -447,6 +452,7 @@ def build_problem(
     method="ipopt",
     transient=None,
     formulation=None,
+    limits=(),
 ) -> Problem:
     """Build the NLP (see :mod:`casadi_model.optimise.problem`) for a pump.
 
@@ -472,6 +478,9 @@ def build_problem(
         (:meth:`Problem._lifted_part`). Also read from ``ipopt["formulation"]`` (a study's
         ``solver: {formulation: ...}``); default
         :func:`~casadi_model.optimise.options.default_formulation`.
+    limits : sequence of QuantityLimit, optional
+        Upper limits on objective quantities (:mod:`.limits`: the epsilon constraints of a
+        Pareto front), changed after building by :func:`~.limits.set_limit`.
 
     Returns
     -------
@@ -489,5 +498,5 @@ def build_problem(
     [1, 13]
     """
     return Problem(
-        pump, variables, objective, resonance, sag, ipopt, method, transient, formulation
+        pump, variables, objective, resonance, sag, ipopt, method, transient, formulation, limits
     )

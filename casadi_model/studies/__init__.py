@@ -37,6 +37,7 @@ RUNNERS = {
     "springs": "casadi_model.studies.springs",
     "tolerance": "casadi_model.studies.tolerance",
     "spring_design": "casadi_model.studies.spring_design",
+    "pareto": "casadi_model.studies.pareto",
 }
 
 

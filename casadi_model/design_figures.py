@@ -1,0 +1,111 @@
+"""Figures of the design-for-supplier kinds: Pareto fronts (``kind: pareto``).
+
+Each plot function takes numbers (never a study) and returns a
+:class:`matplotlib.figure.Figure`, drawn into ``ax`` when given; nothing is written here.
+
+Examples
+--------
+>>> import numpy as np
+>>> data = {"names": ["transmitted_force_N", "sag_m"], "units": ["N", "m"],
+...         "F": np.array([[7.0, 2.7e-3], [14.0, 1.6e-3], [64.0, 0.7e-3]]),
+...         "dominated": np.array([False, False, False]), "price": np.array([3e3, 1e4, 8e6]),
+...         "knee": 1, "baseline": (14.2, 1.61e-3), "title": "t"}
+>>> fig = plot_front(data)
+>>> [ax.get_xlabel() for ax in fig.axes]
+['static sag under gravity (mm)', 'static sag under gravity (mm)']
+"""
+
+from __future__ import annotations
+
+import textwrap
+
+import numpy as np
+
+from .optimise.labels import OBJECTIVE_LABELS
+from .plotting import new_figure
+
+LABELS = {**OBJECTIVE_LABELS, "sag_m": "static sag under gravity"}
+DISPLAY = {"m": (1e3, "mm"), "N": (1.0, "N"), "J": (1.0, "J"), "Nm": (1.0, "N m")}
+
+
+def axis_label(name: str, unit: str) -> str:
+    """``"static sag under gravity (mm)"``: the label of an objective axis, display unit.
+
+    >>> axis_label("transmitted_force_N", "N")
+    'transmitted force amplitude (N)'
+    """
+    return f"{LABELS.get(name, name)} ({DISPLAY.get(unit, (1.0, unit))[1]})"
+
+
+def _draw_front(ax, data: dict) -> None:
+    F = np.asarray(data["F"], float)
+    (s1, d1), (s2, d2) = (DISPLAY.get(u, (1.0, u)) for u in data["units"])
+    x, y = F[:, 1] * s2, F[:, 0] * s1
+    dom = np.asarray(data["dominated"], bool)
+    ax.plot(x[~dom], y[~dom], "o-", color="tab:blue", markersize=4, label="Pareto front (IPOPT)")
+    if dom.any():
+        ax.plot(x[dom], y[dom], "x", color="0.5", label="dominated (marked, not used)")
+    ends = [int(np.argmin(F[:, 0])), int(np.argmin(F[:, 1]))]
+    ax.plot(x[ends], y[ends], "s", color="tab:green", markersize=7, label="anchors")
+    k = int(data["knee"])
+    ax.plot([x[k]], [y[k]], "*", color="tab:red", markersize=14, label="knee (recommended)")
+    bx, by = data["baseline"][1] * s2, data["baseline"][0] * s1
+    ax.plot([bx], [by], "D", color="black", markersize=7, label="baseline pump")
+    ax.annotate(
+        f"knee: {y[k]:.4g} {d1} at {x[k]:.4g} {d2}",
+        (x[k], y[k]),
+        xytext=(12, 12),
+        textcoords="offset points",
+        fontsize=8,
+        arrowprops={"arrowstyle": "-", "color": "tab:red"},
+    )
+    ax.set_xlabel(axis_label(data["names"][1], data["units"][1]))
+    ax.set_ylabel(axis_label(data["names"][0], data["units"][0]))
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(True, alpha=0.3)
+
+
+def _draw_price(ax, data: dict) -> None:
+    F = np.asarray(data["F"], float)
+    (s1, d1), (s2, d2) = (DISPLAY.get(u, (1.0, u)) for u in data["units"])
+    dom = np.asarray(data["dominated"], bool)
+    price = np.asarray(data["price"], float) * s1 / s2
+    x = F[:, 1] * s2
+    ok = ~dom & np.isfinite(price) & (price > 0)
+    ax.semilogy(
+        x[ok], price[ok], "o-", color="tab:purple", markersize=4, label="price (multiplier)"
+    )
+    k = int(data["knee"])
+    if ok[k]:
+        ax.semilogy([x[k]], [price[k]], "*", color="tab:red", markersize=14, label="knee")
+    ax.set_xlabel(axis_label(data["names"][1], data["units"][1]))
+    ax.set_ylabel(f"price -d f1 / d f2 ({d1} per {d2})")
+    ax.legend(fontsize=8, loc="upper right")
+    ax.grid(True, which="both", alpha=0.3)
+
+
+def plot_front(data: dict, *, ax=None):
+    """The front (objective 1 against objective 2) with anchors, knee and baseline, and the
+    price along it (a second panel; only the front when ``ax`` is given).
+
+    Parameters
+    ----------
+    data : dict
+        ``names``, ``units`` (of the two objectives), ``F`` (points x 2), ``dominated``,
+        ``price`` (units of f1 per unit of f2), ``knee`` (index), ``baseline`` (f1, f2),
+        ``title``.
+    ax : matplotlib.axes.Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if ax is not None:
+        _draw_front(ax, data)
+        return ax.figure
+    fig, (a1, a2) = new_figure(1, 2, figsize=(11.0, 4.6))
+    _draw_front(a1, data)
+    _draw_price(a2, data)
+    fig.suptitle(textwrap.fill(str(data["title"]), 110), fontsize=10)
+    fig.tight_layout()
+    return fig

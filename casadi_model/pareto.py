@@ -1,0 +1,430 @@
+"""Pareto fronts of two objectives by the epsilon-constraint method, with IPOPT, proven.
+
+Method (Haimes, Lasdon & Wismer 1971; Miettinen 1999, s. 3.2): the first objective ``f1`` is
+minimised with the second bounded, ``f2 <= eps``, over the variables, bounds and constraints of
+``kind: optimise`` -- the same NLP builder (:func:`casadi_model.optimise.build_problem`), the
+bound being a :class:`~casadi_model.optimise.limits.QuantityLimit` whose value is rewritten
+between solves (one NLP for the whole scan). Two problems are built: ``A`` minimises ``f1``
+under a limit on ``f2``, ``B`` minimises ``f2`` under a limit on ``f1``.
+
+* **Anchors** (the payoff table), lexicographic so that both ends are non-dominated: ``A``
+  with no limit gives ``f1*``, then ``B`` with ``f1 <= f1* (1 + 1e-9)`` the least ``f2`` there
+  (the nadir of ``f2``); ``B`` with no limit gives ``f2*``, then ``A`` with
+  ``f2 <= f2* (1 + 1e-9)`` the nadir of ``f1``.
+* **Scan**: ``eps`` from the ``f2`` of the second anchor to that of the first, uniformly
+  (``spacing: uniform``) or by bisecting, in ``eps``, the pair of neighbours farthest apart in
+  the normalised objective space until ``points`` are solved (``spacing: adaptive``). Each
+  solve starts from its neighbour's design.
+* **Price**: the slope of the front at a point, ``-d f1 / d f2``, from the epsilon rows'
+  multipliers (envelope theorem, :func:`~casadi_model.optimise.limits.limit_price`): the units
+  of ``f1`` one more unit of ``f2`` buys. Checked against the central differences of the
+  front (``price_check``).
+* **Dominated points** (a solve that stopped early, a flat part of the front) are marked, not
+  dropped: a point is dominated when another is no worse in both objectives and better by more
+  than ``1e-7`` of the front's range in one.
+* **Knee**: the point farthest from the line through the two anchors in the objective space
+  normalised by the payoff table, or the point whose pseudo-weights (Deb 2001, s. 7.3) are
+  nearest those a user sets.
+* **Baseline**: the pump's own design, and the front point with the baseline's ``f2`` (one more
+  solve, ``eps = f2(baseline)``): what the baseline gives away in ``f1``.
+* **Proof** per point: the KKT conditions with our own multipliers
+  (:func:`~casadi_model.optimise.kkt_residual`), and an independent dominance check: no
+  feasible design of a uniform random sample of the box (10^4 by default) dominates a front
+  point by more than ``1e-6`` of the range in both objectives.
+
+Examples
+--------
+>>> from pathlib import Path
+>>> from casadi_model.loader import load_pump
+>>> from casadi_model.optimise import Objective, Variable
+>>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+>>> v = [Variable("suspension", "kzz", 3700.0, 18700.0, (("kxx", 2.6087), ("kyy", 2.6087)))]
+>>> band = tuple(np.linspace(293.2153, 376.9911, 5))
+>>> front = pareto_front(pump, v, [Objective("transmitted_force_N", band, "worst"),
+...                                Objective("sag_m")], points=5, samples=500)
+>>> [p.success for p in front.points], front.dominance.max_margin <= 1e-6
+([True, True, True, True, True], True)
+>>> front.payoff.round(5).tolist()  # rows: the anchors of f1, f2; columns f1, f2
+[[6.926, 0.00271], [64.23385, 0.00074]]
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .optimise import build_problem, feasible_mask, kkt_residual, no_effect_variables
+from .optimise.limits import QuantityLimit, limit_price, set_limit
+
+LEXICOGRAPHIC_RTOL = 1e-9  # the anchors' second solve: f_i <= f_i* (1 + this)
+DOMINANCE_RTOL = 1e-7  # a front point dominated by another beyond this share of the range
+SAMPLE_RTOL = 1e-6  # the random sample may not beat a front point by more than this
+SPACINGS = ("uniform", "adaptive")
+
+
+@dataclass(frozen=True)
+class FrontPoint:
+    """One solve of the scan: ``min f1`` subject to ``f2 <= epsilon`` and the constraints.
+
+    Attributes
+    ----------
+    z, values : the design, scaled to [0, 1] and in its units
+    objectives : ``(f1, f2)`` at the design (their units)
+    epsilon : the limit on ``f2`` of this solve
+    status, success, iterations : IPOPT's return status
+    price : ``-d f1 / d f2`` (units of f1 per unit of f2) from the epsilon multiplier
+    active : names of the active bounds and constraints (``<variable>.lower``, ``resonance``,
+        ``max_sag_m``, ``epsilon``)
+    stationarity, primal_infeasibility : the KKT residual (scaled, our own multipliers)
+    dominated : another front point dominates this one
+    """
+
+    z: np.ndarray
+    values: np.ndarray
+    objectives: tuple
+    epsilon: float
+    status: str
+    success: bool
+    iterations: int
+    price: float
+    active: tuple
+    stationarity: float
+    primal_infeasibility: float
+    dominated: bool = False
+
+
+@dataclass(frozen=True)
+class DominanceCheck:
+    """The random-sample proof: how far the best feasible sample gets past each front point.
+
+    ``margins[i]``: the largest, over feasible samples, of the smaller of the two normalised
+    improvements on point ``i`` (> 0: that sample dominates it by that share of the range).
+    """
+
+    samples: int
+    feasible: int
+    seed: int
+    margins: np.ndarray
+    tolerance: float = SAMPLE_RTOL
+
+    @property
+    def max_margin(self) -> float:
+        return float(np.max(self.margins)) if self.margins.size else -np.inf
+
+    @property
+    def passed(self) -> bool:
+        return bool(self.max_margin <= self.tolerance)
+
+
+@dataclass
+class Front:
+    """A front with its anchors, knee, baseline and proof (:func:`pareto_front`)."""
+
+    objectives: tuple
+    variables: tuple
+    points: list
+    payoff: np.ndarray
+    baseline_values: np.ndarray
+    baseline_objectives: tuple
+    knee: int
+    fixed: dict
+    dominance: DominanceCheck | None = None
+    solves: int = 0
+    solve_time_s: float = 0.0
+    knee_rule: str = "distance"
+    at_baseline: FrontPoint | None = None
+
+    @property
+    def ideal(self) -> np.ndarray:
+        return np.diag(self.payoff).copy()
+
+    @property
+    def nadir(self) -> np.ndarray:
+        return np.array([self.payoff[1, 0], self.payoff[0, 1]])
+
+    def matrix(self) -> np.ndarray:
+        """``(points x 2)`` objective values, in scan order."""
+        return np.array([p.objectives for p in self.points], float)
+
+
+def front_problems(pump, variables, objectives, resonance=None, sag=None, ipopt=None):
+    """``(A, B)``: ``min f1`` under a limit on ``f2``, and ``min f2`` under one on ``f1``."""
+    f1, f2 = objectives
+    a = build_problem(pump, variables, f1, resonance, sag, ipopt, limits=[QuantityLimit(f2)])
+    b = build_problem(pump, variables, f2, resonance, sag, ipopt, limits=[QuantityLimit(f1)])
+    return a, b
+
+
+def _active_names(prob, kkt: dict) -> tuple:
+    """Readable names of the KKT active set (the band rows of an epigraph are not listed)."""
+    names = []
+    for kind, i in kkt["active"]:
+        if kind in ("lower", "upper"):
+            names.append(
+                f"{prob.variables[i].name}.{kind}" if i < prob.n else "resonance"  # a pivot
+            )
+        else:
+            tag = prob.g_kinds[i]
+            if tag == "sag":
+                names.append("max_sag_m")
+            elif tag.startswith("limit["):
+                names.append("epsilon")
+    return tuple(dict.fromkeys(names))
+
+
+def solve_point(a, b, epsilon: float, z0, fixed: dict) -> FrontPoint:
+    """``min f1`` subject to ``f2 <= epsilon`` from ``z0``, with its KKT check and price."""
+    set_limit(a, 0, epsilon)
+    sol = a.solve(z0=z0, fixed=fixed)
+    kkt = kkt_residual(a, sol.w, fixed=list(fixed))
+    f2 = float(b.evaluate(sol.z[:, None])[0])
+    return FrontPoint(
+        z=sol.z,
+        values=sol.values,
+        objectives=(sol.objective, f2),
+        epsilon=float(epsilon),
+        status=sol.status,
+        success=sol.success,
+        iterations=sol.iterations,
+        price=limit_price(a, 0, sol.lam_g) if sol.success else float("nan"),
+        active=_active_names(a, kkt),
+        stationarity=kkt["stationarity"],
+        primal_infeasibility=kkt["primal_infeasibility"],
+    )
+
+
+def _lexicographic(first, second, fixed: dict, z0):
+    """``min`` of ``first``'s objective, then ``second``'s with the first held at its minimum
+    (``first``'s limit off, ``second``'s limit on the first objective): the design."""
+    set_limit(first, 0, np.inf)
+    s1 = first.solve(z0=z0, fixed=fixed)
+    if not s1.success:
+        raise RuntimeError(f"anchor of {first.objective.quantity}: IPOPT {s1.status}")
+    set_limit(second, 0, s1.objective + LEXICOGRAPHIC_RTOL * max(abs(s1.objective), 1e-300))
+    s2 = second.solve(z0=s1.z, fixed=fixed)
+    return s2.z if s2.success else s1.z
+
+
+def anchors(a, b, fixed: dict):
+    """``(z of the f1 anchor, z of the f2 anchor, payoff)``: lexicographic anchors, and the
+    payoff table (row ``i``: both objectives at anchor ``i``)."""
+    z1 = _lexicographic(a, b, fixed, a.z0)
+    z2 = _lexicographic(b, a, fixed, b.z0)
+    Z = np.column_stack([z1, z2])
+    payoff = np.column_stack([a.evaluate(Z), b.evaluate(Z)])
+    return z1, z2, payoff
+
+
+def _normalised(F, payoff) -> np.ndarray:
+    ideal = np.diag(payoff)
+    span = np.array([payoff[1, 0], payoff[0, 1]]) - ideal
+    return (np.asarray(F, float) - ideal) / np.where(np.abs(span) > 0, span, 1.0)
+
+
+def uniform_scan(a, b, z1, z2, payoff, points: int, fixed: dict) -> list:
+    """``points`` solves with ``eps`` evenly from the f2 anchor's ``f2`` to the f1 anchor's,
+    each started from the previous design (the first from the f2 anchor)."""
+    lo = payoff[1, 1] * (1 + LEXICOGRAPHIC_RTOL)
+    eps = np.linspace(lo, max(payoff[0, 1], lo), points)
+    out, z = [], z2
+    for e in eps:
+        pt = solve_point(a, b, e, z, fixed)
+        out.append(pt)
+        z = pt.z if pt.success else z
+    return out
+
+
+def adaptive_scan(a, b, z1, z2, payoff, points: int, fixed: dict) -> list:
+    """A coarse uniform scan, then the gap between neighbours (sorted by ``eps``) widest in
+    the normalised objective space bisected in ``eps`` until ``points`` solves."""
+    out = uniform_scan(a, b, z1, z2, payoff, min(points, max(3, points // 3)), fixed)
+    while len(out) < points:
+        out.sort(key=lambda p: p.epsilon)
+        F = _normalised([p.objectives for p in out], payoff)
+        gaps = np.linalg.norm(np.diff(F, axis=0), axis=1)
+        k = int(np.argmax(gaps))
+        lo, hi = out[k], out[k + 1]
+        out.append(solve_point(a, b, 0.5 * (lo.epsilon + hi.epsilon), hi.z, fixed))
+    return out
+
+
+def mark_dominated(points: list, payoff, rtol: float = DOMINANCE_RTOL) -> list:
+    """The points with ``dominated`` set (by another point, beyond ``rtol`` of the range)."""
+    F = _normalised([p.objectives for p in points], payoff)
+    ok = np.array([p.success for p in points])
+    out = []
+    for i, p in enumerate(points):
+        no_worse = np.all(F <= F[i] + rtol, axis=1)
+        better = np.any(F < F[i] - rtol, axis=1)
+        dom = bool(np.any(no_worse & better & ok)) or not p.success
+        out.append(FrontPoint(**{**p.__dict__, "dominated": dom}))
+    return out
+
+
+def knee_index(F, payoff, pseudo_weight=None) -> int:
+    """The knee of the rows of ``F`` (points x 2): the largest distance below the anchors'
+    line in the normalised space; or, with ``pseudo_weight = (w1, w2)``, the point whose
+    pseudo-weights ``w_i = (nadir_i - f_i) / (nadir_i - ideal_i)``, normalised to sum 1, are
+    nearest it.
+
+    >>> P = np.array([[0.0, 1.0], [1.0, 0.0]])
+    >>> knee_index(np.array([[0.0, 1.0], [0.2, 0.2], [1.0, 0.0]]), P)
+    1
+    >>> knee_index(np.array([[0.0, 1.0], [0.2, 0.2], [1.0, 0.0]]), P, (1.0, 0.0))
+    0
+    """
+    N = _normalised(F, payoff)
+    if pseudo_weight is None:
+        return int(np.argmax(1.0 - N[:, 0] - N[:, 1]))
+    W = 1.0 - N
+    W = W / np.where(W.sum(axis=1, keepdims=True) > 0, W.sum(axis=1, keepdims=True), 1.0)
+    target = np.asarray(pseudo_weight, float) / float(np.sum(pseudo_weight))
+    return int(np.argmin(np.linalg.norm(W - target, axis=1)))
+
+
+def dominance_check(a, b, F_front, payoff, samples: int = 10_000, seed: int = 0):
+    """Uniform random designs of the box against the front (:class:`DominanceCheck`); only
+    the designs meeting the constraints (:func:`~casadi_model.optimise.feasible_mask`) count."""
+    rng = np.random.default_rng(seed)
+    U = rng.random((a.n, samples))
+    S = np.column_stack([a.evaluate(U), b.evaluate(U)])
+    feas = feasible_mask(a, U)
+    Ns = _normalised(S[feas], payoff)
+    Nf = _normalised(F_front, payoff)
+    if Ns.shape[0] == 0:
+        margins = np.full(Nf.shape[0], -np.inf)
+    else:
+        gain = Nf[:, None, :] - Ns[None, :, :]  # > 0: the sample is better
+        margins = np.max(np.min(gain, axis=2), axis=1)
+    return DominanceCheck(samples, int(feas.sum()), seed, margins)
+
+
+def hypervolume(F, reference) -> float:
+    """Area dominated by the rows of ``F`` (points x 2, both minimised) up to ``reference``.
+
+    >>> hypervolume(np.array([[0.0, 1.0], [1.0, 0.0]]), (2.0, 2.0))
+    3.0
+    """
+    F = np.asarray(F, float)
+    F = F[np.all(F < np.asarray(reference), axis=1)]
+    F = F[np.argsort(F[:, 0])]
+    area, best2 = 0.0, float(reference[1])
+    for i, (x, y) in enumerate(F):
+        x_next = F[i + 1, 0] if i + 1 < len(F) else float(reference[0])
+        best2 = min(best2, y)
+        area += (x_next - x) * (float(reference[1]) - best2)
+    return float(area)
+
+
+def fixed_variables(a, b) -> dict:
+    """Variables with no effect on either objective, held at the pump's value (scaled)."""
+    none = set(no_effect_variables(a)) & set(no_effect_variables(b))
+    if a.resonance is not None or a.sag is not None:  # it may still move a constraint
+        none = set()
+    return {j: float(np.clip(a.z0[j], 0.0, 1.0)) for j in sorted(none)}
+
+
+def pareto_front(
+    pump,
+    variables,
+    objectives,
+    resonance=None,
+    sag=None,
+    points: int = 30,
+    spacing: str = "uniform",
+    ipopt=None,
+    pseudo_weight=None,
+    samples: int = 10_000,
+    seed: int = 0,
+) -> Front:
+    """The front of two objectives over the design variables (see the module docstring).
+
+    Parameters
+    ----------
+    pump : Pump
+    variables : sequence of Variable
+        As ``kind: optimise`` (rigidities, positions; ties).
+    objectives : (Objective, Objective)
+        ``f1``, minimised in every solve, and ``f2``, bounded by ``eps``.
+    resonance, sag : optional
+        The constraints every design must meet (as ``kind: optimise``).
+    points : int
+        Points of the front, the two anchors included (>= 2).
+    spacing : {"uniform", "adaptive"}
+    ipopt : dict, optional
+        Extra solver options.
+    pseudo_weight : (float, float), optional
+        Name the knee by pseudo-weights instead of the distance to the anchors' line.
+    samples, seed : int
+        The random sample of the dominance check (0: no check).
+
+    Returns
+    -------
+    Front
+    """
+    if spacing not in SPACINGS:
+        raise ValueError(f"spacing {spacing!r} is not one of {SPACINGS}")
+    if points < 2:
+        raise ValueError(f"points {points} < 2 (the anchors)")
+    a, b = front_problems(pump, variables, objectives, resonance, sag, ipopt)
+    try:
+        return _front(a, b, points, spacing, pseudo_weight, samples, seed)
+    finally:
+        a.close()
+        b.close()
+
+
+def _front(a, b, points, spacing, pseudo_weight, samples, seed) -> Front:
+    import time
+
+    t0 = time.perf_counter()
+    fixed = fixed_variables(a, b)
+    z1, z2, payoff = anchors(a, b, fixed)
+    scan = uniform_scan if spacing == "uniform" else adaptive_scan
+    pts = sorted(scan(a, b, z1, z2, payoff, points, fixed), key=lambda p: p.objectives[0])
+    pts = mark_dominated(pts, payoff)
+    F = np.array([p.objectives for p in pts])
+    keep = [i for i, p in enumerate(pts) if not p.dominated]
+    knee = keep[knee_index(F[keep], payoff, pseudo_weight)] if keep else 0
+    elapsed = time.perf_counter() - t0
+    base = a.z0[:, None]
+    front = Front(
+        objectives=(a.objective, b.objective),
+        variables=a.variables,
+        points=pts,
+        payoff=payoff,
+        baseline_values=a.values(a.z0),
+        baseline_objectives=(float(a.evaluate(base)[0]), float(b.evaluate(base)[0])),
+        knee=knee,
+        fixed=fixed,
+        solves=4 + len(pts),
+        solve_time_s=elapsed,
+        knee_rule="distance" if pseudo_weight is None else "pseudo_weight",
+    )
+    f2_base = front.baseline_objectives[1]
+    if payoff[1, 1] <= f2_base <= payoff[0, 1]:  # the front at the baseline's f2
+        front.at_baseline = solve_point(a, b, f2_base, a.z0, fixed)
+        front.solves += 1
+    if samples:
+        front.dominance = dominance_check(a, b, F, payoff, samples, seed)
+    return front
+
+
+def price_check(front: Front) -> dict:
+    """The multiplier prices against the central differences of the non-dominated front:
+    ``-(f1[i+1] - f1[i-1]) / (f2[i+1] - f2[i-1])`` at each interior point."""
+    pts = [p for p in front.points if not p.dominated]
+    F = np.array([p.objectives for p in pts])
+    rel = []
+    for i in range(1, len(pts) - 1):
+        d2 = F[i + 1, 1] - F[i - 1, 1]
+        if d2 == 0:
+            continue
+        fd = -(F[i + 1, 0] - F[i - 1, 0]) / d2
+        rel.append(abs(pts[i].price - fd) / max(abs(fd), 1e-300))
+    return {
+        "interior_points": len(rel),
+        "max_rel_diff": float(max(rel)) if rel else None,
+        "median_rel_diff": float(np.median(rel)) if rel else None,
+    }

@@ -1,0 +1,345 @@
+"""``kind: pareto`` -- the trade-off front of two objectives, by epsilon-constraint scans with IPOPT.
+
+Study keys
+----------
+``objectives``
+    Two objectives ``[{quantity, measure}]``, both minimised: ``quantity`` an output of the
+    energy Function (``transmitted_force_N``, ``cycle_mean_total_J``, ...) or the static sag
+    ``sag_m``; ``measure: worst | mean`` over ``speeds`` (an energy output; default ``worst``).
+    The first is minimised in every solve, the second bounded (the epsilon constraint).
+``speeds``
+    The band ``{start_rad_s, stop_rad_s, count}`` of the energy objectives (default: the pump's
+    speed).
+``variables``, ``constraints``
+    As ``kind: optimise`` (rigidities and positions with ties; ``resonance``, ``max_sag_m``).
+``points``
+    Points of the front, the two anchors included (default 30).
+``spacing``
+    ``uniform`` (epsilon evenly between the anchors) or ``adaptive`` (the widest gap in the
+    normalised objective space bisected until ``points``).
+``knee``
+    ``{pseudo_weight: [w1, w2]}``: the recommended design is the point whose pseudo-weights are
+    nearest these (default: the point farthest from the anchors' line).
+``verification``
+    ``{samples, seed}``: the uniform random sample of the dominance check (default 10000, 0).
+``solver``
+    ``{max_iter, tol, formulation}`` as ``kind: optimise``.
+
+Outputs: ``front.csv`` (a column per objective named by its quantity, a column per variable
+``<target>.<parameter>``, ``active_constraints``, ``price``, ``dominated``, ``solver_status``),
+``front_verification.csv`` (per point: epsilon, iterations, KKT residual, dominance margin),
+``front.png`` (the front with the anchors, the knee and the baseline; the price along it),
+``summary.json`` (payoff table, knee, baseline, verification, hypervolume) and ``notes.md``.
+The method and its proof: :mod:`casadi_model.pareto`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..design_figures import plot_front
+from ..errors import StudyError
+from ..lazy import lazy_module
+from ..notes import pareto as notes
+from ..optimise import Objective
+from ..optimise.objectives import OBJECTIVE_QUANTITIES
+from ..optimise.settings import (
+    check_feasible_box,
+    constraints_from,
+    objective_unit,
+    solver_from,
+    variables_from,
+)
+from ..pareto import hypervolume, pareto_front, price_check
+from ..pump import Study
+from ..results import StudyResult
+from ..schema import SPEEDS_SCHEMA, integer_schema, number_schema, object_schema
+from .optimise import SETTINGS as OPTIMISE_SETTINGS
+
+pd = lazy_module("pandas")
+
+OBJECTIVE_ITEM = object_schema(
+    {
+        "quantity": {
+            "type": "string",
+            "enum": list(OBJECTIVE_QUANTITIES),
+            "x-expected": "one of " + ", ".join(OBJECTIVE_QUANTITIES),
+        },
+        "measure": {"type": "string", "enum": ["worst", "mean"]},
+    },
+    ("quantity",),
+)
+SETTINGS = {
+    "objectives": {
+        "type": "array",
+        "items": OBJECTIVE_ITEM,
+        "minItems": 2,
+        "maxItems": 2,
+        "x-expected": "two objectives [{quantity, measure}] (three are not supported yet)",
+    },
+    "speeds": SPEEDS_SCHEMA,
+    "variables": OPTIMISE_SETTINGS["variables"],
+    "constraints": object_schema(
+        {
+            "resonance": OPTIMISE_SETTINGS["constraints"]["properties"]["resonance"],
+            "max_sag_m": OPTIMISE_SETTINGS["constraints"]["properties"]["max_sag_m"],
+        }
+    ),
+    "points": integer_schema(minimum=2, maximum=500),
+    "spacing": {"type": "string", "enum": ["uniform", "adaptive"]},
+    "knee": object_schema(
+        {
+            "pseudo_weight": {
+                "type": "array",
+                "items": number_schema("a weight >= 0", "1", minimum=0),
+                "minItems": 2,
+                "maxItems": 2,
+                "x-expected": "[w1, w2], weights >= 0 of the two objectives",
+            }
+        },
+        ("pseudo_weight",),
+    ),
+    "verification": object_schema(
+        {"samples": integer_schema(minimum=0, maximum=1_000_000), "seed": integer_schema(minimum=0)}
+    ),
+    "solver": object_schema(
+        {
+            "formulation": {"type": "string", "enum": ["lifted", "condensed"]},
+            "max_iter": integer_schema(minimum=0, maximum=100000),
+            "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1),
+        }
+    ),
+}
+REQUIRED = ["objectives", "variables"]
+
+
+def objectives_from(study: Study) -> list[Objective]:
+    """The two :class:`Objective` of the study (``sag_m`` has no band), checked."""
+    raw = study.settings["objectives"]
+    band = study.settings.get("speeds")
+    speeds = ()
+    if band is not None:
+        if band["count"] < 2 or not band["stop_rad_s"] > band["start_rad_s"]:
+            raise StudyError(
+                study.source, "speeds", "a band with count >= 2 and stop above start", band
+            )
+        speeds = tuple(np.linspace(band["start_rad_s"], band["stop_rad_s"], band["count"]))
+    out = []
+    for k, o in enumerate(raw):
+        if o["quantity"] == "sag_m" and "measure" in o:
+            raise StudyError(
+                study.source, f"objectives[{k}].measure", "no measure on sag_m (no band)", o
+            )
+        q = o["quantity"]
+        out.append(Objective(q, () if q == "sag_m" else speeds, o.get("measure", "worst")))
+    if column_names(out)[0] == column_names(out)[1]:
+        raise StudyError(study.source, "objectives", "two different objectives", raw)
+    return out
+
+
+def column_names(objectives) -> list[str]:
+    """The ``front.csv`` column of each objective: its quantity (``_mean`` appended to a mean
+    when both objectives are the same quantity)."""
+    names = [o.quantity for o in objectives]
+    if len(set(names)) < len(names):
+        names = [o.quantity + ("_mean" if o.measure == "mean" else "") for o in objectives]
+    return names
+
+
+def _settings(study: Study):
+    variables = variables_from(study)
+    objectives = objectives_from(study)
+    resonance, sag = constraints_from(study)
+    check_feasible_box(study, variables, resonance, sag)
+    _, solver = solver_from(study)
+    pw = study.settings.get("knee", {}).get("pseudo_weight")
+    if pw is not None and not sum(pw) > 0:
+        raise StudyError(study.source, "knee.pseudo_weight", "weights summing to > 0", pw)
+    return variables, objectives, resonance, sag, solver, pw
+
+
+def check(study: Study) -> str:
+    """The run-time checks of ``run`` without solving."""
+    variables, objectives, *_ = _settings(study)
+    return (
+        f"front of {len(variables)} variables, {study.settings.get('points', 30)} points: "
+        + " vs ".join(o.describe() for o in objectives)
+    )
+
+
+def run(study: Study) -> StudyResult:
+    """Scan, verify and tabulate one ``pareto`` study."""
+    variables, objectives, resonance, sag, solver, pw = _settings(study)
+    ver = study.settings.get("verification", {})
+    front = pareto_front(
+        study.pump,
+        variables,
+        objectives,
+        resonance,
+        sag,
+        points=int(study.settings.get("points", 30)),
+        spacing=study.settings.get("spacing", "uniform"),
+        ipopt=solver,
+        pseudo_weight=pw,
+        samples=int(ver.get("samples", 10_000)),
+        seed=int(ver.get("seed", 0)),
+    )
+    names = column_names(objectives)
+    summary = summary_of(study, front, names)
+    tables = {"front": front_table(front, names), "front_verification": verification_table(front)}
+    figures = {
+        "front": lambda ax=None: plot_front(front_plot_data(front, names, study.title), ax=ax)
+    }
+    texts = {"notes.md": notes.render(study.title, summary)}
+    status = 0 if summary["front"]["all_converged"] else 3
+    return StudyResult(summary, tables, figures, texts, exit_status=status)
+
+
+def front_table(front, names) -> pd.DataFrame:
+    """``front.csv``: one row per point, sorted by the first objective."""
+    rows = []
+    for p in front.points:
+        row = dict(zip(names, p.objectives))
+        row.update({v.name: x for v, x in zip(front.variables, p.values)})
+        row.update(
+            {
+                "active_constraints": ";".join(p.active),
+                "price": p.price,
+                "dominated": bool(p.dominated),
+                "solver_status": p.status,
+            }
+        )
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def verification_table(front) -> pd.DataFrame:
+    """``front_verification.csv``: the proof of each point (same order as ``front.csv``)."""
+    margins = (
+        front.dominance.margins if front.dominance is not None else [np.nan] * len(front.points)
+    )
+    return pd.DataFrame(
+        {
+            "point": np.arange(len(front.points)),
+            "epsilon": [p.epsilon for p in front.points],
+            "iterations": [p.iterations for p in front.points],
+            "kkt_stationarity": [p.stationarity for p in front.points],
+            "primal_infeasibility": [p.primal_infeasibility for p in front.points],
+            "dominance_margin": margins,
+        }
+    )
+
+
+def _objective_info(objectives, names) -> list[dict]:
+    return [
+        {
+            "column": n,
+            "quantity": o.quantity,
+            "measure": o.measure if o.speeds else None,
+            "speeds": len(o.speeds),
+            "unit": objective_unit(o.quantity),
+            "describe": o.describe() if o.quantity != "sag_m" else "static sag under gravity",
+        }
+        for o, n in zip(objectives, names)
+    ]
+
+
+def _at_baseline(front, names) -> dict:
+    """The front point with the baseline's second objective, and what the baseline loses."""
+    p = front.at_baseline
+    if p is None:
+        return {}
+    return {
+        f"front_at_baseline_{names[1]}": {
+            "objectives": dict(zip(names, p.objectives)),
+            "variables": {v.name: x for v, x in zip(front.variables, p.values)},
+            "solver_status": p.status,
+            "kkt_stationarity": p.stationarity,
+            f"{names[0]}_saved": front.baseline_objectives[0] - p.objectives[0],
+        }
+    }
+
+
+def summary_of(study: Study, front, names) -> dict:
+    """``summary.json`` of a front: objectives, payoff, knee, baseline, verification."""
+    pts = front.points
+    knee = pts[front.knee]
+    F = front.matrix()
+    keep = np.array([not p.dominated for p in pts])
+    ref = front.nadir + 0.1 * (front.nadir - front.ideal)
+    base = np.asarray(front.baseline_objectives)
+    units = [objective_unit(o.quantity) for o in front.objectives]
+    dom = front.dominance
+    return {
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "objectives": _objective_info(front.objectives, names),
+        "variables": [v.name for v in front.variables],
+        "no_effect": [front.variables[j].name for j in front.fixed],
+        "price_unit": f"{units[0]} per {units[1]}",
+        "payoff": {
+            "rows": ["anchor of " + names[0], "anchor of " + names[1]],
+            "table": front.payoff.tolist(),
+            "ideal": dict(zip(names, front.ideal.tolist())),
+            "nadir": dict(zip(names, front.nadir.tolist())),
+        },
+        "front": {
+            "points": len(pts),
+            "non_dominated": int(keep.sum()),
+            "all_converged": all(p.success for p in pts),
+            "solves": front.solves,
+            "solve_time_s": front.solve_time_s,
+            "spacing": study.settings.get("spacing", "uniform"),
+            "end_active": [list(pts[0].active), list(pts[-1].active)],
+        },
+        "knee": {
+            "index": front.knee,
+            "rule": front.knee_rule,
+            "objectives": dict(zip(names, knee.objectives)),
+            "variables": {v.name: x for v, x in zip(front.variables, knee.values)},
+            "price": knee.price,
+            "active_constraints": list(knee.active),
+        },
+        "baseline": {
+            "variables": {v.name: x for v, x in zip(front.variables, front.baseline_values)},
+            "objectives": dict(zip(names, base.tolist())),
+            "dominated_by_front": bool(np.any(np.all(F[keep] < base, axis=1))),
+            **_at_baseline(front, names),
+        },
+        "hypervolume": {
+            "reference": dict(zip(names, ref.tolist())),
+            "value": hypervolume(F[keep], ref),
+        },
+        "verification": {
+            "kkt": {
+                "max_stationarity": float(max(p.stationarity for p in pts)),
+                "max_primal_infeasibility": float(max(p.primal_infeasibility for p in pts)),
+            },
+            "dominance": None
+            if dom is None
+            else {
+                "samples": dom.samples,
+                "feasible": dom.feasible,
+                "seed": dom.seed,
+                "max_margin": dom.max_margin,
+                "tolerance": dom.tolerance,
+                "passed": dom.passed,
+            },
+            "price_check": price_check(front),
+        },
+    }
+
+
+def front_plot_data(front, names, title: str) -> dict:
+    """What :func:`~casadi_model.design_figures.plot_front` draws (numbers only)."""
+    return {
+        "names": names,
+        "units": [objective_unit(o.quantity) for o in front.objectives],
+        "F": front.matrix(),
+        "dominated": np.array([p.dominated for p in front.points]),
+        "price": np.array([p.price for p in front.points]),
+        "knee": front.knee,
+        "baseline": front.baseline_objectives,
+        "title": title,
+    }
