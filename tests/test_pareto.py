@@ -154,8 +154,10 @@ def test_study_pareto_force_sag_settings(tmp_path):
 
     study = load_study(study_path("pareto_force_sag"))
     assert [o.quantity for o in pareto_objectives(study)] == ["transmitted_force_N", "sag_m"]
-    bad = study_path("pareto_force_sag").read_text().replace(
-        "- {quantity: sag_m}", "- {quantity: sag_m, measure: mean}"
+    bad = (
+        study_path("pareto_force_sag")
+        .read_text()
+        .replace("- {quantity: sag_m}", "- {quantity: sag_m, measure: mean}")
     )
     f = tmp_path / "bad.yaml"
     f.write_text(bad.replace("pumps/baseline.yaml", str(study_path("pumps/baseline"))))
