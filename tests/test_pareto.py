@@ -169,3 +169,10 @@ def pareto_objectives(study):
     from casadi_model.studies.pareto import objectives_from
 
     return objectives_from(study)
+
+
+def test_schema_quantities_are_the_objective_quantities():
+    from casadi_model.kinds.pareto import QUANTITIES
+    from casadi_model.optimise.objectives import OBJECTIVE_QUANTITIES
+
+    assert QUANTITIES == OBJECTIVE_QUANTITIES

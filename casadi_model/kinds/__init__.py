@@ -39,6 +39,7 @@ SCHEMAS = {
     "springs": "casadi_model.kinds.springs",
     "tolerance": "casadi_model.kinds.tolerance",
     "spring_design": "casadi_model.kinds.spring_design",
+    "pareto": "casadi_model.kinds.pareto",
 }
 
 

@@ -30,7 +30,8 @@ Outputs: ``front.csv`` (a column per objective named by its quantity, a column p
 ``front_verification.csv`` (per point: epsilon, iterations, KKT residual, dominance margin),
 ``front.png`` (the front with the anchors, the knee and the baseline; the price along it),
 ``summary.json`` (payoff table, knee, baseline, verification, hypervolume) and ``notes.md``.
-The method and its proof: :mod:`casadi_model.pareto`.
+The method and its proof: :mod:`casadi_model.pareto`; the keys' schema:
+:mod:`casadi_model.kinds.pareto`.
 """
 
 from __future__ import annotations
@@ -42,7 +43,6 @@ from ..errors import StudyError
 from ..lazy import lazy_module
 from ..notes import pareto as notes
 from ..optimise import Objective
-from ..optimise.objectives import OBJECTIVE_QUANTITIES
 from ..optimise.settings import (
     check_feasible_box,
     constraints_from,
@@ -53,64 +53,8 @@ from ..optimise.settings import (
 from ..pareto import hypervolume, pareto_front, price_check
 from ..pump import Study
 from ..results import StudyResult
-from ..schema import SPEEDS_SCHEMA, integer_schema, number_schema, object_schema
-from .optimise import SETTINGS as OPTIMISE_SETTINGS
 
 pd = lazy_module("pandas")
-
-OBJECTIVE_ITEM = object_schema(
-    {
-        "quantity": {
-            "type": "string",
-            "enum": list(OBJECTIVE_QUANTITIES),
-            "x-expected": "one of " + ", ".join(OBJECTIVE_QUANTITIES),
-        },
-        "measure": {"type": "string", "enum": ["worst", "mean"]},
-    },
-    ("quantity",),
-)
-SETTINGS = {
-    "objectives": {
-        "type": "array",
-        "items": OBJECTIVE_ITEM,
-        "minItems": 2,
-        "maxItems": 2,
-        "x-expected": "two objectives [{quantity, measure}] (three are not supported yet)",
-    },
-    "speeds": SPEEDS_SCHEMA,
-    "variables": OPTIMISE_SETTINGS["variables"],
-    "constraints": object_schema(
-        {
-            "resonance": OPTIMISE_SETTINGS["constraints"]["properties"]["resonance"],
-            "max_sag_m": OPTIMISE_SETTINGS["constraints"]["properties"]["max_sag_m"],
-        }
-    ),
-    "points": integer_schema(minimum=2, maximum=500),
-    "spacing": {"type": "string", "enum": ["uniform", "adaptive"]},
-    "knee": object_schema(
-        {
-            "pseudo_weight": {
-                "type": "array",
-                "items": number_schema("a weight >= 0", "1", minimum=0),
-                "minItems": 2,
-                "maxItems": 2,
-                "x-expected": "[w1, w2], weights >= 0 of the two objectives",
-            }
-        },
-        ("pseudo_weight",),
-    ),
-    "verification": object_schema(
-        {"samples": integer_schema(minimum=0, maximum=1_000_000), "seed": integer_schema(minimum=0)}
-    ),
-    "solver": object_schema(
-        {
-            "formulation": {"type": "string", "enum": ["lifted", "condensed"]},
-            "max_iter": integer_schema(minimum=0, maximum=100000),
-            "tol": number_schema(unit="1", exclusiveMinimum=0, maximum=1),
-        }
-    ),
-}
-REQUIRED = ["objectives", "variables"]
 
 
 def objectives_from(study: Study) -> list[Objective]:
