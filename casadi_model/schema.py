@@ -531,3 +531,54 @@ INTEGRATOR_TOLERANCES_SCHEMA = object_schema(
         ),
     }
 )
+
+
+#: Sensors (accelerometers) and impacts on the pump ``[{name, point, direction}]`` (kinds frf
+#: and update; :mod:`casadi_model.sensors`).
+SENSORS_SCHEMA = {
+    "type": "array",
+    "minItems": 1,
+    "x-expected": "a list of {name, point, direction}",
+    "items": object_schema(
+        {
+            "name": {"type": "string", "minLength": 1},
+            "point": {
+                "type": "array",
+                "minItems": 3,
+                "maxItems": 3,
+                "items": LENGTH_M,
+                "x-expected": "a list of 3 coordinates [x, y, z] in metres",
+            },
+            "direction": {**VECTOR3, "x-expected": "a list of 3 numbers [dx, dy, dz]"},
+        },
+        ("name", "point", "direction"),
+    ),
+}
+FREQUENCY_HZ = number_schema("a frequency > 0 in Hz", "Hz", exclusiveMinimum=0, maximum=1e6)
+FREQUENCY_RAD_S = number_schema(
+    "a frequency > 0 in rad/s", "rad/s", exclusiveMinimum=0, maximum=1e7
+)
+#: Frequency lines ``{start_Hz | start_rad_s, stop_Hz | stop_rad_s, count}`` (kind frf).
+FREQUENCIES_SCHEMA = object_schema(
+    {
+        "start_Hz": FREQUENCY_HZ,
+        "start_rad_s": FREQUENCY_RAD_S,
+        "stop_Hz": FREQUENCY_HZ,
+        "stop_rad_s": FREQUENCY_RAD_S,
+        "count": integer_schema(minimum=2, maximum=1_000_000),
+    },
+    ("count",),
+)
+#: Modal damping: one ratio for every mode, or one per mode (ascending).
+DAMPING_RATIOS_SCHEMA = {
+    "oneOf": [
+        DAMPING_SCHEMA,
+        {
+            "type": "array",
+            "items": DAMPING_SCHEMA,
+            "minItems": 6,
+            "maxItems": 6,
+            "x-expected": "one damping ratio or a list of 6 (one per mode, ascending)",
+        },
+    ]
+}

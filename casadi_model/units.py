@@ -56,6 +56,7 @@ UNIT_WORDS = {
     "N": ("a force", "N"),
     "rad": ("an angle", "rad, deg"),
     "N*m*s/rad": ("a rotational damping (torque per angular speed)", "N m s/rad"),
+    "Hz": ("a frequency in cycles per second", "Hz"),
 }
 #: Units that take plain numbers only: dimensionless, and mixed SI (a mass matrix).
 PLAIN = ("1", "SI")
@@ -85,11 +86,11 @@ def _root(units) -> object:
 def _dimension_words(units) -> str:
     ureg = registry()
     root = _root(units)
+    if root == _root(ureg.parse_units("1/s")):
+        return " (a frequency: cycles or radians per second? write rpm or rad/s)"
     for unit, (words, _) in UNIT_WORDS.items():
         if _root(ureg.parse_units(unit)) == root:
             return f" ({words})"
-    if root == _root(ureg.parse_units("1/s")):
-        return " (a frequency: cycles or radians per second? write rpm or rad/s)"
     return f" (units {root:~})" if str(root) else " (dimensionless)"
 
 

@@ -38,6 +38,7 @@ RUNNERS = {
     "tolerance": "casadi_model.studies.tolerance",
     "spring_design": "casadi_model.studies.spring_design",
     "pareto": "casadi_model.studies.pareto",
+    "frf": "casadi_model.studies.frf",
 }
 
 

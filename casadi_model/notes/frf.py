@@ -1,0 +1,39 @@
+"""``notes.md`` of ``kind: frf``: the natural frequencies the FRFs peak at, per input its
+largest response.
+
+Examples
+--------
+>>> s = {"quantity": "accelerance", "unit": "(m/s^2)/N", "damping": "modal", "lines": 3,
+...      "band_Hz": [1.0, 3.0], "sensors": ["a"], "inputs": ["h"],
+...      "natural_frequencies_Hz": [2.0], "peaks": [{"input": "h", "sensor": "a", "f_Hz": 2.0,
+...      "magnitude": 0.5}]}
+>>> print(render("Demo", s).splitlines()[-2])
+- input h: largest response at sensor a, 0.5 (m/s^2)/N at 2 Hz.
+"""
+
+from __future__ import annotations
+
+from . import fmt, title_line
+
+
+def render(title: str, summary: dict) -> str:
+    """Notes from the frf summary (natural frequencies, peaks); computes nothing."""
+    unit = summary["unit"]
+    lines = title_line(title) + [
+        f"Virtual tap test: {summary['quantity']} ({unit}) of {len(summary['inputs'])} "
+        f"input(s) at {len(summary['sensors'])} sensor(s), {summary['lines']} lines from "
+        f"{fmt(summary['band_Hz'][0])} to {fmt(summary['band_Hz'][1])} Hz, "
+        f"{summary['damping']} damping.",
+        "",
+        "Natural frequencies (Hz), marked in every frf_<input>.png: "
+        + ", ".join(fmt(f) for f in summary["natural_frequencies_Hz"])
+        + ".",
+        "",
+    ]
+    for p in summary["peaks"]:
+        lines.append(
+            f"- input {p['input']}: largest response at sensor {p['sensor']}, "
+            f"{fmt(p['magnitude'])} {unit} at {fmt(p['f_Hz'])} Hz."
+        )
+    lines.append("")
+    return "\n".join(lines)
