@@ -41,13 +41,13 @@ import numpy as np
 
 from .assembly import model_for, parameter_vector
 from .errors import StudyError
+from .kinds.frf import QUANTITIES
 from .lazy import lazy_module
 from .modal import modal_analysis
 from .sensors import input_matrix, sensor_matrix
 
 pd = lazy_module("pandas")
 
-QUANTITIES = ("accelerance", "mobility", "receptance")
 UNITS = {"accelerance": "(m/s^2)/N", "mobility": "(m/s)/N", "receptance": "m/N"}
 FRF_COLUMNS = ("f_Hz", "input", "sensor", "re", "im", "magnitude", "phase_rad")
 

@@ -9,14 +9,14 @@ runners, :mod:`casadi_model.studies`, import the loader). A kind's runner is
 
 Examples
 --------
->>> known_kinds()[:2]
-['calibrate', 'modal']
+>>> known_kinds()[:3]
+['calibrate', 'frf', 'modal']
 >>> props, required = kind_schema("sweep")
 >>> sorted(props)[:3], required
 (['damping_ratio', 'output', 'paper_figures'], ['speeds'])
 >>> s = study_file_schema()
 >>> s["$schema"], sorted(s["properties"]["kind"]["enum"])[:2]
-('https://json-schema.org/draft/2020-12/schema', ['calibrate', 'modal'])
+('https://json-schema.org/draft/2020-12/schema', ['calibrate', 'frf'])
 """
 
 from __future__ import annotations
@@ -40,6 +40,7 @@ SCHEMAS = {
     "tolerance": "casadi_model.kinds.tolerance",
     "spring_design": "casadi_model.kinds.spring_design",
     "pareto": "casadi_model.kinds.pareto",
+    "frf": "casadi_model.kinds.frf",
 }
 
 

@@ -7,7 +7,7 @@ Examples
 ...      "band_Hz": [1.0, 3.0], "sensors": ["a"], "inputs": ["h"],
 ...      "natural_frequencies_Hz": [2.0], "peaks": [{"input": "h", "sensor": "a", "f_Hz": 2.0,
 ...      "magnitude": 0.5}]}
->>> print(render("Demo", s).splitlines()[-2])
+>>> print(render("Demo", s).splitlines()[-1])
 - input h: largest response at sensor a, 0.5 (m/s^2)/N at 2 Hz.
 """
 

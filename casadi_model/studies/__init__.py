@@ -12,8 +12,8 @@ imports only the kinds it runs.
 
 Examples
 --------
->>> sorted(RUNNERS)[:2]
-['calibrate', 'modal']
+>>> sorted(RUNNERS)[:3]
+['calibrate', 'frf', 'modal']
 >>> runner("modal").__name__
 'casadi_model.studies.modal'
 """

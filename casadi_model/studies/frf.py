@@ -1,6 +1,6 @@
 """``kind: frf`` -- the virtual tap test: FRFs of every impact at every sensor.
 
-Study keys: ``sensors`` and ``inputs`` (``[{name, point, direction}]``, points in m from the
+Study keys (schema: :mod:`casadi_model.kinds.frf`): ``sensors`` and ``inputs`` (``[{name, point, direction}]``, points in m from the
 centre of mass, directions normalised), ``frequencies`` (``{start_Hz | start_rad_s, stop_Hz |
 stop_rad_s, count}``), ``damping_ratio`` (modal: one value or one per mode; default the
 springs' own damping, refused when the pump has none), ``quantity`` (``accelerance`` (default,
@@ -23,7 +23,6 @@ from pathlib import Path
 import numpy as np
 
 from ..frf import (
-    QUANTITIES,
     UNITS,
     damping_matrices,
     frequency_lines,
@@ -37,20 +36,10 @@ from ..notes import frf as frf_notes
 from ..pump import Study
 from ..response import modal_of
 from ..results import ChunkedTable, StudyResult
-from ..schema import DAMPING_RATIOS_SCHEMA, FREQUENCIES_SCHEMA, SENSORS_SCHEMA
 from ..sensors import sensor_matrix, sensors_from
 
 pd = lazy_module("pandas")
 
-SETTINGS = {
-    "sensors": SENSORS_SCHEMA,
-    "inputs": SENSORS_SCHEMA,
-    "frequencies": FREQUENCIES_SCHEMA,
-    "damping_ratio": DAMPING_RATIOS_SCHEMA,
-    "quantity": {"type": "string", "enum": list(QUANTITIES)},
-    "uff": {"type": "boolean"},
-}
-REQUIRED = ["sensors", "inputs", "frequencies"]
 #: Above this many rows ``frf`` is written as Parquet instead of CSV.
 PARQUET_ROWS = 200_000
 
@@ -97,6 +86,8 @@ def uff_text(f, H, sensors, inputs, quantity) -> str:
 
 
 def frf_figure(f, H_input, sensors, natural_Hz, input_name, quantity, title):
+    """``make(ax=None) -> Figure`` of one input's FRFs (:func:`plot_frf`; ``ax`` unused)."""
+
     def make(ax=None):
         return plot_frf(
             f, H_input, sensors, natural_Hz, input_name, quantity, UNITS[quantity], title

@@ -6,5 +6,5 @@ title: Bad input case
 pump: ../../studies/pumps/tap_pump.yaml
 sensors: [{name: a1x, point: [0.05, 0.0, 0.0], direction: [1, 0, 0]}]
 inputs: [{name: h1x, point: [0.05, 0.0, 0.0], direction: [1, 0, 0]}]
-frequencies: {start_Hz: 0 Hz, stop_Hz: 50 Hz, count: 10}
+frequencies: {start_Hz: 0, stop_Hz: 50, count: 10}
 damping_ratio: 0.02
