@@ -27,7 +27,7 @@ from _rows import row
 from casadi_model import gas, metrics
 from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
 from casadi_model.loader import load_pump
-from casadi_model.modal import modal_analysis
+from casadi_model.modal import eigenmodes
 
 ROOT = Path(__file__).resolve().parents[1]
 CURVE = ROOT / "studies" / "pumps" / "gas" / "r600a_lbp.csv"
@@ -69,7 +69,7 @@ def run() -> list[dict]:
         return gas.fourier_coefficients(torque, 10)
 
     K, M = stiffness_matrix_numeric(pump), mass_matrix_of(pump)
-    modal = modal_analysis(K, M)
+    modal = eigenmodes(K, M)
     return [
         row(
             "gas.harmonics_3600",
@@ -88,7 +88,7 @@ def run() -> list[dict]:
         ),
         row(
             "metrics.ref_modal_analysis",
-            best_of(lambda: modal_analysis(K, M)),
+            best_of(lambda: eigenmodes(K, M)),
             "s",
             "scipy eigh of M and K",
         ),

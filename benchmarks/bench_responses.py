@@ -7,7 +7,7 @@ Run from the repository root::
 
 Every figure is measured beside its reference in the same run:
 
-* the sweep kernel (:func:`casadi_model.sweep.modal_sweep`, every output) in speeds per second
+* the sweep kernel (:func:`casadi_model.sweeps.modal_sweep`, every output) in speeds per second
   of one core, beside a numpy batched 6x6 solve computing the same outputs, the previous modal
   superposition (full complex modal matrices and 6x6 quadratic forms, forces mapped through
   CasADi at every speed; kept here as the reference) and the mapped CasADi response Function;
@@ -32,15 +32,15 @@ import numpy as np
 from casadi_model.assembly import model_for, parameter_vector
 from casadi_model.loader import load_pump
 from casadi_model.response import modal_damping_matrix, modal_of
-from casadi_model.sweep import (
+from casadi_model.sweeps import (
     NUMERIC_COLUMNS,
-    _loaded_modal_chunk,
-    _mapped_forces,
     casadi_sweep,
     driven_modes,
     force_of_speed,
     modal_sweep,
 )
+from casadi_model.sweeps.forces import mapped_forces
+from casadi_model.sweeps.loaded import _loaded_modal_chunk
 
 ROOT = Path(__file__).resolve().parents[1]
 ENV = {**os.environ, "CASADI_MODEL_QUIET": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
@@ -96,12 +96,12 @@ def _quadratic(A, X):
 def previous_modal_sweep(m: _Model, w_all, chunk: int = 250_000) -> dict:
     """The previous kernel: forces mapped through CasADi at every speed, full modal matrices,
     6x6 quadratic forms (the package's modal_sweep before the modal-constants kernel; it lives
-    on in :func:`casadi_model.sweep._loaded_modal_chunk`, the path of pumps with extra loads)."""
+    on in :func:`casadi_model.sweeps.loaded._loaded_modal_chunk`, the path of pumps with extra loads)."""
     phi, omega = m.modal.shapes, m.modal.omega_rad_s
     out_all = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     for s in range(0, w_all.size, chunk):
         w = w_all[s : s + chunk]
-        F1, Fh = _mapped_forces(m.forces, w, len(m.harmonics))
+        F1, Fh = mapped_forces(m.forces, w, len(m.harmonics))
         with np.errstate(invalid="ignore"):
             out = _loaded_modal_chunk(
                 w, F1, Fh, m.harmonics, phi, omega, m.keep, m.zeta, m.M, m.K, m.C, m.x_s
@@ -235,7 +235,7 @@ def kernel_rows(n: int = 1_000_000) -> list[dict]:
     fast = throughput(lambda w: modal_sweep(pump, w), n)
     fast2 = throughput(lambda w: modal_sweep(two, w), n)
     w = np.linspace(0.0, 471.24, n)
-    F1 = _mapped_forces(m1.forces, w, 1)[0]
+    F1 = mapped_forces(m1.forces, w, 1)[0]
     solve = n / best_time(lambda: numpy_batched_solve(m1, w, F1))
     prev = throughput(lambda w: previous_modal_sweep(m1, w), n)
     prev2 = throughput(lambda w: previous_modal_sweep(_Model(two), w), n)

@@ -27,7 +27,7 @@ import scipy.linalg
 from casadi_model.engine import Execution, map_chunks
 from casadi_model.loader import load_study
 from casadi_model.studies.tolerance import plan_of
-from casadi_model.sweep import force_of_speed
+from casadi_model.sweeps import force_of_speed
 from casadi_model.tolerance import evaluate_chunk, point_values
 
 ROOT = Path(__file__).resolve().parents[1]

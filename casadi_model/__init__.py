@@ -20,8 +20,6 @@ Examples
 from __future__ import annotations
 
 import importlib
-import sys
-import types
 
 __version__ = "0.1.0"
 
@@ -44,7 +42,7 @@ _EXPORTS = {
     "Study": "casadi_model.pump",
     "ModalResult": "casadi_model.modal",
     "SteadyState": "casadi_model.response",
-    "SweepResult": "casadi_model.sweep",
+    "SweepResult": "casadi_model.sweeps",
     "CasadiModelError": "casadi_model.errors",
 }
 
@@ -83,21 +81,3 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     return sorted(set(globals()) | set(__all__))
-
-
-class _Package(types.ModuleType):
-    """The package module: an exported function keeps its name when a submodule shares it.
-
-    ``casadi_model.sweep`` is both the function :func:`casadi_model.api.sweep` and the module
-    :mod:`casadi_model.sweep`; importing the submodule would rebind the package attribute to
-    the module, so that binding is skipped (``from casadi_model.sweep import ...`` and
-    ``importlib.import_module("casadi_model.sweep")`` still give the module).
-    """
-
-    def __setattr__(self, name, value):
-        if name in _EXPORTS and isinstance(value, types.ModuleType):
-            return
-        super().__setattr__(name, value)
-
-
-sys.modules[__name__].__class__ = _Package

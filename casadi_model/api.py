@@ -2,7 +2,7 @@
 
 Each is a thin layer over the module that does the work: :mod:`casadi_model.loader` reads and
 validates files, :mod:`casadi_model.studies` runs a study, :mod:`casadi_model.response` and
-:mod:`casadi_model.sweep` evaluate the model's CasADi Functions. Nothing here writes a file.
+:mod:`casadi_model.sweeps` evaluate the model's CasADi Functions. Nothing here writes a file.
 
 Examples
 --------
@@ -199,7 +199,7 @@ class SweepSet:
         return [s.variant for s in self.sweeps]
 
     def __getitem__(self, name: str):
-        """The :class:`~casadi_model.sweep.SweepResult` of the variant ``name``."""
+        """The :class:`~casadi_model.sweeps.SweepResult` of the variant ``name``."""
         for s in self.sweeps:
             if s.variant == name:
                 return s
@@ -264,7 +264,7 @@ def sweep(pump: Pump, speeds, variants=None, damping_ratio: float = 0.0) -> Swee
     Returns
     -------
     SweepSet
-        One :class:`~casadi_model.sweep.SweepResult` per variant; ``to_frame()`` all rows.
+        One :class:`~casadi_model.sweeps.SweepResult` per variant; ``to_frame()`` all rows.
 
     Examples
     --------
@@ -276,7 +276,7 @@ def sweep(pump: Pump, speeds, variants=None, damping_ratio: float = 0.0) -> Swee
     >>> s.to_frame().groupby("variant").size().to_dict()
     {'baseline': 2, 'soft': 2}
     """
-    from .sweep import modal_sweep
+    from .sweeps import modal_sweep
     from .variants import apply_variant
 
     grid = speeds_from(speeds)

@@ -26,9 +26,9 @@ evaluated from the model (coordinates at the centre of mass, DOF ``x y z thx thy
 Examples
 --------
 >>> import numpy as np
->>> from casadi_model.modal import modal_analysis
+>>> from casadi_model.modal import eigenmodes
 >>> K, M = np.diag([1.0, 2, 3, 4, 5, 6]), np.diag([1.0, 1, 1, 0.1, 0.1, 0.1])
->>> [d["dof"] for d in decoupling(modal_analysis(K, M))][:3]
+>>> [d["dof"] for d in decoupling(eigenmodes(K, M))][:3]
 ['x', 'y', 'z']
 >>> torque_roll_axis(M).round(12).tolist()
 [0.0, 0.0, 1.0]

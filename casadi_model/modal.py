@@ -19,7 +19,7 @@ distribution, MAC, and the mapping of our modes onto the paper's f1..f6 order.
 Examples
 --------
 >>> import numpy as np
->>> res = modal_analysis(np.diag([4.0, 1.0]), np.eye(2))
+>>> res = eigenmodes(np.diag([4.0, 1.0]), np.eye(2))
 >>> res.omega_rad_s.round(6).tolist()
 [1.0, 2.0]
 """
@@ -52,12 +52,13 @@ class ModalResult:
     paper_shapes : (6, n) unit 2-norm shapes (the paper's Eqs. 15-16 normalisation)
     energy_share_pct : (n, 6) kinetic-energy share of each DOF in each mode (rows sum to 100)
     mass_matrix : (6, 6) the M the modes are normalised with (used for mass-weighted MAC)
+    stiffness_matrix : (6, 6) the K the modes solve (N/m, N/rad, N m/rad as in Eq. 8)
 
     Examples
     --------
-    >>> r = modal_analysis(np.diag([4.0, 9.0]), np.eye(2))
-    >>> r.omega_rad_s.tolist(), r.shapes.shape
-    ([2.0, 3.0], (2, 2))
+    >>> r = eigenmodes(np.diag([4.0, 9.0]), np.eye(2))
+    >>> r.omega_rad_s.tolist(), r.shapes.shape, r.stiffness_matrix.diagonal().tolist()
+    ([2.0, 3.0], (2, 2), [4.0, 9.0])
     """
 
     omega_rad_s: np.ndarray
@@ -65,6 +66,7 @@ class ModalResult:
     paper_shapes: np.ndarray
     energy_share_pct: np.ndarray
     mass_matrix: np.ndarray
+    stiffness_matrix: np.ndarray
 
     @property
     def f_Hz(self) -> np.ndarray:
@@ -95,8 +97,11 @@ class ModalResult:
         return pd.DataFrame(rows)
 
 
-def modal_analysis(K, M) -> ModalResult:
-    """Natural frequencies and modes of ``M x'' + K x = 0``.
+def eigenmodes(K, M) -> ModalResult:
+    """Natural frequencies and modes of ``M x'' + K x = 0`` for given matrices.
+
+    The modes of a *pump* are :func:`casadi_model.modal_analysis` (M and K from the model's
+    CasADi Functions, then this solve).
 
     Parameters
     ----------
@@ -109,7 +114,7 @@ def modal_analysis(K, M) -> ModalResult:
 
     Examples
     --------
-    >>> r = modal_analysis([[2.0, -1.0], [-1.0, 2.0]], [[1.0, 0.0], [0.0, 1.0]])
+    >>> r = eigenmodes([[2.0, -1.0], [-1.0, 2.0]], [[1.0, 0.0], [0.0, 1.0]])
     >>> r.omega_rad_s.round(6).tolist(), r.energy_share_pct.sum(axis=1).round(9).tolist()
     ([1.0, 1.732051], [100.0, 100.0])
     """
@@ -124,7 +129,7 @@ def modal_analysis(K, M) -> ModalResult:
     paper = phi / np.linalg.norm(phi, axis=0)
     mphi = M @ phi
     share = (phi * mphi).T / np.einsum("ij,ij->j", phi, mphi)[:, None] * 100.0
-    return ModalResult(omega, phi, paper, share, M)
+    return ModalResult(omega, phi, paper, share, M, K)
 
 
 def mac(a, b, weight=None) -> np.ndarray:
@@ -265,7 +270,7 @@ def mode_labels(modal: ModalResult) -> list[str]:
 
     Examples
     --------
-    >>> mode_labels(modal_analysis(np.diag([4.0, 1.0, 9.0, 16.0, 25.0, 36.0]), np.eye(6)))[:2]
+    >>> mode_labels(eigenmodes(np.diag([4.0, 1.0, 9.0, 16.0, 25.0, 36.0]), np.eye(6)))[:2]
     ['mode 1 (y)', 'mode 2 (x)']
     """
     return [f"mode {j + 1} ({d})" for j, d in enumerate(modal.dominant_dof)]

@@ -49,7 +49,7 @@ from .assembly import (
 from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
 from .lazy import lazy_module
-from .modal import ModalResult, modal_analysis
+from .modal import ModalResult, eigenmodes
 from .pump import Pump
 
 pd = lazy_module("pandas")
@@ -127,7 +127,7 @@ def modal_damping_matrix(modal: ModalResult, damping_ratio: float) -> np.ndarray
 
     Examples
     --------
-    >>> m = modal_analysis(np.diag([4.0, 9.0]), np.eye(2))
+    >>> m = eigenmodes(np.diag([4.0, 9.0]), np.eye(2))
     >>> modal_damping_matrix(m, 0.1).round(6).tolist()  # 2 zeta omega on the diagonal
     [[0.4, 0.0], [0.0, 0.6]]
     """
@@ -139,7 +139,7 @@ def modal_of(pump: Pump) -> ModalResult:
     """Modes of a pump from M and K evaluated through the model's CasADi Functions."""
     model = model_for(pump)
     p = parameter_vector(pump)
-    return modal_analysis(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
+    return eigenmodes(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
 
 
 def resonances_at(modal: ModalResult, speed: float, harmonics, rel: float = RESONANCE_REL):
@@ -147,7 +147,7 @@ def resonances_at(modal: ModalResult, speed: float, harmonics, rel: float = RESO
 
     Examples
     --------
-    >>> m = modal_analysis(np.diag([4.0, 9.0]), np.eye(2))
+    >>> m = eigenmodes(np.diag([4.0, 9.0]), np.eye(2))
     >>> resonances_at(m, 1.5, (1, 2)), resonances_at(m, 1.6, (1, 2))
     ([(1, 2)], [])
     """

@@ -4,7 +4,7 @@ The physics comes from the model's CasADi Functions, mapped over the chunk's par
 columns: M(p), K(p), the static sag ``K^-1 F_g`` and the two energies at the pump's speed
 (:func:`point_function`, built from :mod:`casadi_model.assembly` and
 :func:`casadi_model.energy.energy_function`), and the force vectors at the band's speeds
-(:func:`casadi_model.sweep.force_of_speed`). numpy post-processes the batch:
+(:func:`casadi_model.sweeps.force_of_speed`). numpy post-processes the batch:
 
 * generalised eigen-analysis ``K phi = omega^2 M phi`` through the Cholesky factor of M and
   ``numpy.linalg.eigh`` over the (n, 6, 6) stack; mass-normalised shapes ``phi = L^-T y``;
@@ -15,7 +15,7 @@ columns: M(p), K(p), the static sag ``K^-1 F_g`` and the two energies at the pum
   harmonics (as ``transmitted_force_N`` of :mod:`casadi_model.energy`), by modal superposition
   ``X_h = phi (omega^2 - (h Omega)^2)^-1 phi^T F_h`` at each speed of the band;
 * resonance risk: a driven mode (modal participation of the unit-speed forces above
-  :data:`casadi_model.sweep.DRIVEN_REL` of the largest, as :func:`casadi_model.sweep.driven_modes`)
+  :data:`casadi_model.sweeps.DRIVEN_REL` of the largest, as :func:`casadi_model.sweeps.driven_modes`)
   with ``|omega_j - h Omega| <= margin h Omega`` for some Omega in the band and harmonic h.
 
 A sample with a mass matrix that is not positive definite, principal moments that break the
@@ -40,7 +40,7 @@ from .assembly import pump_model
 from .energy import ENERGY_OUTPUTS, energy_function
 from .lazy import lazy_module
 from .sampling import ScatterSpec, saltelli_rows, unit_samples
-from .sweep import DRIVEN_REL, force_of_speed
+from .sweeps.forces import DRIVEN_REL, force_of_speed
 
 pd = lazy_module("pandas")
 

@@ -70,7 +70,7 @@ from .modal import ModalResult
 from .progress import progress
 from .pump import Pump
 from .response import DOF_COLUMNS, modal_damping_matrix, modal_of
-from .sweep import driven_modes
+from .sweeps.forces import driven_modes
 
 pd = lazy_module("pandas")
 
@@ -391,8 +391,8 @@ def crossings(profile: SpeedProfile, modal: ModalResult, driven, harmonics) -> l
 
     Examples
     --------
-    >>> from casadi_model.modal import modal_analysis
-    >>> m = modal_analysis(np.diag([100.0]), np.eye(1))
+    >>> from casadi_model.modal import eigenmodes
+    >>> m = eigenmodes(np.diag([100.0]), np.eye(1))
     >>> c = crossings(SpeedProfile((0.0, 1.0, 2.0), (0.0, 20.0, 0.0)), m, [True], (1,))
     >>> [(round(e["t_s"], 3), e["phase"]) for e in c]
     [(0.5, 'run_up'), (1.5, 'coast_down')]

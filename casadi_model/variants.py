@@ -94,6 +94,28 @@ def apply_variant(pump: Pump, variant: dict, file, key: str) -> Pump:
     return changed
 
 
+def variant_pumps(study) -> list[tuple[str, Pump]]:
+    """``(name, pump)`` for each of a study's ``variants`` (default: the pump as ``pump``).
+
+    Shared by the kinds that compare variants (sweep, parametric); each variant is applied and
+    checked by :func:`apply_variant` (a bad one is a one-line error).
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        Its ``settings["variants"]``: ``{name, target, rigidity, position, ...}`` mappings.
+
+    Returns
+    -------
+    list of (str, Pump)
+    """
+    variants = study.settings.get("variants", [{"name": "pump"}])
+    return [
+        (v["name"], apply_variant(study.pump, v, study.source, f"variants[{i}]"))
+        for i, v in enumerate(variants)
+    ]
+
+
 def _refuse_untargeted(variant: dict, changes: list, file, key: str) -> None:
     """A variant that changes something must name a spring or group to change."""
     if changes:

@@ -1,8 +1,8 @@
 """The public Python API: cheap lazy import, the functions on a pump, and StudyResult round trips.
 
 * ``import casadi_model`` imports no casadi, scipy or matplotlib and selects no backend; every
-  name of ``__all__`` resolves, and ``casadi_model.sweep`` stays the function after the
-  ``casadi_model.sweep`` module is imported.
+  name of ``__all__`` resolves, and ``casadi_model.sweep`` is the function (the sweep modules
+  are ``casadi_model.sweeps``).
 * ``modal_analysis``/``steady_state``/``sweep`` agree with the modules they wrap, and a sweep
   variant changes the pump as the study's ``variants:`` do (checked against an independent
   eigen-solve of the changed pump).
@@ -56,12 +56,21 @@ def test_every_exported_name_resolves():
         cm.no_such_name  # noqa: B018
 
 
-def test_sweep_function_survives_the_sweep_module_import():
+def test_sweep_is_one_name_the_function(baseline_pump):
+    """``cm.sweep`` is the function; the sweep modules are ``casadi_model.sweeps`` (no module
+    shares the function's name, so nothing rebinds it)."""
     import importlib
+    import importlib.util
 
-    module = importlib.import_module("casadi_model.sweep")
+    assert importlib.util.find_spec("casadi_model.sweep") is None
+    sweeps = importlib.import_module("casadi_model.sweeps")
     assert callable(cm.sweep) and cm.sweep.__module__ == "casadi_model.api"
-    assert module.modal_sweep is not None
+    assert cm.SweepResult is sweeps.SweepResult
+    (ours,) = cm.sweep(baseline_pump, [100.0, 200.0])
+    direct = sweeps.modal_sweep(baseline_pump, [100.0, 200.0])
+    assert ours.variant == "pump" and sorted(ours.values) == sorted(direct.values)
+    for column, values in direct.values.items():
+        np.testing.assert_array_equal(ours.values[column], values)
 
 
 def test_modal_analysis_matches_an_independent_eigen_solve(baseline_pump):
@@ -87,7 +96,7 @@ def test_steady_state_defaults_to_the_pump_speed(baseline_pump):
 
 
 def test_sweep_variants_change_the_pump_like_a_study(baseline_pump):
-    from casadi_model.sweep import modal_sweep
+    from casadi_model.sweeps import modal_sweep
 
     grid = {"start_rad_s": 50.0, "stop_rad_s": 450.0, "count": 41}
     soft = {"name": "soft", "target": "suspension", "rigidity": {"kzz": 3700.0}}

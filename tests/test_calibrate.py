@@ -14,7 +14,7 @@ from casadi_model.calibrate import (
     symmetric_eigenvalues_3x3,
 )
 from casadi_model.loader import load_study
-from casadi_model.modal import modal_analysis
+from casadi_model.modal import eigenmodes
 from casadi_model.studies import run_study
 from tests.conftest import ROOT, study_path
 
@@ -36,7 +36,7 @@ def test_block_frequencies_match_the_full_eigenproblem(baseline_pump):
     K, M = stiffness_matrix_numeric(baseline_pump), mass_matrix_of(baseline_pump)
     blocks = block_frequencies(ca.SX(ca.DM(K)), ca.SX(ca.DM(M)))
     ours = sorted(float(ca.evalf(v)) for b in blocks.values() for v in b)
-    np.testing.assert_allclose(ours, modal_analysis(K, M).omega_rad_s, rtol=1e-12)
+    np.testing.assert_allclose(ours, eigenmodes(K, M).omega_rad_s, rtol=1e-12)
 
 
 def test_algebraic_roots_reproduce_findings():

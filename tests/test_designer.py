@@ -27,7 +27,7 @@ from casadi_model.optimise.spring_design import (
 from casadi_model.response import steady_state
 from casadi_model.studies import run_study
 from casadi_model.studies.spring_design import designed_pump
-from casadi_model.sweep import modal_sweep
+from casadi_model.sweeps import modal_sweep
 from casadi_model.time_history import time_history
 from casadi_model.variants import apply_variant
 from tests.conftest import study_path

@@ -11,7 +11,7 @@ import pytest
 from casadi_model import metrics
 from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
 from casadi_model.loader import load_pump
-from casadi_model.modal import modal_analysis
+from casadi_model.modal import eigenmodes
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 def baseline():
     pump = load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
     K, M = stiffness_matrix_numeric(pump), mass_matrix_of(pump)
-    return pump, K, M, modal_analysis(K, M)
+    return pump, K, M, eigenmodes(K, M)
 
 
 def test_decoupling_is_the_largest_kinetic_energy_fraction(baseline):
@@ -35,7 +35,7 @@ def test_decoupling_is_the_largest_kinetic_energy_fraction(baseline):
 
 
 def test_a_diagonal_system_is_perfectly_decoupled():
-    modal = modal_analysis(np.diag([1.0, 2, 3, 4, 5, 6]), np.eye(6))
+    modal = eigenmodes(np.diag([1.0, 2, 3, 4, 5, 6]), np.eye(6))
     assert all(d["share"] == pytest.approx(1.0) for d in metrics.decoupling(modal))
 
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
-from casadi_model.modal import mac, modal_analysis, paper_order, paper_order_baseline, track_modes
+from casadi_model.modal import eigenmodes, mac, paper_order, paper_order_baseline, track_modes
 from casadi_model.paper import CONDITION_RIGIDITY, TABLE2
 from tests.test_assembly import random_pump
 
@@ -15,7 +15,7 @@ PAPER = {c: [float(TABLE2[c][f"f{i}"]) for i in range(1, 7)] for c in TABLE2}
 def test_modes_are_mass_orthonormal_and_solve_the_eigenproblem(seed):
     pump = random_pump(np.random.default_rng(seed), 5)
     K, M = stiffness_matrix_numeric(pump), mass_matrix_of(pump)
-    r = modal_analysis(K, M)
+    r = eigenmodes(K, M)
     np.testing.assert_allclose(r.shapes.T @ M @ r.shapes, np.eye(6), atol=1e-10)
     np.testing.assert_allclose(
         r.shapes.T @ K @ r.shapes, np.diag(r.omega_rad_s**2), atol=1e-8 * r.omega_rad_s.max() ** 2
@@ -35,20 +35,20 @@ def test_modes_are_mass_orthonormal_and_solve_the_eigenproblem(seed):
 
 
 def test_free_rigid_body_has_six_zero_frequencies():
-    r = modal_analysis(np.zeros((6, 6)), np.diag([2.0, 2, 2, 0.1, 0.2, 0.3]))
+    r = eigenmodes(np.zeros((6, 6)), np.diag([2.0, 2, 2, 0.1, 0.2, 0.3]))
     np.testing.assert_array_equal(r.omega_rad_s, np.zeros(6))
 
 
 def test_mac_of_a_mode_set_with_itself_is_identity_mass_weighted(baseline_pump):
     M = mass_matrix_of(baseline_pump)
-    r = modal_analysis(stiffness_matrix_numeric(baseline_pump), M)
+    r = eigenmodes(stiffness_matrix_numeric(baseline_pump), M)
     np.testing.assert_allclose(mac(r.shapes, r.shapes, M), np.eye(6), atol=1e-12)
     order, values = track_modes(r, r)
     assert order == list(range(6)) and np.allclose(values, 1)
 
 
 def test_baseline_frequencies_within_printed_digits(baseline_pump):
-    r = modal_analysis(stiffness_matrix_numeric(baseline_pump), mass_matrix_of(baseline_pump))
+    r = eigenmodes(stiffness_matrix_numeric(baseline_pump), mass_matrix_of(baseline_pump))
     order = paper_order_baseline(r, PAPER["baseline"])
     np.testing.assert_allclose(r.omega_rad_s[order], PAPER["baseline"], atol=0.005)
     assert [r.dominant_dof[j] for j in order] == ["x", "thy", "z", "thx", "thz", "y"]
@@ -57,10 +57,10 @@ def test_baseline_frequencies_within_printed_digits(baseline_pump):
 @pytest.mark.parametrize("condition", ["condition1", "condition2"])
 def test_condition_frequencies_tracked_by_mac(baseline_pump, condition):
     M = mass_matrix_of(baseline_pump)
-    base = modal_analysis(stiffness_matrix_numeric(baseline_pump), M)
+    base = eigenmodes(stiffness_matrix_numeric(baseline_pump), M)
     border = paper_order_baseline(base, PAPER["baseline"])
     pump = baseline_pump.with_rigidity("suspension", CONDITION_RIGIDITY[condition])
-    r = modal_analysis(stiffness_matrix_numeric(pump), M)
+    r = eigenmodes(stiffness_matrix_numeric(pump), M)
     order, values = paper_order(r, base, border)
     ours = r.omega_rad_s[order]
     # f1..f4 follow the mode shapes; the paper's f5/f6 at condition 1 are swapped relative

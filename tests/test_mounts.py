@@ -17,7 +17,7 @@ from casadi_model.assembly import (
 )
 from casadi_model.errors import StudyError
 from casadi_model.loader import pump_from_mapping
-from casadi_model.modal import modal_analysis
+from casadi_model.modal import eigenmodes
 from casadi_model.pump import MassProperties, pump_to_mapping
 from casadi_model.response import spring_damped_steady_state, steady_state
 from casadi_model.springs import (
@@ -183,8 +183,8 @@ def test_rotating_the_whole_pump_rotates_K_and_keeps_the_frequencies(baseline_pu
     Q6 = np.block([[Q, np.zeros((3, 3))], [np.zeros((3, 3)), Q]])
     K, K2 = stiffness_matrix_numeric(base), stiffness_matrix_numeric(turned)
     np.testing.assert_allclose(K2, Q6 @ K @ Q6.T, rtol=1e-10, atol=1e-9 * abs(K).max())
-    w1 = modal_analysis(K, mass_matrix_of(base)).omega_rad_s
-    w2 = modal_analysis(K2, mass_matrix_of(turned)).omega_rad_s
+    w1 = eigenmodes(K, mass_matrix_of(base)).omega_rad_s
+    w2 = eigenmodes(K2, mass_matrix_of(turned)).omega_rad_s
     np.testing.assert_allclose(w2, w1, rtol=1e-10)
 
 
@@ -354,7 +354,7 @@ def test_steady_state_of_an_inclined_pump_agrees_with_the_direct_complex_solve(b
 
 def test_energies_and_casadi_sweep_of_an_inclined_pump_use_its_inclined_stiffness(baseline_pump):
     from casadi_model.energy import energies
-    from casadi_model.sweep import casadi_sweep, modal_sweep
+    from casadi_model.sweeps import casadi_sweep, modal_sweep
 
     rng = np.random.default_rng(11)
     pump = inclined(baseline_pump, [angles_from_axis(random_axis(rng), 0.0) for _ in range(5)])

@@ -19,7 +19,7 @@ from casadi_model.cli import main
 from casadi_model.energy import energies
 from casadi_model.errors import StudyError
 from casadi_model.loader import load_pump, load_study, read_yaml
-from casadi_model.modal import modal_analysis
+from casadi_model.modal import eigenmodes
 from casadi_model.optimise import (
     Objective,
     ResonanceConstraint,
@@ -222,7 +222,7 @@ def test_resonance_constraint_holds_by_eigenanalysis(baseline):
         res = optimise(prob, grid_per_axis=201, starts=0, with_scipy=True)
         assert res.success
         pump = baseline.with_rigidity("suspension", {"kzz": float(res.solution.values[0])})
-        omega = modal_analysis(stiffness_matrix_numeric(pump), mass_matrix_of(pump)).omega_rad_s
+        omega = eigenmodes(stiffness_matrix_numeric(pump), mass_matrix_of(pump)).omega_rad_s
         assert omega.max() < limit
         assert omega.max() > limit * 0.999  # active: the objective wants to stiffen further
         assert res.grid.gap(res.solution.objective) <= 1e-9
@@ -420,7 +420,7 @@ def test_resonance_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, ca
     assert main(["check", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     soft = baseline.with_rigidity("suspension", {"kzz": 3700.0})
-    highest = modal_analysis(stiffness_matrix_numeric(soft), mass_matrix_of(soft)).omega_rad_s.max()
+    highest = eigenmodes(stiffness_matrix_numeric(soft), mass_matrix_of(soft)).omega_rad_s.max()
     assert ": constraints.resonance: the highest natural frequency is at best " in err
     assert f"{highest:.4g} rad/s (suspension.kzz = 3700), above the 150 rad/s limit" in err
 

@@ -14,14 +14,14 @@ from casadi_model.cli import main
 from casadi_model.energy import energies
 from casadi_model.loader import load_pump
 from casadi_model.response import modal_of, steady_state
-from casadi_model.sweep import (
+from casadi_model.sweeps import (
     NUMERIC_COLUMNS,
     SWEEP_COLUMNS,
     casadi_sweep,
-    max_relative_difference,
     modal_sweep,
     resonance_speeds,
     speed_grid,
+    worst_relative_difference,
 )
 
 ROOT = Path(__file__).parents[1]
@@ -44,7 +44,7 @@ def test_modal_sweep_matches_casadi_function(pump, harmonics, zeta):
     pu = pu.with_spring_parameter("shockloop", "ry", 0.004).with_excitation(harmonics=harmonics)
     w = np.sort(rng.uniform(0.0, 471.24, 400))
     s = modal_sweep(pu, w, zeta)
-    assert max_relative_difference(s.values, casadi_sweep(pu, w, zeta)) < 1e-8
+    assert worst_relative_difference(s.values, casadi_sweep(pu, w, zeta)).value < 1e-8
     # spot check against the single-speed response and the energy Function
     k = 123
     r = steady_state(pu, w[k], zeta)
@@ -149,7 +149,7 @@ def test_bad_variant_target_exits_2(tmp_path, capsys):
 def test_block_edges_of_mapped_forces(pump, n):
     pu = pump.with_excitation(harmonics=(1, 2))
     w = np.linspace(3.0, 471.24, n)
-    assert max_relative_difference(modal_sweep(pu, w).values, casadi_sweep(pu, w)) < 1e-8
+    assert worst_relative_difference(modal_sweep(pu, w).values, casadi_sweep(pu, w)).value < 1e-8
 
 
 def test_damped_sweep_has_finite_peaks(tmp_path):
@@ -187,7 +187,7 @@ def _direct_modal(pump, w, zeta):
     CasADi Function at every speed and full 6x6 quadratic forms (the previous kernel)."""
     from casadi_model.assembly import model_for, parameter_vector
     from casadi_model.response import modal_damping_matrix
-    from casadi_model.sweep import force_of_speed
+    from casadi_model.sweeps import force_of_speed
 
     model, p = model_for(pump), parameter_vector(pump)
     M, K = model.evaluate("mass_matrix", p), model.evaluate("stiffness_matrix", p)
@@ -252,7 +252,7 @@ def test_fast_kernel_equals_the_direct_modal_solution(pump, harmonics, zeta):
     pu = pump.with_excitation(harmonics=harmonics)
     w = _sample_near_resonances(pu, rng)  # down to 1e-6 from every resonance
     fast = modal_sweep(pu, w, zeta).values
-    assert max_relative_difference(fast, _direct_modal(pu, w, zeta)) < 1e-11
+    assert worst_relative_difference(fast, _direct_modal(pu, w, zeta)).value < 1e-11
 
 
 @pytest.mark.parametrize("harmonics,zeta", [((1,), 0.0), ((1, 2), 0.0), ((1, 2), 0.03)])
@@ -264,18 +264,19 @@ def test_fast_kernel_equals_the_mapped_casadi_function(pump, harmonics, zeta):
     # near a resonance the eigen-solution's round-off (~1e-13 of omega^2) is divided by the
     # detuning: ~1e-7 at 1e-6 (what the summary's sample cross-check reports), ~1e-9 at 1e-4
     assert (
-        max_relative_difference(modal_sweep(pu, w, zeta).values, casadi_sweep(pu, w, zeta)) < 1e-8
+        worst_relative_difference(modal_sweep(pu, w, zeta).values, casadi_sweep(pu, w, zeta)).value
+        < 1e-8
     )
     assert (
-        max_relative_difference(
+        worst_relative_difference(
             modal_sweep(pu, spread, zeta).values, casadi_sweep(pu, spread, zeta)
-        )
+        ).value
         < 1e-9
     )
 
 
 def test_speed_grid_chunks_equal_speed_grid():
-    from casadi_model.sweep import speed_grid_chunks
+    from casadi_model.sweeps import speed_grid_chunks
 
     for start, stop, count, chunk in [
         (0.0, 471.24, 2001, 300),
@@ -295,7 +296,7 @@ def test_speed_grid_chunks_equal_speed_grid():
 
 
 def test_streamed_sweep_equals_the_whole_sweep(pump):
-    from casadi_model.sweep import streamed_sweep
+    from casadi_model.sweeps import streamed_sweep
 
     s0 = modal_sweep(pump, [1.0])
     centres = [c for c, _, _ in resonance_speeds(s0.modal, s0.driven, (1,))]
@@ -326,7 +327,7 @@ def test_sample_crosscheck_finds_the_known_worst_error(pump):
     centres = [c for c, _, _ in resonance_speeds(s0.modal, s0.driven, (1,))]
     grid, centre = speed_grid(0.0, 471.24, 20_001, centres)
     w = grid[~centre]
-    full = max_relative_difference(modal_sweep(pump, w).values, casadi_sweep(pump, w))
+    full = worst_relative_difference(modal_sweep(pump, w).values, casadi_sweep(pump, w)).value
     check = crosscheck(pump, s0, speeds, {}, 0.0)["sample"]
     assert check["spread_speeds"] == 2001 and check["resonance_neighbourhood_speeds"] == 180
     assert check["max_rel_diff"] == full  # the worst speed of the whole grid is in the sample

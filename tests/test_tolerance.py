@@ -14,11 +14,11 @@ from casadi_model.assembly import model_for, parameter_vector
 from casadi_model.energy import energies, energy_function
 from casadi_model.errors import StudyError
 from casadi_model.loader import load_study
-from casadi_model.modal import modal_analysis, track_modes
+from casadi_model.modal import eigenmodes, track_modes
 from casadi_model.response import steady_state
 from casadi_model.studies import run_study
 from casadi_model.studies.tolerance import plan_of
-from casadi_model.sweep import driven_modes, force_of_speed
+from casadi_model.sweeps import driven_modes, force_of_speed
 from casadi_model.tolerance import (
     FLAG_COLUMNS,
     OMEGA_COLUMNS,
@@ -68,7 +68,7 @@ def direct_row(pump, p, speeds, reference):
     model = model_for(pump)
     M = model.evaluate("mass_matrix", p)
     K = model.evaluate("stiffness_matrix", p)
-    modal = modal_analysis(K, M)
+    modal = eigenmodes(K, M)
     order, _ = track_modes(reference, modal)
     x_s = model.evaluate("static_displacement", p).ravel()
     f = energy_function(model.n_springs, model.harmonics)
@@ -104,7 +104,7 @@ def loop_case(tmp_path_factory):
 def test_chunks_equal_a_direct_loop_through_the_model_functions(loop_case):
     study, plan, frame = loop_case
     pump = study.pump
-    reference = modal_analysis(
+    reference = eigenmodes(
         model_for(pump).evaluate("stiffness_matrix", parameter_vector(pump)),
         model_for(pump).evaluate("mass_matrix", parameter_vector(pump)),
     )
@@ -148,7 +148,7 @@ def test_zero_scatter_gives_the_nominal_numbers(tmp_path, baseline_pump):
     zero = [{**e, **{k: 0.0 for k in e if k.endswith(("sd", "half_width"))}} for e in SCATTER]
     study = write_study(tmp_path, scatter=zero, samples=4, speed=361.0)
     frame = evaluate_chunk(plan_of(study), 0)
-    modal = modal_analysis(
+    modal = eigenmodes(
         model_for(baseline_pump).evaluate("stiffness_matrix", parameter_vector(baseline_pump)),
         model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)),
     )
@@ -168,7 +168,7 @@ def test_zero_scatter_gives_the_nominal_numbers(tmp_path, baseline_pump):
 
 def test_mode_tracking_follows_shapes_across_a_crossing(baseline_pump):
     """Swapped columns (a crossing) are put back in the reference's order."""
-    ref = modal_analysis(
+    ref = eigenmodes(
         model_for(baseline_pump).evaluate("stiffness_matrix", parameter_vector(baseline_pump)),
         model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)),
     )
@@ -214,7 +214,7 @@ def test_resonance_risk_is_a_driven_mode_near_a_harmonic_of_the_band(tmp_path, b
     """A band around the main driven mode (148 rad/s) is a risk; the y-block modes are not
     driven, so a band around one of them alone is not."""
     scatter = [{"parameter": "mass.m", "distribution": "normal", "relative_sd": 1e-6}]
-    modal = modal_analysis(
+    modal = eigenmodes(
         model_for(baseline_pump).evaluate("stiffness_matrix", parameter_vector(baseline_pump)),
         model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)),
     )

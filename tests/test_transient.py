@@ -34,7 +34,7 @@ from casadi_model.errors import SolverError, StudyError
 from casadi_model.loader import load_pump, load_study
 from casadi_model.response import modal_damping_matrix, modal_of, steady_state
 from casadi_model.studies import check_study, run_study
-from casadi_model.sweep import driven_modes
+from casadi_model.sweeps import driven_modes
 from casadi_model.time_history import exact_response, integrate
 from casadi_model.transient import (
     ClearancePoint,

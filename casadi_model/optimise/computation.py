@@ -15,7 +15,7 @@ import numpy as np
 import pandas as pd
 
 from ..errors import StudyError
-from ..modal import modal_analysis
+from ..modal import eigenmodes
 from ..paper import published
 from ..pump import Study
 from ..results import comparison_frame
@@ -346,7 +346,7 @@ def curve_extras(prob, frame: pd.DataFrame, j: int, z_opt) -> pd.DataFrame:
         w = []
         for k in range(zs.shape[1]):
             K, M = (np.asarray(x) for x in prob.km_function(zs[:, k], prob.q()))
-            om = modal_analysis(K, M).omega_rad_s
+            om = eigenmodes(K, M).omega_rad_s
             w.append(om.max() if prob.resonance.side == "below" else om.min())
         out["critical_natural_frequency_rad_s"] = w
     if prob.sag is not None:

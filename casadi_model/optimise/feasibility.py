@@ -31,7 +31,7 @@ import numpy as np
 import scipy.optimize
 
 from ..assembly import model_for, parameter_vector
-from ..modal import modal_analysis
+from ..modal import eigenmodes
 from ..pump import RIGIDITY_KEYS
 from .constraints import ResonanceConstraint, SagConstraint, resonance_matrix
 from .design import design_map, selection_matrix
@@ -134,7 +134,7 @@ def resonance_best_case(pump, variables, resonance: ResonanceConstraint) -> Best
     Z = box_candidates(variables)
     z = _polish(lambda x: -margin(x), Z[int(np.argmax([margin(x) for x in Z]))])
     violated = margin(z) < resonance.eps
-    omega = modal_analysis(*(np.asarray(x) for x in km(z))).omega_rad_s
+    omega = eigenmodes(*(np.asarray(x) for x in km(z))).omega_rad_s
     below = resonance.side == "below"
     closest = omega.max() if below else omega.min()
     message = (

@@ -49,7 +49,7 @@ import casadi as ca
 import numpy as np
 
 from ..errors import StudyError
-from ..modal import modal_analysis
+from ..modal import eigenmodes
 from .constraints import Block, resonance_block, resonance_matrix, resonance_start
 from .objectives import Objective
 from .options import EXPAND_MAX_SPEEDS
@@ -547,7 +547,7 @@ def design_reference(prob: RobustProblem, z):
     from ..tolerance import Reference
 
     K, M = (np.asarray(x) for x in prob.km_function(np.asarray(z, float), prob.q()))
-    modal = modal_analysis(K, M)
+    modal = eigenmodes(K, M)
     return Reference(
         prob.n_springs,
         tuple(prob.model.harmonics),

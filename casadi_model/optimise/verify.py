@@ -519,10 +519,10 @@ def scipy_check(prob: Problem, fixed: dict, z0=None) -> ScipyCheck:
 
 def resonance_check(prob: Problem, z) -> dict:
     """Full eigen-analysis at ``z``: the natural frequencies against the constraint."""
-    from ..modal import modal_analysis  # lazy: modal imports scipy.linalg and pandas
+    from ..modal import eigenmodes  # lazy: modal imports scipy.linalg and pandas
 
     K, M = (np.asarray(x) for x in prob.km_function(np.asarray(z, float), prob.q()))
-    modal = modal_analysis(K, M)
+    modal = eigenmodes(K, M)
     omega = modal.omega_rad_s
     out = {"natural_frequencies_rad_s": omega.tolist(), "dominant_dof": modal.dominant_dof}
     if prob.resonance is not None:

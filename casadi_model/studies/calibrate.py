@@ -31,7 +31,7 @@ from ..comparisons import eq15_16_rows
 from ..energy import energies
 from ..errors import StudyError
 from ..lazy import lazy_module
-from ..modal import modal_analysis, paper_order_baseline
+from ..modal import eigenmodes, paper_order_baseline
 from ..notes import calibrate as calibrate_notes
 from ..paper import BASELINE_RAD_S, CONDITION_RIGIDITY, CONDITIONS, PUBLISHED
 from ..plotting import plot_crank_intervals, plot_fit_residuals
@@ -94,7 +94,7 @@ def _comparison(fit, fitted_pump, crank) -> pd.DataFrame:
             )
         )
     K = stiffness_matrix_numeric(fitted_pump)
-    modal = modal_analysis(K, mass_matrix_of(fitted_pump))
+    modal = eigenmodes(K, mass_matrix_of(fitted_pump))
     order = paper_order_baseline(modal, BASELINE_RAD_S)
     rows += [dict(r, note="check, not fitted; " + r["note"]) for r in eq15_16_rows(modal, order)]
     for cond in CONDITIONS:

@@ -24,7 +24,7 @@ from ..assembly import DOF, mass_matrix_of, stiffness_matrix_numeric
 from ..comparisons import eq15_16_rows
 from ..lazy import lazy_module
 from ..metrics import axes_frame, mount_metrics
-from ..modal import ModalResult, modal_analysis, mode_labels, paper_order_baseline, rpm_of
+from ..modal import ModalResult, eigenmodes, mode_labels, paper_order_baseline, rpm_of
 from ..notes import modal as modal_notes
 from ..notes.metrics import mount_section
 from ..paper import BASELINE_RAD_S, DOF_LABELS, PUBLISHED, published
@@ -113,8 +113,8 @@ def printed_ixx_check(pump, M: np.ndarray, K: np.ndarray, order) -> pd.DataFrame
     """What the printed Ixx = 0.10618 would give: y-block frequencies against Table 2's."""
     Mp = M.copy()
     Mp[3, 3] = PUBLISHED["M[thx,thx]"].value
-    printed = modal_analysis(K, Mp)
-    ours = modal_analysis(K, M)
+    printed = eigenmodes(K, Mp)
+    ours = eigenmodes(K, M)
     rows = []
     ys = sorted(
         (j for j in range(6) if printed.block_of(j) == "y_thx_thz"),
@@ -186,7 +186,7 @@ def run(study: Study) -> StudyResult:
     pump = study.pump
     K = stiffness_matrix_numeric(pump)
     M = mass_matrix_of(pump)
-    modal = modal_analysis(K, M)
+    modal = eigenmodes(K, M)
     summary = {
         "study": study.name,
         "kind": study.kind,

@@ -35,7 +35,7 @@ from ..plotting import plot_energy_ranking
 from ..pump import Study
 from ..response import modal_of
 from ..results import StudyResult, comparison_frame, comparison_row
-from ..sweep import variant_pumps
+from ..variants import variant_pumps
 
 pd = lazy_module("pandas")
 

@@ -38,17 +38,16 @@ from ..paper import TABLE2
 from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import ChunkedTable, StudyResult
-from ..sweep import (
+from ..sweeps import (
     SweepResult,
     casadi_sweep,
     crosscheck_sample,
-    max_relative_difference,
     modal_sweep,
     resonance_speeds,
     streamed_sweep,
-    variant_pumps,
     worst_relative_difference,
 )
+from ..variants import variant_pumps
 
 pd = lazy_module("pandas")
 
@@ -84,9 +83,9 @@ def crosscheck(pump, sweep: SweepResult, speeds: dict, refinement: dict, zeta: f
     worst, at, column = worst_relative_difference(ours, ref, w)
     n = spread.size
     return {
-        "uniform": max_relative_difference(
+        "uniform": worst_relative_difference(
             {k: v[:n] for k, v in ours.items()}, {k: v[:n] for k, v in ref.items()}
-        ),
+        ).value,
         "sample": {
             "spread_speeds": int(n),
             "resonance_neighbourhood_speeds": int(near.size),

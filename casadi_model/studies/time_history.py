@@ -20,7 +20,7 @@ from ..plotting import plot_time_history
 from ..pump import Study
 from ..response import steady_state
 from ..results import StudyResult
-from ..sweep import driven_modes
+from ..sweeps.forces import driven_modes
 from ..time_history import TimeHistory, time_history
 
 AGREEMENT = 1e-8

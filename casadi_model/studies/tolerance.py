@@ -29,7 +29,7 @@ import numpy as np
 from ..assembly import model_for, parameter_vector
 from ..engine import Execution, check_reachable, execution_from, map_chunks
 from ..errors import StudyError
-from ..modal import modal_analysis
+from ..modal import eigenmodes
 from ..notes.tolerance import tolerance_notes
 from ..plotting import new_figure, save_figure
 from ..pump import Study
@@ -75,9 +75,7 @@ def reference_of(study: Study, speeds: np.ndarray) -> Reference:
     pump = study.pump
     model = model_for(pump)
     p0 = parameter_vector(pump)
-    modal = modal_analysis(
-        model.evaluate("stiffness_matrix", p0), model.evaluate("mass_matrix", p0)
-    )
+    modal = eigenmodes(model.evaluate("stiffness_matrix", p0), model.evaluate("mass_matrix", p0))
     return Reference(
         len(pump.springs),
         tuple(pump.excitation.harmonics),
