@@ -43,7 +43,7 @@ from .assembly import model_for, parameter_vector
 from .errors import StudyError
 from .kinds.frf import QUANTITIES
 from .lazy import lazy_module
-from .modal import modal_analysis
+from .modal import eigenmodes
 from .sensors import input_matrix, sensor_matrix
 
 pd = lazy_module("pandas")
@@ -123,7 +123,7 @@ def damping_matrices(pump, damping_ratio=None) -> tuple[np.ndarray, np.ndarray]:
             )
         return C, H
     zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (6,))
-    modal = modal_analysis(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
+    modal = eigenmodes(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
     M, phi = modal.mass_matrix, modal.shapes
     C = M @ phi @ np.diag(2.0 * zeta * modal.omega_rad_s) @ phi.T @ M
     return C, np.zeros((6, 6))

@@ -18,7 +18,7 @@ from casadi_model.frf import (
     write_uff,
 )
 from casadi_model.loader import load_pump
-from casadi_model.modal import modal_analysis
+from casadi_model.modal import eigenmodes
 from casadi_model.sensors import Sensor, input_matrix, sensor_matrix, sensors_from
 
 ROOT = Path(__file__).parents[1]
@@ -72,7 +72,7 @@ def test_against_direct_complex_solve(quantity, power):
 
 def test_against_modal_superposition_per_mode_damping():
     zeta = np.array([0.01, 0.02, 0.03, 0.015, 0.025, 0.05])
-    modal = modal_analysis(stiffness_matrix_numeric(PUMP), mass_matrix_of(PUMP))
+    modal = eigenmodes(stiffness_matrix_numeric(PUMP), mass_matrix_of(PUMP))
     S, B = sensor_matrix(SENSORS), input_matrix(INPUTS)
     H = frf_lines(PUMP, SENSORS, INPUTS, F_HZ, zeta, "receptance")
     wr, phi = modal.omega_rad_s, modal.shapes
