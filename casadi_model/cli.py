@@ -17,11 +17,13 @@ from __future__ import annotations
 import argparse
 import json
 import shutil
+import signal
 import sys
+import threading
 import traceback
 from pathlib import Path
 
-from .errors import CasadiModelError, StudyError
+from .errors import CasadiModelError, StudyError, one_line
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -56,6 +58,12 @@ def _parser() -> argparse.ArgumentParser:
         metavar="N",
         help="run the studies in N processes, each taking the next study when "
         "free (default 1: one after another)",
+    )
+    run.add_argument(
+        "--force",
+        action="store_true",
+        help="replace an existing --out folder even if casadi-model did not write it (never "
+        "one holding the study file, never a file)",
     )
     run.add_argument(
         "--adopt",
@@ -113,11 +121,12 @@ def failed_folder(out: Path) -> Path:
     return out.with_name(out.name + ".failed")
 
 
-def save_result(result, out: Path, adopt: bool = False) -> Path:
+def save_result(result, out: Path, adopt: bool = False, force: bool = False) -> Path:
     """Write a StudyResult atomically; a failed one (exit 3) to ``<out>.failed`` instead.
 
-    A successful run removes a stale ``<out>.failed``. With ``adopt`` the files that agree
-    with the earlier ``out`` within the golden tolerances are kept as they were.
+    A successful run removes a stale ``<out>.failed`` (only if it is a results folder). With
+    ``adopt`` the files that agree with the earlier ``out`` within the golden tolerances are
+    kept as they were.
 
     Parameters
     ----------
@@ -126,12 +135,15 @@ def save_result(result, out: Path, adopt: bool = False) -> Path:
         The results folder.
     adopt : bool
         Keep agreeing files (:func:`casadi_model.golden.adopt`).
+    force : bool
+        Replace ``out`` even if it is not a results folder (``--force``).
 
     Returns
     -------
     Path
         The folder written.
     """
+    from .outputs import is_results_folder
     from .results import atomic_directory, scratch_directory
 
     target = failed_folder(out) if result.exit_status else out
@@ -145,22 +157,29 @@ def save_result(result, out: Path, adopt: bool = False) -> Path:
         finally:
             shutil.rmtree(scratch, ignore_errors=True)
     else:
-        with atomic_directory(target) as tmp:
+        with atomic_directory(target, force=force and not result.exit_status) as tmp:
             result.save(tmp)
-    if not result.exit_status and failed_folder(out).is_dir():
+    if not result.exit_status and is_results_folder(failed_folder(out)):
         shutil.rmtree(failed_folder(out))
     return target
 
 
 def run_one(
-    study_path: Path, out: Path | None, adopt: bool = False, execution: dict | None = None
+    study_path: Path,
+    out: Path | None,
+    adopt: bool = False,
+    execution: dict | None = None,
+    force: bool = False,
 ) -> int:
     """Run one study into ``out`` (default ``results/<stem>``); print one line; its status.
 
     ``execution`` (``{"scheduler": ..., "workers": ...}`` from the command line) applies to
-    the kinds whose studies take an ``execution:`` key (batch kinds) and overrides it.
+    the kinds whose studies take an ``execution:`` key (batch kinds) and overrides it. Before
+    any work the output is checked (:func:`casadi_model.outputs.check_output`: replaceable,
+    writable, stale scratch of dead runs removed).
     """
     from .loader import load_study
+    from .outputs import check_output
     from .studies import kind_schema, run_study
 
     study = load_study(study_path)
@@ -173,17 +192,15 @@ def run_one(
 
         study = with_execution(study, execution.get("scheduler"), execution.get("workers"))
     out = out if out is not None else Path("results") / study.name
+    check_output(out, protect=(study_path, pump_file_of(study_path)), force=force)
     result = run_study(study)
-    written = save_result(result, out, adopt)
+    written = save_result(result, out, adopt, force)
     if result.exit_status:
         status = result.summary.get("optimum", {}).get("status", "failed")
         kept = f"; earlier results in {out} kept" if out.is_dir() else ""
-        print(
-            f"{study_path}: solver failed ({status}); failed run and log in {written}{kept}",
-            file=sys.stderr,
-        )
+        say(f"{study_path}: solver failed ({status}); failed run and log in {written}{kept}")
     else:
-        print(f"{study_path}: wrote {out}")
+        say(f"{study_path}: wrote {out}", sys.stdout)
     return result.exit_status
 
 
@@ -193,6 +210,7 @@ def cmd_run(
     adopt: bool = False,
     execution: dict | None = None,
     jobs: int = 1,
+    force: bool = False,
 ) -> int:
     """Run every study (a failure in one does not stop the others); the largest status.
 
@@ -210,8 +228,20 @@ def cmd_run(
         return run_in_processes(paths, adopt, execution, jobs)
     worst = 0
     for path in paths:
-        worst = max(worst, run_guarded(path, out, adopt, execution, raise_internal=len(paths) == 1))
+        worst = max(
+            worst,
+            run_guarded(path, out, adopt, execution, raise_internal=len(paths) == 1, force=force),
+        )
     return worst
+
+
+def say(line: str, stream=None) -> None:
+    """Write one line in one ``write`` (stderr by default): the lines of studies run in
+    parallel workers never interleave mid-line (``print`` writes the text and its newline
+    apart, and stderr writes through)."""
+    stream = sys.stderr if stream is None else stream
+    stream.write(line + "\n")
+    stream.flush()
 
 
 def run_guarded(
@@ -220,19 +250,20 @@ def run_guarded(
     adopt: bool = False,
     execution: dict | None = None,
     raise_internal: bool = False,
+    force: bool = False,
 ) -> int:
     """:func:`run_one`, its errors a one-line message and their exit status (an internal error
     a traceback and 1, unless ``raise_internal``), so that one study cannot stop a batch."""
     try:
-        return run_one(path, out, adopt, execution)
+        return run_one(path, out, adopt, execution, force)
     except CasadiModelError as exc:
-        print(f"casadi-model: {exc}", file=sys.stderr)
+        say(f"casadi-model: {one_line(str(exc))}")
         return exc.exit_status
     except Exception:
         if raise_internal:
             raise
         traceback.print_exc()
-        print(f"casadi-model: {path}: internal error (traceback above)", file=sys.stderr)
+        say(f"casadi-model: {path}: internal error (traceback above)")
         return 1
     finally:
         sys.stdout.flush()
@@ -272,9 +303,24 @@ def run_in_processes(paths: list[Path], adopt: bool, execution: dict | None, job
 
     context = multiprocessing.get_context("fork")
     ordered = sorted(paths, key=previous_output_bytes, reverse=True)
-    with ProcessPoolExecutor(max_workers=min(jobs, len(paths)), mp_context=context) as pool:
+    pool = ProcessPoolExecutor(max_workers=min(jobs, len(paths)), mp_context=context)
+    try:
         futures = [pool.submit(run_guarded, p, None, adopt, execution) for p in ordered]
         return max(f.result() for f in futures)
+    except BaseException:  # interrupted or terminated: stop the workers (each cleans up)
+        stop_workers(pool)
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def stop_workers(pool) -> None:
+    """Cancel the queued studies of a process pool and send SIGTERM to its workers, which
+    remove their scratch and exit (:func:`main` handles SIGTERM like SIGINT)."""
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in list(getattr(pool, "_processes", {}).values()):  # no public handle
+        if process.is_alive():
+            process.terminate()
 
 
 def cmd_check(paths) -> int:
@@ -379,6 +425,7 @@ def dispatch(args) -> int:
             args.adopt,
             {"scheduler": args.scheduler, "workers": args.workers},
             args.jobs,
+            args.force,
         )
     if args.command == "check":
         return cmd_check(args.studies)
@@ -402,14 +449,31 @@ def main(argv=None) -> int:
 
     os.environ.setdefault("MPLBACKEND", "Agg")
     args = _parser().parse_args(argv)
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _terminated) if main_thread else None
     try:
         return dispatch(args)
     except CasadiModelError as exc:
-        print(f"casadi-model: {exc}", file=sys.stderr)
+        print(f"casadi-model: {one_line(str(exc))}", file=sys.stderr)
         return exc.exit_status
+    except Terminated:
+        print("casadi-model: terminated (SIGTERM); earlier results left untouched", file=sys.stderr)
+        return 128 + signal.SIGTERM
     except KeyboardInterrupt:
         print("casadi-model: interrupted; earlier results left untouched", file=sys.stderr)
         return 130
+    finally:
+        if main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM arrived (``kill``, ``timeout``): unwinds like Ctrl-C, so that every scratch
+    folder is removed on the way out, and ends in exit status 143."""
+
+
+def _terminated(signum, frame):
+    raise Terminated()
 
 
 if __name__ == "__main__":  # pragma: no cover

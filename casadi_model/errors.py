@@ -38,13 +38,13 @@ class StudyError(CasadiModelError):
 
     def __init__(self, file, key, expected, got=None, *, message=None):
         self.file = str(file) if file is not None else "<input>"
-        self.key = key
+        self.key = one_line(str(key))
         self.expected = expected
         self.got = got
         if message is None:
             message = f"expected {expected}, got {_describe(got)}"
-        self.reason = message
-        super().__init__(f"{self.file}: {key}: {message}")
+        self.reason = one_line(message)
+        super().__init__(f"{one_line(self.file)}: {self.key}: {self.reason}")
 
 
 class ModelError(CasadiModelError):
@@ -63,12 +63,29 @@ class SolverError(CasadiModelError):
         super().__init__(message)
 
 
+def one_line(text: str) -> str:
+    """``text`` with its line breaks and other control characters escaped (``\\n``), so that
+    an error message stays one line whatever a key or value holds.
+
+    Examples
+    --------
+    >>> print(one_line("bad" + chr(10) + "key"))
+    bad\\nkey
+    """
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else c.encode("unicode_escape").decode() for c in text)
+
+
 def _describe(value) -> str:
-    """Short, readable rendering of an offending value for an error message."""
+    """Short, readable rendering of an offending value for an error message (a long text is
+    cut: a message quotes a value, never a file's contents)."""
     if value is None:
         return "nothing"
     if isinstance(value, str):
-        return repr(value) if len(value) < 60 else repr(value[:57] + "...")
+        if len(value) <= 40:
+            return repr(value)
+        return f"{value[:30]!r}... ({len(value)} characters)"
     if isinstance(value, bool):
         return f"boolean {value}"
     if isinstance(value, dict):

@@ -19,6 +19,7 @@ Examples
 from __future__ import annotations
 
 import copy
+import stat
 from dataclasses import replace
 from pathlib import Path
 
@@ -44,26 +45,25 @@ from .schema import COMMON_STUDY_PROPERTIES, PUMP_SCHEMA, object_schema
 from .springs import angles_from_axis, angles_from_rotation, orthonormalised
 from .units import to_si
 from .validation import validate
-from .yaml12 import DuplicateKeyError, YAMLError, load_yaml_text
+from .yaml12 import MAX_CHARS, DuplicateKeyError, TooLargeError, YAMLError, load_yaml_text
 
 
 def read_yaml(path) -> object:
-    """Read a YAML 1.2 file; any failure to read or parse is a :class:`StudyError`."""
+    """Read a YAML 1.2 file; any failure to read or parse is a one-line :class:`StudyError`.
+
+    Only a regular file is read, and only up to :data:`casadi_model.yaml12.MAX_CHARS`
+    characters: a folder, a device (``/dev/zero``), a pipe or a larger file is refused by what
+    it is, without reading it; a document beyond the nesting or alias-expansion budget is
+    refused by :func:`casadi_model.yaml12.load_yaml_text`.
+    """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise StudyError(
-            path, "(file)", "an existing file", None, message="file not found"
-        ) from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise StudyError(
-            path, "(file)", "a readable UTF-8 file", None, message=f"cannot read: {exc}"
-        ) from None
+    text = _read_text(path)
     try:
         return load_yaml_text(text)
     except DuplicateKeyError as exc:
         raise StudyError(path, "(document)", "unique keys", None, message=str(exc)) from None
+    except TooLargeError as exc:
+        raise StudyError(path, "(document)", "a small document", None, message=str(exc)) from None
     except YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -71,6 +71,79 @@ def read_yaml(path) -> object:
         raise StudyError(
             path, "(document)", "valid YAML", None, message=f"YAML syntax error{where}: {problem}"
         ) from None
+
+
+def _read_text(path: Path) -> str:
+    """The text of a regular file of at most ``MAX_CHARS`` bytes, or a one-line StudyError
+    saying what the path is instead."""
+    from .outputs import file_type
+
+    def refuse(expected, message):
+        return StudyError(path, "(file)", expected, None, message=message)
+
+    try:
+        info = path.stat()
+    except FileNotFoundError:
+        raise refuse("an existing file", "file not found") from None
+    except OSError as exc:
+        raise refuse("a readable file", f"cannot read: {exc.strerror or exc}") from None
+    if not stat.S_ISREG(info.st_mode):
+        raise refuse("a YAML file", f"is {file_type(path)}, not a YAML file")
+    if info.st_size > MAX_CHARS:
+        raise refuse(
+            "a small file",
+            f"is {info.st_size} bytes, more than the {MAX_CHARS} a study or pump file may have",
+        )
+    try:
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_CHARS + 1)
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise refuse(
+            "a UTF-8 text file", f"cannot read: not UTF-8 text (byte {exc.start})"
+        ) from None
+    except OSError as exc:
+        raise refuse("a readable file", f"cannot read: {exc.strerror or exc}") from None
+    return text
+
+
+def document_kind(data) -> str:
+    """What a parsed document that is not a mapping is, without its contents.
+
+    Examples
+    --------
+    >>> document_kind("root:x:0:0:root:/root:/bin/bash"), document_kind([1, 2]), document_kind(None)
+    ('a plain text of 31 characters', 'a list of 2 items', 'an empty document')
+    """
+    if data is None:
+        return "an empty document"
+    if isinstance(data, str):
+        return f"a plain text of {len(data)} characters"
+    if isinstance(data, list):
+        return f"a list of {len(data)} items"
+    return f"a single {type(data).__name__} value"
+
+
+def read_pump_file(study, raw: str, pump_path: Path) -> dict:
+    """The parsed mapping of the pump file a study names; the study's ``pump`` key in a
+    one-line error when the path is missing, not a regular file, or not a mapping (its
+    contents never echoed). Syntax errors inside a pump file name the pump file."""
+    from .outputs import file_type
+
+    def refuse(message):
+        return StudyError(study, "pump", "a pump file", raw, message=message)
+
+    if not pump_path.exists():
+        raise refuse(f"pump file not found: {raw!r} (resolved to {pump_path})")
+    if not pump_path.is_file():
+        raise refuse(f"{raw!r} is {file_type(pump_path)}, not a pump file")
+    data = read_yaml(pump_path)
+    if not isinstance(data, dict):
+        raise refuse(
+            f"{raw!r} is not a pump file: expected a mapping with mass, springs and "
+            f"excitation, got {document_kind(data)}"
+        )
+    return data
 
 
 def load_pump(path) -> Pump:
@@ -172,7 +245,13 @@ def load_study(path) -> Study:
     path = Path(path)
     data = read_yaml(path)
     if not isinstance(data, dict):
-        raise StudyError(path, "(document)", "a mapping with kind, title and pump", data)
+        raise StudyError(
+            path,
+            "(document)",
+            "a mapping with kind, title and pump",
+            None,
+            message=f"expected a mapping with kind, title and pump, got {document_kind(data)}",
+        )
     kind = data.get("kind")
     if kind is None:
         raise StudyError(
@@ -193,15 +272,7 @@ def load_study(path) -> Study:
     pump_raw = data["pump"]
     if isinstance(pump_raw, str):
         pump_path = (path.parent / pump_raw).resolve()
-        if not pump_path.is_file():
-            raise StudyError(
-                path,
-                "pump",
-                "an existing pump file",
-                pump_raw,
-                message=f"pump file not found: {pump_raw!r} (resolved to {pump_path})",
-            )
-        pump = load_pump(pump_path)
+        pump = pump_from_mapping(read_pump_file(path, pump_raw, pump_path), pump_path)
         pump_source = str(pump_path)
     else:
         pump = pump_from_mapping(pump_raw, path, "pump")

@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .lazy import lazy_module
+from .outputs import check_replaceable, old_name, scratch_prefix
 from .paper import Published
 
 pd = lazy_module("pandas")
@@ -191,7 +192,7 @@ def atomic_write_text(path, text: str) -> bool:
     if path.is_file() and path.read_text(encoding="utf-8") == text:
         os.utime(path)  # rebuilt: up to date for make, content (and git) untouched
         return False
-    fd, tmp = tempfile.mkstemp(prefix=f".tmp-{path.name}-", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=scratch_prefix(path), dir=path.parent)
     try:
         with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
             fh.write(text)
@@ -439,8 +440,9 @@ class StudyResult:
 
 
 def scratch_directory(target, purpose: str = "tmp") -> Path:
-    """A new empty folder beside ``target`` (``.tmp-<name>-<purpose>-*``), with the umask's
-    permissions (:func:`tempfile.mkdtemp` alone gives ``0700``).
+    """A new empty folder beside ``target`` (``.tmp-<name>-<purpose>-<pid>-*``, so that a later
+    run can tell it stale once this process is gone: :mod:`casadi_model.outputs`), with the
+    umask's permissions (:func:`tempfile.mkdtemp` alone gives ``0700``).
 
     Parameters
     ----------
@@ -465,7 +467,7 @@ def scratch_directory(target, purpose: str = "tmp") -> Path:
     target = Path(target)
     try:
         target.parent.mkdir(parents=True, exist_ok=True)
-        tmp = Path(tempfile.mkdtemp(prefix=f".tmp-{target.name}-{purpose}-", dir=target.parent))
+        tmp = Path(tempfile.mkdtemp(prefix=scratch_prefix(target, purpose), dir=target.parent))
     except OSError as exc:
         from .errors import StudyError
 
@@ -481,20 +483,24 @@ def scratch_directory(target, purpose: str = "tmp") -> Path:
 
 
 @contextlib.contextmanager
-def atomic_directory(target):
+def atomic_directory(target, force: bool = False):
     """Yield a fresh temporary folder beside ``target``; on success it replaces ``target``.
 
     On any exception (or a kill) the temporary folder is removed or left as ``.tmp-*`` beside
-    it, and ``target`` keeps its earlier contents.
+    it, and ``target`` keeps its earlier contents. An existing ``target`` is replaced only if
+    it is a results folder (or empty; any folder with ``force``), never a file
+    (:func:`casadi_model.outputs.check_replaceable`), checked before and again at the swap.
     """
     target = Path(target)
     parent = target.parent
+    check_replaceable(target, force=force)
     tmp = scratch_directory(target)
     try:
         yield tmp
+        check_replaceable(target, force=force)
         old = None
         if target.exists():
-            old = parent / f".old-{target.name}-{os.getpid()}"
+            old = parent / old_name(target)
             if old.exists():
                 shutil.rmtree(old)
             os.replace(target, old)

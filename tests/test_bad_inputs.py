@@ -7,9 +7,10 @@ Every file in ``tests/bad_inputs/`` is a broken study whose header says what mus
     # schema: invalid | valid | unparsable      (used by test_schema.py)
     # requires-kind: <kind>                     (optional: skipped, with the reason, until it lands)
 
-Each case is run as ``python -m casadi_model run FILE --out DIR/out`` with an earlier results
-folder already in ``DIR/out``; it must exit 2 with exactly one line on stderr,
-``casadi-model: FILE: KEY: ...``, no traceback, and ``DIR/out`` byte-for-byte as it was. The same
+All cases run in one batch, ``python -m casadi_model run -j2 FILE...``, each with an earlier
+results folder already in its ``results/<case>/``; the batch must exit 2 with exactly one line
+on stderr per case, ``casadi-model: FILE: KEY: ...``, no traceback, and every earlier folder
+byte-for-byte as it was. The same
 file loaded and run in-process must raise exactly ``ErrorType`` for ``KEY``.
 
 Beyond the corpus: an output folder that cannot be written, YAML 1.2 numbers that must load as
@@ -27,7 +28,6 @@ import signal
 import subprocess
 import sys
 import time
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -110,7 +110,7 @@ def snapshot(folder: Path) -> dict[str, bytes]:
 def seed_earlier_results(out: Path) -> dict[str, bytes]:
     """An earlier results folder at ``out`` (what a failed run must not touch)."""
     out.mkdir(parents=True)
-    (out / "summary.json").write_text('{"study": "earlier", "value": 1.0}\n')
+    (out / "summary.json").write_text('{"kind": "modal", "study": "earlier", "value": 1.0}\n')
     (out / "table.csv").write_text("a_m,b_m\n1,2\n")
     (out / "notes.md").write_text("earlier run\n")
     return snapshot(out)
@@ -125,20 +125,79 @@ def skip_unless_kind(case: Case) -> None:
         )
 
 
+@dataclass
+class CaseRun:
+    """What the batch run said about one case: its lines on stderr and stdout."""
+
+    returncode: int
+    stderr: str
+    stdout: str
+
+
+def batch_lines(text: str, cases: list[Case]) -> tuple[dict[str, list[str]], list[str]]:
+    """Each case's lines of a batch's output (a line belongs to the case whose path starts it,
+    after ``casadi-model: ``), and the lines that belong to none (a traceback, say)."""
+    by_path = {c.cli_path: c.name for c in cases}
+    out = {c.name: [] for c in cases}
+    stray = []
+    for line in text.splitlines():
+        if not line.strip():
+            continue
+        rest = line.removeprefix("casadi-model: ")
+        path = rest.split(": ", 1)[0]
+        if path in by_path:
+            out[by_path[path]].append(line)
+        else:
+            stray.append(line)
+    return out, stray
+
+
 @pytest.fixture(scope="module")
-def cli_runs(tmp_path_factory):
-    """Run every corpus case through the CLI once, concurrently, each over an earlier result."""
+def corpus_batch(tmp_path_factory):
+    """Every corpus case in ONE ``casadi-model run -j2 CASE...`` (imports paid once), from a
+    folder where ``tests`` links to the project's, so that each case keeps its path as
+    written, and where ``results/<case>/`` holds an earlier result that must stay untouched."""
     runnable = [c for c in CASES if not c.kind or c.kind in known_kinds()]
-    bases = {c.name: tmp_path_factory.mktemp(c.name) for c in runnable}  # in this thread
+    base = tmp_path_factory.mktemp("corpus")
+    (base / "tests").symlink_to(ROOT / "tests", target_is_directory=True)
+    before = {c.name: seed_earlier_results(base / "results" / c.name) for c in runnable}
+    env = {**os.environ, "CASADI_MODEL_QUIET": "1"}
+    start = time.monotonic()
+    proc = subprocess.run(
+        [sys.executable, "-m", "casadi_model", "run", "-j2", *(c.cli_path for c in runnable)],
+        cwd=base,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=env,
+    )
+    elapsed = time.monotonic() - start
+    err, stray_err = batch_lines(proc.stderr, runnable)
+    out, stray_out = batch_lines(proc.stdout, runnable)
+    runs = {
+        c.name: (
+            CaseRun(proc.returncode, "\n".join(err[c.name]), "\n".join(out[c.name])),
+            base / "results" / c.name,
+            before[c.name],
+        )
+        for c in runnable
+    }
+    return runs, stray_err + stray_out, elapsed, base
 
-    def one(case: Case):
-        base = bases[case.name]
-        before = seed_earlier_results(base / "out")
-        proc = cli("run", case.cli_path, "--out", base / "out")
-        return case.name, (proc, base, before)
 
-    with ThreadPoolExecutor(max_workers=max(2, os.cpu_count() or 2)) as pool:
-        return dict(pool.map(one, runnable))
+@pytest.fixture(scope="module")
+def cli_runs(corpus_batch):
+    """``case name -> (its run, its results folder, that folder's earlier bytes)``."""
+    return corpus_batch[0]
+
+
+def test_corpus_batch_says_nothing_beyond_its_cases(corpus_batch):
+    runs, stray, elapsed, base = corpus_batch
+    assert not stray, "lines of no case (a traceback?):\n" + "\n".join(stray[:40])
+    assert sorted(p.name for p in (base / "results").iterdir()) == sorted(runs), (
+        "a failed run left files beside the results"
+    )
+    assert elapsed < 60, f"the corpus took {elapsed:.0f} s"
 
 
 def test_corpus_is_large_and_well_formed():
@@ -207,9 +266,8 @@ def test_cli_rejects_with_one_line_and_exit_2(case, cli_runs):
 @pytest.mark.parametrize("case", CASES, ids=CASE_IDS)
 def test_earlier_results_untouched(case, cli_runs):
     skip_unless_kind(case)
-    proc, base, before = cli_runs[case.name]
-    assert snapshot(base / "out") == before
-    assert sorted(p.name for p in base.iterdir()) == ["out"], "a failed run left files behind"
+    proc, folder, before = cli_runs[case.name]
+    assert snapshot(folder) == before
 
 
 @pytest.mark.parametrize("case", CASES, ids=CASE_IDS)
@@ -247,6 +305,19 @@ EXACT_MESSAGES = {
     "got '10_000'",
     "yaml11_sexagesimal": "expected a crank speed in rad/s, 0 <= speed <= 1e5, got '6:01'",
     "yaml11_boolean_yes": "expected a gravitational acceleration >= 0 in m/s^2, got 'yes'",
+    # issue 21: file-level attacks, each refused in one line without reading or expanding it
+    "yaml_alias_bomb": "more than 10000 nodes once its aliases are expanded (line 9): "
+    "refused (an alias bomb?)",
+    "yaml_deep_nesting": "nested deeper than 40 mappings and lists (line 7): refused",
+    "yaml_recursive_alias": "an alias inside the node it names (line 7): refused (it would "
+    "expand without end)",
+    "pump_is_a_folder": "'../../studies/pumps' is a folder, not a pump file",
+    "pump_is_dev_null": "'/dev/null' is a character device, not a pump file",
+    "pump_is_dev_zero": "'/dev/zero' is a character device, not a pump file",
+    "pump_is_etc_passwd": "'/etc/passwd' is not a pump file: expected a mapping with mass, "
+    "springs and excitation, got a plain text of {passwd} characters",
+    "key_with_a_newline": "unknown key; expected one of: description, kind, pump, "
+    "reproduces, title",
 }
 
 
@@ -255,9 +326,9 @@ def test_exact_messages(name, cli_runs):
     case = next(c for c in CASES if c.name == name)
     skip_unless_kind(case)
     proc = cli_runs[name][0]
-    assert (
-        proc.stderr.strip() == f"casadi-model: {case.cli_path}: {case.key}: {EXACT_MESSAGES[name]}"
-    )
+    expected = f"casadi-model: {case.cli_path}: {case.key}: {EXACT_MESSAGES[name]}"
+    pattern = re.escape(expected).replace(re.escape("{passwd}"), r"\d+")  # its length only
+    assert re.fullmatch(pattern, proc.stderr.strip()), proc.stderr
 
 
 def test_output_folder_below_a_file_cannot_be_written(tmp_path):

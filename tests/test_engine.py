@@ -115,7 +115,7 @@ def test_a_failing_save_leaves_the_earlier_folder(tmp_path, monkeypatch):
     study = write_study(tmp_path, samples=300, chunk=64)
     target = tmp_path / "results"
     target.mkdir()
-    (target / "summary.json").write_text("{}")
+    (target / "summary.json").write_text('{"kind": "tolerance"}')
     calls = {"n": 0}
     real = tolerance.evaluate_parameters
 
