@@ -54,7 +54,7 @@ TIGHT_RTOL = 1e-7
 LOOSE_RTOL = 1e-4
 RESIDUAL_ATOL = 1e-6
 SCALE_FLOOR = 1e-6
-OPTIMISER_KINDS = frozenset({"optimise", "calibrate", "pareto"})
+OPTIMISER_KINDS = frozenset({"optimise", "calibrate", "pareto", "solution_space"})
 #: summary keys that are wall-clock measurements, never compared
 TIMING_KEY = re.compile(r"(^|_)(time|elapsed|wall|duration|timing)(_s)?$|_time_s$|_seconds$")
 #: summary keys that are optimality residuals or multipliers (absolute tolerance)

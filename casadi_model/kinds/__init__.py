@@ -41,6 +41,7 @@ SCHEMAS = {
     "spring_design": "casadi_model.kinds.spring_design",
     "pareto": "casadi_model.kinds.pareto",
     "frf": "casadi_model.kinds.frf",
+    "solution_space": "casadi_model.kinds.solution_space",
 }
 
 

@@ -58,6 +58,33 @@ def limit_rows(prob, k: int) -> np.ndarray:
     return np.array([i for i, kind in enumerate(prob.g_kinds) if kind.startswith(tag)], int)
 
 
+def quantity_rows(model, objective: Objective, p_full, speed_index: int):
+    """``(rows, measure)`` of an objective at ``p_full`` (SX or MX): the rows a limit bounds
+    (one per speed for ``worst`` over a band, else the measure itself) and the measure.
+
+    Parameters
+    ----------
+    model : casadi_model.assembly.PumpModel
+        The pump's model (:func:`~casadi_model.assembly.model_for`).
+    objective : Objective
+    p_full : casadi.SX or casadi.MX
+        The parameter vector.
+    speed_index : int
+        The entry of ``excitation.speed`` in ``p``.
+
+    Returns
+    -------
+    rows : column of expressions
+    measure : scalar expression (the worst or mean over the band)
+    """
+    fq = quantity_function(model.n_springs, model.harmonics, objective.quantity, model.inclined)
+    speeds = np.asarray(objective.speeds, float) if objective.speeds else None
+    p_band = band_parameters(p_full, speeds, speed_index) if speeds is not None else p_full
+    vals = band_values(fq, p_band, len(speeds) if speeds is not None else 1)
+    measure = band_measure(vals, objective)
+    return (vals.T if objective.epigraph else measure), measure
+
+
 def limit_block(prob, k: int, p_full, z, q) -> Block:
     """The rows of limit ``k`` of ``prob`` (a Problem being built), and its Function.
 
@@ -65,19 +92,11 @@ def limit_block(prob, k: int, p_full, z, q) -> Block:
     ``prob.limit_scales[k]`` (the measure at the starting pump, 1 if that is 0).
     """
     lim = prob.limits[k]
-    obj = lim.objective
-    fq = quantity_function(
-        prob.model.n_springs, prob.model.harmonics, obj.quantity, prob.model.inclined
-    )
-    speeds = np.asarray(obj.speeds, float) if obj.speeds else None
-    p_band = band_parameters(p_full, speeds, prob.speed_index) if speeds is not None else p_full
-    vals = band_values(fq, p_band, len(speeds) if speeds is not None else 1)
-    measure = band_measure(vals, obj)
+    rows, measure = quantity_rows(prob.model, lim.objective, p_full, prob.speed_index)
     fn = ca.Function(f"limit_{k}", [z, q], [measure])
     scale = abs(float(fn(prob.z0, prob.q(1.0)))) or 1.0
     prob.limit_functions.append(fn)
     prob.limit_scales.append(scale)
-    rows = vals.T if obj.epigraph else measure
     n = int(rows.numel())
     return Block(
         g=[rows / scale],

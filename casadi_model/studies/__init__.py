@@ -39,6 +39,7 @@ RUNNERS = {
     "spring_design": "casadi_model.studies.spring_design",
     "pareto": "casadi_model.studies.pareto",
     "frf": "casadi_model.studies.frf",
+    "solution_space": "casadi_model.studies.solution_space",
 }
 
 

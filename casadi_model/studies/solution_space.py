@@ -1,0 +1,212 @@
+"""``kind: solution_space`` -- the largest tolerance box around a design in which every
+requirement holds (box-shaped solution spaces, Zimmermann & von Hoessle 2013).
+
+Study keys
+----------
+``design``
+    ``{<target>.<parameter>: value}``: the design the box is built around (default: the pump's
+    own value of each variable).
+``variables``
+    As ``kind: optimise`` (``{target, parameter, lower, upper, tie}``): whose tolerances are
+    sought; ``[lower, upper]`` is the widest range considered.
+``requirements``
+    ``<energy output>: {measure: worst | mean, max}`` (over ``speeds``; e.g.
+    ``transmitted_force_N: {measure: worst, max: 12.0}``) and ``max_sag_m``.
+``speeds``
+    The band of the energy requirements (default: the pump's speed).
+``verification``
+    ``{samples, seed}``: the Monte Carlo of uniform points in the box (default 100000, 0).
+
+Outputs: ``box.csv`` (``parameter, nominal, lower, upper, relative_width``; the relative width
+is ``(upper - lower) / |nominal|``), ``faces.csv`` (each face, its limiting requirement and the
+largest requirement ratio once it is widened by 10 %), ``projections.csv`` and
+``projections.png`` (the box in each pair of variables with the requirement boundaries),
+``summary.json`` and ``notes.md``. The method: :mod:`casadi_model.solution_space`.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..design_figures import plot_box
+from ..errors import StudyError
+from ..lazy import lazy_module
+from ..notes import solution_space as notes
+from ..optimise import Objective
+from ..optimise.design import pump_values
+from ..optimise.labels import param_unit
+from ..optimise.settings import variables_from
+from ..pump import Study
+from ..results import StudyResult
+from ..solution_space import Requirement, projection_grid, solution_box
+
+pd = lazy_module("pandas")
+
+UNIT_LABELS = {"N_m": "N/m", "Nm_rad": "N m/rad", "m": "m"}
+
+
+def requirements_from(study: Study) -> list[Requirement]:
+    """The requirements of the study, in file order."""
+    band = study.settings.get("speeds")
+    speeds = ()
+    if band is not None:
+        if band["count"] > 1 and not band["stop_rad_s"] > band["start_rad_s"]:
+            raise StudyError(study.source, "speeds.stop_rad_s", "a stop above start", band)
+        speeds = tuple(np.linspace(band["start_rad_s"], band["stop_rad_s"], band["count"]))
+    out = []
+    for name, raw in study.settings["requirements"].items():
+        if name == "max_sag_m":
+            out.append(Requirement(name, Objective("sag_m"), float(raw)))
+            continue
+        if not float(raw["max"]) > 0:
+            raise StudyError(study.source, f"requirements.{name}.max", "a limit > 0", raw["max"])
+        obj = Objective(name, speeds, raw.get("measure", "worst") if speeds else "mean")
+        out.append(Requirement(name, obj, float(raw["max"])))
+    return out
+
+
+def nominal_from(study: Study, variables) -> np.ndarray:
+    """The design values (``design``, else the pump's), checked against the ranges."""
+    from ..assembly import parameter_vector
+
+    values = pump_values(study.pump, variables, parameter_vector(study.pump)).astype(float)
+    design = study.settings.get("design", {})
+    names = [v.name for v in variables]
+    for key, value in design.items():
+        if key not in names:
+            raise StudyError(study.source, f"design.{key}", "one of " + ", ".join(names), key)
+        values[names.index(key)] = float(value)
+    for v, x in zip(variables, values):
+        if not v.lower <= x <= v.upper:
+            raise StudyError(
+                study.source,
+                f"design.{v.name}",
+                f"a value within the range [{v.lower:g}, {v.upper:g}]",
+                float(x),
+            )
+    return values
+
+
+def check(study: Study) -> str:
+    """The run-time checks of ``run`` without solving."""
+    variables = variables_from(study)
+    nominal_from(study, variables)
+    reqs = requirements_from(study)
+    return f"box of {len(variables)} variables under {len(reqs)} requirements"
+
+
+def run(study: Study) -> StudyResult:
+    """Build, verify and tabulate one solution box."""
+    variables = variables_from(study)
+    nominal = nominal_from(study, variables)
+    reqs = requirements_from(study)
+    ver = study.settings.get("verification", {})
+    try:
+        box = solution_box(
+            study.pump,
+            variables,
+            reqs,
+            nominal,
+            samples=int(ver.get("samples", 100_000)),
+            seed=int(ver.get("seed", 0)),
+        )
+    except ValueError as exc:
+        raise StudyError(study.source, "design", "", None, message=str(exc)) from None
+    grids = projection_grid(box.model, box) if len(variables) > 1 else {}
+    summary = summary_of(study, box)
+    tables = {"box": box_table(box), "faces": pd.DataFrame(box.faces)}
+    if grids:
+        tables["projections"] = projection_table(box, grids)
+    figures = {}
+    if grids:
+        figures["projections"] = lambda ax=None: plot_box(
+            box_plot_data(box, grids, study.title), ax=ax
+        )
+    texts = {"notes.md": notes.render(study.title, summary)}
+    return StudyResult(summary, tables, figures, texts, exit_status=0 if box.success else 3)
+
+
+def box_table(box) -> pd.DataFrame:
+    """``box.csv``: one row per variable."""
+    return pd.DataFrame(
+        {
+            "parameter": [v.name for v in box.variables],
+            "nominal": box.nominal,
+            "lower": box.lower,
+            "upper": box.upper,
+            "relative_width": (box.upper - box.lower) / np.abs(box.nominal),
+        }
+    )
+
+
+def projection_table(box, grids) -> pd.DataFrame:
+    """``projections.csv``: the grid of each pair with every requirement's ratio."""
+    parts = []
+    for (i, k), g in grids.items():
+        frame = pd.DataFrame(
+            {
+                "x_parameter": box.variables[i].name,
+                "y_parameter": box.variables[k].name,
+                "x": g["x"],
+                "y": g["y"],
+            }
+        )
+        for req, r in zip(box.requirements, g["ratios"]):
+            frame[f"{req.name}_ratio"] = r
+        parts.append(frame)
+    return pd.concat(parts, ignore_index=True)
+
+
+def summary_of(study: Study, box) -> dict:
+    """``summary.json`` of a box."""
+    return {
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "success": box.success,
+        "status": box.status,
+        "iterations": box.iterations,
+        "solve_time_s": box.solve_time_s,
+        "requirements": [
+            {
+                "name": r.name,
+                "quantity": r.objective.quantity,
+                "measure": r.objective.measure if r.objective.speeds else None,
+                "speeds": len(r.objective.speeds),
+                "max": r.limit,
+            }
+            for r in box.requirements
+        ],
+        "box": {
+            v.name: {
+                "nominal": float(x),
+                "lower": float(lo),
+                "upper": float(up),
+                "minus": float(x - lo),
+                "plus": float(up - x),
+                "relative_width": float((up - lo) / abs(x)),
+            }
+            for v, x, lo, up in zip(box.variables, box.nominal, box.lower, box.upper)
+        },
+        "nominal_ratios": box.nominal_ratios,
+        "monotone": box.monotone,
+        "faces": box.faces,
+        "verification": {
+            "monte_carlo": box.monte_carlo,
+            "widened_faces_fail": all(f["limit"] != "none" for f in box.faces),
+        },
+    }
+
+
+def box_plot_data(box, grids, title: str) -> dict:
+    """What :func:`~casadi_model.design_figures.plot_box` draws (numbers only)."""
+    return {
+        "names": [v.name for v in box.variables],
+        "units": {v.name: UNIT_LABELS.get(param_unit(v.parameter)) for v in box.variables},
+        "nominal": box.nominal,
+        "lower": box.lower,
+        "upper": box.upper,
+        "requirements": [r.name for r in box.requirements],
+        "grids": grids,
+        "title": title,
+    }
