@@ -21,7 +21,7 @@ import textwrap
 
 import numpy as np
 
-from .optimise.labels import OBJECTIVE_LABELS
+from .labels import OBJECTIVE_LABELS
 from .plotting import new_figure
 
 LABELS = {**OBJECTIVE_LABELS, "sag_m": "static sag under gravity"}

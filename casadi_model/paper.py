@@ -255,6 +255,15 @@ PAPER_FIGURES: dict[str, PaperFigure] = {
 }
 
 
+#: The figure of :data:`PAPER_FIGURES` that draws the objective against a variable in each of
+#: the paper's optimisations (``paper: opt1 | opt2`` of an optimise study): opt1 (Fig. 13)
+#: against Kzz of the suspension, opt2 (Fig. 14) against the shockloop's position.
+OPTIMISATION_CURVES: dict[str, dict[str, str]] = {
+    "opt1": {"kzz": "Fig. 13"},
+    "opt2": {"rx": "Fig. 14", "ry": "Fig. 14"},
+}
+
+
 def paper_figure(key: str) -> PaperFigure:
     """The caption and claim of a paper figure (``"Fig. 7"``, ``"Table 2"``).
 

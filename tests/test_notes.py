@@ -207,13 +207,26 @@ def _every_kind():
 
 @pytest.mark.parametrize("kind", _every_kind())
 def test_runner_imports_no_runner_and_no_private_name(kind):
-    """Shared helpers live in core modules: a runner imports neither another runner nor a
+    """Shared helpers live in core modules: a runner (``studies/<kind>.py``, or the package
+    ``studies/<kind>/`` whose modules import each other) imports neither another runner nor a
     ``_private`` name of any module."""
     import ast
     from pathlib import Path
 
-    source = Path(__file__).parents[1] / "casadi_model" / "studies" / f"{kind}.py"
-    for node in ast.walk(ast.parse(source.read_text())):
-        if isinstance(node, ast.ImportFrom):
-            assert not (node.level == 1), f"{kind} imports the runner .{node.module}"
-            assert not any(a.name.startswith("_") for a in node.names), (kind, node.module)
+    studies = Path(__file__).parents[1] / "casadi_model" / "studies"
+    files = sorted((studies / kind).glob("*.py")) or [studies / f"{kind}.py"]
+    for source in files:
+        package = ["casadi_model", "studies"] + ([kind] if source.parent.name == kind else [])
+        for node in ast.walk(ast.parse(source.read_text())):
+            if isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = package[: len(package) - node.level + 1] + [node.module or ""]
+                    module = ".".join(p for p in base if p)
+                else:
+                    module = node.module or ""
+                if module.startswith("casadi_model.studies."):
+                    own = f"casadi_model.studies.{kind}"
+                    assert module == own or module.startswith(own + "."), (
+                        f"{kind} imports the runner {module}"
+                    )
+                assert not any(a.name.startswith("_") for a in node.names), (kind, node.module)

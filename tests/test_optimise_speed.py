@@ -21,7 +21,6 @@ from casadi_model.optimise import (
     build_problem,
     kkt_residual,
 )
-from casadi_model.optimise.computation import constraint_prices
 from casadi_model.optimise.settings import settings_from
 from casadi_model.optimise.verify import (
     DEFAULT_BUDGET,
@@ -32,6 +31,7 @@ from casadi_model.optimise.verify import (
     plan_chunks,
 )
 from casadi_model.studies import run_study
+from casadi_model.studies.optimise.computation import constraint_prices
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDIES = ROOT / "studies"

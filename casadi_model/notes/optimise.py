@@ -1,6 +1,6 @@
 """``notes.md`` of ``kind: optimise``: sentences rendered from the numbers a run computed.
 
-Every function here formats numbers of an :class:`casadi_model.optimise.computation.OptimiseRun`
+Every function here formats numbers of an :class:`casadi_model.studies.optimise.computation.OptimiseRun`
 (or its summary blocks); none fits, solves or evaluates the model. Text about the paper (its
 captions and claims from :data:`casadi_model.paper.PAPER_FIGURES`, FINDINGS citations, the
 Table 1 steel) appears only in a study that reproduces the paper (``reproduces:`` or
@@ -17,7 +17,7 @@ ipopt failed: return status `Infeasible_Problem_Detected` after 12 iterations. N
 
 from __future__ import annotations
 
-from ..optimise.labels import UNITS, spring_list, symbol
+from ..labels import UNITS, spring_list, symbol
 from ..paper import PAPER_FIGURES, TABLE1_SPRING, published
 
 STRUCTURAL_ZEROS = ("excitation.rod_length", "gravity")
@@ -289,7 +289,7 @@ def alternatives_text(run) -> str:
 def levers_text(frame, summary: dict) -> str:
     """Notes paragraph: per objective, the value after each one-at-a-time change.
 
-    ``summary``: :func:`casadi_model.optimise.computation.lever_summary` of ``frame``.
+    ``summary``: :func:`casadi_model.studies.optimise.comparisons.lever_summary` of ``frame``.
     """
     lines = [
         "## One-at-a-time levers (levers.csv)\n",

@@ -435,18 +435,6 @@ class RobustProblem(Problem):
         return ok
 
 
-def build_for(
-    pump, variables, objective, resonance=None, sag=None, ipopt=None, method="ipopt", transient=None
-) -> Problem:
-    """:func:`build_robust` for a :class:`RobustObjective`, else :func:`~.problem.build_problem`
-    (``transient``: the clearance constraint, nominal objectives only)."""
-    if isinstance(objective, RobustObjective):
-        if transient is not None:
-            raise ValueError("a robust objective does not combine with constraints.transient")
-        return build_robust(pump, variables, objective, resonance, sag, ipopt, method)
-    return build_problem(pump, variables, objective, resonance, sag, ipopt, method, transient)
-
-
 def build_robust(
     pump,
     variables,
@@ -460,38 +448,8 @@ def build_robust(
     return RobustProblem(pump, variables, objective, resonance, sag, ipopt, method)
 
 
-# ---------------------------------------------------------------------------- study settings
-
-#: study keys that a robust objective does not combine with (their tables are nominal)
-NOT_WITH_ROBUST = ("compare", "levers", "sensitivity", "paper", "paper_design")
 #: quantities the independent Monte Carlo evaluates (tolerance.py's batched outputs)
 ENERGY_AT_PUMP_SPEED = ("paper_total_J", "cycle_mean_total_J")
-
-
-def robust_settings(study, base: Objective) -> RobustObjective:
-    """The study's robust objective, checked (one-line :class:`StudyError`)."""
-    raw = study.settings["objective"]
-    for key in NOT_WITH_ROBUST:
-        if key in study.settings:
-            raise StudyError(
-                study.source,
-                key,
-                "no " + key + " together with a robust objective (its tables are nominal)",
-                "given",
-            )
-    pump_speed = (float(study.pump.excitation.speed),)
-    if base.quantity != "transmitted_force_N" and not (
-        base.quantity in ENERGY_AT_PUMP_SPEED and base.speeds in ((), pump_speed)
-    ):
-        raise StudyError(
-            study.source,
-            "objective.quantity",
-            "transmitted_force_N (any speeds) "
-            "or paper_total_J / cycle_mean_total_J at the pump's speed (what the "
-            "independent Monte Carlo evaluates)",
-            base.quantity,
-        )
-    return robust_from(raw["robust"], base, study.pump, study.source)
 
 
 # ---------------------------------------------------------------------------- verification

@@ -18,7 +18,7 @@ from .constraints import ResonanceConstraint, SagConstraint
 from .design import Variable
 from .feasibility import bound_infeasibility
 from .objectives import Objective
-from .robust import robust_settings
+from .robust import ENERGY_AT_PUMP_SPEED, RobustObjective, robust_from
 from .transient_constraint import SpeedProfile, TransientConstraint
 
 VERIFICATION_DEFAULTS = {
@@ -27,6 +27,36 @@ VERIFICATION_DEFAULTS = {
     "scipy": True,
     "budget": 50_000,
 }  # = verify.DEFAULT_BUDGET (evaluations)
+
+
+#: study keys that a robust objective does not combine with (their tables are nominal)
+NOT_WITH_ROBUST = ("compare", "levers", "sensitivity", "paper", "paper_design")
+
+
+def robust_settings(study, base: Objective) -> RobustObjective:
+    """The study's robust objective, checked (one-line :class:`StudyError`)."""
+    raw = study.settings["objective"]
+    for key in NOT_WITH_ROBUST:
+        if key in study.settings:
+            raise StudyError(
+                study.source,
+                key,
+                "no " + key + " together with a robust objective (its tables are nominal)",
+                "given",
+            )
+    pump_speed = (float(study.pump.excitation.speed),)
+    if base.quantity != "transmitted_force_N" and not (
+        base.quantity in ENERGY_AT_PUMP_SPEED and base.speeds in ((), pump_speed)
+    ):
+        raise StudyError(
+            study.source,
+            "objective.quantity",
+            "transmitted_force_N (any speeds) "
+            "or paper_total_J / cycle_mean_total_J at the pump's speed (what the "
+            "independent Monte Carlo evaluates)",
+            base.quantity,
+        )
+    return robust_from(raw["robust"], base, study.pump, study.source)
 
 
 def objective_unit(quantity: str) -> str:

@@ -19,9 +19,9 @@ import textwrap
 
 import numpy as np
 
+from ..labels import OBJECTIVE_LABELS, UNITS, param_label
 from ..paper import published
 from ..plotting import PAPER_STYLE, new_figure
-from .labels import OBJECTIVE_LABELS, UNITS, param_label
 
 
 def _wrapped(title: str, width: int) -> str:

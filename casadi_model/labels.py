@@ -1,4 +1,4 @@
-"""Names and units of the optimisation's quantities, shared by its tables, figures and notes.
+"""Names and units of the design parameters and objectives, shared by tables, figures and notes.
 
 Examples
 --------
@@ -8,7 +8,7 @@ Examples
 
 from __future__ import annotations
 
-from ..pump import RIGIDITY_KEYS
+from .pump import RIGIDITY_KEYS
 
 UNITS = {"J": "J", "N": "N", "Nm": "N m"}
 PARAM_SYMBOLS = {

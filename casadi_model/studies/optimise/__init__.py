@@ -66,21 +66,25 @@ the log, and no optimum. A constraint that no design within the variable bounds 
 best case over the box, evaluated before solving) is a one-line ``StudyError`` naming the
 constraint, its best value and the limit (exit 2; ``casadi-model check`` reports it too).
 
-Layout: this module holds the schema and the runner; the settings are read by
-:mod:`casadi_model.optimise.settings`, the numbers computed by
-:mod:`casadi_model.optimise.computation`, the figures drawn by
-:mod:`casadi_model.optimise.figures` and the notes written by :mod:`casadi_model.notes.optimise`.
+Layout: the keys are :mod:`casadi_model.kinds.optimise`; the NLP (problems, objectives,
+constraints, verification) and the reading of the study's keys into its pieces
+(:mod:`casadi_model.optimise.settings`, shared with kind pareto) are the library
+:mod:`casadi_model.optimise`. This package is the runner: :func:`run` here,
+:mod:`.computation` (solve, prove, summary and tables; :class:`~.outcome.OptimiseRun`),
+:mod:`.comparisons` (levers, curves, alternatives, sensitivity), :mod:`.clearance` (the
+start-and-stop clearance of the optimum) and :mod:`.paper_rows` (the comparison with the
+paper's two optimisations). Its figures are :mod:`casadi_model.figures.optimise`, its notes
+:mod:`casadi_model.notes.optimise`.
 """
 
 from __future__ import annotations
 
-from ..notes import optimise as notes
-from ..optimise.computation import OptimiseRun, compute, summary_of, tables_of
-from ..optimise.figures import figures_of
-from ..optimise.robust import build_for
-from ..optimise.settings import settings_from
-from ..pump import Study
-from ..results import StudyResult
+from ...figures.optimise import figures_of
+from ...notes import optimise as notes
+from ...optimise.settings import settings_from
+from ...pump import Study
+from ...results import StudyResult
+from .computation import OptimiseRun, build_for, compute, summary_of, tables_of
 
 
 def check(study: Study) -> None:
@@ -89,7 +93,7 @@ def check(study: Study) -> None:
 
     Returns the verification the study asks for (``grid: ... (budget N)``), which
     ``casadi-model check`` prints."""
-    from ..optimise.verify import grid_plan
+    from ...optimise.verify import grid_plan
 
     st = settings_from(study)
     ver = st.verification

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..paper import published
-from ..results import comparison_row
+from ...paper import published
+from ...results import comparison_row
 
 
 def _truncated_row(quantity, pub, ours, note):
