@@ -30,11 +30,11 @@ import numpy as np
 
 from ..design_figures import plot_box
 from ..errors import StudyError
+from ..labels import param_unit
 from ..lazy import lazy_module
 from ..notes import solution_space as notes
 from ..optimise import Objective
 from ..optimise.design import pump_values
-from ..optimise.labels import param_unit
 from ..optimise.settings import variables_from
 from ..pump import Study
 from ..results import StudyResult
