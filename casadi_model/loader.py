@@ -316,8 +316,17 @@ def spring_mount_from_mapping(raw: dict, file, key: str) -> dict:
     out = {}
     if "axis" in raw:
         axis = np.asarray(raw["axis"], dtype=float)
-        if not np.linalg.norm(axis) > 1e-12:
-            raise StudyError(file, key + ".axis", "a non-zero axis direction", raw["axis"])
+        with np.errstate(over="ignore"):
+            length = np.linalg.norm(axis)
+        if not 1e-12 < length < np.inf:
+            raise StudyError(
+                file,
+                key + ".axis",
+                "a non-zero axis direction of finite length",
+                None,
+                message=f"expected a non-zero axis direction of finite length, got length "
+                f"{length:.3g} (only its direction counts: scale it)",
+            )
         out["orientation"] = angles_from_axis(axis, float(raw.get("roll_rad", 0.0)))
     elif "roll_rad" in raw:
         out["orientation"] = (0.0, 0.0, float(raw["roll_rad"]))
@@ -335,6 +344,14 @@ def spring_mount_from_mapping(raw: dict, file, key: str) -> dict:
             )
         out["orientation"] = angles_from_rotation(rotation)
     damping = raw.get("damping", {})
+    if "loss_factor" in damping and "c" in damping:
+        raise StudyError(
+            file,
+            key + ".damping.c",
+            "either loss_factor or c",
+            None,
+            message="expected either loss_factor (hysteretic) or c (viscous), not both",
+        )
     if "loss_factor" in damping:
         out["loss_factor"] = float(damping["loss_factor"])
     if "c" in damping:
@@ -398,6 +415,7 @@ def helical_from_mapping(raw: dict, file, key: str) -> dict:
             f"{index:.4g} (mean_radius {out['mean_radius']!r} m, wire_diameter "
             f"{out['wire_diameter']!r} m)",
         )
+    check_coil_geometry(out, file, key)
     if (
         "installed_length" in out
         and "free_length" in out
@@ -410,6 +428,52 @@ def helical_from_mapping(raw: dict, file, key: str) -> dict:
             out["installed_length"],
         )
     return {k: (v if isinstance(v, str) else float(v)) for k, v in out.items()}
+
+
+def check_coil_geometry(h: dict, file, key: str) -> None:
+    """Refuse (one line) a helical spring that cannot exist: ``E`` and ``G`` implying a
+    Poisson's ratio ``nu = E / (2 G) - 1`` outside (-1, 0.5], ``total_coils`` below
+    ``active_coils``, or a free length below the solid height ``total_coils * d``.
+
+    Examples
+    --------
+    >>> check_coil_geometry({"E": 1e13, "G": 1e8, "active_coils": 5, "wire_diameter": 0.002},
+    ...                     "s.yaml", "springs[0].helical")
+    Traceback (most recent call last):
+    ...
+    casadi_model.errors.StudyError: s.yaml: springs[0].helical.G: expected E and G with a \
+Poisson's ratio nu = E / (2 G) - 1 in (-1, 0.5], got nu = 5e+04 (E 1e+13 Pa, G 1e+08 Pa)
+    """
+    nu = float(h["E"]) / (2 * float(h["G"])) - 1
+    if not -1 < nu <= 0.5:
+        raise StudyError(
+            file,
+            key + ".G",
+            "E and G with a Poisson's ratio in (-1, 0.5]",
+            None,
+            message="expected E and G with a Poisson's ratio nu = E / (2 G) - 1 in (-1, 0.5], "
+            f"got nu = {nu:.4g} (E {float(h['E']):.4g} Pa, G {float(h['G']):.4g} Pa)",
+        )
+    n = float(h["active_coils"])
+    total = float(h.get("total_coils", n + 2))
+    if "total_coils" in h and total < n:
+        raise StudyError(
+            file,
+            key + ".total_coils",
+            f"total coils >= active_coils ({n:g})",
+            h["total_coils"],
+        )
+    solid = total * float(h["wire_diameter"])
+    if "free_length" in h and float(h["free_length"]) < solid:
+        raise StudyError(
+            file,
+            key + ".free_length",
+            "a free length above the solid height",
+            None,
+            message=f"expected a free length above the solid height total_coils x "
+            f"wire_diameter = {total:g} x {float(h['wire_diameter']):g} m = {solid:.4g} m, got "
+            f"{float(h['free_length']):.4g} m",
+        )
 
 
 def helical_rigidity(helical: dict) -> Rigidity:
@@ -574,4 +638,14 @@ def excitation_loads_from_mapping(raw: dict, file, key: str) -> dict:
         )
         for ld in raw.get("loads", ())
     )
-    return {"loads": loads, "slider_crank": bool(raw.get("slider_crank", True))}
+    slider_crank = bool(raw.get("slider_crank", True))
+    if not slider_crank and not loads and "gas" not in raw:
+        raise StudyError(
+            file,
+            key + ".slider_crank",
+            "some excitation",
+            None,
+            message="expected some excitation: slider_crank: false with no loads (and no gas) "
+            "leaves nothing to drive the pump, every response would be zero",
+        )
+    return {"loads": loads, "slider_crank": slider_crank}

@@ -208,6 +208,16 @@ def _width(entry: dict, nominal: float, file, key: str) -> float:
                 dist,
             )
         return float(width) if given[0].startswith("relative") else float(width) / nominal
+    if given[0].startswith("relative") and nominal == 0 and width > 0:
+        absolute = given[0].removeprefix("relative_")
+        raise StudyError(
+            file,
+            f"{key}.{given[0]}",
+            f"an absolute {absolute} for a parameter whose nominal value is 0",
+            None,
+            message=f"expected {absolute} (absolute): a relative width of a nominal value 0 "
+            "is 0, it would scatter nothing",
+        )
     return float(width) * abs(nominal) if given[0].startswith("relative") else float(width)
 
 

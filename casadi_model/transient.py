@@ -149,8 +149,17 @@ def clearance_points_from(entries, source, key: str = "clearance") -> tuple:
         d, k = c["direction"], f"{key}[{i}]"
         if isinstance(d, str) and d not in RADIAL:
             raise StudyError(source, k + ".direction", "a 3-vector or 'radial_xy' or 'radial'", d)
-        if not isinstance(d, str) and not np.linalg.norm(np.asarray(d, dtype=float)) > 0:
-            raise StudyError(source, k + ".direction", "a non-zero 3-vector", d)
+        with np.errstate(over="ignore"):
+            length = 1.0 if isinstance(d, str) else np.linalg.norm(np.asarray(d, dtype=float))
+        if not 0 < length < np.inf:
+            raise StudyError(
+                source,
+                k + ".direction",
+                "a non-zero 3-vector of finite length",
+                None,
+                message=f"expected a non-zero 3-vector of finite length, got length {length:.3g} "
+                "(only its direction counts: scale it)",
+            )
         if c["name"] in seen:
             raise StudyError(source, k + ".name", "a name not used before", c["name"])
         seen.add(c["name"])

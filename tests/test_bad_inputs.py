@@ -271,11 +271,11 @@ def test_earlier_results_untouched(case, cli_runs):
 
 
 @pytest.mark.parametrize("case", CASES, ids=CASE_IDS)
-def test_in_process_error_type_and_key(case):
+def test_in_process_error_type_and_key(case, tmp_path):
     skip_unless_kind(case)
     expected = getattr(errors, case.error)
     with pytest.raises(errors.CasadiModelError) as info:
-        run_study(load_study(case.path))
+        run_study(load_study(case.path)).save(tmp_path)  # a streamed kind computes as it saves
     exc = info.value
     assert type(exc) is expected, f"{type(exc).__name__}: {exc}"
     if isinstance(exc, errors.StudyError):
@@ -318,6 +318,24 @@ EXACT_MESSAGES = {
     "springs and excitation, got a plain text of {passwd} characters",
     "key_with_a_newline": "unknown key; expected one of: description, kind, pump, "
     "reproduces, title",
+    # issue 21: inputs that used to run into silently wrong numbers
+    "helical_poisson_impossible": "expected E and G with a Poisson's ratio nu = E / (2 G) - 1 "
+    "in (-1, 0.5], got nu = 5e+04 (E 1e+13 Pa, G 1e+08 Pa)",
+    "helical_total_below_active": "expected total coils >= active_coils (6), got 4",
+    "helical_free_length_below_solid": "expected a free length above the solid height "
+    "total_coils x wire_diameter = 8 x 0.001 m = 0.008 m, got 0.005 m",
+    "damping_loss_factor_and_c": "expected either loss_factor (hysteretic) or c (viscous), "
+    "not both",
+    "transient_direction_overflow": "expected a non-zero 3-vector of finite length, got "
+    "length inf (only its direction counts: scale it)",
+    "tolerance_sobol_one_sample": "expected a power of two >= 16 with sobol_indices (SALib's "
+    "base N; fewer gives indices and intervals without meaning), got 1",
+    "tolerance_relative_sd_of_zero": "expected sd (absolute): a relative width of a nominal "
+    "value 0 is 0, it would scatter nothing",
+    "tolerance_all_unphysical": "every one of the 8 samples leaves the pump unphysical (mass "
+    "matrix or stiffness not positive definite): nothing to summarise; narrow the scatter",
+    "spring_design_bounds_in_mm": "expected a wire_diameter bound <= 0.1 m (SI: millimetres "
+    "written as metres?), got 1.6",
 }
 
 
@@ -428,7 +446,9 @@ def test_killed_run_leaves_earlier_results_intact(tmp_path):
 #: kinds check these only inside ``run`` (optimise variable bounds and targets, parametric
 #: variant targets, the resonance check of ``response``). A validation gap reported to the lead;
 #: strict, so the mark must go once ``check`` catches them.
-CHECK_MISSES: set = set()  # every run-time check also runs in `casadi-model check`
+#: Every run-time check also runs in `casadi-model check`, except what only the samples can tell:
+#: that every sample of a tolerance run is unphysical is known once they are evaluated.
+CHECK_MISSES: set = {"tolerance_all_unphysical"}
 
 
 @pytest.mark.parametrize(

@@ -47,6 +47,7 @@ from ..optimise.spring_design import (
 from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import StudyResult
+from ..schema import HELICAL_SCHEMA
 from ..variants import apply_variant
 
 
@@ -75,6 +76,7 @@ def variables_of(study: Study) -> tuple:
                 )
         if raw["parameter"] in GEOMETRY_PARAMETERS and not raw["lower"] > 0:
             raise StudyError(study.source, key + ".lower", "a bound > 0", raw["lower"])
+        check_plausible_bounds(study, raw, key)
         if not raw["lower"] < raw["upper"]:
             raise StudyError(
                 study.source,
@@ -88,6 +90,31 @@ def variables_of(study: Study) -> tuple:
             )
         )
     return tuple(out)
+
+
+def check_plausible_bounds(study: Study, raw: dict, key: str) -> None:
+    """Geometry bounds within what the pump file's own plausibility bounds allow (a wire
+    below 0.1 m, a coil radius below 0.5 m: millimetres typed as metres are refused), angles
+    within one turn either way (degrees typed as radians)."""
+    par = raw["parameter"]
+    if par in ANGLE_PARAMETERS:
+        limit, unit = 2 * math.pi, "rad (one turn either way; degrees written as radians?)"
+        low_ok = raw["lower"] >= -limit
+    else:
+        limit = HELICAL_SCHEMA["properties"][par].get("maximum")
+        unit, low_ok = "m (SI: millimetres written as metres?)", True
+    if limit is None:
+        return
+    for side in ("lower", "upper"):
+        if raw[side] > limit or (side == "lower" and not low_ok):
+            raise StudyError(
+                study.source,
+                f"{key}.{side}",
+                f"a {par} bound within +-{limit:.4g} {unit}"
+                if par in ANGLE_PARAMETERS
+                else f"a {par} bound <= {limit:g} {unit}",
+                raw[side],
+            )
 
 
 def limits_of(study: Study) -> DesignLimits:

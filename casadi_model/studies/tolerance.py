@@ -28,7 +28,7 @@ import numpy as np
 
 from ..assembly import model_for, parameter_vector
 from ..engine import Execution, check_reachable, execution_from, map_chunks
-from ..errors import StudyError
+from ..errors import ModelError, StudyError
 from ..modal import eigenmodes
 from ..notes.tolerance import tolerance_notes
 from ..plotting import new_figure, save_figure
@@ -87,6 +87,11 @@ def reference_of(study: Study, speeds: np.ndarray) -> Reference:
     )
 
 
+#: the smallest Saltelli base N with sobol_indices (below it the estimates and their bootstrap
+#: intervals are noise: N = 1 gives S1 = 1.37 with a 4e-16 interval)
+MIN_SOBOL_BASE = 16
+
+
 def plan_of(study: Study, execution: Execution | None = None) -> TolerancePlan:
     """The study's :class:`~casadi_model.tolerance.TolerancePlan` (validates every key)."""
     s = study.settings
@@ -97,11 +102,12 @@ def plan_of(study: Study, execution: Execution | None = None) -> TolerancePlan:
     chunk = execution.chunk_rows
     evaluations = samples
     if saltelli:
-        if samples & (samples - 1):
+        if samples & (samples - 1) or samples < MIN_SOBOL_BASE:
             raise StudyError(
                 study.source,
                 "samples",
-                "a power of two with sobol_indices (SALib's base N)",
+                f"a power of two >= {MIN_SOBOL_BASE} with sobol_indices (SALib's base N; "
+                "fewer gives indices and intervals without meaning)",
                 samples,
             )
         per = 2 * spec.dimension + 2
@@ -292,6 +298,13 @@ def figure_makers(read, plan: TolerancePlan, summary: dict, title: str) -> dict:
 def _finish(study: Study, plan: TolerancePlan):
     def finish(directory: Path, header: dict):
         read = column_reader(directory / "samples.parquet")
+        physical = read("physical")
+        if physical.size and not physical.any():
+            raise ModelError(
+                f"{study.source}: scatter: every one of the {physical.size} samples leaves the "
+                "pump unphysical (mass matrix or stiffness not positive definite): nothing to "
+                "summarise; narrow the scatter"
+            )
         summary = summarise(read, plan)
         makes = figure_makers(read, plan, summary, study.title)
         notes = tolerance_notes(study, plan, {**header, **summary})
