@@ -73,11 +73,25 @@ VARIABLE_SCHEMA = object_schema(
     },
     ("target", "parameter", "lower", "upper"),
 )
+MOUNT_OBJECTIVES = ("decoupling", "tra_alignment")  # = optimise.mounts.MOUNT_OBJECTIVES
+DOF_NAME = {"type": "string", "enum": ["x", "y", "z", "thx", "thy", "thz"]}
+FREQUENCY_HZ = number_schema("a frequency in Hz >= 0", "1", minimum=0, maximum=1e5)
 SETTINGS = {
     "objective": {
         "if": {"type": "string"},
-        "then": OBJECTIVE_SCHEMA,
+        "then": {
+            **OBJECTIVE_SCHEMA,
+            "enum": [*ENERGY_OUTPUTS, *MOUNT_OBJECTIVES],
+            "x-expected": "one of " + ", ".join([*ENERGY_OUTPUTS, *MOUNT_OBJECTIVES]),
+        },
         "else": OBJECTIVE_MAPPING_SCHEMA,
+    },
+    "objective_dofs": {
+        "type": "array",
+        "items": DOF_NAME,
+        "minItems": 1,
+        "uniqueItems": True,
+        "x-expected": "a list of DOF names (x y z thx thy thz)",
     },
     "speed": SPEED_SCHEMA,
     "speeds": SPEEDS_SCHEMA,
@@ -105,6 +119,32 @@ SETTINGS = {
                 },
                 ("band_rad_s", "side"),
             ),
+            "decoupling": {
+                "type": "array",
+                "minItems": 1,
+                "items": object_schema(
+                    {
+                        "mode_dof": DOF_NAME,
+                        "min_share": number_schema(
+                            "a kinetic-energy share in (0.5, 1]",
+                            "1",
+                            exclusiveMinimum=0.5,
+                            maximum=1,
+                        ),
+                    },
+                    ("mode_dof", "min_share"),
+                ),
+                "x-expected": "a list of {mode_dof, min_share}",
+            },
+            "frequency_windows": {
+                "type": "array",
+                "minItems": 1,
+                "items": object_schema(
+                    {"mode_dof": DOF_NAME, "min_Hz": FREQUENCY_HZ, "max_Hz": FREQUENCY_HZ},
+                    ("mode_dof",),
+                ),
+                "x-expected": "a list of {mode_dof, min_Hz, max_Hz}",
+            },
             "max_sag_m": number_schema(
                 "a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1
             ),

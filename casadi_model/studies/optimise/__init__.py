@@ -81,6 +81,7 @@ from __future__ import annotations
 
 from ...figures.optimise import figures_of
 from ...notes import optimise as notes
+from ...optimise.mount_settings import is_mount_study
 from ...optimise.settings import settings_from
 from ...pump import Study
 from ...results import StudyResult
@@ -95,6 +96,10 @@ def check(study: Study) -> None:
     ``casadi-model check`` prints."""
     from ...optimise.verify import grid_plan
 
+    if is_mount_study(study):
+        from ..optimise_mounts import check as check_mounts
+
+        return check_mounts(study)
     st = settings_from(study)
     ver = st.verification
     speeds = len(st.objective.speeds) or 1
@@ -109,7 +114,12 @@ def check(study: Study) -> None:
 
 
 def run(study: Study) -> StudyResult:
-    """Optimise, verify and tabulate one ``optimise`` study."""
+    """Optimise, verify and tabulate one ``optimise`` study (a mount-metric study by
+    :mod:`casadi_model.studies.optimise_mounts`)."""
+    if is_mount_study(study):
+        from ..optimise_mounts import run as run_mounts
+
+        return run_mounts(study)
     st = settings_from(study)
     prob = build_for(
         study.pump,
