@@ -56,7 +56,7 @@ import numpy as np
 
 from ..assembly import DOF, model_for, parameter_vector
 from ..metrics import torque_roll_axis
-from ..modal import mac, modal_analysis
+from ..modal import eigenmodes, mac
 from .design import design_map, pump_values, selection_matrix
 from .options import solver_options
 
@@ -157,14 +157,14 @@ class MountProblem:
         with tempfile.NamedTemporaryFile(prefix="ipopt-", suffix=".log", delete=False) as fh:
             self.log_path = fh.name
         opts = solver_options(
-            "ipopt", {"max_iter": 200, **(ipopt or {})}, self.log_path, 1, "condensed"
+            "ipopt", {"max_iter": 60, **(ipopt or {})}, self.log_path, 1, "condensed"
         )
         self.solver = ca.nlpsol("mounts", "ipopt", {"x": self.w, "f": f, "g": self.g}, opts)
 
     # -- the parts ---------------------------------------------------------------------------
     def _start_modes(self) -> None:
         K0, M0 = (np.asarray(a) for a in self.km_function(self.z0))
-        modal = modal_analysis(K0, M0)
+        modal = eigenmodes(K0, M0)
         self.scale = 1.0 / np.sqrt(np.diag(M0))
         self.start = {}
         for d in self.mode_dofs:
@@ -262,7 +262,7 @@ class MountProblem:
     def initial_w(self, z0) -> np.ndarray:
         """``z0`` and the tracked eigenpairs at ``z0`` (matched to the start modes by MAC)."""
         K, M = (np.asarray(a) for a in self.km_function(z0))
-        modal = modal_analysis(K, M)
+        modal = eigenmodes(K, M)
         parts = [np.asarray(z0, float)]
         for d in self.mode_dofs:
             _, lam0, shape0 = self.start[d]

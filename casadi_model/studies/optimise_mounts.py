@@ -22,10 +22,11 @@ import numpy as np
 from ..assembly import DOF
 from ..lazy import lazy_module
 from ..metrics import decoupling
-from ..modal import mac, modal_analysis
+from ..modal import eigenmodes, mac
 from ..notes.mounts import render as render_notes
 from ..optimise.mount_settings import mount_settings_from
 from ..optimise.mounts import MountProblem, verify_design
+from ..optimise.verify import halton_points
 from ..plotting import new_figure
 from ..pump import Study
 from ..results import StudyResult
@@ -57,12 +58,10 @@ def check(study: Study) -> str:
 
 def multistarts(prob: MountProblem, count: int, best: float) -> list[dict]:
     """Solves from ``count`` points of a Halton sequence in the box (unscrambled: deterministic)."""
-    from scipy.stats import qmc
-
     rows = []
     if count <= 0:
         return rows
-    starts = qmc.Halton(d=prob.n, scramble=False).random(count + 1)[1:]
+    starts = halton_points(prob.n, count)  # (count, n), skipping the origin
     for k, z0 in enumerate(starts):
         sol = prob.solve(z0)
         check = verify_design(prob, sol.z)
@@ -101,11 +100,12 @@ def run(study: Study) -> StudyResult:
 
 
 def result_of(study, st, prob, sol, summary) -> StudyResult:
+    """The ``StudyResult`` of a successful solve: verification, multistarts, tables, notes."""
     start_check, check = verify_design(prob, prob.z0), verify_design(prob, sol.z)
     K, M = (np.asarray(a) for a in prob.km_function(sol.z))
-    modal = modal_analysis(K, M)
+    modal = eigenmodes(K, M)
     K0, M0 = (np.asarray(a) for a in prob.km_function(prob.z0))
-    start_modal = modal_analysis(K0, M0)
+    start_modal = eigenmodes(K0, M0)
     tracked = {}
     for d in prob.mode_dofs:
         j0, j = prob.start[d][0], check["modes"][d] - 1
@@ -165,6 +165,7 @@ def result_of(study, st, prob, sol, summary) -> StudyResult:
 
 
 def variables_frame(prob, sol):
+    """One row per design variable: bounds, start, optimum and the active bound."""
     rows = []
     for v, z, x, x0 in zip(
         prob.variables, sol.z, sol.values, [v.value(z) for v, z in zip(prob.variables, prob.z0)]

@@ -1,0 +1,150 @@
+"""Mount metrics in the NLP (issue 18): eigenpairs as variables, decoupling and frequency-window
+constraints, the decoupling and TRA objectives -- each optimum checked by numpy.linalg.eigh."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from casadi_model.errors import StudyError
+from casadi_model.loader import load_pump, load_study
+from casadi_model.metrics import torque_roll_axis
+from casadi_model.optimise import Variable
+from casadi_model.optimise.mounts import MODE_SEPARATION, ModeTarget, MountProblem, verify_design
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def pump():
+    return load_pump(ROOT / "studies" / "pumps" / "baseline.yaml")
+
+
+def g_of(prob, w):
+    return np.asarray(ca.Function("g", [prob.w], [prob.g])(w)).ravel()
+
+
+def test_start_point_is_an_exact_eigenpair(pump):
+    prob = MountProblem(
+        pump, [Variable("suspension", "kzz", 3700, 18700)], "decoupling", (ModeTarget("z", 0.6),)
+    )
+    g = g_of(prob, prob.initial_w(prob.z0))
+    assert np.abs(g[:7]).max() < 1e-12  # K phi = lambda M phi, phi^T M phi = 1
+    share = np.asarray(prob.share_function(prob.initial_w(prob.z0))).ravel()[0]
+    assert share == pytest.approx(verify_design(prob, prob.z0)["shares"]["z"], rel=1e-12)
+    prob.close()
+
+
+def test_thz_decoupling_by_the_shockloop_height_meets_eigh(pump):
+    # maximise the theta_z share with the shockloop's position: the NLP's share is the eigh one
+    variables = [Variable("shockloop", "rx", -0.03, 0.03), Variable("shockloop", "rz", -0.06, 0.08)]
+    prob = MountProblem(pump, variables, "decoupling", objective_dofs=("thz",))
+    sol = prob.solve()
+    assert sol.success and prob.kkt_residual(sol) < 1e-8
+    check = verify_design(prob, sol.z)
+    nlp_share = float(np.asarray(prob.share_function(sol.w)).ravel()[0])
+    assert check["shares"]["thz"] == pytest.approx(nlp_share, rel=1e-8)
+    assert check["shares"]["thz"] > verify_design(prob, prob.z0)["shares"]["thz"]
+    # no point of a 9 x 9 grid of the box does better (a local optimum that is global here)
+    grid = np.linspace(0, 1, 9)
+    best = max(verify_design(prob, [a, b])["shares"]["thz"] for a in grid for b in grid)
+    assert check["shares"]["thz"] >= best - 1e-9
+    prob.close()
+
+
+def test_frequency_window_moves_the_z_mode_into_it(pump):
+    window = ModeTarget("z", min_Hz=13.5, max_Hz=14.0)
+    prob = MountProblem(
+        pump,
+        [Variable("suspension", "kzz", 3700, 18700)],
+        "decoupling",
+        windows=(window,),
+        objective_dofs=("z",),
+    )
+    assert verify_design(prob, prob.z0)["violations"]  # 12.4 Hz at the baseline
+    sol = prob.solve()
+    check = verify_design(prob, sol.z)
+    assert sol.success and check["ok"]
+    assert 13.5 * (1 - 1e-6) <= check["frequency_Hz"]["z"] <= 14.0 * (1 + 1e-6)
+    prob.close()
+
+
+def test_tra_alignment_reduces_the_angle(pump):
+    variables = [Variable("shockloop", "rx", -0.03, 0.03)]
+    prob = MountProblem(pump, variables, "tra_alignment")
+    sol = prob.solve()
+    start, end = verify_design(prob, prob.z0), verify_design(prob, sol.z)
+    assert sol.success and end["tra_angle_deg"] < start["tra_angle_deg"]
+    M = np.asarray(prob.km_function(sol.z)[1])
+    assert np.allclose(
+        torque_roll_axis(M), torque_roll_axis(np.asarray(prob.km_function(prob.z0)[1]))
+    )
+    assert sol.objective == pytest.approx(
+        1 - np.cos(np.radians(end["tra_angle_deg"])) ** 2, rel=1e-9
+    )
+    prob.close()
+
+
+def test_tracked_modes_stay_apart(pump):
+    prob = MountProblem(
+        pump,
+        [Variable("suspension", "kzz", 3700, 18700)],
+        "decoupling",
+        (ModeTarget("z", 0.6), ModeTarget("thz", 0.6)),
+    )
+    sol = prob.solve()
+    check = verify_design(prob, sol.z)
+    f = sorted(check["frequency_Hz"].values())
+    assert f[1] ** 2 >= (1 + MODE_SEPARATION) * f[0] ** 2 * (1 - 1e-9)
+    prob.close()
+
+
+@pytest.mark.parametrize(
+    "constraints, key, words",
+    [
+        (
+            "{decoupling: [{mode_dof: z, min_share: 0.4}]}",
+            "constraints.decoupling[0].min_share",
+            "share",
+        ),
+        (
+            "{decoupling: [{mode_dof: w, min_share: 0.9}]}",
+            "constraints.decoupling[0].mode_dof",
+            "thz",
+        ),
+        (
+            "{frequency_windows: [{mode_dof: z, min_Hz: 14, max_Hz: 13}]}",
+            "constraints.frequency_windows[0].max_Hz",
+            "above min_Hz",
+        ),
+        (
+            "{frequency_windows: [{mode_dof: z}]}",
+            "constraints.frequency_windows[0]",
+            "min_Hz, max_Hz",
+        ),
+        (
+            "{decoupling: [{mode_dof: z, min_share: 0.9}, {mode_dof: z, min_share: 0.95}]}",
+            "constraints.decoupling",
+            "at most once",
+        ),
+    ],
+)
+def test_bad_mount_constraints_are_one_line_errors(tmp_path, constraints, key, words):
+    path = tmp_path / "s.yaml"
+    path.write_text(
+        "kind: optimise\ntitle: t\npump: "
+        + str(ROOT / "studies" / "pumps" / "baseline.yaml")
+        + "\n"
+        "objective: decoupling\nobjective_dofs: [z]\n"
+        "variables: [{target: suspension, parameter: kzz, lower: 3700, upper: 18700}]\n"
+        f"constraints: {constraints}\n"
+    )
+    from casadi_model.studies import runner
+
+    with pytest.raises(StudyError) as err:
+        runner("optimise").check(load_study(path))
+    msg = str(err.value)
+    assert f": {key}: " in msg and words in msg and "\n" not in msg
