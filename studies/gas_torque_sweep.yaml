@@ -11,5 +11,6 @@ description: >
   each harmonic. Compare sweep_baseline (the paper's pump, 1st harmonic, no gas).
 pump: pumps/gas_baseline.yaml
 speeds: {start_rad_s: 1.0, stop_rad_s: 471.24, count: 501}
+refinement: {points_per_side: 8}
 variants:
   - {name: gas_and_inertia}
