@@ -17,7 +17,7 @@ DECOUPLING_SCHEMA_KEYS = ("decoupling", "frequency_windows")
 
 
 def is_mount_study(study: Study) -> bool:
-    """Whether a study uses a mount metric (then :mod:`casadi_model.studies.optimise_mounts`
+    """Whether a study uses a mount metric (then :mod:`casadi_model.studies.optimise.mounts`
     runs it)."""
     raw = study.settings.get("constraints", {})
     return study.settings.get("objective") in MOUNT_OBJECTIVES or any(

@@ -115,7 +115,7 @@ def add_gas_torque(result, torque, title: str) -> None:
     title : str
         The study's title (the figure's).
     """
-    from ..figures_gas import plot_gas_torque
+    from ..figures.gas import plot_gas_torque
     from ..gas import harmonic_frame
 
     result.summary["gas_torque"] = torque.summary()

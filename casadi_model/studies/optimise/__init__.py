@@ -97,7 +97,7 @@ def check(study: Study) -> None:
     from ...optimise.verify import grid_plan
 
     if is_mount_study(study):
-        from ..optimise_mounts import check as check_mounts
+        from .mounts import check as check_mounts
 
         return check_mounts(study)
     st = settings_from(study)
@@ -115,9 +115,9 @@ def check(study: Study) -> None:
 
 def run(study: Study) -> StudyResult:
     """Optimise, verify and tabulate one ``optimise`` study (a mount-metric study by
-    :mod:`casadi_model.studies.optimise_mounts`)."""
+    :mod:`casadi_model.studies.optimise.mounts`)."""
     if is_mount_study(study):
-        from ..optimise_mounts import run as run_mounts
+        from .mounts import run as run_mounts
 
         return run_mounts(study)
     st = settings_from(study)

@@ -19,17 +19,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..assembly import DOF
-from ..lazy import lazy_module
-from ..metrics import decoupling
-from ..modal import eigenmodes, mac
-from ..notes.mounts import render as render_notes
-from ..optimise.mount_settings import mount_settings_from
-from ..optimise.mounts import MountProblem, verify_design
-from ..optimise.verify import halton_points
-from ..plotting import new_figure
-from ..pump import Study
-from ..results import StudyResult
+from ...figures.mounts import shares_figure
+from ...lazy import lazy_module
+from ...metrics import decoupling
+from ...modal import eigenmodes, mac
+from ...notes.mounts import render as render_notes
+from ...optimise.mount_settings import mount_settings_from
+from ...optimise.mounts import MountProblem, verify_design
+from ...optimise.verify import halton_points
+from ...pump import Study
+from ...results import StudyResult
 
 pd = lazy_module("pandas")
 
@@ -182,24 +181,3 @@ def variables_frame(prob, sol):
             }
         )
     return pd.DataFrame(rows)
-
-
-def shares_figure(start, optimum, title: str, ax=None):
-    """The decoupling ratio of each mode (share of its dominant DOF) at the start and optimum."""
-    if ax is None:
-        fig, ax = new_figure()
-    else:
-        fig = ax.figure
-    for k, (modal, label) in enumerate(((start, "start (pump file)"), (optimum, "optimum"))):
-        d = decoupling(modal)
-        pos = np.arange(len(d)) + (k - 0.5) * 0.38
-        ax.bar(pos, [x["share"] * 100 for x in d], width=0.38, label=label)
-        for x, item in zip(pos, d):
-            ax.annotate(item["dof"], (x, item["share"] * 100), ha="center", va="bottom", fontsize=7)
-    ax.axhline(90, color="grey", ls="--", lw=0.8, label="90 % target")
-    ax.set_xticks(np.arange(len(DOF)), [f"mode {j + 1}" for j in range(len(DOF))])
-    ax.set_ylabel("kinetic-energy share of the dominant DOF (%)")
-    ax.set_ylim(0, 110)
-    ax.set_title(f"{title}: energy decoupling")
-    ax.legend(loc="lower right")
-    return fig

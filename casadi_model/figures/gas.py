@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .plotting import new_figure
+from ..plotting import new_figure
 
 
 def plot_gas_torque(torque, title: str = ""):
