@@ -112,6 +112,7 @@ test: $(STAMP)
 	$(PY) -m pytest -q
 
 bench: $(STAMP)
+	$(PY) -m pip install --quiet --disable-pip-version-check -c requirements.lock -e '.[test,bench]'
 	$(PY) benchmarks/run_all.py
 
 # Cold timing: clone HEAD into a scratch folder, time `make reproduce` there (venv creation

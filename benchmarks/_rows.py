@@ -123,6 +123,13 @@ PAIRS: list[Pair] = [
     *_optimise_pairs(),
     Pair("tolerance_1e6_in_process_cpu", "tolerance_numpy_loop_1e6_extrapolated"),
     Pair("transient.end_to_end_3s", None, Goal("value", "<=", 1.0, "<= 1 s")),
+    Pair(
+        "pareto.ipopt_front_30",
+        "pareto.ref_pymoo_nsga2",
+        Goal("speedup", ">=", 20.0, ">= 20x faster than NSGA-II"),
+    ),
+    Pair("pareto.ipopt_front_30", None, Goal("value", "<=", 5.0, "<= 5 s")),
+    Pair("pareto.hypervolume_ratio_100", None, Goal("value", ">=", 1.0, ">= NSGA-II's")),
 ]
 
 

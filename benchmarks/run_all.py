@@ -278,12 +278,45 @@ def print_optimise_table(rows) -> None:
         print(f"  {b:<58} {v:>9.4g} {r['unit']:<2} {note}")
 
 
+def only_suites(names, out: Path) -> int:
+    """``--only``: the rows of the named suites replace theirs in ``out`` (others kept)."""
+    unknown = sorted(set(names) - set(suites()))
+    if unknown:
+        print(f"unknown suites {unknown}; the suites are {suites()}", file=sys.stderr)
+        return 2
+    new = [r for name in names for r in suite_rows(name)]
+    fresh = {r["benchmark"] for r in new}
+    old = pd.read_csv(out, dtype=str, keep_default_na=False) if out.is_file() else None
+    kept = [] if old is None else [r for r in old.to_dict("records") if r["benchmark"] not in fresh]
+    rows = [{k: r[k] for k in COLUMNS} for r in kept] + new
+    for r in rows[: len(kept)]:
+        r["value"] = float(r["value"]) if r["value"] else float("nan")
+    fresh_rows = [  # the kept rows keep their columns as written; the new ones as main() does
+        {k: f"{v:.6g}" if isinstance(v, float) else v for k, v in r.items()}
+        for r in annotated(rows)[len(kept) :]
+    ]
+    frame = pd.DataFrame(kept + fresh_rows, columns=COLUMNS + TABLE_COLUMNS)
+    write_csv_atomic(frame, out)
+    print(format_table(table(new)))
+    print(f"wrote {out} ({len(new)} rows of {', '.join(names)} replaced or added)")
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--no-cold", action="store_true", help="skip the fresh-clone cold timing")
     ap.add_argument("--out", type=Path, default=ROOT / "results" / "benchmarks.csv")
+    ap.add_argument(
+        "--only",
+        nargs="+",
+        metavar="SUITE",
+        help="run only these benchmarks/bench_*.py suites (e.g. bench_pareto) and replace "
+        "their rows in the existing --out file, keeping every other row",
+    )
     args = ap.parse_args(argv)
     sys.path.insert(0, str(ROOT))
+    if args.only:
+        return only_suites(args.only, args.out)
     rows = bench_make_warm()
     if not args.no_cold:
         rows += bench_make_cold()

@@ -173,11 +173,17 @@ def _active_names(prob, kkt: dict) -> tuple:
     return tuple(dict.fromkeys(names))
 
 
-def solve_point(a, b, epsilon: float, z0, fixed: dict) -> FrontPoint:
-    """``min f1`` subject to ``f2 <= epsilon`` from ``z0``, with its KKT check and price."""
+def solve_point(a, b, epsilon: float, z0, fixed: dict, prove: bool = True) -> FrontPoint:
+    """``min f1`` subject to ``f2 <= epsilon`` from ``z0``, with its price and (``prove``) its
+    KKT check (without: residuals NaN, active set empty)."""
     set_limit(a, 0, epsilon)
     sol = a.solve(z0=z0, fixed=fixed)
-    kkt = kkt_residual(a, sol.w, fixed=list(fixed))
+    nan = float("nan")
+    kkt = (
+        kkt_residual(a, sol.w, fixed=list(fixed))
+        if prove
+        else {"stationarity": nan, "primal_infeasibility": nan, "active": []}
+    )
     f2 = float(b.evaluate(sol.z[:, None])[0])
     return FrontPoint(
         z=sol.z,
@@ -222,30 +228,30 @@ def _normalised(F, payoff) -> np.ndarray:
     return (np.asarray(F, float) - ideal) / np.where(np.abs(span) > 0, span, 1.0)
 
 
-def uniform_scan(a, b, z1, z2, payoff, points: int, fixed: dict) -> list:
+def uniform_scan(a, b, z1, z2, payoff, points: int, fixed: dict, prove: bool = True) -> list:
     """``points`` solves with ``eps`` evenly from the f2 anchor's ``f2`` to the f1 anchor's,
     each started from the previous design (the first from the f2 anchor)."""
     lo = payoff[1, 1] * (1 + LEXICOGRAPHIC_RTOL)
     eps = np.linspace(lo, max(payoff[0, 1], lo), points)
     out, z = [], z2
     for e in eps:
-        pt = solve_point(a, b, e, z, fixed)
+        pt = solve_point(a, b, e, z, fixed, prove)
         out.append(pt)
         z = pt.z if pt.success else z
     return out
 
 
-def adaptive_scan(a, b, z1, z2, payoff, points: int, fixed: dict) -> list:
+def adaptive_scan(a, b, z1, z2, payoff, points: int, fixed: dict, prove: bool = True) -> list:
     """A coarse uniform scan, then the gap between neighbours (sorted by ``eps``) widest in
     the normalised objective space bisected in ``eps`` until ``points`` solves."""
-    out = uniform_scan(a, b, z1, z2, payoff, min(points, max(3, points // 3)), fixed)
+    out = uniform_scan(a, b, z1, z2, payoff, min(points, max(3, points // 3)), fixed, prove)
     while len(out) < points:
         out.sort(key=lambda p: p.epsilon)
         F = _normalised([p.objectives for p in out], payoff)
         gaps = np.linalg.norm(np.diff(F, axis=0), axis=1)
         k = int(np.argmax(gaps))
         lo, hi = out[k], out[k + 1]
-        out.append(solve_point(a, b, 0.5 * (lo.epsilon + hi.epsilon), hi.z, fixed))
+        out.append(solve_point(a, b, 0.5 * (lo.epsilon + hi.epsilon), hi.z, fixed, prove))
     return out
 
 
@@ -337,6 +343,7 @@ def pareto_front(
     pseudo_weight=None,
     samples: int = 10_000,
     seed: int = 0,
+    prove: bool = True,
 ) -> Front:
     """The front of two objectives over the design variables (see the module docstring).
 
@@ -358,6 +365,8 @@ def pareto_front(
         Name the knee by pseudo-weights instead of the distance to the anchors' line.
     samples, seed : int
         The random sample of the dominance check (0: no check).
+    prove : bool
+        The KKT check of every point (False: the search alone, as ``make bench`` times it).
 
     Returns
     -------
@@ -369,20 +378,20 @@ def pareto_front(
         raise ValueError(f"points {points} < 2 (the anchors)")
     a, b = front_problems(pump, variables, objectives, resonance, sag, ipopt)
     try:
-        return _front(a, b, points, spacing, pseudo_weight, samples, seed)
+        return _front(a, b, points, spacing, pseudo_weight, samples, seed, prove)
     finally:
         a.close()
         b.close()
 
 
-def _front(a, b, points, spacing, pseudo_weight, samples, seed) -> Front:
+def _front(a, b, points, spacing, pseudo_weight, samples, seed, prove=True) -> Front:
     import time
 
     t0 = time.perf_counter()
     fixed = fixed_variables(a, b)
     z1, z2, payoff = anchors(a, b, fixed)
     scan = uniform_scan if spacing == "uniform" else adaptive_scan
-    pts = sorted(scan(a, b, z1, z2, payoff, points, fixed), key=lambda p: p.objectives[0])
+    pts = sorted(scan(a, b, z1, z2, payoff, points, fixed, prove), key=lambda p: p.objectives[0])
     pts = mark_dominated(pts, payoff)
     F = np.array([p.objectives for p in pts])
     keep = [i for i, p in enumerate(pts) if not p.dominated]
@@ -404,7 +413,7 @@ def _front(a, b, points, spacing, pseudo_weight, samples, seed) -> Front:
     )
     f2_base = front.baseline_objectives[1]
     if payoff[1, 1] <= f2_base <= payoff[0, 1]:  # the front at the baseline's f2
-        front.at_baseline = solve_point(a, b, f2_base, a.z0, fixed)
+        front.at_baseline = solve_point(a, b, f2_base, a.z0, fixed, prove)
         front.solves += 1
     if samples:
         front.dominance = dominance_check(a, b, F, payoff, samples, seed)

@@ -1,0 +1,153 @@
+"""Benchmark: the force-sag front of studies/pareto_force_sag.yaml, IPOPT (epsilon constraint)
+against pymoo's NSGA-II on the same model functions.
+
+* ``ipopt``: :func:`casadi_model.pareto.pareto_front` with the study's 30 points (and with
+  100, NSGA-II's population, for hypervolumes of equal counts), the NLP build, anchors and
+  scan included, the proofs (KKT per point, random-sample dominance check) left out
+  (``prove=False, samples=0``), best of ``REPEATS``;
+* ``pymoo``: NSGA-II (pymoo 0.6, a bench-only dependency: ``pip install -e '.[bench]'``),
+  population ``POP`` for ``GENERATIONS`` generations, every population evaluated at once
+  through the same mapped CasADi Functions (:meth:`casadi_model.optimise.Problem.evaluate` of
+  the two problems the front is built from; their build time is NOT charged to pymoo), the
+  variables scaled to [0, 1] as in the NLP; its non-dominated final population is its front;
+* both fronts' hypervolumes (:func:`casadi_model.pareto.hypervolume`) from the same reference
+  point, the IPOPT nadir plus 10 % of the range.
+
+Goals (issue 19): the IPOPT hypervolume at least NSGA-II's, in at most 1/20 of its time; a
+30-point front in at most 5 s.
+
+Run: ``.venv/bin/python benchmarks/bench_pareto.py`` (one row per measurement).
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "benchmarks"))
+
+from _rows import row
+
+from casadi_model.loader import load_study
+from casadi_model.optimise.settings import variables_from
+from casadi_model.pareto import front_problems, hypervolume, pareto_front
+from casadi_model.studies.pareto import objectives_from
+
+STUDY = ROOT / "studies" / "pareto_force_sag.yaml"
+REPEATS = 3
+POP, GENERATIONS = 100, 100
+
+
+def ipopt_front(study, points: int = 30):
+    """``(seconds, front)``: the best of ``REPEATS`` searches (build included, no proofs)."""
+    variables, objectives = variables_from(study), objectives_from(study)
+    best, front = np.inf, None
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        front = pareto_front(
+            study.pump, variables, objectives, points=points, samples=0, prove=False
+        )
+        best = min(best, time.perf_counter() - t0)
+    return best, front
+
+
+def build_time(study) -> float:
+    """Best of ``REPEATS`` builds of the two NLPs of the front (CasADi caches warm)."""
+    best = np.inf
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        a, b = front_problems(study.pump, variables_from(study), objectives_from(study))
+        best = min(best, time.perf_counter() - t0)
+        a.close()
+        b.close()
+    return best
+
+
+def pymoo_front(study, seed: int = 1):
+    """``(seconds, evaluations, F)``: NSGA-II on the same Functions (non-dominated final set)."""
+    from pymoo.algorithms.moo.nsga2 import NSGA2
+    from pymoo.core.problem import Problem
+    from pymoo.optimize import minimize
+
+    a, b = front_problems(study.pump, variables_from(study), objectives_from(study))
+
+    class ForceSag(Problem):
+        def __init__(self):
+            super().__init__(n_var=a.n, n_obj=2, xl=0.0, xu=1.0)
+
+        def _evaluate(self, X, out, *args, **kwargs):
+            Z = np.asarray(X, float).T
+            out["F"] = np.column_stack([a.evaluate(Z), b.evaluate(Z)])
+
+    t0 = time.perf_counter()
+    res = minimize(ForceSag(), NSGA2(pop_size=POP), ("n_gen", GENERATIONS), seed=seed)
+    elapsed = time.perf_counter() - t0
+    return elapsed, POP * GENERATIONS, np.atleast_2d(res.F)
+
+
+def run() -> list[dict]:
+    """The rows of this suite."""
+    study = load_study(STUDY)
+    t_ip, front = ipopt_front(study)
+    F_ip = front.matrix()[[not p.dominated for p in front.points]]
+    ref = front.nadir + 0.1 * (front.nadir - front.ideal)
+    hv_ip = hypervolume(F_ip, ref)
+    t_ip100, front100 = ipopt_front(study, POP)
+    hv_ip100 = hypervolume(front100.matrix()[[not p.dominated for p in front100.points]], ref)
+    t_build = build_time(study)
+    t_nsga, evals, F_nsga = pymoo_front(study)
+    hv_nsga = hypervolume(F_nsga, ref)
+    where = f"reference point ({ref[0]:.4g} N, {ref[1]:.4g} m): the IPOPT nadir + 10 % of the range"
+    return [
+        row(
+            "pareto.ipopt_front_30",
+            t_ip,
+            "s",
+            f"30-point front of pareto_force_sag (3 variables, 21 speeds): build, anchors and "
+            f"scan, {front.solves} IPOPT solves; best of {REPEATS}",
+        ),
+        row(
+            "pareto.ref_pymoo_nsga2",
+            t_nsga,
+            "s",
+            f"pymoo NSGA-II, population {POP} x {GENERATIONS} generations = {evals} "
+            "evaluations through the same mapped CasADi Functions (their build not charged)",
+        ),
+        row(
+            "pareto.ipopt_build",
+            t_build,
+            "s",
+            f"the two NLPs of the front built (part of pareto.ipopt_front_30); best of {REPEATS}",
+        ),
+        row(
+            "pareto.ipopt_front_100",
+            t_ip100,
+            "s",
+            f"the same with {POP} points (NSGA-II's population), best of {REPEATS}",
+        ),
+        row("pareto.ipopt_hypervolume_30", hv_ip, "N m", where),
+        row("pareto.ipopt_hypervolume_100", hv_ip100, "N m", where),
+        row("pareto.ref_pymoo_hypervolume", hv_nsga, "N m", where + f"; {len(F_nsga)} points"),
+        row(
+            "pareto.hypervolume_ratio_100",
+            hv_ip100 / hv_nsga,
+            "1",
+            f"IPOPT {POP}-point front hypervolume / NSGA-II's (population {POP}): equal counts",
+        ),
+        row(
+            "pareto.hypervolume_ratio_30",
+            hv_ip / hv_nsga,
+            "1",
+            f"IPOPT 30-point front hypervolume / NSGA-II's ({len(F_nsga)} points): a staircase "
+            "of fewer points covers less",
+        ),
+    ]
+
+
+if __name__ == "__main__":
+    for r in run():
+        print(f"{r['benchmark']:32s} {r['value']:12.6g} {r['unit']:5s} {r['note']}")
