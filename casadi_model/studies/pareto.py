@@ -38,8 +38,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..design_figures import plot_front
 from ..errors import StudyError
+from ..figures.pareto import plot_front
 from ..lazy import lazy_module
 from ..notes import pareto as notes
 from ..optimise import Objective
@@ -276,7 +276,7 @@ def summary_of(study: Study, front, names) -> dict:
 
 
 def front_plot_data(front, names, title: str) -> dict:
-    """What :func:`~casadi_model.design_figures.plot_front` draws (numbers only)."""
+    """What :func:`~casadi_model.figures.pareto.plot_front` draws (numbers only)."""
     return {
         "names": names,
         "units": [objective_unit(o.quantity) for o in front.objectives],

@@ -28,8 +28,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..design_figures import plot_box
 from ..errors import StudyError
+from ..figures.solution_space import plot_box
 from ..labels import param_unit
 from ..lazy import lazy_module
 from ..notes import solution_space as notes
@@ -199,7 +199,7 @@ def summary_of(study: Study, box) -> dict:
 
 
 def box_plot_data(box, grids, title: str) -> dict:
-    """What :func:`~casadi_model.design_figures.plot_box` draws (numbers only)."""
+    """What :func:`~casadi_model.figures.solution_space.plot_box` draws (numbers only)."""
     return {
         "names": [v.name for v in box.variables],
         "units": {v.name: UNIT_LABELS.get(param_unit(v.parameter)) for v in box.variables},

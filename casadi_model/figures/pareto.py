@@ -1,4 +1,4 @@
-"""Figures of the design-for-supplier kinds: Pareto fronts (``kind: pareto``).
+"""Figures of ``kind: pareto``: the front with its anchors, knee and baseline, and its price.
 
 Each plot function takes numbers (never a study) and returns a
 :class:`matplotlib.figure.Figure`, drawn into ``ax`` when given; nothing is written here.
@@ -21,8 +21,8 @@ import textwrap
 
 import numpy as np
 
-from .labels import OBJECTIVE_LABELS
-from .plotting import new_figure
+from ..labels import OBJECTIVE_LABELS
+from ..plotting import new_figure
 
 LABELS = {**OBJECTIVE_LABELS, "sag_m": "static sag under gravity"}
 DISPLAY = {"m": (1e3, "mm"), "N": (1.0, "N"), "J": (1.0, "J"), "Nm": (1.0, "N m")}
@@ -107,74 +107,5 @@ def plot_front(data: dict, *, ax=None):
     _draw_front(a1, data)
     _draw_price(a2, data)
     fig.suptitle(textwrap.fill(str(data["title"]), 110), fontsize=10)
-    fig.tight_layout()
-    return fig
-
-
-BOUNDARY_COLOURS = ("tab:red", "tab:orange", "tab:purple", "tab:brown", "tab:pink", "tab:olive")
-
-
-def _draw_projection(ax, data: dict, i: int, k: int) -> None:
-    from matplotlib.patches import Rectangle
-
-    g = data["grids"][(i, k)]
-    n = int(round(np.sqrt(len(g["x"]))))
-    X, Y = np.asarray(g["x"]).reshape(n, n), np.asarray(g["y"]).reshape(n, n)
-    for j, name in enumerate(data["requirements"]):
-        R = np.asarray(g["ratios"][j]).reshape(n, n)
-        colour = BOUNDARY_COLOURS[j % len(BOUNDARY_COLOURS)]
-        if R.min() < 1 < R.max():
-            ax.contour(X, Y, R, levels=[1.0], colors=[colour], linewidths=1.5)
-            ax.contourf(X, Y, R, levels=[1.0, np.inf], colors=[colour], alpha=0.12)
-        ax.plot([], [], color=colour, label=f"{name} at its limit (worst case of the others)")
-    lo, up = data["lower"], data["upper"]
-    ax.add_patch(
-        Rectangle(
-            (lo[i], lo[k]),
-            up[i] - lo[i],
-            up[k] - lo[k],
-            fill=False,
-            lw=2,
-            ec="tab:blue",
-            label="solution box",
-        )
-    )
-    ax.plot([data["nominal"][i]], [data["nominal"][k]], "D", color="black", label="design")
-    ax.set_xlim(float(np.min(g["x"])), float(np.max(g["x"])))
-    ax.set_ylim(float(np.min(g["y"])), float(np.max(g["y"])))
-    ax.set_xlabel(f"{data['names'][i]} ({data.get('units', {}).get(data['names'][i], 'SI')})")
-    ax.set_ylabel(f"{data['names'][k]} ({data.get('units', {}).get(data['names'][k], 'SI')})")
-    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=2)
-
-
-def plot_box(data: dict, *, ax=None):
-    """The solution box in every pair of variables, over their widest ranges, with each
-    requirement's boundary (ratio 1, the other variables at their worst face; shaded where the
-    requirement fails) and the design.
-
-    Parameters
-    ----------
-    data : dict
-        ``names``, ``nominal``, ``lower``, ``upper``, ``requirements``, ``grids``
-        (``(i, k) -> {x, y, ratios}``), ``title``; optional ``units`` (name -> unit).
-    ax : matplotlib.axes.Axes, optional
-        Draw the first pair only into ``ax``.
-
-    Returns
-    -------
-    matplotlib.figure.Figure
-    """
-    pairs = sorted(data["grids"])
-    if ax is not None:
-        _draw_projection(ax, data, *pairs[0])
-        return ax.figure
-    cols = min(3, len(pairs))
-    rows = -(-len(pairs) // cols)
-    fig, axes = new_figure(rows, cols, figsize=(5.6 * cols, 4.6 * rows), squeeze=False)
-    for a, (i, k) in zip(axes.ravel(), pairs):
-        _draw_projection(a, data, i, k)
-    for a in axes.ravel()[len(pairs) :]:
-        a.set_visible(False)
-    fig.suptitle(textwrap.fill(str(data["title"]), 60 * cols), fontsize=10)
     fig.tight_layout()
     return fig
