@@ -86,6 +86,11 @@ def _optimise_pairs() -> list[Pair]:
 PAIRS: list[Pair] = [
     Pair("gas.harmonics_3600", "gas.ref_numpy_slope_3600", Goal("value", "<=", 0.010, "<= 10 ms")),
     Pair("metrics.modal_extra", "metrics.ref_modal_analysis", Goal("value", "<=", 0.5, "<= 0.5 s")),
+    Pair(
+        "opt_decoupled.end_to_end",
+        "opt_decoupled.ref_one_solve",
+        Goal("value", "<=", 5.0, "<= 5 s"),
+    ),
     Pair("startup.check", "startup.ref_import_numpy_casadi", Goal("value", "<=", 0.5, "<= 0.5 s")),
     Pair(
         "startup.run_response",

@@ -12,12 +12,16 @@ Rows (best of 20 after one warming call):
 * ``gas.ref_numpy_slope_3600``: the same curve with ``dx_p/dtheta`` written in numpy (the floor);
 * ``metrics.modal_extra``: what the mount metrics add to a modal study
   (:func:`casadi_model.metrics.mount_metrics` and the ``mode_axes`` table); goal <= 0.5 s;
-* ``metrics.ref_modal_analysis``: the modal analysis itself (scipy ``eigh``), for scale.
+* ``metrics.ref_modal_analysis``: the modal analysis itself (scipy ``eigh``), for scale;
+* ``opt_decoupled.end_to_end``: ``studies/opt_decoupled.yaml`` loaded, solved, verified (eigh,
+  KKT, multistarts) and saved in this process (one run, the package already imported); goal
+  <= 5 s; ``opt_decoupled.ref_one_solve``: one solve of its NLP (built beforehand).
 """
 
 from __future__ import annotations
 
 import math
+import tempfile
 import time
 from pathlib import Path
 
@@ -26,8 +30,10 @@ from _rows import row
 
 from casadi_model import gas, metrics
 from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
-from casadi_model.loader import load_pump
+from casadi_model.loader import load_pump, load_study
 from casadi_model.modal import eigenmodes
+from casadi_model.studies import run_study
+from casadi_model.studies.optimise.mounts import problem_of
 
 ROOT = Path(__file__).resolve().parents[1]
 CURVE = ROOT / "studies" / "pumps" / "gas" / "r600a_lbp.csv"
@@ -68,6 +74,18 @@ def run() -> list[dict]:
         torque = -(pr - g.shell_pressure) * math.pi * g.bore**2 / 4 * slope
         return gas.fourier_coefficients(torque, 10)
 
+    study = ROOT / "studies" / "opt_decoupled.yaml"
+
+    def end_to_end():
+        with tempfile.TemporaryDirectory() as out:
+            run_study(load_study(study)).save(Path(out))
+
+    t = time.perf_counter()
+    end_to_end()
+    wall = time.perf_counter() - t
+    _, prob = problem_of(load_study(study))
+    one = best_of(prob.solve, 3)
+    prob.close()
     K, M = stiffness_matrix_numeric(pump), mass_matrix_of(pump)
     modal = eigenmodes(K, M)
     return [
@@ -91,6 +109,15 @@ def run() -> list[dict]:
             best_of(lambda: eigenmodes(K, M)),
             "s",
             "scipy eigh of M and K",
+        ),
+        row(
+            "opt_decoupled.end_to_end",
+            wall,
+            "s",
+            "load, solve, verify, 3 multistarts, save; goal <= 5 s",
+        ),
+        row(
+            "opt_decoupled.ref_one_solve", one, "s", "one IPOPT solve of its NLP (built beforehand)"
         ),
     ]
 
