@@ -10,7 +10,9 @@ Each part is rendered only when its study's folder is present:
 * the limits: the static sag of real helical springs (``opt_sag``) and the resonance band
   (``opt_resonance``);
 * the shockloop position (``opt_position_physical``) and the sensitivity to the pump data
-  (``opt_sensitivity``).
+  (``opt_sensitivity``);
+* the band-worst force design with the gas torque in (``opt_gas_torque``) and the springs placed
+  for energy decoupling (``opt_decoupled``).
 
 Examples
 --------
@@ -420,6 +422,67 @@ def spring_design_part(geometry: dict | None, column: dict | None) -> str:
     return " ".join(out)
 
 
+def gas_part(
+    levers: pd.DataFrame | None, summary: dict | None, without: pd.DataFrame | None
+) -> str:
+    """The band-worst force design with the gas torque in (``opt_gas_torque``): does Kxx stay
+    the lever, and what does the recommended design become (against ``opt_stiffness_physical``'s
+    band-worst row, the same question without the gas torque)?"""
+    opt = (summary or {}).get("optimum") or {}
+    if levers is None or levers.empty or not opt.get("success"):
+        return ""
+    table = lever_table(levers)
+    row = table.iloc[0]
+    lever = str(row["largest lever"]).split()[0]
+    design = ", ".join(f"{k} = {_num(v, 6)}" for k, v in opt["variables"].items())
+    text = (
+        f"**With the gas torque** ({_link('opt_gas_torque')}: the R600a LBP cycle's moment about "
+        f"the shaft, ten harmonics, beside the slider crank): the baseline's band-worst "
+        f"transmitted force is {row['baseline']}; its largest one-at-a-time lever is "
+        f"{row['largest lever']} ({row['change']}), so "
+        + (f"**{lever} stays the lever**" if lever == "Kxx" else f"**the lever becomes {lever}**")
+        + f". The recommended design for it is {design} ({_num(opt['objective'])} "
+        f"{summary.get('objective_unit', '')}, {_pct(opt['objective'] / summary['baseline_objective'])})"
+    )
+    if without is not None and not without.empty:
+        band = without[without["name"].astype(str) == "transmitted force, band worst"]
+        if not band.empty:
+            b = band.iloc[0]
+            variables = [c for c in without.columns if c.startswith("opt:")]
+            old = ", ".join(f"{c[4:]} = {_num(b[c], 6)}" for c in variables)
+            text += f"; without the gas torque ({_link('opt_stiffness_physical')}) it is {old}"
+    return text + "."
+
+
+def decoupled_part(summary: dict | None, variables: pd.DataFrame | None = None) -> str:
+    """Springs placed for energy decoupling (``opt_decoupled``), verified by eigh."""
+    s = summary or {}
+    v = s.get("verification") or {}
+    if not s.get("success") or not v:
+        return ""
+    box = ""
+    if variables is not None and not variables.empty:
+        half = float(((variables["upper"] - variables["lower"]) / 2).max())
+        box = f" (each coordinate within +-{_num(half * 1e3, 3)} mm of the pump file's)"
+    shares = ", ".join(
+        f"{d} {s['start']['shares'][d] * 100:.1f} % -> {v['shares'][d] * 100:.1f} %"
+        for d in v["shares"]
+    )
+    obj = s["objective"]
+    return (
+        f"**Energy decoupling** ({_link('opt_decoupled')}): placing springs 1-4{box} "
+        f"decouples the modes ({shares} of their kinetic energy in their own DOF, "
+        f"{'verified' if v.get('ok') else 'NOT verified'} by a full eigen-analysis) and the "
+        f"objective ({s.get('objective_kind')}) goes from {_num(obj['start'])} to "
+        f"{_num(obj['optimum'])} ({_pct(obj['optimum'] / obj['start'])})"
+        + (
+            ": decoupling and a lower force do not conflict here."
+            if obj["optimum"] <= obj["start"]
+            else "."
+        )
+    )
+
+
 def render_conclusions(parts: dict) -> str:
     """The design-conclusions section from the studies' saved numbers.
 
@@ -455,5 +518,11 @@ def render_conclusions(parts: dict) -> str:
         robust_part(summary("opt_robust")),
         clearance_part(summary("opt_clearance")),
         spring_design_part(summary("opt_spring_geometry"), summary("opt_sag_column")),
+        gas_part(
+            table("opt_gas_torque", "levers"),
+            summary("opt_gas_torque"),
+            table("opt_stiffness_physical", "alternatives"),
+        ),
+        decoupled_part(summary("opt_decoupled"), table("opt_decoupled", "variables")),
     ]
     return "\n\n".join(b for b in blocks if b)

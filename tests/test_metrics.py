@@ -84,3 +84,31 @@ def test_elastic_centre_of_parallel_springs_is_their_stiffness_weighted_centre(b
     kzz = np.array([s.rigidity.kzz for s in pump.springs])
     assert centre["position_m"][0] == pytest.approx(kzz @ pos[:, 0] / kzz.sum(), rel=1e-12)
     assert centre["residual_coupling"] < 1e-12
+
+
+def test_decoupling_conclusion_is_written_from_the_saved_numbers():
+    import pandas as pd
+
+    from casadi_model.conclusions import decoupled_part, gas_part
+    from casadi_model.results import StudyResult
+
+    saved = StudyResult.load(ROOT / "results" / "opt_decoupled")
+    text = decoupled_part(saved.summary, saved.tables["variables"])
+    v, start = saved.summary["verification"], saved.summary["start"]
+    assert f"thz {start['shares']['thz'] * 100:.1f} % -> {v['shares']['thz'] * 100:.1f} %" in text
+    assert "verified by a full eigen-analysis" in text
+    levers = pd.DataFrame(
+        {
+            "change": ["baseline pump", "Kzz 1 -> 2", "Kxx 2 -> 1"],
+            "F [N]": [10.0, 9.9, 5.0],
+            "F / baseline": [1.0, 0.99, 0.5],
+        }
+    )
+    summary = {
+        "optimum": {"success": True, "variables": {"s.kxx": 1e4}, "objective": 5.0},
+        "baseline_objective": 10.0,
+        "objective_unit": "N",
+    }
+    assert "**Kxx stays the lever**" in gas_part(levers, summary, None)
+    levers["F / baseline"] = [1.0, 0.5, 0.99]
+    assert "**the lever becomes Kzz**" in gas_part(levers, summary, None)
