@@ -39,8 +39,8 @@ class MeasuredModes:
     f_Hz : (k,) measured frequencies (Hz)
     sd_Hz : (k,) standard deviations (Hz), NaN where not given
     damping_ratio : (k,) NaN where not given
-    sensors : tuple of str, the sensor columns, in the order of ``sensors``
-    shapes : (n_sensors, k) measured shapes, NaN where not measured
+    sensors : tuple of str, every sensor of the study, in its order
+    shapes : (n_sensors, k) measured shapes, NaN where not measured (or no column)
     """
 
     labels: np.ndarray
@@ -68,13 +68,21 @@ class MeasuredModes:
         )
 
 
-def _numeric(frame, column: str, file) -> np.ndarray:
+def _exists(path, key: str, file) -> None:
+    """Refuse a measured-data path that is not a file (file-like objects pass)."""
+    from pathlib import Path
+
+    if isinstance(path, (str, Path)) and not Path(path).is_file():
+        raise StudyError(file, key, "an existing file (relative to the study file)", str(path))
+
+
+def _numeric(frame, column: str, file, key: str = KEY) -> np.ndarray:
     values = pd.to_numeric(frame[column], errors="coerce").to_numpy(dtype=float)
     bad = np.flatnonzero(np.isnan(values) & frame[column].notna().to_numpy())
     if bad.size:
         raise StudyError(
             file,
-            f"{KEY}: column {column!r}, row {int(bad[0]) + 1}",
+            f"{key}: column {column!r}, row {int(bad[0]) + 1}",
             "a number",
             str(frame[column].iloc[bad[0]]),
         )
@@ -115,6 +123,7 @@ def read_modes(path, sensor_names, file) -> MeasuredModes:
         A missing column, a shape column not in ``sensors``, a non-numeric cell, a frequency
         or ``sd_Hz`` not positive, a repeated mode label, or no sensor column at all.
     """
+    _exists(path, KEY, file)
     try:
         frame = pd.read_csv(path, keep_default_na=False, na_values=[""], dtype=str)
     except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
@@ -148,16 +157,16 @@ def read_modes(path, sensor_names, file) -> MeasuredModes:
     labels = values["mode"].astype(int)
     if len(set(labels)) != labels.size:
         raise StudyError(file, f"{KEY}: column 'mode'", "unique mode labels", labels.tolist())
-    order = [s for s in sensor_names if s in shape_cols]
     n = labels.size
     nan = np.full(n, np.nan)
+    order = list(sensor_names)  # a sensor without a column: not measured in any mode
     return MeasuredModes(
         labels,
         values["f_Hz"],
         values.get("sd_Hz", nan),
         values.get("damping_ratio", nan),
         tuple(order),
-        np.array([values[s] for s in order]),
+        np.array([values.get(s, nan) for s in order]),
     )
 
 
@@ -176,4 +185,49 @@ def modes_frame(labels, f_Hz, shapes, sensors, sd_Hz=None, damping_ratio=None) -
         frame["sd_Hz"] = sd_Hz
     for i, name in enumerate(sensors):
         frame[name] = np.asarray(shapes)[i]
+    return frame
+
+
+FRF_KEY = "measured.frf"
+FRF_REQUIRED = ("f_Hz", "input", "sensor", "re", "im")
+
+
+def read_frf(path, sensor_names, input_names, file) -> pd.DataFrame:
+    """Measured FRFs: a UFF file of type-58 records (by ``pyuff``) or a CSV with the columns
+    ``f_Hz, input, sensor, re, im`` (the ``frf.csv`` of ``kind: frf``), checked.
+
+    Raises
+    ------
+    StudyError
+        No type-58 record, a missing column, a non-numeric cell, a frequency not positive, or
+        a sensor or input name the study does not list.
+    """
+    from .frf import read_uff
+
+    _exists(path, FRF_KEY, file)
+    path_s = str(path)
+    if path_s.lower().endswith((".uff", ".unv")):
+        frame = read_uff(path, file)
+    else:
+        try:
+            frame = pd.read_csv(path, keep_default_na=False, na_values=[""])
+        except (OSError, pd.errors.ParserError, pd.errors.EmptyDataError) as exc:
+            raise StudyError(file, FRF_KEY, "a readable CSV or UFF file", path_s,
+                             message=str(exc)) from None  # fmt: skip
+        for column in FRF_REQUIRED:
+            if column not in frame.columns:
+                raise StudyError(file, FRF_KEY, "", None,
+                                 message=f"missing column {column!r} (columns: "
+                                 + ", ".join(FRF_REQUIRED) + ")")  # fmt: skip
+        for column in ("f_Hz", "re", "im"):
+            frame[column] = _numeric(frame, column, file, FRF_KEY)
+    for column, names in (("sensor", sensor_names), ("input", input_names)):
+        unknown = sorted(set(frame[column].astype(str)) - set(names))
+        if unknown:
+            raise StudyError(file, f"{FRF_KEY}: {column} {unknown[0]!r}", "", None,
+                             message=f"{column} {unknown[0]!r} is not in "
+                             f"{column}s ({', '.join(names) or 'none given'})")  # fmt: skip
+    if np.any(frame["f_Hz"].to_numpy(float) <= 0):
+        raise StudyError(file, f"{FRF_KEY}: column 'f_Hz'", "frequencies > 0 (Hz)",
+                         float(frame["f_Hz"].min()))  # fmt: skip
     return frame

@@ -80,9 +80,12 @@ def plot_frf(f_Hz, H, sensors, natural_Hz, input_name, quantity, unit, title) ->
 
 def plot_mac_pair(mac_before, mac_after, measured_labels, model_labels, title) -> Figure:
     """MAC matrices (measured rows, model columns) before and after updating, side by side."""
-    fig, axes = new_figure(1, 2, figsize=(9.0, 4.2))
+    fig, (*axes, cax) = new_figure(
+        1, 3, figsize=(9.5, 4.4), gridspec_kw={"width_ratios": [1.0, 1.0, 0.05]}
+    )
     for ax, mac, name in zip(axes, (mac_before, mac_after), ("initial", "updated")):
         image = ax.imshow(mac, vmin=0.0, vmax=1.0, cmap="viridis")
+        ax.grid(False)
         ax.set_xticks(range(len(model_labels)), model_labels, rotation=45, fontsize=7)
         ax.set_yticks(range(len(measured_labels)), measured_labels, fontsize=7)
         ax.set_xlabel("model mode")
@@ -91,7 +94,7 @@ def plot_mac_pair(mac_before, mac_after, measured_labels, model_labels, title) -
         for (r, c), v in np.ndenumerate(mac):
             ax.text(c, r, f"{v:.2f}", ha="center", va="center", fontsize=6,
                     color="white" if v < 0.5 else "black")  # fmt: skip
-    fig.colorbar(image, ax=list(axes), shrink=0.8, label="MAC (-)")
+    fig.colorbar(image, cax=cax, label="MAC (-)")
     fig.suptitle(title, fontsize=10)
     return fig
 
@@ -105,7 +108,8 @@ def plot_frequency_errors(modes, error_initial_pct, error_updated_pct, title) ->
     ax.axhline(0.0, color="black", linewidth=0.8)
     ax.set_xticks(x, [f"mode {m}" for m in modes])
     ax.set_ylabel("frequency error, model - measured (%)")
-    ax.set_title(f"{title}: frequency errors")
+    fig.suptitle(title, fontsize=10)
+    ax.set_title("frequency error of each paired mode", fontsize=9)
     ax.legend()
     return fig
 
@@ -118,7 +122,8 @@ def plot_frf_overlay(f_Hz, measured, initial, updated, label, unit, title) -> Fi
     ax.plot(f_Hz, db(updated), linewidth=1.0, label="updated model")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel(f"|H| (dB re 1 {unit})")
-    ax.set_title(f"{title}: {label}")
+    fig.suptitle(title, fontsize=10)
+    ax.set_title(label, fontsize=9)
     ax.legend()
     return fig
 
@@ -132,6 +137,7 @@ def plot_stability(orders, poles_Hz, stable, title) -> Figure:
     ax.plot(poles_Hz[stable], orders[stable], "o", color="tab:red", ms=3, label="stable pole")
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("model order")
-    ax.set_title(f"{title}: stability chart (LSCF)")
+    fig.suptitle(title, fontsize=10)
+    ax.set_title("stability chart (LSCF)", fontsize=9)
     ax.legend()
     return fig

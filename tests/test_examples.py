@@ -27,6 +27,7 @@ ARGUMENT = {
     "replot_results_folder": "figure",
     "optimise_to_dataframe": "folder",
     "own_pump_from_yaml": None,
+    "update_from_tap_test": "figure",
 }
 
 

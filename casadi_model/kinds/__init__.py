@@ -42,6 +42,7 @@ SCHEMAS = {
     "pareto": "casadi_model.kinds.pareto",
     "frf": "casadi_model.kinds.frf",
     "solution_space": "casadi_model.kinds.solution_space",
+    "update": "casadi_model.kinds.update",
 }
 
 

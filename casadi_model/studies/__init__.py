@@ -40,6 +40,7 @@ RUNNERS = {
     "pareto": "casadi_model.studies.pareto",
     "frf": "casadi_model.studies.frf",
     "solution_space": "casadi_model.studies.solution_space",
+    "update": "casadi_model.studies.update",
 }
 
 

@@ -1,0 +1,104 @@
+"""``notes.md`` of ``kind: update``: what moved, how well the data fix it, what they cannot
+tell apart and which measurement would.
+
+Examples
+--------
+>>> s = {"pairs": [], "unpaired": [3], "parameters": {}, "residual_rms": {"initial": 2.0,
+...      "updated": 1.0}, "identifiability": {"rank": 0, "singular_values": [],
+...      "not_identifiable": [], "suggestions": [], "variance": "known"},
+...      "validation": {"modes": []}, "flags": {"data": 1, "parameters": 0,
+...      "more_parameters_than_data": False}, "verification": {"ipopt_status": "Solve_Succeeded",
+...      "projected_gradient": 0.0, "eigen_check_rel": 0.0, "constraint_violation": 0.0}}
+>>> "measured mode 3: no model mode" in render("Demo", s)
+True
+"""
+
+from __future__ import annotations
+
+from . import fmt, title_line
+
+
+def _parameter_lines(parameters: dict) -> list[str]:
+    lines = []
+    for name, p in parameters.items():
+        change = (p["updated"] / p["initial"] - 1) * 100 if p["initial"] else None
+        moved = f" ({change:+.1f} %)" if change is not None else ""
+        tail = "" if p["identifiable"] else " -- NOT identifiable from these data"
+        lines.append(
+            f"- {name}: {fmt(p['initial'])} -> {fmt(p['updated'])} {p['unit']}{moved}, "
+            f"95 % interval [{fmt(p['ci95'][0])}, {fmt(p['ci95'][1])}]{tail}."
+        )
+    return lines
+
+
+def _pair_lines(pairs: list, unpaired: list) -> list[str]:
+    lines = [
+        f"- mode {p['mode']} ({p['use']}): measured {fmt(p['f_measured_Hz'])} Hz, model "
+        f"{fmt(p['f_initial_Hz'])} -> {fmt(p['f_updated_Hz'])} Hz (error "
+        f"{p['error_initial_pct']:+.2f} % -> {p['error_updated_pct']:+.2f} %), MAC "
+        f"{p['mac_initial']:.3f} -> {p['mac_updated']:.3f}."
+        for p in pairs
+    ]
+    lines += [f"- measured mode {m}: no model mode pairs with it (MAC below the threshold); "
+              "left out of the fit." for m in unpaired]  # fmt: skip
+    return lines
+
+
+def _identifiability_lines(ident: dict, flags: dict) -> list[str]:
+    lines = [
+        f"Rank of the scaled Jacobian: {ident['rank']} of {flags['parameters']} "
+        f"(singular values {', '.join(fmt(v) for v in ident['singular_values'])}); residual "
+        f"variance {ident['variance']}."
+    ]
+    if flags["more_parameters_than_data"]:
+        lines.append(
+            f"FLAG: {flags['parameters']} parameters from {flags['data']} independent data: "
+            "more parameters than data, the fit cannot determine them all."
+        )
+    for name in ident["not_identifiable"]:
+        lines.append(f"- not identifiable: {name}")
+    for s in ident["suggestions"]:
+        where = "a better measurement of" if s["measured"] else "measuring"
+        lines.append(
+            f"- to identify {s['parameter']}: {where} model mode {s['mode']} "
+            f"({fmt(s['model_f_Hz'])} Hz, dominant {s['dominant_dof']}), whose frequency moves "
+            f"{fmt(s['dlnf_dlnp'])} % per % of it."
+        )
+    return lines
+
+
+def _frf_lines(frf) -> list[str]:
+    if not frf:
+        return []
+    rms = frf["log10_magnitude_rms"]
+    return [
+        "## Measured FRFs (frf_overlay_<input>.png)",
+        f"The measured {frf['quantity']} against the model's (modal damping "
+        f"{frf['damping_ratio']}): rms of log10 |H| model/measured {fmt(rms['initial'])} "
+        f"(initial) -> {fmt(rms['updated'])} (updated). The FRFs are compared here, not fitted.",
+        "",
+    ]
+
+
+def render(title: str, summary: dict) -> str:
+    """Notes from an update summary; computes nothing."""
+    v = summary["verification"]
+    rms = summary["residual_rms"]
+    lines = title_line(title) + [
+        f"Weighted residual rms {fmt(rms['initial'])} (nominal) -> {fmt(rms['updated'])} "
+        f"(updated). IPOPT: {v['ipopt_status']}, projected gradient {fmt(v['projected_gradient'])}, "
+        f"eigen-equations satisfied to {fmt(v['constraint_violation'])}, updated frequencies "
+        f"equal a separate eigensolve of the updated pump to {fmt(v['eigen_check_rel'])} (relative).",
+        "",
+        "## Parameters (parameters.csv, updated_pump.yaml)",
+        *_parameter_lines(summary["parameters"]),
+        "",
+        "## Correlation (correlation.csv, mac.png, frequency_errors.png)",
+        *_pair_lines(summary["pairs"], summary["unpaired"]),
+        "",
+        "## Identifiability",
+        *_identifiability_lines(summary["identifiability"], summary["flags"]),
+        "",
+        *_frf_lines(summary.get("frf")),
+    ]
+    return "\n".join(lines)

@@ -1,0 +1,350 @@
+"""``kind: update`` -- model updating from measured modes (a tap test).
+
+Study keys (schema: :mod:`casadi_model.kinds.update`): ``sensors`` (as in ``kind: frf``),
+``measured: {modes: <csv>}`` (path relative to the study file; format in
+:mod:`casadi_model.measured`), ``parameters`` (``[{target, parameter, lower, upper}]``, units
+allowed; see :mod:`casadi_model.update_parameters`), ``pairing: {min_mac}`` (default 0.8),
+``noise: {frequency_pct, shape}`` (standard deviations where ``sd_Hz`` is not given: default
+1 % and 0.05), ``validate_on`` (measured mode labels held out of the fit). Optionally
+``measured: {frf: <uff or csv>}`` with ``inputs`` (the impacts its rows name), ``quantity``
+(default accelerance) and ``damping_ratio`` (default: the measured modes' mean): the measured
+FRFs beside the initial and updated model's (``frf_overlay_<input>.png``, summary ``frf`` with
+the log10-magnitude rms of each); they are compared, not fitted (see the notes of issue 17).
+
+Method: :mod:`casadi_model.updating` (MAC pairing, weighted residuals, IPOPT on the lifted
+eigenpairs with exact derivatives, covariance, identifiability).
+
+Outputs: ``updated_pump.yaml`` (the nominal pump with the updated values and a provenance line
+per value), ``parameters.csv`` (``parameter, initial, updated, sd, ci95_low, ci95_high,
+identifiable``), ``correlation.csv`` (``mode, f_measured_Hz, f_initial_Hz, f_updated_Hz,
+error_initial_pct, error_updated_pct, mac_initial, mac_updated``, plus ``use``: fit or
+validation), ``mac.png`` (MAC before/after), ``frequency_errors.png``, ``summary.json``
+(``parameters``, ``pairs``, ``unpaired``, ``residual_rms``, ``identifiability``,
+``validation``, ``verification``, ``flags``) and ``notes.md``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import StudyError
+from ..frf import UNITS, frf_array, frf_lines
+from ..lazy import lazy_module
+from ..measured import read_frf, read_modes
+from ..measured_figures import plot_frequency_errors, plot_frf_overlay, plot_mac_pair
+from ..notes import update as update_notes
+from ..pump import Study
+from ..results import StudyResult
+from ..sensors import sensors_from
+from ..update_parameters import apply_parameters, cog_offset, parameters_from, updated_pump_text
+from ..updating import (
+    UpdateProblem,
+    eigen_check,
+    model_modes_at_sensors,
+    pair_modes,
+    projected_gradient,
+    sensitivity_of_modes,
+    uncertainty,
+    weights_of,
+)
+
+pd = lazy_module("pandas")
+
+DEFAULT_MIN_MAC = 0.8
+DEFAULT_NOISE = {"frequency_pct": 1.0, "shape": 0.05}
+
+
+def setup(study: Study) -> dict:
+    """The study's sensors, measured modes, parameters and options, checked."""
+    s = study.settings
+    sensors = sensors_from(s["sensors"], study.source, "sensors")
+    if "modes" not in s["measured"]:
+        raise StudyError(study.source, "measured.modes", "", None,
+                         message="measured modes are required (FRF-only identification is "
+                         "not available in this version)")  # fmt: skip
+    path = Path(study.source).parent / s["measured"]["modes"]
+    measured = read_modes(path, [x.name for x in sensors], study.source)
+    params = parameters_from(study.pump, s["parameters"], study.source)
+    held = [int(v) for v in s.get("validate_on", [])]
+    for k, label in enumerate(held):
+        if label not in measured.labels:
+            raise StudyError(study.source, f"validate_on[{k}]",
+                             "a mode label of measured.modes", label)  # fmt: skip
+    noise = {**DEFAULT_NOISE, **s.get("noise", {})}
+    return {
+        "sensors": sensors,
+        "measured": measured,
+        "params": params,
+        "held": held,
+        "min_mac": float(s.get("pairing", {}).get("min_mac", DEFAULT_MIN_MAC)),
+        "noise": noise,
+    }
+
+
+def check(study: Study) -> None:
+    """Run-time checks without running: the measured file, sensors, parameters, pairing."""
+    cfg = setup(study)
+    fit_pairs(study, cfg)
+    if measured_frf(study, cfg) is not None:
+        frf_damping(study, cfg["measured"])
+
+
+def fit_pairs(study: Study, cfg: dict):
+    """``(pairing, fit positions, held-out positions)``; refuses when no mode pairs."""
+    _, shapes0 = model_modes_at_sensors(study.pump, cfg["sensors"])
+    pairing = pair_modes(cfg["measured"].shapes, shapes0, cfg["min_mac"])
+    labels = cfg["measured"].labels
+    fit = [k for k in pairing.measured if labels[k] not in cfg["held"]]
+    held = [k for k in pairing.measured if labels[k] in cfg["held"]]
+    if not fit:
+        raise StudyError(study.source, "measured.modes", "", None,
+                         message=f"no measured mode pairs with a model mode at MAC >= "
+                         f"{cfg['min_mac']:g} (outside validate_on)")  # fmt: skip
+    return pairing, fit, held
+
+
+def data_count(measured, positions) -> int:
+    """Independent data of the fitted modes: a frequency and (sensors - 1) shape entries each."""
+    return int(sum(1 + np.isfinite(measured.shapes[:, k]).sum() - 1 for k in positions))
+
+
+def correlation_frame(study, cfg, pairing, positions, fit, updated) -> pd.DataFrame:
+    """``correlation.csv``: every pair, initial and updated model, fit or validation."""
+    measured = cfg["measured"]
+    modal0, _ = model_modes_at_sensors(study.pump, cfg["sensors"])
+    modal1, shapes1 = model_modes_at_sensors(
+        updated, cfg["sensors"], cog_offset(cfg["params"], fit.theta)
+    )
+    after = pair_modes(measured.shapes, shapes1, 0.0)
+    after_of = dict(zip(after.measured, after.model))
+    rows = []
+    for k, j in zip(pairing.measured, pairing.model):
+        f_m, j1 = measured.f_Hz[k], after_of[k]
+        rows.append(
+            {
+                "mode": int(measured.labels[k]),
+                "f_measured_Hz": f_m,
+                "f_initial_Hz": modal0.f_Hz[j],
+                "f_updated_Hz": modal1.f_Hz[j1],
+                "error_initial_pct": (modal0.f_Hz[j] / f_m - 1) * 100,
+                "error_updated_pct": (modal1.f_Hz[j1] / f_m - 1) * 100,
+                "mac_initial": pairing.mac[k, j],
+                "mac_updated": after.mac[k, j1],
+                "use": "fit" if k in positions else "validation",
+            }
+        )
+    return pd.DataFrame(rows), after.mac
+
+
+def parameters_frame(params, fit, unc) -> pd.DataFrame:
+    """``parameters.csv``."""
+    return pd.DataFrame(
+        {
+            "parameter": [p.name for p in params],
+            "initial": [p.initial for p in params],
+            "updated": fit.theta,
+            "sd": unc.sd,
+            "ci95_low": unc.ci95[:, 0],
+            "ci95_high": unc.ci95[:, 1],
+            "identifiable": unc.identifiable,
+            "unit": [p.unit for p in params],
+            "lower": [p.lower for p in params],
+            "upper": [p.upper for p in params],
+        }
+    )
+
+
+def suggestions(study, cfg, pairing, fit, unc) -> list[dict]:
+    """Per parameter not identifiable: the model mode whose frequency it moves most, unmeasured
+    modes first (the measurement that would identify it)."""
+    sens = sensitivity_of_modes(study.pump, cfg["params"], fit.theta)
+    modal0, _ = model_modes_at_sensors(study.pump, cfg["sensors"])
+    unmeasured = [j for j in range(6) if j not in pairing.model]
+    out = []
+    for i in np.flatnonzero(~unc.identifiable):
+        pool = unmeasured if unmeasured and np.abs(sens[unmeasured, i]).max() > 1e-3 else range(6)
+        j = max(pool, key=lambda m: abs(sens[m, i]))
+        out.append(
+            {
+                "parameter": cfg["params"][i].name,
+                "mode": int(j + 1),
+                "model_f_Hz": float(modal0.f_Hz[j]),
+                "dlnf_dlnp": float(sens[j, i]),
+                "measured": bool(j in pairing.model),
+                "dominant_dof": modal0.dominant_dof[j],
+            }
+        )
+    return out
+
+
+def summary_of(study, cfg, pairing, positions, fit, unc, corr, extra) -> dict:
+    """``summary.json`` of an update (keys as documented in the module docstring)."""
+    params = cfg["params"]
+    fit_rows = corr[corr.use == "fit"]
+    held = corr[corr.use == "validation"]
+    return {
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "parameters": {
+            p.name: {
+                "initial": p.initial,
+                "updated": float(fit.theta[i]),
+                "sd": float(unc.sd[i]),
+                "ci95": [float(unc.ci95[i, 0]), float(unc.ci95[i, 1])],
+                "identifiable": bool(unc.identifiable[i]),
+                "unit": p.unit,
+            }
+            for i, p in enumerate(params)
+        },
+        "pairs": corr.to_dict("records"),
+        "unpaired": [int(cfg["measured"].labels[k]) for k in pairing.unpaired],
+        "residual_rms": extra["rms"],
+        "identifiability": {
+            "rank": unc.rank,
+            "singular_values": unc.singular_values,
+            "not_identifiable": [p.name for p, ok in zip(params, unc.identifiable) if not ok]
+            + [c for c in unc.null_combinations],
+            "variance": unc.variance,
+            "variance_factor": unc.variance_factor,
+            "suggestions": extra["suggestions"],
+        },
+        "validation": {
+            "modes": held["mode"].tolist(),
+            "error_initial_pct": held["error_initial_pct"].tolist(),
+            "error_updated_pct": held["error_updated_pct"].tolist(),
+        },
+        "verification": extra["verification"],
+        "flags": {
+            "data": extra["data"],
+            "parameters": len(params),
+            "more_parameters_than_data": len(params) > extra["data"],
+            "max_fit_error_updated_pct": float(np.abs(fit_rows.error_updated_pct).max()),
+        },
+    }
+
+
+def figures_of(title, pairing, mac_after, labels):
+    """The MAC before/after and frequency-error figure makers."""
+    model_labels = [f"{j + 1}" for j in range(6)]
+    measured_labels = [f"{m}" for m in labels]
+
+    def mac_fig(ax=None):
+        return plot_mac_pair(pairing.mac, mac_after, measured_labels, model_labels,
+                             f"{title}: MAC at the sensors")  # fmt: skip
+
+    return {"mac": mac_fig}
+
+
+def measured_frf(study: Study, cfg: dict):
+    """``(inputs, f_Hz, H)`` of the measured FRFs, or None when ``measured.frf`` is absent."""
+    s = study.settings
+    if "frf" not in s["measured"]:
+        return None
+    if "inputs" not in s:
+        raise StudyError(study.source, "inputs", "the impacts the FRF rows name", None,
+                         message="measured.frf needs inputs: [{name, point, direction}]")  # fmt: skip
+    inputs = sensors_from(s["inputs"], study.source, "inputs")
+    names = [x.name for x in cfg["sensors"]]
+    path = Path(study.source).parent / s["measured"]["frf"]
+    frame = read_frf(path, names, [x.name for x in inputs], study.source)
+    f, H = frf_array(frame, names, [x.name for x in inputs])
+    return inputs, f, H
+
+
+def frf_damping(study: Study, measured):
+    """The modal damping of the model FRFs: ``damping_ratio``, else the measured ratios' mean."""
+    if "damping_ratio" in study.settings:
+        return study.settings["damping_ratio"]
+    given = measured.damping_ratio[np.isfinite(measured.damping_ratio)]
+    if not given.size:
+        raise StudyError(study.source, "damping_ratio", "", None,
+                         message="the model FRFs need a damping: give damping_ratio or a "
+                         "damping_ratio column in measured.modes")  # fmt: skip
+    return float(given.mean())
+
+
+def frf_comparison(study, cfg, fit, updated, data) -> tuple[dict, dict]:
+    """``(figures, summary entry)``: measured, initial and updated FRFs per input (at the
+    sensor of its largest measured response) and the log-magnitude rms of each model."""
+    inputs, f, H = data
+    quantity = study.settings.get("quantity", "accelerance")
+    zeta = frf_damping(study, cfg["measured"])
+    shift = cog_offset(cfg["params"], fit.theta)
+    moved = [replace(x, point=tuple(np.asarray(x.point) - shift)) for x in cfg["sensors"]]
+    moved_in = [replace(x, point=tuple(np.asarray(x.point) - shift)) for x in inputs]
+    H0 = frf_lines(study.pump, cfg["sensors"], inputs, f, zeta, quantity)
+    H1 = frf_lines(updated, moved, moved_in, f, zeta, quantity)
+    ok = np.isfinite(H) & (np.abs(H) > 0)
+
+    def rms(model):
+        d = np.log10(np.abs(model[ok])) - np.log10(np.abs(H[ok]))
+        return float(np.sqrt(np.mean(d**2)))
+
+    figures = {}
+    for j, inp in enumerate(inputs):
+        i = int(np.nanargmax(np.nanmax(np.abs(H[:, :, j]), axis=0)))
+        label = f"input {inp.name}, sensor {cfg['sensors'][i].name}"
+
+        def make(ax=None, i=i, j=j, label=label):
+            return plot_frf_overlay(f, H[:, i, j], H0[:, i, j], H1[:, i, j], label,
+                                    UNITS[quantity], study.title)  # fmt: skip
+
+        figures[f"frf_overlay_{inp.name}"] = make
+    entry = {"quantity": quantity, "damping_ratio": zeta,
+             "log10_magnitude_rms": {"initial": rms(H0), "updated": rms(H1)}}  # fmt: skip
+    return figures, entry
+
+
+def run(study: Study) -> StudyResult:
+    """Update the study's pump from its measured modes."""
+    cfg = setup(study)
+    pairing, positions, held = fit_pairs(study, cfg)
+    measured = cfg["measured"]
+    data = measured_frf(study, cfg)  # read and checked before the solve
+    if data is not None:
+        frf_damping(study, measured)
+    order = positions
+    fitted = measured.subset(order)
+    weights = weights_of(fitted, cfg["noise"]["frequency_pct"], cfg["noise"]["shape"])
+    model_modes = [pairing.model[pairing.measured.index(k)] for k in order]
+    problem = UpdateProblem(study.pump, cfg["params"], cfg["sensors"], fitted, model_modes, weights)
+    fit = problem.solve()
+    J = problem.jacobian(fit)
+    unc = uncertainty(J, fit.residuals, fit.theta, cfg["params"], weights.known)
+    updated = apply_parameters(study.pump, cfg["params"], fit.theta)
+    corr, mac_after = correlation_frame(study, cfg, pairing, positions, fit, updated)
+    r0 = problem.residuals_at(problem.theta0)
+    extra = {
+        "rms": {
+            "initial": float(np.sqrt(np.mean(r0**2))),
+            "updated": float(np.sqrt(np.mean(fit.residuals**2))),
+        },
+        "suggestions": suggestions(study, cfg, pairing, fit, unc),
+        "verification": {
+            "ipopt_status": fit.status,
+            "iterations": fit.iterations,
+            "constraint_violation": fit.constraint_violation,
+            "projected_gradient": projected_gradient(J, fit.residuals, fit.z, problem.span),
+            "eigen_check_rel": eigen_check(problem, fit),
+        },
+        "data": data_count(measured, positions),
+    }
+    summary = summary_of(study, cfg, pairing, positions, fit, unc, corr, extra)
+    params = parameters_frame(cfg["params"], fit, unc)
+    figures = figures_of(study.title, pairing, mac_after, measured.labels)
+    figures["frequency_errors"] = lambda ax=None: plot_frequency_errors(
+        corr["mode"].tolist(), corr.error_initial_pct, corr.error_updated_pct, study.title
+    )
+    texts = {
+        "updated_pump.yaml": updated_pump_text(study, updated, params),
+    }
+    if data is not None:
+        frf_figures, summary["frf"] = frf_comparison(study, cfg, fit, updated, data)
+        figures.update(frf_figures)
+    texts["notes.md"] = update_notes.render(study.title, summary)
+    tables = {"parameters": params, "correlation": corr}
+    return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)

@@ -1,0 +1,222 @@
+"""Model updating (kind update): the shipped synthetic tap test recovers its stated truth, the
+exact Jacobian against finite differences of an independent numpy residual, the optimum
+against scipy least_squares, pairing, flags, and the updated pump run by every other kind."""
+
+from __future__ import annotations
+
+import io
+import json
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from casadi_model.errors import StudyError
+from casadi_model.kinds import known_kinds
+from casadi_model.loader import load_pump, load_study
+from casadi_model.measured import read_modes
+from casadi_model.sensors import sensors_from
+from casadi_model.studies import check_study, run_study
+from casadi_model.update_parameters import apply_parameters, cog_offset, parameters_from
+from casadi_model.updating import (
+    UpdateProblem,
+    model_modes_at_sensors,
+    pair_modes,
+    shape_mac,
+    uncertainty,
+    weights_of,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+STUDY = ROOT / "studies" / "update_tap_test.yaml"
+RESULT = ROOT / "results" / "update_tap_test"
+#: kinds whose committed study cannot take the updated pump, and why
+SKIP_KINDS = {
+    "update": "its measured data belong to the nominal pump",
+    "spring_design": "designs coil geometry: needs springs given by helical geometry, an updated "
+    "pump carries the rigidities it fitted",
+}
+SUMMARY_KEYS = {"parameters", "pairs", "residual_rms", "identifiability", "validation"}
+
+
+@pytest.fixture(scope="module")
+def tap():
+    study = load_study(STUDY)
+    sensors = sensors_from(study.settings["sensors"], STUDY, "sensors")
+    measured = read_modes(STUDY.parent / "tap_test" / "modes.csv", [s.name for s in sensors], STUDY)
+    params = parameters_from(study.pump, study.settings["parameters"], STUDY)
+    return study, sensors, measured, params
+
+
+def numpy_residuals(pump, params, sensors, measured, theta, weights):
+    """Independent residuals: numeric eigensolve of the updated pump, modes chosen by MAC."""
+    updated = apply_parameters(pump, params, theta)
+    modal, shapes = model_modes_at_sensors(updated, sensors, cog_offset(params, theta))
+    mac = shape_mac(measured.shapes, shapes)
+    out_f, out_s = [], []
+    for k in range(measured.f_Hz.size):
+        j = int(np.argmax(mac[k]))
+        out_f.append((modal.f_Hz[j] - measured.f_Hz[k]) / weights.sd_Hz[k])
+        mask = np.isfinite(measured.shapes[:, k])
+        u = measured.shapes[mask, k] / np.linalg.norm(measured.shapes[mask, k])
+        y = shapes[mask, j]
+        out_s.append((u - (y @ u) / (y @ y) * y) / weights.shape_sd)
+    return np.concatenate([out_f, *out_s])
+
+
+def test_committed_tap_test_recovers_the_truth_within_its_intervals():
+    truth = load_pump(ROOT / "studies" / "tap_test" / "true_pump.yaml")
+    table = pd.read_csv(RESULT / "parameters.csv")
+    values = {
+        "suspension.kxx": truth.springs[0].rigidity.kxx,
+        "suspension.kyy": truth.springs[0].rigidity.kyy,
+        "suspension.kzz": truth.springs[0].rigidity.kzz,
+        "mass.Ixx": truth.mass.Ixx,
+        "mass.Iyy": truth.mass.Iyy,
+    }
+    assert set(table.parameter) == set(values)
+    for row in table.itertuples():
+        assert row.ci95_low <= values[row.parameter] <= row.ci95_high, row
+        assert row.identifiable
+    summary = json.loads((RESULT / "summary.json").read_text())
+    assert SUMMARY_KEYS <= set(summary)
+    assert set(summary["identifiability"]) >= {"rank", "singular_values", "not_identifiable"}
+    corr = pd.read_csv(RESULT / "correlation.csv")
+    assert list(corr.columns[:8]) == [
+        "mode", "f_measured_Hz", "f_initial_Hz", "f_updated_Hz", "error_initial_pct",
+        "error_updated_pct", "mac_initial", "mac_updated",
+    ]  # fmt: skip
+    held = corr[corr["mode"] == 6].iloc[0]  # the held-out mode is predicted better
+    assert abs(held.error_updated_pct) < abs(held.error_initial_pct) / 5
+
+
+def test_shipped_data_are_what_the_generator_makes():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(
+        "gen", ROOT / "studies" / "tap_test" / "generate.py"
+    )
+    gen = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(gen)
+    study = load_study(STUDY)
+    sensors = sensors_from(study.settings["sensors"], STUDY, "sensors")
+    frame = gen.measured_modes(gen.true_pump(study.pump), sensors, np.random.default_rng(gen.SEED))
+    shipped = pd.read_csv(STUDY.parent / "tap_test" / "modes.csv")
+    assert np.allclose(shipped.to_numpy(float), frame.to_numpy(float), rtol=1e-7, atol=1e-9)
+
+
+def test_exact_jacobian_against_finite_differences(tap):
+    study, sensors, measured, params = tap
+    weights = weights_of(measured, 1.0, 0.02)
+    pairing = pair_modes(measured.shapes, model_modes_at_sensors(study.pump, sensors)[1], 0.8)
+    problem = UpdateProblem(study.pump, params, sensors, measured.subset(pairing.measured),
+                            pairing.model, weights)  # fmt: skip
+    fit = problem.solve()
+    J = problem.jacobian(fit)
+    sub = measured.subset(pairing.measured)
+    r_np = numpy_residuals(study.pump, params, sensors, sub, fit.theta, weights)
+    assert np.abs(r_np - fit.residuals).max() < 1e-6
+    for i, p in enumerate(params):
+        h = 1e-6 * p.span
+        up, down = fit.theta.copy(), fit.theta.copy()
+        up[i] += h
+        down[i] -= h
+        fd = (numpy_residuals(study.pump, params, sensors, sub, up, weights)
+              - numpy_residuals(study.pump, params, sensors, sub, down, weights)) / (2 * h)  # fmt: skip
+        assert np.abs(fd - J[:, i]).max() <= 1e-5 * np.abs(J[:, i]).max() + 1e-9, p.name
+
+
+def test_same_optimum_as_scipy_least_squares(tap):
+    from scipy.optimize import least_squares
+
+    study, sensors, measured, params = tap
+    weights = weights_of(measured, 1.0, 0.02)
+    pairing = pair_modes(measured.shapes, model_modes_at_sensors(study.pump, sensors)[1], 0.8)
+    sub = measured.subset(pairing.measured)
+    problem = UpdateProblem(study.pump, params, sensors, sub, pairing.model, weights)
+    fit = problem.solve()
+    lo, span = problem.lower, problem.span
+    ref = least_squares(
+        lambda z: numpy_residuals(study.pump, params, sensors, sub, lo + z * span, weights),
+        (problem.theta0 - lo) / span, bounds=(0, 1), x_scale=1.0, xtol=1e-12, ftol=1e-12,
+    )  # fmt: skip
+    assert ref.success
+    assert np.abs((lo + ref.x * span) / fit.theta - 1).max() < 1e-5
+    assert 0.5 * ref.fun @ ref.fun >= 0.5 * fit.residuals @ fit.residuals - 1e-9
+
+
+def test_pairing_reports_an_unpaired_mode():
+    model = np.eye(4)[:, :3]
+    measured = np.column_stack([model[:, 0], np.array([0.5, 0.5, 0.5, 0.5]), model[:, 2]])
+    p = pair_modes(measured, model, 0.8)
+    assert p.unpaired == [1] and p.measured == [0, 2] and p.model == [0, 2]
+
+
+def test_not_identifiable_combination_named(tap):
+    """Scaling every stiffness and every inertia together leaves the modes unchanged: mass.m
+    with all rigidities is a null direction."""
+    study, sensors, measured, params = tap
+    raw = [
+        {"target": "suspension", "parameter": "kxx", "lower": 5e3, "upper": 3e4},
+        {"parameter": "mass.Iyy", "lower": 0.02, "upper": 0.04},
+    ]
+    ps = parameters_from(study.pump, raw, STUDY)
+    J = np.column_stack([np.ones(4), np.ones(4) * 1e-9])
+    unc = uncertainty(J, np.zeros(4), np.array([16000.0, 0.031]), ps, known=True)
+    assert list(unc.identifiable) == [True, False]
+    assert unc.rank == 1 and "mass.Iyy" in unc.null_combinations[0]
+
+
+def test_more_parameters_than_data_runs_but_is_flagged(tmp_path):
+    csv = tmp_path / "modes.csv"
+    csv.write_text("mode,f_Hz,damping_ratio,a1x,a1z\n1,7.92,0.02,0.41,-0.25\n")
+    text = STUDY.read_text().replace("tap_test/modes.csv", str(csv)).replace("validate_on: [6]", "")
+    text = text.replace("tap_test/frf.uff", str(STUDY.parent / "tap_test" / "frf.uff"))
+    text = text.replace(
+        "pump: pumps/tap_pump.yaml", f"pump: {ROOT / 'studies' / 'pumps' / 'tap_pump.yaml'}"
+    )
+    path = tmp_path / "few.yaml"
+    path.write_text(text)
+    result = run_study(load_study(path))
+    flags = result.summary["flags"]
+    assert flags["more_parameters_than_data"] and flags["data"] == 2 and flags["parameters"] == 5
+    assert "FLAG: 5 parameters from 2 independent data" in result.texts["notes.md"]
+
+
+@pytest.mark.parametrize(
+    "text,match",
+    [
+        ("mode,f_Hz,a9x\n1,8.0,1.0\n", "sensor 'a9x' is not in sensors"),
+        ("mode,a1x\n1,1.0\n", "missing column 'f_Hz'"),
+        ("mode,f_Hz,a1x\n1,8.0,abc\n", "column 'a1x', row 1: expected a number, got 'abc'"),
+        ("mode,f_Hz,a1x\n1,-8.0,1.0\n", "column 'f_Hz', row 1: expected a frequency > 0"),
+    ],
+)
+def test_measured_modes_refused_with_one_line(text, match):
+    with pytest.raises(StudyError, match=match) as err:
+        read_modes(io.StringIO(text), ["a1x", "a1z"], "s.yaml")
+    assert "\n" not in str(err.value)
+
+
+def test_updated_pump_runs_in_every_other_kind(tmp_path):
+    """updated_pump.yaml loads as a pump file, and each kind's own committed study passes its
+    run-time checks on it (modal and frf run to the end)."""
+    pump = load_pump(RESULT / "updated_pump.yaml")
+    assert pump.springs[0].rigidity.kxx == pytest.approx(
+        pd.read_csv(RESULT / "parameters.csv").set_index("parameter").updated["suspension.kxx"]
+    )
+    by_kind = {}
+    for path in sorted((ROOT / "studies").glob("*.yaml")):
+        kind = load_study(path).kind
+        by_kind.setdefault(kind, path)
+    missing = set(known_kinds()) - set(by_kind)
+    assert not missing, missing
+    for kind, path in by_kind.items():
+        study = replace(load_study(path), pump=pump)
+        if kind in SKIP_KINDS:
+            continue
+        check_study(study)
+        if kind in ("modal", "frf"):
+            assert run_study(study).summary["kind"] == kind
