@@ -52,7 +52,7 @@ import numpy as np
 from .assembly import parameter_vector
 from .errors import SolverError
 from .lazy import lazy_module
-from .modal import modal_analysis
+from .modal import eigenmodes
 from .sensors import sensor_matrix, sensor_matrix_expr
 from .update_parameters import COG_KEYS, apply_parameters, model_for_update, parameter_map
 
@@ -190,7 +190,7 @@ class UpdateProblem:
         self.p0 = parameter_vector(pump)
         self.lower = np.array([p.lower for p in params])
         self.span = np.array([p.span for p in params])
-        nominal = modal_analysis(
+        nominal = eigenmodes(
             self.model.evaluate("stiffness_matrix", self.p0),
             self.model.evaluate("mass_matrix", self.p0),
         )
@@ -395,7 +395,7 @@ def sensitivity_of_modes(pump, params, theta) -> np.ndarray:
     jm = ca.Function("dm", [model.p], [ca.jacobian(ca.vec(model.M), model.p)])
     dK = (np.asarray(jk(p)) @ A).reshape(6, 6, -1, order="F")
     dM = (np.asarray(jm(p)) @ A).reshape(6, 6, -1, order="F")
-    modal = modal_analysis(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
+    modal = eigenmodes(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
     lam, phi = modal.omega_rad_s**2, modal.shapes
     out = np.zeros((6, len(params)))
     for j in range(6):

@@ -22,6 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..figures.frf import plot_frf
 from ..frf import (
     UNITS,
     damping_matrices,
@@ -31,7 +32,6 @@ from ..frf import (
     write_uff,
 )
 from ..lazy import lazy_module
-from ..measured_figures import plot_frf
 from ..notes import frf as frf_notes
 from ..pump import Study
 from ..response import modal_of

@@ -31,10 +31,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import StudyError
+from ..figures.update import plot_frequency_errors, plot_frf_overlay, plot_mac_pair
 from ..frf import UNITS, frf_array, frf_lines
 from ..lazy import lazy_module
 from ..measured import read_frf, read_modes
-from ..measured_figures import plot_frequency_errors, plot_frf_overlay, plot_mac_pair
 from ..notes import update as update_notes
 from ..pump import Study
 from ..results import StudyResult

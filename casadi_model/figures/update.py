@@ -1,4 +1,5 @@
-"""Figures of the virtual tap test and of model updating (kinds ``frf`` and ``update``).
+"""Figures of ``kind: update`` (model updating): MAC before/after, frequency errors, FRF
+overlays and the stability chart.
 
 Each ``plot_*`` takes arrays and returns a :class:`~matplotlib.figure.Figure` drawn with the
 package style (:func:`casadi_model.plotting.new_figure`); nothing is written.
@@ -6,11 +7,9 @@ package style (:func:`casadi_model.plotting.new_figure`); nothing is written.
 Examples
 --------
 >>> import numpy as np
->>> f = np.linspace(1.0, 50.0, 50)
->>> fig = plot_frf(f, np.ones((50, 2)) * (1 + 1j), ["a", "b"], [10.0], "h1", "accelerance",
-...                "(m/s^2)/N", "Demo")
->>> fig.axes[1].get_xlabel()
-'frequency (Hz)'
+>>> fig = plot_frequency_errors([1, 2], [1.5, -2.0], [0.1, 0.0], "Demo")
+>>> fig.axes[0].get_ylabel()
+'frequency error, model - measured (%)'
 """
 
 from __future__ import annotations
@@ -19,63 +18,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from .plotting import new_figure
+from ..plotting import new_figure
+from .frf import db
 
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
-
-
-def db(values) -> np.ndarray:
-    """``20 log10 |H|`` (dB re 1 unit of H); -inf-safe (zeros give -400 dB).
-
-    >>> db([10.0, 1.0]).tolist()
-    [20.0, 0.0]
-    """
-    return 20.0 * np.log10(np.maximum(np.abs(np.asarray(values)), 1e-20))
-
-
-def mark_frequencies(ax, f_Hz, label: bool = True) -> None:
-    """Dotted vertical lines at the natural frequencies, numbered at the top of ``ax``."""
-    for j, f in enumerate(f_Hz):
-        ax.axvline(f, color="0.4", linestyle=":", linewidth=0.8)
-        if label:
-            ax.annotate(
-                f"{j + 1}",
-                (f, 1.0),
-                xycoords=("data", "axes fraction"),
-                xytext=(2, -10),
-                textcoords="offset points",
-                fontsize=7,
-                color="0.3",
-            )
-
-
-def plot_frf(f_Hz, H, sensors, natural_Hz, input_name, quantity, unit, title) -> Figure:
-    """Magnitude (dB) and phase of every sensor's FRF to one input, natural frequencies marked.
-
-    Parameters
-    ----------
-    f_Hz : (n_f,) array
-    H : (n_f, n_sensors) complex array
-    sensors : sequence of str
-    natural_Hz : sequence of float
-    input_name, quantity, unit, title : str
-    """
-    fig, (top, bottom) = new_figure(2, 1, sharex=True, figsize=(7.5, 6.0))
-    for i, name in enumerate(sensors):
-        top.plot(f_Hz, db(H[:, i]), linewidth=1.0, label=name)
-        bottom.plot(f_Hz, np.angle(H[:, i]), linewidth=0.8, label=name)
-    mark_frequencies(top, natural_Hz)
-    mark_frequencies(bottom, natural_Hz, label=False)
-    top.set_ylabel(f"|H| (dB re 1 {unit})")
-    bottom.set_ylabel("phase (rad)")
-    bottom.set_xlabel("frequency (Hz)")
-    bottom.set_ylim(-np.pi * 1.05, np.pi * 1.05)
-    fig.suptitle(title, fontsize=10)
-    top.set_title(f"{quantity} to input {input_name} (dotted: natural frequencies)", fontsize=9)
-    top.legend(ncol=min(6, len(sensors)), loc="lower left", fontsize=7)
-    fig.tight_layout()
-    return fig
 
 
 def plot_mac_pair(mac_before, mac_after, measured_labels, model_labels, title) -> Figure:
