@@ -235,6 +235,9 @@ class ChunkedTable:
 
     Batch kinds (sweeps of millions of speeds, tolerance samples) put one of these in
     :attr:`StudyResult.tables` instead of a DataFrame, so that memory stays bounded by a chunk.
+    A table already computed into a file (:func:`spool_table`: the Monte Carlo samples of a
+    tolerance study) carries that file's ``path``: its chunks are read back from it, and
+    :meth:`StudyResult.save` copies the file instead of computing anything again.
 
     Attributes
     ----------
@@ -243,6 +246,8 @@ class ChunkedTable:
         order; it may be called more than once (each call recomputes or rereads).
     fmt : {"csv", "parquet"}
         The file format :meth:`StudyResult.save` writes (``<name>.csv`` or ``<name>.parquet``).
+    path : pathlib.Path, optional
+        The file the table is already written to (spooled), in format ``fmt``.
 
     Examples
     --------
@@ -253,6 +258,9 @@ class ChunkedTable:
 
     chunks: Callable[[], Iterator[pd.DataFrame]]
     fmt: str = "csv"
+    path: Path | None = None
+    #: what keeps a spooled file alive (a :class:`tempfile.TemporaryDirectory`, removed with it)
+    keep: object = field(default=None, repr=False, compare=False)
 
     def to_frame(self) -> pd.DataFrame:
         """All chunks in one DataFrame (for tables that fit in memory)."""
@@ -260,8 +268,12 @@ class ChunkedTable:
 
 
 def write_chunked(path: Path, table: ChunkedTable) -> None:
-    """Write a :class:`ChunkedTable` chunk by chunk (CSV as :func:`write_csv`, or Parquet)."""
+    """Write a :class:`ChunkedTable` chunk by chunk (CSV as :func:`write_csv`, or Parquet); a
+    spooled table (:attr:`ChunkedTable.path`) is copied from its file."""
     path = Path(path)
+    if table.path is not None:
+        shutil.copyfile(table.path, path)
+        return
     if table.fmt == "parquet":
         import pyarrow as pa
         import pyarrow.parquet as pq
@@ -287,6 +299,49 @@ def write_chunked(path: Path, table: ChunkedTable) -> None:
     with open(path, "wb") as handle:
         for i, chunk in enumerate(table.chunks()):
             fast_csv(handle, chunk, header=(i == 0))
+
+
+def spool_table(chunks: Callable[[], Iterator[pd.DataFrame]], fmt: str, name: str) -> ChunkedTable:
+    """Compute a chunked table now, into a file in a new temporary folder.
+
+    The folder lives as long as the returned table (it is removed when the table is
+    collected, or at exit); :meth:`StudyResult.save` copies the file into the results folder.
+
+    Parameters
+    ----------
+    chunks : callable
+        ``chunks() -> iterator of pandas.DataFrame`` (called once, here).
+    fmt : {"csv", "parquet"}
+        The file format.
+    name : str
+        The table's name (the file is ``<name>.<fmt>``).
+
+    Returns
+    -------
+    ChunkedTable
+        With :attr:`~ChunkedTable.path` the spooled file; its chunks read the file back.
+
+    Examples
+    --------
+    >>> t = spool_table(lambda: (pd.DataFrame({"a": [i, i + 1]}) for i in (0, 2)), "csv", "t")
+    >>> t.path.name, t.to_frame().a.tolist()
+    ('t.csv', [0, 1, 2, 3])
+    """
+    keep = tempfile.TemporaryDirectory(prefix=f"casadi-model-{name}-")
+    path = Path(keep.name) / f"{name}.{fmt}"
+    write_chunked(path, ChunkedTable(chunks, fmt))
+    return ChunkedTable(lambda: _read_chunks(path, fmt), fmt, path, keep)
+
+
+def _read_chunks(path: Path, fmt: str, rows: int = 65_536) -> Iterator[pd.DataFrame]:
+    """The chunks of a table file read back, ``rows`` at a time."""
+    if fmt == "parquet":
+        import pyarrow.parquet as pq
+
+        for batch in pq.ParquetFile(path).iter_batches(batch_size=rows):
+            yield batch.to_pandas()
+        return
+    yield from pd.read_csv(path, chunksize=rows)
 
 
 @dataclass
@@ -322,13 +377,6 @@ class StudyResult:
     texts: dict[str, str] = field(default_factory=dict)
     exit_status: int = 0
     figure_files: tuple[str, ...] = ()
-
-    def to_frame(self, name: str | None = None) -> pd.DataFrame:
-        """The named table (the first one if no name is given)."""
-        if name is None:
-            name = next(iter(self.tables))
-        table = self.tables[name]
-        return table.to_frame() if isinstance(table, ChunkedTable) else table
 
     @property
     def figure_names(self) -> list[str]:
@@ -366,6 +414,15 @@ class StudyResult:
         name : str
             A key of :attr:`tables` (the file stem: ``"modes"`` for ``modes.csv``).
 
+        Returns
+        -------
+        pandas.DataFrame
+
+        Raises
+        ------
+        KeyError
+            No table of that name (the message lists the tables).
+
         Examples
         --------
         >>> r = StudyResult({"kind": "demo"}, tables={"t": pd.DataFrame({"a": [1, 2]})})
@@ -374,7 +431,23 @@ class StudyResult:
         """
         if name not in self.tables:
             raise KeyError(f"{name!r}: no such table; tables are {sorted(self.tables)}")
-        return self.to_frame(name)
+        table = self.tables[name]
+        return table.to_frame() if isinstance(table, ChunkedTable) else table
+
+    def to_frame(self, name: str) -> pd.DataFrame:
+        """:meth:`to_pandas` under its earlier name (kept for scripts written against it); the
+        table's name is required.
+
+        Parameters
+        ----------
+        name : str
+            A key of :attr:`tables`.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
+        return self.to_pandas(name)
 
     @classmethod
     def load(cls, directory) -> StudyResult:
@@ -423,8 +496,24 @@ class StudyResult:
         return cls(summary, tables, {}, texts, 3 if failed else 0, tuple(pngs))
 
     def save(self, directory) -> None:
-        """Write every part into ``directory`` (which must exist)."""
+        """Write every part into ``directory`` (created if missing): what :func:`casadi_model.run` computed,
+        nothing computed again.
+
+        Parameters
+        ----------
+        directory : path-like
+            The results folder (``casadi-model run`` gives a scratch folder it swaps in).
+
+        Examples
+        --------
+        >>> import tempfile
+        >>> with tempfile.TemporaryDirectory() as d:
+        ...     StudyResult({"kind": "demo"}).save(Path(d) / "new" / "folder")
+        ...     sorted(p.name for p in (Path(d) / "new" / "folder").iterdir())
+        ['summary.json']
+        """
         directory = Path(directory)
+        directory.mkdir(parents=True, exist_ok=True)
         write_json(directory / "summary.json", self.summary)
         for name, frame in self.tables.items():
             if isinstance(frame, ChunkedTable):

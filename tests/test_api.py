@@ -127,6 +127,9 @@ def test_run_accepts_a_path_or_a_study():
     pd.testing.assert_frame_equal(by_path.to_pandas("modes"), by_study.to_pandas("modes"))
     with pytest.raises(KeyError, match="no such table"):
         by_path.to_pandas("nothing")
+    with pytest.raises(TypeError):
+        by_path.to_frame()  # no silent first table: the name is required
+    pd.testing.assert_frame_equal(by_path.to_frame("modes"), by_path.to_pandas("modes"))
 
 
 # ---------------------------------------------------------------- StudyResult round trips
@@ -150,7 +153,7 @@ def assert_round_trip(result: StudyResult, tmp_path: Path) -> StudyResult:
         f"{name}.png" for name in result.figures
     }
     for name in result.tables:
-        ours, back = result.to_frame(name), loaded.to_pandas(name)
+        ours, back = result.to_pandas(name), loaded.to_pandas(name)
         assert list(back.columns) == list(ours.columns), name
         for col in ours.columns:
             if pd.api.types.is_numeric_dtype(ours[col]) and not pd.api.types.is_bool_dtype(
@@ -211,6 +214,32 @@ def test_every_committed_folder_loads_and_round_trips(folder, tmp_path):
     assert json.loads((again / "summary.json").read_text()) == json.loads(
         (folder / "summary.json").read_text()
     )
+
+
+def _documented_names(module) -> list[str]:
+    """File names and patterns a docstring quotes (``<word>`` read as a wildcard)."""
+    import re
+
+    doc = re.sub(r"<[a-z_]+>", "*", module.__doc__ or "")
+    return re.findall(r"``([^`\s]+)``", doc)
+
+
+@pytest.mark.parametrize("folder", COMMITTED, ids=[p.name for p in COMMITTED])
+def test_every_table_and_figure_is_documented_by_its_runner(folder):
+    """Each kind's result documents its tables and figures: every CSV, Parquet and PNG of a
+    committed folder is named in the runner's docstring (or, for those every kind may write,
+    in the registry's)."""
+    import fnmatch
+    import importlib
+
+    kind = json.loads((folder / "summary.json").read_text())["kind"]
+    names = _documented_names(importlib.import_module(f"casadi_model.studies.{kind}"))
+    names += _documented_names(importlib.import_module("casadi_model.studies"))
+    for path in folder.iterdir():
+        if path.suffix in (".csv", ".parquet", ".png"):
+            assert any(
+                fnmatch.fnmatch(path.name, n) or fnmatch.fnmatch(path.stem, n) for n in names
+            ), f"{folder.name}/{path.name} is not named in casadi_model/studies/{kind}"
 
 
 def test_committed_folders_cover_every_kind():

@@ -196,7 +196,6 @@ def test_unphysical_samples_are_counted_not_dropped(tmp_path):
     study = write_study(tmp_path, scatter=scatter, samples=64, sampler="random")
     result = run_study(study)
     out = tmp_path / "out"
-    out.mkdir()
     result.save(out)
     frame = pq.read_table(out / "samples.parquet").to_pandas()
     assert len(frame) == 64
@@ -237,12 +236,34 @@ def test_resonance_risk_is_a_driven_mode_near_a_harmonic_of_the_band(tmp_path, b
         assert frame["resonance_risk"].all() == bool((near & driven).any()), j
 
 
-def test_saved_folder_has_the_issue_columns_and_summary(tmp_path):
+def test_saved_folder_has_the_issue_columns_and_summary(tmp_path, monkeypatch):
+    """``run`` evaluates every sample: statistics, Sobol indices, figures and notes exist before
+    any ``save``; ``save`` (into a folder it creates) copies the spooled samples and writes that
+    summary, evaluating nothing again; the spool goes with the result."""
+    import gc
+
+    import casadi_model.tolerance as tolerance_module
+
     study = write_study(tmp_path, samples=16, sobol_indices=True)
     result = run_study(study)
-    out = tmp_path / "out"
-    out.mkdir()
+    computed = result.summary
+    assert set(computed["statistics"]) == set(OUTPUT_COLUMNS) and computed["sobol"]
+    assert result.figure_names == ["frequencies", "force_cdf", "sobol"]
+    assert "driven by" in result.texts["notes.md"]
+    spooled = result.tables["samples"].path
+    assert spooled.is_file() and tmp_path not in spooled.parents
+    assert len(result.to_pandas("samples")) == computed["evaluations"]
+    before = json.dumps(computed, sort_keys=True, default=str)
+
+    def no_more(*args, **kwargs):
+        raise AssertionError("save evaluated samples again")
+
+    monkeypatch.setattr(tolerance_module, "evaluate_chunk", no_more)
+    monkeypatch.setattr(tolerance_module, "summarise", no_more)
+    out = tmp_path / "not" / "yet"
     result.save(out)
+    assert json.dumps(result.summary, sort_keys=True, default=str) == before
+    assert (out / "samples.parquet").read_bytes() == spooled.read_bytes()
     assert sorted(p.name for p in out.iterdir()) == [
         "force_cdf.png",
         "frequencies.png",
@@ -274,7 +295,11 @@ def test_saved_folder_has_the_issue_columns_and_summary(tmp_path):
     )
     assert set(s["sobol"]["omega1_rad_s"]) == set(s["factors"])
     assert set(s["resonance_risk"]) >= {"fraction", "ci95"}
-    assert "driven by" in (out / "notes.md").read_text()
+    assert (out / "notes.md").read_text() == result.texts["notes.md"]
+    folder = spooled.parent
+    del result
+    gc.collect()
+    assert not folder.exists()
 
 
 def test_wilson_interval_contains_the_fraction_and_shrinks_as_one_over_sqrt_n():

@@ -292,7 +292,7 @@ def test_start_stop_study_runs_and_reports():
     study = load_study(ROOT / "studies" / "start_stop.yaml")
     study = with_changes(study, settings={**study.settings, "samples": 2001})
     result = run_study(study)
-    frame = result.to_frame("transient")
+    frame = result.to_pandas("transient")
     assert list(frame.columns) == [
         "t_s",
         "speed_rad_s",

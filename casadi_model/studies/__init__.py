@@ -6,6 +6,10 @@ Each runner module defines
 * optionally ``check(study)``: the run-time checks of ``run`` (targets, bounds, resonance)
   without running, used by ``casadi-model check``; it may return a short detail to print.
 
+A runner's module docstring lists the tables (``<name>.csv``) and figures (``<name>.png``) of
+its kind. Every kind also writes ``summary.json``; with ``reproduces:``, ``paper_comparison.csv``;
+a pump with ``excitation.gas`` adds ``gas_torque.csv`` and ``gas_torque.png`` (:func:`run_study`).
+
 The keys each kind takes are not here but in :mod:`casadi_model.kinds` (schema only, read by
 the loader, which the runners import). Runner modules are imported on first use, so a command
 imports only the kinds it runs.

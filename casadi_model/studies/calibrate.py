@@ -13,6 +13,13 @@ centre : str, default ``shockloop``
     Spring name (or group) of the shockloop (exactly one spring).
 ixx_starts : list of float, default ``[0.10618, 0.010618]``
     Starting values of Ixx (kg m^2), each tried from both algebraic roots.
+
+Outputs: ``summary.json`` (``layout``, ``Ixx``, their standard errors, ``crank_radius_m``,
+``F1_N``, ``crank_radius_interval_m``, ``reading``, the fit's status), ``residuals.csv`` and
+the figure ``residuals`` (the residual of every fitted number, in half units of its printed
+last digit), ``starts.csv`` (every start and where it ended), ``crank_intervals.csv`` and the
+figure ``crank_radius`` (the crank radius each published energy allows),
+``paper_comparison.csv`` and ``notes.md``.
 """
 
 from __future__ import annotations

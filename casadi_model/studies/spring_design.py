@@ -23,6 +23,7 @@ at the optimum, active flag and multiplier: N of worst force per unit of the rat
 ``neighbours.csv`` (with a coil-count variable: the count fixed at the integers either side of
 the optimum, re-solved),
 ``springs.csv`` (rigidities of the designed springs at the optimum, loader fixed point),
+``levers.csv`` (the elasticity of the worst force to each rigidity of the designed springs),
 ``band.csv`` and the figure ``band_force``, ``notes.md``, ``summary.json``.
 """
 

@@ -12,6 +12,10 @@ helical : mapping
 reciprocating_parts : mapping of str to float, optional
     Masses (kg) of the parts that reciprocate (piston, wrist pin, rod share), summed and
     compared with the pump's ``excitation.reciprocating_mass``.
+
+Outputs: ``derived_rigidities.csv`` (the six rigidities of the given geometry by the paper's
+rule), ``pump_rigidities.csv`` (the rigidities the pump file gives each spring, and from which
+model), with ``reproduces`` ``paper_comparison.csv``, and ``summary.json``.
 """
 
 from __future__ import annotations

@@ -11,29 +11,29 @@ Study keys:
   and of the resonance risk; ``margin`` (default 0.10);
 * ``execution: {scheduler, workers, chunk_size}`` (:mod:`casadi_model.engine`).
 
-Outputs: ``samples.parquet`` (one row per evaluation, in sample order, streamed chunk by chunk
-into the results folder), ``summary.json`` (``samples``, ``evaluations``, ``unphysical``,
-``statistics``, ``resonance_risk``, ``sobol``), ``notes.md`` and the figures ``frequencies``,
-``force_cdf`` and (with Sobol indices) ``sobol``. The statistics are computed after the table is
-written, column by column from the file, so memory stays bounded by a chunk plus one column.
+Outputs: ``samples.parquet`` (one row per evaluation, in sample order), ``summary.json``
+(``samples``, ``evaluations``, ``unphysical``, ``statistics``, ``resonance_risk``, ``sobol``),
+``notes.md`` and the figures ``frequencies``, ``force_cdf`` and (with Sobol indices) ``sobol``
+(:mod:`casadi_model.figures.tolerance`). :func:`run` evaluates every sample: the chunks are
+spooled into ``samples.parquet`` in a temporary folder (kept while the result lives), and the
+statistics are computed column by column from that file, so memory stays bounded by a chunk
+plus one column; ``save`` copies the file into the results folder.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 
 from ..assembly import model_for, parameter_vector
 from ..engine import Execution, check_reachable, execution_from, map_chunks
 from ..errors import ModelError, StudyError
+from ..figures.tolerance import figure_makers
 from ..modal import eigenmodes
 from ..notes.tolerance import tolerance_notes
-from ..plotting import new_figure, save_figure
 from ..pump import Study
-from ..results import ChunkedTable, StudyResult, write_chunked, write_json
+from ..results import ChunkedTable, StudyResult, spool_table
 from ..sampling import scatter_spec
 from ..tolerance import (
     OMEGA_COLUMNS,
@@ -130,191 +130,33 @@ def check(study: Study) -> None:
     check_reachable(execution_from(study.settings), study.source)
 
 
-@dataclass
-class StreamedStudyResult(StudyResult):
-    """A StudyResult whose tables are written first, then summarised from the written files.
-
-    ``finish(directory, header)`` returns ``(summary, texts, figures)`` computed from the files the
-    tables left in ``directory``; :meth:`save` merges them in before writing the rest, so
-    after ``save`` :attr:`summary` is complete.
-    """
-
-    finish: Callable[[Path, dict], tuple[dict, dict, dict]] | None = field(default=None)
-
-    def save(self, directory) -> None:
-        directory = Path(directory)
-        for name, table in self.tables.items():
-            write_chunked(directory / f"{name}.{table.fmt}", table)
-        summary, texts, figs = self.finish(directory, self.summary)
-        self.summary.update(summary)
-        self.texts.update(texts)
-        self.figures.update(figs)
-        write_json(directory / "summary.json", self.summary)
-        for name, text in self.texts.items():
-            (directory / name).write_text(text, encoding="utf-8")
-        for name in self.figures:
-            save_figure(self.figure(name), directory / f"{name}.png")
-
-
-def column_reader(path: Path) -> Callable[[str], np.ndarray]:
-    """``name -> numpy column`` of a Parquet file (one column in memory at a time)."""
+def column_reader(table: ChunkedTable) -> Callable[[str], np.ndarray]:
+    """``name -> numpy column`` of a spooled Parquet table (one column in memory at a time;
+    the reader keeps the table, and so its file, alive)."""
     import pyarrow.parquet as pq
 
-    return lambda name: pq.read_table(path, columns=[name]).column(name).to_numpy()
+    def read(name: str) -> np.ndarray:
+        return pq.read_table(table.path, columns=[name]).column(name).to_numpy()
 
-
-def frequency_histograms(read, plan: TolerancePlan, title: str):
-    """``make(ax=None) -> Figure``: a histogram per tracked mode, band and margins drawn."""
-    lo, hi = float(plan.reference.speeds.min()), float(plan.reference.speeds.max())
-    m = plan.reference.margin
-
-    def make(ax=None):
-        fig, axes = new_figure(2, 3, figsize=(11, 6)) if ax is None else (ax.figure, None)
-        axes = np.atleast_1d(axes if axes is not None else ax).ravel()
-        for k, (a, col) in enumerate(zip(axes, OMEGA_COLUMNS)):
-            v = read(col)
-            v = v[np.isfinite(v)]
-            if v.size == 0:
-                continue
-            a.hist(v, bins=60, color="C0", label="samples")
-            span = (v.min(), v.max())
-            for h in plan.reference.harmonics:
-                a.axvspan(
-                    h * lo, h * hi, color="C3", alpha=0.25, label=f"{h} x band" if k == 0 else None
-                )
-                a.axvspan(
-                    h * lo * (1 - m),
-                    h * hi * (1 + m),
-                    color="C3",
-                    alpha=0.1,
-                    label=f"{h} x band +- margin" if k == 0 else None,
-                )
-            pad = 0.05 * (span[1] - span[0] or 1.0)
-            a.set_xlim(span[0] - pad, span[1] + pad)
-            a.text(
-                0.02,
-                0.97,
-                _band_distance(span, plan),
-                transform=a.transAxes,
-                va="top",
-                fontsize="small",
-            )
-            a.set_xlabel(f"omega{k + 1} (rad/s)")
-            a.set_ylabel("samples")
-        axes[0].legend(loc="upper right", fontsize="small")
-        fig.suptitle(f"{title}: natural frequencies (band {lo:.1f}-{hi:.1f} rad/s, margin {m:.0%})")
-        return fig
-
-    return make
-
-
-def _band_distance(span, plan: TolerancePlan) -> str:
-    """Where the nearest harmonic of the band (with its margin) lies relative to ``span``."""
-    lo, hi = float(plan.reference.speeds.min()), float(plan.reference.speeds.max())
-    m = plan.reference.margin
-    edges = [(h * lo * (1 - m), h * hi * (1 + m), h) for h in plan.reference.harmonics]
-    if any(a <= span[1] and b >= span[0] for a, b, _ in edges):
-        return "band +- margin overlaps"
-    gaps = [
-        (a - span[1], f"{h} x band +- margin from {a:.1f} rad/s")
-        if a > span[1]
-        else (span[0] - b, f"{h} x band +- margin up to {b:.1f} rad/s")
-        for a, b, h in edges
-    ]
-    return min(gaps)[1]
-
-
-def force_cdf(read, title: str):
-    """``make(ax=None) -> Figure``: the empirical CDF of the worst transmitted force."""
-
-    def make(ax=None):
-        fig, ax = new_figure() if ax is None else (ax.figure, ax)
-        v = np.sort(read("transmitted_force_worst_N"))
-        v = v[np.isfinite(v)]
-        q = np.linspace(0, 1, min(v.size, 2001))
-        ax.plot(np.quantile(v, q), q, color="C0", label="samples")
-        for p in (0.05, 0.5, 0.95):
-            ax.axvline(np.quantile(v, p), color="0.5", ls=":", lw=0.8)
-        ax.set_xlabel("worst transmitted force over the band (N)")
-        ax.set_ylabel("cumulative probability")
-        ax.set_title(
-            f"{title}:\nworst transmitted force over the band (dotted: p05, p50, p95)",
-            fontsize="medium",
-        )
-        ax.legend()
-        return fig
-
-    return make
-
-
-SOBOL_PANELS = ("transmitted_force_worst_N", "sag_m")
-
-
-def sobol_bars(summary: dict, title: str):
-    """``make(ax=None) -> Figure``: first-order and total indices (95 % CI) per factor."""
-
-    def make(ax=None):
-        fig, axes = new_figure(1, 2, figsize=(11, 5)) if ax is None else (ax.figure, [ax])
-        for a, out in zip(np.atleast_1d(axes), SOBOL_PANELS):
-            s = summary["sobol"].get(out)
-            if not s:
-                continue
-            names = list(s)
-            y = np.arange(len(names))
-            a.barh(
-                y - 0.2,
-                [s[n]["S1"] for n in names],
-                0.4,
-                xerr=[s[n]["S1_conf"] for n in names],
-                label="first order S1",
-            )
-            a.barh(
-                y + 0.2,
-                [s[n]["ST"] for n in names],
-                0.4,
-                xerr=[s[n]["ST_conf"] for n in names],
-                label="total ST",
-            )
-            a.set_yticks(y, names, fontsize="small")
-            a.set_xlabel(f"Sobol index of {out} (-)")
-            a.legend(fontsize="small")
-        fig.suptitle(f"{title}: Sobol indices (95 % confidence)")
-        return fig
-
-    return make
-
-
-def figure_makers(read, plan: TolerancePlan, summary: dict, title: str) -> dict:
-    """The study's figures as ``name -> make(ax=None) -> Figure``."""
-    makes = {
-        "frequencies": frequency_histograms(read, plan, title),
-        "force_cdf": force_cdf(read, title),
-    }
-    if plan.saltelli:
-        makes["sobol"] = sobol_bars(summary, title)
-    return makes
-
-
-def _finish(study: Study, plan: TolerancePlan):
-    def finish(directory: Path, header: dict):
-        read = column_reader(directory / "samples.parquet")
-        physical = read("physical")
-        if physical.size and not physical.any():
-            raise ModelError(
-                f"{study.source}: scatter: every one of the {physical.size} samples leaves the "
-                "pump unphysical (mass matrix or stiffness not positive definite): nothing to "
-                "summarise; narrow the scatter"
-            )
-        summary = summarise(read, plan)
-        makes = figure_makers(read, plan, summary, study.title)
-        notes = tolerance_notes(study, plan, {**header, **summary})
-        return summary, {"notes.md": notes}, makes
-
-    return finish
+    return read
 
 
 def run(study: Study) -> StudyResult:
-    """The tolerance study: a plan now; the samples are evaluated as ``save`` streams them."""
+    """The tolerance study: every sample evaluated now, spooled chunk by chunk into a temporary
+    ``samples.parquet``, the statistics and figures read from it column by column.
+
+    Parameters
+    ----------
+    study : Study
+        A validated ``tolerance`` study.
+
+    Returns
+    -------
+    StudyResult
+        ``summary`` (the header keys, ``statistics``, ``resonance_risk``, ``sobol``, ...),
+        the table ``samples`` (spooled: :meth:`~casadi_model.results.StudyResult.save` copies
+        it), the figures ``frequencies``, ``force_cdf`` (and ``sobol``), and ``notes.md``.
+    """
     execution = execution_from(study.settings)
     plan = plan_of(study, execution)
     check_reachable(execution, study.source)
@@ -348,8 +190,19 @@ def run(study: Study) -> StudyResult:
         "outputs": list(OUTPUT_COLUMNS),
         "mode_columns": list(OMEGA_COLUMNS),
     }
-    return StreamedStudyResult(
-        summary=header,
-        tables={"samples": ChunkedTable(chunks, fmt="parquet")},
-        finish=_finish(study, plan),
+    samples = spool_table(chunks, "parquet", "samples")
+    read = column_reader(samples)
+    physical = read("physical")
+    if physical.size and not physical.any():
+        raise ModelError(
+            f"{study.source}: scatter: every one of the {physical.size} samples leaves the "
+            "pump unphysical (mass matrix or stiffness not positive definite): nothing to "
+            "summarise; narrow the scatter"
+        )
+    summary = {**header, **summarise(read, plan)}
+    return StudyResult(
+        summary=summary,
+        tables={"samples": samples},
+        figures=figure_makers(read, plan, summary, study.title),
+        texts={"notes.md": tolerance_notes(study, plan, summary)},
     )

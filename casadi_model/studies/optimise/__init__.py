@@ -59,9 +59,11 @@ Study keys
     :func:`casadi_model.optimise.options.default_formulation`). Both give the same optimum.
 
 Outputs: ``summary.json`` (``optimum``, ``verification``, and per feature blocks),
-``variables.csv``, ``curve_*.csv`` with ``curve_*.png``, ``alternatives.csv`` / ``.png``,
-``sensitivity.csv`` / ``.png``, ``frequencies.csv``, ``paper_comparison.csv``, ``ipopt.log``
-and ``notes.md``. A failed solve gives ``exit_status`` 3, ``success: false``, the status and
+``variables.csv``, ``curve_<target>_<parameter>`` (``.csv`` and ``.png``) per ``curves``
+entry (``fig13_*`` / ``fig14_*`` for the curves of the paper's Figs. 13-14 with ``paper: opt1 |
+opt2``), ``alternatives.csv`` / ``alternatives.png``, ``levers.csv``, ``sensitivity.csv`` /
+``sensitivity.png``, ``frequencies.csv``, with ``constraints.transient`` the figure
+``clearance_time`` (the points' excursions at the optimum against their gaps), ``paper_comparison.csv``, ``ipopt.log`` and ``notes.md``. A failed solve gives ``exit_status`` 3, ``success: false``, the status and
 the log, and no optimum. A constraint that no design within the variable bounds can meet (its
 best case over the box, evaluated before solving) is a one-line ``StudyError`` naming the
 constraint, its best value and the limit (exit 2; ``casadi-model check`` reports it too).
