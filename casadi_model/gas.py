@@ -98,6 +98,20 @@ class GasTorque:
     factor: np.ndarray
     moment_Nm: np.ndarray
     phase_rad: np.ndarray
+    speed: float = 0.0
+
+    def body_moment(self, theta) -> np.ndarray:
+        """The body moment about z rebuilt from the harmonics kept, ``Re(sum_h M_h e^{i h theta})``
+        (N m), at crank angles ``theta`` (rad)."""
+        theta = np.asarray(theta, dtype=float)
+        amp = self.moment_Nm * np.exp(1j * self.phase_rad)
+        return np.real(np.exp(1j * np.outer(theta, self.harmonics)) @ amp)
+
+    def truncation_Nm(self) -> float:
+        """Largest difference between the crank torque's fluctuation ``T_g - mean`` and its
+        harmonics kept (constant-torque motor: what the body moment leaves out), N m."""
+        kept = np.real(np.exp(1j * np.outer(self.theta_rad, self.harmonics)) @ self.crank_complex)
+        return float(np.max(np.abs(self.torque_Nm - self.mean_Nm - kept)))
 
     def summary(self) -> dict:
         """The ``gas_torque`` summary key: ``{mean_Nm, harmonics, moment_Nm, phase_rad, ...}``."""
@@ -109,6 +123,9 @@ class GasTorque:
             "crank_torque_Nm": np.abs(self.crank_complex).tolist(),
             "motor_factor": np.abs(self.factor).tolist(),
             "peak_to_peak_Nm": float(np.ptp(self.torque_Nm)),
+            "truncation_max_Nm": self.truncation_Nm(),
+            "speed_rad_s": self.speed,
+            "indicated_power_W": self.mean_Nm * self.speed,
             "samples": int(self.theta_rad.size),
         }
 
@@ -262,6 +279,7 @@ def gas_torque(
         factor=factor,
         moment_Nm=np.abs(body),
         phase_rad=np.angle(body),
+        speed=float(speed),
     )
 
 

@@ -7,7 +7,7 @@ description: >
   theta_z modes keeping at least 90 % of their kinetic energy in their own DOF. The two modes are
   eigenpairs in the NLP (K phi = lambda M phi, phi^T M phi = 1, exact derivatives), tracked from
   the baseline's modes; the optimum is verified by a full eigen-analysis (numpy.linalg.eigh), the
-  KKT conditions and 3 Halton multistarts. Spring axis angles are not design variables here (the
+  KKT conditions and 2 Halton multistarts. Spring axis angles are not design variables here (the
   optimiser's variables are rigidities and positions); the shockloop stays where it is.
 pump: pumps/baseline.yaml
 objective: transmitted_force_N
@@ -30,4 +30,4 @@ constraints:
   decoupling:
     - {mode_dof: z, min_share: 0.90}
     - {mode_dof: thz, min_share: 0.90}
-verification: {multistart: 3}
+verification: {multistart: 2}

@@ -45,7 +45,7 @@ def plot_gas_torque(torque, title: str = ""):
     axes[1].axhline(
         torque.mean_Nm, color="grey", ls="--", lw=0.8, label=f"mean {torque.mean_Nm:.3g} N m"
     )
-    body = body_moment(torque, torque.theta_rad)
+    body = torque.body_moment(torque.theta_rad)
     axes[1].plot(
         deg,
         body,
@@ -68,10 +68,3 @@ def plot_gas_torque(torque, title: str = ""):
     axes[2].legend(loc="upper right")
     fig.suptitle(f"{title}: gas torque" if title else "gas torque")
     return fig
-
-
-def body_moment(torque, theta) -> np.ndarray:
-    """The body moment about z rebuilt from its harmonics, ``Re(sum_h M_h exp(i h theta))``."""
-    theta = np.asarray(theta, dtype=float)
-    amp = torque.moment_Nm * np.exp(1j * torque.phase_rad)
-    return np.real(np.exp(1j * np.outer(theta, torque.harmonics)) @ amp)

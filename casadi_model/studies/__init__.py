@@ -106,12 +106,12 @@ def run_study(study):
     result = runner(study.kind).run(study)
     gas = study.pump.excitation.gas
     if gas is not None:
-        add_gas_torque(result, gas.torque, study.title)
+        add_gas_torque(result, gas.torque, study.title, gas.motor["model"])
     return result
 
 
-def add_gas_torque(result, torque, title: str) -> None:
-    """Add the ``gas_torque`` summary key, table and figure of ``torque`` to ``result``.
+def add_gas_torque(result, torque, title: str, motor: str = "constant_torque") -> None:
+    """Add the ``gas_torque`` summary key, table, figure and notes section to ``result``.
 
     Parameters
     ----------
@@ -119,10 +119,17 @@ def add_gas_torque(result, torque, title: str) -> None:
     torque : casadi_model.gas.GasTorque
     title : str
         The study's title (the figure's).
+    motor : str
+        The motor model (the notes say how the torque splits).
     """
     from ..figures.gas import plot_gas_torque
     from ..gas import harmonic_frame
+    from ..notes.gas import gas_section
 
     result.summary["gas_torque"] = torque.summary()
+    notes = result.texts.get("notes.md", f"# {title}: notes\n")
+    result.texts["notes.md"] = (
+        notes.rstrip("\n") + "\n\n" + gas_section(result.summary["gas_torque"], motor)
+    )
     result.tables["gas_torque"] = harmonic_frame(torque)
     result.figures["gas_torque"] = lambda ax=None: plot_gas_torque(torque, title)
