@@ -46,7 +46,7 @@ RUN_QUEUE = if mv $(QUEUE) $(QUEUE).$$$$ 2>/dev/null; then \
   if [ -n "$$studies" ]; then $(CLI) run -j$(JOBS) $(if $(GOLDEN),,--adopt) $$studies; fi; fi
 STUDIES := $(basename $(notdir $(wildcard studies/*.yaml)))
 SUMMARIES := $(addprefix results/,$(addsuffix /summary.json,$(STUDIES)))
-REPORT := results/report.md results/metadata.json
+REPORT := results/report.md results/report.html results/metadata.json
 
 .PHONY: reproduce test venv clean-results golden bench report fresh-clone FORCE $(STUDIES)
 

@@ -76,7 +76,7 @@ def _parser() -> argparse.ArgumentParser:
     schema = sub.add_parser("schema", help="print the JSON Schema of study (or pump) files")
     schema.add_argument("--pump", action="store_true", help="the pump-file schema instead")
     schema.add_argument("--out", type=Path, default=None, help="write to a file")
-    report = sub.add_parser("report", help="build results/report.md and results/metadata.json")
+    report = sub.add_parser("report", help="build results/report.md, report.html and metadata.json")
     report.add_argument(
         "--results",
         type=Path,
@@ -88,6 +88,11 @@ def _parser() -> argparse.ArgumentParser:
         type=Path,
         default=None,
         help="study files folder (default <results>/../studies)",
+    )
+    report.add_argument(
+        "--html",
+        action="store_true",
+        help="only the HTML report: results/report.html and every results/<study>/index.html",
     )
     report.add_argument(
         "--studies-for",
@@ -350,15 +355,20 @@ def cmd_schema(pump: bool, out: Path | None) -> int:
     return 0
 
 
-def cmd_report(results: Path, studies: Path | None, artefact: str | None) -> int:
-    """Write the report and metadata, or (``--studies-for``) name the studies of an artefact."""
+def cmd_report(
+    results: Path, studies: Path | None, artefact: str | None, html_only: bool = False
+) -> int:
+    """Write the report (Markdown and HTML) and metadata, only the HTML (``--html``), or
+    (``--studies-for``) name the studies of an artefact."""
     from .report import studies_for, write_report
+    from .report.html import write_html
 
     if artefact is not None:
         names = studies_for(artefact, studies if studies is not None else Path("studies"))
         print(" ".join(names))
         return 0 if names else 1
-    for path in write_report(results, studies):
+    written = write_html(results, studies) if html_only else write_report(results, studies)
+    for path in written:
         print(f"wrote {path}")
     return 0
 
@@ -430,7 +440,7 @@ def dispatch(args) -> int:
     if args.command == "check":
         return cmd_check(args.studies)
     if args.command == "report":
-        return cmd_report(args.results, args.studies, args.studies_for)
+        return cmd_report(args.results, args.studies, args.studies_for, args.html)
     if args.command == "golden":
         return cmd_golden(args)
     if args.command == "deps":

@@ -46,7 +46,7 @@ from pathlib import Path
 import numpy as np
 
 from .lazy import lazy_module
-from .results import atomic_directory
+from .results import VIEW_FILES, atomic_directory
 
 pd = lazy_module("pandas")
 
@@ -334,12 +334,15 @@ def compare_file(new_path: Path, old_path: Path, rtol: float, name: str) -> list
 
 
 def list_files(folder: Path) -> list[str]:
-    """Relative paths of the files in a results folder, sorted (hidden entries skipped)."""
+    """Relative paths of the files in a results folder, sorted (hidden entries and the
+    generated views :data:`~casadi_model.results.VIEW_FILES` skipped)."""
     folder = Path(folder)
     return sorted(
         str(p.relative_to(folder))
         for p in folder.rglob("*")
-        if p.is_file() and not any(part.startswith(".") for part in p.relative_to(folder).parts)
+        if p.is_file()
+        and not any(part.startswith(".") for part in p.relative_to(folder).parts)
+        and p.name not in VIEW_FILES
     )
 
 

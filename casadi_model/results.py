@@ -48,6 +48,11 @@ COMPARISON_COLUMNS = ["quantity", "paper", "ours", "rel_error", "tolerance", "st
 FLOAT_FORMAT = "%.10g"
 
 
+#: files in a results folder that are generated views of it, not results (the study's HTML
+#: page): :meth:`StudyResult.load`, the golden record and the results digest skip them
+VIEW_FILES = ("index.html",)
+
+
 def comparison_row(
     quantity: str,
     paper: Published | float,
@@ -386,15 +391,27 @@ class StudyResult:
             return list(self.figures)
         return [Path(f).stem for f in self.figure_files]
 
-    def figure(self, name: str, ax=None) -> Figure:
+    def figure(self, name: str, ax=None, backend: str = "matplotlib", springs=None):
         """The named figure, built in memory (no file written); drawn into ``ax`` when given.
 
         Parameters
         ----------
         name : str
-            One of :attr:`figure_names`.
+            One of :attr:`figure_names` (matplotlib), or of :meth:`plotly_figure_names`
+            (plotly).
         ax : matplotlib.axes.Axes, optional
             Axes to draw into (e.g. one panel of a figure comparing two designs).
+        backend : {"matplotlib", "plotly"}
+            ``"plotly"``: the interactive figure built from this result's tables and summary
+            (:mod:`casadi_model.interactive`; also for a result read back by :meth:`load`),
+            a ``plotly.graph_objects.Figure`` that a notebook shows.
+        springs : list of dict, optional
+            Plotly only: the pump's springs (``name``, ``position``, ``axis``) for the modal
+            kind's 3-D view.
+
+        Returns
+        -------
+        matplotlib.figure.Figure or plotly.graph_objects.Figure
 
         Examples
         --------
@@ -403,8 +420,32 @@ class StudyResult:
         ...     [0, 1], [[0, 0, 0], [1, 1, 1]], "xyz", "x (m)", ax=ax)})
         >>> r.figure_names, type(r.figure("t")).__name__
         (['t'], 'Figure')
+        >>> m = StudyResult.load("results/baseline_modal")
+        >>> type(m.figure("frequencies", backend="plotly")).__module__
+        'plotly.graph_objs._figure'
         """
+        if backend == "plotly":
+            from . import interactive
+
+            return interactive.figure(self.summary, self._frames(), name, springs)
+        if backend != "matplotlib":
+            raise ValueError(f"backend {backend!r}: expected 'matplotlib' or 'plotly'")
         return self.figures[name](ax=ax)
+
+    def plotly_figure_names(self) -> list[str]:
+        """Names of the interactive figures :meth:`figure` builds with ``backend="plotly"``.
+
+        Examples
+        --------
+        >>> StudyResult.load("results/sweep_baseline").plotly_figure_names()[:2]
+        ['x_amplitude', 'thy_amplitude']
+        """
+        from . import interactive
+
+        return list(interactive.figures(self.summary, self._frames()))
+
+    def _frames(self) -> dict:
+        return {name: self.to_frame(name) for name in self.tables}
 
     def to_pandas(self, name: str) -> pd.DataFrame:
         """The table ``name`` as a DataFrame (a :class:`ChunkedTable` concatenated).
@@ -482,7 +523,9 @@ class StudyResult:
         summary = json.loads(summary_path.read_text(encoding="utf-8"))
         tables, texts, pngs = {}, {}, []
         for path in sorted(
-            p for p in directory.iterdir() if p.is_file() and not p.name.startswith(".")
+            p
+            for p in directory.iterdir()
+            if p.is_file() and not p.name.startswith(".") and p.name not in VIEW_FILES
         ):
             if path.suffix == ".csv":
                 tables[path.stem] = read_csv(path)

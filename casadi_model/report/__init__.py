@@ -8,6 +8,7 @@ block). One module per concept:
   ``reproduces:`` text names;
 * :mod:`.gathering`: comparison rows by published key, a study's images and notes per figure;
 * :mod:`.markdown`: the text of ``report.md``;
+* :mod:`.html`, :mod:`.mdhtml`: ``report.html`` and the study pages (plotly, self-contained);
 * :mod:`.metadata`: the content of ``metadata.json`` (versions, digests, commit, date policy).
 """
 
@@ -56,19 +57,23 @@ __all__ = [
 
 
 def write_report(results_dir="results", studies_dir=None) -> list[Path]:
-    """Build and write ``report.md`` and ``metadata.json`` into ``results_dir``.
+    """Build and write ``report.md``, ``report.html`` (with every study's ``index.html``) and
+    ``metadata.json`` into ``results_dir``.
 
     Returns
     -------
     list of Path
-        The two files written.
+        The files written: ``report.md``, the HTML pages, ``metadata.json``.
     """
+    from .html import write_html
+
     results_dir = Path(results_dir)
     results_dir.mkdir(parents=True, exist_ok=True)
     report = results_dir / "report.md"
     atomic_write_text(report, build_report(results_dir, studies_dir))
+    pages = write_html(results_dir, studies_dir)
     meta_path = results_dir / "metadata.json"
     previous = read_json(meta_path) if meta_path.is_file() else committed_metadata(meta_path)
     meta = build_metadata(results_dir, previous=previous)
     atomic_write_text(meta_path, json.dumps(meta, indent=2) + "\n")
-    return [report, meta_path]
+    return [report, *pages, meta_path]

@@ -20,8 +20,10 @@ import re
 import subprocess
 from pathlib import Path
 
+from ..results import VIEW_FILES
+
 #: files at the top of results/ that the report writes or that are not results
-GENERATED = ("report.md", "metadata.json", "benchmarks.csv")
+GENERATED = ("report.md", "report.html", "metadata.json", "benchmarks.csv")
 #: the distribution whose requirements metadata.json records (with itself)
 PROJECT = "casadi-model"
 
@@ -103,6 +105,7 @@ def result_files(results_dir: Path) -> list[Path]:
             p.is_file()
             and not any(part.startswith(".") for part in rel)
             and not (len(rel) == 1 and rel[0] in GENERATED)
+            and p.name not in VIEW_FILES
         ):
             out.append(p)
     return out

@@ -1,0 +1,272 @@
+"""Interactive figures of ``kind: modal`` from ``modes.csv``: the natural frequencies (rad/s
+and rpm, dominant DOF in the hover) and a 3-D view of each mode shape, the pump's box, its
+centre of mass and its springs moving through one cycle (a slider picks the mode and plays its
+cycle; the play button runs every mode).
+
+A rigid body's point ``r`` (m, from the centre of mass) moves by ``u = t + theta x r`` for the
+mode's translations ``t`` and rotations ``theta`` (columns ``phi_*``); the drawing scales the
+largest corner displacement to an eighth of the box's diagonal (a mode shape has no amplitude).
+The springs' attachment points and axes come from the study's pump (the report passes them);
+without them the box is a 0.1 m cube around the centre of mass and no spring is drawn.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from .common import Figure, frame, rpm, style, trace
+
+DOF = ("x", "y", "z", "thx", "thy", "thz")
+#: animation frames per cycle
+PHASES = 12
+
+
+def rigid_displacement(phi, points) -> np.ndarray:
+    """Displacement (m) of ``points`` (n x 3, from the CoM) in the rigid-body motion ``phi``
+    (x, y, z, thx, thy, thz).
+
+    Examples
+    --------
+    >>> rigid_displacement([0, 0, 0, 0, 0, 1.0], [[1.0, 0, 0]]).round(12).tolist()
+    [[0.0, 1.0, 0.0]]
+    """
+    phi = np.asarray(phi, dtype=float)
+    points = np.atleast_2d(np.asarray(points, dtype=float))
+    return phi[:3] + np.cross(phi[3:], points)
+
+
+def box_corners(springs) -> np.ndarray:
+    """The 8 corners of the box spanned by the spring attachment points (padded to at least
+    0.02 m per side; a 0.1 m cube around the CoM without springs)."""
+    if not springs:
+        lo, hi = np.full(3, -0.05), np.full(3, 0.05)
+    else:
+        pos = np.array([s["position"] for s in springs], dtype=float)
+        lo, hi = pos.min(axis=0), pos.max(axis=0)
+        pad = np.maximum(0.02 - (hi - lo), 0.0) / 2
+        lo, hi = lo - pad, hi + pad
+    bounds = (lo, hi)
+    return np.array(
+        [
+            [bounds[a][0], bounds[b][1], bounds[c][2]]
+            for a, b, c in itertools.product((0, 1), repeat=3)
+        ]
+    )
+
+
+#: the 12 edges of :func:`box_corners` (corner index pairs differing in one coordinate)
+EDGES = tuple((i, j) for i in range(8) for j in range(i + 1, 8) if bin(i ^ j).count("1") == 1)
+
+
+def _segments(points, pairs):
+    xs, ys, zs = [], [], []
+    for i, j in pairs:
+        for k in (i, j):
+            xs.append(float(points[k][0]))
+            ys.append(float(points[k][1]))
+            zs.append(float(points[k][2]))
+        xs.append(None)
+        ys.append(None)
+        zs.append(None)
+    return xs, ys, zs
+
+
+def _frame_traces(phi, scale, corners, springs, length):
+    """Box edges, CoM and springs displaced by ``scale * phi``."""
+    moved = corners + scale * rigid_displacement(phi, corners)
+    bx, by, bz = _segments(moved, EDGES)
+    com = scale * rigid_displacement(phi, [[0.0, 0.0, 0.0]])[0]
+    tops = np.array([s["position"] for s in springs], dtype=float).reshape(-1, 3)
+    moved_tops = tops + scale * rigid_displacement(phi, tops) if len(tops) else tops
+    bottoms = tops - length * np.array([s["axis"] for s in springs], dtype=float).reshape(-1, 3)
+    pts = np.vstack([moved_tops, bottoms]) if len(tops) else np.zeros((0, 3))
+    sx, sy, sz = _segments(pts, [(i, i + len(tops)) for i in range(len(tops))])
+    return [
+        trace(
+            "scatter3d",
+            x=bx,
+            y=by,
+            z=bz,
+            mode="lines",
+            line={"color": "#1f77b4", "width": 5},
+            name="pump body",
+            hoverinfo="skip",
+        ),
+        trace(
+            "scatter3d",
+            x=[com[0]],
+            y=[com[1]],
+            z=[com[2]],
+            mode="markers",
+            marker={"size": 6, "color": "#d62728"},
+            name="centre of mass",
+            hovertemplate="CoM<extra></extra>",
+        ),
+        trace(
+            "scatter3d",
+            x=sx,
+            y=sy,
+            z=sz,
+            mode="lines",
+            line={"color": "#2ca02c", "width": 7},
+            name="springs",
+            hoverinfo="skip",
+        ),
+    ]
+
+
+def _caption(text: str) -> dict:
+    return {
+        "text": text,
+        "x": 0.5,
+        "y": 1.0,
+        "xref": "paper",
+        "yref": "paper",
+        "showarrow": False,
+        "font": {"size": 13},
+    }
+
+
+def mode_shapes_figure(summary: dict, modes, springs=None):
+    """The 3-D mode-shape view with a mode slider and a play button."""
+    springs = list(springs or [])
+    corners = box_corners(springs)
+    diag = float(np.linalg.norm(corners.max(axis=0) - corners.min(axis=0)))
+    length = 0.3 * diag
+    frames, steps, captions = [], [], []
+    phases = np.sin(2 * np.pi * np.arange(PHASES) / PHASES)
+    for row in modes.to_dict("records"):
+        phi = np.array([float(row[f"phi_{d}"]) for d in DOF])
+        peak = float(np.abs(rigid_displacement(phi, corners)).max()) or 1.0
+        scale = diag / 8 / peak
+        omega = float(row["omega_rad_s"])
+        caption = (
+            f"mode {int(row['mode'])}: {omega:.5g} rad/s ({rpm(omega):.5g} rpm), "
+            f"dominant {row.get('dominant_dof', '')}"
+        )
+        captions.append(caption)
+        names = []
+        for k, s in enumerate(phases):
+            name = f"mode {int(row['mode'])} phase {k}"
+            names.append(name)
+            frames.append(
+                frame(
+                    name,
+                    data=_frame_traces(phi, s * scale, corners, springs, length),
+                    layout={"annotations": [_caption(caption)]},
+                )
+            )
+        steps.append(
+            {
+                "label": f"{int(row['mode'])} ({row.get('dominant_dof', '')})",
+                "method": "animate",
+                "args": [
+                    names,
+                    {
+                        "mode": "immediate",
+                        "frame": {"duration": 60, "redraw": True},
+                        "transition": {"duration": 0},
+                    },
+                ],
+            }
+        )
+    first = (
+        frames[PHASES // 4]["data"]
+        if frames
+        else _frame_traces(np.zeros(6), 0, corners, springs, length)
+    )
+    fig = Figure(data=list(first), frames=frames)
+    span = float(max(diag * 0.75, 1e-3))
+    fig.update_layout(
+        scene={
+            "xaxis": {"title": "x (m)", "range": [-span, span]},
+            "yaxis": {"title": "y (m)", "range": [-span, span]},
+            "zaxis": {"title": "z (m)", "range": [-span, span]},
+            "aspectmode": "cube",
+        },
+        sliders=[
+            {
+                "active": 0,
+                "currentvalue": {"prefix": "mode "},
+                "steps": steps,
+                "pad": {"t": 10},
+                "len": 0.9,
+                "x": 0.05,
+            }
+        ],
+        updatemenus=[
+            {
+                "type": "buttons",
+                "showactive": False,
+                "x": 0.0,
+                "y": 1.08,
+                "xanchor": "left",
+                "buttons": [
+                    {
+                        "label": "play every mode",
+                        "method": "animate",
+                        "args": [
+                            None,
+                            {
+                                "frame": {"duration": 60, "redraw": True},
+                                "fromcurrent": False,
+                                "transition": {"duration": 0},
+                            },
+                        ],
+                    }
+                ],
+            }
+        ],
+    )
+    style(
+        fig,
+        f"{summary.get('title', '')}: mode shapes (scaled; springs fixed at the housing)",
+        "",
+        "",
+    )
+    fig.update_layout(
+        height=560,
+        hovermode="closest",
+        legend={"orientation": "h", "y": 1.0, "x": 1.0, "xanchor": "right", "yanchor": "bottom"},
+        annotations=[_caption(captions[0] if captions else "")],
+    )
+    return fig
+
+
+def frequencies_figure(summary: dict, modes):
+    """Natural frequencies by mode: rad/s, rpm and Hz and the dominant DOF in the hover."""
+    omega = modes["omega_rad_s"].to_numpy(float)
+    labels = [f"mode {int(m)} ({d})" for m, d in zip(modes["mode"], modes["dominant_dof"])]
+    fig = Figure(
+        [
+            trace(
+                "bar",
+                x=labels,
+                y=omega.tolist(),
+                customdata=np.column_stack([rpm(omega), omega / (2 * np.pi)]).round(4).tolist(),
+                hovertemplate="%{x}<br>%{y:.5g} rad/s<br>%{customdata[0]:.5g} rpm<br>"
+                "%{customdata[1]:.4g} Hz<extra></extra>",
+                name="natural frequency",
+            )
+        ]
+    )
+    style(
+        fig,
+        f"{summary.get('title', '')}: natural frequencies",
+        "mode (dominant DOF)",
+        "natural frequency ω (rad/s)",
+    )
+    return fig
+
+
+def figures(summary: dict, tables: dict, springs=None) -> dict:
+    """``name -> make() -> Figure`` for a modal result (empty without ``modes.csv``)."""
+    modes = tables.get("modes")
+    if modes is None or not all(f"phi_{d}" in modes for d in DOF):
+        return {}
+    return {
+        "frequencies": lambda: frequencies_figure(summary, modes),
+        "mode_shapes": lambda: mode_shapes_figure(summary, modes, springs),
+    }
