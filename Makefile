@@ -5,7 +5,7 @@
 #   make reproduce      every out-of-date study (one folder per studies/*.yaml) + results/report.md, metadata.json
 #   make <study>        one study, e.g. `make baseline_modal` (also fig7, table2: see below)
 #   make fig7 table2    the studies whose `reproduces:` names that paper artefact
-#   make report         results/report.md and results/metadata.json from results/ only
+#   make report         results/report.md, report.html (+ results/<study>/index.html) and metadata.json
 #   make golden         rerun every study and rewrite the golden record results/ as it comes out
 #   make test           the test suite (CI runs this)
 #   make bench          results/benchmarks.csv (timings; not part of reproduce)
@@ -109,6 +109,9 @@ golden: $(STAMP)
 test: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+	@command -v chromium >/dev/null 2>&1 || [ -n "$$CASADI_MODEL_BROWSER" ] || echo "note: no \
+	chromium, so the browser test of report.html is skipped (get it: apt-get install chromium, \
+	or set CASADI_MODEL_BROWSER=/path/to/chromium)"
 	$(PY) -m pytest -q
 
 bench: $(STAMP)

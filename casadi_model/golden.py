@@ -10,7 +10,9 @@ The committed ``results/<study>/`` folders are the golden record. A regenerated 
   other JSON value is equal;
 * ``*.log`` files are equal once lines that mention a time are dropped (IPOPT prints its
   wall-clock times); ``*.md`` notes are equal once durations in milliseconds (``7.7 ms``) are
-  masked; every other file (figures) is byte-identical.
+  masked; HTML pages (``report.html``) are compared by their data: each figure's JSON
+  within tolerance, the text beside them equal (:func:`compare_html`); every other file
+  (figures) is byte-identical.
 
 Tolerances: ``|new - old| <= rtol * max(|old|, 1e-6 * scale)`` where ``scale`` is the largest
 magnitude of the CSV column or JSON list the number belongs to (so round-off around a
@@ -308,6 +310,77 @@ def _log_lines(path: Path) -> list[str]:
     return [line for line in text.splitlines() if not _LOG_TIME_LINE.search(line)]
 
 
+#: the precision figure data is written to in an HTML page (7 significant digits)
+HTML_RTOL = 1e-6
+
+
+def compare_html(new: str, old: str, rtol: float, name: str) -> list[Difference]:
+    """Differences between two HTML reports (``report.html``, a study's page) by their data:
+    the same figures (study and name, in order), each figure's JSON within tolerance (at
+    least :data:`HTML_RTOL`, the precision it is written to), and the same text once the
+    figures, the embedded plotly.js and durations in milliseconds are set aside.
+
+    Examples
+    --------
+    >>> page = ('<p>x</p><script type="application/json" id="spec-0" data-study="s" '
+    ...         'data-name="f">{"data":[{"y":[1.0,2.0]}]}</script>')
+    >>> compare_html(page, page.replace("2.0", "2.0000001"), TIGHT_RTOL, "report.html")
+    []
+    >>> [str(d) for d in compare_html(page, page.replace("2.0", "2.5"), TIGHT_RTOL, "r.html")]
+    ['r.html: s/f.data[0].y[1]: new 2.0, record 2.5 (rtol 1e-06)']
+    """
+    from .report.html import page_text, read_figures
+
+    new_figs, old_figs = read_figures(new), read_figures(old)
+    if list(new_figs) != list(old_figs):
+        only_new = ["/".join(k) for k in new_figs if k not in old_figs]
+        only_old = ["/".join(k) for k in old_figs if k not in new_figs]
+        detail = f"figures differ: new only {only_new}, record only {only_old}"
+        return [Difference(name, "(figures)", detail if only_new or only_old else "order differs")]
+    out = []
+    for key, spec in new_figs.items():
+        out += _compare_spec(spec, old_figs[key], name, max(rtol, HTML_RTOL), "/".join(key))
+    if mask_durations(page_text(new)) != mask_durations(page_text(old)):
+        out.append(Difference(name, "(text)", "text differs (beyond figures and durations in ms)"))
+    return out
+
+
+def _as_array(values) -> np.ndarray | None:
+    """A list of numbers (``None`` as nan, nested lists as rows) as floats, or None."""
+    try:
+        return np.array(values, dtype=float)
+    except (TypeError, ValueError):
+        return None
+
+
+def _compare_spec(new, old, file: str, rtol: float, path: str) -> list[Difference]:
+    """:func:`compare_json` for a figure spec, with its long lists of numbers (``None`` a
+    gap) compared at once: same gaps, numbers within tolerance on the list's scale."""
+    if isinstance(new, dict) and isinstance(old, dict) and set(new) == set(old):
+        out = []
+        for key in new:
+            if not is_timing_key(key):
+                out += _compare_spec(new[key], old[key], file, rtol, f"{path}.{key}")
+        return out
+    if isinstance(new, list) and isinstance(old, list) and len(new) == len(old):
+        a, b = (_as_array(new), _as_array(old)) if new else (None, None)
+        if a is not None and b is not None and a.shape == b.shape:
+            gaps = np.isnan(a) != np.isnan(b)
+            scale = float(np.nanmax(np.abs(b))) if np.isfinite(b).any() else 0.0
+            tol = rtol * np.maximum(np.abs(b), SCALE_FLOOR * scale)
+            with np.errstate(invalid="ignore"):
+                bad = np.flatnonzero((gaps | (np.abs(a - b) > tol)).reshape(len(new), -1).any(1))
+            return [
+                Difference(file, f"{path}[{i}]", f"new {new[i]}, record {old[i]} (rtol {rtol:g})")
+                for i in bad[:5]
+            ]
+        out = []
+        for i, (x, y) in enumerate(zip(new, old)):
+            out += _compare_spec(x, y, file, rtol, f"{path}[{i}]")
+        return out
+    return compare_json(new, old, file, rtol, path)
+
+
 def compare_file(new_path: Path, old_path: Path, rtol: float, name: str) -> list[Difference]:
     """Differences between two versions of one results file (by its type, see module doc)."""
     if new_path.suffix == ".csv":
@@ -322,6 +395,10 @@ def compare_file(new_path: Path, old_path: Path, rtol: float, name: str) -> list
         if _log_lines(new_path) != _log_lines(old_path):
             return [Difference(name, "(text)", "log differs beyond its timing lines")]
         return []
+    if new_path.suffix == ".html":
+        return compare_html(
+            new_path.read_text(encoding="utf-8"), old_path.read_text(encoding="utf-8"), rtol, name
+        )
     if new_path.suffix == ".md":
         if mask_durations(new_path.read_text(encoding="utf-8")) != mask_durations(
             old_path.read_text(encoding="utf-8")

@@ -226,7 +226,7 @@ def test_write_report_is_atomic_and_idempotent(tmp_path):
     first = {p.name: p.read_bytes() for p in results.iterdir() if p.is_file()}
     report.write_report(results, tmp_path / "studies")
     again = {p.name: p.read_bytes() for p in results.iterdir() if p.is_file()}
-    assert first == again and sorted(first) == ["metadata.json", "report.md"]
+    assert first == again and sorted(first) == ["metadata.json", "report.html", "report.md"]
     assert not [p for p in results.iterdir() if p.name.startswith(".tmp-")]
 
 

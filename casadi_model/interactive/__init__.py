@@ -2,8 +2,10 @@
 
 :func:`figures` gives ``name -> make()`` for a result's kind (sweep, modal, time history,
 transient, tolerance, the optimisation kinds), and the generic fallback for every table no
-figure of the kind draws -- so a study of a kind this module does not know yet still gets
-figures from its CSVs. Names match the static PNGs where a static figure exists
+figure of the kind draws (for a known kind, only the tables that are curves: a numeric
+first column and at least :data:`~casadi_model.interactive.generic.CURVE_ROWS` rows; its small
+tables are listed beside the figures) -- so a study of a kind this module does not know yet
+still gets figures from its CSVs. Names match the static PNGs where a static figure exists
 (``x_amplitude``, ``excursion_time``, ...). ``StudyResult.figure(name, backend="plotly")`` and
 the HTML report (:mod:`casadi_model.report.html`) call this module; it imports no runner and
 writes no file.
@@ -64,6 +66,8 @@ def figures(summary: dict, tables: dict, springs=None) -> dict:
         out.setdefault(name, make)
     drawn = set(used) | set(out) | {n for n in tables if n in optimise.TABLES}
     drawn |= {n for n in tables if optimise.CURVE.match(n)}
+    if kind in KINDS:  # a known kind's small tables are listed, not drawn again
+        drawn |= {n for n, f in tables.items() if not generic.is_curve(f)}
     for name, make in generic.figures(summary, tables, drawn).items():
         out.setdefault(name, make)
     return {name: _as_spec(make) for name, make in out.items()}

@@ -138,9 +138,15 @@ def rpm(omega_rad_s):
 
 
 def finite(values) -> list:
-    """Values as a list of floats with ``None`` for every non-finite one (a gap in plotly)."""
+    """Values as a list of floats to 7 significant digits, ``None`` for every non-finite one
+    (a gap in plotly)."""
     arr = np.asarray(values, dtype=float)
-    return [float(v) if math.isfinite(v) else None for v in arr.tolist()]
+    return [float(f"{v:.7g}") if math.isfinite(v) else None for v in arr.tolist()]
+
+
+def rounded(values) -> list:
+    """Finite values as a list of floats to 7 significant digits (x coordinates)."""
+    return [float(f"{v:.7g}") for v in np.asarray(values, dtype=float).tolist()]
 
 
 def decimated_rows(x, columns: dict, keep=None) -> np.ndarray:

@@ -8,12 +8,30 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import COLOURS, Figure, decimated_rows, finite, numeric_columns, style, trace, unit_of
+from .common import (
+    COLOURS,
+    Figure,
+    decimated_rows,
+    finite,
+    numeric_columns,
+    rounded,
+    style,
+    trace,
+    unit_of,
+)
 
 #: tables shown as tables, never drawn
 SKIP = ("paper_comparison",)
 #: columns drawn at most per generic figure
 MAX_TRACES = 8
+#: rows from which a table with a numeric first column is a curve
+CURVE_ROWS = 10
+
+
+def is_curve(frame) -> bool:
+    """A table that reads as a curve: a numeric first column and :data:`CURVE_ROWS` rows."""
+    numeric = numeric_columns(frame)
+    return len(frame) >= CURVE_ROWS and len(numeric) >= 2 and frame.columns[0] in numeric
 
 
 def _spans_decades(values) -> bool:
@@ -37,7 +55,7 @@ def table_figure(summary: dict, name: str, frame):
             fig.add_trace(
                 trace(
                     "scatter",
-                    x=x[rows].tolist(),
+                    x=rounded(x[rows]),
                     y=finite(frame[column].to_numpy(float)[rows]),
                     name=column,
                     mode="lines+markers" if len(rows) < 200 else "lines",

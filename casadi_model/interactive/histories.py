@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .common import COLOURS, Figure, decimated_rows, finite, rpm, style, trace
+from .common import COLOURS, Figure, decimated_rows, finite, rounded, rpm, style, trace
 
 TRANSLATIONS = (("x_m", "x"), ("y_m", "y"), ("z_m", "z"))
 ROTATIONS = (("thx_rad", "θx"), ("thy_rad", "θy"), ("thz_rad", "θz"))
@@ -33,7 +33,7 @@ def lines_figure(
         fig.add_trace(
             trace(
                 "scatter",
-                x=x[rows].tolist(),
+                x=rounded(x[rows]),
                 y=finite(frame[column].to_numpy(float)[rows] * scale),
                 name=label,
                 mode="lines",

@@ -64,9 +64,10 @@ def _segments(points, pairs):
     xs, ys, zs = [], [], []
     for i, j in pairs:
         for k in (i, j):
-            xs.append(float(points[k][0]))
-            ys.append(float(points[k][1]))
-            zs.append(float(points[k][2]))
+            x, y, z = (float(f"{v:.6g}") for v in points[k])
+            xs.append(x)
+            ys.append(y)
+            zs.append(z)
         xs.append(None)
         ys.append(None)
         zs.append(None)
@@ -129,6 +130,38 @@ def _caption(text: str) -> dict:
     }
 
 
+def mode_frames(row: dict, corners, springs, length: float) -> tuple[list, dict, str]:
+    """The animation frames of one mode (one cycle), its slider step and its caption."""
+    diag = float(np.linalg.norm(corners.max(axis=0) - corners.min(axis=0)))
+    phi = np.array([float(row[f"phi_{d}"]) for d in DOF])
+    peak = float(np.abs(rigid_displacement(phi, corners)).max()) or 1.0
+    scale = diag / 8 / peak
+    omega = float(row["omega_rad_s"])
+    mode, dof = int(row["mode"]), row.get("dominant_dof", "")
+    caption = f"mode {mode}: {omega:.5g} rad/s ({rpm(omega):.5g} rpm), dominant {dof}"
+    frames = [
+        frame(
+            f"mode {mode} phase {k}",
+            data=_frame_traces(phi, s * scale, corners, springs, length),
+            layout={"annotations": [_caption(caption)]},
+        )
+        for k, s in enumerate(np.sin(2 * np.pi * np.arange(PHASES) / PHASES))
+    ]
+    step = {
+        "label": f"{mode} ({dof})",
+        "method": "animate",
+        "args": [
+            [f["name"] for f in frames],
+            {
+                "mode": "immediate",
+                "frame": {"duration": 60, "redraw": True},
+                "transition": {"duration": 0},
+            },
+        ],
+    }
+    return frames, step, caption
+
+
 def mode_shapes_figure(summary: dict, modes, springs=None):
     """The 3-D mode-shape view with a mode slider and a play button."""
     springs = list(springs or [])
@@ -136,42 +169,11 @@ def mode_shapes_figure(summary: dict, modes, springs=None):
     diag = float(np.linalg.norm(corners.max(axis=0) - corners.min(axis=0)))
     length = 0.3 * diag
     frames, steps, captions = [], [], []
-    phases = np.sin(2 * np.pi * np.arange(PHASES) / PHASES)
     for row in modes.to_dict("records"):
-        phi = np.array([float(row[f"phi_{d}"]) for d in DOF])
-        peak = float(np.abs(rigid_displacement(phi, corners)).max()) or 1.0
-        scale = diag / 8 / peak
-        omega = float(row["omega_rad_s"])
-        caption = (
-            f"mode {int(row['mode'])}: {omega:.5g} rad/s ({rpm(omega):.5g} rpm), "
-            f"dominant {row.get('dominant_dof', '')}"
-        )
+        mode_frames_, step, caption = mode_frames(row, corners, springs, length)
+        frames += mode_frames_
+        steps.append(step)
         captions.append(caption)
-        names = []
-        for k, s in enumerate(phases):
-            name = f"mode {int(row['mode'])} phase {k}"
-            names.append(name)
-            frames.append(
-                frame(
-                    name,
-                    data=_frame_traces(phi, s * scale, corners, springs, length),
-                    layout={"annotations": [_caption(caption)]},
-                )
-            )
-        steps.append(
-            {
-                "label": f"{int(row['mode'])} ({row.get('dominant_dof', '')})",
-                "method": "animate",
-                "args": [
-                    names,
-                    {
-                        "mode": "immediate",
-                        "frame": {"duration": 60, "redraw": True},
-                        "transition": {"duration": 0},
-                    },
-                ],
-            }
-        )
     first = (
         frames[PHASES // 4]["data"]
         if frames

@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import html
 import json
-import math
 import re
 from pathlib import Path
 
@@ -74,35 +73,77 @@ figs.forEach(f=>io.observe(f));});
 
 
 def figure_json(spec: dict) -> str:
-    """A figure spec as compact JSON, safe inside ``<script>`` (``</`` escaped): numbers to 7
-    significant digits, non-finite numbers as ``null`` (a gap).
+    """A figure spec as compact JSON, safe inside ``<script>`` (``</`` escaped), non-finite
+    numbers as ``null`` (a gap); numpy values as Python numbers. (The curves' numbers are
+    rounded to 7 significant digits where they are built,
+    :func:`casadi_model.interactive.common.finite`.)
 
     Examples
     --------
-    >>> figure_json({"data": [{"y": [1.234567891, float("inf")], "name": "</script>"}]})
-    '{"data":[{"y":[1.234568,null],"name":"<\\\\/script>"}]}'
+    >>> figure_json({"data": [{"y": [1.5, float("inf"), np.float64(2)], "name": "</script>"}]})
+    '{"data":[{"y":[1.5,null,2.0],"name":"<\\\\/script>"}]}'
     """
-    text = json.dumps(plain(spec), separators=(",", ":"), ensure_ascii=False, allow_nan=False)
-    return text.replace("</", "<\\/")
+    text = json.dumps(spec, separators=(",", ":"), ensure_ascii=False, default=_plain)
+    return _NON_FINITE.sub("null", text).replace("</", "<\\/")
 
 
-def plain(value):
-    """JSON-ready copy: numpy scalars and arrays as Python numbers and lists, floats to 7
-    significant digits, ``nan``/``inf`` as None."""
-    if isinstance(value, dict):
-        return {str(k): plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [plain(v) for v in value]
+#: the tokens json writes for nan and inf, where a value stands
+_NON_FINITE = re.compile(r"(?<=[\[,:])(?:NaN|-?Infinity)(?=[,\]}])")
+
+
+def _plain(value):
+    """numpy scalars and arrays as Python values (json's ``default``)."""
     if isinstance(value, np.ndarray):
-        return [plain(v) for v in value.tolist()]
-    if isinstance(value, bool | np.bool_):
-        return bool(value)
-    if isinstance(value, int | np.integer):
-        return int(value)
-    if isinstance(value, float | np.floating):
-        v = float(value)
-        return float(f"{v:.7g}") if math.isfinite(v) else None
-    return value
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    raise TypeError(f"{type(value).__name__} is not JSON serialisable")
+
+
+_SPEC_OPEN = '<script type="application/json" id="spec-'
+_SPEC_HEAD = re.compile(r'\d+" data-study="([^"]*)" data-name="([^"]*)">')
+
+
+def _spec_blocks(text: str):
+    """``(start, end, study, name, json)`` of each figure script of a page, in order."""
+    start = text.find(_SPEC_OPEN)
+    while start >= 0:
+        head = _SPEC_HEAD.match(text, start + len(_SPEC_OPEN))
+        close = text.find("</script>", head.end())
+        yield (
+            start,
+            close + len("</script>"),
+            head.group(1),
+            head.group(2),
+            text[head.end() : close],
+        )
+        start = text.find(_SPEC_OPEN, close)
+
+
+#: how the embedded plotly.js opens (its licence banner) in a page
+PLOTLY_OPEN = "<script>/**\n* plotly.js v"
+
+
+def read_figures(text: str) -> dict[tuple[str, str], dict]:
+    """The figures of a page written by :func:`page_html`: ``(study, name) -> spec``, in page
+    order (what the golden record compares)."""
+    return {
+        (html.unescape(study), html.unescape(name)): json.loads(body)
+        for _, _, study, name, body in _spec_blocks(text)
+    }
+
+
+def page_text(text: str) -> str:
+    """A page without its figure data and its embedded plotly.js (the rest of its text)."""
+    start = text.find(PLOTLY_OPEN)
+    if start >= 0:
+        end = text.find("</script>", start)
+        text = text[:start] + "<script>plotly.js" + text[end:]
+    parts, last = [], 0
+    for start, end, *_ in _spec_blocks(text):
+        parts.append(text[last:start])
+        last = end
+    return "".join(parts) + text[last:]
 
 
 def springs_of(folder: StudyFolder, studies_dir: Path | None) -> list[dict]:
