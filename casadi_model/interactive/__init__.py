@@ -21,7 +21,7 @@ Examples
 
 from __future__ import annotations
 
-from . import generic, histories, modal, optimise, sweep, tolerance
+from . import generic, histories, measured, modal, optimise, solution_space, sweep, tolerance
 
 #: kind -> (figure builder, tables it draws)
 KINDS = {
@@ -32,6 +32,10 @@ KINDS = {
     "tolerance": (tolerance.figures, ("samples",)),
     "optimise": (optimise.figures, ()),
     "spring_design": (optimise.figures, ()),
+    "pareto": (optimise.figures, ()),
+    "frf": (measured.figures, ("frf",)),
+    "update": (measured.figures, ("frf",)),
+    "solution_space": (solution_space.figures, ("projections",)),
 }
 
 
