@@ -206,6 +206,8 @@ def run_one(
         say(f"{study_path}: solver failed ({status}); failed run and log in {written}{kept}")
     else:
         say(f"{study_path}: wrote {out}", sys.stdout)
+    for warning in result.warnings:
+        say(f"casadi-model: {study_path}: {one_line(warning)}")
     return result.exit_status
 
 

@@ -368,6 +368,9 @@ class StudyResult:
         0 on success; 3 when a solve failed but the folder is still worth writing.
     figure_files : tuple of str
         Set by :meth:`load`: the PNGs of the folder read back (figures cannot be rebuilt).
+    warnings : list of str
+        ``"key: what"`` lines the command line prints on stderr (the run still succeeds; the
+        runner also records them in the summary).
 
     Examples
     --------
@@ -382,6 +385,7 @@ class StudyResult:
     texts: dict[str, str] = field(default_factory=dict)
     exit_status: int = 0
     figure_files: tuple[str, ...] = ()
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def figure_names(self) -> list[str]:

@@ -71,12 +71,15 @@ from .progress import progress
 from .pump import Pump
 from .response import DOF_COLUMNS, modal_damping_matrix, modal_of
 from .sweeps.forces import driven_modes
+from .transient_peaks import Peak, PeakTracker, Resolution, fastest_period_s, fine_factor
 
 pd = lazy_module("pandas")
 
 RADIAL = ("radial_xy", "radial")
 EXACT_HARMONICS = (1, 2)
 CHUNKS = 50
+#: integration steps in one CVODES call at most (bounds memory on a long, finely resolved run)
+MAX_CHUNK_STEPS = 20000
 # The ODE is not stiff (natural frequencies <= 200 rad/s, excitation 2 x 361 rad/s): Adams with
 # functional iteration is about 3x faster than CVODES's default BDF at the same tolerances
 # (benchmarks/bench_transient.py).
@@ -460,11 +463,12 @@ class Transient:
     M: np.ndarray | None = None
     K: np.ndarray | None = None
     alpha_rad_s2: np.ndarray | None = None
+    peaks: list = field(default_factory=list)
+    resolution: Resolution | None = None
 
     def phase(self, k: int) -> str:
         """``run_up``, ``at_speed`` or ``coast_down`` at output sample ``k``."""
-        a = 0.0 if self.alpha_rad_s2 is None else self.alpha_rad_s2[k]
-        return "run_up" if a > 0 else "coast_down" if a < 0 else "at_speed"
+        return phase_of(0.0 if self.alpha_rad_s2 is None else self.alpha_rad_s2[k])
 
     def to_frame(self) -> pd.DataFrame:
         """``t_s, speed_rad_s``, the DOF columns, one excursion per point, transmitted force."""
@@ -491,13 +495,18 @@ class Transient:
         ``phase_at_max``, ``gap_m``, ``margin_m`` (gap - max) and ``knocks`` (margin < 0)."""
         out = {}
         for i, pt in enumerate(self.points):
-            k = int(np.argmax(self.excursion[:, i]))
-            peak = float(self.excursion[k, i])
+            if self.peaks:  # from the integration grid and its dense output
+                peak, t_max, w_max, a_max = self.peaks[i]
+            else:
+                k = int(np.argmax(self.excursion[:, i]))
+                peak, t_max, w_max = self.excursion[k, i], self.t_s[k], self.speed_rad_s[k]
+                a_max = 0.0 if self.alpha_rad_s2 is None else self.alpha_rad_s2[k]
+            peak = float(peak)
             out[pt.name] = {
                 "max_excursion_m": peak,
-                "time_of_max_s": float(self.t_s[k]),
-                "speed_at_max_rad_s": float(self.speed_rad_s[k]),
-                "phase_at_max": self.phase(k),
+                "time_of_max_s": float(t_max),
+                "speed_at_max_rad_s": float(w_max),
+                "phase_at_max": phase_of(a_max),
                 "gap_m": pt.gap_m,
                 "margin_m": pt.gap_m - peak,
                 "knocks": bool(peak > pt.gap_m),
@@ -505,16 +514,26 @@ class Transient:
         return out
 
 
+def phase_of(alpha: float) -> str:
+    """``run_up``, ``at_speed`` or ``coast_down`` for a crank acceleration (rad/s^2)."""
+    return "run_up" if alpha > 0 else "coast_down" if alpha < 0 else "at_speed"
+
+
 def initial_state(static: np.ndarray, initial: str) -> np.ndarray:
     """``[x, x']`` at the start: at rest at the static equilibrium or at the origin."""
     return np.concatenate([static if initial == "static" else np.zeros(6), np.zeros(6)])
 
 
-def _integrate_chunks(tm: TransientModel, t: np.ndarray, z0, params, tol, label):
+def _integrate_chunks(
+    tm: TransientModel, t: np.ndarray, z0, params, tol, label, fine=1, peaks=None
+):
     """Integrate over the uniform grid ``t`` in about :data:`CHUNKS` segments (one CVODES call
-    each, the same for every run so results never depend on the progress bar)."""
+    each, the same for every run so results never depend on the progress bar), each output
+    step cut into ``fine`` integration steps whose states go to ``peaks`` (a
+    :class:`~casadi_model.transient_peaks.PeakTracker`) chunk by chunk; the states and
+    quadratures on ``t``."""
     n = t.size
-    size = max(1, -(-(n - 1) // CHUNKS))
+    size = max(1, min(-(-(n - 1) // CHUNKS), MAX_CHUNK_STEPS // fine))
     dt = (t[-1] - t[0]) / (n - 1)
     starts = list(range(0, n - 1, size))
     cache = {}
@@ -522,13 +541,17 @@ def _integrate_chunks(tm: TransientModel, t: np.ndarray, z0, params, tol, label)
     for s in progress(starts, label):
         k = min(size, n - 1 - s)
         if k not in cache:
-            cache[k] = integrator_for(tm, dt * np.arange(k + 1), **tol)
+            cache[k] = integrator_for(tm, dt / fine * np.arange(k * fine + 1), **tol)
+        start = zs[-1][:, -1]
         try:
-            res = cache[k](x0=zs[-1][:, -1], p=np.concatenate([params, [t[s]]]))
+            res = cache[k](x0=start, p=np.concatenate([params, [t[s]]]))
         except RuntimeError as exc:
             raise SolverError(f"CVODES failed at t = {t[s]:.6g} s: {_first_line(exc)}") from None
-        zs.append(np.asarray(res["xf"]))
-        qs.append(qs[-1][:, -1:] + np.asarray(res["qf"]))
+        xf, qf = np.asarray(res["xf"]), np.asarray(res["qf"])
+        if peaks is not None:
+            peaks.add(t[s] + dt / fine * np.arange(k * fine + 1), np.hstack([start[:, None], xf]).T)
+        zs.append(xf[:, fine - 1 :: fine])
+        qs.append(qs[-1][:, -1:] + qf[:, fine - 1 :: fine])
     return np.hstack(zs).T, np.hstack(qs).T
 
 
@@ -584,10 +607,21 @@ def transient(
     static = model.evaluate("static_displacement", p).ravel()
     t = np.linspace(profile.t_s[0], profile.t_s[-1], samples)
     params = np.concatenate([p, profile.parameters(), C.ravel(order="F")])
-    Z, Q = _integrate_chunks(
-        tm, t, initial_state(static, initial), params, {"reltol": reltol, "abstol": abstol}, label
-    )
     points = tuple(clearance)
+    harmonics = force_harmonics(pump, force)
+    period = fastest_period_s(modal.omega_rad_s, harmonics, float(np.max(profile.speed_rad_s)))
+    fine = fine_factor((t[-1] - t[0]) / (samples - 1), period)
+    tracker = PeakTracker(clearance_function(points), static, len(points)) if points else None
+    Z, Q = _integrate_chunks(
+        tm,
+        t,
+        initial_state(static, initial),
+        params,
+        {"reltol": reltol, "abstol": abstol},
+        label,
+        fine,
+        tracker,
+    )
     u = Z[:, :6] - static
     exc = (
         np.asarray(clearance_function(points).map(samples)(u.T)).T
@@ -595,7 +629,6 @@ def transient(
         else np.zeros((samples, 0))
     )
     _, f_N = tm.functions["transmitted"].map(samples)(Z.T, p, C)
-    harmonics = force_harmonics(pump, force)
     direction = np.asarray(ca.evalf(shaking_force_direction(pump.excitation.cylinder_offset)))
     cross = crossings(profile, modal, driven_modes(modal, direction), harmonics)
     return Transient(
@@ -613,4 +646,11 @@ def transient(
         modal.mass_matrix,
         model.evaluate("stiffness_matrix", p),
         profile.acceleration(t),
+        peaks=[
+            Peak(v, tp, float(profile.speed([tp])[0]), float(profile.acceleration([tp])[0]))
+            for v, tp in tracker.peaks
+        ]
+        if tracker
+        else [],
+        resolution=Resolution(float((t[-1] - t[0]) / (samples - 1)), period, fine),
     )

@@ -183,10 +183,9 @@ def test_optimum_satisfies_the_dense_re_simulated_clearance(tmp_path):
     tc = TransientConstraint(FAST, TEST_POINTS, 0.02, 1001)
     tr = dense_transient(PUMP, VARIABLES, values, tc)  # independent of the run's own check
     for i, pt in enumerate(TEST_POINTS):
-        assert tr.excursion[:, i].max() <= pt.gap_m
-        assert block["points"][pt.name]["max_excursion_m"] == pytest.approx(
-            tr.excursion[:, i].max(), rel=1e-9
-        )
+        peak = tr.clearance_summary()[pt.name]["max_excursion_m"]  # the integrator's peak
+        assert tr.excursion[:, i].max() <= peak <= pt.gap_m
+        assert block["points"][pt.name]["max_excursion_m"] == pytest.approx(peak, rel=1e-9)
     assert block["discretisation_error_m"] < 1e-9
     active = [n for n, p in block["points"].items() if p["active"]]
     assert active, "the gaps are chosen so the clearance binds"

@@ -228,7 +228,30 @@ def test_transient_excursions_are_from_static_and_match_the_trajectory():
     assert tr.excursion[0, 0] == pytest.approx(0.0, abs=1e-15)  # starts at rest, static
     assert np.allclose(tr.excursion[:, 0], u[:, 0] + 0.03 * u[:, 4], rtol=1e-14, atol=1e-18)
     summary = tr.clearance_summary()["side"]
-    assert summary["margin_m"] == pytest.approx(0.005 - tr.excursion[:, 0].max())
+    assert summary["margin_m"] == pytest.approx(0.005 - summary["max_excursion_m"])
+    grid_max = tr.excursion[:, 0].max()  # the peak comes from the integration grid: at least it
+    assert grid_max <= summary["max_excursion_m"] <= grid_max * (1 + 2e-2)  # 16 a period
+
+
+def test_peak_and_verdict_come_from_the_integrator_not_the_output_grid():
+    """Three output samples over a run-up through the resonances: the same peak (and knock
+    verdict) as a finely sampled run, and a warning that the table misses the motion."""
+    pt = ClearancePoint("side", (0.08, 0.0, 0.0), (1.0, 0.0, 0.0), 0.0)
+    profile = SpeedProfile((0.0, 0.3), (0.0, 361.0))
+    coarse = transient(PUMP, profile, 3, clearance=(pt,))
+    fine = transient(PUMP, profile, 6001, clearance=(pt,))
+    assert coarse.resolution.under_resolved and coarse.resolution.fine > 500
+    assert not fine.resolution.under_resolved
+    c, f = coarse.clearance_summary()["side"], fine.clearance_summary()["side"]
+    assert c["max_excursion_m"] == pytest.approx(f["max_excursion_m"], rel=1e-6)
+    assert c["time_of_max_s"] == pytest.approx(f["time_of_max_s"], abs=1e-5)
+    assert fine.excursion[:, 0].max() == pytest.approx(f["max_excursion_m"], rel=1e-3)
+    assert coarse.excursion[:, 0].max() < 0.5 * c["max_excursion_m"]  # what the grid alone saw
+    gap = 0.9 * c["max_excursion_m"]  # a gap the grid would have called clear
+    knocked = transient(
+        PUMP, profile, 3, clearance=(ClearancePoint("side", pt.point_m, pt.direction, gap),)
+    )
+    assert knocked.clearance_summary()["side"]["knocks"]
 
 
 def test_crossings_at_h_omega_equal_natural_frequency():
@@ -310,7 +333,8 @@ def test_start_stop_study_runs_and_reports():
     for name in ("motor_top", "crankcase_side"):
         c = s["clearance"][name]
         assert c["margin_m"] == pytest.approx(c["gap_m"] - c["max_excursion_m"])
-        assert frame[f"{name}_excursion_m"].max() == c["max_excursion_m"]
+        table_max = frame[f"{name}_excursion_m"].max()  # the peak is the integrator's: higher
+        assert table_max <= c["max_excursion_m"] <= table_max * (1 + 2e-2)
     assert s["transmitted_force"]["peak_N"] == frame["transmitted_force_N"].max()
     assert {c["phase"] for c in s["crossings"]} == {"run_up", "coast_down"}
     assert s["energy_balance"]["relative"] < 1e-7

@@ -185,7 +185,16 @@ def run(study: Study) -> StudyResult:
         "title": study.title,
         "reproduces": study.reproduces,
         **summarise(tr, settings),
+        "resolution": {
+            "output_step_s": tr.resolution.output_dt_s,
+            "fastest_period_s": tr.resolution.fastest_period_s,
+            "integration_steps_per_output_step": tr.resolution.fine,
+        },
     }
+    warnings = []
+    if tr.resolution.under_resolved:
+        warnings.append(f"samples: warning: {tr.resolution.warning()}")
+        summary["warnings"] = warnings
     figures = {
         "excursion_time": lambda ax=None: excursion_time_figure(
             tr, f"{study.name}: clearance excursions against time", ax=ax
@@ -199,4 +208,5 @@ def run(study: Study) -> StudyResult:
         tables={"transient": tr.to_frame()},
         figures=figures,
         texts={"notes.md": notes(study.name, study.title, summary)},
+        warnings=warnings,
     )

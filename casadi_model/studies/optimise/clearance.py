@@ -64,9 +64,8 @@ def clearance_solve(study: Study, settings: OptimiseSettings, prob: Problem):
             tr = dense_transient(
                 study.pump, prob.variables, res.solution.values, settings.transient
             )
-            ub, changed = tightened_bounds(
-                settings.transient, prob.ubg[rows], tr.excursion.max(axis=0)
-            )
+            peaks = [c["max_excursion_m"] for c in tr.clearance_summary().values()]
+            ub, changed = tightened_bounds(settings.transient, prob.ubg[rows], np.asarray(peaks))
             if not changed:
                 return res, ref_res, rounds
             prob.ubg[rows], prob.z0, rounds = ub, res.solution.z, rounds + 1
