@@ -12,7 +12,8 @@ Scratch beside an output carries the writing process's id in its name: folders
 folder during the swap ``.old-<name>-<pid>``. A process killed outright (SIGKILL, power loss)
 leaves them behind; the next run beside the same output removes those whose process no longer
 exists (:func:`remove_stale_scratch`), and puts a ``.old-`` folder back when its swap never
-finished.
+finished. Tables spooled in the temporary folder (``casadi-model-<table>-<pid>-<random>``) are
+removed the same way (:func:`remove_stale_spools`).
 
 Examples
 --------
@@ -75,6 +76,53 @@ def _scratch_pattern(name: str) -> re.Pattern:
     return re.compile(
         rf"^(?:\.tmp-{n}-(?:[a-z]+-)?(?P<pid>\d+)-[A-Za-z0-9_]{{8}}|\.old-{n}-(?P<old>\d+))$"
     )
+
+
+def spool_prefix(name: str) -> str:
+    """The name prefix of a table this process spools into the temporary folder (a study
+    computes its large tables there before it saves them: see
+    :func:`casadi_model.results.spool_table`).
+
+    Examples
+    --------
+    >>> spool_prefix("samples") == f"casadi-model-samples-{os.getpid()}-"
+    True
+    """
+    return f"casadi-model-{name}-{os.getpid()}-"
+
+
+_SPOOL = re.compile(r"^casadi-model-[A-Za-z0-9_]+-(?P<pid>\d+)-[A-Za-z0-9_]{8}$")
+
+
+def remove_stale_spools(folder=None) -> list[str]:
+    """Remove the spooled tables of dead processes from the temporary folder; their names.
+
+    Parameters
+    ----------
+    folder : path-like, optional
+        Where to look (default :func:`tempfile.gettempdir`).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     (Path(d) / "casadi-model-samples-999999999-abcdefgh").mkdir()
+    ...     remove_stale_spools(d)
+    ['casadi-model-samples-999999999-abcdefgh']
+    """
+    folder = Path(folder if folder is not None else tempfile.gettempdir())
+    done = []
+    try:
+        entries = sorted(folder.iterdir())
+    except OSError:
+        return done
+    for entry in entries:
+        m = _SPOOL.match(entry.name)
+        if m and entry.is_dir() and not entry.is_symlink():
+            if not process_exists(int(m.group("pid"))):
+                shutil.rmtree(entry, ignore_errors=True)
+                done.append(entry.name)
+    return done
 
 
 def process_exists(pid: int) -> bool:
@@ -281,3 +329,4 @@ def check_output(out, protect: Iterable = (), force: bool = False) -> None:
             message=f"cannot write the output folder: {exc.strerror or exc}",
         ) from None
     remove_stale_scratch(out)
+    remove_stale_spools()

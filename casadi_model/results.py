@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .lazy import lazy_module
-from .outputs import check_replaceable, old_name, scratch_prefix
+from .outputs import check_replaceable, old_name, scratch_prefix, spool_prefix
 from .paper import Published
 
 pd = lazy_module("pandas")
@@ -332,7 +332,7 @@ def spool_table(chunks: Callable[[], Iterator[pd.DataFrame]], fmt: str, name: st
     >>> t.path.name, t.to_frame().a.tolist()
     ('t.csv', [0, 1, 2, 3])
     """
-    keep = tempfile.TemporaryDirectory(prefix=f"casadi-model-{name}-")
+    keep = tempfile.TemporaryDirectory(prefix=spool_prefix(name))  # pid: stale once it dies
     path = Path(keep.name) / f"{name}.{fmt}"
     write_chunked(path, ChunkedTable(chunks, fmt))
     return ChunkedTable(lambda: _read_chunks(path, fmt), fmt, path, keep)

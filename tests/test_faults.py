@@ -2,9 +2,9 @@
 
 ``--out`` situations run in-process through :func:`casadi_model.cli.main` (a refusal comes
 before any compute, so each costs a study load); the signals run as real processes: SIGINT
-and SIGTERM, delivered while a tolerance run streams its samples into its scratch folder, end in one
-line, exit 130 / 143 and no scratch; SIGKILL leaves its scratch, which the next run beside the
-same output removes.
+and SIGTERM, delivered while a tolerance run spools its samples into its temporary folder, end
+in one line, exit 130 / 143 and no scratch; SIGKILL leaves its spool, which the next run
+removes.
 """
 
 from __future__ import annotations
@@ -14,6 +14,7 @@ import os
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -150,8 +151,8 @@ speeds: {{start_rad_s: 293.2, stop_rad_s: 377.0, count: 41}}
 """
 
 
-def _start(study: Path, out: Path) -> subprocess.Popen:
-    env = {**os.environ, "CASADI_MODEL_QUIET": "1", "OPENBLAS_NUM_THREADS": "1"}
+def _start(study: Path, out: Path, tmp: Path) -> subprocess.Popen:
+    env = {**os.environ, "CASADI_MODEL_QUIET": "1", "OPENBLAS_NUM_THREADS": "1", "TMPDIR": str(tmp)}
     cmd = [sys.executable, "-m", "casadi_model", "run", str(study), "--out", str(out)]
     return subprocess.Popen(
         cmd,
@@ -166,22 +167,24 @@ def _start(study: Path, out: Path) -> subprocess.Popen:
 
 
 def _scratch(folder: Path) -> list[str]:
-    return sorted(p.name for p in folder.iterdir() if p.name.startswith((".tmp-", ".old-")))
+    """Scratch beside the output and tables spooled in the run's temporary folder."""
+    names = [p.name for p in folder.iterdir() if p.name.startswith((".tmp-", ".old-"))]
+    return sorted(names + [p.name for p in (folder / "tmp").iterdir()])
 
 
-def test_signals_clean_up_and_a_killed_run_is_cleaned_by_the_next(tmp_path):
-    """INT, TERM and KILL, sent to three runs at once as each streams its samples into its
-    scratch folder."""
+def test_signals_clean_up_and_a_killed_run_is_cleaned_by_the_next(tmp_path, monkeypatch):
+    """INT, TERM and KILL, sent to three runs at once as each spools its samples (into its
+    own temporary folder, TMPDIR)."""
     study = tmp_path / "long_tolerance.yaml"
     study.write_text(LONG_TOLERANCE.format(pump=ROOT / "studies" / "pumps" / "baseline.yaml"))
     runs = {}
     for sig in (signal.SIGINT, signal.SIGTERM, signal.SIGKILL):
         folder = tmp_path / sig.name
-        folder.mkdir()
-        runs[sig] = (folder, _start(study, folder / "out"))
+        (folder / "tmp").mkdir(parents=True)
+        runs[sig] = (folder, _start(study, folder / "out", folder / "tmp"))
     pending = dict(runs)
     end = time.monotonic() + 120
-    while pending and time.monotonic() < end:  # each signal once its run writes its scratch
+    while pending and time.monotonic() < end:  # each signal once its run spools its samples
         for sig, (folder, proc) in list(pending.items()):
             assert proc.poll() is None, f"{sig.name}: the run ended before the signal"
             if _scratch(folder):
@@ -189,7 +192,7 @@ def test_signals_clean_up_and_a_killed_run_is_cleaned_by_the_next(tmp_path):
                 proc.send_signal(sig)
                 del pending[sig]
         time.sleep(0.05)
-    assert not pending, "a run never started writing"
+    assert not pending, "a run never started its work"
     for sig, (folder, proc) in runs.items():
         _, err = proc.communicate(timeout=60)
         if sig == signal.SIGKILL:
@@ -200,7 +203,8 @@ def test_signals_clean_up_and_a_killed_run_is_cleaned_by_the_next(tmp_path):
         assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
         word = "interrupted" if sig == signal.SIGINT else "terminated (SIGTERM)"
         assert err.strip() == f"casadi-model: {word}; earlier results left untouched"
-        assert sorted(p.name for p in folder.iterdir()) == [], f"{sig.name} left {err}"
+        assert _scratch(folder) == [] and not (folder / "out").exists(), f"{sig.name}: {err}"
     killed = runs[signal.SIGKILL][0]
+    monkeypatch.setattr(tempfile, "tempdir", str(killed / "tmp"))
     assert main(["run", str(MODAL), "--out", str(killed / "out")]) == 0
-    assert sorted(p.name for p in killed.iterdir()) == ["out"]
+    assert _scratch(killed) == [] and (killed / "out" / "summary.json").is_file()
