@@ -414,13 +414,36 @@ def pump_file_of(study_path: Path) -> Path | None:
     return Path(study_path).parent / pump
 
 
+def pressure_curve_of(pump_path) -> Path | None:
+    """The cylinder-pressure CSV a pump file names (``excitation.gas.pressure``), if any.
+
+    Examples
+    --------
+    >>> pressure_curve_of(Path("studies/pumps/gas_baseline.yaml")).as_posix()
+    'studies/pumps/gas/r600a_lbp.csv'
+    """
+    from .loader import read_yaml
+
+    try:
+        data = read_yaml(pump_path)
+    except StudyError:
+        return None
+    gas = ((data.get("excitation") or {}) if isinstance(data, dict) else {}).get("gas")
+    if not isinstance(gas, dict) or not isinstance(gas.get("pressure"), str):
+        return None
+    return Path(pump_path).parent / gas["pressure"]
+
+
 def cmd_deps(paths, results: Path) -> int:
-    """Print one make rule per study: ``results/<stem>/summary.json: <its pump file>``."""
+    """Print one make rule per study: ``results/<stem>/summary.json: <its pump file>`` (and
+    the pressure curve the pump file names)."""
     for path in paths:
         pump = pump_file_of(path)
         if pump is not None:
             target = (results / path.stem / "summary.json").as_posix()
-            print(f"{target}: {pump.as_posix()}")
+            curve = pressure_curve_of(pump)
+            extra = f" {curve.as_posix()}" if curve is not None else ""
+            print(f"{target}: {pump.as_posix()}{extra}")
     return 0
 
 
