@@ -66,9 +66,12 @@ def numpy_residuals(pump, params, sensors, measured, theta, weights):
     return np.concatenate([out_f, *out_s])
 
 
-def test_committed_tap_test_recovers_the_truth_within_its_intervals():
+@pytest.mark.parametrize("name", ["update_tap_test", "update_tap_test_frf"])
+def test_committed_tap_test_recovers_the_truth_within_its_intervals(name):
+    """From measured modes, and from the FRFs alone (modes identified by sdypy-EMA)."""
+    result = ROOT / "results" / name
     truth = load_pump(ROOT / "studies" / "tap_test" / "true_pump.yaml")
-    table = pd.read_csv(RESULT / "parameters.csv")
+    table = pd.read_csv(result / "parameters.csv")
     values = {
         "suspension.kxx": truth.springs[0].rigidity.kxx,
         "suspension.kyy": truth.springs[0].rigidity.kyy,
@@ -80,10 +83,10 @@ def test_committed_tap_test_recovers_the_truth_within_its_intervals():
     for row in table.itertuples():
         assert row.ci95_low <= values[row.parameter] <= row.ci95_high, row
         assert row.identifiable
-    summary = json.loads((RESULT / "summary.json").read_text())
+    summary = json.loads((result / "summary.json").read_text())
     assert SUMMARY_KEYS <= set(summary)
     assert set(summary["identifiability"]) >= {"rank", "singular_values", "not_identifiable"}
-    corr = pd.read_csv(RESULT / "correlation.csv")
+    corr = pd.read_csv(result / "correlation.csv")
     assert list(corr.columns[:8]) == [
         "mode", "f_measured_Hz", "f_initial_Hz", "f_updated_Hz", "error_initial_pct",
         "error_updated_pct", "mac_initial", "mac_updated",
@@ -220,3 +223,32 @@ def test_updated_pump_runs_in_every_other_kind(tmp_path):
         check_study(study)
         if kind in ("modal", "frf"):
             assert run_study(study).summary["kind"] == kind
+
+
+def test_identification_of_the_shipped_frfs():
+    """sdypy-EMA on the shipped (noisy) FRFs of the true pump finds its natural frequencies,
+    damping and shapes; lines off the k df grid are refused; a mode it cannot find is dropped,
+    not duplicated (the noise-free nominal FRFs: LSCF finds no stable pole near mode 1)."""
+    from casadi_model.frf import frf_array, frf_lines, read_uff
+    from casadi_model.identification import identify_modes
+
+    study = load_study(STUDY)
+    sensors = sensors_from(study.settings["sensors"], STUDY, "sensors")
+    inputs = sensors_from(study.settings["inputs"], STUDY, "inputs")
+    names = [s.name for s in sensors]
+    truth = load_pump(ROOT / "studies" / "tap_test" / "true_pump.yaml")
+    modal, shapes = model_modes_at_sensors(truth, sensors)
+    f, H = frf_array(
+        read_uff(STUDY.parent / "tap_test" / "frf.uff"), names, [s.name for s in inputs]
+    )
+    nominal = model_modes_at_sensors(study.pump, sensors)[0].f_Hz
+    idf = identify_modes(f, H, names, nominal)
+    assert np.abs(idf.modes.f_Hz / modal.f_Hz - 1).max() < 3e-3
+    assert np.abs(idf.modes.damping_ratio - 0.02).max() < 2e-3
+    assert np.diag(shape_mac(idf.modes.shapes, shapes)).min() > 0.99
+    assert idf.stable.any() and (~idf.stable).any()
+    with pytest.raises(ValueError, match="not a multiple of the spacing"):
+        identify_modes(f + 0.03, H, names, nominal)
+    clean = frf_lines(study.pump, sensors, inputs, f, 0.02)
+    found = identify_modes(f, clean, names, nominal).modes.f_Hz
+    assert len(set(np.round(found, 6))) == len(found) < 6

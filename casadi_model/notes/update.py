@@ -74,7 +74,7 @@ def _frf_lines(frf) -> list[str]:
     return [
         "## Measured FRFs (frf_overlay_<input>.png)",
         f"The measured {frf['quantity']} against the model's (modal damping "
-        f"{frf['damping_ratio']}): rms of log10 |H| model/measured {fmt(rms['initial'])} "
+        f"{fmt(frf['damping_ratio'])}): rms of log10 |H| model/measured {fmt(rms['initial'])} "
         f"(initial) -> {fmt(rms['updated'])} (updated). The FRFs are compared here, not fitted.",
         "",
     ]

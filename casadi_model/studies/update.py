@@ -31,10 +31,16 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import StudyError
-from ..figures.update import plot_frequency_errors, plot_frf_overlay, plot_mac_pair
+from ..figures.update import (
+    plot_frequency_errors,
+    plot_frf_overlay,
+    plot_mac_pair,
+    plot_stability,
+)
 from ..frf import UNITS, frf_array, frf_lines
+from ..identification import check_lines, identify_modes
 from ..lazy import lazy_module
-from ..measured import read_frf, read_modes
+from ..measured import modes_frame, read_frf, read_modes
 from ..notes import update as update_notes
 from ..pump import Study
 from ..results import StudyResult
@@ -61,16 +67,14 @@ def setup(study: Study) -> dict:
     """The study's sensors, measured modes, parameters and options, checked."""
     s = study.settings
     sensors = sensors_from(s["sensors"], study.source, "sensors")
-    if "modes" not in s["measured"]:
-        raise StudyError(study.source, "measured.modes", "", None,
-                         message="measured modes are required (FRF-only identification is "
-                         "not available in this version)")  # fmt: skip
-    path = Path(study.source).parent / s["measured"]["modes"]
-    measured = read_modes(path, [x.name for x in sensors], study.source)
+    measured = None  # identified from the FRFs (measured_modes_of)
+    if "modes" in s["measured"]:
+        path = Path(study.source).parent / s["measured"]["modes"]
+        measured = read_modes(path, [x.name for x in sensors], study.source)
     params = parameters_from(study.pump, s["parameters"], study.source)
     held = [int(v) for v in s.get("validate_on", [])]
     for k, label in enumerate(held):
-        if label not in measured.labels:
+        if measured is not None and label not in measured.labels:
             raise StudyError(study.source, f"validate_on[{k}]",
                              "a mode label of measured.modes", label)  # fmt: skip
     noise = {**DEFAULT_NOISE, **s.get("noise", {})}
@@ -85,11 +89,30 @@ def setup(study: Study) -> dict:
 
 
 def check(study: Study) -> None:
-    """Run-time checks without running: the measured file, sensors, parameters, pairing."""
+    """Run-time checks without running: the measured files, sensors, parameters, pairing
+    (with FRFs alone, their identification)."""
     cfg = setup(study)
+    data = measured_modes_of(study, cfg)
     fit_pairs(study, cfg)
-    if measured_frf(study, cfg) is not None:
+    if data is not None:
         frf_damping(study, cfg["measured"])
+
+
+def measured_modes_of(study: Study, cfg: dict):
+    """The measured FRFs (or None), and ``cfg["measured"]`` set: read from ``measured.modes``
+    or, without it, identified from the FRFs by sdypy-EMA (``cfg["identified"]``)."""
+    data = measured_frf(study, cfg)
+    if cfg["measured"] is None:
+        _, f, H = data
+        problem = check_lines(f)
+        if problem is not None:
+            raise StudyError(study.source, "measured.frf", "", None,
+                             message=f"cannot identify modes: {problem}")  # fmt: skip
+        modal0, _ = model_modes_at_sensors(study.pump, cfg["sensors"])
+        idf = identify_modes(f, H, [x.name for x in cfg["sensors"]], modal0.f_Hz,
+                             study.settings.get("quantity", "accelerance"))  # fmt: skip
+        cfg["measured"], cfg["identified"] = idf.modes, idf
+    return data
 
 
 def fit_pairs(study: Study, cfg: dict):
@@ -299,12 +322,23 @@ def frf_comparison(study, cfg, fit, updated, data) -> tuple[dict, dict]:
     return figures, entry
 
 
+def identified_parts(study: Study, cfg: dict):
+    """``identified_modes.csv`` and the stability chart of an FRF-only update."""
+    idf, m = cfg["identified"], cfg["measured"]
+    frame = modes_frame(m.labels, m.f_Hz, m.shapes, m.sensors, damping_ratio=m.damping_ratio)
+
+    def make(ax=None):
+        return plot_stability(idf.orders, idf.poles_Hz, idf.stable, study.title)
+
+    return frame, make
+
+
 def run(study: Study) -> StudyResult:
     """Update the study's pump from its measured modes."""
     cfg = setup(study)
+    data = measured_modes_of(study, cfg)  # read and checked before the solve
     pairing, positions, held = fit_pairs(study, cfg)
     measured = cfg["measured"]
-    data = measured_frf(study, cfg)  # read and checked before the solve
     if data is not None:
         frf_damping(study, measured)
     order = positions
@@ -347,4 +381,8 @@ def run(study: Study) -> StudyResult:
         figures.update(frf_figures)
     texts["notes.md"] = update_notes.render(study.title, summary)
     tables = {"parameters": params, "correlation": corr}
+    if "identified" in cfg:
+        tables["identified_modes"], figures["stability"] = identified_parts(study, cfg)
+        summary["identified"] = {"modes": int(measured.labels.size),
+                                 "pol_order": cfg["identified"].pol_order, "method": "LSCF + LSFD (sdypy-EMA)"}  # fmt: skip
     return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)

@@ -8,8 +8,8 @@ entry, from a fixed seed. Writes, beside this script,
 
 * ``true_pump.yaml``: the true pump (a pump file every kind can run);
 * ``modes.csv``: ``mode, f_Hz, damping_ratio, sd_Hz`` and one column per sensor;
-* ``frf.uff``: the accelerances of the study's three impacts at the ten sensors, 2-60 Hz in
-  200 lines, 2 % modal damping, with 2 % complex noise on each line (UFF 58, by ``pyuff``).
+* ``frf.uff``: the accelerances of the study's three impacts at the ten sensors, 2-33.92 Hz in
+  400 lines of 0.08 Hz, 2 % modal damping, with 2 % complex noise on each line (UFF 58, by ``pyuff``).
 
 Run: ``.venv/bin/python studies/tap_test/generate.py`` (deterministic; rerunning rewrites the
 same files).
@@ -82,7 +82,7 @@ def main() -> None:
 
 def measured_frf(pump, sensors, inputs, rng):
     """``(f_Hz, H)``: the pump's accelerances with complex noise (:data:`FRF_NOISE`)."""
-    f = np.linspace(2.0, 60.0, 200)
+    f = np.arange(25, 425) * 0.08  # 2.00 .. 33.92 Hz: lines on the grid k df (as from an FFT)
     H = frf_lines(pump, sensors, inputs, f, DAMPING_RATIO, "accelerance")
     noise = FRF_NOISE * (rng.standard_normal(H.shape) + 1j * rng.standard_normal(H.shape))
     return f, H * (1 + noise)
