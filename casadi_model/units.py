@@ -164,7 +164,20 @@ def _unit_of(schema: dict, parent, file, key, value):
     return source["units"][name]
 
 
+JSON_TYPES = {"object": dict, "array": list, "string": str}
+
+
+def _resolved(value, schema: dict) -> dict:
+    """The branch of an ``if: {type: ...}`` / ``then`` / ``else`` schema that ``value`` takes
+    (a key that is a number or a mapping, e.g. ``max_sag_m``); other schemas as they are."""
+    cond = schema.get("if")
+    if not isinstance(cond, dict) or set(cond) != {"type"} or cond["type"] not in JSON_TYPES:
+        return schema
+    return schema.get("then" if isinstance(value, JSON_TYPES[cond["type"]]) else "else", {})
+
+
 def _convert(value, schema: dict, parent, file, key: str):
+    schema = _resolved(value, schema)
     if not isinstance(value, str) or not is_quantity_text(value):
         return to_si(value, schema, file, key)
     if "x-unit" not in schema and "x-unit-from" not in schema:

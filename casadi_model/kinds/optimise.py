@@ -76,6 +76,36 @@ VARIABLE_SCHEMA = object_schema(
 MOUNT_OBJECTIVES = ("decoupling", "tra_alignment")  # = optimise.mounts.MOUNT_OBJECTIVES
 DOF_NAME = {"type": "string", "enum": ["x", "y", "z", "thx", "thy", "thz"]}
 FREQUENCY_HZ = number_schema("a frequency in Hz >= 0", "1", minimum=0, maximum=1e5)
+SAG_LIMIT = number_schema("a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1)
+#: ``max_sag_m: {limit, probability, scatter, ...}``: the production-wide (chance) form
+CHANCE_SAG_SCHEMA = object_schema(
+    {
+        "limit": SAG_LIMIT,
+        "probability": number_schema(
+            "a probability in (0, 1)", "1", exclusiveMinimum=0, exclusiveMaximum=1
+        ),
+        "scatter": SCATTER_SCHEMA,
+        "samples": {
+            "type": "integer",
+            "minimum": 16,
+            "maximum": 4096,
+            "x-expected": "a number of SAA samples, 16..4096",
+        },
+        "seed": {"type": "integer", "minimum": 0},
+        "check": object_schema(
+            {
+                "samples": {
+                    "type": "integer",
+                    "minimum": 100000,
+                    "maximum": 100_000_000,
+                    "x-expected": "a Monte Carlo of >= 100000 pumps",
+                },
+                "seed": {"type": "integer", "minimum": 0},
+            }
+        ),
+    },
+    ("limit", "probability", "scatter"),
+)
 SETTINGS = {
     "objective": {
         "if": {"type": "string"},
@@ -145,9 +175,7 @@ SETTINGS = {
                 ),
                 "x-expected": "a list of {mode_dof, min_Hz, max_Hz}",
             },
-            "max_sag_m": number_schema(
-                "a sag limit in metres > 0", "m", exclusiveMinimum=0, maximum=1
-            ),
+            "max_sag_m": {"if": {"type": "object"}, "then": CHANCE_SAG_SCHEMA, "else": SAG_LIMIT},
             "spring_design": SPRING_LIMITS_SCHEMA,  # geometry variables only (kind spring_design)
             "transient": object_schema(
                 {  # the clearance during a start and stop

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from ..energy import ENERGY_OUTPUTS
 from ..schema import SPEEDS_SCHEMA, integer_schema, number_schema, object_schema
+from .optimise import SAG_LIMIT
 from .optimise import SETTINGS as OPTIMISE_SETTINGS
 
 #: = casadi_model.optimise.objectives.OBJECTIVE_QUANTITIES (the energy outputs and the sag)
@@ -32,7 +33,7 @@ SETTINGS = {
     "constraints": object_schema(
         {
             "resonance": OPTIMISE_SETTINGS["constraints"]["properties"]["resonance"],
-            "max_sag_m": OPTIMISE_SETTINGS["constraints"]["properties"]["max_sag_m"],
+            "max_sag_m": SAG_LIMIT,
         }
     ),
     "points": integer_schema(minimum=2, maximum=500),

@@ -581,4 +581,31 @@ def render(run) -> str:
         notes.append(sensitivity_text(run))
     if getattr(run, "robust_check", None) is not None:
         notes.append(robust_text(run))
+    if getattr(run, "chance", None) is not None:
+        notes.append(chance_text(run.chance, UNITS[run.unit]))
     return "\n".join(notes)
+
+
+def chance_text(c: dict, unit: str) -> str:
+    """Notes paragraph of a production-wide (chance) sag limit and its Monte Carlo."""
+    lo, hi = c["interval_95"]
+    text = (
+        f"Production-wide sag limit: at most {c['limit'] * 1e3:.4g} mm for "
+        f"{100 * c['probability']:.4g} % of produced pumps ({c['method']}; in the sample "
+        f"{100 * c['saa_probability']:.4g} % meet it). An independent Monte Carlo of "
+        f"{c['check_samples']} pumps (seed {c['check_seed']}, sag by numpy solves of "
+        f"K x = F_g) finds {100 * c['achieved_probability']:.4g} % within the limit (95 % "
+        f"interval {100 * lo:.4g}-{100 * hi:.4g} %): the requirement is "
+        f"{'met' if c['met'] else 'NOT shown to be met'}; the "
+        f"{100 * c['probability']:.4g} % quantile of the sag is "
+        f"{c['sag_quantile_m'] * 1e3:.4g} mm."
+    )
+    nom = c.get("nominal_design")
+    if nom is not None:
+        text += (
+            f" The design that holds the same limit on the nominal pump only "
+            f"({_design_text(nom)}) keeps {100 * nom['achieved_probability']:.4g} % of the "
+            f"pumps within it; the production-wide limit costs "
+            f"{c['cost_of_the_limit']:.4g} {unit} of the objective."
+        )
+    return text + "\n"

@@ -92,6 +92,8 @@ def limit_block(prob, k: int, p_full, z, q) -> Block:
     ``prob.limit_scales[k]`` (the measure at the starting pump, 1 if that is 0).
     """
     lim = prob.limits[k]
+    if hasattr(lim, "block"):  # a limit with its own rows and variables (.chance)
+        return lim.block(prob, k, p_full, z, q)
     rows, measure = quantity_rows(prob.model, lim.objective, p_full, prob.speed_index)
     fn = ca.Function(f"limit_{k}", [z, q], [measure])
     scale = abs(float(fn(prob.z0, prob.q(1.0)))) or 1.0

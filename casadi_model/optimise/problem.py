@@ -301,6 +301,8 @@ class Problem:
         opts = solver_options(self.method, ipopt, self.log_path, len(self.speeds), self.formulation)
         if self.transient is not None:  # keep the mapaccum'ed trajectory as MX (no unrolling)
             opts["expand"] = False
+        if any(not getattr(lim, "expand", True) for lim in self.limits):
+            opts["expand"] = False  # a sample-mapped limit stays MX (.chance)
         self.solver = ca.nlpsol("solver", self.method, {"x": w, "p": q, "f": f_obj, "g": g}, opts)
 
     # -- helpers -----------------------------------------------------------------------------
@@ -374,6 +376,9 @@ class Problem:
             parts.append([float(np.max(np.asarray(self.band_function(z0, q)))) / self.f_scale])
         if self.resonance is not None:
             parts += resonance_start(np.asarray(self.resonance_matrix(z0, q)), self.resonance.eps)
+        for k, lim in enumerate(self.limits):  # limits with NLP variables of their own
+            if hasattr(lim, "start"):
+                parts += lim.start(self, k, z0, q)
         if self.formulation == "lifted":
             parts.append(np.asarray(self.states_function(z0, q)).ravel())
         return np.concatenate([np.ravel(x) for x in parts])

@@ -243,7 +243,7 @@ def constraints_from(study: Study):
         margin = float(r.get("margin", 0.0))
         edge = lo / (1 + margin) if r["side"] == "below" else hi * (1 + margin)
         res = ResonanceConstraint(edge, r["side"])
-    if "max_sag_m" in raw:
+    if "max_sag_m" in raw and not isinstance(raw["max_sag_m"], dict):  # a mapping: chance_from
         sag = SagConstraint(float(raw["max_sag_m"]))
     return res, sag
 
@@ -343,6 +343,54 @@ class OptimiseSettings:
     method: str
     solver: dict
     transient: TransientConstraint | None = None
+    limits: tuple = ()  # production-wide (chance) limits: .chance.ChanceLimit
+
+
+def chance_from(study: Study) -> tuple:
+    """``(ChanceLimit,)`` of ``constraints.max_sag_m: {limit, probability, scatter, ...}``
+    (empty without one), its scatter checked (one-line StudyErrors)."""
+    raw = study.settings.get("constraints", {}).get("max_sag_m")
+    if not isinstance(raw, dict):
+        return ()
+    from ..sampling import scatter_spec
+    from .chance import chance_limit
+
+    key = "constraints.max_sag_m"
+    scatter_spec(study.pump, list(raw["scatter"]), study.source, key + ".scatter")
+    return (
+        chance_limit(
+            study.pump,
+            float(raw["limit"]),
+            float(raw["probability"]),
+            raw["scatter"],
+            int(raw.get("samples", 256)),
+            int(raw.get("seed", 1)),
+            raw.get("check"),
+        ),
+    )
+
+
+def check_chance(study: Study, settings_kwargs: dict) -> None:
+    """A chance limit needs the grid, multistart and scipy checks off (they do not know it;
+    the optimum is checked by an independent Monte Carlo), a nominal objective and no
+    transient constraint."""
+    key = "constraints.max_sag_m"
+    if settings_kwargs["transient"] is not None:
+        raise StudyError(study.source, key, "no production-wide limit with transient", None)
+    if isinstance(study.settings["objective"], dict):
+        raise StudyError(
+            study.source, key, "a production-wide limit with a nominal objective only", None
+        )
+    ver = settings_kwargs["verification"]
+    for k, off in (("grid_per_axis", 0), ("multistart", 0), ("scipy", False)):
+        if ver[k] != off:
+            raise StudyError(
+                study.source,
+                f"verification.{k}",
+                f"{str(off).lower()} with a production-wide max_sag_m (the grid, multistart"
+                " and scipy checks do not know it; the optimum is checked by a Monte Carlo)",
+                ver[k],
+            )
 
 
 def settings_from(study: Study) -> OptimiseSettings:
@@ -376,8 +424,11 @@ def settings_from(study: Study) -> OptimiseSettings:
     verification = {**VERIFICATION_DEFAULTS, **study.settings.get("verification", {})}
     if transient is not None:
         check_transient_verification(study, verification)
+    limits = chance_from(study)
+    if limits:
+        check_chance(study, {"transient": transient, "verification": verification})
     return OptimiseSettings(
-        variables, objective, res_c, sag_c, levers, verification, method, solver, transient
+        variables, objective, res_c, sag_c, levers, verification, method, solver, transient, limits
     )
 
 

@@ -132,6 +132,7 @@ def run(study: Study) -> StudyResult:
         st.solver,
         st.method,
         st.transient,
+        st.limits,
     )
     try:
         return result_of(compute(study, st, prob))

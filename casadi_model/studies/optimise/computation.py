@@ -39,16 +39,27 @@ from .paper_rows import paper_rows
 
 
 def build_for(
-    pump, variables, objective, resonance=None, sag=None, ipopt=None, method="ipopt", transient=None
+    pump,
+    variables,
+    objective,
+    resonance=None,
+    sag=None,
+    ipopt=None,
+    method="ipopt",
+    transient=None,
+    limits=(),
 ) -> Problem:
     """:func:`~casadi_model.optimise.robust.build_robust` for a robust objective, else
     :func:`~casadi_model.optimise.problem.build_problem`
-    (``transient``: the clearance constraint, nominal objectives only)."""
+    (``transient``: the clearance constraint, ``limits`` the production-wide ones; nominal
+    objectives only)."""
     if isinstance(objective, RobustObjective):
-        if transient is not None:
+        if transient is not None or limits:
             raise ValueError("a robust objective does not combine with constraints.transient")
         return build_robust(pump, variables, objective, resonance, sag, ipopt, method)
-    return build_problem(pump, variables, objective, resonance, sag, ipopt, method, transient)
+    return build_problem(
+        pump, variables, objective, resonance, sag, ipopt, method, transient, limits=limits
+    )
 
 
 def variables_frame(res: OptimisationResult) -> pd.DataFrame:
@@ -230,8 +241,42 @@ def compute(study: Study, settings: OptimiseSettings, prob: Problem) -> Optimise
         run.sensitivity = sensitivity_result(run)
     if robust:
         run.robust_check = robust_check(prob, sol.z)
+    if settings.limits:
+        run.chance = chance_summary(study, settings, prob, sol.z)
     run.run_time_s = time.perf_counter() - t0 + prob.build_time_s
     return run
+
+
+def chance_summary(study: Study, settings: OptimiseSettings, prob: Problem, z) -> dict:
+    """The production-wide limit at the optimum under an independent Monte Carlo, beside the
+    nominal design that holds the same sag limit on the design value only."""
+    from ...optimise.chance import chance_check, sampled_sag
+
+    lim = settings.limits[0]
+    out, factors = chance_check(prob, 0, z)
+    nominal = build_problem(
+        study.pump,
+        settings.variables,
+        settings.objective,
+        settings.resonance,
+        SagConstraint(lim.limit),
+        settings.solver,
+        settings.method,
+    )
+    try:
+        fixed = {j: float(nominal.z0[j]) for j in no_effect_variables(nominal)}
+        sol = nominal.solve(fixed=fixed)
+        if sol.success:
+            sag = sampled_sag(prob, lim, sol.z, factors)
+            out["nominal_design"] = {
+                "variables": {v.name: float(x) for v, x in zip(prob.variables, sol.values)},
+                "objective": sol.objective,
+                "achieved_probability": float(np.mean(sag <= lim.limit)),
+            }
+            out["cost_of_the_limit"] = float(prob.evaluate(z[:, None])[0] - sol.objective)
+    finally:
+        nominal.close()
+    return out
 
 
 def summary_of(run: OptimiseRun) -> dict:
@@ -281,6 +326,8 @@ def summary_of(run: OptimiseRun) -> dict:
         summary["transient"] = clearance_summary(run.clearance)
     if run.robust_check is not None:
         summary["robust_check"] = run.robust_check
+    if run.chance is not None:
+        summary["chance"] = run.chance
     summary["run_time_s"] = run.run_time_s
     return summary
 

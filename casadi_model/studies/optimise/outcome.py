@@ -88,6 +88,7 @@ class OptimiseRun:
     sensitivity: SensitivityResult | None = None
     tied: dict = field(default_factory=dict)
     robust_check: dict | None = None
+    chance: dict | None = None
     run_time_s: float = 0.0
     clearance: ClearanceResult | None = None
 
