@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from casadi_model.assembly import model_for, parameter_vector
+from casadi_model.assembly import model_for, model_key, parameter_vector
 from casadi_model.loader import load_pump
 from casadi_model.response import modal_damping_matrix, modal_of
 from casadi_model.sweeps import (
@@ -80,9 +80,7 @@ class _Model:
         self.zeta = zeta
         self.harmonics = tuple(pump.excitation.harmonics)
         w = ca.SX.sym("Omega")
-        self.forces = ca.Function(
-            "f", [w], force_of_speed(len(pump.springs), self.harmonics)(ca.DM(p), w)
-        )
+        self.forces = ca.Function("f", [w], force_of_speed(model_key(pump))(ca.DM(p), w))
         f1, fh = (np.asarray(v) for v in self.forces(1.0))
         self.keep = driven_modes(self.modal, np.hstack([f1, fh])).astype(float)
 

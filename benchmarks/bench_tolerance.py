@@ -73,8 +73,8 @@ def numpy_loop_seconds(plan, n: int) -> float:
     u = plan.unit(0)[:n]
     P = np.repeat(ref.nominal_p[None], n, axis=0)
     P[:, list(plan.spec.indices)] = plan.spec.values(u)
-    pv = point_values(ref.n_springs, ref.harmonics, P)
-    f1, _ = force_of_speed(ref.n_springs, ref.harmonics).map(ref.speeds.size)(
+    pv = point_values(ref.key, P)
+    f1, _ = force_of_speed(ref.key).map(ref.speeds.size)(
         np.repeat(ref.nominal_p[None], ref.speeds.size, axis=0).T, ref.speeds[None]
     )
     F = np.asarray(f1).T

@@ -45,6 +45,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import casadi as ca
 import numpy as np
@@ -194,6 +195,19 @@ def mass_matrix_numeric(mass: MassProperties) -> np.ndarray:
     return np.asarray(ca.evalf(mass_matrix_expr(ca.DM(mass.as_tuple()))))
 
 
+def complex_system_solve_expr(K, M, B, w, f_re, f_im):
+    """``(X_re, X_im)`` of ``(K - w^2 M + i B) X = f_re + i f_im`` as SX, one real 12x12
+    solve ``[[A, -B], [B, A]] [X_re; X_im] = [f_re; f_im]`` with ``A = K - w^2 M``.
+
+    ``B`` collects every damping term at this frequency: hysteretic ``H`` (complex stiffness
+    ``K + i H``) plus ``w C`` (viscous). It need not be proportional to ``K`` or ``M``.
+    """
+    A = K - w**2 * M
+    big = ca.vertcat(ca.horzcat(A, -B), ca.horzcat(B, A))
+    sol = ca.solve(big, ca.vertcat(f_re, f_im))
+    return sol[0:6], sol[6:12]
+
+
 class PumpModel:
     """The symbolic model of a pump with ``n_springs`` springs and the given harmonics.
 
@@ -225,20 +239,23 @@ class PumpModel:
         energy uses the first harmonic whatever ``harmonics`` says); ``X_h`` reuses them when 1
         is listed. ``F_1_im`` is its imaginary part.
 
-    Use :func:`pump_model` to get a cached instance.
+    B_h, B_1 : the springs' damping ``H + h Omega C_springs`` per harmonic (zeros undamped)
+    X_1_im : imaginary part of the first-harmonic amplitude
+
+    ``key`` is the :class:`ModelKey` of a pump (:func:`model_key`); with ``key.damped`` the
+    amplitudes are those of the damped system ``(K - (h Omega)^2 M + i B_h) X_h = F_h + i
+    F_h_im`` (``X_h`` its real, ``X_h_im`` its imaginary part). Get a model only through
+    :func:`model_for` (one door from a pump to its model, cached).
     """
 
-    def __init__(
-        self,
-        n_springs: int,
-        harmonics: tuple[int, ...] = (1,),
-        load_harmonics: tuple[int, ...] = (),
-        inclined: tuple[int, ...] = (),
-    ):
+    def __init__(self, key: ModelKey):
+        n_springs = key.n_springs
+        self.key = key
         self.n_springs = n_springs
-        self.harmonics = tuple(harmonics)
-        self.load_harmonics = tuple(load_harmonics)
-        self.inclined = tuple(sorted(inclined))
+        self.harmonics = tuple(key.harmonics)
+        self.load_harmonics = tuple(key.load_harmonics)
+        self.inclined = tuple(sorted(key.inclined))
+        self.damped = bool(key.damped)
         p = ca.SX.sym("p", parameter_size(n_springs, len(self.load_harmonics)))
         self.p = p
         m, g, speed = p[0], p[7], p[8]
@@ -255,22 +272,10 @@ class PumpModel:
                 for i in range(n_springs)
             ]
         )
-        A1 = K - speed**2 * self.M
-        self.X_1 = ca.solve(A1, self.F_1)
-        self.X_h = ca.horzcat(
-            *[
-                self.X_1 if h == 1 else ca.solve(K - (h * speed) ** 2 * self.M, self.F_h[:, j])
-                for j, h in enumerate(self.harmonics)
-            ]
-        )
-        self.X_h_im = ca.horzcat(
-            *[
-                ca.solve(K - (h * speed) ** 2 * self.M, self.F_h_im[:, j])
-                if self.load_harmonics
-                else ca.SX.zeros(6, 1)
-                for j, h in enumerate(self.harmonics)
-            ]
-        )
+        if self.damped:
+            self._build_damped_steady_state()
+        else:
+            self._build_steady_state()
         self.functions = {
             "mass_matrix": ca.Function("mass_matrix", [p], [self.M], ["p"], ["M"]),
             "stiffness_matrix": ca.Function("stiffness_matrix", [p], [K], ["p"], ["K"]),
@@ -292,6 +297,54 @@ class PumpModel:
                 "static_axial_loads", [p], [self.static_axial_loads], ["p"], ["P"]
             ),
         }
+
+    @property
+    def is_complex(self) -> bool:
+        """True when the amplitudes have imaginary parts (phased loads or spring damping)."""
+        return bool(self.load_harmonics) or self.damped
+
+    def _build_steady_state(self):
+        """Undamped amplitudes, today's expressions operation for operation."""
+        K, speed = self.K, self.speed
+        self.X_1 = ca.solve(K - speed**2 * self.M, self.F_1)
+        self.X_h = ca.horzcat(
+            *[
+                self.X_1 if h == 1 else ca.solve(K - (h * speed) ** 2 * self.M, self.F_h[:, j])
+                for j, h in enumerate(self.harmonics)
+            ]
+        )
+        self.X_h_im = ca.horzcat(
+            *[
+                ca.solve(K - (h * speed) ** 2 * self.M, self.F_h_im[:, j])
+                if self.load_harmonics
+                else ca.SX.zeros(6, 1)
+                for j, h in enumerate(self.harmonics)
+            ]
+        )
+        self.X_1_im = ca.solve(K - speed**2 * self.M, self.F_1_im)
+        self.B_h = [ca.SX.zeros(6, 6) for _ in self.harmonics]
+        self.B_1 = ca.SX.zeros(6, 6)
+
+    def damping_at(self, frequency):
+        """``B = H + w C_springs``: the springs' damping at frequency ``w`` (rad/s), so that
+        ``(K - w^2 M + i B) X = F`` is the damped steady state."""
+        return self.H + frequency * self.C_springs
+
+    def _build_damped_steady_state(self):
+        """Complex amplitudes of ``(K - (h Omega)^2 M + i B_h) X_h = F_h + i F_h_im``."""
+        self.B_h = [self.damping_at(h * self.speed) for h in self.harmonics]
+        self.B_1 = self.damping_at(self.speed)
+        cols = [
+            complex_system_solve_expr(
+                self.K, self.M, B, h * self.speed, self.F_h[:, j], self.F_h_im[:, j]
+            )
+            for j, (h, B) in enumerate(zip(self.harmonics, self.B_h))
+        ]
+        self.X_h = ca.horzcat(*[c[0] for c in cols])
+        self.X_h_im = ca.horzcat(*[c[1] for c in cols])
+        self.X_1, self.X_1_im = complex_system_solve_expr(
+            self.K, self.M, self.B_1, self.speed, self.F_1, self.F_1_im
+        )
 
     def spring_parameters(self, i: int):
         """``(p9, angles, loss_factor, viscous)`` of spring ``i``: SX slices of ``p``."""
@@ -329,6 +382,11 @@ class PumpModel:
             return axis_from_angles(angles[0], angles[1])
         return ca.vertcat(0, 0, 1)
 
+    @property
+    def crank_flag(self):
+        """The SX entry ``excitation.slider_crank`` (1: the slider-crank force acts)."""
+        return self.p[tail_start(self.n_springs) + N_TAIL * self.n_springs]
+
     def load_parameters(self, j: int):
         """The ten SX entries of extra load ``j``."""
         start = tail_start(self.n_springs) + N_TAIL * self.n_springs + 1 + N_LOAD * j
@@ -363,15 +421,23 @@ class PumpModel:
         return np.asarray(self.functions[name](np.asarray(p, dtype=float)))
 
 
+class ModelKey(NamedTuple):
+    """The structure of a pump's model: what :func:`model_key` reads off a pump.
+
+    Only :func:`model_key` makes one (so every model comes from a pump, never from counts).
+    """
+
+    n_springs: int
+    harmonics: tuple[int, ...]
+    load_harmonics: tuple[int, ...]
+    inclined: tuple[int, ...]
+    damped: bool
+
+
 @functools.lru_cache(maxsize=64)
-def pump_model(
-    n_springs: int,
-    harmonics: tuple[int, ...] = (1,),
-    load_harmonics: tuple[int, ...] = (),
-    inclined: tuple[int, ...] = (),
-) -> PumpModel:
+def _pump_model(key: ModelKey) -> PumpModel:
     """A cached :class:`PumpModel` (building one takes milliseconds; reuse is free)."""
-    return PumpModel(n_springs, tuple(harmonics), tuple(load_harmonics), tuple(inclined))
+    return PumpModel(key)
 
 
 def inclined_springs(pump: Pump) -> tuple[int, ...]:
@@ -381,21 +447,48 @@ def inclined_springs(pump: Pump) -> tuple[int, ...]:
     )
 
 
-def model_key(pump: Pump, harmonics=None) -> tuple:
-    """``(n_springs, harmonics, load_harmonics, inclined)``: the structure of a pump's model
-    (:func:`pump_model` arguments); its own harmonics and its loads' unless ``harmonics``."""
+def has_spring_damping(pump: Pump) -> bool:
+    """True when some spring has a loss factor or a viscous coefficient."""
+    return any(s.loss_factor or any(s.viscous) for s in pump.springs)
+
+
+def model_key(pump: Pump, harmonics=None, turned=()) -> ModelKey:
+    """The :class:`ModelKey` of a pump: its springs, harmonics (``harmonics`` overrides the
+    pump's solved harmonics), its loads' harmonics, its inclined springs (and ``turned``, the
+    springs an optimisation may turn) and whether its springs are damped.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from casadi_model.loader import load_pump
+    >>> model_key(load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml"))
+    ModelKey(n_springs=5, harmonics=(1,), load_harmonics=(), inclined=(), damped=False)
+    """
     e = pump.excitation
-    return (
+    return ModelKey(
         len(pump.springs),
-        tuple(harmonics or e.solved_harmonics),
-        e.load_harmonics,
-        inclined_springs(pump),
+        tuple(int(h) for h in (harmonics or e.solved_harmonics)),
+        tuple(e.load_harmonics),
+        tuple(sorted(set(inclined_springs(pump)) | {int(i) for i in turned})),
+        has_spring_damping(pump),
     )
 
 
-def model_for(pump: Pump, harmonics=None) -> PumpModel:
-    """The cached model for a pump (:func:`model_key`)."""
-    return pump_model(*model_key(pump, harmonics))
+def model_for(pump, harmonics=None) -> PumpModel:
+    """The one door from a pump to its cached CasADi model.
+
+    Parameters
+    ----------
+    pump : Pump or ModelKey
+        A pump (its :func:`model_key` is taken) or a key :func:`model_key` made.
+    harmonics : sequence of int, optional
+        Override of the pump's harmonics (a pump only).
+    """
+    if isinstance(pump, ModelKey):
+        if harmonics is not None:
+            raise TypeError("model_for(key): the harmonics are part of the key")
+        return _pump_model(pump)
+    return _pump_model(model_key(pump, harmonics))
 
 
 def stiffness_matrix_numeric(pump: Pump) -> np.ndarray:

@@ -33,7 +33,7 @@ import functools
 import casadi as ca
 import numpy as np
 
-from .assembly import PumpModel, model_for, parameter_vector, pump_model
+from .assembly import ModelKey, PumpModel, model_for, parameter_vector
 
 ENERGY_OUTPUTS = (
     "paper_kinetic_J",
@@ -57,34 +57,50 @@ def paper_energy_expr(model: PumpModel):
 
 
 def cycle_mean_energy_expr(model: PumpModel):
-    """``(KE, PE)`` of the ``cycle_mean`` convention as SX expressions of ``model.p``."""
+    """``(KE, PE)`` of the ``cycle_mean`` convention as SX expressions of ``model.p`` (with
+    the imaginary parts of a complex model's amplitudes: phased loads, spring damping)."""
     ke = 0
     pe = 0
     for j, h in enumerate(model.harmonics):
         X = model.X_h[:, j]
         ke += (h * model.speed) ** 2 / 4 * ca.dot(X, model.M @ X)
         pe += 0.25 * ca.dot(X, model.K @ X)
+        if model.is_complex:
+            Xi = model.X_h_im[:, j]
+            ke += (h * model.speed) ** 2 / 4 * ca.dot(Xi, model.M @ Xi)
+            pe += 0.25 * ca.dot(Xi, model.K @ Xi)
     return ke, pe
 
 
 def transmitted_expr(model: PumpModel):
-    """``(T, force, moment)``: T = K X_h (6 x H) and the summed force and moment norms."""
-    T = model.K @ model.X_h
-    force = 0
-    moment = 0
-    for j in range(len(model.harmonics)):
-        force += ca.norm_2(T[0:3, j])
-        moment += ca.norm_2(T[3:6, j])
-    return T, force, moment
+    """``(T, force, moment)``: T = K X_h (6 x H; its real part ``K X_re - B_h X_im`` for a
+    complex model, whose force is ``(K + i B_h) X_h``: springs and their dampers) and the summed
+    force and moment norms."""
+    if not model.is_complex:
+        T = model.K @ model.X_h
+        force = 0
+        moment = 0
+        for j in range(len(model.harmonics)):
+            force += ca.norm_2(T[0:3, j])
+            moment += ca.norm_2(T[3:6, j])
+        return T, force, moment
+    force = moment = 0
+    t_res = []
+    for j, B in enumerate(model.B_h):
+        xr, xi = model.X_h[:, j], model.X_h_im[:, j]
+        tr, ti = model.K @ xr - B @ xi, model.K @ xi + B @ xr
+        force += ca.norm_2(ca.vertcat(tr[0:3], ti[0:3]))
+        moment += ca.norm_2(ca.vertcat(tr[3:6], ti[3:6]))
+        t_res.append(tr)
+    return ca.horzcat(*t_res), force, moment
 
 
 @functools.lru_cache(maxsize=64)
-def energy_function(
-    n_springs: int, harmonics: tuple[int, ...] = (1,), inclined: tuple[int, ...] = ()
-) -> ca.Function:
+def energy_function(key: ModelKey) -> ca.Function:
     """``p -> (paper KE, PE, total, cycle-mean KE, PE, total, force, moment)`` as one Function
-    (``inclined``: the springs whose axes are not the pump's, as in ``model_key``)."""
-    model = pump_model(n_springs, harmonics, (), inclined)
+    of the model of ``key`` (:func:`~casadi_model.assembly.model_key`: its inclined springs,
+    loads and spring damping)."""
+    model = model_for(key)
     pk, pp = paper_energy_expr(model)
     ck, cp = cycle_mean_energy_expr(model)
     _, force, moment = transmitted_expr(model)
@@ -102,8 +118,7 @@ def energies(pump, harmonics=None) -> dict[str, float]:
         Override of the pump's ``excitation.harmonics`` (the ``paper`` convention always uses
         the first harmonic only).
     """
-    model = model_for(pump, harmonics)
-    f = energy_function(model.n_springs, model.harmonics, model.inclined)
+    f = energy_function(model_for(pump, harmonics).key)
     values = f(parameter_vector(pump))
     return {name: float(np.asarray(v).item()) for name, v in zip(ENERGY_OUTPUTS, values)}
 

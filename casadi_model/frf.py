@@ -77,14 +77,14 @@ def quantity_factor(quantity: str, w):
 
 
 @functools.lru_cache(maxsize=32)
-def frf_function(key: tuple, n_sensors: int, n_inputs: int, quantity: str) -> ca.Function:
+def frf_function(key, n_sensors: int, n_inputs: int, quantity: str) -> ca.Function:
     """``(p, C, H, S, B, w) -> (H_re, H_im)``: the FRF matrix (n_sensors x n_inputs) at ``w``.
 
     ``key`` is :func:`~casadi_model.assembly.model_key` of the pump (its model's structure).
     """
-    from .assembly import pump_model
+    from .assembly import model_for
 
-    model = pump_model(*key)
+    model = model_for(key)
     p = ca.MX.sym("p", model.p.shape[0])
     C, Hs = ca.MX.sym("C", 6, 6), ca.MX.sym("H", 6, 6)
     S, B = ca.MX.sym("S", n_sensors, 6), ca.MX.sym("B", 6, n_inputs)

@@ -40,11 +40,12 @@ import numpy as np
 from .assembly import (
     DOF,
     DOF_UNITS,
-    inclined_springs,
+    ModelKey,
+    complex_system_solve_expr,
+    has_spring_damping,
     model_for,
     model_key,
     parameter_vector,
-    pump_model,
 )
 from .energy import ENERGY_OUTPUTS, complex_energy_exprs
 from .errors import ModelError
@@ -78,18 +79,18 @@ def complex_amplitude_expr(K, M, C, w, F):
 
 
 @functools.lru_cache(maxsize=64)
-def response_function(
-    n_springs: int, harmonics: tuple[int, ...] = (1,), inclined: tuple[int, ...] = ()
-) -> ca.Function:
+def response_function(key: ModelKey) -> ca.Function:
     """``(p, C) -> (x_static, X_re, X_im, F_h, T_re, T_im, <ENERGY_OUTPUTS>)``.
 
     ``X_*`` and ``T_*`` (transmitted ``(K + i h Omega C) X_h``) are 6 x H, column j for
     ``harmonics[j]``; ``S_*`` (3 n_springs x H) stack the force each spring transmits,
     ``(K_i X_h)[0:3]`` with ``K_i`` the spring's Eq. 8 block (springs only, no damper share);
-    the energy outputs follow :func:`casadi_model.energy.complex_energy_exprs`. ``inclined``
-    lists the springs whose axes are not the pump's (see :func:`~casadi_model.assembly.model_key`).
+    the energy outputs follow :func:`casadi_model.energy.complex_energy_exprs`. ``key`` is the
+    pump's :func:`~casadi_model.assembly.model_key` (an undamped pump without loads: those go to
+    :func:`spring_damped_response_function`).
     """
-    model = pump_model(n_springs, tuple(harmonics), (), tuple(inclined))
+    model = model_for(key)
+    n_springs = key.n_springs
     C = ca.SX.sym("C", 6, 6)
     w = model.speed
     res, ims, t_res, t_ims = [], [], [], []
@@ -312,7 +313,7 @@ def steady_state(
                 "undamped response is unbounded; choose another speed or set damping_ratio > 0"
             )
     C = modal_damping_matrix(modal, damping_ratio)
-    f = response_function(len(pump.springs), harmonics, inclined_springs(pump))
+    f = response_function(model_key(pump))
     out = dict(zip(RESPONSE_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
     return SteadyState(
         speed_rad_s=float(speed),
@@ -346,18 +347,6 @@ SPRING_DAMPED_OUTPUTS = (
 )
 
 
-def complex_system_solve_expr(K, M, B, w, F_re, F_im):
-    """``(X_re, X_im)`` of ``(K - w^2 M + i B) X = F_re + i F_im`` as SX (real 12x12 solve).
-
-    ``B`` collects every damping term at this frequency: hysteretic ``H`` (complex stiffness
-    ``K + i H``) plus ``w C`` (viscous). It need not be proportional to ``K`` or ``M``.
-    """
-    A = K - w**2 * M
-    big = ca.vertcat(ca.horzcat(A, -B), ca.horzcat(B, A))
-    sol = ca.solve(big, ca.vertcat(F_re, F_im))
-    return sol[0:6], sol[6:12]
-
-
 def _spring_forces_expr(model, i, w, xr, xi):
     """``(re, im)`` of spring ``i``'s force ``((1 + i eta_i) K_i + i w C_i) X`` (3-vectors)."""
     _, _, eta, _ = model.spring_parameters(i)
@@ -367,12 +356,7 @@ def _spring_forces_expr(model, i, w, xr, xi):
 
 
 @functools.lru_cache(maxsize=64)
-def spring_damped_response_function(
-    n_springs: int,
-    harmonics: tuple[int, ...] = (1,),
-    load_harmonics: tuple[int, ...] = (),
-    inclined: tuple[int, ...] = (),
-) -> ca.Function:
+def spring_damped_response_function(key: ModelKey) -> ca.Function:
     """``(p, C) -> SPRING_DAMPED_OUTPUTS``: the steady state with per-spring damping.
 
     Solves ``(K - (h Omega)^2 M + i (H + h Omega (C_springs + C))) X_h = F_h + i F_h_im`` for
@@ -387,7 +371,8 @@ def spring_damped_response_function(
     the work of the force per cycle, ``pi (F_im . X_re - F_re . X_im)`` (equal in steady state);
     the energy outputs with the transmitted force and moment of ``T``.
     """
-    model = pump_model(n_springs, tuple(harmonics), tuple(load_harmonics), tuple(inclined))
+    model = model_for(key)
+    n_springs = key.n_springs
     C = ca.SX.sym("C", 6, 6)
     w = model.speed
     cols = {k: [] for k in ("xr", "xi", "tr", "ti", "sr", "si", "wd", "wi")}
@@ -447,11 +432,6 @@ class SpringDampedSteadyState(SteadyState):
         return True
 
 
-def has_spring_damping(pump: Pump) -> bool:
-    """True when some spring has a loss factor or a viscous coefficient."""
-    return any(s.loss_factor or any(s.viscous) for s in pump.springs)
-
-
 def spring_damped_steady_state(
     pump: Pump, speed: float | None = None, damping_ratio: float = 0.0, source: str = "<pump>"
 ) -> SpringDampedSteadyState:
@@ -499,7 +479,7 @@ def spring_damped_steady_state(
                 "is unbounded; give the springs damping or set damping_ratio > 0"
             )
     C = modal_damping_matrix(modal, damping_ratio)
-    f = spring_damped_response_function(*model_key(pump))
+    f = spring_damped_response_function(model_key(pump))
     out = dict(zip(SPRING_DAMPED_OUTPUTS, (np.asarray(v) for v in f(parameter_vector(pump), C))))
     return SpringDampedSteadyState(
         speed_rad_s=float(e.speed),

@@ -4,7 +4,10 @@ The pump starts at rest at the origin (the unloaded position, x(0) = 0, x'(0) = 
 t = 0 gravity and the piston force of the pump's harmonics are switched on (crank at top dead
 centre at t = 0):
 
-``M x'' + K x = F_g + sum_h F_h cos(h Omega t)``   (undamped, as in the paper).
+``M x'' + C x' + K x = F_g + sum_h Re((F_h + i F_h_im) exp(i h Omega t))``
+
+with ``C`` the springs' viscous dampers (0 without; a hysteretic loss factor has no time-domain
+form and is refused) and ``F_h_im`` the phases of extra loads.
 
 * :func:`integrate` solves it with CasADi's CVODES integrator on the model's SX expressions
   (state ``[x, x']``, the ODE ``x'' = M^-1 (F(t) - K x)``).
@@ -12,7 +15,8 @@ centre at t = 0):
   ``Phi`` and ``g = Phi^T F``, each modal coordinate is
   ``q_j = g_g,j / w_j^2 (1 - cos w_j t)
   + sum_h g_h,j (cos h Omega t - cos w_j t) / (w_j^2 - (h Omega)^2)``
-  (at exact resonance the limit ``g_h,j t sin(w_j t) / (2 w_j)``).
+  (at exact resonance the limit ``g_h,j t sin(w_j t) / (2 w_j)``); with dampers the
+  first-order closed form of :func:`damped_exact_response`.
 
 So z oscillates between 0 and twice the static sag, and the free vibration started by the
 step never decays (no damping): the motion is steady state plus free vibration at the natural
@@ -35,7 +39,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .assembly import DOF, model_for, parameter_vector
+from .assembly import DOF, has_spring_damping, model_for, parameter_vector
+from .errors import ModelError
 from .lazy import lazy_module
 from .modal import ModalResult
 from .pump import Pump
@@ -58,7 +63,8 @@ def integrator_for(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e
         force = force + model.F_h[:, j] * ca.cos(h * model.speed * t)
         if model.load_harmonics:  # phased extra loads
             force = force - model.F_h_im[:, j] * ca.sin(h * model.speed * t)
-    acc = ca.solve(model.M, force - model.K @ x)
+    damper = model.C_springs @ v if model.damped else 0  # the springs' viscous dampers
+    acc = ca.solve(model.M, force - model.K @ x - damper)
     dae = {"x": ca.vertcat(x, v), "p": model.p, "t": t, "ode": ca.vertcat(v, acc)}
     grid = [float(s) for s in np.asarray(t_grid, dtype=float)]
     opts = {"reltol": reltol, "abstol": abstol, "max_num_steps": 10_000_000}
@@ -68,13 +74,59 @@ def integrator_for(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e
 def integrate(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e-15) -> np.ndarray:
     """Displacements (n, 6) at ``t_grid`` (starting at 0) from CVODES, pump at rest at t = 0."""
     t_grid = np.asarray(t_grid, dtype=float)
+    _refuse_hysteretic(pump)
     f = integrator_for(pump, t_grid, reltol, abstol)
     xf = np.asarray(f(x0=np.zeros(12), p=parameter_vector(pump))["xf"])
     return np.vstack([np.zeros((1, 6)), xf[:6].T])
 
 
+def _refuse_hysteretic(pump: Pump) -> None:
+    lossy = [s.name for s in pump.springs if s.loss_factor]
+    if lossy:
+        raise ModelError(
+            f"{pump.source}: springs {', '.join(lossy)}: a hysteretic loss_factor has no "
+            "time-domain form, so a time history cannot integrate it; give the springs "
+            "viscous c instead, or use kind response/sweep"
+        )
+
+
+def damped_exact_response(pump: Pump, t) -> np.ndarray:
+    """The closed-form solution (n, 6) with the springs' viscous dampers, from rest unloaded.
+
+    First order ``z' = A z + b(t)``, ``z = [x, x']``, ``A = [[0, I], [-M^-1 K, -M^-1 C]]``:
+    ``z(t) = z_p(t) + V exp(Lambda t) V^-1 (z(0) - z_p(0))`` with the particular solution
+    ``z_p = [x_s, 0] + sum_h Re(Z_h exp(i h Omega t))``, ``(i h Omega - A) Z_h = [0;
+    M^-1 (F_h + i F_h_im)]`` and ``A = V Lambda V^-1`` (numpy; the damped modes are complex).
+    """
+    t = np.asarray(t, dtype=float)
+    model = model_for(pump)
+    p = parameter_vector(pump)
+    M, K = model.evaluate("mass_matrix", p), model.evaluate("stiffness_matrix", p)
+    C = np.asarray(model.functions["damping_matrices"](p)[1])
+    Minv = np.linalg.inv(M)
+    A = np.block([[np.zeros((6, 6)), np.eye(6)], [-Minv @ K, -Minv @ C]])
+    F_h, F_im = (np.asarray(v) for v in model.functions["harmonic_force_complex"](p))
+    x_s = model.evaluate("static_displacement", p).ravel()
+    zp = np.tile(np.concatenate([x_s, np.zeros(6)]), (t.size, 1)).astype(complex)
+    zp0 = zp[0].copy()
+    for j, h in enumerate(model.harmonics):
+        wh = h * pump.excitation.speed
+        b = np.concatenate([np.zeros(6), Minv @ (F_h[:, j] + 1j * F_im[:, j])])
+        Z = np.linalg.solve(1j * wh * np.eye(12) - A, b)
+        zp += np.outer(np.exp(1j * wh * t), Z)
+        zp0 += Z
+    lam, V = np.linalg.eig(A)
+    c = np.linalg.solve(V, -zp0.real)  # z(0) = 0
+    z = zp.real + ((V[None, :, :] * np.exp(np.outer(t, lam))[:, None, :]) @ c).real
+    return z[:, :6]
+
+
 def exact_response(pump: Pump, t) -> np.ndarray:
-    """The closed-form modal solution (n, 6) at times ``t`` (see module docstring)."""
+    """The closed-form modal solution (n, 6) at times ``t`` (see module docstring); with the
+    springs' viscous dampers :func:`damped_exact_response`."""
+    _refuse_hysteretic(pump)
+    if has_spring_damping(pump):
+        return damped_exact_response(pump, t)
     t = np.asarray(t, dtype=float)
     model = model_for(pump)
     p = parameter_vector(pump)

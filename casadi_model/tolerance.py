@@ -36,7 +36,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from .assembly import pump_model
+from .assembly import N_TAIL, ModelKey, model_for, tail_start
 from .energy import ENERGY_OUTPUTS, energy_function
 from .lazy import lazy_module
 from .sampling import ScatterSpec, saltelli_rows, unit_samples
@@ -59,13 +59,14 @@ PERMUTATIONS = np.array(list(itertools.permutations(range(6))))
 
 
 @functools.lru_cache(maxsize=16)
-def point_function(n_springs: int, harmonics: tuple[int, ...]) -> ca.Function:
-    """``p -> (M, K, x_static, paper_total_J, cycle_mean_total_J)`` composed of the model's
-    Functions (no new physics: a composition of ``mass_matrix``, ``stiffness_matrix``,
-    ``static_displacement`` and ``energies``)."""
-    model = pump_model(n_springs, harmonics)
+def point_function(key: ModelKey) -> ca.Function:
+    """``p -> (M, K, x_static, paper_total_J, cycle_mean_total_J)`` composed of the Functions of
+    the model of ``key`` (:func:`~casadi_model.assembly.model_key`; no new physics: a
+    composition of ``mass_matrix``, ``stiffness_matrix``, ``static_displacement`` and
+    ``energies``)."""
+    model = model_for(key)
     p = model.p
-    energies = dict(zip(ENERGY_OUTPUTS, energy_function(n_springs, harmonics)(p)))
+    energies = dict(zip(ENERGY_OUTPUTS, energy_function(key)(p)))
     outs = [
         model.function("mass_matrix")(p),
         model.function("stiffness_matrix")(p),
@@ -83,21 +84,36 @@ def point_function(n_springs: int, harmonics: tuple[int, ...]) -> ca.Function:
     )
 
 
+@functools.lru_cache(maxsize=16)
+def band_force_function(key: ModelKey) -> ca.Function:
+    """``(p, Omega) -> transmitted_force_N`` of a complex model (phased loads, spring damping):
+    the model's ``energies`` Function with the speed entry replaced."""
+    model = model_for(key)
+    w = ca.SX.sym("Omega")
+    p_w = ca.vertcat(model.p[:8], w, model.p[9:])
+    force = energy_function(key)(p_w)[ENERGY_OUTPUTS.index("transmitted_force_N")]
+    return ca.Function("band_force", [model.p, w], [force], ["p", "Omega"], ["force_N"])
+
+
 @functools.lru_cache(maxsize=32)
-def _mapped(kind: str, n_springs: int, harmonics: tuple[int, ...], n: int) -> ca.Function:
-    """The ``point`` (:func:`point_function`) or ``forces`` Function mapped over ``n`` columns."""
-    base = point_function if kind == "point" else force_of_speed
-    return base(n_springs, harmonics).map(n)
+def _mapped(kind: str, key: ModelKey, n: int) -> ca.Function:
+    """The ``point`` (:func:`point_function`), ``forces`` (real parts), ``forces_im``
+    (imaginary parts) or ``band`` (:func:`band_force_function`) Function mapped over ``n``."""
+    if kind == "point":
+        return point_function(key).map(n)
+    if kind == "band":
+        return band_force_function(key).map(n)
+    return force_of_speed(key, kind == "forces_im").map(n)
 
 
-def point_values(n_springs: int, harmonics, P: np.ndarray) -> dict[str, np.ndarray]:
+def point_values(key: ModelKey, P: np.ndarray) -> dict[str, np.ndarray]:
     """:func:`point_function` mapped over the rows of ``P`` (n, len(p)).
 
     Evaluated through CasADi's zero-copy buffer interface: a C-order (n, k) array is CasADi's
     column-major k x n, so arguments and results need no conversion.
     """
     n = P.shape[0]
-    buf, evaluate = _mapped("point", n_springs, tuple(harmonics), n).buffer()
+    buf, evaluate = _mapped("point", key, n).buffer()
     arg = np.ascontiguousarray(P, dtype=float)
     out = {
         "M": np.empty((n, 6, 6)),
@@ -116,17 +132,20 @@ def point_values(n_springs: int, harmonics, P: np.ndarray) -> dict[str, np.ndarr
     return out
 
 
-def band_forces(n_springs: int, harmonics, P: np.ndarray, speeds: np.ndarray):
-    """Force vectors at each speed: ``(F_1, F_h)`` of shapes (m, S, 6) and (m, S, 6, H).
+def band_forces(key: ModelKey, P: np.ndarray, speeds: np.ndarray, imaginary: bool = False):
+    """Force vectors at each speed: ``(F_1, F_h)`` of shapes (m, S, 6) and (m, S, 6, H) (their
+    imaginary parts, the loads' phases, with ``imaginary``).
 
-    ``m`` is 1 when no row of ``P`` changes the excitation (m_r, R, L, b) from the first row
-    (the forces at a speed are then the same for every row), else ``n``.
+    ``m`` is 1 when no row of ``P`` changes the excitation (m_r, R, L, b and the loads) from
+    the first row (the forces at a speed are then the same for every row), else ``n``.
     """
     speeds = np.asarray(speeds, dtype=float)
-    shared = bool((P[:, EXCITATION_SLICE] == P[:1, EXCITATION_SLICE]).all())
+    crank_flag = tail_start(key.n_springs) + N_TAIL * key.n_springs
+    excitation = np.r_[EXCITATION_SLICE, crank_flag : P.shape[1]]  # and the loads after it
+    shared = bool((P[:, excitation] == P[:1, excitation]).all())
     rows = P[:1] if shared else P
-    m, s, h = rows.shape[0], speeds.size, len(harmonics)
-    f = _mapped("forces", n_springs, tuple(harmonics), m * s)
+    m, s, h = rows.shape[0], speeds.size, len(key.harmonics)
+    f = _mapped("forces_im" if imaginary else "forces", key, m * s)
     f1, fh = f(np.repeat(rows, s, axis=0).T, np.tile(speeds, m)[None, :])
     f1 = np.asarray(f1).T.reshape(m, s, 6)
     fh = np.asarray(fh).reshape(6, m * s, h).transpose(1, 0, 2).reshape(m, s, 6, h)
@@ -226,23 +245,34 @@ def risk_mask(omega, driven, band, harmonics, margin) -> np.ndarray:
 class Reference:
     """What the batch needs of the nominal pump: layout, harmonics, modes and band."""
 
-    n_springs: int
-    harmonics: tuple[int, ...]
+    key: ModelKey
     nominal_p: np.ndarray
     shapes: np.ndarray
     mass_matrix: np.ndarray
     speeds: np.ndarray
     margin: float
 
+    @property
+    def harmonics(self) -> tuple[int, ...]:
+        """The harmonics solved (the pump's, then its loads' others)."""
+        return self.key.harmonics
+
 
 def _band_force(ref: Reference, P, phi, omega, K) -> np.ndarray:
-    _, fh = band_forces(ref.n_springs, ref.harmonics, P, ref.speeds)
-    return transmitted_over_band(phi, omega, K, fh, ref.speeds, ref.harmonics)
+    """Transmitted force (n, S) over the band: by modal superposition for an undamped pump
+    without phased loads, else by the complex model's own solve at each speed."""
+    if not model_for(ref.key).is_complex:
+        _, fh = band_forces(ref.key, P, ref.speeds)
+        return transmitted_over_band(phi, omega, K, fh, ref.speeds, ref.harmonics)
+    n, s = P.shape[0], ref.speeds.size
+    f = _mapped("band", ref.key, n * s)
+    out = f(np.repeat(P, s, axis=0).T, np.tile(ref.speeds, n)[None, :])
+    return np.asarray(out).reshape(n, s)
 
 
 def evaluate_parameters(ref: Reference, P: np.ndarray) -> dict[str, np.ndarray]:
     """Every output column (:data:`OUTPUT_COLUMNS`, :data:`FLAG_COLUMNS`) for rows of ``P``."""
-    pv = point_values(ref.n_springs, ref.harmonics, P)
+    pv = point_values(ref.key, P)
     M, K = pv["M"], pv["K"]
     ok = mass_physical(M)
     M = np.where(ok[:, None, None], M, np.eye(6))  # NaN outputs below; keeps Cholesky defined
@@ -254,8 +284,11 @@ def evaluate_parameters(ref: Reference, P: np.ndarray) -> dict[str, np.ndarray]:
     phi = np.take_along_axis(phi, order[:, None, :], axis=2)
     with np.errstate(all="ignore"):  # unphysical rows may overflow; they are NaN below
         force = _band_force(ref, P, phi, omega, K)
-    f1u, fhu = band_forces(ref.n_springs, ref.harmonics, P, np.ones(1))
+    f1u, fhu = band_forces(ref.key, P, np.ones(1))
     unit = np.concatenate([f1u[:, 0, :, None], fhu[:, 0]], axis=2)
+    if ref.key.load_harmonics:  # a load may drive a mode through its phase alone
+        f1i, fhi = band_forces(ref.key, P, np.ones(1), imaginary=True)
+        unit = np.concatenate([unit, f1i[:, 0, :, None], fhi[:, 0]], axis=2)
     driven = driven_mask(phi, unit)
     out = {c: omega[:, k] for k, c in enumerate(OMEGA_COLUMNS)}
     out["sag_m"] = -pv["x_static"][:, 2]

@@ -62,10 +62,11 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .assembly import HEAD_PARAMETERS, model_for, parameter_vector, pump_model
+from .assembly import HEAD_PARAMETERS, ModelKey, model_for, model_key, parameter_vector
 from .crank import _kinematics_functions, shaking_force_direction
-from .errors import SolverError, StudyError
+from .errors import ModelError, SolverError, StudyError
 from .lazy import lazy_module
+from .loads import load_force_expr
 from .modal import ModalResult
 from .progress import progress
 from .pump import Pump
@@ -239,17 +240,36 @@ def piston_force_expr(model, theta, omega, alpha, force: str = "exact"):
     if force == "exact":
         # s, ds/dtheta, d2s/dtheta2 of the exact kinematics (crank.py's one formula, Omega = 1)
         _, ds, dds = _kinematics_functions()["exact"](theta, p[_R], p[_L], 1)
-        return p[_M_R] * (dds * omega**2 + ds * alpha) * direction
+        crank = p[_M_R] * (dds * omega**2 + ds * alpha) * direction
+        if not model.load_harmonics:
+            return crank
+        crank = crank * model.crank_flag
+        for j, h in enumerate(model.load_harmonics):  # Re((F_re + i F_im) exp(i h theta))
+            re, im = load_force_expr(model.load_parameters(j))
+            crank += re * ca.cos(h * theta) - im * ca.sin(h * theta)
+        return crank
     F = ca.substitute(model.F_h, model.speed, omega)
     total = ca.SX.zeros(6)
     for j, h in enumerate(model.harmonics):
         total += F[:, j] * ca.cos(h * theta)
+        if model.load_harmonics:  # the loads' phases
+            total -= model.F_h_im[:, j] * ca.sin(h * theta)
     return total
 
 
 def force_harmonics(pump: Pump, force: str) -> tuple[int, ...]:
-    """Harmonics of a force model: 1 and 2 for ``exact``, the pump's for ``harmonics``."""
-    return EXACT_HARMONICS if force == "exact" else tuple(pump.excitation.harmonics)
+    """Harmonics of a force model: 1 and 2 for ``exact``, the pump's for ``harmonics``, with
+    the harmonics of its extra loads."""
+    e = pump.excitation
+    if force != "exact":
+        return tuple(e.solved_harmonics)
+    return EXACT_HARMONICS + tuple(sorted(set(e.load_harmonics) - set(EXACT_HARMONICS)))
+
+
+def damping_expr(model, C):
+    """The viscous damping of the equations of motion: ``C`` plus the springs' own dampers
+    (``C_springs``, when the pump's springs are damped)."""
+    return C + model.C_springs if model.damped else C
 
 
 def equations_of_motion(model, z, theta, omega, alpha, C, force: str = "exact"):
@@ -261,7 +281,7 @@ def equations_of_motion(model, z, theta, omega, alpha, C, force: str = "exact"):
     """
     x, v = z[:6], z[6:]
     applied = model.F_g + piston_force_expr(model, theta, omega, alpha, force)
-    damper = C @ v
+    damper = damping_expr(model, C) @ v
     rhs = ca.vertcat(v, ca.solve(model.M, applied - model.K @ x - damper))
     return rhs, ca.vertcat(ca.dot(applied, v), ca.dot(v, damper))
 
@@ -277,8 +297,8 @@ class TransientModel:
     functions : ``rhs`` (z, t, p, t_k, w_k, C) -> dz, ``transmitted`` (z, p, C) -> (f, |f|)
     """
 
-    def __init__(self, n_springs: int, harmonics: tuple[int, ...], n_knots: int, force: str):
-        model = pump_model(n_springs, harmonics)
+    def __init__(self, key: ModelKey, n_knots: int, force: str):
+        model = model_for(key)
         self.model, self.force, self.n_knots = model, force, n_knots
         self.z, self.t = ca.SX.sym("z", 12), ca.SX.sym("t")
         self.t_k, self.w_k = ca.SX.sym("t_k", n_knots), ca.SX.sym("w_k", n_knots)
@@ -287,7 +307,7 @@ class TransientModel:
         x, v = self.z[:6], self.z[6:]
         theta, omega, alpha = profile_exprs(self.t, self.t_k, self.w_k)
         self.rhs, self.quad = equations_of_motion(model, self.z, theta, omega, alpha, self.C, force)
-        damper = self.C @ v
+        damper = damping_expr(model, self.C) @ v
         f = (model.K @ (x - model.x_static) + damper)[0:3]
         args, names = (
             [self.z, self.t, self.p, self.t_k, self.w_k, self.C],
@@ -314,16 +334,30 @@ class TransientModel:
 
 
 @functools.lru_cache(maxsize=32)
-def transient_model(
-    n_springs: int, harmonics: tuple[int, ...], n_knots: int, force: str = "exact"
-) -> TransientModel:
-    """A cached :class:`TransientModel`."""
-    return TransientModel(n_springs, tuple(harmonics), n_knots, force)
+def transient_model(key: ModelKey, n_knots: int, force: str = "exact") -> TransientModel:
+    """A cached :class:`TransientModel` of the model of ``key``
+    (:func:`~casadi_model.assembly.model_key`)."""
+    return TransientModel(key, n_knots, force)
 
 
 def transient_model_for(pump: Pump, profile: SpeedProfile, force: str = "exact"):
-    """The cached :class:`TransientModel` of a pump, profile size and force model."""
-    return transient_model(len(pump.springs), tuple(pump.excitation.harmonics), profile.size, force)
+    """The cached :class:`TransientModel` of a pump (its whole model: inclined springs, loads,
+    spring dampers), profile size and force model.
+
+    Raises
+    ------
+    ModelError
+        When a spring has a hysteretic loss factor: it has no time-domain form (give the
+        spring viscous ``c`` instead, or use a steady-state kind).
+    """
+    lossy = [s.name for s in pump.springs if s.loss_factor]
+    if lossy:
+        raise ModelError(
+            f"{pump.source}: springs {', '.join(lossy)}: a hysteretic loss_factor has no "
+            "time-domain form, so a transient cannot integrate it; give the springs viscous "
+            "c instead, or use kind response/sweep"
+        )
+    return transient_model(model_key(pump), profile.size, force)
 
 
 def integrator_for(

@@ -9,7 +9,11 @@
   none of the package's physics;
 * importing the package selects no matplotlib backend (``plotting.py`` never calls
   ``matplotlib.use``; only the CLI and the tests choose one);
-* no function is much longer than a screen (80 lines is the aim; 100 the hard limit here).
+* no function is much longer than a screen (80 lines is the aim; 100 the hard limit here);
+* one door from a pump to its model: only ``assembly.py`` builds a ``PumpModel`` or a
+  ``ModelKey`` (every other module, test and benchmark goes through ``model_for(pump)`` /
+  ``model_key(pump)``), so no model is ever built from counts that drop a pump's inclined
+  springs, loads or dampers.
 """
 
 from __future__ import annotations
@@ -210,3 +214,47 @@ def test_no_function_is_much_longer_than_a_screen():
                 if n > LONGEST_FUNCTION:
                     long.append(f"{f.relative_to(PACKAGE.parent)}:{node.lineno} {node.name} ({n})")
     assert not long, f"functions over {LONGEST_FUNCTION} lines: {long}"
+
+
+DOOR_NAMES = ("PumpModel", "ModelKey", "_pump_model", "pump_model")
+
+
+def door_breaches(tree: ast.AST) -> list[str]:
+    """Calls of the model's constructors (``PumpModel(...)``, ``ModelKey(...)``,
+    ``_pump_model(...)``, the old ``pump_model(...)``) and imports of the private builder."""
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            f = node.func
+            name = (
+                f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else ""
+            )
+            if name in DOOR_NAMES:
+                out.append(f"line {node.lineno}: {name}(...)")
+        elif isinstance(node, ast.ImportFrom):
+            out += [
+                f"line {node.lineno}: import {a.name}"
+                for a in node.names
+                if a.name in ("_pump_model", "pump_model")
+            ]
+    return out
+
+
+def test_the_door_finder_finds_a_model_built_from_counts():
+    found = door_breaches(ast.parse("from x import pump_model\nm = pump_model(5, (1,))"))
+    assert sorted(found) == ["line 1: import pump_model", "line 2: pump_model(...)"]
+    assert door_breaches(ast.parse("model_for(pump).K")) == []
+
+
+def test_only_assembly_builds_a_model():
+    root = PACKAGE.parent
+    files = [*PACKAGE.rglob("*.py"), *(root / "tests").rglob("*.py")]
+    files += [*(root / "benchmarks").rglob("*.py"), *(root / "examples").rglob("*.py")]
+    bad = {}
+    for f in files:
+        if f == PACKAGE / "assembly.py" or f == Path(__file__).resolve():
+            continue
+        found = door_breaches(ast.parse(f.read_text(encoding="utf-8")))
+        if found:
+            bad[str(f.relative_to(root))] = found
+    assert bad == {}

@@ -5,11 +5,10 @@ import numpy as np
 import pytest
 
 from casadi_model.assembly import (
-    PumpModel,
     mass_matrix_of,
+    model_for,
     parameter_layout,
     parameter_vector,
-    pump_model,
     stiffness_matrix_numeric,
 )
 from casadi_model.paper import K_PRINTED, PUBLISHED
@@ -100,7 +99,7 @@ def test_parameter_layout_names_and_vector_agree(baseline_pump):
 
 
 def test_gravity_and_harmonic_forces(baseline_pump):
-    model = pump_model(5, (1, 2))
+    model = model_for(baseline_pump.with_excitation(harmonics=(1, 2)))
     p = parameter_vector(baseline_pump)
     Fg = model.evaluate("gravity_force", p).ravel()
     np.testing.assert_allclose(Fg, [0, 0, -6.159 * 9.81, 0, 0, 0])
@@ -114,7 +113,7 @@ def test_gravity_and_harmonic_forces(baseline_pump):
 @pytest.mark.parametrize("seed", range(10))
 def test_steady_state_solves_the_equations_of_motion(seed):
     pump = random_pump(np.random.default_rng(200 + seed), 6)
-    model = PumpModel(len(pump.springs), (1, 2))
+    model = model_for(pump.with_excitation(harmonics=(1, 2)))
     p = parameter_vector(pump)
     K, M = model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p)
     X, F = model.evaluate("harmonic_amplitudes", p), model.evaluate("harmonic_force", p)
@@ -132,7 +131,7 @@ def test_steady_state_solves_the_equations_of_motion(seed):
 
 
 def test_static_limit_of_the_harmonic_response(baseline_pump):
-    model = pump_model(5, (1,))
+    model = model_for(baseline_pump)
     p = parameter_vector(baseline_pump)
     K = model.evaluate("stiffness_matrix", p)
     p[8] = 1e-3  # Omega -> 0: the response tends to K^-1 F

@@ -13,7 +13,7 @@ import pytest
 
 from casadi_model.assembly import parameter_layout, parameter_vector
 from casadi_model.energy import energies
-from casadi_model.errors import ModelError, StudyError
+from casadi_model.errors import StudyError
 from casadi_model.helical import design_checks
 from casadi_model.loader import load_pump, load_study
 from casadi_model.optimise.objectives import Objective, objective_at
@@ -287,12 +287,16 @@ def test_sweep_with_phased_load_matches_the_direct_complex_solve():
         assert s["cycle_mean_total_J"][k] == pytest.approx(r.energy["cycle_mean_total_J"], rel=1e-9)
 
 
-def test_sweep_refuses_per_spring_damping(baseline):
+def test_sweep_of_damped_springs_is_the_response_at_each_speed(baseline):
     damped = replace(
         baseline, springs=tuple(replace(s, loss_factor=0.05) for s in baseline.springs)
     )
-    with pytest.raises(ModelError, match="per-spring damping"):
-        modal_sweep(damped, [100.0], 0.0, "d")
+    speeds = np.array([100.0, 361.0])
+    s = modal_sweep(damped, speeds, 0.0, "d")
+    for k, w in enumerate(speeds):
+        r = steady_state(damped.with_excitation(speed=float(w)))
+        assert s["transmitted_force_N"][k] == pytest.approx(r.transmitted_force_N.sum(), rel=1e-12)
+        assert s["x_amp_m"][k] == pytest.approx(abs(r.amplitude[0, 0]), rel=1e-12)
 
 
 def test_time_history_with_a_phased_load_matches_its_exact_solution():

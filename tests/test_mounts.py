@@ -330,7 +330,7 @@ def test_model_for_lists_the_inclined_springs(baseline_pump):
         baseline_pump,
         [(0.2, 0.0, 0.0), (0.0, 1.3, 0.0), (0.0, 0.0, 0.1), (0.0, 0.0, 0.0), (1.0, 2.0, 3.0)],
     )
-    assert model_key(pump) == (5, (1,), (), (0, 2, 4))
+    assert model_key(pump) == (5, (1,), (), (0, 2, 4), False)
     assert model_for(pump).inclined == (0, 2, 4)
     # azimuth alone (tilt 0) is no rotation: the upright block is exact
     turned = inclined(baseline_pump, [(0.0, 1.3, 0.0)] * 5)

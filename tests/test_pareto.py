@@ -29,7 +29,7 @@ def kzz():
 
 def test_sag_objective_is_the_static_displacement(baseline_pump):
     model = model_for(baseline_pump)
-    fq = quantity_function(model.n_springs, model.harmonics, "sag_m", model.inclined)
+    fq = quantity_function(model.key, "sag_m")
     p = parameter_vector(baseline_pump)
     x_s = np.asarray(model.functions["static_displacement"](p)).ravel()
     assert float(fq(p)) == pytest.approx(-x_s[2], rel=1e-14)
@@ -81,8 +81,8 @@ def test_front_of_one_variable_matches_an_independent_construction(baseline_pump
     layout = parameter_layout(baseline_pump)
     p0 = parameter_vector(baseline_pump)
     model = model_for(baseline_pump)
-    fsag = quantity_function(model.n_springs, model.harmonics, "sag_m", model.inclined)
-    fforce = quantity_function(model.n_springs, model.harmonics, "transmitted_force_N")
+    fsag = quantity_function(model.key, "sag_m")
+    fforce = quantity_function(model.key, "transmitted_force_N")
 
     def p_of(k):
         p = p0.copy()

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from casadi_model.assembly import parameter_layout, parameter_vector
+from casadi_model.assembly import model_key, parameter_layout, parameter_vector
 from casadi_model.loader import load_pump
 from casadi_model.optimise import Objective, Variable, build_problem
 from casadi_model.optimise.constraints import ResonanceConstraint, SagConstraint
@@ -52,9 +52,7 @@ def direct_sample_values(prob, z, band="mean"):
     )
     values = spec.values(u)
     p_design = prob.full_parameters(z)
-    fq = quantity_function(
-        len(PUMP.springs), tuple(PUMP.excitation.harmonics), "transmitted_force_N"
-    )
+    fq = quantity_function(model_key(PUMP), "transmitted_force_N")
     s_idx = parameter_layout(PUMP).index("excitation.speed")
     out = []
     for i in range(values.shape[0]):

@@ -196,7 +196,7 @@ def _direct_modal(pump, w, zeta):
     phi, om = modal.shapes, modal.omega_rad_s
     C = modal_damping_matrix(modal, zeta)
     harmonics = tuple(pump.excitation.harmonics)
-    f = force_of_speed(len(pump.springs), harmonics)
+    f = force_of_speed(model.key)
     out = {k: np.empty(w.size) for k in NUMERIC_COLUMNS}
     for i, wi in enumerate(w):
         F1, Fh = (np.asarray(v) for v in f(p, wi))

@@ -71,7 +71,7 @@ def direct_row(pump, p, speeds, reference):
     modal = eigenmodes(K, M)
     order, _ = track_modes(reference, modal)
     x_s = model.evaluate("static_displacement", p).ravel()
-    f = energy_function(model.n_springs, model.harmonics)
+    f = energy_function(model.key)
     forces = []
     for w in speeds:
         q = p.copy()
@@ -88,7 +88,7 @@ def direct_row(pump, p, speeds, reference):
             "cycle_mean_total_J": e[5],
         }
     )
-    f1, fh = (np.asarray(v) for v in force_of_speed(model.n_springs, model.harmonics)(p, 1.0))
+    f1, fh = (np.asarray(v) for v in force_of_speed(model.key)(p, 1.0))
     driven = driven_modes(modal, np.hstack([f1, fh]))
     return row, modal, driven
 
@@ -218,7 +218,10 @@ def test_resonance_risk_is_a_driven_mode_near_a_harmonic_of_the_band(tmp_path, b
         model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)),
     )
     driven = driven_modes(
-        modal, np.asarray(force_of_speed(5, (1,))(parameter_vector(baseline_pump), 1.0)[0])
+        modal,
+        np.asarray(
+            force_of_speed(model_for(baseline_pump).key)(parameter_vector(baseline_pump), 1.0)[0]
+        ),
     )
     assert driven.sum() == 3
     for j in range(6):

@@ -12,7 +12,7 @@ from ..paper import paper_figure
 from . import rpm
 
 
-def render_own(title: str, s: dict) -> str:
+def render_own(title: str, s: dict, damped: bool = False) -> str:
     """``notes.md`` of a time history of one's own pump: the computed checks, no paper.
 
     Parameters
@@ -21,6 +21,8 @@ def render_own(title: str, s: dict) -> str:
         Study title.
     s : dict
         The runner's summary.
+    damped : bool
+        The springs carry viscous dampers (the exact solution is then the first-order one).
     """
     pk, dom, amp = s["peak"], s["dominant_frequency_rad_s"], s["steady_amplitude_h1"]
     w, win = s["speed_rad_s"], s["window"]
@@ -30,9 +32,11 @@ def render_own(title: str, s: dict) -> str:
         [
             f"# {title}: notes",
             "",
-            "Undamped response from rest (unloaded position) to the gravity step plus the piston "
+            ("Damped (the springs' viscous dampers)" if damped else "Undamped") + " response from "
+            "rest (unloaded position) to the gravity step plus the piston "
             f"force at {w:g} rad/s ({rpm(w)}), over {win['t_end_s']:g} s ({win['samples']} "
-            "samples). CVODES against the exact modal solution: largest error "
+            f"samples). CVODES against the exact {'first-order' if damped else 'modal'} "
+            "solution: largest error "
             f"{err['translations']:.1e} of the translation peak and {err['rotations']:.1e} of the "
             f"rotation peak ({'within' if s['agrees_with_exact'] else 'NOT within'} "
             f"{s['agreement_tolerance']:g}).",

@@ -77,7 +77,7 @@ def quantity_rows(model, objective: Objective, p_full, speed_index: int):
     rows : column of expressions
     measure : scalar expression (the worst or mean over the band)
     """
-    fq = quantity_function(model.n_springs, model.harmonics, objective.quantity, model.inclined)
+    fq = quantity_function(model.key, objective.quantity)
     speeds = np.asarray(objective.speeds, float) if objective.speeds else None
     p_band = band_parameters(p_full, speeds, speed_index) if speeds is not None else p_full
     vals = band_values(fq, p_band, len(speeds) if speeds is not None else 1)

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..assembly import model_for, parameter_layout, parameter_vector, pump_model
+from ..assembly import ModelKey, model_for, parameter_layout, parameter_vector
 from ..energy import (
     ENERGY_OUTPUTS,
     cycle_mean_energy_expr,
@@ -77,22 +77,24 @@ class Objective:
         )
 
 
-def quantity_function(
-    n_springs: int, harmonics: tuple, quantity: str, inclined: tuple = ()
-) -> ca.Function:
-    """``p -> quantity`` as a single-output SX Function cut from the energy Function
-    (``inclined``: the springs whose axes are not the pump's, as the model lists them).
+def quantity_function(key: ModelKey, quantity: str) -> ca.Function:
+    """``p -> quantity`` as a single-output SX Function cut from the energy Function of the
+    model of ``key`` (:func:`~casadi_model.assembly.model_key`).
 
     Examples
     --------
-    >>> f = quantity_function(5, (1,), "paper_total_J")
+    >>> from pathlib import Path
+    >>> from casadi_model.assembly import model_key
+    >>> from casadi_model.loader import load_pump
+    >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
+    >>> f = quantity_function(model_key(pump), "paper_total_J")
     >>> f.n_in(), f.n_out()
     (1, 1)
     """
     if quantity == "sag_m":
-        model = pump_model(n_springs, tuple(harmonics), (), tuple(inclined))
+        model = model_for(key)
         return ca.Function(quantity, [model.p], [-model.x_static[2]], ["p"], [quantity])
-    ef = energy_function(n_springs, tuple(harmonics), tuple(inclined))
+    ef = energy_function(key)
     p = ca.SX.sym("p", ef.size1_in(0))
     out = ef(p)[ENERGY_OUTPUTS.index(quantity)]
     return ca.Function(quantity, [p], [out], ["p"], [quantity])
@@ -149,7 +151,7 @@ def objective_at(pump: Pump, objective: Objective, changes=()) -> float:
     speeds = tuple(float(x) for x in objective.speeds) or (float(p[s_idx]),)
     P = np.repeat(p[:, None], len(speeds), axis=1)
     P[s_idx] = speeds
-    fq = quantity_function(model.n_springs, model.harmonics, objective.quantity, model.inclined)
+    fq = quantity_function(model.key, objective.quantity)
     vals = np.asarray(fq.map(len(speeds))(P)).ravel()
     return float(vals.max() if objective.epigraph else vals.mean())
 
@@ -162,43 +164,77 @@ class _AmplitudeView:
     free symbols: the energy expressions of :mod:`casadi_model.energy` read them as they read
     the model's own (solved) ones, so the lifted quantity is the same formula, not a copy."""
 
-    def __init__(self, model, x_static, X_1, X_h):
+    def __init__(self, model, x_static, X_1, X_h, X_h_im=None):
         self.M, self.K, self.speed, self.harmonics = model.M, model.K, model.speed, model.harmonics
         self.x_static, self.X_1, self.X_h = x_static, X_1, X_h
+        self.is_complex, self.X_h_im, self.B_h = model.is_complex, X_h_im, model.B_h
 
 
-@functools.lru_cache(maxsize=32)
-def lifted_quantity(n_springs: int, harmonics: tuple, quantity: str):
-    """``(quantity(p, u), residual(p, u), states(p), n_u)``: the lifted form of an output.
+def _amplitude_blocks(model) -> dict:
+    """``{name: (u, A, F, solution)}``: each state block of the lifted form, ``A u = F`` at
+    the model's ``solution``; a complex model's amplitude blocks stack ``[X_re; X_im]`` with
+    ``A = [[K - w^2 M, -B], [B, K - w^2 M]]`` (phased loads, spring damping)."""
 
-    ``u`` stacks the static sag and the harmonic amplitudes the quantity reads (the blocks it
-    does not depend on are left out); ``residual = [K x_s - F_g; (K - (h Omega)^2 M) X_h - F_h]``
-    vanishes exactly where ``u`` is the model's solution, and ``states(p)`` is that solution
-    (the condensed solve, used only to start the NLP and to scale it).
+    def block(name, A, B, f_re, f_im, x_re, x_im):
+        if not model.is_complex:
+            return ca.SX.sym(name, 6), A, f_re, x_re
+        big = ca.vertcat(ca.horzcat(A, -B), ca.horzcat(B, A))
+        return ca.SX.sym(name, 12), big, ca.vertcat(f_re, f_im), ca.vertcat(x_re, x_im)
 
-    Examples
-    --------
-    >>> fq, fr, fs, n_u = lifted_quantity(5, (1,), "transmitted_force_N")
-    >>> n_u  # the first-harmonic amplitude only
-    6
-    """
-    model = pump_model(n_springs, tuple(harmonics))
+    w, K, M = model.speed, model.K, model.M
     blocks = {
-        "x_static": (ca.SX.sym("xs", 6), model.K, model.F_g, model.x_static),
-        "X_1": (ca.SX.sym("X1", 6), model.K - model.speed**2 * model.M, model.F_1, model.X_1),
+        "x_static": (ca.SX.sym("xs", 6), K, model.F_g, model.x_static),
+        "X_1": block(
+            "X1", K - w**2 * M, model.B_1, model.F_1, model.F_1_im, model.X_1, model.X_1_im
+        ),
     }
     for j, h in enumerate(model.harmonics):
         if h != 1:
-            blocks[f"X_{h}"] = (
-                ca.SX.sym(f"X{h}", 6),
-                model.K - (h * model.speed) ** 2 * model.M,
+            blocks[f"X_{h}"] = block(
+                f"X{h}",
+                K - (h * w) ** 2 * M,
+                model.B_h[j],
                 model.F_h[:, j],
+                model.F_h_im[:, j],
                 model.X_h[:, j],
+                model.X_h_im[:, j],
             )
-    X_h = ca.horzcat(
-        *[blocks["X_1"][0] if h == 1 else blocks[f"X_{h}"][0] for h in model.harmonics]
-    )
-    view = _AmplitudeView(model, blocks["x_static"][0], blocks["X_1"][0], X_h)
+    return blocks
+
+
+@functools.lru_cache(maxsize=32)
+def lifted_quantity(key: ModelKey, quantity: str):
+    """``(quantity(p, u), residual(p, u), states(p), n_u)``: the lifted form of an output of
+    the model of ``key`` (:func:`~casadi_model.assembly.model_key`).
+
+    ``u`` stacks the static sag and the harmonic amplitudes the quantity reads (the blocks it
+    does not depend on are left out; real and imaginary parts for a complex model);
+    ``residual = [K x_s - F_g; (K - (h Omega)^2 M + i B_h) X_h - F_h]`` vanishes exactly where
+    ``u`` is the model's solution, and ``states(p)`` is that solution (the condensed solve,
+    used only to start the NLP and to scale it).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> from casadi_model.assembly import model_key
+    >>> from casadi_model.loader import load_pump
+    >>> pump = load_pump(Path(__file__).parents[2] / "studies" / "pumps" / "baseline.yaml")
+    >>> fq, fr, fs, n_u = lifted_quantity(model_key(pump), "transmitted_force_N")
+    >>> n_u  # the first-harmonic amplitude only
+    6
+    """
+    model = model_for(key)
+    blocks = _amplitude_blocks(model)
+
+    def parts(b):  # (real, imaginary) 6 x 1 parts of a block's state symbol
+        u = b[0]
+        return (u[0:6], u[6:12]) if model.is_complex else (u, None)
+
+    amp = {name: parts(b) for name, b in blocks.items() if name != "x_static"}
+    cols = [amp["X_1"] if h == 1 else amp[f"X_{h}"] for h in model.harmonics]
+    X_h = ca.horzcat(*[c[0] for c in cols])
+    X_h_im = ca.horzcat(*[c[1] for c in cols]) if model.is_complex else None
+    view = _AmplitudeView(model, blocks["x_static"][0], amp["X_1"][0], X_h, X_h_im)
     out = _quantity_expr(view, quantity)
     used = [b for b in blocks.values() if ca.depends_on(out, b[0])]
     u = ca.vertcat(*[b[0] for b in used])

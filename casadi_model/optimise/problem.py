@@ -128,9 +128,7 @@ class Problem:
             tuple(float(s) for s in objective.speeds) or (pump.excitation.speed,)
         )
         self.speed_index = self.layout.index("excitation.speed")
-        self.quantity_function = quantity_function(
-            self.model.n_springs, self.model.harmonics, objective.quantity, self.model.inclined
-        )
+        self.quantity_function = quantity_function(self.model.key, objective.quantity)
         z = ca.MX.sym("z", self.n)
         q = ca.MX.sym("q", self.layout.size + 1)
         self.p0 = parameter_vector(pump)
@@ -200,9 +198,7 @@ class Problem:
         Returns ``(block, band values, measure)`` of the lifted objective.
         """
         n_s = len(self.speeds)
-        fq, fr, fs, n_u = lifted_quantity(
-            self.model.n_springs, self.model.harmonics, self.objective.quantity
-        )
+        fq, fr, fs, n_u = lifted_quantity(self.model.key, self.objective.quantity)
         P0 = np.repeat(np.asarray(self.p_full_function(self.z0, self.q(1.0)))[:, :1], n_s, 1)
         if self.objective.speeds:
             P0[self.speed_index] = self.speeds

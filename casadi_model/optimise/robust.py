@@ -507,8 +507,7 @@ def design_reference(prob: RobustProblem, z):
     K, M = (np.asarray(x) for x in prob.km_function(np.asarray(z, float), prob.q()))
     modal = eigenmodes(K, M)
     return Reference(
-        prob.n_springs,
-        tuple(prob.model.harmonics),
+        prob.model.key,
         prob.full_parameters(z),
         modal.shapes,
         modal.mass_matrix,

@@ -396,16 +396,6 @@ def check_chance(study: Study, settings_kwargs: dict) -> None:
 def settings_from(study: Study) -> OptimiseSettings:
     """Read and check every setting (the run-time checks of ``casadi-model check`` too),
     including whether the bounds let each constraint be met."""
-    if study.pump.excitation.loads:
-        raise StudyError(
-            study.source,
-            "pump",
-            "",
-            None,
-            message="expected a pump without "
-            "extra harmonic loads: the optimiser's energy Function solves the "
-            "slider-crank force only (excitation.loads is not optimised yet)",
-        )
     variables = variables_from(study)
     objective = objective_from(study.settings, study.source, "")
     if isinstance(study.settings["objective"], dict) and "robust" in study.settings["objective"]:

@@ -33,7 +33,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..assembly import parameter_layout, parameter_vector, pump_model
+from ..assembly import model_for, model_key, parameter_layout, parameter_vector
 from ..helical import (
     STATIC_ALLOWABLE_FRACTION,
     ULTIMATE_SHEAR_FRACTION,
@@ -192,12 +192,9 @@ def geometry_map(pump: Pump, variables, z, P):
 
 
 def model_of(pump: Pump, variables=()):
-    """The model the design uses: the pump's harmonics and loads, its inclined springs and
-    those the angle variables turn."""
-    e = pump.excitation
-    return pump_model(
-        len(pump.springs), e.solved_harmonics, e.load_harmonics, turned_springs(pump, variables)
-    )
+    """The model the design uses: the pump's harmonics, loads and damping, its inclined springs
+    and those the angle variables turn (:func:`~casadi_model.assembly.model_key`)."""
+    return model_for(model_key(pump, turned=turned_springs(pump, variables)))
 
 
 def axial_amplitudes_expr(model):
@@ -209,6 +206,13 @@ def axial_amplitudes_expr(model):
             (ca.dot(a, (model.spring_blocks[i] @ model.X_h[:, j])[0:3]))
             for j in range(len(model.harmonics))
         ]
+        if model.is_complex:  # |a . K_i (X_re + i X_im)|
+            im = [
+                ca.dot(a, (model.spring_blocks[i] @ model.X_h_im[:, j])[0:3])
+                for j in range(len(model.harmonics))
+            ]
+            rows.append(ca.horzcat(*[ca.sqrt(x**2 + y**2 + 1e-12) for x, y in zip(row, im)]))
+            continue
         rows.append(ca.horzcat(*[ca.sqrt(x**2 + 1e-12) for x in row]))
     return ca.vertcat(*rows)
 
@@ -260,6 +264,8 @@ def check_rows(
         rows.append(
             (f"{name}.surge_margin", (1 + limits.surge_margin) * surge_hz / f_s, -np.inf, 1.0)
         )
+    if "free_length" not in g:  # no heights: nothing to buckle or go solid against
+        return rows
     deflection = g["free_length"] - g["installed_length"]
     if limits.buckling:
         s_k = clamped_buckling_deflection(
@@ -287,8 +293,8 @@ def design_check_rows(pump: Pump, variables, z, p_full, speeds, limits: DesignLi
     rows = []
     for i in designed_springs(pump, variables):
         g = spring_geometry(pump, variables, z, i)
-        if g.get("model", "paper") == "column":
-            g, _ = with_height(g, loads[i])
+        if g.get("model", "paper") == "column" or "free_length" in g:
+            g, _ = with_height(g, loads[i])  # a paper-rule coil's installed height too
         rows += check_rows(
             g, loads[i], [a[i] for a in amps], limits, surge_hz, pump.springs[i].name
         )
@@ -332,12 +338,7 @@ class SpringDesign:
         P = ca.DM(parameter_vector(self.pump))
         p_full = geometry_map(self.pump, self.variables, z, P)
         s_idx = parameter_layout(self.pump).index("excitation.speed")
-        if self.pump.excitation.loads:
-            raise ValueError(
-                "spring design: extra harmonic loads are not in the energy "
-                "Function the objective is cut from; design without them"
-            )
-        ef = energy_function(model.n_springs, model.harmonics, model.inclined)
+        ef = energy_function(model.key)
         out = ENERGY_OUTPUTS.index(self.quantity)
         band = ca.vertcat(
             *[ef(ca.vertcat(p_full[:s_idx], w, p_full[s_idx + 1 :]))[out] for w in self.speeds]

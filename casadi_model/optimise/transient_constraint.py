@@ -48,6 +48,7 @@ import numpy as np
 
 from ..assembly import model_for, parameter_vector
 from ..crank import shaking_force_direction
+from ..errors import ModelError
 from ..pump import RIGIDITY_KEYS
 from ..transient import (
     ClearancePoint,
@@ -195,6 +196,12 @@ class DiscreteTransient:
     def __init__(self, pump, tc: TransientConstraint):
         self.pump, self.tc = pump, tc
         model = model_for(pump)
+        if model.damped or model.load_harmonics:
+            raise ModelError(
+                f"{pump.source}: the transient constraint discretises the piston force with "
+                "modal damping only; this pump's spring dampers or extra loads would be "
+                "dropped: check the clearance with kind transient instead"
+            )
         self.model = model
         p0 = parameter_vector(pump)
         self.M = model.evaluate("mass_matrix", p0)

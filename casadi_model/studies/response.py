@@ -18,6 +18,8 @@ Outputs (SI units, amplitudes zero-peak):
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..comparisons import paper_energy_rows
 from ..pump import Study
 from ..response import steady_state
@@ -48,7 +50,9 @@ def run(study: Study) -> StudyResult:
     """Steady state of the study's pump at its speed."""
     zeta = float(study.settings.get("damping_ratio", 0.0))
     r = steady_state(study.pump, study.settings.get("speed"), zeta, source=study.source)
-    damped = zeta > 0
+    # magnitudes and phases whenever the amplitudes are complex (modal or spring damping,
+    # phased loads); the signed cos coefficient only when they are real
+    damped = zeta > 0 or bool(np.any(r.amplitude.imag != 0))
     amplitude = (r.magnitude if damped else r.amplitude.real).T + 0.0
     summary = {
         "study": study.name,

@@ -237,7 +237,7 @@ def reference_band(study: Study, sd: SpringDesign):
 
     ref = apply_variant(study.pump, study.settings["reference"], study.source, "reference")
     model = model_for(ref)
-    ef = energy_function(model.n_springs, model.harmonics, model.inclined)
+    ef = energy_function(model.key)
     out = ENERGY_OUTPUTS.index(sd.quantity)
     p = parameter_vector(ref)
     s_idx = parameter_layout(ref).index("excitation.speed")
@@ -266,7 +266,7 @@ def lever_elasticities(pump, targets, speeds, quantity) -> dict:
     from ..energy import energy_function
 
     model = model_for(pump)
-    ef = energy_function(model.n_springs, model.harmonics, model.inclined)
+    ef = energy_function(model.key)
     p_sym = ca.SX.sym("p", ef.size1_in(0))
     value = ef(p_sym)[ENERGY_OUTPUTS.index(quantity)]
     grad = ca.Function("grad", [p_sym], [value, ca.gradient(value, p_sym)])

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..assembly import has_spring_damping
 from ..notes import time_history as th_notes
 from ..plotting import plot_time_history
 from ..pump import Study
@@ -35,8 +36,18 @@ def free_vibration_peak(th: TimeHistory, steady, dof: int) -> float:
 def driven_frequencies(th: TimeHistory, steady) -> list[float]:
     """Natural frequencies (rad/s) of the modes gravity or the piston force drives."""
     pump_modal = th.modal
-    forces = np.column_stack([th.gravity_force, steady.force])
+    force = np.asarray(steady.force)
+    forces = np.column_stack([th.gravity_force, force.real, force.imag])  # phased loads too
     return [float(w) for w, d in zip(pump_modal.omega_rad_s, driven_modes(pump_modal, forces)) if d]
+
+
+def steady_amplitude_entries(steady) -> dict:
+    """``steady_amplitude_h1``: the signed cos coefficient of the first harmonic when the
+    amplitudes are real; with damping or phased loads its magnitude and ``steady_phase_h1_rad``."""
+    x1 = steady.amplitude[:, 0]
+    if not np.any(x1.imag != 0):
+        return {"steady_amplitude_h1": x1.real + 0.0}
+    return {"steady_amplitude_h1": np.abs(x1), "steady_phase_h1_rad": np.angle(x1)}
 
 
 def summarise(th: TimeHistory, steady, window: dict, tol: dict) -> dict:
@@ -50,7 +61,7 @@ def summarise(th: TimeHistory, steady, window: dict, tol: dict) -> dict:
         "agreement_tolerance": AGREEMENT,
         "speed_rad_s": th.speed_rad_s,
         "static_displacement": th.static + 0.0,
-        "steady_amplitude_h1": steady.amplitude[:, 0].real + 0.0,
+        **steady_amplitude_entries(steady),
         "peak": th.peak(),
         "z_range_m": [float(th.x[:, 2].min()), float(th.x[:, 2].max())],
         "twice_static_sag_m": float(2 * th.static[2]),
@@ -114,7 +125,7 @@ def run(study: Study) -> StudyResult:
     notes = (
         th_notes.render_paper(study.title, study.name, summary)
         if study.reproduces
-        else th_notes.render_own(study.title, summary)
+        else th_notes.render_own(study.title, summary, has_spring_damping(study.pump))
     )
     return StudyResult(
         summary=summary,

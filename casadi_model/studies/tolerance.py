@@ -77,8 +77,7 @@ def reference_of(study: Study, speeds: np.ndarray) -> Reference:
     p0 = parameter_vector(pump)
     modal = eigenmodes(model.evaluate("stiffness_matrix", p0), model.evaluate("mass_matrix", p0))
     return Reference(
-        len(pump.springs),
-        tuple(pump.excitation.harmonics),
+        model.key,
         p0,
         modal.shapes,
         modal.mass_matrix,

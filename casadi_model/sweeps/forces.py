@@ -9,7 +9,7 @@ import functools
 import casadi as ca
 import numpy as np
 
-from ..assembly import pump_model
+from ..assembly import ModelKey, model_for
 from ..modal import ModalResult
 from ..response import RESONANCE_REL
 
@@ -18,15 +18,11 @@ CHUNK = 8192  # speeds per block: the block's arrays stay in cache (fastest here
 
 
 @functools.lru_cache(maxsize=64)
-def force_of_speed(
-    n_springs: int,
-    harmonics: tuple[int, ...],
-    load_harmonics: tuple[int, ...] = (),
-    imaginary: bool = False,
-) -> ca.Function:
-    """``(p, Omega) -> (F_1, F_h)``: the model's force vectors with the speed replaced (their
-    imaginary parts, the extra loads' phases, with ``imaginary``)."""
-    model = pump_model(n_springs, harmonics, load_harmonics)
+def force_of_speed(key: ModelKey, imaginary: bool = False) -> ca.Function:
+    """``(p, Omega) -> (F_1, F_h)``: the force vectors of the model of ``key``
+    (:func:`~casadi_model.assembly.model_key`) with the speed replaced (their imaginary parts,
+    the extra loads' phases, with ``imaginary``)."""
+    model = model_for(key)
     w = ca.SX.sym("Omega")
     p_w = ca.vertcat(model.p[:8], w, model.p[9:])
     outs = [model.F_1_im, model.F_h_im] if imaginary else [model.F_1, model.F_h]

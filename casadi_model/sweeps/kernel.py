@@ -19,12 +19,12 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..assembly import model_for, parameter_vector
-from ..errors import ModelError
+from ..assembly import has_spring_damping, model_for, parameter_vector
 from ..modal import ModalResult
 from ..progress import progress
 from ..pump import Pump
-from ..response import has_spring_damping, modal_damping_matrix, modal_of
+from ..response import modal_damping_matrix, modal_of
+from .damped import spring_damped_sweep
 from .forces import CHUNK, driven_modes, force_of_speed, mapped_forces, resonant_mask
 from .loaded import loaded_modal_sweep
 from .result import NUMERIC_COLUMNS, SweepResult
@@ -110,9 +110,7 @@ def modal_constants(pump: Pump, damping_ratio: float = 0.0) -> ModalConstants:
     C = modal_damping_matrix(modal, damping_ratio)
     # the model's forces with this pump's numbers folded in: a Function of Omega alone
     w_sym = ca.SX.sym("Omega")
-    forces = ca.Function(
-        "forces_of_speed", [w_sym], force_of_speed(len(pump.springs), harmonics)(ca.DM(p), w_sym)
-    )
+    forces = ca.Function("forces_of_speed", [w_sym], force_of_speed(model.key)(ca.DM(p), w_sym))
     f1_unit, fh_unit = (np.asarray(v) for v in forces(1.0))
     driven = driven_modes(modal, np.hstack([f1_unit, fh_unit]))
     basis = _quadratic_in_speed(forces, len(harmonics))
@@ -278,6 +276,10 @@ def sweep_chunks(pump: Pump, speed_chunks, damping_ratio: float = 0.0, variant: 
     >>> [s.omega_rad_s.size for s in sweep_chunks(pump, [[1.0, 2.0], [3.0]])]
     [2, 1]
     """
+    if pump.excitation.load_harmonics or has_spring_damping(pump):  # no modal constants
+        for w in speed_chunks:
+            yield modal_sweep(pump, w, damping_ratio, variant)
+        return
     c = modal_constants(pump, damping_ratio)
     modal = c.modal
     for w in speed_chunks:
@@ -309,10 +311,7 @@ def modal_sweep(
     """
     w_all = np.asarray(speeds, dtype=float).ravel()
     if has_spring_damping(pump):
-        raise ModelError(
-            f"{pump.source}: a sweep solves modal damping only; per-spring "
-            "damping (loss_factor, c) needs kind response at each speed"
-        )
+        return spring_damped_sweep(pump, w_all, damping_ratio, variant, chunk)
     if pump.excitation.load_harmonics:
         return loaded_modal_sweep(pump, w_all, damping_ratio, variant, chunk)
     c = modal_constants(pump, damping_ratio)

@@ -8,7 +8,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..assembly import model_for, parameter_vector
+from ..assembly import model_for, model_key, parameter_vector
 from ..modal import ModalResult
 from ..progress import progress
 from ..pump import Pump
@@ -45,7 +45,6 @@ def loaded_modal_sweep(
     """
     w_all = np.asarray(speeds, dtype=float).ravel()
     harmonics = tuple(pump.excitation.solved_harmonics)
-    loads = pump.excitation.load_harmonics
     model = model_for(pump)
     p = parameter_vector(pump)
     M = model.evaluate("mass_matrix", p)
@@ -53,7 +52,7 @@ def loaded_modal_sweep(
     x_s = model.evaluate("static_displacement", p).ravel()
     modal = modal_of(pump)
     C = modal_damping_matrix(modal, damping_ratio)
-    forces, forces_im, driven, by_h, first = _loaded_forces(pump, p, harmonics, loads, modal)
+    forces, forces_im, driven, by_h, first = loaded_forces(pump, p, harmonics, modal)
     keep = driven.astype(float)
     values = {k: np.empty_like(w_all) for k in NUMERIC_COLUMNS}
     starts = range(0, w_all.size, chunk)
@@ -91,16 +90,14 @@ def loaded_modal_sweep(
     )
 
 
-def _loaded_forces(pump: Pump, p, harmonics, loads, modal: ModalResult):
+def loaded_forces(pump: Pump, p, harmonics, modal: ModalResult):
     """The forces of a loaded pump as Functions of Omega alone (real and imaginary parts:
     the loads' phases), the modes they drive, per harmonic, and by the first harmonic."""
     w_sym = ca.SX.sym("Omega")
-    n = len(pump.springs)
-    forces = ca.Function(
-        "forces_of_speed", [w_sym], force_of_speed(n, harmonics, loads)(ca.DM(p), w_sym)
-    )
+    key = model_key(pump)
+    forces = ca.Function("forces_of_speed", [w_sym], force_of_speed(key)(ca.DM(p), w_sym))
     forces_im = ca.Function(
-        "forces_im_of_speed", [w_sym], force_of_speed(n, harmonics, loads, True)(ca.DM(p), w_sym)
+        "forces_im_of_speed", [w_sym], force_of_speed(key, True)(ca.DM(p), w_sym)
     )
     units = [np.asarray(v) for v in (*forces(1.0), *forces_im(1.0))]
     driven = driven_modes(modal, np.hstack(units))

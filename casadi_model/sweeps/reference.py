@@ -7,7 +7,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..assembly import inclined_springs, model_key, parameter_vector
+from ..assembly import has_spring_damping, model_key, parameter_vector
 from ..energy import ENERGY_OUTPUTS
 from ..pump import Pump
 from ..response import (
@@ -28,9 +28,9 @@ def casadi_sweep(pump: Pump, speeds, damping_ratio: float = 0.0) -> dict[str, np
     p = np.tile(parameter_vector(pump)[:, None], (1, w.size))
     p[8, :] = w
     f = (
-        spring_damped_response_function(*model_key(pump))
-        if pump.excitation.loads
-        else response_function(len(pump.springs), harmonics, inclined_springs(pump))
+        spring_damped_response_function(model_key(pump))
+        if pump.excitation.loads or has_spring_damping(pump)
+        else response_function(model_key(pump))
     )
     out = dict(zip(f.name_out(), (np.asarray(v) for v in f.map(w.size)(p, C))))
     H = len(harmonics)

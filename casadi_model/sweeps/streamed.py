@@ -7,12 +7,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..assembly import has_spring_damping
 from ..pump import Pump
-from ..response import has_spring_damping
 from .forces import resonance_speeds
 from .grid import refinement_options, speed_grid_chunks
 from .kernel import blocked_values, modal_constants, modal_sweep
-from .loaded import loaded_modal_sweep
 from .result import NUMERIC_COLUMNS, SweepResult
 
 
@@ -63,14 +62,13 @@ def streamed_sweep(
     """
     from ..decimate import Decimator
 
-    loaded = bool(pump.excitation.load_harmonics)
-    if loaded:  # extra loads: each harmonic its own driven modes (loaded_modal_sweep)
-        probe = loaded_modal_sweep(pump, [float(start)], damping_ratio, variant)
+    loaded = bool(pump.excitation.load_harmonics) or has_spring_damping(pump)
+    if loaded:  # loads or damped springs: the per-harmonic sweeps of modal_sweep
+        probe = modal_sweep(pump, [float(start)], damping_ratio, variant)
         modal, driven, by_h = probe.modal, probe.driven, probe.driven_by_harmonic
-        centres = [s for s, _, _ in probe.resonances(pump.excitation.solved_harmonics)]
+        harmonics = pump.excitation.solved_harmonics if by_h else pump.excitation.harmonics
+        centres = [s for s, _, _ in probe.resonances(harmonics)]
     else:
-        if has_spring_damping(pump):
-            modal_sweep(pump, [], damping_ratio)  # raises the one-line refusal
         c = modal_constants(pump, damping_ratio)
         modal, driven, by_h = c.modal, c.driven, ()
         centres = [s for s, _, _ in resonance_speeds(modal, driven, pump.excitation.harmonics)]
@@ -79,7 +77,7 @@ def streamed_sweep(
     def pieces():
         for w, _, uniform in speed_grid_chunks(start, stop, count, centres, *ref, chunk=chunk):
             if loaded:
-                yield loaded_modal_sweep(pump, w, damping_ratio, variant), uniform
+                yield modal_sweep(pump, w, damping_ratio, variant), uniform
                 continue
             values, resonance = blocked_values(c, w)
             yield (
