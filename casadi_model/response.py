@@ -467,7 +467,7 @@ def spring_damped_steady_state(
     if speed is not None:
         pump = pump.with_excitation(speed=float(speed))
     e = pump.excitation
-    harmonics = model_key(pump)[1]
+    harmonics = model_key(pump).harmonics
     modal = modal_of(pump)
     if damping_ratio == 0.0 and not has_spring_damping(pump):
         hits = resonances_at(modal, e.speed, harmonics)

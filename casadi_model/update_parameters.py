@@ -36,7 +36,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .assembly import model_key, parameter_layout, parameter_vector, pump_model
+from .assembly import model_for, model_key, parameter_layout, parameter_vector
 from .errors import StudyError
 from .pump import INERTIA_KEYS, ORIENTATION_KEYS, POSITION_KEYS, RIGIDITY_KEYS, Pump
 
@@ -156,7 +156,7 @@ def parameter_map(pump: Pump, params) -> tuple[np.ndarray, np.ndarray, tuple]:
     must treat as inclined (those with an angle parameter, and those already inclined)."""
     layout = parameter_layout(pump)
     A = np.zeros((layout.size, len(params)))
-    angled = set(model_key(pump)[3])
+    angled = set(model_key(pump).inclined)
     for j, par in enumerate(params):
         if par.key in MASS_KEYS:
             A[layout.index(f"mass.{par.key}"), j] = 1.0
@@ -175,10 +175,10 @@ def parameter_map(pump: Pump, params) -> tuple[np.ndarray, np.ndarray, tuple]:
 
 
 def model_for_update(pump: Pump, inclined: tuple):
-    """The pump's model (:func:`~casadi_model.assembly.model_key`), with ``inclined`` springs
-    built with their symbolic orientation blocks (so angle parameters act)."""
-    n, harmonics, loads, _ = model_key(pump)
-    return pump_model(n, harmonics, loads, tuple(inclined))
+    """The pump's model (:func:`~casadi_model.assembly.model_key`: its own inclined springs,
+    loads and dampers), with the ``inclined`` springs too built with their symbolic
+    orientation blocks (so angle parameters act)."""
+    return model_for(model_key(pump, turned=inclined))
 
 
 def cog_offset(params, theta) -> np.ndarray:
