@@ -85,6 +85,8 @@ MAX_CHUNK_STEPS = 20000
 # functional iteration is about 3x faster than CVODES's default BDF at the same tolerances
 # (benchmarks/bench_transient.py).
 CVODES_OPTIONS = {"linear_multistep_method": "adams", "nonlinear_solver_iteration": "functional"}
+#: CVODES tolerances of a transient unless a study sets its own (``tolerances``)
+TOLERANCES = {"reltol": 1e-12, "abstol": 1e-15}
 _M_R, _R, _L, _B = (
     HEAD_PARAMETERS.index(f"excitation.{k}")
     for k in ("reciprocating_mass", "crank_radius", "rod_length", "cylinder_offset")
@@ -363,8 +365,8 @@ def transient_model_for(pump: Pump, profile: SpeedProfile, force: str = "exact")
 def integrator_for(
     tm: TransientModel,
     tau_grid,
-    reltol: float = 1e-12,
-    abstol: float = 1e-15,
+    reltol: float = TOLERANCES["reltol"],
+    abstol: float = TOLERANCES["abstol"],
     options: dict | None = None,
 ) -> ca.Function:
     """CVODES integrator of the transient over ``tau_grid`` (starting at 0), time
@@ -610,8 +612,8 @@ def transient(
     force: str = "exact",
     initial: str = "static",
     clearance=(),
-    reltol: float = 1e-12,
-    abstol: float = 1e-15,
+    reltol: float = TOLERANCES["reltol"],
+    abstol: float = TOLERANCES["abstol"],
     label: str = "transient",
 ) -> Transient:
     """Integrate the pump through ``profile`` and evaluate clearances and transmitted force.

@@ -3,7 +3,7 @@ study reproduces the paper.
 
 Examples
 --------
->>> print(render_own("My pump", [10.0, 20.0], ["z", "x"]).splitlines()[4])
+>>> print(render("My pump", [10.0, 20.0], ["z", "x"]).splitlines()[4])
 - mode 1 (z): 10.0000 rad/s (95 rpm, 1.5915 Hz).
 """
 
@@ -14,20 +14,35 @@ import math
 from . import passed, rpm, title_line
 
 
-def render_own(title: str, omega_rad_s, dominant_dof, blocks=None) -> str:
-    """Notes of a study of one's own pump: each mode by number (ascending) and dominant DOF.
+def render(title: str, omega_rad_s, dominant_dof, blocks=None, comp=None) -> str:
+    """``notes.md`` of a ``modal`` study.
 
     Parameters
     ----------
     title : str
         Study title.
     omega_rad_s : sequence of float
-        Natural frequencies, ascending (rad/s).
+        Natural frequencies (rad/s): ascending, or with ``comp`` in the paper's f1..f6 order.
     dominant_dof : sequence of str
         Dominant DOF of each mode.
     blocks : sequence of str or None
         Decoupled block of each mode (``"x_z_thy"``, ``"y_thx_thz"``, or ``"coupled"``).
+    comp : pandas.DataFrame, optional
+        The paper comparison (rows ``K[..]``, ``table2.baseline.f*``, ``eq1*``) of a study that
+        reproduces the paper: the notes then give the paper's statements beside ours.
+
+    Returns
+    -------
+    str
+        Markdown.
     """
+    if comp is not None:
+        return _paper(title, omega_rad_s, dominant_dof, blocks, comp)
+    return _own(title, omega_rad_s, dominant_dof, blocks)
+
+
+def _own(title: str, omega_rad_s, dominant_dof, blocks=None) -> str:
+    """Notes of a study of one's own pump: each mode by number (ascending) and dominant DOF."""
     lines = title_line(title) + ["## frequencies.png -- natural frequencies by mode number", ""]
     for j, (w, d) in enumerate(zip(omega_rad_s, dominant_dof)):
         lines.append(
@@ -40,17 +55,8 @@ def render_own(title: str, omega_rad_s, dominant_dof, blocks=None) -> str:
     return "\n".join(lines)
 
 
-def render_paper(title: str, freqs, dom, blocks, comp) -> str:
-    """Notes of the reproduction: the paper's statements about the modes, ours with numbers.
-
-    Parameters
-    ----------
-    title : str
-    freqs, dom, blocks : sequences of 6
-        Our frequencies (rad/s), dominant DOF and block, in the paper's f1..f6 order.
-    comp : pandas.DataFrame
-        The paper comparison (rows ``K[..]``, ``table2.baseline.f*``, ``eq1*``).
-    """
+def _paper(title: str, freqs, dom, blocks, comp) -> str:
+    """Notes of the reproduction: the paper's statements about the modes, ours with numbers."""
     k_rows = comp[comp.quantity.str.startswith("K[")]
     f_rows = comp[comp.quantity.str.startswith("table2.baseline.f")]
     eq_rows = comp[comp.quantity.str.startswith("eq1")]

@@ -1,6 +1,6 @@
 """``notes.md`` of ``kind: optimise``: sentences rendered from the numbers a run computed.
 
-Every function here formats numbers of an :class:`casadi_model.studies.optimise.computation.OptimiseRun`
+Every function here formats numbers of an :class:`casadi_model.studies.optimise.outcome.OptimiseRun`
 (or its summary blocks); none fits, solves or evaluates the model. Text about the paper (its
 captions and claims from :data:`casadi_model.paper.PAPER_FIGURES`, FINDINGS citations, the
 Table 1 steel) appears only in a study that reproduces the paper (``reproduces:`` or
@@ -8,7 +8,7 @@ Table 1 steel) appears only in a study that reproduces the paper (``reproduces:`
 
 Examples
 --------
->>> print(failure_text("My pump", "ipopt", "Infeasible_Problem_Detected", 12, "ipopt.log"))
+>>> print(_failure("My pump", "ipopt", "Infeasible_Problem_Detected", 12, "ipopt.log"))
 # My pump
 <BLANKLINE>
 ipopt failed: return status `Infeasible_Problem_Detected` after 12 iterations. No optimum is reported; see ipopt.log.
@@ -19,11 +19,12 @@ from __future__ import annotations
 
 from ..labels import UNITS, spring_list, symbol
 from ..paper import PAPER_FIGURES, TABLE1_SPRING, published
+from ..transient import TOLERANCES
 
 STRUCTURAL_ZEROS = ("excitation.rod_length", "gravity")
 
 
-def failure_text(title: str, method: str, status: str, iterations: int, log_name: str) -> str:
+def _failure(title: str, method: str, status: str, iterations: int, log_name: str) -> str:
     """The notes of a failed solve: no optimum, where the log is."""
     return (
         f"# {title}\n\n{method} failed: return status `{status}` after {iterations} "
@@ -449,7 +450,8 @@ def clearance_text(run) -> str:
         f"{s['steps']} steps of {1e3 * s['step_s']:g} ms, each exact for the linear "
         "equations of motion (matrix exponential of the state matrix, crank force cubic "
         "on the step), differentiable in the rigidities. The gaps are assumptions.",
-        f"- Verified by re-simulating the optimum with CVODES (tolerances 1e-12 / 1e-15, "
+        f"- Verified by re-simulating the optimum with CVODES (tolerances "
+        f"{TOLERANCES['reltol']:g} / {TOLERANCES['abstol']:g}, "
         f"{s['dense_samples']} samples): "
         + "; ".join(_point_line(n, p) for n, p in c.points.items())
         + ". "
@@ -547,9 +549,24 @@ def _sag_sentence(rob: dict, nom: dict) -> str:
     )
 
 
-def render(run) -> str:
-    """The whole ``notes.md`` of a successful run."""
+def render(run, log_name: str = "ipopt.log") -> str:
+    """``notes.md`` of an ``optimise`` study.
+
+    Parameters
+    ----------
+    run : casadi_model.studies.optimise.outcome.OptimiseRun
+        What the run computed.
+    log_name : str
+        The solver log's file name (named by the notes of a failed solve).
+
+    Returns
+    -------
+    str
+        Markdown: for a failed solve, the status and where the log is; else every section.
+    """
     study, res, sol, prob = run.study, run.result, run.result.solution, run.problem
+    if not res.success:
+        return _failure(study.title, prob.method, sol.status, sol.iterations, log_name)
     solver = "IPOPT" if prob.method == "ipopt" else prob.method
     notes = [
         f"# {study.title}\n",

@@ -1,5 +1,5 @@
-"""``notes.md`` of ``kind: parametric``: Table 2 when the study reproduces the paper
-(:func:`render_paper`), else the variants of one's own pump (:func:`render_own`)."""
+"""``notes.md`` of ``kind: parametric`` (:func:`render`): Table 2 when the study reproduces the
+paper, else the variants of one's own pump."""
 
 from __future__ import annotations
 
@@ -7,19 +7,38 @@ from ..paper import paper_figure
 from . import fmt, rpm, title_line
 
 
-def render_own(title: str, speed: float, frame, n_modes: int) -> str:
-    """``notes.md`` of variants of one's own pump: energies and tracked modes, with numbers.
+def render(title: str, speed: float, frame, n_modes: int, paper=None) -> str:
+    """``notes.md`` of a ``parametric`` study.
 
     Parameters
     ----------
     title : str
+        Study title.
     speed : float
         Running speed (rad/s).
     frame : pandas.DataFrame
-        ``variants.csv``: energies and ``mode{n}_rad_s``/``_rpm``/``_dominant_dof``/``_mac``.
+        ``variants.csv``: energies and ``mode{n}_rad_s``/``_rpm``/``_dominant_dof``/``_mac``
+        (f1..f6 with MAC per variant when the study reproduces the paper).
     n_modes : int
         Number of modes tracked.
+    paper : tuple, optional
+        ``(name, comp, max_freq_error)`` of a study that reproduces Table 2: its name
+        (``studies/<name>.yaml``), the Table 2 comparison and the largest |ours - paper| of the
+        frequency rows (rad/s); the notes then compare with the paper.
+
+    Returns
+    -------
+    str
+        Markdown.
     """
+    if paper is not None:
+        name, comp, max_freq_error = paper
+        return _paper(title, name, speed, frame, comp, max_freq_error)
+    return _own(title, speed, frame, n_modes)
+
+
+def _own(title: str, speed: float, frame, n_modes: int) -> str:
+    """Notes of variants of one's own pump: energies and tracked modes, with numbers."""
     lines = title_line(title) + [
         f"All measures at the running speed {speed:g} rad/s ({rpm(speed)}), amplitudes "
         "zero-peak, undamped. Modes are numbered by ascending frequency of the reference "
@@ -43,7 +62,7 @@ def render_own(title: str, speed: float, frame, n_modes: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-def render_paper(title: str, name: str, speed: float, frame, comp, max_freq_error: float) -> str:
+def _paper(title: str, name: str, speed: float, frame, comp, max_freq_error: float) -> str:
     """``notes.md`` of the reproduction of Table 2 and what the physical measures say.
 
     Parameters

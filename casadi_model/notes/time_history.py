@@ -1,7 +1,8 @@
 """``notes.md`` of ``kind: time_history``, rendered from the runner's summary.
 
-:func:`render_paper` when the study reproduces the paper's Figs. 5-6 (captions and claims from
-:data:`casadi_model.paper.PAPER_FIGURES`), :func:`render_own` for a pump of one's own.
+:func:`render`: with the study's ``name`` (a study that reproduces the paper's Figs. 5-6) the
+paper's captions and claims (:data:`casadi_model.paper.PAPER_FIGURES`) beside ours; without it
+the computed checks of a pump of one's own.
 """
 
 from __future__ import annotations
@@ -12,18 +13,32 @@ from ..paper import paper_figure
 from . import rpm
 
 
-def render_own(title: str, s: dict, damped: bool = False) -> str:
-    """``notes.md`` of a time history of one's own pump: the computed checks, no paper.
+def render(title: str, s: dict, name: str | None = None, damped: bool = False) -> str:
+    """``notes.md`` of a ``time_history`` study.
 
     Parameters
     ----------
     title : str
         Study title.
     s : dict
-        The runner's summary.
+        The runner's summary (peaks, z range, dominant frequencies, steady amplitudes, ...).
+    name : str, optional
+        The study's name (``studies/<name>.yaml``) when it reproduces the paper's Figs. 5-6:
+        the notes then compare with the paper's captions and claims.
     damped : bool
-        The springs carry viscous dampers (the exact solution is then the first-order one).
+        The springs carry viscous dampers (the exact solution is then the first-order one;
+        a pump of one's own only: the paper's pump is undamped).
+
+    Returns
+    -------
+    str
+        Markdown.
     """
+    return _paper(title, name, s) if name is not None else _own(title, s, damped)
+
+
+def _own(title: str, s: dict, damped: bool = False) -> str:
+    """The notes of a time history of one's own pump: the computed checks, no paper."""
     pk, dom, amp = s["peak"], s["dominant_frequency_rad_s"], s["steady_amplitude_h1"]
     w, win = s["speed_rad_s"], s["window"]
     zmin, zmax = s["z_range_m"]
@@ -64,23 +79,14 @@ def render_own(title: str, s: dict, damped: bool = False) -> str:
     )
 
 
-def render_paper(title: str, name: str, s: dict) -> str:
-    """``notes.md`` of the reproduction of Figs. 5-6: the paper's captions and claims, ours.
-
-    Parameters
-    ----------
-    title, name : str
-        Study title and name (``studies/<name>.yaml``).
-    s : dict
-        The runner's summary (peaks, z range, dominant frequencies, steady amplitudes...).
-    """
-    fig5, fig6 = paper_figure("Fig. 5"), paper_figure("Fig. 6")
+def _paper(title: str, name: str, s: dict) -> str:
+    """The notes of the reproduction of Figs. 5-6: the paper's captions and claims, ours."""
+    fig5 = paper_figure("Fig. 5")
     pk, dom, amp = s["peak"], s["dominant_frequency_rad_s"], s["steady_amplitude_h1"]
     w = s["speed_rad_s"]
     zmin, zmax = s["z_range_m"]
     ratio = zmin / s["twice_static_sag_m"]
     x_at_speed = abs(dom["x"] - s["speed_rad_s"]) < 0.02 * s["speed_rad_s"]
-    thy_main = pk["thy"] > max(pk["thx"], pk["thz"])
     return "\n".join(
         [
             f"# {title}: notes",
@@ -128,24 +134,35 @@ def render_paper(title: str, name: str, s: dict) -> str:
             "running speed; disagree for the total motion from rest (the paper's optimisation "
             "section itself says the highest displacement is in z; FINDINGS.md s.6).",
             "",
-            "## rotations.png -- counterpart of the paper's Fig. 6",
-            f'- Paper caption: "{fig6.caption}"',
-            f"- Paper text: {fig6.claim}",
-            f"- Peaks: theta_x {pk['thx']:.1e}, theta_y {pk['thy']:.4e}, theta_z {pk['thz']:.1e} rad. "
-            + (
-                "Agree: theta_y is the only rotation."
-                if thy_main
-                else "Disagree: theta_y is not the main rotation."
-            ),
-            f"- theta_y: the {w:g} rad/s component is {abs(amp[4]) * 1e3:.4f} mrad; the static "
-            f"theta_y sag is {s['static_displacement'][4] * 1e3:.4f} mrad (the suspension is not "
-            "symmetric about the CoM in x, so gravity tilts the pump), and the gravity step starts "
-            "free theta_y vibration at the modes the step drives ("
-            + ", ".join(f"{w:.2f}" for w in s["driven_natural_frequencies_rad_s"])
-            + f" rad/s; free-vibration peak "
-            f"{s['free_vibration_peak']['thy_rad'] * 1e3:.4f} mrad, dominant frequency "
-            f'{dom["thy"]:.1f} rad/s). Disagree with "at the excitation frequency" for a start '
-            f"from rest; agree that the {w:g} rad/s rotation is small.",
-            "",
+            *_fig6_lines(s),
         ]
     )
+
+
+def _fig6_lines(s: dict) -> list[str]:
+    """The ``rotations.png`` section of the paper notes (Fig. 6)."""
+    fig6 = paper_figure("Fig. 6")
+    pk, dom, amp = s["peak"], s["dominant_frequency_rad_s"], s["steady_amplitude_h1"]
+    w = s["speed_rad_s"]
+    thy_main = pk["thy"] > max(pk["thx"], pk["thz"])
+    return [
+        "## rotations.png -- counterpart of the paper's Fig. 6",
+        f'- Paper caption: "{fig6.caption}"',
+        f"- Paper text: {fig6.claim}",
+        f"- Peaks: theta_x {pk['thx']:.1e}, theta_y {pk['thy']:.4e}, theta_z {pk['thz']:.1e} rad. "
+        + (
+            "Agree: theta_y is the only rotation."
+            if thy_main
+            else "Disagree: theta_y is not the main rotation."
+        ),
+        f"- theta_y: the {w:g} rad/s component is {abs(amp[4]) * 1e3:.4f} mrad; the static "
+        f"theta_y sag is {s['static_displacement'][4] * 1e3:.4f} mrad (the suspension is not "
+        "symmetric about the CoM in x, so gravity tilts the pump), and the gravity step starts "
+        "free theta_y vibration at the modes the step drives ("
+        + ", ".join(f"{w:.2f}" for w in s["driven_natural_frequencies_rad_s"])
+        + f" rad/s; free-vibration peak "
+        f"{s['free_vibration_peak']['thy_rad'] * 1e3:.4f} mrad, dominant frequency "
+        f'{dom["thy"]:.1f} rad/s). Disagree with "at the excitation frequency" for a start '
+        f"from rest; agree that the {w:g} rad/s rotation is small.",
+        "",
+    ]

@@ -61,8 +61,24 @@ def spread_line(column: str, stats: dict | None, sobol: dict | None) -> str:
     return line + "."
 
 
-def tolerance_notes(study, plan, summary: dict) -> str:
-    """The notes: risk, spreads and (with Sobol indices) the ranking of tolerances."""
+def render(study, plan, summary: dict) -> str:
+    """``notes.md`` of a ``tolerance`` study: risk, spreads and (with Sobol indices) the
+    ranking of tolerances.
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        The study (its pump names the springs' groups).
+    plan : casadi_model.tolerance.TolerancePlan
+        Its plan (the band and margin).
+    summary : dict
+        The runner's summary (``resonance_risk``, ``statistics``, ``sobol``, ...).
+
+    Returns
+    -------
+    str
+        Markdown.
+    """
     risk = summary["resonance_risk"]
     lo, hi = (float(plan.reference.speeds.min()), float(plan.reference.speeds.max()))
     sobol = summary.get("sobol") or {}

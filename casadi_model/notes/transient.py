@@ -11,7 +11,7 @@ Examples
 ...      "transmitted_force": {"peak_N": 1.0, "time_s": 1.0, "speed_rad_s": 100.0,
 ...                            "phase": "run_up"},
 ...      "energy_balance": {"max_residual_J": 1e-12, "scale_J": 1.0, "relative": 1e-12}}
->>> text = notes("demo", "Demo", s)
+>>> text = render("demo", "Demo", s)
 >>> text.splitlines()[0]
 '# Demo: notes'
 """
@@ -56,8 +56,21 @@ def clearance_lines(clearance: dict) -> list[str]:
     ]
 
 
-def notes(name: str, title: str, s: dict) -> str:
-    """``notes.md`` from a transient summary ``s``."""
+def render(name: str, title: str, s: dict) -> str:
+    """``notes.md`` of a ``transient`` study.
+
+    Parameters
+    ----------
+    name, title : str
+        The study's name (``studies/<name>.yaml``) and title.
+    s : dict
+        The runner's summary (settings, crossings, clearance, transmitted force, energy balance).
+
+    Returns
+    -------
+    str
+        Markdown.
+    """
     st, f, e = s["settings"], s["transmitted_force"], s["energy_balance"]
     tol = st["integrator"]
     damping = (

@@ -317,7 +317,8 @@ ACTIVE_ROW_TOL = 1e-6
 
 def dense_transient(pump, variables, values, tc: TransientConstraint, label=None):
     """Re-simulate a design through ``tc.profile`` with CVODES at tight tolerances
-    (:func:`casadi_model.transient.transient`, 1e-12 / 1e-15) on a grid
+    (:func:`casadi_model.transient.transient` at its default
+    :data:`~casadi_model.transient.TOLERANCES`) on a grid
     :data:`DENSE_FACTOR` times finer than the constraint's."""
     return transient(
         pump_at(pump, variables, values),

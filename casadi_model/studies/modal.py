@@ -207,7 +207,7 @@ def run(study: Study) -> StudyResult:
     if order is None:
         figures = {"frequencies": frequency_figure(title, modal.omega_rad_s, mode_labels(modal))}
         texts = {
-            "notes.md": modal_notes.render_own(study.title, modal.omega_rad_s, modal.dominant_dof)
+            "notes.md": modal_notes.render(study.title, modal.omega_rad_s, modal.dominant_dof)
             + "\n"
             + mount_section(metrics)
         }
@@ -216,7 +216,7 @@ def run(study: Study) -> StudyResult:
     tables.update(paper_tables)
     summary.update(paper_summary)
     texts = {
-        "notes.md": modal_notes.render_paper(
+        "notes.md": modal_notes.render(
             study.title,
             modal.omega_rad_s[order],
             [modal.dominant_dof[j] for j in order],

@@ -193,7 +193,7 @@ def run(study: Study) -> StudyResult:
     title = f"{study.title}: energy measures at {speed:g} rad/s ({float(rpm_of(speed)):.0f} rpm)"
     figures = {"energy_ranking": energy_figure(frame, title, bool(study.reproduces))}
     if not study.reproduces:
-        notes = parametric_notes.render_own(study.title, speed, frame, len(ref_order))
+        notes = parametric_notes.render(study.title, speed, frame, len(ref_order))
         return StudyResult(
             summary=summary, tables=tables, figures=figures, texts={"notes.md": notes}
         )
@@ -204,7 +204,11 @@ def run(study: Study) -> StudyResult:
         "miss": int((comp.status == "miss").sum()),
     }
     tables = {"paper_comparison": comp, **tables}
-    notes = parametric_notes.render_paper(
-        study.title, study.name, speed, frame, comp, max_abs_frequency_error(comp)
+    notes = parametric_notes.render(
+        study.title,
+        speed,
+        frame,
+        len(ref_order),
+        paper=(study.name, comp, max_abs_frequency_error(comp)),
     )
     return StudyResult(summary=summary, tables=tables, figures=figures, texts={"notes.md": notes})

@@ -36,7 +36,9 @@ import pandas as pd
 
 from ..energy import ENERGY_OUTPUTS
 from ..errors import StudyError
+from ..figures.spring_design import plot_band
 from ..loader import helical_rigidity, resolve_column_springs
+from ..notes import spring_design as spring_design_notes
 from ..optimise.spring_design import (
     ANGLE_PARAMETERS,
     GEOMETRY_PARAMETERS,
@@ -45,7 +47,6 @@ from ..optimise.spring_design import (
     SpringDesign,
     fixed_point_residual,
 )
-from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import StudyResult
 from ..schema import HELICAL_SCHEMA
@@ -359,12 +360,16 @@ def run(study: Study) -> StudyResult:
     }
     if summary["neighbours"]:
         tables["neighbours"] = pd.DataFrame(summary["neighbours"])
-    figures = {"band_force": lambda ax=None: _band_figure(band, sd, ref, ax)}
+    figures = {
+        "band_force": lambda ax=None: plot_band(
+            band, sd.quantity, ref[0] if ref is not None else None, ax=ax
+        )
+    }
     return StudyResult(
         summary=summary,
         tables=tables,
         figures=figures,
-        texts={"notes.md": render_notes(summary, geometry)},
+        texts={"notes.md": spring_design_notes.render(summary, study.settings)},
         exit_status=0 if sol["success"] else 3,
     )
 
@@ -421,114 +426,3 @@ def _evaluated_pump(pump, sd: SpringDesign, sol: dict):
         for i, s in enumerate(pump.springs)
     )
     return replace(pump, springs=springs)
-
-
-def _band_figure(band, sd, ref, ax):
-    curves = [
-        (band.omega_rad_s, band.start_value, "start (pump's springs)", "--"),
-        (band.omega_rad_s, band.optimum_value, "optimum geometry", "-"),
-    ]
-    if ref is not None:
-        curves.append((band.omega_rad_s, band.reference_value, f"reference: {ref[0]}", ":"))
-    return plot_sweep(
-        curves,
-        "transmitted force amplitude (N)" if sd.quantity.endswith("_N") else sd.quantity,
-        "Spring design over the band",
-        ax=ax,
-    )
-
-
-def _conclusion_lines(summary: dict) -> list[str]:
-    """Whether the rigidity lever and the reference design hold, from the numbers."""
-    if "reference" not in summary:
-        return []
-    rank = {
-        row["design"]: max(LEVER_GROUPS, key=lambda k: abs(row[k])) for row in summary["levers"]
-    }
-    start = next(r for r in summary["levers"] if r["design"] == "start")
-    ref_row = summary["levers"][-1]
-    held = rank["start"] == rank[ref_row["design"]]
-    r, o = summary["reference"], summary["optimum_rigidities"]
-    lever = (
-        f"- The rigidity lever: {rank[ref_row['design']]} at the reference, {rank['start']} "
-        f"for this model's springs ({'holds' if held else 'does not hold'}); its elasticity "
-        f"moves from {ref_row[rank[ref_row['design']]]:+.3f} to "
-        f"{start[rank[ref_row['design']]]:+.3f}."
-    )
-    springs = (
-        f"- Springs at the optimum: kzz {o['kzz']:.5g} N/m, kxx {o['kxx']:.5g} N/m, kty "
-        f"{o['kty']:.4g} N m/rad, against the reference's kzz {r['rigidities']['kzz']:.5g}, "
-        f"kxx {r['rigidities']['kxx']:.5g}, kty {r['rigidities']['kty']:.4g}: kzz "
-        f"{(o['kzz'] / r['rigidities']['kzz'] - 1) * 100:+.2f} %, kxx "
-        f"{(o['kxx'] / r['rigidities']['kxx'] - 1) * 100:+.1f} %; worst "
-        f"{summary['objective']} {summary['optimum_objective']:.4g} against "
-        f"{r['objective']:.4g} ({(summary['optimum_objective'] / r['objective'] - 1) * 100:+.1f} %)."
-    )
-    return [lever, springs]
-
-
-def render_notes(summary: dict, geometry: pd.DataFrame) -> str:
-    """notes.md from the computed numbers (no physics here)."""
-    lines = [f"# {summary['title']}", ""]
-    opt = ", ".join(f"{k} = {v:.5g}" for k, v in summary["optimum"].items())
-    lines.append(
-        f"- Optimum ({summary['status']}): {opt}; worst {summary['objective']} "
-        f"{summary['optimum_objective']:.4g} against {summary['start_objective']:.4g} "
-        "for the pump's own springs."
-    )
-    if "reference" in summary:
-        r = summary["reference"]
-        lines.append(
-            f"- Reference `{r['name']}` on the same band: worst {r['objective']:.4g} "
-            f"(static sag {r['sag_m'] * 1e3:.3g} mm); the optimum is "
-            f"{summary['optimum_objective'] - r['objective']:+.4g} from it."
-        )
-    if summary["active_constraints"]:
-        act = "; ".join(
-            f"{a['constraint']} (multiplier {a['multiplier']:.3g} per unit ratio)"
-            for a in summary["active_constraints"]
-        )
-        lines.append(f"- Active limits: {act}.")
-    else:
-        lines.append("- No design limit is active: the bounds of the variables decide.")
-    for b in summary["active_bounds"]:
-        lines.append(
-            f"- {b['variable']} at its {b['bound']} bound (multiplier "
-            f"{b['multiplier']:.3g} per unit of the scaled variable)."
-        )
-    for n in summary["neighbours"]:
-        lines.append(
-            f"- Coils held at {n['active_coils']}: worst {n['objective']:.4g} "
-            f"({n['cost_vs_continuous']:+.3g} vs the continuous optimum, "
-            f"{'feasible' if n['feasible'] else 'not feasible: ' + n['status']})."
-        )
-    feasible = [n for n in summary["neighbours"] if n["feasible"]]
-    if feasible:
-        best = min(feasible, key=lambda n: n["objective"])
-        spread = max(n["objective"] for n in feasible) - best["objective"]
-        if spread <= 1e-9 * abs(best["objective"]):
-            lines.append(
-                "- The integer neighbours tie (within 1e-9): the other variables "
-                "absorb the coil count (at a given radius the rigidities depend on "
-                "d^4 / n only)."
-            )
-        else:
-            lines.append(
-                f"- Best integer neighbour: {best['active_coils']} coils, "
-                f"{spread:.3g} better than the other."
-            )
-    lines += _conclusion_lines(summary)
-    for row in summary["levers"]:
-        ranked = sorted(LEVER_GROUPS, key=lambda k: -abs(row[k]))
-        lines.append(
-            f"- Levers at the {row['design']} design (d ln F / d ln k of the worst "
-            "speed, springs of the variables together): "
-            + ", ".join(f"{k} {row[k]:+.3f}" for k in ranked)
-            + f"; the largest is {ranked[0]}."
-        )
-    lines.append(
-        f"- The NLP's one fixed-point step on the axial loads differs from the "
-        f"loader's full fixed point by {summary['fixed_point_rel_residual']:.2g} "
-        "(relative, largest entry of p)."
-    )
-    return "\n".join(lines) + "\n"

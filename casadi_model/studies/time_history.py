@@ -122,10 +122,11 @@ def run(study: Study) -> StudyResult:
         **summarise(th, steady, window, tol),
     }
     figures = time_history_figures(th, study.title, bool(study.reproduces))
-    notes = (
-        th_notes.render_paper(study.title, study.name, summary)
-        if study.reproduces
-        else th_notes.render_own(study.title, summary, has_spring_damping(study.pump))
+    notes = th_notes.render(
+        study.title,
+        summary,
+        study.name if study.reproduces else None,
+        damped=has_spring_damping(study.pump),
     )
     return StudyResult(
         summary=summary,

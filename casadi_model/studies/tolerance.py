@@ -31,7 +31,7 @@ from ..engine import Execution, check_reachable, execution_from, map_chunks
 from ..errors import ModelError, StudyError
 from ..figures.tolerance import figure_makers
 from ..modal import eigenmodes
-from ..notes.tolerance import tolerance_notes
+from ..notes import tolerance as tolerance_notes
 from ..pump import Study
 from ..results import ChunkedTable, StudyResult, spool_table
 from ..sampling import scatter_spec
@@ -203,5 +203,5 @@ def run(study: Study) -> StudyResult:
         summary=summary,
         tables={"samples": samples},
         figures=figure_makers(read, plan, summary, study.title),
-        texts={"notes.md": tolerance_notes(study, plan, summary)},
+        texts={"notes.md": tolerance_notes.render(study, plan, summary)},
     )

@@ -23,11 +23,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..notes.transient import notes
+from ..notes import transient as transient_notes
 from ..plotting import new_figure
 from ..pump import Study
 from ..results import StudyResult
 from ..transient import (
+    TOLERANCES,
     ClearancePoint,
     SpeedProfile,
     Transient,
@@ -35,8 +36,6 @@ from ..transient import (
     speed_profile_from,
     transient,
 )
-
-TOLERANCES = {"reltol": 1e-12, "abstol": 1e-15}
 
 
 def profile_of(study: Study) -> SpeedProfile:
@@ -207,6 +206,6 @@ def run(study: Study) -> StudyResult:
         summary=summary,
         tables={"transient": tr.to_frame()},
         figures=figures,
-        texts={"notes.md": notes(study.name, study.title, summary)},
+        texts={"notes.md": transient_notes.render(study.name, study.title, summary)},
         warnings=warnings,
     )

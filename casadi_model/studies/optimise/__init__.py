@@ -146,10 +146,7 @@ def result_of(run: OptimiseRun) -> StudyResult:
     log_name = "ipopt.log" if prob.method == "ipopt" else f"{prob.method}.log"
     texts = {log_name: sol.log}
     summary = summary_of(run)
+    texts["notes.md"] = notes.render(run, log_name)
     if not run.result.success:
-        texts["notes.md"] = notes.failure_text(
-            run.study.title, prob.method, sol.status, sol.iterations, log_name
-        )
         return StudyResult(summary=summary, texts=texts, exit_status=3)
-    texts["notes.md"] = notes.render(run)
     return StudyResult(summary=summary, tables=tables_of(run), figures=figures_of(run), texts=texts)
