@@ -60,6 +60,14 @@ def _parser() -> argparse.ArgumentParser:
         "free (default 1: one after another)",
     )
     run.add_argument(
+        "--budget",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="the time a study may take (default 300 s; its memory: half this machine's); "
+        "a study estimated above it is refused before it starts",
+    )
+    run.add_argument(
         "--force",
         action="store_true",
         help="replace an existing --out folder even if casadi-model did not write it (never "
@@ -178,8 +186,9 @@ def run_one(
 ) -> int:
     """Run one study into ``out`` (default ``results/<stem>``); print one line; its status.
 
-    ``execution`` (``{"scheduler": ..., "workers": ...}`` from the command line) applies to
-    the kinds whose studies take an ``execution:`` key (batch kinds) and overrides it. Before
+    ``execution`` (``{"scheduler": ..., "workers": ..., "budget": ...}`` from the command
+    line): scheduler and workers apply to the kinds that run in batches (a note says they are
+    ignored by the others), the budget (seconds) to every kind. Before
     any work the output is checked (:func:`casadi_model.outputs.check_output`: replaceable,
     writable, stale scratch of dead runs removed).
     """
@@ -188,14 +197,22 @@ def run_one(
     from .studies import kind_schema, run_study
 
     study = load_study(study_path)
-    if (
-        execution
-        and any(v is not None for v in execution.values())
-        and "execution" in kind_schema(study.kind)[0]
-    ):
+    execution = execution or {}
+    batch = "execution" in kind_schema(study.kind)[0]
+    if batch and any(execution.get(k) is not None for k in ("scheduler", "workers")):
         from .engine import with_execution
 
         study = with_execution(study, execution.get("scheduler"), execution.get("workers"))
+    for option in ("workers", "scheduler"):
+        if execution.get(option) is not None and not batch:
+            say(
+                f"casadi-model: {study_path}: --{option}: note: kind {study.kind} does not "
+                "run in batches (only tolerance does): ignored"
+            )
+    if execution.get("budget") is not None:
+        from .workload import with_budget
+
+        study = with_budget(study, execution["budget"])
     out = out if out is not None else Path("results") / study.name
     check_output(out, protect=(study_path, pump_file_of(study_path)), force=force)
     result = run_study(study)
@@ -452,13 +469,15 @@ def dispatch(args) -> int:
     if args.command == "run":
         if args.workers is not None and args.workers < 1:
             raise StudyError(None, "--workers", "a number of worker processes >= 1", args.workers)
+        if args.budget is not None and not args.budget > 0:
+            raise StudyError(None, "--budget", "a time budget > 0 in seconds", args.budget)
         if args.jobs < 1:
             raise StudyError(None, "--jobs", "a number of processes >= 1", args.jobs)
         return cmd_run(
             args.studies,
             args.out,
             args.adopt,
-            {"scheduler": args.scheduler, "workers": args.workers},
+            {"scheduler": args.scheduler, "workers": args.workers, "budget": args.budget},
             args.jobs,
             args.force,
         )

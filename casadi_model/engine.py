@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import collections
 import multiprocessing
+import os
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -62,15 +63,19 @@ class Execution:
 def execution_from(
     settings: dict, scheduler: str | None = None, workers: int | None = None
 ) -> Execution:
-    """The study's ``execution:`` mapping, overridden by the command line's options.
+    """The study's ``execution:`` mapping, overridden by the command line's options; local
+    workers capped at this machine's cores.
 
-    >>> execution_from({"execution": {"workers": 2}}, workers=3)
-    Execution(scheduler=None, workers=3, chunk_rows=16384)
+    >>> execution_from({"execution": {"workers": 2}}, workers=1)
+    Execution(scheduler=None, workers=1, chunk_rows=16384)
+    >>> execution_from({"execution": {"workers": 1024}}).workers == os.cpu_count()
+    True
     """
     raw = dict(settings.get("execution") or {})
+    asked = int(workers if workers is not None else raw.get("workers", 1))
     return Execution(
         scheduler=scheduler if scheduler is not None else raw.get("scheduler"),
-        workers=int(workers if workers is not None else raw.get("workers", 1)),
+        workers=max(1, min(asked, os.cpu_count() or 1)),  # more than the cores: no faster
         chunk_rows=int(raw.get("chunk_size", DEFAULT_CHUNK_ROWS)),
     )
 

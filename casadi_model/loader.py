@@ -277,7 +277,9 @@ def load_study(path) -> Study:
     else:
         pump = pump_from_mapping(pump_raw, path, "pump")
         pump_source = None
-    settings = {k: copy.deepcopy(v) for k, v in data.items() if k in settings_props}
+    settings = {
+        k: copy.deepcopy(v) for k, v in data.items() if k in settings_props or k == "execution"
+    }
     return Study(
         kind=kind,
         title=data["title"],

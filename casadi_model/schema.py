@@ -402,7 +402,13 @@ SPEEDS_SCHEMA = object_schema(
     ("start_rad_s", "stop_rad_s", "count"),
     **{"x-check": "speed-range"},  # stop > start, or count 1 and stop == start (validation.py)
 )
+#: ``execution:`` keys every kind takes: the budget of :mod:`casadi_model.workload`
+BUDGET_PROPERTIES = {
+    "budget_s": number_schema("a time budget > 0 in seconds", "s", exclusiveMinimum=0),
+    "memory_GB": number_schema("a memory budget > 0 in GB", "1", exclusiveMinimum=0),
+}
 COMMON_STUDY_PROPERTIES = {
+    "execution": object_schema(BUDGET_PROPERTIES),
     "kind": {"type": "string"},
     "title": {"type": "string", "minLength": 1},
     "reproduces": {"type": "string"},

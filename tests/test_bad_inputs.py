@@ -316,7 +316,7 @@ EXACT_MESSAGES = {
     "pump_is_dev_zero": "'/dev/zero' is a character device, not a pump file",
     "pump_is_etc_passwd": "'/etc/passwd' is not a pump file: expected a mapping with mass, "
     "springs and excitation, got a plain text of {passwd} characters",
-    "key_with_a_newline": "unknown key; expected one of: description, kind, pump, "
+    "key_with_a_newline": "unknown key; expected one of: description, execution, kind, pump, "
     "reproduces, title",
     # issue 21: inputs that used to run into silently wrong numbers
     "helical_poisson_impossible": "expected E and G with a Poisson's ratio nu = E / (2 G) - 1 "
@@ -336,6 +336,14 @@ EXACT_MESSAGES = {
     "matrix or stiffness not positive definite): nothing to summarise; narrow the scatter",
     "spring_design_bounds_in_mm": "expected a wire_diameter bound <= 0.1 m (SI: millimetres "
     "written as metres?), got 1.6",
+    # issue 21: work sized before it starts (each file sets memory_GB, so the text is stable)
+    "budget_tolerance_billion_samples": "the work is estimated at 6e+04 s and 0.257 GB (1e+09 "
+    "evaluations x 1 speed), above the budget of 300 s and 16 GB: raise it with execution: "
+    "{budget_s: 60000, memory_GB: 16} (or --budget 60000), or make the study smaller",
+    "budget_transient_1000_s": "the work is estimated at 1.15e+03 s and 1.53 GB (1.15e+05 "
+    "periods of the fastest motion, 1000000 output samples), above the budget of 300 s and "
+    "16 GB: raise it with execution: {budget_s: 1150, memory_GB: 16} (or --budget 1150), or "
+    "make the study smaller",
 }
 
 

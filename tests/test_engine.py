@@ -4,6 +4,7 @@ cluster, whatever the chunk order; Sobol rows independent of the chunking; strea
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pandas as pd
@@ -136,6 +137,7 @@ def test_execution_settings_and_command_line_overrides(tmp_path):
     study = write_study(tmp_path, chunk=99)
     assert execution_from(study.settings) == Execution(None, 1, 99)
     moved = with_execution(study, scheduler="tcp://h:8786", workers=4)
-    assert execution_from(moved.settings) == Execution("tcp://h:8786", 4, 99)
+    cores = os.cpu_count() or 1  # local workers are capped at the cores
+    assert execution_from(moved.settings) == Execution("tcp://h:8786", min(4, cores), 99)
     assert with_execution(study) is study
     assert np.isfinite(plan_of(moved).reference.margin)

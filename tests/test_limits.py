@@ -61,3 +61,60 @@ def test_a_file_that_is_not_utf8_is_one_line(tmp_path):
     path = tmp_path / "binary.yaml"
     path.write_bytes(b"kind: modal\n\xff\xfe\n")
     assert "not UTF-8 text" in refused_fast(path)
+
+
+# ------------------------------------------------ work sized before it starts (workload.py)
+
+
+def test_every_committed_study_is_within_the_default_budget():
+    from pathlib import Path
+
+    from casadi_model.loader import load_study
+    from casadi_model.workload import Budget, budget_of, check_budget, estimate
+
+    root = Path(__file__).resolve().parents[1]
+    for path in sorted((root / "studies").glob("*.yaml")):
+        study = load_study(path)
+        e = estimate(study)
+        check_budget(e, budget_of(study.settings), path)  # raises if not
+        if e is not None:  # and the estimate is not a free pass: 1000x smaller is refused
+            with pytest.raises(StudyError):
+                check_budget(e, Budget(e.seconds / 1000, e.memory_bytes / 1000), path)
+
+
+def test_the_budget_is_raised_by_the_study_or_the_command_line():
+    from dataclasses import dataclass
+
+    from casadi_model.workload import Estimate, budget_of, check_budget, with_budget
+
+    @dataclass(frozen=True)
+    class Settings:
+        settings: dict
+
+    e = Estimate("samples", 600.0, 1e9, "many evaluations")
+    with pytest.raises(StudyError, match=r"raise it with execution: \{budget_s: 600"):
+        check_budget(e, budget_of({}), "s.yaml")
+    check_budget(e, budget_of({"execution": {"budget_s": 601}}), "s.yaml")
+    study = with_budget(Settings({"execution": {"memory_GB": 2}}), 900)
+    assert (
+        budget_of(study.settings).seconds == 900 and budget_of(study.settings).memory_bytes == 2e9
+    )
+    with pytest.raises(StudyError, match="above the budget of 900 s and 0.5 GB"):
+        check_budget(e, budget_of({"execution": {"budget_s": 900, "memory_GB": 0.5}}), "s.yaml")
+
+
+def test_workers_beyond_the_cores_are_capped_with_a_note():
+    import os
+
+    from casadi_model.engine import execution_from
+    from casadi_model.studies.tolerance import worker_notes
+
+    cores = os.cpu_count() or 1
+    settings = {"execution": {"workers": 1024}}
+    assert execution_from(settings).workers == cores
+    (note,) = worker_notes(settings)
+    assert note == (
+        f"execution.workers: note: 1024 worker processes asked for, this machine has {cores} "
+        f"cores: capped at {cores}"
+    )
+    assert worker_notes({"execution": {"workers": 1}}) == []

@@ -84,6 +84,7 @@ def study_file_schema() -> dict:
         A JSON Schema (draft 2020-12) document, as ``casadi-model schema`` prints it.
     """
     common = copy.deepcopy(COMMON_STUDY_PROPERTIES)
+    common["execution"] = {"type": "object"}  # its keys per kind, below
     common["pump"] = {
         "oneOf": [{"type": "string"}, copy.deepcopy(PUMP_SCHEMA)],
         "description": "pump file path (relative to the study) or inline pump",
@@ -96,7 +97,11 @@ def study_file_schema() -> dict:
             {
                 "if": {"properties": {"kind": {"const": kind}}},
                 "then": {
-                    "properties": {**{k: {} for k in common}, **copy.deepcopy(props)},
+                    "properties": {
+                        **{k: {} for k in common},
+                        "execution": copy.deepcopy(COMMON_STUDY_PROPERTIES["execution"]),
+                        **copy.deepcopy(props),  # a batch kind's own execution keys
+                    },
                     "required": ["kind", "title", "pump", *required],
                     "additionalProperties": False,
                 },

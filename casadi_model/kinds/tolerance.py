@@ -2,7 +2,14 @@
 
 from __future__ import annotations
 
-from ..schema import SAMPLERS, SCATTER_SCHEMA, SPEEDS_SCHEMA, number_schema, object_schema
+from ..schema import (
+    BUDGET_PROPERTIES,
+    SAMPLERS,
+    SCATTER_SCHEMA,
+    SPEEDS_SCHEMA,
+    number_schema,
+    object_schema,
+)
 
 SETTINGS: dict = {
     "scatter": SCATTER_SCHEMA,
@@ -25,6 +32,7 @@ SETTINGS: dict = {
             "scheduler": {"type": "string", "minLength": 1},
             "workers": {"type": "integer", "minimum": 1, "maximum": 1024},
             "chunk_size": {"type": "integer", "minimum": 1, "maximum": 10_000_000},
+            **BUDGET_PROPERTIES,
         }
     ),
 }

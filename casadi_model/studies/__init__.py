@@ -82,6 +82,9 @@ def check_study(study) -> str | None:
     StudyError
         The errors ``run`` would raise on these settings.
     """
+    from ..workload import enforce_budget
+
+    enforce_budget(study)
     check = getattr(runner(study.kind), "check", None)
     if check is not None:
         return check(study)
@@ -89,7 +92,7 @@ def check_study(study) -> str | None:
 
 
 def run_study(study):
-    """Run a validated study.
+    """Run a validated study, once its estimated work is within its budget.
 
     A pump with ``excitation.gas`` adds, whatever the kind, the summary key ``gas_torque``, the
     table ``gas_torque`` and its figure (:mod:`casadi_model.gas`).
@@ -103,6 +106,9 @@ def run_study(study):
     -------
     StudyResult
     """
+    from ..workload import enforce_budget
+
+    enforce_budget(study)  # sized from the file before any work (casadi_model.workload)
     result = runner(study.kind).run(study)
     gas = study.pump.excitation.gas
     if gas is not None:

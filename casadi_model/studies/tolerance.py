@@ -22,6 +22,7 @@ plus one column; ``save`` copies the file into the results folder.
 
 from __future__ import annotations
 
+import os
 from collections.abc import Callable
 
 import numpy as np
@@ -204,4 +205,18 @@ def run(study: Study) -> StudyResult:
         tables={"samples": samples},
         figures=figure_makers(read, plan, summary, study.title),
         texts={"notes.md": tolerance_notes.render(study, plan, summary)},
+        warnings=worker_notes(study.settings),
     )
+
+
+def worker_notes(settings: dict) -> list[str]:
+    """A note when more local workers are asked for than this machine has cores (the engine
+    caps them: :func:`casadi_model.engine.execution_from`)."""
+    asked = int((settings.get("execution") or {}).get("workers", 1))
+    cores = os.cpu_count() or 1
+    if asked <= cores:
+        return []
+    return [
+        f"execution.workers: note: {asked} worker processes asked for, this machine has "
+        f"{cores} cores: capped at {cores}"
+    ]
