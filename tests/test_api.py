@@ -49,8 +49,17 @@ def test_import_is_cheap_and_selects_no_backend():
 
 
 def test_every_exported_name_resolves():
+    """Each public name is the object its module defines, under that name, and is a class or a
+    function (nothing exported resolves to a module or a placeholder)."""
+    import importlib
+    import inspect
+
     for name in cm.__all__:
-        assert getattr(cm, name) is not None, name
+        value = getattr(cm, name)
+        home = importlib.import_module(cm._EXPORTS[name])
+        assert value is getattr(home, name), name
+        assert inspect.isclass(value) or inspect.isfunction(value), name
+        assert value.__name__ == name, name
     assert sorted(cm.__all__) == cm.__all__ and set(cm.__all__) <= set(dir(cm))
     with pytest.raises(AttributeError):
         cm.no_such_name  # noqa: B018

@@ -192,6 +192,7 @@ def test_data_classes_and_schema_pieces_are_leaves():
 
 
 def test_no_module_selects_a_matplotlib_backend():
+    calls = []
     for f in PACKAGE.rglob("*.py"):
         if f.name == "cli.py":
             continue
@@ -202,7 +203,8 @@ def test_no_module_selects_a_matplotlib_backend():
                 and node.func.attr == "use"
                 and getattr(node.func.value, "id", "") == "matplotlib"
             ):
-                raise AssertionError(f"{f.relative_to(PACKAGE.parent)} calls matplotlib.use")
+                calls.append(f"{f.relative_to(PACKAGE.parent)}:{node.lineno}")
+    assert not calls, f"matplotlib.use called outside the CLI: {calls}"
 
 
 def test_no_function_is_much_longer_than_a_screen():

@@ -353,7 +353,21 @@ def test_with_changes_is_data_and_apply_variant_checks_the_pump_is_held(baseline
 
 
 def test_every_shipped_study_and_pump_file_validates():
-    for path in sorted(STUDIES.glob("*.yaml")):
-        load_study(path)
-    for path in sorted((STUDIES / "pumps").glob("*.yaml")):
-        load_pump(path)
+    """Every study loads as its kind with only that kind's keys, on a pump that is held in all
+    six DOF (K positive definite, from the model's Function)."""
+    from casadi_model.assembly import stiffness_matrix_numeric
+    from casadi_model.kinds import kind_schema, known_kinds
+
+    studies = sorted(STUDIES.glob("*.yaml"))
+    assert len(studies) >= 20
+    for path in studies:
+        study = load_study(path)
+        assert study.kind in known_kinds() and study.name == path.stem, path.name
+        assert set(study.settings) <= set(kind_schema(study.kind)[0]), path.name
+        assert study.pump.springs, path.name
+    pumps = sorted((STUDIES / "pumps").glob("*.yaml"))
+    assert pumps
+    for path in pumps:
+        pump = load_pump(path)
+        assert pump.mass.m > 0 and len({s.name for s in pump.springs}) == len(pump.springs)
+        assert np.linalg.eigvalsh(stiffness_matrix_numeric(pump)).min() > 0, path.name

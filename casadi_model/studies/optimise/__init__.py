@@ -90,7 +90,7 @@ from ...results import StudyResult
 from .computation import OptimiseRun, build_for, compute, summary_of, tables_of
 
 
-def check(study: Study) -> None:
+def check(study: Study) -> str:
     """Run-time checks without solving: variables (targets, bounds, ties), objective,
     constraints (and whether the bounds let each be met), levers, curves, the reference design.
 
