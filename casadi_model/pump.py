@@ -299,6 +299,44 @@ class Pump:
             raise KeyError(target)
         return idx
 
+    def spring_rigidities(self) -> dict[str, dict]:
+        """The six rigidities of every spring as the pump uses them, and where they come from.
+
+        A spring given by its ``helical`` geometry gets its rigidities from that geometry on
+        load: by the paper's equivalent-rod rule (``model: paper``), or by the Haringx column
+        at its installed height under its share of the weight (``model: column``), which can
+        differ from the rule by a large factor in kxx and kyy.
+
+        Returns
+        -------
+        dict
+            ``{spring name: {kxx, kyy, kzz (N/m), ktx, kty, ktz (N m/rad), source}}`` with
+            ``source`` one of ``given`` (a ``rigidity`` mapping), ``helical, paper rule`` and
+            ``helical, column model`` (then also ``installed_length_m`` and
+            ``axial_load_N``).
+
+        Examples
+        --------
+        >>> from casadi_model.loader import load_pump
+        >>> pump = load_pump(Path(__file__).parents[1] / "studies" / "pumps" / "baseline.yaml")
+        >>> r = pump.spring_rigidities()["spring1"]
+        >>> r["kzz"], r["source"]
+        (7490.0, 'given')
+        """
+        out = {}
+        for s in self.springs:
+            entry = {k: getattr(s.rigidity, k) for k in RIGIDITY_KEYS}
+            if s.helical is None:
+                entry["source"] = "given"
+            elif s.helical.get("model") == "column":
+                entry["source"] = "helical, column model"
+                entry["installed_length_m"] = float(s.helical["installed_length"])
+                entry["axial_load_N"] = float(s.helical["axial_load_N"])
+            else:
+                entry["source"] = "helical, paper rule"
+            out[s.name] = entry
+        return out
+
     def targets(self) -> list[str]:
         """Every name and group a study may target."""
         out = [s.name for s in self.springs]

@@ -119,6 +119,63 @@ def test_table1_study_compares_every_table1_number():
     assert comp.note[comp.status == "miss"].str.len().min() > 40  # every miss explained
 
 
+def test_springs_kind_says_when_the_pump_differs_from_the_paper_rule(tmp_path):
+    """On a column-model pump the paper rule's kxx of the same geometry is far from the pump's:
+    the summary says so, spring by spring, with the numbers of pump_rigidities.csv."""
+    from casadi_model.loader import load_study
+    from casadi_model.studies import run_study
+    from tests.conftest import study_path
+
+    table1 = (study_path("table1")).read_text()
+    pump = study_path("pumps/baseline_column")
+    study = tmp_path / "springs_column.yaml"
+    study.write_text(
+        "\n".join(
+            f"pump: {pump}" if line.startswith("pump:") else line
+            for line in table1.splitlines()
+            if not line.startswith("reproduces:")
+        )
+        + "\n"
+    )
+    result = run_study(load_study(study))
+    verdict = result.summary["pump_against_derived"]
+    rows = result.tables["pump_rigidities"].set_index("spring")
+    derived = result.summary["derived_rigidity"]
+    assert verdict["differs"] and "column model" in verdict["note"]
+    spring1 = verdict["springs"]["spring1"]
+    assert spring1["source"] == "helical, column model"
+    assert spring1["rel_difference"]["kxx"] == pytest.approx(
+        rows.loc["spring1", "kxx"] / derived["kxx"] - 1, rel=1e-12
+    )
+    assert spring1["rel_difference"]["kxx"] < -0.5
+    assert f"{rows.loc['spring1', 'kxx']:.5g} N/m" in verdict["note"]
+    same = run_study(load_study(study_path("table1"))).summary["pump_against_derived"]
+    assert not same["differs"] and same["springs"] == {}
+
+
+def test_modal_result_carries_k_and_the_pump_its_spring_rigidities(baseline_pump):
+    from casadi_model.assembly import mass_matrix_of, stiffness_matrix_numeric
+    from casadi_model.loader import load_pump
+    from casadi_model.modal import eigenmodes
+    from tests.conftest import study_path
+
+    K, M = stiffness_matrix_numeric(baseline_pump), mass_matrix_of(baseline_pump)
+    modal = eigenmodes(K, M)
+    np.testing.assert_array_equal(modal.stiffness_matrix, K)
+    phi = modal.shapes  # Phi^T K Phi = diag(omega^2) with the K it carries
+    np.testing.assert_allclose(
+        phi.T @ modal.stiffness_matrix @ phi, np.diag(modal.omega_rad_s**2), atol=1e-6
+    )
+    column = load_pump(study_path("pumps/baseline_column"))
+    rig = column.spring_rigidities()
+    assert set(rig) == {s.name for s in column.springs}
+    for s in column.springs:
+        assert rig[s.name]["kxx"] == s.rigidity.kxx and rig[s.name]["ktz"] == s.rigidity.ktz
+    assert rig["spring1"]["source"] == "helical, column model"
+    assert rig["spring1"]["axial_load_N"] > 0
+    assert baseline_pump.spring_rigidities()["spring1"]["source"] == "given"
+
+
 @pytest.mark.parametrize("seed", range(5))
 def test_zero_orientation_angles_reproduce_eq8_as_printed_exactly(seed):
     rng = np.random.default_rng(50 + seed)

@@ -4,9 +4,12 @@ with the paper's printed K, baseline frequencies and Eqs. 15-16.
 Study keys: none beyond the common ones.
 
 Outputs: ``summary.json`` (``natural_frequencies_rad_s``, ``f_Hz``, ``mass_matrix``,
-``stiffness_matrix``; with ``reproduces``, ``paper_order`` and the comparison counts),
+``stiffness_matrix``, ``spring_rigidities``: each spring's six rigidities as the model uses
+them and where they come from, e.g. ``helical, column model`` with its installed length and
+axial load (:meth:`casadi_model.pump.Pump.spring_rigidities`); with ``reproduces``,
+``paper_order`` and the comparison counts),
 ``modes.csv`` (``omega_rpm`` beside ``omega_rad_s``), ``frequencies.png`` and ``notes.md``.
-Mount metrics (issue 18, :mod:`casadi_model.metrics`): summary keys ``decoupling: {mode N: {dof,
+Mount metrics (:mod:`casadi_model.metrics`): summary keys ``decoupling: {mode N: {dof,
 share}}``, ``tra: {direction, through, mode, angle_deg, angles_deg}``, ``elastic_centre:
 {position_m, residual_coupling}`` and ``mode_axes`` (each mode's rotation axis), the table
 ``mode_axes.csv`` (dominant DOF, decoupling ratio, axis direction, point, pitch) and a notes
@@ -198,6 +201,7 @@ def run(study: Study) -> StudyResult:
         "mass_matrix": M,
         "stiffness_matrix": K,
         "dof": list(DOF),
+        "spring_rigidities": pump.spring_rigidities(),
     }
     metrics = mount_metrics(modal, K, M)
     summary.update(metrics)

@@ -15,7 +15,10 @@ reciprocating_parts : mapping of str to float, optional
 
 Outputs: ``derived_rigidities.csv`` (the six rigidities of the given geometry by the paper's
 rule), ``pump_rigidities.csv`` (the rigidities the pump file gives each spring, and from which
-model), with ``reproduces`` ``paper_comparison.csv``, and ``summary.json``.
+model), with ``reproduces`` ``paper_comparison.csv``, and ``summary.json`` (with
+``pump_against_derived``: whether, and for which springs by how much, the pump's rigidities
+differ from the paper rule's for this geometry, e.g. a column-model spring's kxx, and a
+sentence saying so).
 """
 
 from __future__ import annotations
@@ -64,6 +67,66 @@ def geometry_table(helical: dict) -> pd.DataFrame:
             "formula": formulas,
         }
     )
+
+
+#: relative difference beyond which the pump's rigidity is said to differ from the derived one
+DIFFERS_REL = 1e-3
+
+
+def pump_against_derived(derived: dict, rigidities: dict) -> dict:
+    """Where the pump's rigidities differ from the paper rule's for the study's geometry.
+
+    The paper's equivalent-rod rule gives kxx = kyy = E d^4 / (64 r^3 n); a pump spring on the
+    column model (or given other numbers) can differ from it by a large factor, which a
+    reader of ``derived_rigidities.csv`` beside ``pump_rigidities.csv`` should be told.
+
+    Parameters
+    ----------
+    derived : dict
+        ``{kxx..ktz: value}`` derived from the study's ``helical`` geometry (paper rule).
+    rigidities : dict
+        :meth:`casadi_model.pump.Pump.spring_rigidities` of the study's pump.
+
+    Returns
+    -------
+    dict
+        ``{"differs": bool, "springs": {name: {source, rel_difference: {key: (pump -
+        derived) / derived}}}, "note": str}``: the springs with a rigidity more than
+        :data:`DIFFERS_REL` away from the derived one, and a sentence saying so.
+
+    Examples
+    --------
+    >>> d = {"kxx": 14369.0, "kyy": 14369.0, "kzz": 5508.0, "ktx": 0, "kty": 0, "ktz": 0}
+    >>> r = {"s1": {**d, "kxx": 2332.0, "kyy": 2332.0, "source": "helical, column model"}}
+    >>> print(pump_against_derived(d, r)["note"])
+    The pump's rigidities differ from the paper rule's for this geometry: s1 (helical, column model) kxx 2332 N/m against 14369 N/m (-83.8 %), kyy 2332 N/m against 14369 N/m (-83.8 %).
+    """
+    springs, parts = {}, []
+    for name, r in rigidities.items():
+        rel = {
+            k: (r[k] - v) / v
+            for k, v in derived.items()
+            if v != 0 and abs(r[k] - v) > DIFFERS_REL * abs(v)
+        }
+        if rel:
+            springs[name] = {"source": r["source"], "rel_difference": rel}
+            unit = {k: "N/m" if k in ("kxx", "kyy", "kzz") else "N m/rad" for k in rel}
+            parts.append(
+                f"{name} ({r['source']}) "
+                + ", ".join(
+                    f"{k} {r[k]:.5g} {unit[k]} against {derived[k]:.5g} {unit[k]} ({100 * x:+.1f} %)"
+                    for k, x in rel.items()
+                )
+            )
+    note = (
+        "The pump's rigidities differ from the paper rule's for this geometry: "
+        + "; ".join(parts)
+        + "."
+        if parts
+        else "Every spring of the pump has the paper rule's rigidities for this geometry "
+        f"(within {100 * DIFFERS_REL:g} %, where the rule gives a rigidity)."
+    )
+    return {"differs": bool(parts), "springs": springs, "note": note}
 
 
 def _comparison(helical: dict, parts: dict | None, pump) -> list[dict]:
@@ -143,6 +206,9 @@ def run(study: Study) -> StudyResult:
         "reproduces": study.reproduces,
         "derived_rigidity": dict(zip(derived.rigidity, derived.value)),
         "wire_second_moment_m4": wire_second_moment(helical["wire_diameter"]),
+        "pump_against_derived": pump_against_derived(
+            dict(zip(derived.rigidity, derived.value)), study.pump.spring_rigidities()
+        ),
     }
     tables = {"derived_rigidities": derived, "pump_rigidities": pump_rig}
     if parts:
