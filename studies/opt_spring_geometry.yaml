@@ -8,6 +8,8 @@ description: >
   Wahl-corrected stress (0.45 Rm), Goodman fatigue, surge (10 % above the highest excitation
   harmonic), buckling and solid-height limits and the 2 mm static sag limit. Reference: today's
   opt_sag design (Kzz = 5684.5 N/m, Kxx = Kyy = 2.6087 Kzz by the paper's rule, Kty = 0.5 N m/rad).
+  Then the spring you can order: wire from the ISO 3 R20 series, active coils in half steps
+  (branch and bound on the IPOPT relaxations, discrete.csv), and the cost of rounding.
 pump: pumps/baseline_column.yaml
 objective: transmitted_force_N
 speeds: {start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 21}
@@ -18,4 +20,6 @@ variables:
 constraints:
   max_sag_m: 0.002
   spring_design: {index: [4, 12], stress: true, fatigue: true, surge_margin: 0.1, buckling: true, solid: true}
+wire_series: ISO3-R20
+coil_step: 0.5
 reference: {name: opt_sag, target: suspension, rigidity: {kxx: 14829, kyy: 14829, kzz: 5684.5, ktx: 1.1551, kty: 0.5, ktz: 0}}

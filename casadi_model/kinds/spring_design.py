@@ -12,6 +12,9 @@ from ..schema import (
     object_schema,
 )
 
+#: = casadi_model.optimise.discrete.SERIES (the named wire series; schema only here)
+WIRE_SERIES = ("ISO3-R20", "ISO3-R40")
+
 SETTINGS = {
     "variables": {
         "type": "array",
@@ -39,5 +42,16 @@ SETTINGS = {
         }
     ),
     "reference": VARIANT_SCHEMA,
+    "wire_series": {
+        "if": {"type": "string"},
+        "then": {"type": "string", "enum": list(WIRE_SERIES)},
+        "else": {
+            "type": "array",
+            "minItems": 1,
+            "items": number_schema("a wire diameter > 0 in m", "m", exclusiveMinimum=0),
+            "x-expected": "a named series (" + ", ".join(WIRE_SERIES) + ") or a list of diameters",
+        },
+    },
+    "coil_step": {"type": "number", "enum": [0.25, 0.5, 1]},
 }
 REQUIRED = ["variables", "speeds"]

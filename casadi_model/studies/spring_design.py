@@ -39,6 +39,8 @@ from ..errors import StudyError
 from ..figures.spring_design import plot_band
 from ..loader import helical_rigidity, resolve_column_springs
 from ..notes import spring_design as spring_design_notes
+from ..notes.spring_choice import discrete_text
+from ..optimise.discrete import discrete_design
 from ..optimise.spring_design import (
     ANGLE_PARAMETERS,
     GEOMETRY_PARAMETERS,
@@ -360,6 +362,12 @@ def run(study: Study) -> StudyResult:
     }
     if summary["neighbours"]:
         tables["neighbours"] = pd.DataFrame(summary["neighbours"])
+    if sol["success"] and ("wire_series" in study.settings or "coil_step" in study.settings):
+        disc = discrete_design(
+            sd, sol, study.settings.get("wire_series"), study.settings.get("coil_step")
+        )
+        summary["discrete"] = {k: v for k, v in disc.items() if k != "rows"}
+        tables["discrete"] = pd.DataFrame(disc["rows"])
     figures = {
         "band_force": lambda ax=None: plot_band(
             band, sd.quantity, ref[0] if ref is not None else None, ax=ax
@@ -369,7 +377,10 @@ def run(study: Study) -> StudyResult:
         summary=summary,
         tables=tables,
         figures=figures,
-        texts={"notes.md": spring_design_notes.render(summary, study.settings)},
+        texts={
+            "notes.md": spring_design_notes.render(summary, study.settings)
+            + discrete_text(summary.get("discrete"))
+        },
         exit_status=0 if sol["success"] else 3,
     )
 
