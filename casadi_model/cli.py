@@ -23,7 +23,7 @@ import threading
 import traceback
 from pathlib import Path
 
-from .errors import CasadiModelError, StudyError, one_line
+from .errors import CasadiModelError, SolverError, StudyError, one_line
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -177,6 +177,32 @@ def save_result(result, out: Path, adopt: bool = False, force: bool = False) -> 
     return target
 
 
+def failed_result(study, exc: SolverError):
+    """The folder of a run whose solver failed before the kind could build a result: the
+    summary (``success: false``, ``status``, the one-line ``error``) and the solver's log.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> r = failed_result(SimpleNamespace(name="s", kind="transient", title="t"),
+    ...                   SolverError("CVODES failed", status="CV_TOO_MUCH_ACC", log="..."))
+    >>> r.exit_status, r.summary["status"], sorted(r.texts)
+    (3, 'CV_TOO_MUCH_ACC', ['solver.log'])
+    """
+    from .results import StudyResult
+
+    summary = {
+        "study": study.name,
+        "kind": study.kind,
+        "title": study.title,
+        "success": False,
+        "status": exc.status or "failed",
+        "error": one_line(str(exc)),
+    }
+    texts = {"solver.log": exc.log + "\n"} if exc.log else {}
+    return StudyResult(summary=summary, texts=texts, exit_status=3)
+
+
 def run_one(
     study_path: Path,
     out: Path | None,
@@ -215,10 +241,15 @@ def run_one(
         study = with_budget(study, execution["budget"])
     out = out if out is not None else Path("results") / study.name
     check_output(out, protect=(study_path, pump_file_of(study_path)), force=force)
-    result = run_study(study)
+    try:
+        result = run_study(study)
+    except SolverError as exc:  # the failed run goes beside the results, as optimise's does
+        result = failed_result(study, exc)
     written = save_result(result, out, adopt, force)
     if result.exit_status:
-        status = result.summary.get("optimum", {}).get("status", "failed")
+        status = result.summary.get("optimum", {}).get("status") or result.summary.get(
+            "status", "failed"
+        )
         kept = f"; earlier results in {out} kept" if out.is_dir() else ""
         say(f"{study_path}: solver failed ({status}); failed run and log in {written}{kept}")
     else:

@@ -106,20 +106,86 @@ def _windowed(
             yield value
 
 
+def scheduler_address(address: str, source=None) -> str:
+    """A Dask scheduler address checked for its form: ``tcp://HOST:PORT`` (or ``tls://``;
+    ``HOST:PORT`` means ``tcp://``), else a one-line StudyError.
+
+    Examples
+    --------
+    >>> scheduler_address("127.0.0.1:8786")
+    'tcp://127.0.0.1:8786'
+    >>> scheduler_address("not-a-url")
+    Traceback (most recent call last):
+    ...
+    casadi_model.errors.StudyError: <input>: execution.scheduler: expected a Dask scheduler \
+address tcp://HOST:PORT, got 'not-a-url'
+    """
+    from urllib.parse import urlsplit
+
+    text = address if "://" in address else f"tcp://{address}"
+    try:
+        parts = urlsplit(text)
+        ok = parts.scheme in ("tcp", "tls") and bool(parts.hostname) and parts.port is not None
+    except ValueError:  # a port that is not a number
+        ok = False
+    if not ok or parts.path not in ("", "/"):
+        raise StudyError(
+            source, "execution.scheduler", "a Dask scheduler address tcp://HOST:PORT", address
+        )
+    return text
+
+
+def _probe(address: str) -> str | None:
+    """Why the scheduler at ``address`` cannot be used (None if it answers as Dask): a
+    connection and Dask's handshake within :data:`CONNECT_TIMEOUT_S`, in a thread of its own
+    (so that a silent listener cannot hang the run, nor a listener that answers something
+    else allocate what its bytes seem to ask for)."""
+    import asyncio
+    from concurrent.futures import ThreadPoolExecutor
+
+    from distributed.comm import connect
+
+    async def handshake():
+        comm = await asyncio.wait_for(
+            connect(address, timeout=CONNECT_TIMEOUT_S), CONNECT_TIMEOUT_S + 1
+        )
+        await comm.close()
+
+    with ThreadPoolExecutor(1) as pool:
+        try:
+            pool.submit(asyncio.run, handshake()).result()
+        except TimeoutError:
+            return f"no Dask answer within {CONNECT_TIMEOUT_S} s"
+        except OSError as exc:
+            return exc.strerror or (str(exc).splitlines() or [type(exc).__name__])[0][:120]
+        except (Exception, MemoryError) as exc:  # a listener that is not a Dask scheduler
+            return f"not a Dask scheduler (its answer: {type(exc).__name__})"
+    return None
+
+
 def _dask_client(address: str, source):
-    """A client of the scheduler at ``address``, or a one-line StudyError."""
+    """A client of the scheduler at ``address``, or a one-line StudyError (its form checked,
+    then a handshake within a timeout, before a Client is made)."""
     from distributed import Client
 
-    try:
-        return Client(address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
-    except (OSError, TimeoutError, ValueError) as exc:
-        raise StudyError(
+    address = scheduler_address(address, source)
+
+    def unreachable(reason):
+        return StudyError(
             source,
             "execution.scheduler",
             "a reachable Dask scheduler address (tcp://HOST:8786)",
             address,
-            message=f"cannot reach the Dask scheduler {address!r}: {type(exc).__name__}",
-        ) from None
+            message=f"cannot reach the Dask scheduler {address!r}: {reason}",
+        )
+
+    reason = _probe(address)
+    if reason is not None:
+        raise unreachable(reason)
+    try:
+        return Client(address, timeout=CONNECT_TIMEOUT_S, set_as_default=False)
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise unreachable(type(exc).__name__) from None
 
 
 def check_reachable(execution: Execution, source=None) -> None:

@@ -7,6 +7,8 @@ The command line turns each into one line on stderr and an exit status:
 
 from __future__ import annotations
 
+import re
+
 
 class CasadiModelError(Exception):
     """Base class of every error this package raises on purpose.
@@ -93,3 +95,22 @@ def _describe(value) -> str:
     if isinstance(value, list):
         return f"a list of {len(value)}"
     return repr(value)
+
+
+def integrator_failure(exc: Exception) -> str:
+    """The integrator's status and explanation from a CasADi error, on one line.
+
+    Examples
+    --------
+    >>> integrator_failure(RuntimeError('x.cpp:403: CVode returned "CV_TOO_MUCH_ACC". Consult'))
+    'CV_TOO_MUCH_ACC'
+    """
+    text = str(exc)
+    status = re.search(r'returned "(\w+)"', text)
+    detail = [
+        ln.strip()
+        for ln in text.splitlines()
+        if ln.strip() and ".cpp" not in ln and "Consult" not in ln
+    ]
+    parts = ([status.group(1)] if status else []) + detail[-1:]
+    return ": ".join(parts) or "integration failed"

@@ -40,7 +40,7 @@ import casadi as ca
 import numpy as np
 
 from .assembly import DOF, has_spring_damping, model_for, parameter_vector
-from .errors import ModelError
+from .errors import ModelError, SolverError, integrator_failure
 from .lazy import lazy_module
 from .modal import ModalResult
 from .pump import Pump
@@ -67,7 +67,13 @@ def integrator_for(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e
     acc = ca.solve(model.M, force - model.K @ x - damper)
     dae = {"x": ca.vertcat(x, v), "p": model.p, "t": t, "ode": ca.vertcat(v, acc)}
     grid = [float(s) for s in np.asarray(t_grid, dtype=float)]
-    opts = {"reltol": reltol, "abstol": abstol, "max_num_steps": 10_000_000}
+    opts = {
+        "reltol": reltol,
+        "abstol": abstol,
+        "max_num_steps": 10_000_000,
+        "disable_internal_warnings": True,  # a failure is our one line, not SUNDIALS prints
+        "show_eval_warnings": False,
+    }
     return ca.integrator("pump_from_rest", "cvodes", dae, grid[0], grid[1:], opts)
 
 
@@ -76,7 +82,11 @@ def integrate(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e-15) 
     t_grid = np.asarray(t_grid, dtype=float)
     _refuse_hysteretic(pump)
     f = integrator_for(pump, t_grid, reltol, abstol)
-    xf = np.asarray(f(x0=np.zeros(12), p=parameter_vector(pump))["xf"])
+    try:
+        xf = np.asarray(f(x0=np.zeros(12), p=parameter_vector(pump))["xf"])
+    except RuntimeError as exc:
+        why = integrator_failure(exc)
+        raise SolverError(f"CVODES failed: {why}", status=why.split(":")[0], log=str(exc)) from None
     return np.vstack([np.zeros((1, 6)), xf[:6].T])
 
 

@@ -56,7 +56,6 @@ Examples
 from __future__ import annotations
 
 import functools
-import re
 from dataclasses import dataclass, field
 
 import casadi as ca
@@ -64,7 +63,7 @@ import numpy as np
 
 from .assembly import HEAD_PARAMETERS, ModelKey, model_for, model_key, parameter_vector
 from .crank import _kinematics_functions, shaking_force_direction
-from .errors import ModelError, SolverError, StudyError
+from .errors import ModelError, SolverError, StudyError, integrator_failure
 from .lazy import lazy_module
 from .loads import load_force_expr
 from .modal import ModalResult
@@ -84,7 +83,12 @@ MAX_CHUNK_STEPS = 20000
 # The ODE is not stiff (natural frequencies <= 200 rad/s, excitation 2 x 361 rad/s): Adams with
 # functional iteration is about 3x faster than CVODES's default BDF at the same tolerances
 # (benchmarks/bench_transient.py).
-CVODES_OPTIONS = {"linear_multistep_method": "adams", "nonlinear_solver_iteration": "functional"}
+CVODES_OPTIONS = {
+    "linear_multistep_method": "adams",
+    "nonlinear_solver_iteration": "functional",
+    "disable_internal_warnings": True,  # a failure is one line of ours, not SUNDIALS prints
+    "show_eval_warnings": False,  # nor CasADi's warnings of the right-hand side's NaNs
+}
 #: CVODES tolerances of a transient unless a study sets its own (``tolerances``)
 TOLERANCES = {"reltol": 1e-12, "abstol": 1e-15}
 _M_R, _R, _L, _B = (
@@ -582,26 +586,16 @@ def _integrate_chunks(
         try:
             res = cache[k](x0=start, p=np.concatenate([params, [t[s]]]))
         except RuntimeError as exc:
-            raise SolverError(f"CVODES failed at t = {t[s]:.6g} s: {_first_line(exc)}") from None
+            why = integrator_failure(exc)
+            raise SolverError(
+                f"CVODES failed at t = {t[s]:.6g} s: {why}", status=why.split(":")[0], log=str(exc)
+            ) from None
         xf, qf = np.asarray(res["xf"]), np.asarray(res["qf"])
         if peaks is not None:
             peaks.add(t[s] + dt / fine * np.arange(k * fine + 1), np.hstack([start[:, None], xf]).T)
         zs.append(xf[:, fine - 1 :: fine])
         qs.append(qs[-1][:, -1:] + qf[:, fine - 1 :: fine])
     return np.hstack(zs).T, np.hstack(qs).T
-
-
-def _first_line(exc: Exception) -> str:
-    """The integrator's status and explanation from a CasADi error, on one line."""
-    text = str(exc)
-    status = re.search(r'returned "(\w+)"', text)
-    detail = [
-        ln.strip()
-        for ln in text.splitlines()
-        if ln.strip() and ".cpp" not in ln and "Consult" not in ln
-    ]
-    parts = ([status.group(1)] if status else []) + detail[-1:]
-    return ": ".join(parts) or "integration failed"
 
 
 def transient(

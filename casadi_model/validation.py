@@ -37,6 +37,7 @@ _TYPE_WORDS = {
     "null": "nothing",
 }
 #: Order of the problems found at one node: unknown keys, missing keys, oneOf, type, the rest.
+_MAXIMA = ("maximum", "exclusiveMaximum")
 _RANK = {"additionalProperties": 0, "required": 1, "oneOf": 2, "type": 3, "enum": 4}
 
 
@@ -193,6 +194,10 @@ def _study_error(error, file, path: str) -> StudyError:
     words = expected_words(schema)
     if isinstance(value, float) and not math.isfinite(value):
         words = "a finite " + words.removeprefix("a ")
+    elif "x-expected" in schema and "<" not in words and kind in ("type", *_MAXIMA):
+        limit = next((m for m in _MAXIMA if m in schema), None)
+        if limit is not None:  # say the largest value allowed, not only the smallest
+            words += f" and {'<=' if limit == 'maximum' else '<'} {schema[limit]:g}"
     return StudyError(file, where, words, value)
 
 

@@ -336,6 +336,7 @@ EXACT_MESSAGES = {
     "matrix or stiffness not positive definite): nothing to summarise; narrow the scatter",
     "spring_design_bounds_in_mm": "expected a wire_diameter bound <= 0.1 m (SI: millimetres "
     "written as metres?), got 1.6",
+    "tolerance_samples_1e12": "expected a number of samples >= 1 and <= 1e+09, got 1000000000000.0",
     # issue 21: work sized before it starts (each file sets memory_GB, so the text is stable)
     "budget_tolerance_billion_samples": "the work is estimated at 6e+04 s and 0.257 GB (1e+09 "
     "evaluations x 1 speed), above the budget of 300 s and 16 GB: raise it with execution: "

@@ -148,6 +148,7 @@ samples: 2000000
 sampler: random
 seed: 1
 speeds: {{start_rad_s: 293.2, stop_rad_s: 377.0, count: 41}}
+execution: {{budget_s: 100000}}
 """
 
 
