@@ -148,3 +148,18 @@ def test_bad_mount_constraints_are_one_line_errors(tmp_path, constraints, key, w
         runner("optimise").check(load_study(path))
     msg = str(err.value)
     assert f": {key}: " in msg and words in msg and "\n" not in msg
+
+
+def test_committed_opt_decoupled_is_proven():
+    """The committed optimum (the golden record reproduces it): every share recomputed by eigh
+    holds, KKT at round-off, no multistart better, the band-worst force not above the start."""
+    import json
+
+    s = json.loads((ROOT / "results" / "opt_decoupled" / "summary.json").read_text())
+    v = s["verification"]
+    assert s["success"] and v["ok"] and not v["violations"]
+    assert v["shares"]["z"] >= 0.9 and v["shares"]["thz"] >= 0.9
+    assert v["kkt_residual"] < 1e-8
+    assert v["multistart"]["better_than_optimum"] == 0
+    assert s["objective"]["optimum"] <= s["objective"]["start"]
+    assert all(t["mac_to_start"] > 0.5 for t in v["tracked"].values())

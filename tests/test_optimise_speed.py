@@ -40,9 +40,16 @@ BAND21 = tuple(np.linspace(293.2153, 376.9911, 21))
 
 def _nominal_optimise(path) -> bool:
     """Kind optimise with a nominal objective and no clearance constraint (the studies whose
-    proofs are grid, multistart, KKT and scipy; robust and clearance studies have their own)."""
+    proofs are grid, multistart, KKT and scipy; robust and clearance studies have their own, and
+    so do mount-metric studies: eigh, KKT and multistarts, tests/test_opt_mounts.py)."""
     text = path.read_text(encoding="utf-8")
-    return "kind: optimise" in text and "robust:" not in text and "transient:" not in text
+    mounts = any(k in text for k in ("decoupling", "frequency_windows:", "tra_alignment"))
+    return (
+        "kind: optimise" in text
+        and "robust:" not in text
+        and "transient:" not in text
+        and not mounts
+    )
 
 
 OPT_STUDIES = sorted(p.stem for p in STUDIES.glob("opt_*.yaml") if _nominal_optimise(p))

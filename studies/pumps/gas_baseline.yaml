@@ -23,7 +23,7 @@ excitation:
   rod_length: 0.0219096
   cylinder_offset: 0.01741
   harmonics: [1, 2]
-  gas: {pressure: gas/r600a_lbp.csv, bore: 22 mm, shell_pressure: 62.94 kPa, harmonics: 10}
+  gas: {pressure: gas/r600a_lbp.csv, bore: 0.022, shell_pressure: 62940.0, harmonics: 10}  # 22 mm, 62.94 kPa
   motor: {model: constant_torque}
 provenance:
   mass: "Paper's printed M, except Ixx = 0.010618 (printed 0.10618 is a typo: it breaks the triangle inequality of principal moments and misses every y-block frequency; FINDINGS.md s.2). studies/calibrate.yaml fits Ixx = 0.0106179 +- 1.9e-07, consistent with 0.010618."
