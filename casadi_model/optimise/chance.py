@@ -76,9 +76,7 @@ class ChanceLimit:
         """The CVaR rows of limit ``k``: ``t``, ``u_1..u_N`` and ``N + 1`` rows; the sag of each
         sample through the model's symbolic solve, mapped (kept as MX: :attr:`expand`)."""
         n, n_p = self.samples, int(p_full.numel())
-        fq = quantity_function(
-            prob.model.n_springs, prob.model.harmonics, self.quantity, prob.model.inclined
-        )
+        fq = quantity_function(prob.model.key, self.quantity)
         pr, rr, dr = (ca.SX.sym(x, n_p) for x in ("p", "r", "d"))
         one = ca.Function("sample_sag", [pr, rr, dr], [fq(pr * rr + dr)])
         vals = one.map(n)(p_full, ca.DM(self.R.T), ca.DM(self.D.T))  # 1 x N
