@@ -1,4 +1,4 @@
-"""Gas torque from a cylinder-pressure curve, and the share of it the pump body feels (issue 18).
+"""Gas torque from a cylinder-pressure curve, and the share of it the pump body feels.
 
 The cylinder pressure ``p(theta)`` (absolute, Pa) pushes on the piston and on the cylinder head:
 the two forces are internal to the pump, but the crank takes the torque

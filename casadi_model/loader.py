@@ -292,7 +292,7 @@ def load_study(path) -> Study:
     )
 
 
-# ------------------------------------------------ issue 11: orientation, helical, damping, loads
+# ------------------------------------------------ a spring's orientation, helical geometry and damping; extra loads
 
 
 def spring_mount_from_mapping(raw: dict, file, key: str) -> dict:

@@ -1,4 +1,4 @@
-"""Extra harmonic loads on the pump, beside the slider-crank force (issue 11, section 3).
+"""Extra harmonic loads on the pump, beside the slider-crank force.
 
 A load ``{harmonic h, force_N F, moment_Nm M0, point_m rho, phase_rad phi}`` acts as
 ``Re((F, M0) exp(i (h Omega t + phi)))``: the force ``F`` at the point ``rho`` (from the centre

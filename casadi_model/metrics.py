@@ -1,4 +1,4 @@
-"""Mount-system metrics (issue 18): energy decoupling, mode rotation axes, the torque-roll axis,
+"""Mount-system metrics: energy decoupling, mode rotation axes, the torque-roll axis,
 the elastic centre.
 
 All quantities are post-processing of a :class:`~casadi_model.modal.ModalResult` and of M and K

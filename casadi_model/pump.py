@@ -139,7 +139,7 @@ class HarmonicLoad:
 
 @dataclass(frozen=True)
 class GasExcitation:
-    """The cylinder-pressure excitation of a pump (issue 18): the inputs, as given, and the gas
+    """The cylinder-pressure excitation of a pump: the inputs, as given, and the gas
     torque computed from them on load (:mod:`casadi_model.gas`).
 
     Attributes

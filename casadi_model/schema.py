@@ -156,7 +156,7 @@ HELICAL_SCHEMA = object_schema(
         "ktx": ROTATIONAL_STIFFNESS,
         "kty": ROTATIONAL_STIFFNESS,
         "ktz": ROTATIONAL_STIFFNESS,
-        # issue 11: geometry of a real coil (E, G, ktx..ktz checked by the loader)
+        # the geometry of a real coil (E, G, ktx..ktz checked by the loader)
         "free_length": number_schema(
             "a free length in metres, 0 < L0 < 2", "m", exclusiveMinimum=0, maximum=2
         ),
@@ -190,7 +190,7 @@ VECTOR3 = {
     "maxItems": 3,
     "x-expected": "a list of 3 numbers",
 }
-MOUNT_PROPERTIES = {  # issue 11: orientation and per-spring damping of a spring
+MOUNT_PROPERTIES = {  # a spring's orientation and its own damping
     "axis": {**VECTOR3, "x-expected": "a list of 3 numbers [ax, ay, az] (the spring's own z)"},
     "roll_rad": ANGLE_RAD,
     "rotation": {
@@ -274,7 +274,7 @@ HARMONICS_SCHEMA = {
     "uniqueItems": True,
     "x-expected": "a list of harmonics drawn from [1, 2]",
 }
-LOAD_SCHEMA = object_schema(  # issue 11: an extra harmonic load
+LOAD_SCHEMA = object_schema(  # an extra harmonic load beside the slider-crank force
     {
         "harmonic": integer_schema(minimum=1, maximum=50),
         "force_N": {
@@ -299,7 +299,7 @@ LOAD_SCHEMA = object_schema(  # issue 11: an extra harmonic load
     },
     ("harmonic",),
 )
-GAS_SCHEMA = object_schema(  # issue 18: the cylinder pressure's torque
+GAS_SCHEMA = object_schema(  # the cylinder pressure's torque on the crank
     {
         "pressure": {
             "type": "string",
@@ -377,7 +377,7 @@ VARIANT_SCHEMA = object_schema(
         "target": {"type": "string", "minLength": 1},
         "rigidity": object_schema(RIGIDITY_PROPERTIES),
         "position": {"type": "array", "items": LENGTH_M, "minItems": 3, "maxItems": 3},
-        # issue 11 (casadi_model.variants): geometry and mount changes
+        # geometry and mount changes (casadi_model.variants)
         "helical": object_schema(HELICAL_SCHEMA["properties"]),
         "axis": MOUNT_PROPERTIES["axis"],
         "roll_rad": ANGLE_RAD,

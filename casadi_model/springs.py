@@ -7,7 +7,7 @@ Sources
   with ``S(r)`` the cross-product matrix (``S(r) v = r x v``). It is ``T^T k6 T`` with
   ``k6 = diag(k, kt)`` and ``T = [[I, -S(r)], [0, I]]`` the rigid-body transfer from the
   centre of mass to the spring point (``u_spring = u + theta x r``).
-* An inclined spring (issue 11, section 1): its rigidities are diagonal in its own axes, whose
+* An inclined spring: its rigidities are diagonal in its own axes, whose
   directions in pump coordinates are the columns of a rotation ``R3``; the block is
   ``T^T (R k6 R^T) T`` with ``R = diag(R3, R3)`` (a standard change of basis of a stiffness
   tensor, e.g. Harris' Shock and Vibration Handbook, ch. 3, "Vibration of a resiliently

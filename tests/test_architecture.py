@@ -260,3 +260,16 @@ def test_only_assembly_builds_a_model():
         if found:
             bad[str(f.relative_to(root))] = found
     assert bad == {}
+
+
+def test_no_comment_points_at_an_issue_number():
+    """A reader cannot see the tracker: comments and docstrings say what the code does, not
+    which issue asked for it."""
+    import re
+
+    found = []
+    for f in PACKAGE.rglob("*.py"):
+        for k, line in enumerate(f.read_text(encoding="utf-8").splitlines(), 1):
+            if re.search(r"\bissue\s+\d+", line, re.I):
+                found.append(f"{f.relative_to(PACKAGE.parent)}:{k}")
+    assert not found, f"issue numbers in the package: {found}"

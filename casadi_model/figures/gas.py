@@ -1,4 +1,4 @@
-"""The gas-torque figure (issue 18): cylinder pressure, crank torque and its harmonics.
+"""The gas-torque figure: cylinder pressure, crank torque and its harmonics.
 
 One figure per study of a pump with ``excitation.gas``: ``p(theta)`` (bar) over a revolution,
 ``T_g(theta)`` (N m) with its mean and the body moment rebuilt from the harmonics kept, and bars

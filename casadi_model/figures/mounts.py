@@ -1,4 +1,4 @@
-"""The figure of a mount-metric optimisation (issue 18): the decoupling ratio of every mode at
+"""The figure of a mount-metric optimisation: the decoupling ratio of every mode at
 the start and at the optimum.
 
 Examples

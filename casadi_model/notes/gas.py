@@ -1,5 +1,5 @@
 """The gas-torque section of the notes of every study of a pump with ``excitation.gas``
-(issue 18), written from the ``gas_torque`` summary numbers.
+written from the ``gas_torque`` summary numbers.
 
 Examples
 --------

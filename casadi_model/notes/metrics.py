@@ -1,4 +1,4 @@
-"""Notes on the mount metrics of a modal study (issue 18), written from the computed numbers.
+"""Notes on the mount metrics of a modal study, written from the computed numbers.
 
 Examples
 --------

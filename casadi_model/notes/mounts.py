@@ -1,4 +1,4 @@
-"""Notes of a mount-metric optimisation (issue 18), written from its summary's numbers."""
+"""Notes of a mount-metric optimisation, written from its summary's numbers."""
 
 from __future__ import annotations
 

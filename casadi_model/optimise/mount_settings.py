@@ -1,4 +1,4 @@
-"""Settings of an ``optimise`` study on mount metrics (issue 18): ``constraints.decoupling``,
+"""Settings of an ``optimise`` study on mount metrics: ``constraints.decoupling``,
 ``constraints.frequency_windows`` and the objectives ``decoupling`` / ``tra_alignment``
 (:mod:`casadi_model.optimise.mounts`). Cross-field checks raise a one-line
 :class:`~casadi_model.errors.StudyError` naming the key.

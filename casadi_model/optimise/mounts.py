@@ -1,4 +1,4 @@
-"""Mount metrics in the NLP (issue 18): energy decoupling and frequency windows as constraints,
+"""Mount metrics in the NLP: energy decoupling and frequency windows as constraints,
 ``decoupling`` and ``tra_alignment`` as objectives, with exact derivatives.
 
 The metrics belong to eigenpairs, which a plain NLP cannot differentiate through an eigensolver.

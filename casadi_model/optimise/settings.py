@@ -167,7 +167,7 @@ def _tie_of(study: Study, raw: dict, key: str) -> dict:
 
 def _refuse_rigidity_of_helical(study: Study, raw: dict, springs, key: str) -> None:
     """A rigidity variable on a spring given by its helical geometry is refused: its
-    rigidities follow the geometry (issue 11; a free kzz with kxx left behind is the error)."""
+    rigidities follow the geometry (a free kzz would leave kxx behind, a spring no coil can be)."""
     helical = [
         study.pump.springs[i].name for i in springs if study.pump.springs[i].helical is not None
     ]

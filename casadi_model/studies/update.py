@@ -9,7 +9,7 @@ allowed; see :mod:`casadi_model.update_parameters`), ``pairing: {min_mac}`` (def
 ``measured: {frf: <uff or csv>}`` with ``inputs`` (the impacts its rows name), ``quantity``
 (default accelerance) and ``damping_ratio`` (default: the measured modes' mean): the measured
 FRFs beside the initial and updated model's (``frf_overlay_<input>.png``, summary ``frf`` with
-the log10-magnitude rms of each); they are compared, not fitted (see the notes of issue 17).
+the log10-magnitude rms of each); they are compared, not fitted.
 
 Method: :mod:`casadi_model.updating` (MAC pairing, weighted residuals, IPOPT on the lifted
 eigenpairs with exact derivatives, covariance, identifiability).

@@ -1,4 +1,4 @@
-"""``kind: optimise`` on mount metrics (issue 18): the runner of a study whose objective is
+"""``kind: optimise`` on mount metrics: the runner of a study whose objective is
 ``decoupling`` or ``tra_alignment`` or that sets ``constraints.decoupling`` /
 ``constraints.frequency_windows`` (:mod:`casadi_model.optimise.mounts`).
 
