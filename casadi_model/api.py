@@ -212,7 +212,12 @@ class SweepSet:
         return len(self.sweeps)
 
     def to_frame(self) -> pd.DataFrame:
-        """Every variant's rows in one frame (column ``variant`` tells them apart)."""
+        """Every variant's rows in one frame (column ``variant`` tells them apart).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         return pd.concat([s.to_frame() for s in self.sweeps], ignore_index=True)
 
 

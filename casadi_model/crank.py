@@ -34,18 +34,59 @@ def harmonic_force_amplitudes(reciprocating_mass, crank_radius, rod_length, spee
     """Zero-peak amplitudes (N) of the first and second harmonic of ``m_r a(t)``.
 
     Works on numbers and on CasADi symbols alike.
+
+    Parameters
+    ----------
+    reciprocating_mass : float or casadi.SX
+        m_r (kg).
+    crank_radius, rod_length : float or casadi.SX
+        R and L (m).
+    speed : float or casadi.SX
+        Crank speed Omega (rad/s).
+
+    Returns
+    -------
+    F1, F2 : float or casadi.SX
+        ``m_r R Omega^2`` and ``m_r R^2 / L Omega^2`` (N).
     """
     a1 = reciprocating_mass * crank_radius * speed**2
     return a1, a1 * crank_radius / rod_length
 
 
 def shaking_force_direction(cylinder_offset):
-    """Generalised-force direction of the piston force: ``[1, 0, 0, 0, -b, 0]``."""
+    """Generalised-force direction of the piston force: ``[1, 0, 0, 0, -b, 0]``.
+
+    Parameters
+    ----------
+    cylinder_offset : float or casadi.SX
+        b, the cylinder axis's distance from the centre of mass (m): the arm of the x force
+        about y.
+
+    Returns
+    -------
+    casadi.DM or casadi.SX
+        6 x 1, in the DOF order x, y, z, theta_x, theta_y, theta_z.
+    """
     return ca.vertcat(1, 0, 0, 0, -cylinder_offset, 0)
 
 
 def piston_position_expr(theta, R, L, exact=True):
-    """Piston displacement from TDC (SX): Eq. 1 exactly, or its two-harmonic form (Eq. 2)."""
+    """Piston displacement from TDC (SX): Eq. 1 exactly, or its two-harmonic form (Eq. 2).
+
+    Parameters
+    ----------
+    theta : casadi.SX or float
+        Crank angle from top dead centre (rad).
+    R, L : casadi.SX or float
+        Crank radius and rod length (m).
+    exact : bool
+        Eq. 1 (True) or its two-harmonic expansion (Eq. 2).
+
+    Returns
+    -------
+    casadi.SX or float
+        The piston's displacement (m).
+    """
     if exact:
         return R * (1 - ca.cos(theta)) + L * (1 - ca.sqrt(1 - (R / L) ** 2 * ca.sin(theta) ** 2))
     return R * (1 - ca.cos(theta)) + R**2 / (2 * L) * ca.sin(theta) ** 2
@@ -114,6 +155,18 @@ def _slope_function(n: int) -> ca.Function:
 def piston_slope(theta, crank_radius, rod_length) -> np.ndarray:
     """``dx/dtheta`` (m/rad) of the exact piston displacement (Eq. 1), by CasADi's derivative
     of the same formula as :func:`piston_kinematics` (whose velocity is ``Omega dx/dtheta``).
+
+    Parameters
+    ----------
+    theta : array_like
+        Crank angles (rad).
+    crank_radius, rod_length : float
+        R and L (m).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``dx/dtheta`` at each angle (m/rad).
 
     Examples
     --------

@@ -49,7 +49,18 @@ CONVENTIONS = ("paper", "cycle_mean")
 
 
 def paper_energy_expr(model: PumpModel):
-    """``(KE, PE)`` of the ``paper`` convention as SX expressions of ``model.p``."""
+    """``(KE, PE)`` of the ``paper`` convention as SX expressions of ``model.p``.
+
+    Parameters
+    ----------
+    model : PumpModel
+        The symbolic model (:func:`casadi_model.assembly.model_for`).
+
+    Returns
+    -------
+    KE, PE : casadi.SX
+        Kinetic and potential energy (J).
+    """
     x = model.x_static + model.X_1
     ke = model.speed**2 / 2 * ca.dot(x, model.M @ x)
     pe = 0.5 * ca.dot(x, model.K @ x)
@@ -58,7 +69,18 @@ def paper_energy_expr(model: PumpModel):
 
 def cycle_mean_energy_expr(model: PumpModel):
     """``(KE, PE)`` of the ``cycle_mean`` convention as SX expressions of ``model.p`` (with
-    the imaginary parts of a complex model's amplitudes: phased loads, spring damping)."""
+    the imaginary parts of a complex model's amplitudes: phased loads, spring damping).
+
+    Parameters
+    ----------
+    model : PumpModel
+        The symbolic model.
+
+    Returns
+    -------
+    KE, PE : casadi.SX
+        Cycle-mean kinetic and elastic energy (J), summed over harmonics.
+    """
     ke = 0
     pe = 0
     for j, h in enumerate(model.harmonics):
@@ -75,7 +97,20 @@ def cycle_mean_energy_expr(model: PumpModel):
 def transmitted_expr(model: PumpModel):
     """``(T, force, moment)``: T = K X_h (6 x H; its real part ``K X_re - B_h X_im`` for a
     complex model, whose force is ``(K + i B_h) X_h``: springs and their dampers) and the summed
-    force and moment norms."""
+    force and moment norms.
+
+    Parameters
+    ----------
+    model : PumpModel
+        The symbolic model.
+
+    Returns
+    -------
+    T : casadi.SX
+        The transmitted force and moment per harmonic (6 x H; N, N m).
+    force, moment : casadi.SX
+        Euclidean norms of its force and moment parts summed over harmonics (N, N m).
+    """
     if not model.is_complex:
         T = model.K @ model.X_h
         force = 0
@@ -99,7 +134,18 @@ def transmitted_expr(model: PumpModel):
 def energy_function(key: ModelKey) -> ca.Function:
     """``p -> (paper KE, PE, total, cycle-mean KE, PE, total, force, moment)`` as one Function
     of the model of ``key`` (:func:`~casadi_model.assembly.model_key`: its inclined springs,
-    loads and spring damping)."""
+    loads and spring damping).
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+
+    Returns
+    -------
+    casadi.Function
+        Outputs named as :data:`ENERGY_OUTPUTS`; cached per key.
+    """
     model = model_for(key)
     pk, pp = paper_energy_expr(model)
     ck, cp = cycle_mean_energy_expr(model)
@@ -117,6 +163,11 @@ def energies(pump, harmonics=None) -> dict[str, float]:
     harmonics : sequence of int, optional
         Override of the pump's ``excitation.harmonics`` (the ``paper`` convention always uses
         the first harmonic only).
+
+    Returns
+    -------
+    dict of str to float
+        One entry per name of :data:`ENERGY_OUTPUTS`.
     """
     f = energy_function(model_for(pump, harmonics).key)
     values = f(parameter_vector(pump))

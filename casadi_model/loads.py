@@ -36,6 +36,11 @@ def load_force_expr(params):
     ----------
     params : casadi.SX or sequence
         ``(Fx, Fy, Fz, Mx, My, Mz, rho_x, rho_y, rho_z, phase)`` (N, N m, m, rad).
+
+    Returns
+    -------
+    re, im : casadi.SX
+        The 6-vector generalised force's real and imaginary parts (N, N m).
     """
     v = ca.SX(ca.vcat([params[i] for i in range(N_LOAD_PARAMETERS)]))
     force, moment, point, phase = v[0:3], v[3:6], v[6:9], v[9]
@@ -53,6 +58,11 @@ def harmonic_load_exprs(load_params, load_harmonics, harmonic):
     load_harmonics : sequence of int
         The harmonic of each load.
     harmonic : int
+
+    Returns
+    -------
+    re, im : casadi.SX
+        6-vectors (N, N m).
     """
     re, im = ca.SX.zeros(6, 1), ca.SX.zeros(6, 1)
     for params, h in zip(load_params, load_harmonics):

@@ -78,12 +78,27 @@ class ModalResult:
         return [DOF[i] for i in np.argmax(self.energy_share_pct, axis=1)]
 
     def block_of(self, mode: int) -> str:
-        """``"xz_thy"`` or ``"y_thx_thz"``: the decoupled block a mode lives in."""
+        """``"xz_thy"`` or ``"y_thx_thz"``: the decoupled block a mode lives in.
+
+        Parameters
+        ----------
+        mode : int
+            The mode's index (from 0).
+
+        Returns
+        -------
+        str
+        """
         share = self.energy_share_pct[mode]
         return "xz_thy" if share[list(BLOCK_XZTHY)].sum() >= 50.0 else "y_thx_thz"
 
     def to_frame(self) -> pd.DataFrame:
-        """One row per mode: ``mode, omega_rad_s, f_Hz, dominant_dof``, shapes, shares."""
+        """One row per mode: ``mode, omega_rad_s, f_Hz, dominant_dof``, shapes, shares.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         rows = {
             "mode": np.arange(1, self.omega_rad_s.size + 1),
             "omega_rad_s": self.omega_rad_s,
@@ -142,6 +157,11 @@ def mac(a, b, weight=None) -> np.ndarray:
     weight : (n, n) array_like, optional
         Weighting matrix (the mass matrix for the mass-weighted MAC); identity if omitted.
 
+    Returns
+    -------
+    numpy.ndarray
+        ``(ka, kb)``: MAC of column i of ``a`` with column j of ``b``, in [0, 1].
+
     Examples
     --------
     >>> mac(np.eye(2), np.array([[1.0, 1.0], [0.0, 1.0]])).round(3).tolist()
@@ -177,6 +197,11 @@ def paper_order_baseline(result: ModalResult, paper_rad_s) -> list[int]:
     result : ModalResult
     paper_rad_s : sequence of 6 floats
         The paper's f1..f6 (rad/s).
+
+    Returns
+    -------
+    list of int
+        ``order[n]``: our mode index (from 0) of the paper's f(n+1).
     """
     paper = np.asarray(paper_rad_s, dtype=float)
     order = [None] * 6
@@ -194,6 +219,13 @@ def paper_order_baseline(result: ModalResult, paper_rad_s) -> list[int]:
 def track_modes(reference: ModalResult, other: ModalResult) -> tuple[list[int], np.ndarray]:
     """For each reference mode, the mode of ``other`` with the same shape (mass-weighted MAC
     assignment, weighted with the reference's mass matrix).
+
+    Parameters
+    ----------
+    reference : ModalResult
+        The modes to follow (e.g. the baseline pump's).
+    other : ModalResult
+        The modes of a changed pump.
 
     Returns
     -------
@@ -246,6 +278,11 @@ def rpm_of(omega_rad_s):
     omega_rad_s : float or array_like
         Angular speed (rad/s).
 
+    Returns
+    -------
+    float or numpy.ndarray
+        The same speed in rpm.
+
     Examples
     --------
     >>> round(float(rpm_of(148.44)), 2)
@@ -257,6 +294,16 @@ def rpm_of(omega_rad_s):
 def rad_s_of(rpm):
     """The inverse of :func:`rpm_of`: rad/s from rpm.
 
+    Parameters
+    ----------
+    rpm : float or array_like
+        Speed in revolutions per minute.
+
+    Returns
+    -------
+    float or numpy.ndarray
+        The same speed in rad/s.
+
     Examples
     --------
     >>> round(float(rad_s_of(rpm_of(361.0))), 9)
@@ -267,6 +314,16 @@ def rad_s_of(rpm):
 
 def mode_labels(modal: ModalResult) -> list[str]:
     """``"mode 1 (z)"``-style labels, by ascending frequency and dominant DOF.
+
+    Parameters
+    ----------
+    modal : ModalResult
+        The modes to label.
+
+    Returns
+    -------
+    list of str
+        One label per mode, in the order of ``modal.omega_rad_s``.
 
     Examples
     --------

@@ -71,6 +71,13 @@ class Rigidity:
     ktz: float
 
     def as_tuple(self) -> tuple[float, ...]:
+        """The six rigidities in the order of :data:`RIGIDITY_KEYS`.
+
+        Returns
+        -------
+        tuple of float
+            ``(kxx, kyy, kzz, ktx, kty, ktz)`` (N/m, N m/rad).
+        """
         return tuple(getattr(self, k) for k in RIGIDITY_KEYS)
 
 
@@ -88,6 +95,12 @@ class Spring:
         A label several springs share (``suspension``); a study may target it.
     helical : dict, optional
         The helical geometry the rigidities were computed from, when given that way.
+    orientation : tuple of 3 float
+        ``(tilt, azimuth, roll)`` of the spring's own axes (rad; zeros: upright, as Eq. 8).
+    loss_factor : float
+        Hysteretic damping eta: complex stiffness ``(1 + i eta) k``.
+    viscous : tuple of 6 float
+        Viscous damping ``(cxx .. ctz)`` in the spring's own axes (N s/m, N m s/rad).
 
     Examples
     --------
@@ -106,11 +119,21 @@ class Spring:
     viscous: tuple[float, ...] = (0.0,) * 6  # (cxx .. ctz) in the spring's own axes, N s/m
 
     def parameters(self) -> tuple[float, ...]:
-        """(kxx, kyy, kzz, ktx, kty, ktz, rx, ry, rz) in SI units."""
+        """(kxx, kyy, kzz, ktx, kty, ktz, rx, ry, rz) in SI units.
+
+        Returns
+        -------
+        tuple of float
+        """
         return self.rigidity.as_tuple() + tuple(self.position)
 
     def tail_parameters(self) -> tuple[float, ...]:
-        """(tilt, azimuth, roll, loss_factor, cxx .. ctz): :data:`SPRING_TAIL_PARAMETERS`."""
+        """(tilt, azimuth, roll, loss_factor, cxx .. ctz): :data:`SPRING_TAIL_PARAMETERS`.
+
+        Returns
+        -------
+        tuple of float
+        """
         return (
             tuple(float(v) for v in self.orientation)
             + (float(self.loss_factor),)
@@ -205,6 +228,13 @@ class MassProperties:
     Iyz: float = 0.0
 
     def as_tuple(self) -> tuple[float, ...]:
+        """The mass and inertia entries of the parameter vector.
+
+        Returns
+        -------
+        tuple of float
+            ``(m, Ixx, Iyy, Izz, Ixy, Ixz, Iyz)`` (kg, kg m^2).
+        """
         return (self.m,) + tuple(getattr(self, k) for k in INERTIA_KEYS)
 
 
@@ -223,6 +253,13 @@ class Excitation:
         Slider-crank geometry (m).
     harmonics : tuple of int
         Harmonics of the crank speed in the force (``(1,)``: the first only).
+    loads : tuple of HarmonicLoad
+        Extra harmonic loads beside the slider-crank force (motor ripple, the gas torque's body
+        moment).
+    slider_crank : bool
+        Whether the slider-crank force acts (``false``: the loads alone).
+    gas : GasExcitation, optional
+        The cylinder-pressure curve and its torque, when the pump file gives one.
 
     Examples
     --------
@@ -289,6 +326,15 @@ class Pump:
     def select(self, target: str) -> tuple[int, ...]:
         """Indices of the springs whose ``name`` or ``group`` is ``target``.
 
+        Parameters
+        ----------
+        target : str
+            A spring name or group.
+
+        Returns
+        -------
+        tuple of int
+
         Raises
         ------
         KeyError
@@ -338,14 +384,33 @@ class Pump:
         return out
 
     def targets(self) -> list[str]:
-        """Every name and group a study may target."""
+        """Every name and group a study may target.
+
+        Returns
+        -------
+        list of str
+            Spring names first, then the groups.
+        """
         out = [s.name for s in self.springs]
         out += sorted({s.group for s in self.springs if s.group and s.group not in out})
         return out
 
     # -- modification ----------------------------------------------------------------------
     def with_rigidity(self, target: str, overrides: dict) -> Pump:
-        """A copy with some rigidities of the targeted springs replaced."""
+        """A copy with some rigidities of the targeted springs replaced.
+
+        Parameters
+        ----------
+        target : str
+            A spring name or group.
+        overrides : dict
+            ``{kxx..ktz: value}`` (SI); the springs lose their helical geometry (their rigidities
+            are now given).
+
+        Returns
+        -------
+        Pump
+        """
         idx = set(self.select(target))
         springs = tuple(
             replace(s, rigidity=replace(s.rigidity, **overrides), helical=None) if i in idx else s
@@ -354,7 +419,19 @@ class Pump:
         return replace(self, springs=springs)
 
     def with_position(self, target: str, position) -> Pump:
-        """A copy with the targeted springs moved to ``position`` (m)."""
+        """A copy with the targeted springs moved to ``position`` (m).
+
+        Parameters
+        ----------
+        target : str
+            A spring name or group.
+        position : sequence of 3 float
+            The new position from the centre of mass (m).
+
+        Returns
+        -------
+        Pump
+        """
         idx = set(self.select(target))
         springs = tuple(
             replace(s, position=tuple(float(v) for v in position)) if i in idx else s
@@ -363,7 +440,21 @@ class Pump:
         return replace(self, springs=springs)
 
     def with_spring_parameter(self, target: str, parameter: str, value: float) -> Pump:
-        """A copy with one of ``kxx..ktz, rx, ry, rz`` set on every targeted spring."""
+        """A copy with one of ``kxx..ktz, rx, ry, rz`` set on every targeted spring.
+
+        Parameters
+        ----------
+        target : str
+            A spring name or group.
+        parameter : str
+            ``kxx..ktz`` or ``rx, ry, rz``.
+        value : float
+            The new value (SI).
+
+        Returns
+        -------
+        Pump
+        """
         if parameter in RIGIDITY_KEYS:
             return self.with_rigidity(target, {parameter: float(value)})
         axis = POSITION_KEYS.index(parameter)
@@ -437,7 +528,17 @@ class Pump:
         return pump
 
     def with_excitation(self, **changes) -> Pump:
-        """A copy with excitation fields replaced (``speed``, ``harmonics``, ...)."""
+        """A copy with excitation fields replaced (``speed``, ``harmonics``, ...).
+
+        Parameters
+        ----------
+        **changes
+            :class:`Excitation` fields and their new values.
+
+        Returns
+        -------
+        Pump
+        """
         if "harmonics" in changes:
             changes["harmonics"] = tuple(changes["harmonics"])
         return replace(self, excitation=replace(self.excitation, **changes))

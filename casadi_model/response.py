@@ -71,7 +71,22 @@ DOF_COLUMNS = tuple(f"{d}_{u}" for d, u in zip(DOF, DOF_UNITS))
 
 
 def complex_amplitude_expr(K, M, C, w, F):
-    """``(X_re, X_im)`` of ``(K - w^2 M + i w C) X = F`` as SX (real 12x12 solve)."""
+    """``(X_re, X_im)`` of ``(K - w^2 M + i w C) X = F`` as SX (real 12x12 solve).
+
+    Parameters
+    ----------
+    K, M, C : casadi.SX
+        Stiffness, mass and viscous damping matrices (n x n).
+    w : casadi.SX or float
+        Circular frequency of the harmonic (rad/s).
+    F : casadi.SX
+        Force vector (n x 1).
+
+    Returns
+    -------
+    X_re, X_im : casadi.SX
+        Real and imaginary parts of the amplitude (n x 1).
+    """
     A = K - w**2 * M
     big = ca.vertcat(ca.horzcat(A, -w * C), ca.horzcat(w * C, A))
     sol = ca.solve(big, ca.vertcat(F, ca.SX.zeros(6, 1)))
@@ -88,6 +103,16 @@ def response_function(key: ModelKey) -> ca.Function:
     the energy outputs follow :func:`casadi_model.energy.complex_energy_exprs`. ``key`` is the
     pump's :func:`~casadi_model.assembly.model_key` (an undamped pump without loads: those go to
     :func:`spring_damped_response_function`).
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key (:func:`casadi_model.assembly.model_key` of a pump).
+
+    Returns
+    -------
+    casadi.Function
+        Cached per key.
     """
     model = model_for(key)
     n_springs = key.n_springs
@@ -126,6 +151,18 @@ def response_function(key: ModelKey) -> ca.Function:
 def modal_damping_matrix(modal: ModalResult, damping_ratio: float) -> np.ndarray:
     """``C = M Phi diag(2 zeta omega_j) Phi^T M`` for one modal damping ratio ``zeta``.
 
+    Parameters
+    ----------
+    modal : ModalResult
+        Mass-normalised modes and the mass matrix they are normalised with.
+    damping_ratio : float
+        Modal damping ratio zeta of every mode.
+
+    Returns
+    -------
+    numpy.ndarray
+        The (6, 6) viscous damping matrix (N s/m, N m s/rad).
+
     Examples
     --------
     >>> m = eigenmodes(np.diag([4.0, 9.0]), np.eye(2))
@@ -137,7 +174,18 @@ def modal_damping_matrix(modal: ModalResult, damping_ratio: float) -> np.ndarray
 
 
 def modal_of(pump: Pump) -> ModalResult:
-    """Modes of a pump from M and K evaluated through the model's CasADi Functions."""
+    """Modes of a pump from M and K evaluated through the model's CasADi Functions.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump (its model through :func:`casadi_model.assembly.model_for`).
+
+    Returns
+    -------
+    ModalResult
+        The same as :func:`casadi_model.modal_analysis` of the pump.
+    """
     model = model_for(pump)
     p = parameter_vector(pump)
     return eigenmodes(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
@@ -145,6 +193,22 @@ def modal_of(pump: Pump) -> ModalResult:
 
 def resonances_at(modal: ModalResult, speed: float, harmonics, rel: float = RESONANCE_REL):
     """``(mode, h)`` pairs with ``|h speed - omega_mode| <= rel * omega_mode`` (mode from 0).
+
+    Parameters
+    ----------
+    modal : ModalResult
+        The pump's modes.
+    speed : float
+        Crank speed Omega (rad/s).
+    harmonics : sequence of int
+        The harmonics h of the excitation.
+    rel : float
+        Relative distance counted as a resonance.
+
+    Returns
+    -------
+    list of (int, int)
+        ``(mode, h)`` of every resonance at this speed.
 
     Examples
     --------
@@ -213,7 +277,12 @@ class SteadyState:
 
     def spring_force_frame(self) -> pd.DataFrame:
         """One row per spring and harmonic: ``spring, harmonic, fx_amp_N, fy_amp_N, fz_amp_N,
-        force_amp_N`` (zero-peak magnitudes; ``force_amp_N`` of the 3-vector)."""
+        force_amp_N`` (zero-peak magnitudes; ``force_amp_N`` of the 3-vector).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         rows = []
         for i, name in enumerate(self.spring_names):
             for j, h in enumerate(self.harmonics):
@@ -243,6 +312,16 @@ class SteadyState:
     def displacement(self, t) -> np.ndarray:
         """``x(t) = x_s + sum_h Re(X_h exp(i h Omega t))`` as an (n, 6) array.
 
+        Parameters
+        ----------
+        t : array_like
+            Times (s).
+
+        Returns
+        -------
+        numpy.ndarray
+            (n, 6) displacements (m, rad).
+
         Examples
         --------
         >>> r = SteadyState(2.0, (1,), 0.0, np.zeros(6), np.ones((6, 1)) + 0j,
@@ -259,7 +338,12 @@ class SteadyState:
     def to_frame(self) -> pd.DataFrame:
         """Rows ``harmonic`` 0 (static sag) and each harmonic's amplitude, DOF columns with
         units (``x_m`` ... ``thz_rad``); damped, the amplitude rows hold magnitudes and
-        ``*_phase_rad`` columns the phases."""
+        ``*_phase_rad`` columns the phases.
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         rows = [{"harmonic": 0, **dict(zip(DOF_COLUMNS, self.static + 0.0))}]  # no -0
         damped = self.is_damped
         for j, h in enumerate(self.harmonics):
@@ -289,6 +373,11 @@ def steady_state(
         Modal damping ratio of every mode (0: undamped, as in the paper).
     source : str
         Named in error messages (the study file).
+
+    Returns
+    -------
+    SteadyState
+        Static sag, complex amplitudes per harmonic, energies and transmitted forces.
 
     Raises
     ------
@@ -370,6 +459,16 @@ def spring_damped_response_function(key: ModelKey) -> ca.Function:
     damping dissipates per cycle of each harmonic, ``pi X^H B_h X``; ``input_work_J`` (1 x H)
     the work of the force per cycle, ``pi (F_im . X_re - F_re . X_im)`` (equal in steady state);
     the energy outputs with the transmitted force and moment of ``T``.
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key (:func:`casadi_model.assembly.model_key` of a pump).
+
+    Returns
+    -------
+    casadi.Function
+        Cached per key.
     """
     model = model_for(key)
     n_springs = key.n_springs
@@ -447,6 +546,11 @@ def spring_damped_steady_state(
         Modal damping ratio added to the springs' damping (0: none).
     source : str
         Named in error messages (the study file).
+
+    Returns
+    -------
+    SpringDampedSteadyState
+        As :class:`SteadyState`, the amplitudes complex.
 
     Raises
     ------

@@ -253,6 +253,9 @@ class ChunkedTable:
         The file format :meth:`StudyResult.save` writes (``<name>.csv`` or ``<name>.parquet``).
     path : pathlib.Path, optional
         The file the table is already written to (spooled), in format ``fmt``.
+    keep : object, optional
+        What keeps a spooled file alive (a :class:`tempfile.TemporaryDirectory`, removed with
+        the table).
 
     Examples
     --------
@@ -264,11 +267,15 @@ class ChunkedTable:
     chunks: Callable[[], Iterator[pd.DataFrame]]
     fmt: str = "csv"
     path: Path | None = None
-    #: what keeps a spooled file alive (a :class:`tempfile.TemporaryDirectory`, removed with it)
     keep: object = field(default=None, repr=False, compare=False)
 
     def to_frame(self) -> pd.DataFrame:
-        """All chunks in one DataFrame (for tables that fit in memory)."""
+        """All chunks in one DataFrame (for tables that fit in memory).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         return pd.concat(list(self.chunks()), ignore_index=True)
 
 
@@ -438,6 +445,10 @@ class StudyResult:
 
     def plotly_figure_names(self) -> list[str]:
         """Names of the interactive figures :meth:`figure` builds with ``backend="plotly"``.
+
+        Returns
+        -------
+        list of str
 
         Examples
         --------

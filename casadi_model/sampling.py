@@ -256,6 +256,21 @@ def _entry_columns(pump, entry: dict, file, key: str) -> list[list[str]]:
 def scatter_spec(pump, scatter: list[dict], file=None, key: str = "scatter") -> ScatterSpec:
     """Validate a ``scatter`` list against a pump and build its :class:`ScatterSpec`.
 
+    Parameters
+    ----------
+    pump : Pump
+        The nominal pump.
+    scatter : list of dict
+        A study's ``scatter`` entries.
+    file : str, optional
+        The study file (for messages).
+    key : str
+        The key of the list (for messages).
+
+    Returns
+    -------
+    ScatterSpec
+
     Raises
     ------
     StudyError
@@ -304,6 +319,17 @@ def chunk_seed(seed: int, chunk: int) -> np.random.SeedSequence:
     >>> b = np.random.SeedSequence(7).spawn(4)[3].generate_state(2)
     >>> bool((a == b).all())
     True
+
+    Parameters
+    ----------
+    seed : int
+        The study's seed.
+    chunk : int
+        The chunk's index.
+
+    Returns
+    -------
+    numpy.random.SeedSequence
     """
     return np.random.SeedSequence(seed, spawn_key=(chunk,))
 
@@ -322,6 +348,11 @@ def unit_samples(
         The chunk's index (the stream of ``lhs`` and ``random``).
     start, count : int
         First row and number of rows (``sobol`` fast-forwards its one sequence to ``start``).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(count, dimension)`` in [0, 1).
 
     Examples
     --------
@@ -354,6 +385,20 @@ def saltelli_rows(dimension: int, seed: int, base_start: int, base_count: int) -
     ``SALib.sample.sobol.sample(problem, N, calc_second_order=True, seed=seed)`` orders them
     (unit bounds), computed from the one scrambled Sobol sequence of dimension ``2 D``
     fast-forwarded to ``base_start``: a chunk of base points needs no other chunk.
+
+    Parameters
+    ----------
+    dimension : int
+        D, the number of factors.
+    seed : int
+        The study's seed.
+    base_start, base_count : int
+        First base point and number of base points.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(base_count (2 D + 2), D)`` in [0, 1].
 
     Examples
     --------

@@ -59,7 +59,18 @@ PARALLEL_TOL = 1e-12  # 1 - a_x^2 below this: the axis is parallel to pump x
 
 
 def cross_matrix(r):
-    """The cross-product matrix ``S(r)`` with ``S(r) @ v = r x v`` (CasADi SX or numbers)."""
+    """The cross-product matrix ``S(r)`` with ``S(r) @ v = r x v`` (CasADi SX or numbers).
+
+    Parameters
+    ----------
+    r : sequence of 3 or casadi.SX
+        The vector (m).
+
+    Returns
+    -------
+    casadi.SX or numpy.ndarray
+        The 3 x 3 skew-symmetric matrix.
+    """
     rx, ry, rz = r[0], r[1], r[2]
     return ca.vertcat(
         ca.horzcat(0, -rz, ry),
@@ -69,7 +80,20 @@ def cross_matrix(r):
 
 
 def axis_from_angles(tilt, azimuth):
-    """The spring's own z axis ``(sin t cos az, sin t sin az, cos t)`` (SX 3-vector)."""
+    """The spring's own z axis ``(sin t cos az, sin t sin az, cos t)`` (SX 3-vector).
+
+    Parameters
+    ----------
+    tilt : float or casadi.SX
+        Angle of the axis from pump z (rad).
+    azimuth : float or casadi.SX
+        Angle of its horizontal projection from pump x towards y (rad).
+
+    Returns
+    -------
+    casadi.SX
+        The unit axis (3 x 1).
+    """
     return ca.vertcat(ca.sin(tilt) * ca.cos(azimuth), ca.sin(tilt) * ca.sin(azimuth), ca.cos(tilt))
 
 
@@ -107,6 +131,18 @@ def angles_from_axis(axis, roll: float = 0.0) -> tuple[float, float, float]:
 
     >>> [round(v, 6) for v in angles_from_axis([1.0, 0.0, 0.0])]
     [1.570796, 0.0, 0.0]
+
+    Parameters
+    ----------
+    axis : sequence of 3 float
+        The spring's own z direction in pump coordinates.
+    roll : float
+        Its roll about that axis (rad).
+
+    Returns
+    -------
+    tuple of float
+        ``(tilt, azimuth, roll)`` (rad).
     """
     ax, ay, az = (float(v) for v in axis)
     return math.atan2(math.hypot(ax, ay), az), math.atan2(ay, ax), float(roll)
@@ -118,6 +154,16 @@ def angles_from_rotation(rotation) -> tuple[float, float, float]:
     >>> R = np.asarray(ca.evalf(rotation_from_angles(0.3, -1.2, 0.7)))
     >>> [round(v, 12) for v in angles_from_rotation(R)]
     [0.3, -1.2, 0.7]
+
+    Parameters
+    ----------
+    rotation : (3, 3) array_like
+        Columns the spring's own x, y, z in pump coordinates.
+
+    Returns
+    -------
+    tuple of float
+        ``(tilt, azimuth, roll)`` (rad).
     """
     R = np.asarray(rotation, dtype=float)
     tilt, azimuth, _ = angles_from_axis(R[:, 2])
@@ -134,6 +180,18 @@ def orthonormalised(rotation, tol: float = 1e-6) -> np.ndarray | None:
     [0.0, 0.0, 1.0]
     >>> orthonormalised([[1, 0, 0], [0, 1, 0], [0, 0, -1]]) is None
     True
+
+    Parameters
+    ----------
+    rotation : (3, 3) array_like
+        A file's ``rotation``.
+    tol : float
+        Largest entry of ``R^T R - I`` accepted.
+
+    Returns
+    -------
+    numpy.ndarray or None
+        The orthonormalised rotation, or ``None`` when ``rotation`` is not one.
     """
     R = np.asarray(rotation, dtype=float)
     if R.shape != (3, 3) or not np.all(np.isfinite(R)):
@@ -177,7 +235,20 @@ def spring_stiffness_block(params, angles=None):
 
 
 def oriented_diagonal(diagonal, angles=None):
-    """``R3 diag(k) R3^T`` (SX 3x3); ``diag(k)`` itself when ``angles`` is ``None``."""
+    """``R3 diag(k) R3^T`` (SX 3x3); ``diag(k)`` itself when ``angles`` is ``None``.
+
+    Parameters
+    ----------
+    diagonal : sequence of 3
+        Rigidities in the spring's own axes (SX or numbers).
+    angles : sequence of 3, optional
+        ``(tilt, azimuth, roll)`` of the spring (rad).
+
+    Returns
+    -------
+    casadi.SX
+        The 3 x 3 rigidity in pump axes.
+    """
     k = ca.diag(ca.vcat([diagonal[i] for i in range(3)]))
     if angles is None:
         return k
@@ -187,7 +258,20 @@ def oriented_diagonal(diagonal, angles=None):
 
 def transfer_block(k, kt, r):
     """``T^T diag(k, kt) T`` for 3x3 ``k`` (translation) and ``kt`` (rotation) at point ``r``:
-    ``[[k, -k S], [S k, kt - S k S]]`` (``S = S(r)``; for symmetric ``k``, ``S^T = -S``)."""
+    ``[[k, -k S], [S k, kt - S k S]]`` (``S = S(r)``; for symmetric ``k``, ``S^T = -S``).
+
+    Parameters
+    ----------
+    k, kt : casadi.SX
+        3 x 3 translational (N/m) and rotational (N m/rad) rigidities in pump axes.
+    r : sequence of 3
+        The spring's position from the centre of mass (m).
+
+    Returns
+    -------
+    casadi.SX
+        The spring's 6 x 6 block of K (Eq. 8 for an upright spring).
+    """
     s = cross_matrix(r)
     top = ca.horzcat(k, -k @ s)
     bottom = ca.horzcat(s @ k, kt - s @ k @ s)

@@ -53,7 +53,21 @@ GROUPS = {"translations": (0, 1, 2), "rotations": (3, 4, 5)}
 
 
 def integrator_for(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e-15):
-    """A CasADi CVODES integrator of ``M x'' + K x = F(t)`` over ``t_grid`` (parameter ``p``)."""
+    """A CasADi CVODES integrator of ``M x'' + K x = F(t)`` over ``t_grid`` (parameter ``p``).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    t_grid : array_like
+        Output times (s), from 0.
+    reltol, abstol : float
+        CVODES tolerances.
+
+    Returns
+    -------
+    casadi.Function
+    """
     model = model_for(pump)
     x = ca.SX.sym("x", 6)
     v = ca.SX.sym("v", 6)
@@ -78,7 +92,22 @@ def integrator_for(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e
 
 
 def integrate(pump: Pump, t_grid, reltol: float = 1e-12, abstol: float = 1e-15) -> np.ndarray:
-    """Displacements (n, 6) at ``t_grid`` (starting at 0) from CVODES, pump at rest at t = 0."""
+    """Displacements (n, 6) at ``t_grid`` (starting at 0) from CVODES, pump at rest at t = 0.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    t_grid : array_like
+        Output times (s), from 0.
+    reltol, abstol : float
+        CVODES tolerances.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, 6) displacements (m, rad).
+    """
     t_grid = np.asarray(t_grid, dtype=float)
     _refuse_hysteretic(pump)
     f = integrator_for(pump, t_grid, reltol, abstol)
@@ -107,6 +136,18 @@ def damped_exact_response(pump: Pump, t) -> np.ndarray:
     ``z(t) = z_p(t) + V exp(Lambda t) V^-1 (z(0) - z_p(0))`` with the particular solution
     ``z_p = [x_s, 0] + sum_h Re(Z_h exp(i h Omega t))``, ``(i h Omega - A) Z_h = [0;
     M^-1 (F_h + i F_h_im)]`` and ``A = V Lambda V^-1`` (numpy; the damped modes are complex).
+
+    Parameters
+    ----------
+    pump : Pump
+        A pump whose springs carry viscous dampers.
+    t : array_like
+        Times (s).
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, 6) displacements (m, rad).
     """
     t = np.asarray(t, dtype=float)
     model = model_for(pump)
@@ -133,7 +174,20 @@ def damped_exact_response(pump: Pump, t) -> np.ndarray:
 
 def exact_response(pump: Pump, t) -> np.ndarray:
     """The closed-form modal solution (n, 6) at times ``t`` (see module docstring); with the
-    springs' viscous dampers :func:`damped_exact_response`."""
+    springs' viscous dampers :func:`damped_exact_response`.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    t : array_like
+        Times (s).
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, 6) displacements (m, rad).
+    """
     _refuse_hysteretic(pump)
     if has_spring_damping(pump):
         return damped_exact_response(pump, t)
@@ -244,6 +298,11 @@ def time_history(
         Number of output times, including t = 0.
     reltol, abstol : float
         CVODES tolerances.
+
+    Returns
+    -------
+    TimeHistory
+        CVODES and exact solutions at the same times.
     """
     t = np.linspace(0.0, t_end_s, samples)
     model = model_for(pump)

@@ -21,7 +21,20 @@ CHUNK = 8192  # speeds per block: the block's arrays stay in cache (fastest here
 def force_of_speed(key: ModelKey, imaginary: bool = False) -> ca.Function:
     """``(p, Omega) -> (F_1, F_h)``: the force vectors of the model of ``key``
     (:func:`~casadi_model.assembly.model_key`) with the speed replaced (their imaginary parts,
-    the extra loads' phases, with ``imaginary``)."""
+    the extra loads' phases, with ``imaginary``).
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+    imaginary : bool
+        The imaginary parts (phased loads) instead of the real ones.
+
+    Returns
+    -------
+    casadi.Function
+        Cached per key.
+    """
     model = model_for(key)
     w = ca.SX.sym("Omega")
     p_w = ca.vertcat(model.p[:8], w, model.p[9:])
@@ -33,7 +46,26 @@ def force_of_speed(key: ModelKey, imaginary: bool = False) -> ca.Function:
 def mapped_forces(forces: ca.Function, w: np.ndarray, n_harmonics: int, block: int = 8192):
     """Evaluate ``forces`` (Omega -> F_1, F_h) over ``w``: one map of ``block`` speeds, called
     block by block through CasADi's zero-copy buffer interface (a map's construction costs
-    more per element than its evaluation). Returns F_1 (6, n) and F_h (6, H, n)."""
+    more per element than its evaluation). Returns F_1 (6, n) and F_h (6, H, n).
+
+    Parameters
+    ----------
+    forces : casadi.Function
+        ``Omega -> (F_1, F_h)`` of one pump.
+    w : numpy.ndarray
+        Speeds (rad/s), (n,).
+    n_harmonics : int
+        H, the columns of ``F_h``.
+    block : int
+        Speeds per mapped call.
+
+    Returns
+    -------
+    F_1 : numpy.ndarray
+        (6, n) first-harmonic forces (N, N m).
+    F_h : numpy.ndarray
+        (6, H, n) forces of each harmonic.
+    """
     n = w.size
     block = max(1, min(block, n))
     f1 = np.empty((n, 6))  # C-order (n, 6) is CasADi's column-major 6 x n
@@ -62,6 +94,20 @@ def driven_modes(modal: ModalResult, forces: np.ndarray, rel: float = DRIVEN_REL
     """Bool per mode: does any column of ``forces`` (n x k, real or complex: a phased load's
     imaginary part drives as much as its real part) drive it (modal participation)?
 
+    Parameters
+    ----------
+    modal : ModalResult
+        The pump's modes.
+    forces : numpy.ndarray
+        Force vectors as columns (n x k).
+    rel : float
+        A modal force below ``rel`` times the largest counts as zero.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        One flag per mode.
+
     Examples
     --------
     >>> from casadi_model.modal import eigenmodes
@@ -77,7 +123,22 @@ def driven_modes(modal: ModalResult, forces: np.ndarray, rel: float = DRIVEN_REL
 
 
 def resonance_speeds(modal: ModalResult, driven, harmonics) -> list[tuple[float, int, int]]:
-    """``(speed, mode, h)`` with ``h speed = omega_mode`` for each driven mode and harmonic."""
+    """``(speed, mode, h)`` with ``h speed = omega_mode`` for each driven mode and harmonic.
+
+    Parameters
+    ----------
+    modal : ModalResult
+        The pump's modes.
+    driven : array_like of bool
+        The modes the force drives (:func:`driven_modes`).
+    harmonics : sequence of int
+        The harmonics h of the excitation.
+
+    Returns
+    -------
+    list of (float, int, int)
+        Sorted by speed (rad/s); modes from 0.
+    """
     return sorted(
         (float(modal.omega_rad_s[j] / h), j, h) for h in harmonics for j in np.flatnonzero(driven)
     )
@@ -85,7 +146,24 @@ def resonance_speeds(modal: ModalResult, driven, harmonics) -> list[tuple[float,
 
 def resonant_mask(w, omega, driven, harmonics):
     """Bool (n,): ``h w`` within :data:`RESONANCE_REL` of a driven frequency, any ``h``
-    (tested only for the resonances within the block's range of speeds)."""
+    (tested only for the resonances within the block's range of speeds).
+
+    Parameters
+    ----------
+    w : numpy.ndarray
+        Speeds (rad/s).
+    omega : numpy.ndarray
+        Natural frequencies (rad/s).
+    driven : numpy.ndarray of bool
+        The driven modes.
+    harmonics : sequence of int
+        The harmonics h.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        True at the resonant speeds.
+    """
     hit = np.zeros(w.shape, dtype=bool)
     if not w.size:
         return hit

@@ -52,7 +52,23 @@ def speed_grid(
 def refinement_points(
     start, stop, centres, points_per_side=30, closest_rel=1e-6, farthest_rel=1e-2
 ) -> np.ndarray:
-    """The refinement speeds of :func:`speed_grid` (centres included), sorted, in range."""
+    """The refinement speeds of :func:`speed_grid` (centres included), sorted, in range.
+
+    Parameters
+    ----------
+    start, stop : float
+        Range (rad/s).
+    centres : sequence of float
+        Resonance speeds (rad/s).
+    points_per_side : int
+        Points on each side of a centre.
+    closest_rel, farthest_rel : float
+        Relative distances of the nearest and farthest points.
+
+    Returns
+    -------
+    numpy.ndarray
+    """
     centres = np.asarray([c for c in centres if start <= c <= stop], dtype=float)
     parts = [centres]
     if points_per_side > 0 and centres.size:
@@ -73,6 +89,19 @@ def speed_grid_chunks(
     chunk: int = 65_536,
 ):
     """:func:`speed_grid` in chunks of about ``chunk`` uniform speeds, in bounded memory.
+
+    Parameters
+    ----------
+    start, stop : float
+        Range (rad/s).
+    count : int
+        Points of the uniform grid.
+    centres : sequence of float
+        Resonance speeds to refine around (rad/s).
+    points_per_side, closest_rel, farthest_rel
+        As :func:`speed_grid`.
+    chunk : int
+        Uniform speeds per chunk.
 
     Yields
     ------
@@ -108,6 +137,24 @@ def crosscheck_sample(
     The spread speeds are ``spread`` points of the uniform grid, evenly spaced in index (the
     whole uniform grid when it has at most ``spread`` points); the neighbourhoods are every
     refinement speed around every resonance (the resonance itself excluded: ``inf`` there).
+
+    Parameters
+    ----------
+    start, stop : float
+        Range of the uniform grid (rad/s).
+    count : int
+        Points of the uniform grid.
+    centres : sequence of float
+        Resonance speeds (rad/s).
+    refinement : dict
+        The study's ``refinement`` (:func:`refinement_options`).
+    spread : int
+        Number of spread speeds.
+
+    Returns
+    -------
+    spread_speeds, near : numpy.ndarray
+        The sampled uniform speeds and the refinement speeds around the resonances (rad/s).
 
     Examples
     --------

@@ -92,6 +92,17 @@ def _quadratic_in_speed(forces: ca.Function, n_harmonics: int):
 def modal_constants(pump: Pump, damping_ratio: float = 0.0) -> ModalConstants:
     """M, K, x_s, the forces (CasADi Functions) and the modes, reduced to what a sweep needs.
 
+    Parameters
+    ----------
+    pump : Pump
+        The pump (no extra loads: :mod:`casadi_model.sweeps.loaded` takes those).
+    damping_ratio : float
+        Modal damping ratio of every mode.
+
+    Returns
+    -------
+    ModalConstants
+
     Examples
     --------
     >>> from casadi_model.loader import load_pump
@@ -240,7 +251,28 @@ def blocked_values(
     c: ModalConstants, w: np.ndarray, block: int = CHUNK, values=None, resonance=None
 ):
     """:func:`_chunk_values` over ``w`` in cache-sized blocks (into ``values``, a dict of
-    arrays like ``w``, and ``resonance`` when given)."""
+    arrays like ``w``, and ``resonance`` when given).
+
+    Parameters
+    ----------
+    c : ModalConstants
+        The pump's constants.
+    w : numpy.ndarray
+        Speeds (rad/s).
+    block : int
+        Speeds per block.
+    values : dict, optional
+        Column -> array like ``w`` to write into.
+    resonance : numpy.ndarray, optional
+        Bool array like ``w`` to write into.
+
+    Returns
+    -------
+    values : dict
+        Column -> array of every :data:`~casadi_model.sweeps.result.NUMERIC_COLUMNS`.
+    resonance : numpy.ndarray of bool
+        True at resonant speeds.
+    """
     if w.size <= block and values is None:
         return _chunk_values(c, w)
     if values is None:

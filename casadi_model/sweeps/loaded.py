@@ -92,7 +92,25 @@ def loaded_modal_sweep(
 
 def loaded_forces(pump: Pump, p, harmonics, modal: ModalResult):
     """The forces of a loaded pump as Functions of Omega alone (real and imaginary parts:
-    the loads' phases), the modes they drive, per harmonic, and by the first harmonic."""
+    the loads' phases), the modes they drive, per harmonic, and by the first harmonic.
+
+    Parameters
+    ----------
+    pump : Pump
+        A pump with extra loads.
+    p : numpy.ndarray
+        Its parameter vector.
+    harmonics : sequence of int
+        The solved harmonics.
+    modal : ModalResult
+        Its modes.
+
+    Returns
+    -------
+    tuple
+        ``(forces, forces_im, driven, by_harmonic, by_first)``: the two Functions of Omega,
+        the modes any force drives, those each harmonic drives, and those the first drives.
+    """
     w_sym = ca.SX.sym("Omega")
     key = model_key(pump)
     forces = ca.Function("forces_of_speed", [w_sym], force_of_speed(key)(ca.DM(p), w_sym))

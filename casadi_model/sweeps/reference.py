@@ -21,7 +21,22 @@ from .result import NUMERIC_COLUMNS
 
 def casadi_sweep(pump: Pump, speeds, damping_ratio: float = 0.0) -> dict[str, np.ndarray]:
     """The :data:`NUMERIC_COLUMNS` from the CasADi response Function mapped over ``speeds``
-    (the direct solve of the model; slower, used to cross-check :func:`modal_sweep`)."""
+    (the direct solve of the model; slower, used to cross-check :func:`modal_sweep`).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    speeds : array_like
+        Speeds (rad/s).
+    damping_ratio : float
+        Modal damping ratio of every mode.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Column -> values at ``speeds``.
+    """
     w = np.asarray(speeds, dtype=float).ravel()
     harmonics = tuple(pump.excitation.solved_harmonics)
     C = modal_damping_matrix(modal_of(pump), damping_ratio)

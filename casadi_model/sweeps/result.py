@@ -30,6 +30,8 @@ class SweepResult:
     resonance : (n,) bool
     modal : ModalResult of the variant
     driven : (6,) bool, modes the force drives
+    driven_by_harmonic : tuple of (6,) bool
+        The modes each solved harmonic drives, when extra loads make them differ (else empty).
     damping_ratio : float
 
     Examples
@@ -51,7 +53,18 @@ class SweepResult:
     driven_by_harmonic: tuple = ()  # (6,) bool per solved harmonic, when loads make them differ
 
     def resonances(self, harmonics) -> list[tuple[float, int, int]]:
-        """``(speed, mode, h)`` of every resonance: the modes each harmonic drives."""
+        """``(speed, mode, h)`` of every resonance: the modes each harmonic drives.
+
+        Parameters
+        ----------
+        harmonics : sequence of int
+            The solved harmonics.
+
+        Returns
+        -------
+        list of (float, int, int)
+            ``(speed, mode, h)``, sorted by speed (rad/s).
+        """
         if not self.driven_by_harmonic:
             return resonance_speeds(self.modal, self.driven, harmonics)
         return sorted(
@@ -64,14 +77,30 @@ class SweepResult:
         return self.values[column]
 
     def to_frame(self) -> pd.DataFrame:
-        """Columns :data:`SWEEP_COLUMNS` (``resonance`` as 0/1)."""
+        """Columns :data:`SWEEP_COLUMNS` (``resonance`` as 0/1).
+
+        Returns
+        -------
+        pandas.DataFrame
+        """
         data = {"variant": self.variant, "omega_rad_s": self.omega_rad_s}
         data.update({k: self.values[k] for k in NUMERIC_COLUMNS})
         data["resonance"] = self.resonance.astype(int)
         return pd.DataFrame(data, columns=list(SWEEP_COLUMNS))
 
     def peak_speeds(self, column: str = "x_amp_m") -> np.ndarray:
-        """Speeds of the local maxima of a column over finite values (rad/s)."""
+        """Speeds of the local maxima of a column over finite values (rad/s).
+
+        Parameters
+        ----------
+        column : str
+            One of :data:`NUMERIC_COLUMNS`.
+
+        Returns
+        -------
+        numpy.ndarray
+            Speeds (rad/s).
+        """
         v = np.where(np.isfinite(self.values[column]), self.values[column], np.inf)
         inner = (v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:])
         return self.omega_rad_s[1:-1][inner]

@@ -53,6 +53,27 @@ def streamed_sweep(
     (:func:`speed_grid_chunks`), chunk by chunk: memory is bounded by a chunk and the
     decimated rows, whatever ``count``.
 
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    start, stop : float
+        Range (rad/s).
+    count : int
+        Points of the uniform grid.
+    refinement : dict
+        The study's ``refinement`` (:func:`~casadi_model.sweeps.grid.refinement_options`).
+    damping_ratio : float
+        Modal damping ratio of every mode.
+    variant : str
+        Label of the rows.
+    chunk : int
+        Uniform speeds per chunk.
+
+    Returns
+    -------
+    StreamedSweep
+
     Examples
     --------
     >>> from casadi_model.loader import load_pump

@@ -1,0 +1,160 @@
+"""Docstrings that help a caller: numpydoc ``Parameters`` and ``Returns`` (or ``Yields``) on every
+name of ``cm.__all__`` (and the public methods of its classes) and on every public function of
+the analysis modules listed here.
+
+The check is the part of ``numpydoc.validate`` a caller relies on (numpydoc itself would bring
+Sphinx and a dozen packages into the test environment): every parameter of the signature is
+named in ``Parameters`` (``a, b : float`` names two; ``*args`` / ``**kwargs`` by name), a
+function that returns a value has ``Returns`` (a generator ``Yields``), and a class documents
+each of its fields under ``Attributes`` or ``Parameters``.
+"""
+
+from __future__ import annotations
+
+import ast
+import dataclasses
+import inspect
+import re
+from pathlib import Path
+
+import pytest
+
+import casadi_model as cm
+
+PACKAGE = Path(__file__).resolve().parents[1] / "casadi_model"
+
+#: analysis modules whose every public function must pass (grown module by module)
+ANALYSIS_MODULES = (
+    "api",
+    "crank",
+    "energy",
+    "loads",
+    "modal",
+    "response",
+    "sampling",
+    "springs",
+    "time_history",
+    "sweeps/__init__",
+    "sweeps/damped",
+    "sweeps/forces",
+    "sweeps/grid",
+    "sweeps/kernel",
+    "sweeps/loaded",
+    "sweeps/reference",
+    "sweeps/result",
+    "sweeps/streamed",
+)
+
+SECTION = re.compile(r"^([A-Z][A-Za-z ]+)\n-{3,}[ \t]*$", re.M)
+
+
+def sections(doc: str | None) -> dict[str, str]:
+    """numpydoc section title -> its text."""
+    doc = inspect.cleandoc(doc or "")
+    marks = list(SECTION.finditer(doc))
+    return {
+        m.group(1).strip(): doc[m.end() : marks[i + 1].start() if i + 1 < len(marks) else None]
+        for i, m in enumerate(marks)
+    }
+
+
+def named(text: str) -> set[str]:
+    """The names a Parameters/Attributes section documents (its unindented lines)."""
+    out = set()
+    for line in text.splitlines():
+        if line.strip() and not line[0].isspace():
+            for name in line.split(" : ")[0].split(","):
+                out.add(name.strip().lstrip("*"))
+    return out
+
+
+def function_problems(node: ast.FunctionDef, doc: str | None) -> list[str]:
+    """What a function's docstring lacks (empty when it passes)."""
+    s, a = sections(doc), node.args
+    params = [x.arg for x in a.posonlyargs + a.args + a.kwonlyargs]
+    params += [x.arg for x in (a.vararg, a.kwarg) if x is not None]
+    params = [p for p in params if p not in ("self", "cls")]
+    out = []
+    if params and "Parameters" not in s:
+        out.append("no Parameters")
+    elif params:
+        missing = [p for p in params if p not in named(s["Parameters"])]
+        if missing:
+            out.append(f"Parameters lacks {missing}")
+    body = list(_own_nodes(node))
+    yields = any(isinstance(n, (ast.Yield, ast.YieldFrom)) for n in body)
+    returns = any(isinstance(n, ast.Return) and n.value is not None for n in body)
+    if yields and "Yields" not in s:
+        out.append("no Yields")
+    elif returns and not yields and "Returns" not in s:
+        out.append("no Returns")
+    return out
+
+
+def _own_nodes(node):
+    """The nodes of a function's body, not those of the functions defined inside it."""
+    todo = list(ast.iter_child_nodes(node))
+    while todo:
+        n = todo.pop()
+        yield n
+        if not isinstance(n, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+            todo.extend(ast.iter_child_nodes(n))
+
+
+def _functions(path: Path):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    return [n for n in tree.body if isinstance(n, ast.FunctionDef) and not n.name.startswith("_")]
+
+
+def test_the_check_finds_what_is_missing():
+    good = ast.parse(
+        'def f(a, b=1):\n    """x\n\n    Parameters\n    ----------\n    a, b : int\n'
+        '        y\n\n    Returns\n    -------\n    int\n    """\n    return a'
+    ).body[0]
+    bad = ast.parse(
+        'def g(a, c):\n    """x\n\n    Parameters\n    ----------\n    a : int\n'
+        '    """\n    return a'
+    ).body[0]
+    assert function_problems(good, ast.get_docstring(good)) == []
+    assert function_problems(bad, ast.get_docstring(bad)) == [
+        "Parameters lacks ['c']",
+        "no Returns",
+    ]
+
+
+@pytest.mark.parametrize("module", ANALYSIS_MODULES)
+def test_every_public_function_of_an_analysis_module_is_documented(module):
+    path = PACKAGE / f"{module}.py"
+    bad = {
+        f"{n.name}:{n.lineno}": function_problems(n, ast.get_docstring(n)) for n in _functions(path)
+    }
+    bad = {k: v for k, v in bad.items() if v}
+    assert not bad, f"casadi_model/{module}.py: {bad}"
+
+
+def _source_node(obj):
+    """The ast node of a function or method (from its source)."""
+    return ast.parse(inspect.cleandoc("\n" + inspect.getsource(obj))).body[0]
+
+
+@pytest.mark.parametrize("name", cm.__all__)
+def test_every_public_name_is_documented(name):
+    obj = getattr(cm, name)
+    if inspect.isfunction(obj):
+        assert function_problems(_source_node(obj), obj.__doc__) == [], name
+        return
+    s = sections(obj.__doc__)
+    assert obj.__doc__ and obj.__doc__.strip(), name
+    problems = []
+    if dataclasses.is_dataclass(obj):
+        fields = {f.name for f in dataclasses.fields(obj) if not f.name.startswith("_")}
+        documented = named(s.get("Attributes", "")) | named(s.get("Parameters", ""))
+        if fields - documented:
+            problems.append(f"fields {sorted(fields - documented)} undocumented")
+    for attr, member in vars(obj).items():
+        if attr.startswith("_") or not inspect.isfunction(member):
+            continue
+        found = function_problems(_source_node(member), member.__doc__)
+        if found:
+            problems.append(f"{attr}: {found}")
+    assert not problems, f"{name}: {problems}"
