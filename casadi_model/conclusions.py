@@ -435,11 +435,12 @@ def gas_part(
     row = table.iloc[0]
     lever = str(row["largest lever"]).split()[0]
     design = ", ".join(f"{k} = {_num(v, 6)}" for k, v in opt["variables"].items())
+    gas = (summary or {}).get("gas_torque") or {}
     text = (
-        f"**With the gas torque** ({_link('opt_gas_torque')}: the R600a LBP cycle's moment about "
-        f"the shaft, ten harmonics, beside the slider crank): the baseline's band-worst "
-        f"transmitted force is {row['baseline']}; its largest one-at-a-time lever is "
-        f"{row['largest lever']} ({row['change']}), so "
+        f"**With the gas torque** ({_link('opt_gas_torque')}: the cylinder pressure's moment "
+        f"about the shaft, {len(gas.get('harmonics', []))} harmonics, beside the slider crank): "
+        f"the baseline's band-worst transmitted force is {row['baseline']}; its largest "
+        f"one-at-a-time lever is {row['largest lever']} ({row['change']}), so "
         + (f"**{lever} stays the lever**" if lever == "Kxx" else f"**the lever becomes {lever}**")
         + f". The recommended design for it is {design} ({_num(opt['objective'])} "
         f"{summary.get('objective_unit', '')}, {_pct(opt['objective'] / summary['baseline_objective'])})"
@@ -448,9 +449,18 @@ def gas_part(
         band = without[without["name"].astype(str) == "transmitted force, band worst"]
         if not band.empty:
             b = band.iloc[0]
-            variables = [c for c in without.columns if c.startswith("opt:")]
-            old = ", ".join(f"{c[4:]} = {_num(b[c], 6)}" for c in variables)
-            text += f"; without the gas torque ({_link('opt_stiffness_physical')}) it is {old}"
+            old = {c[4:]: float(b[c]) for c in without.columns if c.startswith("opt:")}
+            text += (
+                f"; without the gas torque ({_link('opt_stiffness_physical')}) it is "
+                + ", ".join(f"{k} = {_num(v, 6)}" for k, v in old.items())
+            )
+            moved = [
+                k
+                for k, v in opt["variables"].items()
+                if k in old and abs(v - old[k]) > 1e-3 * max(abs(v), abs(old[k]))
+            ]
+            if moved:
+                text += f" (the gas torque moves {', '.join(moved)})"
     return text + "."
 
 

@@ -17,19 +17,22 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 from scipy.linalg import eigh
 
-from casadi_model.assembly import model_key
+from casadi_model.assembly import mass_matrix_of, model_key, stiffness_matrix_numeric
 from casadi_model.loader import load_study
 from casadi_model.optimise import Objective, Variable, build_problem
+from casadi_model.response import steady_state
 from casadi_model.studies import run_study
 from casadi_model.studies.tolerance import plan_of
 from casadi_model.tolerance import evaluate_chunk, evaluate_parameters
 
+ROOT_STUDIES = Path(__file__).resolve().parents[1] / "studies"
 TILT = math.radians(10.0)
 SPEED = 314.0
 MATERIAL = {"E": 2.06842e11, "G": 7.929e10, "density": 7850, "tensile_strength": 2.0e9}
@@ -510,3 +513,141 @@ def test_parametric_variant_pump_is_modal_and_response(runs):
     assert row["transmitted_force_N"] == pytest.approx(
         float(np.sum(s0["transmitted"]["force_N"])), rel=1e-9
     )
+
+
+# ---------------------------------------------------------------- the gas-torque pump (issue 18)
+# studies/pumps/gas_baseline.yaml: the paper's pump driven by the gas torque of the shipped R600a
+# cycle (ten harmonics of a moment about z, with their phases) beside the slider crank. Each kind
+# carries the summary key gas_torque; the moment reaches each analysis, checked against a numpy
+# solve of M and K (the slider crank alone leaves the y-thx-thz block at rest).
+GAS_PUMP = str(ROOT_STUDIES / "pumps" / "gas_baseline.yaml")
+
+
+def gas_study(tmp_path, kind, name=None, **settings):
+    path = tmp_path / f"gas_{name or kind}.yaml"
+    body = {"kind": kind, "title": f"gas pump, {name or kind}", "pump": GAS_PUMP, **settings}
+    path.write_text(json.dumps(body))
+    return load_study(path)
+
+
+def gas_run(st):
+    result = run_study(st)
+    assert result.summary["gas_torque"]["harmonics"] == list(range(1, 11))
+    assert "gas_torque" in result.figures and "gas_torque" in result.tables
+    return result
+
+
+@pytest.fixture(scope="module")
+def gas_runs(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("gas_every_kind")
+    return tmp, {
+        "response": gas_run(gas_study(tmp, "response")),
+        "damped": gas_run(gas_study(tmp, "response", "damped", damping_ratio=0.3)),
+    }
+
+
+def gas_only_amplitudes(pump, speed):
+    """(6, H) complex response to the gas moment alone, by numpy from M and K."""
+    K, M = stiffness_matrix_numeric(pump), mass_matrix_of(pump)
+    g = pump.excitation.gas.torque
+    columns = []
+    for h, m, phi in zip(g.harmonics, g.moment_Nm, g.phase_rad):
+        force = np.zeros(6, dtype=complex)
+        force[5] = m * np.exp(1j * phi)
+        columns.append(np.linalg.solve(K - (h * speed) ** 2 * M, force))
+    return np.array(columns).T
+
+
+def test_gas_response_is_the_gas_moment_solved_by_numpy(gas_runs):
+    tmp, r = gas_runs
+    pump = gas_study(tmp, "modal").pump
+    steady = steady_state(pump)
+    expected = gas_only_amplitudes(pump, pump.excitation.speed)
+    # harmonics 3..10 are the gas moment's alone; 1, 2 add the crank's x-z-thy block
+    np.testing.assert_allclose(steady.amplitude[:, 2:], expected[:, 2:], rtol=1e-9, atol=1e-18)
+    np.testing.assert_allclose(steady.amplitude[[1, 3, 5], :2], expected[[1, 3, 5], :2], rtol=1e-9)
+    s = r["response"].summary
+    assert np.max(s["amplitude"], axis=0)[5] > 1e-6  # the yaw is driven (rad)
+    assert gas_run(gas_study(tmp, "modal")).summary["tra"]["mode"] >= 1
+
+
+def test_gas_sweep_and_time_history_meet_the_response(gas_runs):
+    tmp, r = gas_runs
+    sweep = gas_run(
+        gas_study(tmp, "sweep", speeds={"start_rad_s": 300.0, "stop_rad_s": 361.0, "count": 3})
+    )
+    at = next(iter(sweep.summary["variants"].values()))["at_running_speed"]
+    s = r["response"].summary
+    assert at["transmitted_moment_Nm"] == pytest.approx(
+        float(np.sum(s["transmitted"]["moment_Nm"])), rel=1e-9
+    )
+    th = gas_run(gas_study(tmp, "time_history", window={"t_end_s": 0.05, "samples": 101}))
+    assert th.summary["agrees_with_exact"] and th.summary["peak"]["thz"] > 1e-6
+
+
+def test_gas_transient_held_at_speed_settles_on_the_damped_response(gas_runs):
+    """Constant speed, the harmonics as the force, 30 % modal damping: the yaw after the start
+    is the damped response's (the gas moment in crank angle, its ten harmonics)."""
+    tmp, r = gas_runs
+    profile = [{"t_s": 0.0, "speed_rad_s": 361.0}, {"t_s": 0.5, "speed_rad_s": 361.0}]
+    tr = gas_run(
+        gas_study(
+            tmp,
+            "transient",
+            "held",
+            profile=profile,
+            samples=501,
+            damping_ratio=0.3,
+            force="harmonics",
+        )
+    )
+    df = transient_frame(tr)
+    s = r["damped"].summary
+    amp, phase = np.asarray(s["amplitude"]), np.asarray(s["phase_rad"])
+    late = df[df.t_s >= 0.4]
+    t = late.t_s.to_numpy()
+    thz = s["static_displacement"][5] + sum(
+        amp[j][5] * np.cos(h * 361.0 * t + phase[j][5]) for j, h in enumerate(s["harmonics"])
+    )
+    dyn = np.abs(thz - s["static_displacement"][5]).max()
+    assert dyn > 1e-6
+    assert np.abs(late["thz_rad"].to_numpy() - thz).max() < 1e-3 * dyn
+
+
+def test_gas_tolerance_and_optimise_start_from_the_response(gas_runs):
+    tmp, r = gas_runs
+    s = r["response"].summary
+    force = float(np.sum(s["transmitted"]["force_N"]))
+    st = gas_study(
+        tmp,
+        "tolerance",
+        scatter=[
+            {
+                "target": "shockloop",
+                "parameter": "kzz",
+                "distribution": "normal",
+                "relative_sd": 0.02,
+            }
+        ],
+        samples=4,
+        seed=3,
+        speeds={"start_rad_s": 361.0, "stop_rad_s": 361.0, "count": 1},
+    )
+    plan = plan_of(st)
+    row = evaluate_parameters(plan.reference, plan.reference.nominal_p[None, :])
+    assert row["transmitted_force_worst_N"][0] == pytest.approx(force, rel=1e-9)
+    pump = st.pump
+    for form in ("condensed", "lifted"):
+        prob = build_problem(
+            pump,
+            [Variable("suspension", "kxx", 1e4, 3e4)],
+            Objective("transmitted_force_N"),
+            formulation=form,
+        )
+        try:
+            w0 = prob.initial_w(prob.z0)
+            assert float(prob.nlp_functions["f"](w0, prob.q())) * prob.f_scale == pytest.approx(
+                force, rel=1e-10
+            )
+        finally:
+            prob.close()
