@@ -26,7 +26,7 @@ import scipy.linalg
 
 from casadi_model.engine import Execution, map_chunks
 from casadi_model.loader import load_study
-from casadi_model.studies.tolerance import plan_of
+from casadi_model.studies.tolerance import plan_from
 from casadi_model.sweeps import force_of_speed
 from casadi_model.tolerance import evaluate_chunk, point_values
 
@@ -45,7 +45,7 @@ def million_plan():
         "sobol_indices": False,
         "execution": {"chunk_size": CHUNK},
     }
-    return plan_of(replace(study, settings=settings))
+    return plan_from(replace(study, settings=settings))
 
 
 def cpu_seconds() -> float:

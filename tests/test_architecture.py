@@ -273,3 +273,19 @@ def test_no_comment_points_at_an_issue_number():
             if re.search(r"\bissue\s+\d+", line, re.I):
                 found.append(f"{f.relative_to(PACKAGE.parent)}:{k}")
     assert not found, f"issue numbers in the package: {found}"
+
+
+def test_the_readme_layout_table_names_every_module():
+    """The README's layout section names every top-level module (``x.py``) and package
+    (``x/``) of casadi_model, and nothing that is gone."""
+    import re
+
+    readme = (PACKAGE.parent / "README.md").read_text(encoding="utf-8")
+    layout = readme.split("## Layout of the package", 1)[1].split("\n## ", 1)[0]
+    named = set(re.findall(r"`([a-z_0-9]+(?:\.py|/))", layout))
+    present = {f.name for f in PACKAGE.glob("*.py") if f.name != "__main__.py"}
+    present |= {d.name + "/" for d in PACKAGE.iterdir() if (d / "__init__.py").is_file()}
+    assert present - named == set(), f"modules the README layout does not name: {present - named}"
+    outside = {"examples/", "benchmarks/", "results/", "studies/"}  # folders of the repository
+    gone = {n for n in named if n not in present and n not in outside}
+    assert not gone, f"the README layout names modules that do not exist: {gone}"

@@ -14,7 +14,7 @@ import pytest
 from casadi_model.engine import Execution, execution_from, map_chunks, with_execution
 from casadi_model.loader import load_study
 from casadi_model.studies import run_study
-from casadi_model.studies.tolerance import plan_of
+from casadi_model.studies.tolerance import plan_from
 from casadi_model.tolerance import evaluate_chunk
 from tests.conftest import study_path
 
@@ -55,7 +55,7 @@ def test_map_chunks_yields_in_chunk_order_in_process():
 
 @pytest.fixture(scope="module")
 def random_plan(tmp_path_factory):
-    return plan_of(write_study(tmp_path_factory.mktemp("engine")))
+    return plan_from(write_study(tmp_path_factory.mktemp("engine")))
 
 
 @pytest.fixture(scope="module")
@@ -84,17 +84,17 @@ def test_dask_local_cluster_is_bit_identical(random_plan, in_process):
 
 
 def test_sobol_rows_and_results_do_not_depend_on_the_chunk_size(tmp_path):
-    one = frames(plan_of(write_study(tmp_path, "sobol", 300, 300)), Execution())
-    many = frames(plan_of(write_study(tmp_path, "sobol", 300, 37)), Execution())
+    one = frames(plan_from(write_study(tmp_path, "sobol", 300, 300)), Execution())
+    many = frames(plan_from(write_study(tmp_path, "sobol", 300, 37)), Execution())
     pd.testing.assert_frame_equal(one, many, check_exact=True)
 
 
 def test_saltelli_chunks_are_whole_base_points(tmp_path):
-    plan = plan_of(write_study(tmp_path, "sobol", 16, 50, sobol_indices=True))
+    plan = plan_from(write_study(tmp_path, "sobol", 16, 50, sobol_indices=True))
     per = 2 * plan.spec.dimension + 2
     assert plan.chunk_rows % per == 0 and plan.evaluations == 16 * per
     whole = frames(
-        plan_of(write_study(tmp_path, "sobol", 16, 10_000, sobol_indices=True)), Execution()
+        plan_from(write_study(tmp_path, "sobol", 16, 10_000, sobol_indices=True)), Execution()
     )
     pd.testing.assert_frame_equal(frames(plan, Execution()), whole, check_exact=True)
 
@@ -140,4 +140,4 @@ def test_execution_settings_and_command_line_overrides(tmp_path):
     cores = os.cpu_count() or 1  # local workers are capped at the cores
     assert execution_from(moved.settings) == Execution("tcp://h:8786", min(4, cores), 99)
     assert with_execution(study) is study
-    assert np.isfinite(plan_of(moved).reference.margin)
+    assert np.isfinite(plan_from(moved).reference.margin)

@@ -29,7 +29,7 @@ from casadi_model.loader import load_study
 from casadi_model.optimise import Objective, Variable, build_problem
 from casadi_model.response import steady_state
 from casadi_model.studies import run_study
-from casadi_model.studies.tolerance import plan_of
+from casadi_model.studies.tolerance import plan_from
 from casadi_model.tolerance import evaluate_chunk, evaluate_parameters
 
 ROOT_STUDIES = Path(__file__).resolve().parents[1] / "studies"
@@ -405,7 +405,7 @@ def test_tolerance_nominal_row_is_modal_and_response(runs):
         seed=7,
         speeds={"start_rad_s": SPEED, "stop_rad_s": SPEED, "count": 1},
     )
-    plan = plan_of(st)
+    plan = plan_from(st)
     row = evaluate_parameters(plan.reference, plan.reference.nominal_p[None, :])
     omega = r["modal"].summary["natural_frequencies_rad_s"]
     for k in range(6):

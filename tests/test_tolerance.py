@@ -17,7 +17,7 @@ from casadi_model.loader import load_study
 from casadi_model.modal import eigenmodes, track_modes
 from casadi_model.response import steady_state
 from casadi_model.studies import run_study
-from casadi_model.studies.tolerance import plan_of
+from casadi_model.studies.tolerance import plan_from
 from casadi_model.sweeps import driven_modes, force_of_speed
 from casadi_model.tolerance import (
     FLAG_COLUMNS,
@@ -96,7 +96,7 @@ def direct_row(pump, p, speeds, reference):
 @pytest.fixture(scope="module")
 def loop_case(tmp_path_factory):
     study = write_study(tmp_path_factory.mktemp("loop"), samples=300, execution={"chunk_size": 128})
-    plan = plan_of(study)
+    plan = plan_from(study)
     frame = pd.concat([evaluate_chunk(plan, i) for i in range(plan.chunks)], ignore_index=True)
     return study, plan, frame
 
@@ -147,7 +147,7 @@ def test_scattered_inputs_are_the_parameters_the_entries_name(loop_case):
 def test_zero_scatter_gives_the_nominal_numbers(tmp_path, baseline_pump):
     zero = [{**e, **{k: 0.0 for k in e if k.endswith(("sd", "half_width"))}} for e in SCATTER]
     study = write_study(tmp_path, scatter=zero, samples=4, speed=361.0)
-    frame = evaluate_chunk(plan_of(study), 0)
+    frame = evaluate_chunk(plan_from(study), 0)
     modal = eigenmodes(
         model_for(baseline_pump).evaluate("stiffness_matrix", parameter_vector(baseline_pump)),
         model_for(baseline_pump).evaluate("mass_matrix", parameter_vector(baseline_pump)),
@@ -234,7 +234,7 @@ def test_resonance_risk_is_a_driven_mode_near_a_harmonic_of_the_band(tmp_path, b
             margin=0.001,
             speeds={"start_rad_s": w * 0.999, "stop_rad_s": w * 1.001, "count": 3},
         )
-        frame = evaluate_chunk(plan_of(study), 0)
+        frame = evaluate_chunk(plan_from(study), 0)
         near = np.abs(modal.omega_rad_s - w) <= 0.003 * w
         assert frame["resonance_risk"].all() == bool((near & driven).any()), j
 
@@ -358,6 +358,6 @@ def test_bad_settings_are_one_line_study_errors(tmp_path, settings, key):
 
 def test_shipped_study_is_valid():
     study = load_study(study_path("tolerance_baseline"))
-    plan = plan_of(study)
+    plan = plan_from(study)
     assert plan.saltelli and plan.evaluations == 1024 * (2 * plan.spec.dimension + 2)
     assert plan.spec.dimension == 4 * 3 + 3 + 3 + 2 + 2

@@ -55,7 +55,7 @@ from ..schema import HELICAL_SCHEMA
 from ..variants import apply_variant
 
 
-def variables_of(study: Study) -> tuple:
+def variables_from(study: Study) -> tuple:
     """The geometry variables, checked (targets helical, bounds ordered)."""
     out = []
     for k, raw in enumerate(study.settings["variables"]):
@@ -121,7 +121,7 @@ def check_plausible_bounds(study: Study, raw: dict, key: str) -> None:
             )
 
 
-def limits_of(study: Study) -> DesignLimits:
+def limits_from(study: Study) -> DesignLimits:
     """The design limits (none without ``constraints.spring_design``)."""
     raw = study.settings.get("constraints", {}).get("spring_design")
     if raw is None:
@@ -151,9 +151,9 @@ def build(study: Study) -> SpringDesign:
     speeds = np.linspace(s["start_rad_s"], s["stop_rad_s"], s["count"])
     return SpringDesign(
         study.pump,
-        variables_of(study),
+        variables_from(study),
         speeds,
-        limits_of(study),
+        limits_from(study),
         study.settings.get("constraints", {}).get("max_sag_m"),
         study.settings.get("objective", "transmitted_force_N"),
     )
@@ -161,8 +161,8 @@ def build(study: Study) -> SpringDesign:
 
 def check(study: Study) -> None:
     """Run-time checks without running: variables, limits, the reference variant."""
-    variables_of(study)
-    limits_of(study)
+    variables_from(study)
+    limits_from(study)
     if "reference" in study.settings:
         apply_variant(study.pump, study.settings["reference"], study.source, "reference")
 

@@ -92,7 +92,7 @@ def reference_of(study: Study, speeds: np.ndarray) -> Reference:
 MIN_SOBOL_BASE = 16
 
 
-def plan_of(study: Study, execution: Execution | None = None) -> TolerancePlan:
+def plan_from(study: Study, execution: Execution | None = None) -> TolerancePlan:
     """The study's :class:`~casadi_model.tolerance.TolerancePlan` (validates every key)."""
     s = study.settings
     spec = scatter_spec(study.pump, s["scatter"], study.source)
@@ -126,7 +126,7 @@ def plan_of(study: Study, execution: Execution | None = None) -> TolerancePlan:
 
 def check(study: Study) -> None:
     """Validate the scatter against the pump, the band, the Sobol settings and the scheduler."""
-    plan_of(study)
+    plan_from(study)
     check_reachable(execution_from(study.settings), study.source)
 
 
@@ -158,7 +158,7 @@ def run(study: Study) -> StudyResult:
         it), the figures ``frequencies``, ``force_cdf`` (and ``sobol``), and ``notes.md``.
     """
     execution = execution_from(study.settings)
-    plan = plan_of(study, execution)
+    plan = plan_from(study, execution)
     check_reachable(execution, study.source)
 
     def chunks():

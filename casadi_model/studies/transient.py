@@ -38,20 +38,20 @@ from ..transient import (
 )
 
 
-def profile_of(study: Study) -> SpeedProfile:
+def profile_from(study: Study) -> SpeedProfile:
     """The study's :class:`SpeedProfile`; times must increase strictly."""
     return speed_profile_from(study.settings["profile"], study.source)
 
 
-def clearance_of(study: Study) -> tuple[ClearancePoint, ...]:
+def clearance_from(study: Study) -> tuple[ClearancePoint, ...]:
     """The study's clearance points; directions non-zero, names unique."""
     return clearance_points_from(study.settings.get("clearance", []), study.source)
 
 
 def check(study: Study) -> None:
     """Run-time checks without running: times increase, directions non-zero, names unique."""
-    profile_of(study)
-    clearance_of(study)
+    profile_from(study)
+    clearance_from(study)
 
 
 def summarise(tr: Transient, settings: dict) -> dict:
@@ -155,7 +155,7 @@ def excursion_speed_figure(tr: Transient, title: str, ax=None):
 
 def run(study: Study) -> StudyResult:
     """Integrate the study's pump through its profile."""
-    profile, points = profile_of(study), clearance_of(study)
+    profile, points = profile_from(study), clearance_from(study)
     s = study.settings
     tol = {**TOLERANCES, **s.get("tolerances", {})}
     settings = {
