@@ -633,7 +633,7 @@ def test_gas_tolerance_and_optimise_start_from_the_response(gas_runs):
         seed=3,
         speeds={"start_rad_s": 361.0, "stop_rad_s": 361.0, "count": 1},
     )
-    plan = plan_of(st)
+    plan = plan_from(st)
     row = evaluate_parameters(plan.reference, plan.reference.nominal_p[None, :])
     assert row["transmitted_force_worst_N"][0] == pytest.approx(force, rel=1e-9)
     pump = st.pump
