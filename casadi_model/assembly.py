@@ -85,12 +85,34 @@ N_LOAD = len(LOAD_PARAMETERS)
 
 
 def parameter_size(n_springs: int, n_loads: int = 0) -> int:
-    """Length of ``p``: head, 9 per spring, the tail (10 per spring), slider-crank, loads."""
+    """Length of ``p``: head, 9 per spring, the tail (10 per spring), slider-crank, loads.
+
+    Parameters
+    ----------
+    n_springs : int
+        Number of springs.
+    n_loads : int
+        Number of extra harmonic loads.
+
+    Returns
+    -------
+    int
+    """
     return N_HEAD + (9 + N_TAIL) * n_springs + 1 + N_LOAD * n_loads
 
 
 def tail_start(n_springs: int) -> int:
-    """Index of the first tail entry (the first spring's ``tilt_rad``)."""
+    """Index of the first tail entry (the first spring's ``tilt_rad``).
+
+    Parameters
+    ----------
+    n_springs : int
+        Number of springs.
+
+    Returns
+    -------
+    int
+    """
     return N_HEAD + 9 * n_springs
 
 
@@ -150,12 +172,33 @@ class ParameterLayout:
 
 
 def parameter_layout(pump: Pump) -> ParameterLayout:
-    """The :class:`ParameterLayout` of a pump."""
+    """The :class:`ParameterLayout` of a pump.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    ParameterLayout
+    """
     return ParameterLayout(tuple(s.name for s in pump.springs), len(pump.excitation.loads))
 
 
 def parameter_vector(pump: Pump) -> np.ndarray:
-    """The numeric parameter vector ``p`` of a pump (see module docstring)."""
+    """The numeric parameter vector ``p`` of a pump (see module docstring).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``p`` (SI units).
+    """
     e = pump.excitation
     head = [
         *pump.mass.as_tuple(),
@@ -176,7 +219,18 @@ def parameter_vector(pump: Pump) -> np.ndarray:
 
 def mass_matrix_expr(mass):
     """Eq. 7 from ``(m, Ixx, Iyy, Izz, Ixy, Ixz, Iyz)`` (SX or numbers): products of inertia
-    enter with a minus sign off the diagonal (``M[3, 5] = -Ixz``)."""
+    enter with a minus sign off the diagonal (``M[3, 5] = -Ixz``).
+
+    Parameters
+    ----------
+    mass : sequence of 7
+        ``(m, Ixx, Iyy, Izz, Ixy, Ixz, Iyz)`` (kg, kg m^2).
+
+    Returns
+    -------
+    casadi.SX or numpy.ndarray
+        The 6 x 6 mass matrix.
+    """
     m, ixx, iyy, izz, ixy, ixz, iyz = (mass[i] for i in range(7))
     rot = ca.vertcat(
         ca.horzcat(ixx, -ixy, -ixz),
@@ -191,6 +245,16 @@ def mass_matrix_numeric(mass: MassProperties) -> np.ndarray:
 
     >>> float(mass_matrix_numeric(MassProperties(6.159, 0.010618, 0.025819, 0.02388, 0, 0.005343, 0))[3, 5])
     -0.005343
+
+    Parameters
+    ----------
+    mass : MassProperties
+        The pump's mass properties.
+
+    Returns
+    -------
+    numpy.ndarray
+        The 6 x 6 mass matrix (kg, kg m^2).
     """
     return np.asarray(ca.evalf(mass_matrix_expr(ca.DM(mass.as_tuple()))))
 
@@ -201,6 +265,20 @@ def complex_system_solve_expr(K, M, B, w, f_re, f_im):
 
     ``B`` collects every damping term at this frequency: hysteretic ``H`` (complex stiffness
     ``K + i H``) plus ``w C`` (viscous). It need not be proportional to ``K`` or ``M``.
+
+    Parameters
+    ----------
+    K, M, B : casadi.SX
+        Stiffness, mass and damping (at ``w``) matrices.
+    w : casadi.SX or float
+        Circular frequency (rad/s).
+    f_re, f_im : casadi.SX
+        Real and imaginary parts of the force.
+
+    Returns
+    -------
+    X_re, X_im : casadi.SX
+        Real and imaginary parts of the amplitude.
     """
     A = K - w**2 * M
     big = ca.vertcat(ca.horzcat(A, -B), ca.horzcat(B, A))
@@ -441,14 +519,34 @@ def _pump_model(key: ModelKey) -> PumpModel:
 
 
 def inclined_springs(pump: Pump) -> tuple[int, ...]:
-    """Indices of the springs whose axes are not the pump's (``tilt`` or ``roll`` not 0)."""
+    """Indices of the springs whose axes are not the pump's (``tilt`` or ``roll`` not 0).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    tuple of int
+    """
     return tuple(
         i for i, s in enumerate(pump.springs) if s.orientation[0] != 0 or s.orientation[2] != 0
     )
 
 
 def has_spring_damping(pump: Pump) -> bool:
-    """True when some spring has a loss factor or a viscous coefficient."""
+    """True when some spring has a loss factor or a viscous coefficient.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    bool
+    """
     return any(s.loss_factor or any(s.viscous) for s in pump.springs)
 
 
@@ -456,6 +554,19 @@ def model_key(pump: Pump, harmonics=None, turned=()) -> ModelKey:
     """The :class:`ModelKey` of a pump: its springs, harmonics (``harmonics`` overrides the
     pump's solved harmonics), its loads' harmonics, its inclined springs (and ``turned``, the
     springs an optimisation may turn) and whether its springs are damped.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    harmonics : sequence of int, optional
+        Override of the pump's solved harmonics.
+    turned : sequence of int
+        Springs an optimisation may turn (counted as inclined).
+
+    Returns
+    -------
+    ModelKey
 
     Examples
     --------
@@ -483,6 +594,11 @@ def model_for(pump, harmonics=None) -> PumpModel:
         A pump (its :func:`model_key` is taken) or a key :func:`model_key` made.
     harmonics : sequence of int, optional
         Override of the pump's harmonics (a pump only).
+
+    Returns
+    -------
+    PumpModel
+        The symbolic model with its Functions, cached per key.
     """
     if isinstance(pump, ModelKey):
         if harmonics is not None:
@@ -492,21 +608,65 @@ def model_for(pump, harmonics=None) -> PumpModel:
 
 
 def stiffness_matrix_numeric(pump: Pump) -> np.ndarray:
-    """K of a pump, evaluated from the model's ``stiffness_matrix`` Function."""
+    """K of a pump, evaluated from the model's ``stiffness_matrix`` Function.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    numpy.ndarray
+        K (6 x 6; N/m, N/rad, N m/rad).
+    """
     return model_for(pump).evaluate("stiffness_matrix", parameter_vector(pump))
 
 
 def mass_matrix_of(pump: Pump) -> np.ndarray:
-    """M of a pump, evaluated from the model's ``mass_matrix`` Function."""
+    """M of a pump, evaluated from the model's ``mass_matrix`` Function.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    numpy.ndarray
+        M (6 x 6; kg, kg m^2).
+    """
     return model_for(pump).evaluate("mass_matrix", parameter_vector(pump))
 
 
 def gravity_force_numeric(pump: Pump) -> np.ndarray:
-    """F_g of a pump (N), from the model's ``gravity_force`` Function."""
+    """F_g of a pump (N), from the model's ``gravity_force`` Function.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    numpy.ndarray
+        The 6-vector generalised gravity force (N, N m).
+    """
     return model_for(pump).evaluate("gravity_force", parameter_vector(pump)).ravel()
 
 
 def static_axial_loads(pump: Pump) -> np.ndarray:
     """Each spring's compressive axial load in the static sag (N), from the model's
-    ``static_axial_loads`` Function (see :class:`PumpModel`)."""
+    ``static_axial_loads`` Function (see :class:`PumpModel`).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    numpy.ndarray
+        One compressive load per spring (N).
+    """
     return model_for(pump).evaluate("static_axial_loads", parameter_vector(pump)).ravel()

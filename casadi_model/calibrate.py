@@ -71,6 +71,20 @@ def corner_positions(a, h, c, p, q):
 
     >>> corner_positions(-0.05, 0.04, -0.002, 0.03, 0.03)[4]
     (-0.002, 0.0, 0.04)
+
+    Parameters
+    ----------
+    a, h : float or casadi.SX
+        z of springs 1-4 and z of the shockloop (m from the CoM).
+    c : float or casadi.SX
+        x of the shockloop, the centre of springs 1-4 in x (m).
+    p, q : float or casadi.SX
+        Half the spacings of springs 1-4 in x and y: they sit at ``(c +- p, +- q, a)`` (m).
+
+    Returns
+    -------
+    list of 5 tuples
+        The positions of springs 1-4 and the shockloop ``(c, 0, h)`` (m).
     """
     corners = [(c + p, q, a), (c - p, q, a), (c - p, -q, a), (c + p, -q, a)]
     return corners + [(c, 0.0, h)]
@@ -81,6 +95,13 @@ def algebraic_roots_from_printed_k(kxy: float, kz: float, ktheta: float) -> list
 
     Assumes all five springs have shear rigidity ``kxy``, axial ``kz`` and flexural ``ktheta``
     (the baseline). Uses K[x,thy], K[z,thy], K[thx,thx], K[thy,thy], K[thz,thz].
+
+    Parameters
+    ----------
+    kxy, kz : float
+        Shear and axial rigidity of every spring (N/m).
+    ktheta : float
+        Flexural rigidity (N m/rad).
 
     Returns
     -------
@@ -122,6 +143,16 @@ def symmetric_eigenvalues_3x3(A):
     >>> ev = symmetric_eigenvalues_3x3(ca.SX(ca.DM([[2, 1, 0], [1, 2, 0], [0, 0, 5]])))
     >>> [round(float(v), 9) for v in ca.evalf(ca.vertcat(*ev)).full().ravel()]
     [1.0, 3.0, 5.0]
+
+    Parameters
+    ----------
+    A : casadi.SX
+        A symmetric 3 x 3 matrix.
+
+    Returns
+    -------
+    list of casadi.SX
+        The three eigenvalues, ascending.
     """
     p1 = A[0, 1] ** 2 + A[0, 2] ** 2 + A[1, 2] ** 2
     q = (A[0, 0] + A[1, 1] + A[2, 2]) / 3
@@ -136,7 +167,19 @@ def symmetric_eigenvalues_3x3(A):
 
 
 def block_frequencies(K, M):
-    """Ascending natural frequencies (SX) of each decoupled block: dict block -> 3 values."""
+    """Ascending natural frequencies (SX) of each decoupled block: dict block -> 3 values.
+
+    Parameters
+    ----------
+    K, M : casadi.SX
+        Stiffness and mass matrices (6 x 6).
+
+    Returns
+    -------
+    dict
+        ``{block name: [omega_1, omega_2, omega_3]}`` (rad/s, SX, ascending) for each block
+        of :data:`BLOCKS`.
+    """
     out = {}
     for name, idx in BLOCKS.items():
         kb = K[list(idx), list(idx)]
@@ -193,7 +236,27 @@ def _layout_pump_parameters(pump: Pump, corners, centre, theta, rigidity=None):
 
 
 def residual_expressions(pump: Pump, corners, centre, theta):
-    """Scaled residuals (SX) and their descriptions: K entries and 18 frequencies."""
+    """Scaled residuals (SX) and their descriptions: K entries and 18 frequencies.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    corners : sequence of 4 int
+        Indices of springs 1-4.
+    centre : int
+        Index of the shockloop.
+    theta : casadi.SX
+        The fitted ``(a, h, c, p, q, Ixx)``.
+
+    Returns
+    -------
+    residuals : casadi.SX
+        Residuals in half units of each printed number's last digit.
+    rows : list of dict
+        What each residual compares: ``quantity``, ``paper`` (the printed value), ``scale``
+        (its half unit), ``kind``.
+    """
     model = model_for(pump, (1,))  # its inclined springs and loads too
     K_of = model.functions["stiffness_matrix"]
     rows = []
@@ -238,6 +301,11 @@ def fit_layout(pump: Pump, corners, centre, starts: dict[str, dict]) -> LayoutFi
         Index of the shockloop.
     starts : dict
         Name -> ``{a, h, c, p, q, Ixx}`` starting values (m, kg m^2).
+
+    Returns
+    -------
+    LayoutFit
+        The best start's layout, Ixx, residuals and standard errors.
     """
     theta = ca.SX.sym("theta", 6)
     res, rows = residual_expressions(pump, corners, centre, theta)
@@ -299,7 +367,25 @@ def fit_layout(pump: Pump, corners, centre, starts: dict[str, dict]) -> LayoutFi
 
 
 def apply_layout(pump: Pump, corners, centre, values: dict, digits: int = 7) -> Pump:
-    """The pump with springs moved to a fitted layout (positions rounded to ``digits``)."""
+    """The pump with springs moved to a fitted layout (positions rounded to ``digits``).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    corners : sequence of 4 int
+        Indices of springs 1-4.
+    centre : int
+        Index of the shockloop.
+    values : dict
+        The fitted ``a, h, c, p, q`` (m).
+    digits : int
+        Decimals the positions are rounded to.
+
+    Returns
+    -------
+    Pump
+    """
     positions = corner_positions(
         values["a_m"], values["h_m"], values["c_m"], values["p_m"], values["q_m"]
     )
@@ -325,6 +411,13 @@ def apply_layout(pump: Pump, corners, centre, values: dict, digits: int = 7) -> 
 
 def energy_quadratics(pump: Pump, corners) -> dict:
     """Exact quadratic ``E(R) = c0 + c1 R + c2 R^2`` of each published paper-convention energy.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump on its fitted layout.
+    corners : sequence of 4 int
+        Indices of springs 1-4.
 
     Returns
     -------
@@ -396,6 +489,18 @@ def calibrate_crank_radius(pump: Pump, corners) -> CrankCalibration:
 
     Returns the midpoint of the R interval that every published value allows under the first
     reading (truncated, then rounded) whose intersection is not empty.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump on its fitted layout.
+    corners : sequence of 4 int
+        Indices of springs 1-4.
+
+    Returns
+    -------
+    CrankCalibration
+        The crank radius, its interval, the reading used and the first-harmonic force.
     """
     quads = energy_quadratics(pump, corners)
     rows = []

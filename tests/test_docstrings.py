@@ -26,6 +26,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "casadi_model"
 #: analysis modules whose every public function must pass (grown module by module)
 ANALYSIS_MODULES = (
     "api",
+    "assembly",
+    "calibrate",
     "crank",
     "energy",
     "loads",
