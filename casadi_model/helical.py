@@ -97,6 +97,16 @@ def wire_second_moment(wire_diameter):
 
     >>> round(wire_second_moment(1.2e-3) * 1e12, 6)  # mm^4, Table 1 gives 0.101788
     0.101788
+
+    Parameters
+    ----------
+    wire_diameter : float or casadi.SX
+        d (m).
+
+    Returns
+    -------
+    float or casadi.SX
+        I (m^4).
     """
     return math.pi * wire_diameter**4 / 64.0
 
@@ -138,25 +148,96 @@ def axial_rigidity(wire_diameter, mean_radius, active_coils, G):
 
     >>> round(axial_rigidity(1.2e-3, 7e-3, 1, 7.929e10), 1)
     7489.8
+
+    Parameters
+    ----------
+    wire_diameter : float or casadi.SX
+        d (m).
+    mean_radius : float or casadi.SX
+        r, the mean coil radius (m).
+    active_coils : float or casadi.SX
+        n.
+    G : float or casadi.SX
+        Shear modulus (Pa).
+
+    Returns
+    -------
+    float or casadi.SX
+        kzz (N/m).
     """
     return G * wire_diameter**4 / (64.0 * mean_radius**3 * active_coils)
 
 
 def paper_rigidities(wire_diameter, mean_radius, active_coils, E, G):
-    """``(kxx, kyy, kzz)`` of the equivalent-rod rule (N/m), numbers or SX."""
+    """``(kxx, kyy, kzz)`` of the equivalent-rod rule (N/m), numbers or SX.
+
+    Parameters
+    ----------
+    wire_diameter : float or casadi.SX
+        d (m).
+    mean_radius : float or casadi.SX
+        r, the mean coil radius (m).
+    active_coils : float or casadi.SX
+        n.
+    E, G : float or casadi.SX
+        Young's and shear moduli (Pa).
+
+    Returns
+    -------
+    tuple
+        ``(kxx, kyy, kzz)`` (N/m).
+    """
     shear = E * wire_diameter**4 / (64.0 * mean_radius**3 * active_coils)
     return shear, shear, axial_rigidity(wire_diameter, mean_radius, active_coils, G)
 
 
 def column_shear_rigidity(wire_diameter, mean_radius, active_coils, height, E):
-    """Haringx's shear rigidity ``beta = E I l / (pi n r^3)`` (N per unit shear strain)."""
+    """Haringx's shear rigidity ``beta = E I l / (pi n r^3)`` (N per unit shear strain).
+
+    Parameters
+    ----------
+    wire_diameter : float or casadi.SX
+        d (m).
+    mean_radius : float or casadi.SX
+        r, the mean coil radius (m).
+    active_coils : float or casadi.SX
+        n.
+    height : float or casadi.SX
+        l, the installed height (m).
+    E : float or casadi.SX
+        Young's modulus (Pa).
+
+    Returns
+    -------
+    float or casadi.SX
+        beta (N).
+    """
     return (
         E * (math.pi * wire_diameter**4 / 64.0) * height / (math.pi * active_coils * mean_radius**3)
     )
 
 
 def column_bending_rigidity(wire_diameter, mean_radius, active_coils, height, E, G):
-    """Haringx's bending rigidity ``alpha = 2 E G I l / (pi n r (E + 2 G))`` (N m^2)."""
+    """Haringx's bending rigidity ``alpha = 2 E G I l / (pi n r (E + 2 G))`` (N m^2).
+
+    Parameters
+    ----------
+    wire_diameter : float or casadi.SX
+        d (m).
+    mean_radius : float or casadi.SX
+        r, the mean coil radius (m).
+    active_coils : float or casadi.SX
+        n.
+    height : float or casadi.SX
+        l, the installed height (m).
+    E, G : float or casadi.SX
+        Young's and shear moduli (Pa).
+
+    Returns
+    -------
+    float or casadi.SX
+        alpha (N m^2).
+    """
     inertia = math.pi * wire_diameter**4 / 64.0
     return 2 * E * G * inertia * height / (math.pi * active_coils * mean_radius * (E + 2 * G))
 
@@ -171,6 +252,24 @@ def lateral_compliance(alpha, beta, height, axial_load, end="fixed"):
 
     ``end: fixed`` (parallel ends) and ``hinged`` (pump end free to turn); see the module
     docstring. Past the lateral buckling load the compliance is negative (unstable).
+
+    Parameters
+    ----------
+    alpha : float or casadi.SX
+        Bending rigidity (N m^2).
+    beta : float or casadi.SX
+        Shear rigidity (N).
+    height : float or casadi.SX
+        Installed height (m).
+    axial_load : float or casadi.SX
+        Compressive load (N).
+    end : {"fixed", "hinged"}
+        How the pump end is held.
+
+    Returns
+    -------
+    float or casadi.SX
+        1 / kxx (m/N).
 
     Examples
     --------
@@ -244,6 +343,11 @@ def rigidities_from_geometry(geometry, axial_load=None):
         Compressive axial load (N) for ``model: column``; default the mapping's
         ``axial_load_N`` (0 when absent).
 
+    Returns
+    -------
+    tuple
+        ``(kxx, kyy, kzz, ktx, kty, ktz)`` (N/m, N m/rad).
+
     Examples
     --------
     >>> g = dict(wire_diameter=1.2e-3, mean_radius=7e-3, active_coils=1, E=2.06842e11, G=7.929e10)
@@ -264,7 +368,20 @@ def rigidities_from_geometry(geometry, axial_load=None):
 
 
 def spring_index(wire_diameter, mean_radius):
-    """``C = D / d = 2 r / d``."""
+    """``C = D / d = 2 r / d``.
+
+    Parameters
+    ----------
+    wire_diameter : float or casadi.SX
+        d (m).
+    mean_radius : float or casadi.SX
+        r (m).
+
+    Returns
+    -------
+    float or casadi.SX
+        C (dimensionless).
+    """
     return 2 * mean_radius / wire_diameter
 
 
@@ -273,12 +390,37 @@ def wahl_factor(index):
 
     >>> [round(float(wahl_factor(c)), 4) for c in (4, 8, 10)]
     [1.4038, 1.184, 1.1448]
+
+    Parameters
+    ----------
+    index : float or casadi.SX
+        The spring index C.
+
+    Returns
+    -------
+    float or casadi.SX
+        K_w.
     """
     return (4 * index - 1) / (4 * index - 4) + 0.615 / index
 
 
 def shear_stress(force, wire_diameter, mean_radius):
-    """Wahl-corrected shear stress ``tau = K_w 8 F D / (pi d^3)`` (Pa) under ``force`` (N)."""
+    """Wahl-corrected shear stress ``tau = K_w 8 F D / (pi d^3)`` (Pa) under ``force`` (N).
+
+    Parameters
+    ----------
+    force : float or casadi.SX
+        Axial force on the spring (N).
+    wire_diameter : float or casadi.SX
+        d (m).
+    mean_radius : float or casadi.SX
+        r (m).
+
+    Returns
+    -------
+    float or casadi.SX
+        tau (Pa).
+    """
     D = 2 * mean_radius
     return (
         wahl_factor(spring_index(wire_diameter, mean_radius))
@@ -290,13 +432,49 @@ def shear_stress(force, wire_diameter, mean_radius):
 
 
 def surge_frequency(wire_diameter, mean_radius, active_coils, G, density):
-    """First surge frequency, both ends fixed: ``(d / (2 pi n D^2)) sqrt(G / (2 rho))`` (Hz)."""
+    """First surge frequency, both ends fixed: ``(d / (2 pi n D^2)) sqrt(G / (2 rho))`` (Hz).
+
+    Parameters
+    ----------
+    wire_diameter : float or casadi.SX
+        d (m).
+    mean_radius : float or casadi.SX
+        r, the mean coil radius (m).
+    active_coils : float or casadi.SX
+        n.
+    G : float or casadi.SX
+        Shear modulus (Pa).
+    density : float or casadi.SX
+        Wire density (kg/m^3).
+
+    Returns
+    -------
+    float or casadi.SX
+        f_s (Hz).
+    """
     D = 2 * mean_radius
     return wire_diameter / (2 * math.pi * active_coils * D**2) * ca.sqrt(G / (2 * density))
 
 
 def buckling_deflection(free_length, mean_radius, E, G, end="fixed"):
-    """EN 13906-1 critical deflection ``s_k`` (m); ``inf`` when the spring cannot buckle."""
+    """EN 13906-1 critical deflection ``s_k`` (m); ``inf`` when the spring cannot buckle.
+
+    Parameters
+    ----------
+    free_length : float or casadi.SX
+        L0 (m).
+    mean_radius : float or casadi.SX
+        r (m).
+    E, G : float or casadi.SX
+        Young's and shear moduli (Pa).
+    end : {"fixed", "hinged"}
+        How the pump end is held.
+
+    Returns
+    -------
+    float or casadi.SX
+        s_k (m).
+    """
     nu = SEATING_COEFFICIENT[end]
     ratio = G / E
     arg = 1 - (1 - ratio) / (0.5 + ratio) * (math.pi * 2 * mean_radius / (nu * free_length)) ** 2
@@ -311,7 +489,23 @@ def goodman_factor(
     endurance_amplitude=ZIMMERLI_AMPLITUDE_PA,
     endurance_mean=ZIMMERLI_MEAN_PA,
 ):
-    """Goodman fatigue factor ``1 / (tau_a / S_se + tau_m / S_su)`` (> 1: safe)."""
+    """Goodman fatigue factor ``1 / (tau_a / S_se + tau_m / S_su)`` (> 1: safe).
+
+    Parameters
+    ----------
+    tau_amplitude, tau_mean : float or casadi.SX
+        Alternating and mean shear stress (Pa).
+    tensile_strength : float or casadi.SX
+        The wire's tensile strength (Pa); the ultimate shear strength S_su is
+        :data:`ULTIMATE_SHEAR_FRACTION` of it.
+    endurance_amplitude, endurance_mean : float
+        Zimmerli's endurance point (Pa), which gives S_se.
+
+    Returns
+    -------
+    float or casadi.SX
+        The factor (> 1: safe).
+    """
     s_su = ULTIMATE_SHEAR_FRACTION * tensile_strength
     s_se = endurance_amplitude / (1 - endurance_mean / s_su)
     return 1 / (tau_amplitude / s_se + tau_mean / s_su)
@@ -388,5 +582,20 @@ def design_checks(geometry, static_load, load_amplitude):
 
 
 def surge_ratios(surge_frequency_Hz, speed, harmonics):
-    """``f_s / (h Omega / 2 pi)`` for each harmonic ``h`` (a ratio near 1 is a surge risk)."""
+    """``f_s / (h Omega / 2 pi)`` for each harmonic ``h`` (a ratio near 1 is a surge risk).
+
+    Parameters
+    ----------
+    surge_frequency_Hz : float
+        f_s (Hz).
+    speed : float
+        Crank speed Omega (rad/s).
+    harmonics : sequence of int
+        The harmonics h.
+
+    Returns
+    -------
+    list of float
+        One ratio per harmonic.
+    """
     return [surge_frequency_Hz / (h * speed / (2 * math.pi)) for h in harmonics]

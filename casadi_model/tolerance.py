@@ -63,7 +63,18 @@ def point_function(key: ModelKey) -> ca.Function:
     """``p -> (M, K, x_static, paper_total_J, cycle_mean_total_J)`` composed of the Functions of
     the model of ``key`` (:func:`~casadi_model.assembly.model_key`; no new physics: a
     composition of ``mass_matrix``, ``stiffness_matrix``, ``static_displacement`` and
-    ``energies``)."""
+    ``energies``).
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+
+    Returns
+    -------
+    casadi.Function
+        Cached per key.
+    """
     model = model_for(key)
     p = model.p
     energies = dict(zip(ENERGY_OUTPUTS, energy_function(key)(p)))
@@ -87,7 +98,18 @@ def point_function(key: ModelKey) -> ca.Function:
 @functools.lru_cache(maxsize=16)
 def band_force_function(key: ModelKey) -> ca.Function:
     """``(p, Omega) -> transmitted_force_N`` of a complex model (phased loads, spring damping):
-    the model's ``energies`` Function with the speed entry replaced."""
+    the model's ``energies`` Function with the speed entry replaced.
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+
+    Returns
+    -------
+    casadi.Function
+        Cached per key.
+    """
     model = model_for(key)
     w = ca.SX.sym("Omega")
     p_w = ca.vertcat(model.p[:8], w, model.p[9:])
@@ -111,6 +133,18 @@ def point_values(key: ModelKey, P: np.ndarray) -> dict[str, np.ndarray]:
 
     Evaluated through CasADi's zero-copy buffer interface: a C-order (n, k) array is CasADi's
     column-major k x n, so arguments and results need no conversion.
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+    P : numpy.ndarray
+        Parameter vectors as rows (n, len(p)).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``M`` (n, 6, 6), ``K`` (n, 6, 6), ``x_static`` (n, 6) and the two energies (n,).
     """
     n = P.shape[0]
     buf, evaluate = _mapped("point", key, n).buffer()
@@ -138,6 +172,22 @@ def band_forces(key: ModelKey, P: np.ndarray, speeds: np.ndarray, imaginary: boo
 
     ``m`` is 1 when no row of ``P`` changes the excitation (m_r, R, L, b and the loads) from
     the first row (the forces at a speed are then the same for every row), else ``n``.
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+    P : numpy.ndarray
+        Parameter vectors as rows.
+    speeds : numpy.ndarray
+        The band's speeds (rad/s).
+    imaginary : bool
+        The imaginary parts (phased loads) instead of the real ones.
+
+    Returns
+    -------
+    F_1, F_h : numpy.ndarray
+        Shapes (m, S, 6) and (m, S, 6, H) (N, N m).
     """
     speeds = np.asarray(speeds, dtype=float)
     crank_flag = tail_start(key.n_springs) + N_TAIL * key.n_springs
@@ -159,6 +209,15 @@ def mass_physical(M: np.ndarray) -> np.ndarray:
     >>> M[1, 3, 3] = 3.0  # Ixx > Iyy + Izz
     >>> mass_physical(M).tolist()
     [True, False]
+
+    Parameters
+    ----------
+    M : numpy.ndarray
+        Mass matrices (n, 6, 6).
+
+    Returns
+    -------
+    numpy.ndarray of bool
     """
     lam_i = np.linalg.eigvalsh(M[:, 3:, 3:])
     triangle = lam_i[:, 2] <= (lam_i[:, 0] + lam_i[:, 1]) * (1 + 1e-12)
@@ -167,13 +226,35 @@ def mass_physical(M: np.ndarray) -> np.ndarray:
 
 def stiffness_held(lam: np.ndarray) -> np.ndarray:
     """Bool (n,): every generalised eigenvalue ``omega^2`` of (K, M) positive and finite (K
-    positive definite, given M positive definite)."""
+    positive definite, given M positive definite).
+
+    Parameters
+    ----------
+    lam : numpy.ndarray
+        Generalised eigenvalues omega^2 (n, 6).
+
+    Returns
+    -------
+    numpy.ndarray of bool
+    """
     finite = np.isfinite(lam).all(axis=1)
     return finite & (lam[:, 0] > 1e-12 * np.abs(lam).max(axis=1))
 
 
 def batched_modes(M: np.ndarray, K: np.ndarray):
     """``(omega^2 (n, 6) ascending, phi (n, 6, 6) mass-normalised columns)`` of each pair.
+
+    Parameters
+    ----------
+    M, K : numpy.ndarray
+        Mass and stiffness matrices (n, 6, 6).
+
+    Returns
+    -------
+    lam : numpy.ndarray
+        omega^2 (n, 6), ascending.
+    phi : numpy.ndarray
+        Mass-normalised shapes (n, 6, 6), columns the modes.
 
     Examples
     --------
@@ -194,6 +275,20 @@ def track_to_reference(
     """``order`` (n, 6): ``order[s, k]`` is sample s's mode matching reference mode k.
 
     The assignment maximising the summed mass-weighted MAC (weighted with ``reference_mass``).
+
+    Parameters
+    ----------
+    phi : numpy.ndarray
+        The samples' shapes (n, 6, 6).
+    reference_shapes : numpy.ndarray
+        The nominal shapes (6, 6).
+    reference_mass : numpy.ndarray
+        The nominal mass matrix (6, 6).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``order`` (n, 6) of int.
     """
     wa = reference_shapes.T @ reference_mass  # (6, 6)
     num = (wa[None] @ phi) ** 2
@@ -215,6 +310,26 @@ def transmitted_over_band(phi, omega, K, forces_h, speeds, harmonics) -> np.ndar
     """Transmitted force amplitude (n, S): ``sum_h |(K X_h)[0:3]|`` by modal superposition.
 
     ``forces_h`` is (m, S, 6, H) with m 1 (shared) or n.
+
+    Parameters
+    ----------
+    phi : numpy.ndarray
+        Shapes (n, 6, 6).
+    omega : numpy.ndarray
+        Natural frequencies (n, 6), rad/s.
+    K : numpy.ndarray
+        Stiffness matrices (n, 6, 6).
+    forces_h : numpy.ndarray
+        Forces (m, S, 6, H).
+    speeds : numpy.ndarray
+        The band's speeds (S,), rad/s.
+    harmonics : sequence of int
+        The harmonics h.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n, S) transmitted force (N).
     """
     B = np.swapaxes(phi, 1, 2) @ K[:, :, 0:3]  # (n, 6, 3): phi^T K restricted to force rows
     total = np.zeros((phi.shape[0], speeds.size))
@@ -227,13 +342,45 @@ def transmitted_over_band(phi, omega, K, forces_h, speeds, harmonics) -> np.ndar
 
 
 def driven_mask(phi: np.ndarray, unit_forces: np.ndarray) -> np.ndarray:
-    """Bool (n, 6): modes with participation above DRIVEN_REL of the largest (per sample)."""
+    """Bool (n, 6): modes with participation above DRIVEN_REL of the largest (per sample).
+
+    Parameters
+    ----------
+    phi : numpy.ndarray
+        Shapes (n, 6, 6).
+    unit_forces : numpy.ndarray
+        Force vectors as columns (6, c), or per sample (n, 6, c).
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        (n, 6).
+    """
     gamma = np.abs(np.swapaxes(phi, 1, 2) @ unit_forces)  # (n, 6, c)
     return (gamma > DRIVEN_REL * gamma.max(axis=(1, 2), keepdims=True)).any(axis=2)
 
 
 def risk_mask(omega, driven, band, harmonics, margin) -> np.ndarray:
-    """Bool (n,): a driven mode within ``margin`` of ``h Omega`` for Omega in [lo, hi]."""
+    """Bool (n,): a driven mode within ``margin`` of ``h Omega`` for Omega in [lo, hi].
+
+    Parameters
+    ----------
+    omega : numpy.ndarray
+        Natural frequencies (n, 6), rad/s.
+    driven : numpy.ndarray of bool
+        Driven modes (n, 6).
+    band : tuple of float
+        ``(lo, hi)`` of the band (rad/s).
+    harmonics : sequence of int
+        The harmonics h.
+    margin : float
+        Relative margin.
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        (n,).
+    """
     lo, hi = band
     hit = np.zeros(omega.shape, dtype=bool)
     for h in harmonics:
@@ -271,7 +418,20 @@ def _band_force(ref: Reference, P, phi, omega, K) -> np.ndarray:
 
 
 def evaluate_parameters(ref: Reference, P: np.ndarray) -> dict[str, np.ndarray]:
-    """Every output column (:data:`OUTPUT_COLUMNS`, :data:`FLAG_COLUMNS`) for rows of ``P``."""
+    """Every output column (:data:`OUTPUT_COLUMNS`, :data:`FLAG_COLUMNS`) for rows of ``P``.
+
+    Parameters
+    ----------
+    ref : Reference
+        The nominal pump's layout, modes and band.
+    P : numpy.ndarray
+        Parameter vectors as rows (n, len(p)).
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        Column -> (n,) values; NaN outputs for an unphysical row.
+    """
     pv = point_values(ref.key, P)
     M, K = pv["M"], pv["K"]
     ok = mass_physical(M)
@@ -349,7 +509,23 @@ class TolerancePlan:
 
 
 def chunk_frame(plan: TolerancePlan, chunk: int, P: np.ndarray, inputs: np.ndarray):
-    """The ``samples`` table rows of a chunk from its parameter rows and scattered inputs."""
+    """The ``samples`` table rows of a chunk from its parameter rows and scattered inputs.
+
+    Parameters
+    ----------
+    plan : TolerancePlan
+        The study's plan.
+    chunk : int
+        The chunk's index.
+    P : numpy.ndarray
+        Its parameter rows.
+    inputs : numpy.ndarray
+        Its scattered inputs (rows, one column per scattered entry).
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     start, stop = plan.rows(chunk)
     data = {"sample": np.arange(start, stop, dtype=np.int64)}
     data.update({c: inputs[:, k] for k, c in enumerate(plan.spec.columns)})
@@ -358,7 +534,20 @@ def chunk_frame(plan: TolerancePlan, chunk: int, P: np.ndarray, inputs: np.ndarr
 
 
 def evaluate_chunk(plan: TolerancePlan, chunk: int) -> pd.DataFrame:
-    """Sample and evaluate chunk ``chunk`` of ``plan`` (a pure function of its arguments)."""
+    """Sample and evaluate chunk ``chunk`` of ``plan`` (a pure function of its arguments).
+
+    Parameters
+    ----------
+    plan : TolerancePlan
+        The study's plan.
+    chunk : int
+        The chunk's index.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The chunk's rows of the ``samples`` table.
+    """
     u = plan.unit(chunk)
     inputs = plan.spec.values(u)
     P = np.repeat(plan.reference.nominal_p[None, :], u.shape[0], axis=0)
@@ -378,6 +567,15 @@ def column_statistics(values: np.ndarray) -> dict | None:
 
     >>> column_statistics(np.array([1.0, 2.0, 3.0, np.nan]))["p50"]
     2.0
+
+    Parameters
+    ----------
+    values : numpy.ndarray
+        One output column.
+
+    Returns
+    -------
+    dict or None
     """
     v = np.asarray(values, dtype=float)
     v = v[~np.isnan(v)]
@@ -395,6 +593,18 @@ def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float,
 
     >>> [round(x, 4) for x in wilson_interval(5, 100)]
     [0.0215, 0.1118]
+
+    Parameters
+    ----------
+    successes, trials : int
+        Counts of the binomial proportion.
+    z : float
+        The normal quantile (1.96: 95 %).
+
+    Returns
+    -------
+    tuple of float
+        ``(lower, upper)``.
     """
     if trials == 0:
         return (float("nan"), float("nan"))
@@ -415,6 +625,21 @@ def sobol_of(problem: dict, Y: np.ndarray, seed: int) -> dict | None:
     BA rows are dropped and SALib analyses the ``D + 2`` layout (second-order indices, the
     costly part of SALib's bootstrap, are not reported). None when an evaluation is NaN (an
     unphysical sample) or the output does not vary.
+
+    Parameters
+    ----------
+    problem : dict
+        SALib's problem (``num_vars``, ``names``, ``bounds``).
+    Y : numpy.ndarray
+        The output at every row of the design.
+    seed : int
+        Seed of SALib's bootstrap.
+
+    Returns
+    -------
+    dict or None
+        ``factor -> {S1, S1_conf, ST, ST_conf}``; None when the output is not finite
+        everywhere or has no variance.
     """
     from SALib.analyze import sobol as salib_sobol
 
@@ -447,6 +672,17 @@ def summarise(read_column: Callable[[str], np.ndarray], plan: TolerancePlan) -> 
     """``unphysical``, ``statistics``, ``resonance_risk`` (and ``sobol``) of a samples table.
 
     ``read_column(name)`` returns one column of the table (all rows, sample order).
+
+    Parameters
+    ----------
+    read_column : callable
+        ``name -> numpy column``.
+    plan : TolerancePlan
+        The study's plan.
+
+    Returns
+    -------
+    dict
     """
     physical = read_column("physical").astype(bool)
     risk = read_column("resonance_risk").astype(bool)
@@ -475,6 +711,17 @@ def indices_by_entry(indices: dict, spec) -> dict:
     springs of ``suspension.kxx`` scattered independently, say): ``entry -> {S1, ST}``, largest
     ST first. For independent factors the summed S1 is a lower bound of the entry's own
     first-order index and the summed ST an upper bound of its total index.
+
+    Parameters
+    ----------
+    indices : dict
+        :func:`sobol_of` of one output.
+    spec : ScatterSpec
+        The scatter (its entries and their factors).
+
+    Returns
+    -------
+    dict
 
     Examples
     --------

@@ -147,6 +147,19 @@ def clearance_points_from(entries, source, key: str = "clearance") -> tuple:
     directions a non-zero 3-vector or ``radial_xy`` / ``radial``, names unique (a one-line
     :class:`StudyError` naming ``key[i].direction`` or ``key[i].name`` otherwise).
 
+    Parameters
+    ----------
+    entries : list of dict
+        The study's ``clearance`` entries (SI).
+    source : str
+        The study file (for messages).
+    key : str
+        The key of the list (for messages).
+
+    Returns
+    -------
+    tuple of ClearancePoint
+
     Examples
     --------
     >>> p, = clearance_points_from([{"name": "top", "point_m": [0, 0, 0.09],
@@ -187,6 +200,19 @@ def speed_profile_from(knots, source, key: str = "profile") -> SpeedProfile:
     numbers); the times must increase strictly (a one-line :class:`StudyError` naming
     ``key[i].t_s`` otherwise).
 
+    Parameters
+    ----------
+    knots : list of dict
+        The study's ``profile`` knots (SI).
+    source : str
+        The study file (for messages).
+    key : str
+        The key of the list (for messages).
+
+    Returns
+    -------
+    SpeedProfile
+
     Examples
     --------
     >>> speed_profile_from([{"t_s": 0, "speed_rad_s": 0}, {"t_s": 0.3, "speed_rad_s": 361}],
@@ -211,6 +237,18 @@ def profile_exprs(t, t_k, w_k):
 
     ``Omega = w_0 + sum_i (s_i - s_{i-1}) ramp(t - t_i)`` with ``s_i`` the slope after knot
     ``i`` (0 before the first and after the last knot), ``theta`` its integral from ``t_0``.
+
+    Parameters
+    ----------
+    t : casadi.SX
+        Time (s).
+    t_k, w_k : casadi.SX
+        Knot times (s) and speeds (rad/s).
+
+    Returns
+    -------
+    theta, omega, alpha : casadi.SX
+        Crank angle (rad), speed (rad/s) and acceleration (rad/s^2).
     """
     n = t_k.numel()
     slopes = [(w_k[i + 1] - w_k[i]) / (t_k[i + 1] - t_k[i]) for i in range(n - 1)] + [0]
@@ -228,7 +266,18 @@ def profile_exprs(t, t_k, w_k):
 
 @functools.cache
 def profile_function(n_knots: int) -> ca.Function:
-    """``(t, t_k, Omega_k) -> (theta, Omega, alpha)`` for a profile of ``n_knots`` knots."""
+    """``(t, t_k, Omega_k) -> (theta, Omega, alpha)`` for a profile of ``n_knots`` knots.
+
+    Parameters
+    ----------
+    n_knots : int
+        Knots of the profile.
+
+    Returns
+    -------
+    casadi.Function
+        Cached per knot count.
+    """
     t, t_k, w_k = ca.SX.sym("t"), ca.SX.sym("t_k", n_knots), ca.SX.sym("w_k", n_knots)
     return ca.Function(
         "speed_profile",
@@ -240,7 +289,23 @@ def profile_function(n_knots: int) -> ca.Function:
 
 
 def piston_force_expr(model, theta, omega, alpha, force: str = "exact"):
-    """Generalised piston force (6-vector SX, N and N m) at angle, speed and acceleration."""
+    """Generalised piston force (6-vector SX, N and N m) at angle, speed and acceleration.
+
+    Parameters
+    ----------
+    model : PumpModel
+        The symbolic model.
+    theta, omega, alpha : casadi.SX
+        Crank angle (rad), speed (rad/s) and acceleration (rad/s^2).
+    force : {"exact", "harmonics"}
+        The exact slider-crank inertia force, or the pump's harmonics at the instantaneous
+        speed.
+
+    Returns
+    -------
+    casadi.SX
+        The 6-vector (N, N m).
+    """
     p = model.p
     direction = shaking_force_direction(p[_B])
     if force == "exact":
@@ -265,7 +330,19 @@ def piston_force_expr(model, theta, omega, alpha, force: str = "exact"):
 
 def force_harmonics(pump: Pump, force: str) -> tuple[int, ...]:
     """Harmonics of a force model: 1 and 2 for ``exact``, the pump's for ``harmonics``, with
-    the harmonics of its extra loads."""
+    the harmonics of its extra loads.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    force : {"exact", "harmonics"}
+        The force model.
+
+    Returns
+    -------
+    tuple of int
+    """
     e = pump.excitation
     if force != "exact":
         return tuple(e.solved_harmonics)
@@ -274,7 +351,20 @@ def force_harmonics(pump: Pump, force: str) -> tuple[int, ...]:
 
 def damping_expr(model, C):
     """The viscous damping of the equations of motion: ``C`` plus the springs' own dampers
-    (``C_springs``, when the pump's springs are damped)."""
+    (``C_springs``, when the pump's springs are damped).
+
+    Parameters
+    ----------
+    model : PumpModel
+        The symbolic model.
+    C : casadi.SX
+        Extra viscous damping (e.g. modal), 6 x 6.
+
+    Returns
+    -------
+    casadi.SX
+        The 6 x 6 viscous damping matrix.
+    """
     return C + model.C_springs if model.damped else C
 
 
@@ -284,6 +374,26 @@ def equations_of_motion(model, z, theta, omega, alpha, C, force: str = "exact"):
     ``z = [x, x']``; ``M x'' = F_g + F_p(theta, Omega, alpha) - K x - C x'``. Any of
     ``theta, omega, alpha`` may be expressions of time (:func:`profile_exprs`) or states /
     decision variables of a collocation.
+
+    Parameters
+    ----------
+    model : PumpModel
+        The symbolic model.
+    z : casadi.SX
+        The state ``[x, x']`` (12).
+    theta, omega, alpha : casadi.SX
+        Crank angle, speed and acceleration.
+    C : casadi.SX
+        Extra viscous damping, 6 x 6.
+    force : {"exact", "harmonics"}
+        The force model.
+
+    Returns
+    -------
+    dz : casadi.SX
+        ``dz/dt`` (12).
+    rates : casadi.SX
+        The work rate of the piston force and the dissipation rate (W).
     """
     x, v = z[:6], z[6:]
     applied = model.F_g + piston_force_expr(model, theta, omega, alpha, force)
@@ -342,13 +452,40 @@ class TransientModel:
 @functools.lru_cache(maxsize=32)
 def transient_model(key: ModelKey, n_knots: int, force: str = "exact") -> TransientModel:
     """A cached :class:`TransientModel` of the model of ``key``
-    (:func:`~casadi_model.assembly.model_key`)."""
+    (:func:`~casadi_model.assembly.model_key`).
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+    n_knots : int
+        Knots of the speed profile.
+    force : {"exact", "harmonics"}
+        The force model.
+
+    Returns
+    -------
+    TransientModel
+    """
     return TransientModel(key, n_knots, force)
 
 
 def transient_model_for(pump: Pump, profile: SpeedProfile, force: str = "exact"):
     """The cached :class:`TransientModel` of a pump (its whole model: inclined springs, loads,
     spring dampers), profile size and force model.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    profile : SpeedProfile
+        Its speed profile (the knot count sizes the model).
+    force : {"exact", "harmonics"}
+        The force model.
+
+    Returns
+    -------
+    TransientModel
 
     Raises
     ------
@@ -376,7 +513,23 @@ def integrator_for(
     """CVODES integrator of the transient over ``tau_grid`` (starting at 0), time
     ``t = t_offset + tau``; parameter :meth:`TransientModel.parameter_symbol`; quadratures
     ``[work, dissipated]`` (J) from the start of the call; ``options`` CVODES options over
-    :data:`CVODES_OPTIONS` (Adams, functional iteration)."""
+    :data:`CVODES_OPTIONS` (Adams, functional iteration).
+
+    Parameters
+    ----------
+    tm : TransientModel
+        The transient model.
+    tau_grid : array_like
+        Output times from the start of the call (s), from 0.
+    reltol, abstol : float
+        CVODES tolerances.
+    options : dict, optional
+        CVODES options over :data:`CVODES_OPTIONS`.
+
+    Returns
+    -------
+    casadi.Function
+    """
     tau = ca.SX.sym("tau")
     t = tm.t_offset + tau
     dae = {
@@ -417,6 +570,15 @@ class ClearancePoint:
 def clearance_function(points: tuple[ClearancePoint, ...]) -> ca.Function:
     """``u (6, displacement from static) -> excursions (n_points)`` as a CasADi Function.
 
+    Parameters
+    ----------
+    points : tuple of ClearancePoint
+        The clearance points.
+
+    Returns
+    -------
+    casadi.Function
+
     Examples
     --------
     >>> pt = ClearancePoint("top", (0.0, 0.0, 0.1), "radial_xy", 0.005)
@@ -440,6 +602,23 @@ def clearance_function(points: tuple[ClearancePoint, ...]) -> ca.Function:
 
 def crossings(profile: SpeedProfile, modal: ModalResult, driven, harmonics) -> list[dict]:
     """Each time ``h Omega(t)`` passes a driven natural frequency, in time order.
+
+    Parameters
+    ----------
+    profile : SpeedProfile
+        The speed profile.
+    modal : ModalResult
+        The pump's modes.
+    driven : sequence of bool
+        The modes the force drives.
+    harmonics : sequence of int
+        The harmonics h.
+
+    Returns
+    -------
+    list of dict
+        ``{t_s, speed_rad_s, mode (from 1), harmonic, omega_rad_s, phase}`` per crossing,
+        in time order.
 
     Examples
     --------
@@ -555,12 +734,35 @@ class Transient:
 
 
 def phase_of(alpha: float) -> str:
-    """``run_up``, ``at_speed`` or ``coast_down`` for a crank acceleration (rad/s^2)."""
+    """``run_up``, ``at_speed`` or ``coast_down`` for a crank acceleration (rad/s^2).
+
+    Parameters
+    ----------
+    alpha : float
+        Crank acceleration (rad/s^2).
+
+    Returns
+    -------
+    str
+    """
     return "run_up" if alpha > 0 else "coast_down" if alpha < 0 else "at_speed"
 
 
 def initial_state(static: np.ndarray, initial: str) -> np.ndarray:
-    """``[x, x']`` at the start: at rest at the static equilibrium or at the origin."""
+    """``[x, x']`` at the start: at rest at the static equilibrium or at the origin.
+
+    Parameters
+    ----------
+    static : numpy.ndarray
+        The static displacement (6).
+    initial : {"static", "unloaded"}
+        Where the pump starts.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``[x, x']`` (12).
+    """
     return np.concatenate([static if initial == "static" else np.zeros(6), np.zeros(6)])
 
 
@@ -628,6 +830,11 @@ def transient(
         CVODES tolerances.
     label : str
         Progress-bar label.
+
+    Returns
+    -------
+    Transient
+        The histories, clearances, crossings, transmitted force and energy balance.
     """
     tm = transient_model_for(pump, profile, force)
     model = model_for(pump)
