@@ -241,6 +241,8 @@ def _entry_columns(pump, entry: dict, file, key: str) -> list[list[str]]:
                 parameter,
             )
         return [[c] for c in cols] if entry.get("per_spring", True) else [cols]
+    if entry.get("scale_inertia"):
+        return [_mass_with_inertia(pump, entry, file, key)]
     if parameter not in names:
         raise StudyError(
             file,
@@ -251,6 +253,28 @@ def _entry_columns(pump, entry: dict, file, key: str) -> list[list[str]]:
             parameter,
         )
     return [[parameter]]
+
+
+INERTIA_COLUMNS = ("mass.Ixx", "mass.Iyy", "mass.Izz", "mass.Ixy", "mass.Ixz", "mass.Iyz")
+
+
+def _mass_with_inertia(pump, entry: dict, file, key: str) -> list[str]:
+    """``scale_inertia: true`` on ``mass.m``: the mass and every non-zero inertia entry driven
+    by ONE factor with the same relative width, so each sample's inertia is the nominal one
+    times the sample's mass ratio (a pump of the same shape, heavier or lighter). Exact to the
+    truncation of a normal mass at zero (probability ``Phi(-1 / relative_sd)``, which rounds to
+    0 below a relative sd of 0.026)."""
+    if entry.get("parameter") != "mass.m" or "target" in entry:
+        raise StudyError(file, key + ".scale_inertia", "scale_inertia only on mass.m", True)
+    if not any(k.startswith("relative") for k in entry):
+        raise StudyError(
+            file,
+            key,
+            "a relative width with scale_inertia (the inertia scales with the mass ratio)",
+            None,
+        )
+    layout, p0 = parameter_layout(pump), parameter_vector(pump)
+    return ["mass.m"] + [c for c in INERTIA_COLUMNS if p0[layout.index(c)] != 0.0]
 
 
 def scatter_spec(pump, scatter: list[dict], file=None, key: str = "scatter") -> ScatterSpec:
@@ -284,7 +308,11 @@ def scatter_spec(pump, scatter: list[dict], file=None, key: str = "scatter") -> 
         k = f"{key}[{i}]"
         groups = _entry_columns(pump, entry, file, k)
         for cols in groups:
-            factor = cols[0] if len(cols) == 1 else f"{entry['target']}.{entry['parameter']}"
+            factor = (
+                cols[0]
+                if len(cols) == 1 or "target" not in entry
+                else f"{entry['target']}.{entry['parameter']}"
+            )
             factors.append(factor)
             entries.append(
                 f"{entry['target']}.{entry['parameter']}"

@@ -514,6 +514,7 @@ SCATTER_ENTRY_SCHEMA = object_schema(
             for k in WIDTH_KEYS
         },
         "per_spring": {"type": "boolean"},
+        "scale_inertia": {"type": "boolean"},  # on mass.m: the inertia follows the mass
     },
     ("parameter", "distribution"),
 )

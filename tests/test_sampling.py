@@ -212,3 +212,42 @@ def test_sobol_is_none_when_an_evaluation_is_nan():
     y = saltelli_rows(2, 1, 0, 8).sum(axis=1)
     y[3] = np.nan
     assert sobol_of(spec.problem(), y, 1) is None
+
+
+def test_mass_scatter_scales_the_inertia_when_asked(baseline_pump):
+    """``scale_inertia: true``: one factor drives the mass and the inertia, so every sample's
+    inertia is the nominal one times its mass ratio (the products of inertia too)."""
+    import numpy as np
+
+    from casadi_model.assembly import parameter_layout, parameter_vector
+    from casadi_model.errors import StudyError
+    from casadi_model.sampling import INERTIA_COLUMNS, scatter_spec, unit_samples
+
+    entry = {"parameter": "mass.m", "distribution": "normal", "relative_sd": 0.02}
+    spec = scatter_spec(baseline_pump, [{**entry, "scale_inertia": True}])
+    assert spec.dimension == 1 and spec.columns[0] == "mass.m"
+    layout, p0 = parameter_layout(baseline_pump), parameter_vector(baseline_pump)
+    moved = [c for c in INERTIA_COLUMNS if p0[layout.index(c)] != 0.0]
+    assert list(spec.columns[1:]) == moved and "mass.Ixz" in moved
+    P = spec.apply(p0, unit_samples("sobol", 1, 3, 0, 0, 256))
+    ratio = P[:, layout.index("mass.m")] / p0[layout.index("mass.m")]
+    assert np.std(ratio) > 0.015
+    for c in moved:
+        assert np.allclose(P[:, layout.index(c)] / p0[layout.index(c)], ratio, rtol=1e-12)
+    assert spec_plain_inertia_fixed(baseline_pump, entry, layout, p0)
+    for bad in (
+        {**entry, "parameter": "mass.Iyy", "scale_inertia": True},
+        {"parameter": "mass.m", "distribution": "normal", "sd": 0.01, "scale_inertia": True},
+    ):
+        with pytest.raises(StudyError):
+            scatter_spec(baseline_pump, [bad], "s.yaml")
+
+
+def spec_plain_inertia_fixed(pump, entry, layout, p0) -> bool:
+    """Without ``scale_inertia`` the inertia stays at its nominal value (today's default)."""
+    import numpy as np
+
+    from casadi_model.sampling import scatter_spec, unit_samples
+
+    P = scatter_spec(pump, [entry]).apply(p0, unit_samples("sobol", 1, 3, 0, 0, 16))
+    return bool(np.all(P[:, layout.index("mass.Iyy")] == p0[layout.index("mass.Iyy")]))
