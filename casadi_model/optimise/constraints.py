@@ -65,7 +65,21 @@ class Block:
 
 
 def resonance_matrix(K, M, resonance: ResonanceConstraint):
-    """``A = W (c M - K) W`` (``side="below"``; ``K - c M`` above), ``W = diag(1/sqrt(c M_ii))``."""
+    """``A = W (c M - K) W`` (``side="below"``; ``K - c M`` above), ``W = diag(1/sqrt(c M_ii))``.
+
+    Parameters
+    ----------
+    K, M : casadi.MX or casadi.SX
+        Stiffness and mass matrices (6 x 6).
+    resonance : ResonanceConstraint
+        Band, margin and side.
+
+    Returns
+    -------
+    casadi.MX or casadi.SX
+        A (6 x 6): positive definite exactly when every natural frequency is on the chosen side
+        of the band with its margin.
+    """
     c = float(resonance.omega_rad_s) ** 2
     Wd = 1.0 / ca.sqrt(c * ca.diag(M))
     A = c * M - K if resonance.side == "below" else K - c * M
@@ -73,7 +87,20 @@ def resonance_matrix(K, M, resonance: ResonanceConstraint):
 
 
 def resonance_block(A, resonance: ResonanceConstraint) -> Block:
-    """``A - eps I = L diag(D) L^T``: 15 entries of ``L``, 6 pivots ``D >= 0``, 21 equalities."""
+    """``A - eps I = L diag(D) L^T``: 15 entries of ``L``, 6 pivots ``D >= 0``, 21 equalities.
+
+    Parameters
+    ----------
+    A : casadi.MX
+        :func:`resonance_matrix` of the design.
+    resonance : ResonanceConstraint
+        Its ``eps`` is the margin of positive definiteness.
+
+    Returns
+    -------
+    Block
+        The NLP variables ``L``, ``D`` with their bounds and the 21 equalities.
+    """
     Lv = ca.MX.sym("L", 15)  # strictly lower part of a unit lower-triangular L
     Dv = ca.MX.sym("D", 6)  # pivots, bounded below by 0: A - eps I = L diag(D) L^T
     Lm = ca.MX.eye(6) + ca.MX(strict_lower(6), Lv)
@@ -94,6 +121,18 @@ def resonance_start(A: np.ndarray, eps: float) -> list:
 
     ``A - eps I`` made positive definite (eigenvalues clipped at 1e-3), then factored.
 
+    Parameters
+    ----------
+    A : numpy.ndarray
+        :func:`resonance_matrix` at the start (6 x 6).
+    eps : float
+        The margin of positive definiteness.
+
+    Returns
+    -------
+    list of numpy.ndarray
+        ``[L entries (15), D (6)]``.
+
     Examples
     --------
     >>> L, D = resonance_start(np.diag([2.0, 3.0, 1.0, 1.0, 1.0, 1.0]), 0.0)
@@ -108,12 +147,33 @@ def resonance_start(A: np.ndarray, eps: float) -> list:
 
 
 def sag_block(sag_m, sag: SagConstraint) -> Block:
-    """``sag / sag_max <= 1``: one inequality, no extra variables."""
+    """``sag / sag_max <= 1``: one inequality, no extra variables.
+
+    Parameters
+    ----------
+    sag_m : casadi.MX
+        The design's static z sag (m).
+    sag : SagConstraint
+        The limit.
+
+    Returns
+    -------
+    Block
+    """
     return Block(g=[sag_m / sag.max_sag_m], lbg=[-np.inf], ubg=[1.0], kinds=["sag"])
 
 
 def strict_lower(n: int) -> ca.Sparsity:
     """Sparsity of the strictly lower triangle of an n x n matrix.
+
+    Parameters
+    ----------
+    n : int
+        Size of the matrix.
+
+    Returns
+    -------
+    casadi.Sparsity
 
     Examples
     --------
@@ -127,6 +187,15 @@ def strict_lower(n: int) -> ca.Sparsity:
 
 def strict_lower_entries(L: np.ndarray) -> np.ndarray:
     """Strictly-lower entries in CasADi's column-major nonzero order (as :func:`strict_lower`).
+
+    Parameters
+    ----------
+    L : numpy.ndarray
+        A square matrix.
+
+    Returns
+    -------
+    numpy.ndarray
 
     Examples
     --------

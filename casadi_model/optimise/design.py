@@ -84,6 +84,18 @@ def selection_matrix(pump: Pump, variables) -> np.ndarray:
 
     Raises ValueError when two variables (or a variable and a tie) set the same entry.
 
+    Parameters
+    ----------
+    pump : Pump
+        The pump (its parameter layout).
+    variables : sequence of Variable
+        The design variables.
+
+    Returns
+    -------
+    numpy.ndarray
+        (n_p, n_var).
+
     Examples
     --------
     >>> from pathlib import Path
@@ -110,6 +122,22 @@ def design_map(S: np.ndarray, variables, z, P):
 
     ``keep`` is 0 at every entry a variable (or its tie) sets, 1 elsewhere.
 
+    Parameters
+    ----------
+    S : numpy.ndarray
+        :func:`selection_matrix` (n_p, n_var).
+    variables : sequence of Variable
+        The design variables (their bounds).
+    z : casadi.MX or numpy.ndarray
+        Scaled variables in [0, 1].
+    P : casadi.MX or numpy.ndarray
+        The pump's parameter vector (the entries no variable sets).
+
+    Returns
+    -------
+    casadi.MX or numpy.ndarray
+        The full parameter vector p.
+
     Examples
     --------
     >>> import numpy as np
@@ -125,7 +153,22 @@ def design_map(S: np.ndarray, variables, z, P):
 
 
 def pump_values(pump: Pump, variables, p0) -> np.ndarray:
-    """The pump's own value of each variable (first spring of its target) in ``p0``."""
+    """The pump's own value of each variable (first spring of its target) in ``p0``.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of Variable
+        The design variables.
+    p0 : numpy.ndarray
+        The pump's parameter vector.
+
+    Returns
+    -------
+    numpy.ndarray
+        One value per variable (SI).
+    """
     layout = parameter_layout(pump)
     return np.array(
         [p0[layout.spring_index(pump.select(v.target)[0], v.parameter)] for v in variables]

@@ -60,6 +60,16 @@ class BestCase:
 def box_candidates(variables) -> np.ndarray:
     """Scaled candidate points (rows): every corner, or the stiffest corner and a sample.
 
+    Parameters
+    ----------
+    variables : sequence of Variable
+        The design variables.
+
+    Returns
+    -------
+    numpy.ndarray
+        (points, n_var) in [0, 1].
+
     Examples
     --------
     >>> from casadi_model.optimise import Variable
@@ -98,7 +108,21 @@ def _at(variables, z) -> str:
 
 
 def sag_best_case(pump, variables, sag: SagConstraint) -> BestCase:
-    """The smallest static sag over the box against ``sag.max_sag_m``."""
+    """The smallest static sag over the box against ``sag.max_sag_m``.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of Variable
+        The design variables.
+    sag : SagConstraint
+        The limit.
+
+    Returns
+    -------
+    BestCase
+    """
     sag_fn, _ = _functions(pump, variables)
     Z = box_candidates(variables)
     vals = np.asarray(sag_fn.map(Z.shape[0])(Z.T)[0]).ravel()
@@ -123,7 +147,21 @@ def sag_best_case(pump, variables, sag: SagConstraint) -> BestCase:
 
 
 def resonance_best_case(pump, variables, resonance: ResonanceConstraint) -> BestCase:
-    """The best resonance margin over the box: the largest ``lambda_min(A)`` against ``eps``."""
+    """The best resonance margin over the box: the largest ``lambda_min(A)`` against ``eps``.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of Variable
+        The design variables.
+    resonance : ResonanceConstraint
+        The band, margin and side.
+
+    Returns
+    -------
+    BestCase
+    """
     _, km = _functions(pump, variables)
 
     def margin(z):

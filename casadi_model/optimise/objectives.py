@@ -81,6 +81,18 @@ def quantity_function(key: ModelKey, quantity: str) -> ca.Function:
     """``p -> quantity`` as a single-output SX Function cut from the energy Function of the
     model of ``key`` (:func:`~casadi_model.assembly.model_key`).
 
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+    quantity : str
+        One of :data:`~casadi_model.energy.ENERGY_OUTPUTS`.
+
+    Returns
+    -------
+    casadi.Function
+        Cached per key and quantity.
+
     Examples
     --------
     >>> from pathlib import Path
@@ -101,7 +113,22 @@ def quantity_function(key: ModelKey, quantity: str) -> ca.Function:
 
 
 def band_parameters(p_full, speeds, speed_index: int):
-    """One column of ``p`` per speed: ``p_full`` with its speed entry replaced (n_p x n_s)."""
+    """One column of ``p`` per speed: ``p_full`` with its speed entry replaced (n_p x n_s).
+
+    Parameters
+    ----------
+    p_full : casadi.MX
+        The parameter vector (n_p).
+    speeds : sequence of float
+        The band's speeds (rad/s).
+    speed_index : int
+        The index of the speed entry in p.
+
+    Returns
+    -------
+    casadi.MX
+        (n_p, n_s).
+    """
     n_p = p_full.numel()
     e_s = ca.DM.zeros(n_p, 1)
     e_s[speed_index] = 1
@@ -111,12 +138,39 @@ def band_parameters(p_full, speeds, speed_index: int):
 
 
 def band_values(fq: ca.Function, p_band, n_speeds: int):
-    """The quantity at every column of ``p_band`` (1 x n_s), mapped when n_s > 1."""
+    """The quantity at every column of ``p_band`` (1 x n_s), mapped when n_s > 1.
+
+    Parameters
+    ----------
+    fq : casadi.Function
+        ``p -> quantity``.
+    p_band : casadi.MX
+        :func:`band_parameters`.
+    n_speeds : int
+        n_s.
+
+    Returns
+    -------
+    casadi.MX
+        (1, n_s).
+    """
     return fq.map(n_speeds)(p_band) if n_speeds > 1 else fq(p_band)
 
 
 def band_measure(vals, objective: Objective):
-    """``max`` of the band for ``worst`` (the epigraph's value), else the mean."""
+    """``max`` of the band for ``worst`` (the epigraph's value), else the mean.
+
+    Parameters
+    ----------
+    vals : casadi.MX
+        The quantity at every speed (1 x n_s).
+    objective : Objective
+        Its measure (``worst`` or ``mean``).
+
+    Returns
+    -------
+    casadi.MX
+    """
     return ca.mmax(vals) if objective.epigraph else ca.sum2(vals) / vals.numel()
 
 
@@ -132,6 +186,10 @@ def objective_at(pump: Pump, objective: Objective, changes=()) -> float:
     pump : Pump
     objective : Objective
     changes : sequence of (str, str, float)
+
+    Returns
+    -------
+    float
 
     Examples
     --------
@@ -212,6 +270,18 @@ def lifted_quantity(key: ModelKey, quantity: str):
     ``residual = [K x_s - F_g; (K - (h Omega)^2 M + i B_h) X_h - F_h]`` vanishes exactly where
     ``u`` is the model's solution, and ``states(p)`` is that solution (the condensed solve,
     used only to start the NLP and to scale it).
+
+    Parameters
+    ----------
+    key : ModelKey
+        The model's key.
+    quantity : str
+        One of :data:`~casadi_model.energy.ENERGY_OUTPUTS`.
+
+    Returns
+    -------
+    tuple
+        ``(quantity Function, residual Function, states Function, n_u)``.
 
     Examples
     --------

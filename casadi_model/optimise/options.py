@@ -80,6 +80,20 @@ def default_formulation(n_speeds: int, method: str = "ipopt", transient: bool = 
     ('lifted', 'lifted', 'condensed')
     >>> default_formulation(1, "sqpmethod")
     'condensed'
+
+    Parameters
+    ----------
+    n_speeds : int
+        Speeds of the objective's band.
+    method : str
+        ``ipopt`` or ``sqpmethod``.
+    transient : bool
+        Whether the clearance constraint is on.
+
+    Returns
+    -------
+    str
+        ``lifted`` or ``condensed``.
     """
     if method != "ipopt" or transient:
         return "condensed"

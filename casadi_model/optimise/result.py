@@ -24,7 +24,17 @@ def _named(variables, values) -> dict:
 
 
 def kkt_block(kkt: dict) -> dict:
-    """The ``verification.kkt`` block."""
+    """The ``verification.kkt`` block.
+
+    Parameters
+    ----------
+    kkt : dict
+        :func:`~casadi_model.optimise.verify.kkt_residual`'s result.
+
+    Returns
+    -------
+    dict
+    """
     return {
         "stationarity_inf": kkt["stationarity"],
         "primal_infeasibility": kkt["primal_infeasibility"],
@@ -33,7 +43,21 @@ def kkt_block(kkt: dict) -> dict:
 
 
 def grid_block(grid: GridCheck, variables, objective: float) -> dict:
-    """The ``verification.grid`` block: the grid's best against IPOPT's ``objective``."""
+    """The ``verification.grid`` block: the grid's best against IPOPT's ``objective``.
+
+    Parameters
+    ----------
+    grid : GridCheck
+        The grid's result.
+    variables : sequence of Variable
+        The design variables.
+    objective : float
+        IPOPT's optimum.
+
+    Returns
+    -------
+    dict
+    """
     plan = grid.plan
     covered = (
         {}
@@ -61,7 +85,21 @@ def grid_block(grid: GridCheck, variables, objective: float) -> dict:
 
 
 def multistart_block(starts: list, sol: Solution, constrained: bool) -> dict:
-    """The ``verification.multistart`` block."""
+    """The ``verification.multistart`` block.
+
+    Parameters
+    ----------
+    starts : list
+        The multistart solutions.
+    sol : Solution
+        IPOPT's solution.
+    constrained : bool
+        Whether the problem has constraints beyond the bounds.
+
+    Returns
+    -------
+    dict
+    """
     objs = np.array([s.objective for s in starts if s.success])
     found = objs.size > 0
     return {
@@ -81,7 +119,21 @@ def multistart_block(starts: list, sol: Solution, constrained: bool) -> dict:
 
 
 def scipy_block(sc: ScipyCheck, variables, sol: Solution) -> dict:
-    """The ``verification.scipy`` block: SLSQP against IPOPT."""
+    """The ``verification.scipy`` block: SLSQP against IPOPT.
+
+    Parameters
+    ----------
+    sc : ScipyCheck
+        SLSQP's result.
+    variables : sequence of Variable
+        The design variables.
+    sol : Solution
+        IPOPT's solution.
+
+    Returns
+    -------
+    dict
+    """
     rel = abs(sc.objective - sol.objective) / max(abs(sol.objective), 1e-300)
     return {
         "method": "SLSQP (CasADi objective and exact gradient; resonance by eigvalsh)",

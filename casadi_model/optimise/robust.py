@@ -125,7 +125,25 @@ class RobustObjective:
 
 
 def robust_from(raw: dict, base: Objective, pump, file, key: str = "objective.robust"):
-    """A checked :class:`RobustObjective` from the ``robust`` mapping (one-line StudyErrors)."""
+    """A checked :class:`RobustObjective` from the ``robust`` mapping (one-line StudyErrors).
+
+    Parameters
+    ----------
+    raw : dict
+        The ``robust`` mapping (SI).
+    base : Objective
+        The nominal objective it wraps.
+    pump : Pump
+        The nominal pump.
+    file : str
+        The study file (for messages).
+    key : str
+        The key of the mapping (for messages).
+
+    Returns
+    -------
+    RobustObjective
+    """
     from ..sampling import scatter_spec
 
     measure = raw.get("measure", "mean_plus_k_sd")
@@ -164,7 +182,19 @@ def robust_from(raw: dict, base: Objective, pump, file, key: str = "objective.ro
 
 
 def relative_columns(pump, scatter) -> set:
-    """Columns of ``p`` scattered by a relative width (multiplicative in the SAA)."""
+    """Columns of ``p`` scattered by a relative width (multiplicative in the SAA).
+
+    Parameters
+    ----------
+    pump : Pump
+        The nominal pump.
+    scatter : list of dict
+        The ``scatter`` entries.
+
+    Returns
+    -------
+    set of int
+    """
     from ..sampling import scatter_spec
 
     out = set()
@@ -175,7 +205,26 @@ def relative_columns(pump, scatter) -> set:
 
 
 def sample_factors(pump, robust: RobustSpec, samples: int, seed: int, p_ref: np.ndarray):
-    """``(R, D)`` (samples, n_p): ``p_i = p * R_i + D_i`` for the unit samples of ``seed``."""
+    """``(R, D)`` (samples, n_p): ``p_i = p * R_i + D_i`` for the unit samples of ``seed``.
+
+    Parameters
+    ----------
+    pump : Pump
+        The nominal pump.
+    robust : RobustSpec
+        The scatter, samples and measure.
+    samples : int
+        Number of samples.
+    seed : int
+        Their seed.
+    p_ref : numpy.ndarray
+        The parameter vector the widths refer to.
+
+    Returns
+    -------
+    R, D : numpy.ndarray
+        (samples, n_p) each.
+    """
     from ..sampling import scatter_spec, unit_samples
 
     spec = scatter_spec(pump, list(robust.scatter))
@@ -194,7 +243,23 @@ def sample_factors(pump, robust: RobustSpec, samples: int, seed: int, p_ref: np.
 
 def sample_band_function(n_p: int, fq: ca.Function, speeds, speed_index: int) -> ca.Function:
     """``(p, r, d) -> f (1 x S)``: the quantity over the band for one scattered sample (SX: the
-    energy Function called once per speed, so ``map`` over the samples stays cheap)."""
+    energy Function called once per speed, so ``map`` over the samples stays cheap).
+
+    Parameters
+    ----------
+    n_p : int
+        Length of p.
+    fq : casadi.Function
+        ``p -> quantity``.
+    speeds : sequence of float
+        The band (rad/s).
+    speed_index : int
+        Index of the speed entry in p.
+
+    Returns
+    -------
+    casadi.Function
+    """
     p, r, d = (ca.SX.sym(n, n_p) for n in ("p", "r", "d"))
     p_i = p * r + d
     cols = []
@@ -213,6 +278,18 @@ def empirical_measure(Y: np.ndarray, robust: RobustSpec) -> np.ndarray:
     >>> Y = np.array([[1.0], [2.0], [3.0], [4.0]])
     >>> empirical_measure(Y, RobustSpec((), 4, 1, "quantile", q=0.5)).tolist()
     [3.5]
+
+    Parameters
+    ----------
+    Y : numpy.ndarray
+        Sample values (samples, points).
+    robust : RobustSpec
+        The measure (``mean_plus_k_sd``, ``quantile``, ``worst``).
+
+    Returns
+    -------
+    numpy.ndarray
+        One value per column.
     """
     Y = np.asarray(Y, dtype=float)
     if robust.measure == "mean_plus_k_sd":
@@ -444,7 +521,29 @@ def build_robust(
     ipopt=None,
     method="ipopt",
 ) -> RobustProblem:
-    """Build the SAA NLP (:class:`RobustProblem`); arguments as :func:`~.problem.build_problem`."""
+    """Build the SAA NLP (:class:`RobustProblem`); arguments as :func:`~.problem.build_problem`.
+
+    Parameters
+    ----------
+    pump : Pump
+        The nominal pump.
+    variables : sequence of Variable
+        The design variables.
+    objective : RobustObjective
+        The robust objective.
+    resonance : ResonanceConstraint, optional
+        The resonance constraint.
+    sag : SagConstraint, optional
+        The sag limit.
+    ipopt : dict, optional
+        Solver options.
+    method : str
+        ``ipopt`` or ``sqpmethod``.
+
+    Returns
+    -------
+    RobustProblem
+    """
     return RobustProblem(pump, variables, objective, resonance, sag, ipopt, method)
 
 
@@ -456,7 +555,23 @@ ENERGY_AT_PUMP_SPEED = ("paper_total_J", "cycle_mean_total_J")
 
 
 def robust_grid(prob: RobustProblem, active: list[int], base_z, per_axis: int):
-    """:func:`~.verify.grid_check` with feasibility in every sample (:meth:`feasible`)."""
+    """:func:`~.verify.grid_check` with feasibility in every sample (:meth:`feasible`).
+
+    Parameters
+    ----------
+    prob : RobustProblem
+        The SAA problem.
+    active : list of int
+        The variables the grid spans.
+    base_z : array_like
+        The scaled values of the others.
+    per_axis : int
+        Grid points per axis.
+
+    Returns
+    -------
+    GridCheck
+    """
     axes = [np.linspace(0.0, 1.0, per_axis)] * len(active)
     mesh = np.meshgrid(*axes, indexing="ij")
     Z = np.repeat(np.asarray(base_z, float)[:, None], mesh[0].size, axis=1)
@@ -479,7 +594,23 @@ def robust_optimise(
     """Solve the SAA NLP and verify it: KKT (without IPOPT's multipliers), a grid of the sample
     measure with per-sample feasibility, a multistart. The SLSQP cross-check of
     :func:`~.result.optimise` is not run (``with_scipy`` is ignored: its objective form is the
-    nominal band's)."""
+    nominal band's).
+
+    Parameters
+    ----------
+    prob : RobustProblem
+        The SAA problem.
+    grid_per_axis : int
+        Grid points per axis (0: no grid).
+    starts : int
+        Multistart count.
+    with_scipy : bool
+        Ignored (see above).
+
+    Returns
+    -------
+    OptimisationResult
+    """
     return solve_and_prove(prob, grid_per_axis, starts, robust_grid)
 
 
@@ -488,7 +619,20 @@ def robust_optimise(
 
 def nominal_optimum(prob: RobustProblem):
     """The nominal (no scatter) optimum of the same band objective, variables and constraints:
-    ``(z, objective)``."""
+    ``(z, objective)``.
+
+    Parameters
+    ----------
+    prob : RobustProblem
+        The SAA problem.
+
+    Returns
+    -------
+    z : numpy.ndarray
+        The nominal optimum (scaled).
+    objective : float
+        Its nominal objective.
+    """
     nom = build_problem(prob.pump, prob.variables, prob.objective.base, prob.resonance, prob.sag)
     try:
         fixed = {j: float(np.clip(nom.z0[j], 0.0, 1.0)) for j in no_effect_variables(nom)}
@@ -501,7 +645,19 @@ def nominal_optimum(prob: RobustProblem):
 
 
 def design_reference(prob: RobustProblem, z):
-    """The :class:`~casadi_model.tolerance.Reference` of a design (its modes, the band)."""
+    """The :class:`~casadi_model.tolerance.Reference` of a design (its modes, the band).
+
+    Parameters
+    ----------
+    prob : RobustProblem
+        The SAA problem.
+    z : array_like
+        The scaled design.
+
+    Returns
+    -------
+    Reference
+    """
     from ..tolerance import Reference
 
     K, M = (np.asarray(x) for x in prob.km_function(np.asarray(z, float), prob.q()))
@@ -522,7 +678,28 @@ def monte_carlo_outputs(
     """``(per-sample band measure, sag_m)`` of the design ``z`` under ``samples`` fresh draws
     (``seed``), through :func:`casadi_model.tolerance.evaluate_parameters` (batched modal
     superposition; NaN for an unphysical sample). ``factors``: the ``(R, D)`` of
-    :func:`sample_factors` for these samples, if already drawn."""
+    :func:`sample_factors` for these samples, if already drawn.
+
+    Parameters
+    ----------
+    prob : RobustProblem
+        The SAA problem.
+    z : array_like
+        The scaled design.
+    samples : int
+        Number of fresh draws.
+    seed : int
+        Their seed.
+    chunk : int
+        Samples per batch.
+    factors : tuple, optional
+        ``(R, D)`` already drawn.
+
+    Returns
+    -------
+    measure, sag : numpy.ndarray
+        (samples,) each.
+    """
     from ..tolerance import evaluate_parameters
 
     ref = design_reference(prob, z)
@@ -547,13 +724,50 @@ def monte_carlo_outputs(
 def monte_carlo_values(
     prob: RobustProblem, z, samples: int, seed: int, chunk: int = 16384
 ) -> np.ndarray:
-    """The per-sample band measure of :func:`monte_carlo_outputs`."""
+    """The per-sample band measure of :func:`monte_carlo_outputs`.
+
+    Parameters
+    ----------
+    prob : RobustProblem
+        The SAA problem.
+    z : array_like
+        The scaled design.
+    samples : int
+        Number of fresh draws.
+    seed : int
+        Their seed.
+    chunk : int
+        Samples per batch.
+
+    Returns
+    -------
+    numpy.ndarray
+        (samples,).
+    """
     return monte_carlo_outputs(prob, z, samples, seed, chunk)[0]
 
 
 def design_statistics(prob: RobustProblem, z, samples: int, seed: int, factors=None) -> dict:
     """``{variables, mean, sd, measure, unphysical}`` of a design under the fresh sample (and
-    ``sag_exceeded_fraction``, the share of samples over the sag limit, when there is one)."""
+    ``sag_exceeded_fraction``, the share of samples over the sag limit, when there is one).
+
+    Parameters
+    ----------
+    prob : RobustProblem
+        The SAA problem.
+    z : array_like
+        The scaled design.
+    samples : int
+        Number of fresh draws.
+    seed : int
+        Their seed.
+    factors : tuple, optional
+        ``(R, D)`` already drawn.
+
+    Returns
+    -------
+    dict
+    """
     y, sag = monte_carlo_outputs(prob, z, samples, seed, factors=factors)
     ok = y[np.isfinite(y)]
     out = {
@@ -575,6 +789,19 @@ def robust_check(
 
     ``improvement`` is nominal minus robust measure (the quantity's unit), ``improvement_rel``
     that over the nominal; ``robust_better`` asserts it is positive.
+
+    Parameters
+    ----------
+    prob : RobustProblem
+        The SAA problem.
+    z_robust : array_like
+        The robust optimum (scaled).
+    samples, seed : int, optional
+        The independent sample (default: the study's ``check``).
+
+    Returns
+    -------
+    dict
     """
     ro = prob.objective.robust
     samples = ro.check_samples if samples is None else samples
