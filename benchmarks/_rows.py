@@ -135,6 +135,19 @@ PAIRS: list[Pair] = [
     ),
     Pair("pareto.ipopt_front_30", None, Goal("value", "<=", 5.0, "<= 5 s")),
     Pair("pareto.hypervolume_ratio_100", None, Goal("value", ">=", 1.0, ">= NSGA-II's")),
+    Pair("frf.lines_4x12x10000", "frf.ref_numpy_batched_solve", Goal("value", "<=", 1.0, "<= 1 s")),
+    Pair(
+        "update.solve_10p_6modes_12s",
+        "update.ref_scipy_least_squares_fd",
+        Goal("value", "<=", 1.0, "<= 1 s"),
+    ),
+    Pair(
+        "update.solve_10p_6modes_12s",
+        "update.ref_scipy_least_squares_fd",
+        Goal("speedup", ">=", 1.0, "faster than scipy least_squares + finite diff."),
+    ),
+    Pair("update.optimum_rel_diff", None, Goal("value", "<=", 1e-5, "same optimum (1e-5)")),
+    Pair("update.from_frf_4x12x2000", None, Goal("value", "<=", 5.0, "<= 5 s")),
 ]
 
 

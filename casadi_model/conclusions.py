@@ -12,7 +12,9 @@ Each part is rendered only when its study's folder is present:
 * the shockloop position (``opt_position_physical``) and the sensitivity to the pump data
   (``opt_sensitivity``);
 * the band-worst force design with the gas torque in (``opt_gas_torque``) and the springs placed
-  for energy decoupling (``opt_decoupled``).
+  for energy decoupling (``opt_decoupled``);
+* the tap test's updated model rerun through the band-worst force design (``update_tap_test``,
+  ``tap_design_nominal``, ``tap_design_updated``).
 
 Examples
 --------
@@ -493,6 +495,43 @@ def decoupled_part(summary: dict | None, variables: pd.DataFrame | None = None) 
     )
 
 
+def tap_test_part(update: dict | None, nominal: dict | None, updated: dict | None) -> str:
+    """The tap test closes the loop: the model updated from it (``update_tap_test``) rerun
+    through the band-worst force design (``tap_design_nominal`` / ``tap_design_updated``):
+    does the recommended design change once the model is updated?"""
+    if not update or not nominal or not updated:
+        return ""
+    a, b = nominal.get("optimum") or {}, updated.get("optimum") or {}
+    if not (a.get("success") and b.get("success")):
+        return ""
+    moved = ", ".join(
+        f"{k} {_num(v['initial'])} -> {_num(v['updated'])}" for k, v in update["parameters"].items()
+    )
+    scale = {k: float(nominal["optimum"]["variables"][k]) for k in a["variables"]}
+    same = all(abs(b["variables"][k] - a["variables"][k]) <= 1e-3 * abs(scale[k]) for k in scale)
+    design = ", ".join(f"{k} = {_num(v, 6)}" for k, v in b["variables"].items())
+    bounds = ", ".join(
+        f"{x['variable']} at its {x['bound']} bound" for x in b.get("active_bounds", [])
+    )
+    if bounds:
+        design += f"; {bounds}"
+    return (
+        f"**From a tap test** ({_link('update_tap_test')}): updating the tap-test pump from its "
+        f"measured modes moves {moved}. Rerun through the band-worst force design, the "
+        f"recommended design {'**does not change**' if same else '**changes**'} ({design}"
+        + (
+            ""
+            if same
+            else ", against " + ", ".join(f"{k} = {_num(v, 6)}" for k, v in a["variables"].items())
+        )  # fmt: skip
+        + f"), but the predicted band-worst force of the current design goes from "
+        f"{_num(nominal['baseline_objective'], 4)} to {_num(updated['baseline_objective'], 4)} "
+        f"{updated.get('objective_unit', '')} and of the recommended one from "
+        f"{_num(a['objective'], 4)} to {_num(b['objective'], 4)} "
+        f"({_link('tap_design_nominal')}, {_link('tap_design_updated')})."
+    )
+
+
 def render_conclusions(parts: dict) -> str:
     """The design-conclusions section from the studies' saved numbers.
 
@@ -534,5 +573,8 @@ def render_conclusions(parts: dict) -> str:
             table("opt_stiffness_physical", "alternatives"),
         ),
         decoupled_part(summary("opt_decoupled"), table("opt_decoupled", "variables")),
+        tap_test_part(
+            summary("update_tap_test"), summary("tap_design_nominal"), summary("tap_design_updated")
+        ),
     ]
     return "\n\n".join(b for b in blocks if b)

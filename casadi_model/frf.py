@@ -11,9 +11,11 @@ springs' own ``cxx..ctz``) and ``H_s`` the springs' hysteretic damping ``sum eta
 The complex solve is the real system ``[[A, -D], [D, A]] [X_re; X_im] = [B; 0]`` with
 ``A = K - w^2 M``, ``D = w C + H_s``: one CasADi Function of ``(p, C, H_s, S, B, w)`` calling
 the ``stiffness_matrix`` and ``mass_matrix`` Functions of the
-:func:`~casadi_model.assembly.model_for` model, solved by LAPACK QR (about twice as fast over
-10,000 lines as the same solve expanded in SX), mapped over the frequency lines
-(:func:`frf_lines`). It is exact (no modal truncation: six DOF, six modes);
+:func:`~casadi_model.assembly.model_for` model, solved by LAPACK QR, mapped over the frequency lines (:func:`frf_lines`). With modal damping
+(``damping_ratio``), where ``C`` is diagonal in the modes, the same FRFs are the exact
+superposition of the six modes (no truncation), one SX Function of the numeric modes
+(:func:`modal_frf_function`) and about ten times faster; ``tests/test_frf.py`` checks both
+against a direct numpy solve. It is exact (no modal truncation: six DOF, six modes);
 an undamped FRF is infinite at a natural frequency, so a damping is required.
 
 UFF type 58 (the test-lab exchange format) is written and read with ``pyuff``
@@ -102,6 +104,34 @@ def frf_function(key, n_sensors: int, n_inputs: int, quantity: str) -> ca.Functi
     )
 
 
+@functools.lru_cache(maxsize=32)
+def modal_frf_function(n_lines: int, n_pairs: int, quantity: str) -> ca.Function:
+    """``(omega, zeta, R, w) -> (H_re, H_im)``, each (n_lines x n_pairs): the FRFs at the
+    lines ``w`` (rad/s, a column) by modal superposition,
+    ``H = sum_r R_r / (omega_r^2 - w^2 + 2 i zeta_r omega_r w)`` over all six modes (exact for
+    modal damping: no truncation); ``R`` (6 x n_pairs) holds each mode's residues
+    ``(S phi_r)_i (phi_r^T B)_j``. MX with whole-vector operations (one node per operation,
+    not per line), the lines times the residues one matrix product."""
+    omega, zeta = ca.MX.sym("omega", 6), ca.MX.sym("zeta", 6)
+    R, w = ca.MX.sym("R", 6, n_pairs), ca.MX.sym("w", n_lines)
+    g_re, g_im = [], []
+    for r in range(6):
+        a, b = omega[r] ** 2 - w**2, 2 * zeta[r] * omega[r] * w
+        den = a**2 + b**2
+        g_re.append(a / den)
+        g_im.append(-b / den)
+    re, im = ca.horzcat(*g_re) @ R, ca.horzcat(*g_im) @ R
+    if quantity == "accelerance":
+        fr = -(w**2)
+        re, im = fr * re, fr * im
+    elif quantity == "mobility":
+        re, im = -w * im, w * re
+    elif quantity != "receptance":
+        raise ValueError(f"quantity {quantity!r}: one of {', '.join(QUANTITIES)}")
+    return ca.Function("modal_frf", [omega, zeta, R, w], [re, im],
+                       ["omega", "zeta", "R", "w"], ["H_re", "H_im"])  # fmt: skip
+
+
 def damping_matrices(pump, damping_ratio=None) -> tuple[np.ndarray, np.ndarray]:
     """``(C, H_s)`` of a pump: modal damping from ``damping_ratio`` (one value or one per
     mode, ascending), else the springs' own viscous and hysteretic damping.
@@ -152,12 +182,23 @@ def frf_lines(
     from .assembly import model_key
 
     f = np.atleast_1d(np.asarray(f_Hz, dtype=float))
-    C, Hs = damping_matrices(pump, damping_ratio)
     S, B = sensor_matrix(sensors), input_matrix(inputs)
-    fun = frf_function(model_key(pump), len(sensors), len(inputs), quantity)
-    mapped = fun.map(f.size, "serial")
-    re, im = mapped(parameter_vector(pump), C, Hs, S, B, 2 * np.pi * f[None, :])
     ns, ni = len(sensors), len(inputs)
+    w = 2 * np.pi * f[None, :]
+    if damping_ratio is not None:  # modal damping: superposition of the six modes (exact)
+        model, p = model_for(pump), parameter_vector(pump)
+        modal = eigenmodes(model.evaluate("stiffness_matrix", p), model.evaluate("mass_matrix", p))
+        zeta = np.broadcast_to(np.asarray(damping_ratio, dtype=float), (6,))
+        SPhi, PhiB = S @ modal.shapes, modal.shapes.T @ B
+        R = np.einsum("ir,rj->rji", SPhi, PhiB).reshape(6, ni * ns)  # pair index j ns + i
+        fun = modal_frf_function(f.size, ns * ni, quantity)
+        re, im = (np.asarray(v) for v in fun(modal.omega_rad_s, zeta, R, w.ravel()))
+        H = (re + 1j * im).reshape(f.size, ni, ns).transpose(0, 2, 1)
+        return H
+    else:
+        C, Hs = damping_matrices(pump, damping_ratio)
+        fun = frf_function(model_key(pump), ns, ni, quantity).map(f.size, "serial")
+        re, im = fun(parameter_vector(pump), C, Hs, S, B, w)
     # the map stacks the (ns x ni) blocks side by side: (ns, ni * n_f), column-major blocks
     re = np.asarray(re).reshape(ns, f.size, ni).transpose(1, 0, 2)
     im = np.asarray(im).reshape(ns, f.size, ni).transpose(1, 0, 2)

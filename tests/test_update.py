@@ -252,3 +252,11 @@ def test_identification_of_the_shipped_frfs():
     clean = frf_lines(study.pump, sensors, inputs, f, 0.02)
     found = identify_modes(f, clean, names, nominal).modes.f_Hz
     assert len(set(np.round(found, 6))) == len(found) < 6
+
+
+def test_updated_tap_pump_file_is_the_update_studys_output():
+    """studies/pumps/tap_pump_updated.yaml (the design rerun's pump) is the committed
+    updated_pump.yaml, apart from its first comment line."""
+    copy = (ROOT / "studies" / "pumps" / "tap_pump_updated.yaml").read_text().splitlines()
+    made = (RESULT / "updated_pump.yaml").read_text().splitlines()
+    assert copy[1:] == made[1:]

@@ -77,11 +77,27 @@ def modes_at_sensors(pump, sensors, zeta) -> pd.DataFrame:
     return frame
 
 
+def significant(values, digits: int = 9):
+    """Complex values rounded to ``digits`` significant digits (real and imaginary parts).
+
+    >>> significant(np.array([1.23456789012 + 9.87654321098e-5j]), 4).tolist()
+    [(1.235+9.877e-05j)]
+    """
+
+    def rnd(x):
+        scale = 10.0 ** (digits - 1 - np.floor(np.log10(np.where(x == 0, 1.0, np.abs(x)))))
+        return np.round(x * scale) / scale
+
+    return rnd(values.real) + 1j * rnd(values.imag)
+
+
 def uff_text(f, H, sensors, inputs, quantity) -> str:
-    """The UFF 58 file written by ``pyuff``, as text (through a private temporary file)."""
+    """The UFF 58 file written by ``pyuff``, as text (through a private temporary file); the
+    values rounded to 9 significant digits so that the text does not depend on the last bits
+    of the arithmetic (the CSV keeps them all)."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "frf.uff"
-        write_uff(path, f, H, sensors, inputs, quantity)
+        write_uff(path, f, significant(H), sensors, inputs, quantity)
         return path.read_text(encoding="ascii")
 
 
