@@ -28,13 +28,13 @@ from casadi_model.frf import frf_lines
 from casadi_model.loader import load_pump
 from casadi_model.measured import MeasuredModes
 from casadi_model.sensors import Sensor, input_matrix, sensor_matrix
-from casadi_model.update_parameters import apply_parameters, cog_offset, parameters_from
+from casadi_model.update_parameters import apply_parameters, parameters_from
 from casadi_model.updating import (
     UpdateProblem,
     Weights,
+    eigensolve_residuals,
     model_modes_at_sensors,
     pair_modes,
-    shape_mac,
 )
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -117,21 +117,6 @@ def truth_modes(pump, params, sensors, rng):
                                 tuple(s.name for s in sensors), noisy)  # fmt: skip
 
 
-def numpy_residuals(pump, params, sensors, measured, theta, weights):
-    """The weighted residuals by a numeric eigensolve (the same definition as the NLP's)."""
-    updated = apply_parameters(pump, params, theta)
-    modal, shapes = model_modes_at_sensors(updated, sensors, cog_offset(params, theta))
-    mac = shape_mac(measured.shapes, shapes)
-    rf, rs = [], []
-    for k in range(measured.f_Hz.size):
-        j = int(np.argmax(mac[k]))
-        rf.append((modal.f_Hz[j] - measured.f_Hz[k]) / weights.sd_Hz[k])
-        u = measured.shapes[:, k] / np.linalg.norm(measured.shapes[:, k])
-        y = shapes[:, j]
-        rs.append((u - (y @ u) / (y @ y) * y) / weights.shape_sd)
-    return np.concatenate([rf, *rs])
-
-
 def bench_update(pump, sensors) -> list[dict]:
     from scipy.optimize import least_squares
 
@@ -149,7 +134,7 @@ def bench_update(pump, sensors) -> list[dict]:
 
     def scipy_fit():
         return least_squares(
-            lambda z: numpy_residuals(pump, params, sensors, sub, lo + z * span, weights),
+            lambda z: eigensolve_residuals(pump, params, sensors, sub, lo + z * span, weights),
             (problem.theta0 - lo) / span, bounds=(0, 1), xtol=1e-12, ftol=1e-12, gtol=1e-12,
         )  # fmt: skip
 

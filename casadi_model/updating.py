@@ -54,7 +54,13 @@ from .errors import SolverError
 from .lazy import lazy_module
 from .modal import eigenmodes
 from .sensors import sensor_matrix, sensor_matrix_expr
-from .update_parameters import COG_KEYS, apply_parameters, model_for_update, parameter_map
+from .update_parameters import (
+    COG_KEYS,
+    apply_parameters,
+    cog_offset,
+    model_for_update,
+    parameter_map,
+)
 
 optimize = lazy_module("scipy.optimize")
 stats = lazy_module("scipy.stats")
@@ -403,3 +409,22 @@ def sensitivity_of_modes(pump, params, theta) -> np.ndarray:
         scale = np.where(np.abs(theta) > 0, np.abs(theta), 1.0)
         out[j] = 0.5 * dl / lam[j] * scale if lam[j] > 0 else 0.0
     return out
+
+
+def eigensolve_residuals(pump, params, sensors, measured, theta, weights) -> np.ndarray:
+    """The weighted residuals of :func:`residual_exprs` computed independently of the NLP: a
+    numeric eigensolve of the pump at ``theta`` (SI), each measured mode matched to the model
+    mode of largest MAC at the sensors (the cross-check of the tests and the residuals scipy's
+    ``least_squares`` is given in ``make bench``)."""
+    updated = apply_parameters(pump, params, theta)
+    modal, shapes = model_modes_at_sensors(updated, sensors, cog_offset(params, theta))
+    mac = shape_mac(measured.shapes, shapes)
+    out_f, out_s = [], []
+    for k in range(measured.f_Hz.size):
+        j = int(np.argmax(mac[k]))
+        out_f.append((modal.f_Hz[j] - measured.f_Hz[k]) / weights.sd_Hz[k])
+        mask = np.isfinite(measured.shapes[:, k])
+        u = measured.shapes[mask, k] / np.linalg.norm(measured.shapes[mask, k])
+        y = shapes[mask, j]
+        out_s.append((u - (y @ u) / (y @ y) * y) / weights.shape_sd)
+    return np.concatenate([out_f, *out_s])

@@ -19,9 +19,10 @@ from casadi_model.loader import load_pump, load_study
 from casadi_model.measured import read_modes
 from casadi_model.sensors import sensors_from
 from casadi_model.studies import check_study, run_study
-from casadi_model.update_parameters import apply_parameters, cog_offset, parameters_from
+from casadi_model.update_parameters import parameters_from
 from casadi_model.updating import (
     UpdateProblem,
+    eigensolve_residuals,
     model_modes_at_sensors,
     pair_modes,
     shape_mac,
@@ -48,22 +49,6 @@ def tap():
     measured = read_modes(STUDY.parent / "tap_test" / "modes.csv", [s.name for s in sensors], STUDY)
     params = parameters_from(study.pump, study.settings["parameters"], STUDY)
     return study, sensors, measured, params
-
-
-def numpy_residuals(pump, params, sensors, measured, theta, weights):
-    """Independent residuals: numeric eigensolve of the updated pump, modes chosen by MAC."""
-    updated = apply_parameters(pump, params, theta)
-    modal, shapes = model_modes_at_sensors(updated, sensors, cog_offset(params, theta))
-    mac = shape_mac(measured.shapes, shapes)
-    out_f, out_s = [], []
-    for k in range(measured.f_Hz.size):
-        j = int(np.argmax(mac[k]))
-        out_f.append((modal.f_Hz[j] - measured.f_Hz[k]) / weights.sd_Hz[k])
-        mask = np.isfinite(measured.shapes[:, k])
-        u = measured.shapes[mask, k] / np.linalg.norm(measured.shapes[mask, k])
-        y = shapes[mask, j]
-        out_s.append((u - (y @ u) / (y @ y) * y) / weights.shape_sd)
-    return np.concatenate([out_f, *out_s])
 
 
 @pytest.mark.parametrize("name", ["update_tap_test", "update_tap_test_frf"])
@@ -119,15 +104,15 @@ def test_exact_jacobian_against_finite_differences(tap):
     fit = problem.solve()
     J = problem.jacobian(fit)
     sub = measured.subset(pairing.measured)
-    r_np = numpy_residuals(study.pump, params, sensors, sub, fit.theta, weights)
+    r_np = eigensolve_residuals(study.pump, params, sensors, sub, fit.theta, weights)
     assert np.abs(r_np - fit.residuals).max() < 1e-6
     for i, p in enumerate(params):
         h = 1e-6 * p.span
         up, down = fit.theta.copy(), fit.theta.copy()
         up[i] += h
         down[i] -= h
-        fd = (numpy_residuals(study.pump, params, sensors, sub, up, weights)
-              - numpy_residuals(study.pump, params, sensors, sub, down, weights)) / (2 * h)  # fmt: skip
+        fd = (eigensolve_residuals(study.pump, params, sensors, sub, up, weights)
+              - eigensolve_residuals(study.pump, params, sensors, sub, down, weights)) / (2 * h)  # fmt: skip
         assert np.abs(fd - J[:, i]).max() <= 1e-5 * np.abs(J[:, i]).max() + 1e-9, p.name
 
 
@@ -142,7 +127,7 @@ def test_same_optimum_as_scipy_least_squares(tap):
     fit = problem.solve()
     lo, span = problem.lower, problem.span
     ref = least_squares(
-        lambda z: numpy_residuals(study.pump, params, sensors, sub, lo + z * span, weights),
+        lambda z: eigensolve_residuals(study.pump, params, sensors, sub, lo + z * span, weights),
         (problem.theta0 - lo) / span, bounds=(0, 1), x_scale=1.0, xtol=1e-12, ftol=1e-12,
     )  # fmt: skip
     assert ref.success
