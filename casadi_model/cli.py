@@ -81,6 +81,11 @@ def _parser() -> argparse.ArgumentParser:
     )
     check = sub.add_parser("check", help="validate study files without running them")
     check.add_argument("studies", type=Path, nargs="+")
+    check.add_argument(
+        "--deep",
+        action="store_true",
+        help="also the checks that solve (whether the bounds let each constraint be met)",
+    )
     schema = sub.add_parser("schema", help="print the JSON Schema of study (or pump) files")
     schema.add_argument("--pump", action="store_true", help="the pump-file schema instead")
     schema.add_argument("--out", type=Path, default=None, help="write to a file")
@@ -378,14 +383,15 @@ def stop_workers(pool) -> None:
             process.terminate()
 
 
-def cmd_check(paths) -> int:
-    """Validate study files (and the pumps they name) without running them."""
+def cmd_check(paths, deep: bool = False) -> int:
+    """Validate study files (and the pumps they name) without running them; ``deep`` adds
+    the checks that solve (:func:`~casadi_model.studies.check_study`)."""
     from .loader import load_study
     from .studies import check_study
 
     for path in paths:
         study = load_study(path)
-        detail = check_study(study)
+        detail = check_study(study, deep)
         extra = f"; {detail}" if isinstance(detail, str) and detail else ""
         print(f"{path}: ok (kind {study.kind}, {len(study.pump.springs)} springs{extra})")
     return 0
@@ -513,7 +519,7 @@ def dispatch(args) -> int:
             args.force,
         )
     if args.command == "check":
-        return cmd_check(args.studies)
+        return cmd_check(args.studies, args.deep)
     if args.command == "report":
         return cmd_report(args.results, args.studies, args.studies_for, args.html)
     if args.command == "golden":

@@ -26,6 +26,7 @@ import contextlib
 import json
 import math
 import os
+import re
 import shutil
 import tempfile
 from collections.abc import Callable, Iterator
@@ -46,6 +47,68 @@ if TYPE_CHECKING:  # pragma: no cover
 
 COMPARISON_COLUMNS = ["quantity", "paper", "ours", "rel_error", "tolerance", "status", "note"]
 FLOAT_FORMAT = "%.10g"
+#: where :meth:`StudyResult.save` writes the wall-clock times of a run (git-ignored: timings
+#: never go in committed files)
+TIMING_FILE = "timing.json"
+#: summary keys that hold wall-clock measurements (``solve_time_s``, ``build_time_s``, ...)
+TIMING_KEY = re.compile(
+    r"(^|_)(solve|build|run|verify|setup|check|wall|cpu)_time(_s)?$|"
+    r"^(elapsed|wall_clock|duration|timing)(_s)?$|_seconds$"
+)
+
+
+def is_timing_key(key: str) -> bool:
+    """True for keys that hold wall-clock times (kept out of committed summaries).
+
+    Examples
+    --------
+    >>> [is_timing_key(k) for k in ("solve_time_s", "run_time_s", "time_s", "t_end_s")]
+    [True, True, False, False]
+    """
+    return bool(TIMING_KEY.search(str(key)))
+
+
+def split_timings(summary):
+    """``(summary without its timing keys, the timing keys alone)``, both nested as the
+    summary is (a list item's timings under its index as a string key).
+
+    Examples
+    --------
+    >>> split_timings({"optimum": {"objective": 1.0, "solve_time_s": 0.2}, "run_time_s": 3.0})
+    ({'optimum': {'objective': 1.0}}, {'optimum': {'solve_time_s': 0.2}, 'run_time_s': 3.0})
+    """
+    if isinstance(summary, dict):
+        kept, timings = {}, {}
+        for key, value in summary.items():
+            if is_timing_key(key):
+                timings[key] = value
+                continue
+            kept[key], sub = split_timings(value)
+            if sub:
+                timings[key] = sub
+        return kept, timings
+    if isinstance(summary, list):
+        pairs = [split_timings(v) for v in summary]
+        return [k for k, _ in pairs], {str(i): t for i, (_, t) in enumerate(pairs) if t}
+    return summary, {}
+
+
+def merge_timings(summary, timings):
+    """The summary with the timings of :func:`split_timings` put back (a new object).
+
+    Examples
+    --------
+    >>> merge_timings({"optimum": {"objective": 1.0}}, {"optimum": {"solve_time_s": 0.2}})
+    {'optimum': {'objective': 1.0, 'solve_time_s': 0.2}}
+    """
+    if isinstance(summary, dict) and isinstance(timings, dict):
+        out = dict(summary)
+        for key, value in timings.items():
+            out[key] = merge_timings(out[key], value) if key in out else value
+        return out
+    if isinstance(summary, list) and isinstance(timings, dict):
+        return [merge_timings(v, timings.get(str(i), {})) for i, v in enumerate(summary)]
+    return summary
 
 
 #: files in a results folder that are generated views of it, not results (the study's HTML
@@ -145,6 +208,16 @@ def to_jsonable(value):
 def write_json(path: Path, data) -> None:
     """Write JSON deterministically (indent 2, insertion order, trailing newline)."""
     Path(path).write_text(json.dumps(to_jsonable(data), indent=2) + "\n", encoding="utf-8")
+
+
+def write_summary(directory: Path, summary: dict) -> None:
+    """Write ``summary.json`` into ``directory`` without the summary's wall-clock times, and
+    those (if any) into the git-ignored ``timing.json`` beside it (:func:`split_timings`)."""
+    directory = Path(directory)
+    kept, timings = split_timings(to_jsonable(summary))
+    write_json(directory / "summary.json", kept)
+    if timings:
+        write_json(directory / TIMING_FILE, timings)
 
 
 def user_mode(kind: str = "file") -> int:
@@ -363,7 +436,9 @@ class StudyResult:
     Attributes
     ----------
     summary : dict
-        Written as ``summary.json``.
+        Written as ``summary.json``, without its wall-clock times (:func:`is_timing_key`),
+        which go to ``timing.json`` (git-ignored) and come back into ``summary`` on
+        :meth:`load`.
     tables : dict of str to pandas.DataFrame or ChunkedTable
         Each written as ``<name>.csv`` (a :class:`ChunkedTable` as ``<name>.<fmt>``, streamed).
     figures : dict of str to callable
@@ -509,8 +584,9 @@ class StudyResult:
     def load(cls, directory) -> StudyResult:
         """Read a results folder back: ``summary.json``, every table, every text file.
 
-        Tables are the ``*.csv`` (and ``*.parquet``) files, by file stem; every other file
-        except figures (``notes.md``, ``ipopt.log``, ...) goes into :attr:`texts`. Figures
+        Tables are the ``*.csv`` (and ``*.parquet``) files, by file stem; the times of
+        ``timing.json`` (when the folder was written here) go back into ``summary``; every
+        other file except figures (``notes.md``, ``ipopt.log``, ...) goes into :attr:`texts`. Figures
         cannot be rebuilt from their PNGs: :attr:`figures` is empty and :attr:`figure_files`
         names the PNGs present. ``exit_status`` is 3 when the summary says ``success: false``.
 
@@ -536,6 +612,9 @@ class StudyResult:
         if not summary_path.is_file():
             raise FileNotFoundError(f"{directory}: not a results folder (no summary.json)")
         summary = json.loads(summary_path.read_text(encoding="utf-8"))
+        if (directory / TIMING_FILE).is_file():
+            timings = json.loads((directory / TIMING_FILE).read_text(encoding="utf-8"))
+            summary = merge_timings(summary, timings)
         tables, texts, pngs = {}, {}, []
         for path in sorted(
             p
@@ -548,14 +627,15 @@ class StudyResult:
                 tables[path.stem] = pd.read_parquet(path)
             elif path.suffix == ".png":
                 pngs.append(path.name)
-            elif path.name != "summary.json":
+            elif path.name not in ("summary.json", TIMING_FILE):
                 texts[path.name] = path.read_text(encoding="utf-8", errors="replace")
         failed = isinstance(summary, dict) and summary.get("success") is False
         return cls(summary, tables, {}, texts, 3 if failed else 0, tuple(pngs))
 
     def save(self, directory) -> None:
         """Write every part into ``directory`` (created if missing): what :func:`casadi_model.run` computed,
-        nothing computed again.
+        nothing computed again; the summary's wall-clock times go to ``timing.json``
+        (:attr:`summary`).
 
         Parameters
         ----------
@@ -572,7 +652,7 @@ class StudyResult:
         """
         directory = Path(directory)
         directory.mkdir(parents=True, exist_ok=True)
-        write_json(directory / "summary.json", self.summary)
+        write_summary(directory, self.summary)
         for name, frame in self.tables.items():
             if isinstance(frame, ChunkedTable):
                 write_chunked(directory / f"{name}.{frame.fmt}", frame)

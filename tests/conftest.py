@@ -23,3 +23,184 @@ def baseline_pump():
     from casadi_model.loader import load_pump
 
     return load_pump(study_path("pumps/baseline"))
+
+
+class StudyRuns:
+    """Every shipped study run in-process at most once per test session, shared by the golden
+    record test and every other test that needs a whole study's result.
+
+    ``result(name)`` is the :class:`~casadi_model.results.StudyResult` of
+    ``studies/<name>.yaml`` (run from the project root, as ``make`` runs it; a failure is kept
+    and raised again); ``folder(name)`` is that result saved (once) into a session folder;
+    ``study(name)`` the loaded study. Tests must not change what they get.
+    """
+
+    def __init__(self, base: Path):
+        self.base = base
+        self._runs: dict[str, tuple] = {}
+        self._folders: dict[str, Path] = {}
+
+    def _run(self, name: str) -> tuple:
+        if name not in self._runs:
+            import os
+
+            from casadi_model.loader import load_study
+            from casadi_model.studies import run_study
+
+            here = os.getcwd()
+            os.chdir(ROOT)
+            try:
+                study = load_study(Path("studies") / f"{name}.yaml")
+                self._runs[name] = (study, run_study(study), None)
+            except Exception as exc:  # noqa: BLE001 -- kept, raised again for every caller
+                self._runs[name] = (None, None, exc)
+            finally:
+                os.chdir(here)
+        study, result, error = self._runs[name]
+        if error is not None:
+            raise error
+        return study, result
+
+    def study(self, name: str):
+        return self._run(name)[0]
+
+    def result(self, name: str):
+        return self._run(name)[1]
+
+    def folder(self, name: str) -> Path:
+        if name not in self._folders:
+            result = self.result(name)
+            folder = self.base / name
+            folder.mkdir(parents=True)
+            result.save(folder)
+            self._folders[name] = folder
+        return self._folders[name]
+
+
+@pytest.fixture(scope="session")
+def study_runs(tmp_path_factory) -> StudyRuns:
+    """The session's :class:`StudyRuns` (each shipped study run once)."""
+    return StudyRuns(tmp_path_factory.mktemp("study_runs"))
+
+
+# ------------------------------------------------ the golden record on another BLAS kernel
+#: the test that compares studies regenerated under another OpenBLAS kernel (tests/test_golden.py)
+OTHER_CPU_TEST = "test_smallest_study_of_every_kind_agrees_on_another_cpu"
+#: the cheapest committed study of each kind (measured); a kind not listed is represented by
+#: its study with the smallest results folder
+CHEAPEST = {
+    "calibrate": "calibrate",
+    "modal": "baseline_modal",
+    "optimise": "opt_stiffness",
+    "parametric": "table2",
+    "response": "response_baseline",
+    "spring_design": "opt_sag_column",
+    "springs": "table1",
+    "sweep": "motor_ripple_sweep",
+    "time_history": "time_history",
+    "tolerance": "tolerance_baseline",
+    "transient": "start_stop",
+}
+
+
+def other_coretype(env) -> str:
+    """An OpenBLAS kernel other than the one ``env`` asks for (Sandybridge, or Prescott when
+    Sandybridge is asked for)."""
+    return (
+        "Prescott" if env.get("OPENBLAS_CORETYPE", "").lower() == "sandybridge" else "Sandybridge"
+    )
+
+
+def smallest_study_per_kind(results: Path) -> dict[str, str]:
+    """``{kind: study}``: one committed study of every kind found in ``results/``."""
+    import json
+
+    by_kind: dict[str, list[tuple[int, str]]] = {}
+    for summary in sorted(results.glob("*/summary.json")):
+        kind = json.loads(summary.read_text(encoding="utf-8")).get("kind")
+        size = sum(p.stat().st_size for p in summary.parent.iterdir() if p.is_file())
+        by_kind.setdefault(kind, []).append((size, summary.parent.name))
+    out = {}
+    for kind, sized in sorted(by_kind.items()):
+        names = [name for _, name in sized]
+        out[kind] = CHEAPEST[kind] if CHEAPEST.get(kind) in names else min(sized)[1]
+    return out
+
+
+class OtherCpuRun:
+    """``casadi-model run`` of the cheapest study of every kind in a subprocess under another
+    OpenBLAS kernel with one thread, into a scratch folder (started once, waited for once)."""
+
+    def __init__(self):
+        self.proc = None
+        self.folder: Path | None = None
+        self.studies: dict[str, str] = {}
+        self.coretype = ""
+        self.result: tuple[int, str] | None = None
+
+    def start(self) -> None:
+        import os
+        import shutil
+        import subprocess
+        import sys
+        import tempfile
+
+        if self.proc is not None:
+            return
+        self.studies = smallest_study_per_kind(ROOT / "results")
+        self.folder = Path(tempfile.mkdtemp(prefix="casadi-model-other-cpu-"))
+        shutil.copytree(STUDIES, self.folder / "studies")  # as in a clone: paths as written
+        self.coretype = other_coretype(os.environ)
+        env = {
+            **os.environ,
+            "OPENBLAS_CORETYPE": self.coretype,
+            "OPENBLAS_NUM_THREADS": "1",
+            "CASADI_MODEL_QUIET": "1",
+            "MPLBACKEND": "Agg",
+        }
+        paths = [f"studies/{name}.yaml" for name in sorted(set(self.studies.values()))]
+        self.proc = subprocess.Popen(
+            [sys.executable, "-m", "casadi_model", "run", "-j1", *paths],
+            cwd=self.folder,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+        )
+
+    def wait(self, timeout: float = 600) -> tuple[int, str]:
+        """``(exit status, output)`` of the run (started here if the hook did not)."""
+        self.start()
+        if self.result is None:
+            out, _ = self.proc.communicate(timeout=timeout)
+            self.result = (self.proc.returncode, out or "")
+        return self.result
+
+    def stop(self) -> None:
+        import shutil
+
+        if self.proc is not None and self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+        if self.folder is not None:
+            shutil.rmtree(self.folder, ignore_errors=True)
+
+
+OTHER_CPU = OtherCpuRun()
+
+
+@pytest.fixture(scope="session")
+def other_cpu() -> OtherCpuRun:
+    """The session's other-kernel regeneration (:class:`OtherCpuRun`)."""
+    return OTHER_CPU
+
+
+def pytest_collection_finish(session):
+    """Start the other-kernel regeneration as soon as its test is collected, so that it runs
+    on the second core while the rest of the suite runs."""
+    if any(getattr(item, "originalname", "") == OTHER_CPU_TEST for item in session.items):
+        OTHER_CPU.start()
+
+
+def pytest_sessionfinish(session, exitstatus):
+    OTHER_CPU.stop()

@@ -477,10 +477,12 @@ CHECK_MISSES: set = {"tolerance_all_unphysical"}
     ids=CASE_IDS,
 )
 def test_check_rejects_what_run_rejects(case, capsys):
+    """``check --deep`` rejects every file ``run`` rejects (the quick ``check`` all but those
+    whose constraint cannot be met within the bounds: that takes a solve)."""
     skip_unless_kind(case)
     from casadi_model.cli import main
 
-    status = main(["check", str(case.path)])
+    status = main(["check", "--deep", str(case.path)])
     err = capsys.readouterr().err
     assert status == 2, f"`casadi-model check` accepted a file that `run` rejects ({err!r})"
     assert f": {case.key}: " in err

@@ -13,15 +13,13 @@ from casadi_model.calibrate import (
     corner_positions,
     symmetric_eigenvalues_3x3,
 )
-from casadi_model.loader import load_study
 from casadi_model.modal import eigenmodes
-from casadi_model.studies import run_study
-from tests.conftest import ROOT, study_path
+from tests.conftest import ROOT
 
 
 @pytest.fixture(scope="module")
-def calibration():
-    return run_study(load_study(study_path("calibrate")))
+def calibration(study_runs):
+    return study_runs.result("calibrate")  # run once per session, shared with the golden test
 
 
 @pytest.mark.parametrize("seed", range(10))

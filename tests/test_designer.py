@@ -25,7 +25,6 @@ from casadi_model.optimise.spring_design import (
     geometry_map,
 )
 from casadi_model.response import steady_state
-from casadi_model.studies import run_study
 from casadi_model.studies.spring_design import designed_pump
 from casadi_model.sweeps import modal_sweep
 from casadi_model.time_history import time_history
@@ -177,8 +176,8 @@ def test_clamped_buckling_is_en13906_where_it_buckles_and_smooth_where_not():
 
 
 @pytest.fixture(scope="module")
-def sag_column():
-    return run_study(load_study(ROOT / "studies" / "opt_sag_column.yaml"))
+def sag_column(study_runs):
+    return study_runs.result("opt_sag_column")  # run once per session (shared)
 
 
 def test_opt_sag_column_optimum_is_the_best_feasible_wire_on_a_grid(sag_column, column_pump):
@@ -197,8 +196,8 @@ def test_opt_sag_column_optimum_is_the_best_feasible_wire_on_a_grid(sag_column, 
     assert -steady_state(at).static[2] == pytest.approx(0.002, rel=1e-4)
 
 
-def test_spring_geometry_study_neighbours_and_limits():
-    r = run_study(load_study(ROOT / "studies" / "opt_spring_geometry.yaml"))
+def test_spring_geometry_study_neighbours_and_limits(study_runs):
+    r = study_runs.result("opt_spring_geometry")
     s = r.summary
     assert s["success"]
     assert s["optimum_objective"] < s["start_objective"] < s["reference"]["objective"]

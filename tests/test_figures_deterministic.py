@@ -13,23 +13,21 @@ from pathlib import Path
 import pytest
 from matplotlib.figure import Figure
 
-from casadi_model.loader import load_study
 from casadi_model.plotting import new_figure, save_figure
-from casadi_model.studies import run_study
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = [("baseline_modal", "frequencies"), ("calibrate", "residuals")]
 
 
 @pytest.fixture(scope="module")
-def drawn(tmp_path_factory):
+def drawn(tmp_path_factory, study_runs):
     """Each figure drawn twice in PNG and twice in SVG: ``{(study, fig, suffix): [a, b]}``."""
     out = {}
     for study_name, fig in FIGURES:
         path = ROOT / "studies" / f"{study_name}.yaml"
         if not path.is_file():
             pytest.fail(f"studies/{study_name}.yaml is missing: the figure test needs it")
-        result = run_study(load_study(path))
+        result = study_runs.result(study_name)  # run once per session (shared)
         assert fig in result.figure_names, f"{study_name} no longer draws {fig!r}"
         folder = tmp_path_factory.mktemp(study_name)
         for suffix in (".png", ".svg"):
@@ -64,9 +62,9 @@ def test_png_equals_the_committed_one(drawn, study_name, fig):
     )
 
 
-def test_figure_is_built_in_memory_and_into_given_axes(tmp_path):
+def test_figure_is_built_in_memory_and_into_given_axes(tmp_path, study_runs):
     """``StudyResult.figure`` returns a Figure and writes nothing; with ``ax`` it draws there."""
-    result = run_study(load_study(ROOT / "studies" / "baseline_modal.yaml"))
+    result = study_runs.result("baseline_modal")
     fig = result.figure("frequencies")
     assert isinstance(fig, Figure)
     assert fig.axes[0].get_title().endswith("natural frequencies")

@@ -44,13 +44,13 @@ def baseline():
 
 
 @pytest.fixture(scope="module")
-def stiffness_result():
-    return run_study(load_study(STUDIES / "opt_stiffness.yaml"))
+def stiffness_result(study_runs):
+    return study_runs.result("opt_stiffness")  # run once per session (shared)
 
 
 @pytest.fixture(scope="module")
-def position_result():
-    return run_study(load_study(STUDIES / "opt_position.yaml"))
+def position_result(study_runs):
+    return study_runs.result("opt_position")  # run once per session (shared)
 
 
 def write_study(tmp_path, body: str, name="s.yaml") -> Path:

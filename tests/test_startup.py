@@ -7,8 +7,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-
 ROOT = Path(__file__).resolve().parents[1]
 #: Packages that validating a study file never needs.
 NOT_FOR_CHECK = (
@@ -22,18 +20,8 @@ NOT_FOR_CHECK = (
     "tqdm",
     "tabulate",
 )
-#: Study kinds whose runner modules belong to casadi_model.optimise (checked elsewhere).
-OWN_KINDS = (
-    "modal",
-    "calibrate",
-    "response",
-    "time_history",
-    "transient",
-    "sweep",
-    "parametric",
-    "springs",
-    "tolerance",
-)
+#: ... nor the NLP stack (a quick ``check`` builds no problem and solves nothing).
+NOT_FOR_CHECK_NLP = ("scipy.optimize", "scipy.integrate")
 
 
 def imported_after(code: str, modules) -> list[str]:
@@ -48,18 +36,19 @@ def imported_after(code: str, modules) -> list[str]:
     return json.loads(out.stdout.strip().splitlines()[-1])
 
 
-def study_of_kind(kind: str) -> Path:
-    for path in sorted((ROOT / "studies").glob("*.yaml")):
-        if f"kind: {kind}\n" in path.read_text():
-            return path
-    pytest.skip(f"no study of kind {kind}")
-
-
-@pytest.mark.parametrize("kind", OWN_KINDS)
-def test_check_imports_no_plotting_tables_or_statistics(kind):
-    path = study_of_kind(kind)
-    code = f"from casadi_model.cli import main\nassert main(['check', {str(path)!r}]) == 0"
-    assert imported_after(code, NOT_FOR_CHECK) == []
+def test_check_of_every_study_imports_no_solver_stack_and_builds_no_problem():
+    """``casadi-model check`` of every committed study (one process): no plotting, tables,
+    statistics or NLP modules imported, and no CasADi solver or integrator built."""
+    studies = [str(p) for p in sorted((ROOT / "studies").glob("*.yaml"))]
+    code = (
+        "import casadi\n"
+        "def refuse(*a, **k):\n"
+        "    raise AssertionError('check built a solver: ' + repr(a[:2]))\n"
+        "casadi.nlpsol = casadi.integrator = casadi.qpsol = casadi.rootfinder = refuse\n"
+        "from casadi_model.cli import main\n"
+        f"assert main(['check', *{studies!r}]) == 0"
+    )
+    assert imported_after(code, NOT_FOR_CHECK + NOT_FOR_CHECK_NLP) == []
 
 
 def test_a_unit_string_imports_pint_and_none_does_not(tmp_path):

@@ -573,7 +573,7 @@ def render(run, log_name: str = "ipopt.log") -> str:
         f"{study.description or ''}\n",
         f"Objective: {run.settings.objective.describe()} ({UNITS[run.unit]}); baseline "
         f"value {run.baseline_value:.6g}, optimum {sol.objective:.6g} after "
-        f"{sol.iterations} {solver} iterations ({sol.status}; wall times in summary.json, "
+        f"{sol.iterations} {solver} iterations ({sol.status}; wall times in timing.json, "
         "`optimum.solve_time_s` and `build_time_s`).\n",
         verification_text(
             res.verification(), [prob.variables[j].name for j in res.no_effect], res.active_bounds()

@@ -28,14 +28,16 @@ from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
-import scipy.optimize
 
 from ..assembly import model_for, parameter_vector
+from ..lazy import lazy_module
 from ..modal import eigenmodes
 from ..pump import RIGIDITY_KEYS
 from .constraints import ResonanceConstraint, SagConstraint, resonance_matrix
 from .design import design_map, selection_matrix
 from .verify import sobol_points
+
+optimize = lazy_module("scipy.optimize")
 
 MAX_CORNERS = 1024
 
@@ -96,9 +98,7 @@ def _functions(pump, variables):
 
 def _polish(fun, z0, jac=None) -> np.ndarray:
     """Bound-constrained minimum of ``fun`` in [0, 1]^n from ``z0`` (never worse than ``z0``)."""
-    res = scipy.optimize.minimize(
-        fun, z0, jac=jac, method="L-BFGS-B", bounds=[(0.0, 1.0)] * len(z0)
-    )
+    res = optimize.minimize(fun, z0, jac=jac, method="L-BFGS-B", bounds=[(0.0, 1.0)] * len(z0))
     z = np.clip(res.x, 0.0, 1.0)
     return z if fun(z) <= fun(z0) else z0
 

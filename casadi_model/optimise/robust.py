@@ -823,5 +823,5 @@ def robust_check(
         "improvement": gain,
         "improvement_rel": gain / nom["measure"],
         "robust_better": bool(gain > 0),
-        "time_s": time.perf_counter() - t0,
+        "run_time_s": time.perf_counter() - t0,
     }

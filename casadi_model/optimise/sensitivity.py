@@ -5,10 +5,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from ..assembly import HEAD_PARAMETERS
+from ..lazy import lazy_module
 from .problem import Problem, Solution
+
+pd = lazy_module("pandas")
 
 SENSITIVITY_PARAMETERS = tuple(HEAD_PARAMETERS)
 

@@ -393,9 +393,10 @@ def check_chance(study: Study, settings_kwargs: dict) -> None:
             )
 
 
-def settings_from(study: Study) -> OptimiseSettings:
+def settings_from(study: Study, deep: bool = True) -> OptimiseSettings:
     """Read and check every setting (the run-time checks of ``casadi-model check`` too),
-    including whether the bounds let each constraint be met."""
+    with ``deep`` including whether the bounds let each constraint be met (a best case solved
+    over the box: ``run`` and ``check --deep``)."""
     variables = variables_from(study)
     objective = objective_from(study.settings, study.source, "")
     if isinstance(study.settings["objective"], dict) and "robust" in study.settings["objective"]:
@@ -404,7 +405,8 @@ def settings_from(study: Study) -> OptimiseSettings:
     levers = levers_from(study)
     compare_objectives(study)
     check_references(study, variables)
-    check_feasible_box(study, variables, res_c, sag_c)
+    if deep:
+        check_feasible_box(study, variables, res_c, sag_c)
     method, solver = solver_from(study)
     transient = transient_from(study)
     if transient is not None and "hessian_approximation" not in solver:

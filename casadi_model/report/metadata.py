@@ -20,7 +20,7 @@ import re
 import subprocess
 from pathlib import Path
 
-from ..results import VIEW_FILES
+from ..results import TIMING_FILE, VIEW_FILES
 
 #: files at the top of results/ that the report writes or that are not results
 GENERATED = ("report.md", "report.html", "metadata.json", "benchmarks.csv")
@@ -96,7 +96,8 @@ def digest_files(root: Path, paths) -> str:
 
 
 def result_files(results_dir: Path) -> list[Path]:
-    """The files whose content the results digest covers (not the report's own outputs)."""
+    """The files whose content the results digest covers (not the report's own outputs, nor
+    the git-ignored ``timing.json`` of a run)."""
     results_dir = Path(results_dir)
     out = []
     for p in results_dir.rglob("*"):
@@ -106,6 +107,7 @@ def result_files(results_dir: Path) -> list[Path]:
             and not any(part.startswith(".") for part in rel)
             and not (len(rel) == 1 and rel[0] in GENERATED)
             and p.name not in VIEW_FILES
+            and p.name != TIMING_FILE
         ):
             out.append(p)
     return out

@@ -25,6 +25,7 @@ Examples
 from __future__ import annotations
 
 import importlib
+import inspect
 
 from ..kinds import kind_schema, known_kinds, study_file_schema  # noqa: F401  (the registry of keys)
 
@@ -64,13 +65,19 @@ def runner(kind: str):
     return importlib.import_module(RUNNERS[kind])
 
 
-def check_study(study) -> str | None:
+def check_study(study, deep: bool = False) -> str | None:
     """The run-time checks of a study's kind (targets, bounds, resonance, ...) without running.
+
+    The quick checks build no problem and import no solver; ``deep`` adds those that solve
+    something (the best case of each constraint over the bounds), which ``run`` makes anyway:
+    a runner's ``check(study, deep=False)`` takes the flag.
 
     Parameters
     ----------
     study : casadi_model.pump.Study
         A validated study.
+    deep : bool
+        Also the checks that solve (``casadi-model check --deep``).
 
     Returns
     -------
@@ -86,9 +93,11 @@ def check_study(study) -> str | None:
 
     enforce_budget(study)
     check = getattr(runner(study.kind), "check", None)
-    if check is not None:
-        return check(study)
-    return None
+    if check is None:
+        return None
+    if deep and "deep" in inspect.signature(check).parameters:
+        return check(study, deep=True)
+    return check(study)
 
 
 def run_study(study):

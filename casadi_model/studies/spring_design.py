@@ -32,11 +32,11 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pandas as pd
 
 from ..energy import ENERGY_OUTPUTS
 from ..errors import StudyError
 from ..figures.spring_design import plot_band
+from ..lazy import lazy_module
 from ..loader import helical_rigidity, resolve_column_springs
 from ..notes import spring_design as spring_design_notes
 from ..notes.spring_choice import discrete_text
@@ -53,6 +53,8 @@ from ..pump import Study
 from ..results import StudyResult
 from ..schema import HELICAL_SCHEMA
 from ..variants import apply_variant
+
+pd = lazy_module("pandas")
 
 
 def variables_from(study: Study) -> tuple:

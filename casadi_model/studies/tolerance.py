@@ -92,8 +92,11 @@ def reference_of(study: Study, speeds: np.ndarray) -> Reference:
 MIN_SOBOL_BASE = 16
 
 
-def plan_from(study: Study, execution: Execution | None = None) -> TolerancePlan:
-    """The study's :class:`~casadi_model.tolerance.TolerancePlan` (validates every key)."""
+def plan_from(
+    study: Study, execution: Execution | None = None, reference: bool = True
+) -> TolerancePlan:
+    """The study's :class:`~casadi_model.tolerance.TolerancePlan` (validates every key);
+    without ``reference`` (``check``) the nominal modes are not computed (``reference`` None)."""
     s = study.settings
     spec = scatter_spec(study.pump, s["scatter"], study.source)
     execution = execution or execution_from(s)
@@ -113,8 +116,9 @@ def plan_from(study: Study, execution: Execution | None = None) -> TolerancePlan
         per = 2 * spec.dimension + 2
         evaluations = samples * per
         chunk = max(1, chunk // per) * per
+    speeds = band_speeds(study)
     return TolerancePlan(
-        reference_of(study, band_speeds(study)),
+        reference_of(study, speeds) if reference else None,
         spec,
         s.get("sampler", "sobol"),
         int(s["seed"]),
@@ -125,8 +129,9 @@ def plan_from(study: Study, execution: Execution | None = None) -> TolerancePlan
 
 
 def check(study: Study) -> None:
-    """Validate the scatter against the pump, the band, the Sobol settings and the scheduler."""
-    plan_from(study)
+    """Validate the scatter against the pump, the band, the Sobol settings and the scheduler
+    (solving nothing: the nominal modes are computed by ``run``)."""
+    plan_from(study, reference=False)
     check_reachable(execution_from(study.settings), study.source)
 
 

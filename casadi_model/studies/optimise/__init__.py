@@ -90,9 +90,10 @@ from ...results import StudyResult
 from .computation import OptimiseRun, build_for, compute, summary_of, tables_of
 
 
-def check(study: Study) -> str:
+def check(study: Study, deep: bool = False) -> str:
     """Run-time checks without solving: variables (targets, bounds, ties), objective,
-    constraints (and whether the bounds let each be met), levers, curves, the reference design.
+    constraints, levers, curves, the reference design; with ``deep`` also whether the bounds
+    let each constraint be met (a best case solved over the box, as ``run`` does first).
 
     Returns the verification the study asks for (``grid: ... (budget N)``), which
     ``casadi-model check`` prints."""
@@ -102,7 +103,7 @@ def check(study: Study) -> str:
         from .mounts import check as check_mounts
 
         return check_mounts(study)
-    st = settings_from(study)
+    st = settings_from(study, deep=deep)
     ver = st.verification
     speeds = len(st.objective.speeds) or 1
     plan = grid_plan(len(st.variables), ver["grid_per_axis"], speeds, ver["budget"])

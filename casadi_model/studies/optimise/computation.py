@@ -12,9 +12,9 @@ import time
 from dataclasses import replace
 
 import numpy as np
-import pandas as pd
 
 from ...labels import UNITS
+from ...lazy import lazy_module
 from ...optimise.constraints import SagConstraint
 from ...optimise.problem import Problem, build_problem
 from ...optimise.result import OptimisationResult, optimise
@@ -36,6 +36,8 @@ from .clearance import clearance_check, clearance_solve, clearance_summary
 from .comparisons import alternatives, curves, lever_frame, lever_summary, sensitivity_result
 from .outcome import RPM, OptimiseRun
 from .paper_rows import paper_rows
+
+pd = lazy_module("pandas")
 
 
 def build_for(
