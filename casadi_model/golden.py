@@ -379,11 +379,14 @@ def _prose_class(tokens, i: int) -> str:
     return PHYSICAL
 
 
-def compare_prose(new: str, old: str, tol: Tolerance, limit: int = 5) -> list[str]:
+def compare_prose(
+    new: str, old: str, tol: Tolerance, limit: int = 5, scale: float = 0.0
+) -> list[str]:
     """Differences between two texts: the words exactly, the numbers as numbers.
 
-    A number agrees within ``tol`` or one unit of its last printed digit; by the words around
-    it (:data:`PROSE_RULES`) it may be a diagnostic (not compared) or round-off.
+    A number agrees within ``tol`` (``scale`` the magnitude its floor applies to) or one unit
+    of its last printed digit; by the words around it (:data:`PROSE_RULES`) it may be a
+    diagnostic (not compared) or round-off.
 
     Examples
     --------
@@ -407,7 +410,7 @@ def compare_prose(new: str, old: str, tol: Tolerance, limit: int = 5) -> list[st
         else:
             what = _prose_class(b, i)
             unit = max(last_digit_unit(x), last_digit_unit(y)) * (1 + 1e-9)
-            ok = agree(float(x), float(y), tol, what)[0] or abs(float(x) - float(y)) <= unit
+            ok = agree(float(x), float(y), tol, what, scale)[0] or abs(float(x) - float(y)) <= unit
         if not ok:
             out.append(f"token {i + 1}: new {x!r}, record {y!r}")
             if len(out) >= limit:
@@ -552,6 +555,17 @@ def compare_notes(new_path: Path, old_path: Path, tol: Tolerance, name: str):
         Path(new_path).read_text(encoding="utf-8"), Path(old_path).read_text(encoding="utf-8"), tol
     )
     return [Difference(name, "(text)", d) for d in diffs]
+
+
+@register(".uff")
+def compare_number_text(new_path: Path, old_path: Path, tol: Tolerance, name: str):
+    """A text file of numbers (UFF 58 FRFs): words exactly, numbers as numbers, the floor
+    applied to the largest magnitude in the recorded file."""
+    new = Path(new_path).read_text(encoding="utf-8", errors="replace")
+    old = Path(old_path).read_text(encoding="utf-8", errors="replace")
+    numbers = [abs(float(t)) for k, t in prose_tokens(old) if k == "num"]
+    scale = max((v for v in numbers if math.isfinite(v)), default=0.0)
+    return [Difference(name, "(text)", d) for d in compare_prose(new, old, tol, scale=scale)]
 
 
 #: the precision figure data is written to in an HTML page (7 significant digits)

@@ -68,9 +68,22 @@ class QuantityError(ValueError):
 
 @functools.lru_cache(maxsize=1)
 def registry():
-    """The pint unit registry (built on first use: it takes a few tenths of a second)."""
-    import pint
+    """The pint unit registry (built on first use: it takes a few tenths of a second).
 
+    pint looks for dask (and xarray) at import to support their arrays, which only numbers
+    parsed here never need: unless already imported they are hidden from it, which spares
+    ``casadi-model check`` of a study with units about 0.15 s."""
+    import sys
+
+    hidden = [name for name in ("dask", "xarray") if name not in sys.modules]
+    for name in hidden:
+        sys.modules[name] = None  # ``import dask`` raises ImportError inside pint's compat
+    try:
+        import pint
+    finally:
+        for name in hidden:
+            if sys.modules.get(name) is None:
+                del sys.modules[name]
     return pint.UnitRegistry()
 
 

@@ -383,7 +383,8 @@ def test_failed_solve_exits_3_without_optimum(tmp_path):
 
 
 def test_sag_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, capsys, baseline):
-    """The bounds decide it: exit 2 before solving, naming the sag at the stiffest bound."""
+    """The bounds decide it: exit 2 before solving (``run``, and ``check --deep``; the quick
+    ``check`` solves nothing), naming the sag at the stiffest bound."""
     path = write_study(
         tmp_path,
         "objective: paper_total_J\nconstraints: {max_sag_m: 1.0e-4}\n"
@@ -391,7 +392,8 @@ def test_sag_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, capsys, 
         "upper: 18700}\n",
     )
     out = tmp_path / "out"
-    for command in (["run", str(path), "--out", str(out)], ["check", str(path)]):
+    assert main(["check", str(path)]) == 0
+    for command in (["run", str(path), "--out", str(out)], ["check", "--deep", str(path)]):
         assert main(command) == 2
         err = capsys.readouterr().err.strip()
         assert len(err.splitlines()) == 1 and "Traceback" not in err
@@ -417,7 +419,7 @@ def test_resonance_limit_the_bounds_cannot_meet_is_a_one_line_error(tmp_path, ca
         "variables:\n  - {target: suspension, parameter: kzz, lower: 3700, "
         "upper: 18700}\n",
     )
-    assert main(["check", str(path)]) == 2
+    assert main(["check", "--deep", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     soft = baseline.with_rigidity("suspension", {"kzz": 3700.0})
     highest = eigenmodes(stiffness_matrix_numeric(soft), mass_matrix_of(soft)).omega_rad_s.max()

@@ -48,7 +48,9 @@ def test_check_of_every_study_imports_no_solver_stack_and_builds_no_problem():
         "from casadi_model.cli import main\n"
         f"assert main(['check', *{studies!r}]) == 0"
     )
-    assert imported_after(code, NOT_FOR_CHECK + NOT_FOR_CHECK_NLP) == []
+    # pint is imported by the studies that write a unit ("18.7 N/mm"), and only by them
+    unneeded = [m for m in NOT_FOR_CHECK + NOT_FOR_CHECK_NLP if m != "pint"]
+    assert imported_after(code, unneeded) == []
 
 
 def test_a_unit_string_imports_pint_and_none_does_not(tmp_path):

@@ -102,7 +102,7 @@ def check(study: Study, deep: bool = False) -> str:
     if is_mount_study(study):
         from .mounts import check as check_mounts
 
-        return check_mounts(study)
+        return check_mounts(study, deep=deep)
     st = settings_from(study, deep=deep)
     ver = st.verification
     speeds = len(st.objective.speeds) or 1

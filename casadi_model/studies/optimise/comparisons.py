@@ -5,10 +5,10 @@ envelope-theorem sensitivity of the optimum to the pump's data."""
 from __future__ import annotations
 
 import numpy as np
-import pandas as pd
 
 from ...errors import StudyError
 from ...labels import UNITS, param_unit, spring_list, symbol
+from ...lazy import lazy_module
 from ...modal import eigenmodes
 from ...optimise.objectives import objective_at
 from ...optimise.problem import build_problem
@@ -22,6 +22,8 @@ from ...optimise.settings import (
 from ...optimise.verify import curve
 from ...paper import OPTIMISATION_CURVES, published
 from .outcome import CurveResult, OptimiseRun, SensitivityResult
+
+pd = lazy_module("pandas")
 
 
 def lever_frame(study, prob, objective, levers) -> pd.DataFrame:

@@ -48,8 +48,13 @@ def problem_of(study: Study):
     return st, prob
 
 
-def check(study: Study) -> str:
-    """Settings checked and the NLP built, nothing solved."""
+def check(study: Study, deep: bool = False) -> str:
+    """Settings checked, nothing solved; with ``deep`` the NLP is built too (its size told)."""
+    if not deep:
+        st = mount_settings_from(study)
+        return (
+            f"mount-metric NLP: {len(st.variables)} design variables, {st.multistart} multistarts"
+        )
     st, prob = problem_of(study)
     prob.close()
     return f"mount-metric NLP: {prob.w.numel()} variables, {prob.g.numel()} constraints, {st.multistart} multistarts"

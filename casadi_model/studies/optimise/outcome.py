@@ -6,14 +6,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
-import pandas as pd
 
+from ...lazy import lazy_module
 from ...optimise.problem import Problem
 from ...optimise.result import OptimisationResult
 from ...optimise.settings import (
     OptimiseSettings,
 )
 from ...pump import Study
+
+pd = lazy_module("pandas")
 
 RPM = 60.0 / (2 * np.pi)
 
