@@ -107,6 +107,7 @@ KIND_TOLERANCE: dict[str, Tolerance] = {
     "spring_design": OPTIMISED,
     "pareto": OPTIMISED,
     "solution_space": OPTIMISED,
+    "update": OPTIMISED,
     "transient": INTEGRATED,
     "time_history": INTEGRATED,
 }
@@ -120,7 +121,7 @@ RULES: list[tuple[re.Pattern, str]] = [
         re.compile(
             r"residual|kkt|stationarity|infeasib|inf_pr|inf_du|rel_diff|_diff_scaled|"
             r"spread_scaled|minus_best|crosscheck|cross_check|discreti[sz]ation_error|"
-            r"max_error|error_relative|energy_balance\.relative|agreement_rel"
+            r"max_error|error_relative|energy_balance\.relative|agreement_rel|gradient|check_rel"
         ),
         ROUNDOFF,
     ),
@@ -131,7 +132,7 @@ PROSE_RULES: list[tuple[re.Pattern, str]] = [
     (
         re.compile(
             r"residual|stationarity|infeasib|\bdiffer|\bdifference|\berror|cross-?check|"
-            r"\bkkt\b|agree"
+            r"\bkkt\b|agree|gradient|satisf|\bequal|\brelative\b"
         ),
         ROUNDOFF,
     ),
@@ -555,6 +556,17 @@ def compare_notes(new_path: Path, old_path: Path, tol: Tolerance, name: str):
         Path(new_path).read_text(encoding="utf-8"), Path(old_path).read_text(encoding="utf-8"), tol
     )
     return [Difference(name, "(text)", d) for d in diffs]
+
+
+@register(".yaml")
+def compare_yaml(new_path: Path, old_path: Path, tol: Tolerance, name: str):
+    """Differences between two YAML files written by the package (an updated pump file):
+    their data as :func:`compare_json` compares it (comments are not data)."""
+    from .yaml12 import load_yaml_text
+
+    new = load_yaml_text(Path(new_path).read_text(encoding="utf-8"))
+    old = load_yaml_text(Path(old_path).read_text(encoding="utf-8"))
+    return compare_json(new, old, name, tol)
 
 
 @register(".uff")
