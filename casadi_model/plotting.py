@@ -22,6 +22,7 @@ Examples
 
 from __future__ import annotations
 
+import textwrap
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -159,7 +160,7 @@ def plot_natural_frequencies(
     ax.set_xticks(pos, labels)
     ax.set_ylabel("natural frequency $\\omega$ (rad/s)")
     add_rpm_axis(ax, "y")
-    ax.set_title(title)
+    ax.set_title(wrap_title(title))
     ax.legend(loc="upper left")
     return fig
 
@@ -196,15 +197,137 @@ def plot_time_history(t_s, values, labels, ylabel, title="", references=(), *, a
         ax.axhline(value, color="grey", lw=0.7, ls="-.", label=label)
     ax.set_xlabel("time t (s)")
     ax.set_ylabel(ylabel)
-    ax.set_title(title)
+    ax.set_title(wrap_title(title))
     ax.legend(loc="best")
     return fig
+
+
+def wrap_title(title: str, width: int = 64) -> str:
+    """A long title broken into lines of at most ``width`` characters (no title is cut by the
+    figure's edge).
+
+    Examples
+    --------
+    >>> print(wrap_title("Beyond the paper: a sweep with the motor's torque ripple: x", 40))
+    Beyond the paper: a sweep with the
+    motor's torque ripple: x
+    """
+    return "\n".join(textwrap.wrap(title, width)) if len(title) > width else title
+
+
+#: a log speed axis when every mark lies in this first fraction of a linear one
+CROWDED = 0.3
+#: smallest distance between two rotated labels, in label heights
+LABEL_GAP = 1.3
+
+
+def crowded(speeds, stop: float) -> bool:
+    """Whether marks at ``speeds`` all sit in the first :data:`CROWDED` of ``[0, stop]``.
+
+    Examples
+    --------
+    >>> crowded([50.0, 52.0, 56.0], 471.0), crowded([70.0, 148.0, 197.0], 471.0)
+    (True, False)
+    """
+    speeds = [s for s in speeds if s > 0]
+    return bool(speeds) and stop > 0 and max(speeds) < CROWDED * stop
+
+
+def thin_labels(positions, labels, gap: float) -> tuple[list[int], list[int]]:
+    """Indices of the labels drawn and of those left out (to be listed instead): in the
+    given order (the first have priority), a label is drawn when it lies in ``[0, 1]`` and at
+    least ``gap`` from every label drawn before it.
+
+    Examples
+    --------
+    >>> thin_labels([0.10, 0.11, 0.30, 0.305], ["a", "b", "c", "d"], 0.05)
+    ([0, 2], [1, 3])
+    >>> thin_labels([0.11, 0.10], ["first", "second"], 0.05)
+    ([0], [1])
+    """
+    kept, left = [], []
+    for k, x in enumerate(positions):
+        if 0.0 <= x <= 1.0 and all(abs(x - positions[j]) >= gap for j in kept):
+            kept.append(k)
+        else:
+            left.append(k)
+    return kept, left
+
+
+def mark_lines(ax, natural, log_x: bool = False, fontsize: float = 6.0) -> list[str]:
+    """Vertical lines at marks ``(x, label, driven[, color[, linestyle]])`` with rotated
+    labels at the top where they do not touch (:func:`thin_labels`); returns the labels left
+    out, in x order, for the caller to list.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Its x limits are final (data plotted).
+    natural : sequence of tuple
+        ``(x, label, driven[, color[, linestyle]])``; dotted when not driven.
+    log_x : bool
+        The x axis is logarithmic.
+    fontsize : float
+        Label size (points).
+
+    Returns
+    -------
+    list of str
+    """
+    x0, x1 = ax.get_xlim()
+
+    def frac(w):
+        if log_x:
+            return (np.log(w) - np.log(x0)) / (np.log(x1) - np.log(x0))
+        return (w - x0) / (x1 - x0)
+
+    labelled = []
+    for omega, label, driven, *rest in natural:
+        color = rest[0] if rest else "grey"
+        style = rest[1] if len(rest) > 1 else ("-" if driven else ":")
+        ax.axvline(omega, color=color, lw=0.6, ls=style, alpha=0.8)
+        if label and (omega > 0 or not log_x):
+            labelled.append((frac(omega), omega, label))
+    width_px = ax.figure.get_figwidth() * ax.figure.dpi * ax.get_position().width
+    gap = LABEL_GAP * fontsize * ax.figure.dpi / 72 / max(width_px, 1.0)
+    kept, left = thin_labels([f for f, _, _ in labelled], [lb for *_, lb in labelled], gap)
+    for k in kept:
+        _, omega, label = labelled[k]
+        ax.annotate(
+            label,
+            (omega, 0.99),
+            xycoords=("data", "axes fraction"),
+            rotation=90,
+            ha="right",
+            va="top",
+            fontsize=fontsize,
+            color="dimgrey",
+        )
+    return [labelled[k][2] for k in sorted(left, key=lambda k: labelled[k][1])]
+
+
+def plain_log_ticks(ax, which: str = "y") -> None:
+    """Plain numbers (``2``, ``3``, ``5``, not ``3x10^0``) on a log axis spanning less than two
+    decades: ticks at 1, 2, 3, 5 times the powers of ten it spans."""
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
+
+    axis = ax.yaxis if which == "y" else ax.xaxis
+    lo, hi = sorted(ax.get_ylim() if which == "y" else ax.get_xlim())
+    if lo <= 0 or hi / lo >= 100:
+        return
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 3.0, 5.0)))
+    axis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    axis.set_minor_formatter(NullFormatter())
 
 
 def plot_sweep(
     curves, ylabel, title="", natural=(), paper_points=(), running_speed=None, note="", *, ax=None
 ) -> Figure:
     """Response against speed on a log amplitude axis, natural frequencies marked, rpm on top.
+
+    The speed axis is logarithmic when every mark sits in the first :data:`CROWDED` of the
+    range (modes crowding at low speed); mark labels that would touch are left out of the plot
+    and listed under it; the legend sits below the axes.
 
     Parameters
     ----------
@@ -213,8 +336,8 @@ def plot_sweep(
     ylabel : str
         Axis label with unit.
     title : str
-    natural : sequence of (omega_rad_s, label, driven[, color])
-        Vertical lines at natural frequencies (dotted when the force does not drive the mode;
+    natural : sequence of (omega_rad_s, label, driven[, color[, linestyle]])
+        Vertical lines at resonance speeds (dotted when the force does not drive the mode;
         an empty label draws the line only).
     paper_points : sequence of (omega_rad_s, value, label)
         Published values, marked with :data:`PAPER_STYLE`.
@@ -224,28 +347,19 @@ def plot_sweep(
         Small text in the lower right corner (e.g. "undamped: peaks unbounded").
     ax : matplotlib.axes.Axes, optional
         Draw here (default: a new figure).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
     """
     fig, ax = figure_and_axes(ax)
+    stop = max((float(np.nanmax(np.asarray(c[0], dtype=float))) for c in curves), default=1.0)
+    log_x = crowded([m[0] for m in natural], stop)
     for k, (omega, values, label, style) in enumerate(curves):
         omega = np.asarray(omega)
         values = np.asarray(values, dtype=float)
-        ok = np.isfinite(values) & (values > 0)
+        ok = np.isfinite(values) & (values > 0) & ((omega > 0) if log_x else True)
         ax.plot(omega[ok], values[ok], style, lw=0.9, label=label, color=f"C{k}")
-    for omega, label, driven, *color in natural:
-        ax.axvline(
-            omega, color=color[0] if color else "grey", lw=0.6, ls="-" if driven else ":", alpha=0.8
-        )
-        if label:
-            ax.annotate(
-                label,
-                (omega, 1.0),
-                xycoords=("data", "axes fraction"),
-                rotation=90,
-                ha="right",
-                va="top",
-                fontsize=6,
-                color="dimgrey",
-            )
     for k, (omega, value, label) in enumerate(paper_points):
         marker = ("x", "+", "*", "1", "D")[k % 5]
         ax.plot([omega], [value], label=label, **{**PAPER_STYLE, "marker": marker})
@@ -258,22 +372,29 @@ def plot_sweep(
             label=f"running speed {running_speed:g} rad/s ({float(rpm_of(running_speed)):.0f} rpm)",
         )
     ax.set_yscale("log")
-    ax.set_xlabel("crank speed $\\Omega$ (rad/s)")
+    plain_log_ticks(ax, "y")
+    if log_x:
+        ax.set_xscale("log")
+    left = mark_lines(ax, natural, log_x)
+    ax.set_xlabel("crank speed $\\Omega$ (rad/s)" + (", log scale" if log_x else ""))
     add_rpm_axis(ax, "x")
     ax.set_ylabel(ylabel)
-    ax.set_title(title)
-    if note:
+    ax.set_title(wrap_title(title))
+    lines = [note] if note else []
+    if left:
+        lines += textwrap.wrap("also marked (labels would touch): " + ", ".join(left), 100)
+    if lines:
         ax.text(
             0.99,
             0.01,
-            note,
+            "\n".join(lines),
             transform=ax.transAxes,
             ha="right",
             va="bottom",
             fontsize=6,
             color="dimgrey",
         )
-    ax.legend(loc="upper right", fontsize=7)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), fontsize=7, ncol=3, frameon=False)
     return fig
 
 
@@ -320,7 +441,7 @@ def plot_energy_ranking(
     ax.axhline(1.0, color="black", lw=0.8)
     ax.set_xticks(pos, variants)
     ax.set_ylabel(f"ratio to {variants[ref]} (-), log scale")
-    ax.set_title(title)
+    ax.set_title(wrap_title(title))
     ax.legend(loc="best", fontsize=7)
     return fig
 
@@ -397,3 +518,98 @@ def plot_crank_intervals(frame, reading, interval_m, radius_m, *, ax=None) -> Fi
     ax.set_title("Crank radius consistent with each published energy")
     ax.legend(loc="upper left")
     return fig
+
+
+def _all_axes(fig) -> list:
+    """The figure's axes with their child axes (secondary rpm axes)."""
+    out = []
+    for ax in fig.axes:
+        out += [ax, *getattr(ax, "child_axes", [])]
+    return out
+
+
+def _drawn_texts(fig) -> list:
+    """The text artists a draw of ``fig`` shows: figure texts, per axes the titles, axis
+    labels, annotations and texts, the tick labels of the ticks inside the view (matplotlib
+    keeps label objects for ticks it does not draw), and every legend's entries."""
+    texts = list(fig.texts)
+    for ax in _all_axes(fig):
+        if not ax.get_visible():
+            continue
+        texts += [ax.title, ax._left_title, ax._right_title, *ax.texts]
+        for axis in (ax.xaxis, ax.yaxis):
+            if not axis.get_visible():
+                continue
+            texts.append(axis.label)
+            for tick in axis._update_ticks():
+                texts += [label for label in (tick.label1, tick.label2) if label.get_visible()]
+        if ax.get_legend() is not None:
+            texts += ax.get_legend().get_texts()
+    for legend in fig.legends:
+        texts += legend.get_texts()
+    unique = {id(x): x for x in texts}
+    return [x for x in unique.values() if x.get_visible() and str(x.get_text()).strip()]
+
+
+def _text_boxes(fig, renderer) -> list[tuple[str, object, object]]:
+    """``(text, bounding box in pixels, legend it belongs to or None)`` of each drawn text."""
+    legends = [a.get_legend() for a in _all_axes(fig) if a.get_legend() is not None]
+    in_legend = {id(x): leg for leg in legends + list(fig.legends) for x in leg.get_texts()}
+    out = []
+    for text in _drawn_texts(fig):
+        box = text.get_window_extent(renderer)
+        if box.width > 0 and box.height > 0:
+            out.append((str(text.get_text()), box, in_legend.get(id(text))))
+    return out
+
+
+def label_overlaps(fig) -> list[str]:
+    """Text labels of a drawn figure that collide: two texts whose boxes overlap (by more
+    than one pixel each way), a text under a legend it does not belong to, or a text cut by
+    the figure's edge.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        Drawn or not (it is drawn here, under the package style).
+
+    Returns
+    -------
+    list of str
+        One line per collision (empty when every label is clear).
+
+    Examples
+    --------
+    >>> fig, ax = new_figure()
+    >>> _ = ax.text(0.5, 0.5, "one"); _ = ax.text(0.5, 0.5, "two")
+    >>> label_overlaps(fig)
+    ["'one' overlaps 'two'"]
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    with matplotlib.rc_context(STYLE):
+        canvas = fig.canvas if hasattr(fig.canvas, "get_renderer") else FigureCanvasAgg(fig)
+        canvas.draw()
+        renderer = canvas.get_renderer()
+        boxes = _text_boxes(fig, renderer)
+        frames = [
+            (leg, leg.get_window_extent(renderer))
+            for leg in [a.get_legend() for a in fig.axes if a.get_legend()] + list(fig.legends)
+        ]
+    page = fig.bbox
+    out = []
+    for i, (a, box_a, leg_a) in enumerate(boxes):
+        if box_a.x0 < page.x0 - 1 or box_a.x1 > page.x1 + 1 or box_a.y1 > page.y1 + 1:
+            out.append(f"{a!r} is cut by the figure's edge")
+        for b, box_b, _ in boxes[i + 1 :]:
+            w = min(box_a.x1, box_b.x1) - max(box_a.x0, box_b.x0)
+            h = min(box_a.y1, box_b.y1) - max(box_a.y0, box_b.y0)
+            if w > 1 and h > 1:
+                out.append(f"{a!r} overlaps {b!r}")
+        for leg, frame in frames:
+            if leg is not leg_a:
+                w = min(box_a.x1, frame.x1) - max(box_a.x0, frame.x0)
+                h = min(box_a.y1, frame.y1) - max(box_a.y0, frame.y0)
+                if w > 1 and h > 1:
+                    out.append(f"{a!r} is under the legend")
+    return out

@@ -39,6 +39,7 @@ class StudyRuns:
         self.base = base
         self._runs: dict[str, tuple] = {}
         self._folders: dict[str, Path] = {}
+        self._collisions: dict[str, list[str]] = {}
 
     def _run(self, name: str) -> tuple:
         if name not in self._runs:
@@ -69,12 +70,31 @@ class StudyRuns:
 
     def folder(self, name: str) -> Path:
         if name not in self._folders:
+            from casadi_model import plotting
+
             result = self.result(name)
             folder = self.base / name
             folder.mkdir(parents=True)
-            result.save(folder)
+            found, save = [], plotting.save_figure
+
+            def save_and_check(fig, path):  # each figure's labels, as it is rendered
+                save(fig, path)
+                found.extend(f"{Path(path).name}: {c}" for c in plotting.label_overlaps(fig))
+
+            plotting.save_figure = save_and_check
+            try:
+                result.save(folder)
+            finally:
+                plotting.save_figure = save
             self._folders[name] = folder
+            self._collisions[name] = found
         return self._folders[name]
+
+    def collisions(self, name: str) -> list[str]:
+        """The label collisions of the study's figures (:func:`plotting.label_overlaps`),
+        found as :meth:`folder` rendered them."""
+        self.folder(name)
+        return self._collisions[name]
 
 
 @pytest.fixture(scope="session")

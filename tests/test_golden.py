@@ -5,7 +5,9 @@ fixture, shared with the other tests) and compared with ``results/<study>/`` by
 :mod:`casadi_model.golden`: physical quantities within the tolerance of the kind (direct,
 integrated in time, optimised), round-off quantities (residuals, KKT and cross-check errors)
 against their floor, solver diagnostics (iterations, logs, which tied entry is "worst") not at
-all, figures by their data (the PNG only has to be readable), notes by their words and numbers.
+all, figures by their data (the PNG only has to be readable: every figure's text labels clear
+of each other, of the legends and of the figure's edge, :func:`casadi_model.plotting.
+label_overlaps` as each is rendered), notes by their words and numbers.
 
 The cheapest study of every kind is also regenerated in a subprocess under another OpenBLAS
 kernel with one thread (started in the background when the session starts, see
@@ -67,6 +69,8 @@ def test_study_matches_the_golden_record(study_file, study_runs):
         pytest.skip(f"results/{name}/ is not committed yet: run `make {name}` and commit it")
     kind = study_runs.study(name).kind
     diffs = _differences(study_runs.folder(name), record, kind)
+    collisions = study_runs.collisions(name)  # every committed figure has clear labels
+    assert not collisions, f"{name}: labels collide:\n" + "\n".join(collisions[:20])
     assert not diffs, (
         f"{name} (kind {kind}, {golden.tolerance_for(kind)}): regenerated results differ from "
         f"the record results/{name}/ ({len(diffs)} differences; `make golden` rewrites the "

@@ -16,7 +16,7 @@ import numpy as np
 
 from ..assembly import DOF
 from ..metrics import decoupling
-from ..plotting import new_figure
+from ..plotting import new_figure, wrap_title
 
 
 def shares_figure(start, optimum, title: str, ax=None):
@@ -35,6 +35,6 @@ def shares_figure(start, optimum, title: str, ax=None):
     ax.set_xticks(np.arange(len(DOF)), [f"mode {j + 1}" for j in range(len(DOF))])
     ax.set_ylabel("kinetic-energy share of the dominant DOF (%)")
     ax.set_ylim(0, 110)
-    ax.set_title(f"{title}: energy decoupling")
+    ax.set_title(wrap_title(f"{title}: energy decoupling"))
     ax.legend(loc="lower right")
     return fig

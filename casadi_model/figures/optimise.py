@@ -164,10 +164,18 @@ def plot_alternatives(labels, series, ylabel, title="", *, ax=None):
         bars = ax.bar(pos + (k - (len(series) - 1) / 2) * width, vals, width, label=name)
         for b, v in zip(bars, vals):
             ax.annotate(
-                f"{v:.3g}", (b.get_x() + b.get_width() / 2, v), ha="center", va="bottom", fontsize=6
+                f"{v:.3g}",
+                (b.get_x() + b.get_width() / 2, v),
+                xytext=(0, 2),
+                textcoords="offset points",
+                ha="center",
+                va="bottom",
+                rotation=90,
+                fontsize=6,
             )
     ax.axhline(1.0, color="black", linewidth=0.6)
-    ax.set_xticks(pos, labels, rotation=15, ha="right", fontsize=7)
+    ax.margins(y=0.12)
+    ax.set_xticks(pos, labels, rotation=30, ha="right", fontsize=7)
     ax.set_ylabel(ylabel)
     ax.set_title(_wrapped(title, 80), fontsize=10)
     ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))

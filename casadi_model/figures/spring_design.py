@@ -5,7 +5,7 @@ from __future__ import annotations
 from ..plotting import plot_sweep
 
 
-def plot_band(band, quantity: str, reference: str | None = None, ax=None):
+def plot_band(band, quantity: str, reference: str | None = None, ax=None, title: str = ""):
     """The band objective against speed at the start, the optimum and the reference design.
 
     Parameters
@@ -17,6 +17,8 @@ def plot_band(band, quantity: str, reference: str | None = None, ax=None):
     reference : str, optional
         The reference design's name (drawn when given).
     ax : matplotlib.axes.Axes, optional
+    title : str
+        The study's title (the figure is titled by it).
 
     Returns
     -------
@@ -31,6 +33,6 @@ def plot_band(band, quantity: str, reference: str | None = None, ax=None):
     return plot_sweep(
         curves,
         "transmitted force amplitude (N)" if quantity.endswith("_N") else quantity,
-        "Spring design over the band",
+        f"{title}: transmitted force over the band" if title else "Spring design over the band",
         ax=ax,
     )

@@ -51,8 +51,12 @@ def frequency_histograms(read, plan: TolerancePlan, title: str):
             )
             a.set_xlabel(f"omega{k + 1} (rad/s)")
             a.set_ylabel("samples")
-        axes[0].legend(loc="upper right", fontsize="small")
-        fig.suptitle(f"{title}: natural frequencies (band {lo:.1f}-{hi:.1f} rad/s, margin {m:.0%})")
+        fig.suptitle(
+            f"{title}: natural frequencies\n(speed band {lo:.1f}-{hi:.1f} rad/s times each "
+            f"harmonic, shaded red where in range, +-{m:.0%} margin lighter; each panel names the "
+            "nearest)",
+            fontsize="medium",
+        )
         return fig
 
     return make
@@ -66,9 +70,9 @@ def _band_distance(span, plan: TolerancePlan) -> str:
     if any(a <= span[1] and b >= span[0] for a, b, _ in edges):
         return "band +- margin overlaps"
     gaps = [
-        (a - span[1], f"{h} x band +- margin from {a:.1f} rad/s")
+        (a - span[1], f"harmonic {h} x band, with margin, from {a:.1f} rad/s")
         if a > span[1]
-        else (span[0] - b, f"{h} x band +- margin up to {b:.1f} rad/s")
+        else (span[0] - b, f"harmonic {h} x band, with margin, up to {b:.1f} rad/s")
         for a, b, h in edges
     ]
     return min(gaps)[1]

@@ -62,6 +62,29 @@ class SweepNotes:
     summaries: dict
     facts: dict[str, VariantFacts]
     paper_figures: dict = field(default_factory=dict)
+    harmonics: tuple = (1,)
+
+
+def amplitude_convention(harmonics) -> str:
+    """What the amplitude columns hold, for the harmonics solved.
+
+    Examples
+    --------
+    >>> amplitude_convention((1,))
+    'amplitudes are first-harmonic, zero-peak (m, rad)'
+    >>> amplitude_convention((1, 2))[:75]
+    'x and theta_y amplitudes and the paper-convention energies are harmonic 1 o'
+    """
+    if tuple(harmonics) == (1,):
+        return "amplitudes are first-harmonic, zero-peak (m, rad)"
+    listed = ", ".join(map(str, harmonics))
+    return (
+        "x and theta_y amplitudes and the paper-convention energies are harmonic 1 only "
+        f"(zero-peak, m, rad); the cycle-mean energies and `transmitted_force_N` / "
+        f"`transmitted_moment_Nm` add harmonics {listed} (the force and moment as the sum of "
+        "the harmonics' amplitudes, the bound of their peak); the figures mark each mode's "
+        "resonance of harmonic h at omega_n / h (dashed)"
+    )
 
 
 def header(n: SweepNotes) -> list[str]:
@@ -74,8 +97,9 @@ def header(n: SweepNotes) -> list[str]:
     return [
         f"# {n.title}: notes",
         "",
-        f"Study `{n.study_file}`; amplitudes are first-harmonic, zero-peak (m, rad); "
-        f"{damping}. Grid: uniform {n.count} speeds plus refinement on both sides of every "
+        f"Study `{n.study_file}`; "
+        + amplitude_convention(n.harmonics)
+        + f"; {damping}. Grid: uniform {n.count} speeds plus refinement on both sides of every "
         "driven resonance down to 1e-6 relative distance (rows per variant: "
         + ", ".join(f"{k} {v['rows']}" for k, v in n.summaries.items())
         + "). Evaluation "

@@ -372,7 +372,7 @@ def run(study: Study) -> StudyResult:
         tables["discrete"] = pd.DataFrame(disc["rows"])
     figures = {
         "band_force": lambda ax=None: plot_band(
-            band, sd.quantity, ref[0] if ref is not None else None, ax=ax
+            band, sd.quantity, ref[0] if ref is not None else None, ax=ax, title=study.title
         )
     }
     return StudyResult(

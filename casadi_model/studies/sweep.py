@@ -119,18 +119,28 @@ def natural_frame(sweeps: list[SweepResult]) -> pd.DataFrame:
     return pd.DataFrame(rows)
 
 
-def _natural_marks(sweeps):
-    """One variant: every natural frequency, labelled; several: the driven ones as thin
-    lines in the variant's colour (values in notes.md and natural_frequencies.csv)."""
+def _natural_marks(sweeps, harmonics=(1,)):
+    """One variant: every natural frequency, labelled, and for each higher harmonic h the
+    speed omega_n / h of every mode it drives (dashed, labelled ``omega/h``); several: the
+    driven ones as thin lines in the variant's colour (values in notes.md and
+    natural_frequencies.csv)."""
+    higher = [h for h in harmonics if h > 1]
     if len(sweeps) == 1:
         s = sweeps[0]
-        return [
+        marks = [
             (w, f"{w:.2f} ({s.modal.dominant_dof[j]})", bool(s.driven[j]))
             for j, w in enumerate(s.modal.omega_rad_s)
         ]
+        return marks + [
+            (w / h, f"{w:.2f}/{h} ({s.modal.dominant_dof[j]})", True, "firebrick", "--")
+            for h in higher
+            for j, w in enumerate(s.modal.omega_rad_s)
+            if s.driven[j]
+        ]
     return [
-        (w, "", True, f"C{k}")
+        (w / h, "", True, f"C{k}", "-" if h == 1 else "--")
         for k, s in enumerate(sweeps)
+        for h in (1, *higher)
         for j, w in enumerate(s.modal.omega_rad_s)
         if s.driven[j]
     ]
@@ -170,10 +180,20 @@ def published_points(sweeps, running_speed: float) -> list:
     return pts
 
 
-def figure_specs(sweeps, running_speed: float, title: str, reproduces: bool) -> dict:
-    """``name -> (curves, ylabel, title, paper points)`` of the five sweep figures."""
+def figure_specs(
+    sweeps, running_speed: float, title: str, reproduces: bool, harmonics=(1,)
+) -> dict:
+    """``name -> (curves, ylabel, title, paper points)`` of the five sweep figures (the
+    x and theta_y amplitudes and the paper-convention energies are harmonic 1; the cycle-mean
+    energies and the transmitted force add every harmonic's, said in their labels)."""
     sag_label = "paper convention" if reproduces else "static-sag convention"
     points = published_points(sweeps, running_speed) if reproduces else []
+    listed = (
+        f"{harmonics[0]}-{harmonics[-1]}"
+        if len(harmonics) > 2 and list(harmonics) == list(range(harmonics[0], harmonics[-1] + 1))
+        else "+".join(map(str, harmonics))
+    )
+    summed = f", harmonics {listed} summed" if len(harmonics) > 1 else ""
     return {
         "x_amplitude": (
             sweep_curves(sweeps, "x_amp_m"),
@@ -195,20 +215,26 @@ def figure_specs(sweeps, running_speed: float, title: str, reproduces: bool) -> 
         ),
         "energy_cycle_mean": (
             energy_curves(sweeps, "cycle_mean"),
-            "cycle-mean energy of the dynamic response (J)",
+            f"cycle-mean energy (J){summed}"
+            if summed
+            else "cycle-mean energy of the dynamic response (J)",
             f"{title}: energies (cycle_mean)",
             [],
         ),
         "transmitted_force": (
             sweep_curves(sweeps, "transmitted_force_N", "{v}: force"),
-            "force amplitude transmitted to the housing (N)",
+            f"transmitted force amplitude (N){summed}"
+            if summed
+            else "force amplitude transmitted to the housing (N)",
             f"{title}: transmitted force",
             [],
         ),
     }
 
 
-def figure_functions(sweeps, running_speed, zeta, title, reproduces: bool = True) -> dict:
+def figure_functions(
+    sweeps, running_speed, zeta, title, reproduces: bool = True, harmonics=(1,)
+) -> dict:
     """``name -> make(ax=None) -> Figure`` for the five sweep figures."""
     note = (
         "undamped: resonance peaks are unbounded (drawn up to 1e-6 relative distance)"
@@ -217,8 +243,8 @@ def figure_functions(sweeps, running_speed, zeta, title, reproduces: bool = True
     )
     if len(sweeps) > 1:
         note = "vertical lines: driven natural frequencies, variant colour; " + note
-    marks = _natural_marks(sweeps)
-    specs = figure_specs(sweeps, running_speed, title, reproduces)
+    marks = _natural_marks(sweeps, tuple(harmonics))
+    specs = figure_specs(sweeps, running_speed, title, reproduces, tuple(harmonics))
 
     def maker(name):
         curves, ylabel, fig_title, points = specs[name]
@@ -286,7 +312,14 @@ def run(study: Study) -> StudyResult:
         "sweep": ChunkedTable(lambda: (f for s in streams for f in s.frames()), fmt),
         "natural_frequencies": natural_frame(sweeps),
     }
-    figures = figure_functions(sweeps, running_speed, zeta, study.title, bool(study.reproduces))
+    figures = figure_functions(
+        sweeps,
+        running_speed,
+        zeta,
+        study.title,
+        bool(study.reproduces),
+        tuple(study.pump.excitation.solved_harmonics),
+    )
     texts = {"notes.md": render_notes(notes_numbers(study, pumps, sweeps, summaries, zeta))}
     return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
 
@@ -366,4 +399,5 @@ def notes_numbers(study: Study, pumps, sweeps, summaries, zeta) -> SweepNotes:
         summaries=summaries,
         facts=facts,
         paper_figures=study.settings.get("paper_figures", {}),
+        harmonics=tuple(study.pump.excitation.solved_harmonics),
     )

@@ -21,10 +21,12 @@ the norm of the dynamic spring + damper force on the shell), ``summary.json`` (p
 
 from __future__ import annotations
 
+import textwrap
+
 import numpy as np
 
 from ..notes import transient as transient_notes
-from ..plotting import new_figure
+from ..plotting import mark_lines, new_figure, wrap_title
 from ..pump import Study
 from ..results import StudyResult
 from ..transient import (
@@ -80,29 +82,36 @@ def summarise(tr: Transient, settings: dict) -> dict:
 
 
 def _mark_crossings(ax, crossings, key: str) -> None:
-    for i, c in enumerate(crossings):
-        ax.axvline(
-            c[key],
+    """Dotted lines where h Omega = omega_j; labels ``m<mode> h<harmonic>`` where they do not
+    touch, the others listed under the plot (:func:`casadi_model.plotting.mark_lines`)."""
+    marks = [(c[key], f"m{c['mode']} h{c['harmonic']}", True, "0.6", ":") for c in crossings]
+    left = mark_lines(ax, marks)
+    if crossings:
+        ax.plot(
+            [],
+            [],
             color="0.6",
             linestyle=":",
             linewidth=0.8,
-            label="$h\\Omega = \\omega_j$ (driven mode)" if i == 0 else None,
+            label="$h\\Omega = \\omega_j$ (driven mode)",
         )
-        ax.annotate(
-            f"m{c['mode']} h{c['harmonic']}",
-            (c[key], 1.0),
-            xycoords=("data", "axes fraction"),
-            rotation=90,
-            fontsize=6,
+    if left:
+        unit = "s" if key == "t_s" else "rad/s"
+        where = [f"{lb} at {x:.3g} {unit}" for x, lb, *_ in marks if lb in left]
+        ax.text(
+            0.01,
+            0.87,
+            "\n".join(textwrap.wrap("also crossed: " + ", ".join(dict.fromkeys(where)), 120)),
+            transform=ax.transAxes,
+            fontsize=5.5,
+            color="0.35",
             va="top",
-            ha="right",
-            color="0.4",
         )
 
 
 def _leave_room(ax, tr: Transient) -> None:
     top = max([pt.gap_m for pt in tr.points] + [float(np.nanmax(tr.excursion, initial=0))])
-    ax.set_ylim(top=1.3 * top * 1e3)
+    ax.set_ylim(top=1.45 * top * 1e3)  # room above the gaps for the crossing labels and list
 
 
 def excursion_time_figure(tr: Transient, title: str, ax=None):
@@ -115,8 +124,8 @@ def excursion_time_figure(tr: Transient, title: str, ax=None):
     _leave_room(ax, tr)
     ax.set_xlabel("time (s)")
     ax.set_ylabel("excursion from static position (mm)")
-    ax.set_title(title)
-    ax.legend(loc="center right")
+    ax.set_title(wrap_title(title))
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, frameon=False)
     return fig
 
 
@@ -148,8 +157,8 @@ def excursion_speed_figure(tr: Transient, title: str, ax=None):
     _leave_room(ax, tr)
     ax.set_xlabel("crank speed (rad/s)")
     ax.set_ylabel("excursion from static position (mm)")
-    ax.set_title(title)
-    ax.legend(loc="upper right")
+    ax.set_title(wrap_title(title))
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=3, frameon=False)
     return fig
 
 
@@ -196,10 +205,10 @@ def run(study: Study) -> StudyResult:
         summary["warnings"] = warnings
     figures = {
         "excursion_time": lambda ax=None: excursion_time_figure(
-            tr, f"{study.name}: clearance excursions against time", ax=ax
+            tr, f"{study.title}: clearance excursions against time", ax=ax
         ),
         "excursion_speed": lambda ax=None: excursion_speed_figure(
-            tr, f"{study.name}: run-up diagram (excursion against speed)", ax=ax
+            tr, f"{study.title}: run-up diagram (excursion against speed)", ax=ax
         ),
     }
     return StudyResult(
