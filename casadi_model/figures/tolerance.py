@@ -70,9 +70,9 @@ def _band_distance(span, plan: TolerancePlan) -> str:
     if any(a <= span[1] and b >= span[0] for a, b, _ in edges):
         return "band +- margin overlaps"
     gaps = [
-        (a - span[1], f"harmonic {h} x band, with margin, from {a:.1f} rad/s")
+        (a - span[1], f"band x{h} (with margin) from {a:.1f} rad/s")
         if a > span[1]
-        else (span[0] - b, f"harmonic {h} x band, with margin, up to {b:.1f} rad/s")
+        else (span[0] - b, f"band x{h} (with margin) up to {b:.1f} rad/s")
         for a, b, h in edges
     ]
     return min(gaps)[1]
