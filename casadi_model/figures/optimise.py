@@ -175,7 +175,7 @@ def plot_alternatives(labels, series, ylabel, title="", *, ax=None):
             )
     ax.axhline(1.0, color="black", linewidth=0.6)
     ax.margins(y=0.12)
-    ax.set_xticks(pos, labels, rotation=30, ha="right", fontsize=7)
+    ax.set_xticks(pos, [textwrap.fill(str(lb), 14) for lb in labels], fontsize=7)
     ax.set_ylabel(ylabel)
     ax.set_title(_wrapped(title, 80), fontsize=10)
     ax.legend(loc="upper left", bbox_to_anchor=(1.0, 1.0))
