@@ -34,7 +34,7 @@ KINDS = {
     "spring_design": (optimise.figures, ()),
     "pareto": (optimise.figures, ()),
     "frf": (measured.figures, ("frf",)),
-    "update": (measured.figures, ("frf",)),
+    "update": (measured.update_figures, ("frf", "correlation", "parameters")),
     "solution_space": (solution_space.figures, ("projections",)),
 }
 

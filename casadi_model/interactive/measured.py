@@ -69,3 +69,111 @@ def figures(summary: dict, tables: dict) -> dict:
         return {}
     inputs = list(dict.fromkeys(frame["input"].astype(str)))
     return {f"frf_{i}": (lambda i=i: frf_figure(summary, frame, i)) for i in inputs}
+
+
+def correlation_figure(summary: dict, frame):
+    """Measured, initial and updated natural frequencies per mode; errors and MAC in the
+    hover."""
+    modes = [f"mode {int(m)}" for m in frame["mode"]]
+    fig = Figure()
+    for i, (column, stage) in enumerate(
+        (("f_measured_Hz", "measured"), ("f_initial_Hz", "initial"), ("f_updated_Hz", "updated"))
+    ):
+        error = frame.get(f"error_{stage}_pct")
+        mac = frame.get(f"mac_{stage}")
+        custom = np.column_stack(
+            [
+                frame[column].to_numpy(float) * 2 * np.pi,
+                error.to_numpy(float) if error is not None else np.full(len(frame), np.nan),
+                mac.to_numpy(float) if mac is not None else np.full(len(frame), np.nan),
+            ]
+        )
+        fig.add_trace(
+            trace(
+                "bar",
+                x=modes,
+                y=finite(frame[column]),
+                name=stage,
+                marker={"color": COLOURS[i]},
+                customdata=[finite(row) for row in custom],
+                hovertemplate=f"{stage}: %{{y:.5g}} Hz (%{{customdata[0]:.5g}} rad/s)"
+                + (
+                    ""
+                    if stage == "measured"
+                    else "<br>error %{customdata[1]:.3g} %<br>MAC %{customdata[2]:.4f}"
+                )
+                + "<extra>%{x}</extra>",
+            )
+        )
+    fig.update_layout(barmode="group")
+    return style(
+        fig,
+        f"{summary.get('title', '')}: natural frequencies, measured and model",
+        "mode",
+        "natural frequency f (Hz)",
+    )
+
+
+def parameters_figure(summary: dict, frame):
+    """Each updated parameter relative to its initial value, with its 95 % interval."""
+    initial = frame["initial"].to_numpy(float)
+    ratio = frame["updated"].to_numpy(float) / initial
+    low = frame["ci95_low"].to_numpy(float) / initial if "ci95_low" in frame else None
+    high = frame["ci95_high"].to_numpy(float) / initial if "ci95_high" in frame else None
+    units = frame["unit"].astype(str).tolist() if "unit" in frame else [""] * len(frame)
+    fig = Figure(
+        [
+            trace(
+                "scatter",
+                x=frame["parameter"].astype(str).tolist(),
+                y=finite(ratio),
+                mode="markers",
+                marker={"size": 9, "color": COLOURS[2]},
+                error_y=None
+                if low is None
+                else {
+                    "type": "data",
+                    "symmetric": False,
+                    "array": finite(high - ratio),
+                    "arrayminus": finite(ratio - low),
+                },
+                customdata=[
+                    [float(a), float(b), u] for a, b, u in zip(initial, frame["updated"], units)
+                ],
+                hovertemplate="%{x}: updated %{customdata[1]:.5g} %{customdata[2]}<br>"
+                "initial %{customdata[0]:.5g} %{customdata[2]}<br>ratio %{y:.4f}"
+                "<extra>95 % interval as bars</extra>",
+                name="updated / initial",
+            )
+        ]
+    )
+    fig.add_trace(
+        trace(
+            "scatter",
+            x=frame["parameter"].astype(str).tolist(),
+            y=[1.0] * len(frame),
+            mode="lines",
+            name="initial",
+            line={"color": "#999999", "dash": "dash"},
+            hoverinfo="skip",
+        )
+    )
+    return style(
+        fig,
+        f"{summary.get('title', '')}: updated parameters (95 % interval)",
+        "parameter",
+        "updated / initial (-)",
+    )
+
+
+def update_figures(summary: dict, tables: dict) -> dict:
+    """The FRFs (when a ``frf.csv`` is written), the frequency correlation and the updated
+    parameters of a model-updating result."""
+    out = figures(summary, tables)
+    corr = tables.get("correlation")
+    if corr is not None and {"mode", "f_measured_Hz", "f_updated_Hz"} <= set(corr.columns):
+        out["frequency_errors"] = lambda: correlation_figure(summary, corr)
+    params = tables.get("parameters")
+    if params is not None and {"parameter", "initial", "updated"} <= set(params.columns):
+        out["parameters"] = lambda: parameters_figure(summary, params)
+    return out
