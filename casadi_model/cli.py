@@ -547,11 +547,14 @@ def main(argv=None) -> int:
     except CasadiModelError as exc:
         print(f"casadi-model: {one_line(str(exc))}", file=sys.stderr)
         return exc.exit_status
-    except Terminated:
-        print("casadi-model: terminated (SIGTERM); earlier results left untouched", file=sys.stderr)
-        return 128 + signal.SIGTERM
-    except KeyboardInterrupt:
-        print("casadi-model: interrupted; earlier results left untouched", file=sys.stderr)
+    except KeyboardInterrupt as exc:  # SIGINT, or SIGTERM (Terminated)
+        if main_thread:  # a second signal (some libraries re-raise the one they caught) must
+            previous = signal.SIG_IGN  # not turn this clean exit into a kill
+            signal.signal(signal.SIGINT, signal.SIG_IGN)
+        if isinstance(exc, Terminated):
+            say("casadi-model: terminated (SIGTERM); earlier results left untouched")
+            return 128 + signal.SIGTERM
+        say("casadi-model: interrupted; earlier results left untouched")
         return 130
     finally:
         if main_thread:
