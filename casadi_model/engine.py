@@ -135,6 +135,22 @@ address tcp://HOST:PORT, got 'not-a-url'
     return text
 
 
+def _refused(address: str) -> str | None:
+    """Why a TCP connection to ``address`` fails at once (None if it opens): a refused port
+    is told in milliseconds, not after Dask's retries up to its timeout."""
+    import socket
+    from urllib.parse import urlsplit
+
+    parts = urlsplit(address)
+    try:
+        socket.create_connection((parts.hostname, parts.port), timeout=CONNECT_TIMEOUT_S).close()
+    except TimeoutError:
+        return f"no answer within {CONNECT_TIMEOUT_S} s"
+    except OSError as exc:
+        return exc.strerror or type(exc).__name__
+    return None
+
+
 def _probe(address: str) -> str | None:
     """Why the scheduler at ``address`` cannot be used (None if it answers as Dask): a
     connection and Dask's handshake within :data:`CONNECT_TIMEOUT_S`, in a thread of its own
@@ -151,6 +167,9 @@ def _probe(address: str) -> str | None:
         )
         await comm.close()
 
+    refused = _refused(address)
+    if refused:
+        return refused
     with ThreadPoolExecutor(1) as pool:
         try:
             pool.submit(asyncio.run, handshake()).result()
