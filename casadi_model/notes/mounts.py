@@ -35,8 +35,9 @@ def render(title: str, s: dict, st) -> str:
     )
     m = v["multistart"]
     lines.append(
-        f"- Multistarts: {m['starts']} Halton starts in the box, {m['feasible']} converged feasible, "
-        f"{m['better_than_optimum']} better than the optimum"
+        f"- Multistarts: {m['starts']} Halton starts in the box, {m['converged']} converged by IPOPT's "
+        f"tolerances, {m['feasible']} ending feasible by eigh (multistart.csv gives each end's "
+        f"status and KKT residual), {m['better_than_optimum']} of them better than the optimum"
         + (f" (best feasible {m['best_feasible']:.6g})." if m["best_feasible"] is not None else ".")
     )
     lines.append(

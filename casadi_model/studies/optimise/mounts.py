@@ -73,7 +73,9 @@ def multistarts(prob: MountProblem, count: int, best: float) -> list[dict]:
             {
                 "start": k + 1,
                 "status": sol.status,
-                "feasible": bool(sol.success and check["ok"]),
+                "converged": sol.success,
+                "feasible": bool(check["ok"]),
+                "kkt_residual": prob.kkt_residual(sol),
                 "objective": sol.objective,
                 "minus_optimum": sol.objective - best,
             }
@@ -119,7 +121,7 @@ def result_of(study, st, prob, sol, summary) -> StudyResult:
             "mac_to_start": float(mac(start_modal.shapes[:, [j0]], modal.shapes[:, [j]], M0)[0, 0]),
         }
     starts = multistarts(prob, st.multistart, sol.objective)
-    feasible = [r["objective"] for r in starts if r["feasible"]]
+    feasible = [r["objective"] for r in starts if r["feasible"]]  # by eigh, converged or not
     sense = -1.0 if st.objective == "decoupling" else 1.0  # decoupling is maximised
     better = [
         r
@@ -138,6 +140,7 @@ def result_of(study, st, prob, sol, summary) -> StudyResult:
                 "tracked": tracked,
                 "multistart": {
                     "starts": len(starts),
+                    "converged": sum(r["converged"] for r in starts),
                     "feasible": len(feasible),
                     "better_than_optimum": len(better),
                     "best_feasible": (min(feasible) if sense > 0 else max(feasible))
@@ -160,7 +163,16 @@ def result_of(study, st, prob, sol, summary) -> StudyResult:
         "variables": variables_frame(prob, sol),
         "modes": modal.to_frame(),
         "multistart": pd.DataFrame(
-            starts, columns=["start", "status", "feasible", "objective", "minus_optimum"]
+            starts,
+            columns=[
+                "start",
+                "status",
+                "converged",
+                "feasible",
+                "kkt_residual",
+                "objective",
+                "minus_optimum",
+            ],
         ),
     }
     figures = {"shares": lambda ax=None: shares_figure(start_modal, modal, study.title, ax)}
