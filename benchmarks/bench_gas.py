@@ -114,7 +114,7 @@ def run() -> list[dict]:
             "opt_decoupled.end_to_end",
             wall,
             "s",
-            "load, solve, verify, 3 multistarts, save; goal <= 5 s",
+            "load, solve, verify (eigh, KKT, its multistarts), save; goal <= 5 s",
         ),
         row(
             "opt_decoupled.ref_one_solve", one, "s", "one IPOPT solve of its NLP (built beforehand)"
