@@ -112,7 +112,7 @@ test: $(STAMP)
 	@command -v chromium >/dev/null 2>&1 || [ -n "$$CASADI_MODEL_BROWSER" ] || echo "note: no \
 	chromium, so the browser test of report.html is skipped (get it: apt-get install chromium, \
 	or set CASADI_MODEL_BROWSER=/path/to/chromium)"
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q --durations=25
 
 bench: $(STAMP)
 	$(PY) -m pip install --quiet --disable-pip-version-check -c requirements.lock -e '.[test,bench]'

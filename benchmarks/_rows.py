@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 import operator
 from dataclasses import dataclass
+from pathlib import Path
 
 ROW_COLUMNS = ["benchmark", "value", "unit", "note"]
 TABLE_COLUMNS = ["reference", "reference_value", "speedup", "goal", "met"]
@@ -148,6 +149,16 @@ PAIRS: list[Pair] = [
     ),
     Pair("update.optimum_rel_diff", None, Goal("value", "<=", 1e-5, "same optimum (1e-5)")),
     Pair("update.from_frf_4x12x2000", None, Goal("value", "<=", 5.0, "<= 5 s")),
+    # the everyday loop (issue 15, section 4; benchmarks/bench_loop.py)
+    Pair("make_test", None, Goal("value", "<=", 180.0, "<= 180 s")),
+    Pair("fresh_clone.total", None, Goal("value", "<=", 90.0, "<= 90 s cold")),
+    Pair("fresh_clone.venv", "fresh_clone.total"),
+    Pair("fresh_clone.install", "fresh_clone.total"),
+    Pair("fresh_clone.studies", "fresh_clone.total"),
+    *[
+        Pair(f"check.{p.stem}", None, Goal("value", "<=", 0.5, "<= 0.5 s"))
+        for p in sorted((Path(__file__).resolve().parents[1] / "studies").glob("*.yaml"))
+    ],
 ]
 
 

@@ -341,7 +341,7 @@ def test_parquet_output(tmp_path):
         study = tmp_path / f"{fmt}.yaml"
         study.write_text(
             f"kind: sweep\ntitle: t\npump: {PUMP}\n"
-            "speeds: {start_rad_s: 0, stop_rad_s: 471.24, count: 3001}\n"
+            "speeds: {start_rad_s: 0, stop_rad_s: 471.24, count: 301}\n"
             f"output: {{format: {fmt}}}\n"
         )
         assert main(["run", str(study), "--out", str(tmp_path / fmt)]) == 0
