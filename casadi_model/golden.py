@@ -117,6 +117,9 @@ RULES: list[tuple[re.Pattern, str]] = [
     (re.compile(r"(^|[._])(iterations|iter_count|nit|nfev|njev)$"), DIAGNOSTIC),
     (re.compile(r"(^|[._])worst_(column|entry|speed_rad_s)$"), DIAGNOSTIC),
     (re.compile(r"(^|\.)message$"), DIAGNOSTIC),
+    # the cross-check solver's own verdict (SLSQP may stop with "Positive directional
+    # derivative" on one CPU and succeed on another); its objective and agreement are compared
+    (re.compile(r"(^|\.)scipy\.(success|status)$"), DIAGNOSTIC),
     (
         re.compile(
             r"residual|kkt|stationarity|infeasib|inf_pr|inf_du|rel_diff|_diff_scaled|"

@@ -153,6 +153,10 @@ def identify_modes(f_Hz, H, sensor_names, approx_Hz, quantity="accelerance", pol
         for r, (i, j) in enumerate(rows):
             if j == best:
                 shapes[i, k] = A[r, k]
+    for k in range(shapes.shape[1]):  # a shape's sign is arbitrary (it varies with the BLAS
+        column = shapes[:, k]  # kernel): the largest entry is made positive
+        if np.isfinite(column).any() and column[int(np.nanargmax(np.abs(column)))] < 0:
+            shapes[:, k] = -column
     keep = plausible(np.asarray(model.nat_freq, float), np.asarray(model.nat_xi, float))
     order = [k for k in np.argsort(model.nat_freq) if k in keep]
     nan = np.full(len(order), np.nan)
