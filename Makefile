@@ -52,9 +52,12 @@ REPORT := results/report.md results/report.html results/metadata.json
 
 venv: $(STAMP)
 
+# --no-compile: pip byte-compiles none of the ~20,000 installed modules (half the install
+# time); Python compiles the ones a command imports on first use.
 $(STAMP): pyproject.toml requirements.lock
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install --quiet --disable-pip-version-check -c requirements.lock -e '.[test]'
+	$(PY) -m pip install --quiet --disable-pip-version-check --no-compile -c requirements.lock \
+	  -e '.[test]'
 	@touch $@
 
 # Three steps, so that the report sees the studies' new summary.json files: queue the studies
