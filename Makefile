@@ -52,7 +52,7 @@ REPORT := results/report.md results/report.html results/metadata.json
 
 venv: $(STAMP)
 
-# --no-compile: pip byte-compiles none of the ~20,000 installed modules (half the install
+# --no-compile: pip byte-compiles none of the ~8,000 installed .py files (half the install
 # time); Python compiles the ones a command imports on first use.
 $(STAMP): pyproject.toml requirements.lock
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
