@@ -52,6 +52,6 @@ SETTINGS = {
             "x-expected": "a named series (" + ", ".join(WIRE_SERIES) + ") or a list of diameters",
         },
     },
-    "coil_step": {"type": "number", "enum": [0.25, 0.5, 1]},
+    "coil_step": {"type": "number", "enum": [0.25, 0.5, 1], "x-unit": "1"},
 }
 REQUIRED = ["variables", "speeds"]

@@ -233,7 +233,6 @@ def summary_of(study: Study, front, names) -> dict:
             "non_dominated": int(keep.sum()),
             "all_converged": all(p.success for p in pts),
             "solves": front.solves,
-            "solve_time_s": front.solve_time_s,
             "spacing": study.settings.get("spacing", "uniform"),
             "end_active": [list(pts[0].active), list(pts[-1].active)],
         },

@@ -166,7 +166,6 @@ def summary_of(study: Study, box) -> dict:
         "success": box.success,
         "status": box.status,
         "iterations": box.iterations,
-        "solve_time_s": box.solve_time_s,
         "requirements": [
             {
                 "name": r.name,
