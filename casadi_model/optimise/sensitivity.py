@@ -43,6 +43,10 @@ def sensitivity(prob: Problem, sol: Solution, unit: str) -> Sensitivity:
         A successful solve of ``prob``.
     unit : str
         Unit tag of the objective (``"J"``, ``"N"``, ``"Nm"``) for the column names.
+
+    Returns
+    -------
+    Sensitivity
     """
     q = prob.q()
     d = np.asarray(prob.sensitivity_function(sol.w, q, sol.lam_g)).ravel()

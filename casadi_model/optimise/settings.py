@@ -34,7 +34,19 @@ NOT_WITH_ROBUST = ("compare", "levers", "sensitivity", "paper", "paper_design")
 
 
 def robust_settings(study, base: Objective) -> RobustObjective:
-    """The study's robust objective, checked (one-line :class:`StudyError`)."""
+    """The study's robust objective, checked (one-line :class:`StudyError`).
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+    base : Objective
+        The nominal objective.
+
+    Returns
+    -------
+    RobustObjective
+    """
     raw = study.settings["objective"]
     for key in NOT_WITH_ROBUST:
         if key in study.settings:
@@ -64,6 +76,15 @@ def objective_unit(quantity: str) -> str:
 
     >>> objective_unit("transmitted_moment_Nm"), objective_unit("paper_total_J")
     ('Nm', 'J')
+
+    Parameters
+    ----------
+    quantity : str
+        An ENERGY_OUTPUTS name.
+
+    Returns
+    -------
+    str
     """
     return quantity.rsplit("_", 1)[1]
 
@@ -79,6 +100,10 @@ def objective_from(spec: dict, file, key: str) -> Objective:
         The study file (for the error message).
     key : str
         Prefix of the keys in the message (``""`` or ``"compare[0]."``).
+
+    Returns
+    -------
+    Objective
 
     Examples
     --------
@@ -110,7 +135,17 @@ def objective_from(spec: dict, file, key: str) -> Objective:
 
 
 def compare_objectives(study: Study) -> list[tuple[str, Objective]]:
-    """``[(name, Objective)]`` of the study's ``compare`` entries."""
+    """``[(name, Objective)]`` of the study's ``compare`` entries.
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+
+    Returns
+    -------
+    list of (str, Objective)
+    """
     return [
         (c["name"], objective_from(c, study.source, f"compare[{k}]."))
         for k, c in enumerate(study.settings.get("compare", []))
@@ -185,7 +220,17 @@ def _refuse_rigidity_of_helical(study: Study, raw: dict, springs, key: str) -> N
 
 
 def variables_from(study: Study) -> list[Variable]:
-    """Validated design variables (cross-field checks the schema cannot express)."""
+    """Validated design variables (cross-field checks the schema cannot express).
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+
+    Returns
+    -------
+    list of Variable
+    """
     out, seen, ties = [], set(), []
     for k, raw in enumerate(study.settings["variables"]):
         key = f"variables[{k}]"
@@ -227,7 +272,18 @@ def variables_from(study: Study) -> list[Variable]:
 
 
 def constraints_from(study: Study):
-    """``(ResonanceConstraint | None, SagConstraint | None)`` from ``constraints``."""
+    """``(ResonanceConstraint | None, SagConstraint | None)`` from ``constraints``.
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+
+    Returns
+    -------
+    tuple
+        ``(ResonanceConstraint or None, SagConstraint or None)``.
+    """
     raw = study.settings.get("constraints", {})
     res = sag = None
     if "resonance" in raw:
@@ -263,7 +319,17 @@ def _clearance_from(study: Study, raw, key: str) -> tuple:
 
 
 def transient_from(study: Study) -> TransientConstraint | None:
-    """The ``constraints.transient`` clearance during a start and stop, checked."""
+    """The ``constraints.transient`` clearance during a start and stop, checked.
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+
+    Returns
+    -------
+    TransientConstraint or None
+    """
     raw = study.settings.get("constraints", {}).get("transient")
     if raw is None:
         return None
@@ -280,7 +346,17 @@ def transient_from(study: Study) -> TransientConstraint | None:
 
 
 def levers_from(study: Study) -> list[tuple]:
-    """``[(target, parameter, value)]`` of ``levers`` (targets checked)."""
+    """``[(target, parameter, value)]`` of ``levers`` (targets checked).
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+
+    Returns
+    -------
+    list of tuple
+    """
     out = []
     for k, raw in enumerate(study.settings.get("levers", [])):
         _springs_of(study, raw["target"], f"levers[{k}].target")
@@ -291,7 +367,23 @@ def levers_from(study: Study) -> list[tuple]:
 
 
 def variable_index(study: Study, variables, name: str, key: str) -> int:
-    """Index of the variable called ``name`` (``"<target>.<parameter>"``), checked."""
+    """Index of the variable called ``name`` (``"<target>.<parameter>"``), checked.
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+    variables : sequence of Variable
+        Its variables.
+    name : str
+        ``<target>.<parameter>``.
+    key : str
+        The key naming it (for messages).
+
+    Returns
+    -------
+    int
+    """
     names = [v.name for v in variables]
     if name not in names:
         raise StudyError(study.source, key, "one of the variables " + ", ".join(names), name)
@@ -299,7 +391,18 @@ def variable_index(study: Study, variables, name: str, key: str) -> int:
 
 
 def solver_from(study: Study) -> tuple[str, dict]:
-    """``(method, options)`` of ``solver`` (``method`` default ``ipopt``)."""
+    """``(method, options)`` of ``solver`` (``method`` default ``ipopt``).
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+
+    Returns
+    -------
+    tuple
+        ``(method, options)``.
+    """
     opts = dict(study.settings.get("solver", {}))
     method = opts.pop("method", "ipopt")
     if opts.get("formulation") == "lifted" and method != "ipopt":
@@ -308,7 +411,15 @@ def solver_from(study: Study) -> tuple[str, dict]:
 
 
 def check_references(study: Study, variables) -> None:
-    """``curves[k].variable`` and ``paper_design[k]`` name variables; design values in bounds."""
+    """``curves[k].variable`` and ``paper_design[k]`` name variables; design values in bounds.
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+    variables : sequence of Variable
+        Its variables.
+    """
     for k, c in enumerate(study.settings.get("curves", [])):
         variable_index(study, variables, c["variable"], f"curves[{k}].variable")
     for k, item in enumerate(study.settings.get("paper_design", [])):
@@ -325,7 +436,19 @@ def check_references(study: Study, variables) -> None:
 
 
 def check_feasible_box(study: Study, variables, resonance, sag) -> None:
-    """Raise a one-line StudyError when the bounds alone make a constraint unmeetable."""
+    """Raise a one-line StudyError when the bounds alone make a constraint unmeetable.
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+    variables : sequence of Variable
+        Its variables.
+    resonance : ResonanceConstraint or None
+        The resonance constraint.
+    sag : SagConstraint or None
+        The sag limit.
+    """
     for case in bound_infeasibility(study.pump, variables, resonance, sag):
         raise StudyError(study.source, case.key, "", message=case.message)
 
@@ -348,7 +471,17 @@ class OptimiseSettings:
 
 def chance_from(study: Study) -> tuple:
     """``(ChanceLimit,)`` of ``constraints.max_sag_m: {limit, probability, scatter, ...}``
-    (empty without one), its scatter checked (one-line StudyErrors)."""
+    (empty without one), its scatter checked (one-line StudyErrors).
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+
+    Returns
+    -------
+    tuple of ChanceLimit
+    """
     raw = study.settings.get("constraints", {}).get("max_sag_m")
     if not isinstance(raw, dict):
         return ()
@@ -373,7 +506,15 @@ def chance_from(study: Study) -> tuple:
 def check_chance(study: Study, settings_kwargs: dict) -> None:
     """A chance limit needs the grid, multistart and scipy checks off (they do not know it;
     the optimum is checked by an independent Monte Carlo), a nominal objective and no
-    transient constraint."""
+    transient constraint.
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+    settings_kwargs : dict
+        The settings read so far.
+    """
     key = "constraints.max_sag_m"
     if settings_kwargs["transient"] is not None:
         raise StudyError(study.source, key, "no production-wide limit with transient", None)
@@ -396,7 +537,20 @@ def check_chance(study: Study, settings_kwargs: dict) -> None:
 def settings_from(study: Study, deep: bool = True) -> OptimiseSettings:
     """Read and check every setting (the run-time checks of ``casadi-model check`` too),
     with ``deep`` including whether the bounds let each constraint be met (a best case solved
-    over the box: ``run`` and ``check --deep``)."""
+    over the box: ``run`` and ``check --deep``).
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+    deep : bool
+        Also solve each constraint's best case over the box (slower; ``check`` without
+        ``--deep`` leaves it out).
+
+    Returns
+    -------
+    OptimiseSettings
+    """
     variables = variables_from(study)
     objective = objective_from(study.settings, study.source, "")
     if isinstance(study.settings["objective"], dict) and "robust" in study.settings["objective"]:
@@ -426,7 +580,15 @@ def settings_from(study: Study, deep: bool = True) -> OptimiseSettings:
 
 def check_transient_verification(study: Study, verification: dict) -> None:
     """With ``constraints.transient`` the grid, multistart and scipy checks must be off: they
-    do not know the clearance constraint (the optimum is verified by re-simulation)."""
+    do not know the clearance constraint (the optimum is verified by re-simulation).
+
+    Parameters
+    ----------
+    study : Study
+        A validated optimise study.
+    verification : dict
+        Its verification settings.
+    """
     for key, off in (("grid_per_axis", 0), ("multistart", 0), ("scipy", False)):
         if verification[key] != off:
             raise StudyError(

@@ -116,12 +116,36 @@ def block_size(steps: int, target: int = BLOCK) -> int:
 
     >>> block_size(9200), block_size(7)
     (40, 7)
+
+    Parameters
+    ----------
+    steps : int
+        Steps of the discretisation.
+    target : int
+        Largest block.
+
+    Returns
+    -------
+    int
     """
     return max(d for d in range(1, min(target, steps) + 1) if steps % d == 0)
 
 
 def taylor_expm(X, degree: int = TAYLOR_DEGREE, squarings: int = 0):
     """``expm(X)`` of an SX/MX matrix by scaling and squaring a Taylor polynomial.
+
+    Parameters
+    ----------
+    X : casadi.SX or casadi.MX or casadi.DM
+        A square matrix.
+    degree : int
+        Degree of the Taylor polynomial.
+    squarings : int
+        Scaling by ``2^-squarings`` and as many squarings.
+
+    Returns
+    -------
+    casadi.SX or casadi.MX or casadi.DM
 
     Examples
     --------
@@ -145,6 +169,17 @@ def newton_schulz_sqrtm(S, iterations: int = NEWTON_SCHULZ_ITERATIONS):
 
     ``S`` scaled by its trace so the iteration converges; ``iterations`` fixed (SX graph).
 
+    Parameters
+    ----------
+    S : casadi.SX or casadi.MX or casadi.DM
+        A symmetric positive definite matrix.
+    iterations : int
+        Newton-Schulz iterations.
+
+    Returns
+    -------
+    casadi.SX or casadi.MX or casadi.DM
+
     Examples
     --------
     >>> X = np.asarray(ca.evalf(newton_schulz_sqrtm(ca.DM(np.diag([4.0, 9.0, 0.01])))))
@@ -161,7 +196,22 @@ def newton_schulz_sqrtm(S, iterations: int = NEWTON_SCHULZ_ITERATIONS):
 
 
 def modal_damping_expr(K, M: np.ndarray, damping_ratio: float):
-    """``C = 2 zeta M^1/2 sqrtm(M^-1/2 K M^-1/2) M^1/2`` (SX in ``K``, numeric ``M``)."""
+    """``C = 2 zeta M^1/2 sqrtm(M^-1/2 K M^-1/2) M^1/2`` (SX in ``K``, numeric ``M``).
+
+    Parameters
+    ----------
+    K : casadi.SX
+        Stiffness matrix (6 x 6).
+    M : numpy.ndarray
+        Mass matrix (6 x 6).
+    damping_ratio : float
+        zeta of every mode.
+
+    Returns
+    -------
+    casadi.SX
+        C (6 x 6).
+    """
     lam, vec = np.linalg.eigh(0.5 * (M + M.T))
     half, inv_half = (vec * np.sqrt(lam)) @ vec.T, (vec / np.sqrt(lam)) @ vec.T
     S = ca.mtimes([ca.DM(inv_half), K, ca.DM(inv_half)])
@@ -172,7 +222,26 @@ def modal_damping_expr(K, M: np.ndarray, damping_ratio: float):
 def force_coefficients(model, p0: np.ndarray, offset: float, tc: TransientConstraint):
     """``(d, W)``: the force direction ``d`` (6) and ``W`` (4 x N) the cubic of ``m(t)`` on
     every step as ``[c0, c1, 2 c2, 6 c3]`` in ``tau = s / h``; the force is checked to be
-    along ``d``."""
+    along ``d``.
+
+    Parameters
+    ----------
+    model : PumpModel
+        The symbolic model.
+    p0 : numpy.ndarray
+        The pump's parameter vector.
+    offset : float
+        The start of the constraint's time grid (s).
+    tc : TransientConstraint
+        The constraint.
+
+    Returns
+    -------
+    d : numpy.ndarray
+        The force direction (6).
+    W : numpy.ndarray
+        (4, N) cubic coefficients per step.
+    """
     t = ca.SX.sym("t")
     t_k, w_k = ca.DM(tc.profile.t_s), ca.DM(tc.profile.speed_rad_s)
     theta, omega, alpha = profile_exprs(t, t_k, w_k)
@@ -285,19 +354,58 @@ def _measure_function(points: tuple) -> ca.Function:
 
 
 def measure_function(points) -> ca.Function:
-    """``u -> [e / gap | |e|^2 / gap^2]`` per point (smooth; <= 1 means within the gap)."""
+    """``u -> [e / gap | |e|^2 / gap^2]`` per point (smooth; <= 1 means within the gap).
+
+    Parameters
+    ----------
+    points : sequence of ClearancePoint
+        The clearance points.
+
+    Returns
+    -------
+    casadi.Function
+    """
     return _measure_function(tuple(points))
 
 
 def transient_block(disc: DiscreteTransient, p_full) -> tuple[Block, ca.MX]:
-    """The NLP rows of the constraint at the design's ``p_full`` and the rows themselves."""
+    """The NLP rows of the constraint at the design's ``p_full`` and the rows themselves.
+
+    Parameters
+    ----------
+    disc : DiscreteTransient
+        The exact discretisation.
+    p_full : casadi.MX
+        The design's parameter vector.
+
+    Returns
+    -------
+    block : Block
+        The NLP rows with their bounds.
+    g : casadi.MX
+        The rows themselves.
+    """
     g = disc.rows(p_full)
     n = g.numel()
     return Block(g=[g], lbg=[-np.inf] * n, ubg=[1.0] * n, kinds=disc.tc.kinds()), g
 
 
 def pump_at(pump, variables, values):
-    """The pump with every variable (and its ties) set to ``values``."""
+    """The pump with every variable (and its ties) set to ``values``.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of Variable
+        The design variables.
+    values : sequence of float
+        Their values (SI).
+
+    Returns
+    -------
+    Pump
+    """
     for v, x in zip(variables, values):
         for i in pump.select(v.target):
             name = pump.springs[i].name
@@ -319,7 +427,25 @@ def dense_transient(pump, variables, values, tc: TransientConstraint, label=None
     """Re-simulate a design through ``tc.profile`` with CVODES at tight tolerances
     (:func:`casadi_model.transient.transient` at its default
     :data:`~casadi_model.transient.TOLERANCES`) on a grid
-    :data:`DENSE_FACTOR` times finer than the constraint's."""
+    :data:`DENSE_FACTOR` times finer than the constraint's.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of Variable
+        The design variables.
+    values : sequence of float
+        Their values (SI).
+    tc : TransientConstraint
+        The constraint.
+    label : str, optional
+        Progress label.
+
+    Returns
+    -------
+    Transient
+    """
     return transient(
         pump_at(pump, variables, values),
         tc.profile,
@@ -332,13 +458,38 @@ def dense_transient(pump, variables, values, tc: TransientConstraint, label=None
 
 
 def row_scale(pt: ClearancePoint) -> int:
-    """Power of the excursion in a point's row: 2 for ``radial`` (squared), 1 for a direction."""
+    """Power of the excursion in a point's row: 2 for ``radial`` (squared), 1 for a direction.
+
+    Parameters
+    ----------
+    pt : ClearancePoint
+        The point.
+
+    Returns
+    -------
+    int
+    """
     return 2 if isinstance(pt.direction, str) else 1
 
 
 def tightened_bounds(tc: TransientConstraint, ubg_rows: np.ndarray, dense_max) -> tuple:
     """``(new row bounds, changed)``: each point whose dense maximum exceeds its gap gets its
-    rows' bound scaled by ``(gap / dense max)^power`` (a peak between two samples)."""
+    rows' bound scaled by ``(gap / dense max)^power`` (a peak between two samples).
+
+    Parameters
+    ----------
+    tc : TransientConstraint
+        The constraint.
+    ubg_rows : numpy.ndarray
+        The rows' upper bounds.
+    dense_max : sequence of float
+        Each point's dense maximum excursion (m).
+
+    Returns
+    -------
+    tuple
+        ``(numpy.ndarray, bool)``.
+    """
     ub = np.asarray(ubg_rows, float).reshape(len(tc.points), tc.steps).copy()
     changed = False
     for i, pt in enumerate(tc.points):
@@ -353,7 +504,30 @@ def point_report(
 ) -> dict:
     """Per point: the NLP's sampled and the dense re-simulated maximum, margin, knocks, and the
     active samples (rows within :data:`ACTIVE_ROW_TOL` of their bound) with multipliers and
-    ``dF*/d gap`` (envelope: ``-sum lam f_scale power / gap``)."""
+    ``dF*/d gap`` (envelope: ``-sum lam f_scale power / gap``).
+
+    Parameters
+    ----------
+    tc : TransientConstraint
+        The constraint.
+    tr : Transient
+        The dense re-simulation.
+    rows : numpy.ndarray
+        The rows' values at the optimum.
+    ubg_rows : numpy.ndarray
+        Their upper bounds.
+    lam_rows : numpy.ndarray
+        Their multipliers.
+    f_scale : float
+        The objective's scale.
+    unit : str
+        The objective's unit.
+
+    Returns
+    -------
+    dict
+        Point name -> its report.
+    """
     n = tc.steps
     rows, ubg_rows, lam_rows = (
         np.asarray(a, float).reshape(len(tc.points), n) for a in (rows, ubg_rows, lam_rows)

@@ -85,6 +85,19 @@ def kkt_residual(prob: Problem, w, p=None, fixed=(), tol=ACTIVE_TOL) -> dict:
     what is left, in scaled variables and the scaled objective. With bounds only, this is the
     infinity norm of the projected gradient.
 
+    Parameters
+    ----------
+    prob : Problem
+        The NLP.
+    w : array_like
+        The NLP variables at the point checked.
+    p : array_like, optional
+        The NLP parameters (default the problem's).
+    fixed : iterable of int
+        Variables held fixed (their stationarity is not required).
+    tol : float
+        Distance to a bound or limit counted as active (scaled).
+
     Returns
     -------
     dict with ``stationarity`` (the residual), ``primal_infeasibility`` and ``active``.
@@ -123,6 +136,20 @@ def sobol_points(dim: int, count: int, seed: int) -> np.ndarray:
 
     >>> sobol_points(2, 3, seed=0).shape
     (3, 2)
+
+    Parameters
+    ----------
+    dim : int
+        Dimension.
+    count : int
+        Number of points.
+    seed : int
+        Scrambling seed.
+
+    Returns
+    -------
+    numpy.ndarray
+        (count, dim).
     """
     from scipy.stats import qmc  # lazy: scipy.stats costs 0.5 s at import
 
@@ -171,6 +198,20 @@ def halton_points(dim: int, count: int, skip: int = 1) -> np.ndarray:
 
     >>> halton_points(2, 3).tolist()
     [[0.5, 0.3333333333333333], [0.25, 0.6666666666666666], [0.75, 0.1111111111111111]]
+
+    Parameters
+    ----------
+    dim : int
+        Dimension (at most the number of primes tabulated).
+    count : int
+        Number of points.
+    skip : int
+        Index of the first point.
+
+    Returns
+    -------
+    numpy.ndarray
+        (count, dim).
     """
     if dim > len(PRIMES):
         raise ValueError(f"Halton points in {dim} > {len(PRIMES)} dimensions")
@@ -198,6 +239,19 @@ def no_effect_variables(prob: Problem, samples: int = 33, rtol: float = 1e-12) -
     >>> vs = [Variable("suspension", k, 0.5, 5.0) for k in ("ktx", "kty")]
     >>> no_effect_variables(build_problem(pump, vs, Objective("paper_total_J")))
     [0]
+
+    Parameters
+    ----------
+    prob : Problem
+        The NLP.
+    samples : int
+        Halton points besides the centre and the pump's point.
+    rtol : float
+        A gradient below ``rtol`` times the objective scale counts as zero.
+
+    Returns
+    -------
+    list of int
     """
     pts = halton_points(prob.n, samples, skip=2)
     Z = np.vstack([np.full(prob.n, 0.5), prob.z0, pts]).T
@@ -268,6 +322,21 @@ def grid_plan(dim: int, per_axis: int, speeds: int, budget: int | None = None) -
     ('grid', 10, 1000)
     >>> grid_plan(4, 21, 101, 50_000).kind
     'halton'
+
+    Parameters
+    ----------
+    dim : int
+        Number of variables.
+    per_axis : int
+        Requested points per axis.
+    speeds : int
+        Speeds per evaluation.
+    budget : int, optional
+        Evaluations allowed (default :data:`DEFAULT_BUDGET`).
+
+    Returns
+    -------
+    GridPlan
     """
     budget = DEFAULT_BUDGET if budget is None else int(budget)
     if budget < 1:
@@ -287,6 +356,18 @@ def plan_chunks(plan: GridPlan, chunk: int = EVAL_CHUNK):
     Grid points come from flat indices (``numpy.unravel_index``, row-major like
     ``meshgrid(indexing="ij")``), Halton points from their indices (:func:`halton_points`):
     memory is bounded by the chunk, not by the grid.
+
+    Parameters
+    ----------
+    plan : GridPlan
+        The plan.
+    chunk : int
+        Columns per array.
+
+    Yields
+    ------
+    numpy.ndarray
+        Scaled points as columns (dim, m <= chunk).
     """
     if plan.kind == "halton":
         for a in range(0, plan.points, chunk):
@@ -316,7 +397,20 @@ class GridCheck:
 
 
 def feasible_mask(prob: Problem, Z) -> np.ndarray:
-    """Which columns of ``Z`` satisfy the constraints, checked physically (eigenvalues, sag)."""
+    """Which columns of ``Z`` satisfy the constraints, checked physically (eigenvalues, sag).
+
+    Parameters
+    ----------
+    prob : Problem
+        The NLP.
+    Z : numpy.ndarray
+        Scaled points as columns (n_var, m).
+
+    Returns
+    -------
+    numpy.ndarray of bool
+        (m,).
+    """
     Z = np.atleast_2d(Z)
     ok = np.ones(Z.shape[1], dtype=bool)
     if prob.resonance is None and prob.sag is None:
@@ -354,6 +448,25 @@ def grid_check(
     >>> g = grid_check(prob, [0], prob.z0, 11)
     >>> g.points, g.plan.kind, round(g.best_objective, 4)
     (11, 'grid', 0.2454)
+
+    Parameters
+    ----------
+    prob : Problem
+        The NLP.
+    active : list of int
+        The variables the grid spans.
+    base_z : array_like
+        Scaled values of the others.
+    per_axis : int
+        Requested points per axis.
+    budget : int, optional
+        Evaluations allowed.
+    chunk : int
+        Points per evaluation call.
+
+    Returns
+    -------
+    GridCheck
     """
     plan = grid_plan(len(active), per_axis, len(prob.speeds), budget)
     base = np.asarray(base_z, float)
@@ -385,6 +498,19 @@ def multistart(prob: Problem, starts: int, fixed: dict) -> list[Solution]:
     With constraints, only feasible points (:func:`feasible_mask`) are used as starts, drawn
     from up to 16 times as many Halton points. Each solve starts cold from its own point (the
     starts are there to find other basins, so a warm start from the optimum would defeat them).
+
+    Parameters
+    ----------
+    prob : Problem
+        The NLP.
+    starts : int
+        Number of starts.
+    fixed : dict
+        ``{variable index: scaled value}`` held.
+
+    Returns
+    -------
+    list of Solution
     """
     pts = halton_points(prob.n, starts)
     if prob.resonance is not None or prob.sag is not None:
@@ -474,7 +600,21 @@ def _scipy_constraints(prob: Problem, full, free, q) -> list:
 
 
 def scipy_check(prob: Problem, fixed: dict, z0=None) -> ScipyCheck:
-    """SLSQP in the scaled box; epigraph for ``worst``; resonance via eigenvalues (numpy)."""
+    """SLSQP in the scaled box; epigraph for ``worst``; resonance via eigenvalues (numpy).
+
+    Parameters
+    ----------
+    prob : Problem
+        The NLP.
+    fixed : dict
+        ``{variable index: scaled value}`` held.
+    z0 : array_like, optional
+        The start (default the problem's).
+
+    Returns
+    -------
+    ScipyCheck
+    """
     q = prob.q()
     free = [j for j in range(prob.n) if j not in fixed]
     base = prob.z0.copy() if z0 is None else np.asarray(z0, float).copy()
@@ -518,7 +658,19 @@ def scipy_check(prob: Problem, fixed: dict, z0=None) -> ScipyCheck:
 
 
 def resonance_check(prob: Problem, z) -> dict:
-    """Full eigen-analysis at ``z``: the natural frequencies against the constraint."""
+    """Full eigen-analysis at ``z``: the natural frequencies against the constraint.
+
+    Parameters
+    ----------
+    prob : Problem
+        The NLP.
+    z : array_like
+        The scaled design.
+
+    Returns
+    -------
+    dict
+    """
     from ..modal import eigenmodes  # lazy: modal imports scipy.linalg and pandas
 
     K, M = (np.asarray(x) for x in prob.km_function(np.asarray(z, float), prob.q()))
@@ -544,7 +696,24 @@ def resonance_check(prob: Problem, z) -> dict:
 
 
 def curve(prob: Problem, z_opt, j: int, points: int) -> pd.DataFrame:
-    """Objective against variable ``j`` over its box, the others at ``z_opt``."""
+    """Objective against variable ``j`` over its box, the others at ``z_opt``.
+
+    Parameters
+    ----------
+    prob : Problem
+        The NLP.
+    z_opt : array_like
+        The scaled optimum.
+    j : int
+        The variable varied.
+    points : int
+        Points over its box.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns the variable and ``objective``.
+    """
     import pandas as pd  # lazy: only the tables need pandas
 
     Z = np.repeat(np.asarray(z_opt, float)[:, None], points, axis=1)
