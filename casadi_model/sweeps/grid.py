@@ -98,8 +98,10 @@ def speed_grid_chunks(
         Points of the uniform grid.
     centres : sequence of float
         Resonance speeds to refine around (rad/s).
-    points_per_side, closest_rel, farthest_rel
-        As :func:`speed_grid`.
+    points_per_side : int
+        Points on each side of a centre (as :func:`speed_grid`).
+    closest_rel, farthest_rel : float
+        Relative distances of the nearest and farthest refinement points.
     chunk : int
         Uniform speeds per chunk.
 
