@@ -196,3 +196,20 @@ def test_study_page_is_one_self_contained_section():
     figures = rhtml.read_figures(page)
     assert {s for s, _ in figures} == {"sweep_baseline"} and len(figures) == 5
     assert json.loads(json.dumps(figures[("sweep_baseline", "x_amplitude")]))["data"]
+
+
+def test_frf_and_update_studies_get_their_figures():
+    """One FRF figure per input (Hz with rad/s and rpm in the hover); the updating study's
+    frequencies measured / initial / updated, every bar the table's number."""
+    frf = StudyResult.load(RESULTS / "tap_test_frf")
+    makers = interactive.figures(frf.summary, dict(frf.tables))
+    inputs = sorted(set(frf.tables["frf"]["input"]))
+    assert [n for n in makers if n.startswith("frf_")] == [f"frf_{i}" for i in inputs]
+    spec = makers[f"frf_{inputs[0]}"]()
+    assert len(spec["data"]) == frf.tables["frf"].query("input == @inputs[0]")["sensor"].nunique()
+    assert "rad/s" in spec["data"][0]["hovertemplate"] and "rpm" in spec["data"][0]["hovertemplate"]
+    assert spec["layout"]["yaxis"]["type"] == "log"
+    update = StudyResult.load(RESULTS / "update_tap_test")
+    bars = interactive.figures(update.summary, dict(update.tables))["frequency_errors"]()
+    corr = update.tables["correlation"]
+    assert bars["data"][2]["y"] == [float(f"{v:.7g}") for v in corr["f_updated_Hz"]]
