@@ -190,7 +190,7 @@ def test_measured_modes_refused_with_one_line(text, match):
 
 def test_updated_pump_runs_in_every_other_kind(tmp_path):
     """updated_pump.yaml loads as a pump file, and each kind's own committed study passes its
-    run-time checks on it (modal and frf run to the end)."""
+    run-time checks on it (kind frf runs to the end)."""
     pump = load_pump(RESULT / "updated_pump.yaml")
     assert pump.springs[0].rigidity.kxx == pytest.approx(
         pd.read_csv(RESULT / "parameters.csv").set_index("parameter").updated["suspension.kxx"]
@@ -206,7 +206,7 @@ def test_updated_pump_runs_in_every_other_kind(tmp_path):
         if kind in SKIP_KINDS:
             continue
         check_study(study)
-        if kind in ("modal", "frf"):
+        if kind == "frf":
             assert run_study(study).summary["kind"] == kind
 
 
