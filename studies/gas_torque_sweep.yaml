@@ -10,7 +10,7 @@ description: >
   frequencies, which the piston force does not drive; summary.json lists the resonance speeds of
   each harmonic. Compare sweep_baseline (the paper's pump, 1st harmonic, no gas).
 pump: pumps/gas_baseline.yaml
-speeds: {start_rad_s: 1.0, stop_rad_s: 471.24, count: 501}
-refinement: {points_per_side: 8}
+speeds: {start_rad_s: 1.0, stop_rad_s: 471.24, count: 201}
+refinement: {points_per_side: 4}
 variants:
   - {name: gas_and_inertia}

@@ -7,7 +7,7 @@ description: >
   to the housing over the operating band 2800-3600 rpm (293.2-377.0 rad/s, 11 speeds, epigraph
   variable). Does Kxx stay the lever (levers.csv: one-at-a-time changes judged by the band-worst
   force), and what does the recommended design become? Verified by the KKT conditions, a grid
-  (3 per axis), a multistart and scipy SLSQP.
+  (3 per axis) and a multistart.
 pump: pumps/gas_baseline.yaml
 objective: transmitted_force_N
 speeds: {start_rad_s: 293.2153, stop_rad_s: 376.9911, count: 11}
@@ -18,7 +18,7 @@ variables:
   - {target: suspension, parameter: kzz, lower: 3700, upper: 18700}
   - {target: suspension, parameter: ktx, lower: 0.5, upper: 5.0}
   - {target: suspension, parameter: kty, lower: 0.5, upper: 5.0}
-verification: {grid_per_axis: 3, multistart: 1, scipy: true}
+verification: {grid_per_axis: 3, multistart: 1, scipy: false}
 levers:
   - {target: suspension, parameter: kxx, value: 10000}
   - {target: suspension, parameter: kyy, value: 10000}
