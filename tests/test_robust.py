@@ -17,9 +17,9 @@ from casadi_model.optimise.robust import (
     RobustObjective,
     RobustSpec,
     build_robust,
-    monte_carlo_values,
     robust_optimise,
 )
+from casadi_model.optimise.robust_check import monte_carlo_values
 from casadi_model.sampling import scatter_spec, unit_samples
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -8,7 +8,10 @@ Rooms:
 * :mod:`.options` -- the solver options as a pure function;
 * :mod:`.problem` -- the NLP builder (:func:`build_problem`, :class:`Problem`);
 * :mod:`.feasibility` -- each constraint's best case over the box, before solving;
-* :mod:`.verify` -- grid, multistart, KKT residual, scipy cross-check;
+* :mod:`.verify` -- grid, multistart, KKT residual, scipy cross-check; :mod:`.grid_plan` --
+  the points they evaluate (Sobol, Halton, the budgeted grid);
+* :mod:`.robust` -- the sample-average problem over production scatter; :mod:`.robust_check`
+  -- its independent Monte Carlo check;
 * :mod:`.sensitivity` -- the envelope-theorem derivatives of the optimum;
 * :mod:`.result` -- :func:`optimise` and :class:`OptimisationResult`.
 

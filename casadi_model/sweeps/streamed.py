@@ -106,10 +106,22 @@ def streamed_sweep(
                 uniform,
             )
 
-    decimator = Decimator(start, stop, NUMERIC_COLUMNS)
+    rows, resonance_rows, top, (x, cols) = _stream(
+        pieces(), Decimator(start, stop, NUMERIC_COLUMNS)
+    )
+    resonance = cols.pop("resonance").astype(bool)
+    decimated = SweepResult(variant, x, cols, resonance, modal, driven, float(damping_ratio), by_h)
+    return StreamedSweep(
+        decimated, rows, resonance_rows, top, lambda: (part.to_frame() for part, _ in pieces())
+    )
+
+
+def _stream(pieces, decimator) -> tuple:
+    """``(rows, resonance rows, largest finite value of each column on the uniform grid,
+    the decimator's result)`` of a sweep's pieces, one pass, memory bounded by a piece."""
     rows = resonance_rows = 0
     top = dict.fromkeys(NUMERIC_COLUMNS, -np.inf)
-    for part, uniform in pieces():
+    for part, uniform in pieces:
         rows += part.omega_rad_s.size
         resonance_rows += int(part.resonance.sum())
         for k in NUMERIC_COLUMNS:
@@ -118,9 +130,4 @@ def streamed_sweep(
             if v.size:
                 top[k] = max(top[k], float(v.max()))
         decimator.add(part.omega_rad_s, {**part.values, "resonance": part.resonance})
-    x, cols = decimator.result()
-    resonance = cols.pop("resonance").astype(bool)
-    decimated = SweepResult(variant, x, cols, resonance, modal, driven, float(damping_ratio), by_h)
-    return StreamedSweep(
-        decimated, rows, resonance_rows, top, lambda: (part.to_frame() for part, _ in pieces())
-    )
+    return rows, resonance_rows, top, decimator.result()

@@ -18,13 +18,8 @@ from ...lazy import lazy_module
 from ...optimise.constraints import SagConstraint
 from ...optimise.problem import Problem, build_problem
 from ...optimise.result import OptimisationResult, optimise
-from ...optimise.robust import (
-    RobustObjective,
-    RobustProblem,
-    build_robust,
-    robust_check,
-    robust_optimise,
-)
+from ...optimise.robust import RobustObjective, RobustProblem, build_robust, robust_optimise
+from ...optimise.robust_check import robust_check
 from ...optimise.settings import (
     OptimiseSettings,
     objective_unit,
