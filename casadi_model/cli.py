@@ -387,13 +387,15 @@ def cmd_check(paths, deep: bool = False) -> int:
     """Validate study files (and the pumps they name) without running them; ``deep`` adds
     the checks that solve (:func:`~casadi_model.studies.check_study`)."""
     from .loader import load_study
-    from .studies import check_study
+    from .studies import check_study, spring_warnings
 
     for path in paths:
         study = load_study(path)
         detail = check_study(study, deep)
         extra = f"; {detail}" if isinstance(detail, str) and detail else ""
         print(f"{path}: ok (kind {study.kind}, {len(study.pump.springs)} springs{extra})")
+        for warning in spring_warnings(study):
+            print(f"casadi-model: {path}: {warning}", file=sys.stderr)
     return 0
 
 

@@ -601,28 +601,9 @@ def spring_damped_steady_state(
     )
 
 
-DESIGN_GEOMETRY_KEYS = (
-    "wire_diameter",
-    "mean_radius",
-    "active_coils",
-    "free_length",
-    "E",
-    "G",
-    "density",
-    "tensile_strength",
-)
-
-
 def helical_design_frame(pump: Pump, response: SteadyState) -> pd.DataFrame:
-    """Design checks (:func:`casadi_model.helical.design_checks`) of every helical spring that
-    gives ``free_length``, ``density`` and ``tensile_strength``, one row per spring.
-
-    The static load is the axial load its column rigidities were computed with
-    (``helical.axial_load_N``), else its compressive axial load in the static sag
-    (``static_axial_loads``); the dynamic amplitude is the sum over harmonics of the zero-peak
-    axial force amplitude ``|a . S_h|`` (springs' own axis ``a``, an upper bound of the peak);
-    ``surge_ratio_h<h>`` is the surge frequency over ``h Omega / 2 pi``. The installed length
-    is the file's, else ``free_length - P / kzz``.
+    """Design checks of every spring that gives its coil geometry in a steady state: the static
+    load plus the axial load amplitude of ``response`` (see :mod:`casadi_model.spring_checks`).
 
     Parameters
     ----------
@@ -633,36 +614,9 @@ def helical_design_frame(pump: Pump, response: SteadyState) -> pd.DataFrame:
     Returns
     -------
     pandas.DataFrame
-        ``spring``, ``axial_load_N``, ``load_amplitude_N``, the
-        :data:`~casadi_model.helical.DESIGN_CHECKS` columns and the surge ratios.
+        :func:`casadi_model.spring_checks.spring_check_frame`.
     """
-    from .assembly import static_axial_loads
-    from .helical import design_checks, surge_ratios
-    from .springs import axis_from_angles
+    from .spring_checks import spring_check_frame, steady_amplitudes
 
-    loads = static_axial_loads(pump)
-    rows = []
-    for i, s in enumerate(pump.springs):
-        h = s.helical or {}
-        if not all(k in h for k in DESIGN_GEOMETRY_KEYS):
-            continue
-        axis = np.asarray(ca.evalf(axis_from_angles(s.orientation[0], s.orientation[1]))).ravel()
-        amplitude = float(np.abs(axis @ response.spring_forces[i]).sum())
-        load = float(h.get("axial_load_N", loads[i]))
-        geometry = {
-            **h,
-            "installed_length": h.get("installed_length", h["free_length"] - load / s.rigidity.kzz),
-        }
-        checks = design_checks(geometry, load, amplitude)
-        row = {
-            "spring": s.name,
-            "axial_load_N": load,
-            "load_amplitude_N": amplitude,
-            **{k: float(v) for k, v in checks.items()},
-        }
-        ratios = surge_ratios(
-            checks["surge_frequency_Hz"], response.speed_rad_s, response.harmonics
-        )
-        row.update({f"surge_ratio_h{hh}": float(r) for hh, r in zip(response.harmonics, ratios)})
-        rows.append(row)
-    return pd.DataFrame(rows)
+    amplitudes = steady_amplitudes(pump, response)
+    return spring_check_frame(pump, amplitudes, response.speed_rad_s, response.harmonics)

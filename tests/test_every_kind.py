@@ -651,3 +651,104 @@ def test_gas_tolerance_and_optimise_start_from_the_response(gas_runs):
             )
         finally:
             prob.close()
+
+
+# ------------------------------------------------------- spring design checks (issue 15, s.3)
+
+
+def coil_closed_forms(static_load, amplitude):
+    """The spring maker's numbers of the coil (wire 2 mm, D 18 mm, 5 coils, L0 60 mm)."""
+    d, D, n = COIL["wire_diameter"], 2 * COIL["mean_radius"], COIL["active_coils"]
+    C = D / d
+    wahl = (4 * C - 1) / (4 * C - 4) + 0.615 / C
+    surge = d / (2 * math.pi * n * D**2) * math.sqrt(MATERIAL["G"] / (2 * MATERIAL["density"]))
+    stress = wahl * 8 * (static_load + amplitude) * D / (math.pi * d**3)
+    kzz = MATERIAL["G"] * d**4 / (8 * D**3 * n)
+    installed = COIL["free_length"] - static_load / kzz
+    return {
+        "spring_index": C,
+        "wahl_factor": wahl,
+        "surge_frequency_Hz": surge,
+        "max_stress_Pa": stress,
+        "stress_ratio": stress / (0.45 * MATERIAL["tensile_strength"]),
+        "solid_clearance_m": installed - (n + 2) * d,
+    }
+
+
+def independent_axial_loads(zeta=0.3):
+    """Static axial load of spring1 and its dynamic amplitude ``sum_h |a . (K_1 + i w C_1) X_h|``
+    from the independent model."""
+    M, K, C, Fg = independent_matrices()
+    d, r, n = COIL["wire_diameter"], COIL["mean_radius"], COIL["active_coils"]
+    kzz = MATERIAL["G"] * d**4 / (64 * r**3 * n)
+    kxx = MATERIAL["E"] * d**4 / (64 * r**3 * n)
+    axis = np.asarray(AXES["spring1"])
+    K1 = block((kxx, kxx, kzz), COIL_ROT, POSITIONS["spring1"], axis)
+    C1 = block(COIL_DAMPER[:3], COIL_DAMPER[3:], POSITIONS["spring1"], axis)
+    x_s = np.linalg.solve(K, Fg)
+    static = -axis @ (K1 @ x_s)[:3]
+    Ct = C + (modal_damping(M, K, zeta) if zeta else 0)
+    R, L, m_r = CRANK["crank_radius"], CRANK["rod_length"], CRANK["reciprocating_mass"]
+    forces = {1: m_r * R * SPEED**2 * DIRECTION, 2: m_r * R**2 / L * SPEED**2 * DIRECTION}
+    forces[3] = load_vector()
+    amplitude = 0.0
+    for h, f in forces.items():
+        w = h * SPEED
+        X = np.linalg.solve(K - w**2 * M + 1j * w * Ct, f)
+        amplitude += abs(axis @ ((K1 + 1j * w * C1) @ X)[:3])
+    return static, amplitude
+
+
+def test_a_response_of_coil_springs_reports_the_spring_makers_numbers(runs):
+    """Issue 15's done-when: index 9, Wahl factor 1.162 and the coil's surge frequency, with
+    the stress of the static plus the dynamic axial load, against the closed forms."""
+    _, r = runs
+    checks = r["response"].summary["spring_checks"]
+    assert sorted(checks) == ["spring1", "spring2", "spring3", "spring4"]  # not the tube
+    c = checks["spring1"]
+    static, amplitude = independent_axial_loads()
+    expected = coil_closed_forms(static, amplitude)
+    assert c["spring_index"] == pytest.approx(9.0, rel=1e-12)
+    assert round(c["wahl_factor"], 3) == 1.162
+    for key, value in expected.items():
+        assert c[key] == pytest.approx(value, rel=1e-7), key
+    assert c["surge_ratio_h1"] == pytest.approx(
+        expected["surge_frequency_Hz"] / (SPEED / (2 * math.pi)), rel=1e-12
+    )
+    assert set(c) >= {"goodman_factor", "buckling_ratio", "surge_ratio_h2", "surge_ratio_h3"}
+    frame = r["response"].tables["spring_checks"]
+    assert list(frame.spring) == ["spring1", "spring2", "spring3", "spring4"]
+
+
+def test_modal_checks_take_the_static_load_sweep_and_transient_the_dynamic(runs, tmp_path):
+    _, r = runs
+    static, _ = independent_axial_loads()
+    modal = r["modal"].summary["spring_checks"]["spring1"]
+    assert modal["max_stress_Pa"] == pytest.approx(
+        coil_closed_forms(static, 0.0)["max_stress_Pa"], rel=1e-9
+    )
+    sweep = r["sweep"].summary["spring_checks"]["spring1"]
+    resp = r["response"].summary["spring_checks"]["spring1"]
+    assert sweep["max_stress_Pa"] == pytest.approx(resp["max_stress_Pa"], rel=1e-10)
+    profile = [{"t_s": 0.0, "speed_rad_s": 0.0}, {"t_s": 0.05, "speed_rad_s": SPEED}]
+    tr = run_study(study(tmp_path, "transient", profile=profile, samples=51))
+    t1 = tr.summary["spring_checks"]["spring1"]
+    assert modal["max_stress_Pa"] < t1["max_stress_Pa"] < 2 * modal["max_stress_Pa"]
+    assert r["modal"].warnings == []  # the coil passes every limit
+
+
+def test_a_broken_limit_is_one_warning_line_and_exit_0(tmp_path, capsys):
+    from casadi_model.cli import main
+
+    thin = json.loads(json.dumps(PUMP))
+    for s in thin["springs"][:4]:
+        s["helical"]["wire_diameter"] = 0.0012  # index 15 (> 12) and overstressed
+    path = tmp_path / "thin.yaml"
+    path.write_text(json.dumps({"kind": "modal", "title": "thin coils", "pump": thin}))
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    err = capsys.readouterr().err.splitlines()
+    index = [ln for ln in err if "spring index 15 outside 4..12" in ln]
+    assert len(index) == 4 and all(ln.startswith(f"casadi-model: {path}: springs:") for ln in index)
+    assert (tmp_path / "out" / "spring_checks.csv").is_file()
+    assert main(["check", str(path)]) == 0
+    assert sum("spring index 15" in ln for ln in capsys.readouterr().err.splitlines()) == 4

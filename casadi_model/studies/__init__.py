@@ -119,10 +119,30 @@ def run_study(study):
 
     enforce_budget(study)  # sized from the file before any work (casadi_model.workload)
     result = runner(study.kind).run(study)
+    add_spring_checks(result, study)
     gas = study.pump.excitation.gas
     if gas is not None:
         add_gas_torque(result, gas.torque, study.title, gas.motor["model"])
     return result
+
+
+def add_spring_checks(result, study) -> None:
+    """The static spring design checks (:mod:`casadi_model.spring_checks`) for a study whose
+    runner did not add them with its dynamic load (``spring_design`` checks its own optimum)."""
+    if study.kind == "spring_design" or "spring_checks" in result.summary:
+        return
+    from ..spring_checks import attach, designed, spring_check_frame
+
+    if designed(study.pump):
+        attach(result, spring_check_frame(study.pump))
+
+
+def spring_warnings(study) -> list[str]:
+    """The broken limits of the static spring design checks (what ``casadi-model check``
+    says), one line each."""
+    from ..spring_checks import broken_limits, spring_check_rows
+
+    return [f"springs: warning: {w}" for w in broken_limits(spring_check_rows(study.pump))]
 
 
 def add_gas_torque(result, torque, title: str, motor: str = "constant_torque") -> None:

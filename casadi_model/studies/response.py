@@ -24,6 +24,7 @@ from ..comparisons import paper_energy_rows
 from ..pump import Study
 from ..response import steady_state
 from ..results import StudyResult, comparison_frame
+from ..spring_checks import attach, steady_frame
 
 
 def energy_summary(energy: dict) -> dict:
@@ -85,4 +86,5 @@ def run(study: Study) -> StudyResult:
             "pass": int((comp.status == "pass").sum()),
             "miss": int((comp.status == "miss").sum()),
         }
-    return StudyResult(summary=summary, tables=tables)
+    pump = study.pump.with_excitation(speed=r.speed_rad_s)
+    return attach(StudyResult(summary=summary, tables=tables), steady_frame(pump, r))

@@ -38,6 +38,7 @@ from ..paper import TABLE2
 from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import ChunkedTable, StudyResult
+from ..spring_checks import attach, designed, running_speed_frame
 from ..sweeps import (
     SweepResult,
     casadi_sweep,
@@ -321,7 +322,10 @@ def run(study: Study) -> StudyResult:
         tuple(study.pump.excitation.solved_harmonics),
     )
     texts = {"notes.md": render_notes(notes_numbers(study, pumps, sweeps, summaries, zeta))}
-    return StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
+    result = StudyResult(summary=summary, tables=tables, figures=figures, texts=texts)
+    if not designed(study.pump):
+        return result
+    return attach(result, running_speed_frame(study.pump, zeta))
 
 
 # ---------------------------------------------------------------- the numbers notes.md cites

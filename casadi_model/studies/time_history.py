@@ -21,6 +21,7 @@ from ..plotting import plot_time_history
 from ..pump import Study
 from ..response import steady_state
 from ..results import StudyResult
+from ..spring_checks import attach, steady_frame
 from ..sweeps.forces import driven_modes
 from ..time_history import TimeHistory, time_history
 
@@ -128,9 +129,10 @@ def run(study: Study) -> StudyResult:
         study.name if study.reproduces else None,
         damped=has_spring_damping(study.pump),
     )
-    return StudyResult(
+    result = StudyResult(
         summary=summary,
         tables={"time_history": th.to_frame()},
         figures=figures,
         texts={"notes.md": notes},
     )
+    return attach(result, steady_frame(study.pump, steady))

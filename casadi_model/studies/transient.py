@@ -29,6 +29,7 @@ from ..notes import transient as transient_notes
 from ..plotting import mark_lines, new_figure, wrap_title
 from ..pump import Study
 from ..results import StudyResult
+from ..spring_checks import attach, transient_frame
 from ..transient import (
     TOLERANCES,
     ClearancePoint,
@@ -211,10 +212,11 @@ def run(study: Study) -> StudyResult:
             tr, f"{study.title}: run-up diagram (excursion against speed)", ax=ax
         ),
     }
-    return StudyResult(
+    result = StudyResult(
         summary=summary,
         tables={"transient": tr.to_frame()},
         figures=figures,
         texts={"notes.md": transient_notes.render(study.name, study.title, summary)},
         warnings=warnings,
     )
+    return attach(result, transient_frame(study.pump, tr, settings["force"]))
