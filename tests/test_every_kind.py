@@ -752,3 +752,13 @@ def test_a_broken_limit_is_one_warning_line_and_exit_0(tmp_path, capsys):
     assert (tmp_path / "out" / "spring_checks.csv").is_file()
     assert main(["check", str(path)]) == 0
     assert sum("spring index 15" in ln for ln in capsys.readouterr().err.splitlines()) == 4
+
+
+def test_own_studies_do_not_speak_of_the_paper(runs, tmp_path):
+    """Without ``reproduces:`` no kind names the paper's convention or the paper."""
+    _, r = runs
+    assert "energy_static_sag" in r["sweep"].figures and "energy_paper" not in r["sweep"].figures
+    profile = [{"t_s": 0.0, "speed_rad_s": 0.0}, {"t_s": 0.02, "speed_rad_s": 100.0}]
+    tr = run_study(study(tmp_path, "transient", profile=profile, samples=21))
+    for result in (r["modal"], r["sweep"], tr):
+        assert "paper" not in result.texts["notes.md"].lower()

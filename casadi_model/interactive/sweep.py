@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..kinds.sweep import OWN_NAMES
 from .common import (
     COLOURS,
     Figure,
@@ -36,7 +37,7 @@ CURVES = {
     ),
     "energy_paper": (
         (("paper_kinetic_J", "KE"), ("paper_potential_J", "PE"), ("paper_total_J", "KE + PE")),
-        "energy, paper convention (J)",
+        "energy incl. the static sag, x = x_s + X_1 (J)",
         "J",
     ),
     "energy_cycle_mean": (
@@ -187,8 +188,11 @@ def figures(summary: dict, tables: dict) -> dict:
     if sweep is None or "omega_rad_s" not in sweep:
         return {}
     natural = tables.get("natural_frequencies")
+    own = not summary.get("reproduces")
     return {
-        name: (lambda name=name: sweep_figure(summary, sweep, natural, name))
+        (OWN_NAMES.get(name, name) if own else name): (
+            lambda name=name: sweep_figure(summary, sweep, natural, name)
+        )
         for name, (columns, _, _) in CURVES.items()
         if all(c in sweep for c, _ in columns)
     }

@@ -5,6 +5,20 @@ from __future__ import annotations
 from ..schema import DAMPING_SCHEMA, SPEEDS_SCHEMA, VARIANTS_SCHEMA, number_schema, object_schema
 
 FIGURES = ("x_amplitude", "thy_amplitude", "energy_paper", "energy_cycle_mean", "transmitted_force")
+#: the name of the static-sag energy figure in a study that does not reproduce the paper
+OWN_NAMES = {"energy_paper": "energy_static_sag"}
+
+
+def figure_file(name: str, reproduces: bool) -> str:
+    """The file stem of figure ``name`` (of :data:`FIGURES`): the paper's convention is named
+    as such only in a study that reproduces the paper.
+
+    >>> figure_file("energy_paper", False), figure_file("energy_paper", True)
+    ('energy_static_sag', 'energy_paper')
+    """
+    return name if reproduces else OWN_NAMES.get(name, name)
+
+
 PAPER_FIGURE_NAMES = ("Fig. 7", "Fig. 8", "Fig. 9", "Fig. 10", "Fig. 11", "Fig. 12", "none")
 REFINEMENT_SCHEMA = object_schema(
     {

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..kinds.sweep import FIGURES
+from ..kinds.sweep import FIGURES, figure_file
 from ..paper import PAPER_FIGURES, TABLE2
 from . import fmt
 
@@ -306,7 +306,7 @@ def figure_heading(n: SweepNotes, fig: str) -> list[str]:
     """Heading of one figure's paragraph, and the paper's caption and claim when reproduced."""
     pf = n.paper_figures.get(fig, "none") if n.reproduces else "none"
     if not n.reproduces:
-        return [f"## {fig}.png"]
+        return [f"## {figure_file(fig, False)}.png"]
     if pf not in PAPER_FIGURES:
         return [f"## {fig}.png -- no paper counterpart"]
     paper = PAPER_FIGURES[pf]

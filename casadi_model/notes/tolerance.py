@@ -10,7 +10,7 @@ NOTE_OUTPUTS = {
     "sag_m": ("static sag", 1e3, "mm"),
     "transmitted_force_worst_N": ("worst transmitted force", 1.0, "N"),
     "transmitted_force_mean_N": ("band-mean transmitted force", 1.0, "N"),
-    "paper_total_J": ("paper-convention energy", 1.0, "J"),
+    "paper_total_J": ("static-sag energy (x_s + X_1)", 1.0, "J"),
     "cycle_mean_total_J": ("cycle-mean energy", 1e3, "mJ"),
 }
 

@@ -74,7 +74,7 @@ def render(name: str, title: str, s: dict) -> str:
     st, f, e = s["settings"], s["transmitted_force"], s["energy_balance"]
     tol = st["integrator"]
     damping = (
-        "undamped, as in the paper"
+        "undamped"
         if st["damping_ratio"] == 0
         else f"{st['damping_ratio'] * 100:g} % modal damping in every mode"
     )
@@ -93,7 +93,7 @@ def render(name: str, title: str, s: dict) -> str:
         [
             f"# {title}: notes",
             "",
-            f"Study `studies/{name}.yaml`, beyond the paper. Crank speed piecewise linear through "
+            f"Study `studies/{name}.yaml`. Crank speed piecewise linear through "
             f"{profile_sentence(st['profile'])}; the pump starts {start}; {damping}; {force}. "
             f"CVODES ({tol['reltol']:g} / {tol['abstol']:g}), {st['samples']} output samples. "
             f"Energy balance (work of gravity and the piston force = kinetic + elastic energy + "
@@ -108,7 +108,7 @@ def render(name: str, title: str, s: dict) -> str:
             "",
             "## Clearance (excursion_time.png, excursion_speed.png)",
             "Excursions are measured from each point's static equilibrium position. The gaps are "
-            "assumptions of this study file (the paper gives none), a key a user sets.",
+            "assumptions of this study file, a key a user sets.",
             "",
             *clearance_lines(s["clearance"]),
             "",

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..kinds.sweep import FIGURES
+from ..kinds.sweep import FIGURES, figure_file
 from ..lazy import lazy_module
 from ..modal import rpm_of
 from ..notes.sweep import SweepNotes, VariantFacts
@@ -255,7 +255,7 @@ def figure_functions(
 
         return make
 
-    return {k: maker(k) for k in FIGURES}
+    return {figure_file(k, reproduces): maker(k) for k in FIGURES}
 
 
 def variant_summary(pump, stream, speeds, refinement, zeta, running_speed) -> dict:
