@@ -19,6 +19,7 @@ Examples
 from __future__ import annotations
 
 import copy
+import math
 import stat
 from dataclasses import replace
 from pathlib import Path
@@ -295,6 +296,25 @@ def load_study(path) -> Study:
 # ------------------------------------------------ a spring's orientation, helical geometry and damping; extra loads
 
 
+def tilt_towards_centre(raw: dict, file, key: str) -> tuple:
+    """``(tilt, azimuth, roll)`` of a spring whose axis leans by ``tilt_towards_centre`` from
+    pump z towards the centre of mass, in the vertical plane through the spring and the centre
+    (azimuth ``atan2(-ry, -rx)``, as the variants' ``tilt_towards_centre_rad``)."""
+    rx, ry = float(raw["position"][0]), float(raw["position"][1])
+    if math.hypot(rx, ry) < 1e-12:
+        raise StudyError(
+            file,
+            key + ".tilt_towards_centre",
+            "a spring off the vertical through the centre of mass",
+            raw.get("name"),
+        )
+    return (
+        float(raw["tilt_towards_centre"]),
+        math.atan2(-ry, -rx),
+        float(raw.get("roll_rad", 0.0)),
+    )
+
+
 def spring_mount_from_mapping(raw: dict, file, key: str) -> dict:
     """``Spring`` keyword arguments from a spring's ``axis`` / ``roll_rad`` / ``rotation`` and
     ``damping`` keys (schema-validated): ``orientation`` (tilt, azimuth, roll), ``loss_factor``
@@ -316,7 +336,19 @@ def spring_mount_from_mapping(raw: dict, file, key: str) -> dict:
             message="expected no roll_rad with rotation (the rotation fixes the roll)",
         )
     out = {}
-    if "axis" in raw:
+    given = [k for k in ("axis", "rotation", "tilt_towards_centre") if k in raw]
+    if len(given) > 1:
+        raise StudyError(
+            file,
+            f"{key}.{given[1]}",
+            f"one of axis, rotation or tilt_towards_centre, not {' and '.join(given)}",
+            None,
+            message=f"expected one of axis, rotation or tilt_towards_centre, got "
+            f"{' and '.join(given)}",
+        )
+    if "tilt_towards_centre" in raw:
+        out["orientation"] = tilt_towards_centre(raw, file, key)
+    elif "axis" in raw:
         axis = np.asarray(raw["axis"], dtype=float)
         with np.errstate(over="ignore"):
             length = np.linalg.norm(axis)

@@ -193,6 +193,10 @@ VECTOR3 = {
 MOUNT_PROPERTIES = {  # a spring's orientation and its own damping
     "axis": {**VECTOR3, "x-expected": "a list of 3 numbers [ax, ay, az] (the spring's own z)"},
     "roll_rad": ANGLE_RAD,
+    # the axis leaning by this angle towards the centre of mass (as the variants' key)
+    "tilt_towards_centre": number_schema(
+        "an angle in rad (or with its unit, e.g. '10 deg')", "rad", minimum=-1.5708, maximum=1.5708
+    ),
     "rotation": {
         "type": "array",
         "items": VECTOR3,
@@ -273,6 +277,7 @@ HARMONICS_SCHEMA = {
     "maxItems": 2,
     "uniqueItems": True,
     "x-expected": "a list of harmonics drawn from [1, 2]",
+    "x-items": "harmonic numbers (1 or 2, the crank's harmonics)",
 }
 LOAD_SCHEMA = object_schema(  # an extra harmonic load beside the slider-crank force
     {
@@ -499,6 +504,19 @@ SD_KEYS = ("relative_sd", "sd")
 HALF_WIDTH_KEYS = ("relative_half_width", "half_width")
 WIDTH_KEYS = SD_KEYS + HALF_WIDTH_KEYS
 
+#: The SI unit of every entry of ``p`` a scatter may name (the last part of its name).
+SCATTER_UNITS = {
+    **PARAMETER_UNITS,
+    "m": "kg",
+    **{k: "kg*m^2" for k in ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")},
+    "gravity": "m/s^2",
+    "speed": "rad/s",
+    "reciprocating_mass": "kg",
+    "crank_radius": "m",
+    "rod_length": "m",
+    "cylinder_offset": "m",
+}
+
 #: The JSON Schema of a ``scatter`` list (kind tolerance; robust objectives of kind optimise).
 SCATTER_ENTRY_SCHEMA = object_schema(
     {
@@ -506,11 +524,12 @@ SCATTER_ENTRY_SCHEMA = object_schema(
         "parameter": {"type": "string", "minLength": 1},
         "distribution": {"type": "string", "enum": list(DISTRIBUTIONS)},
         **{
-            k: number_schema(
-                f"a width >= 0 ({'relative' if k.startswith('relative') else 'SI'})",
-                "1" if k.startswith("relative") else "SI",
-                minimum=0,
-            )
+            k: number_schema("a relative width >= 0", "1", minimum=0)
+            if k.startswith("relative")
+            else {
+                **unit_from_schema("parameter", "a width >= 0 in the parameter's unit", minimum=0),
+                "x-unit-from": {"key": "parameter", "units": SCATTER_UNITS},
+            }
             for k in WIDTH_KEYS
         },
         "per_spring": {"type": "boolean"},

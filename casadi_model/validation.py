@@ -135,15 +135,33 @@ def _order(value, error) -> tuple:
     return (*steps, (-1, _RANK.get(error.validator, 5), sub))
 
 
+ITEM_NOUNS = {"number": "numbers", "integer": "integers", "string": "names", "object": "entries"}
+
+
+def _item_noun(schema: dict) -> str:
+    """What the items of a list are (``x-items``, else from their type), for a message."""
+    if "x-items" in schema:
+        return schema["x-items"]
+    types = schema.get("items", {}).get("type")
+    types = types if isinstance(types, list) else [types]
+    return next((ITEM_NOUNS[t] for t in types if t in ITEM_NOUNS), "items")
+
+
 def _array_words(schema: dict) -> str:
+    """``a list of 1 to 2 harmonic numbers (1 or 2)``: the count and what the items are.
+
+    >>> _array_words({"minItems": 3, "maxItems": 3, "items": {"type": "number"}})
+    'a list of 3 numbers'
+    """
     n_min, n_max = schema.get("minItems"), schema.get("maxItems")
+    noun = _item_noun(schema)
     if n_min == n_max:
-        return f"a list of {n_min}"
+        return f"a list of {n_min} {noun}"
     if n_max is None:
-        return f"a list of at least {n_min}"
+        return f"a list of at least {n_min} {noun}"
     if n_min is None:
-        return f"a list of at most {n_max}"
-    return f"a list of {n_min} to {n_max}"
+        return f"a list of at most {n_max} {noun}"
+    return f"a list of {n_min} to {n_max} {noun}"
 
 
 def _study_error(error, file, path: str) -> StudyError:

@@ -28,6 +28,9 @@ from casadi_model.assembly import mass_matrix_of, model_key, stiffness_matrix_nu
 from casadi_model.loader import load_study
 from casadi_model.optimise import Objective, Variable, build_problem
 from casadi_model.response import steady_state
+
+
+from casadi_model.spring_checks import spring_axis
 from casadi_model.studies import run_study
 from casadi_model.studies.tolerance import plan_from
 from casadi_model.tolerance import evaluate_chunk, evaluate_parameters
@@ -762,3 +765,102 @@ def test_own_studies_do_not_speak_of_the_paper(runs, tmp_path):
     tr = run_study(study(tmp_path, "transient", profile=profile, samples=21))
     for result in (r["modal"], r["sweep"], tr):
         assert "paper" not in result.texts["notes.md"].lower()
+
+
+# ------------------------------------------------------ units and angles at the YAML boundary
+
+UNIT_CASES = [
+    ("response", {"speed": "3000 rpm"}, lambda s: s["speed"], 3000 * math.pi / 30),
+    (
+        "sweep",
+        {"speeds": {"start_rad_s": "1000 rpm", "stop_rad_s": "3000 rpm", "count": 3}},
+        lambda s: s["speeds"]["stop_rad_s"],
+        3000 * math.pi / 30,
+    ),
+    (
+        "transient",
+        {
+            "profile": [
+                {"t_s": 0.0, "speed_rad_s": 0.0},
+                {"t_s": "50 ms", "speed_rad_s": "3000 rpm"},
+            ],
+            "samples": 11,
+        },
+        lambda s: (s["profile"][1]["t_s"], s["profile"][1]["speed_rad_s"]),
+        (0.05, 3000 * math.pi / 30),
+    ),
+    (
+        "time_history",
+        {"window": {"t_end_s": "20 ms", "samples": 11}},
+        lambda s: s["window"]["t_end_s"],
+        0.02,
+    ),
+    (
+        "tolerance",
+        {
+            "scatter": [
+                {"target": "tube", "parameter": "rx", "distribution": "normal", "sd": "0.5 mm"}
+            ],
+            "samples": 8,
+            "seed": 1,
+            "speeds": {"start_rad_s": "2800 rpm", "stop_rad_s": "3000 rpm", "count": 2},
+        },
+        lambda s: (s["scatter"][0]["sd"], s["speeds"]["start_rad_s"]),
+        (0.0005, 2800 * math.pi / 30),
+    ),
+    (
+        "optimise",
+        {
+            "objective": "transmitted_force_N",
+            "variables": [
+                {"target": "tube", "parameter": "kzz", "lower": "4 N/mm", "upper": "12 N/mm"}
+            ],
+        },
+        lambda s: (s["variables"][0]["lower"], s["variables"][0]["upper"]),
+        (4000.0, 12000.0),
+    ),
+    (
+        "spring_design",
+        {
+            "speeds": {"start_rad_s": "3000 rpm", "stop_rad_s": "3000 rpm", "count": 1},
+            "variables": [
+                {
+                    "target": "suspension",
+                    "parameter": "wire_diameter",
+                    "lower": "1.5 mm",
+                    "upper": "2.5 mm",
+                },
+                {"target": "spring1", "parameter": "tilt_rad", "lower": "0 deg", "upper": "15 deg"},
+            ],
+        },
+        lambda s: [(v["lower"], v["upper"]) for v in s["variables"]],
+        [(0.0015, 0.0025), (0.0, math.radians(15))],
+    ),
+]
+
+
+@pytest.mark.parametrize(
+    "kind, settings, read, expected", UNIT_CASES, ids=[c[0] for c in UNIT_CASES]
+)
+def test_every_kind_takes_its_keys_with_units(tmp_path, kind, settings, read, expected):
+    st = study(tmp_path, kind, **settings)
+    np.testing.assert_allclose(read(st.settings), expected, rtol=1e-12)
+
+
+def test_a_pump_file_leans_a_spring_towards_the_centre_in_degrees(tmp_path):
+    """``tilt_towards_centre: 10 deg`` in a pump file: the axis leans 10 degrees from z in the
+    vertical plane through the spring and the centre of mass, its pump end towards the centre."""
+    leaning = json.loads(json.dumps(PUMP))
+    spring = leaning["springs"][1]  # spring2 at (-0.05, 0.04): towards the centre is +x, -y
+    spring["tilt_towards_centre"] = "10 deg"
+    spring["roll_rad"] = "5 deg"
+    path = tmp_path / "lean.yaml"
+    path.write_text(json.dumps({"kind": "modal", "title": "lean", "pump": leaning}))
+    pump = load_study(path).pump
+    tilt, azimuth, roll = pump.springs[1].orientation
+    assert tilt == pytest.approx(TILT, rel=1e-12) and roll == pytest.approx(math.radians(5))
+    axis = spring_axis(pump, 1)
+    towards = -np.array([-0.05, 0.04]) / np.hypot(0.05, 0.04)
+    np.testing.assert_allclose(axis[:2], math.sin(TILT) * towards, atol=1e-12)
+    assert axis[2] == pytest.approx(math.cos(TILT), rel=1e-12)
+    assert 1 in model_key(pump).inclined

@@ -10,6 +10,7 @@ from ..schema import (
     VARIANT_SCHEMA,
     number_schema,
     object_schema,
+    unit_from_schema,
 )
 
 #: = casadi_model.optimise.discrete.SERIES (the named wire series; schema only here)
@@ -27,8 +28,12 @@ SETTINGS = {
                     "type": "string",
                     "enum": list(GEOMETRY_VARIABLES),
                 },
-                "lower": number_schema("a bound (m, a coil count or rad)", "SI"),
-                "upper": number_schema("a bound (m, a coil count or rad)", "SI"),
+                "lower": unit_from_schema(
+                    "parameter", "a bound in the parameter's unit (m, a coil count or rad)"
+                ),
+                "upper": unit_from_schema(
+                    "parameter", "a bound in the parameter's unit (m, a coil count or rad)"
+                ),
             },
             ("target", "parameter", "lower", "upper"),
         ),
