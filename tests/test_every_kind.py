@@ -864,3 +864,32 @@ def test_a_pump_file_leans_a_spring_towards_the_centre_in_degrees(tmp_path):
     np.testing.assert_allclose(axis[:2], math.sin(TILT) * towards, atol=1e-12)
     assert axis[2] == pytest.approx(math.cos(TILT), rel=1e-12)
     assert 1 in model_key(pump).inclined
+
+
+def test_messages_say_what_the_numbers_are(tmp_path):
+    from casadi_model.errors import StudyError
+    from casadi_model.kinds import known_kinds
+
+    bad = json.loads(json.dumps(PUMP))
+    bad["excitation"]["harmonics"] = [1, 2, 3]
+    path = tmp_path / "h.yaml"
+    path.write_text(json.dumps({"kind": "modal", "title": "h", "pump": bad}))
+    with pytest.raises(StudyError) as exc:
+        load_study(path)
+    assert "excitation.harmonics: expected a list of 1 to 2 harmonic numbers" in str(exc.value)
+    assert str(exc.value).endswith("got a list of 3")
+    path.write_text(json.dumps({"kind": "modall", "title": "h", "pump": PUMP}))
+    with pytest.raises(StudyError) as exc:
+        load_study(path)
+    assert all(k in str(exc.value) for k in known_kinds()) and len(known_kinds()) >= 11
+
+
+def test_a_free_length_below_the_solid_height_is_a_load_error(tmp_path):
+    from casadi_model.errors import StudyError
+
+    short = json.loads(json.dumps(PUMP))
+    short["springs"][0]["helical"]["free_length"] = "4 mm"  # solid height 7 x 2 mm = 14 mm
+    path = tmp_path / "short.yaml"
+    path.write_text(json.dumps({"kind": "response", "title": "short", "pump": short}))
+    with pytest.raises(StudyError, match="free_length"):
+        load_study(path)

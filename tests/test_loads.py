@@ -133,7 +133,7 @@ def test_loads_from_a_file_and_their_round_trip(baseline_pump):
         (
             {"harmonic": 1, "moment_Nm": [1, 2, 3, 4]},
             "excitation.loads[0].moment_Nm",
-            "a list of 3, got a list of 4",
+            "a list of 3 numbers, got a list of 4",
         ),
         ({"harmonic": 1, "point_m": [0, 0, 5]}, "excitation.loads[0].point_m[2]", "metres"),
         (
