@@ -167,18 +167,6 @@ def transient_amplitudes(pump: Pump, x: np.ndarray, static: np.ndarray) -> np.nd
     return np.abs(forces).max(axis=1)
 
 
-def transient_frame(pump: Pump, tr, force: str = "exact"):
-    """The checks with the largest axial force excursion of a transient (surge ratios at its
-    highest speed, for the harmonics of its force model)."""
-    from .transient import force_harmonics
-
-    if not designed(pump):
-        return pd.DataFrame()
-    amplitudes = transient_amplitudes(pump, tr.x, tr.static)
-    speed = float(np.max(tr.speed_rad_s))
-    return spring_check_frame(pump, amplitudes, speed, force_harmonics(pump, force))
-
-
 def check_summary(frame) -> dict:
     """``{spring: {spring_index, wahl_factor, max_stress_Pa, stress_ratio, goodman_factor,
     surge_frequency_Hz, surge_ratio_h<h>..., buckling_ratio, solid_clearance_m}}``."""
@@ -233,18 +221,6 @@ def steady_frame(pump: Pump, response):
     """The checks with the dynamic load of a steady state (response, sweep, time history)."""
     amplitudes = steady_amplitudes(pump, response)
     return spring_check_frame(pump, amplitudes, response.speed_rad_s, response.harmonics)
-
-
-def running_speed_frame(pump: Pump, damping_ratio: float = 0.0):
-    """The checks with the dynamic load of the pump's steady state at its running speed
-    (a sweep's); an undamped resonance there gives an infinite load, flagged as broken."""
-    from .errors import ModelError
-    from .response import steady_state
-
-    try:
-        return steady_frame(pump, steady_state(pump, damping_ratio=damping_ratio))
-    except ModelError:
-        return spring_check_frame(pump, np.full(len(pump.springs), np.inf))
 
 
 def attach(result, frame):

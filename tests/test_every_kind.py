@@ -386,7 +386,10 @@ def test_a_run_up_agrees_with_an_independent_dop853_integration(tmp_path):
         g = list(group)
         peak = np.abs(Z[:, g] - x_s[g]).max()
         assert np.abs(ours[:, g] - Z[:, g]).max() < 1e-2 * peak
-    u = Z[:, :6] - x_s
+    # the package's peak is the integrator's (between output samples): ours on a 20x finer grid
+    fine = np.linspace(t[0], t[-1], 20 * (t.size - 1) + 1)
+    Zf, _ = independent_transient(knots, fine)
+    u = Zf[:, :6] - x_s
     top = np.asarray(TOP["point_m"])
     d = u[:, :3] + np.cross(u[:, 3:6], top)
     excursion = np.linalg.norm(d[:, :2], axis=1)

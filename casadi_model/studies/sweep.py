@@ -38,7 +38,7 @@ from ..paper import TABLE2
 from ..plotting import plot_sweep
 from ..pump import Study
 from ..results import ChunkedTable, StudyResult
-from ..spring_checks import attach, designed, running_speed_frame
+from ..spring_checks import attach, designed, spring_check_frame, steady_frame
 from ..sweeps import (
     SweepResult,
     casadi_sweep,
@@ -405,3 +405,15 @@ def notes_numbers(study: Study, pumps, sweeps, summaries, zeta) -> SweepNotes:
         paper_figures=study.settings.get("paper_figures", {}),
         harmonics=tuple(study.pump.excitation.solved_harmonics),
     )
+
+
+def running_speed_frame(pump, damping_ratio: float = 0.0):
+    """The checks with the dynamic load of the pump's steady state at its running speed
+    (a sweep's); an undamped resonance there gives an infinite load, flagged as broken."""
+    from ..errors import ModelError
+    from ..response import steady_state
+
+    try:
+        return steady_frame(pump, steady_state(pump, damping_ratio=damping_ratio))
+    except ModelError:
+        return spring_check_frame(pump, np.full(len(pump.springs), np.inf))

@@ -29,13 +29,14 @@ from ..notes import transient as transient_notes
 from ..plotting import mark_lines, new_figure, wrap_title
 from ..pump import Study
 from ..results import StudyResult
-from ..spring_checks import attach, transient_frame
+from ..spring_checks import attach, designed, spring_check_frame, transient_amplitudes
 from ..transient import (
     TOLERANCES,
     ClearancePoint,
     SpeedProfile,
     Transient,
     clearance_points_from,
+    force_harmonics,
     speed_profile_from,
     transient,
 )
@@ -220,3 +221,13 @@ def run(study: Study) -> StudyResult:
         warnings=warnings,
     )
     return attach(result, transient_frame(study.pump, tr, settings["force"]))
+
+
+def transient_frame(pump, tr, force: str = "exact"):
+    """The checks with the largest axial force excursion of a transient (surge ratios at its
+    highest speed, for the harmonics of its force model)."""
+    if not designed(pump):
+        return spring_check_frame(pump)  # empty
+    amplitudes = transient_amplitudes(pump, tr.x, tr.static)
+    speed = float(np.max(tr.speed_rad_s))
+    return spring_check_frame(pump, amplitudes, speed, force_harmonics(pump, force))
