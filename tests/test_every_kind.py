@@ -28,8 +28,6 @@ from casadi_model.assembly import mass_matrix_of, model_key, stiffness_matrix_nu
 from casadi_model.loader import load_study
 from casadi_model.optimise import Objective, Variable, build_problem
 from casadi_model.response import steady_state
-
-
 from casadi_model.spring_checks import spring_axis
 from casadi_model.studies import run_study
 from casadi_model.studies.tolerance import plan_from
