@@ -65,8 +65,9 @@ class SweepNotes:
     harmonics: tuple = (1,)
 
 
-def amplitude_convention(harmonics) -> str:
-    """What the amplitude columns hold, for the harmonics solved.
+def amplitude_convention(harmonics, reproduces: bool = True) -> str:
+    """What the amplitude columns hold, for the harmonics solved (the static-sag energies
+    named the paper's convention only in a study that reproduces the paper).
 
     Examples
     --------
@@ -74,12 +75,15 @@ def amplitude_convention(harmonics) -> str:
     'amplitudes are first-harmonic, zero-peak (m, rad)'
     >>> amplitude_convention((1, 2))[:75]
     'x and theta_y amplitudes and the paper-convention energies are harmonic 1 o'
+    >>> amplitude_convention((1, 2), reproduces=False)[:72]
+    'x and theta_y amplitudes and the static-sag energies are harmonic 1 only'
     """
     if tuple(harmonics) == (1,):
         return "amplitudes are first-harmonic, zero-peak (m, rad)"
     listed = ", ".join(map(str, harmonics))
+    energies = "paper-convention" if reproduces else "static-sag"
     return (
-        "x and theta_y amplitudes and the paper-convention energies are harmonic 1 only "
+        f"x and theta_y amplitudes and the {energies} energies are harmonic 1 only "
         f"(zero-peak, m, rad); the cycle-mean energies and `transmitted_force_N` / "
         f"`transmitted_moment_Nm` add harmonics {listed} (the force and moment as the sum of "
         "the harmonics' amplitudes, the bound of their peak); the figures mark each mode's "
@@ -98,7 +102,7 @@ def header(n: SweepNotes) -> list[str]:
         f"# {n.title}: notes",
         "",
         f"Study `{n.study_file}`; "
-        + amplitude_convention(n.harmonics)
+        + amplitude_convention(n.harmonics, n.reproduces)
         + f"; {damping}. Grid: uniform {n.count} speeds plus refinement on both sides of every "
         "driven resonance down to 1e-6 relative distance (rows per variant: "
         + ", ".join(f"{k} {v['rows']}" for k, v in n.summaries.items())
