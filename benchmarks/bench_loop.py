@@ -12,7 +12,9 @@ shared machine the wall time is inflated by others' load):
   the package), then ``make reproduce`` (every study and the report); the total's goal is
   <= 90 s, and its note says whether ``git status`` stayed clean.
 
-Run alone: ``.venv/bin/python benchmarks/run_all.py --only bench_loop``.
+Run alone: ``.venv/bin/python benchmarks/run_all.py --only bench_loop``; the environment
+variable ``BENCH_LOOP_PARTS`` (comma-separated ``checks``, ``test``, ``clone``; default all)
+runs some of the parts.
 """
 
 from __future__ import annotations
@@ -118,5 +120,7 @@ def bench_fresh_clone() -> list[dict]:
 
 
 def run() -> list[dict]:
-    """Every row of this suite."""
-    return bench_checks() + bench_make_test() + bench_fresh_clone()
+    """Every row of this suite (the parts named in ``BENCH_LOOP_PARTS``, default all)."""
+    parts = {"checks": bench_checks, "test": bench_make_test, "clone": bench_fresh_clone}
+    chosen = os.environ.get("BENCH_LOOP_PARTS", ",".join(parts)).split(",")
+    return [r for name in chosen if name.strip() for r in parts[name.strip()]()]
