@@ -64,6 +64,10 @@ PHYSICAL, ROUNDOFF, DIAGNOSTIC, TIMING = "physical", "roundoff", "diagnostic", "
 #: the absolute floor below which a round-off quantity (a relative error, a residual in scaled
 #: or SI units of order one) only says "round-off": its digits are noise
 ROUNDOFF_FLOOR = 1e-6
+#: the absolute zero of a quantity in SI units: below it a number is round-off of a structural
+#: zero whatever its column (the smallest physical scales here are ~1e-12: nanometres, nano-
+#: radians, Sobol indices; the round-off of order-one quantities is ~1e-16)
+ZERO = 1e-15
 
 
 @dataclass(frozen=True)
@@ -82,14 +86,14 @@ class Tolerance:
     floor: float
 
     def allowed(self, old: float, scale: float = 0.0) -> float:
-        """The largest difference that still agrees.
+        """The largest difference that still agrees (at least :data:`ZERO`).
 
         Examples
         --------
-        >>> DIRECT.allowed(2.0), INTEGRATED.allowed(1e-6, scale=1e-3)
-        (2e-07, 1.001e-10)
+        >>> float(DIRECT.allowed(2.0)), float(INTEGRATED.allowed(1e-6, scale=1e-3))
+        (2.00000001e-07, 1.00101e-10)
         """
-        return self.rtol * abs(old) + self.floor * abs(scale)
+        return self.rtol * abs(old) + self.floor * abs(scale) + ZERO
 
 
 #: direct linear algebra (eigen-analysis, linear solves, sums over samples): another kernel
@@ -117,6 +121,9 @@ RULES: list[tuple[re.Pattern, str]] = [
     (re.compile(r"(^|[._])(iterations|iter_count|nit|nfev|njev)$"), DIAGNOSTIC),
     (re.compile(r"(^|[._])worst_(column|entry|speed_rad_s)$"), DIAGNOSTIC),
     (re.compile(r"(^|\.)message$"), DIAGNOSTIC),
+    # each start of a multistart is the solver's path (a start that stops elsewhere on another
+    # CPU); the best, the count converged and their spread are compared
+    (re.compile(r"^multistart\.|(^|\.)multistart\.worst_objective$"), DIAGNOSTIC),
     # the cross-check solver's own verdict (SLSQP may stop with "Positive directional
     # derivative" on one CPU and succeed on another); its objective and agreement are compared
     (re.compile(r"(^|\.)scipy\.(success|status)$"), DIAGNOSTIC),
@@ -456,7 +463,7 @@ def compare_frames(
         return [Difference(name, "rows", f"new {len(new)} rows, record {len(old)} rows")]
     out = []
     for col in new.columns:
-        what = classify(str(col))
+        what = classify(f"{Path(name).stem}.{col}")
         if what in (DIAGNOSTIC, TIMING):
             continue
         av, bv = _as_numbers(new[col]), _as_numbers(old[col])

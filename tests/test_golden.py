@@ -290,8 +290,9 @@ def test_roundoff_agrees_below_its_floor_and_is_compared_above_it():
         {"kkt_residual": 3e-3, "crosscheck_sample": {"max_rel_diff": 9.2e-8}}, small, "s", tol
     )
     assert [d.where for d in grown] == ["kkt_residual"]
-    # a physical quantity of the same size is compared in full
-    assert golden.compare_json({"x_m": 7.8e-16}, {"x_m": 5.6e-16}, "s", tol)
+    # a physical quantity of that size is compared in full, down to the absolute zero (1e-15)
+    assert golden.compare_json({"x_m": 7.8e-12}, {"x_m": 5.6e-12}, "s", tol)
+    assert golden.compare_json({"x_m": 7.8e-16}, {"x_m": 5.6e-16}, "s", tol) == []
 
 
 def test_diagnostics_are_recorded_not_compared_and_a_recorded_timing_is_a_difference():

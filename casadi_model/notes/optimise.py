@@ -63,7 +63,7 @@ def verification_text(v: dict, no_effect: list, active: list) -> str:
     if "scipy" in v:
         s = v["scipy"]
         lines.append(
-            f"- scipy SLSQP: {s['objective']:.8g} ({s['message']}), relative "
+            f"- scipy SLSQP: {s['objective']:.8g} (its message in summary.json), relative "
             f"difference {s['objective_rel_diff']:.1e}, variables within "
             f"{s['max_variable_diff_scaled']:.1e} (scaled)."
         )
