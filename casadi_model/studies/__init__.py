@@ -142,6 +142,8 @@ def spring_warnings(study) -> list[str]:
     says), one line each."""
     from ..spring_checks import broken_limits, spring_check_rows
 
+    if study.kind == "spring_design":  # it checks its own optimum
+        return []
     return [f"springs: warning: {w}" for w in broken_limits(spring_check_rows(study.pump))]
 
 
