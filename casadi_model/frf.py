@@ -56,7 +56,22 @@ FRF_COLUMNS = ("f_Hz", "input", "sensor", "re", "im", "magnitude", "phase_rad")
 
 def complex_solve_expr(A, D, B, solver: str = "lapackqr"):
     """``(X_re, X_im)`` of ``(A + i D) X = B`` for real ``A, D`` (n x n), ``B`` (n x k), MX:
-    the real ``2n`` system solved by ``solver`` (a CasADi linear solver, differentiable)."""
+    the real ``2n`` system solved by ``solver`` (a CasADi linear solver, differentiable).
+
+    Parameters
+    ----------
+    A, D : casadi.MX, shape (n, n)
+        Real and imaginary parts of the system matrix.
+    B : casadi.MX, shape (n, k)
+        The (real) right-hand sides.
+    solver : str
+        A CasADi linear solver plugin (``ca.solve``'s third argument).
+
+    Returns
+    -------
+    X_re, X_im : casadi.MX, shape (n, k)
+        Real and imaginary parts of the solution.
+    """
     n, k = A.shape[0], B.shape[1]
     big = ca.vertcat(ca.horzcat(A, -D), ca.horzcat(D, A))
     sol = ca.solve(big, ca.vertcat(B, ca.MX.zeros(n, k)), solver)
@@ -66,6 +81,25 @@ def complex_solve_expr(A, D, B, solver: str = "lapackqr"):
 def quantity_factor(quantity: str, w):
     """``(re, im)`` of the factor turning receptance into ``quantity`` at ``w`` (SX or float).
 
+    Parameters
+    ----------
+    quantity : {"accelerance", "mobility", "receptance"}
+        The FRF quantity wanted.
+    w : float or casadi.SX or casadi.MX
+        The circular frequency (rad/s).
+
+    Returns
+    -------
+    re, im
+        The factor's real and imaginary parts (``-w^2``, ``i w`` or 1).
+
+    Raises
+    ------
+    ValueError
+        An unknown ``quantity``.
+
+    Examples
+    --------
     >>> quantity_factor("accelerance", 2.0), quantity_factor("mobility", 2.0)
     ((-4.0, 0), (0, 2.0))
     """
@@ -83,6 +117,22 @@ def frf_function(key, n_sensors: int, n_inputs: int, quantity: str) -> ca.Functi
     """``(p, C, H, S, B, w) -> (H_re, H_im)``: the FRF matrix (n_sensors x n_inputs) at ``w``.
 
     ``key`` is :func:`~casadi_model.assembly.model_key` of the pump (its model's structure).
+
+    Parameters
+    ----------
+    key : hashable
+        The model key of the pump.
+    n_sensors, n_inputs : int
+        Rows of ``S`` and columns of ``B``.
+    quantity : {"accelerance", "mobility", "receptance"}
+        The FRF quantity (its unit in :data:`UNITS`).
+
+    Returns
+    -------
+    casadi.Function
+        Inputs ``p``, ``C`` (6x6, viscous damping, N s/m), ``H`` (6x6, hysteretic damping, N/m),
+        ``S`` (n_sensors x 6), ``B`` (6 x n_inputs), ``w`` (rad/s); outputs ``H_re``, ``H_im``
+        (n_sensors x n_inputs).
     """
     from .assembly import model_for
 
@@ -111,7 +161,28 @@ def modal_frf_function(n_lines: int, n_pairs: int, quantity: str) -> ca.Function
     ``H = sum_r R_r / (omega_r^2 - w^2 + 2 i zeta_r omega_r w)`` over all six modes (exact for
     modal damping: no truncation); ``R`` (6 x n_pairs) holds each mode's residues
     ``(S phi_r)_i (phi_r^T B)_j``. MX with whole-vector operations (one node per operation,
-    not per line), the lines times the residues one matrix product."""
+    not per line), the lines times the residues one matrix product.
+
+    Parameters
+    ----------
+    n_lines : int
+        Number of frequency lines.
+    n_pairs : int
+        Number of sensor-input pairs (columns of ``R``).
+    quantity : {"accelerance", "mobility", "receptance"}
+        The FRF quantity (its unit in :data:`UNITS`).
+
+    Returns
+    -------
+    casadi.Function
+        Inputs ``omega`` (6, rad/s), ``zeta`` (6, -), ``R`` (6 x n_pairs), ``w`` (n_lines,
+        rad/s); outputs ``H_re``, ``H_im`` (n_lines x n_pairs).
+
+    Raises
+    ------
+    ValueError
+        An unknown ``quantity``.
+    """
     omega, zeta = ca.MX.sym("omega", 6), ca.MX.sym("zeta", 6)
     R, w = ca.MX.sym("R", 6, n_pairs), ca.MX.sym("w", n_lines)
     g_re, g_im = [], []
@@ -135,6 +206,20 @@ def modal_frf_function(n_lines: int, n_pairs: int, quantity: str) -> ca.Function
 def damping_matrices(pump, damping_ratio=None) -> tuple[np.ndarray, np.ndarray]:
     """``(C, H_s)`` of a pump: modal damping from ``damping_ratio`` (one value or one per
     mode, ascending), else the springs' own viscous and hysteretic damping.
+
+    Parameters
+    ----------
+    pump : casadi_model.pump.Pump
+        The pump.
+    damping_ratio : float or sequence of 6 float, optional
+        Modal damping ratio(s) (-); ``None`` takes the springs' own damping.
+
+    Returns
+    -------
+    C : numpy.ndarray, shape (6, 6)
+        Viscous damping matrix at the CoM (N s/m, N m s/rad blocks).
+    H_s : numpy.ndarray, shape (6, 6)
+        Hysteretic damping matrix (stiffness units; zeros with modal damping).
 
     Raises
     ------
@@ -208,6 +293,25 @@ def frf_lines(
 def frequency_lines(spec: dict, file, key: str = "frequencies") -> np.ndarray:
     """Lines (Hz) from ``{start_Hz | start_rad_s, stop_Hz | stop_rad_s, count}`` (SI).
 
+    Parameters
+    ----------
+    spec : dict
+        ``start_Hz`` or ``start_rad_s``, ``stop_Hz`` or ``stop_rad_s``, and ``count`` (SI numbers).
+    file : str or os.PathLike
+        The study file, named in an error.
+    key : str
+        The study key of ``spec``, named in an error.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``count`` evenly spaced lines (Hz) from start to stop.
+
+    Raises
+    ------
+    StudyError
+        Both or neither of a bound's units, a start <= 0 or a stop <= start.
+
     Examples
     --------
     >>> frequency_lines({"start_Hz": 1.0, "stop_Hz": 3.0, "count": 3}, "s.yaml").tolist()
@@ -230,7 +334,22 @@ def frequency_lines(spec: dict, file, key: str = "frequencies") -> np.ndarray:
 
 def frf_frame(f_Hz, H: np.ndarray, sensors, inputs) -> pd.DataFrame:
     """The long table of ``frf.csv``: one row per line, input and sensor (:data:`FRF_COLUMNS`),
-    ordered by input, then sensor, then frequency."""
+    ordered by input, then sensor, then frequency.
+
+    Parameters
+    ----------
+    f_Hz : (n_f,) array_like
+        Frequency lines (Hz).
+    H : numpy.ndarray of complex, shape (n_f, n_sensors, n_inputs)
+        The FRFs (:func:`frf_lines`).
+    sensors, inputs : sequence of casadi_model.sensors.Sensor
+        The sensors and inputs of ``H``'s axes 1 and 2.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns :data:`FRF_COLUMNS` (``magnitude`` in the quantity's unit, ``phase_rad`` in rad).
+    """
     f = np.asarray(f_Hz, dtype=float)
     ns, ni = len(sensors), len(inputs)
     block = H.transpose(2, 1, 0).reshape(-1)  # input, sensor, line
@@ -249,7 +368,22 @@ def frf_frame(f_Hz, H: np.ndarray, sensors, inputs) -> pd.DataFrame:
 
 def frf_array(frame: pd.DataFrame, sensors, inputs) -> tuple[np.ndarray, np.ndarray]:
     """``(f_Hz, H)`` back from a long table (:func:`frf_frame` layout; the columns ``f_Hz,
-    input, sensor, re, im``): ``H`` (n_f, n_sensors, n_inputs), NaN where a pair is missing."""
+    input, sensor, re, im``): ``H`` (n_f, n_sensors, n_inputs), NaN where a pair is missing.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The long table.
+    sensors, inputs : sequence of str
+        Sensor and input names, in the order wanted on ``H``'s axes 1 and 2.
+
+    Returns
+    -------
+    f_Hz : numpy.ndarray
+        The distinct frequency lines (Hz), increasing.
+    H : numpy.ndarray of complex, shape (n_f, n_sensors, n_inputs)
+        The FRFs.
+    """
     f = np.unique(frame["f_Hz"].to_numpy(dtype=float))
     H = np.full((f.size, len(sensors), len(inputs)), np.nan + 0j)
     si = {n: i for i, n in enumerate(sensors)}
@@ -268,14 +402,47 @@ AXIS_CODES[(0, 0, -1)] = -3
 
 
 def axis_code(direction) -> int:
-    """UFF direction code of a unit vector: +-1..3 along an axis, 0 (scalar) otherwise."""
+    """UFF direction code of a unit vector: +-1..3 along an axis, 0 (scalar) otherwise.
+
+    Parameters
+    ----------
+    direction : 3-vector of float
+        A unit direction.
+
+    Returns
+    -------
+    int
+        ``1, 2, 3`` (x, y, z; negative for the reverse direction) or 0.
+
+    Examples
+    --------
+    >>> axis_code((0.0, -1.0, 0.0)), axis_code((0.6, 0.8, 0.0))
+    (-2, 0)
+    """
     key = tuple(int(round(v)) for v in direction)
     exact = np.allclose(direction, key, atol=1e-9)
     return AXIS_CODES.get(key, 0) if exact else 0
 
 
 def uff_records(f_Hz, H, sensors, inputs, quantity: str) -> list[dict]:
-    """Type-58 records (pyuff ``prepare_58`` dictionaries), one per sensor-input pair."""
+    """Type-58 records (pyuff ``prepare_58`` dictionaries), one per sensor-input pair.
+
+    Parameters
+    ----------
+    f_Hz : (n_f,) array_like
+        Frequency lines (Hz).
+    H : numpy.ndarray of complex, shape (n_f, n_sensors, n_inputs)
+        The FRFs.
+    sensors, inputs : sequence of casadi_model.sensors.Sensor
+        The sensors and inputs of ``H``'s axes 1 and 2.
+    quantity : {"accelerance", "mobility", "receptance"}
+        The FRF quantity, written in ``id3`` with its unit.
+
+    Returns
+    -------
+    list of dict
+        One record per input and sensor (input-major).
+    """
     import pyuff
 
     f = np.asarray(f_Hz, dtype=float)
@@ -306,7 +473,21 @@ def uff_records(f_Hz, H, sensors, inputs, quantity: str) -> list[dict]:
 
 
 def write_uff(path, f_Hz, H, sensors, inputs, quantity: str) -> None:
-    """Write the FRFs as a UFF file of type-58 records (ASCII) with ``pyuff``."""
+    """Write the FRFs as a UFF file of type-58 records (ASCII) with ``pyuff``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file written (overwritten).
+    f_Hz : (n_f,) array_like
+        Frequency lines (Hz).
+    H : numpy.ndarray of complex, shape (n_f, n_sensors, n_inputs)
+        The FRFs.
+    sensors, inputs : sequence of casadi_model.sensors.Sensor
+        The sensors and inputs of ``H``'s axes 1 and 2.
+    quantity : {"accelerance", "mobility", "receptance"}
+        The FRF quantity.
+    """
     import pyuff
 
     pyuff.UFF(str(path)).write_sets(
@@ -318,6 +499,18 @@ def read_uff(path, file=None) -> pd.DataFrame:
     """The type-58 records of a UFF file as the long FRF table (``f_Hz, input, sensor, re,
     im``). A record's sensor and input are the names in ``id1``/``id2`` when written by
     :func:`write_uff`, else ``<node><dir>`` of its response and reference.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The UFF file.
+    file : str or os.PathLike, optional
+        The study file named in an error (default ``path``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``f_Hz`` (Hz), ``input``, ``sensor``, ``re``, ``im``.
 
     Raises
     ------

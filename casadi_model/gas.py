@@ -165,6 +165,24 @@ def crank_torque(
 ):
     """``T_g = -(p - p_shell) A dx_p/dtheta`` (N m) at the given crank angles.
 
+    Parameters
+    ----------
+    theta_rad : array_like
+        Crank angles from TDC (rad).
+    pressure_Pa : array_like
+        Absolute cylinder pressure at those angles (Pa), same shape.
+    bore : float
+        Cylinder bore (m).
+    shell_pressure : float
+        Pressure on the piston's back, in the shell (Pa).
+    crank_radius, rod_length : float
+        Slider-crank geometry (m).
+
+    Returns
+    -------
+    numpy.ndarray
+        The gas torque on the crank (N m), shape of ``theta_rad``.
+
     Examples
     --------
     >>> crank_torque([0.0, np.pi], [9e5, 9e5], 0.022, 1e5, 0.005, 0.02).round(12).tolist()
@@ -178,6 +196,25 @@ def crank_torque(
 def fourier_coefficients(values, harmonics: int):
     """``(mean, c_1..c_H)`` of equally spaced samples of one period: ``v ~ mean + Re(sum c_h
     exp(i h theta))`` (zero-peak complex amplitudes, by the real FFT).
+
+    Parameters
+    ----------
+    values : array_like, shape (n,)
+        Equally spaced samples of one period (any unit).
+    harmonics : int
+        Number of harmonics ``H`` wanted; needs ``n > 2 H``.
+
+    Returns
+    -------
+    mean : float
+        The mean of the samples (their unit).
+    coefficients : numpy.ndarray of complex, shape (H,)
+        Zero-peak complex amplitudes ``c_1 .. c_H``.
+
+    Raises
+    ------
+    TooFewSamples
+        When ``harmonics >= n / 2``.
 
     Examples
     --------
@@ -211,6 +248,17 @@ def motor_factor(
         ``J_r`` (kg m^2), induction only.
     torque_slope : float
         ``c`` (N m s/rad), induction only.
+
+    Returns
+    -------
+    numpy.ndarray of complex, shape (len(harmonics),)
+        Per harmonic the factor on the crank torque (ones for ``constant_torque``,
+        ``i w J_r / (i w J_r + c)`` with ``w = h speed`` for ``induction``).
+
+    Raises
+    ------
+    ValueError
+        An unknown ``model``.
 
     Examples
     --------
@@ -286,6 +334,16 @@ def gas_torque(
 def read_pressure_curve(path):
     """``(crank_angle_deg, pressure_Pa)`` from a CSV file with those two columns (header row).
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A CSV file with the header ``crank_angle_deg,pressure_Pa`` (``#`` lines are comments).
+
+    Returns
+    -------
+    angle_deg, pressure_Pa : numpy.ndarray
+        Crank angle (deg) and absolute pressure (Pa), checked by :func:`check_pressure_curve`.
+
     Raises
     ------
     ValueError
@@ -307,7 +365,25 @@ def read_pressure_curve(path):
 
 def check_pressure_curve(angle_deg, pressure_Pa):
     """The curve as two float arrays, refused (ValueError) unless usable (see
-    :func:`read_pressure_curve`)."""
+    :func:`read_pressure_curve`).
+
+    Parameters
+    ----------
+    angle_deg : array_like
+        Crank angles from TDC (deg), strictly increasing within ``[0, 360)``.
+    pressure_Pa : array_like
+        Absolute cylinder pressure (Pa), > 0, same length (at least 8 points).
+
+    Returns
+    -------
+    angle_deg, pressure_Pa : numpy.ndarray
+        The two curves as float arrays.
+
+    Raises
+    ------
+    ValueError
+        When the curve is unusable (the message says why).
+    """
     a = np.asarray(angle_deg, dtype=float)
     p = np.asarray(pressure_Pa, dtype=float)
     if a.size < 8:
@@ -323,6 +399,11 @@ def check_pressure_curve(angle_deg, pressure_Pa):
 
 def gas_loads(torque: GasTorque):
     """The body moment as ``excitation.loads`` entries: one moment about z per harmonic.
+
+    Parameters
+    ----------
+    torque : GasTorque
+        The gas torque (:func:`gas_torque`).
 
     Returns
     -------
@@ -344,6 +425,16 @@ def harmonic_frame(torque: GasTorque):
 
     Columns ``harmonic, crank_torque_Nm, crank_phase_rad, motor_factor_abs, motor_factor_phase_rad,
     moment_Nm, phase_rad``.
+
+    Parameters
+    ----------
+    torque : GasTorque
+        The gas torque (:func:`gas_torque`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per harmonic; torques in N m, phases in rad, the motor factor dimensionless.
     """
     import pandas as pd
 

@@ -45,7 +45,26 @@ class Identified:
 def stability_points(pole_freq, f_stable, lower: float, upper: float):
     """``(orders, poles_Hz, stable)`` of the stability chart: every pole of positive
     frequency in the band at each order (sdypy-EMA's ``pole_freq``), then the stable ones
-    (the non-zero entries of its ``f_stable``, one column per order) marked ``True``."""
+    (the non-zero entries of its ``f_stable``, one column per order) marked ``True``.
+
+    Parameters
+    ----------
+    pole_freq : sequence of array_like
+        Per model order the pole frequencies (Hz), sdypy-EMA's ``pole_freq``.
+    f_stable : numpy.ndarray, shape (n, n_orders)
+        The stable poles' frequencies (Hz; 0 where none), one column per order.
+    lower, upper : float
+        The frequency band kept (Hz), inclusive.
+
+    Returns
+    -------
+    orders : numpy.ndarray of int
+        The model order of each point (2, 4, ...).
+    poles_Hz : numpy.ndarray of float
+        The pole frequency of each point (Hz).
+    stable : numpy.ndarray of bool
+        ``True`` for the stable poles.
+    """
     orders, poles, stable = [], [], []
     for c, freqs in enumerate(pole_freq):
         for f in np.asarray(freqs, dtype=float):
@@ -68,6 +87,16 @@ def check_lines(f_Hz) -> str | None:
     band starting between two multiples of ``df`` would shift every pole (interpolating onto
     the grid smears lightly damped peaks: refused instead).
 
+    Parameters
+    ----------
+    f_Hz : array_like
+        The frequency lines (Hz).
+
+    Returns
+    -------
+    str or None
+        The reason the lines are refused, or ``None`` when they are usable.
+
     Examples
     --------
     >>> check_lines(np.arange(25, 40) * 0.08) is None
@@ -89,6 +118,18 @@ def check_lines(f_Hz) -> str | None:
 def plausible(f_Hz, zeta, max_damping: float = 0.2) -> list[int]:
     """The selected poles kept as modes: a pole chosen for two guesses counts once, and a pole
     with a damping ratio outside ``(0, max_damping)`` is a computational pole, dropped.
+
+    Parameters
+    ----------
+    f_Hz, zeta : numpy.ndarray
+        Frequencies (Hz) and damping ratios (-) of the selected poles, same length.
+    max_damping : float
+        The largest damping ratio (-) a physical mode may have (exclusive).
+
+    Returns
+    -------
+    list of int
+        Indices of the poles kept, in their order.
 
     Examples
     --------

@@ -173,6 +173,26 @@ def read_modes(path, sensor_names, file) -> MeasuredModes:
 def modes_frame(labels, f_Hz, shapes, sensors, sd_Hz=None, damping_ratio=None) -> pd.DataFrame:
     """A ``modes.csv`` table (the format :func:`read_modes` reads), shapes (n_sensors, k).
 
+    Parameters
+    ----------
+    labels : sequence of int
+        Mode numbers.
+    f_Hz : sequence of float
+        Natural frequencies (Hz), one per mode.
+    shapes : array_like, shape (n_sensors, k)
+        Mode shapes at the sensors, one column per mode.
+    sensors : sequence of str
+        Sensor names, one per row of ``shapes`` (the shape columns).
+    sd_Hz : sequence of float, optional
+        Standard deviation of each frequency (Hz), column ``sd_Hz``.
+    damping_ratio : sequence of float, optional
+        Damping ratio of each mode (-), column ``damping_ratio``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``mode, f_Hz[, damping_ratio][, sd_Hz]`` then one per sensor.
+
     Examples
     --------
     >>> modes_frame([1], [8.0], np.array([[1.0]]), ["a"], sd_Hz=[0.02]).columns.tolist()
@@ -195,6 +215,21 @@ FRF_REQUIRED = ("f_Hz", "input", "sensor", "re", "im")
 def read_frf(path, sensor_names, input_names, file) -> pd.DataFrame:
     """Measured FRFs: a UFF file of type-58 records (by ``pyuff``) or a CSV with the columns
     ``f_Hz, input, sensor, re, im`` (the ``frf.csv`` of ``kind: frf``), checked.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file: ``.uff`` / ``.unv`` (type-58 records) or CSV.
+    sensor_names, input_names : sequence of str
+        The names the study lists; every FRF row must use them.
+    file : str
+        The study file, named in an error.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Columns ``f_Hz`` (Hz), ``input``, ``sensor``, ``re``, ``im`` (the FRF's real and imaginary
+        parts, in the quantity's SI unit per N).
 
     Raises
     ------

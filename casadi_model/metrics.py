@@ -44,6 +44,16 @@ from .assembly import DOF
 def cross(v) -> np.ndarray:
     """``[v]x``: the 3x3 matrix with ``[v]x w = v x w``.
 
+    Parameters
+    ----------
+    v : 3-vector of float
+        The vector ``v`` (any unit; the matrix carries it).
+
+    Returns
+    -------
+    numpy.ndarray, shape (3, 3)
+        The skew-symmetric cross-product matrix of ``v``.
+
     Examples
     --------
     >>> cross([0.0, 0.0, 1.0]) @ np.array([1.0, 0.0, 0.0])
@@ -74,6 +84,11 @@ def decoupling(modal) -> list[dict]:
 
 def rotation_axis(shape) -> dict:
     """The instantaneous screw axis of a mode shape ``(u, theta)`` (module docstring).
+
+    Parameters
+    ----------
+    shape : 6-vector of float
+        A mode shape at the CoM: translations ``u`` (m) then rotations ``theta`` (rad), any scale.
 
     Returns
     -------
@@ -111,6 +126,11 @@ def torque_roll_axis(M, shaft=(0.0, 0.0, 1.0)) -> np.ndarray:
         Mass matrix at the CoM (Eq. 7).
     shaft : 3-vector
         Direction of the applied torque (the shaft axis).
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        Unit direction of the torque roll axis (through the CoM), its largest component positive.
     """
     moment = np.concatenate([np.zeros(3), np.asarray(shaft, dtype=float)])
     rotation = np.linalg.solve(np.asarray(M, dtype=float), moment)[3:]
@@ -121,6 +141,18 @@ def torque_roll_axis(M, shaft=(0.0, 0.0, 1.0)) -> np.ndarray:
 def axis_angle_deg(a, b) -> float:
     """Angle (deg, 0..90) between two axes (lines: the sign of a direction is immaterial).
 
+    Parameters
+    ----------
+    a, b : 3-vector of float
+        Directions of the two axes (need not be unit vectors).
+
+    Returns
+    -------
+    float
+        The angle between the lines, in degrees (0..90).
+
+    Examples
+    --------
     >>> round(axis_angle_deg([0, 0, 1], [0, 1, 1]), 9)
     45.0
     """
@@ -131,7 +163,22 @@ def axis_angle_deg(a, b) -> float:
 
 def tra_summary(modal, M) -> dict:
     """``{direction, mode, angle_deg, angles_deg}``: the TRA and the mode whose rotation axis
-    is nearest to it in direction (``mode`` numbered from 1), with every mode's angle."""
+    is nearest to it in direction (``mode`` numbered from 1), with every mode's angle.
+
+    Parameters
+    ----------
+    modal : casadi_model.modal.ModalResult
+        Modes whose ``shapes`` are (6, n) at the CoM.
+    M : (6, 6) array_like
+        Mass matrix at the CoM (Eq. 7).
+
+    Returns
+    -------
+    dict
+        ``direction`` (unit 3-vector of the TRA), ``through`` (``"centre of mass"``), ``mode``
+        (nearest mode, from 1), ``angle_deg`` (its angle, deg) and ``angles_deg`` (every mode's
+        angle, deg; ``nan`` for a pure translation).
+    """
     tra = torque_roll_axis(M)
     angles = []
     for j in range(modal.shapes.shape[1]):
@@ -149,6 +196,11 @@ def tra_summary(modal, M) -> dict:
 
 def elastic_centre(K) -> dict:
     """The elastic centre of a 6x6 stiffness matrix at the CoM (module docstring).
+
+    Parameters
+    ----------
+    K : (6, 6) array_like
+        Stiffness matrix at the CoM (N/m, N/rad, N m/rad blocks).
 
     Returns
     -------
@@ -183,6 +235,13 @@ def mount_metrics(modal, K, M) -> dict:
     modal : casadi_model.modal.ModalResult
     K, M : (6, 6) array_like
         Stiffness and mass matrices at the CoM.
+
+    Returns
+    -------
+    dict
+        ``decoupling`` (per ``"mode j"``: ``dof``, ``share``), ``tra`` (:func:`tra_summary`),
+        ``elastic_centre`` (:func:`elastic_centre`) and ``mode_axes`` (per ``"mode j"``:
+        :func:`rotation_axis`).
     """
     return {
         "decoupling": {
@@ -197,7 +256,20 @@ def mount_metrics(modal, K, M) -> dict:
 
 
 def axes_frame(modal):
-    """One row per mode: dominant DOF, decoupling ratio, rotation axis (direction, point, pitch)."""
+    """One row per mode: dominant DOF, decoupling ratio, rotation axis (direction, point, pitch).
+
+    Parameters
+    ----------
+    modal : casadi_model.modal.ModalResult
+        Modes whose ``shapes`` are (6, n) at the CoM.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per mode: ``mode``, ``dominant_dof``, ``decoupling_ratio`` (kinetic-energy
+        fraction, 0..1), ``axis_x/y/z`` (unit direction), ``axis_point_x/y/z_m`` (m, from the CoM)
+        and ``pitch_m_per_rad``.
+    """
     import pandas as pd
 
     rows = []

@@ -50,6 +50,18 @@ def scratch_prefix(target, purpose: str | None = None) -> str:
     """The name prefix of this process's scratch beside ``target`` (a folder with a
     ``purpose``, a file without).
 
+    Parameters
+    ----------
+    target : str or os.PathLike
+        The output folder or file.
+    purpose : str, optional
+        A lowercase word naming the scratch folder's use (``"run"``); none for a file's.
+
+    Returns
+    -------
+    str
+        ``.tmp-<name>-[<purpose>-]<pid>-``.
+
     Examples
     --------
     >>> scratch_prefix(Path("results/modal"), "run") == f".tmp-modal-run-{os.getpid()}-"
@@ -61,6 +73,16 @@ def scratch_prefix(target, purpose: str | None = None) -> str:
 
 def old_name(target) -> str:
     """The name the earlier folder takes while a new one is swapped in.
+
+    Parameters
+    ----------
+    target : str or os.PathLike
+        The output folder.
+
+    Returns
+    -------
+    str
+        ``.old-<name>-<pid>``.
 
     Examples
     --------
@@ -83,6 +105,16 @@ def spool_prefix(name: str) -> str:
     computes its large tables there before it saves them: see
     :func:`casadi_model.results.spool_table`).
 
+    Parameters
+    ----------
+    name : str
+        The table's name.
+
+    Returns
+    -------
+    str
+        ``casadi-model-<name>-<pid>-``.
+
     Examples
     --------
     >>> spool_prefix("samples") == f"casadi-model-samples-{os.getpid()}-"
@@ -101,6 +133,11 @@ def remove_stale_spools(folder=None) -> list[str]:
     ----------
     folder : path-like, optional
         Where to look (default :func:`tempfile.gettempdir`).
+
+    Returns
+    -------
+    list of str
+        The names of the folders removed.
 
     Examples
     --------
@@ -127,6 +164,16 @@ def remove_stale_spools(folder=None) -> list[str]:
 
 def process_exists(pid: int) -> bool:
     """True if a process with this id exists on this machine (or cannot be told apart).
+
+    Parameters
+    ----------
+    pid : int
+        A process id.
+
+    Returns
+    -------
+    bool
+        ``False`` only when the system says no such process exists.
 
     Examples
     --------
@@ -199,6 +246,17 @@ def is_results_folder(folder) -> bool:
     """True if ``folder`` is one this package wrote: a ``summary.json`` holding a mapping with
     a string ``kind``.
 
+    Parameters
+    ----------
+    folder : str or os.PathLike
+        The folder looked at.
+
+    Returns
+    -------
+    bool
+        ``False`` also for a missing, unreadable or oversized (> :data:`MAX_SUMMARY_BYTES`)
+        ``summary.json``.
+
     Examples
     --------
     >>> is_results_folder(Path("results/baseline_modal")), is_results_folder(Path("studies"))
@@ -216,6 +274,16 @@ def is_results_folder(folder) -> bool:
 
 def file_type(path) -> str:
     """What an existing non-folder path is, in words (for messages).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        An existing path.
+
+    Returns
+    -------
+    str
+        ``"a file"``, ``"a character device"``, ``"a named pipe"`` ... or ``"not a regular file"``.
 
     Examples
     --------

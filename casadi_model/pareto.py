@@ -149,7 +149,27 @@ class Front:
 
 
 def front_problems(pump, variables, objectives, resonance=None, sag=None, ipopt=None):
-    """``(A, B)``: ``min f1`` under a limit on ``f2``, and ``min f2`` under one on ``f1``."""
+    """``(A, B)``: ``min f1`` under a limit on ``f2``, and ``min f2`` under one on ``f1``.
+
+    Parameters
+    ----------
+    pump : Pump
+        The starting pump.
+    variables : sequence of Variable
+        The design variables (as ``kind: optimise``).
+    objectives : (Objective, Objective)
+        ``f1`` and ``f2``.
+    resonance, sag : optional
+        The constraints every design must meet (as ``kind: optimise``).
+    ipopt : dict, optional
+        Extra solver options.
+
+    Returns
+    -------
+    A, B : casadi_model.optimise.problem.Problem
+        ``A`` minimises ``f1`` with limit 0 on ``f2``; ``B`` minimises ``f2`` with limit 0 on
+        ``f1``.
+    """
     f1, f2 = objectives
     a = build_problem(pump, variables, f1, resonance, sag, ipopt, limits=[QuantityLimit(f2)])
     b = build_problem(pump, variables, f2, resonance, sag, ipopt, limits=[QuantityLimit(f1)])
@@ -175,7 +195,26 @@ def _active_names(prob, kkt: dict) -> tuple:
 
 def solve_point(a, b, epsilon: float, z0, fixed: dict, prove: bool = True) -> FrontPoint:
     """``min f1`` subject to ``f2 <= epsilon`` from ``z0``, with its price and (``prove``) its
-    KKT check (without: residuals NaN, active set empty)."""
+    KKT check (without: residuals NaN, active set empty).
+
+    Parameters
+    ----------
+    a, b : casadi_model.optimise.problem.Problem
+        The problems of :func:`front_problems` (``a``'s limit is set to ``epsilon``).
+    epsilon : float
+        The bound on ``f2`` (its unit).
+    z0 : numpy.ndarray
+        The starting design (scaled variables, 0..1).
+    fixed : dict
+        ``{variable index: scaled value}`` held fixed.
+    prove : bool
+        Run the KKT check of the solution.
+
+    Returns
+    -------
+    FrontPoint
+        The design, both objectives, the limit's price, the solver status and the KKT residuals.
+    """
     set_limit(a, 0, epsilon)
     sol = a.solve(z0=z0, fixed=fixed)
     nan = float("nan")
@@ -214,7 +253,27 @@ def _lexicographic(first, second, fixed: dict, z0):
 
 def anchors(a, b, fixed: dict):
     """``(z of the f1 anchor, z of the f2 anchor, payoff)``: lexicographic anchors, and the
-    payoff table (row ``i``: both objectives at anchor ``i``)."""
+    payoff table (row ``i``: both objectives at anchor ``i``).
+
+    Parameters
+    ----------
+    a, b : casadi_model.optimise.problem.Problem
+        The problems of :func:`front_problems`.
+    fixed : dict
+        ``{variable index: scaled value}`` held fixed.
+
+    Returns
+    -------
+    z1, z2 : numpy.ndarray
+        Scaled designs of the ``f1`` and ``f2`` anchors.
+    payoff : numpy.ndarray, shape (2, 2)
+        ``payoff[i, j]``: objective ``j`` at anchor ``i`` (their units).
+
+    Raises
+    ------
+    RuntimeError
+        IPOPT failing on an anchor's first objective.
+    """
     z1 = _lexicographic(a, b, fixed, a.z0)
     z2 = _lexicographic(b, a, fixed, b.z0)
     Z = np.column_stack([z1, z2])
@@ -230,7 +289,28 @@ def _normalised(F, payoff) -> np.ndarray:
 
 def uniform_scan(a, b, z1, z2, payoff, points: int, fixed: dict, prove: bool = True) -> list:
     """``points`` solves with ``eps`` evenly from the f2 anchor's ``f2`` to the f1 anchor's,
-    each started from the previous design (the first from the f2 anchor)."""
+    each started from the previous design (the first from the f2 anchor).
+
+    Parameters
+    ----------
+    a, b : casadi_model.optimise.problem.Problem
+        The problems of :func:`front_problems`.
+    z1, z2 : numpy.ndarray
+        Scaled designs of the anchors (:func:`anchors`); the scan starts from ``z2``.
+    payoff : numpy.ndarray, shape (2, 2)
+        The payoff table of the anchors.
+    points : int
+        Number of solves.
+    fixed : dict
+        ``{variable index: scaled value}`` held fixed.
+    prove : bool
+        Run the KKT check of every point.
+
+    Returns
+    -------
+    list of FrontPoint
+        In scan order (increasing ``epsilon``).
+    """
     lo = payoff[1, 1] * (1 + LEXICOGRAPHIC_RTOL)
     eps = np.linspace(lo, max(payoff[0, 1], lo), points)
     out, z = [], z2
@@ -243,7 +323,28 @@ def uniform_scan(a, b, z1, z2, payoff, points: int, fixed: dict, prove: bool = T
 
 def adaptive_scan(a, b, z1, z2, payoff, points: int, fixed: dict, prove: bool = True) -> list:
     """A coarse uniform scan, then the gap between neighbours (sorted by ``eps``) widest in
-    the normalised objective space bisected in ``eps`` until ``points`` solves."""
+    the normalised objective space bisected in ``eps`` until ``points`` solves.
+
+    Parameters
+    ----------
+    a, b : casadi_model.optimise.problem.Problem
+        The problems of :func:`front_problems`.
+    z1, z2 : numpy.ndarray
+        Scaled designs of the anchors (:func:`anchors`).
+    payoff : numpy.ndarray, shape (2, 2)
+        The payoff table of the anchors.
+    points : int
+        Total number of solves.
+    fixed : dict
+        ``{variable index: scaled value}`` held fixed.
+    prove : bool
+        Run the KKT check of every point.
+
+    Returns
+    -------
+    list of FrontPoint
+        ``points`` points (not sorted).
+    """
     out = uniform_scan(a, b, z1, z2, payoff, min(points, max(3, points // 3)), fixed, prove)
     while len(out) < points:
         out.sort(key=lambda p: p.epsilon)
@@ -256,7 +357,22 @@ def adaptive_scan(a, b, z1, z2, payoff, points: int, fixed: dict, prove: bool = 
 
 
 def mark_dominated(points: list, payoff, rtol: float = DOMINANCE_RTOL) -> list:
-    """The points with ``dominated`` set (by another point, beyond ``rtol`` of the range)."""
+    """The points with ``dominated`` set (by another point, beyond ``rtol`` of the range).
+
+    Parameters
+    ----------
+    points : list of FrontPoint
+        The points of a scan.
+    payoff : numpy.ndarray, shape (2, 2)
+        The payoff table (normalises the objectives).
+    rtol : float
+        Tolerance, as a fraction of each objective's range.
+
+    Returns
+    -------
+    list of FrontPoint
+        Copies in the same order; a failed solve counts as dominated.
+    """
     F = _normalised([p.objectives for p in points], payoff)
     ok = np.array([p.success for p in points])
     out = []
@@ -274,6 +390,22 @@ def knee_index(F, payoff, pseudo_weight=None) -> int:
     pseudo-weights ``w_i = (nadir_i - f_i) / (nadir_i - ideal_i)``, normalised to sum 1, are
     nearest it.
 
+    Parameters
+    ----------
+    F : numpy.ndarray, shape (n, 2)
+        Objective values of the points.
+    payoff : numpy.ndarray, shape (2, 2)
+        The payoff table of the anchors.
+    pseudo_weight : (float, float), optional
+        The target pseudo-weights (need not sum to 1).
+
+    Returns
+    -------
+    int
+        Row index of the knee in ``F``.
+
+    Examples
+    --------
     >>> P = np.array([[0.0, 1.0], [1.0, 0.0]])
     >>> knee_index(np.array([[0.0, 1.0], [0.2, 0.2], [1.0, 0.0]]), P)
     1
@@ -291,7 +423,27 @@ def knee_index(F, payoff, pseudo_weight=None) -> int:
 
 def dominance_check(a, b, F_front, payoff, samples: int = 10_000, seed: int = 0):
     """Uniform random designs of the box against the front (:class:`DominanceCheck`); only
-    the designs meeting the constraints (:func:`~casadi_model.optimise.feasible_mask`) count."""
+    the designs meeting the constraints (:func:`~casadi_model.optimise.feasible_mask`) count.
+
+    Parameters
+    ----------
+    a, b : casadi_model.optimise.problem.Problem
+        The problems of :func:`front_problems`.
+    F_front : numpy.ndarray, shape (n, 2)
+        Objective values of the front.
+    payoff : numpy.ndarray, shape (2, 2)
+        The payoff table of the anchors.
+    samples : int
+        Number of random designs.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    DominanceCheck
+        Sample and feasible counts, the seed and per front point the largest normalised margin
+        by which a sample beats it in both objectives (> 0: dominated by a sample).
+    """
     rng = np.random.default_rng(seed)
     U = rng.random((a.n, samples))
     S = np.column_stack([a.evaluate(U), b.evaluate(U)])
@@ -309,6 +461,20 @@ def dominance_check(a, b, F_front, payoff, samples: int = 10_000, seed: int = 0)
 def hypervolume(F, reference) -> float:
     """Area dominated by the rows of ``F`` (points x 2, both minimised) up to ``reference``.
 
+    Parameters
+    ----------
+    F : array_like, shape (n, 2)
+        Objective values of the points.
+    reference : (float, float)
+        The reference point (worse than every point counted).
+
+    Returns
+    -------
+    float
+        The area (product of the objectives' units); points not below ``reference`` are ignored.
+
+    Examples
+    --------
     >>> hypervolume(np.array([[0.0, 1.0], [1.0, 0.0]]), (2.0, 2.0))
     3.0
     """
@@ -324,7 +490,18 @@ def hypervolume(F, reference) -> float:
 
 
 def fixed_variables(a, b) -> dict:
-    """Variables with no effect on either objective, held at the pump's value (scaled)."""
+    """Variables with no effect on either objective, held at the pump's value (scaled).
+
+    Parameters
+    ----------
+    a, b : casadi_model.optimise.problem.Problem
+        The problems of :func:`front_problems`.
+
+    Returns
+    -------
+    dict
+        ``{variable index: scaled value (0..1)}``; empty when a resonance or sag constraint is set.
+    """
     none = set(no_effect_variables(a)) & set(no_effect_variables(b))
     if a.resonance is not None or a.sag is not None:  # it may still move a constraint
         none = set()
@@ -422,7 +599,19 @@ def _front(a, b, points, spacing, pseudo_weight, samples, seed, prove=True) -> F
 
 def price_check(front: Front) -> dict:
     """The multiplier prices against the central differences of the non-dominated front:
-    ``-(f1[i+1] - f1[i-1]) / (f2[i+1] - f2[i-1])`` at each interior point."""
+    ``-(f1[i+1] - f1[i-1]) / (f2[i+1] - f2[i-1])`` at each interior point.
+
+    Parameters
+    ----------
+    front : Front
+        A computed front.
+
+    Returns
+    -------
+    dict
+        ``interior_points`` (count compared), ``max_rel_diff`` and ``median_rel_diff`` (relative
+        differences, ``None`` when no interior point).
+    """
     pts = [p for p in front.points if not p.dominated]
     F = np.array([p.objectives for p in pts])
     rel = []

@@ -57,6 +57,18 @@ class Sensor:
 def row_expr(point, direction):
     """``[d, r x d]`` as a 1x6 SX row (``point`` and ``direction``: SX or numbers, 3 each).
 
+    Parameters
+    ----------
+    point : casadi.SX or 3-vector of float
+        The sensor's position from the CoM (m).
+    direction : casadi.SX or 3-vector of float
+        The sensor's measuring direction (unit vector).
+
+    Returns
+    -------
+    casadi.SX, shape (1, 6)
+        The row mapping the rigid-body motion ``(u, theta)`` to the motion measured there.
+
     Examples
     --------
     >>> np.asarray(ca.evalf(row_expr(ca.DM([0, 0, 1.0]), ca.DM([1.0, 0, 0])))).tolist()
@@ -68,7 +80,20 @@ def row_expr(point, direction):
 
 
 def sensor_matrix_expr(points, directions):
-    """``S`` (n x 6) as SX from lists of points (SX 3-vectors or numbers) and directions."""
+    """``S`` (n x 6) as SX from lists of points (SX 3-vectors or numbers) and directions.
+
+    Parameters
+    ----------
+    points : sequence of casadi.SX or 3-vector of float
+        The sensors' positions from the CoM (m).
+    directions : sequence of casadi.SX or 3-vector of float
+        Their measuring directions (unit vectors), one per point.
+
+    Returns
+    -------
+    casadi.SX, shape (n, 6)
+        One :func:`row_expr` per sensor.
+    """
     return ca.vertcat(*[row_expr(r, d) for r, d in zip(points, directions)])
 
 
@@ -99,6 +124,18 @@ def sensor_matrix(sensors, offset=(0.0, 0.0, 0.0)) -> np.ndarray:
 def input_matrix(inputs, offset=(0.0, 0.0, 0.0)) -> np.ndarray:
     """Numeric ``B`` (6 x n_inputs): each unit impact's generalised force ``[d; r x d]``.
 
+    Parameters
+    ----------
+    inputs : sequence of Sensor
+        The impact points and directions.
+    offset : (3,) array_like
+        A shift of the centre of mass (m): points are measured from ``offset``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, n_inputs)
+        The generalised force (N; N m) of a unit (1 N) impact at each input.
+
     Examples
     --------
     >>> input_matrix([Sensor("h", (0.0, 0.1, 0.0), (1.0, 0.0, 0.0))]).ravel().round(6).tolist()
@@ -121,6 +158,11 @@ def sensors_from(raw, file, key: str) -> tuple[Sensor, ...]:
         The study file (for error messages).
     key : str
         ``"sensors"`` or ``"inputs"``.
+
+    Returns
+    -------
+    tuple of Sensor
+        One per entry, in order, with unit directions.
 
     Examples
     --------

@@ -126,7 +126,23 @@ class BoxModel:
 
 
 def monotonicity(bm: BoxModel, z_nominal, samples: int = MONOTONE_SAMPLES) -> np.ndarray:
-    """``(rows, n)`` signs: +1 (never falls), -1 (never rises), 0 (no effect), 2 (both)."""
+    """``(rows, n)`` signs: +1 (never falls), -1 (never rises), 0 (no effect), 2 (both).
+
+    Parameters
+    ----------
+    bm : BoxModel
+        The requirement rows as functions of the scaled variables.
+    z_nominal : numpy.ndarray, shape (n,)
+        The nominal design (scaled, 0..1).
+    samples : int
+        Halton points of the unit box at which the Jacobian's signs are sampled (beside the
+        nominal design and the centre).
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (rows, n)
+        The sign of each variable's effect on each requirement row.
+    """
     Z = np.column_stack([z_nominal, np.full(bm.n, 0.5), halton_points(bm.n, samples).T])
     J = np.stack([np.asarray(bm.jac(Z[:, k])) for k in range(Z.shape[1])])  # (N, rows, n)
     scale = np.max(np.abs(J), axis=(0, 2), keepdims=True)
@@ -136,7 +152,24 @@ def monotonicity(bm: BoxModel, z_nominal, samples: int = MONOTONE_SAMPLES) -> np
 
 
 def corner_sets(signs: np.ndarray) -> list:
-    """Per row, the corners (tuples of 0 = lower face, 1 = upper face) that bound it."""
+    """Per row, the corners (tuples of 0 = lower face, 1 = upper face) that bound it.
+
+    Parameters
+    ----------
+    signs : numpy.ndarray of int, shape (rows, n)
+        The signs of :func:`monotonicity`.
+
+    Returns
+    -------
+    list of list of tuple
+        Per row, the corners to constrain: the one worst corner for a monotone row, all ``2^n``
+        corners otherwise.
+
+    Raises
+    ------
+    ValueError
+        A non-monotone row over more than :data:`MAX_CORNER_DIM` variables.
+    """
     n = signs.shape[1]
     out = []
     for row in signs:
@@ -277,7 +310,26 @@ def _corners(zl, zu) -> np.ndarray:
 
 
 def face_checks(bm: BoxModel, zl, zu, slab: int = 512, seed: int = 1) -> list:
-    """Each face widened by :data:`WIDEN` of the box width: which requirement then fails."""
+    """Each face widened by :data:`WIDEN` of the box width: which requirement then fails.
+
+    Parameters
+    ----------
+    bm : BoxModel
+        The requirement rows as functions of the scaled variables.
+    zl, zu : numpy.ndarray, shape (n,)
+        The box's lower and upper corners (scaled, 0..1).
+    slab : int
+        Random points in each widened slab (beside the corners of the widened box).
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    list of dict
+        Per variable and side: ``parameter``, ``side``, ``value`` (the face, the variable's
+        unit), ``limit`` (the requirement failing when widened, ``"none"``, or ``"range"`` at the
+        variable's range) and ``widened_ratio`` (the largest requirement ratio, or ``None``).
+    """
     out = []
     rng = np.random.default_rng(seed)
     for i, v in enumerate(bm.variables):
@@ -304,7 +356,25 @@ def face_checks(bm: BoxModel, zl, zu, slab: int = 512, seed: int = 1) -> list:
 
 
 def monte_carlo(bm: BoxModel, zl, zu, samples: int, seed: int) -> dict:
-    """Uniform points in the box: how many violate a requirement, the largest ratio of each."""
+    """Uniform points in the box: how many violate a requirement, the largest ratio of each.
+
+    Parameters
+    ----------
+    bm : BoxModel
+        The requirement rows as functions of the scaled variables.
+    zl, zu : numpy.ndarray, shape (n,)
+        The box's lower and upper corners (scaled, 0..1).
+    samples : int
+        Number of uniform points.
+    seed : int
+        Seed of ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    dict
+        ``samples``, ``seed``, ``violating`` (count with a ratio > 1), ``violating_fraction`` and
+        ``max_ratio`` (per requirement name, the largest ratio).
+    """
     rng = np.random.default_rng(seed)
     worst = np.full(len(bm.requirements), -np.inf)
     bad = 0
@@ -328,6 +398,15 @@ def projection_grid(bm: BoxModel, box: Box, points: int = 41) -> dict:
     around the box (the box and its width either side, within the ranges), every other variable at the face of the box worst for that requirement
     (from its monotone effect; the nominal where it has none or both): the boundaries the
     2-D projections draw (ratio = 1).
+
+    Parameters
+    ----------
+    bm : BoxModel
+        The requirement rows as functions of the scaled variables.
+    box : Box
+        The solution box.
+    points : int
+        Grid points per axis.
 
     Returns
     -------

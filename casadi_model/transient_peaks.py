@@ -78,6 +78,20 @@ def fastest_period_s(omega_modes, harmonics, top_speed_rad_s: float) -> float:
     """The period of the fastest motion: the highest natural frequency or the highest
     harmonic of the highest crank speed.
 
+    Parameters
+    ----------
+    omega_modes : sequence of float
+        Natural circular frequencies (rad/s).
+    harmonics : sequence of int
+        Harmonic orders of the excitation.
+    top_speed_rad_s : float
+        The highest crank speed (rad/s; its sign is ignored).
+
+    Returns
+    -------
+    float
+        The period (s) of the fastest of those motions.
+
     Examples
     --------
     >>> round(fastest_period_s([100.0, 200.0], (1, 2), 361.0), 6)  # 2 x 361 rad/s
@@ -88,13 +102,40 @@ def fastest_period_s(omega_modes, harmonics, top_speed_rad_s: float) -> float:
 
 
 def fine_factor(output_dt_s: float, period_s: float) -> int:
-    """Integration steps per output step for :data:`POINTS_PER_PERIOD` steps a period."""
+    """Integration steps per output step for :data:`POINTS_PER_PERIOD` steps a period.
+
+    Parameters
+    ----------
+    output_dt_s : float
+        The output time step (s).
+    period_s : float
+        The period of the fastest motion (s), :func:`fastest_period_s`.
+
+    Returns
+    -------
+    int
+        Integration steps per output step, at least 1.
+    """
     return max(1, math.ceil(output_dt_s * POINTS_PER_PERIOD / period_s - 1e-9))
 
 
 def hermite(za: np.ndarray, zb: np.ndarray, h: float, s: np.ndarray) -> np.ndarray:
     """Positions (len(s), 6) on the cubic Hermite interpolant between the states ``za`` and
     ``zb`` (``[x, x']``, 12 each) a step ``h`` apart, at fractions ``s`` of the step.
+
+    Parameters
+    ----------
+    za, zb : numpy.ndarray, shape (12,)
+        States ``[x, x']`` at the start and end of the step (m, rad; m/s, rad/s).
+    h : float
+        The step (s).
+    s : numpy.ndarray, shape (k,)
+        Fractions of the step, 0..1.
+
+    Returns
+    -------
+    numpy.ndarray, shape (k, 6)
+        The interpolated positions (m, rad).
 
     Examples
     --------

@@ -113,6 +113,23 @@ def _spring_entry(layout, spring: int, key: str) -> int:
 def parameters_from(pump: Pump, raw: list, file, key: str = "parameters") -> list:
     """:class:`UpdateParameter` objects from a study's validated ``parameters`` list.
 
+    Parameters
+    ----------
+    pump : Pump
+        The nominal pump (the initial values are read from it).
+    raw : list of dict
+        ``{parameter, target, lower, upper}`` entries (SI numbers; ``target`` for spring
+        parameters only).
+    file : str or os.PathLike
+        The study file, named in an error.
+    key : str
+        The study key of ``raw``, named in an error.
+
+    Returns
+    -------
+    list of UpdateParameter
+        One per entry, in order.
+
     Raises
     ------
     StudyError
@@ -153,7 +170,30 @@ def parameters_from(pump: Pump, raw: list, file, key: str = "parameters") -> lis
 
 def parameter_map(pump: Pump, params) -> tuple[np.ndarray, np.ndarray, tuple]:
     """``(A, theta0, inclined)``: ``p = p0 + A (theta - theta0)``, and the springs the model
-    must treat as inclined (those with an angle parameter, and those already inclined)."""
+    must treat as inclined (those with an angle parameter, and those already inclined).
+
+    Parameters
+    ----------
+    pump : Pump
+        The nominal pump.
+    params : sequence of UpdateParameter
+        The parameters.
+
+    Returns
+    -------
+    A : numpy.ndarray, shape (n_p, n)
+        0/1 (and -1 for a cog offset, which moves every spring) map from the parameters to the
+        entries of the model's parameter vector.
+    theta0 : numpy.ndarray, shape (n,)
+        The nominal parameter values (SI).
+    inclined : tuple of int
+        Indices of the springs built inclined.
+
+    Raises
+    ------
+    StudyError
+        Two parameters setting one entry.
+    """
     layout = parameter_layout(pump)
     A = np.zeros((layout.size, len(params)))
     angled = set(model_key(pump).inclined)
@@ -177,12 +217,38 @@ def parameter_map(pump: Pump, params) -> tuple[np.ndarray, np.ndarray, tuple]:
 def model_for_update(pump: Pump, inclined: tuple):
     """The pump's model (:func:`~casadi_model.assembly.model_key`: its own inclined springs,
     loads and dampers), with the ``inclined`` springs too built with their symbolic
-    orientation blocks (so angle parameters act)."""
+    orientation blocks (so angle parameters act).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    inclined : tuple of int
+        Indices of the springs to build with symbolic orientation blocks.
+
+    Returns
+    -------
+    casadi_model.assembly.PumpModel
+        The model (cached by its key).
+    """
     return model_for(model_key(pump, turned=inclined))
 
 
 def cog_offset(params, theta) -> np.ndarray:
-    """The centre-of-mass offset (m) the ``mass.cog_*`` parameters give at ``theta``."""
+    """The centre-of-mass offset (m) the ``mass.cog_*`` parameters give at ``theta``.
+
+    Parameters
+    ----------
+    params : sequence of UpdateParameter
+        The parameters.
+    theta : sequence of float
+        Their values (SI), one per parameter.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        The offset (m); zero for the axes no ``mass.cog_*`` parameter names.
+    """
     out = np.zeros(3)
     for par, value in zip(params, theta):
         if par.key in COG_KEYS:
@@ -192,7 +258,23 @@ def cog_offset(params, theta) -> np.ndarray:
 
 def apply_parameters(pump: Pump, params, theta) -> Pump:
     """The pump with the parameters set to ``theta`` (SI): rigidities, positions, angles,
-    mass and inertia, and a centre-of-mass offset applied to every spring position."""
+    mass and inertia, and a centre-of-mass offset applied to every spring position.
+
+    Parameters
+    ----------
+    pump : Pump
+        The nominal pump.
+    params : sequence of UpdateParameter
+        The parameters.
+    theta : sequence of float
+        Their values (SI), one per parameter.
+
+    Returns
+    -------
+    Pump
+        A new pump (the nominal one is unchanged); a spring given a rigidity loses its helical
+        geometry.
+    """
     from .pump import MassProperties
 
     mass = {k: getattr(pump.mass, k) for k in MASS_KEYS}
@@ -241,6 +323,11 @@ def updated_pump_text(study, updated: Pump, table) -> str:
         The nominal pump with the updated values (:func:`apply_parameters`).
     table : pandas.DataFrame
         ``parameters.csv`` (``parameter, initial, updated, ci95_low, ci95_high, unit``).
+
+    Returns
+    -------
+    str
+        The pump file's text, comment lines first.
     """
     from .pump import pump_to_mapping
 

@@ -89,6 +89,12 @@ def shape_mac(measured, model) -> np.ndarray:
     ----------
     measured : (n_sensors, k) array, NaN where not measured
     model : (n_sensors, j) array
+
+    Returns
+    -------
+    numpy.ndarray, shape (k, j)
+        MAC (0..1) of each measured shape (row) with each model shape (column); 0 where either
+        shape is zero over the sensors.
     """
     measured, model = np.asarray(measured, float), np.asarray(model, float)
     out = np.zeros((measured.shape[1], model.shape[1]))
@@ -121,6 +127,21 @@ class Pairing:
 def pair_modes(measured_shapes, model_shapes, min_mac: float) -> Pairing:
     """Pair measured and model modes by MAC (best total), unpaired below ``min_mac``.
 
+    Parameters
+    ----------
+    measured_shapes : (n_sensors, k) array_like
+        Measured shapes at the sensors, NaN where not measured.
+    model_shapes : (n_sensors, j) array_like
+        Model shapes at the same sensors.
+    min_mac : float
+        The smallest MAC (0..1) a pair may have.
+
+    Returns
+    -------
+    Pairing
+        The pairs (the assignment of largest total MAC), the MAC matrix and the unpaired
+        measured modes.
+
     Examples
     --------
     >>> p = pair_modes(np.eye(3)[:, :2], np.eye(3)[:, [1, 0, 2]], 0.8)
@@ -145,13 +166,40 @@ class Weights:
 
 
 def weights_of(measured, frequency_pct: float, shape_sd: float) -> Weights:
-    """``sd_Hz`` where given, else ``frequency_pct`` % of the measured frequency."""
+    """``sd_Hz`` where given, else ``frequency_pct`` % of the measured frequency.
+
+    Parameters
+    ----------
+    measured : casadi_model.measured.MeasuredModes
+        The measured modes (``f_Hz``, ``sd_Hz`` NaN where not given, ``has_sd``).
+    frequency_pct : float
+        The frequency standard deviation (% of the measured frequency) where no ``sd_Hz``.
+    shape_sd : float
+        Standard deviation of one entry of a unit-length shape (-).
+
+    Returns
+    -------
+    Weights
+        ``sd_Hz`` per mode (Hz), ``shape_sd`` and ``known`` (every mode had its ``sd_Hz``).
+    """
     sd = np.where(np.isfinite(measured.sd_Hz), measured.sd_Hz, measured.f_Hz * frequency_pct / 100)
     return Weights(sd, float(shape_sd), measured.has_sd)
 
 
 def unit_shapes(shapes) -> list:
-    """Each measured shape over its measured sensors, scaled to unit length, and its mask."""
+    """Each measured shape over its measured sensors, scaled to unit length, and its mask.
+
+    Parameters
+    ----------
+    shapes : numpy.ndarray, shape (n_sensors, k)
+        Measured shapes, NaN where not measured.
+
+    Returns
+    -------
+    list of tuple
+        Per shape ``(mask, u)``: the boolean mask of the measured sensors and the unit-length
+        shape over them.
+    """
     out = []
     for k in range(shapes.shape[1]):
         mask = np.isfinite(shapes[:, k])
@@ -161,7 +209,27 @@ def unit_shapes(shapes) -> list:
 
 
 def residual_exprs(freq, phis, S, targets, weights):
-    """The weighted residual vector (SX) from model frequencies (Hz), shapes and ``S``."""
+    """The weighted residual vector (SX) from model frequencies (Hz), shapes and ``S``.
+
+    Parameters
+    ----------
+    freq : sequence of casadi.SX
+        Model frequencies of the paired modes (Hz).
+    phis : sequence of casadi.SX
+        Model shapes of the paired modes (6-vectors at the CoM).
+    S : casadi.SX, shape (n_sensors, 6)
+        The sensor matrix.
+    targets : dict
+        ``f_Hz`` (measured frequencies, Hz) and ``shapes`` (:func:`unit_shapes` of the measured
+        shapes).
+    weights : Weights
+        The standard deviations dividing each residual.
+
+    Returns
+    -------
+    casadi.SX
+        Column of the frequency residuals then each mode's shape residuals (dimensionless).
+    """
     parts = []
     for k, f in enumerate(freq):
         parts.append((f - targets["f_Hz"][k]) / weights.sd_Hz[k])
@@ -321,7 +389,24 @@ class Fit:
 
 def projected_gradient(J, r, z, span) -> float:
     """Largest first-order optimality violation of ``1/2 |r|^2`` over the box, in scaled
-    variables: the gradient itself inside, its wrong-signed part at an active bound."""
+    variables: the gradient itself inside, its wrong-signed part at an active bound.
+
+    Parameters
+    ----------
+    J : numpy.ndarray, shape (m, n)
+        ``dr/dtheta`` (per SI unit of each parameter).
+    r : numpy.ndarray, shape (m,)
+        The weighted residuals.
+    z : numpy.ndarray, shape (n,)
+        Scaled parameters (0..1 over each parameter's bounds).
+    span : numpy.ndarray, shape (n,)
+        Width of each parameter's bounds (SI).
+
+    Returns
+    -------
+    float
+        The largest violation (dimensionless; 0 at a first-order optimum).
+    """
     g = (J * span).T @ r
     at_lower, at_upper = z <= 1e-9, z >= 1 - 1e-9
     viol = np.where(at_lower, np.minimum(g, 0.0), np.where(at_upper, np.maximum(g, 0.0), g))
@@ -345,7 +430,27 @@ class Uncertainty:
 
 def uncertainty(J, r, theta, params, known: bool) -> Uncertainty:
     """Covariance ``s^2 (J^T J)^+``, 95 % intervals, singular values and the combinations of
-    parameters the data cannot tell apart (see the module docstring)."""
+    parameters the data cannot tell apart (see the module docstring).
+
+    Parameters
+    ----------
+    J : numpy.ndarray, shape (m, n)
+        ``dr/dtheta`` at the optimum (per SI unit of each parameter).
+    r : numpy.ndarray, shape (m,)
+        The weighted residuals at the optimum.
+    theta : numpy.ndarray, shape (n,)
+        The updated parameters (SI).
+    params : sequence of casadi_model.update_parameters.UpdateParameter
+        The parameters (their ``span`` and ``name``).
+    known : bool
+        Whether the standard deviations are known (variance factor 1) or estimated from ``r``.
+
+    Returns
+    -------
+    Uncertainty
+        Standard deviations and 95 % intervals (SI), the variance factor, singular values, rank,
+        the unidentifiable combinations and the residual degrees of freedom.
+    """
     m, n = J.shape
     dof = m - n
     s2 = 1.0 if known or dof <= 0 else float(r @ r / dof)
@@ -372,7 +477,24 @@ def uncertainty(J, r, theta, params, known: bool) -> Uncertainty:
 
 def model_modes_at_sensors(pump, sensors, offset=(0.0, 0.0, 0.0)):
     """``(modal, shapes at the sensors (n_sensors, 6))`` of a pump (numeric eigensolve of
-    the Functions' M and K)."""
+    the Functions' M and K).
+
+    Parameters
+    ----------
+    pump : casadi_model.pump.Pump
+        The pump.
+    sensors : sequence of casadi_model.sensors.Sensor
+        The sensors.
+    offset : (3,) array_like
+        A shift of the centre of mass (m): sensor points are measured from it.
+
+    Returns
+    -------
+    modal : casadi_model.modal.ModalResult
+        The pump's modes.
+    shapes : numpy.ndarray, shape (n_sensors, 6)
+        The mass-normalised shapes read at the sensors.
+    """
     from .response import modal_of
 
     modal = modal_of(pump)
@@ -381,7 +503,20 @@ def model_modes_at_sensors(pump, sensors, offset=(0.0, 0.0, 0.0)):
 
 def eigen_check(problem, fit) -> float:
     """Largest relative difference between the NLP's eigenfrequencies and the numeric
-    eigensolve of the updated pump (modes matched by mass-weighted MAC)."""
+    eigensolve of the updated pump (modes matched by mass-weighted MAC).
+
+    Parameters
+    ----------
+    problem : UpdateProblem
+        The updating problem solved.
+    fit : Fit
+        Its optimum.
+
+    Returns
+    -------
+    float
+        The largest ``|f_eig / f_nlp - 1|`` over the paired modes (-).
+    """
     from .modal import mac
 
     updated = apply_parameters(problem.pump, problem.params, fit.theta)
@@ -392,7 +527,23 @@ def eigen_check(problem, fit) -> float:
 
 def sensitivity_of_modes(pump, params, theta) -> np.ndarray:
     """``d ln f_j / d ln |theta_i|`` ... as ``(6, n)`` the relative change of every model
-    frequency per relative change of each parameter (``theta`` SI; cog offsets per metre)."""
+    frequency per relative change of each parameter (``theta`` SI; cog offsets per metre).
+
+    Parameters
+    ----------
+    pump : casadi_model.pump.Pump
+        The nominal pump.
+    params : sequence of casadi_model.update_parameters.UpdateParameter
+        The parameters.
+    theta : numpy.ndarray, shape (n,)
+        Parameter values (SI) at which the sensitivity is taken.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, n)
+        Relative frequency change per relative parameter change (per metre for a parameter at 0,
+        such as a cog offset).
+    """
     A, _, inclined = parameter_map(pump, params)
     model = model_for_update(pump, inclined)
     updated = apply_parameters(pump, params, theta)
@@ -415,7 +566,28 @@ def eigensolve_residuals(pump, params, sensors, measured, theta, weights) -> np.
     """The weighted residuals of :func:`residual_exprs` computed independently of the NLP: a
     numeric eigensolve of the pump at ``theta`` (SI), each measured mode matched to the model
     mode of largest MAC at the sensors (the cross-check of the tests and the residuals scipy's
-    ``least_squares`` is given in ``make bench``)."""
+    ``least_squares`` is given in ``make bench``).
+
+    Parameters
+    ----------
+    pump : casadi_model.pump.Pump
+        The nominal pump.
+    params : sequence of casadi_model.update_parameters.UpdateParameter
+        The parameters.
+    sensors : sequence of casadi_model.sensors.Sensor
+        The sensors of the measured shapes.
+    measured : casadi_model.measured.MeasuredModes
+        The fitted measured modes.
+    theta : numpy.ndarray, shape (n,)
+        Parameter values (SI).
+    weights : Weights
+        The standard deviations of the data.
+
+    Returns
+    -------
+    numpy.ndarray
+        Frequency residuals then each mode's shape residuals (dimensionless).
+    """
     updated = apply_parameters(pump, params, theta)
     modal, shapes = model_modes_at_sensors(updated, sensors, cog_offset(params, theta))
     mac = shape_mac(measured.shapes, shapes)

@@ -77,6 +77,11 @@ class Budget:
 def machine_memory_bytes() -> float:
     """Half this machine's physical memory, at most what is available now (bytes).
 
+    Returns
+    -------
+    float
+        The memory (bytes); 4e9 where the system cannot tell.
+
     Examples
     --------
     >>> machine_memory_bytes() > 1e8
@@ -100,6 +105,17 @@ def machine_memory_bytes() -> float:
 def budget_of(settings: dict) -> Budget:
     """The study's budget: ``execution: {budget_s, memory_GB}``, else the defaults.
 
+    Parameters
+    ----------
+    settings : dict
+        The study's settings (SI numbers).
+
+    Returns
+    -------
+    Budget
+        ``seconds`` (default :data:`DEFAULT_BUDGET_S`) and ``memory_bytes`` (default
+        :func:`machine_memory_bytes`).
+
     Examples
     --------
     >>> budget_of({"execution": {"budget_s": 3600, "memory_GB": 2}})
@@ -114,6 +130,20 @@ def budget_of(settings: dict) -> Budget:
 def with_budget(study, seconds: float):
     """The study with ``execution.budget_s`` set to ``seconds`` (``--budget``).
 
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded study (any frozen dataclass with ``settings``).
+    seconds : float
+        The time budget (s).
+
+    Returns
+    -------
+    casadi_model.pump.Study
+        A copy; the original is unchanged.
+
+    Examples
+    --------
     >>> from dataclasses import dataclass
     >>> @dataclass(frozen=True)
     ... class S:
@@ -132,7 +162,22 @@ def _gb(n: float) -> str:
 
 
 def check_budget(estimate: Estimate | None, budget: Budget, source) -> None:
-    """Raise the one-line StudyError when ``estimate`` passes ``budget``."""
+    """Raise the one-line StudyError when ``estimate`` passes ``budget``.
+
+    Parameters
+    ----------
+    estimate : Estimate or None
+        The estimated work (``None``: nothing to check).
+    budget : Budget
+        The study's budget.
+    source : str or os.PathLike
+        The study file, named in the error.
+
+    Raises
+    ------
+    StudyError
+        The estimate's time or memory above the budget (the message names the settings to raise).
+    """
     if estimate is None:
         return
     if estimate.seconds <= budget.seconds and estimate.memory_bytes <= budget.memory_bytes:
@@ -155,6 +200,18 @@ def check_budget(estimate: Estimate | None, budget: Budget, source) -> None:
 def speed_count(settings: dict) -> int:
     """Speeds of a band (``speeds.count``, or 1 for ``speed``).
 
+    Parameters
+    ----------
+    settings : dict
+        The study's settings.
+
+    Returns
+    -------
+    int
+        The number of speeds.
+
+    Examples
+    --------
     >>> speed_count({"speeds": {"count": 41}}), speed_count({"speed": 361.0})
     (41, 1)
     """
@@ -162,13 +219,36 @@ def speed_count(settings: dict) -> int:
 
 
 def workers_of(settings: dict) -> int:
-    """Local worker processes a study asks for, capped at this machine's cores."""
+    """Local worker processes a study asks for, capped at this machine's cores.
+
+    Parameters
+    ----------
+    settings : dict
+        The study's settings (``execution.workers``, default 1).
+
+    Returns
+    -------
+    int
+        Between 1 and ``os.cpu_count()``.
+    """
     asked = int((settings.get("execution") or {}).get("workers", 1))
     return max(1, min(asked, os.cpu_count() or 1))
 
 
 def tolerance_estimate(study) -> Estimate:
-    """Evaluations x band speeds; a chunk's rows in memory per worker (streamed)."""
+    """Evaluations x band speeds; a chunk's rows in memory per worker (streamed).
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded ``kind: tolerance`` study.
+
+    Returns
+    -------
+    Estimate
+        Estimated seconds and bytes, keyed to ``samples`` or ``speeds.count``
+        (the larger count).
+    """
     from .sampling import scatter_spec
 
     s = study.settings
@@ -190,7 +270,18 @@ def tolerance_estimate(study) -> Estimate:
 
 
 def sweep_estimate(study) -> Estimate:
-    """Speeds x variants, streamed."""
+    """Speeds x variants, streamed.
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded ``kind: sweep`` study.
+
+    Returns
+    -------
+    Estimate
+        Estimated seconds and bytes, keyed to ``speeds.count``.
+    """
     s = study.settings
     n = int(s["speeds"]["count"]) * max(1, len(s.get("variants", [])))
     return Estimate(
@@ -199,7 +290,18 @@ def sweep_estimate(study) -> Estimate:
 
 
 def design_estimate(study) -> Estimate:
-    """The spring-design NLP: speeds x geometry variables."""
+    """The spring-design NLP: speeds x geometry variables.
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded ``kind: spring_design`` (or geometry ``kind: optimise``) study.
+
+    Returns
+    -------
+    Estimate
+        Estimated seconds and bytes, keyed to ``speeds.count``.
+    """
     s = study.settings
     speeds, variables = speed_count(s), max(1, len(s.get("variables", [])))
     seconds = DESIGN_SETUP_S + DESIGN_S_PER_SPEED * speeds * variables
@@ -208,7 +310,18 @@ def design_estimate(study) -> Estimate:
 
 
 def optimise_estimate(study) -> Estimate:
-    """The NLP's speeds, and the rows of ``constraints.transient`` (samples x points)."""
+    """The NLP's speeds, and the rows of ``constraints.transient`` (samples x points).
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded ``kind: optimise`` study.
+
+    Returns
+    -------
+    Estimate
+        Estimated seconds and bytes, keyed to the setting that dominates the work.
+    """
     from .optimise.spring_design import ANGLE_PARAMETERS, GEOMETRY_PARAMETERS
 
     s = study.settings
@@ -241,7 +354,18 @@ def optimise_estimate(study) -> Estimate:
 
 
 def transient_estimate(study) -> Estimate:
-    """Periods of the fastest motion integrated, and the output table."""
+    """Periods of the fastest motion integrated, and the output table.
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded ``kind: transient`` study.
+
+    Returns
+    -------
+    Estimate
+        Estimated seconds and bytes, keyed to ``profile``.
+    """
     from .response import modal_of
     from .transient import force_harmonics, speed_profile_from
     from .transient_peaks import fastest_period_s
@@ -273,13 +397,40 @@ ESTIMATORS = {
 
 
 def estimate(study) -> Estimate | None:
-    """The estimate of a study's work (None for a kind that is always small)."""
+    """The estimate of a study's work (None for a kind that is always small).
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded study.
+
+    Returns
+    -------
+    Estimate or None
+        From the kind's estimator in :data:`ESTIMATORS`.
+    """
     f = ESTIMATORS.get(study.kind)
     return f(study) if f is not None else None
 
 
 def enforce_budget(study) -> Estimate | None:
-    """Estimate the study's work and refuse it (one-line StudyError) above its budget."""
+    """Estimate the study's work and refuse it (one-line StudyError) above its budget.
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded study.
+
+    Returns
+    -------
+    Estimate or None
+        The estimate (:func:`estimate`), when within the budget.
+
+    Raises
+    ------
+    StudyError
+        The estimate above the budget (:func:`check_budget`).
+    """
     e = estimate(study)
     check_budget(e, budget_of(study.settings), study.source)
     return e

@@ -147,6 +147,22 @@ def chance_limit(pump, limit, probability, scatter, samples=256, seed=1, check=N
 def clopper_pearson(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
     """The exact (Clopper-Pearson) interval of a binomial share ``k / n``.
 
+    Parameters
+    ----------
+    k : int
+        Successes, ``0 <= k <= n``.
+    n : int
+        Trials.
+    level : float
+        Confidence level of the two-sided interval.
+
+    Returns
+    -------
+    lo, hi : float
+        Bounds of the share (0..1).
+
+    Examples
+    --------
     >>> [round(x, 4) for x in clopper_pearson(99, 100)]
     [0.9455, 0.9997]
     """
@@ -180,7 +196,29 @@ class ScatterFactors:
 
 
 def check_factors(prob, lim: ChanceLimit, samples: int, seed: int) -> ScatterFactors:
-    """The sample of the independent Monte Carlo (scrambled Sobol, ``seed``), drawn once."""
+    """The sample of the independent Monte Carlo (scrambled Sobol, ``seed``), drawn once.
+
+    Parameters
+    ----------
+    prob : casadi_model.optimise.problem.Problem
+        The problem (its pump).
+    lim : ChanceLimit
+        The chance limit (its ``scatter``).
+    samples : int
+        Number of Monte Carlo samples.
+    seed : int
+        Seed of the scrambled Sobol sequence.
+
+    Returns
+    -------
+    ScatterFactors
+        Per sample and scattered column, the ratio and offset applied to a design's ``p``.
+
+    Raises
+    ------
+    ValueError
+        Two scatter entries setting one parameter.
+    """
     from ..sampling import scatter_spec, unit_samples
     from .robust import relative_columns
 
@@ -214,7 +252,26 @@ def _stiffness_batch(mapped, P: np.ndarray) -> np.ndarray:
 def sampled_sag(prob, lim: ChanceLimit, z, factors, chunk: int = 16384) -> np.ndarray:
     """The sag of scattered pumps at the design ``z`` (``factors``: :class:`ScatterFactors`):
     ``K x = F_g`` solved by numpy, ``K`` of each sample's ``p`` from the model's stiffness
-    Function (batched), ``F_g = -m g e_z`` -- not the NLP's symbolic solve."""
+    Function (batched), ``F_g = -m g e_z`` -- not the NLP's symbolic solve.
+
+    Parameters
+    ----------
+    prob : casadi_model.optimise.problem.Problem
+        The problem (its model and parameter map).
+    lim : ChanceLimit
+        The chance limit.
+    z : array_like
+        The design variables of ``prob``.
+    factors : ScatterFactors
+        The samples (:func:`check_factors`).
+    chunk : int
+        Samples per batched evaluation of the stiffness Function.
+
+    Returns
+    -------
+    numpy.ndarray, shape (samples,)
+        The static sag of each sample (m, positive downwards).
+    """
     p = prob.full_parameters(z)
     fn = prob.model.functions["stiffness_matrix"]
     n = factors.samples
@@ -235,7 +292,29 @@ def sampled_sag(prob, lim: ChanceLimit, z, factors, chunk: int = 16384) -> np.nd
 def chance_check(prob, k: int, z, samples: int | None = None, seed: int | None = None):
     """The independent Monte Carlo of limit ``k`` at ``z``: ``(block, factors)``, the block with
     the achieved share within the limit, its 95 % interval and the SAA's own (in-sample) share,
-    and the sample factors drawn (to judge another design on the same pumps)."""
+    and the sample factors drawn (to judge another design on the same pumps).
+
+    Parameters
+    ----------
+    prob : casadi_model.optimise.problem.Problem
+        A solved problem.
+    k : int
+        The index of the chance limit in ``prob.limits``.
+    z : array_like
+        The design variables of ``prob``.
+    samples, seed : int, optional
+        The check's sample size and Sobol seed (default the limit's ``check_samples`` and
+        ``check_seed``).
+
+    Returns
+    -------
+    block : dict
+        ``quantity``, ``limit`` (m), ``probability``, ``method``, ``saa_probability``,
+        ``check_samples``, ``check_seed``, ``achieved_probability``, ``interval_95``, ``met``,
+        ``sag_quantile_m`` and ``sag_max_m`` (m).
+    factors : ScatterFactors
+        The samples drawn.
+    """
     lim = prob.limits[k]
     samples = lim.check_samples if samples is None else int(samples)
     seed = lim.check_seed if seed is None else int(seed)

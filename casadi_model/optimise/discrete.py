@@ -78,7 +78,25 @@ def series_values(series, lower: float, upper: float) -> np.ndarray:
 
 
 def coil_values(step: float, lower: float, upper: float) -> np.ndarray:
-    """Active coil counts on the ``step`` grid within ``[lower, upper]``."""
+    """Active coil counts on the ``step`` grid within ``[lower, upper]``.
+
+    Parameters
+    ----------
+    step : float
+        The coil-count step, one of :data:`COIL_STEPS`.
+    lower, upper : float
+        Bounds on the active coil count (inclusive).
+
+    Returns
+    -------
+    numpy.ndarray
+        The multiples of ``step`` within the bounds, increasing.
+
+    Raises
+    ------
+    ValueError
+        A step not in :data:`COIL_STEPS`.
+    """
     if step not in COIL_STEPS:
         raise ValueError(f"coil step {step} is not one of {COIL_STEPS}")
     return np.arange(math.ceil(lower / step - 1e-9), math.floor(upper / step + 1e-9) + 1) * step
@@ -87,6 +105,23 @@ def coil_values(step: float, lower: float, upper: float) -> np.ndarray:
 def coil_neighbours(n: float, step: float, lower: float, upper: float) -> list[float]:
     """The coil counts on the ``step`` grid either side of ``n`` (within the bounds).
 
+    Parameters
+    ----------
+    n : float
+        A (continuous) active coil count.
+    step : float
+        The coil-count step, one of :data:`COIL_STEPS`.
+    lower, upper : float
+        Bounds on the active coil count (inclusive).
+
+    Returns
+    -------
+    list of float
+        The grid values just below and just above ``n`` (one value when ``n`` is on the grid
+        or at a bound), increasing.
+
+    Examples
+    --------
     >>> coil_neighbours(12.82, 0.5, 3, 15)
     [12.5, 13.0]
     """

@@ -53,7 +53,20 @@ class QuantityLimit:
 
 
 def limit_rows(prob, k: int) -> np.ndarray:
-    """Indices of the constraint rows of limit ``k`` in ``prob.g`` (its ``g_kinds``)."""
+    """Indices of the constraint rows of limit ``k`` in ``prob.g`` (its ``g_kinds``).
+
+    Parameters
+    ----------
+    prob : casadi_model.optimise.problem.Problem
+        A built problem (its ``g_kinds`` tag each constraint row).
+    k : int
+        The index of the limit.
+
+    Returns
+    -------
+    numpy.ndarray of int
+        Row indices into ``prob.g``.
+    """
     tag = f"limit[{k}]"
     return np.array([i for i, kind in enumerate(prob.g_kinds) if kind.startswith(tag)], int)
 
@@ -90,6 +103,22 @@ def limit_block(prob, k: int, p_full, z, q) -> Block:
 
     Sets ``prob.limit_functions[k]`` (``(z, q) -> the limited measure``, its unit) and
     ``prob.limit_scales[k]`` (the measure at the starting pump, 1 if that is 0).
+
+    Parameters
+    ----------
+    prob : casadi_model.optimise.problem.Problem
+        The problem being built.
+    k : int
+        The index of the limit in ``prob.limits``.
+    p_full : casadi.SX or casadi.MX
+        The parameter vector.
+    z, q : casadi.SX or casadi.MX
+        The design variables and the problem's parameters (the Function's inputs).
+
+    Returns
+    -------
+    Block
+        The scaled rows ``measure / scale <= limit / scale`` with their bounds and kinds.
     """
     lim = prob.limits[k]
     if hasattr(lim, "block"):  # a limit with its own rows and variables (.chance)
@@ -109,7 +138,17 @@ def limit_block(prob, k: int, p_full, z, q) -> Block:
 
 
 def set_limit(prob, k: int, value: float) -> None:
-    """Set limit ``k`` of a built problem to ``value`` (its unit; ``inf`` switches it off)."""
+    """Set limit ``k`` of a built problem to ``value`` (its unit; ``inf`` switches it off).
+
+    Parameters
+    ----------
+    prob : casadi_model.optimise.problem.Problem
+        A built problem.
+    k : int
+        The index of the limit.
+    value : float
+        The new limit, in the limited measure's unit.
+    """
     prob.ubg[limit_rows(prob, k)] = float(value) / prob.limit_scales[k]
 
 
@@ -119,6 +158,20 @@ def limit_price(prob, k: int, lam_g) -> float:
 
     The NLP minimises ``objective / f_scale`` subject to ``g / scale <= eps / scale``; by the
     envelope theorem ``d f* / d ubg = -lam``, so the price is ``f_scale * sum(lam) / scale``.
+
+    Parameters
+    ----------
+    prob : casadi_model.optimise.problem.Problem
+        A solved problem.
+    k : int
+        The index of the limit.
+    lam_g : array_like
+        Constraint multipliers of the solution, one per row of ``prob.g``.
+
+    Returns
+    -------
+    float
+        The objective's gain per unit of the limit relaxed (objective unit / limit unit).
     """
     lam = np.asarray(lam_g, float)[limit_rows(prob, k)]
     return float(prob.f_scale * lam.sum() / prob.limit_scales[k])

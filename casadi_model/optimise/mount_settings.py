@@ -18,7 +18,19 @@ DECOUPLING_SCHEMA_KEYS = ("decoupling", "frequency_windows")
 
 def is_mount_study(study: Study) -> bool:
     """Whether a study uses a mount metric (then :mod:`casadi_model.studies.optimise.mounts`
-    runs it)."""
+    runs it).
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded ``kind: optimise`` study.
+
+    Returns
+    -------
+    bool
+        ``True`` when its objective is a mount metric or its constraints name ``decoupling`` or
+        ``frequency_windows``.
+    """
     raw = study.settings.get("constraints", {})
     return study.settings.get("objective") in MOUNT_OBJECTIVES or any(
         k in raw for k in DECOUPLING_SCHEMA_KEYS
@@ -37,7 +49,24 @@ class MountSettings:
 
 
 def mount_settings_from(study: Study) -> MountSettings:
-    """The settings, checked: every other optimise key this path does not take is refused."""
+    """The settings, checked: every other optimise key this path does not take is refused.
+
+    Parameters
+    ----------
+    study : casadi_model.pump.Study
+        A loaded mount-metric ``kind: optimise`` study.
+
+    Returns
+    -------
+    MountSettings
+        Its variables, objective, decoupling targets, frequency windows, objective DOFs,
+        multistart count and solver options.
+
+    Raises
+    ------
+    StudyError
+        A key this path does not take, or an impossible frequency window.
+    """
     src, s = study.source, study.settings
     for key in ("compare", "levers", "curves", "paper_design", "paper", "sensitivity"):
         if key in s:

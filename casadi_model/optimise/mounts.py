@@ -338,6 +338,13 @@ class MountProblem:
 def verify_design(prob: MountProblem, z) -> dict:
     """The design at ``z`` by a full eigen-analysis (``numpy.linalg.eigh`` of ``S K S``).
 
+    Parameters
+    ----------
+    prob : MountProblem
+        The mount problem the design belongs to.
+    z : array_like
+        The design variables (SI units of each variable).
+
     Returns
     -------
     dict

@@ -111,7 +111,25 @@ class DesignLimits:
 
 
 def designed_springs(pump: Pump, variables) -> list[int]:
-    """Indices of the springs some geometry variable sets, in file order (each helical)."""
+    """Indices of the springs some geometry variable sets, in file order (each helical).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of GeometryVariable
+        The design variables.
+
+    Returns
+    -------
+    list of int
+        Spring indices, increasing.
+
+    Raises
+    ------
+    ValueError
+        A designed spring without helical geometry.
+    """
     out = sorted(
         {i for v in variables if v.parameter in GEOMETRY_PARAMETERS for i in pump.select(v.target)}
     )
@@ -122,7 +140,24 @@ def designed_springs(pump: Pump, variables) -> list[int]:
 
 
 def spring_geometry(pump: Pump, variables, z, i: int) -> dict:
-    """The helical mapping of spring ``i`` with its variable entries as expressions of ``z``."""
+    """The helical mapping of spring ``i`` with its variable entries as expressions of ``z``.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of GeometryVariable
+        The design variables.
+    z : casadi.SX or sequence
+        The scaled design variables (0..1), one per variable.
+    i : int
+        The spring's index.
+
+    Returns
+    -------
+    dict
+        The spring's ``helical`` mapping (SI) with the designed entries replaced.
+    """
     g = dict(pump.springs[i].helical)
     for j, v in enumerate(variables):
         if v.parameter in GEOMETRY_PARAMETERS and i in pump.select(v.target):
@@ -131,7 +166,20 @@ def spring_geometry(pump: Pump, variables, z, i: int) -> dict:
 
 
 def turned_springs(pump: Pump, variables) -> tuple[int, ...]:
-    """The springs an angle variable turns, with those already inclined (model structure)."""
+    """The springs an angle variable turns, with those already inclined (model structure).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of GeometryVariable
+        The design variables.
+
+    Returns
+    -------
+    tuple of int
+        Spring indices, increasing.
+    """
     from ..assembly import inclined_springs
 
     turned = {
@@ -142,7 +190,23 @@ def turned_springs(pump: Pump, variables) -> tuple[int, ...]:
 
 def with_height(g: dict, load) -> tuple[dict, object]:
     """``(geometry with installed_length, axial load)`` of a column spring under ``load``
-    (a given installed length fixes the load instead, ``P = kzz (L0 - l)``)."""
+    (a given installed length fixes the load instead, ``P = kzz (L0 - l)``).
+
+    Parameters
+    ----------
+    g : dict
+        The spring's helical geometry (SI: ``G`` Pa, lengths m; ``free_length`` unless
+        ``installed_length_given``).
+    load : float or casadi.SX
+        The axial load (N, compressive positive).
+
+    Returns
+    -------
+    geometry : dict
+        ``g`` with ``installed_length`` (m) set from the load (unchanged when given).
+    load : float or casadi.SX
+        The axial load (N): ``load``, or the one the given installed length fixes.
+    """
     kzz = g["G"] * g["wire_diameter"] ** 4 / (64 * g["mean_radius"] ** 3 * g["active_coils"])
     if g.get("installed_length_given"):
         return g, kzz * (g.get("free_length", g["installed_length"]) - g["installed_length"])
@@ -173,6 +237,22 @@ def geometry_map(pump: Pump, variables, z, P):
     """``p(z)``: the pump's parameter vector ``P`` with the designed springs' rigidities from
     their geometry (SX), the column springs' axial loads by one fixed-point step.
 
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of GeometryVariable
+        The design variables.
+    z : casadi.SX or casadi.DM
+        The scaled design variables (0..1).
+    P : casadi.SX or casadi.DM
+        The pump's parameter vector.
+
+    Returns
+    -------
+    casadi.SX or casadi.DM
+        The parameter vector with the designed springs' rigidities (and angles) set.
+
     Examples
     --------
     >>> from pathlib import Path
@@ -193,12 +273,36 @@ def geometry_map(pump: Pump, variables, z, P):
 
 def model_of(pump: Pump, variables=()):
     """The model the design uses: the pump's harmonics, loads and damping, its inclined springs
-    and those the angle variables turn (:func:`~casadi_model.assembly.model_key`)."""
+    and those the angle variables turn (:func:`~casadi_model.assembly.model_key`).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of GeometryVariable
+        The design variables (their angle variables turn springs).
+
+    Returns
+    -------
+    casadi_model.assembly.PumpModel
+        The model (cached by its key).
+    """
     return model_for(model_key(pump, turned=turned_springs(pump, variables)))
 
 
 def axial_amplitudes_expr(model):
-    """``(n_springs, H)``: each spring's axial load amplitude per harmonic (N), smooth abs."""
+    """``(n_springs, H)``: each spring's axial load amplitude per harmonic (N), smooth abs.
+
+    Parameters
+    ----------
+    model : casadi_model.assembly.PumpModel
+        The model (its symbolic harmonic responses and spring blocks).
+
+    Returns
+    -------
+    casadi.SX, shape (n_springs, H)
+        Axial load amplitudes (N), smoothed by ``sqrt(x^2 + 1e-12)``.
+    """
     rows = []
     for i in range(model.n_springs):
         a = model.spring_axis(i)
@@ -218,7 +322,20 @@ def axial_amplitudes_expr(model):
 
 
 def goodman_inverse(tau_a, tau_m, tensile_strength):
-    """``tau_a / S_se + tau_m / S_su`` (the reciprocal Goodman factor; Shigley ch. 10)."""
+    """``tau_a / S_se + tau_m / S_su`` (the reciprocal Goodman factor; Shigley ch. 10).
+
+    Parameters
+    ----------
+    tau_a, tau_m : float or casadi.SX
+        Alternating and mean shear stress (Pa).
+    tensile_strength : float
+        The wire's ultimate tensile strength (Pa).
+
+    Returns
+    -------
+    float or casadi.SX
+        The reciprocal Goodman factor (-; <= 1 is safe).
+    """
     s_su = ULTIMATE_SHEAR_FRACTION * tensile_strength
     s_se = ZIMMERLI_AMPLITUDE_PA / (1 - ZIMMERLI_MEAN_PA / s_su)
     return tau_a / s_se + tau_m / s_su
@@ -227,6 +344,22 @@ def goodman_inverse(tau_a, tau_m, tensile_strength):
 def clamped_buckling_deflection(free_length, mean_radius, E, G, end="fixed"):
     """EN 13906-1 ``s_k`` with the root clamped at 0 (continuous; see module docstring).
 
+    Parameters
+    ----------
+    free_length, mean_radius : float or casadi.SX
+        The spring's free length and mean coil radius (m).
+    E, G : float
+        Young's and shear moduli (Pa).
+    end : {"fixed", "hinged"}
+        The end condition (seating factor 0.5 or 1).
+
+    Returns
+    -------
+    casadi.SX or casadi.DM
+        The buckling deflection ``s_k`` (m).
+
+    Examples
+    --------
     >>> round(float(clamped_buckling_deflection(0.035, 0.007, 206e9, 79.3e9)), 4)
     0.0286
     """
@@ -240,7 +373,28 @@ def check_rows(
     g: dict, static_load, amplitudes, limits: DesignLimits, surge_hz, name: str
 ) -> list[tuple]:
     """``[(name, g_expr, lower, upper)]`` of one spring's design checks (``amplitudes``: the
-    axial load amplitude at each band speed; ``surge_hz`` the highest excitation frequency)."""
+    axial load amplitude at each band speed; ``surge_hz`` the highest excitation frequency).
+
+    Parameters
+    ----------
+    g : dict
+        The spring's helical geometry (SI), with ``installed_length`` where it has heights.
+    static_load : float or casadi.SX
+        The static axial load (N).
+    amplitudes : sequence of casadi.SX
+        The axial load amplitude (N) at each band speed.
+    limits : DesignLimits
+        Which checks to apply, and their parameters.
+    surge_hz : float
+        The highest excitation frequency (Hz).
+    name : str
+        The spring's name (prefix of the row names).
+
+    Returns
+    -------
+    list of tuple
+        ``(name, expression, lower, upper)``; each ratio row is bounded above by 1.
+    """
     d, r, n = g["wire_diameter"], g["mean_radius"], g["active_coils"]
     rows = []
     if limits.index is not None:
@@ -279,7 +433,28 @@ def check_rows(
 
 
 def design_check_rows(pump: Pump, variables, z, p_full, speeds, limits: DesignLimits):
-    """Every designed spring's :func:`check_rows` at the design ``p_full(z)`` over ``speeds``."""
+    """Every designed spring's :func:`check_rows` at the design ``p_full(z)`` over ``speeds``.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    variables : sequence of GeometryVariable
+        The design variables.
+    z : casadi.SX
+        The scaled design variables (0..1).
+    p_full : casadi.SX
+        The parameter vector at ``z`` (:func:`geometry_map`).
+    speeds : sequence of float
+        Band speeds (rad/s).
+    limits : DesignLimits
+        Which checks to apply.
+
+    Returns
+    -------
+    list of tuple
+        ``(name, expression, lower, upper)`` of every designed spring, in spring order.
+    """
     model = model_of(pump, variables)
     layout = parameter_layout(pump)
     amp_f = ca.Function("amp", [model.p], [ca.sum2(axial_amplitudes_expr(model))])
@@ -302,7 +477,20 @@ def design_check_rows(pump: Pump, variables, z, p_full, speeds, limits: DesignLi
 
 
 def pump_value(pump: Pump, v: GeometryVariable) -> float:
-    """The pump's own value of ``v`` (its target's first spring)."""
+    """The pump's own value of ``v`` (its target's first spring).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    v : GeometryVariable
+        A design variable.
+
+    Returns
+    -------
+    float
+        The value in SI (m, Pa, a coil count, or rad for an angle).
+    """
     s = pump.springs[pump.select(v.target)[0]]
     if v.parameter in ANGLE_PARAMETERS:
         return float(s.orientation[ANGLE_PARAMETERS.index(v.parameter)])
@@ -311,7 +499,20 @@ def pump_value(pump: Pump, v: GeometryVariable) -> float:
 
 def fixed_point_residual(pump: Pump, designed: Pump) -> float:
     """Largest relative difference between the NLP's rigidities (``pump``, evaluated) and the
-    loader's full fixed point of the same geometry (``designed``)."""
+    loader's full fixed point of the same geometry (``designed``).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump with the NLP's rigidities.
+    designed : Pump
+        The same geometry through the loader's fixed point.
+
+    Returns
+    -------
+    float
+        The largest relative difference over the parameter vectors (-).
+    """
     a = parameter_vector(pump)
     b = parameter_vector(designed)
     return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), 1e-300)))
