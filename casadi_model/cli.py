@@ -425,10 +425,26 @@ def cmd_report(
         names = studies_for(artefact, studies if studies is not None else Path("studies"))
         print(" ".join(names))
         return 0 if names else 1
+    page = Path(results) / "report.html"
+    before = page.read_text(encoding="utf-8") if page.is_file() else None
     written = write_html(results, studies) if html_only else write_report(results, studies)
+    keep_agreeing_page(page, before)
     for path in written:
         print(f"wrote {path}")
     return 0
+
+
+def keep_agreeing_page(page: Path, before: str | None) -> None:
+    """Put the earlier ``report.html`` back when the rebuilt one agrees with it by its data
+    (:func:`casadi_model.golden.compare_html`): figure data computed again on another CPU
+    differs in its last digits, and the committed page should not churn."""
+    if before is None or not page.is_file():
+        return
+    from .golden import DIRECT, compare_html
+    from .results import atomic_write_text
+
+    if not compare_html(page.read_text(encoding="utf-8"), before, DIRECT, page.name):
+        atomic_write_text(page, before)
 
 
 def cmd_golden(args) -> int:
