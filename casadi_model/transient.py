@@ -55,549 +55,73 @@ Examples
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
-from .assembly import HEAD_PARAMETERS, ModelKey, model_for, model_key, parameter_vector
-from .crank import _kinematics_functions, shaking_force_direction
-from .errors import ModelError, SolverError, StudyError, integrator_failure
+from .assembly import model_for, parameter_vector
+from .clearance_points import RADIAL, ClearancePoint, clearance_function, clearance_points_from
+from .crank import shaking_force_direction
+from .errors import SolverError, integrator_failure
 from .lazy import lazy_module
-from .loads import load_force_expr
 from .modal import ModalResult
 from .progress import progress
 from .pump import Pump
 from .response import DOF_COLUMNS, modal_damping_matrix, modal_of
+from .speed_profile import SpeedProfile, profile_exprs, profile_function, speed_profile_from
 from .sweeps.forces import driven_modes
+from .transient_model import (
+    CVODES_OPTIONS,
+    EXACT_HARMONICS,
+    TOLERANCES,
+    TransientModel,
+    damping_expr,
+    equations_of_motion,
+    force_harmonics,
+    integrator_for,
+    piston_force_expr,
+    transient_model,
+    transient_model_for,
+)
 from .transient_peaks import Peak, PeakTracker, Resolution, fastest_period_s, fine_factor
+
+# the profile, the clearance points and the model moved to their own modules; their names stay
+# importable from here
+__all__ = [
+    "CHUNKS",
+    "CVODES_OPTIONS",
+    "EXACT_HARMONICS",
+    "MAX_CHUNK_STEPS",
+    "RADIAL",
+    "TOLERANCES",
+    "ClearancePoint",
+    "SpeedProfile",
+    "Transient",
+    "TransientModel",
+    "clearance_function",
+    "clearance_points_from",
+    "crossings",
+    "damping_expr",
+    "equations_of_motion",
+    "force_harmonics",
+    "initial_state",
+    "integrator_for",
+    "phase_of",
+    "piston_force_expr",
+    "profile_exprs",
+    "profile_function",
+    "speed_profile_from",
+    "transient",
+    "transient_model",
+    "transient_model_for",
+]
 
 pd = lazy_module("pandas")
 
-RADIAL = ("radial_xy", "radial")
-EXACT_HARMONICS = (1, 2)
 CHUNKS = 50
 #: integration steps in one CVODES call at most (bounds memory on a long, finely resolved run)
 MAX_CHUNK_STEPS = 20000
-# The ODE is not stiff (natural frequencies <= 200 rad/s, excitation 2 x 361 rad/s): Adams with
-# functional iteration is about 3x faster than CVODES's default BDF at the same tolerances
-# (benchmarks/bench_transient.py).
-CVODES_OPTIONS = {
-    "linear_multistep_method": "adams",
-    "nonlinear_solver_iteration": "functional",
-    "disable_internal_warnings": True,  # a failure is one line of ours, not SUNDIALS prints
-    "show_eval_warnings": False,  # nor CasADi's warnings of the right-hand side's NaNs
-}
-#: CVODES tolerances of a transient unless a study sets its own (``tolerances``)
-TOLERANCES = {"reltol": 1e-12, "abstol": 1e-15}
-_M_R, _R, _L, _B = (
-    HEAD_PARAMETERS.index(f"excitation.{k}")
-    for k in ("reciprocating_mass", "crank_radius", "rod_length", "cylinder_offset")
-)
-
-
-@dataclass(frozen=True)
-class SpeedProfile:
-    """A piecewise-linear crank speed: knots ``t_s`` (s, increasing) and ``speed_rad_s``.
-
-    Examples
-    --------
-    >>> p = SpeedProfile((0.0, 1.0, 2.0), (0.0, 10.0, 10.0))
-    >>> p.speed([0.5, 1.5]).tolist(), p.angle([1.0, 2.0]).tolist()
-    ([5.0, 10.0], [5.0, 15.0])
-    """
-
-    t_s: tuple[float, ...]
-    speed_rad_s: tuple[float, ...]
-
-    @property
-    def size(self) -> int:
-        return len(self.t_s)
-
-    @property
-    def duration_s(self) -> float:
-        return float(self.t_s[-1] - self.t_s[0])
-
-    def parameters(self) -> np.ndarray:
-        """``[t_k..., Omega_k...]``, the profile's entries of the integrator parameter."""
-        return np.concatenate([np.asarray(self.t_s, float), np.asarray(self.speed_rad_s, float)])
-
-    def _evaluate(self, t, output: int) -> np.ndarray:
-        t = np.atleast_1d(np.asarray(t, dtype=float))
-        f = profile_function(self.size).map(t.size)
-        res = f(t[None, :], np.asarray(self.t_s, float), np.asarray(self.speed_rad_s, float))
-        return np.asarray(res[output]).ravel()
-
-    def angle(self, t) -> np.ndarray:
-        """Crank angle (rad) at times ``t``, TDC at the first knot."""
-        return self._evaluate(t, 0)
-
-    def speed(self, t) -> np.ndarray:
-        """Crank speed (rad/s) at times ``t`` (held at the end values outside the knots)."""
-        return self._evaluate(t, 1)
-
-    def acceleration(self, t) -> np.ndarray:
-        """Angular acceleration (rad/s^2) at times ``t``."""
-        return self._evaluate(t, 2)
-
-
-def clearance_points_from(entries, source, key: str = "clearance") -> tuple:
-    """:class:`ClearancePoint` s from a study's ``[{name, point_m, direction, gap_m}, ...]``:
-    directions a non-zero 3-vector or ``radial_xy`` / ``radial``, names unique (a one-line
-    :class:`StudyError` naming ``key[i].direction`` or ``key[i].name`` otherwise).
-
-    Parameters
-    ----------
-    entries : list of dict
-        The study's ``clearance`` entries (SI).
-    source : str
-        The study file (for messages).
-    key : str
-        The key of the list (for messages).
-
-    Returns
-    -------
-    tuple of ClearancePoint
-
-    Examples
-    --------
-    >>> p, = clearance_points_from([{"name": "top", "point_m": [0, 0, 0.09],
-    ...                              "direction": "radial_xy", "gap_m": 0.006}], "s.yaml")
-    >>> p.name, p.gap_m
-    ('top', 0.006)
-    """
-    out, seen = [], set()
-    for i, c in enumerate(entries):
-        d, k = c["direction"], f"{key}[{i}]"
-        if isinstance(d, str) and d not in RADIAL:
-            raise StudyError(source, k + ".direction", "a 3-vector or 'radial_xy' or 'radial'", d)
-        with np.errstate(over="ignore"):
-            length = 1.0 if isinstance(d, str) else np.linalg.norm(np.asarray(d, dtype=float))
-        if not 0 < length < np.inf:
-            raise StudyError(
-                source,
-                k + ".direction",
-                "a non-zero 3-vector of finite length",
-                None,
-                message=f"expected a non-zero 3-vector of finite length, got length {length:.3g} "
-                "(only its direction counts: scale it)",
-            )
-        if c["name"] in seen:
-            raise StudyError(source, k + ".name", "a name not used before", c["name"])
-        seen.add(c["name"])
-        direction = d if isinstance(d, str) else tuple(float(v) for v in d)
-        out.append(
-            ClearancePoint(
-                c["name"], tuple(float(v) for v in c["point_m"]), direction, float(c["gap_m"])
-            )
-        )
-    return tuple(out)
-
-
-def speed_profile_from(knots, source, key: str = "profile") -> SpeedProfile:
-    """A :class:`SpeedProfile` from a study's ``[{t_s, speed_rad_s}, ...]`` (validated SI
-    numbers); the times must increase strictly (a one-line :class:`StudyError` naming
-    ``key[i].t_s`` otherwise).
-
-    Parameters
-    ----------
-    knots : list of dict
-        The study's ``profile`` knots (SI).
-    source : str
-        The study file (for messages).
-    key : str
-        The key of the list (for messages).
-
-    Returns
-    -------
-    SpeedProfile
-
-    Examples
-    --------
-    >>> speed_profile_from([{"t_s": 0, "speed_rad_s": 0}, {"t_s": 0.3, "speed_rad_s": 361}],
-    ...                    "s.yaml").t_s
-    (0.0, 0.3)
-    """
-    for i in range(1, len(knots)):
-        if not knots[i]["t_s"] > knots[i - 1]["t_s"]:
-            raise StudyError(
-                source,
-                f"{key}[{i}].t_s",
-                f"a time > {knots[i - 1]['t_s']:g} s (times must increase)",
-                knots[i]["t_s"],
-            )
-    return SpeedProfile(
-        tuple(float(k["t_s"]) for k in knots), tuple(float(k["speed_rad_s"]) for k in knots)
-    )
-
-
-def profile_exprs(t, t_k, w_k):
-    """``(theta, Omega, dOmega/dt)`` of a piecewise-linear speed as SX of ``t`` and the knots.
-
-    ``Omega = w_0 + sum_i (s_i - s_{i-1}) ramp(t - t_i)`` with ``s_i`` the slope after knot
-    ``i`` (0 before the first and after the last knot), ``theta`` its integral from ``t_0``.
-
-    Parameters
-    ----------
-    t : casadi.SX
-        Time (s).
-    t_k, w_k : casadi.SX
-        Knot times (s) and speeds (rad/s).
-
-    Returns
-    -------
-    theta, omega, alpha : casadi.SX
-        Crank angle (rad), speed (rad/s) and acceleration (rad/s^2).
-    """
-    n = t_k.numel()
-    slopes = [(w_k[i + 1] - w_k[i]) / (t_k[i + 1] - t_k[i]) for i in range(n - 1)] + [0]
-    theta, omega, alpha = w_k[0] * (t - t_k[0]), w_k[0], 0
-    previous = 0
-    for i in range(n):
-        jump = slopes[i] - previous
-        ramp = ca.fmax(t - t_k[i], 0)
-        theta += jump * ramp**2 / 2
-        omega += jump * ramp
-        alpha += jump * ca.if_else(t >= t_k[i], 1, 0)
-        previous = slopes[i]
-    return theta, omega, alpha
-
-
-@functools.cache
-def profile_function(n_knots: int) -> ca.Function:
-    """``(t, t_k, Omega_k) -> (theta, Omega, alpha)`` for a profile of ``n_knots`` knots.
-
-    Parameters
-    ----------
-    n_knots : int
-        Knots of the profile.
-
-    Returns
-    -------
-    casadi.Function
-        Cached per knot count.
-    """
-    t, t_k, w_k = ca.SX.sym("t"), ca.SX.sym("t_k", n_knots), ca.SX.sym("w_k", n_knots)
-    return ca.Function(
-        "speed_profile",
-        [t, t_k, w_k],
-        list(profile_exprs(t, t_k, w_k)),
-        ["t", "t_k", "Omega_k"],
-        ["theta", "Omega", "alpha"],
-    )
-
-
-def piston_force_expr(model, theta, omega, alpha, force: str = "exact"):
-    """Generalised piston force (6-vector SX, N and N m) at angle, speed and acceleration.
-
-    Parameters
-    ----------
-    model : PumpModel
-        The symbolic model.
-    theta, omega, alpha : casadi.SX
-        Crank angle (rad), speed (rad/s) and acceleration (rad/s^2).
-    force : {"exact", "harmonics"}
-        The exact slider-crank inertia force, or the pump's harmonics at the instantaneous
-        speed.
-
-    Returns
-    -------
-    casadi.SX
-        The 6-vector (N, N m).
-    """
-    p = model.p
-    direction = shaking_force_direction(p[_B])
-    if force == "exact":
-        # s, ds/dtheta, d2s/dtheta2 of the exact kinematics (crank.py's one formula, Omega = 1)
-        _, ds, dds = _kinematics_functions()["exact"](theta, p[_R], p[_L], 1)
-        crank = p[_M_R] * (dds * omega**2 + ds * alpha) * direction
-        if not model.load_harmonics:
-            return crank
-        crank = crank * model.crank_flag
-        for j, h in enumerate(model.load_harmonics):  # Re((F_re + i F_im) exp(i h theta))
-            re, im = load_force_expr(model.load_parameters(j))
-            crank += re * ca.cos(h * theta) - im * ca.sin(h * theta)
-        return crank
-    F = ca.substitute(model.F_h, model.speed, omega)
-    total = ca.SX.zeros(6)
-    for j, h in enumerate(model.harmonics):
-        total += F[:, j] * ca.cos(h * theta)
-        if model.load_harmonics:  # the loads' phases
-            total -= model.F_h_im[:, j] * ca.sin(h * theta)
-    return total
-
-
-def force_harmonics(pump: Pump, force: str) -> tuple[int, ...]:
-    """Harmonics of a force model: 1 and 2 for ``exact``, the pump's for ``harmonics``, with
-    the harmonics of its extra loads.
-
-    Parameters
-    ----------
-    pump : Pump
-        The pump.
-    force : {"exact", "harmonics"}
-        The force model.
-
-    Returns
-    -------
-    tuple of int
-    """
-    e = pump.excitation
-    if force != "exact":
-        return tuple(e.solved_harmonics)
-    return EXACT_HARMONICS + tuple(sorted(set(e.load_harmonics) - set(EXACT_HARMONICS)))
-
-
-def damping_expr(model, C):
-    """The viscous damping of the equations of motion: ``C`` plus the springs' own dampers
-    (``C_springs``, when the pump's springs are damped).
-
-    Parameters
-    ----------
-    model : PumpModel
-        The symbolic model.
-    C : casadi.SX
-        Extra viscous damping (e.g. modal), 6 x 6.
-
-    Returns
-    -------
-    casadi.SX
-        The 6 x 6 viscous damping matrix.
-    """
-    return C + model.C_springs if model.damped else C
-
-
-def equations_of_motion(model, z, theta, omega, alpha, C, force: str = "exact"):
-    """``(dz/dt, [work rate, dissipation rate])`` as SX, at crank angle, speed, acceleration.
-
-    ``z = [x, x']``; ``M x'' = F_g + F_p(theta, Omega, alpha) - K x - C x'``. Any of
-    ``theta, omega, alpha`` may be expressions of time (:func:`profile_exprs`) or states /
-    decision variables of a collocation.
-
-    Parameters
-    ----------
-    model : PumpModel
-        The symbolic model.
-    z : casadi.SX
-        The state ``[x, x']`` (12).
-    theta, omega, alpha : casadi.SX
-        Crank angle, speed and acceleration.
-    C : casadi.SX
-        Extra viscous damping, 6 x 6.
-    force : {"exact", "harmonics"}
-        The force model.
-
-    Returns
-    -------
-    dz : casadi.SX
-        ``dz/dt`` (12).
-    rates : casadi.SX
-        The work rate of the piston force and the dissipation rate (W).
-    """
-    x, v = z[:6], z[6:]
-    applied = model.F_g + piston_force_expr(model, theta, omega, alpha, force)
-    damper = damping_expr(model, C) @ v
-    rhs = ca.vertcat(v, ca.solve(model.M, applied - model.K @ x - damper))
-    return rhs, ca.vertcat(ca.dot(applied, v), ca.dot(v, damper))
-
-
-class TransientModel:
-    """SX equations of motion of a pump driven through a profile of ``n_knots`` knots.
-
-    Attributes
-    ----------
-    z : 12-state ``[x, x']``; t : time; p : the model's parameter vector;
-    t_k, w_k : profile knots; C : 6x6 damping matrix symbol (``vec(C)`` is an input)
-    rhs : SX ``dz/dt``; quad : SX ``[work of F_g + F_p, dissipation x'^T C x']`` (W)
-    functions : ``rhs`` (z, t, p, t_k, w_k, C) -> dz, ``transmitted`` (z, p, C) -> (f, |f|)
-    """
-
-    def __init__(self, key: ModelKey, n_knots: int, force: str):
-        model = model_for(key)
-        self.model, self.force, self.n_knots = model, force, n_knots
-        self.z, self.t = ca.SX.sym("z", 12), ca.SX.sym("t")
-        self.t_k, self.w_k = ca.SX.sym("t_k", n_knots), ca.SX.sym("w_k", n_knots)
-        self.C = ca.SX.sym("C", 6, 6)
-        self.p = model.p
-        x, v = self.z[:6], self.z[6:]
-        theta, omega, alpha = profile_exprs(self.t, self.t_k, self.w_k)
-        self.rhs, self.quad = equations_of_motion(model, self.z, theta, omega, alpha, self.C, force)
-        damper = damping_expr(model, self.C) @ v
-        f = (model.K @ (x - model.x_static) + damper)[0:3]
-        args, names = (
-            [self.z, self.t, self.p, self.t_k, self.w_k, self.C],
-            ["z", "t", "p", "t_k", "Omega_k", "C"],
-        )
-        self.functions = {
-            "rhs": ca.Function("transient_rhs", args, [self.rhs], names, ["dz"]),
-            "transmitted": ca.Function(
-                "transmitted",
-                [self.z, self.p, self.C],
-                [f, ca.norm_2(f)],
-                ["z", "p", "C"],
-                ["f", "f_N"],
-            ),
-        }
-
-    def parameter_symbol(self):
-        """``[p, t_k, Omega_k, vec(C), t_offset]``: the integrator's parameter vector."""
-        return ca.vertcat(self.p, self.t_k, self.w_k, ca.vec(self.C), self.t_offset)
-
-    @functools.cached_property
-    def t_offset(self):
-        return ca.SX.sym("t_offset")
-
-
-@functools.lru_cache(maxsize=32)
-def transient_model(key: ModelKey, n_knots: int, force: str = "exact") -> TransientModel:
-    """A cached :class:`TransientModel` of the model of ``key``
-    (:func:`~casadi_model.assembly.model_key`).
-
-    Parameters
-    ----------
-    key : ModelKey
-        The model's key.
-    n_knots : int
-        Knots of the speed profile.
-    force : {"exact", "harmonics"}
-        The force model.
-
-    Returns
-    -------
-    TransientModel
-    """
-    return TransientModel(key, n_knots, force)
-
-
-def transient_model_for(pump: Pump, profile: SpeedProfile, force: str = "exact"):
-    """The cached :class:`TransientModel` of a pump (its whole model: inclined springs, loads,
-    spring dampers), profile size and force model.
-
-    Parameters
-    ----------
-    pump : Pump
-        The pump.
-    profile : SpeedProfile
-        Its speed profile (the knot count sizes the model).
-    force : {"exact", "harmonics"}
-        The force model.
-
-    Returns
-    -------
-    TransientModel
-
-    Raises
-    ------
-    ModelError
-        When a spring has a hysteretic loss factor: it has no time-domain form (give the
-        spring viscous ``c`` instead, or use a steady-state kind).
-    """
-    lossy = [s.name for s in pump.springs if s.loss_factor]
-    if lossy:
-        raise ModelError(
-            f"{pump.source}: springs {', '.join(lossy)}: a hysteretic loss_factor has no "
-            "time-domain form, so a transient cannot integrate it; give the springs viscous "
-            "c instead, or use kind response/sweep"
-        )
-    return transient_model(model_key(pump), profile.size, force)
-
-
-def integrator_for(
-    tm: TransientModel,
-    tau_grid,
-    reltol: float = TOLERANCES["reltol"],
-    abstol: float = TOLERANCES["abstol"],
-    options: dict | None = None,
-) -> ca.Function:
-    """CVODES integrator of the transient over ``tau_grid`` (starting at 0), time
-    ``t = t_offset + tau``; parameter :meth:`TransientModel.parameter_symbol`; quadratures
-    ``[work, dissipated]`` (J) from the start of the call; ``options`` CVODES options over
-    :data:`CVODES_OPTIONS` (Adams, functional iteration).
-
-    Parameters
-    ----------
-    tm : TransientModel
-        The transient model.
-    tau_grid : array_like
-        Output times from the start of the call (s), from 0.
-    reltol, abstol : float
-        CVODES tolerances.
-    options : dict, optional
-        CVODES options over :data:`CVODES_OPTIONS`.
-
-    Returns
-    -------
-    casadi.Function
-    """
-    tau = ca.SX.sym("tau")
-    t = tm.t_offset + tau
-    dae = {
-        "x": tm.z,
-        "t": tau,
-        "p": tm.parameter_symbol(),
-        "ode": ca.substitute(tm.rhs, tm.t, t),
-        "quad": ca.substitute(tm.quad, tm.t, t),
-    }
-    grid = [float(s) for s in np.asarray(tau_grid, dtype=float)]
-    opts = {
-        "reltol": reltol,
-        "abstol": abstol,
-        "max_num_steps": 10_000_000,
-        **CVODES_OPTIONS,
-        **(options or {}),
-    }
-    return ca.integrator("pump_transient", "cvodes", dae, grid[0], grid[1:], opts)
-
-
-@dataclass(frozen=True)
-class ClearancePoint:
-    """A point of the pump (``point_m`` from the CoM, pump frame) and its gap to the shell.
-
-    ``direction``: a unit 3-vector (one-sided gap along it) or ``radial_xy`` / ``radial``.
-    """
-
-    name: str
-    point_m: tuple[float, float, float]
-    direction: tuple[float, float, float] | str
-    gap_m: float
-
-    @property
-    def column(self) -> str:
-        return f"{self.name}_excursion_m"
-
-
-def clearance_function(points: tuple[ClearancePoint, ...]) -> ca.Function:
-    """``u (6, displacement from static) -> excursions (n_points)`` as a CasADi Function.
-
-    Parameters
-    ----------
-    points : tuple of ClearancePoint
-        The clearance points.
-
-    Returns
-    -------
-    casadi.Function
-
-    Examples
-    --------
-    >>> pt = ClearancePoint("top", (0.0, 0.0, 0.1), "radial_xy", 0.005)
-    >>> f = clearance_function((pt,))
-    >>> float(f([0.001, 0, 0, 0, 0.01, 0]))  # x + thy * z = 0.001 + 0.001
-    0.002
-    """
-    u = ca.SX.sym("u", 6)
-    out = []
-    for pt in points:
-        d = u[0:3] + ca.cross(u[3:6], ca.DM(pt.point_m))
-        if pt.direction == "radial_xy":
-            out.append(ca.norm_2(d[0:2]))
-        elif pt.direction == "radial":
-            out.append(ca.norm_2(d))
-        else:
-            n = np.asarray(pt.direction, dtype=float)
-            out.append(ca.dot(d, ca.DM(n / np.linalg.norm(n))))
-    return ca.Function("clearance", [u], [ca.vertcat(*out)], ["u"], ["excursion_m"])
 
 
 def crossings(profile: SpeedProfile, modal: ModalResult, driven, harmonics) -> list[dict]:
@@ -800,6 +324,35 @@ def _integrate_chunks(
     return np.hstack(zs).T, np.hstack(qs).T
 
 
+def _output_grid(profile: SpeedProfile, samples: int, modal: ModalResult, harmonics):
+    """The output times, the fastest period resolved and the integration steps per output step."""
+    t = np.linspace(profile.t_s[0], profile.t_s[-1], samples)
+    period = fastest_period_s(modal.omega_rad_s, harmonics, float(np.max(profile.speed_rad_s)))
+    return t, period, fine_factor((t[-1] - t[0]) / (samples - 1), period)
+
+
+def _excursions(points: tuple, u: np.ndarray) -> np.ndarray:
+    """Each clearance point's excursion (columns) at the displacements ``u`` (rows)."""
+    n = u.shape[0]
+    return np.asarray(clearance_function(points).map(n)(u.T)).T if points else np.zeros((n, 0))
+
+
+def _crossings_of(pump: Pump, profile: SpeedProfile, modal: ModalResult, harmonics) -> list:
+    """The resonance crossings of the modes the piston force drives (:func:`crossings`)."""
+    direction = np.asarray(ca.evalf(shaking_force_direction(pump.excitation.cylinder_offset)))
+    return crossings(profile, modal, driven_modes(modal, direction), harmonics)
+
+
+def _peaks_of(tracker, profile: SpeedProfile) -> list:
+    """The tracker's peaks with the speed and acceleration at their times (none without)."""
+    if not tracker:
+        return []
+    return [
+        Peak(v, tp, float(profile.speed([tp])[0]), float(profile.acceleration([tp])[0]))
+        for v, tp in tracker.peaks
+    ]
+
+
 def transient(
     pump: Pump,
     profile: SpeedProfile,
@@ -842,12 +395,10 @@ def transient(
     modal = modal_of(pump)
     C = modal_damping_matrix(modal, damping_ratio)
     static = model.evaluate("static_displacement", p).ravel()
-    t = np.linspace(profile.t_s[0], profile.t_s[-1], samples)
     params = np.concatenate([p, profile.parameters(), C.ravel(order="F")])
     points = tuple(clearance)
     harmonics = force_harmonics(pump, force)
-    period = fastest_period_s(modal.omega_rad_s, harmonics, float(np.max(profile.speed_rad_s)))
-    fine = fine_factor((t[-1] - t[0]) / (samples - 1), period)
+    t, period, fine = _output_grid(profile, samples, modal, harmonics)
     tracker = PeakTracker(clearance_function(points), static, len(points)) if points else None
     Z, Q = _integrate_chunks(
         tm,
@@ -860,14 +411,9 @@ def transient(
         tracker,
     )
     u = Z[:, :6] - static
-    exc = (
-        np.asarray(clearance_function(points).map(samples)(u.T)).T
-        if points
-        else np.zeros((samples, 0))
-    )
+    exc = _excursions(points, u)
     _, f_N = tm.functions["transmitted"].map(samples)(Z.T, p, C)
-    direction = np.asarray(ca.evalf(shaking_force_direction(pump.excitation.cylinder_offset)))
-    cross = crossings(profile, modal, driven_modes(modal, direction), harmonics)
+    cross = _crossings_of(pump, profile, modal, harmonics)
     return Transient(
         t,
         profile.speed(t),
@@ -883,11 +429,6 @@ def transient(
         modal.mass_matrix,
         model.evaluate("stiffness_matrix", p),
         profile.acceleration(t),
-        peaks=[
-            Peak(v, tp, float(profile.speed([tp])[0]), float(profile.acceleration([tp])[0]))
-            for v, tp in tracker.peaks
-        ]
-        if tracker
-        else [],
+        peaks=_peaks_of(tracker, profile),
         resolution=Resolution(float((t[-1] - t[0]) / (samples - 1)), period, fine),
     )
