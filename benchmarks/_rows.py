@@ -83,7 +83,7 @@ def _optimise_pairs() -> list[Pair]:
     return pairs
 
 
-#: Every headline figure of issue 9, its reference measured in the same run, and its goal.
+#: Every headline speed figure, its reference measured in the same run, and its goal.
 PAIRS: list[Pair] = [
     Pair("gas.harmonics_3600", "gas.ref_numpy_slope_3600", Goal("value", "<=", 0.010, "<= 10 ms")),
     Pair("metrics.modal_extra", "metrics.ref_modal_analysis", Goal("value", "<=", 0.5, "<= 0.5 s")),
@@ -149,7 +149,7 @@ PAIRS: list[Pair] = [
     ),
     Pair("update.optimum_rel_diff", None, Goal("value", "<=", 1e-5, "same optimum (1e-5)")),
     Pair("update.from_frf_4x12x2000", None, Goal("value", "<=", 5.0, "<= 5 s")),
-    # the everyday loop (issue 15, section 4; benchmarks/bench_loop.py)
+    # the everyday loop: make test, check of every study, a fresh clone (benchmarks/bench_loop.py)
     Pair("make_test", None, Goal("value", "<=", 180.0, "<= 180 s")),
     Pair("fresh_clone.total", None, Goal("value", "<=", 90.0, "<= 90 s cold")),
     Pair("fresh_clone.venv", "fresh_clone.total"),

@@ -1,4 +1,4 @@
-"""Benchmark (not a test): the gas torque and the mount metrics (issue 18).
+"""Benchmark (not a test): the gas torque and the mount metrics.
 
 Run from the repository root::
 

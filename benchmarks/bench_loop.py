@@ -1,4 +1,4 @@
-"""The everyday loop (issue 15, section 4): ``make test``, ``casadi-model check`` of every study,
+"""The everyday loop: ``make test``, ``casadi-model check`` of every study,
 and a cold ``make reproduce`` in a fresh clone split into its parts.
 
 Rows (each with the user + system CPU time of the command's processes in its note, since on a

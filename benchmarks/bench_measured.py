@@ -1,4 +1,4 @@
-"""Measured data in (issue 17): the virtual tap test and model updating, timed.
+"""Measured data in: the virtual tap test and model updating, timed.
 
 * ``frf.lines_4x12x10000``: :func:`casadi_model.frf.frf_lines` of the tap-test pump, 4 inputs x
   12 sensors x 10,000 lines (goal <= 1 s), beside ``frf.ref_numpy_batched_solve`` (numpy's

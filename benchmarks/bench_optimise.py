@@ -16,7 +16,7 @@ from the pump's point, on this machine):
 
 Cases: the paper's two optimisations, and speed-band studies (mean transmitted force over
 21 and 300 speeds of 2800-3600 rpm, five rigidities). ``optimise.<case>`` rows put IPOPT's
-speed-up over ``slsqp_fd`` beside the goal of issue 9; ``optimise.verification_grid.<study>``
+speed-up over ``slsqp_fd`` beside its goal (``GOALS``); ``optimise.verification_grid.<study>``
 rows time the budgeted proof grid of each ``opt_*`` study (goal <= 1 s).
 
 Run: ``.venv/bin/python benchmarks/bench_optimise.py`` (prints one row per measurement).
@@ -281,7 +281,7 @@ GOALS = {
     "opt_position": 1.0,
     "band21_transmitted_mean": 10.0,
     "band300_transmitted_mean": 10.0,
-}  # issue 9: IPOPT speed-up over SLSQP-FD (numpy port)
+}  # the goal: IPOPT's speed-up over SLSQP-FD (numpy port)
 
 
 def goal_rows(rows) -> list[dict]:
@@ -316,7 +316,7 @@ def goal_rows(rows) -> list[dict]:
 
 def verification_rows() -> list[dict]:
     """Wall time of the budgeted proof grid of each ``opt_*`` study and of 4 and 5 variables
-    over a 101-speed band (the issue's examples: 21^4 x 101 = 19.6 M and 21^5 x 101 = 412 M
+    over a 101-speed band (the examples: 21^4 x 101 = 19.6 M and 21^5 x 101 = 412 M
     evaluations unbudgeted, 62 s and killed at 120 s / 12.7 GB before)."""
     from casadi_model.loader import load_study
     from casadi_model.optimise.settings import settings_from

@@ -13,7 +13,7 @@ against pymoo's NSGA-II on the same model functions.
 * both fronts' hypervolumes (:func:`casadi_model.pareto.hypervolume`) from the same reference
   point, the IPOPT nadir plus 10 % of the range.
 
-Goals (issue 19): the IPOPT hypervolume at least NSGA-II's, in at most 1/20 of its time; a
+Goals: the IPOPT hypervolume at least NSGA-II's, in at most 1/20 of its time; a
 30-point front in at most 5 s.
 
 Run: ``.venv/bin/python benchmarks/bench_pareto.py`` (one row per measurement).

@@ -4,7 +4,7 @@ Run from the repository root::
 
     .venv/bin/python benchmarks/bench_transient.py
 
-Goal (issue 12): a 3 s start-stop transient (0 -> 361 rad/s in 0.3 s, 1.2 s at speed,
+Goal: a 3 s start-stop transient (0 -> 361 rad/s in 0.3 s, 1.2 s at speed,
 coast-down in 1.5 s; about 170 crank cycles at 57 Hz) in <= 1 s of integration. Rows:
 
 * ``transient.integrate_3s.<method>``: CVODES integration only (integrators built beforehand),
@@ -20,7 +20,7 @@ coast-down in 1.5 s; about 170 crank cycles at 57 Hz) in <= 1 s of integration. 
 * ``transient.optimise_clearance``: ``studies/opt_clearance.yaml`` end to end as the CLI runs
   it (settings, the NLP with the clearance during start and stop, the reference solve, the
   dense CVODES re-simulation and bound tightening, the sag price re-solve, tables and notes);
-  goal (issue 12) <= 30 s on 2 cores. One run (not best of three).
+  goal <= 30 s on 2 cores. One run (not best of three).
 """
 
 from __future__ import annotations

@@ -260,13 +260,13 @@ def write_csv_atomic(frame: pd.DataFrame, path: Path) -> None:
 
 
 def print_optimise_table(rows) -> None:
-    """Issue 9 (optimisation): each figure beside its reference and its goal, one table.
+    """The optimisation figures: each figure beside its reference and its goal, one table.
 
     ``cli_run.opt_*`` (end to end, goal <= 1 s), ``optimise.<case>`` (IPOPT's speed-up over
     SLSQP with finite differences on a numpy port, the exact-gradient SLSQP and CasADi
     sqpmethod beside it) and ``optimise.verification_grid.*`` (goal <= 1 s).
     """
-    print("\noptimisation (issue 9: figure, reference and goal measured in this run)")
+    print("\noptimisation (figure, reference and goal measured in this run)")
     for r in rows:
         b, v = r["benchmark"], r["value"]
         if b.startswith("cli_run.opt_"):

@@ -263,16 +263,17 @@ def test_only_assembly_builds_a_model():
 
 
 def test_no_comment_points_at_an_issue_number():
-    """A reader cannot see the tracker: comments and docstrings say what the code does, not
-    which issue asked for it."""
+    """A reader cannot see the tracker: comments and docstrings (of the package, its tests and
+    its benchmarks) say what the code does or checks, not which issue asked for it."""
     import re
 
     found = []
-    for f in PACKAGE.rglob("*.py"):
-        for k, line in enumerate(f.read_text(encoding="utf-8").splitlines(), 1):
-            if re.search(r"\bissue\s+\d+", line, re.I):
-                found.append(f"{f.relative_to(PACKAGE.parent)}:{k}")
-    assert not found, f"issue numbers in the package: {found}"
+    for folder in ("casadi_model", "tests", "benchmarks"):
+        for f in (PACKAGE.parent / folder).rglob("*.py"):
+            for k, line in enumerate(f.read_text(encoding="utf-8").splitlines(), 1):
+                if re.search(r"\bissue\s+\d+", line, re.I):
+                    found.append(f"{f.relative_to(PACKAGE.parent)}:{k}")
+    assert not found, f"issue numbers in the code: {found}"
 
 
 def test_the_readme_layout_table_names_every_module():

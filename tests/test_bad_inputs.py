@@ -210,7 +210,7 @@ def test_corpus_is_large_and_well_formed():
 
 
 def test_corpus_covers_the_required_categories():
-    """The issue's list of broken inputs, each with at least one corpus file."""
+    """The required categories of broken inputs, each with at least one corpus file."""
     names = set(CASE_IDS)
     required = {
         "YAML syntax error": {"yaml_syntax_error", "yaml_tab_indent"},
@@ -287,7 +287,7 @@ def test_in_process_error_type_and_key(case, tmp_path):
 
 
 #: The exact message (after ``FILE: KEY: ``) of the cases added with the units and jsonschema
-#: validation (issue 8).
+#: validation.
 EXACT_MESSAGES = {
     "sweep_stop_below_start": "expected a speed > start_rad_s (400 rad/s), got 100.0",
     "sweep_one_point_range": "expected a count >= 2 for speeds from 100 to 400 rad/s (count 1 "
@@ -305,7 +305,7 @@ EXACT_MESSAGES = {
     "got '10_000'",
     "yaml11_sexagesimal": "expected a crank speed in rad/s, 0 <= speed <= 1e5, got '6:01'",
     "yaml11_boolean_yes": "expected a gravitational acceleration >= 0 in m/s^2, got 'yes'",
-    # issue 21: file-level attacks, each refused in one line without reading or expanding it
+    # file-level attacks, each refused in one line without reading or expanding it
     "yaml_alias_bomb": "more than 10000 nodes once its aliases are expanded (line 9): "
     "refused (an alias bomb?)",
     "yaml_deep_nesting": "nested deeper than 40 mappings and lists (line 7): refused",
@@ -318,7 +318,7 @@ EXACT_MESSAGES = {
     "springs and excitation, got a plain text of {passwd} characters",
     "key_with_a_newline": "unknown key; expected one of: description, execution, kind, pump, "
     "reproduces, title",
-    # issue 21: inputs that used to run into silently wrong numbers
+    # inputs that used to run into silently wrong numbers
     "helical_poisson_impossible": "expected E and G with a Poisson's ratio nu = E / (2 G) - 1 "
     "in (-1, 0.5], got nu = 5e+04 (E 1e+13 Pa, G 1e+08 Pa)",
     "helical_total_below_active": "expected total coils >= active_coils (6), got 4",
@@ -337,7 +337,7 @@ EXACT_MESSAGES = {
     "spring_design_bounds_in_mm": "expected a wire_diameter bound <= 0.1 m (SI: millimetres "
     "written as metres?), got 1.6",
     "tolerance_samples_1e12": "expected a number of samples >= 1 and <= 1e+09, got 1000000000000.0",
-    # issue 21: work sized before it starts (each file sets memory_GB, so the text is stable)
+    # work sized before it starts (each file sets memory_GB, so the text is stable)
     "budget_tolerance_billion_samples": "the work is estimated at 6e+04 s and 0.257 GB (1e+09 "
     "evaluations x 1 speed), above the budget of 300 s and 16 GB: raise it with execution: "
     "{budget_s: 60000, memory_GB: 16} (or --budget 60000), or make the study smaller",

@@ -1,4 +1,4 @@
-"""The designer's machine (issue 11, beyond the core): springs designed by their geometry and
+"""The designer's machine beyond the paper's model: springs designed by their geometry and
 angles, variants of geometry and mounts, sweeps and time histories with extra loads."""
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 """Every kind on one pump that is inclined, loaded and damped, checked against each other and
-against an independent numpy/scipy model (issue 15, section 1).
+against an independent numpy/scipy model written in this file.
 
 The pump is a designer's own (8.2 kg, products of inertia): four coil springs given by wire and
 coil (paper rule), two of them inclined 10 degrees, a discharge tube, viscous dampers on the
@@ -320,7 +320,7 @@ def transient_frame(result):
 def test_a_transient_at_rest_in_equilibrium_stays_there_until_the_speed_rises(tmp_path):
     """Held at zero speed (the load's phase 90 deg: no force at crank angle 0), the pump at
     rest in its static equilibrium feels no force: with a model that dropped the inclined
-    springs the transmitted force at t = 0 would be newtons (issue 15)."""
+    springs the transmitted force at t = 0 would be newtons."""
     profile = [
         {"t_s": 0.0, "speed_rad_s": 0.0},
         {"t_s": 0.02, "speed_rad_s": 0.0},
@@ -371,7 +371,7 @@ def test_a_transient_held_at_speed_settles_on_the_response(runs):
 
 
 def test_a_run_up_agrees_with_an_independent_dop853_integration(tmp_path):
-    """Issue 15's own pump: the package's transient (CVODES on the CasADi model) against the
+    """The inclined, loaded, damped pump: the package's transient (CVODES on the CasADi model) against the
     numpy/scipy model above (DOP853): displacements and the motor-top excursion within 1 %."""
     knots = ((0.0, 0.08, 0.15), (0.0, SPEED, SPEED))
     profile = [{"t_s": t, "speed_rad_s": w} for t, w in zip(*knots)]
@@ -519,7 +519,7 @@ def test_parametric_variant_pump_is_modal_and_response(runs):
     )
 
 
-# ---------------------------------------------------------------- the gas-torque pump (issue 18)
+# ----------------------------------------------------------------------------- the gas-torque pump
 # studies/pumps/gas_baseline.yaml: the paper's pump driven by the gas torque of the shipped R600a
 # cycle (ten harmonics of a moment about z, with their phases) beside the slider crank. Each kind
 # carries the summary key gas_torque; the moment reaches each analysis, checked against a numpy
@@ -657,7 +657,7 @@ def test_gas_tolerance_and_optimise_start_from_the_response(gas_runs):
             prob.close()
 
 
-# ------------------------------------------------------- spring design checks (issue 15, s.3)
+# ------------------------------------- spring design checks (index, Wahl, stress, surge frequency)
 
 
 def coil_closed_forms(static_load, amplitude):
@@ -704,7 +704,7 @@ def independent_axial_loads(zeta=0.3):
 
 
 def test_a_response_of_coil_springs_reports_the_spring_makers_numbers(runs):
-    """Issue 15's done-when: index 9, Wahl factor 1.162 and the coil's surge frequency, with
+    """The coil spring's design numbers: index 9, Wahl factor 1.162 and the coil's surge frequency, with
     the stress of the static plus the dynamic axial load, against the closed forms."""
     _, r = runs
     checks = r["response"].summary["spring_checks"]

@@ -1,4 +1,4 @@
-"""Gas torque from a cylinder-pressure curve (issue 18): formula, work balance, FFT, motor split,
+"""Gas torque from a cylinder-pressure curve: the torque formula, work balance, FFT, motor split,
 pump-file keys and the shipped curve."""
 
 from __future__ import annotations

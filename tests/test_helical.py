@@ -1,4 +1,4 @@
-"""Helical springs from their geometry (issue 11, s.2): the paper's equivalent-rod rule, the
+"""Helical springs from their geometry: the paper's equivalent-rod rule, the
 Haringx equivalent column, and the design checks, against hand calculations and an independent
 numerical solution of the column's equations."""
 

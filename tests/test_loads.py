@@ -1,4 +1,4 @@
-"""Extra harmonic loads (issue 11, s.3): a force at a point, phases, the slider-crank switch."""
+"""Extra harmonic loads: a force at a point, phases, the slider-crank switch."""
 
 from dataclasses import replace
 

@@ -1,4 +1,4 @@
-"""Mount metrics (issue 18): decoupling, mode rotation axes, the torque-roll axis, the elastic
+"""Mount metrics: decoupling, mode rotation axes, the torque-roll axis, the elastic
 centre -- each against an independent construction."""
 
 from __future__ import annotations

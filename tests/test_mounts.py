@@ -1,4 +1,4 @@
-"""Inclined springs (issue 11, s.1) and per-spring damping (s.3) against independent numpy
+"""Inclined springs and per-spring damping against independent numpy
 implementations written here: a rigid-body transformation of each spring's 6x6 stiffness, and a
 direct complex solve of the non-proportionally damped system."""
 
@@ -34,7 +34,7 @@ def np_cross(r):
 
 
 def np_axis_frame(axis, roll=0.0):
-    """The axis rule of the issue, written from its words: own z = axis; own x = pump x
+    """The axis rule of an inclined spring, written from its definition: own z = axis; own x = pump x
     projected onto the plane normal to it (pump y where the axis is along x); y = z x x; then
     roll about z by Rodrigues' formula."""
     z = np.asarray(axis, float) / np.linalg.norm(axis)

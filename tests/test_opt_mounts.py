@@ -1,4 +1,4 @@
-"""Mount metrics in the NLP (issue 18): eigenpairs as variables, decoupling and frequency-window
+"""Mount metrics in the NLP: eigenpairs as variables, decoupling and frequency-window
 constraints, the decoupling and TRA objectives -- each optimum checked by numpy.linalg.eigh."""
 
 from __future__ import annotations
