@@ -23,7 +23,29 @@ from .pump import INERTIA_KEYS, MassProperties, Pump
 
 def mass_properties_from_mapping(raw: dict, file, key: str) -> MassProperties:
     """Mass properties from a pump file's ``mass`` mapping (``m`` + ``inertia`` or ``matrix``),
-    refused unless the inertia tensor is positive definite and obeys the triangle inequality."""
+    refused unless the inertia tensor is positive definite and obeys the triangle inequality.
+
+    Parameters
+    ----------
+    raw : dict
+        The ``mass`` mapping: ``m`` (kg) with ``inertia`` (``Ixx .. Iyz``, kg m^2), or ``matrix``
+        (the 6x6 Eq. 7 mass matrix, SI).
+    file : str or os.PathLike
+        The pump file, named in an error.
+    key : str
+        The key of ``raw`` in the file, named in an error.
+
+    Returns
+    -------
+    MassProperties
+        The mass (kg) and the inertia tensor's entries (kg m^2) about the CoM.
+
+    Raises
+    ------
+    StudyError
+        A matrix not of Eq. 7's form or unsymmetric, a mass <= 0, an inertia tensor not positive
+        definite or its principal moments breaking the triangle inequality.
+    """
     if "matrix" in raw:
         mat = np.asarray(raw["matrix"], dtype=float)
         m = mat[0, 0]
@@ -94,7 +116,23 @@ def mass_properties_from_mapping(raw: dict, file, key: str) -> MassProperties:
 
 
 def check_held(pump: Pump, file, key: str) -> None:
-    """A pump file must hold the pump in all six DOF: K positive definite."""
+    """A pump file must hold the pump in all six DOF: K positive definite.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    file : str or os.PathLike
+        The pump file, named in an error.
+    key : str
+        The key named in an error.
+
+    Raises
+    ------
+    StudyError
+        A stiffness matrix with a non-positive diagonal entry or a (numerically) singular one;
+        the message names the free DOF.
+    """
     k = stiffness_matrix_numeric(pump)
     scale = np.sqrt(np.outer(np.diag(k), np.diag(k)))
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -39,6 +39,11 @@ def eq15_16_rows(modal: ModalResult, order) -> list[dict]:
         Our modes.
     order : sequence of int
         Our mode index of the paper's f1..f6 (:func:`casadi_model.modal.paper_order_baseline`).
+
+    Returns
+    -------
+    list of dict
+        Six rows of :func:`casadi_model.results.comparison_row` (x and theta_y of f1..f3).
     """
     rows = []
     for n in range(3):
@@ -68,6 +73,11 @@ def paper_energy_rows(energy: dict, condition: str = "baseline") -> list[dict]:
         Energy outputs (``paper_kinetic_J``, ``paper_potential_J``...).
     condition : str
         Table 2 column: ``condition1``, ``baseline`` or ``condition2``.
+
+    Returns
+    -------
+    list of dict
+        The KE and PE rows of :func:`casadi_model.results.comparison_row` (J).
     """
     return [
         comparison_row(

@@ -44,7 +44,24 @@ def _first_in_segment(hit: np.ndarray, segment: np.ndarray) -> np.ndarray:
 def extreme_rows(x, columns: dict, start: float, stop: float, bins: int = BINS) -> np.ndarray:
     """Sorted indices of the rows to draw: per bin of ``[start, stop]`` (x ascending), the
     first and last row and the rows of the min and max (also over finite values) of every
-    column of ``columns`` (name -> array like x)."""
+    column of ``columns`` (name -> array like x).
+
+    Parameters
+    ----------
+    x : array_like, shape (n,)
+        The abscissa of the rows, ascending (e.g. time in s).
+    columns : dict
+        Column name -> values (shape of ``x``) whose extremes must survive.
+    start, stop : float
+        The drawn range of ``x`` (its unit).
+    bins : int
+        Number of bins of ``[start, stop]``.
+
+    Returns
+    -------
+    numpy.ndarray of int64
+        Row indices, sorted and distinct.
+    """
     x = np.asarray(x, dtype=float)
     n = x.size
     if n == 0:

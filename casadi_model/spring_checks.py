@@ -68,7 +68,18 @@ SURGE_MARGIN = 0.1
 
 
 def designed(pump: Pump) -> list[int]:
-    """Indices of the springs that give their whole coil geometry."""
+    """Indices of the springs that give their whole coil geometry.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+
+    Returns
+    -------
+    list of int
+        Spring indices whose ``helical`` mapping holds every key of :data:`DESIGN_GEOMETRY_KEYS`.
+    """
     return [
         i
         for i, s in enumerate(pump.springs)
@@ -77,7 +88,20 @@ def designed(pump: Pump) -> list[int]:
 
 
 def spring_axis(pump: Pump, i: int) -> np.ndarray:
-    """The own z axis of spring ``i`` in pump coordinates."""
+    """The own z axis of spring ``i`` in pump coordinates.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    i : int
+        The spring's index.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        Unit vector of the spring's axis (from its tilt and azimuth).
+    """
     tilt, azimuth, _ = pump.springs[i].orientation
     return np.asarray(ca.evalf(axis_from_angles(tilt, azimuth))).ravel()
 
@@ -131,12 +155,42 @@ def spring_check_rows(pump: Pump, amplitudes=None, speed=None, harmonics=None) -
 
 
 def spring_check_frame(pump: Pump, amplitudes=None, speed=None, harmonics=None):
-    """:func:`spring_check_rows` as a table (``spring_checks.csv``), one row per spring."""
+    """:func:`spring_check_rows` as a table (``spring_checks.csv``), one row per spring.
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    amplitudes : sequence of float, optional
+        Dynamic axial load amplitude of each spring (N, zero-peak; by spring index).
+    speed : float, optional
+        Crank speed for the surge ratios (rad/s).
+    harmonics : sequence of int, optional
+        Excitation harmonics for the surge ratios.
+
+    Returns
+    -------
+    pandas.DataFrame
+        The rows of :func:`spring_check_rows` (empty when no spring gives its geometry).
+    """
     return pd.DataFrame(spring_check_rows(pump, amplitudes, speed, harmonics))
 
 
 def steady_amplitudes(pump: Pump, response) -> np.ndarray:
-    """Each spring's axial load amplitude in a steady state, ``sum_h |a . S_h|`` (N)."""
+    """Each spring's axial load amplitude in a steady state, ``sum_h |a . S_h|`` (N).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    response : casadi_model.response.SteadyState
+        A steady state of the pump (its ``spring_forces``, (n_springs, 3, H) complex, N).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_springs,)
+        The amplitudes (N), an upper bound of each spring's peak axial load.
+    """
     return np.array(
         [
             float(np.abs(spring_axis(pump, i) @ response.spring_forces[i]).sum())
@@ -147,7 +201,18 @@ def steady_amplitudes(pump: Pump, response) -> np.ndarray:
 
 def axial_force_function(pump: Pump) -> ca.Function:
     """``(p, u) -> (n_springs,)``: each spring's axial force ``a_i . (K_i u)[0:3]`` for a
-    displacement ``u`` from the static equilibrium (the model's SX spring blocks)."""
+    displacement ``u`` from the static equilibrium (the model's SX spring blocks).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump (its model, :func:`~casadi_model.assembly.model_for`).
+
+    Returns
+    -------
+    casadi.Function
+        ``p`` (parameter vector) and ``u`` (6, m and rad) to ``P`` (n_springs, N).
+    """
     model = model_for(pump)
     u = ca.SX.sym("u", 6)
     out = ca.vertcat(
@@ -160,7 +225,22 @@ def axial_force_function(pump: Pump) -> ca.Function:
 
 
 def transient_amplitudes(pump: Pump, x: np.ndarray, static: np.ndarray) -> np.ndarray:
-    """Each spring's largest axial force excursion over a trajectory ``x`` (n, 6) (N)."""
+    """Each spring's largest axial force excursion over a trajectory ``x`` (n, 6) (N).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    x : numpy.ndarray, shape (n, 6)
+        Positions along the trajectory (m, rad).
+    static : numpy.ndarray, shape (6,)
+        The static equilibrium (m, rad).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_springs,)
+        The largest ``|axial force - static axial force|`` of each spring (N).
+    """
     u = np.asarray(x, float) - np.asarray(static, float)[None, :]
     f = axial_force_function(pump).map(u.shape[0])
     forces = np.asarray(f(parameter_vector(pump), u.T))  # (n_springs, n)
@@ -169,7 +249,18 @@ def transient_amplitudes(pump: Pump, x: np.ndarray, static: np.ndarray) -> np.nd
 
 def check_summary(frame) -> dict:
     """``{spring: {spring_index, wahl_factor, max_stress_Pa, stress_ratio, goodman_factor,
-    surge_frequency_Hz, surge_ratio_h<h>..., buckling_ratio, solid_clearance_m}}``."""
+    surge_frequency_Hz, surge_ratio_h<h>..., buckling_ratio, solid_clearance_m}}``.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame
+        The table of :func:`spring_check_frame`.
+
+    Returns
+    -------
+    dict
+        Per spring name its check values (SI units, ratios dimensionless).
+    """
     out = {}
     for _, row in frame.iterrows():
         surge = [c for c in frame.columns if c.startswith("surge_ratio_h")]
@@ -180,7 +271,18 @@ def check_summary(frame) -> dict:
 
 def broken_limits(rows) -> list[str]:
     """One sentence per broken limit of each spring (empty when every check passes); ``rows``
-    from :func:`spring_check_rows` (or its frame)."""
+    from :func:`spring_check_rows` (or its frame).
+
+    Parameters
+    ----------
+    rows : list of dict or pandas.DataFrame
+        The checks of each spring.
+
+    Returns
+    -------
+    list of str
+        The sentences (stresses in MPa, lengths in mm).
+    """
     if hasattr(rows, "to_dict"):
         rows = rows.to_dict("records")
     out = []
@@ -218,14 +320,40 @@ def broken_limits(rows) -> list[str]:
 
 
 def steady_frame(pump: Pump, response):
-    """The checks with the dynamic load of a steady state (response, sweep, time history)."""
+    """The checks with the dynamic load of a steady state (response, sweep, time history).
+
+    Parameters
+    ----------
+    pump : Pump
+        The pump.
+    response : casadi_model.response.SteadyState
+        A steady state of the pump (its spring forces, speed and harmonics).
+
+    Returns
+    -------
+    pandas.DataFrame
+        The table of :func:`spring_check_frame`.
+    """
     amplitudes = steady_amplitudes(pump, response)
     return spring_check_frame(pump, amplitudes, response.speed_rad_s, response.harmonics)
 
 
 def attach(result, frame):
     """The study result with ``spring_checks`` in its summary, ``spring_checks.csv`` and one
-    warning per broken limit (nothing when no spring gives its geometry)."""
+    warning per broken limit (nothing when no spring gives its geometry).
+
+    Parameters
+    ----------
+    result : casadi_model.results.StudyResult
+        The study result (changed in place).
+    frame : pandas.DataFrame
+        The table of :func:`spring_check_frame`.
+
+    Returns
+    -------
+    casadi_model.results.StudyResult
+        ``result`` itself.
+    """
     if frame.empty:
         return result
     result.summary["spring_checks"] = check_summary(frame)
