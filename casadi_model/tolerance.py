@@ -29,7 +29,6 @@ sample set); :func:`evaluate_chunk` adds the chunk's sampling (:class:`Tolerance
 from __future__ import annotations
 
 import functools
-import itertools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -39,8 +38,59 @@ import numpy as np
 from .assembly import N_TAIL, ModelKey, model_for, tail_start
 from .energy import ENERGY_OUTPUTS, energy_function
 from .lazy import lazy_module
+from .modal_batch import (
+    PERMUTATIONS,
+    batched_modes,
+    driven_mask,
+    mass_physical,
+    risk_mask,
+    stiffness_held,
+    track_to_reference,
+    transmitted_over_band,
+)
 from .sampling import ScatterSpec, saltelli_rows, unit_samples
-from .sweeps.forces import DRIVEN_REL, force_of_speed
+from .sweeps.forces import force_of_speed
+from .tolerance_statistics import (
+    PERCENTILES,
+    Z95,
+    column_statistics,
+    indices_by_entry,
+    sobol_of,
+    wilson_interval,
+)
+
+# the batched modal analysis and the statistics moved to their own modules; their names stay
+# importable from here
+__all__ = [
+    "EXCITATION_SLICE",
+    "FLAG_COLUMNS",
+    "OMEGA_COLUMNS",
+    "OUTPUT_COLUMNS",
+    "PERCENTILES",
+    "PERMUTATIONS",
+    "Z95",
+    "Reference",
+    "TolerancePlan",
+    "band_force_function",
+    "band_forces",
+    "batched_modes",
+    "chunk_frame",
+    "column_statistics",
+    "driven_mask",
+    "evaluate_chunk",
+    "evaluate_parameters",
+    "indices_by_entry",
+    "mass_physical",
+    "point_function",
+    "point_values",
+    "risk_mask",
+    "sobol_of",
+    "stiffness_held",
+    "summarise",
+    "track_to_reference",
+    "transmitted_over_band",
+    "wilson_interval",
+]
 
 pd = lazy_module("pandas")
 
@@ -55,7 +105,6 @@ OUTPUT_COLUMNS = OMEGA_COLUMNS + (
 FLAG_COLUMNS = ("resonance_risk", "physical")
 #: entries of p that change the force vectors at a given speed (m_r, R, L, b)
 EXCITATION_SLICE = slice(9, 13)
-PERMUTATIONS = np.array(list(itertools.permutations(range(6))))
 
 
 @functools.lru_cache(maxsize=16)
@@ -200,192 +249,6 @@ def band_forces(key: ModelKey, P: np.ndarray, speeds: np.ndarray, imaginary: boo
     f1 = np.asarray(f1).T.reshape(m, s, 6)
     fh = np.asarray(fh).reshape(6, m * s, h).transpose(1, 0, 2).reshape(m, s, 6, h)
     return f1, fh
-
-
-def mass_physical(M: np.ndarray) -> np.ndarray:
-    """Bool (n,): mass > 0, inertia tensor positive definite, principal moments a triangle.
-
-    >>> M = np.eye(6)[None].repeat(2, axis=0)
-    >>> M[1, 3, 3] = 3.0  # Ixx > Iyy + Izz
-    >>> mass_physical(M).tolist()
-    [True, False]
-
-    Parameters
-    ----------
-    M : numpy.ndarray
-        Mass matrices (n, 6, 6).
-
-    Returns
-    -------
-    numpy.ndarray of bool
-    """
-    lam_i = np.linalg.eigvalsh(M[:, 3:, 3:])
-    triangle = lam_i[:, 2] <= (lam_i[:, 0] + lam_i[:, 1]) * (1 + 1e-12)
-    return (M[:, 0, 0] > 0) & (lam_i[:, 0] > 0) & triangle
-
-
-def stiffness_held(lam: np.ndarray) -> np.ndarray:
-    """Bool (n,): every generalised eigenvalue ``omega^2`` of (K, M) positive and finite (K
-    positive definite, given M positive definite).
-
-    Parameters
-    ----------
-    lam : numpy.ndarray
-        Generalised eigenvalues omega^2 (n, 6).
-
-    Returns
-    -------
-    numpy.ndarray of bool
-    """
-    finite = np.isfinite(lam).all(axis=1)
-    return finite & (lam[:, 0] > 1e-12 * np.abs(lam).max(axis=1))
-
-
-def batched_modes(M: np.ndarray, K: np.ndarray):
-    """``(omega^2 (n, 6) ascending, phi (n, 6, 6) mass-normalised columns)`` of each pair.
-
-    Parameters
-    ----------
-    M, K : numpy.ndarray
-        Mass and stiffness matrices (n, 6, 6).
-
-    Returns
-    -------
-    lam : numpy.ndarray
-        omega^2 (n, 6), ascending.
-    phi : numpy.ndarray
-        Mass-normalised shapes (n, 6, 6), columns the modes.
-
-    Examples
-    --------
-    >>> lam, phi = batched_modes(np.eye(6)[None], np.diag([1.0, 4, 9, 16, 25, 36])[None])
-    >>> np.sqrt(lam).round(12).tolist()
-    [[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]]
-    """
-    L = np.linalg.cholesky(M)
-    Linv = np.linalg.inv(L)
-    A = Linv @ K @ np.swapaxes(Linv, 1, 2)
-    lam, Y = np.linalg.eigh(0.5 * (A + np.swapaxes(A, 1, 2)))
-    return lam, np.swapaxes(Linv, 1, 2) @ Y
-
-
-def track_to_reference(
-    phi: np.ndarray, reference_shapes: np.ndarray, reference_mass: np.ndarray
-) -> np.ndarray:
-    """``order`` (n, 6): ``order[s, k]`` is sample s's mode matching reference mode k.
-
-    The assignment maximising the summed mass-weighted MAC (weighted with ``reference_mass``).
-
-    Parameters
-    ----------
-    phi : numpy.ndarray
-        The samples' shapes (n, 6, 6).
-    reference_shapes : numpy.ndarray
-        The nominal shapes (6, 6).
-    reference_mass : numpy.ndarray
-        The nominal mass matrix (6, 6).
-
-    Returns
-    -------
-    numpy.ndarray
-        ``order`` (n, 6) of int.
-    """
-    wa = reference_shapes.T @ reference_mass  # (6, 6)
-    num = (wa[None] @ phi) ** 2
-    den = (
-        np.einsum("ij,ij->j", reference_shapes, reference_mass @ reference_shapes)[None, :, None]
-        * np.einsum("nij,nij->nj", phi, reference_mass[None] @ phi)[:, None, :]
-    )
-    score = num / den
-    order = score.argmax(axis=2)
-    clash = ~(np.sort(order, axis=1) == np.arange(6)).all(axis=1)
-    if clash.any():
-        s = score[clash]
-        totals = s[:, np.arange(6)[None, :], PERMUTATIONS].sum(axis=2)  # (k, 720)
-        order[clash] = PERMUTATIONS[totals.argmax(axis=1)]
-    return order
-
-
-def transmitted_over_band(phi, omega, K, forces_h, speeds, harmonics) -> np.ndarray:
-    """Transmitted force amplitude (n, S): ``sum_h |(K X_h)[0:3]|`` by modal superposition.
-
-    ``forces_h`` is (m, S, 6, H) with m 1 (shared) or n.
-
-    Parameters
-    ----------
-    phi : numpy.ndarray
-        Shapes (n, 6, 6).
-    omega : numpy.ndarray
-        Natural frequencies (n, 6), rad/s.
-    K : numpy.ndarray
-        Stiffness matrices (n, 6, 6).
-    forces_h : numpy.ndarray
-        Forces (m, S, 6, H).
-    speeds : numpy.ndarray
-        The band's speeds (S,), rad/s.
-    harmonics : sequence of int
-        The harmonics h.
-
-    Returns
-    -------
-    numpy.ndarray
-        (n, S) transmitted force (N).
-    """
-    B = np.swapaxes(phi, 1, 2) @ K[:, :, 0:3]  # (n, 6, 3): phi^T K restricted to force rows
-    total = np.zeros((phi.shape[0], speeds.size))
-    for j, h in enumerate(harmonics):
-        gamma = forces_h[:, :, :, j] @ phi  # (n, S, 6) modal forces
-        with np.errstate(divide="ignore", invalid="ignore"):
-            q = gamma / (omega[:, None, :] ** 2 - (h * speeds)[None, :, None] ** 2)
-        total += np.linalg.norm(q @ B, axis=2)
-    return total
-
-
-def driven_mask(phi: np.ndarray, unit_forces: np.ndarray) -> np.ndarray:
-    """Bool (n, 6): modes with participation above DRIVEN_REL of the largest (per sample).
-
-    Parameters
-    ----------
-    phi : numpy.ndarray
-        Shapes (n, 6, 6).
-    unit_forces : numpy.ndarray
-        Force vectors as columns (6, c), or per sample (n, 6, c).
-
-    Returns
-    -------
-    numpy.ndarray of bool
-        (n, 6).
-    """
-    gamma = np.abs(np.swapaxes(phi, 1, 2) @ unit_forces)  # (n, 6, c)
-    return (gamma > DRIVEN_REL * gamma.max(axis=(1, 2), keepdims=True)).any(axis=2)
-
-
-def risk_mask(omega, driven, band, harmonics, margin) -> np.ndarray:
-    """Bool (n,): a driven mode within ``margin`` of ``h Omega`` for Omega in [lo, hi].
-
-    Parameters
-    ----------
-    omega : numpy.ndarray
-        Natural frequencies (n, 6), rad/s.
-    driven : numpy.ndarray of bool
-        Driven modes (n, 6).
-    band : tuple of float
-        ``(lo, hi)`` of the band (rad/s).
-    harmonics : sequence of int
-        The harmonics h.
-    margin : float
-        Relative margin.
-
-    Returns
-    -------
-    numpy.ndarray of bool
-        (n,).
-    """
-    lo, hi = band
-    hit = np.zeros(omega.shape, dtype=bool)
-    for h in harmonics:
-        hit |= (omega >= h * lo * (1 - margin)) & (omega <= h * hi * (1 + margin))
-    return (hit & driven).any(axis=1)
 
 
 @dataclass(frozen=True)
@@ -555,119 +418,6 @@ def evaluate_chunk(plan: TolerancePlan, chunk: int) -> pd.DataFrame:
     return chunk_frame(plan, chunk, P, inputs)
 
 
-#: the normal quantile of a two-sided 95 % interval
-Z95 = 1.959963984540054
-PERCENTILES = (1, 5, 50, 95, 99)
-
-
-def column_statistics(values: np.ndarray) -> dict | None:
-    """``{mean, sd, p01, p05, p50, p95, p99, min, max}`` over the non-NaN values (None if none).
-
-    Percentiles are numpy's default (linear); ``sd`` is the sample standard deviation.
-
-    >>> column_statistics(np.array([1.0, 2.0, 3.0, np.nan]))["p50"]
-    2.0
-
-    Parameters
-    ----------
-    values : numpy.ndarray
-        One output column.
-
-    Returns
-    -------
-    dict or None
-    """
-    v = np.asarray(values, dtype=float)
-    v = v[~np.isnan(v)]
-    if v.size == 0:
-        return None
-    q = np.percentile(v, PERCENTILES)
-    out = {"mean": float(v.mean()), "sd": float(v.std(ddof=1)) if v.size > 1 else 0.0}
-    out.update({f"p{p:02d}": float(x) for p, x in zip(PERCENTILES, q)})
-    out.update({"min": float(v.min()), "max": float(v.max())})
-    return out
-
-
-def wilson_interval(successes: int, trials: int, z: float = Z95) -> tuple[float, float]:
-    """Wilson score interval of a binomial proportion.
-
-    >>> [round(x, 4) for x in wilson_interval(5, 100)]
-    [0.0215, 0.1118]
-
-    Parameters
-    ----------
-    successes, trials : int
-        Counts of the binomial proportion.
-    z : float
-        The normal quantile (1.96: 95 %).
-
-    Returns
-    -------
-    tuple of float
-        ``(lower, upper)``.
-    """
-    if trials == 0:
-        return (float("nan"), float("nan"))
-    p = successes / trials
-    denom = 1 + z**2 / trials
-    centre = (p + z**2 / (2 * trials)) / denom
-    half = z * np.sqrt(p * (1 - p) / trials + z**2 / (4 * trials**2)) / denom
-    low = 0.0 if successes == 0 else max(0.0, centre - half)
-    high = 1.0 if successes == trials else min(1.0, centre + half)
-    return (float(low), float(high))
-
-
-def sobol_of(problem: dict, Y: np.ndarray, seed: int) -> dict | None:
-    """First-order and total Sobol indices (95 % CI) of one output, per factor (SALib).
-
-    ``Y`` holds the outputs of the second-order Saltelli design (``2 D + 2`` rows per base
-    point: A, AB_1..D, BA_1..D, B). First-order and total indices use A, AB and B only, so the
-    BA rows are dropped and SALib analyses the ``D + 2`` layout (second-order indices, the
-    costly part of SALib's bootstrap, are not reported). None when an evaluation is NaN (an
-    unphysical sample) or the output does not vary.
-
-    Parameters
-    ----------
-    problem : dict
-        SALib's problem (``num_vars``, ``names``, ``bounds``).
-    Y : numpy.ndarray
-        The output at every row of the design.
-    seed : int
-        Seed of SALib's bootstrap.
-
-    Returns
-    -------
-    dict or None
-        ``factor -> {S1, S1_conf, ST, ST_conf}``; None when the output is not finite
-        everywhere or has no variance.
-    """
-    from SALib.analyze import sobol as salib_sobol
-
-    Y = np.asarray(Y, dtype=float)
-    if not np.isfinite(Y).all() or np.ptp(Y) == 0.0:
-        return None
-    d = problem["num_vars"]
-    rows = Y.reshape(-1, 2 * d + 2)
-    first_layout = np.concatenate([rows[:, : d + 1], rows[:, -1:]], axis=1).ravel()
-    r = salib_sobol.analyze(
-        problem,
-        first_layout,
-        calc_second_order=False,
-        conf_level=0.95,
-        num_resamples=100,
-        seed=seed,
-    )
-    return {
-        name: {
-            "S1": float(r["S1"][k]),
-            "S1_conf": float(r["S1_conf"][k]),
-            "ST": float(r["ST"][k]),
-            "ST_conf": float(r["ST_conf"][k]),
-        }
-        for k, name in enumerate(problem["names"])
-    }
-
-
 def summarise(read_column: Callable[[str], np.ndarray], plan: TolerancePlan) -> dict:
     """``unphysical``, ``statistics``, ``resonance_risk`` (and ``sobol``) of a samples table.
 
@@ -704,38 +454,3 @@ def summarise(read_column: Callable[[str], np.ndarray], plan: TolerancePlan) -> 
             c: indices_by_entry(v, plan.spec) for c, v in out["sobol"].items() if v is not None
         }
     return out
-
-
-def indices_by_entry(indices: dict, spec) -> dict:
-    """Sobol indices of one output summed over the factors of each scatter entry (the four
-    springs of ``suspension.kxx`` scattered independently, say): ``entry -> {S1, ST}``, largest
-    ST first. For independent factors the summed S1 is a lower bound of the entry's own
-    first-order index and the summed ST an upper bound of its total index.
-
-    Parameters
-    ----------
-    indices : dict
-        :func:`sobol_of` of one output.
-    spec : ScatterSpec
-        The scatter (its entries and their factors).
-
-    Returns
-    -------
-    dict
-
-    Examples
-    --------
-    >>> from types import SimpleNamespace
-    >>> spec = SimpleNamespace(factors=("a1", "a2", "b"), entries=("a", "a", "b"))
-    >>> indices_by_entry({"a1": {"S1": 0.2, "ST": 0.3}, "a2": {"S1": 0.1, "ST": 0.2},
-    ...                   "b": {"S1": 0.4, "ST": 0.45}}, spec)["a"]
-    {'S1': 0.30000000000000004, 'ST': 0.5}
-    """
-    entries = spec.entries or spec.factors
-    out: dict = {}
-    for factor, entry in zip(spec.factors, entries):
-        if factor in indices:
-            acc = out.setdefault(entry, {"S1": 0.0, "ST": 0.0})
-            acc["S1"] += float(indices[factor]["S1"])
-            acc["ST"] += float(indices[factor]["ST"])
-    return dict(sorted(out.items(), key=lambda kv: -kv[1]["ST"]))
