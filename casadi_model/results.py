@@ -26,19 +26,48 @@ import contextlib
 import json
 import math
 import os
-import re
 import shutil
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .chunked_tables import ChunkedTable, spool_table, write_chunked
 from .lazy import lazy_module
-from .outputs import check_replaceable, old_name, scratch_prefix, spool_prefix
+from .outputs import check_replaceable, old_name, scratch_prefix
 from .paper import Published
+from .timings import TIMING_FILE, TIMING_KEY, is_timing_key, merge_timings, split_timings
+
+# the timing keys and the chunked tables moved to their own modules; their names stay
+# importable from here
+__all__ = [
+    "COMPARISON_COLUMNS",
+    "FLOAT_FORMAT",
+    "TIMING_FILE",
+    "TIMING_KEY",
+    "VIEW_FILES",
+    "ChunkedTable",
+    "StudyResult",
+    "atomic_directory",
+    "atomic_write_text",
+    "comparison_frame",
+    "comparison_row",
+    "is_timing_key",
+    "merge_timings",
+    "read_csv",
+    "scratch_directory",
+    "split_timings",
+    "spool_table",
+    "to_jsonable",
+    "user_mode",
+    "write_chunked",
+    "write_csv",
+    "write_json",
+    "write_summary",
+]
 
 pd = lazy_module("pandas")
 
@@ -47,70 +76,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 COMPARISON_COLUMNS = ["quantity", "paper", "ours", "rel_error", "tolerance", "status", "note"]
 FLOAT_FORMAT = "%.10g"
-#: where :meth:`StudyResult.save` writes the wall-clock times of a run (git-ignored: timings
-#: never go in committed files)
-TIMING_FILE = "timing.json"
-#: summary keys that hold wall-clock measurements (``solve_time_s``, ``build_time_s``, ...)
-TIMING_KEY = re.compile(
-    r"(^|_)(solve|build|run|verify|setup|check|wall|cpu)_time(_s)?$|"
-    r"^(elapsed|wall_clock|duration|timing)(_s)?$|_seconds$"
-)
-
-
-def is_timing_key(key: str) -> bool:
-    """True for keys that hold wall-clock times (kept out of committed summaries).
-
-    Examples
-    --------
-    >>> [is_timing_key(k) for k in ("solve_time_s", "run_time_s", "time_s", "t_end_s")]
-    [True, True, False, False]
-    """
-    return bool(TIMING_KEY.search(str(key)))
-
-
-def split_timings(summary):
-    """``(summary without its timing keys, the timing keys alone)``, both nested as the
-    summary is (a list item's timings under its index as a string key).
-
-    Examples
-    --------
-    >>> split_timings({"optimum": {"objective": 1.0, "solve_time_s": 0.2}, "run_time_s": 3.0})
-    ({'optimum': {'objective': 1.0}}, {'optimum': {'solve_time_s': 0.2}, 'run_time_s': 3.0})
-    """
-    if isinstance(summary, dict):
-        kept, timings = {}, {}
-        for key, value in summary.items():
-            if is_timing_key(key):
-                timings[key] = value
-                continue
-            kept[key], sub = split_timings(value)
-            if sub:
-                timings[key] = sub
-        return kept, timings
-    if isinstance(summary, list):
-        pairs = [split_timings(v) for v in summary]
-        return [k for k, _ in pairs], {str(i): t for i, (_, t) in enumerate(pairs) if t}
-    return summary, {}
-
-
-def merge_timings(summary, timings):
-    """The summary with the timings of :func:`split_timings` put back (a new object).
-
-    Examples
-    --------
-    >>> merge_timings({"optimum": {"objective": 1.0}}, {"optimum": {"solve_time_s": 0.2}})
-    {'optimum': {'objective': 1.0, 'solve_time_s': 0.2}}
-    """
-    if isinstance(summary, dict) and isinstance(timings, dict):
-        out = dict(summary)
-        for key, value in timings.items():
-            out[key] = merge_timings(out[key], value) if key in out else value
-        return out
-    if isinstance(summary, list) and isinstance(timings, dict):
-        return [merge_timings(v, timings.get(str(i), {})) for i, v in enumerate(summary)]
-    return summary
-
-
 #: files in a results folder that are generated views of it, not results (the study's HTML
 #: page): :meth:`StudyResult.load`, the golden record and the results digest skip them
 VIEW_FILES = ("index.html",)
@@ -305,128 +270,6 @@ def write_csv(path: Path, frame: pd.DataFrame) -> None:
     from .tabular import write_csv as fast_csv
 
     fast_csv(path, frame)
-
-
-@dataclass
-class ChunkedTable:
-    """A table too large to hold at once: produced chunk by chunk and written as it comes.
-
-    Batch kinds (sweeps of millions of speeds, tolerance samples) put one of these in
-    :attr:`StudyResult.tables` instead of a DataFrame, so that memory stays bounded by a chunk.
-    A table already computed into a file (:func:`spool_table`: the Monte Carlo samples of a
-    tolerance study) carries that file's ``path``: its chunks are read back from it, and
-    :meth:`StudyResult.save` copies the file instead of computing anything again.
-
-    Attributes
-    ----------
-    chunks : callable
-        ``chunks() -> iterator of pandas.DataFrame``, every chunk with the same columns, in row
-        order; it may be called more than once (each call recomputes or rereads).
-    fmt : {"csv", "parquet"}
-        The file format :meth:`StudyResult.save` writes (``<name>.csv`` or ``<name>.parquet``).
-    path : pathlib.Path, optional
-        The file the table is already written to (spooled), in format ``fmt``.
-    keep : object, optional
-        What keeps a spooled file alive (a :class:`tempfile.TemporaryDirectory`, removed with
-        the table).
-
-    Examples
-    --------
-    >>> t = ChunkedTable(lambda: (pd.DataFrame({"a": [i, i + 1]}) for i in (0, 2)))
-    >>> t.to_frame().a.tolist()
-    [0, 1, 2, 3]
-    """
-
-    chunks: Callable[[], Iterator[pd.DataFrame]]
-    fmt: str = "csv"
-    path: Path | None = None
-    keep: object = field(default=None, repr=False, compare=False)
-
-    def to_frame(self) -> pd.DataFrame:
-        """All chunks in one DataFrame (for tables that fit in memory).
-
-        Returns
-        -------
-        pandas.DataFrame
-        """
-        return pd.concat(list(self.chunks()), ignore_index=True)
-
-
-def write_chunked(path: Path, table: ChunkedTable) -> None:
-    """Write a :class:`ChunkedTable` chunk by chunk (CSV as :func:`write_csv`, or Parquet); a
-    spooled table (:attr:`ChunkedTable.path`) is copied from its file."""
-    path = Path(path)
-    if table.path is not None:
-        shutil.copyfile(table.path, path)
-        return
-    if table.fmt == "parquet":
-        import pyarrow as pa
-        import pyarrow.parquet as pq
-
-        writer = None
-        try:
-            for chunk in table.chunks():
-                batch = pa.Table.from_pandas(chunk, preserve_index=False)
-                if writer is None:  # dictionary-encode text columns only (floats: plain)
-                    text = [
-                        f.name
-                        for f in batch.schema
-                        if pa.types.is_string(f.type) or pa.types.is_large_string(f.type)
-                    ]
-                    writer = pq.ParquetWriter(path, batch.schema, use_dictionary=text)
-                writer.write_table(batch)
-        finally:
-            if writer is not None:
-                writer.close()
-        return
-    from .tabular import write_csv as fast_csv
-
-    with open(path, "wb") as handle:
-        for i, chunk in enumerate(table.chunks()):
-            fast_csv(handle, chunk, header=(i == 0))
-
-
-def spool_table(chunks: Callable[[], Iterator[pd.DataFrame]], fmt: str, name: str) -> ChunkedTable:
-    """Compute a chunked table now, into a file in a new temporary folder.
-
-    The folder lives as long as the returned table (it is removed when the table is
-    collected, or at exit); :meth:`StudyResult.save` copies the file into the results folder.
-
-    Parameters
-    ----------
-    chunks : callable
-        ``chunks() -> iterator of pandas.DataFrame`` (called once, here).
-    fmt : {"csv", "parquet"}
-        The file format.
-    name : str
-        The table's name (the file is ``<name>.<fmt>``).
-
-    Returns
-    -------
-    ChunkedTable
-        With :attr:`~ChunkedTable.path` the spooled file; its chunks read the file back.
-
-    Examples
-    --------
-    >>> t = spool_table(lambda: (pd.DataFrame({"a": [i, i + 1]}) for i in (0, 2)), "csv", "t")
-    >>> t.path.name, t.to_frame().a.tolist()
-    ('t.csv', [0, 1, 2, 3])
-    """
-    keep = tempfile.TemporaryDirectory(prefix=spool_prefix(name))  # pid: stale once it dies
-    path = Path(keep.name) / f"{name}.{fmt}"
-    write_chunked(path, ChunkedTable(chunks, fmt))
-    return ChunkedTable(lambda: _read_chunks(path, fmt), fmt, path, keep)
-
-
-def _read_chunks(path: Path, fmt: str, rows: int = 65_536) -> Iterator[pd.DataFrame]:
-    """The chunks of a table file read back, ``rows`` at a time."""
-    if fmt == "parquet":
-        import pyarrow.parquet as pq
-
-        for batch in pq.ParquetFile(path).iter_batches(batch_size=rows):
-            yield batch.to_pandas()
-        return
-    yield from pd.read_csv(path, chunksize=rows)
 
 
 @dataclass
