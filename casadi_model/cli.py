@@ -29,6 +29,27 @@ from .errors import CasadiModelError, SolverError, StudyError, one_line
 def _parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="casadi-model", description=__doc__.split("\n")[0])
     sub = ap.add_subparsers(dest="command", required=True)
+    _add_run(sub)
+    check = sub.add_parser("check", help="validate study files without running them")
+    check.add_argument("studies", type=Path, nargs="+")
+    check.add_argument(
+        "--deep",
+        action="store_true",
+        help="also the checks that solve (whether the bounds let each constraint be met)",
+    )
+    schema = sub.add_parser("schema", help="print the JSON Schema of study (or pump) files")
+    schema.add_argument("--pump", action="store_true", help="the pump-file schema instead")
+    schema.add_argument("--out", type=Path, default=None, help="write to a file")
+    _add_report(sub)
+    _add_golden(sub)
+    deps = sub.add_parser("deps", help="print make rules: each study's results on its pump file")
+    deps.add_argument("studies", type=Path, nargs="+")
+    deps.add_argument("--results", type=Path, default=Path("results"))
+    return ap
+
+
+def _add_run(sub) -> None:
+    """The ``run`` command and its options."""
     run = sub.add_parser("run", help="run studies, each into its results folder")
     run.add_argument("studies", type=Path, nargs="+", metavar="study")
     run.add_argument(
@@ -79,16 +100,10 @@ def _parser() -> argparse.ArgumentParser:
         help="keep every earlier results file that agrees with the new one within "
         "the golden tolerances (what make uses; see casadi_model.golden)",
     )
-    check = sub.add_parser("check", help="validate study files without running them")
-    check.add_argument("studies", type=Path, nargs="+")
-    check.add_argument(
-        "--deep",
-        action="store_true",
-        help="also the checks that solve (whether the bounds let each constraint be met)",
-    )
-    schema = sub.add_parser("schema", help="print the JSON Schema of study (or pump) files")
-    schema.add_argument("--pump", action="store_true", help="the pump-file schema instead")
-    schema.add_argument("--out", type=Path, default=None, help="write to a file")
+
+
+def _add_report(sub) -> None:
+    """The ``report`` command and its options."""
     report = sub.add_parser("report", help="build results/report.md, report.html and metadata.json")
     report.add_argument(
         "--results",
@@ -113,6 +128,10 @@ def _parser() -> argparse.ArgumentParser:
         default=None,
         help="only print the studies whose reproduces: names figN / tableN (exit 1 if none)",
     )
+
+
+def _add_golden(sub) -> None:
+    """The ``golden`` command: ``adopt`` and ``compare``."""
     golden = sub.add_parser("golden", help="compare with or adopt into the golden record")
     gsub = golden.add_subparsers(dest="golden_command", required=True)
     adopt = gsub.add_parser("adopt", help="replace TARGET by NEW, keeping files that agree")
@@ -122,10 +141,6 @@ def _parser() -> argparse.ArgumentParser:
     compare = gsub.add_parser("compare", help="list the differences of NEW against RECORD")
     compare.add_argument("new", type=Path)
     compare.add_argument("record", type=Path)
-    deps = sub.add_parser("deps", help="print make rules: each study's results on its pump file")
-    deps.add_argument("studies", type=Path, nargs="+")
-    deps.add_argument("--results", type=Path, default=Path("results"))
-    return ap
 
 
 def failed_folder(out: Path) -> Path:
