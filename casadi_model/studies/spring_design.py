@@ -311,18 +311,7 @@ def run(study: Study) -> StudyResult:
     ref = reference_band(study, sd)
     geometry, springs, band = _design_tables(sd, start, sol, designed, start_band, opt_band, ref)
     active = sd.active_constraints(sol)
-    targets = sorted({v.target for v in sd.variables})
-    lever_rows = [
-        {"design": "start", **lever_elasticities(study.pump, targets, sd.speeds, sd.quantity)},
-        {"design": "optimum", **lever_elasticities(designed, targets, sd.speeds, sd.quantity)},
-    ]
-    if ref is not None:
-        lever_rows.append(
-            {
-                "design": f"reference ({ref[0]})",
-                **lever_elasticities(ref[4], targets, sd.speeds, sd.quantity),
-            }
-        )
+    lever_rows = _lever_rows(study, sd, designed, ref)
     summary = {
         "study": study.name,
         "kind": study.kind,
@@ -341,19 +330,13 @@ def run(study: Study) -> StudyResult:
         "levers": lever_rows,
     }
     designed_idx = sorted({i for v in sd.variables for i in study.pump.select(v.target)})
-    summary["optimum_rigidities"] = {
-        k: float(np.mean([getattr(designed.springs[i].rigidity, k) for i in designed_idx]))
-        for k in ("kxx", "kzz", "kty")
-    }
+    summary["optimum_rigidities"] = _mean_rigidities(designed, designed_idx)
     if ref is not None:
         summary["reference"] = {
             "name": ref[0],
             "objective": ref[1],
             "sag_m": ref[3],
-            "rigidities": {
-                k: float(np.mean([getattr(ref[4].springs[i].rigidity, k) for i in designed_idx]))
-                for k in ("kxx", "kzz", "kty")
-            },
+            "rigidities": _mean_rigidities(ref[4], designed_idx),
         }
     tables = {
         "geometry": geometry,
@@ -385,6 +368,31 @@ def run(study: Study) -> StudyResult:
         },
         exit_status=0 if sol["success"] else 3,
     )
+
+
+def _lever_rows(study: Study, sd, designed, ref) -> list[dict]:
+    """The levers' elasticities at the start, the optimum and the reference (if any)."""
+    targets = sorted({v.target for v in sd.variables})
+    rows = [
+        {"design": "start", **lever_elasticities(study.pump, targets, sd.speeds, sd.quantity)},
+        {"design": "optimum", **lever_elasticities(designed, targets, sd.speeds, sd.quantity)},
+    ]
+    if ref is not None:
+        rows.append(
+            {
+                "design": f"reference ({ref[0]})",
+                **lever_elasticities(ref[4], targets, sd.speeds, sd.quantity),
+            }
+        )
+    return rows
+
+
+def _mean_rigidities(pump, indices) -> dict:
+    """``kxx``, ``kzz``, ``kty`` averaged over the designed springs ``indices`` of ``pump``."""
+    return {
+        k: float(np.mean([getattr(pump.springs[i].rigidity, k) for i in indices]))
+        for k in ("kxx", "kzz", "kty")
+    }
 
 
 def _design_tables(sd, start, sol, designed, start_band, opt_band, ref):
