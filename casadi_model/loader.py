@@ -26,10 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
-from . import gas
 from .assembly import static_axial_loads
 from .checks import check_held, mass_properties_from_mapping
 from .errors import StudyError
+from .gas import TooFewSamples, gas_loads, gas_torque, read_pressure_curve
 from .helical import column_rigidities, helical_spring_rigidities
 from .kinds import kind_schema, known_kinds
 from .pump import (
@@ -622,8 +622,8 @@ def with_gas_torque(excitation: Excitation, raw: dict, file, key: str) -> Excita
     if not path.is_absolute():
         path = Path(file).parent / path
     try:
-        angle, pressure = gas.read_pressure_curve(path)
-        torque = gas.gas_torque(
+        angle, pressure = read_pressure_curve(path)
+        torque = gas_torque(
             angle,
             pressure,
             float(g["bore"]),
@@ -642,7 +642,7 @@ def with_gas_torque(excitation: Excitation, raw: dict, file, key: str) -> Excita
             str(path),
             message=f"cannot read {path}: {exc.strerror}",
         ) from None
-    except gas.TooFewSamples as exc:
+    except TooFewSamples as exc:
         raise StudyError(file, f"{key}.gas.harmonics", "", harmonics, message=str(exc)) from None
     except ValueError as exc:
         raise StudyError(
@@ -657,7 +657,7 @@ def with_gas_torque(excitation: Excitation, raw: dict, file, key: str) -> Excita
         torque=torque,
         path=str(path.resolve()),
     )
-    return replace(excitation, loads=excitation.loads + gas.gas_loads(torque), gas=spec)
+    return replace(excitation, loads=excitation.loads + gas_loads(torque), gas=spec)
 
 
 def excitation_loads_from_mapping(raw: dict, file, key: str) -> dict:

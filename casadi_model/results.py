@@ -354,9 +354,9 @@ class StudyResult:
         'plotly.graph_objs._figure'
         """
         if backend == "plotly":
-            from . import interactive
+            from .interactive import figure as interactive_figure
 
-            return interactive.figure(self.summary, self._frames(), name, springs)
+            return interactive_figure(self.summary, self._frames(), name, springs)
         if backend != "matplotlib":
             raise ValueError(f"backend {backend!r}: expected 'matplotlib' or 'plotly'")
         return self.figures[name](ax=ax)
@@ -373,9 +373,9 @@ class StudyResult:
         >>> StudyResult.load("results/sweep_baseline").plotly_figure_names()[:2]
         ['x_amplitude', 'thy_amplitude']
         """
-        from . import interactive
+        from .interactive import figures as interactive_figures
 
-        return list(interactive.figures(self.summary, self._frames()))
+        return list(interactive_figures(self.summary, self._frames()))
 
     def _frames(self) -> dict:
         return {name: self.to_frame(name) for name in self.tables}

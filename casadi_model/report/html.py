@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import interactive
+from ..interactive import figures as interactive_figures
 from ..lazy import lazy_module
 from ..paper import PAPER_FIGURES
 from .folders import StudyFolder, load_folders
@@ -211,7 +211,7 @@ def frame_table(frame) -> str:
 def study_figures(folder: StudyFolder, studies_dir) -> list[tuple[str, str]]:
     """``(name, JSON)`` of every interactive figure of a study, in drawing order."""
     springs = springs_of(folder, studies_dir) if folder.kind == "modal" else None
-    makers = interactive.figures(folder.summary, dict(folder.result.tables), springs)
+    makers = interactive_figures(folder.summary, dict(folder.result.tables), springs)
     return [(name, figure_json(make())) for name, make in makers.items()]
 
 
